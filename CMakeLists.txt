@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(person_follower)
+
+find_package(catkin REQUIRED COMPONENTS
+  message_generation
+  std_msgs
+  geometry_msgs
+  sensor_msgs
+  nav_msgs
+  visualization_msgs
+  actionlib_msgs
+  move_base_msgs
+)
+
+# Installs src/person_follower and src/follower_nav (see setup.py).
+catkin_python_setup()
+
+add_message_files(FILES
+  Person.msg
+  PersonArray.msg
+  FollowerState.msg
+  GroundTruthBox.msg
+  GroundTruthBoxArray.msg
+)
+add_service_files(FILES
+  PredictTrajectory.srv
+)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs)
+
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs sensor_msgs nav_msgs
+                              visualization_msgs actionlib_msgs move_base_msgs)
+
+# Every executable in nodes/ is a rospy node.
+file(GLOB NODE_SCRIPTS RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/nodes/*)
+catkin_install_python(PROGRAMS ${NODE_SCRIPTS} tools/generate_lab_map.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(DIRECTORY config launch maps scenarios rviz
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  file(GLOB ROSTEST_FILES RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/test/ros/*.test)
+  foreach(test_file ${ROSTEST_FILES})
+    add_rostest(${test_file})
+  endforeach()
+endif()

@@ -1,0 +1,85 @@
+# person_follower: one-command set-up, tests, demo and benchmarks.
+# Every rule runs Debian's /usr/bin/python3 (the one with ROS), whatever PATH holds.
+SHELL := /bin/bash
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+PY := /usr/bin/python3
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+WS := $(CURDIR)/.ws
+ROS_ENV := source $(WS)/devel/setup.bash
+
+# Debian bookworm packages: ROS Noetic as Debian ships it, and the libraries.
+APT_PACKAGES := \
+  ros-core-dev librostest-dev catkin python3-catkin-pkg \
+  python3-rospy python3-rostest python3-roslaunch python3-rosunit python3-rostopic \
+  python3-rosnode python3-rosbag python3-rosservice python3-rosgraph-msgs \
+  python3-tf2-ros python3-tf2-geometry-msgs libtf2-ros-dev python3-tf2-msgs \
+  ros-message-generation ros-message-runtime python3-genpy \
+  ros-std-msgs python3-std-msgs ros-geometry-msgs python3-geometry-msgs \
+  ros-sensor-msgs python3-sensor-msgs ros-nav-msgs python3-nav-msgs \
+  ros-visualization-msgs python3-visualization-msgs \
+  python3-actionlib python3-actionlib-msgs ros-actionlib-msgs \
+  ros-move-base-msgs python3-move-base-msgs python3-cv-bridge \
+  python3-opencv opencv-doc python3-numpy python3-scipy python3-sklearn \
+  python3-skimage python3-pcl python3-yaml python3-matplotlib python3-pytest \
+  libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libactionlib-msgs-dev \
+  libsensor-msgs-dev libvisualization-msgs-dev libmove-base-msgs-dev \
+  python3-pip rviz xvfb xauth imagemagick flake8
+
+.PHONY: setup apt ws test unit rostest lint bench clean map help
+
+# Each area adds its own rules in mk/<area>.mk: SETUP_TARGETS (run by make setup
+# after the workspace is built) and BENCH_TARGETS (run by make bench).
+SETUP_TARGETS :=
+BENCH_TARGETS :=
+include $(sort $(wildcard mk/*.mk))
+
+help:
+	@echo "make setup   install Debian packages and build the catkin workspace in .ws/"
+	@echo "make test    setup, then pytest units and rostests; ends with 'N passed, N failed'"
+	@echo "make lint    flake8 on the Python sources"
+	@echo "make map     regenerate maps/*.pgm from tools/generate_lab_map.py"
+
+setup: apt ws
+	@$(foreach t,$(SETUP_TARGETS),$(MAKE) --no-print-directory $(t) &&) true
+
+# Idempotent: apt is only asked when a package is missing.
+apt:
+	@missing=$$(dpkg-query -W -f='$${Package} $${Status}\n' $(APT_PACKAGES) 2>/dev/null \
+	    | awk '$$NF=="installed"{print $$1}' | sort | comm -13 - <(tr ' ' '\n' <<<"$(APT_PACKAGES)" | grep . | sort)); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:" $$missing; \
+	  $(SUDO) apt-get update && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y --no-install-recommends $(APT_PACKAGES); \
+	else echo "apt: all $(words $(APT_PACKAGES)) packages present"; fi
+
+ws:
+	@mkdir -p $(WS)/src
+	@ln -sfn $(CURDIR) $(WS)/src/person_follower
+	@cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(PY) -DCATKIN_ENABLE_TESTING=ON \
+	    -DCMAKE_BUILD_TYPE=Release > $(WS)/build.log 2>&1 \
+	  || { tail -40 $(WS)/build.log; echo "catkin_make failed: see $(WS)/build.log"; exit 1; }
+	@echo "workspace ready: source $(WS)/devel/setup.bash"
+
+test: setup
+	@$(ROS_ENV) && $(PY) tools/run_tests.py
+
+unit: setup
+	@$(ROS_ENV) && $(PY) tools/run_tests.py --units-only
+
+rostest: setup
+	@$(ROS_ENV) && $(PY) tools/run_tests.py --rostests-only
+
+# Benchmarks report figures as JSON under results/bench/ (tests assert behaviour, not speed).
+bench: setup
+	@mkdir -p results/bench
+	@$(foreach t,$(BENCH_TARGETS),$(MAKE) --no-print-directory $(t) &&) true
+	@ls -1 results/bench/*.json
+
+lint:
+	flake8 --max-line-length=110 src nodes test tools bench
+
+map:
+	$(PY) tools/generate_lab_map.py --out maps
+
+clean:
+	rm -rf $(WS) results

@@ -1,0 +1,8 @@
+# All people seen in one camera frame.
+# header.stamp is the image's stamp; header.frame_id the frame of the positions
+# (map once the position estimator has run, the camera frame before).
+std_msgs/Header header
+Person[] people
+int32 target_index            # index into people of the target; -1 when the target is not seen
+uint32 image_width            # px, for the control law's A = width * height
+uint32 image_height           # px

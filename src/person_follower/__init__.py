@@ -1,0 +1,1 @@
+"""person_follower: person following with target recovery by online trajectory prediction."""

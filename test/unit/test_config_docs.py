@@ -1,0 +1,29 @@
+"""Every parameter in config/ is documented with unit, range and meaning."""
+import glob
+import os
+import sys
+
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, 'tools'))
+import check_config_docs  # noqa: E402
+
+
+def test_every_config_file_parses_and_is_documented():
+    files = sorted(glob.glob(os.path.join(ROOT, 'config', '*.yaml')))
+    assert files, 'no config files'
+    for path in files:
+        with open(path) as f:
+            assert isinstance(yaml.safe_load(f), dict), path
+        entries, problems = check_config_docs.parse(path)
+        assert not problems, problems
+        assert entries, path
+
+
+def test_checker_rejects_an_undocumented_key(tmp_path):
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('good: 1   # m, > 0: a documented key\nbad: 2\n')
+    entries, problems = check_config_docs.parse(str(bad))
+    assert [e[0] for e in entries] == ['good']
+    assert len(problems) == 1 and "'bad'" in problems[0]

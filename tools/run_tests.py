@@ -1,0 +1,116 @@
+#!/usr/bin/python3
+"""Run the pytest units and every rostest, then print one line `N passed, N failed`.
+
+CI reads only that closing line and the exit status, so both kinds of test are
+counted here from their JUnit XML files (catkin_test_results' summary is not used).
+"""
+import argparse
+import glob
+import os
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+RESULTS = os.path.join(ROOT, 'results', 'tests')
+ROSTEST_TIMEOUT_S = 600
+
+
+def count_junit(path):
+    """Return (passed, failed, skipped, failed_names) from a JUnit XML file."""
+    passed = failed = skipped = 0
+    names = []
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError) as exc:
+        return 0, 1, 0, ['%s (unreadable results: %s)' % (path, exc)]
+    for case in root.iter('testcase'):
+        kinds = {child.tag for child in case}
+        name = '%s.%s' % (case.get('classname', ''), case.get('name', ''))
+        if kinds & {'failure', 'error'}:
+            failed += 1
+            names.append(name)
+        elif 'skipped' in kinds:
+            skipped += 1
+        else:
+            passed += 1
+    return passed, failed, skipped, names
+
+
+def run_units():
+    xml = os.path.join(RESULTS, 'pytest.xml')
+    cmd = [sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider',
+           '--junitxml=' + xml, os.path.join(ROOT, 'test', 'unit')]
+    print('== pytest:', ' '.join(cmd), flush=True)
+    rc = subprocess.call(cmd, cwd=ROOT)
+    if rc == 5:  # no tests collected
+        return 0, 0, 0, []
+    result = count_junit(xml)
+    if rc != 0 and result[1] == 0:
+        return result[0], 1, result[2], ['pytest exited with %d' % rc]
+    return result
+
+
+def run_rostest(test_file):
+    name = os.path.splitext(os.path.basename(test_file))[0]
+    base = os.path.join(RESULTS, 'rostest')
+    xml_name = 'rostest-%s.xml' % name
+    xml = os.path.join(base, 'person_follower', xml_name)
+    if os.path.exists(xml):
+        os.remove(xml)
+    cmd = ['rostest', '--results-base-dir=' + base, '--results-filename=' + xml_name,
+           'person_follower', os.path.relpath(test_file, os.path.join(ROOT, 'test', 'ros'))]
+    print('== rostest:', name, flush=True)
+    start = time.time()
+    log = os.path.join(RESULTS, 'rostest-%s.log' % name)
+    with open(log, 'w') as out:
+        try:
+            rc = subprocess.call(cmd, stdout=out, stderr=subprocess.STDOUT, cwd=os.path.join(ROOT, 'test', 'ros'),
+                                 timeout=ROSTEST_TIMEOUT_S)
+        except subprocess.TimeoutExpired:
+            rc = 'timeout'
+    passed, failed, skipped, names = count_junit(xml) if os.path.exists(xml) else (0, 1, 0, [name])
+    if rc != 0 and failed == 0:
+        failed, names = 1, ['%s (rostest exit %s)' % (name, rc)]
+    print('   %s: %d passed, %d failed in %.0f s (log %s)' % (name, passed, failed, time.time() - start,
+                                                             os.path.relpath(log, ROOT)), flush=True)
+    if failed:
+        with open(log) as f:
+            tail = f.read()[-3000:]
+        print('   --- tail of %s ---\n%s' % (log, tail), flush=True)
+    return passed, failed, skipped, names
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument('--units-only', action='store_true')
+    parser.add_argument('--rostests-only', action='store_true')
+    parser.add_argument('rostests', nargs='*', help='only these .test files')
+    args = parser.parse_args()
+    os.makedirs(RESULTS, exist_ok=True)
+    totals = [0, 0, 0]
+    failures = []
+
+    def add(result):
+        for i in range(3):
+            totals[i] += result[i]
+        failures.extend(result[3])
+
+    if not args.rostests_only and not args.rostests:
+        add(run_units())
+    if not args.units_only:
+        files = args.rostests or sorted(glob.glob(os.path.join(ROOT, 'test', 'ros', '*.test')))
+        for test_file in files:
+            add(run_rostest(os.path.abspath(test_file)))
+    for name in failures:
+        print('FAILED:', name)
+    line = '%d passed, %d failed' % (totals[0], totals[1])
+    if totals[2]:
+        line += ', %d skipped' % totals[2]
+    print(line)
+    return 1 if totals[1] else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
