@@ -1,0 +1,393 @@
+"""FollowerController: the whole follower control of Section 3.6 as one ROS-free object.
+
+The ROS node (nodes/follower_controller) and the simulator's lockstep runner both call
+
+    controller = FollowerController(ControllerConfig.from_yaml('config/follower_controller.yaml'))
+    out = controller.update(now_s, robot_pose, people_frame, prediction, nav_feedback, scan)
+
+once per control cycle, and then: publish (out.cmd_v_mps, out.cmd_w_radps) when
+out.publish_cmd; send out.nav_goal to navigation when it is not None; cancel the
+navigation goal when out.cancel_nav. Navigation's status for that goal comes back as
+the next call's `nav_feedback`. The predictor is an input too: a Prediction (the
+latest one available) or a callable `predict(now_s) -> Prediction`, called only when
+the controller needs a prediction (on loss, then every `repredict_period_s` in LPP).
+
+Who drives: the controller in TRACKING (eq. 9), LOP (eq. 10) and SEARCHING; navigation
+(move_base) in LPP, where out.publish_cmd is false so the two never fight over /cmd_vel.
+Any stale or missing input (people, odometry/pose, scan) gives zero velocity at once
+and STOPPED, with the reason; the target re-identified with fresh inputs resumes TRACKING.
+"""
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Callable, Optional, Union
+
+import yaml
+
+from person_follower.control.control_laws import (LopGains, RandomSearch, RotateSearch, TrackingGains,
+                                                  lop_command, tracking_command)
+from person_follower.control.interfaces import (RECOVERY_STATES, ControlOutput, NavFeedback, NavGoal, NavStatus,
+                                                PeopleFrame, Point2D, Prediction, RobotPose, Scan, State,
+                                                TargetObservation)
+from person_follower.control.safety import SafetyLayer, SafetyLimits, Watchdog, clearances_m
+from person_follower.control.state_machine import StateMachine
+from person_follower.control.strategies import (STRATEGIES, RecoveryContext, RecoveryStep, make_strategy)
+
+PredictionSource = Union[None, Prediction, Callable[[float], Optional[Prediction]]]
+SEARCH_MODES = ('strategy', 'rotate', 'random')
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """Every parameter of the controller core (documented in config/follower_controller.yaml)."""
+    strategy: str = 'paper'
+    search_mode: str = 'strategy'
+    confidence_threshold: float = 0.5
+    # eq. 9
+    k_tv: float = 85e-7
+    k_tw: float = 258.8e-7
+    area_fraction: float = 0.5
+    # eq. 10
+    k_lv: float = 1.0
+    k_lw: float = 1.0
+    lop_turn_in_place_rad: float = 0.6
+    # limits and safety
+    max_linear_mps: float = 0.6
+    max_reverse_mps: float = 0.3
+    max_angular_radps: float = 1.0
+    max_linear_accel_mps2: float = 0.8
+    max_linear_decel_mps2: float = 1.5
+    max_angular_accel_radps2: float = 2.0
+    stop_distance_m: float = 0.45
+    slow_distance_m: float = 1.0
+    robot_half_width_m: float = 0.25
+    # watchdog
+    people_timeout_s: float = 0.4
+    odom_timeout_s: float = 0.4
+    scan_timeout_s: float = 0.4
+    # recovery
+    lost_timeout_s: float = 0.3
+    close_loss_distance_m: float = 1.0
+    lop_tolerance_m: float = 0.4
+    lop_timeout_s: float = 15.0
+    lpp_timeout_s: float = 30.0
+    goal_update_distance_m: float = 0.5
+    repredict_period_s: float = 1.0
+    prediction_max_age_s: float = 2.0
+    search_angular_speed_radps: float = 0.6
+    search_linear_speed_mps: float = 0.3
+    random_min_drive_s: float = 1.0
+    random_max_drive_s: float = 3.0
+    search_timeout_s: float = 20.0
+    random_seed: int = 0
+
+    @classmethod
+    def from_dict(cls, values: dict, require_all: bool = False) -> 'ControllerConfig':
+        """Config from a dict of parameters (extra keys are ignored: node parameters).
+
+        Raises ValueError naming the parameter when one is missing (require_all),
+        has the wrong type or is out of range.
+        """
+        kwargs = {}
+        for f in dataclasses.fields(cls):
+            if f.name not in values:
+                if require_all:
+                    raise ValueError('parameter %r is missing' % f.name)
+                continue
+            value = values[f.name]
+            if f.type is str:
+                ok = isinstance(value, str)
+            elif f.type is int:
+                ok = isinstance(value, int) and not isinstance(value, bool)
+            else:
+                ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+                value = float(value) if ok else value
+            if not ok:
+                raise ValueError('parameter %r must be a %s, got %r' % (f.name, f.type.__name__, value))
+            kwargs[f.name] = value
+        config = cls(**kwargs)
+        config.validate()
+        return config
+
+    @classmethod
+    def from_yaml(cls, path: str, **overrides) -> 'ControllerConfig':
+        with open(path) as f:
+            values = yaml.safe_load(f) or {}
+        values.update(overrides)
+        return cls.from_dict(values)
+
+    def validate(self) -> None:
+        def need(name, ok, what):
+            if not ok:
+                raise ValueError('parameter %r = %r: must be %s' % (name, getattr(self, name), what))
+        need('strategy', self.strategy in STRATEGIES, 'one of %s' % ', '.join(sorted(STRATEGIES)))
+        need('search_mode', self.search_mode in SEARCH_MODES, 'one of %s' % ', '.join(SEARCH_MODES))
+        need('confidence_threshold', 0.0 <= self.confidence_threshold <= 1.0, 'in [0, 1]')
+        need('area_fraction', 0.0 < self.area_fraction < 1.0, 'in (0, 1)')
+        need('max_reverse_mps', self.max_reverse_mps >= 0.0, '>= 0')
+        need('random_seed', self.random_seed >= 0, '>= 0')
+        for name in ('k_tv', 'k_tw', 'k_lv', 'k_lw', 'lop_turn_in_place_rad', 'max_linear_mps',
+                     'max_angular_radps', 'max_linear_accel_mps2', 'max_linear_decel_mps2',
+                     'max_angular_accel_radps2', 'stop_distance_m', 'robot_half_width_m',
+                     'people_timeout_s', 'odom_timeout_s', 'scan_timeout_s', 'lost_timeout_s',
+                     'lop_tolerance_m', 'lop_timeout_s', 'lpp_timeout_s', 'goal_update_distance_m',
+                     'repredict_period_s', 'prediction_max_age_s', 'search_angular_speed_radps',
+                     'search_timeout_s', 'random_min_drive_s'):
+            need(name, getattr(self, name) > 0.0, '> 0')
+        need('close_loss_distance_m', self.close_loss_distance_m >= 0.0, '>= 0')
+        need('search_linear_speed_mps', self.search_linear_speed_mps >= 0.0, '>= 0')
+        need('slow_distance_m', self.slow_distance_m > self.stop_distance_m, '> stop_distance_m')
+        need('random_max_drive_s', self.random_max_drive_s >= self.random_min_drive_s, '>= random_min_drive_s')
+
+
+class FollowerController:
+    """State machine + control laws + recovery strategy + safety layer, in lockstep."""
+
+    def __init__(self, config: ControllerConfig = ControllerConfig()):
+        config.validate()
+        self.config = config
+        self.strategy = make_strategy(config.strategy)
+        self.machine = StateMachine()
+        self.tracking_gains = TrackingGains(config.k_tv, config.k_tw, config.area_fraction)
+        self.lop_gains = LopGains(config.k_lv, config.k_lw, config.lop_turn_in_place_rad)
+        self.safety = SafetyLayer(SafetyLimits(
+            config.max_linear_mps, config.max_reverse_mps, config.max_angular_radps,
+            config.max_linear_accel_mps2, config.max_linear_decel_mps2, config.max_angular_accel_radps2,
+            config.stop_distance_m, config.slow_distance_m, config.robot_half_width_m))
+        self.watchdog = Watchdog({'people': config.people_timeout_s, 'odom': config.odom_timeout_s,
+                                  'scan': config.scan_timeout_s})
+        mode = self.strategy.search_mode if config.search_mode == 'strategy' else config.search_mode
+        if mode == 'random':
+            self.searcher = RandomSearch(config.search_angular_speed_radps, config.search_linear_speed_mps,
+                                         config.random_min_drive_s, config.random_max_drive_s,
+                                         config.slow_distance_m, config.random_seed)
+        else:
+            self.searcher = RotateSearch(config.search_angular_speed_radps)
+        self.search_mode = mode
+        # What the target looked like when last seen.
+        self.last_people_stamp_s = -math.inf
+        self.last_seen_s: Optional[float] = None
+        self.last_target: Optional[TargetObservation] = None
+        self.last_image_size = (640, 480)
+        self.last_observed_xy: Optional[Point2D] = None      # LOP
+        self.last_observed_distance_m = math.inf
+        # The current recovery.
+        self.prediction: Optional[Prediction] = None
+        self.prediction_asked_s = -math.inf
+        self.goal: Optional[NavGoal] = None
+        self.goal_index = 0
+        self.goals_tried = 0
+        self.next_goal_id = 0
+        self.last_predicted_xy: Optional[Point2D] = None
+        self._out: Optional[ControlOutput] = None
+        self._raw_v = self._raw_w = 0.0
+
+    @property
+    def state(self) -> State:
+        return self.machine.state
+
+    # ------------------------------------------------------------------ update
+    def update(self, now_s: float, robot: Optional[RobotPose], people: Optional[PeopleFrame],
+               prediction: PredictionSource = None, nav: NavFeedback = NavFeedback(),
+               scan: Optional[Scan] = None) -> ControlOutput:
+        """One control cycle; see the module docstring for how to use the output."""
+        out = ControlOutput(0.0, 0.0, True, self.state, self.machine.previous, self.machine.reason,
+                            strategy=self.strategy.name)
+        self._out = out
+        self._raw_v = self._raw_w = 0.0
+        new_frame = people is not None and people.stamp_s > self.last_people_stamp_s
+        if new_frame:
+            self.last_people_stamp_s = people.stamp_s
+            self.last_image_size = (people.image_width_px, people.image_height_px)
+            if people.target is not None:
+                self._remember_target(people.stamp_s, people.target, robot)
+
+        stale = self.watchdog.stale(now_s, {'people': people.stamp_s if people else None,
+                                            'odom': robot.stamp_s if robot else None,
+                                            'scan': scan.stamp_s if scan else None})
+        if stale:
+            if self.state not in (State.INIT, State.STOPPED):
+                self._cancel_goal()
+                self._go(State.STOPPED, now_s, 'inputs failed: %s' % stale)
+            out.cmd_v_mps, out.cmd_w_radps = self.safety.stop(now_s)
+            out.note = 'watchdog: %s' % stale
+            return self._finish(now_s)
+
+        seen_now = new_frame and people.target is not None
+        if seen_now and self.state != State.TRACKING:
+            if self.state == State.LPP:
+                self._cancel_goal()
+            self._go(State.TRACKING, now_s, 'target identified' if self.state == State.INIT
+                     else 'target re-identified in %s' % self.state.name)
+            self._reset_recovery()
+
+        if self.state == State.TRACKING:
+            self._track(now_s, robot, prediction)
+        if self.state == State.LOP:
+            self._lop(now_s, robot, prediction)
+        if self.state == State.LPP:
+            self._lpp(now_s, robot, prediction, nav)
+        if self.state == State.SEARCHING:
+            self._search(now_s, scan)
+
+        if self.state == State.LPP:
+            out.publish_cmd = False          # navigation drives; the controller stays quiet
+            self.safety.stop(now_s)
+        elif self.state in (State.INIT, State.STOPPED):
+            out.cmd_v_mps, out.cmd_w_radps = self.safety.stop(now_s)
+        else:
+            out.cmd_v_mps, out.cmd_w_radps, out.note = self.safety.filter(
+                now_s, self._raw_v, self._raw_w, scan)
+        return self._finish(now_s)
+
+    # ------------------------------------------------------------------ states
+    def _track(self, now_s, robot, prediction_source):
+        if now_s - self.last_seen_s <= self.config.lost_timeout_s:
+            # Keep the last command through short detection gaps (eq. 9 on the last box).
+            width, height = self.last_image_size
+            self._raw_v, self._raw_w = tracking_command(self.last_target.center_u_px, self.last_target.box_area_px,
+                                                        width, height, self.tracking_gains)
+            return
+        lost_for = 'target not seen for %.2f s' % (now_s - self.last_seen_s)
+        if self.strategy.uses_prediction:
+            self._refresh_prediction(now_s, prediction_source, force=True)
+        if self.last_observed_distance_m < self.config.close_loss_distance_m:
+            self._go(State.LOP, now_s, lost_for)
+            self._enter(now_s, robot, RecoveryStep(
+                State.SEARCHING, 'last observed distance %.2f m < %.2f m: searching at once'
+                % (self.last_observed_distance_m, self.config.close_loss_distance_m)))
+            return
+        step = self.strategy.on_lost(self._context(now_s))
+        self._enter(now_s, robot, dataclasses.replace(step, reason='%s; %s' % (lost_for, step.reason)))
+
+    def _lop(self, now_s, robot, prediction_source):
+        if self.last_observed_xy is None:
+            return self._leave_lop(now_s, robot, prediction_source, 'no last observed position')
+        distance_m = math.hypot(self.last_observed_xy[0] - robot.x_m, self.last_observed_xy[1] - robot.y_m)
+        if distance_m <= self.config.lop_tolerance_m:
+            return self._leave_lop(now_s, robot, prediction_source, 'LOP reached (%.2f m)' % distance_m)
+        if self.machine.time_in_state_s(now_s) > self.config.lop_timeout_s:
+            return self._leave_lop(now_s, robot, prediction_source, 'LOP not reached in %.1f s (%.2f m left)'
+                                   % (self.config.lop_timeout_s, distance_m))
+        self._raw_v, self._raw_w = lop_command(robot, self.last_observed_xy, self.lop_gains)
+
+    def _leave_lop(self, now_s, robot, prediction_source, why):
+        if self.strategy.uses_prediction and not (self.prediction and self.prediction.success):
+            self._refresh_prediction(now_s, prediction_source, force=True)
+        step = self.strategy.after_lop(self._context(now_s))
+        self._enter(now_s, robot, dataclasses.replace(step, reason='%s; %s' % (why, step.reason)))
+
+    def _lpp(self, now_s, robot, prediction_source, nav: NavFeedback):
+        if nav.goal_id == self.goal.goal_id and nav.status in (NavStatus.SUCCEEDED, NavStatus.FAILED):
+            why = ('goal reached' if nav.status == NavStatus.SUCCEEDED
+                   else 'navigation failed: %s' % (nav.reason or 'no reason given'))
+            return self._leave_goal(now_s, robot, why, cancel=False)
+        if self.machine.time_in_state_s(now_s) > self.config.lpp_timeout_s:
+            return self._leave_goal(now_s, robot, 'goal not reached in %.1f s' % self.config.lpp_timeout_s,
+                                    cancel=True)
+        # Re-ask the predictor as the prediction may change, and re-send a goal that moved.
+        if self._refresh_prediction(now_s, prediction_source, force=False):
+            goals = self.prediction.ranked_goals() if self.prediction.success else ()
+            if self.goal_index < len(goals):
+                goal_xy = goals[self.goal_index]
+                if math.hypot(goal_xy[0] - self.goal.x_m, goal_xy[1] - self.goal.y_m) \
+                        > self.config.goal_update_distance_m:
+                    self._send_goal(robot, goal_xy)
+        self._raw_v = self._raw_w = 0.0
+
+    def _leave_goal(self, now_s, robot, why, cancel):
+        if cancel:
+            self._cancel_goal()
+        self.goals_tried += 1
+        step = self.strategy.after_goal(self._context(now_s))
+        self._enter(now_s, robot, dataclasses.replace(step, reason='%s; %s' % (why, step.reason)))
+
+    def _search(self, now_s, scan):
+        searched_s = self.machine.time_in_state_s(now_s)
+        if searched_s > self.config.search_timeout_s:
+            self._go(State.STOPPED, now_s, 'target not found after searching %.1f s' % searched_s)
+            self._raw_v = self._raw_w = 0.0
+            return
+        front_m, _ = clearances_m(scan, self.config.robot_half_width_m)
+        self._raw_v, self._raw_w = self.searcher.command(now_s, front_m)
+
+    # ------------------------------------------------------------------ helpers
+    def _enter(self, now_s, robot, step: RecoveryStep):
+        """Take the recovery step chosen by the strategy (or by the 1 m rule)."""
+        self._go(step.state, now_s, step.reason)
+        if step.state == State.LPP:
+            self.goal_index = self.goals_tried
+            self._send_goal(robot, step.goal_xy)
+        elif step.state == State.SEARCHING:
+            width = self.last_image_size[0]
+            turn_left = self.last_target is None or self.last_target.center_u_px <= 0.5 * width
+            self.searcher.start(now_s, turn_left)
+        self._raw_v = self._raw_w = 0.0
+
+    def _go(self, state, now_s, reason):
+        self._out.transitions.append(self.machine.go(state, now_s, reason))
+
+    def _send_goal(self, robot, goal_xy):
+        # Face the way from the robot to the goal: the target is walking away along it.
+        yaw = math.atan2(goal_xy[1] - robot.y_m, goal_xy[0] - robot.x_m)
+        self.goal = NavGoal(self.next_goal_id, float(goal_xy[0]), float(goal_xy[1]), yaw)
+        self.next_goal_id += 1
+        self.last_predicted_xy = (float(goal_xy[0]), float(goal_xy[1]))
+        self._out.nav_goal = self.goal
+
+    def _cancel_goal(self):
+        if self.goal is not None:
+            self._out.cancel_nav = True
+            self._out.nav_goal = None
+            self.goal = None
+
+    def _refresh_prediction(self, now_s, source: PredictionSource, force: bool) -> bool:
+        """Update self.prediction from `source`; True when a new one was taken."""
+        if source is None:
+            return False
+        if isinstance(source, Prediction):
+            if source.stamp_s < now_s - self.config.prediction_max_age_s or source is self.prediction:
+                return False
+            self.prediction = source
+            return True
+        if not force and now_s - self.prediction_asked_s < self.config.repredict_period_s:
+            return False
+        self.prediction_asked_s = now_s
+        try:
+            result = source(now_s)
+        except Exception as exc:  # a foreign predictor's bug must not take the controller down
+            result = Prediction.failure(now_s, 'predictor raised %s: %s' % (type(exc).__name__, exc))
+        self.prediction = result if result is not None else Prediction.failure(now_s, 'predictor returned nothing')
+        return True
+
+    def _remember_target(self, stamp_s, target: TargetObservation, robot: Optional[RobotPose]):
+        self.last_seen_s = stamp_s
+        self.last_target = target
+        if target.position_xy is not None and all(math.isfinite(c) for c in target.position_xy):
+            self.last_observed_xy = (float(target.position_xy[0]), float(target.position_xy[1]))
+            if math.isfinite(target.distance_m):
+                self.last_observed_distance_m = float(target.distance_m)
+            elif robot is not None:
+                self.last_observed_distance_m = math.hypot(self.last_observed_xy[0] - robot.x_m,
+                                                           self.last_observed_xy[1] - robot.y_m)
+
+    def _reset_recovery(self):
+        self.prediction = None
+        self.prediction_asked_s = -math.inf
+        self.goal = None
+        self.goals_tried = self.goal_index = 0
+
+    def _context(self, now_s) -> RecoveryContext:
+        return RecoveryContext(now_s, self.prediction, self.goals_tried, self.config.confidence_threshold)
+
+    def _finish(self, now_s) -> ControlOutput:
+        out = self._out
+        out.state, out.previous_state, out.reason = self.state, self.machine.previous, self.machine.reason
+        out.target_visible = (self.state == State.TRACKING and self.last_seen_s is not None
+                              and now_s - self.last_seen_s <= self.config.lost_timeout_s)
+        out.last_observed_xy = self.last_observed_xy
+        out.last_predicted_xy = self.last_predicted_xy
+        out.goal_xy = self.goal.xy if (self.goal is not None and self.state == State.LPP) else None
+        out.time_lost_s = 0.0 if (out.target_visible or self.last_seen_s is None) else now_s - self.last_seen_s
+        out.time_in_state_s = self.machine.time_in_state_s(now_s)
+        return out

@@ -1,0 +1,128 @@
+"""The safety layer between the control laws and /cmd_vel.
+
+Order in `SafetyLayer.filter`: watchdog (stale inputs -> zero at once), clamp to the
+robot's limits, obstacle slow-down/stop from the scan, then acceleration smoothing.
+Stops (watchdog, obstacle inside the stop distance) bypass the smoothing: a stop must
+not wait for a deceleration ramp. Turning in place is never blocked (the footprint is
+taken as round).
+"""
+import math
+from dataclasses import dataclass
+from typing import Dict, Optional, Tuple
+
+import numpy as np
+
+from person_follower.control.interfaces import Scan
+
+
+@dataclass(frozen=True)
+class SafetyLimits:
+    max_linear_mps: float = 0.6
+    max_reverse_mps: float = 0.3
+    max_angular_radps: float = 1.0
+    max_linear_accel_mps2: float = 0.8
+    max_linear_decel_mps2: float = 1.5
+    max_angular_accel_radps2: float = 2.0
+    stop_distance_m: float = 0.45
+    slow_distance_m: float = 1.0
+    robot_half_width_m: float = 0.25
+
+
+def clearances_m(scan: Optional[Scan], half_width_m: float) -> Tuple[float, float]:
+    """(front, rear) free distance along the robot's swept corridor of width 2*half_width."""
+    if scan is None:
+        return math.inf, math.inf
+    points = scan.points_xy()
+    in_corridor = points[np.abs(points[:, 1]) <= half_width_m]
+    ahead = in_corridor[in_corridor[:, 0] > 0.0, 0]
+    behind = -in_corridor[in_corridor[:, 0] < 0.0, 0]
+    return (float(ahead.min()) if ahead.size else math.inf,
+            float(behind.min()) if behind.size else math.inf)
+
+
+def clamp(value: float, low: float, high: float) -> float:
+    return min(max(value, low), high)
+
+
+def obstacle_speed_limit_mps(clearance_m: float, limits: SafetyLimits) -> float:
+    """Largest speed allowed towards an obstacle `clearance_m` away: 0 inside the stop
+    distance, rising linearly to the maximum at the slow-down distance."""
+    if clearance_m <= limits.stop_distance_m:
+        return 0.0
+    if clearance_m >= limits.slow_distance_m:
+        return limits.max_linear_mps
+    span_m = limits.slow_distance_m - limits.stop_distance_m
+    return limits.max_linear_mps * (clearance_m - limits.stop_distance_m) / span_m
+
+
+class Watchdog:
+    """Names the inputs that are missing or older than their timeout."""
+
+    def __init__(self, timeouts_s: Dict[str, float]):
+        self.timeouts_s = dict(timeouts_s)
+
+    def stale(self, now_s: float, stamps_s: Dict[str, Optional[float]]) -> str:
+        """'' when every input is fresh, else e.g. 'people stale (0.62 s > 0.50 s)'."""
+        problems = []
+        for name, timeout_s in self.timeouts_s.items():
+            stamp_s = stamps_s.get(name)
+            if stamp_s is None or not math.isfinite(stamp_s):
+                problems.append('no %s' % name)
+            elif now_s - stamp_s > timeout_s:
+                problems.append('%s stale (%.2f s > %.2f s)' % (name, now_s - stamp_s, timeout_s))
+        return ', '.join(problems)
+
+
+class SafetyLayer:
+    """Clamp, obstacle-limit and smooth velocity commands; remembers the last output."""
+
+    def __init__(self, limits: SafetyLimits):
+        self.limits = limits
+        self.last_v_mps = 0.0
+        self.last_w_radps = 0.0
+        self.last_s: Optional[float] = None
+
+    def reset(self) -> None:
+        self.last_v_mps = self.last_w_radps = 0.0
+
+    def stop(self, now_s: float) -> Tuple[float, float]:
+        self.last_v_mps = self.last_w_radps = 0.0
+        self.last_s = now_s
+        return 0.0, 0.0
+
+    def filter(self, now_s: float, v_mps: float, w_radps: float,
+               scan: Optional[Scan]) -> Tuple[float, float, str]:
+        """Safe (v, w) for the raw command, and a note on what limited it ('' if nothing)."""
+        lim = self.limits
+        if not (math.isfinite(v_mps) and math.isfinite(w_radps)):
+            v, w = self.stop(now_s)
+            return v, w, 'non-finite command'
+        dt_s = 0.0 if self.last_s is None else max(0.0, now_s - self.last_s)
+        v = clamp(v_mps, -lim.max_reverse_mps, lim.max_linear_mps)
+        w = clamp(w_radps, -lim.max_angular_radps, lim.max_angular_radps)
+        note = ''
+        if v != 0.0:
+            front_m, rear_m = clearances_m(scan, lim.robot_half_width_m)
+            clearance_m = front_m if v > 0.0 else rear_m
+            allowed_mps = obstacle_speed_limit_mps(clearance_m, lim)
+            if allowed_mps < abs(v):
+                v = math.copysign(allowed_mps, v)
+                note = 'obstacle %s (%.2f m %s)' % ('stop' if allowed_mps == 0.0 else 'slow-down',
+                                                   clearance_m, 'ahead' if v_mps > 0 else 'behind')
+        if v == 0.0 and note:
+            v_out = 0.0  # an obstacle stop is immediate, not ramped
+        else:
+            v_out = self._ramp(self.last_v_mps, v, lim.max_linear_accel_mps2,
+                               lim.max_linear_decel_mps2, dt_s)
+        w_out = self._ramp(self.last_w_radps, w, lim.max_angular_accel_radps2,
+                           lim.max_angular_accel_radps2, dt_s)
+        self.last_v_mps, self.last_w_radps, self.last_s = v_out, w_out, now_s
+        return v_out, w_out, note
+
+    @staticmethod
+    def _ramp(previous: float, target: float, accel: float, decel: float, dt_s: float) -> float:
+        """Move from `previous` towards `target`, speeding up by at most `accel`*dt and
+        slowing down (towards zero, or through it) by at most `decel`*dt."""
+        speeding_up = abs(target) > abs(previous) and previous * target >= 0.0
+        step = (accel if speeding_up else decel) * dt_s
+        return previous + clamp(target - previous, -step, step)
