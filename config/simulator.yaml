@@ -1,0 +1,20 @@
+# Parameters of nodes/simulator (the stage-free kinematic simulator).
+scenario: ''                      # -, path: scenario YAML file (required; sim.launch sets it)
+speed_factor: 1.0                 # -, > 0: simulated seconds per wall-clock second (1 = live)
+physics_rate_hz: 50.0             # Hz, [10, 1000]: integration rate of robot and people
+camera_rate_hz: 30.0              # Hz, [0, 60]: RGB-D frame rate (0 disables the camera)
+scan_rate_hz: 10.0                # Hz, [0, 40]: LiDAR scan rate (0 disables the scan)
+odom_rate_hz: 50.0                # Hz, (0, 200]: /odom, odom -> base_link and ground-truth rate
+publish_map_to_odom: true         # -, {true, false}: publish map -> odom (set false when a localizer runs)
+cmd_vel_timeout_s: 0.5            # s, > 0: the base stops when /cmd_vel is older than this
+odom_noise_translation: 0.0       # -, [0, 0.5]: odometry translation noise, fraction of the distance driven
+odom_noise_rotation: 0.0          # -, [0, 0.5]: odometry rotation noise, fraction of the angle turned
+scan_beams: 360                   # -, [8, 4096]: beams over 360 degrees
+scan_range_min_m: 0.15            # m, > 0: shorter returns are reported as inf
+scan_range_max_m: 8.0             # m, > scan_range_min_m: longer returns are reported as inf
+scan_noise_std_m: 0.01            # m, >= 0: Gaussian range noise
+depth_noise_std_m: 0.0            # m, >= 0: Gaussian noise on the depth image
+depth_encoding: 32FC1             # -, {32FC1, 16UC1}: metres as float (NaN invalid) or millimetres (0 invalid)
+camera_hfov_deg: 60.0             # deg, (10, 170): horizontal field of view (the paper's Astra: 60)
+camera_height_m: 1.47             # m, > 0: optical centre above the floor (the paper: 1.47)
+seed: 0                           # -, >= 0: random seed of all noise

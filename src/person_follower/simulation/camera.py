@@ -1,0 +1,217 @@
+"""A pinhole RGB-D camera rendering walls, floor, ceiling and people by column ray casting.
+
+Geometry: the camera looks horizontally from ``height_m`` above the floor. Column
+``u`` looks along the horizontal angle ``atan((cx - u) / fx)`` (left positive);
+a wall hit at range ``r`` has depth ``Z = r cos(angle)``. A pixel row ``v`` meets
+the floor (``v > cy``) at depth ``height_m * fy / (v - cy)`` and the ceiling
+(``v < cy``) at ``(wall_height_m - height_m) * fy / (cy - v)``, so the depth image
+is the per-pixel minimum of the column's wall depth and the row's plane depth.
+People are upright cylinders in three bands (legs, torso in the shirt colour,
+head) drawn with a z-buffer, which gives occlusion by walls and by each other.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+# Colours in BGR, as the image is bgr8.
+FLOOR_BGR = np.array([150, 160, 170], dtype=float)
+CEILING_BGR = np.array([215, 215, 210], dtype=float)
+WALL_X_FACE_BGR = np.array([150, 200, 215], dtype=float)   # faces of constant x (a pale yellow)
+WALL_Y_FACE_BGR = np.array([125, 175, 190], dtype=float)   # faces of constant y, a little darker
+
+# Body bands as fractions of the person's height, and their half widths as fractions of the radius.
+LEGS = (0.00, 0.47, 0.70)
+TORSO = (0.47, 0.82, 1.00)
+HEAD = (0.83, 1.00, 0.45)
+TORSO_CENTRE_FRACTION = 0.5 * (TORSO[0] + TORSO[1])
+
+
+@dataclass(frozen=True)
+class CameraModel:
+    """Intrinsics and mounting of the simulated RGB-D camera (defaults: the paper's Astra)."""
+    width: int = 640
+    height: int = 480
+    hfov_deg: float = 60.0
+    height_m: float = 1.47          # optical centre above the floor
+    x_offset_m: float = 0.10        # optical centre ahead of base_link
+    min_depth_m: float = 0.35       # depth image is NaN outside [min, max]
+    max_depth_m: float = 8.0
+    max_wall_range_m: float = 12.0  # walls farther than this are not drawn
+    wall_column_step: int = 2       # cast one wall ray per this many columns (walls are smooth)
+
+    @property
+    def fx(self):
+        return 0.5 * self.width / math.tan(math.radians(self.hfov_deg) / 2.0)
+
+    @property
+    def fy(self):
+        return self.fx
+
+    @property
+    def cx(self):
+        return 0.5 * self.width
+
+    @property
+    def cy(self):
+        return 0.5 * self.height
+
+    def k_matrix(self):
+        return [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0]
+
+    def column_angles(self):
+        """Horizontal angle (rad, left positive) of the ray through each column's centre."""
+        u = np.arange(self.width, dtype=float)
+        return np.arctan2(self.cx - u, self.fx)
+
+    def project(self, forward_m, left_m, up_m):
+        """Pixel (u, v) of a point given in camera-centred (forward, left, up) metres."""
+        return self.cx - self.fx * left_m / forward_m, self.cy - self.fy * up_m / forward_m
+
+
+@dataclass
+class PersonView:
+    """What the renderer needs of a person."""
+    person_id: str
+    position: tuple
+    radius_m: float
+    height_m: float
+    shirt_bgr: tuple
+    trouser_bgr: tuple
+    skin_bgr: tuple
+    is_target: bool = False
+
+
+@dataclass
+class TruthBox:
+    """A visible person's true box in the image (simulator ground truth)."""
+    person_id: str
+    u_min: int
+    v_min: int
+    u_max: int
+    v_max: int
+    visible_fraction: float
+    is_target: bool
+    position: tuple
+    distance_m: float               # horizontal distance from the optical centre to the body axis
+
+
+class Renderer:
+    """Renders colour and depth images for a camera pose in a ray-cast world."""
+
+    def __init__(self, camera, wall_caster, wall_height_m=2.5, min_box_pixels=40):
+        self.camera = camera
+        self.caster = wall_caster
+        self.wall_height_m = wall_height_m
+        self.min_box_pixels = min_box_pixels
+        self._angles = camera.column_angles()
+        self._cos_angles = np.cos(self._angles)
+        step = max(1, int(camera.wall_column_step))
+        self._wall_columns = np.arange(0, camera.width, step)
+        self._wall_repeat = np.minimum(np.arange(camera.width) // step, len(self._wall_columns) - 1)
+        v = np.arange(camera.height, dtype=float)
+        below = v - camera.cy
+        with np.errstate(divide='ignore'):
+            self._plane_depth = np.where(
+                below > 0, camera.height_m * camera.fy / below,
+                np.where(below < 0, (wall_height_m - camera.height_m) * camera.fy / -below, np.inf))
+        # Floor and ceiling colours per row, dimmer with distance.
+        shade = self._distance_shade(self._plane_depth)[:, None]
+        self._plane_rows = np.where((below > 0)[:, None], FLOOR_BGR * shade, CEILING_BGR * shade).astype(np.uint8)
+        self._plane_depth32 = self._plane_depth.astype(np.float32)
+
+    @staticmethod
+    def _distance_shade(depth_m):
+        return 0.55 + 0.45 * np.exp(-np.nan_to_num(depth_m, posinf=1e3) / 12.0)
+
+    def render(self, camera_xy, camera_yaw, people):
+        """Return (bgr uint8 HxWx3, depth float32 HxW in metres with NaN outside range, [TruthBox])."""
+        cam = self.camera
+        sparse_angles = self._angles[self._wall_columns]
+        ranges, vertical = self.caster.cast(camera_xy, camera_yaw + sparse_angles, cam.max_wall_range_m)
+        ranges, vertical = ranges[self._wall_repeat], vertical[self._wall_repeat]
+        wall_depth = (ranges * self._cos_angles).astype(np.float32)   # inf where no wall within range
+        depth = np.minimum(wall_depth[None, :], self._plane_depth32[:, None])
+        wall_colour = np.where(vertical[:, None], WALL_X_FACE_BGR, WALL_Y_FACE_BGR)
+        wall_colour = (wall_colour * self._distance_shade(wall_depth)[:, None]).astype(np.uint8)
+        is_wall = wall_depth[None, :] <= self._plane_depth32[:, None]
+        image = np.where(is_wall[:, :, None], wall_colour[None, :, :], self._plane_rows[:, None, :])
+
+        # Which person each pixel shows, so that a box counts only what is left after
+        # nearer people drawn later have covered it.
+        owner = np.full(depth.shape, -1, dtype=np.int16)
+        drawn = []
+        for index, person in enumerate(people):
+            extent = self._draw_person(image, depth, wall_depth, owner, index, camera_xy, camera_yaw, person)
+            if extent is not None:
+                drawn.append((index, person) + extent)
+        boxes = []
+        for index, person, (u0, u1, v0, v1), total_pixels, distance_m in drawn:
+            mine = owner[v0:v1 + 1, u0:u1 + 1] == index
+            count = int(mine.sum())
+            if count < self.min_box_pixels:
+                continue
+            rows_any = np.flatnonzero(mine.any(axis=1))
+            cols_any = np.flatnonzero(mine.any(axis=0))
+            boxes.append(TruthBox(
+                person_id=person.person_id,
+                u_min=u0 + int(cols_any[0]), v_min=v0 + int(rows_any[0]),
+                u_max=u0 + int(cols_any[-1]), v_max=v0 + int(rows_any[-1]),
+                visible_fraction=float(min(1.0, count / max(total_pixels, 1.0))),
+                is_target=person.is_target,
+                position=tuple(person.position),
+                distance_m=distance_m,
+            ))
+
+        depth[(depth < cam.min_depth_m) | (depth > cam.max_depth_m)] = np.nan
+        return image, depth, boxes
+
+    def _draw_person(self, image, depth, wall_depth, owner, index, camera_xy, camera_yaw, person):
+        """Z-buffer one person into image/depth/owner; return its extent, unclipped pixel count, distance."""
+        cam = self.camera
+        dx = person.position[0] - camera_xy[0]
+        dy = person.position[1] - camera_xy[1]
+        forward = dx * math.cos(camera_yaw) + dy * math.sin(camera_yaw)
+        left = -dx * math.sin(camera_yaw) + dy * math.cos(camera_yaw)
+        if forward < person.radius_m + 0.05:
+            return None
+        right = -left
+        r = person.radius_m
+        u_lo = int(math.floor(cam.cx + cam.fx * (right - r) / forward))
+        u_hi = int(math.ceil(cam.cx + cam.fx * (right + r) / forward))
+        v_lo = int(math.floor(cam.cy + cam.fy * (cam.height_m - person.height_m) / forward))
+        v_hi = int(math.ceil(cam.cy + cam.fy * cam.height_m / forward))
+        u0, u1 = max(u_lo, 0), min(u_hi, cam.width - 1)
+        v0, v1 = max(v_lo, 0), min(v_hi, cam.height - 1)
+
+        total_pixels = 0.0
+        for bottom, top, half in (LEGS, TORSO, HEAD):
+            total_pixels += (2 * half * r * cam.fx / forward) * ((top - bottom) * person.height_m * cam.fy / forward)
+        if u0 > u1 or v0 > v1 or wall_depth[u0:u1 + 1].max() < forward - r:   # off-image or behind walls
+            return None
+
+        u = np.arange(u0, u1 + 1, dtype=float)
+        v = np.arange(v0, v1 + 1, dtype=float)
+        lateral = (u - cam.cx) * forward / cam.fx - right            # offset from the body axis, m
+        height = cam.height_m - forward * (v - cam.cy) / cam.fy       # height above the floor, m
+        sub_depth = depth[v0:v1 + 1, u0:u1 + 1]
+        sub_image = image[v0:v1 + 1, u0:u1 + 1]
+        sub_owner = owner[v0:v1 + 1, u0:u1 + 1]
+        for (bottom, top, half), colour in ((LEGS, person.trouser_bgr), (TORSO, person.shirt_bgr),
+                                            (HEAD, person.skin_bgr)):
+            half_m = half * r
+            cols = np.abs(lateral) < half_m
+            rows = (height >= bottom * person.height_m) & (height < top * person.height_m)
+            if not cols.any() or not rows.any():
+                continue
+            roundness = np.sqrt(np.clip(1.0 - (lateral / half_m) ** 2, 0.0, 1.0))
+            surface = forward - half_m * roundness                   # depth of the cylinder's front
+            mask = rows[:, None] & cols[None, :] & (surface[None, :] < sub_depth)
+            if not mask.any():
+                continue
+            sub_depth[mask] = np.broadcast_to(surface[None, :], mask.shape)[mask]
+            shaded = (np.asarray(colour, dtype=float)[None, :] * (0.7 + 0.3 * roundness)[:, None]).astype(np.uint8)
+            sub_image[mask] = np.broadcast_to(shaded[None, :, :], mask.shape + (3,))[mask]
+            sub_owner[mask] = index
+
+        return (u0, u1, v0, v1), total_pixels, math.hypot(forward, left)

@@ -1,0 +1,89 @@
+"""Simulated people walking waypoint paths at a speed profile, or standing."""
+import math
+
+import numpy as np
+
+
+class Walker:
+    """Moves one person along ``spec.path``.
+
+    The person stands at the first waypoint for ``start_delay_s``, then walks each
+    segment at its speed, pausing ``dwell_s[i]`` at waypoint i. With
+    ``wait_for_robot_m`` > 0 the person stops while the robot is farther away than
+    that, as the paper's walkers did so as not to outpace the robot.
+    """
+
+    def __init__(self, spec):
+        self.spec = spec
+        self.person_id = spec.person_id
+        self.is_target = spec.is_target
+        self.radius_m = spec.radius_m
+        self._path = np.asarray(spec.path, dtype=float)
+        self._segment = 0                  # index of the segment being walked
+        self._along_m = 0.0                # distance walked on it
+        self._dwell_left_s = spec.dwell_s[0] if spec.dwell_s else 0.0
+        self._delay_left_s = spec.start_delay_s
+        self.position = tuple(self._path[0])
+        self.velocity = (0.0, 0.0)
+        self.walked_m = 0.0
+
+    @property
+    def finished(self):
+        return self._segment >= len(self._path) - 1
+
+    @property
+    def heading_rad(self):
+        if self.finished:
+            if len(self._path) < 2:
+                return 0.0
+            d = self._path[-1] - self._path[-2]
+        else:
+            d = self._path[self._segment + 1] - self._path[self._segment]
+        return math.atan2(d[1], d[0])
+
+    def _speed(self, segment):
+        if self.spec.segment_speeds_mps:
+            return self.spec.segment_speeds_mps[segment]
+        return self.spec.speed_mps
+
+    def step(self, dt_s, robot_xy=None):
+        """Advance by dt; returns the new position."""
+        before = np.asarray(self.position)
+        budget_s = dt_s
+        if self._delay_left_s > 0:
+            used = min(self._delay_left_s, budget_s)
+            self._delay_left_s -= used
+            budget_s -= used
+        if (budget_s > 0 and self.spec.wait_for_robot_m > 0 and robot_xy is not None
+                and math.dist(self.position, robot_xy) > self.spec.wait_for_robot_m):
+            budget_s = 0.0
+        while budget_s > 1e-12 and not self.finished:
+            if self._dwell_left_s > 0:
+                used = min(self._dwell_left_s, budget_s)
+                self._dwell_left_s -= used
+                budget_s -= used
+                continue
+            start, end = self._path[self._segment], self._path[self._segment + 1]
+            length = float(np.linalg.norm(end - start))
+            speed = self._speed(self._segment)
+            remaining = length - self._along_m
+            if remaining <= speed * budget_s:
+                budget_s -= remaining / speed
+                self._segment += 1
+                self._along_m = 0.0
+                if self.spec.dwell_s:
+                    self._dwell_left_s = self.spec.dwell_s[self._segment]
+            else:
+                self._along_m += speed * budget_s
+                budget_s = 0.0
+        if self.finished:
+            point = self._path[-1]
+        else:
+            start, end = self._path[self._segment], self._path[self._segment + 1]
+            length = float(np.linalg.norm(end - start))
+            point = start + (end - start) * (self._along_m / length if length > 0 else 0.0)
+        self.position = (float(point[0]), float(point[1]))
+        moved = np.asarray(self.position) - before
+        self.walked_m += float(np.linalg.norm(moved))
+        self.velocity = tuple(moved / dt_s) if dt_s > 0 else (0.0, 0.0)
+        return self.position

@@ -1,0 +1,115 @@
+"""Exact, loop-free ray casting on an occupancy grid and against circles.
+
+Grid rays are traversed as Amanatides & Woo do, but all at once: for every ray the
+parameters ``t`` at which it crosses the vertical and the horizontal grid lines
+form two arithmetic sequences, so the cells it enters are computed for all rays
+and all crossings in a few array operations, and the first blocking cell is the
+first ``True`` along each row. The range is exact to the cell boundary.
+"""
+import numpy as np
+
+
+class GridRayCaster:
+    """Casts rays on a boolean obstacle grid ``blocked[iy, ix]`` with map_server geometry."""
+
+    def __init__(self, blocked, resolution, origin_xy, max_range_m=20.0):
+        self.blocked = np.asarray(blocked, dtype=bool)
+        self.resolution = float(resolution)
+        self.origin = np.asarray(origin_xy, dtype=float)
+        self.max_range_m = float(max_range_m)
+        height, width = self.blocked.shape
+        # A free border as wide as the longest ray lets rays from inside the grid step
+        # off it without bounds checks: each cell lookup is one flat index.
+        self._pad = int(np.ceil(self.max_range_m / self.resolution)) + 3
+        self._padded = np.zeros((height + 2 * self._pad, width + 2 * self._pad), dtype=bool)
+        self._padded[self._pad:-self._pad, self._pad:-self._pad] = self.blocked
+        self._flat = self._padded.ravel()
+        self._row = self._padded.shape[1]
+
+    def cast(self, origin_xy, angles_rad, max_range_m):
+        """Distances (m) from ``origin_xy`` along world angles to the first blocked cell.
+
+        Returns ``(ranges, hit_vertical_face)``; rays that hit nothing within
+        ``max_range_m`` get ``inf``. ``hit_vertical_face`` tells, per ray, whether it
+        entered the blocking cell through a line of constant x (useful for shading).
+        """
+        angles = np.asarray(angles_rad, dtype=float)
+        gx, gy = (np.asarray(origin_xy, dtype=float) - self.origin) / self.resolution
+        max_range_m = min(max_range_m, self.max_range_m)
+        max_t = max_range_m / self.resolution          # in cells
+        dx, dy = np.cos(angles), np.sin(angles)
+        ranges = np.full(angles.shape, np.inf)
+        vertical = np.zeros(angles.shape, dtype=bool)
+
+        ix0, iy0 = int(np.floor(gx)), int(np.floor(gy))
+        if self._is_blocked(np.array([ix0]), np.array([iy0]))[0]:
+            return np.zeros(angles.shape), vertical
+
+        steps = int(np.ceil(max_t)) + 2
+        k = np.arange(steps)
+        tx = self._crossings(gx, ix0, dx, k)           # (rays, steps) t of x-line crossings
+        ty = self._crossings(gy, iy0, dy, k)
+        sx = np.where(dx > 0, 1, -1)[:, None]
+        sy = np.where(dy > 0, 1, -1)[:, None]
+        # Cell entered at each crossing: one step across the line, the other index from the point.
+        with np.errstate(invalid='ignore'):
+            cells_x_ix = ix0 + (k[None, :] + 1) * sx
+            cells_x_iy = np.floor(gy + np.nan_to_num(tx, posinf=0.0) * dy[:, None]).astype(int)
+            cells_y_iy = iy0 + (k[None, :] + 1) * sy
+            cells_y_ix = np.floor(gx + np.nan_to_num(ty, posinf=0.0) * dx[:, None]).astype(int)
+        hit_x = self._is_blocked(cells_x_ix, cells_x_iy) & (tx <= max_t)
+        hit_y = self._is_blocked(cells_y_ix, cells_y_iy) & (ty <= max_t)
+        t_x = np.where(hit_x, tx, np.inf).min(axis=1)
+        t_y = np.where(hit_y, ty, np.inf).min(axis=1)
+        vertical = t_x <= t_y
+        t = np.minimum(t_x, t_y)
+        hit = np.isfinite(t)
+        ranges[hit] = t[hit] * self.resolution
+        return ranges, vertical
+
+    @staticmethod
+    def _crossings(g, i0, d, k):
+        """t (in cells along the ray) of the k-th crossing of grid lines normal to one axis."""
+        d = d[:, None]
+        parallel = np.abs(d) < 1e-12                   # never crosses these lines
+        safe = np.where(parallel, 1.0, d)
+        first = np.where(safe > 0, (i0 + 1 - g) / safe, (i0 - g) / safe)
+        t = first + k[None, :] * np.abs(1.0 / safe)
+        return np.where(parallel, np.inf, t)
+
+    def _is_blocked(self, ix, iy):
+        px = ix + self._pad
+        py = iy + self._pad
+        h, w = self._padded.shape
+        if px.min() < 0 or py.min() < 0 or px.max() >= w or py.max() >= h:  # origin off the map
+            px = np.clip(px, 0, w - 1)
+            py = np.clip(py, 0, h - 1)
+        return self._flat[py * self._row + px]
+
+
+def cast_circles(origin_xy, angles_rad, centers_xy, radii_m):
+    """Distance along each ray to the nearest circle, and which circle (-1 for none).
+
+    Rays start at ``origin_xy``; a ray starting inside a circle hits it at 0.
+    Returns ``(ranges (rays,), index (rays,))`` with ``inf`` / -1 for misses.
+    """
+    angles = np.asarray(angles_rad, dtype=float)
+    centers = np.asarray(centers_xy, dtype=float).reshape(-1, 2)
+    if centers.shape[0] == 0:
+        return np.full(angles.shape, np.inf), np.full(angles.shape, -1)
+    radii = np.asarray(radii_m, dtype=float).reshape(-1)
+    rel = centers - np.asarray(origin_xy, dtype=float)       # (people, 2)
+    d = np.stack([np.cos(angles), np.sin(angles)], axis=-1)  # (rays, 2)
+    b = d @ rel.T                                            # projection of centre on ray
+    c = np.sum(rel ** 2, axis=1)[None, :] - radii[None, :] ** 2
+    disc = b ** 2 - c
+    with np.errstate(invalid='ignore'):
+        root = np.sqrt(disc)
+    t_near = b - root
+    t = np.where(c <= 0, 0.0, t_near)                        # inside the circle
+    valid = (disc >= 0) & ((t_near >= 0) | (c <= 0))
+    t = np.where(valid, t, np.inf)
+    index = np.argmin(t, axis=1)
+    ranges = t[np.arange(len(angles)), index]
+    index = np.where(np.isfinite(ranges), index, -1)
+    return ranges, index

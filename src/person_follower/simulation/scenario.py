@@ -1,0 +1,224 @@
+"""Simulator scenarios: the map, the robot's start, the people and the success region.
+
+A scenario is a YAML file (format in README.md, "Scenario format"); loading it
+validates every field and raises ScenarioError naming the file and the field, so
+that a mistyped experiment stops the simulator before it starts.
+"""
+import math
+import os
+from dataclasses import dataclass, replace
+from typing import Optional, Tuple
+
+import yaml
+
+
+class ScenarioError(ValueError):
+    """A scenario file is missing or malformed; the message names the file and the field."""
+
+
+@dataclass(frozen=True)
+class PersonSpec:
+    """One simulated person: a waypoint path walked at a speed profile, or standing."""
+    person_id: str
+    path: Tuple[Tuple[float, float], ...]          # map waypoints, m; one waypoint = standing
+    speed_mps: float = 0.5                         # walking speed on every segment
+    segment_speeds_mps: Tuple[float, ...] = ()     # optional speed per segment, overrides speed_mps
+    dwell_s: Tuple[float, ...] = ()                # optional pause at each waypoint
+    start_delay_s: float = 0.0                     # standing still at the first waypoint until then
+    wait_for_robot_m: float = 0.0                  # > 0: pause while the robot is farther than this
+    shirt_rgb: Tuple[int, int, int] = (240, 240, 240)
+    trouser_rgb: Tuple[int, int, int] = (40, 40, 60)
+    skin_rgb: Tuple[int, int, int] = (200, 160, 130)
+    height_m: float = 1.75
+    radius_m: float = 0.22
+    is_target: bool = False
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    start: Tuple[float, float, float] = (0.0, 0.0, 0.0)   # x m, y m, yaw rad in map
+    radius_m: float = 0.25
+    max_linear_mps: float = 1.0
+    max_angular_radps: float = 2.0
+    max_linear_accel_mps2: float = 1.5
+    max_angular_accel_radps2: float = 4.0
+
+
+@dataclass(frozen=True)
+class SuccessRegion:
+    center: Tuple[float, float]
+    radius_m: float
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    map_path: str
+    robot: RobotSpec
+    people: Tuple[PersonSpec, ...]
+    duration_s: float
+    success: Optional[SuccessRegion] = None
+    description: str = ''
+    source: Optional[str] = None
+
+    @property
+    def target(self):
+        for person in self.people:
+            if person.is_target:
+                return person
+        return None
+
+    def with_people(self, people):
+        return replace(self, people=tuple(people))
+
+
+@dataclass
+class _Reader:
+    path: str
+
+    def fail(self, where, message):
+        raise ScenarioError('%s: field %r %s' % (self.path, where, message))
+
+    def number(self, mapping, key, where, default=None, minimum=None, strictly_positive=False):
+        if key not in mapping:
+            if default is None:
+                self.fail(where + key, 'is missing')
+            return float(default)
+        value = mapping[key]
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            self.fail(where + key, 'must be a finite number, got %r' % (value,))
+        if strictly_positive and value <= 0:
+            self.fail(where + key, 'must be > 0, got %r' % (value,))
+        if minimum is not None and value < minimum:
+            self.fail(where + key, 'must be >= %g, got %r' % (minimum, value))
+        return float(value)
+
+    def point(self, value, where, size=2):
+        if (not isinstance(value, (list, tuple)) or len(value) != size
+                or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                           for v in value)):
+            self.fail(where, 'must be a list of %d finite numbers, got %r' % (size, value))
+        return tuple(float(v) for v in value)
+
+    def colour(self, mapping, key, where, default):
+        if key not in mapping:
+            return default
+        value = mapping[key]
+        if (not isinstance(value, (list, tuple)) or len(value) != 3
+                or not all(isinstance(v, int) and 0 <= v <= 255 for v in value)):
+            self.fail(where + key, 'must be [r, g, b] integers in 0..255, got %r' % (value,))
+        return tuple(value)
+
+
+def _read_person(reader, entry, index):
+    where = 'people[%d].' % index
+    if not isinstance(entry, dict):
+        reader.fail('people[%d]' % index, 'must be a mapping')
+    person_id = entry.get('id')
+    if not isinstance(person_id, str) or not person_id:
+        reader.fail(where + 'id', 'must be a non-empty string')
+    path = entry.get('path')
+    if not isinstance(path, list) or not path:
+        reader.fail(where + 'path', 'must be a non-empty list of [x, y] waypoints')
+    waypoints = tuple(reader.point(p, '%spath[%d]' % (where, i)) for i, p in enumerate(path))
+    segments = max(len(waypoints) - 1, 0)
+    speeds = entry.get('segment_speeds_mps', [])
+    if not isinstance(speeds, list) or (speeds and len(speeds) != segments):
+        reader.fail(where + 'segment_speeds_mps', 'must list one speed per path segment (%d)' % segments)
+    for i, s in enumerate(speeds):
+        if isinstance(s, bool) or not isinstance(s, (int, float)) or not s > 0:
+            reader.fail('%ssegment_speeds_mps[%d]' % (where, i), 'must be > 0')
+    dwell = entry.get('dwell_s', [])
+    if not isinstance(dwell, list) or (dwell and len(dwell) != len(waypoints)):
+        reader.fail(where + 'dwell_s', 'must list one pause per waypoint (%d)' % len(waypoints))
+    for i, s in enumerate(dwell):
+        if isinstance(s, bool) or not isinstance(s, (int, float)) or s < 0:
+            reader.fail('%sdwell_s[%d]' % (where, i), 'must be >= 0')
+    return PersonSpec(
+        person_id=person_id,
+        path=waypoints,
+        speed_mps=reader.number(entry, 'speed_mps', where, default=0.5, strictly_positive=True),
+        segment_speeds_mps=tuple(float(s) for s in speeds),
+        dwell_s=tuple(float(s) for s in dwell),
+        start_delay_s=reader.number(entry, 'start_delay_s', where, default=0.0, minimum=0.0),
+        wait_for_robot_m=reader.number(entry, 'wait_for_robot_m', where, default=0.0, minimum=0.0),
+        shirt_rgb=reader.colour(entry, 'shirt_rgb', where, PersonSpec.shirt_rgb),
+        trouser_rgb=reader.colour(entry, 'trouser_rgb', where, PersonSpec.trouser_rgb),
+        skin_rgb=reader.colour(entry, 'skin_rgb', where, PersonSpec.skin_rgb),
+        height_m=reader.number(entry, 'height_m', where, default=1.75, strictly_positive=True),
+        radius_m=reader.number(entry, 'radius_m', where, default=0.22, strictly_positive=True),
+    )
+
+
+def load_scenario(path):
+    """Read and validate a scenario YAML file; relative map paths are resolved from its folder."""
+    if not os.path.isfile(path):
+        raise ScenarioError('%s: scenario file does not exist' % path)
+    try:
+        with open(path) as f:
+            raw = yaml.safe_load(f)
+    except yaml.YAMLError as exc:
+        raise ScenarioError('%s: not valid YAML (%s)' % (path, exc))
+    if not isinstance(raw, dict):
+        raise ScenarioError('%s: expected a mapping of scenario fields' % path)
+    reader = _Reader(path)
+
+    map_name = raw.get('map')
+    if not isinstance(map_name, str) or not map_name:
+        reader.fail('map', 'must be the path of a map_server YAML file')
+    map_path = map_name if os.path.isabs(map_name) else os.path.normpath(
+        os.path.join(os.path.dirname(os.path.abspath(path)), map_name))
+    if not os.path.isfile(map_path):
+        reader.fail('map', 'names a file that does not exist: %s' % map_path)
+
+    robot_raw = raw.get('robot')
+    if not isinstance(robot_raw, dict):
+        reader.fail('robot', 'must be a mapping with at least "start: [x, y, yaw_deg]"')
+    x, y, yaw_deg = reader.point(robot_raw.get('start'), 'robot.start', size=3)
+    defaults = RobotSpec()
+    robot = RobotSpec(
+        start=(x, y, math.radians(yaw_deg)),
+        radius_m=reader.number(robot_raw, 'radius_m', 'robot.', defaults.radius_m, strictly_positive=True),
+        max_linear_mps=reader.number(robot_raw, 'max_linear_mps', 'robot.', defaults.max_linear_mps,
+                                     strictly_positive=True),
+        max_angular_radps=reader.number(robot_raw, 'max_angular_radps', 'robot.', defaults.max_angular_radps,
+                                        strictly_positive=True),
+        max_linear_accel_mps2=reader.number(robot_raw, 'max_linear_accel_mps2', 'robot.',
+                                            defaults.max_linear_accel_mps2, strictly_positive=True),
+        max_angular_accel_radps2=reader.number(robot_raw, 'max_angular_accel_radps2', 'robot.',
+                                               defaults.max_angular_accel_radps2, strictly_positive=True),
+    )
+
+    people_raw = raw.get('people', [])
+    if not isinstance(people_raw, list):
+        reader.fail('people', 'must be a list of people')
+    people = [_read_person(reader, entry, i) for i, entry in enumerate(people_raw)]
+    ids = [p.person_id for p in people]
+    if len(set(ids)) != len(ids):
+        reader.fail('people', 'has duplicate ids: %s' % ids)
+
+    target_id = raw.get('target')
+    if target_id is not None:
+        if target_id not in ids:
+            reader.fail('target', 'names %r, which is not among people %s' % (target_id, ids))
+        people = [replace(p, is_target=(p.person_id == target_id)) for p in people]
+
+    success = None
+    if raw.get('success') is not None:
+        region = raw['success']
+        if not isinstance(region, dict):
+            reader.fail('success', 'must be a mapping {center: [x, y], radius_m: r}')
+        success = SuccessRegion(center=reader.point(region.get('center'), 'success.center'),
+                                radius_m=reader.number(region, 'radius_m', 'success.', strictly_positive=True))
+
+    name = raw.get('name', os.path.splitext(os.path.basename(path))[0])
+    return Scenario(
+        name=str(name),
+        map_path=map_path,
+        robot=robot,
+        people=tuple(people),
+        duration_s=reader.number(raw, 'duration_s', '', strictly_positive=True),
+        success=success,
+        description=str(raw.get('description', '')),
+        source=os.path.abspath(path),
+    )
