@@ -35,6 +35,7 @@ from person_follower.control.strategies import (STRATEGIES, RecoveryContext, Rec
 
 PredictionSource = Union[None, Prediction, Callable[[float], Optional[Prediction]]]
 SEARCH_MODES = ('strategy', 'rotate', 'random')
+CLOCK_EPSILON_S = 1e-6   # ages within this of a timeout count as on time (float clock noise)
 
 
 @dataclass(frozen=True)
@@ -242,7 +243,7 @@ class FollowerController:
 
     # ------------------------------------------------------------------ states
     def _track(self, now_s, robot, prediction_source):
-        if now_s - self.last_seen_s <= self.config.lost_timeout_s:
+        if now_s - self.last_seen_s <= self.config.lost_timeout_s + CLOCK_EPSILON_S:
             # Keep the last command through short detection gaps (eq. 9 on the last box).
             width, height = self.last_image_size
             self._raw_v, self._raw_w = tracking_command(self.last_target.center_u_px, self.last_target.box_area_px,
@@ -384,7 +385,7 @@ class FollowerController:
         out = self._out
         out.state, out.previous_state, out.reason = self.state, self.machine.previous, self.machine.reason
         out.target_visible = (self.state == State.TRACKING and self.last_seen_s is not None
-                              and now_s - self.last_seen_s <= self.config.lost_timeout_s)
+                              and now_s - self.last_seen_s <= self.config.lost_timeout_s + CLOCK_EPSILON_S)
         out.last_observed_xy = self.last_observed_xy
         out.last_predicted_xy = self.last_predicted_xy
         out.goal_xy = self.goal.xy if (self.goal is not None and self.state == State.LPP) else None

@@ -68,7 +68,7 @@ class Watchdog:
             stamp_s = stamps_s.get(name)
             if stamp_s is None or not math.isfinite(stamp_s):
                 problems.append('no %s' % name)
-            elif now_s - stamp_s > timeout_s:
+            elif now_s - stamp_s > timeout_s + 1e-6:   # 1 us: float clock noise is not staleness
                 problems.append('%s stale (%.2f s > %.2f s)' % (name, now_s - stamp_s, timeout_s))
         return ', '.join(problems)
 

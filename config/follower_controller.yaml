@@ -1,0 +1,65 @@
+# follower_controller: the state machine of Section 3.6 (Figure 7), eq. 9/10 and the safety layer.
+# Core keys are read by person_follower.control.ControllerConfig; node keys by nodes/follower_controller.
+
+# --- recovery strategy
+strategy: paper                  # -, {paper, lop_search, predictive, map_aware}: recovery after a loss (paper = LOP -> LPP -> SEARCHING)
+search_mode: strategy            # -, {strategy, rotate, random}: SEARCHING behaviour; strategy = the strategy's own (random for lop_search)
+confidence_threshold: 0.5        # -, [0, 1]: prediction confidence from which predictive/map_aware skip the LOP
+
+# --- eq. 9, TRACKING: V = k_tv (0.5 A - a), w = k_tw sign(u_c - c_u) (u_c - c_u)^2
+k_tv: 85.0e-7                    # m/s/px^2, > 0: forward gain on the box-area error
+k_tw: 258.8e-7                   # rad/s/px^2, > 0: turning gain on the squared box-centre offset
+area_fraction: 0.5               # -, (0, 1): box area kept, as a fraction of the image area A (0.5 in the paper)
+
+# --- eq. 10, LOP: V = k_lv * distance, w = k_lw * wrap(phi_t - theta_r)
+k_lv: 1.0                        # 1/s, > 0: forward gain on the distance to the LOP
+k_lw: 1.0                        # 1/s, > 0: turning gain on the heading error to the LOP
+lop_turn_in_place_rad: 0.6       # rad, > 0: heading error above which the robot turns in place before moving
+
+# --- robot limits and smoothing
+max_linear_mps: 0.6              # m/s, > 0: largest forward speed
+max_reverse_mps: 0.3             # m/s, >= 0: largest backward speed (eq. 9 backs off a too-close target)
+max_angular_radps: 1.0           # rad/s, > 0: largest turn rate
+max_linear_accel_mps2: 0.8       # m/s^2, > 0: largest rise in |v| per second
+max_linear_decel_mps2: 1.5       # m/s^2, > 0: largest fall in |v| per second (stops below bypass it)
+max_angular_accel_radps2: 2.0    # rad/s^2, > 0: largest change in w per second
+
+# --- obstacles in /scan
+stop_distance_m: 0.45            # m, > 0: obstacle this close ahead (behind when reversing) stops the robot
+slow_distance_m: 1.0             # m, > stop_distance_m: speed limit falls linearly from max to 0 between this and stop_distance_m
+robot_half_width_m: 0.25         # m, > 0: half width of the corridor swept by the robot, checked for obstacles
+
+# --- watchdog: zero velocity and STOPPED when an input is older than this
+people_timeout_s: 0.4            # s, > 0: largest age of the latest PersonArray
+odom_timeout_s: 0.4              # s, > 0: largest age of the latest odometry / pose
+scan_timeout_s: 0.4              # s, > 0: largest age of the latest scan
+
+# --- recovery
+lost_timeout_s: 0.3              # s, > 0: target unseen this long (in fresh frames) is lost
+close_loss_distance_m: 1.0       # m, >= 0: lost closer than this goes LOP -> SEARCHING at once (the paper's 1 m)
+lop_tolerance_m: 0.4             # m, > 0: LOP reached within this distance
+lop_timeout_s: 15.0              # s, > 0: give up the LOP after this long
+lpp_timeout_s: 30.0              # s, > 0: give up an LPP goal after this long
+goal_update_distance_m: 0.5      # m, > 0: a new prediction re-sends the goal when it moved farther than this
+repredict_period_s: 1.0          # s, > 0: re-ask the predictor this often while in LPP
+prediction_max_age_s: 2.0        # s, > 0: an older prediction (from the goal topic) is not used
+search_angular_speed_radps: 0.6  # rad/s, > 0: turn rate while searching
+search_linear_speed_mps: 0.3     # m/s, >= 0: forward speed of the random search's straight legs
+random_min_drive_s: 1.0          # s, > 0: shortest straight leg of the random search
+random_max_drive_s: 3.0          # s, >= random_min_drive_s: longest straight leg of the random search
+search_timeout_s: 20.0           # s, > 0: SEARCHING gives up (STOPPED) after this long
+random_seed: 0                   # -, >= 0: seed of the random search
+
+# --- node only (nodes/follower_controller)
+rate_hz: 20.0                    # Hz, > 0: control and /cmd_vel publishing rate
+people_topic: /target_identifier/people   # -, any: PersonArray in map with the target flagged
+odom_topic: /odom                # -, any: nav_msgs/Odometry (freshness of odometry)
+scan_topic: /scan                # -, any: sensor_msgs/LaserScan for obstacles
+cmd_vel_topic: /cmd_vel          # -, any: geometry_msgs/Twist output (silent in LPP: move_base drives)
+map_frame: map                   # -, any: frame of the people positions and of the goals
+base_frame: base_link            # -, any: robot frame looked up in tf (map -> base_link)
+tf_timeout_s: 0.05               # s, > 0: wait for map -> base_link in each cycle
+predict_service: /trajectory_predictor/predict   # -, any: person_follower/PredictTrajectory service ('' = not used)
+predict_goal_topic: /trajectory_predictor/goal   # -, any: PoseStamped goal used when the service is unavailable ('' = not used)
+service_timeout_s: 0.2           # s, > 0: wait for the predictor service before giving up for this cycle
+move_base_action: move_base      # -, any: move_base_msgs/MoveBaseAction server for LPP goals

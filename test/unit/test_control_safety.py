@@ -1,0 +1,96 @@
+"""The safety layer: clamping, acceleration smoothing, obstacle slow-down and stop, watchdog."""
+import math
+
+import pytest
+
+from person_follower.control.interfaces import Scan
+from person_follower.control.safety import (SafetyLayer, SafetyLimits, Watchdog, clearances_m,
+                                            obstacle_speed_limit_mps)
+
+LIMITS = SafetyLimits(max_linear_mps=0.6, max_reverse_mps=0.3, max_angular_radps=1.0,
+                      max_linear_accel_mps2=0.8, max_linear_decel_mps2=1.5, max_angular_accel_radps2=2.0,
+                      stop_distance_m=0.45, slow_distance_m=1.0, robot_half_width_m=0.25)
+
+
+def scan_with_wall(distance_m, bearing_rad=0.0, free_m=8.0, beams=360):
+    """360 beams from -pi; a single return at `distance_m` on the beam nearest `bearing_rad`."""
+    increment = 2 * math.pi / beams
+    ranges = [free_m] * beams
+    ranges[int(round((bearing_rad + math.pi) / increment)) % beams] = distance_m
+    return Scan(0.0, ranges, -math.pi, increment, range_max_m=10.0)
+
+
+def settled_layer(v=0.0, w=0.0):
+    layer = SafetyLayer(LIMITS)
+    layer.last_v_mps, layer.last_w_radps, layer.last_s = v, w, 0.0
+    return layer
+
+
+def test_clamp_to_limits():
+    layer = settled_layer(0.6, 1.0)
+    assert layer.filter(0.1, 5.0, 3.0, None)[:2] == (0.6, 1.0)
+    layer = settled_layer(-0.3, -1.0)
+    assert layer.filter(0.1, -5.0, -3.0, None)[:2] == (-0.3, -1.0)
+
+
+def test_acceleration_is_smoothed_and_braking_is_faster():
+    layer = settled_layer()
+    # 0.8 m/s^2 * 0.1 s = 0.08 m/s per cycle up; 2.0 rad/s^2 * 0.1 s = 0.2 rad/s.
+    v, w, _ = layer.filter(0.1, 0.6, 1.0, None)
+    assert (v, w) == pytest.approx((0.08, 0.2))
+    v, w, _ = layer.filter(0.2, 0.6, 1.0, None)
+    assert (v, w) == pytest.approx((0.16, 0.4))
+    layer = settled_layer(0.6)
+    # 1.5 m/s^2 * 0.1 s = 0.15 m/s per cycle down.
+    assert layer.filter(0.1, 0.0, 0.0, None)[0] == pytest.approx(0.45)
+    # Reversing from +0.1 brakes through zero at the braking rate.
+    layer = settled_layer(0.1)
+    assert layer.filter(0.1, -0.3, 0.0, None)[0] == pytest.approx(-0.05)
+
+
+def test_non_finite_command_stops():
+    layer = settled_layer(0.5, 0.5)
+    assert layer.filter(0.1, float('nan'), 0.0, None) == (0.0, 0.0, 'non-finite command')
+
+
+def test_clearance_only_counts_the_swept_corridor():
+    # 2 m straight ahead counts; 1 m at 90 deg (y = 1 m > 0.25 m) does not.
+    front, rear = clearances_m(scan_with_wall(2.0), 0.25)
+    assert front == pytest.approx(2.0, abs=1e-9)
+    assert rear == pytest.approx(8.0, abs=0.01)   # 8 m * cos(1 deg) beside the -pi beam
+    front, _ = clearances_m(scan_with_wall(1.0, bearing_rad=math.pi / 2), 0.25)
+    assert front == pytest.approx(8.0, abs=0.01)
+    front, rear = clearances_m(scan_with_wall(0.3, bearing_rad=math.pi), 0.25)
+    assert rear == pytest.approx(0.3)
+
+
+def test_obstacle_speed_limit_is_linear_between_stop_and_slow_distance():
+    assert obstacle_speed_limit_mps(0.40, LIMITS) == 0.0
+    assert obstacle_speed_limit_mps(0.725, LIMITS) == pytest.approx(0.3)   # halfway: half of 0.6
+    assert obstacle_speed_limit_mps(2.0, LIMITS) == 0.6
+
+
+def test_obstacle_inside_stop_distance_stops_at_once_but_allows_turning():
+    layer = settled_layer(0.6, 0.0)
+    v, w, note = layer.filter(0.1, 0.6, 0.5, scan_with_wall(0.4))
+    assert v == 0.0 and w == pytest.approx(0.2)
+    assert note.startswith('obstacle stop')
+    # Backing away from it is allowed (nothing behind).
+    layer = settled_layer(-0.1, 0.0)
+    v, _, _ = layer.filter(0.1, -0.2, 0.0, scan_with_wall(0.4))
+    assert v == pytest.approx(-0.18)
+
+
+def test_obstacle_in_the_slow_zone_limits_speed():
+    layer = settled_layer(0.6, 0.0)
+    v, _, note = layer.filter(0.1, 0.6, 0.0, scan_with_wall(0.725))
+    # Limited to 0.3 m/s; braking from 0.6 at 1.5 m/s^2 gives 0.45 this cycle.
+    assert v == pytest.approx(0.45)
+    assert note.startswith('obstacle slow-down')
+
+
+def test_watchdog_names_stale_and_missing_inputs():
+    dog = Watchdog({'people': 0.4, 'odom': 0.4, 'scan': 0.5})
+    assert dog.stale(10.0, {'people': 9.7, 'odom': 9.9, 'scan': 9.6}) == ''
+    assert dog.stale(10.0, {'people': 9.5, 'odom': 9.9, 'scan': 9.6}) == 'people stale (0.50 s > 0.40 s)'
+    assert dog.stale(10.0, {'people': 9.9, 'odom': None, 'scan': float('nan')}) == 'no odom, no scan'
