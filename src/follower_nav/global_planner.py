@@ -1,0 +1,270 @@
+"""Global planners on a Costmap: a small interface and a cost-aware grid planner.
+
+``CostmapPlanner`` is a Dijkstra search on the 8-connected grid as ROS's
+global_planner does it, with the traversal weight of a cell
+``neutral_cost + cost_factor * cost / 252`` (cells of cost >= 253, i.e. inside the
+inscribed radius of an obstacle, are impassable) and the cost of a step between
+two cells ``step_length * (w_a + w_b) / 2`` — scikit-image's ``MCP_Geometric``
+convention, so the compiled search does the work.
+
+Large maps are searched coarse-to-fine: a search on blocks of ``f x f`` cells
+(a block is passable when any of its cells is, so a fine path always has a coarse
+one) gives a corridor, and the fine search runs only inside it (scipy's csgraph
+Dijkstra on the corridor's cells). If the corridor holds no fine path, the full
+grid is searched, so the planner stays complete.
+"""
+import abc
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import dijkstra
+from skimage.graph import MCP_Geometric
+
+from follower_nav.costmap import INSCRIBED_INFLATED_OBSTACLE, MAX_NON_OBSTACLE, NO_INFORMATION
+
+# 8-connected neighbour offsets (dx, dy) and their lengths in cells.
+NEIGHBOURS = np.array([(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)])
+NEIGHBOUR_LENGTHS = np.hypot(NEIGHBOURS[:, 0], NEIGHBOURS[:, 1])
+
+
+class PlanningError(Exception):
+    """No plan; ``code`` says why (one of the class constants), ``str()`` explains."""
+    START_OUTSIDE_MAP = 'start_outside_map'
+    GOAL_OUTSIDE_MAP = 'goal_outside_map'
+    START_IN_OBSTACLE = 'start_in_obstacle'
+    GOAL_IN_OBSTACLE = 'goal_in_obstacle'
+    NO_PATH = 'no_path'
+
+    def __init__(self, code, message, permanent=False):
+        super().__init__(message)
+        self.code = code
+        # True when retrying cannot help (the map itself is the reason), so a
+        # navigator aborts at once instead of waiting for its planner patience.
+        self.permanent = permanent
+
+
+class GlobalPlanner(abc.ABC):
+    """nav_core::BaseGlobalPlanner in Python."""
+
+    @abc.abstractmethod
+    def make_plan(self, start_xy, goal_xy):
+        """A collision-free path ``(N, 2)`` of map points from start to goal, N >= 2.
+
+        Raises PlanningError when there is none. The last point is the goal, or the
+        nearest reachable free point within the goal tolerance when the goal is blocked.
+        """
+
+
+@dataclass
+class GlobalPlannerParams:
+    allow_unknown: bool = True          # plan through NO_INFORMATION cells
+    neutral_cost: float = 1.0           # weight of a free cell (per cell length)
+    cost_factor: float = 3.0            # extra weight of a cell of cost 252
+    unknown_cost: float = 50.0          # costmap cost assumed for unknown cells (0..252)
+    goal_tolerance_m: float = 0.5       # a blocked goal moves to a free cell this close
+    start_escape_m: float = 0.5         # a blocked start (robot in inflation) moves this far
+    smooth_iterations: int = 30         # gradient smoothing passes over the path
+    smooth_weight_data: float = 0.2     # pull of each point towards the grid path
+    smooth_weight_smooth: float = 0.3   # pull of each point towards its neighbours' mean
+    hierarchical_min_cells: int = 250000    # grids larger than this are searched coarse-to-fine
+    coarse_target_cells: int = 40000    # the coarse grid gets about this many cells
+    corridor_blocks: int = 1            # coarse path dilated by this many blocks
+
+    def validate(self):
+        if not (self.neutral_cost > 0 and self.cost_factor >= 0):
+            raise ValueError('neutral_cost must be > 0 and cost_factor >= 0')
+        if not 0 <= self.unknown_cost <= MAX_NON_OBSTACLE:
+            raise ValueError('unknown_cost must be in [0, 252], got %r' % self.unknown_cost)
+        if not (self.goal_tolerance_m >= 0 and self.start_escape_m >= 0):
+            raise ValueError('goal_tolerance_m and start_escape_m must be >= 0')
+        if not (0 <= self.smooth_weight_data <= 1 and 0 <= self.smooth_weight_smooth <= 0.5):
+            raise ValueError('smooth_weight_data must be in [0, 1], smooth_weight_smooth in [0, 0.5]')
+
+
+class CostmapPlanner(GlobalPlanner):
+    """Cost-aware shortest paths on a Costmap (reads ``costmap.cost`` at each call)."""
+
+    def __init__(self, costmap, params=None):
+        self.params = params if params is not None else GlobalPlannerParams()
+        self.params.validate()
+        self.costmap = costmap
+        self.last_cost = None          # cost of the last grid path (weight x cells)
+        self.last_cells = None         # (K, 2) cells (ix, iy) of the last grid path
+        self.last_goal_moved = False   # whether the last goal was moved to a free cell
+
+    # -- weights ----------------------------------------------------------------------
+    def weights(self, cost=None):
+        """Traversal weight per cell of ``cost`` (default: the master grid); inf where impassable."""
+        p = self.params
+        cost = self.costmap.cost if cost is None else cost
+        weight = p.neutral_cost + p.cost_factor * cost.astype(float) / MAX_NON_OBSTACLE
+        weight[cost >= INSCRIBED_INFLATED_OBSTACLE] = np.inf
+        unknown = cost == NO_INFORMATION
+        if p.allow_unknown:
+            weight[unknown] = p.neutral_cost + p.cost_factor * p.unknown_cost / MAX_NON_OBSTACLE
+        else:
+            weight[unknown] = np.inf
+        return weight
+
+    # -- planning ---------------------------------------------------------------------
+    def make_plan(self, start_xy, goal_xy):
+        start_xy = np.asarray(start_xy, dtype=float).reshape(2)
+        goal_xy = np.asarray(goal_xy, dtype=float).reshape(2)
+        if not np.all(np.isfinite(np.r_[start_xy, goal_xy])):
+            raise PlanningError(PlanningError.NO_PATH, 'start or goal is not finite')
+        costmap = self.costmap
+        start_cell = costmap.world_to_cell(start_xy)
+        goal_cell = costmap.world_to_cell(goal_xy)
+        if not costmap.in_bounds(start_cell):
+            raise PlanningError(PlanningError.START_OUTSIDE_MAP,
+                                'start (%.2f, %.2f) is outside the map' % tuple(start_xy), True)
+        if not costmap.in_bounds(goal_cell):
+            raise PlanningError(PlanningError.GOAL_OUTSIDE_MAP,
+                                'goal (%.2f, %.2f) is outside the map' % tuple(goal_xy), True)
+        weight = self.weights()
+        res = costmap.resolution
+        start_free = nearest_passable(weight, start_cell, self.params.start_escape_m / res)
+        if start_free is None:
+            raise PlanningError(PlanningError.START_IN_OBSTACLE,
+                                'start (%.2f, %.2f) is in an obstacle with no free cell within %.2f m'
+                                % (start_xy[0], start_xy[1], self.params.start_escape_m))
+        goal_free = nearest_passable(weight, goal_cell, self.params.goal_tolerance_m / res)
+        if goal_free is None:
+            static_weight = self.weights(costmap.static_cost)
+            permanent = nearest_passable(static_weight, goal_cell, self.params.goal_tolerance_m / res) is None
+            raise PlanningError(PlanningError.GOAL_IN_OBSTACLE,
+                                'goal (%.2f, %.2f) is in an obstacle with no free cell within the '
+                                'goal tolerance of %.2f m' % (goal_xy[0], goal_xy[1],
+                                                              self.params.goal_tolerance_m),
+                                permanent)
+        self.last_goal_moved = bool(np.any(goal_free != goal_cell))
+        cells, cost = self.search(weight, start_free, goal_free)
+        if cells is None:
+            raise PlanningError(PlanningError.NO_PATH, 'no path from (%.2f, %.2f) to (%.2f, %.2f)'
+                                % (start_xy[0], start_xy[1], goal_xy[0], goal_xy[1]))
+        self.last_cells, self.last_cost = cells, cost
+        points = costmap.cell_to_world(cells)
+        points[0] = start_xy            # the path starts at the robot, not its cell centre
+        if not self.last_goal_moved:
+            points[-1] = goal_xy
+        if len(points) == 1:
+            points = np.vstack([points, points])
+        return self.smooth(points, weight)
+
+    def search(self, weight, start_cell, goal_cell):
+        """(cells (K, 2) as (ix, iy), path cost) of the cheapest path, or (None, inf)."""
+        start = (int(start_cell[1]), int(start_cell[0]))
+        goal = (int(goal_cell[1]), int(goal_cell[0]))
+        if weight.size > self.params.hierarchical_min_cells:
+            result = self._search_coarse_to_fine(weight, start, goal)
+            if result[0] is not None:
+                return result
+        return _mcp_search(weight, start, goal)
+
+    def _search_coarse_to_fine(self, weight, start, goal):
+        h, w = weight.shape
+        f = max(2, int(math.ceil(math.sqrt(weight.size / self.params.coarse_target_cells))))
+        ch, cw = -(-h // f), -(-w // f)
+        padded = np.full((ch * f, cw * f), np.inf)
+        padded[:h, :w] = weight
+        blocks = padded.reshape(ch, f, cw, f).transpose(0, 2, 1, 3).reshape(ch, cw, f * f)
+        finite = np.isfinite(blocks)
+        count = finite.sum(axis=2)
+        coarse = np.where(count > 0, np.where(finite, blocks, 0.0).sum(axis=2) / np.maximum(count, 1), np.inf)
+        coarse_cells, _ = _mcp_search(coarse, (start[0] // f, start[1] // f), (goal[0] // f, goal[1] // f))
+        if coarse_cells is None:
+            return None, np.inf
+        band = np.zeros((ch, cw), dtype=bool)
+        band[coarse_cells[:, 1], coarse_cells[:, 0]] = True
+        k = self.params.corridor_blocks
+        if k > 0:
+            band = ndimage.binary_dilation(band, structure=np.ones((2 * k + 1, 2 * k + 1), bool))
+        corridor = np.repeat(np.repeat(band, f, axis=0), f, axis=1)[:h, :w]
+        return _graph_search(weight, corridor & np.isfinite(weight), start, goal)
+
+    # -- smoothing --------------------------------------------------------------------
+    def smooth(self, points, weight):
+        """Gradient smoothing of the staircase grid path; a point never moves into an
+        impassable cell and both ends stay fixed."""
+        p = self.params
+        original = points.copy()
+        smoothed = points.copy()
+        if len(points) < 3:
+            return smoothed
+        for _ in range(p.smooth_iterations):
+            inner = smoothed[1:-1]
+            proposal = inner + p.smooth_weight_data * (original[1:-1] - inner) + \
+                p.smooth_weight_smooth * (smoothed[:-2] + smoothed[2:] - 2.0 * inner)
+            cells = self.costmap.world_to_cell(proposal)
+            ok = self.costmap.in_bounds(cells)
+            ok[ok] = np.isfinite(weight[cells[ok, 1], cells[ok, 0]])
+            inner[ok] = proposal[ok]
+        return smoothed
+
+
+def nearest_passable(weight, cell, radius_cells):
+    """The passable cell (ix, iy) nearest to ``cell`` within ``radius_cells``, or None."""
+    ix, iy = int(cell[0]), int(cell[1])
+    if np.isfinite(weight[iy, ix]):
+        return np.array([ix, iy])
+    r = int(math.floor(radius_cells))
+    if r <= 0:
+        return None
+    h, w = weight.shape
+    x0, x1, y0, y1 = max(ix - r, 0), min(ix + r + 1, w), max(iy - r, 0), min(iy + r + 1, h)
+    gy, gx = np.mgrid[y0:y1, x0:x1]
+    d2 = (gx - ix) ** 2 + (gy - iy) ** 2
+    ok = np.isfinite(weight[y0:y1, x0:x1]) & (d2 <= radius_cells ** 2)
+    if not ok.any():
+        return None
+    i = np.argmin(np.where(ok, d2, np.iinfo(d2.dtype).max))
+    return np.array([gx.flat[i], gy.flat[i]])
+
+
+def _mcp_search(weight, start, goal):
+    """Dijkstra with skimage's MCP_Geometric; start/goal are (row, col)."""
+    if not (np.isfinite(weight[start]) and np.isfinite(weight[goal])):
+        return None, np.inf
+    mcp = MCP_Geometric(weight, fully_connected=True)
+    cumulative, _ = mcp.find_costs([start], [goal])
+    cost = float(cumulative[goal])
+    if not np.isfinite(cost):
+        return None, np.inf
+    rows_cols = np.asarray(mcp.traceback(goal))
+    return rows_cols[:, ::-1].copy(), cost
+
+
+def _graph_search(weight, mask, start, goal):
+    """Dijkstra (scipy csgraph) on the 8-connected graph of the cells in ``mask``."""
+    if not (mask[start] and mask[goal]):
+        return None, np.inf
+    ys, xs = np.nonzero(mask)
+    y0, x0 = ys.min(), xs.min()
+    sub_h, sub_w = ys.max() - y0 + 1, xs.max() - x0 + 1
+    node = np.full((sub_h + 2, sub_w + 2), -1, dtype=np.int64)   # one-cell border of -1
+    node[ys - y0 + 1, xs - x0 + 1] = np.arange(len(ys))
+    w = weight[ys, xs]
+    rows, cols, vals = [], [], []
+    for (dx, dy), length in zip(NEIGHBOURS, NEIGHBOUR_LENGTHS):
+        other = node[ys - y0 + 1 + dy, xs - x0 + 1 + dx]
+        ok = other >= 0
+        src = np.nonzero(ok)[0]
+        dst = other[ok]
+        rows.append(src)
+        cols.append(dst)
+        vals.append(length * 0.5 * (w[src] + w[dst]))
+    graph = csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                       shape=(len(ys), len(ys)))
+    s = node[start[0] - y0 + 1, start[1] - x0 + 1]
+    g = node[goal[0] - y0 + 1, goal[1] - x0 + 1]
+    dist, pred = dijkstra(graph, directed=True, indices=s, return_predecessors=True)
+    if not np.isfinite(dist[g]):
+        return None, np.inf
+    chain = [g]
+    while chain[-1] != s:
+        chain.append(pred[chain[-1]])
+    chain = np.array(chain[::-1])
+    return np.stack([xs[chain], ys[chain]], axis=-1), float(dist[g])

@@ -1,0 +1,340 @@
+"""Local planners: a small interface and a vectorised dynamic-window planner (DWA).
+
+``DWAPlanner`` samples (v, w) pairs in the window reachable within one control
+period under the acceleration limits, rolls each out as an arc for ``sim_time_s``,
+drops every rollout whose footprint touches an obstacle point (live scan points
+and the lethal cells of the costmap near the robot), and scores the rest like
+base_local_planner does: distance of the end pose from the plan, from a local
+goal ``lookahead_m`` along the plan, heading towards that goal and proximity to
+obstacles. All rollouts are evaluated at once with numpy and a KD-tree.
+"""
+import abc
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from follower_nav.costmap import footprint_radii
+
+
+def wrap_angle(angle_rad):
+    """Angle(s) wrapped to [-pi, pi)."""
+    return (np.asarray(angle_rad) + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class LocalStatus:
+    OK = 'ok'                                  # a safe command towards the plan
+    GOAL_REACHED = 'goal_reached'              # within the xy and yaw tolerances
+    NO_TRAJECTORY = 'no_valid_trajectory'      # every rollout collides: stop
+
+
+class LocalPlanner(abc.ABC):
+    """nav_core::BaseLocalPlanner in Python."""
+
+    @abc.abstractmethod
+    def compute_velocity(self, pose, velocity, plan, obstacles_xy, dt):
+        """(v m/s, w rad/s, status) for the robot at ``pose`` (x, y, yaw) moving at
+        ``velocity`` (v, w), following ``plan`` ((N, 2) points, or (N, 3) with the
+        goal yaw in the last row's third column, NaN for none) among the obstacle
+        points ``obstacles_xy`` (M, 2), all in the map frame; ``dt`` is the control
+        period in seconds."""
+
+    def reset(self):
+        """Forget per-goal state (called on a new goal)."""
+
+
+@dataclass
+class LocalPlannerParams:
+    max_vel_x: float = 0.55            # m/s forward
+    min_vel_x: float = 0.0             # m/s (negative allows reversing)
+    max_vel_theta: float = 1.5         # rad/s
+    acc_lim_x: float = 1.0             # m/s^2
+    acc_lim_theta: float = 2.5         # rad/s^2
+    vx_samples: int = 9
+    vth_samples: int = 21
+    sim_time_s: float = 1.6
+    sim_dt_s: float = 0.1
+    robot_radius_m: float = 0.25
+    footprint: list = field(default_factory=list)   # convex polygon; overrides the radius
+    collision_padding_m: float = 0.03  # extra margin around the footprint
+    path_distance_bias: float = 1.0    # per m of end-pose distance from the plan
+    goal_distance_bias: float = 1.5    # per m of end-pose distance from the local goal
+    heading_bias: float = 0.3          # per rad of heading error to the local goal
+    occdist_scale: float = 0.6         # weight of obstacle proximity (0..1 per rollout)
+    safe_distance_m: float = 0.35      # clearance beyond the footprint below which cost grows
+    lookahead_m: float = 1.0           # local goal distance along the plan
+    xy_goal_tolerance_m: float = 0.2
+    yaw_goal_tolerance_rad: float = 0.2   # >= pi: ignore the goal yaw
+    latch_xy_goal_tolerance: bool = True  # once in xy tolerance, only rotate
+    rotate_gain: float = 1.5           # 1/s, in-place rotation towards the goal yaw
+
+    def validate(self):
+        checks = [
+            (self.max_vel_x > 0, 'max_vel_x must be > 0'),
+            (self.min_vel_x <= self.max_vel_x, 'min_vel_x must be <= max_vel_x'),
+            (self.max_vel_theta > 0, 'max_vel_theta must be > 0'),
+            (self.acc_lim_x > 0 and self.acc_lim_theta > 0, 'acceleration limits must be > 0'),
+            (self.vx_samples >= 2 and self.vth_samples >= 3, 'need vx_samples >= 2, vth_samples >= 3'),
+            (self.sim_time_s > 0 and 0 < self.sim_dt_s <= self.sim_time_s, 'need 0 < sim_dt_s <= sim_time_s'),
+            (self.xy_goal_tolerance_m > 0 and self.yaw_goal_tolerance_rad > 0, 'goal tolerances must be > 0'),
+            (self.lookahead_m > 0, 'lookahead_m must be > 0'),
+        ]
+        for ok, message in checks:
+            if not ok:
+                raise ValueError(message)
+        footprint_radii(self.footprint, self.robot_radius_m)
+
+
+class DWAPlanner(LocalPlanner):
+    """Dynamic-window sampling planner; ``costmap`` (optional) adds its lethal cells."""
+
+    def __init__(self, params=None, costmap=None):
+        self.params = params if params is not None else LocalPlannerParams()
+        self.params.validate()
+        self.costmap = costmap
+        self.inscribed_m, self.circumscribed_m = footprint_radii(self.params.footprint,
+                                                                 self.params.robot_radius_m)
+        self.polygon = np.asarray(self.params.footprint, dtype=float).reshape(-1, 2)
+        self.last_trajectory = np.zeros((0, 3))   # best rollout (K, 3) for ~local_plan
+        self.reset()
+
+    def reset(self):
+        self._xy_latched = False
+        self._plan_key = None
+        self._progress_index = 0
+
+    # -- main entry -------------------------------------------------------------------
+    def compute_velocity(self, pose, velocity, plan, obstacles_xy, dt):
+        p = self.params
+        x, y, yaw = (float(v) for v in pose)
+        v0, w0 = (float(v) for v in velocity)
+        plan = np.asarray(plan, dtype=float)
+        if plan.ndim != 2 or plan.shape[0] == 0 or not np.all(np.isfinite(plan[:, :2])):
+            self.last_trajectory = np.zeros((0, 3))
+            return 0.0, 0.0, LocalStatus.NO_TRAJECTORY
+        goal_yaw = plan[-1, 2] if plan.shape[1] > 2 and np.isfinite(plan[-1, 2]) else None
+        goal_xy = plan[-1, :2]
+        obstacles = self._obstacle_points((x, y), obstacles_xy)
+        tree = cKDTree(obstacles) if len(obstacles) else None
+
+        goal_distance = math.hypot(goal_xy[0] - x, goal_xy[1] - y)
+        if goal_distance <= p.xy_goal_tolerance_m:
+            self._xy_latched = p.latch_xy_goal_tolerance
+        if goal_distance <= p.xy_goal_tolerance_m or self._xy_latched:
+            return self._at_goal(yaw, v0, w0, goal_yaw, dt, (x, y), tree)
+
+        local_path, local_goal = self._local_path(plan[:, :2], (x, y))
+        v_samples, w_samples = self._window(v0, w0, dt)
+        vv, ww = np.meshgrid(v_samples, w_samples, indexing='ij')
+        vv, ww = vv.ravel(), ww.ravel()
+        trajectories = rollout((x, y, yaw), vv, ww, p.sim_dt_s, int(round(p.sim_time_s / p.sim_dt_s)))
+        clearance, collides = self._check(trajectories, tree, (x, y, yaw))
+        valid = ~collides
+        if not valid.any():
+            self.last_trajectory = np.zeros((0, 3))
+            return 0.0, 0.0, LocalStatus.NO_TRAJECTORY
+
+        end = trajectories[:, -1, :]
+        path_tree = cKDTree(local_path)
+        path_dist, _ = path_tree.query(end[:, :2])
+        goal_dist = np.hypot(end[:, 0] - local_goal[0], end[:, 1] - local_goal[1])
+        bearing = np.arctan2(local_goal[1] - end[:, 1], local_goal[0] - end[:, 0])
+        heading_error = np.abs(wrap_angle(bearing - end[:, 2]))
+        # Near the goal the bearing swings wildly; the position terms suffice there.
+        heading_error *= min(1.0, float(goal_dist.min()) / max(p.xy_goal_tolerance_m, 1e-6))
+        proximity = np.clip(1.0 - (clearance - self.inscribed_m) / p.safe_distance_m, 0.0, 1.0)
+        score = (p.path_distance_bias * path_dist + p.goal_distance_bias * goal_dist
+                 + p.heading_bias * heading_error + p.occdist_scale * proximity)
+        score[~valid] = np.inf
+        best = int(np.argmin(score))
+        self.last_trajectory = trajectories[best]
+        return float(vv[best]), float(ww[best]), LocalStatus.OK
+
+    # -- pieces -----------------------------------------------------------------------
+    def _window(self, v0, w0, dt):
+        """Velocity samples reachable from (v0, w0) within dt (always including a stop
+        or the slowest reachable speed, and straight driving)."""
+        p = self.params
+        dt = max(float(dt), 1e-3)
+        v_lo = max(p.min_vel_x, v0 - p.acc_lim_x * dt)
+        v_hi = min(p.max_vel_x, v0 + p.acc_lim_x * dt)
+        if v_lo > v_hi:                       # moving faster than allowed: brake
+            v_lo = v_hi = float(np.clip(v0, p.min_vel_x, p.max_vel_x))
+        w_lo = max(-p.max_vel_theta, w0 - p.acc_lim_theta * dt)
+        w_hi = min(p.max_vel_theta, w0 + p.acc_lim_theta * dt)
+        if w_lo > w_hi:
+            w_lo = w_hi = float(np.clip(w0, -p.max_vel_theta, p.max_vel_theta))
+        v_samples = np.unique(np.r_[np.linspace(v_lo, v_hi, p.vx_samples), np.clip(0.0, v_lo, v_hi)])
+        w_samples = np.unique(np.r_[np.linspace(w_lo, w_hi, p.vth_samples), np.clip(0.0, w_lo, w_hi)])
+        return v_samples, w_samples
+
+    def _obstacle_points(self, center_xy, obstacles_xy):
+        p = self.params
+        reach_m = max(abs(p.max_vel_x), abs(p.min_vel_x)) * p.sim_time_s + self.circumscribed_m + \
+            p.collision_padding_m + p.safe_distance_m
+        parts = []
+        if obstacles_xy is not None:
+            points = np.asarray(obstacles_xy, dtype=float).reshape(-1, 2)
+            points = points[np.all(np.isfinite(points), axis=1)]
+            near = np.hypot(points[:, 0] - center_xy[0], points[:, 1] - center_xy[1]) <= reach_m
+            parts.append(points[near])
+        if self.costmap is not None:
+            parts.append(self.costmap.lethal_points_near(center_xy, reach_m))
+        return np.vstack(parts) if parts else np.zeros((0, 2))
+
+    def _local_path(self, plan_xy, robot_xy):
+        """Plan points from the one nearest the robot up to ``lookahead_m`` further, and
+        the last of them (the local goal)."""
+        key = (plan_xy.shape[0], tuple(plan_xy[0]), tuple(plan_xy[-1]))
+        if key != self._plan_key:
+            self._plan_key = key
+            self._progress_index = 0
+        # Search forward from the progress made so that a path passing near itself
+        # (a U-turn) is not short-cut.
+        segment_lengths = np.hypot(*np.diff(plan_xy, axis=0).T)
+        arc = np.r_[0.0, np.cumsum(segment_lengths)]
+        start = self._progress_index
+        window = (arc >= arc[start]) & (arc <= arc[start] + 2.0 * self.params.lookahead_m + 1.0)
+        candidates = np.nonzero(window)[0]
+        d = np.hypot(plan_xy[candidates, 0] - robot_xy[0], plan_xy[candidates, 1] - robot_xy[1])
+        nearest = int(candidates[np.argmin(d)])
+        if d.min() > 2.0 * self.params.lookahead_m:      # lost the thread: search everywhere
+            nearest = int(np.argmin(np.hypot(plan_xy[:, 0] - robot_xy[0], plan_xy[:, 1] - robot_xy[1])))
+        self._progress_index = nearest
+        ahead = np.nonzero(arc <= arc[nearest] + self.params.lookahead_m)[0]
+        last = int(max(ahead.max(), nearest))
+        local = plan_xy[nearest:last + 1]
+        return densify(local, 0.05), plan_xy[last]
+
+    def _check(self, trajectories, tree, start_pose):
+        """Per rollout: minimum clearance (centre to nearest point) and collision flag."""
+        n, k, _ = trajectories.shape
+        if tree is None:
+            return np.full(n, np.inf), np.zeros(n, dtype=bool)
+        poses = trajectories.reshape(-1, 3)
+        radius = self.inscribed_m + self.params.collision_padding_m
+        d, _ = tree.query(poses[:, :2])
+        start_d, _ = tree.query(np.asarray(start_pose[:2]))
+        hits = self._footprint_hits(poses, d, tree).reshape(n, k)
+        d = d.reshape(n, k)
+        # A robot already touching an obstacle (start clearance under the radius) may
+        # still move as long as it does not get closer.
+        if start_d < radius:
+            hits &= d < start_d - 1e-3
+        return d.min(axis=1), hits.any(axis=1)
+
+    def _footprint_hits(self, poses, d, tree):
+        pad = self.params.collision_padding_m
+        hits = d < self.inscribed_m + pad
+        if len(self.polygon) == 0:
+            return hits
+        # Convex polygon: poses whose nearest point is between the inscribed and the
+        # circumscribed circle need the exact test against the points around them.
+        unsure = np.nonzero(~hits & (d < self.circumscribed_m + pad))[0]
+        if len(unsure) == 0:
+            return hits
+        neighbours = tree.query_ball_point(poses[unsure, :2], self.circumscribed_m + pad)
+        counts = np.array([len(n) for n in neighbours])
+        if counts.sum() == 0:
+            return hits
+        pose_index = np.repeat(unsure, counts)
+        points = tree.data[np.concatenate([np.asarray(n, dtype=int) for n in neighbours])]
+        rel = points - poses[pose_index, :2]
+        c, s = np.cos(poses[pose_index, 2]), np.sin(poses[pose_index, 2])
+        local = np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], axis=-1)
+        inside = points_in_convex_polygon(local, self.polygon, pad)
+        hit_any = np.bincount(pose_index[inside], minlength=len(poses)) > 0
+        return hits | hit_any
+
+    def _at_goal(self, yaw, v0, w0, goal_yaw, dt, robot_xy, tree):
+        p = self.params
+        self.last_trajectory = np.array([[robot_xy[0], robot_xy[1], yaw]])
+        if goal_yaw is None or p.yaw_goal_tolerance_rad >= math.pi:
+            return 0.0, 0.0, LocalStatus.GOAL_REACHED
+        error = float(wrap_angle(goal_yaw - yaw))
+        if abs(error) <= p.yaw_goal_tolerance_rad:
+            return 0.0, 0.0, LocalStatus.GOAL_REACHED
+        # Rotate in place, braking the translation first, within the limits.
+        v = float(np.clip(0.0, v0 - p.acc_lim_x * dt, v0 + p.acc_lim_x * dt))
+        w_target = float(np.clip(p.rotate_gain * error, -p.max_vel_theta, p.max_vel_theta))
+        # Slow enough to stop at the goal yaw: w^2 <= 2 a |error|.
+        w_stop = math.sqrt(2.0 * p.acc_lim_theta * abs(error))
+        w_target = math.copysign(min(abs(w_target), w_stop, p.max_vel_theta), error)
+        w = float(np.clip(w_target, w0 - p.acc_lim_theta * dt, w0 + p.acc_lim_theta * dt))
+        if len(self.polygon) and tree is not None:
+            turn = rollout((robot_xy[0], robot_xy[1], yaw), np.array([v]), np.array([w]),
+                           p.sim_dt_s, int(round(p.sim_time_s / p.sim_dt_s)))
+            _, collides = self._check(turn, tree, (robot_xy[0], robot_xy[1], yaw))
+            if collides[0]:
+                return 0.0, 0.0, LocalStatus.NO_TRAJECTORY
+        return v, w, LocalStatus.OK
+
+
+def rollout(pose, v, w, dt_s, steps):
+    """Poses (n, steps, 3) of n constant-(v, w) arcs from ``pose`` at t = dt, 2 dt, ..."""
+    x, y, yaw = pose
+    t = dt_s * np.arange(1, steps + 1)[None, :]
+    v = np.asarray(v, dtype=float)[:, None]
+    w = np.asarray(w, dtype=float)[:, None]
+    heading = yaw + w * t
+    straight = np.abs(w) < 1e-6
+    safe_w = np.where(straight, 1.0, w)
+    # Exact arc; for w ~ 0 the straight line (the arc's limit) avoids dividing by w.
+    xs = np.where(straight, x + v * t * math.cos(yaw), x + v / safe_w * (np.sin(heading) - math.sin(yaw)))
+    ys = np.where(straight, y + v * t * math.sin(yaw), y - v / safe_w * (np.cos(heading) - math.cos(yaw)))
+    return np.stack([xs, ys, np.broadcast_to(heading, xs.shape)], axis=-1)
+
+
+def densify(points, spacing_m):
+    """Polyline resampled so that consecutive points are at most ``spacing_m`` apart."""
+    points = np.asarray(points, dtype=float)
+    if len(points) < 2:
+        return points.reshape(-1, 2)
+    out = [points[:1]]
+    for a, b in zip(points[:-1], points[1:]):
+        n = max(1, int(math.ceil(math.hypot(*(b - a)) / spacing_m)))
+        out.append(a + (b - a) * (np.arange(1, n + 1) / n)[:, None])
+    return np.vstack(out)
+
+
+def points_in_convex_polygon(points, polygon, pad_m=0.0):
+    """True for points inside a convex polygon (either winding), grown by ``pad_m``."""
+    a = polygon
+    b = np.roll(polygon, -1, axis=0)
+    edge = b - a
+    rel = points[:, None, :] - a[None, :, :]
+    cross = edge[None, :, 0] * rel[..., 1] - edge[None, :, 1] * rel[..., 0]
+    length = np.maximum(np.hypot(edge[:, 0], edge[:, 1]), 1e-12)
+    signed = cross / length[None, :]              # signed distance to each edge line
+    orientation = np.sign(np.sum(a[:, 0] * b[:, 1] - b[:, 0] * a[:, 1]))   # +1 CCW
+    return np.all(orientation * signed >= -pad_m, axis=1)
+
+
+class OscillationDetector:
+    """move_base's oscillation check: the robot must move ``distance_m`` (or turn
+    ``angle_rad``) within ``timeout_s``, else it is oscillating / stuck."""
+
+    def __init__(self, timeout_s, distance_m, angle_rad=math.inf):
+        self.timeout_s = float(timeout_s)
+        self.distance_m = float(distance_m)
+        self.angle_rad = float(angle_rad)
+        self._reference = None
+
+    def reset(self, pose, now_s):
+        self._reference = (tuple(float(v) for v in pose), float(now_s))
+
+    def update(self, pose, now_s):
+        """True when oscillating; the reference resets whenever enough progress was made."""
+        if self.timeout_s <= 0:
+            return False
+        if self._reference is None:
+            self.reset(pose, now_s)
+            return False
+        (x0, y0, yaw0), t0 = self._reference
+        moved = math.hypot(pose[0] - x0, pose[1] - y0)
+        turned = abs(float(wrap_angle(pose[2] - yaw0)))
+        if moved >= self.distance_m or turned >= self.angle_rad:
+            self.reset(pose, now_s)
+            return False
+        return now_s - t0 > self.timeout_s

@@ -1,0 +1,222 @@
+"""move_base's goal state machine without rospy: plan, control, recover, report.
+
+``Navigator.step`` is called at the control rate. It (re)plans at
+``planner_frequency_hz`` with the global planner, asks the local planner for a
+command, and when the robot makes no progress runs the recovery behaviours in
+turn (move_base's CLEARING state). A new goal given with ``set_goal`` replaces the
+current one at once: the next ``step`` plans for it and keeps driving, without
+the stop that move_base makes between goals. Failures end with a reason:
+
+- ``goal_outside_map`` / ``goal_in_obstacle`` (no free cell within the planner's
+  goal tolerance, and the static map itself blocks it): aborted at once;
+- ``no_path`` or a goal blocked by a dynamic obstacle: aborted once planning has
+  failed for ``planner_patience_s``;
+- ``stuck``: the local planner found no safe command, or the robot oscillated,
+  and every recovery behaviour has been tried.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from follower_nav.global_planner import PlanningError
+from follower_nav.local_planner import LocalStatus, OscillationDetector, wrap_angle
+from follower_nav.recovery import BackUpRecovery, ClearCostmapRecovery, RotateRecovery
+
+
+class NavState:
+    IDLE = 'idle'
+    ACTIVE = 'active'            # planning and controlling
+    RECOVERING = 'recovering'
+    SUCCEEDED = 'succeeded'
+    ABORTED = 'aborted'
+    CANCELLED = 'cancelled'
+
+    TERMINAL = (IDLE, SUCCEEDED, ABORTED, CANCELLED)
+
+
+@dataclass
+class NavigatorParams:
+    planner_frequency_hz: float = 1.0     # replanning rate while active (0: only when needed)
+    planner_patience_s: float = 5.0       # planning may fail this long before aborting
+    controller_patience_s: float = 3.0    # no safe command this long starts a recovery
+    oscillation_timeout_s: float = 10.0   # no progress this long starts a recovery (0: off)
+    oscillation_distance_m: float = 0.3   # progress that resets the oscillation timer
+    recovery_behavior_enabled: bool = True
+    conservative_reset_dist_m: float = 3.0   # first clearing keeps obstacles this close
+    rotate_speed_radps: float = 1.0
+    back_up_distance_m: float = 0.3
+    back_up_speed_mps: float = 0.1
+    robot_radius_m: float = 0.25
+
+    def validate(self):
+        if not self.planner_frequency_hz >= 0:
+            raise ValueError('planner_frequency_hz must be >= 0')
+        if not (self.planner_patience_s >= 0 and self.controller_patience_s >= 0):
+            raise ValueError('planner_patience_s and controller_patience_s must be >= 0')
+        if not (self.oscillation_timeout_s >= 0 and self.oscillation_distance_m >= 0):
+            raise ValueError('oscillation_timeout_s and oscillation_distance_m must be >= 0')
+
+
+@dataclass
+class NavCommand:
+    v_mps: float
+    w_radps: float
+    state: str
+    reason: str = ''
+
+
+class Navigator:
+    """Drives one goal at a time with a Costmap, a GlobalPlanner and a LocalPlanner."""
+
+    def __init__(self, costmap, global_planner, local_planner, params=None):
+        self.params = params if params is not None else NavigatorParams()
+        self.params.validate()
+        self.costmap = costmap
+        self.global_planner = global_planner
+        self.local_planner = local_planner
+        p = self.params
+        self.recoveries = [ClearCostmapRecovery(p.conservative_reset_dist_m),
+                           RotateRecovery(p.rotate_speed_radps),
+                           ClearCostmapRecovery(0.0),
+                           BackUpRecovery(p.back_up_distance_m, p.back_up_speed_mps, p.robot_radius_m),
+                           RotateRecovery(p.rotate_speed_radps)]
+        self.state = NavState.IDLE
+        self.reason = ''
+        self.goal = None                   # (x, y, yaw or nan)
+        self.plan = np.zeros((0, 3))       # (N, 3): x, y, direction of travel; last yaw = goal yaw
+        self.obstacles_xy = np.zeros((0, 2))
+        self.goal_count = 0                # goals received (identifies the active goal)
+
+    # -- inputs -----------------------------------------------------------------------
+    def set_goal(self, goal_pose, now_s):
+        """Make ``goal_pose`` (x, y[, yaw]) the goal, pre-empting any current goal
+        without stopping. A NaN or missing yaw means any final heading."""
+        goal = [float(v) for v in goal_pose] + [math.nan] * (3 - len(goal_pose))
+        self.goal = tuple(goal[:3])
+        self.goal_count += 1
+        self.state = NavState.ACTIVE
+        self.reason = ''
+        self._need_plan = True
+        self._last_plan_s = -math.inf
+        self._first_plan_failure_s = None
+        self._last_valid_control_s = float(now_s)
+        self._recovery_index = 0
+        self._recovery_trigger = None
+        self._recovery = None
+        self._oscillation = OscillationDetector(self.params.oscillation_timeout_s,
+                                                self.params.oscillation_distance_m)
+        self._oscillation_started = False
+        self.local_planner.reset()
+
+    def cancel(self):
+        if self.state not in NavState.TERMINAL:
+            self.state = NavState.CANCELLED
+            self.reason = 'cancelled'
+
+    def update_obstacles(self, points_xy, sensor_xy=None):
+        """New scan points in the map frame; marks/clears the costmap when the sensor
+        position is given."""
+        points = np.asarray(points_xy, dtype=float).reshape(-1, 2)
+        self.obstacles_xy = points[np.all(np.isfinite(points), axis=1)]
+        if sensor_xy is not None and self.costmap is not None:
+            self.costmap.update_obstacles(self.obstacles_xy, sensor_xy)
+
+    # -- the loop ---------------------------------------------------------------------
+    def step(self, pose, velocity, now_s, dt):
+        """One control cycle: NavCommand (v, w, state, reason)."""
+        if self.state in NavState.TERMINAL:
+            return NavCommand(0.0, 0.0, self.state, self.reason)
+        pose = tuple(float(v) for v in pose)
+        if not self._oscillation_started:
+            self._oscillation.reset(pose, now_s)
+            self._oscillation_started = True
+        if self.state == NavState.RECOVERING:
+            return self._step_recovery(pose, now_s)
+
+        p = self.params
+        due = p.planner_frequency_hz > 0 and now_s - self._last_plan_s >= 1.0 / p.planner_frequency_hz
+        if self._need_plan or due or len(self.plan) == 0:
+            failure = self._replan(pose, now_s)
+            if failure is not None:
+                return failure
+        if len(self.plan) == 0:
+            return NavCommand(0.0, 0.0, self.state, 'waiting for a plan')
+
+        v, w, status = self.local_planner.compute_velocity(pose, velocity, self.plan, self.obstacles_xy, dt)
+        if status == LocalStatus.GOAL_REACHED:
+            return self._finish(NavState.SUCCEEDED, 'goal reached')
+        if self._oscillation.update(pose, now_s):
+            return self._start_recovery(pose, now_s, 'oscillation')
+        if status == LocalStatus.OK:
+            self._last_valid_control_s = now_s
+            if self._recovery_trigger == 'controller':
+                self._recovery_index = 0
+            return NavCommand(v, w, self.state)
+        # No safe command: stop, replan on the next cycle, recover after the patience.
+        self._need_plan = True
+        if now_s - self._last_valid_control_s > p.controller_patience_s:
+            return self._start_recovery(pose, now_s, 'controller')
+        return NavCommand(0.0, 0.0, self.state, 'no safe command')
+
+    def _replan(self, pose, now_s):
+        try:
+            path = self.global_planner.make_plan(pose[:2], self.goal[:2])
+        except PlanningError as exc:
+            if exc.permanent:
+                return self._finish(NavState.ABORTED, '%s: %s' % (exc.code, exc))
+            if self._first_plan_failure_s is None:
+                self._first_plan_failure_s = now_s
+            self._need_plan = True
+            if now_s - self._first_plan_failure_s >= self.params.planner_patience_s:
+                return self._finish(NavState.ABORTED, '%s: %s (for %.1f s)'
+                                    % (exc.code, exc, now_s - self._first_plan_failure_s))
+            self.plan = np.zeros((0, 3))
+            return NavCommand(0.0, 0.0, self.state, '%s: %s' % (exc.code, exc))
+        self._first_plan_failure_s = None
+        self._need_plan = False
+        self._last_plan_s = now_s
+        self.plan = path_with_headings(path, self.goal[2])
+        return None
+
+    def _start_recovery(self, pose, now_s, trigger):
+        self._recovery_trigger = trigger
+        if not self.params.recovery_behavior_enabled or self._recovery_index >= len(self.recoveries):
+            return self._finish(NavState.ABORTED, 'stuck: %s and all recovery behaviours tried'
+                                % ('no progress' if trigger == 'oscillation' else 'no safe command'))
+        self._recovery = self.recoveries[self._recovery_index]
+        self._recovery_index += 1
+        self._recovery.start(pose, now_s, self.costmap)
+        self.state = NavState.RECOVERING
+        return self._step_recovery(pose, now_s)
+
+    def _step_recovery(self, pose, now_s):
+        v, w, done = self._recovery.step(pose, now_s, self.obstacles_xy)
+        name = self._recovery.name
+        if done:
+            self.state = NavState.ACTIVE
+            self._need_plan = True
+            self._last_valid_control_s = now_s
+            self._oscillation.reset(pose, now_s)
+            self._recovery = None
+        return NavCommand(v, w, self.state, 'recovery: %s' % name)
+
+    def _finish(self, state, reason):
+        self.state = state
+        self.reason = reason
+        return NavCommand(0.0, 0.0, state, reason)
+
+
+def path_with_headings(path_xy, goal_yaw):
+    """(N, 3) poses along a path: each heading points to the next point; the last is
+    the goal yaw (NaN when the goal has none)."""
+    path_xy = np.asarray(path_xy, dtype=float).reshape(-1, 2)
+    poses = np.zeros((len(path_xy), 3))
+    poses[:, :2] = path_xy
+    if len(path_xy) > 1:
+        d = np.diff(path_xy, axis=0)
+        poses[:-1, 2] = np.arctan2(d[:, 1], d[:, 0])
+    poses[-1, 2] = goal_yaw if goal_yaw is not None else math.nan
+    return poses
+
+
