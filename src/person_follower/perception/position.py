@@ -1,0 +1,227 @@
+"""People's 3D positions from the depth image (paper Section 3.2).
+
+Camera frame: REP 103 optical frame (x right, y down, z forward), metres.
+
+- eq. 1: pinhole projection ``[u, v, 1]^T ~ K [X, Y, Z]^T`` with
+  ``K = [[fx, s, u0], [0, fy, v0], [0, 0, 1]]``; ``back_project`` inverts it for a
+  known depth Z.
+- eq. 2: ``d = sqrt(X^2 + Y^2 + Z^2)``.
+- eq. 3: ``x = d cos(theta_r + phi) + x_r``, ``y = d sin(theta_r + phi) + y_r``, the
+  2D form of the camera -> map transform with the paper's linear bearing
+  ``phi = -0.09375 c_u + 30`` (degrees, 640 px over 60 deg). The nodes use tf2 and
+  the exact pinhole bearing instead; ``paper_bearing_rad`` and
+  ``paper_map_position`` are kept as documented helpers (and tested against tf).
+
+``DepthPositionEstimator`` turns a person's box into a robust point: the depth
+pixels of a central ROI (NaN, zero and out-of-range values ignored), either their
+per-axis median, or a python3-pcl voxel grid + statistical outlier removal and the
+centroid of what is left. The point is on the clothes' surface; it is moved along
+the viewing ray by ``surface_to_axis_m`` to the body axis, the point the rest of the
+system tracks. The top of the box at that depth gives the person's height.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class CameraIntrinsics:
+    fx: float
+    fy: float
+    cx: float
+    cy: float
+    skew: float = 0.0
+    width: int = 0
+    height: int = 0
+
+    @classmethod
+    def from_k(cls, k, width=0, height=0):
+        """From a row-major 3x3 K (sensor_msgs/CameraInfo.K)."""
+        k = [float(x) for x in k]
+        if len(k) != 9 or k[0] <= 0 or k[4] <= 0:
+            raise ValueError('camera matrix K needs 9 values with fx, fy > 0, got %r' % (k,))
+        return cls(fx=k[0], fy=k[4], cx=k[2], cy=k[5], skew=k[1], width=int(width), height=int(height))
+
+
+def project(points, intrinsics):
+    """Eq. 1: pixels (u, v) of camera-frame points (N x 3 or 3,)."""
+    p = np.asarray(points, dtype=float)
+    x, y, z = p[..., 0], p[..., 1], p[..., 2]
+    u = (intrinsics.fx * x + intrinsics.skew * y) / z + intrinsics.cx
+    v = intrinsics.fy * y / z + intrinsics.cy
+    return np.stack([u, v], axis=-1)
+
+
+def back_project(u, v, z, intrinsics):
+    """Inverse of eq. 1 for a known depth: camera-frame points (..., 3) of pixels (u, v) at depth z."""
+    u, v, z = np.broadcast_arrays(np.asarray(u, float), np.asarray(v, float), np.asarray(z, float))
+    y = (v - intrinsics.cy) * z / intrinsics.fy
+    x = (u - intrinsics.cx - intrinsics.skew * y / np.where(z == 0, np.nan, z)) * z / intrinsics.fx
+    return np.stack([x, y, z], axis=-1)
+
+
+def camera_distance(point):
+    """Eq. 2: distance from the camera centre, metres."""
+    return float(np.linalg.norm(np.asarray(point, dtype=float)))
+
+
+def bearing_rad(point):
+    """Horizontal angle of a camera-frame point from the optical axis, positive to the left."""
+    return math.atan2(-float(point[0]), float(point[2]))
+
+
+def paper_bearing_rad(center_u, image_width_px=640, hfov_rad=math.radians(60.0)):
+    """The paper's linear bearing: phi = -0.09375 c_u + 30 deg for 640 px and 60 deg."""
+    return hfov_rad * (0.5 - float(center_u) / float(image_width_px))
+
+
+def paper_map_position(distance_m, bearing, robot_pose):
+    """Eq. 3: (x, y) of a person at distance d and bearing phi from a robot at (x_r, y_r, theta_r).
+
+    This treats the camera as sitting at the robot's origin with its axis along the
+    heading, and uses the 3D distance as if it were horizontal (exact only when the
+    point is at camera height); the nodes use the full tf2 transform instead.
+    """
+    x_r, y_r, theta_r = robot_pose
+    return (distance_m * math.cos(theta_r + bearing) + x_r,
+            distance_m * math.sin(theta_r + bearing) + y_r)
+
+
+def quaternion_matrix(x, y, z, w):
+    """3x3 rotation matrix of a unit quaternion (x, y, z, w)."""
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    if n < 1e-9:
+        raise ValueError('zero quaternion')
+    x, y, z, w = x / n, y / n, z / n, w / n
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def transform_points(points, translation, quaternion):
+    """Apply a rigid transform (translation xyz, quaternion xyzw) to N x 3 points."""
+    rotation = quaternion_matrix(*quaternion)
+    return np.asarray(points, dtype=float) @ rotation.T + np.asarray(translation, dtype=float)
+
+
+def depth_to_metres(depth, encoding):
+    """float32 metres with NaN for no data, from a 32FC1 (m) or 16UC1 (mm) depth image."""
+    if encoding == '32FC1':
+        out = np.array(depth, dtype=np.float32, copy=True)
+    elif encoding in ('16UC1', 'mono16'):
+        out = np.asarray(depth, dtype=np.float32) * 0.001
+    else:
+        raise ValueError('unsupported depth encoding %r (expected 32FC1 or 16UC1)' % encoding)
+    out[~np.isfinite(out) | (out <= 0.0)] = np.nan
+    return out
+
+
+@dataclass
+class PositionEstimate:
+    point: np.ndarray          # body-axis point in the camera frame (x right, y down, z forward), m
+    top_point: np.ndarray      # the top of the head at the body's depth, camera frame; None if cut off
+    distance_m: float          # eq. 2 of the axis point
+    bearing_rad: float         # left positive
+    valid_pixels: int          # depth pixels used
+
+
+class DepthPositionEstimator:
+    """Robust camera-frame position of a person from the depth pixels inside the box."""
+
+    METHODS = ('median', 'pcl')
+
+    def __init__(self, roi_top=0.25, roi_bottom=0.55, roi_left=0.3, roi_right=0.7, min_depth_m=0.3,
+                 max_depth_m=8.0, min_valid_pixels=20, method='median', pixel_stride=2,
+                 depth_band_m=0.4, voxel_size_m=0.03, outlier_mean_k=10, outlier_std_mul=1.0,
+                 surface_to_axis_m=0.15, top_margin_px=2):
+        if not (0.0 <= roi_top < roi_bottom <= 1.0 and 0.0 <= roi_left < roi_right <= 1.0):
+            raise ValueError('depth ROI fractions must satisfy 0 <= top < bottom <= 1, 0 <= left < right <= 1')
+        if not 0.0 < min_depth_m < max_depth_m:
+            raise ValueError('need 0 < min_depth_m < max_depth_m, got %r, %r' % (min_depth_m, max_depth_m))
+        if method not in self.METHODS:
+            raise ValueError('method must be one of %s, got %r' % (self.METHODS, method))
+        if pixel_stride < 1 or min_valid_pixels < 1 or depth_band_m <= 0:
+            raise ValueError('pixel_stride and min_valid_pixels must be >= 1, depth_band_m > 0')
+        self.roi = (roi_top, roi_bottom, roi_left, roi_right)
+        self.min_depth_m = float(min_depth_m)
+        self.max_depth_m = float(max_depth_m)
+        self.min_valid_pixels = int(min_valid_pixels)
+        self.method = method
+        self.pixel_stride = int(pixel_stride)
+        self.depth_band_m = float(depth_band_m)
+        self.voxel_size_m = float(voxel_size_m)
+        self.outlier_mean_k = int(outlier_mean_k)
+        self.outlier_std_mul = float(outlier_std_mul)
+        self.surface_to_axis_m = float(surface_to_axis_m)
+        self.top_margin_px = int(top_margin_px)
+        if method == 'pcl':
+            import pcl  # noqa: F401  (fail at start-up, not on the first person)
+
+    def roi_of_box(self, u_min, v_min, u_max, v_max):
+        top, bottom, left, right = self.roi
+        w, h = u_max - u_min + 1, v_max - v_min + 1
+        u0 = u_min + int(left * w)
+        u1 = max(u0, u_min + int(math.ceil(right * w)) - 1)
+        v0 = v_min + int(top * h)
+        v1 = max(v0, v_min + int(math.ceil(bottom * h)) - 1)
+        return u0, v0, u1, v1
+
+    def estimate(self, depth_m, box, intrinsics):
+        """PositionEstimate of the person in ``box``, or None without enough valid depth.
+
+        ``depth_m`` is float metres (NaN, 0 and out-of-range pixels are ignored);
+        ``box`` is (u_min, v_min, u_max, v_max) in pixels of the same image.
+        """
+        height, width = depth_m.shape[:2]
+        u0, v0, u1, v1 = self.roi_of_box(*box)
+        u0, u1 = max(0, u0), min(width - 1, u1)
+        v0, v1 = max(0, v0), min(height - 1, v1)
+        if u1 < u0 or v1 < v0:
+            return None
+        s = self.pixel_stride
+        patch = depth_m[v0:v1 + 1:s, u0:u1 + 1:s]
+        vv, uu = np.mgrid[v0:v1 + 1:s, u0:u1 + 1:s]
+        with np.errstate(invalid='ignore'):
+            valid = np.isfinite(patch) & (patch > self.min_depth_m) & (patch < self.max_depth_m)
+        if int(valid.sum()) < self.min_valid_pixels:
+            return None
+        z = patch[valid].astype(float)
+        # Keep the band around the median depth: the person, not a wall seen past an arm
+        # or a nearer person overlapping the box.
+        near_median = np.abs(z - np.median(z)) <= self.depth_band_m
+        if int(near_median.sum()) < self.min_valid_pixels:
+            return None
+        points = back_project(uu[valid][near_median], vv[valid][near_median], z[near_median], intrinsics)
+        surface = self._robust_centre(points)
+        if surface is None:
+            return None
+        # From the clothes' surface to the body axis, along the viewing ray.
+        surface_distance = float(np.linalg.norm(surface))
+        axis = surface * (surface_distance + self.surface_to_axis_m) / surface_distance
+        top = None
+        if box[1] >= self.top_margin_px:  # the head is inside the image: its top is the box top
+            # Above the body axis, at its depth: only the height of this point matters.
+            top = np.array([axis[0], (box[1] - intrinsics.cy) * axis[2] / intrinsics.fy, axis[2]])
+        return PositionEstimate(point=axis, top_point=top, distance_m=camera_distance(axis),
+                                bearing_rad=bearing_rad(axis), valid_pixels=int(near_median.sum()))
+
+    def _robust_centre(self, points):
+        if self.method == 'median':
+            return np.median(points, axis=0)
+        import pcl
+        cloud = pcl.PointCloud(points.astype(np.float32))
+        if self.voxel_size_m > 0:
+            grid = cloud.make_voxel_grid_filter()
+            grid.set_leaf_size(self.voxel_size_m, self.voxel_size_m, self.voxel_size_m)
+            cloud = grid.filter()
+        if cloud.size > self.outlier_mean_k:
+            outliers = cloud.make_statistical_outlier_filter()
+            outliers.set_mean_k(self.outlier_mean_k)
+            outliers.set_std_dev_mul_thresh(self.outlier_std_mul)
+            cloud = outliers.filter()
+        if cloud.size == 0:
+            return None
+        return cloud.to_array().astype(float).mean(axis=0)
