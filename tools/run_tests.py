@@ -7,6 +7,7 @@ counted here from their JUnit XML files (catkin_test_results' summary is not use
 import argparse
 import glob
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -53,26 +54,27 @@ def run_units():
 
 
 def run_rostest(test_file):
+    """Run one .test file with its own results folder; count the test nodes' own results."""
     name = os.path.splitext(os.path.basename(test_file))[0]
-    base = os.path.join(RESULTS, 'rostest')
-    xml_name = 'rostest-%s.xml' % name
-    xml = os.path.join(base, 'person_follower', xml_name)
-    if os.path.exists(xml):
-        os.remove(xml)
-    cmd = ['rostest', '--results-base-dir=' + base, '--results-filename=' + xml_name,
-           'person_follower', os.path.relpath(test_file, os.path.join(ROOT, 'test', 'ros'))]
+    base = os.path.join(RESULTS, 'rostest', name)
+    shutil.rmtree(base, ignore_errors=True)
+    cmd = ['rostest', '--results-base-dir=' + base, test_file]
     print('== rostest:', name, flush=True)
     start = time.time()
     log = os.path.join(RESULTS, 'rostest-%s.log' % name)
     with open(log, 'w') as out:
         try:
-            rc = subprocess.call(cmd, stdout=out, stderr=subprocess.STDOUT, cwd=os.path.join(ROOT, 'test', 'ros'),
-                                 timeout=ROSTEST_TIMEOUT_S)
+            rc = subprocess.call(cmd, stdout=out, stderr=subprocess.STDOUT, cwd=ROOT, timeout=ROSTEST_TIMEOUT_S)
         except subprocess.TimeoutExpired:
-            rc = 'timeout'
-    passed, failed, skipped, names = count_junit(xml) if os.path.exists(xml) else (0, 1, 0, [name])
+            rc = 'timeout after %d s' % ROSTEST_TIMEOUT_S
+    passed = failed = skipped = 0
+    names = []
+    # rosunit-<test-name>.xml holds each test node's cases; rostest's own file only says it ran.
+    for xml in sorted(glob.glob(os.path.join(base, '*', 'rosunit-*.xml'))):
+        p, f, s, n = count_junit(xml)
+        passed, failed, skipped, names = passed + p, failed + f, skipped + s, names + n
     if rc != 0 and failed == 0:
-        failed, names = 1, ['%s (rostest exit %s)' % (name, rc)]
+        failed, names = failed + 1, names + ['%s (rostest exit %s)' % (name, rc)]
     print('   %s: %d passed, %d failed in %.0f s (log %s)' % (name, passed, failed, time.time() - start,
                                                              os.path.relpath(log, ROOT)), flush=True)
     if failed:
@@ -89,6 +91,11 @@ def main():
     parser.add_argument('rostests', nargs='*', help='only these .test files')
     args = parser.parse_args()
     os.makedirs(RESULTS, exist_ok=True)
+    if not args.units_only and '.ws' not in os.environ.get('ROS_PACKAGE_PATH', '') + \
+            os.environ.get('CMAKE_PREFIX_PATH', ''):
+        print('run_tests: the workspace is not sourced: run `make test`, or '
+              '`source .ws/devel/setup.bash` first', file=sys.stderr)
+        return 2
     totals = [0, 0, 0]
     failures = []
 

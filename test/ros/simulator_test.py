@@ -1,0 +1,114 @@
+#!/usr/bin/python3
+"""rostest: the simulator publishes its sensors at their rates, resolves the tf chain, obeys /cmd_vel."""
+import math
+import unittest
+
+import rospy
+import rostest
+import tf2_ros
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import CameraInfo, Image, LaserScan
+
+from person_follower.msg import GroundTruthBoxArray
+
+
+def yaw_of(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+class SimulatorTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('simulator_test')
+        cls.stamps = {}
+        cls.last = {}
+        topics = {'/scan': LaserScan, '/odom': Odometry, '/camera/rgb/image_raw': Image,
+                  '/camera/depth_registered/image_raw': Image, '/camera/rgb/camera_info': CameraInfo,
+                  '/sim/ground_truth/robot': Odometry, '/sim/ground_truth/boxes': GroundTruthBoxArray}
+        for topic, kind in topics.items():
+            cls.stamps[topic] = []
+            rospy.Subscriber(topic, kind, cls.recorder(topic), queue_size=50)
+        cls.tf_buffer = tf2_ros.Buffer()
+        cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
+        cls.cmd_pub = rospy.Publisher('/cmd_vel', Twist, queue_size=1)
+        deadline = rospy.Time.now() + rospy.Duration(30.0)
+        while not rospy.is_shutdown() and rospy.Time.now().to_sec() < 0.5:
+            rospy.sleep(0.05)
+            if rospy.Time.now() > deadline:
+                break
+
+    @classmethod
+    def recorder(cls, topic):
+        def record(msg):
+            cls.stamps[topic].append(msg.header.stamp.to_sec())
+            cls.last[topic] = msg
+        return record
+
+    def rate_over(self, topic, start, end):
+        stamps = [s for s in self.stamps[topic] if start <= s < end]
+        return len(stamps) / (end - start)
+
+    def test_1_sensor_rates_and_formats(self):
+        start = rospy.Time.now().to_sec()
+        rospy.sleep(3.0)
+        end = rospy.Time.now().to_sec() - 0.2
+        expected = {'/scan': 10.0, '/odom': 50.0, '/camera/rgb/image_raw': 30.0,
+                    '/camera/depth_registered/image_raw': 30.0, '/camera/rgb/camera_info': 30.0,
+                    '/sim/ground_truth/boxes': 30.0}
+        for topic, rate in expected.items():
+            measured = self.rate_over(topic, start, end)
+            self.assertAlmostEqual(measured, rate, delta=0.2 * rate, msg='%s at %.1f Hz' % (topic, measured))
+        image = self.last['/camera/rgb/image_raw']
+        depth = self.last['/camera/depth_registered/image_raw']
+        info = self.last['/camera/rgb/camera_info']
+        self.assertEqual((image.width, image.height, image.encoding), (640, 480, 'bgr8'))
+        self.assertEqual((depth.width, depth.height, depth.encoding), (640, 480, '32FC1'))
+        self.assertEqual(image.header.frame_id, 'camera_rgb_optical_frame')
+        # 60 degree horizontal field of view: fx = 320 / tan(30 deg).
+        self.assertAlmostEqual(info.K[0], 320.0 / math.tan(math.radians(30.0)), places=3)
+        scan = self.last['/scan']
+        self.assertEqual(len(scan.ranges), 360)
+        self.assertEqual(scan.header.frame_id, 'laser')
+        boxes = self.last['/sim/ground_truth/boxes']
+        self.assertTrue(any(b.is_target for b in boxes.boxes), 'the target stands in view at the start')
+
+    def test_2_tf_chain_resolves(self):
+        for parent, child in (('map', 'odom'), ('odom', 'base_link'), ('base_link', 'camera_rgb_optical_frame'),
+                              ('map', 'camera_rgb_optical_frame'), ('base_link', 'laser')):
+            t = self.tf_buffer.lookup_transform(parent, child, rospy.Time(0), rospy.Duration(5.0))
+            self.assertIsNotNone(t)
+        optical = self.tf_buffer.lookup_transform('map', 'camera_rgb_optical_frame', rospy.Time(0))
+        self.assertAlmostEqual(optical.transform.translation.z, 1.47, places=3)
+
+    def test_3_cmd_vel_moves_the_robot_as_integrated(self):
+        rospy.wait_for_message('/sim/ground_truth/robot', Odometry, timeout=5.0)
+        start = self.last['/sim/ground_truth/robot'].pose.pose
+        t0 = rospy.Time.now().to_sec()
+        # Turn in place at 0.5 rad/s for 2 s: the robot ramps up at 4 rad/s^2 (0.125 s),
+        # so the yaw gained is 0.5 * 2 - 0.5 * 0.5 * 0.125 = 0.969 rad (plus the stop ramp).
+        cmd = Twist()
+        cmd.angular.z = 0.5
+        while rospy.Time.now().to_sec() - t0 < 2.0:
+            self.cmd_pub.publish(cmd)
+            rospy.sleep(0.02)
+        self.cmd_pub.publish(Twist())
+        rospy.sleep(1.0)
+        end = self.last['/sim/ground_truth/robot'].pose.pose
+        turned = math.atan2(math.sin(yaw_of(end.orientation) - yaw_of(start.orientation)),
+                            math.cos(yaw_of(end.orientation) - yaw_of(start.orientation)))
+        self.assertAlmostEqual(turned, 0.969 + 0.031, delta=0.06)   # stop ramp adds 0.5*0.5*0.125
+        self.assertAlmostEqual(end.position.x, start.position.x, delta=0.01)
+        self.assertAlmostEqual(end.position.y, start.position.y, delta=0.01)
+
+    def test_4_stale_cmd_vel_stops_the_base(self):
+        cmd = Twist()
+        cmd.angular.z = -0.5
+        self.cmd_pub.publish(cmd)
+        rospy.sleep(1.5)                                  # > cmd_vel_timeout_s
+        twist = self.last['/sim/ground_truth/robot'].twist.twist
+        self.assertEqual((twist.linear.x, twist.angular.z), (0.0, 0.0))
+
+
+if __name__ == '__main__':
+    rostest.rosrun('person_follower', 'simulator', SimulatorTest)
