@@ -1,0 +1,40 @@
+"""Online target trajectory prediction (paper Section 3.4) and a map-aware predictor.
+
+``make_predictor(name, **params)`` gives an object with
+``predict(times_s, positions_m, occupancy_map) -> PredictionResult`` for every name in
+``PREDICTORS``: the regression models of models.MODELS (``lr`` is the paper's) through
+TrajectoryPredictor, and ``map_aware`` through MapAwarePredictor.
+"""
+import inspect
+
+
+def _predictor_classes():
+    from person_follower.prediction.map_aware import MapAwarePredictor
+    from person_follower.prediction.models import MODELS
+    from person_follower.prediction.trajectory import TrajectoryPredictor
+    classes = {name: TrajectoryPredictor for name in MODELS}
+    classes['map_aware'] = MapAwarePredictor
+    return classes
+
+
+PREDICTORS = ('lr', 'lasso_cv', 'huber', 'vblr', 'constant_velocity', 'map_aware')
+
+
+def make_predictor(name, **params):
+    """A predictor by name. One parameter set (the node's YAML) configures any of them:
+    parameters of the other predictor class are ignored, unknown ones refused."""
+    classes = _predictor_classes()
+    if name not in classes:
+        raise ValueError('unknown predictor %r; choose one of %s' % (name, ', '.join(PREDICTORS)))
+    known = set()
+    for candidate in set(classes.values()):
+        known |= set(inspect.signature(candidate.__init__).parameters) - {'self', 'model'}
+    unknown = sorted(set(params) - known)
+    if unknown:
+        raise ValueError('unknown predictor parameter(s): %s' % ', '.join(unknown))
+    cls = classes[name]
+    accepted = set(inspect.signature(cls.__init__).parameters)
+    kwargs = {key: value for key, value in params.items() if key in accepted}
+    if cls.__name__ == 'TrajectoryPredictor':
+        return cls(model=name, **kwargs)
+    return cls(**kwargs)

@@ -1,0 +1,77 @@
+"""The trajectory predictor as it runs online: history, map, loss detection (no rospy).
+
+The ROS node and the simulator's lockstep runner both drive this class: feed it the
+target's position (or None when the target is not seen) at every people frame, give
+it the map, and ask it to predict; it says when the target has just been lost.
+"""
+import math
+
+from person_follower.prediction.result import PredictionResult
+
+
+class OnlinePredictor:
+    """Keeps the target's history and predicts from it with any predictor of make_predictor."""
+
+    def __init__(self, predictor, history, lost_timeout_s=1.0):
+        if not lost_timeout_s > 0:
+            raise ValueError('lost_timeout_s must be > 0, got %r' % (lost_timeout_s,))
+        self.predictor = predictor
+        self.history = history
+        self.lost_timeout_s = float(lost_timeout_s)
+        self.occupancy_map = None
+        self.tracking = False            # the target was seen since the last loss
+        self.last_frame_s = -math.inf    # receipt time of the last people frame
+        self.last_result = None
+        self.last_sample = None
+
+    def set_map(self, occupancy_map):
+        self.occupancy_map = occupancy_map
+
+    def observe(self, now_s, stamp_s=None, target_xy=None):
+        """One people frame received at now_s: the target at target_xy (stamped stamp_s) or unseen.
+
+        Returns True exactly once, on the frame where a tracked target is first
+        missing. The history's verdict on the sample is left in last_sample (a
+        history.SampleResult, None for an unseen target); a rejected sample (NaN,
+        stamp not moving forward) changes neither the history nor the tracking state.
+        """
+        self.last_frame_s = now_s
+        self.last_sample = None
+        if target_xy is None:
+            lost, self.tracking = self.tracking, False
+            return lost
+        self.last_sample = self.history.add(now_s if stamp_s is None else stamp_s, target_xy[0], target_xy[1])
+        if self.last_sample.valid:   # a frame skipped by the decimation still shows the target
+            self.tracking = True
+        return False
+
+    def check_timeout(self, now_s):
+        """True once when no people frame came for lost_timeout_s while tracking."""
+        if self.tracking and now_s - self.last_frame_s > self.lost_timeout_s:
+            self.tracking = False
+            return True
+        return False
+
+    def predict(self):
+        """PredictionResult from the stored history and the map; never raises on bad data."""
+        if self.occupancy_map is None:
+            result = PredictionResult.failure('no map received yet', getattr(self.predictor, 'model_name', ''))
+        else:
+            times_s, positions_m = self.history.arrays()
+            result = self.predictor.predict(times_s, positions_m, self.occupancy_map)
+        self.last_result = result
+        return result
+
+
+def to_control_prediction(result, stamp_s):
+    """The controller's person_follower.control.interfaces.Prediction from a PredictionResult."""
+    from person_follower.control.interfaces import Prediction
+    if not result.success:
+        return Prediction.failure(stamp_s, result.reason)
+
+    def point(xy):
+        return (float(xy[0]), float(xy[1]))
+    return Prediction(stamp_s=stamp_s, success=True, reason=result.reason, goal_xy=point(result.goal),
+                      lpp_xy=point(result.last_predicted_position), goal_is_secondary=result.goal_is_secondary,
+                      confidence=float(result.confidence), path_xy=tuple(point(p) for p in result.path_m),
+                      hypotheses_xy=tuple(point(h.goal) for h in result.hypotheses))
