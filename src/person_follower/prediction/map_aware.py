@@ -71,6 +71,16 @@ def _smooth(path_m, window):
     return smoothed
 
 
+def _truncate(path_m, length_m):
+    """The first length_m of a polyline (all of it when shorter)."""
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path_m, axis=0), axis=1))])
+    if arc[-1] <= length_m:
+        return path_m
+    end = int(np.searchsorted(arc, length_m))
+    last = np.array([np.interp(length_m, arc, path_m[:, 0]), np.interp(length_m, arc, path_m[:, 1])])
+    return np.vstack([path_m[:end], last])
+
+
 class FreeSpaceGraph:
     """Walkable coarse cells of one OccupancyMap as an undirected weighted graph."""
 
@@ -268,8 +278,11 @@ class MapAwarePredictor:
 
     def _hypotheses(self, graph, start, horizon_m, heading, curvature):
         """Ranked GoalHypothesis list, one per branch of free space reachable from start."""
+        # Search a little beyond the horizon: the smoothed path cuts the grid's corners, and
+        # is then cut back to exactly the distance walked in the horizon.
+        search_m = 1.15 * horizon_m + self.frontier_band_m
         cost, predecessors = dijkstra(graph.matrix, directed=False, indices=start,
-                                      limit=horizon_m * (1.0 + self.wall_cost_gain) + graph.resolution_m,
+                                      limit=search_m * (1.0 + self.wall_cost_gain) + graph.resolution_m,
                                       return_predecessors=True)
         reached = np.nonzero(np.isfinite(cost))[0]
         # Walking distance along the cheapest-path tree, filled in order of cost.
@@ -285,8 +298,8 @@ class MapAwarePredictor:
         grid = np.full(graph.shape, -np.inf)
         grid[graph.cells[:, 1], graph.cells[:, 0]] = length
         neighbour_max = ndimage.maximum_filter(grid, size=3, mode='constant', cval=-np.inf)
-        within = np.isfinite(grid) & (grid <= horizon_m)
-        frontier = within & (grid >= horizon_m - self.frontier_band_m)
+        within = np.isfinite(grid) & (grid <= search_m)
+        frontier = within & (grid >= search_m - self.frontier_band_m)
         local_max = within & ~frontier & (grid >= neighbour_max - 1e-9) & (grid >= self.min_branch_length_m)
         candidates = frontier | self._dead_ends(grid, local_max)
         labels, count = ndimage.label(candidates, structure=_EIGHT)
@@ -306,9 +319,11 @@ class MapAwarePredictor:
                 if best is None or key > best[0]:
                     best = (key, node, path, agreement)
             _, node, path, agreement = best
-            reach = min(1.0, length[node] / horizon_m)
-            hypotheses.append(GoalHypothesis(goal=graph.positions_m[node].copy(), probability=0.0, path_m=path,
-                                             length_m=float(length[node]), heading_agreement=agreement))
+            path = _truncate(path, horizon_m)
+            walked_m = float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+            reach = min(1.0, walked_m / horizon_m)     # < 1 for a dead end short of the horizon
+            hypotheses.append(GoalHypothesis(goal=path[-1].copy(), probability=0.0, path_m=path,
+                                             length_m=walked_m, heading_agreement=agreement))
             log_weights.append(self.heading_concentration * agreement + math.log(max(reach, 1e-6)))
         if not hypotheses:
             return []
