@@ -31,7 +31,7 @@ robot_half_width_m: 0.25         # m, > 0: half width of the corridor swept by t
 
 # --- watchdog: zero velocity and STOPPED when an input is older than this
 people_timeout_s: 0.4            # s, > 0: largest age of the latest PersonArray
-odom_timeout_s: 0.4              # s, > 0: largest age of the latest odometry / pose
+odom_timeout_s: 0.4              # s, > 0: largest age of the robot pose (its odometry); "pose" in reasons
 scan_timeout_s: 0.4              # s, > 0: largest age of the latest scan
 
 # --- recovery

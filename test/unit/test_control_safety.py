@@ -90,7 +90,7 @@ def test_obstacle_in_the_slow_zone_limits_speed():
 
 
 def test_watchdog_names_stale_and_missing_inputs():
-    dog = Watchdog({'people': 0.4, 'odom': 0.4, 'scan': 0.5})
-    assert dog.stale(10.0, {'people': 9.7, 'odom': 9.9, 'scan': 9.6}) == ''
-    assert dog.stale(10.0, {'people': 9.5, 'odom': 9.9, 'scan': 9.6}) == 'people stale (0.50 s > 0.40 s)'
-    assert dog.stale(10.0, {'people': 9.9, 'odom': None, 'scan': float('nan')}) == 'no odom, no scan'
+    dog = Watchdog({'people': 0.4, 'pose': 0.4, 'scan': 0.5})
+    assert dog.stale(10.0, {'people': 9.7, 'pose': 9.9, 'scan': 9.6}) == ''
+    assert dog.stale(10.0, {'people': 9.5, 'pose': 9.9, 'scan': 9.6}) == 'people stale (0.50 s > 0.40 s)'
+    assert dog.stale(10.0, {'people': 9.9, 'pose': None, 'scan': float('nan')}) == 'no pose, no scan'

@@ -4,8 +4,8 @@ import math
 
 import pytest
 
-from person_follower.control import (ControllerConfig, FollowerController, NavFeedback, NavStatus, PeopleFrame,
-                                     Prediction, RobotPose, Scan, State, TargetObservation)
+from person_follower.control import (ControllerConfig, FollowerController, NavFeedback, NavStatus,
+                                     PeopleFrame, Prediction, RobotPose, Scan, State, TargetObservation)
 from person_follower.control.state_machine import ALLOWED_EDGES, IllegalTransition, StateMachine
 
 DT_S = 0.1
@@ -70,7 +70,9 @@ def test_init_waits_for_the_target_with_zero_velocity():
     out = rig.step(n=10)
     assert out.state == State.INIT and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0)
     out = rig.step(seen())
-    assert out.state == State.TRACKING and [str(t).split(': ')[1] for t in out.transitions] == ['target identified']
+    assert out.state == State.TRACKING
+    assert [(t.previous, t.current, t.reason) for t in out.transitions] == [
+        (State.INIT, State.TRACKING, 'target identified')]
 
 
 def test_tracking_to_lop_only_after_the_lost_timeout():
@@ -203,9 +205,9 @@ def test_old_people_frames_trip_the_watchdog_after_the_timeout():
         now_s = frame_s + k * DT_S
         out = rig.controller.update(now_s, RobotPose(now_s, 0, 0, 0), PeopleFrame(frame_s, seen()), None,
                                     NavFeedback(), Scan(now_s, [8.0] * 360, -math.pi, 2 * math.pi / 360))
-        # A repeated frame is not a new sighting: lost after 0.3 s, while 0.4 s old is still fresh.
-        assert out.state == {1: State.TRACKING, 2: State.TRACKING, 3: State.TRACKING,
-                             4: State.LOP, 5: State.STOPPED}[k], k
+        # A repeated frame is neither a sighting nor a frame without the target: no loss,
+        # and 0.4 s old is still fresh; at 0.5 s the watchdog stops.
+        assert out.state == (State.TRACKING if k <= 4 else State.STOPPED), k
     assert out.state == State.STOPPED and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0)
     assert out.reason == 'inputs failed: people stale (0.50 s > 0.40 s)'
 
@@ -218,7 +220,7 @@ def test_tf_failure_in_lpp_cancels_navigation_and_stops():
     rig.step()
     out = rig.step(odom=False)
     assert out.state == State.STOPPED and out.cancel_nav is True
-    assert out.reason == 'inputs failed: no odom' and out.publish_cmd is True
+    assert out.reason == 'inputs failed: no pose' and out.publish_cmd is True
     assert (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0)
 
 

@@ -26,8 +26,8 @@ import yaml
 
 from person_follower.control.control_laws import (LopGains, RandomSearch, RotateSearch, TrackingGains,
                                                   lop_command, tracking_command)
-from person_follower.control.interfaces import (RECOVERY_STATES, ControlOutput, NavFeedback, NavGoal, NavStatus,
-                                                PeopleFrame, Point2D, Prediction, RobotPose, Scan, State,
+from person_follower.control.interfaces import (ControlOutput, NavFeedback, NavGoal, NavStatus, PeopleFrame,
+                                                Point2D, Prediction, RobotPose, Scan, State,
                                                 TargetObservation)
 from person_follower.control.safety import SafetyLayer, SafetyLimits, Watchdog, clearances_m
 from person_follower.control.state_machine import StateMachine
@@ -138,7 +138,8 @@ class ControllerConfig:
         need('close_loss_distance_m', self.close_loss_distance_m >= 0.0, '>= 0')
         need('search_linear_speed_mps', self.search_linear_speed_mps >= 0.0, '>= 0')
         need('slow_distance_m', self.slow_distance_m > self.stop_distance_m, '> stop_distance_m')
-        need('random_max_drive_s', self.random_max_drive_s >= self.random_min_drive_s, '>= random_min_drive_s')
+        need('random_max_drive_s', self.random_max_drive_s >= self.random_min_drive_s,
+             '>= random_min_drive_s')
 
 
 class FollowerController:
@@ -155,7 +156,7 @@ class FollowerController:
             config.max_linear_mps, config.max_reverse_mps, config.max_angular_radps,
             config.max_linear_accel_mps2, config.max_linear_decel_mps2, config.max_angular_accel_radps2,
             config.stop_distance_m, config.slow_distance_m, config.robot_half_width_m))
-        self.watchdog = Watchdog({'people': config.people_timeout_s, 'odom': config.odom_timeout_s,
+        self.watchdog = Watchdog({'people': config.people_timeout_s, 'pose': config.odom_timeout_s,
                                   'scan': config.scan_timeout_s})
         mode = self.strategy.search_mode if config.search_mode == 'strategy' else config.search_mode
         if mode == 'random':
@@ -204,7 +205,7 @@ class FollowerController:
                 self._remember_target(people.stamp_s, people.target, robot)
 
         stale = self.watchdog.stale(now_s, {'people': people.stamp_s if people else None,
-                                            'odom': robot.stamp_s if robot else None,
+                                            'pose': robot.stamp_s if robot else None,
                                             'scan': scan.stamp_s if scan else None})
         if stale:
             if self.state not in (State.INIT, State.STOPPED):
@@ -243,13 +244,18 @@ class FollowerController:
 
     # ------------------------------------------------------------------ states
     def _track(self, now_s, robot, prediction_source):
-        if now_s - self.last_seen_s <= self.config.lost_timeout_s + CLOCK_EPSILON_S:
+        # Lost only when fresh frames keep arriving without the target: frames that stop
+        # coming are the watchdog's business (STOPPED), not a reason to drive to the LOP.
+        frames_without_target = self.last_people_stamp_s > self.last_seen_s
+        unseen_s = now_s - self.last_seen_s
+        if not frames_without_target or unseen_s <= self.config.lost_timeout_s + CLOCK_EPSILON_S:
             # Keep the last command through short detection gaps (eq. 9 on the last box).
             width, height = self.last_image_size
-            self._raw_v, self._raw_w = tracking_command(self.last_target.center_u_px, self.last_target.box_area_px,
-                                                        width, height, self.tracking_gains)
+            box = self.last_target
+            self._raw_v, self._raw_w = tracking_command(box.center_u_px, box.box_area_px, width, height,
+                                                        self.tracking_gains)
             return
-        lost_for = 'target not seen for %.2f s' % (now_s - self.last_seen_s)
+        lost_for = 'target not seen for %.2f s' % unseen_s
         if self.strategy.uses_prediction:
             self._refresh_prediction(now_s, prediction_source, force=True)
         if self.last_observed_distance_m < self.config.close_loss_distance_m:
@@ -358,7 +364,9 @@ class FollowerController:
             result = source(now_s)
         except Exception as exc:  # a foreign predictor's bug must not take the controller down
             result = Prediction.failure(now_s, 'predictor raised %s: %s' % (type(exc).__name__, exc))
-        self.prediction = result if result is not None else Prediction.failure(now_s, 'predictor returned nothing')
+        if result is None:
+            result = Prediction.failure(now_s, 'predictor returned nothing')
+        self.prediction = result
         return True
 
     def _remember_target(self, stamp_s, target: TargetObservation, robot: Optional[RobotPose]):
@@ -389,6 +397,7 @@ class FollowerController:
         out.last_observed_xy = self.last_observed_xy
         out.last_predicted_xy = self.last_predicted_xy
         out.goal_xy = self.goal.xy if (self.goal is not None and self.state == State.LPP) else None
-        out.time_lost_s = 0.0 if (out.target_visible or self.last_seen_s is None) else now_s - self.last_seen_s
+        seen_recently = out.target_visible or self.last_seen_s is None
+        out.time_lost_s = 0.0 if seen_recently else now_s - self.last_seen_s
         out.time_in_state_s = self.machine.time_in_state_s(now_s)
         return out

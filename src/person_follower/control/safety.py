@@ -107,8 +107,8 @@ class SafetyLayer:
             allowed_mps = obstacle_speed_limit_mps(clearance_m, lim)
             if allowed_mps < abs(v):
                 v = math.copysign(allowed_mps, v)
-                note = 'obstacle %s (%.2f m %s)' % ('stop' if allowed_mps == 0.0 else 'slow-down',
-                                                   clearance_m, 'ahead' if v_mps > 0 else 'behind')
+                kind = 'stop' if allowed_mps == 0.0 else 'slow-down'
+                note = 'obstacle %s (%.2f m %s)' % (kind, clearance_m, 'ahead' if v_mps > 0 else 'behind')
         if v == 0.0 and note:
             v_out = 0.0  # an obstacle stop is immediate, not ramped
         else:

@@ -96,7 +96,7 @@ class PredictiveStrategy(RecoveryStrategy):
             return _goal_step(ctx, 0, 'target lost, confident prediction')
         if not problem:
             problem = 'prediction confidence %.2f < %.2f' % (ctx.prediction.confidence,
-                                                              ctx.confidence_threshold)
+                                                             ctx.confidence_threshold)
         return RecoveryStep(State.LOP, 'target lost, %s: going to the LOP' % problem)
 
 
@@ -118,5 +118,6 @@ STRATEGIES: Dict[str, Type[RecoveryStrategy]] = {
 
 def make_strategy(name: str) -> RecoveryStrategy:
     if name not in STRATEGIES:
-        raise ValueError('unknown recovery strategy %r (choose from %s)' % (name, ', '.join(sorted(STRATEGIES))))
+        raise ValueError('unknown recovery strategy %r (choose from %s)'
+                         % (name, ', '.join(sorted(STRATEGIES))))
     return STRATEGIES[name]()

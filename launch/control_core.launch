@@ -1,0 +1,29 @@
+<!-- The follower controller alone (Section 3.6), for inclusion by follow/control/sim launch files.
+     Wiring: people from the identifier, predictions from the trajectory predictor's service,
+     LPP goals to follower_nav's move_base action; /cmd_vel is published except in LPP,
+     where move_base drives. -->
+<launch>
+  <arg name="strategy" default="paper"/>                           <!-- paper, lop_search, predictive, map_aware -->
+  <arg name="people_topic" default="/target_identifier/people"/>
+  <arg name="odom_topic" default="/odom"/>
+  <arg name="scan_topic" default="/scan"/>
+  <arg name="cmd_vel_topic" default="/cmd_vel"/>
+  <arg name="predict_service" default="/trajectory_predictor/predict"/>
+  <arg name="predict_goal_topic" default="/trajectory_predictor/goal"/>
+  <arg name="move_base_action" default="move_base"/>
+  <arg name="config" default="$(find person_follower)/config/follower_controller.yaml"/>
+  <arg name="output" default="screen"/>
+
+  <node pkg="person_follower" type="follower_controller" name="follower_controller" output="$(arg output)"
+        required="false">
+    <rosparam file="$(arg config)" command="load"/>
+    <param name="strategy" value="$(arg strategy)"/>
+    <param name="people_topic" value="$(arg people_topic)"/>
+    <param name="odom_topic" value="$(arg odom_topic)"/>
+    <param name="scan_topic" value="$(arg scan_topic)"/>
+    <param name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
+    <param name="predict_service" value="$(arg predict_service)"/>
+    <param name="predict_goal_topic" value="$(arg predict_goal_topic)"/>
+    <param name="move_base_action" value="$(arg move_base_action)"/>
+  </node>
+</launch>
