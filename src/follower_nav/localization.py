@@ -1,0 +1,337 @@
+"""An AMCL-like particle filter for a 2D laser on a known map, without rospy.
+
+The models are amcl's (Probabilistic Robotics, ch. 5 and 6):
+
+- motion: ``sample_motion_model_odometry`` for a differential drive, the odometry
+  step split into rotation, translation, rotation with noise from alpha1..alpha4
+  (alpha1: rotation from rotation, alpha2: rotation from translation, alpha3:
+  translation from translation, alpha4: translation from rotation);
+- sensor: the likelihood field, ``pz = z_hit exp(-d^2 / (2 sigma_hit^2)) + z_rand / range_max``
+  for a beam end point at distance ``d`` from the nearest occupied cell, and the
+  particle weight multiplied by ``1 + sum(pz^3)`` as amcl does;
+- the filter updates only after the odometry moved ``update_min_d`` or turned
+  ``update_min_a``, resamples every ``resample_interval`` updates with low-variance
+  (systematic) resampling, and with KLD sampling keeps as many particles as the
+  number of occupied histogram bins needs (Fox 2003), within [min, max];
+- the estimate is the weighted mean and covariance of the heaviest cluster of
+  connected histogram bins.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+
+def wrap_angle(angle_rad):
+    return (np.asarray(angle_rad) + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def compose(a, b):
+    """Pose a (+) b for (x, y, yaw) tuples (b expressed in a's frame)."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], float(wrap_angle(a[2] + b[2])))
+
+
+def inverse(a):
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (-(c * a[0] + s * a[1]), -(-s * a[0] + c * a[1]), float(wrap_angle(-a[2])))
+
+
+def map_to_odom(map_to_base, odom_to_base):
+    """The map -> odom transform that makes map -> odom -> base_link equal ``map_to_base``."""
+    return compose(map_to_base, inverse(odom_to_base))
+
+
+LASER_MODELS = ('likelihood_field', 'likelihood_field_prob')
+
+
+@dataclass
+class LocalizationParams:
+    min_particles: int = 500
+    max_particles: int = 2000
+    kld_err: float = 0.01
+    kld_z: float = 0.99
+    odom_alpha1: float = 0.02
+    odom_alpha2: float = 0.02
+    odom_alpha3: float = 0.02
+    odom_alpha4: float = 0.02
+    update_min_d: float = 0.1
+    update_min_a: float = 0.2
+    resample_interval: int = 1
+    laser_model_type: str = 'likelihood_field'   # amcl's default, or 'likelihood_field_prob'
+    laser_max_beams: int = 60
+    laser_z_hit: float = 0.95
+    laser_z_rand: float = 0.05
+    laser_sigma_hit: float = 0.2
+    laser_likelihood_max_dist: float = 2.0
+    laser_min_range: float = -1.0      # <= 0: the scan's own range_min
+    laser_max_range: float = -1.0      # <= 0: the scan's own range_max
+    recovery_alpha_slow: float = 0.0   # 0: no random particles injected
+    recovery_alpha_fast: float = 0.0
+    bin_size_xy_m: float = 0.5         # KLD / clustering histogram
+    bin_size_yaw_rad: float = math.radians(10.0)
+
+    def validate(self):
+        checks = [
+            (1 <= self.min_particles <= self.max_particles, 'need 1 <= min_particles <= max_particles'),
+            (0 < self.kld_err < 1 and 0 < self.kld_z < 1, 'kld_err and kld_z must be in (0, 1)'),
+            (min(self.odom_alpha1, self.odom_alpha2, self.odom_alpha3, self.odom_alpha4) >= 0,
+             'odom_alpha1..4 must be >= 0'),
+            (self.update_min_d >= 0 and self.update_min_a >= 0, 'update_min_d/update_min_a must be >= 0'),
+            (self.resample_interval >= 1, 'resample_interval must be >= 1'),
+            (self.laser_max_beams >= 2, 'laser_max_beams must be >= 2'),
+            (self.laser_model_type in LASER_MODELS,
+             'laser_model_type must be one of %s' % (LASER_MODELS,)),
+            (self.laser_z_hit >= 0 and self.laser_z_rand >= 0 and self.laser_z_hit + self.laser_z_rand > 0,
+             'laser_z_hit and laser_z_rand must be >= 0, not both 0'),
+            (self.laser_sigma_hit > 0 and self.laser_likelihood_max_dist > 0,
+             'laser_sigma_hit and laser_likelihood_max_dist must be > 0'),
+            (0 <= self.recovery_alpha_slow <= 1 and 0 <= self.recovery_alpha_fast <= 1,
+             'recovery alphas must be in [0, 1]'),
+            (self.bin_size_xy_m > 0 and self.bin_size_yaw_rad > 0, 'bin sizes must be > 0'),
+        ]
+        for ok, message in checks:
+            if not ok:
+                raise ValueError(message)
+
+
+class ParticleFilter:
+    """Particles (N, 3) with weights (N,) on an OccupancyMap; see the module docstring."""
+
+    def __init__(self, occupancy_map, params=None, rng=None):
+        self.params = params if params is not None else LocalizationParams()
+        self.params.validate()
+        self.map = occupancy_map
+        self.rng = rng if rng is not None else np.random.default_rng()
+        occupied = occupancy_map.occupied_mask()
+        if occupied.any():
+            distance = ndimage.distance_transform_edt(~occupied) * occupancy_map.resolution
+        else:
+            distance = np.full(occupied.shape, np.inf)
+        self._field_m = np.minimum(distance, self.params.laser_likelihood_max_dist).astype(np.float32)
+        free = np.argwhere(occupancy_map.free_mask())          # (k, 2) as (iy, ix)
+        self._free_cells = free[:, ::-1]
+        self.particles = np.zeros((0, 3))
+        self.weights = np.zeros(0)
+        self._last_odom = None
+        self._updates = 0
+        self._force_update = False
+        self._w_slow = self._w_fast = 0.0
+        self.pose = None
+        self.covariance = np.zeros((3, 3))
+        self.initialized = False
+
+    # -- initialisation ---------------------------------------------------------------
+    def set_initial_pose(self, pose, covariance):
+        """Gaussian particles around ``pose`` (x, y, yaw) with 3x3 ``covariance``
+        (x, y, yaw), as amcl does on /initialpose."""
+        cov = np.asarray(covariance, dtype=float).reshape(3, 3)
+        cov = 0.5 * (cov + cov.T) + 1e-12 * np.eye(3)
+        n = self.params.max_particles
+        samples = self.rng.multivariate_normal(np.asarray(pose, dtype=float), cov, size=n)
+        samples[:, 2] = wrap_angle(samples[:, 2])
+        self._reset(samples)
+
+    def global_localization(self):
+        """Particles spread uniformly over the free space (amcl's global_localization)."""
+        n = self.params.max_particles
+        if len(self._free_cells) == 0:
+            raise ValueError('the map has no free cell')
+        cells = self._free_cells[self.rng.integers(0, len(self._free_cells), n)]
+        xy = self.map.cell_to_world(cells) + self.rng.uniform(-0.5, 0.5, (n, 2)) * self.map.resolution
+        yaw = self.rng.uniform(-math.pi, math.pi, n)
+        self._reset(np.column_stack([xy, yaw]))
+
+    def _reset(self, particles):
+        self.particles = particles
+        self.weights = np.full(len(particles), 1.0 / len(particles))
+        self._force_update = True
+        self._w_slow = self._w_fast = 0.0
+        self.initialized = True
+        self._estimate()
+
+    # -- filter step ------------------------------------------------------------------
+    def update(self, odom_pose, ranges, angles, laser_pose_in_base=(0.0, 0.0, 0.0),
+               range_min=0.0, range_max=math.inf):
+        """Filter one scan taken at odometry pose ``odom_pose`` (x, y, yaw in odom).
+
+        ``ranges``/``angles`` are the beams in the laser frame; returns True when the
+        filter was updated (motion large enough, or first scan after an initial pose).
+        """
+        if not self.initialized:
+            return False
+        odom_pose = tuple(float(v) for v in odom_pose)
+        if self._last_odom is None:
+            self._last_odom = odom_pose
+            self._force_update = True
+        p = self.params
+        delta = _odom_delta(self._last_odom, odom_pose)
+        moved = (abs(delta[0]) > p.update_min_d or abs(delta[1]) > p.update_min_d
+                 or abs(delta[2]) > p.update_min_a)
+        if not (moved or self._force_update):
+            return False
+        if moved:
+            self.apply_motion(self._last_odom, odom_pose)
+        self._last_odom = odom_pose
+        self._force_update = False
+        self.apply_scan(ranges, angles, laser_pose_in_base, range_min, range_max)
+        self._updates += 1
+        if self._updates % p.resample_interval == 0:
+            self.resample()
+        self._estimate()
+        return True
+
+    def apply_motion(self, old_odom, new_odom):
+        """sample_motion_model_odometry for every particle."""
+        p = self.params
+        dx, dy = new_odom[0] - old_odom[0], new_odom[1] - old_odom[1]
+        trans = math.hypot(dx, dy)
+        rot1 = float(wrap_angle(math.atan2(dy, dx) - old_odom[2])) if trans >= 0.01 else 0.0
+        rot2 = float(wrap_angle(new_odom[2] - old_odom[2] - rot1))
+        # Driving backwards is a rotation of ~pi: its noise is that of the small angle.
+        rot1_noise = min(abs(rot1), abs(float(wrap_angle(rot1 - math.pi))))
+        rot2_noise = min(abs(rot2), abs(float(wrap_angle(rot2 - math.pi))))
+        n = len(self.particles)
+        normal = self.rng.standard_normal((n, 3))
+        rot1_hat = rot1 - normal[:, 0] * math.sqrt(p.odom_alpha1 * rot1_noise ** 2 + p.odom_alpha2 * trans ** 2)
+        trans_hat = trans - normal[:, 1] * math.sqrt(p.odom_alpha3 * trans ** 2 + p.odom_alpha4 * rot1_noise ** 2
+                                                     + p.odom_alpha4 * rot2_noise ** 2)
+        rot2_hat = rot2 - normal[:, 2] * math.sqrt(p.odom_alpha1 * rot2_noise ** 2 + p.odom_alpha2 * trans ** 2)
+        yaw = self.particles[:, 2]
+        self.particles[:, 0] += trans_hat * np.cos(yaw + rot1_hat)
+        self.particles[:, 1] += trans_hat * np.sin(yaw + rot1_hat)
+        self.particles[:, 2] = wrap_angle(yaw + rot1_hat + rot2_hat)
+
+    def apply_scan(self, ranges, angles, laser_pose_in_base=(0.0, 0.0, 0.0), range_min=0.0, range_max=math.inf):
+        """Weight the particles with the likelihood field model."""
+        p = self.params
+        ranges = np.asarray(ranges, dtype=float).ravel()
+        angles = np.asarray(angles, dtype=float).ravel()
+        r_min = p.laser_min_range if p.laser_min_range > 0 else range_min
+        r_max = p.laser_max_range if p.laser_max_range > 0 else range_max
+        if not math.isfinite(r_max):
+            r_max = float(np.nanmax(ranges[np.isfinite(ranges)])) if np.isfinite(ranges).any() else 1.0
+        step = max(1.0, (len(ranges) - 1) / (p.laser_max_beams - 1))
+        index = np.unique(np.round(np.arange(0, len(ranges), step)).astype(int).clip(0, len(ranges) - 1))
+        r, a = ranges[index], angles[index]
+        use = np.isfinite(r) & (r < r_max) & (r >= r_min)
+        r, a = r[use], a[use]
+        if len(r) == 0:
+            return
+        lx, ly, lyaw = laser_pose_in_base
+        x, y, yaw = self.particles[:, 0:1], self.particles[:, 1:2], self.particles[:, 2:3]
+        c, s = np.cos(yaw), np.sin(yaw)
+        sensor_x = x + c * lx - s * ly
+        sensor_y = y + s * lx + c * ly
+        beam = yaw + lyaw + a[None, :]
+        hit = np.stack([sensor_x + r * np.cos(beam), sensor_y + r * np.sin(beam)], axis=-1)   # (N, B, 2)
+        cells = self.map.world_to_cell(hit)
+        inside = self.map.in_bounds(cells)
+        z = np.full(inside.shape, p.laser_likelihood_max_dist, dtype=np.float32)
+        z[inside] = self._field_m[cells[..., 1][inside], cells[..., 0][inside]]
+        pz = p.laser_z_hit * np.exp(-(z * z) / (2.0 * p.laser_sigma_hit ** 2)) + p.laser_z_rand / r_max
+        if p.laser_model_type == 'likelihood_field':
+            log_likelihood = np.log1p(np.sum(pz ** 3, axis=1))
+        else:
+            log_likelihood = np.sum(np.log(pz), axis=1)
+        # Weights in log space with the best particle at exp(0) = 1, so that 60 beam
+        # probabilities multiplied together cannot underflow.
+        offset = float(log_likelihood.max())
+        weights = self.weights * np.exp(log_likelihood - offset)
+        total = weights.sum()
+        if not (total > 0 and np.isfinite(total)):
+            self.weights = np.full(len(weights), 1.0 / len(weights))
+            return
+        total_unscaled = total * math.exp(min(offset, 700.0))
+        w_avg = total_unscaled / len(weights)      # the previous weights summed to 1
+        if p.recovery_alpha_slow > 0:
+            self._w_slow = w_avg if self._w_slow == 0 else self._w_slow + p.recovery_alpha_slow * (w_avg - self._w_slow)
+            self._w_fast = w_avg if self._w_fast == 0 else self._w_fast + p.recovery_alpha_fast * (w_avg - self._w_fast)
+        self.weights = weights / total
+
+    def resample(self):
+        """Low-variance resampling; the count follows the KLD bound when min < max."""
+        p = self.params
+        n_max = p.max_particles
+        random_probability = 0.0
+        if p.recovery_alpha_slow > 0 and self._w_slow > 0:
+            random_probability = max(0.0, 1.0 - self._w_fast / self._w_slow)
+        cumulative = np.cumsum(self.weights)
+        cumulative[-1] = 1.0
+        u = (self.rng.uniform() + np.arange(n_max)) / n_max
+        drawn = self.particles[np.searchsorted(cumulative, u)]
+        if random_probability > 0 and len(self._free_cells):
+            replace = self.rng.uniform(size=n_max) < random_probability
+            k = int(replace.sum())
+            cells = self._free_cells[self.rng.integers(0, len(self._free_cells), k)]
+            drawn[replace, :2] = self.map.cell_to_world(cells)
+            drawn[replace, 2] = self.rng.uniform(-math.pi, math.pi, k)
+        if p.min_particles < p.max_particles:
+            drawn = drawn[self.rng.permutation(n_max)]     # bins are discovered in random order
+            keys = self._bin_keys(drawn)
+            _, first = np.unique(keys, axis=0, return_index=True)
+            is_new = np.zeros(n_max, dtype=bool)
+            is_new[first] = True
+            bins_so_far = np.cumsum(is_new)
+            needed = np.maximum(kld_sample_count(bins_so_far, p.kld_err, p.kld_z), p.min_particles)
+            enough = np.nonzero(np.arange(1, n_max + 1) >= needed)[0]
+            count = int(enough[0]) + 1 if len(enough) else n_max
+            drawn = drawn[:count]
+        self.particles = drawn.copy()
+        self.weights = np.full(len(drawn), 1.0 / len(drawn))
+
+    # -- estimate ---------------------------------------------------------------------
+    def _bin_keys(self, particles):
+        p = self.params
+        return np.column_stack([np.floor(particles[:, 0] / p.bin_size_xy_m),
+                                np.floor(particles[:, 1] / p.bin_size_xy_m),
+                                np.floor((particles[:, 2] + math.pi) / p.bin_size_yaw_rad)]).astype(np.int64)
+
+    def _estimate(self):
+        """Mean and covariance of the heaviest cluster of 26-connected histogram bins."""
+        keys = self._bin_keys(self.particles)
+        low = keys.min(axis=0)
+        shape = keys.max(axis=0) - low + 1
+        members = np.arange(len(self.particles))
+        if np.prod(shape) <= 2_000_000:
+            grid = np.zeros(shape, dtype=bool)
+            k = keys - low
+            grid[k[:, 0], k[:, 1], k[:, 2]] = True
+            labels, count = ndimage.label(grid, structure=np.ones((3, 3, 3), dtype=bool))
+            particle_label = labels[k[:, 0], k[:, 1], k[:, 2]]
+            cluster_weight = np.bincount(particle_label, weights=self.weights, minlength=count + 1)
+            members = np.nonzero(particle_label == int(np.argmax(cluster_weight)))[0]
+        w = self.weights[members]
+        w = w / w.sum()
+        pts = self.particles[members]
+        mean_yaw = math.atan2(float(np.sum(w * np.sin(pts[:, 2]))), float(np.sum(w * np.cos(pts[:, 2]))))
+        mean = np.array([np.sum(w * pts[:, 0]), np.sum(w * pts[:, 1]), mean_yaw])
+        diff = pts - mean
+        diff[:, 2] = wrap_angle(diff[:, 2])
+        self.pose = tuple(float(v) for v in mean)
+        self.covariance = (diff * w[:, None]).T @ diff
+
+    @property
+    def particle_count(self):
+        return len(self.particles)
+
+
+def _odom_delta(old, new):
+    """Odometry change (dx, dy in odom, dyaw) as amcl compares it with the thresholds."""
+    return new[0] - old[0], new[1] - old[1], float(wrap_angle(new[2] - old[2]))
+
+
+def kld_sample_count(k_bins, err, z_quantile):
+    """Fox's KLD bound: particles needed for ``k_bins`` occupied bins (array-friendly).
+
+    n = (k - 1) / (2 err) * (1 - 2 / (9 (k - 1)) + sqrt(2 / (9 (k - 1))) z)^3, with
+    z the upper ``z_quantile`` standard normal quantile.
+    """
+    from scipy.stats import norm
+    z = norm.ppf(z_quantile)
+    k = np.asarray(k_bins, dtype=float)
+    km1 = np.maximum(k - 1.0, 1e-9)
+    b = 2.0 / (9.0 * km1)
+    n = km1 / (2.0 * err) * (1.0 - b + np.sqrt(b) * z) ** 3
+    return np.where(k <= 1, 1, np.ceil(n)).astype(int)
