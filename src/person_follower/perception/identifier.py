@@ -56,25 +56,42 @@ class HsvRange:
 
 @dataclass
 class TorsoRoi:
-    """The torso as fractions of the box: rows [top, bottom], columns [left, right]."""
+    """Where the torso is inside a person's box.
+
+    Columns are fractions [left, right] of the box width. Rows: with the person's
+    depth known and the head inside the image, ``below_top_m`` metres under the box
+    top (the torso starts about 0.3 m under the top of an adult's head), converted
+    to pixels at that depth; this stays right when the box is cut by the bottom of
+    the image, as it is for a person followed at 1-2 m. Otherwise the fractions
+    [top, bottom] of the box height.
+    """
     top: float = 0.2
     bottom: float = 0.45
     left: float = 0.25
     right: float = 0.75
+    below_top_m: tuple = (0.35, 0.65)
+    top_margin_px: int = 2          # a box top closer to the image edge than this is cut off
 
     def __post_init__(self):
         if not (0.0 <= self.top < self.bottom <= 1.0 and 0.0 <= self.left < self.right <= 1.0):
             raise ValueError('torso ROI fractions must satisfy 0 <= top < bottom <= 1 and '
                              '0 <= left < right <= 1, got %r' % (self,))
+        if not 0.0 <= self.below_top_m[0] < self.below_top_m[1]:
+            raise ValueError('below_top_m must be [near, far] with 0 <= near < far, got %r' % (self.below_top_m,))
 
-    def of_box(self, u_min, v_min, u_max, v_max):
-        """Inclusive pixel ROI inside a box; None when it is empty."""
+    def of_box(self, u_min, v_min, u_max, v_max, depth_m=None, fy_px=None):
+        """Inclusive pixel ROI (u0, v0, u1, v1) inside a box; None when it is empty."""
         w = u_max - u_min + 1
         h = v_max - v_min + 1
         u0 = u_min + int(round(self.left * w))
         u1 = u_min + int(round(self.right * w)) - 1
-        v0 = v_min + int(round(self.top * h))
-        v1 = v_min + int(round(self.bottom * h)) - 1
+        if depth_m is not None and fy_px and depth_m > 0 and v_min >= self.top_margin_px:
+            px_per_m = fy_px / depth_m
+            v0 = v_min + int(round(self.below_top_m[0] * px_per_m))
+            v1 = min(v_max, v_min + int(round(self.below_top_m[1] * px_per_m)) - 1)
+        else:
+            v0 = v_min + int(round(self.top * h))
+            v1 = v_min + int(round(self.bottom * h)) - 1
         if u1 < u0 or v1 < v0:
             return None
         return u0, v0, u1, v1
@@ -103,9 +120,12 @@ class ColourIdentifier:
         self._erode_iterations = int(erode_iterations)
         self.min_blob_area_fraction = float(min_blob_area_fraction)
 
-    def match(self, image_bgr, box):
-        """ColourMatch of the person in ``box`` (u_min, v_min, u_max, v_max), image coordinates."""
-        roi = self.roi.of_box(*box)
+    def match(self, image_bgr, box, roi_px=None):
+        """ColourMatch of the person in ``box`` (u_min, v_min, u_max, v_max), image coordinates.
+
+        ``roi_px`` overrides the torso ROI (e.g. the depth-scaled one of the position estimate).
+        """
+        roi = roi_px if roi_px is not None else self.roi.of_box(*box)
         if roi is None:
             return ColourMatch(0.0)
         u0, v0, u1, v1 = roi
@@ -160,8 +180,8 @@ class HsvRangeLearner:
         self.samples = 0
         self._pixels = []
 
-    def add(self, image_bgr, box):
-        roi = self.roi.of_box(*box)
+    def add(self, image_bgr, box, roi_px=None):
+        roi = roi_px if roi_px is not None else self.roi.of_box(*box)
         if roi is None:
             return False
         u0, v0, u1, v1 = roi

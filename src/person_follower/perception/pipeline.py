@@ -65,9 +65,14 @@ class TargetIdentification:
         observations = []
         for det in detections:
             box = (det.u_min, det.v_min, det.u_max, det.v_max)
-            colour = self.identifier.match(image_bgr, box) if not self.learning else ColourMatch(0.0)
-            obs = PersonObservation(det, colour)
-            obs.estimate = self.estimator.estimate(depth_m, box, intrinsics) if depth_m is not None else None
+            estimate = self.estimator.estimate(depth_m, box, intrinsics) if depth_m is not None else None
+            # The colour ROI is the depth-scaled torso ROI when depth is known (box fractions otherwise).
+            roi = estimate.roi if estimate is not None else None
+            if self.learning:
+                colour = ColourMatch(0.0, roi if roi is not None else self.identifier.roi.of_box(*box))
+            else:
+                colour = self.identifier.match(image_bgr, box, roi)
+            obs = PersonObservation(det, colour, estimate)
             if obs.estimate is not None and camera_to_map is not None:
                 points = [obs.estimate.point] + ([obs.estimate.top_point] if obs.estimate.top_point is not None
                                                  else [])
@@ -98,7 +103,7 @@ class TargetIdentification:
             return
         person = min(centred, key=lambda o: o.estimate.distance_m)
         det = person.detection
-        if self.learner.add(image_bgr, (det.u_min, det.v_min, det.u_max, det.v_max)) \
+        if self.learner.add(image_bgr, (det.u_min, det.v_min, det.u_max, det.v_max), person.estimate.roi) \
                 and math.isfinite(person.height_m):
             self._init_heights.append(person.height_m)
         if self.learner.samples >= self.init.frames:

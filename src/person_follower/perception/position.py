@@ -13,7 +13,8 @@ Camera frame: REP 103 optical frame (x right, y down, z forward), metres.
   ``paper_map_position`` are kept as documented helpers (and tested against tf).
 
 ``DepthPositionEstimator`` turns a person's box into a robust point: the depth
-pixels of a central ROI (NaN, zero and out-of-range values ignored), either their
+pixels of the torso ROI (``identifier.TorsoRoi``, scaled by a first rough depth;
+NaN, zero and out-of-range values ignored), either their
 per-axis median, or a python3-pcl voxel grid + statistical outlier removal and the
 centroid of what is left. The point is on the clothes' surface; it is moved along
 the viewing ray by ``surface_to_axis_m`` to the body axis, the point the rest of the
@@ -126,26 +127,33 @@ class PositionEstimate:
     distance_m: float          # eq. 2 of the axis point
     bearing_rad: float         # left positive
     valid_pixels: int          # depth pixels used
+    roi: tuple                 # (u0, v0, u1, v1) torso ROI the depth came from, px
+
+
+# First pass: a central strip of the box's upper half gives the rough depth that scales
+# the torso ROI (rows, columns as fractions of the box).
+_STRIP_ROWS = (0.1, 0.5)
+_STRIP_COLS = (0.4, 0.6)
 
 
 class DepthPositionEstimator:
-    """Robust camera-frame position of a person from the depth pixels inside the box."""
+    """Robust camera-frame position of a person from the depth pixels of the torso ROI."""
 
     METHODS = ('median', 'pcl')
 
-    def __init__(self, roi_top=0.25, roi_bottom=0.55, roi_left=0.3, roi_right=0.7, min_depth_m=0.3,
-                 max_depth_m=8.0, min_valid_pixels=20, method='median', pixel_stride=2,
-                 depth_band_m=0.4, voxel_size_m=0.03, outlier_mean_k=10, outlier_std_mul=1.0,
-                 surface_to_axis_m=0.15, top_margin_px=2):
-        if not (0.0 <= roi_top < roi_bottom <= 1.0 and 0.0 <= roi_left < roi_right <= 1.0):
-            raise ValueError('depth ROI fractions must satisfy 0 <= top < bottom <= 1, 0 <= left < right <= 1')
+    def __init__(self, torso_roi=None, min_depth_m=0.3, max_depth_m=8.0, min_valid_pixels=20, method='median',
+                 pixel_stride=2, depth_band_m=0.4, voxel_size_m=0.03, outlier_mean_k=10, outlier_std_mul=1.0,
+                 surface_to_axis_m=0.15):
         if not 0.0 < min_depth_m < max_depth_m:
             raise ValueError('need 0 < min_depth_m < max_depth_m, got %r, %r' % (min_depth_m, max_depth_m))
         if method not in self.METHODS:
             raise ValueError('method must be one of %s, got %r' % (self.METHODS, method))
         if pixel_stride < 1 or min_valid_pixels < 1 or depth_band_m <= 0:
             raise ValueError('pixel_stride and min_valid_pixels must be >= 1, depth_band_m > 0')
-        self.roi = (roi_top, roi_bottom, roi_left, roi_right)
+        if torso_roi is None:
+            from .identifier import TorsoRoi
+            torso_roi = TorsoRoi()
+        self.torso_roi = torso_roi
         self.min_depth_m = float(min_depth_m)
         self.max_depth_m = float(max_depth_m)
         self.min_valid_pixels = int(min_valid_pixels)
@@ -156,18 +164,40 @@ class DepthPositionEstimator:
         self.outlier_mean_k = int(outlier_mean_k)
         self.outlier_std_mul = float(outlier_std_mul)
         self.surface_to_axis_m = float(surface_to_axis_m)
-        self.top_margin_px = int(top_margin_px)
         if method == 'pcl':
             import pcl  # noqa: F401  (fail at start-up, not on the first person)
 
-    def roi_of_box(self, u_min, v_min, u_max, v_max):
-        top, bottom, left, right = self.roi
+    def _valid_depths(self, depth_m, u0, v0, u1, v1, stride):
+        """(u, v, z) of the valid pixels of a clipped region, sampled every ``stride`` pixels."""
+        height, width = depth_m.shape[:2]
+        u0, u1 = max(0, u0), min(width - 1, u1)
+        v0, v1 = max(0, v0), min(height - 1, v1)
+        if u1 < u0 or v1 < v0:
+            return None
+        patch = depth_m[v0:v1 + 1:stride, u0:u1 + 1:stride]
+        vv, uu = np.mgrid[v0:v1 + 1:stride, u0:u1 + 1:stride]
+        with np.errstate(invalid='ignore'):
+            valid = np.isfinite(patch) & (patch > self.min_depth_m) & (patch < self.max_depth_m)
+        return uu[valid], vv[valid], patch[valid].astype(float)
+
+    def _banded(self, samples):
+        """Keep the depths near the median: the person, not a wall seen past an arm or a nearer person."""
+        if samples is None or len(samples[2]) < self.min_valid_pixels:
+            return None
+        u, v, z = samples
+        keep = np.abs(z - np.median(z)) <= self.depth_band_m
+        if int(keep.sum()) < self.min_valid_pixels:
+            return None
+        return u[keep], v[keep], z[keep]
+
+    def rough_depth_m(self, depth_m, box):
+        """Median depth of a central strip of the box's upper half, or None."""
+        u_min, v_min, u_max, v_max = box
         w, h = u_max - u_min + 1, v_max - v_min + 1
-        u0 = u_min + int(left * w)
-        u1 = max(u0, u_min + int(math.ceil(right * w)) - 1)
-        v0 = v_min + int(top * h)
-        v1 = max(v0, v_min + int(math.ceil(bottom * h)) - 1)
-        return u0, v0, u1, v1
+        strip = self._banded(self._valid_depths(
+            depth_m, u_min + int(_STRIP_COLS[0] * w), v_min + int(_STRIP_ROWS[0] * h),
+            u_min + int(math.ceil(_STRIP_COLS[1] * w)), v_min + int(math.ceil(_STRIP_ROWS[1] * h)), 1))
+        return None if strip is None else float(np.median(strip[2]))
 
     def estimate(self, depth_m, box, intrinsics):
         """PositionEstimate of the person in ``box``, or None without enough valid depth.
@@ -175,38 +205,27 @@ class DepthPositionEstimator:
         ``depth_m`` is float metres (NaN, 0 and out-of-range pixels are ignored);
         ``box`` is (u_min, v_min, u_max, v_max) in pixels of the same image.
         """
-        height, width = depth_m.shape[:2]
-        u0, v0, u1, v1 = self.roi_of_box(*box)
-        u0, u1 = max(0, u0), min(width - 1, u1)
-        v0, v1 = max(0, v0), min(height - 1, v1)
-        if u1 < u0 or v1 < v0:
+        rough = self.rough_depth_m(depth_m, box)
+        if rough is None:
             return None
-        s = self.pixel_stride
-        patch = depth_m[v0:v1 + 1:s, u0:u1 + 1:s]
-        vv, uu = np.mgrid[v0:v1 + 1:s, u0:u1 + 1:s]
-        with np.errstate(invalid='ignore'):
-            valid = np.isfinite(patch) & (patch > self.min_depth_m) & (patch < self.max_depth_m)
-        if int(valid.sum()) < self.min_valid_pixels:
+        roi = self.torso_roi.of_box(*box, depth_m=rough, fy_px=intrinsics.fy)
+        if roi is None:
             return None
-        z = patch[valid].astype(float)
-        # Keep the band around the median depth: the person, not a wall seen past an arm
-        # or a nearer person overlapping the box.
-        near_median = np.abs(z - np.median(z)) <= self.depth_band_m
-        if int(near_median.sum()) < self.min_valid_pixels:
+        samples = self._banded(self._valid_depths(depth_m, *roi, self.pixel_stride))
+        if samples is None:
             return None
-        points = back_project(uu[valid][near_median], vv[valid][near_median], z[near_median], intrinsics)
-        surface = self._robust_centre(points)
+        surface = self._robust_centre(back_project(*samples, intrinsics))
         if surface is None:
             return None
         # From the clothes' surface to the body axis, along the viewing ray.
         surface_distance = float(np.linalg.norm(surface))
         axis = surface * (surface_distance + self.surface_to_axis_m) / surface_distance
         top = None
-        if box[1] >= self.top_margin_px:  # the head is inside the image: its top is the box top
+        if box[1] >= self.torso_roi.top_margin_px:  # the head is inside the image: its top is the box top
             # Above the body axis, at its depth: only the height of this point matters.
             top = np.array([axis[0], (box[1] - intrinsics.cy) * axis[2] / intrinsics.fy, axis[2]])
         return PositionEstimate(point=axis, top_point=top, distance_m=camera_distance(axis),
-                                bearing_rad=bearing_rad(axis), valid_pixels=int(near_median.sum()))
+                                bearing_rad=bearing_rad(axis), valid_pixels=len(samples[2]), roi=roi)
 
     def _robust_centre(self, points):
         if self.method == 'median':
@@ -225,3 +244,30 @@ class DepthPositionEstimator:
         if cloud.size == 0:
             return None
         return cloud.to_array().astype(float).mean(axis=0)
+
+
+def matrix_quaternion(rotation):
+    """Unit quaternion (x, y, z, w) of a 3x3 rotation matrix (Shepperd's method)."""
+    m = np.asarray(rotation, dtype=float)
+    trace = m[0, 0] + m[1, 1] + m[2, 2]
+    if trace > 0:
+        s = 2.0 * math.sqrt(trace + 1.0)
+        q = (m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s
+    else:
+        i = int(np.argmax(np.diag(m)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2.0 * math.sqrt(1.0 + m[i, i] - m[j, j] - m[k, k])
+        q = [0.0, 0.0, 0.0, (m[k, j] - m[j, k]) / s]
+        q[i] = 0.25 * s
+        q[j] = (m[j, i] + m[i, j]) / s
+        q[k] = (m[k, i] + m[i, k]) / s
+    return tuple(float(x) for x in q)
+
+
+def optical_frame_in_map(camera_xy, camera_height_m, camera_yaw_rad):
+    """(translation, quaternion) of a level camera's optical frame in map (z forward, x right, y down)."""
+    c, s = math.cos(camera_yaw_rad), math.sin(camera_yaw_rad)
+    rotation = np.array([[s, 0.0, c],      # columns: optical x (right), y (down), z (forward) in map
+                         [-c, 0.0, s],
+                         [0.0, -1.0, 0.0]])
+    return (float(camera_xy[0]), float(camera_xy[1]), float(camera_height_m)), matrix_quaternion(rotation)

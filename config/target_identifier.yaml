@@ -1,0 +1,53 @@
+# Parameters of nodes/target_identifier (paper Sections 3.2 and 3.3: position and identification).
+detections_topic: /person_detector/detections         # -, any: PersonArray from the detector
+image_topic: /camera/rgb/image_raw                    # -, any: colour image (bgr8, rgb8 or mono8)
+depth_topic: /camera/depth_registered/image_raw       # -, any: registered depth (32FC1 m or 16UC1 mm)
+camera_info_topic: /camera/rgb/camera_info            # -, any: intrinsics of the colour (= registered depth) image
+follower_state_topic: /follower_controller/state      # -, any: FollowerState for the expected-position gates
+use_follower_state: true          # -, {true, false}: gate with the controller's last observed / predicted position
+map_frame: map                    # -, any: frame of the published positions
+tf_timeout_s: 0.1                 # s, [0, 1]: wait this long for the camera -> map transform
+max_depth_offset_s: 0.05          # s, [0, 1]: depth and colour frames this close in time belong together
+max_pending_s: 0.5                # s, > 0: detections waiting for their images longer than this are dropped
+# The target's HSV range (OpenCV: H [0, 179], S and V [0, 255]; lower H > upper H wraps round red).
+target_hsv_lower: [0, 0, 170]     # -, H [0, 179] S V [0, 255]: lower HSV bound (default: a white shirt)
+target_hsv_upper: [179, 50, 255]  # -, H [0, 179] S V [0, 255]: upper HSV bound
+learn_colour_at_start: false      # -, {true, false}: INIT: learn the range from the person centred within init_max_distance_m
+init_frames: 10                   # -, [1, 300]: frames of that person sampled before the range is fixed
+init_max_distance_m: 2.0          # m, > 0: INIT: the person must stand closer than this
+init_center_tolerance: 0.15       # -, (0, 0.5]: INIT: |c_u - width/2| / width must be below this
+learn_min_saturation: 60          # -, [0, 255]: INIT: pixels at least this saturated are chromatic
+learn_hue_margin: 6               # -, [0, 90]: INIT: margin added to the learned hue band (OpenCV hue units)
+learn_sv_margin: 30               # -, [0, 255]: INIT: margin added to the learned S and V bounds
+# Torso ROI: columns as fractions of the box width; rows metres below the box top at the person's
+# depth (box fractions when there is no depth or the head is cut off).
+roi_left: 0.25                    # -, [0, 1): left edge of the torso ROI, fraction of the box width
+roi_right: 0.75                   # -, (0, 1]: right edge, > roi_left
+roi_top: 0.2                      # -, [0, 1): top edge without depth, fraction of the box height
+roi_bottom: 0.45                  # -, (0, 1]: bottom edge without depth, > roi_top
+roi_below_top_m: [0.35, 0.65]     # m, [0, 2]: with depth: torso rows from/to this far under the top of the head
+kernel_size_px: 3                 # px, [1, 31]: structuring element of the dilation and erosion
+dilate_iterations: 1              # -, [0, 10]: dilations of the colour mask
+erode_iterations: 1               # -, [0, 10]: erosions of the colour mask (after the dilations)
+min_blob_area_fraction: 0.05      # -, [0, 1]: colour blobs smaller than this fraction of the ROI are dropped
+score_threshold: 0.3              # -, [0, 1]: minimum colour score of the target
+# Gating (beyond the paper): where and how tall the target can be.
+gate_radius_m: 0.7                # m, > 0: own gate radius around the last identified position
+max_target_speed_mps: 1.5         # m/s, >= 0: the own gate grows this fast while the target is unseen
+max_gate_radius_m: 4.0            # m, > 0: the own gate is dropped once it is larger than this
+state_gate_radius_m: 1.5          # m, > 0: gate radius around the controller's last observed / predicted position
+follower_state_timeout_s: 1.0     # s, > 0: an older FollowerState is ignored
+gate_timeout_s: 20.0              # s, > 0: no position gating once the target has been unseen this long
+height_tolerance_m: 0.15          # m, > 0: a candidate taller or shorter than the target by more is rejected
+height_learning_frames: 10        # -, [1, 1000]: target frames whose median height is taken as the target's
+# Depth -> position.
+position_method: median           # -, {median, pcl}: per-axis median of the ROI points, or pcl voxel + outlier filter
+min_depth_m: 0.3                  # m, > 0: nearer depth pixels are ignored
+max_depth_m: 8.0                  # m, > min_depth_m: farther depth pixels are ignored
+min_valid_pixels: 20              # -, >= 1: fewer valid depth pixels: the person has no position
+pixel_stride: 2                   # px, [1, 16]: use every n-th ROI pixel in u and v
+depth_band_m: 0.4                 # m, > 0: ROI depths farther than this from their median are not the person
+voxel_size_m: 0.03                # m, >= 0: pcl: voxel grid leaf (0 = no voxel filter)
+outlier_mean_k: 10                # -, [1, 100]: pcl: neighbours of the statistical outlier filter
+outlier_std_mul: 1.0              # -, > 0: pcl: points beyond mean + this many std of neighbour distance are outliers
+surface_to_axis_m: 0.15           # m, [0, 0.5]: from the clothes' surface to the body axis (simulator people: 0.2)

@@ -1,0 +1,98 @@
+#!/usr/bin/python3
+"""rostest: target identified and located on the simulator; standing bystanders never flagged.
+
+Frames count as "visible and unoccluded" when the target's ground-truth box shows at
+least MIN_VISIBLE of its figure (cropping by the image bottom at close range is allowed)
+and no other person's box overlaps it. The robot stays put (zero /cmd_vel); the
+target walks away from it and waits, as the scenario makes it.
+"""
+import math
+import unittest
+
+import rospy
+import rostest
+from geometry_msgs.msg import Twist
+
+from person_follower.msg import GroundTruthBoxArray, PersonArray
+
+MIN_VISIBLE = 0.6
+MAX_ERROR_M = 0.15
+MIN_GOOD_FRACTION = 0.95
+MIN_FRAMES = 150
+
+
+def iou(a, b):
+    iw = min(a[2], b[2]) - max(a[0], b[0]) + 1
+    ih = min(a[3], b[3]) - max(a[1], b[1]) + 1
+    if iw <= 0 or ih <= 0:
+        return 0.0
+    inter = iw * ih
+    area = lambda r: (r[2] - r[0] + 1) * (r[3] - r[1] + 1)  # noqa: E731
+    return inter / float(area(a) + area(b) - inter)
+
+
+def corners(box):
+    return (box.u_min, box.v_min, box.u_max, box.v_max)
+
+
+class PerceptionSimTest(unittest.TestCase):
+    def test_target_position_and_no_distractor(self):
+        rospy.init_node('perception_sim_test')
+        duration_s = rospy.get_param('~duration_s', 30.0)
+        truth = {}
+        people = {}
+        rospy.Subscriber('/sim/ground_truth/boxes', GroundTruthBoxArray,
+                         lambda m: truth.__setitem__(m.header.stamp, m), queue_size=100)
+        rospy.Subscriber('/target_identifier/people', PersonArray,
+                         lambda m: people.__setitem__(m.header.stamp, m), queue_size=100)
+        stop = rospy.Publisher('/cmd_vel', Twist, queue_size=1)
+        while not rospy.is_shutdown() and rospy.Time.now().to_sec() < 0.1:
+            rospy.sleep(0.05)
+        start = rospy.Time.now()
+        rate = rospy.Rate(5)
+        while not rospy.is_shutdown() and (rospy.Time.now() - start).to_sec() < duration_s:
+            stop.publish(Twist())
+            rate.sleep()
+
+        counted = good = no_target = 0
+        errors = []
+        bystander_flags = []
+        for stamp, msg in sorted(people.items()):
+            gt = truth.get(stamp)
+            if gt is None:
+                continue
+            flagged = [p for p in msg.people if p.is_target]
+            self.assertLessEqual(len(flagged), 1, 'more than one target at %.2f s' % stamp.to_sec())
+            targets = [b for b in gt.boxes if b.is_target]
+            others = [b for b in gt.boxes if not b.is_target]
+            if flagged:
+                # The flagged box is the one of the person it overlaps most.
+                best = max(gt.boxes, key=lambda b: iou(corners(b), corners(flagged[0])), default=None)
+                if best is not None and not best.is_target and iou(corners(best), corners(flagged[0])) > 0.3:
+                    bystander_flags.append((stamp.to_sec(), best.person_id))
+            if not targets:
+                continue
+            target = targets[0]
+            if target.visible_fraction < MIN_VISIBLE or any(iou(corners(target), corners(o)) > 0 for o in others):
+                continue
+            counted += 1
+            if not flagged or not flagged[0].has_position:
+                no_target += 1
+                continue
+            error = math.hypot(flagged[0].position.x - target.position.x, flagged[0].position.y - target.position.y)
+            errors.append(error)
+            good += error <= MAX_ERROR_M
+        errors.sort()
+        summary = ('%d visible unoccluded frames, %d within %.2f m, %d without target; median error %.3f m, '
+                   'max %.3f m' % (counted, good, MAX_ERROR_M, no_target,
+                                   errors[len(errors) // 2] if errors else float('nan'),
+                                   errors[-1] if errors else float('nan')))
+        rospy.loginfo('perception_sim_test: %s', summary)
+        print('perception_sim_test: ' + summary, flush=True)
+        self.assertGreaterEqual(counted, MIN_FRAMES, 'too few frames to judge: ' + summary)
+        self.assertGreaterEqual(good, MIN_GOOD_FRACTION * counted, summary)
+        self.assertEqual(bystander_flags, [], 'a bystander was flagged as the target: %s' % bystander_flags[:5])
+
+
+if __name__ == '__main__':
+    rostest.rosrun('person_follower', 'perception_sim_test', PerceptionSimTest)
