@@ -14,9 +14,8 @@ assumed to keep walking at its current speed through the known free space:
    distance it walks in that time (speed * horizon), plus dead ends it would reach
    sooner; each connected group of them is one branch, one goal hypothesis.
 3. Each branch is scored by how well the direction of its path agrees with the
-   target's heading, extrapolated with the turn rate it had before it was lost
-   (a walker turning left keeps turning left: that is what finds the way back in a
-   U-turn). Weights exp(heading_concentration * agreement) * reached fraction, made
+   target's heading, extrapolated with the turn rate it had before it was lost, up
+   to a bounded extra turn (a walker turning left goes on a little further left). Weights exp(heading_concentration * agreement) * reached fraction, made
    into probabilities, rank the hypotheses.
 4. The best branch's path, sampled at the walking speed and the history's sampling
    interval, is the predicted path; its end is the LPP, checked as in the paper.
@@ -138,7 +137,7 @@ class MapAwarePredictor:
 
     def __init__(self, num_predicted=PAPER_NUM_PREDICTED, min_points=10, goal_clearance_m=0.0,
                  graph_resolution_m=0.1, body_clearance_m=0.15, comfort_clearance_m=0.6, wall_cost_gain=2.0,
-                 velocity_window_s=1.0, min_speed_mps=0.1, max_curvature_per_m=1.0,
+                 velocity_window_s=1.0, min_speed_mps=0.1, max_curvature_per_m=1.0, max_extra_turn_rad=0.785,
                  heading_lookahead_m=3.0, heading_concentration=4.0, max_hypotheses=4,
                  frontier_band_m=0.3, min_branch_length_m=0.5, max_start_offset_m=1.0):
         positive = dict(graph_resolution_m=graph_resolution_m, velocity_window_s=velocity_window_s,
@@ -147,6 +146,7 @@ class MapAwarePredictor:
         non_negative = dict(goal_clearance_m=goal_clearance_m, body_clearance_m=body_clearance_m,
                             comfort_clearance_m=comfort_clearance_m, wall_cost_gain=wall_cost_gain,
                             min_speed_mps=min_speed_mps, max_curvature_per_m=max_curvature_per_m,
+                            max_extra_turn_rad=max_extra_turn_rad,
                             heading_concentration=heading_concentration, min_branch_length_m=min_branch_length_m)
         for name, value in positive.items():
             if not value > 0:
@@ -165,6 +165,7 @@ class MapAwarePredictor:
         self.velocity_window_s = float(velocity_window_s)
         self.min_speed_mps = float(min_speed_mps)
         self.max_curvature_per_m = float(max_curvature_per_m)
+        self.max_extra_turn_rad = float(max_extra_turn_rad)
         self.heading_lookahead_m = float(heading_lookahead_m)
         self.heading_concentration = float(heading_concentration)
         self.max_hypotheses = int(max_hypotheses)
@@ -217,8 +218,9 @@ class MapAwarePredictor:
         keep = start_m < self.heading_lookahead_m
         directions = segments[keep]
         s_mid = start_m[keep] + 0.5 * segment_m[keep]
-        # A constant turn, saturating at a U-turn: nobody walks in circles.
-        expected = heading_rad + np.clip(curvature_per_m * s_mid, -math.pi, math.pi)
+        # A turn in progress goes on, but only up to max_extra_turn_rad: a walker coming out of
+        # a corner was turning hard a second ago and is now walking straight.
+        expected = heading_rad + np.clip(curvature_per_m * s_mid, -self.max_extra_turn_rad, self.max_extra_turn_rad)
         actual = np.arctan2(directions[:, 1], directions[:, 0])
         return float(np.mean(np.cos(actual - expected)))
 

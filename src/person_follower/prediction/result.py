@@ -29,6 +29,7 @@ class PredictionResult:
     confidence: float = 0.0                # [0, 1], see each predictor
     constrained_axis: str = ''             # 'x', 'y' or '' : the coordinate held by eq. 7
     hypotheses: List[GoalHypothesis] = field(default_factory=list)   # ranked, best first
+    fitted_m: Optional[np.ndarray] = None  # (k, 2) the regression's values at the history times
 
     @classmethod
     def failure(cls, reason, model=''):

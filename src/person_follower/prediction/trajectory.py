@@ -123,14 +123,14 @@ class TrajectoryPredictor:
             path[self.hold_index:, column] = path[self.hold_index, column]
             axis = 'xy'[column]
 
-        residuals = np.column_stack([model_x.predict(tau), model_y.predict(tau)]) - positions_m
-        rms_m = float(np.sqrt(np.mean(np.sum(residuals ** 2, axis=1))))
+        fitted = np.column_stack([model_x.predict(tau), model_y.predict(tau)])
+        rms_m = float(np.sqrt(np.mean(np.sum((fitted - positions_m) ** 2, axis=1))))
         confidence = math.exp(-rms_m / self.confidence_residual_scale_m)
         lpp = path[-1].copy()
         return PredictionResult(
             success=True, reason='predicted %d points (rms fit residual %.3f m)' % (len(path), rms_m),
             model=self.model_name, times_s=t_ref + tau_ahead, path_m=path, last_predicted_position=lpp,
-            confidence=confidence, constrained_axis=axis)
+            confidence=confidence, constrained_axis=axis, fitted_m=fitted)
 
     def predict(self, times_s, positions_m, occupancy_map):
         """Predicted path, LPP and goal checked against occupancy_map (an OccupancyMap)."""
