@@ -45,6 +45,14 @@ def test_min_interval_skips_frames_that_are_valid():
     assert len(history) == 2
 
 
+def test_min_interval_tolerates_the_rounding_of_large_stamps():
+    # 1.7e9 + 0.1 k as float64 is off by up to 2.4e-7 s: every 10 Hz frame must still be kept.
+    history = TargetHistory(min_interval_s=0.1)
+    base = 1.7e9 + 0.123
+    assert all(history.add(base + 0.1 * k, k, 0).accepted for k in range(30))
+    assert len(history) == 30
+
+
 def test_a_long_gap_starts_a_fresh_history():
     history = TargetHistory(max_gap_s=2.0)
     for i in range(10):

@@ -11,6 +11,7 @@ from collections import deque, namedtuple
 import numpy as np
 
 PAPER_HISTORY_SIZE = 50
+STAMP_SLACK_S = 1e-3
 
 # accepted: stored; valid: the data was sound (a sample skipped by min_interval_s is
 # valid but not stored); reason: why, in words.
@@ -73,7 +74,9 @@ class TargetHistory:
                 self._samples.clear()
                 self._samples.append((t_s, x_m, y_m))
                 return SampleResult(True, True, 'gap of %.2f s > max_gap_s: history restarted' % (t_s - last_t))
-            if t_s - last_t < self.min_interval_s:
+            # 1 ms of slack: a 10 Hz camera's stamps, as float seconds near 1.7e9, come out
+            # 0.0999999 s apart half of the time and must not lose every other frame.
+            if t_s - last_t < self.min_interval_s - STAMP_SLACK_S:
                 return SampleResult(False, True, 'only %.3f s after the last sample (min_interval_s %.3f)'
                                     % (t_s - last_t, self.min_interval_s))
         self._samples.append((t_s, x_m, y_m))

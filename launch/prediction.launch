@@ -1,0 +1,19 @@
+<!-- The trajectory predictor (Section 3.4) alone, for inclusion by follow/control/sim launch files.
+     roslaunch person_follower prediction.launch model:=lr
+     Wiring: target positions from the identifier's ~people (PersonArray in map), the latched /map;
+     the controller calls /trajectory_predictor/predict and reads /trajectory_predictor/goal. -->
+<launch>
+  <arg name="model" default="lr" doc="lr (the paper), lasso_cv, huber, vblr, constant_velocity or map_aware"/>
+  <arg name="people_topic" default="/target_identifier/people" doc="PersonArray with the target flagged, in map"/>
+  <arg name="map_topic" default="/map" doc="latched nav_msgs/OccupancyGrid"/>
+  <arg name="config" default="$(find person_follower)/config/trajectory_predictor.yaml" doc="parameter file"/>
+  <arg name="output" default="screen" doc="node output: screen or log"/>
+
+  <node pkg="person_follower" type="trajectory_predictor" name="trajectory_predictor" output="$(arg output)"
+        required="false">
+    <rosparam file="$(arg config)" command="load"/>
+    <param name="model" value="$(arg model)"/>
+    <remap from="~people" to="$(arg people_topic)"/>
+    <remap from="/map" to="$(arg map_topic)"/>
+  </node>
+</launch>
