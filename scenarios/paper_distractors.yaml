@@ -10,7 +10,7 @@ target: target
 people:
   - id: target
     path: [[1.0, 0.0], [5.7, 0.0], [5.7, 14.2], [11.5, 14.2]]
-    speed_mps: 0.55
+    segment_speeds_mps: [1.0, 0.6, 0.6]    # a brisk start, faster than the robot's 0.6 m/s limit
     start_delay_s: 3.0
     wait_for_robot_m: 5.0
     shirt_rgb: [245, 245, 245]

@@ -10,7 +10,7 @@ target: target
 people:
   - id: target
     path: [[1.0, 0.0], [5.7, 0.0], [5.7, -11.0]]
-    speed_mps: 0.55
+    segment_speeds_mps: [1.0, 0.6]
     start_delay_s: 3.0
     wait_for_robot_m: 5.0
     shirt_rgb: [245, 245, 245]

@@ -7,7 +7,7 @@ wall_thickness_m: 0.2
 bounds: [-3.5, -13.0, 14.5, 16.2]     # map extent; origin is its lower-left corner
 free:
   lab:        [-2.5, -3.0, 4.5, 3.0]    # Helper Lab: the target starts at S = (1.0, 0.0)
-  door:       [4.5, -0.5, 4.7, 0.5]     # 1 m door in the lab's east wall (Corner 1 is just past it)
+  door:       [4.5, -0.6, 4.7, 0.6]     # 1.2 m door in the lab's east wall (Corner 1 is just past it)
   corridor:   [4.7, -12.0, 6.7, 15.2]   # 2 m wide corridor along +y
   corridor_2: [4.7, 13.2, 13.5, 15.2]   # along +x; its far wall is parallel to x at y = 15.2
 occupied:

@@ -236,10 +236,10 @@ def test_lab_corridor_map_matches_the_paper_geometry():
     # The far corridor wall is parallel to x at y = 15.2 m (Figure 10f).
     assert grid.is_free(np.array([[8.0, 15.15]]))[0]
     assert grid.values_at(np.array([[8.0, 15.25]]))[0] == OCCUPIED
-    # The corridor is 2 m wide; the lab door is 1 m wide.
+    # The corridor is 2 m wide; the lab door is 1.2 m wide.
     assert grid.is_free(np.array([[4.75, 5.0], [6.65, 5.0]])).all()
     assert not grid.is_free(np.array([[4.6, 5.0], [6.8, 5.0]])).any()
-    assert grid.is_free(np.array([[4.6, 0.0], [4.6, 0.45]])).all()
-    assert not grid.is_free(np.array([[4.6, 0.6], [4.6, -0.6]])).any()
+    assert grid.is_free(np.array([[4.6, 0.0], [4.6, 0.55], [4.6, -0.55]])).all()
+    assert not grid.is_free(np.array([[4.6, 0.65], [4.6, -0.65]])).any()
     assert grid.values_at(np.array([[20.0, 0.0]]))[0] == -1
     assert FREE == 0

@@ -67,8 +67,13 @@ class LockstepRunner:
         self.scan_period_ticks = max(1, int(round(1.0 / (scan_rate_hz * physics_dt_s))))
         self.render_camera = render_camera
 
-    def run(self, duration_s=None, stop_when_successful=True):
-        """Run the episode; returns an EpisodeLog."""
+    def run(self, duration_s=None, stop_when_successful=True, stop_when=None):
+        """Run the episode; returns an EpisodeLog.
+
+        It ends after ``duration_s`` (the scenario's by default), or once the robot
+        is in the success region with the target at the end of its path
+        (``stop_when_successful``), or when ``stop_when(world)`` returns True.
+        """
         world = self.world
         duration_s = duration_s or world.scenario.duration_s
         log = EpisodeLog(world.scenario.name, self.seed)
@@ -91,6 +96,8 @@ class LockstepRunner:
                 log.reached_success_region = True
                 if stop_when_successful and (target is None or target.finished):
                     break
+            if stop_when is not None and stop_when(world):
+                break
         log.collisions = list(world.collisions)
         log.duration_s = world.time_s
         return log

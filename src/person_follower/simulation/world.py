@@ -159,12 +159,15 @@ class SimulationWorld:
         return blocking
 
     def _record_contacts(self, blocked_by):
-        """Count a collision each time the robot starts touching (or bumping into) something."""
-        # A robot held against an obstacle stays in contact: one bump, one collision.
-        touching = self._contacts(self.robot.pose, CONTACT_MARGIN_M) | blocked_by
+        """Count a collision each time the robot starts touching (or bumping into) something.
+
+        A contact lasts until the robot is CONTACT_MARGIN_M clear again, so a robot
+        held against an obstacle makes one collision, not one per step.
+        """
+        touching = self._contacts(self.robot.pose) | blocked_by
         for what in sorted(touching - self._in_contact):
             self.collisions.append(CollisionEvent(self.time_s, what, tuple(self.robot.pose[:2])))
-        self._in_contact = touching
+        self._in_contact = (self._in_contact & self._contacts(self.robot.pose, CONTACT_MARGIN_M)) | touching
 
     # -- sensors -------------------------------------------------------------------------
     def scan(self):

@@ -1,0 +1,287 @@
+"""The whole follower in lockstep with the simulator, without ROS.
+
+``FollowerPipeline`` is a lockstep Policy that runs, on each simulated frame, the
+same cores as the ROS nodes, built from the same ``config/*.yaml`` files:
+
+    rendered image -> ground_truth detector (misses, jitter, false positives) -> tracker
+    -> HSV identification on the image + depth position in the map -> predictor history
+    -> FollowerController (state machine, eq. 9/10, safety) -> Navigator (costmap,
+    global planner, DWA) when the controller sends an LPP goal -> (v, w)
+
+Localization is exact here (the simulator's map -> odom); the ROS stack runs the
+particle filter instead. ``run_episode`` runs one scenario and returns its
+EpisodeRecord and the Table-1 metrics.
+"""
+import math
+import os
+import time
+from dataclasses import dataclass, field
+from typing import Optional
+
+import numpy as np
+import yaml
+
+from follower_nav.costmap import Costmap, CostmapParams
+from follower_nav.global_planner import CostmapPlanner, GlobalPlannerParams
+from follower_nav.local_planner import DWAPlanner, LocalPlannerParams
+from follower_nav.map_io import load_map
+from follower_nav.navigator import NavState, Navigator, NavigatorParams
+from person_follower.control.controller import ControllerConfig, FollowerController
+from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFrame, RobotPose, Scan,
+                                                TargetObservation, State)
+from person_follower.evaluation.metrics import EpisodeRecord, Frame, compute_metrics
+from person_follower.perception.detector import GroundTruthDetector
+from person_follower.perception.identifier import (ColourIdentifier, ExpectedPosition, HsvRange, TargetSelector,
+                                                   TorsoRoi)
+from person_follower.perception.pipeline import TargetIdentification
+from person_follower.perception.position import CameraIntrinsics, DepthPositionEstimator
+from person_follower.perception.tracker import PersonTracker
+from person_follower.prediction import make_predictor
+from person_follower.prediction.history import TargetHistory
+from person_follower.prediction.online import OnlinePredictor, to_control_prediction
+from person_follower.simulation.lockstep import LockstepRunner, Policy
+
+CONFIG_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'config')
+OPTICAL_IN_CAMERA_LINK = (-0.5, 0.5, -0.5, 0.5)    # (x, y, z, w): z forward, x right, y down
+CORRECT_TARGET_RADIUS_M = 0.6                       # an identified person this close to the true target is it
+
+
+def load_config(name, config_dir=None):
+    with open(os.path.join(config_dir or CONFIG_DIR, name + '.yaml')) as f:
+        return yaml.safe_load(f)
+
+
+def quaternion_multiply(a, b):
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz)
+
+
+def build_identification(params):
+    """TargetIdentification from target_identifier.yaml values (as nodes/target_identifier does)."""
+    roi = TorsoRoi(top=params['roi_top'], bottom=params['roi_bottom'], left=params['roi_left'],
+                   right=params['roi_right'], below_top_m=tuple(params['roi_below_top_m']))
+    identifier = ColourIdentifier(HsvRange(tuple(params['target_hsv_lower']), tuple(params['target_hsv_upper'])),
+                                  roi, params['kernel_size_px'], params['dilate_iterations'],
+                                  params['erode_iterations'], params['min_blob_area_fraction'])
+    estimator = DepthPositionEstimator(
+        roi, params['min_depth_m'], params['max_depth_m'], params['min_valid_pixels'], params['position_method'],
+        params['pixel_stride'], params['depth_band_m'], params['voxel_size_m'], params['outlier_mean_k'],
+        params['outlier_std_mul'], params['surface_to_axis_m'])
+    selector = TargetSelector(params['score_threshold'], params['gate_radius_m'], params['max_target_speed_mps'],
+                              params['max_gate_radius_m'], params['gate_timeout_s'], params['height_tolerance_m'],
+                              params['height_learning_frames'])
+    return TargetIdentification(identifier, estimator, selector)
+
+
+def build_online_predictor(model, params):
+    """OnlinePredictor from trajectory_predictor.yaml values for one model."""
+    options = {k: params[k] for k in ('min_points', 'num_predicted', 'hold_index', 'axis_constraint',
+                                      'goal_clearance_m', 'check_whole_path', 'confidence_residual_scale_m',
+                                      'constant_velocity_window_s') if k in params}
+    options.update(params.get('map_aware') or {})
+    predictor = make_predictor(model, **options)
+    history = TargetHistory(params['history_size'], params['min_sample_interval_s'], params['max_gap_s'])
+    return OnlinePredictor(predictor, history, params['lost_timeout_s'])
+
+
+def build_navigator(occupancy_map, params=None):
+    """Navigator with the in-house costmap, global planner and DWA (defaults unless params given)."""
+    params = params or {}
+    costmap = Costmap(occupancy_map, CostmapParams(**params.get('costmap', {})))
+    planner = CostmapPlanner(costmap, GlobalPlannerParams(**params.get('global_planner', {})))
+    local = DWAPlanner(LocalPlannerParams(**params.get('local_planner', {})), costmap)
+    return Navigator(costmap, planner, local, NavigatorParams(**params.get('navigator', {})))
+
+
+@dataclass
+class PipelineOptions:
+    strategy: str = 'paper'
+    model: str = 'lr'
+    detector_miss_rate: float = 0.0
+    detector_jitter_px: float = 2.0
+    detector_false_positive_rate: float = 0.0
+    control_every_frames: int = 1       # controller cycles per camera frame
+    nav_period_s: float = 0.1           # navigator (local planner) cycle
+    config_dir: Optional[str] = None
+    seed: int = 0
+    on_transition: Optional[object] = None   # callable(Transition) for live printing
+    extra: dict = field(default_factory=dict)
+
+
+class FollowerPipeline(Policy):
+    """Perception, prediction, control and navigation cores driven by the lockstep runner."""
+
+    def __init__(self, options):
+        self.options = options
+        cfg = options.config_dir
+        self.identifier_params = load_config('target_identifier', cfg)
+        self.predictor_params = load_config('trajectory_predictor', cfg)
+        controller_values = load_config('follower_controller', cfg)
+        controller_values['strategy'] = options.strategy
+        known = {f for f in ControllerConfig.__dataclass_fields__}
+        self.controller_config = ControllerConfig.from_dict({k: v for k, v in controller_values.items() if k in known})
+
+    def reset(self, world):
+        o = self.options
+        self.world = world
+        self.detector = GroundTruthDetector(o.detector_miss_rate, o.detector_jitter_px,
+                                            o.detector_false_positive_rate, seed=o.seed)
+        self.tracker = PersonTracker()
+        self.identification = build_identification(self.identifier_params)
+        self.online = build_online_predictor(o.model, self.predictor_params)
+        occupancy = load_map(world.scenario.map_path)
+        self.online.set_map(occupancy)
+        self.controller = FollowerController(self.controller_config)
+        self.navigator = build_navigator(occupancy)
+        cam = world.camera
+        self.intrinsics = CameraIntrinsics(cam.fx, cam.fy, cam.cx, cam.cy, width=cam.width, height=cam.height)
+        self.record = EpisodeRecord(world.scenario.name, o.strategy, o.model, o.seed)
+        region = world.scenario.success
+        if region is not None:
+            self.record.success_center, self.record.success_radius_m = region.center, region.radius_m
+        self.people_frame = None
+        self.scan = None
+        self.command = (0.0, 0.0)
+        self.nav_goal_id = -1
+        self.last_nav_s = -math.inf
+        self.nav_command = (0.0, 0.0)
+        self.frame_count = 0
+        self.last_output = None
+        self.predictions = []
+
+    # -- helpers -------------------------------------------------------------------------
+    def robot_pose(self, observation):
+        mx, my, myaw = observation.map_to_odom
+        ox, oy, oyaw = observation.odom_pose
+        c, s = math.cos(myaw), math.sin(myaw)
+        return mx + c * ox - s * oy, my + s * ox + c * oy, math.atan2(math.sin(myaw + oyaw), math.cos(myaw + oyaw))
+
+    def camera_to_map(self, pose):
+        cam = self.world.camera
+        x, y, yaw = pose
+        translation = (x + cam.x_offset_m * math.cos(yaw), y + cam.x_offset_m * math.sin(yaw), cam.height_m)
+        yaw_q = (0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
+        return translation, quaternion_multiply(yaw_q, OPTICAL_IN_CAMERA_LINK)
+
+    def expected_gates(self):
+        out = self.last_output
+        if out is None or out.state not in (State.LOP, State.LPP, State.SEARCHING):
+            return ()
+        radius = self.identifier_params['state_gate_radius_m']
+        return tuple(ExpectedPosition(xy, radius) for xy in (out.last_observed_xy, out.last_predicted_xy)
+                     if xy is not None)
+
+    def perceive(self, observation, pose):
+        """One camera frame through detection, tracking and identification; fills the records."""
+        t = observation.time_s
+        self.detector.set_ground_truth(observation.truth_boxes)
+        detections = self.tracker.update(self.detector.detect(observation.image), t)
+        people, target_index = self.identification.process(
+            observation.image, observation.depth, detections, self.intrinsics, self.camera_to_map(pose), t,
+            self.expected_gates())
+        target = None
+        correct = True
+        if target_index >= 0:
+            person = people[target_index]
+            det = person.detection
+            xy = None if person.position_map is None else (float(person.position_map[0]),
+                                                           float(person.position_map[1]))
+            distance = person.estimate.distance_m if person.estimate is not None else float('nan')
+            target = TargetObservation(det.center[0], float(det.area_px), xy, distance)
+            true_xy = self.world.target.position
+            correct = xy is not None and math.dist(xy, true_xy) <= CORRECT_TARGET_RADIUS_M
+            if xy is None:   # without depth, judge by the true target's box
+                correct = any(b.is_target and b.u_min <= det.center[0] <= b.u_max for b in observation.truth_boxes)
+        self.people_frame = PeopleFrame(t, target, self.intrinsics.width, self.intrinsics.height)
+        self.online.observe(t, t, target.position_xy if target is not None else None)
+        self.record.frames.append(Frame(t, target is not None, correct))
+
+    def predict(self, now_s):
+        result = self.online.predict()
+        prediction = to_control_prediction(result, now_s)
+        if prediction.success:
+            self.record.predictions.append((now_s, list(prediction.path_xy), prediction.goal_xy))
+        return prediction
+
+    def nav_feedback(self):
+        state = self.navigator.state
+        if state in (NavState.ACTIVE, NavState.RECOVERING):
+            status = NavStatus.ACTIVE
+        elif state == NavState.SUCCEEDED:
+            status = NavStatus.SUCCEEDED
+        elif state == NavState.ABORTED:
+            status = NavStatus.FAILED
+        else:
+            status = NavStatus.IDLE
+        return NavFeedback(status, self.nav_goal_id, self.navigator.reason)
+
+    # -- the policy ----------------------------------------------------------------------
+    def act(self, observation):
+        t = observation.time_s
+        pose = self.robot_pose(observation)
+        if observation.scan is not None:
+            lidar = self.world.lidar
+            self.scan = Scan(t, observation.scan, float(lidar.angles()[0]), 2.0 * math.pi / lidar.beams,
+                             lidar.range_min_m, lidar.range_max_m, lidar.x_offset_m)
+            points = self.scan.points_xy()
+            c, s = math.cos(pose[2]), math.sin(pose[2])
+            world_points = np.column_stack((pose[0] + c * points[:, 0] - s * points[:, 1],
+                                            pose[1] + s * points[:, 0] + c * points[:, 1]))
+            sensor = (pose[0] + lidar.x_offset_m * c, pose[1] + lidar.x_offset_m * s)
+            self.navigator.update_obstacles(world_points, sensor)
+        new_frame = observation.image is not None
+        if new_frame:
+            self.perceive(observation, pose)
+            self.frame_count += 1
+        target = self.world.target
+        self.record.add_sample(t, pose[:2], target.position if target else None)
+
+        if new_frame and self.frame_count % self.options.control_every_frames == 0:
+            robot = RobotPose(t, *pose)
+            out = self.controller.update(t, robot, self.people_frame, self.predict, self.nav_feedback(), self.scan)
+            self.last_output = out
+            for change in out.transitions:
+                self.record.add_transition(change.stamp_s, change.previous.name, change.current.name, change.reason)
+                if self.options.on_transition is not None:
+                    self.options.on_transition(change)
+            if out.cancel_nav:
+                self.navigator.cancel()
+            if out.nav_goal is not None:
+                goal = out.nav_goal
+                self.navigator.set_goal((goal.x_m, goal.y_m, goal.yaw_rad), t)
+                self.nav_goal_id = goal.goal_id
+            self.command = (out.cmd_v_mps, out.cmd_w_radps) if out.publish_cmd else None
+
+        if self.command is None:            # LPP: navigation drives
+            if t - self.last_nav_s >= self.options.nav_period_s - 1e-9:
+                dt = t - self.last_nav_s if math.isfinite(self.last_nav_s) else self.options.nav_period_s
+                self.last_nav_s = t
+                cmd = self.navigator.step(pose, observation.odom_velocity, t, dt)
+                self.nav_command = (cmd.v_mps, cmd.w_radps)
+            return self.nav_command
+        return self.command
+
+
+def run_episode(scenario, options, camera_rate_hz=25.0, physics_dt_s=0.02, config=None, duration_s=None):
+    """Run one closed-loop episode; returns (EpisodeRecord, metrics dict)."""
+    pipeline = FollowerPipeline(options)
+    runner = LockstepRunner(scenario, pipeline, seed=options.seed, config=config, physics_dt_s=physics_dt_s,
+                            camera_rate_hz=camera_rate_hz)
+    start = time.perf_counter()
+
+    def succeeded(world):  # the robot at the destination, tracking the target that is there too
+        out = pipeline.last_output
+        target = world.target
+        return (out is not None and out.state == State.TRACKING and world.in_success_region()
+                and target is not None and target.finished)
+    log = runner.run(duration_s=duration_s, stop_when_successful=False, stop_when=succeeded)
+    record = pipeline.record
+    record.collisions = len(log.collisions)
+    record.wall_time_s = time.perf_counter() - start
+    target = runner.world.target
+    record.target_final_xy = target.position if target else None
+    return record, compute_metrics(record)
