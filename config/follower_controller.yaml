@@ -28,6 +28,7 @@ max_angular_accel_radps2: 2.0    # rad/s^2, > 0: largest change in w per second
 stop_distance_m: 0.45            # m, > 0: obstacle this close ahead (behind when reversing) stops the robot
 slow_distance_m: 1.0             # m, > stop_distance_m: speed limit falls linearly from max to 0 between this and stop_distance_m
 robot_half_width_m: 0.25         # m, > 0: half width of the corridor swept by the robot, checked for obstacles
+avoid_turn_radps: 0.5            # rad/s, >= 0: turn away from an obstacle ahead, scaled 0 at slow_distance_m to this at stop_distance_m (0 = off)
 
 # --- watchdog: zero velocity and STOPPED when an input is older than this
 people_timeout_s: 0.4            # s, > 0: largest age of the latest PersonArray

@@ -4,7 +4,7 @@ import math
 import pytest
 
 from person_follower.control.interfaces import Scan
-from person_follower.control.safety import (SafetyLayer, SafetyLimits, Watchdog, clearances_m,
+from person_follower.control.safety import (SafetyLayer, SafetyLimits, Watchdog, clearances_m, nearest_ahead,
                                             obstacle_speed_limit_mps)
 
 LIMITS = SafetyLimits(max_linear_mps=0.6, max_reverse_mps=0.3, max_angular_radps=1.0,
@@ -94,3 +94,25 @@ def test_watchdog_names_stale_and_missing_inputs():
     assert dog.stale(10.0, {'people': 9.7, 'pose': 9.9, 'scan': 9.6}) == ''
     assert dog.stale(10.0, {'people': 9.5, 'pose': 9.9, 'scan': 9.6}) == 'people stale (0.50 s > 0.40 s)'
     assert dog.stale(10.0, {'people': 9.9, 'pose': None, 'scan': float('nan')}) == 'no pose, no scan'
+
+
+def test_an_obstacle_ahead_on_the_left_turns_the_robot_right():
+    # A door-frame corner 0.6 m ahead, 0.1 m to the left: closeness (1.0 - 0.6) / (1.0 - 0.45) = 0.7273,
+    # so w = 0 - 0.5 * 0.7273 = -0.3636 rad/s (right, away from it), within one cycle's 0.2 rad/s ramp.
+    increment = 2 * math.pi / 360
+    ranges = [8.0] * 360
+    bearing = math.atan2(0.1, 0.6)
+    ranges[int(round((bearing + math.pi) / increment))] = math.hypot(0.6, 0.1)
+    scan = Scan(0.0, ranges, -math.pi, increment, range_max_m=10.0)
+    ahead_m, lateral_m = nearest_ahead(scan, 0.25)
+    layer = settled_layer(0.3, -0.3)
+    v, w, note = layer.filter(0.1, 0.3, 0.0, scan)
+    assert w == pytest.approx(-0.5 * (1.0 - ahead_m) / 0.55)
+    assert w < 0.0 and lateral_m > 0.0 and note.startswith('obstacle slow-down')
+    # The mirror image turns left; with avoidance off the command is untouched.
+    mirrored = Scan(0.0, ranges[::-1][1:] + ranges[::-1][:1], -math.pi, increment, range_max_m=10.0)
+    assert nearest_ahead(mirrored, 0.25)[1] < 0.0
+    assert settled_layer(0.3, 0.3).filter(0.1, 0.3, 0.0, mirrored)[1] > 0.0
+    off = SafetyLayer(SafetyLimits(**dict(LIMITS.__dict__, avoid_turn_radps=0.0)))
+    off.last_s = 0.0
+    assert off.filter(0.1, 0.3, 0.0, scan)[1] == 0.0

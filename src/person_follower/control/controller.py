@@ -62,6 +62,7 @@ class ControllerConfig:
     stop_distance_m: float = 0.45
     slow_distance_m: float = 1.0
     robot_half_width_m: float = 0.25
+    avoid_turn_radps: float = 0.5
     # watchdog
     people_timeout_s: float = 0.4
     odom_timeout_s: float = 0.4
@@ -126,6 +127,7 @@ class ControllerConfig:
         need('confidence_threshold', 0.0 <= self.confidence_threshold <= 1.0, 'in [0, 1]')
         need('area_fraction', 0.0 < self.area_fraction < 1.0, 'in (0, 1)')
         need('max_reverse_mps', self.max_reverse_mps >= 0.0, '>= 0')
+        need('avoid_turn_radps', self.avoid_turn_radps >= 0.0, '>= 0')
         need('random_seed', self.random_seed >= 0, '>= 0')
         for name in ('k_tv', 'k_tw', 'k_lv', 'k_lw', 'lop_turn_in_place_rad', 'max_linear_mps',
                      'max_angular_radps', 'max_linear_accel_mps2', 'max_linear_decel_mps2',
@@ -155,7 +157,8 @@ class FollowerController:
         self.safety = SafetyLayer(SafetyLimits(
             config.max_linear_mps, config.max_reverse_mps, config.max_angular_radps,
             config.max_linear_accel_mps2, config.max_linear_decel_mps2, config.max_angular_accel_radps2,
-            config.stop_distance_m, config.slow_distance_m, config.robot_half_width_m))
+            config.stop_distance_m, config.slow_distance_m, config.robot_half_width_m,
+            config.avoid_turn_radps))
         self.watchdog = Watchdog({'people': config.people_timeout_s, 'pose': config.odom_timeout_s,
                                   'scan': config.scan_timeout_s})
         mode = self.strategy.search_mode if config.search_mode == 'strategy' else config.search_mode

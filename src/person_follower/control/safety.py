@@ -1,7 +1,8 @@
 """The safety layer between the control laws and /cmd_vel.
 
-Order in `SafetyLayer.filter`: watchdog (stale inputs -> zero at once), clamp to the
-robot's limits, obstacle slow-down/stop from the scan, then acceleration smoothing.
+Order in `SafetyLayer.filter` (the watchdog is applied before, by the controller):
+obstacle slow-down/stop from the scan with a turn away from the nearest obstacle ahead,
+clamp to the robot's limits, then acceleration smoothing.
 Stops (watchdog, obstacle inside the stop distance) bypass the smoothing: a stop must
 not wait for a deceleration ramp. Turning in place is never blocked (the footprint is
 taken as round).
@@ -26,6 +27,19 @@ class SafetyLimits:
     stop_distance_m: float = 0.45
     slow_distance_m: float = 1.0
     robot_half_width_m: float = 0.25
+    avoid_turn_radps: float = 0.5
+
+
+def nearest_ahead(scan: Optional[Scan], half_width_m: float) -> Tuple[float, float]:
+    """(distance ahead, lateral offset y) of the nearest return in the front corridor."""
+    if scan is None:
+        return math.inf, 0.0
+    points = scan.points_xy()
+    ahead = points[(np.abs(points[:, 1]) <= half_width_m) & (points[:, 0] > 0.0)]
+    if not ahead.size:
+        return math.inf, 0.0
+    nearest = int(np.argmin(ahead[:, 0]))
+    return float(ahead[nearest, 0]), float(ahead[nearest, 1])
 
 
 def clearances_m(scan: Optional[Scan], half_width_m: float) -> Tuple[float, float]:
@@ -99,8 +113,19 @@ class SafetyLayer:
             return v, w, 'non-finite command'
         dt_s = 0.0 if self.last_s is None else max(0.0, now_s - self.last_s)
         v = clamp(v_mps, -lim.max_reverse_mps, lim.max_linear_mps)
-        w = clamp(w_radps, -lim.max_angular_radps, lim.max_angular_radps)
+        w = w_radps
         note = ''
+        if v > 0.0 and lim.avoid_turn_radps > 0.0:
+            # Eq. 9/10 steer at the target, not round the door frame it walked past: turn away
+            # from the nearest obstacle in the swept corridor, harder the closer it is, so a
+            # robot cutting a corner slides past it instead of stopping against it for good.
+            ahead_m, lateral_m = nearest_ahead(scan, lim.robot_half_width_m)
+            span_m = lim.slow_distance_m - lim.stop_distance_m
+            closeness = clamp((lim.slow_distance_m - ahead_m) / span_m, 0.0, 1.0)
+            if closeness > 0.0:
+                away = -1.0 if lateral_m > 0.0 else 1.0 if lateral_m < 0.0 else math.copysign(1.0, w or 1.0)
+                w += away * lim.avoid_turn_radps * closeness
+        w = clamp(w, -lim.max_angular_radps, lim.max_angular_radps)
         if v != 0.0:
             front_m, rear_m = clearances_m(scan, lim.robot_half_width_m)
             clearance_m = front_m if v > 0.0 else rear_m
