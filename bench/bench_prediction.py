@@ -28,7 +28,6 @@ corridor the target took past the corner). "models" runs the paper's pipeline
 import argparse
 import copy
 import json
-import math
 import os
 import sys
 import time
@@ -67,8 +66,9 @@ def chamfered(path, corner_index, cut_m):
     """The polyline with its corner replaced by a straight cut cut_m along each leg."""
     path = np.asarray(path, dtype=float)
     corner = path[corner_index]
-    before = corner + (path[corner_index - 1] - corner) / np.linalg.norm(path[corner_index - 1] - corner) * cut_m
-    after = corner + (path[corner_index + 1] - corner) / np.linalg.norm(path[corner_index + 1] - corner) * cut_m
+    into, out_of = path[corner_index - 1] - corner, path[corner_index + 1] - corner
+    before = corner + into / np.linalg.norm(into) * cut_m
+    after = corner + out_of / np.linalg.norm(out_of) * cut_m
     return np.vstack([path[:corner_index], before, after, path[corner_index + 1:]])
 
 
@@ -232,7 +232,8 @@ def main():
     report = dict(
         description=('paper Figure 5 reproduced on %s; trajectories from the simulator walker with '
                      'speed U[0.45, 0.65] m/s, corner cut U[0.2, 0.8] m, waypoint jitter 0.1 m, '
-                     '%.0f cm position noise, loss U[%.1f, %.1f] s after the corner, history %d, %d predicted '
+                     '%.0f cm position noise, loss U[%.1f, %.1f] s after the corner, history %d, '
+                     '%d predicted '
                      'points. "models": observations every %.3f s (the node default); "models_paper_fps": '
                      'every %.3f s (the paper\'s 24.4 fps)'
                      % (os.path.relpath(SCENARIO, ROOT), NOISE_M * 100, LOSS_DELAY_S[0], LOSS_DELAY_S[1],

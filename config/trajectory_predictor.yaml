@@ -22,6 +22,7 @@ map_aware:                         # -, any: parameters of the map_aware predict
   velocity_window_s: 1.0           # s, > 0: line fit over this last stretch gives the speed and heading
   min_speed_mps: 0.1               # m/s, [0, 1]: slower targets are predicted to stay where they are
   max_curvature_per_m: 1.0         # 1/m, [0, 5]: bound on the turn rate carried on from the history
+  max_extra_turn_rad: 0.785        # rad, [0, 3.14]: a turn in progress is carried on by at most this much
   heading_lookahead_m: 3.0         # m, > 0: length of a branch's path compared with the heading
   heading_concentration: 4.0       # -, [0, 50]: how sharply heading agreement ranks the branches
   max_hypotheses: 4                # -, [1, 20]: ranked goal hypotheses kept

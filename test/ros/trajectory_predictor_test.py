@@ -61,8 +61,9 @@ class Received:
     def __init__(self, node):
         self.lock = threading.Lock()
         self.latest, self.count = {}, {}
-        for topic, kind in (('predicted_path', Path), ('goal', PoseStamped), ('last_predicted_position', PoseStamped),
-                            ('markers', MarkerArray), ('goal_hypotheses', PoseArray)):
+        for topic, kind in (('predicted_path', Path), ('goal', PoseStamped),
+                            ('last_predicted_position', PoseStamped), ('markers', MarkerArray),
+                            ('goal_hypotheses', PoseArray)):
             rospy.Subscriber(node + '/' + topic, kind, self.store, callback_args=topic)
 
     def store(self, msg, topic):
@@ -139,8 +140,8 @@ class TrajectoryPredictorTest(unittest.TestCase):
             self.assertTrue(np.allclose(steps, 0.1, atol=1e-3), steps[:5])
             goal = self.received[node].wait_count('goal', 1)
             self.assertTrue(in_box(goal.pose.position.x, goal.pose.position.y, CORRIDOR_2),
-                            '%s goal (%.2f, %.2f) not in corridor 2' % (node, goal.pose.position.x,
-                                                                          goal.pose.position.y))
+                            '%s goal (%.2f, %.2f) not in corridor 2'
+                            % (node, goal.pose.position.x, goal.pose.position.y))
             self.assertIsNotNone(self.received[node].wait_count('markers', 1))
             self.assertIsNotNone(self.received[node].wait_count('last_predicted_position', 1))
 

@@ -29,7 +29,8 @@ def walk(waypoints, speed_mps=0.5, samples=50):
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
     walked = arc[-1] - speed_mps * DT * np.arange(samples)[::-1]
     times = walked / speed_mps
-    return times, np.column_stack([np.interp(walked, arc, points[:, 0]), np.interp(walked, arc, points[:, 1])])
+    return times, np.column_stack([np.interp(walked, arc, points[:, 0]),
+                                   np.interp(walked, arc, points[:, 1])])
 
 
 def in_box(xy, x_min, y_min, x_max, y_max):
@@ -43,7 +44,7 @@ def test_u_turn_is_predicted_back_along_the_return_corridor(u_turn):
     times, positions = walk([(3.0, 0.0), (13.5, 0.0), (13.5, 2.5)])
     result = MapAwarePredictor().predict(times, positions, u_turn)
     assert result.success, result.reason
-    assert in_box(result.goal, 2.2, 4.6, 12.5, 6.6), result.goal            # corridor_b, west of the connector
+    assert in_box(result.goal, 2.2, 4.6, 12.5, 6.6), result.goal     # corridor_b, west of the connector
     assert not result.goal_is_secondary
     assert result.hypotheses[0].probability > 0.9
     assert any(in_box(p, 12.5, 1.0, 14.5, 4.6) for p in result.path_m)      # through the connector
@@ -84,7 +85,8 @@ def test_t_junction_turn_in_progress_picks_that_branch(t_junction, side):
     assert result.success, result.reason
     best = result.hypotheses[0]
     assert best.probability > 0.8
-    assert in_box(result.goal, 10.0, 4.0, 12.0, 7.0) if side > 0 else in_box(result.goal, 10.0, -7.0, 12.0, -4.0)
+    y_range = (4.0, 7.0) if side > 0 else (-7.0, -4.0)
+    assert in_box(result.goal, 10.0, y_range[0], 12.0, y_range[1]), result.goal
     assert np.all(side * result.path_m[:, 1] > 0.5)
 
 

@@ -20,7 +20,8 @@ def test_lr_recovers_an_exact_parabola():
 def test_lr_matches_sklearn_linear_regression_to_1e_9():
     rng = np.random.default_rng(4)
     for _ in range(20):
-        values = rng.normal(size=3) @ np.vstack([np.ones_like(TAU), TAU, TAU ** 2]) + rng.normal(0, 0.05, TAU.size)
+        coefficients = rng.normal(size=3)
+        values = coefficients @ np.vstack([np.ones_like(TAU), TAU, TAU ** 2]) + rng.normal(0, 0.05, TAU.size)
         ours = make_model('lr').fit(TAU, values).predict(AHEAD)
         reference = LinearRegression().fit(quadratic_features(TAU), values).predict(quadratic_features(AHEAD))
         assert np.max(np.abs(ours - reference)) < 1e-9

@@ -91,7 +91,8 @@ def test_huge_ros_stamps_give_the_same_prediction():
 
 def test_lpp_in_free_space_is_the_goal():
     # Walking +x at 0.1 m/s inside the 4 m x 2 m box: LPP at x = 0.5 + 0.49 + 1.0 = 1.99 m.
-    result = TrajectoryPredictor(axis_constraint=False).predict(T, line(0.1, 0.0, start=(0.5, 1.0)), box_map())
+    positions = line(0.1, 0.0, start=(0.5, 1.0))
+    result = TrajectoryPredictor(axis_constraint=False).predict(T, positions, box_map())
     assert result.success and not result.goal_is_secondary
     assert result.goal == pytest.approx(result.last_predicted_position)
     assert result.goal == pytest.approx([1.99, 1.0], abs=1e-9)
@@ -117,7 +118,8 @@ def test_goal_clearance_pulls_the_secondary_goal_back_from_the_wall():
 def test_no_free_predicted_point_gives_the_free_cell_nearest_the_lpp():
     # The target walks outside the free box (y = 2.5..) along +x: nearest free cell to the LPP
     # (7.45, 2.5) is the box's corner cell, centre (3.95, 1.95).
-    result = TrajectoryPredictor(axis_constraint=False).predict(T, line(0.5, 0.0, start=(0.0, 2.5)), box_map())
+    positions = line(0.5, 0.0, start=(0.0, 2.5))
+    result = TrajectoryPredictor(axis_constraint=False).predict(T, positions, box_map())
     assert result.success and result.goal_is_secondary
     assert result.goal == pytest.approx([3.95, 1.95], abs=1e-9)
 
@@ -127,7 +129,8 @@ def test_check_whole_path_refuses_an_lpp_behind_a_wall():
     occupancy.data[:, 40:42] = OCCUPIED            # a wall at x in [4.0, 4.2), free again behind it
     positions = line(0.5, 0.0, start=(1.02 - 2.45, 1.0))
     paper = TrajectoryPredictor(axis_constraint=False).predict(T, positions, occupancy)
-    strict = TrajectoryPredictor(axis_constraint=False, check_whole_path=True).predict(T, positions, occupancy)
+    strict = TrajectoryPredictor(axis_constraint=False, check_whole_path=True).predict(T, positions,
+                                                                                       occupancy)
     assert not paper.goal_is_secondary and paper.goal == pytest.approx([6.02, 1.0])
     assert strict.goal_is_secondary and strict.goal == pytest.approx([3.97, 1.0], abs=1e-9)
 
@@ -136,7 +139,8 @@ def test_unknown_cells_are_not_free():
     occupancy = box_map()
     occupancy.data[:, 30:] = UNKNOWN              # nothing known beyond x = 3
     space = FreeSpace(occupancy)
-    assert space.is_admissible(np.array([[2.95, 1.0], [3.05, 1.0], [-1.0, 1.0]])).tolist() == [True, False, False]
+    points = np.array([[2.95, 1.0], [3.05, 1.0], [-1.0, 1.0]])
+    assert space.is_admissible(points).tolist() == [True, False, False]
 
 
 @pytest.mark.parametrize('times, positions, word', [
@@ -162,7 +166,8 @@ def test_no_map_gives_no_prediction():
 
 def test_every_predictor_predicts_a_walk_in_the_box():
     for name in PREDICTORS:
-        result = make_predictor(name, goal_clearance_m=0.2).predict(T, line(0.1, 0.0, start=(0.5, 1.0)), box_map())
+        predictor = make_predictor(name, goal_clearance_m=0.2)
+        result = predictor.predict(T, line(0.1, 0.0, start=(0.5, 1.0)), box_map())
         assert result.success, (name, result.reason)
         assert result.path_m.shape == (100, 2) and math.isfinite(result.confidence)
         assert FreeSpace(box_map(), 0.2).is_admissible(result.goal)
@@ -175,3 +180,22 @@ def test_make_predictor_refuses_unknown_names_and_parameters():
         TrajectoryPredictor(num_predicted=0)
     with pytest.raises(ValueError, match='unknown predictor parameter'):
         make_predictor('lr', horizon_s=3)
+
+
+def test_the_node_config_builds_every_predictor():
+    import os
+    import yaml
+    from person_follower.prediction.online import online_predictor_from_config
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    with open(os.path.join(root, 'config', 'trajectory_predictor.yaml')) as f:
+        config = yaml.safe_load(f)
+    for name in PREDICTORS:
+        online = online_predictor_from_config(config, model=name)
+        assert online.history.capacity == 50
+        assert getattr(online.predictor, 'model_name') == name
+    for broken, word in ((dict(config, history_size=2), 'capacity'), (dict(config, model='kalman'), 'kalman'),
+                         (dict(config, axis_constraint='yes'), 'axis_constraint'),
+                         ({k: v for k, v in config.items() if k != 'max_gap_s'}, 'max_gap_s'),
+                         (dict(config, horizon_s=3.0), 'horizon_s')):
+        with pytest.raises(ValueError, match=word):
+            online_predictor_from_config(broken)

@@ -73,7 +73,8 @@ class TargetHistory:
             if t_s - last_t > self.max_gap_s:
                 self._samples.clear()
                 self._samples.append((t_s, x_m, y_m))
-                return SampleResult(True, True, 'gap of %.2f s > max_gap_s: history restarted' % (t_s - last_t))
+                return SampleResult(True, True, 'gap of %.2f s > max_gap_s: history restarted'
+                                    % (t_s - last_t))
             # 1 ms of slack: a 10 Hz camera's stamps, as float seconds near 1.7e9, come out
             # 0.0999999 s apart half of the time and must not lose every other frame.
             if t_s - last_t < self.min_interval_s - STAMP_SLACK_S:

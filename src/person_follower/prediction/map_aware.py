@@ -15,7 +15,8 @@ assumed to keep walking at its current speed through the known free space:
    sooner; each connected group of them is one branch, one goal hypothesis.
 3. Each branch is scored by how well the direction of its path agrees with the
    target's heading, extrapolated with the turn rate it had before it was lost, up
-   to a bounded extra turn (a walker turning left goes on a little further left). Weights exp(heading_concentration * agreement) * reached fraction, made
+   to a bounded extra turn (a walker turning left goes on a little further left).
+   Weights exp(heading_concentration * agreement) * reached fraction, made
    into probabilities, rank the hypotheses.
 4. The best branch's path, sampled at the walking speed and the history's sampling
    interval, is the predicted path; its end is the LPP, checked as in the paper.
@@ -63,7 +64,8 @@ def _smooth(path_m, window):
     if len(path_m) < 3 or window < 2:
         return path_m
     half = window // 2
-    padded = np.concatenate([np.repeat(path_m[:1], half, axis=0), path_m, np.repeat(path_m[-1:], half, axis=0)])
+    padded = np.concatenate([np.repeat(path_m[:1], half, axis=0), path_m,
+                             np.repeat(path_m[-1:], half, axis=0)])
     kernel = np.ones(2 * half + 1) / (2 * half + 1)
     smoothed = np.column_stack([np.convolve(padded[:, i], kernel, mode='valid') for i in range(2)])
     smoothed[0], smoothed[-1] = path_m[0], path_m[-1]
@@ -83,7 +85,8 @@ def _truncate(path_m, length_m):
 class FreeSpaceGraph:
     """Walkable coarse cells of one OccupancyMap as an undirected weighted graph."""
 
-    def __init__(self, occupancy_map, graph_resolution_m, body_clearance_m, comfort_clearance_m, wall_cost_gain):
+    def __init__(self, occupancy_map, graph_resolution_m, body_clearance_m, comfort_clearance_m,
+                 wall_cost_gain):
         factor = max(1, int(round(graph_resolution_m / occupancy_map.resolution)))
         self.resolution_m = factor * occupancy_map.resolution
         free = occupancy_map.free_mask()
@@ -147,7 +150,8 @@ class MapAwarePredictor:
                             comfort_clearance_m=comfort_clearance_m, wall_cost_gain=wall_cost_gain,
                             min_speed_mps=min_speed_mps, max_curvature_per_m=max_curvature_per_m,
                             max_extra_turn_rad=max_extra_turn_rad,
-                            heading_concentration=heading_concentration, min_branch_length_m=min_branch_length_m)
+                            heading_concentration=heading_concentration,
+                            min_branch_length_m=min_branch_length_m)
         for name, value in positive.items():
             if not value > 0:
                 raise ValueError('%s must be > 0, got %r' % (name, value))
@@ -220,7 +224,8 @@ class MapAwarePredictor:
         s_mid = start_m[keep] + 0.5 * segment_m[keep]
         # A turn in progress goes on, but only up to max_extra_turn_rad: a walker coming out of
         # a corner was turning hard a second ago and is now walking straight.
-        expected = heading_rad + np.clip(curvature_per_m * s_mid, -self.max_extra_turn_rad, self.max_extra_turn_rad)
+        extra_rad = np.clip(curvature_per_m * s_mid, -self.max_extra_turn_rad, self.max_extra_turn_rad)
+        expected = heading_rad + extra_rad
         actual = np.arctan2(directions[:, 1], directions[:, 0])
         return float(np.mean(np.cos(actual - expected)))
 
@@ -258,10 +263,12 @@ class MapAwarePredictor:
         best = hypotheses[0]
         arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(best.path_m, axis=0), axis=1))])
         walked = np.minimum(speed * interval_s * np.arange(1, self.num_predicted + 1), arc[-1])
-        path = np.column_stack([np.interp(walked, arc, best.path_m[:, 0]), np.interp(walked, arc, best.path_m[:, 1])])
+        path = np.column_stack([np.interp(walked, arc, best.path_m[:, 0]),
+                                np.interp(walked, arc, best.path_m[:, 1])])
         return self._finish(times_ahead, path, hypotheses, occupancy_map,
                             '%d branch(es); best p=%.2f, heading agreement %.2f, %.1f m at %.2f m/s'
-                            % (len(hypotheses), best.probability, best.heading_agreement, best.length_m, speed))
+                            % (len(hypotheses), best.probability, best.heading_agreement, best.length_m,
+                               speed))
 
     def _finish(self, times_ahead, path, hypotheses, occupancy_map, why):
         free_space = self._free_space.get(occupancy_map)

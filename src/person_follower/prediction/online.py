@@ -6,7 +6,50 @@ it the map, and ask it to predict; it says when the target has just been lost.
 """
 import math
 
+from person_follower.prediction.history import TargetHistory
 from person_follower.prediction.result import PredictionResult
+
+# The keys of config/trajectory_predictor.yaml: the online layer's, the predictors' and, under
+# map_aware/, the map-aware predictor's.
+ONLINE_KEYS = ('model', 'frame_id', 'history_size', 'min_sample_interval_s', 'max_gap_s', 'lost_timeout_s',
+               'predict_on_loss')
+PREDICTOR_KEYS = ('num_predicted', 'hold_index', 'axis_constraint', 'min_points', 'goal_clearance_m',
+                  'check_whole_path', 'confidence_residual_scale_m', 'constant_velocity_window_s')
+MAP_AWARE_KEYS = ('graph_resolution_m', 'body_clearance_m', 'comfort_clearance_m', 'wall_cost_gain',
+                  'velocity_window_s', 'min_speed_mps', 'max_curvature_per_m', 'max_extra_turn_rad',
+                  'heading_lookahead_m', 'heading_concentration', 'max_hypotheses', 'frontier_band_m',
+                  'min_branch_length_m', 'max_start_offset_m')
+BOOLEAN_KEYS = ('axis_constraint', 'check_whole_path', 'predict_on_loss')
+
+
+def online_predictor_from_config(config, model=None):
+    """OnlinePredictor from the mapping of config/trajectory_predictor.yaml (or the node's ~params).
+
+    model overrides config['model']. ValueError naming the parameter when one is missing,
+    unknown, of the wrong kind or out of range.
+    """
+    from person_follower.prediction import make_predictor
+    config = dict(config)
+    map_aware = dict(config.pop('map_aware', None) or {})
+    missing = [k for k in ONLINE_KEYS + PREDICTOR_KEYS if k not in config]
+    missing += ['map_aware/' + k for k in MAP_AWARE_KEYS if k not in map_aware]
+    if missing:
+        raise ValueError('missing parameter(s): %s' % ', '.join(missing))
+    unknown = sorted(set(config) - set(ONLINE_KEYS + PREDICTOR_KEYS))
+    unknown += sorted('map_aware/' + k for k in set(map_aware) - set(MAP_AWARE_KEYS))
+    if unknown:
+        raise ValueError('unknown parameter(s): %s' % ', '.join(unknown))
+    for key in BOOLEAN_KEYS:
+        if not isinstance(config[key], bool):
+            raise ValueError('parameter %s must be true or false, got %r' % (key, config[key]))
+    params = {key: config[key] for key in PREDICTOR_KEYS}
+    params.update(map_aware)
+    try:
+        predictor = make_predictor(model or config['model'], **params)
+        history = TargetHistory(config['history_size'], config['min_sample_interval_s'], config['max_gap_s'])
+        return OnlinePredictor(predictor, history, config['lost_timeout_s'])
+    except TypeError as exc:      # a string where a number belongs
+        raise ValueError('a parameter has the wrong type: %s' % exc)
 
 
 class OnlinePredictor:
@@ -55,7 +98,8 @@ class OnlinePredictor:
     def predict(self):
         """PredictionResult from the stored history and the map; never raises on bad data."""
         if self.occupancy_map is None:
-            result = PredictionResult.failure('no map received yet', getattr(self.predictor, 'model_name', ''))
+            result = PredictionResult.failure('no map received yet',
+                                              getattr(self.predictor, 'model_name', ''))
         else:
             times_s, positions_m = self.history.arrays()
             result = self.predictor.predict(times_s, positions_m, self.occupancy_map)
@@ -72,6 +116,7 @@ def to_control_prediction(result, stamp_s):
     def point(xy):
         return (float(xy[0]), float(xy[1]))
     return Prediction(stamp_s=stamp_s, success=True, reason=result.reason, goal_xy=point(result.goal),
-                      lpp_xy=point(result.last_predicted_position), goal_is_secondary=result.goal_is_secondary,
+                      lpp_xy=point(result.last_predicted_position),
+                      goal_is_secondary=result.goal_is_secondary,
                       confidence=float(result.confidence), path_xy=tuple(point(p) for p in result.path_m),
                       hypotheses_xy=tuple(point(h.goal) for h in result.hypotheses))

@@ -77,13 +77,15 @@ class TrajectoryPredictor:
         constant_velocity_window_s: window of the constant_velocity model.
         """
         if model not in MODELS:
-            raise ValueError('unknown trajectory model %r; choose one of %s' % (model, ', '.join(sorted(MODELS))))
+            raise ValueError('unknown trajectory model %r; choose one of %s'
+                             % (model, ', '.join(sorted(MODELS))))
         if int(num_predicted) != num_predicted or num_predicted < 1:
             raise ValueError('num_predicted must be an integer >= 1, got %r' % (num_predicted,))
         if int(hold_index) != hold_index or not 0 <= hold_index < num_predicted:
             raise ValueError('hold_index must be an integer in [0, num_predicted), got %r' % (hold_index,))
         if not confidence_residual_scale_m > 0:
-            raise ValueError('confidence_residual_scale_m must be > 0, got %r' % (confidence_residual_scale_m,))
+            raise ValueError('confidence_residual_scale_m must be > 0, got %r'
+                             % (confidence_residual_scale_m,))
         self.model_name = model
         self._model_kwargs = {'window_s': constant_velocity_window_s} if model == 'constant_velocity' else {}
         self.num_predicted = int(num_predicted)
@@ -110,7 +112,8 @@ class TrajectoryPredictor:
             model_y = make_model(self.model_name, **self._model_kwargs).fit(tau, positions_m[:, 1])
             path = np.column_stack([model_x.predict(tau_ahead), model_y.predict(tau_ahead)])
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-            return PredictionResult.failure('model %s failed to fit: %s' % (self.model_name, exc), self.model_name)
+            return PredictionResult.failure('model %s failed to fit: %s' % (self.model_name, exc),
+                                            self.model_name)
         if not np.all(np.isfinite(path)):
             return PredictionResult.failure('model %s produced a non-finite prediction' % self.model_name,
                                             self.model_name)
@@ -139,8 +142,8 @@ class TrajectoryPredictor:
         result = self.extrapolate(times_s, positions_m)
         if not result.success:
             return result
-        goal, secondary, why = self._free_space.get(occupancy_map).select_goal(result.path_m,
-                                                                                self.check_whole_path)
+        free_space = self._free_space.get(occupancy_map)
+        goal, secondary, why = free_space.select_goal(result.path_m, self.check_whole_path)
         if goal is None:
             return PredictionResult.failure(why, self.model_name)
         result.goal, result.goal_is_secondary = goal, secondary
