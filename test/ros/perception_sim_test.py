@@ -73,13 +73,15 @@ class PerceptionSimTest(unittest.TestCase):
             if not targets:
                 continue
             target = targets[0]
-            if target.visible_fraction < MIN_VISIBLE or any(iou(corners(target), corners(o)) > 0 for o in others):
+            occluded = any(iou(corners(target), corners(o)) > 0 for o in others)
+            if target.visible_fraction < MIN_VISIBLE or occluded:
                 continue
             counted += 1
             if not flagged or not flagged[0].has_position:
                 no_target += 1
                 continue
-            error = math.hypot(flagged[0].position.x - target.position.x, flagged[0].position.y - target.position.y)
+            error = math.hypot(flagged[0].position.x - target.position.x,
+                               flagged[0].position.y - target.position.y)
             errors.append(error)
             good += error <= MAX_ERROR_M
         errors.sort()
@@ -91,7 +93,7 @@ class PerceptionSimTest(unittest.TestCase):
         print('perception_sim_test: ' + summary, flush=True)
         self.assertGreaterEqual(counted, MIN_FRAMES, 'too few frames to judge: ' + summary)
         self.assertGreaterEqual(good, MIN_GOOD_FRACTION * counted, summary)
-        self.assertEqual(bystander_flags, [], 'a bystander was flagged as the target: %s' % bystander_flags[:5])
+        self.assertEqual(bystander_flags, [], 'bystander flagged as the target: %s' % bystander_flags[:5])
 
 
 if __name__ == '__main__':

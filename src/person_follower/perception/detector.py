@@ -96,7 +96,8 @@ class DetectorBackend(abc.ABC):
 class _DnnSsdDetector(DetectorBackend):
     """Common part of the two SSD nets: blob in, rows [batch, class, score, x1, y1, x2, y2] out."""
 
-    def __init__(self, net, person_class_id, score_threshold, input_size_px, scale, mean, swap_rb, num_threads):
+    def __init__(self, net, person_class_id, score_threshold, input_size_px, scale, mean, swap_rb,
+                 num_threads):
         if not 0.0 <= score_threshold <= 1.0:
             raise ValueError('score_threshold must be in [0, 1], got %r' % score_threshold)
         self._net = net
@@ -154,13 +155,15 @@ class CaffeSsdDetector(_DnnSsdDetector):
     PERSON_CLASS_ID = 15
 
     def __init__(self, prototxt_path, caffemodel_path, score_threshold=0.5, input_size_px=300, num_threads=2):
-        hint = 'set ~caffe_prototxt and ~caffe_model to the MobileNet-SSD files (they are not fetched by make)'
+        hint = ('set ~caffe_prototxt and ~caffe_model to the MobileNet-SSD files '
+                '(they are not fetched by make)')
         _require_file(prototxt_path, 'Caffe prototxt', hint)
         _require_file(caffemodel_path, 'Caffe model', hint)
         net = cv2.dnn.readNetFromCaffe(prototxt_path, caffemodel_path)
         # MobileNet-SSD's training normalisation: (x - 127.5) / 127.5 on BGR.
         super().__init__(net, self.PERSON_CLASS_ID, score_threshold, input_size_px,
-                         scale=1.0 / 127.5, mean=(127.5, 127.5, 127.5), swap_rb=False, num_threads=num_threads)
+                         scale=1.0 / 127.5, mean=(127.5, 127.5, 127.5), swap_rb=False,
+                         num_threads=num_threads)
 
 
 class HogDetector(DetectorBackend):

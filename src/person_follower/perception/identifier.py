@@ -77,7 +77,8 @@ class TorsoRoi:
             raise ValueError('torso ROI fractions must satisfy 0 <= top < bottom <= 1 and '
                              '0 <= left < right <= 1, got %r' % (self,))
         if not 0.0 <= self.below_top_m[0] < self.below_top_m[1]:
-            raise ValueError('below_top_m must be [near, far] with 0 <= near < far, got %r' % (self.below_top_m,))
+            raise ValueError('below_top_m must be [near, far] with 0 <= near < far, got %r'
+                             % (self.below_top_m,))
 
     def of_box(self, u_min, v_min, u_max, v_max, depth_m=None, fy_px=None):
         """Inclusive pixel ROI (u0, v0, u1, v1) inside a box; None when it is empty."""
@@ -160,20 +161,20 @@ class ColourIdentifier:
 class HsvRangeLearner:
     """Learns the target's HSV range from torso pixels collected over a few frames.
 
-    Chromatic clothes: the dominant hue (circular histogram peak), the hue band
-    holding ``hue_coverage`` of the saturated pixels around it plus a margin, and
-    S/V from their low percentile minus a margin up to 255. Achromatic clothes
+    Chromatic clothes: the dominant hue (circular histogram peak), the band of hues
+    around it whose count stays above ``hue_peak_fraction`` of the peak's, plus a
+    margin, and S/V from their low percentile minus a margin up to 255. Achromatic clothes
     (fewer than ``min_chromatic_fraction`` saturated pixels: black, grey, white):
     any hue, S up to its high percentile, V between its percentiles (margins added).
     """
 
     def __init__(self, roi=None, min_saturation=60, min_value=40, min_chromatic_fraction=0.4,
-                 hue_coverage=0.9, hue_margin=6, sv_margin=30, max_pixels=20000):
+                 hue_peak_fraction=0.1, hue_margin=6, sv_margin=30, max_pixels=20000):
         self.roi = roi or TorsoRoi()
         self.min_saturation = int(min_saturation)
         self.min_value = int(min_value)
         self.min_chromatic_fraction = float(min_chromatic_fraction)
-        self.hue_coverage = float(hue_coverage)
+        self.hue_peak_fraction = float(hue_peak_fraction)
         self.hue_margin = int(hue_margin)
         self.sv_margin = int(sv_margin)
         self.max_pixels = int(max_pixels)
@@ -198,16 +199,17 @@ class HsvRangeLearner:
         if not self._pixels:
             raise ValueError('no torso pixels collected')
         return learn_hsv_range(np.concatenate(self._pixels), self.min_saturation, self.min_value,
-                               self.min_chromatic_fraction, self.hue_coverage, self.hue_margin, self.sv_margin)
+                               self.min_chromatic_fraction, self.hue_peak_fraction, self.hue_margin,
+                               self.sv_margin)
 
 
 def learn_hsv_range(hsv_pixels, min_saturation=60, min_value=40, min_chromatic_fraction=0.4,
-                    hue_coverage=0.9, hue_margin=6, sv_margin=30):
+                    hue_peak_fraction=0.1, hue_margin=6, sv_margin=30):
     """HsvRange covering most of an N x 3 array of OpenCV HSV pixels (see HsvRangeLearner)."""
     hsv = np.asarray(hsv_pixels, dtype=int).reshape(-1, 3)
     h, s, v = hsv[:, 0], hsv[:, 1], hsv[:, 2]
     chromatic = (s >= min_saturation) & (v >= min_value)
-    if chromatic.mean() < min_chromatic_fraction:
+    if not chromatic.any() or chromatic.mean() < min_chromatic_fraction:
         s_high = min(255, int(np.percentile(s, 95)) + sv_margin)
         v_low = max(0, int(np.percentile(v, 5)) - sv_margin)
         v_high = min(255, int(np.percentile(v, 95)) + sv_margin)
@@ -217,14 +219,19 @@ def learn_hsv_range(hsv_pixels, min_saturation=60, min_value=40, min_chromatic_f
     # Circular smoothing over +-3 bins so that a peak split across 179/0 is found.
     smooth = sum(np.roll(histogram, k) for k in range(-3, 4))
     peak = int(np.argmax(smooth))
+    # The band is the peak's hill: walk out while the histogram stays above a fraction of
+    # the peak, so a second colour in the ROI (a bag, a jacket) does not widen it.
+    floor = hue_peak_fraction * smooth[peak]
+    low_offset = high_offset = 0
+    while low_offset > -HUE_MAX // 4 and smooth[(peak + low_offset - 1) % HUE_MAX] >= floor:
+        low_offset -= 1
+    while high_offset < HUE_MAX // 4 and smooth[(peak + high_offset + 1) % HUE_MAX] >= floor:
+        high_offset += 1
+    # The smoothing spread the hill by 3 bins on each side; the margin is added on top.
+    low_offset = min(0, low_offset + 3) - hue_margin
+    high_offset = max(0, high_offset - 3) + hue_margin
+    h_low, h_high = (peak + low_offset) % HUE_MAX, (peak + high_offset) % HUE_MAX
     offset = (hue - peak + HUE_MAX // 2) % HUE_MAX - HUE_MAX // 2  # signed distance to the peak
-    tail = 50.0 * (1.0 - hue_coverage)
-    low_offset = int(math.floor(np.percentile(offset, tail))) - hue_margin
-    high_offset = int(math.ceil(np.percentile(offset, 100.0 - tail))) + hue_margin
-    if high_offset - low_offset >= HUE_MAX - 1:
-        h_low, h_high = 0, HUE_MAX - 1
-    else:
-        h_low, h_high = (peak + low_offset) % HUE_MAX, (peak + high_offset) % HUE_MAX
     in_band = (offset >= low_offset) & (offset <= high_offset)
     s_low = max(min_saturation, int(np.percentile(s[chromatic][in_band], 5)) - sv_margin)
     v_low = max(min_value, int(np.percentile(v[chromatic][in_band], 5)) - sv_margin)

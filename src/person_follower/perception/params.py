@@ -54,7 +54,10 @@ def non_empty_string(value):
 
 def number_list(length, lo=None, hi=None):
     element = number(lo, hi)
-    return lambda value: isinstance(value, (list, tuple)) and len(value) == length and all(map(element, value))
+
+    def check(value):
+        return isinstance(value, (list, tuple)) and len(value) == length and all(map(element, value))
+    return check
 
 
 def read_params(get, specs):

@@ -74,8 +74,9 @@ class TargetIdentification:
                 colour = self.identifier.match(image_bgr, box, roi)
             obs = PersonObservation(det, colour, estimate)
             if obs.estimate is not None and camera_to_map is not None:
-                points = [obs.estimate.point] + ([obs.estimate.top_point] if obs.estimate.top_point is not None
-                                                 else [])
+                points = [obs.estimate.point]
+                if obs.estimate.top_point is not None:
+                    points.append(obs.estimate.top_point)
                 in_map = transform_points(np.array(points), *camera_to_map)
                 obs.position_map = in_map[0]
                 if len(in_map) > 1:
@@ -127,6 +128,6 @@ def draw_debug(image_bgr, observations):
         label = 'id %d %.2f' % (det.track_id, obs.colour.score)
         if obs.estimate is not None:
             label += ' %.1fm' % obs.estimate.distance_m
-        cv2.putText(out, label, (det.u_min, max(12, det.v_min - 4)), cv2.FONT_HERSHEY_SIMPLEX, 0.45, colour, 1,
-                    cv2.LINE_AA)
+        cv2.putText(out, label, (det.u_min, max(12, det.v_min - 4)), cv2.FONT_HERSHEY_SIMPLEX, 0.45, colour,
+                    1, cv2.LINE_AA)
     return out

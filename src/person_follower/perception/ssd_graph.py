@@ -351,7 +351,8 @@ def build_ssd_text_graph(raw_text, anchors=None, confidence_threshold=0.01, top_
         for layer in range(anchors.num_layers):
             source = 'BoxPredictor_%d/%s/BiasAdd' % (layer, label)
             if source not in by_name:
-                raise ValueError('graph has no %s: expected %d box predictor layers' % (source, anchors.num_layers))
+                raise ValueError('graph has no %s: expected %d box predictor layers'
+                                 % (source, anchors.num_layers))
             flattened.append(add(Node(source + '/Flatten', 'Flatten', [source])).name)
         add(Node('%s/concat' % label, 'ConcatV2', flattened + ['concat/axis_flatten']))
 
@@ -373,12 +374,14 @@ def build_ssd_text_graph(raw_text, anchors=None, confidence_threshold=0.01, top_
     add(Node('PriorBox/concat', 'ConcatV2', priors + ['concat/axis_flatten']))
 
     add_const('ClassPredictor/concat3d/shape', [0, -1, num_classes_with_bg])
-    add(Node('ClassPredictor/concat3d', 'Reshape', ['ClassPredictor/concat', 'ClassPredictor/concat3d/shape']))
+    add(Node('ClassPredictor/concat3d', 'Reshape',
+             ['ClassPredictor/concat', 'ClassPredictor/concat3d/shape']))
     add(Node('ClassPredictor/concat/sigmoid', 'Sigmoid', ['ClassPredictor/concat3d']))
     add(Node('ClassPredictor/concat/sigmoid/Flatten', 'Flatten', ['ClassPredictor/concat/sigmoid']))
 
     detection = Node(OUTPUT_NAME, 'DetectionOutput',
-                     ['BoxEncodingPredictor/concat', 'ClassPredictor/concat/sigmoid/Flatten', 'PriorBox/concat'])
+                     ['BoxEncodingPredictor/concat', 'ClassPredictor/concat/sigmoid/Flatten',
+                      'PriorBox/concat'])
     detection.set_attr('num_classes', num_classes_with_bg)
     detection.set_attr('share_location', True)
     detection.set_attr('background_label_id', 0)

@@ -1,0 +1,135 @@
+"""SSD text graph: the protobuf text round trip, TF's anchors, and the real model on vtest.avi.
+
+The model tests need `make models` (run by `make setup`, hence by `make test`): they
+fail, naming the command, when the files are missing, rather than passing silently.
+"""
+import math
+import os
+
+import cv2
+import numpy as np
+import pytest
+
+from person_follower.perception import ssd_graph
+from person_follower.perception.detector import ModelFileMissing, SsdDetector, make_detector
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+MODEL = os.path.join(ROOT, 'models', 'ssdlite_person', 'frozen_inference_graph.pb')
+GRAPH = os.path.join(ROOT, 'models', 'ssdlite_person', 'ssdlite_person.pbtxt')
+VTEST = '/usr/share/doc/opencv-doc/examples/data/vtest.avi'
+
+
+def require_model():
+    missing = [p for p in (MODEL, GRAPH) if not os.path.isfile(p)]
+    if missing:
+        pytest.fail('model files missing: %s; run `make models` (part of `make setup`)' % missing)
+
+
+def vtest_frames(step, size=(640, 480)):
+    assert os.path.isfile(VTEST), VTEST + ' missing: install opencv-doc (make setup)'
+    capture = cv2.VideoCapture(VTEST)
+    frames, index = [], 0
+    while True:
+        ok, frame = capture.read()
+        if not ok:
+            break
+        if index % step == 0:
+            frames.append(cv2.resize(frame, size))
+        index += 1
+    return frames
+
+
+def test_text_format_round_trip_keeps_nested_fields_and_quotes():
+    text = ('node {\n  name: "a/b"\n  op: "Const"\n  attr {\n    key: "value"\n    value {\n      tensor {\n'
+            '        dtype: DT_FLOAT\n        float_val: 0.5\n      }\n    }\n  }\n}\nnode {\n  name: "c"\n'
+            '  op: "Mul"\n  input: "a/b"\n  input: "x:1"\n}\n')
+    nodes, others = ssd_graph.parse_text_graph(text)
+    assert [n.name for n in nodes] == ['a/b', 'c']
+    assert nodes[1].inputs == ['a/b', 'x:1']
+    assert nodes[0].scalar_value() == 0.5
+    assert ssd_graph.format_text_graph(nodes, others) == text
+
+
+def test_tensor_attribute_of_a_float_list():
+    assert ssd_graph.attr_value([0.1, 0.2]) == [['tensor', [
+        ['dtype', 'DT_FLOAT'], ['tensor_shape', [['dim', [['size', '2']]]]],
+        ['float_val', '0.1'], ['float_val', '0.2']]]]
+    assert ssd_graph.attr_value(True) == [['b', 'true']]
+    assert ssd_graph.attr_value('CENTER_SIZE') == [['s', '"CENTER_SIZE"']]
+
+
+def test_anchors_are_tensorflows_defaults():
+    anchors = ssd_graph.SsdAnchorConfig()
+    scales = anchors.scales()
+    assert scales[:6] == pytest.approx([0.2, 0.35, 0.5, 0.65, 0.8, 0.95])
+    widths, heights = anchors.box_sizes(0)
+    assert widths == pytest.approx([0.1, 0.2 * math.sqrt(2), 0.2 * math.sqrt(0.5)])
+    assert heights == pytest.approx([0.1, 0.2 / math.sqrt(2), 0.2 / math.sqrt(0.5)])
+    widths, heights = anchors.box_sizes(1)
+    assert len(widths) == 6
+    assert widths[0] == pytest.approx(0.35) and heights[1] == pytest.approx(0.35 / math.sqrt(2))
+    assert widths[-1] == pytest.approx(math.sqrt(0.35 * 0.5)) == heights[-1]
+    feature_maps = [19, 10, 5, 3, 2, 1]
+    total = sum(f * f * len(anchors.box_sizes(i)[0]) for i, f in enumerate(feature_maps))
+    assert total == 1917
+    assert anchors.variances() == pytest.approx([0.1, 0.1, 0.2, 0.2])
+
+
+def test_missing_model_names_the_file_and_the_make_target(tmp_path):
+    with pytest.raises(ModelFileMissing) as error:
+        SsdDetector(str(tmp_path / 'nope.pb'), str(tmp_path / 'nope.pbtxt'))
+    assert 'nope.pb' in str(error.value) and 'make models' in str(error.value)
+
+
+def test_generated_graph_has_the_rebuilt_head(tmp_path):
+    require_model()
+    out = str(tmp_path / 'graph.pbtxt')
+    info = ssd_graph.generate_text_graph(MODEL, out)
+    assert info['num_classes'] == 1
+    assert info['nms_threshold'] == pytest.approx(0.6)
+    assert info['anchors_per_location'] == [3, 6, 6, 6, 6, 6]
+    nodes, _ = ssd_graph.parse_text_graph(open(out).read())
+    ops = [n.op for n in nodes]
+    assert ops.count('PriorBox') == 6 and ops.count('DetectionOutput') == 1 and ops.count('Sigmoid') == 1
+    assert not any(n.name.startswith(('Postprocessor/', 'MultipleGridAnchorGenerator/')) for n in nodes)
+    by_name = {n.name: n for n in nodes}
+    head = by_name['detection_out']
+    assert head.inputs == ['BoxEncodingPredictor/concat', 'ClassPredictor/concat/sigmoid/Flatten',
+                           'PriorBox/concat']
+    assert all(name in by_name for name in head.inputs)
+    assert by_name['Preprocessor/mul'].inputs[0] == 'image_tensor'
+    # Each node comes after its inputs (OpenCV reads the text graph in order).
+    seen = set()
+    for node in nodes:
+        assert all(name not in by_name or name in seen for name in node.inputs), node.name
+        seen.add(node.name)
+
+
+def test_ssd_sees_at_least_three_people_in_the_median_vtest_frame():
+    require_model()
+    detector = make_detector('ssd', model_path=MODEL, graph_path=GRAPH, score_threshold=0.5)
+    detector.warm_up()
+    frames = vtest_frames(step=40)   # 20 frames spread over the whole video
+    counts = []
+    for frame in frames:
+        detections = detector.detect(frame)
+        for d in detections:
+            assert 0 <= d.u_min < d.u_max < 640 and 0 <= d.v_min < d.v_max < 480
+            assert 0.5 <= d.confidence <= 1.0
+            assert d.height_px > d.width_px   # standing pedestrians
+        counts.append(len(detections))
+    assert len(frames) >= 15
+    assert np.median(counts) >= 3, counts
+
+
+def test_normalising_the_input_twice_finds_nobody():
+    """The graph normalises by itself: a (x - 127.5) / 127.5 blob is wrong (and gives nothing)."""
+    require_model()
+    net = cv2.dnn.readNetFromTensorflow(MODEL, GRAPH)
+    frame = vtest_frames(step=400)[0]
+    net.setInput(cv2.dnn.blobFromImage(frame, 1.0 / 127.5, (300, 300), (127.5, 127.5, 127.5), swapRB=True))
+    rows = net.forward().reshape(-1, 7)
+    assert int((rows[:, 2] >= 0.5).sum()) == 0
+    net.setInput(cv2.dnn.blobFromImage(frame, 1.0, (300, 300), swapRB=True))
+    rows = net.forward().reshape(-1, 7)
+    assert int((rows[:, 2] >= 0.5).sum()) >= 1
