@@ -118,7 +118,19 @@ class Renderer:
         # Floor and ceiling colours per row, dimmer with distance.
         shade = self._distance_shade(self._plane_depth)[:, None]
         self._plane_rows = np.where((below > 0)[:, None], FLOOR_BGR * shade, CEILING_BGR * shade).astype(np.uint8)
-        self._plane_depth32 = self._plane_depth.astype(np.float32)
+        # Floor and ceiling alone, copied at each frame before the walls are drawn over them.
+        self._background = np.ascontiguousarray(np.broadcast_to(self._plane_rows[:, None, :],
+                                                                (camera.height, camera.width, 3)))
+        self._background_depth = np.ascontiguousarray(np.broadcast_to(
+            self._plane_depth.astype(np.float32)[:, None], (camera.height, camera.width)))
+        # The plane depth falls monotonically away from the horizon row on both sides, so a
+        # wall at depth Z covers the contiguous rows whose plane depth is at least Z.
+        horizon = int(np.ceil(camera.cy))
+        self._upper_depth = self._plane_depth[:horizon]          # rising towards the horizon
+        self._lower_depth = self._plane_depth[horizon:][::-1]    # rising towards the horizon
+        self._horizon = horizon
+        self._strip_starts = self._wall_columns
+        self._strip_ends = np.r_[self._wall_columns[1:], camera.width]
 
     @staticmethod
     def _distance_shade(depth_m):
@@ -129,13 +141,21 @@ class Renderer:
         cam = self.camera
         sparse_angles = self._angles[self._wall_columns]
         ranges, vertical = self.caster.cast(camera_xy, camera_yaw + sparse_angles, cam.max_wall_range_m)
-        ranges, vertical = ranges[self._wall_repeat], vertical[self._wall_repeat]
-        wall_depth = (ranges * self._cos_angles).astype(np.float32)   # inf where no wall within range
-        depth = np.minimum(wall_depth[None, :], self._plane_depth32[:, None])
-        wall_colour = np.where(vertical[:, None], WALL_X_FACE_BGR, WALL_Y_FACE_BGR)
-        wall_colour = (wall_colour * self._distance_shade(wall_depth)[:, None]).astype(np.uint8)
-        is_wall = wall_depth[None, :] <= self._plane_depth32[:, None]
-        image = np.where(is_wall[:, :, None], wall_colour[None, :, :], self._plane_rows[:, None, :])
+        strip_depth = ranges * self._cos_angles[self._wall_columns]       # inf where no wall within range
+        colours = np.where(vertical[:, None], WALL_X_FACE_BGR, WALL_Y_FACE_BGR)
+        colours = (colours * self._distance_shade(strip_depth)[:, None]).astype(np.uint8)
+        # Rows [top, bottom) of each strip that show the wall rather than the floor or ceiling.
+        top = np.searchsorted(self._upper_depth, strip_depth, side='left')
+        bottom = self._horizon + len(self._lower_depth) - np.searchsorted(self._lower_depth, strip_depth,
+                                                                          side='left')
+        image = self._background.copy()
+        depth = self._background_depth.copy()
+        for u0, u1, v0, v1, z, colour in zip(self._strip_starts, self._strip_ends, top, bottom, strip_depth,
+                                             colours):
+            if v1 > v0:
+                image[v0:v1, u0:u1] = colour
+                depth[v0:v1, u0:u1] = z
+        wall_depth = strip_depth[self._wall_repeat].astype(np.float32)
 
         # Which person each pixel shows, so that a box counts only what is left after
         # nearer people drawn later have covered it.
@@ -199,19 +219,21 @@ class Renderer:
         sub_owner = owner[v0:v1 + 1, u0:u1 + 1]
         for (bottom, top, half), colour in ((LEGS, person.trouser_bgr), (TORSO, person.shirt_bgr),
                                             (HEAD, person.skin_bgr)):
+            # Each band is a block: contiguous rows (heights) by contiguous columns (|lateral| < half).
             half_m = half * r
-            cols = np.abs(lateral) < half_m
-            rows = (height >= bottom * person.height_m) & (height < top * person.height_m)
-            if not cols.any() or not rows.any():
+            cols = np.flatnonzero(np.abs(lateral) < half_m)
+            rows = np.flatnonzero((height >= bottom * person.height_m) & (height < top * person.height_m))
+            if cols.size == 0 or rows.size == 0:
                 continue
-            roundness = np.sqrt(np.clip(1.0 - (lateral / half_m) ** 2, 0.0, 1.0))
-            surface = forward - half_m * roundness                   # depth of the cylinder's front
-            mask = rows[:, None] & cols[None, :] & (surface[None, :] < sub_depth)
-            if not mask.any():
-                continue
-            sub_depth[mask] = np.broadcast_to(surface[None, :], mask.shape)[mask]
+            c0, c1, r0, r1 = cols[0], cols[-1] + 1, rows[0], rows[-1] + 1
+            roundness = np.sqrt(np.clip(1.0 - (lateral[c0:c1] / half_m) ** 2, 0.0, 1.0))
+            surface = (forward - half_m * roundness).astype(np.float32)   # depth of the cylinder's front
+            block_depth = sub_depth[r0:r1, c0:c1]
+            nearer = surface[None, :] < block_depth                      # the z-buffer test
+            np.copyto(block_depth, np.broadcast_to(surface[None, :], nearer.shape), where=nearer)
             shaded = (np.asarray(colour, dtype=float)[None, :] * (0.7 + 0.3 * roundness)[:, None]).astype(np.uint8)
-            sub_image[mask] = np.broadcast_to(shaded[None, :, :], mask.shape + (3,))[mask]
-            sub_owner[mask] = index
+            np.copyto(sub_image[r0:r1, c0:c1], np.broadcast_to(shaded[None, :, :], nearer.shape + (3,)),
+                      where=nearer[:, :, None])
+            np.copyto(sub_owner[r0:r1, c0:c1], np.int16(index), where=nearer)
 
         return (u0, u1, v0, v1), total_pixels, math.hypot(forward, left)

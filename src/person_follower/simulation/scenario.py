@@ -150,6 +150,17 @@ def _read_person(reader, entry, index):
     )
 
 
+def resolve_scenario_path(name, scenario_dirs):
+    """A scenario file path from a path, or from a bare name looked up in ``scenario_dirs``."""
+    if os.path.isfile(name):
+        return os.path.abspath(name)
+    for folder in scenario_dirs:
+        for candidate in (os.path.join(folder, name), os.path.join(folder, name + '.yaml')):
+            if os.path.isfile(candidate):
+                return candidate
+    return name
+
+
 def load_scenario(path):
     """Read and validate a scenario YAML file; relative map paths are resolved from its folder."""
     if not os.path.isfile(path):
