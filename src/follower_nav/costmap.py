@@ -163,13 +163,15 @@ class Costmap:
             self.obstacles[cells[:, 1], cells[:, 0]] = True
         self._update_master()
 
-    def clear_points(self, free_end_points_xy, sensor_xy):
-        """Clear along rays that saw nothing (max-range readings), without marking."""
+    def clear_points(self, free_end_points_xy, sensor_xy, update=True):
+        """Clear along rays that saw nothing (max-range readings), without marking;
+        ``update=False`` defers the re-inflation to the next update_obstacles."""
         points = np.asarray(free_end_points_xy, dtype=float).reshape(-1, 2)
         points = points[np.all(np.isfinite(points), axis=1)]
         if points.shape[0]:
             self._raytrace_clear(points, np.asarray(sensor_xy, dtype=float).reshape(2), include_end=True)
-            self._update_master()
+            if update:
+                self._update_master()
 
     def clear_obstacle_layer(self, keep_within_m=None, center_xy=None):
         """Forget marked obstacles (move_base's clear_costmaps / conservative reset).

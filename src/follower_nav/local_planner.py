@@ -144,6 +144,8 @@ class DWAPlanner(LocalPlanner):
         # Near the goal the bearing swings wildly; the position terms suffice there.
         heading_error *= min(1.0, float(goal_dist.min()) / max(p.xy_goal_tolerance_m, 1e-6))
         proximity = np.clip(1.0 - (clearance - self.inscribed_m) / p.safe_distance_m, 0.0, 1.0)
+        # A goal close to an obstacle must stay reachable: proximity fades out near it.
+        proximity *= min(1.0, goal_distance / (2.0 * p.safe_distance_m))
         score = (p.path_distance_bias * path_dist + p.goal_distance_bias * goal_dist
                  + p.heading_bias * heading_error + p.occdist_scale * proximity)
         score[~valid] = np.inf
@@ -320,6 +322,7 @@ class OscillationDetector:
         self.distance_m = float(distance_m)
         self.angle_rad = float(angle_rad)
         self._reference = None
+        self.progressed = False        # whether the last update saw enough progress
 
     def reset(self, pose, now_s):
         self._reference = (tuple(float(v) for v in pose), float(now_s))
@@ -334,7 +337,8 @@ class OscillationDetector:
         (x0, y0, yaw0), t0 = self._reference
         moved = math.hypot(pose[0] - x0, pose[1] - y0)
         turned = abs(float(wrap_angle(pose[2] - yaw0)))
-        if moved >= self.distance_m or turned >= self.angle_rad:
+        self.progressed = moved >= self.distance_m or turned >= self.angle_rad
+        if self.progressed:
             self.reset(pose, now_s)
             return False
         return now_s - t0 > self.timeout_s

@@ -9,8 +9,8 @@ the stop that move_base makes between goals. Failures end with a reason:
 
 - ``goal_outside_map`` / ``goal_in_obstacle`` (no free cell within the planner's
   goal tolerance, and the static map itself blocks it): aborted at once;
-- ``no_path`` or a goal blocked by a dynamic obstacle: aborted once planning has
-  failed for ``planner_patience_s``;
+- ``no_path`` or a goal blocked by a dynamic obstacle: planning is retried for
+  ``planner_patience_s``, then the recovery behaviours run, then it is aborted;
 - ``stuck``: the local planner found no safe command, or the robot oscillated,
   and every recovery behaviour has been tried.
 """
@@ -100,6 +100,7 @@ class Navigator:
         self._need_plan = True
         self._last_plan_s = -math.inf
         self._first_plan_failure_s = None
+        self._planning_failure = ''
         self._last_valid_control_s = float(now_s)
         self._recovery_index = 0
         self._recovery_trigger = None
@@ -114,12 +115,15 @@ class Navigator:
             self.state = NavState.CANCELLED
             self.reason = 'cancelled'
 
-    def update_obstacles(self, points_xy, sensor_xy=None):
+    def update_obstacles(self, points_xy, sensor_xy=None, free_points_xy=None):
         """New scan points in the map frame; marks/clears the costmap when the sensor
-        position is given."""
+        position is given. ``free_points_xy`` are end points of beams that returned
+        nothing (max range): only cleared along."""
         points = np.asarray(points_xy, dtype=float).reshape(-1, 2)
         self.obstacles_xy = points[np.all(np.isfinite(points), axis=1)]
         if sensor_xy is not None and self.costmap is not None:
+            if free_points_xy is not None and len(free_points_xy):
+                self.costmap.clear_points(free_points_xy, sensor_xy, update=False)
             self.costmap.update_obstacles(self.obstacles_xy, sensor_xy)
 
     # -- the loop ---------------------------------------------------------------------
@@ -148,6 +152,8 @@ class Navigator:
             return self._finish(NavState.SUCCEEDED, 'goal reached')
         if self._oscillation.update(pose, now_s):
             return self._start_recovery(pose, now_s, 'oscillation')
+        if self._oscillation.progressed and self._recovery_trigger == 'oscillation':
+            self._recovery_index = 0
         if status == LocalStatus.OK:
             self._last_valid_control_s = now_s
             if self._recovery_trigger == 'controller':
@@ -168,22 +174,30 @@ class Navigator:
             if self._first_plan_failure_s is None:
                 self._first_plan_failure_s = now_s
             self._need_plan = True
-            if now_s - self._first_plan_failure_s >= self.params.planner_patience_s:
-                return self._finish(NavState.ABORTED, '%s: %s (for %.1f s)'
-                                    % (exc.code, exc, now_s - self._first_plan_failure_s))
             self.plan = np.zeros((0, 3))
+            if now_s - self._first_plan_failure_s >= self.params.planner_patience_s:
+                # As move_base: recoveries first (clearing may free the way), then abort.
+                self._first_plan_failure_s = None
+                self._planning_failure = '%s: %s' % (exc.code, exc)
+                return self._start_recovery(pose, now_s, 'planner')
             return NavCommand(0.0, 0.0, self.state, '%s: %s' % (exc.code, exc))
         self._first_plan_failure_s = None
         self._need_plan = False
         self._last_plan_s = now_s
+        if self._recovery_trigger == 'planner':
+            self._recovery_index = 0
         self.plan = path_with_headings(path, self.goal[2])
         return None
 
     def _start_recovery(self, pose, now_s, trigger):
         self._recovery_trigger = trigger
         if not self.params.recovery_behavior_enabled or self._recovery_index >= len(self.recoveries):
-            return self._finish(NavState.ABORTED, 'stuck: %s and all recovery behaviours tried'
-                                % ('no progress' if trigger == 'oscillation' else 'no safe command'))
+            tried = 'after the recovery behaviours' if self.params.recovery_behavior_enabled else \
+                'and recovery is disabled'
+            if trigger == 'planner':
+                return self._finish(NavState.ABORTED, '%s, %s' % (self._planning_failure, tried))
+            return self._finish(NavState.ABORTED, 'stuck: %s %s'
+                                % ('no progress' if trigger == 'oscillation' else 'no safe command', tried))
         self._recovery = self.recoveries[self._recovery_index]
         self._recovery_index += 1
         self._recovery.start(pose, now_s, self.costmap)

@@ -1,0 +1,30 @@
+<!-- follower_nav: map server, localizer and move_base. Reusable include:
+       <include file="$(find person_follower)/launch/nav.launch">
+         <arg name="map_file" value="$(find person_follower)/maps/lab_corridor.yaml"/>
+       </include>
+     With the simulator, run it with publish_map_to_odom:=false when use_localizer is true. -->
+<launch>
+  <arg name="map_file" default="$(find person_follower)/maps/lab_corridor.yaml" doc="map_server YAML file"/>
+  <arg name="use_map_server" default="true" doc="false when another node already publishes /map"/>
+  <arg name="use_localizer" default="true" doc="run the particle-filter localizer (publishes map -> odom)"/>
+  <arg name="initial_pose_x" default="-0.5" doc="localizer initial x in map, m"/>
+  <arg name="initial_pose_y" default="0.0" doc="localizer initial y in map, m"/>
+  <arg name="initial_pose_a" default="0.0" doc="localizer initial yaw in map, rad"/>
+
+  <node if="$(arg use_map_server)" pkg="person_follower" type="map_server" name="map_server" output="screen"
+        required="true">
+    <rosparam file="$(find person_follower)/config/map_server.yaml" command="load"/>
+    <param name="map_file" value="$(arg map_file)"/>
+  </node>
+
+  <node if="$(arg use_localizer)" pkg="person_follower" type="localizer" name="localizer" output="screen">
+    <rosparam file="$(find person_follower)/config/localizer.yaml" command="load"/>
+    <param name="initial_pose_x" value="$(arg initial_pose_x)"/>
+    <param name="initial_pose_y" value="$(arg initial_pose_y)"/>
+    <param name="initial_pose_a" value="$(arg initial_pose_a)"/>
+  </node>
+
+  <node pkg="person_follower" type="move_base" name="move_base" output="screen">
+    <rosparam file="$(find person_follower)/config/move_base.yaml" command="load"/>
+  </node>
+</launch>

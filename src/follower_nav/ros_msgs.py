@@ -1,0 +1,78 @@
+"""Conversions between follower_nav's numpy types and ROS messages (used by the nodes).
+
+Messages only: nothing here needs a running master, so the conversions are unit-tested.
+"""
+import math
+
+import numpy as np
+from geometry_msgs.msg import Pose, PoseStamped, Quaternion
+from nav_msgs.msg import MapMetaData, OccupancyGrid, Path
+
+from follower_nav.map_io import OccupancyMap
+
+
+def yaw_to_quaternion(yaw):
+    return Quaternion(0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
+
+
+def quaternion_to_yaw(q):
+    """Yaw of a quaternion message; NaN when it is not a valid rotation (all zeros)."""
+    norm = math.sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w)
+    if not norm > 1e-6 or not math.isfinite(norm):
+        return math.nan
+    x, y, z, w = q.x / norm, q.y / norm, q.z / norm, q.w / norm
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def pose_msg(x, y, yaw):
+    pose = Pose()
+    pose.position.x, pose.position.y = float(x), float(y)
+    pose.orientation = yaw_to_quaternion(0.0 if not math.isfinite(yaw) else yaw)
+    return pose
+
+
+def map_metadata(occupancy_map, stamp=None):
+    info = MapMetaData()
+    if stamp is not None:
+        info.map_load_time = stamp
+    info.resolution = occupancy_map.resolution
+    info.width = occupancy_map.width
+    info.height = occupancy_map.height
+    info.origin = pose_msg(occupancy_map.origin_x, occupancy_map.origin_y, occupancy_map.origin_yaw)
+    return info
+
+
+def occupancy_grid(values, occupancy_map, frame_id, stamp=None):
+    """OccupancyGrid of int8 ``values[iy, ix]`` on the grid of ``occupancy_map``."""
+    msg = OccupancyGrid()
+    msg.header.frame_id = frame_id
+    if stamp is not None:
+        msg.header.stamp = stamp
+    msg.info = map_metadata(occupancy_map, stamp)
+    msg.data = np.asarray(values, dtype=np.int8).ravel().tolist()
+    return msg
+
+
+def occupancy_map_from_msg(msg):
+    """OccupancyMap of a nav_msgs/OccupancyGrid (raises ValueError when malformed)."""
+    info = msg.info
+    if info.width == 0 or info.height == 0 or len(msg.data) != info.width * info.height:
+        raise ValueError('OccupancyGrid has %d cells for %dx%d' % (len(msg.data), info.width, info.height))
+    data = np.asarray(msg.data, dtype=np.int8).reshape(info.height, info.width)
+    yaw = quaternion_to_yaw(info.origin.orientation)
+    origin = (info.origin.position.x, info.origin.position.y, 0.0 if math.isnan(yaw) else yaw)
+    return OccupancyMap(data, info.resolution, origin)
+
+
+def path_msg(poses_xyyaw, frame_id, stamp):
+    """nav_msgs/Path of (N, 2) or (N, 3) poses (NaN yaw written as 0)."""
+    msg = Path()
+    msg.header.frame_id = frame_id
+    msg.header.stamp = stamp
+    poses = np.asarray(poses_xyyaw, dtype=float)
+    for row in poses.reshape(len(poses), -1):
+        ps = PoseStamped()
+        ps.header = msg.header
+        ps.pose = pose_msg(row[0], row[1], row[2] if len(row) > 2 else 0.0)
+        msg.poses.append(ps)
+    return msg

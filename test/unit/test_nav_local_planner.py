@@ -1,0 +1,148 @@
+"""DWA local planner: never a colliding command in random obstacle fields, limits, goal handling."""
+import math
+
+import numpy as np
+import pytest
+
+from follower_nav.costmap import Costmap, CostmapParams
+from follower_nav.local_planner import (DWAPlanner, LocalPlannerParams, LocalStatus, OscillationDetector,
+                                        points_in_convex_polygon, rollout)
+from follower_nav.map_io import OccupancyMap
+
+DT = 0.1
+
+
+def straight_plan(start_xy, goal_xy, spacing=0.05):
+    n = max(2, int(math.dist(start_xy, goal_xy) / spacing) + 1)
+    return np.linspace(start_xy, goal_xy, n)
+
+
+def random_field(rng, robot_xy, keep_out_m):
+    """Clusters of points (people, boxes) around the robot, none within keep_out_m of it."""
+    centres = rng.uniform(-2.5, 2.5, (rng.integers(3, 12), 2)) + robot_xy
+    points = np.vstack([c + rng.normal(0.0, 0.12, (25, 2)) for c in centres])
+    return points[np.hypot(*(points - robot_xy).T) > keep_out_m]
+
+
+def test_rollout_is_the_exact_arc():
+    poses = rollout((0.0, 0.0, 0.0), np.array([1.0, 1.0]), np.array([1.0, 0.0]), math.pi / 2, 1)
+    assert poses[0, 0] == pytest.approx([1.0, 1.0, math.pi / 2])      # quarter circle of radius 1
+    assert poses[1, 0] == pytest.approx([math.pi / 2, 0.0, 0.0])      # straight line
+
+
+@pytest.mark.parametrize('seed', range(4))
+def test_never_picks_a_colliding_trajectory_in_random_obstacle_fields(seed):
+    rng = np.random.default_rng(seed)
+    params = LocalPlannerParams(robot_radius_m=0.25, collision_padding_m=0.05)
+    planner = DWAPlanner(params)
+    radius = params.robot_radius_m + params.collision_padding_m
+    steps = int(round(params.sim_time_s / params.sim_dt_s))
+    moving = 0
+    for _ in range(60):
+        planner.reset()
+        pose = (0.0, 0.0, rng.uniform(-math.pi, math.pi))
+        velocity = (rng.uniform(0.0, params.max_vel_x), rng.uniform(-1.0, 1.0))
+        obstacles = random_field(rng, np.zeros(2), radius + 0.02)
+        heading = rng.uniform(-math.pi, math.pi)
+        plan = straight_plan((0.0, 0.0), (3.0 * math.cos(heading), 3.0 * math.sin(heading)))
+        v, w, status = planner.compute_velocity(pose, velocity, plan, obstacles, DT)
+        if status == LocalStatus.NO_TRAJECTORY:
+            assert (v, w) == (0.0, 0.0)
+            continue
+        assert status == LocalStatus.OK
+        # Within the dynamic window and the limits.
+        assert abs(v - velocity[0]) <= params.acc_lim_x * DT + 1e-9
+        assert abs(w - velocity[1]) <= params.acc_lim_theta * DT + 1e-9
+        assert params.min_vel_x - 1e-9 <= v <= params.max_vel_x + 1e-9
+        assert abs(w) <= params.max_vel_theta + 1e-9
+        # The chosen arc keeps the footprint clear of every point over the horizon.
+        arc = rollout(pose, [v], [w], params.sim_dt_s, steps)[0]
+        clearance = np.min(np.hypot(arc[:, None, 0] - obstacles[None, :, 0], arc[:, None, 1] - obstacles[None, :, 1]))
+        assert clearance >= radius
+        moving += v > 0.05
+    assert moving >= 20          # the test is not satisfied by a planner that never moves
+
+
+def test_polygon_footprint_never_collides():
+    rng = np.random.default_rng(7)
+    rectangle = [[0.35, 0.2], [0.35, -0.2], [-0.25, -0.2], [-0.25, 0.2]]
+    params = LocalPlannerParams(footprint=rectangle, collision_padding_m=0.03)
+    planner = DWAPlanner(params)
+    steps = int(round(params.sim_time_s / params.sim_dt_s))
+    polygon = np.array(rectangle)
+    checked = 0
+    for _ in range(40):
+        planner.reset()
+        pose = (0.0, 0.0, rng.uniform(-math.pi, math.pi))
+        obstacles = random_field(rng, np.zeros(2), 0.5)
+        plan = straight_plan((0.0, 0.0), tuple(rng.uniform(-3, 3, 2)))
+        v, w, status = planner.compute_velocity(pose, (0.2, 0.0), plan, obstacles, DT)
+        if status != LocalStatus.OK:
+            continue
+        for x, y, yaw in rollout(pose, [v], [w], params.sim_dt_s, steps)[0]:
+            rel = obstacles - (x, y)
+            c, s = math.cos(yaw), math.sin(yaw)
+            local = np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], axis=-1)
+            assert not points_in_convex_polygon(local, polygon, params.collision_padding_m).any()
+        checked += 1
+    assert checked >= 20
+
+
+def test_points_in_convex_polygon():
+    square = np.array([[1, 1], [1, -1], [-1, -1], [-1, 1]], dtype=float)      # clockwise
+    inside = points_in_convex_polygon(np.array([[0, 0], [0.9, 0.9], [1.1, 0], [0, -1.05]]), square, 0.0)
+    assert list(inside) == [True, True, False, False]
+    assert points_in_convex_polygon(np.array([[1.04, 0.0]]), square[::-1], 0.05)[0]   # padded, CCW
+
+
+def test_drives_straight_at_a_goal_ahead_and_accelerates_within_limits():
+    planner = DWAPlanner(LocalPlannerParams())
+    v, w, status = planner.compute_velocity((0.0, 0.0, 0.0), (0.0, 0.0), straight_plan((0, 0), (3, 0)), [], DT)
+    assert status == LocalStatus.OK
+    assert v == pytest.approx(0.1)                 # acc_lim_x 1.0 m/s^2 over 0.1 s
+    assert abs(w) < 0.05
+
+
+def test_wall_ahead_is_avoided_using_the_costmap():
+    data = np.zeros((40, 40), dtype=np.int8)
+    data[:, 20] = 100                              # a wall at x = 1.0 m across the whole map
+    costmap = Costmap(OccupancyMap(data, 0.05), CostmapParams(robot_radius_m=0.25))
+    planner = DWAPlanner(LocalPlannerParams(), costmap)
+    plan = straight_plan((0.3, 1.0), (1.8, 1.0))   # a plan (wrongly) through the wall
+    v, w, status = planner.compute_velocity((0.3, 1.0, 0.0), (0.5, 0.0), plan, None, DT)
+    # 0.7 m from the wall at 0.5 m/s: only braking and turning arcs stay clear.
+    arc = rollout((0.3, 1.0, 0.0), [v], [w], 0.1, 16)[0]
+    assert status == LocalStatus.NO_TRAJECTORY or arc[:, 0].max() < 1.0 - 0.25 - 0.05 + 0.025
+
+
+def test_goal_reached_and_rotation_to_the_goal_yaw():
+    params = LocalPlannerParams(xy_goal_tolerance_m=0.2, yaw_goal_tolerance_rad=0.1)
+    planner = DWAPlanner(params)
+    plan = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, math.pi / 2]])
+    v, w, status = planner.compute_velocity((0.9, 0.05, math.pi / 2 - 0.05), (0.0, 0.0), plan, [], DT)
+    assert (v, w, status) == (0.0, 0.0, LocalStatus.GOAL_REACHED)
+    planner.reset()
+    v, w, status = planner.compute_velocity((0.9, 0.05, 0.0), (0.0, 0.0), plan, [], DT)
+    assert status == LocalStatus.OK and v == 0.0
+    assert w == pytest.approx(params.acc_lim_theta * DT)       # turning left (+), acceleration-limited
+    no_yaw = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, np.nan]])
+    assert planner.compute_velocity((0.9, 0.05, 3.0), (0.0, 0.0), no_yaw, [], DT)[2] == LocalStatus.GOAL_REACHED
+
+
+def test_oscillation_detector():
+    detector = OscillationDetector(timeout_s=5.0, distance_m=0.3)
+    assert not detector.update((0.0, 0.0, 0.0), 0.0)
+    assert not detector.update((0.2, 0.0, 0.0), 4.0)
+    assert detector.update((0.1, 0.0, 0.0), 5.5)               # only 0.2 m in 5.5 s
+    assert not detector.update((0.4, 0.0, 0.0), 6.0)           # progress resets the timer
+    assert not detector.update((0.4, 0.0, 0.0), 10.9)
+    assert detector.update((0.4, 0.0, 0.0), 11.1)
+    assert not OscillationDetector(0.0, 0.3).update((0, 0, 0), 100.0)   # disabled
+
+
+def test_bad_plan_gives_no_trajectory():
+    planner = DWAPlanner()
+    assert planner.compute_velocity((0, 0, 0), (0, 0), np.zeros((0, 2)), [], DT) == \
+        (0.0, 0.0, LocalStatus.NO_TRAJECTORY)
+    assert planner.compute_velocity((0, 0, 0), (0, 0), [[np.nan, 0.0], [1.0, 0.0]], [], DT)[2] == \
+        LocalStatus.NO_TRAJECTORY
