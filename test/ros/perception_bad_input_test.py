@@ -1,0 +1,175 @@
+#!/usr/bin/python3
+"""rostest: perception nodes skip bad frames, stay alive, and locate people in good ones."""
+import math
+import time
+import unittest
+
+import numpy as np
+import rosnode
+import rospy
+import rostest
+import tf2_ros
+from cv_bridge import CvBridge
+from geometry_msgs.msg import TransformStamped
+from sensor_msgs.msg import CameraInfo, Image
+
+from person_follower.msg import Person, PersonArray
+
+FRAME = 'camera_rgb_optical_frame'
+FX = 320.0 / math.tan(math.radians(30.0))
+TARGET_BOX = (280, 60, 359, 479)     # white shirt, 1.8 m away, centred
+OTHER_BOX = (460, 120, 509, 479)     # red shirt, 3 m away
+
+
+def scene():
+    image = np.full((480, 640, 3), 90, np.uint8)
+    image[150:330, 280:360] = (240, 240, 240)
+    image[170:300, 460:510] = (30, 30, 200)
+    depth = np.full((480, 640), 6.0, np.float32)
+    depth[60:480, 280:360] = 1.8
+    depth[120:480, 460:510] = 3.0
+    return image, depth
+
+
+class PerceptionBadInputTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('perception_bad_input_test')
+        cls.bridge = CvBridge()
+        cls.people = []
+        cls.detections = []
+        rospy.Subscriber('/target_identifier/people', PersonArray, cls.people.append, queue_size=20)
+        rospy.Subscriber('/person_detector/detections', PersonArray, cls.detections.append, queue_size=20)
+        cls.image_pub = rospy.Publisher('/test/image', Image, queue_size=5, latch=False)
+        cls.depth_pub = rospy.Publisher('/test/depth', Image, queue_size=5)
+        cls.info_pub = rospy.Publisher('/test/camera_info', CameraInfo, queue_size=5, latch=True)
+        cls.dets_pub = rospy.Publisher('/test/detections', PersonArray, queue_size=5)
+        cls.detector_image_pub = rospy.Publisher('/test/detector_image', Image, queue_size=5)
+        cls.static_tf = tf2_ros.StaticTransformBroadcaster()
+        deadline = time.time() + 20.0
+        while time.time() < deadline and not (cls.image_pub.get_num_connections()
+                                              and cls.dets_pub.get_num_connections()
+                                              and cls.detector_image_pub.get_num_connections()):
+            time.sleep(0.1)
+        time.sleep(0.5)
+
+    def send(self, image=None, depth=None, depth_encoding='32FC1', colour_encoding='bgr8', stamp=None):
+        """Publish one frame (colour, depth, detections with the same stamp); return the stamp."""
+        stamp = stamp or rospy.Time.now()
+        good_image, good_depth = scene()
+        image = good_image if image is None else image
+        depth = good_depth if depth is None else depth
+        if isinstance(image, Image):
+            image_msg = image
+        else:
+            image_msg = self.bridge.cv2_to_imgmsg(image, colour_encoding)
+        if depth_encoding == '16UC1':
+            depth_msg = self.bridge.cv2_to_imgmsg(np.nan_to_num(depth * 1000.0).astype(np.uint16), '16UC1')
+        else:
+            depth_msg = self.bridge.cv2_to_imgmsg(depth.astype(np.float32), '32FC1')
+        for msg in (image_msg, depth_msg):
+            msg.header.stamp = stamp
+            msg.header.frame_id = FRAME
+        detections = PersonArray()
+        detections.header = image_msg.header
+        detections.image_width, detections.image_height = 640, 480
+        for track_id, (u0, v0, u1, v1) in enumerate((TARGET_BOX, OTHER_BOX)):
+            detections.people.append(Person(track_id=track_id, confidence=0.9, u_min=u0, v_min=v0, u_max=u1,
+                                            v_max=v1, center_u=0.5 * (u0 + u1), center_v=0.5 * (v0 + v1)))
+        self.image_pub.publish(image_msg)
+        self.depth_pub.publish(depth_msg)
+        self.dets_pub.publish(detections)
+        return stamp
+
+    def output_for(self, stamp, wait_s=1.0):
+        deadline = time.time() + wait_s
+        while time.time() < deadline:
+            found = [m for m in self.people if m.header.stamp == stamp]
+            if found:
+                return found[0]
+            time.sleep(0.05)
+        return None
+
+    def publish_camera_info(self, width=640, height=480):
+        info = CameraInfo()
+        info.header.frame_id = FRAME
+        info.width, info.height = width, height
+        info.K = [FX, 0, 320.0, 0, FX, 240.0, 0, 0, 1]
+        self.info_pub.publish(info)
+        time.sleep(0.3)
+
+    def publish_tf(self):
+        tf = TransformStamped()
+        tf.header.stamp = rospy.Time.now()
+        tf.header.frame_id = 'map'
+        tf.child_frame_id = FRAME
+        tf.transform.translation.z = 1.47
+        # Optical frame of a level camera looking along map +x: z forward, x right (-y), y down (-z).
+        tf.transform.rotation.x, tf.transform.rotation.y = -0.5, 0.5
+        tf.transform.rotation.z, tf.transform.rotation.w = -0.5, 0.5
+        self.static_tf.sendTransform(tf)
+        time.sleep(0.5)
+
+    def test_1_identifier_skips_bad_frames_and_locates_good_ones(self):
+        self.assertIsNone(self.output_for(self.send()), 'published without camera_info')
+        self.publish_camera_info()
+        self.assertIsNone(self.output_for(self.send()), 'published without a map transform')
+        self.publish_tf()
+
+        good = self.output_for(self.send())
+        self.assertIsNotNone(good, 'no output for a good frame')
+        self.assertEqual(good.header.frame_id, 'map')
+        self.assertEqual(good.target_index, 0)
+        target, other = good.people
+        self.assertTrue(target.is_target and not other.is_target)
+        self.assertTrue(target.has_position)
+        # 1.8 m to the shirt + 0.15 m to the body axis, straight ahead.
+        self.assertAlmostEqual(target.position.x, 1.95, delta=0.03)
+        self.assertAlmostEqual(target.position.y, 0.0, delta=0.03)
+        self.assertLess(other.position.y, -0.8)    # right of the camera: map -y
+        self.assertTrue(math.isfinite(target.height_m))
+
+        self.assertIsNone(self.output_for(self.send(depth=np.full((240, 320), 2.0, np.float32))),
+                          'depth/colour size mismatch not skipped')
+        self.assertIsNone(self.output_for(self.send(image=np.zeros((480, 640), np.float32),
+                                                    colour_encoding='32FC1')), 'wrong colour encoding not skipped')
+        empty = Image(encoding='bgr8', height=0, width=0, step=0, data=b'')
+        self.assertIsNone(self.output_for(self.send(image=empty)), 'empty image not skipped')
+
+        no_depth = self.output_for(self.send(depth=np.full((480, 640), np.nan, np.float32)))
+        self.assertIsNotNone(no_depth, 'a frame without valid depth must still list the people')
+        self.assertEqual(len(no_depth.people), 2)
+        self.assertFalse(any(p.has_position for p in no_depth.people))
+
+        millimetres = self.output_for(self.send(depth_encoding='16UC1'))
+        self.assertIsNotNone(millimetres, 'no output for 16UC1 depth')
+        self.assertAlmostEqual(millimetres.people[0].position.x, target.position.x, delta=0.01)
+
+    def test_2_detector_skips_bad_images_and_a_missing_model_stops_start_up(self):
+        bad = self.bridge.cv2_to_imgmsg(np.zeros((480, 640), np.float32), '32FC1')
+        bad.header.stamp = rospy.Time.now()
+        self.detector_image_pub.publish(bad)
+        time.sleep(0.5)   # the detector keeps only the newest image: one at a time
+        empty = Image(encoding='bgr8', height=0, width=0, step=0, data=b'')
+        empty.header.stamp = rospy.Time.now()
+        self.detector_image_pub.publish(empty)
+        time.sleep(1.0)
+        self.assertEqual([m for m in self.detections if m.header.stamp in (bad.header.stamp, empty.header.stamp)],
+                         [])
+        good = self.bridge.cv2_to_imgmsg(np.full((480, 640, 3), 128, np.uint8), 'bgr8')
+        good.header.stamp = rospy.Time.now()
+        good.header.frame_id = FRAME
+        deadline = time.time() + 5.0
+        while time.time() < deadline and not any(m.header.stamp == good.header.stamp for m in self.detections):
+            self.detector_image_pub.publish(good)
+            time.sleep(0.5)
+        replies = [m for m in self.detections if m.header.stamp == good.header.stamp]
+        self.assertTrue(replies, 'the detector died or ignores good images after bad ones')
+        self.assertEqual(replies[0].header.frame_id, FRAME)
+        self.assertEqual((replies[0].image_width, replies[0].image_height), (640, 480))
+        self.assertFalse(rosnode.rosnode_ping('/detector_without_model', max_count=1),
+                         'the SSD detector started without its model file')
+
+
+if __name__ == '__main__':
+    rostest.rosrun('person_follower', 'perception_bad_input_test', PerceptionBadInputTest)
