@@ -4,9 +4,10 @@
 Input: frames of vtest.avi (Debian's opencv-doc) resized to 640x480. vtest has no
 depth, so each frame gets a synthetic registered depth image: every SSD box a person
 surface at the depth a 1.7 m person of that box height would have (pinhole, 60 deg
-HFoV; clipped to 7.5 m as vtest's walkers are far), in front of a wall at 8.5 m, with 2 cm noise and 5 % NaN holes; it exercises the
-same code at a realistic pixel count. Times are wall-clock per frame on this machine
-(2 cores shared with whatever else runs; the load average is recorded).
+HFoV; clipped to 7.5 m as vtest's walkers are far), in front of a wall at 8.5 m, with
+2 cm noise and 5 % NaN holes; it exercises the same code at a realistic pixel count.
+Times are wall-clock per frame on this machine (2 cores shared with whatever else
+runs; the load average is recorded).
 Writes results/bench/perception.json.
 """
 import argparse
@@ -23,7 +24,8 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
 from person_follower.perception.detector import make_detector  # noqa: E402
-from person_follower.perception.identifier import ColourIdentifier, HsvRange, TargetSelector, TorsoRoi  # noqa: E402
+from person_follower.perception.identifier import (ColourIdentifier, HsvRange, TargetSelector,  # noqa: E402
+                                                   TorsoRoi)
 from person_follower.perception.pipeline import TargetIdentification  # noqa: E402
 from person_follower.perception.position import (CameraIntrinsics, DepthPositionEstimator,  # noqa: E402
                                                  optical_frame_in_map, transform_points)
@@ -136,7 +138,8 @@ def main():
     results['position'] = {k: v for k, v in stats_ms(locate_s).items() if k != 'fps'}
     results['position']['located_per_frame_median'] = float(np.median(people))
     pipeline = stats_ms(pipeline_s)
-    results['pipeline'] = {'median_ms': pipeline['median_ms'], 'p90_ms': pipeline['p90_ms'], 'fps': pipeline['fps'],
+    results['pipeline'] = {'median_ms': pipeline['median_ms'], 'p90_ms': pipeline['p90_ms'],
+                           'fps': pipeline['fps'],
                            'goal_fps': 30.0, 'meets_goal': bool(pipeline['fps'] and pipeline['fps'] >= 30.0)}
     results['load_average_1min_after'] = round(os.getloadavg()[0], 2)
     results['machine'] = {'cpus': os.cpu_count(), 'processor': platform.processor() or platform.machine(),

@@ -131,8 +131,8 @@ class PerceptionBadInputTest(unittest.TestCase):
 
         self.assertIsNone(self.output_for(self.send(depth=np.full((240, 320), 2.0, np.float32))),
                           'depth/colour size mismatch not skipped')
-        self.assertIsNone(self.output_for(self.send(image=np.zeros((480, 640), np.float32),
-                                                    colour_encoding='32FC1')), 'wrong colour encoding not skipped')
+        wrong = self.send(image=np.zeros((480, 640), np.float32), colour_encoding='32FC1')
+        self.assertIsNone(self.output_for(wrong), 'wrong colour encoding not skipped')
         empty = Image(encoding='bgr8', height=0, width=0, step=0, data=b'')
         self.assertIsNone(self.output_for(self.send(image=empty)), 'empty image not skipped')
 
@@ -154,13 +154,14 @@ class PerceptionBadInputTest(unittest.TestCase):
         empty.header.stamp = rospy.Time.now()
         self.detector_image_pub.publish(empty)
         time.sleep(1.0)
-        self.assertEqual([m for m in self.detections if m.header.stamp in (bad.header.stamp, empty.header.stamp)],
-                         [])
+        skipped = (bad.header.stamp, empty.header.stamp)
+        self.assertEqual([m for m in self.detections if m.header.stamp in skipped], [])
         good = self.bridge.cv2_to_imgmsg(np.full((480, 640, 3), 128, np.uint8), 'bgr8')
         good.header.stamp = rospy.Time.now()
         good.header.frame_id = FRAME
         deadline = time.time() + 5.0
-        while time.time() < deadline and not any(m.header.stamp == good.header.stamp for m in self.detections):
+        while time.time() < deadline and not any(m.header.stamp == good.header.stamp
+                                                 for m in self.detections):
             self.detector_image_pub.publish(good)
             time.sleep(0.5)
         replies = [m for m in self.detections if m.header.stamp == good.header.stamp]
