@@ -12,6 +12,7 @@ import tf2_ros
 from cv_bridge import CvBridge
 from geometry_msgs.msg import TransformStamped
 from sensor_msgs.msg import CameraInfo, Image
+from visualization_msgs.msg import Marker, MarkerArray
 
 from person_follower.msg import Person, PersonArray
 
@@ -40,6 +41,10 @@ class PerceptionBadInputTest(unittest.TestCase):
         cls.detections = []
         rospy.Subscriber('/target_identifier/people', PersonArray, cls.people.append, queue_size=20)
         rospy.Subscriber('/person_detector/detections', PersonArray, cls.detections.append, queue_size=20)
+        cls.markers = []
+        cls.debug_images = []
+        rospy.Subscriber('/target_identifier/markers', MarkerArray, cls.markers.append, queue_size=20)
+        rospy.Subscriber('/target_identifier/debug_image', Image, cls.debug_images.append, queue_size=20)
         cls.image_pub = rospy.Publisher('/test/image', Image, queue_size=5, latch=False)
         cls.depth_pub = rospy.Publisher('/test/depth', Image, queue_size=5)
         cls.info_pub = rospy.Publisher('/test/camera_info', CameraInfo, queue_size=5, latch=True)
@@ -128,6 +133,22 @@ class PerceptionBadInputTest(unittest.TestCase):
         self.assertAlmostEqual(target.position.y, 0.0, delta=0.03)
         self.assertLess(other.position.y, -0.8)    # right of the camera: map -y
         self.assertTrue(math.isfinite(target.height_m))
+
+        # rviz: a green cylinder for the target, a red one for the other, both labelled with their ids.
+        markers = [m for m in self.markers if m.markers and m.markers[0].header.stamp == good.header.stamp]
+        self.assertTrue(markers, 'no markers for the good frame')
+        bodies = [m for m in markers[0].markers if m.type == Marker.CYLINDER]
+        self.assertEqual(len(bodies), 2)
+        self.assertGreater(bodies[0].color.g, 0.5)
+        self.assertGreater(bodies[1].color.r, 0.5)
+        self.assertAlmostEqual(bodies[0].pose.position.x, target.position.x, delta=1e-6)
+        labels = [m.text for m in markers[0].markers if m.type == Marker.TEXT_VIEW_FACING]
+        self.assertTrue(labels[0].startswith('target 0') and labels[1].startswith('id 1'), labels)
+        debug = [m for m in self.debug_images if m.header.stamp == good.header.stamp]
+        self.assertTrue(debug, 'no debug image for the good frame')
+        picture = self.bridge.imgmsg_to_cv2(debug[0], 'bgr8')
+        self.assertEqual(tuple(picture[TARGET_BOX[1], 300]), (0, 200, 0))   # green target box edge
+        self.assertEqual(tuple(picture[OTHER_BOX[1], 480]), (0, 0, 230))    # red box edge
 
         self.assertIsNone(self.output_for(self.send(depth=np.full((240, 320), 2.0, np.float32))),
                           'depth/colour size mismatch not skipped')

@@ -120,3 +120,11 @@ def test_tracks_expire_and_time_going_back_resets():
     assert tracker.update([box_at(300, 240)], 1.5)[0].track_id == 1   # old track dropped
     assert tracker.update([box_at(300, 240)], 0.2)[0].track_id == 2   # bag restarted: reset
     assert len(tracker.tracks) == 1
+
+
+def test_caffe_backend_needs_both_user_files(tmp_path):
+    prototxt = tmp_path / 'MobileNetSSD_deploy.prototxt'
+    prototxt.write_text('name: "x"\n')
+    with pytest.raises(FileNotFoundError) as error:
+        make_detector('caffe', prototxt_path=str(prototxt), caffemodel_path=str(tmp_path / 'missing.caffemodel'))
+    assert 'missing.caffemodel' in str(error.value) and '~caffe_model' in str(error.value)
