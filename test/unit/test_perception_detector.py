@@ -126,5 +126,6 @@ def test_caffe_backend_needs_both_user_files(tmp_path):
     prototxt = tmp_path / 'MobileNetSSD_deploy.prototxt'
     prototxt.write_text('name: "x"\n')
     with pytest.raises(FileNotFoundError) as error:
-        make_detector('caffe', prototxt_path=str(prototxt), caffemodel_path=str(tmp_path / 'missing.caffemodel'))
+        make_detector('caffe', prototxt_path=str(prototxt),
+                      caffemodel_path=str(tmp_path / 'missing.caffemodel'))
     assert 'missing.caffemodel' in str(error.value) and '~caffe_model' in str(error.value)
