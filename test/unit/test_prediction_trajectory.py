@@ -193,9 +193,13 @@ def test_the_node_config_builds_every_predictor():
         online = online_predictor_from_config(config, model=name)
         assert online.history.capacity == 50
         assert getattr(online.predictor, 'model_name') == name
-    for broken, word in ((dict(config, history_size=2), 'capacity'), (dict(config, model='kalman'), 'kalman'),
+    for broken, word in ((dict(config, history_size=2), 'history_size'),
+                         (dict(config, model='kalman'), 'kalman'),
                          (dict(config, axis_constraint='yes'), 'axis_constraint'),
                          ({k: v for k, v in config.items() if k != 'max_gap_s'}, 'max_gap_s'),
-                         (dict(config, horizon_s=3.0), 'horizon_s')):
+                         (dict(config, horizon_s=3.0), 'horizon_s'),
+                         (dict(config, lost_timeout_s='fast'), 'lost_timeout_s'),
+                         (dict(config, map_aware=dict(config['map_aware'], wall_cost_gain=-1)),
+                          'wall_cost_gain')):
         with pytest.raises(ValueError, match=word):
             online_predictor_from_config(broken)

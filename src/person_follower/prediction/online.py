@@ -42,14 +42,22 @@ def online_predictor_from_config(config, model=None):
     for key in BOOLEAN_KEYS:
         if not isinstance(config[key], bool):
             raise ValueError('parameter %s must be true or false, got %r' % (key, config[key]))
+    not_numbers = BOOLEAN_KEYS + ('model', 'frame_id')
+    numbers = [(k, config[k]) for k in ONLINE_KEYS + PREDICTOR_KEYS if k not in not_numbers]
+    numbers += [('map_aware/' + k, v) for k, v in map_aware.items()]
+    for key, value in numbers:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ValueError('parameter %s must be a number, got %r' % (key, value))
+    if int(config['history_size']) != config['history_size'] or config['history_size'] < 3:
+        raise ValueError('parameter history_size must be an integer >= 3, got %r' % config['history_size'])
     params = {key: config[key] for key in PREDICTOR_KEYS}
     params.update(map_aware)
-    try:
-        predictor = make_predictor(model or config['model'], **params)
-        history = TargetHistory(config['history_size'], config['min_sample_interval_s'], config['max_gap_s'])
-        return OnlinePredictor(predictor, history, config['lost_timeout_s'])
-    except TypeError as exc:      # a string where a number belongs
-        raise ValueError('a parameter has the wrong type: %s' % exc)
+    # Both predictor classes check their parameters, so that a bad value fails whatever the model.
+    make_predictor('lr', **params)
+    make_predictor('map_aware', **params)
+    predictor = make_predictor(model or config['model'], **params)
+    history = TargetHistory(config['history_size'], config['min_sample_interval_s'], config['max_gap_s'])
+    return OnlinePredictor(predictor, history, config['lost_timeout_s'])
 
 
 class OnlinePredictor:
