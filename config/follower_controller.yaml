@@ -15,6 +15,7 @@ area_fraction: 0.5               # -, (0, 1): box area kept, as a fraction of th
 k_lv: 1.0                        # 1/s, > 0: forward gain on the distance to the LOP
 k_lw: 1.0                        # 1/s, > 0: turning gain on the heading error to the LOP
 lop_turn_in_place_rad: 0.6       # rad, > 0: heading error above which the robot turns in place before moving
+lop_mode: auto                   # -, {auto, direct, navigation}: LOP by eq. 10 (direct), by move_base, or eq. 10 until its straight line is blocked in the scan (auto)
 
 # --- robot limits and smoothing
 max_linear_mps: 0.6              # m/s, > 0: largest forward speed
@@ -25,9 +26,10 @@ max_linear_decel_mps2: 1.5       # m/s^2, > 0: largest fall in |v| per second (s
 max_angular_accel_radps2: 2.0    # rad/s^2, > 0: largest change in w per second
 
 # --- obstacles in /scan
-stop_distance_m: 0.45            # m, > 0: obstacle this close ahead (behind when reversing) stops the robot
+stop_distance_m: 0.45            # m, > robot_half_width_m: obstacle this close ahead (behind when reversing) stops the robot
 slow_distance_m: 1.0             # m, > stop_distance_m: speed limit falls linearly from max to 0 between this and stop_distance_m
-robot_half_width_m: 0.25         # m, > 0: half width of the corridor swept by the robot, checked for obstacles
+robot_half_width_m: 0.25         # m, > 0: robot radius (round base): half width of the corridor checked for obstacles
+clearance_margin_m: 0.05         # m, >= 0: no arc (v, w) may bring an obstacle closer than robot_half_width_m + this
 avoid_turn_radps: 0.5            # rad/s, >= 0: turn away from an obstacle ahead, scaled 0 at slow_distance_m to this at stop_distance_m (0 = off)
 
 # --- watchdog: zero velocity and STOPPED when an input is older than this

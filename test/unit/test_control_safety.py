@@ -1,11 +1,12 @@
 """The safety layer: clamping, acceleration smoothing, obstacle slow-down and stop, watchdog."""
 import math
 
+import numpy as np
 import pytest
 
 from person_follower.control.interfaces import Scan
-from person_follower.control.safety import (SafetyLayer, SafetyLimits, Watchdog, clearances_m, nearest_ahead,
-                                            obstacle_speed_limit_mps)
+from person_follower.control.safety import (SafetyLayer, SafetyLimits, Watchdog, arc_blocked, clearances_m,
+                                            line_blocked, nearest_ahead, obstacle_speed_limit_mps)
 
 LIMITS = SafetyLimits(max_linear_mps=0.6, max_reverse_mps=0.3, max_angular_radps=1.0,
                       max_linear_accel_mps2=0.8, max_linear_decel_mps2=1.5, max_angular_accel_radps2=2.0,
@@ -116,3 +117,22 @@ def test_an_obstacle_ahead_on_the_left_turns_the_robot_right():
     off = SafetyLayer(SafetyLimits(**dict(LIMITS.__dict__, avoid_turn_radps=0.0)))
     off.last_s = 0.0
     assert off.filter(0.1, 0.3, 0.0, scan)[1] == 0.0
+
+
+def test_an_arc_that_clips_a_point_beside_the_corridor_is_blocked():
+    # A door-frame corner 0.3 m ahead and 0.28 m right: outside the straight corridor (|y| > 0.25),
+    # but a right-turning arc (v 0.3, w -1.0) sweeps the 0.30 m robot-plus-margin circle over it.
+    corner = np.array([[0.3, -0.28]])
+    assert arc_blocked(corner, 0.3, -1.0, 0.30, 0.2)
+    assert not arc_blocked(corner, 0.3, 0.0, 0.30, 0.05)    # straight and short: stays 0.28+ m away
+    assert not arc_blocked(corner, 0.3, 1.0, 0.30, 0.2)     # turning left moves away from it
+    # Already touching a point behind-left: driving away from it is allowed.
+    assert not arc_blocked(np.array([[-0.1, 0.2]]), 0.3, 0.0, 0.30, 0.2)
+
+
+def test_line_blocked_checks_the_straight_corridor_to_the_goal():
+    # Goal 3 m ahead; a wall point 1.5 m ahead, 0.28 m to the side is inside 0.30, one 0.35 m is not.
+    assert line_blocked(scan_with_wall(math.hypot(1.5, 0.28), math.atan2(0.28, 1.5)), (3.0, 0.0), 0.30)
+    assert not line_blocked(scan_with_wall(math.hypot(1.5, 0.35), math.atan2(0.35, 1.5)), (3.0, 0.0), 0.30)
+    # A point beyond the goal does not block it.
+    assert not line_blocked(scan_with_wall(4.0), (3.0, 0.0), 0.30)

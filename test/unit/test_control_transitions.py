@@ -20,6 +20,7 @@ class Rig:
         self.pose = (0.0, 0.0, 0.0)
         self.nav = NavFeedback()
         self.prediction = None
+        self.ranges = [8.0] * 360
         self.outputs = []
 
     def step(self, target=None, people=True, odom=True, scan=True, n=1):
@@ -27,7 +28,7 @@ class Rig:
             self.t = round(self.t + DT_S, 6)
             robot = RobotPose(self.t, *self.pose) if odom else None
             frame = PeopleFrame(self.t, target) if people else None
-            laser = Scan(self.t, [8.0] * 360, -math.pi, 2 * math.pi / 360) if scan else None
+            laser = Scan(self.t, self.ranges, -math.pi, 2 * math.pi / 360) if scan else None
             out = self.controller.update(self.t, robot, frame, self.prediction, self.nav, laser)
             self.outputs.append(out)
         return out
@@ -179,6 +180,34 @@ def test_the_state_machine_refuses_an_edge_that_figure_7_does_not_have():
         machine.go(State.SEARCHING, 2.0, 'tracking never jumps to searching')
     assert State.INIT not in set().union(*ALLOWED_EDGES.values())
     assert machine.time_in_state_s(3.5) == 2.5
+
+
+def test_lop_goes_by_navigation_when_the_straight_line_is_blocked():
+    rig = tracking_rig()
+    rig.prediction = good_prediction(goal=(6.0, 2.0))
+    # A door-frame edge 1.5 m ahead, 0.2 m to the left, on eq. 10's straight line to the LOP (3, 0).
+    beam = int(round((math.atan2(0.2, 1.5) + math.pi) / (2 * math.pi / 360)))
+    rig.ranges = list(rig.ranges)
+    rig.ranges[beam] = math.hypot(1.5, 0.2)
+    out = lose_target(rig)
+    assert out.state == State.LOP and out.nav_goal is not None and out.nav_goal.xy == (3.0, 0.0)
+    assert out.publish_cmd is False and out.note == 'LOP by navigation: the straight line is blocked'
+    assert out.last_predicted_xy is None          # the LOP goal is not an LPP
+    rig.nav = NavFeedback(NavStatus.ACTIVE, out.nav_goal.goal_id)
+    assert rig.step(n=3).publish_cmd is False     # navigation keeps driving, no re-send
+    rig.nav = NavFeedback(NavStatus.SUCCEEDED, out.nav_goal.goal_id)
+    out = rig.step()
+    assert out.state == State.LPP and out.reason.startswith('LOP reached by navigation; not found at the LOP')
+    assert out.nav_goal.xy == (6.0, 2.0)
+
+
+def test_lop_mode_direct_keeps_eq10_even_when_blocked():
+    rig = tracking_rig(lop_mode='direct')
+    beam = int(round((math.atan2(0.2, 1.5) + math.pi) / (2 * math.pi / 360)))
+    rig.ranges = list(rig.ranges)
+    rig.ranges[beam] = math.hypot(1.5, 0.2)
+    out = lose_target(rig)
+    assert out.state == State.LOP and out.nav_goal is None and out.publish_cmd is True
 
 
 # --------------------------------------------------------------------------- degraded modes

@@ -29,12 +29,13 @@ from person_follower.control.control_laws import (LopGains, RandomSearch, Rotate
 from person_follower.control.interfaces import (ControlOutput, NavFeedback, NavGoal, NavStatus, PeopleFrame,
                                                 Point2D, Prediction, RobotPose, Scan, State,
                                                 TargetObservation)
-from person_follower.control.safety import SafetyLayer, SafetyLimits, Watchdog, clearances_m
+from person_follower.control.safety import SafetyLayer, SafetyLimits, Watchdog, clearances_m, line_blocked
 from person_follower.control.state_machine import StateMachine
 from person_follower.control.strategies import (STRATEGIES, RecoveryContext, RecoveryStep, make_strategy)
 
 PredictionSource = Union[None, Prediction, Callable[[float], Optional[Prediction]]]
 SEARCH_MODES = ('strategy', 'rotate', 'random')
+LOP_MODES = ('auto', 'direct', 'navigation')
 CLOCK_EPSILON_S = 1e-6   # ages within this of a timeout count as on time (float clock noise)
 
 
@@ -52,6 +53,7 @@ class ControllerConfig:
     k_lv: float = 1.0
     k_lw: float = 1.0
     lop_turn_in_place_rad: float = 0.6
+    lop_mode: str = 'auto'
     # limits and safety
     max_linear_mps: float = 0.6
     max_reverse_mps: float = 0.3
@@ -63,6 +65,7 @@ class ControllerConfig:
     slow_distance_m: float = 1.0
     robot_half_width_m: float = 0.25
     avoid_turn_radps: float = 0.5
+    clearance_margin_m: float = 0.05
     # watchdog
     people_timeout_s: float = 0.4
     odom_timeout_s: float = 0.4
@@ -124,10 +127,13 @@ class ControllerConfig:
                 raise ValueError('parameter %r = %r: must be %s' % (name, getattr(self, name), what))
         need('strategy', self.strategy in STRATEGIES, 'one of %s' % ', '.join(sorted(STRATEGIES)))
         need('search_mode', self.search_mode in SEARCH_MODES, 'one of %s' % ', '.join(SEARCH_MODES))
+        need('lop_mode', self.lop_mode in LOP_MODES, 'one of %s' % ', '.join(LOP_MODES))
         need('confidence_threshold', 0.0 <= self.confidence_threshold <= 1.0, 'in [0, 1]')
         need('area_fraction', 0.0 < self.area_fraction < 1.0, 'in (0, 1)')
         need('max_reverse_mps', self.max_reverse_mps >= 0.0, '>= 0')
         need('avoid_turn_radps', self.avoid_turn_radps >= 0.0, '>= 0')
+        need('clearance_margin_m', self.clearance_margin_m >= 0.0, '>= 0')
+        need('stop_distance_m', self.stop_distance_m > self.robot_half_width_m, '> robot_half_width_m')
         need('random_seed', self.random_seed >= 0, '>= 0')
         for name in ('k_tv', 'k_tw', 'k_lv', 'k_lw', 'lop_turn_in_place_rad', 'max_linear_mps',
                      'max_angular_radps', 'max_linear_accel_mps2', 'max_linear_decel_mps2',
@@ -158,7 +164,7 @@ class FollowerController:
             config.max_linear_mps, config.max_reverse_mps, config.max_angular_radps,
             config.max_linear_accel_mps2, config.max_linear_decel_mps2, config.max_angular_accel_radps2,
             config.stop_distance_m, config.slow_distance_m, config.robot_half_width_m,
-            config.avoid_turn_radps))
+            config.avoid_turn_radps, config.clearance_margin_m))
         self.watchdog = Watchdog({'people': config.people_timeout_s, 'pose': config.odom_timeout_s,
                                   'scan': config.scan_timeout_s})
         mode = self.strategy.search_mode if config.search_mode == 'strategy' else config.search_mode
@@ -184,6 +190,7 @@ class FollowerController:
         self.goals_tried = 0
         self.next_goal_id = 0
         self.last_predicted_xy: Optional[Point2D] = None
+        self.lop_via_navigation = False     # LOP handed to navigation (eq. 10's straight line blocked)
         self._out: Optional[ControlOutput] = None
         self._raw_v = self._raw_w = 0.0
 
@@ -220,7 +227,7 @@ class FollowerController:
 
         seen_now = new_frame and people.target is not None
         if seen_now and self.state != State.TRACKING:
-            if self.state == State.LPP:
+            if self._navigation_drives():
                 self._cancel_goal()
             self._go(State.TRACKING, now_s, 'target identified' if self.state == State.INIT
                      else 'target re-identified in %s' % self.state.name)
@@ -229,13 +236,13 @@ class FollowerController:
         if self.state == State.TRACKING:
             self._track(now_s, robot, prediction)
         if self.state == State.LOP:
-            self._lop(now_s, robot, prediction)
+            self._lop(now_s, robot, prediction, nav, scan)
         if self.state == State.LPP:
             self._lpp(now_s, robot, prediction, nav)
         if self.state == State.SEARCHING:
             self._search(now_s, scan)
 
-        if self.state == State.LPP:
+        if self._navigation_drives():
             out.publish_cmd = False          # navigation drives; the controller stays quiet
             self.safety.stop(now_s)
         elif self.state in (State.INIT, State.STOPPED):
@@ -270,7 +277,7 @@ class FollowerController:
         step = self.strategy.on_lost(self._context(now_s))
         self._enter(now_s, robot, dataclasses.replace(step, reason='%s; %s' % (lost_for, step.reason)))
 
-    def _lop(self, now_s, robot, prediction_source):
+    def _lop(self, now_s, robot, prediction_source, nav: NavFeedback, scan):
         if self.last_observed_xy is None:
             return self._leave_lop(now_s, robot, prediction_source, 'no last observed position')
         distance_m = math.hypot(self.last_observed_xy[0] - robot.x_m, self.last_observed_xy[1] - robot.y_m)
@@ -279,9 +286,35 @@ class FollowerController:
         if self.machine.time_in_state_s(now_s) > self.config.lop_timeout_s:
             return self._leave_lop(now_s, robot, prediction_source, 'LOP not reached in %.1f s (%.2f m left)'
                                    % (self.config.lop_timeout_s, distance_m))
+        if self.lop_via_navigation:
+            if nav.goal_id == self.goal.goal_id and nav.status in (NavStatus.SUCCEEDED, NavStatus.FAILED):
+                why = ('LOP reached by navigation' if nav.status == NavStatus.SUCCEEDED
+                       else 'navigation to the LOP failed: %s' % (nav.reason or 'no reason given'))
+                self.goal = None
+                return self._leave_lop(now_s, robot, prediction_source, why)
+            return
+        mode = self.config.lop_mode
+        if mode == 'navigation' or (mode == 'auto' and self._lop_line_blocked(robot, scan)):
+            # Eq. 10 drives straight; round a door frame the planner has to take over.
+            self.lop_via_navigation = True
+            self._send_goal(robot, self.last_observed_xy, predicted=False)
+            self._out.note = 'LOP by navigation: the straight line is blocked'
+            return
         self._raw_v, self._raw_w = lop_command(robot, self.last_observed_xy, self.lop_gains)
 
+    def _lop_line_blocked(self, robot, scan) -> bool:
+        dx, dy = self.last_observed_xy[0] - robot.x_m, self.last_observed_xy[1] - robot.y_m
+        c, s = math.cos(robot.yaw_rad), math.sin(robot.yaw_rad)
+        goal_in_robot = (c * dx + s * dy, -s * dx + c * dy)   # base_link, as Scan.points_xy
+        radius_m = self.config.robot_half_width_m + self.config.clearance_margin_m
+        return line_blocked(scan, goal_in_robot, radius_m)
+
+    def _navigation_drives(self) -> bool:
+        return self.state == State.LPP or (self.state == State.LOP and self.lop_via_navigation)
+
     def _leave_lop(self, now_s, robot, prediction_source, why):
+        if self.lop_via_navigation:
+            self._cancel_goal()
         if self.strategy.uses_prediction and not (self.prediction and self.prediction.success):
             self._refresh_prediction(now_s, prediction_source, force=True)
         step = self.strategy.after_lop(self._context(now_s))
@@ -325,6 +358,7 @@ class FollowerController:
     def _enter(self, now_s, robot, step: RecoveryStep):
         """Take the recovery step chosen by the strategy (or by the 1 m rule)."""
         self._go(step.state, now_s, step.reason)
+        self.lop_via_navigation = False
         if step.state == State.LPP:
             self.goal_index = self.goals_tried
             self._send_goal(robot, step.goal_xy)
@@ -337,12 +371,13 @@ class FollowerController:
     def _go(self, state, now_s, reason):
         self._out.transitions.append(self.machine.go(state, now_s, reason))
 
-    def _send_goal(self, robot, goal_xy):
+    def _send_goal(self, robot, goal_xy, predicted=True):
         # Face the way from the robot to the goal: the target is walking away along it.
         yaw = math.atan2(goal_xy[1] - robot.y_m, goal_xy[0] - robot.x_m)
         self.goal = NavGoal(self.next_goal_id, float(goal_xy[0]), float(goal_xy[1]), yaw)
         self.next_goal_id += 1
-        self.last_predicted_xy = (float(goal_xy[0]), float(goal_xy[1]))
+        if predicted:
+            self.last_predicted_xy = (float(goal_xy[0]), float(goal_xy[1]))
         self._out.nav_goal = self.goal
 
     def _cancel_goal(self):
@@ -384,6 +419,7 @@ class FollowerController:
                                                            self.last_observed_xy[1] - robot.y_m)
 
     def _reset_recovery(self):
+        self.lop_via_navigation = False
         self.prediction = None
         self.prediction_asked_s = -math.inf
         self.goal = None
@@ -399,7 +435,7 @@ class FollowerController:
                               and now_s - self.last_seen_s <= self.config.lost_timeout_s + CLOCK_EPSILON_S)
         out.last_observed_xy = self.last_observed_xy
         out.last_predicted_xy = self.last_predicted_xy
-        out.goal_xy = self.goal.xy if (self.goal is not None and self.state == State.LPP) else None
+        out.goal_xy = self.goal.xy if (self.goal is not None and self._navigation_drives()) else None
         seen_recently = out.target_visible or self.last_seen_s is None
         out.time_lost_s = 0.0 if seen_recently else now_s - self.last_seen_s
         out.time_in_state_s = self.machine.time_in_state_s(now_s)

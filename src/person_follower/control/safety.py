@@ -28,6 +28,24 @@ class SafetyLimits:
     slow_distance_m: float = 1.0
     robot_half_width_m: float = 0.25
     avoid_turn_radps: float = 0.5
+    clearance_margin_m: float = 0.05
+
+
+def arc_blocked(points_xy: np.ndarray, v_mps: float, w_radps: float, radius_m: float, travel_m: float,
+                samples: int = 8) -> bool:
+    """True when driving (v, w) for `travel_m` brings the round robot (radius_m) closer than
+    radius_m to a scan point it is approaching; moving away from a touching point is allowed."""
+    if points_xy.size == 0 or v_mps == 0.0 or travel_m <= 0.0:
+        return False
+    t = np.linspace(0.0, travel_m / abs(v_mps), samples + 1)
+    if abs(w_radps * t[-1]) < 1e-6:
+        centres = np.column_stack((v_mps * t, np.zeros_like(t)))
+    else:
+        r = v_mps / w_radps
+        centres = np.column_stack((r * np.sin(w_radps * t), r * (1.0 - np.cos(w_radps * t))))
+    distances = np.linalg.norm(points_xy[None, :, :] - centres[:, None, :], axis=2)
+    closer = distances[1:] < distances[0] - 1e-4
+    return bool(np.any((distances[1:] < radius_m) & closer))
 
 
 def nearest_ahead(scan: Optional[Scan], half_width_m: float) -> Tuple[float, float]:
@@ -67,6 +85,19 @@ def obstacle_speed_limit_mps(clearance_m: float, limits: SafetyLimits) -> float:
         return limits.max_linear_mps
     span_m = limits.slow_distance_m - limits.stop_distance_m
     return limits.max_linear_mps * (clearance_m - limits.stop_distance_m) / span_m
+
+
+def line_blocked(scan: Optional[Scan], goal_xy: Tuple[float, float], radius_m: float) -> bool:
+    """True when a scan point lies in the straight corridor (half width radius_m) from the
+    robot to `goal_xy` (robot frame): eq. 10's straight drive there would touch it."""
+    length_m = math.hypot(goal_xy[0], goal_xy[1])
+    if scan is None or length_m < 1e-6:
+        return False
+    ux, uy = goal_xy[0] / length_m, goal_xy[1] / length_m
+    points = scan.points_xy()
+    along = points[:, 0] * ux + points[:, 1] * uy
+    across = np.abs(points[:, 0] * uy - points[:, 1] * ux)
+    return bool(np.any((along > 0.0) & (along < length_m) & (across < radius_m)))
 
 
 class Watchdog:
@@ -134,6 +165,12 @@ class SafetyLayer:
                 v = math.copysign(allowed_mps, v)
                 kind = 'stop' if allowed_mps == 0.0 else 'slow-down'
                 note = 'obstacle %s (%.2f m %s)' % (kind, clearance_m, 'ahead' if v_mps > 0 else 'behind')
+        if v != 0.0 and scan is not None:
+            # The corridor check above is straight; an arc can still clip a door frame beside it.
+            travel_m = lim.stop_distance_m - lim.robot_half_width_m
+            if arc_blocked(scan.points_xy(), v, w, lim.robot_half_width_m + lim.clearance_margin_m, travel_m):
+                v = 0.0
+                note = 'obstacle on the arc (v %.2f, w %.2f)' % (v_mps, w)
         if v == 0.0 and note:
             v_out = 0.0  # an obstacle stop is immediate, not ramped
         else:
