@@ -35,7 +35,7 @@ score_threshold: 0.3              # -, [0, 1]: minimum colour score of the targe
 gate_radius_m: 0.7                # m, > 0: own gate radius around the last identified position
 max_target_speed_mps: 1.5         # m/s, >= 0: the own gate grows this fast while the target is unseen
 max_gate_radius_m: 4.0            # m, > 0: the own gate is dropped once it is larger than this
-state_gate_radius_m: 1.5          # m, > 0: gate radius around the controller's last observed / predicted position
+state_gate_radius_m: 1.5          # m, > 0: gate radius round the controller's LPP, and round its LOP + walking speed x time lost
 follower_state_timeout_s: 1.0     # s, > 0: an older FollowerState is ignored
 gate_timeout_s: 20.0              # s, > 0: no position gating once the target has been unseen this long
 height_tolerance_m: 0.15          # m, > 0: a candidate taller or shorter than the target by more is rejected

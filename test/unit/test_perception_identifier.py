@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from person_follower.perception.identifier import (Candidate, ColourIdentifier, ExpectedPosition, HsvRange,
-                                                   HsvRangeLearner, TargetSelector, TorsoRoi, learn_hsv_range)
+                                                   HsvRangeLearner, TargetSelector, TorsoRoi,
+                                                   controller_gates, learn_hsv_range)
 
 RED_BGR = (30, 30, 200)
 BLUE_BGR = (200, 60, 30)
@@ -167,3 +168,13 @@ def test_height_gate_after_learning_and_continuity_of_the_track():
     assert selector.select(candidates((9, 0.95, (1.2, 0.3), 1.60), (4, 0.7, (1.1, 0.0), 1.79)), 0.4) == 1
     # The current target keeps the flag against a slightly better colour score.
     assert selector.select(candidates((4, 0.7, (1.2, 0.0), 1.80), (8, 0.9, (1.5, 0.0), 1.82)), 0.5) == 0
+
+
+def test_controller_gates_grow_round_the_lop_only():
+    gates = controller_gates((5.7, 0.0), (5.7, 4.0), time_lost_s=2.0, radius_m=1.5, max_target_speed_mps=1.0)
+    assert [(g.xy, g.radius_m) for g in gates] == [((5.7, 0.0), 3.5), ((5.7, 4.0), 1.5)]
+    assert controller_gates(None, None, 1.0, 1.5, 1.0) == []
+    selector = TargetSelector(score_threshold=0.3)
+    # A same-coloured person 5 m from the LOP and 4 m from the LPP is not the target; one near the LPP is.
+    assert selector.select(candidates((3, 0.9, (5.7, -5.0))), 10.0, gates) == -1
+    assert selector.select(candidates((3, 0.9, (5.7, -5.0)), (4, 0.7, (5.9, 3.2))), 10.1, gates) == 1

@@ -254,6 +254,22 @@ class ExpectedPosition:
     radius_m: float
 
 
+def controller_gates(last_observed_xy, last_predicted_xy, time_lost_s, radius_m, max_target_speed_mps):
+    """Gates from the controller while it has lost the target (either point may be None).
+
+    Round the last observed position (LOP) the radius grows at walking speed with the
+    time lost: the target cannot be farther from it. Round the last predicted
+    position (LPP) it stays ``radius_m``.
+    """
+    gates = []
+    if last_observed_xy is not None:
+        walked_m = max_target_speed_mps * max(0.0, time_lost_s)
+        gates.append(ExpectedPosition(tuple(last_observed_xy), radius_m + walked_m))
+    if last_predicted_xy is not None:
+        gates.append(ExpectedPosition(tuple(last_predicted_xy), radius_m))
+    return gates
+
+
 class TargetSelector:
     """Picks the target among the candidates of a frame (index, or -1).
 
