@@ -253,6 +253,15 @@ def test_tf_failure_in_lpp_cancels_navigation_and_stops():
     assert (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0)
 
 
+def test_a_nan_box_is_not_a_sighting():
+    rig = Rig()
+    out = rig.step(TargetObservation(float('nan'), 50000.0, (3.0, 0.0), 3.0))
+    assert out.state == State.INIT and out.note == 'target box not finite: ignored'
+    rig = tracking_rig()
+    out = rig.run_until(State.LOP, target=TargetObservation(320.0, float('inf'), (3.0, 0.0), 3.0))
+    assert out.reason.startswith('target not seen for 0.40 s')
+
+
 def test_scan_missing_stops_and_fresh_inputs_with_the_target_resume_tracking():
     rig = tracking_rig()
     out = rig.step(seen(), scan=False)

@@ -208,11 +208,16 @@ class FollowerController:
         self._out = out
         self._raw_v = self._raw_w = 0.0
         new_frame = people is not None and people.stamp_s > self.last_people_stamp_s
+        target = people.target if people is not None else None
+        if target is not None and not math.isfinite(target.center_u_px + target.box_area_px):
+            target = None                     # a box without numbers is no sighting
+            out.note = 'target box not finite: ignored'
         if new_frame:
             self.last_people_stamp_s = people.stamp_s
-            self.last_image_size = (people.image_width_px, people.image_height_px)
-            if people.target is not None:
-                self._remember_target(people.stamp_s, people.target, robot)
+            if people.image_width_px > 0 and people.image_height_px > 0:
+                self.last_image_size = (people.image_width_px, people.image_height_px)
+            if target is not None:
+                self._remember_target(people.stamp_s, target, robot)
 
         stale = self.watchdog.stale(now_s, {'people': people.stamp_s if people else None,
                                             'pose': robot.stamp_s if robot else None,
@@ -225,7 +230,7 @@ class FollowerController:
             out.note = 'watchdog: %s' % stale
             return self._finish(now_s)
 
-        seen_now = new_frame and people.target is not None
+        seen_now = new_frame and target is not None
         if seen_now and self.state != State.TRACKING:
             if self._navigation_drives():
                 self._cancel_goal()
