@@ -41,7 +41,7 @@ sys.path.insert(0, os.path.join(ROOT, 'src'))
 from follower_nav.map_io import load_map  # noqa: E402
 from person_follower.prediction import PREDICTORS, make_predictor  # noqa: E402
 from person_follower.simulation.people import Walker  # noqa: E402
-from person_follower.simulation.scenario import load_scenario  # noqa: E402
+from person_follower.simulation.scenario import PersonSpec, load_scenario  # noqa: E402
 
 SCENARIO = os.path.join(ROOT, 'scenarios', 'paper_two_corners.yaml')
 HISTORY_SIZE = 50
@@ -58,6 +58,18 @@ CORNERS = {
     'corner_1': dict(waypoint=1, branch=(4.7, 1.0, 6.7, 15.2)),
     'corner_2': dict(waypoint=2, branch=(6.7, 13.2, 13.5, 15.2)),
 }
+# Beyond the paper: the geometry its predictor cannot know. Walks along the maps' corridor
+# centre lines; the loss is timed from the first turn (into the U-turn's connector, into
+# the T's bar); the branch is where the target really went.
+GEOMETRIES = {
+    'u_turn': dict(map='u_turn.yaml', path=((3.0, 0.0), (13.5, 0.0), (13.5, 5.6), (3.0, 5.6)),
+                   branch=(2.2, 4.6, 12.5, 6.6)),           # corridor_b, past the dividing wall's end
+    't_junction_left': dict(map='t_junction.yaml', path=((4.0, 0.0), (11.0, 0.0), (11.0, 11.0)),
+                            branch=(10.0, 1.0, 12.0, 11.5)),
+    't_junction_right': dict(map='t_junction.yaml', path=((4.0, 0.0), (11.0, 0.0), (11.0, -11.0)),
+                             branch=(10.0, -11.5, 12.0, -1.0)),
+}
+GEOMETRY_MODELS = ('lr', 'constant_velocity', 'map_aware')
 # Same parameters as config/trajectory_predictor.yaml.
 PREDICTOR_PARAMS = dict(num_predicted=NUM_PREDICTED, goal_clearance_m=0.2, min_points=10)
 
@@ -105,7 +117,9 @@ def in_box(xy, box):
     return box[0] <= xy[0] <= box[2] and box[1] <= xy[1] <= box[3]
 
 
-def evaluate(name, samples, occupancy_map, axis_constraint):
+def evaluate(name, samples, occupancy_map, axis_constraint, branches=None):
+    """Summary of one model over samples [(label, times, observed, truth, delay_s)]."""
+    branches = branches or {corner: info['branch'] for corner, info in CORNERS.items()}
     predictor = make_predictor(name, axis_constraint=axis_constraint, **PREDICTOR_PARAMS)
     predictor.predict(samples[0][1], samples[0][2], occupancy_map)   # warm-up: imports, the map's caches
     per_corner = {}
@@ -120,7 +134,7 @@ def evaluate(name, samples, occupancy_map, axis_constraint):
             row.update(ade=float(errors.mean()), fde=float(errors[-1]),
                        sse=float(np.sum((result.path_m - truth) ** 2)),
                        sst=float(np.sum((truth - truth.mean(axis=0)) ** 2)),
-                       hit=in_box(result.goal, CORNERS[corner]['branch']), secondary=result.goal_is_secondary)
+                       hit=in_box(result.goal, branches[corner]), secondary=result.goal_is_secondary)
             if result.fitted_m is not None:
                 row.update(fit_sse=float(np.sum((result.fitted_m - observed) ** 2)),
                            fit_sst=float(np.sum((observed - observed.mean(axis=0)) ** 2)))
@@ -220,6 +234,25 @@ def run_block(spec, occupancy_map, interval_s, samples_per_corner, seed, verbose
     return models, unconstrained, samples
 
 
+def run_geometries(samples_per_geometry, seed):
+    """{geometry: {model: summary}} on the U-turn and T-junction maps."""
+    rng = np.random.default_rng(seed + 1)
+    out = {}
+    for label, geometry in GEOMETRIES.items():
+        occupancy_map = load_map(os.path.join(ROOT, 'maps', geometry['map']))
+        spec = PersonSpec(person_id='target', path=geometry['path'], is_target=True)
+        samples = [(label, *make_sample(spec, 1, NODE_INTERVAL_S, rng)) for _ in range(samples_per_geometry)]
+        out[label] = {}
+        for name in GEOMETRY_MODELS:
+            summary = evaluate(name, samples, occupancy_map, True, {label: geometry['branch']})
+            summary.pop('per_corner', None)
+            out[label][name] = summary
+            print('  %-17s %-18s ade %.2f m  fde %.2f m  hit %.2f  secondary %.2f'
+                  % (label, name, summary['ade_m'], summary['fde_m'], summary['corridor_hit_rate'],
+                     summary['secondary_goal_rate']), flush=True)
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'prediction.json'))
@@ -243,6 +276,8 @@ def main():
     report['models'], report['models_unconstrained'], samples = run_block(
         scenario.target, occupancy_map, NODE_INTERVAL_S, args.samples, args.seed, True)
     report['sklearn_linear_regression_fit_predict_ms'] = sklearn_linear_regression_ms(samples)
+    print('beyond the paper (every %.3f s):' % NODE_INTERVAL_S)
+    report['beyond_paper'] = run_geometries(args.samples, args.seed)
     print('observations every %.3f s (paper fps):' % PAPER_INTERVAL_S)
     report['models_paper_fps'], report['models_paper_fps_unconstrained'], _ = run_block(
         scenario.target, occupancy_map, PAPER_INTERVAL_S, args.samples, args.seed, True)
