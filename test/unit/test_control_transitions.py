@@ -97,8 +97,20 @@ def test_lop_to_lpp_when_not_found_at_the_lop():
     assert out.state == State.LPP
     assert out.reason.startswith('LOP reached (0.20 m); not found at the LOP: LPP (6.00, 2.00)')
     assert out.nav_goal is not None and out.nav_goal.xy == (6.0, 2.0)
-    assert out.nav_goal.yaw_rad == pytest.approx(math.atan2(2.0, 3.2))
+    # No predicted path: arrive facing along LOP (3, 0) -> goal (6, 2), where the target went.
+    assert out.nav_goal.yaw_rad == pytest.approx(math.atan2(2.0, 3.0))
     assert out.publish_cmd is False  # move_base drives in LPP
+
+
+def test_an_lpp_goal_faces_along_the_end_of_the_predicted_path():
+    rig = tracking_rig()
+    # A corner prediction: up to (5.7, 3) then along +x to the goal (7, 3); the goal faces +x.
+    path = ((3.0, 0.0), (5.7, 0.0), (5.7, 3.0), (6.5, 3.0), (7.0, 3.0))
+    rig.prediction = lambda now_s: Prediction(now_s, True, goal_xy=(7.0, 3.0), confidence=0.9, path_xy=path)
+    lose_target(rig)
+    rig.pose = (3.0, 0.0, 0.0)
+    goal = rig.step().nav_goal
+    assert goal.xy == (7.0, 3.0) and goal.yaw_rad == pytest.approx(0.0)
 
 
 def test_lop_to_searching_at_once_when_lost_within_one_metre():

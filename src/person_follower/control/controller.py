@@ -377,13 +377,27 @@ class FollowerController:
         self._out.transitions.append(self.machine.go(state, now_s, reason))
 
     def _send_goal(self, robot, goal_xy, predicted=True):
-        # Face the way from the robot to the goal: the target is walking away along it.
-        yaw = math.atan2(goal_xy[1] - robot.y_m, goal_xy[0] - robot.x_m)
+        yaw = self._goal_heading(robot, goal_xy) if predicted else \
+            math.atan2(goal_xy[1] - robot.y_m, goal_xy[0] - robot.x_m)
         self.goal = NavGoal(self.next_goal_id, float(goal_xy[0]), float(goal_xy[1]), yaw)
         self.next_goal_id += 1
         if predicted:
             self.last_predicted_xy = (float(goal_xy[0]), float(goal_xy[1]))
         self._out.nav_goal = self.goal
+
+    def _goal_heading(self, robot, goal_xy) -> float:
+        """Arrive looking where the target is walking: along the end of the predicted path
+        when the goal is its end, else along LOP -> goal, else along robot -> goal."""
+        path = self.prediction.path_xy if (self.prediction is not None and self.prediction.success) else ()
+        if len(path) >= 2 and math.dist(path[-1], goal_xy) < 0.5:
+            end = path[-1]
+            for before in reversed(path[:-1]):
+                if math.dist(before, end) > 0.05:
+                    return math.atan2(end[1] - before[1], end[0] - before[0])
+        start = self.last_observed_xy
+        if start is not None and math.dist(start, goal_xy) > 0.5:
+            return math.atan2(goal_xy[1] - start[1], goal_xy[0] - start[0])
+        return math.atan2(goal_xy[1] - robot.y_m, goal_xy[0] - robot.x_m)
 
     def _cancel_goal(self):
         if self.goal is not None:
