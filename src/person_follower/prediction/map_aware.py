@@ -261,10 +261,11 @@ class MapAwarePredictor:
         if not hypotheses:
             return PredictionResult.failure('no walkable branch leaves the target position', self.model_name)
         best = hypotheses[0]
-        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(best.path_m, axis=0), axis=1))])
+        # From the target itself (the graph starts at the walkable cell nearest to it).
+        route = np.vstack([position, best.path_m])
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(route, axis=0), axis=1))])
         walked = np.minimum(speed * interval_s * np.arange(1, self.num_predicted + 1), arc[-1])
-        path = np.column_stack([np.interp(walked, arc, best.path_m[:, 0]),
-                                np.interp(walked, arc, best.path_m[:, 1])])
+        path = np.column_stack([np.interp(walked, arc, route[:, 0]), np.interp(walked, arc, route[:, 1])])
         return self._finish(times_ahead, path, hypotheses, occupancy_map,
                             '%d branch(es); best p=%.2f, heading agreement %.2f, %.1f m at %.2f m/s'
                             % (len(hypotheses), best.probability, best.heading_agreement, best.length_m,
