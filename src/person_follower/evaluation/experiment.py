@@ -1,0 +1,178 @@
+"""Many-episode experiments: randomised episodes, deterministic from a seed, and their summary.
+
+Each episode of a scenario is perturbed the same way for every strategy and model
+compared (common random numbers: the perturbation depends only on the seed, the
+scenario and the episode index), so that differences come from the methods. The
+perturbations: the target's speed and its pauses at the corners, the LiDAR and depth
+noise, detector misses, jitter and false positives, and sometimes an extra standing
+non-target near the target's path.
+"""
+import hashlib
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from follower_nav.map_io import load_map
+from person_follower.evaluation.closed_loop import PipelineOptions, run_episode
+from person_follower.simulation.scenario import PersonSpec, load_scenario
+from person_follower.simulation.world import LidarModel, SimulationConfig
+
+DISTRACTOR_COLOURS = ((200, 40, 40), (40, 90, 200), (40, 160, 60), (220, 170, 30))
+
+
+@dataclass(frozen=True)
+class EpisodeSpec:
+    scenario_path: str
+    strategy: str
+    model: str
+    episode: int
+    seed: int
+    randomise: bool = True
+
+    @property
+    def key(self):
+        return '%s/%s' % (self.strategy, self.model)
+
+
+@dataclass(frozen=True)
+class Perturbation:
+    speed_scale: float
+    corner_pause_s: tuple
+    scan_noise_std_m: float
+    depth_noise_std_m: float
+    miss_rate: float
+    jitter_px: float
+    false_positive_rate: float
+    distractor_xy: tuple = None
+    distractor_rgb: tuple = None
+
+
+def episode_seed(seed, scenario_name, episode):
+    """A 32-bit seed from (seed, scenario, episode) only: the same for every strategy and model."""
+    digest = hashlib.sha256(('%d/%s/%d' % (seed, scenario_name, episode)).encode()).digest()
+    return int.from_bytes(digest[:4], 'little')
+
+
+def draw_perturbation(rng, scenario, occupancy_map):
+    target = scenario.target
+    corners = max(len(target.path) - 2, 0) if target else 0
+    distractor_xy = distractor_rgb = None
+    if target is not None and rng.random() < 0.3:
+        # A bystander standing 0.8-1.5 m to the side of a random point of the target's path.
+        path = np.asarray(target.path)
+        for _ in range(20):
+            segment = rng.integers(0, max(len(path) - 1, 1))
+            a, b = path[segment], path[min(segment + 1, len(path) - 1)]
+            point = a + rng.uniform(0.2, 0.8) * (b - a)
+            direction = (b - a) / (np.linalg.norm(b - a) or 1.0)
+            side = np.array([-direction[1], direction[0]]) * rng.choice([-1, 1]) * rng.uniform(0.8, 1.5)
+            candidate = point + side
+            if occupancy_map.is_free(candidate[None, :])[0] and np.min(
+                    np.linalg.norm(path - candidate, axis=1)) > 0.7:
+                distractor_xy = (float(candidate[0]), float(candidate[1]))
+                distractor_rgb = DISTRACTOR_COLOURS[rng.integers(len(DISTRACTOR_COLOURS))]
+                break
+    return Perturbation(
+        speed_scale=float(rng.uniform(0.85, 1.15)),
+        corner_pause_s=tuple(float(v) for v in rng.uniform(0.0, 1.5, corners)),
+        scan_noise_std_m=float(rng.uniform(0.005, 0.02)),
+        depth_noise_std_m=float(rng.uniform(0.0, 0.01)),
+        miss_rate=float(rng.uniform(0.0, 0.1)),
+        jitter_px=float(rng.uniform(1.0, 4.0)),
+        false_positive_rate=float(rng.uniform(0.0, 0.05)),
+        distractor_xy=distractor_xy,
+        distractor_rgb=distractor_rgb,
+    )
+
+
+def apply_perturbation(scenario, perturbation):
+    people = []
+    for person in scenario.people:
+        if person.is_target:
+            speeds = person.segment_speeds_mps or (person.speed_mps,) * max(len(person.path) - 1, 1)
+            dwell = (0.0,) + perturbation.corner_pause_s + (0.0,)
+            person = replace(person, segment_speeds_mps=tuple(s * perturbation.speed_scale for s in speeds),
+                             dwell_s=dwell[:len(person.path)] if len(person.path) > 1 else ())
+        people.append(person)
+    if perturbation.distractor_xy is not None:
+        people.append(PersonSpec('random_bystander', (perturbation.distractor_xy,),
+                                 shirt_rgb=perturbation.distractor_rgb, trouser_rgb=(70, 70, 70)))
+    return scenario.with_people(people)
+
+
+def run_spec(spec, keep_record=False):
+    """One episode: returns its metrics (and the EpisodeRecord when keep_record)."""
+    scenario = load_scenario(spec.scenario_path)
+    seed = episode_seed(spec.seed, scenario.name, spec.episode)
+    config = SimulationConfig()
+    options = PipelineOptions(strategy=spec.strategy, model=spec.model, seed=seed)
+    if spec.randomise:
+        rng = np.random.default_rng(seed)
+        perturbation = draw_perturbation(rng, scenario, load_map(scenario.map_path))
+        scenario = apply_perturbation(scenario, perturbation)
+        config = SimulationConfig(lidar=LidarModel(noise_std_m=perturbation.scan_noise_std_m),
+                                  depth_noise_std_m=perturbation.depth_noise_std_m)
+        options = replace(options, detector_miss_rate=perturbation.miss_rate,
+                          detector_jitter_px=perturbation.jitter_px,
+                          detector_false_positive_rate=perturbation.false_positive_rate)
+    record, metrics = run_episode(scenario, options, config=config)
+    metrics['episode'] = spec.episode
+    metrics['episode_seed'] = seed
+    return (metrics, record) if keep_record else metrics
+
+
+def wilson_interval(successes, trials, z=1.96):
+    """95 % Wilson score interval of a success rate."""
+    if trials == 0:
+        return (0.0, 0.0)
+    p = successes / trials
+    centre = (p + z * z / (2 * trials)) / (1 + z * z / trials)
+    half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / (1 + z * z / trials)
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def _mean_std(values):
+    values = [v for v in values if v is not None]
+    if not values:
+        return None, None
+    return float(np.mean(values)), float(np.std(values))
+
+
+def summarise_cell(metrics_list):
+    """The summary of one strategy/model on one scenario."""
+    n = len(metrics_list)
+    successes = sum(1 for m in metrics_list if m['success'])
+    losses = [loss for m in metrics_list for loss in m['recoveries']]
+    recovered = [loss for loss in losses if loss['recovered']]
+    time_mean, time_std = _mean_std([loss['recovery_time_s'] for loss in recovered])
+    tracking_mean, tracking_std = _mean_std([m['tracking_rate'] for m in metrics_list])
+    travel_mean, travel_std = _mean_std([m['travel_time_s'] for m in metrics_list if m['success']])
+    distance_mean, distance_std = _mean_std([loss['recovery_distance_m'] for loss in recovered])
+    return {
+        'episodes': n,
+        'success_rate': successes / n if n else 0.0,
+        'success_ci95': list(wilson_interval(successes, n)),
+        'losses': len(losses),
+        'recovery_success_rate': len(recovered) / len(losses) if losses else None,
+        'recovery_time_s_mean': time_mean,
+        'recovery_time_s_std': time_std,
+        'recovery_distance_m_mean': distance_mean,
+        'recovery_distance_m_std': distance_std,
+        'tracking_rate_mean': tracking_mean,
+        'tracking_rate_std': tracking_std,
+        'travel_time_s_mean': travel_mean,
+        'travel_time_s_std': travel_std,
+        'collisions': int(sum(m['collisions'] for m in metrics_list)),
+        'wrong_target_frames': int(sum(m['wrong_target_frames'] for m in metrics_list)),
+        'recovery_times_s': [loss['recovery_time_s'] for loss in recovered],
+    }
+
+
+def summarise(results, episodes, seed):
+    """results: {(strategy/model, scenario): [metrics, ...]} -> the summary.json structure."""
+    summary = {'episodes': episodes, 'seed': seed, 'results': {}}
+    for (key, scenario), metrics_list in sorted(results.items()):
+        cell = summarise_cell(sorted(metrics_list, key=lambda m: m['episode']))
+        summary['results'].setdefault(key, {})[scenario] = cell
+    return summary
