@@ -4,6 +4,7 @@ import math
 import time
 import unittest
 
+import cv2
 import numpy as np
 import rosnode
 import rospy
@@ -17,6 +18,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from person_follower.msg import Person, PersonArray
 
 FRAME = 'camera_rgb_optical_frame'
+VTEST = '/usr/share/doc/opencv-doc/examples/data/vtest.avi'
 FX = 320.0 / math.tan(math.radians(30.0))
 TARGET_BOX = (280, 60, 359, 479)     # white shirt, 1.8 m away, centred
 OTHER_BOX = (460, 120, 509, 479)     # red shirt, 3 m away
@@ -50,11 +52,15 @@ class PerceptionBadInputTest(unittest.TestCase):
         cls.info_pub = rospy.Publisher('/test/camera_info', CameraInfo, queue_size=5, latch=True)
         cls.dets_pub = rospy.Publisher('/test/detections', PersonArray, queue_size=5)
         cls.detector_image_pub = rospy.Publisher('/test/detector_image', Image, queue_size=5)
+        cls.ssd_image_pub = rospy.Publisher('/test/ssd_image', Image, queue_size=5)
+        cls.ssd_detections = []
+        rospy.Subscriber('/ssd_detector/detections', PersonArray, cls.ssd_detections.append, queue_size=20)
         cls.static_tf = tf2_ros.StaticTransformBroadcaster()
         deadline = time.time() + 20.0
         while time.time() < deadline and not (cls.image_pub.get_num_connections()
                                               and cls.dets_pub.get_num_connections()
-                                              and cls.detector_image_pub.get_num_connections()):
+                                              and cls.detector_image_pub.get_num_connections()
+                                              and cls.ssd_image_pub.get_num_connections()):
             time.sleep(0.1)
         time.sleep(0.5)
 
@@ -191,6 +197,26 @@ class PerceptionBadInputTest(unittest.TestCase):
         self.assertEqual((replies[0].image_width, replies[0].image_height), (640, 480))
         self.assertFalse(rosnode.rosnode_ping('/detector_without_model', max_count=1),
                          'the SSD detector started without its model file')
+
+    def test_3_ssd_node_finds_the_walkers_of_vtest(self):
+        capture = cv2.VideoCapture(VTEST)
+        capture.set(cv2.CAP_PROP_POS_FRAMES, 300)
+        ok, frame = capture.read()
+        self.assertTrue(ok, VTEST)
+        image = self.bridge.cv2_to_imgmsg(cv2.resize(frame, (640, 480)), 'bgr8')
+        image.header.frame_id = FRAME
+        deadline = time.time() + 20.0   # the node loads the model and warms up first
+        replies = []
+        while time.time() < deadline and not replies:
+            image.header.stamp = rospy.Time.now()
+            self.ssd_image_pub.publish(image)
+            time.sleep(0.5)
+            replies = [m for m in self.ssd_detections if m.header.stamp == image.header.stamp]
+        self.assertTrue(replies, 'no detections from the ssd backend')
+        people = replies[0].people
+        self.assertGreaterEqual(len(people), 3)
+        self.assertEqual(len({p.track_id for p in people}), len(people))
+        self.assertTrue(all(p.confidence >= 0.5 and p.v_max - p.v_min > p.u_max - p.u_min for p in people))
 
 
 if __name__ == '__main__':

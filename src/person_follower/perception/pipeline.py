@@ -50,7 +50,7 @@ class TargetIdentification:
     selector: object                 # identifier.TargetSelector
     learner: HsvRangeLearner = None  # set to learn the range at start (INIT)
     init: InitSettings = field(default_factory=InitSettings)
-    _init_heights: list = field(default_factory=list)
+    _init_heights: list = field(default_factory=list, init=False, repr=False)
 
     @property
     def learning(self):
