@@ -182,8 +182,7 @@ class CostmapPlanner(GlobalPlanner):
         k = self.params.corridor_blocks
         if k > 0:
             band = ndimage.binary_dilation(band, structure=np.ones((2 * k + 1, 2 * k + 1), bool))
-        corridor = np.repeat(np.repeat(band, f, axis=0), f, axis=1)[:h, :w]
-        return _graph_search(weight, corridor & np.isfinite(weight), start, goal)
+        return _corridor_search(weight, band, f, start, goal)
 
     # -- smoothing --------------------------------------------------------------------
     def smooth(self, points, weight):
@@ -237,29 +236,47 @@ def _mcp_search(weight, start, goal):
     return rows_cols[:, ::-1].copy(), cost
 
 
-def _graph_search(weight, mask, start, goal):
-    """Dijkstra (scipy csgraph) on the 8-connected graph of the cells in ``mask``."""
-    if not (mask[start] and mask[goal]):
-        return None, np.inf
-    ys, xs = np.nonzero(mask)
-    y0, x0 = ys.min(), xs.min()
-    sub_h, sub_w = ys.max() - y0 + 1, xs.max() - x0 + 1
-    node = np.full((sub_h + 2, sub_w + 2), -1, dtype=np.int64)   # one-cell border of -1
-    node[ys - y0 + 1, xs - x0 + 1] = np.arange(len(ys))
-    w = weight[ys, xs]
+def _corridor_search(weight, band, f, start, goal):
+    """Dijkstra (scipy csgraph) on the 8-connected graph of the cells inside the coarse
+    blocks marked in ``band``. A cell's node id is its block's slot * f^2 + its offset
+    in the block, so neighbours are found through the small block table, without any
+    full-size index array."""
+    h, w = weight.shape
+    ch, cw = band.shape
+    by, bx = np.nonzero(band)
+    slot = np.full((ch, cw), -1, dtype=np.int64)
+    slot[by, bx] = np.arange(len(by))
+    oy, ox = np.divmod(np.arange(f * f), f)
+    ys = (by[:, None] * f + oy[None, :]).ravel()              # node id = slot * f^2 + oy * f + ox
+    xs = (bx[:, None] * f + ox[None, :]).ravel()
+    inside = (ys < h) & (xs < w)
+    node_weight = np.full(ys.shape, np.inf)
+    node_weight[inside] = weight[ys[inside], xs[inside]]
+    valid = np.isfinite(node_weight)
+    ids = np.nonzero(valid)[0]
+    y, x, wv = ys[ids], xs[ids], node_weight[ids]
     rows, cols, vals = [], [], []
     for (dx, dy), length in zip(NEIGHBOURS, NEIGHBOUR_LENGTHS):
-        other = node[ys - y0 + 1 + dy, xs - x0 + 1 + dx]
-        ok = other >= 0
-        src = np.nonzero(ok)[0]
-        dst = other[ok]
-        rows.append(src)
-        cols.append(dst)
-        vals.append(length * 0.5 * (w[src] + w[dst]))
-    graph = csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                       shape=(len(ys), len(ys)))
-    s = node[start[0] - y0 + 1, start[1] - x0 + 1]
-    g = node[goal[0] - y0 + 1, goal[1] - x0 + 1]
+        ny, nx = y + dy, x + dx
+        ok = (ny >= 0) & (ny < ch * f) & (nx >= 0) & (nx < cw * f)
+        block = np.full(ny.shape, -1, dtype=np.int64)
+        block[ok] = slot[ny[ok] // f, nx[ok] // f]
+        ok &= block >= 0
+        other = block * (f * f) + (ny % f) * f + (nx % f)
+        ok[ok] = valid[other[ok]]
+        rows.append(ids[ok])
+        cols.append(other[ok])
+        vals.append(length * 0.5 * (wv[ok] + node_weight[other[ok]]))
+    n = len(ys)
+    graph = csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
+
+    def node_of(cell):
+        r, c = cell
+        b = slot[r // f, c // f]
+        return -1 if b < 0 else b * (f * f) + (r % f) * f + (c % f)
+    s, g = node_of(start), node_of(goal)
+    if s < 0 or g < 0 or not (valid[s] and valid[g]):
+        return None, np.inf
     dist, pred = dijkstra(graph, directed=True, indices=s, return_predecessors=True)
     if not np.isfinite(dist[g]):
         return None, np.inf

@@ -1,0 +1,143 @@
+#!/usr/bin/python3
+"""Planning speed of follower_nav: global plans on growing maps and the local planner cycle.
+
+global: median wall time (and process CPU time) of CostmapPlanner.make_plan (search, traceback, smoothing;
+the costmap is built once, outside the timing):
+- lab_corridor: maps/lab_corridor.yaml (360 x 584 cells) from the robot's start in
+  the lab (-0.5, 0) to the elevator at (11.5, 14.2), through the door and both corners;
+- grid_N: N x N cells of 0.05 m with random square obstacles (about 1 per 4000
+  cells, 0.1 to N/60 cells wide), from one corner to the opposite one. Grids over
+  250 000 cells are searched coarse-to-fine (``hierarchical_min_cells``): the
+  "method" field says which search ran, "optimal_cost_ratio" compares its path
+  cost with the full-grid Dijkstra (1.0 = optimal) where measured.
+local: median wall (and CPU) time of one DWAPlanner.compute_velocity (9 x 21 rollouts of 1.6 s)
+in the corridor of lab_corridor with a 360-beam scan (a person 1.5 m ahead) and the
+costmap's lethal cells, with the config/move_base.yaml parameters.
+"""
+import argparse
+import json
+import math
+import os
+import statistics
+import sys
+import time
+
+import numpy as np
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, 'src'))
+
+from follower_nav.costmap import Costmap, CostmapParams  # noqa: E402
+from follower_nav.global_planner import CostmapPlanner, GlobalPlannerParams  # noqa: E402
+from follower_nav.local_planner import DWAPlanner, LocalPlannerParams  # noqa: E402
+from follower_nav.map_io import OccupancyMap, load_map  # noqa: E402
+from follower_nav.navigator import path_with_headings  # noqa: E402
+from person_follower.simulation.raycast import GridRayCaster, cast_circles  # noqa: E402
+
+
+def config():
+    with open(os.path.join(ROOT, 'config', 'move_base.yaml')) as f:
+        return yaml.safe_load(f)
+
+
+def random_grid(n, seed=0, resolution=0.05):
+    rng = np.random.default_rng(seed)
+    data = np.zeros((n, n), dtype=np.int8)
+    count = max(1, n * n // 4000)
+    xs, ys = rng.integers(0, n, count), rng.integers(0, n, count)
+    sizes = rng.integers(2, max(3, n // 60), count)
+    for x, y, s in zip(xs, ys, sizes):
+        data[max(y - s, 0):y + s, max(x - s, 0):x + s] = 100
+    data[:20, :20] = 0
+    data[-20:, -20:] = 0
+    return OccupancyMap(data, resolution)
+
+
+def time_calls(fn, repeats, warmup=1):
+    """(wall ms, process CPU ms) per call after ``warmup`` calls. The CPU time shows the
+    cost without the other processes sharing the cores (the machine has two)."""
+    for _ in range(warmup):
+        fn()
+    wall, cpu = [], []
+    for _ in range(repeats):
+        t0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        wall.append((time.perf_counter() - t0) * 1000.0)
+        cpu.append((time.process_time() - c0) * 1000.0)
+    return wall, cpu
+
+
+def timing(times):
+    wall, cpu = times
+    return {'median_ms': statistics.median(wall), 'median_cpu_ms': statistics.median(cpu), 'runs': len(wall)}
+
+
+def bench_global(cfg, repeats):
+    results = {}
+    costmap_params = CostmapParams(**cfg['costmap'])
+    planner_params = GlobalPlannerParams(**cfg['global_planner'])
+    lab = load_map(os.path.join(ROOT, 'maps', 'lab_corridor.yaml'))
+    planner = CostmapPlanner(Costmap(lab, costmap_params), planner_params)
+    times = time_calls(lambda: planner.make_plan((-0.5, 0.0), (11.5, 14.2)), repeats)
+    path = planner.make_plan((-0.5, 0.0), (11.5, 14.2))
+    results['lab_corridor'] = dict(timing(times), **{'cells': lab.data.size,
+                               'path_length_m': float(np.sum(np.hypot(*np.diff(path, axis=0).T))),
+                               'method': 'full' if lab.data.size <= planner_params.hierarchical_min_cells
+                               else 'coarse_to_fine'})
+    for n in (200, 1000, 2000):
+        grid = random_grid(n)
+        costmap = Costmap(grid, CostmapParams(robot_radius_m=0.1, inflation_radius_m=0.3))
+        planner = CostmapPlanner(costmap, planner_params)
+        start, goal = (0.3, 0.3), (n * 0.05 - 0.3, n * 0.05 - 0.3)
+        times = time_calls(lambda: planner.make_plan(start, goal), max(3, repeats // 2))
+        entry = dict(timing(times), cells=n * n,
+                     method='full' if n * n <= planner_params.hierarchical_min_cells else 'coarse_to_fine')
+        if entry['method'] == 'coarse_to_fine' and n <= 1000:
+            cost = planner.last_cost
+            full = CostmapPlanner(costmap, GlobalPlannerParams(**dict(cfg['global_planner'],
+                                                                      hierarchical_min_cells=10 ** 9)))
+            full.make_plan(start, goal)
+            entry['optimal_cost_ratio'] = cost / full.last_cost
+        results['grid_%d' % n] = entry
+        print('global grid_%d: %.1f ms wall, %.1f ms CPU (%s)' % (n, entry['median_ms'], entry['median_cpu_ms'],
+                                                                  entry['method']), flush=True)
+    return results
+
+
+def bench_local(cfg, repeats):
+    lab = load_map(os.path.join(ROOT, 'maps', 'lab_corridor.yaml'))
+    costmap = Costmap(lab, CostmapParams(**cfg['costmap']))
+    planner = DWAPlanner(LocalPlannerParams(**cfg['local_planner']), costmap)
+    caster = GridRayCaster(lab.occupied_mask(), lab.resolution, (lab.origin_x, lab.origin_y))
+    pose = (5.7, -5.0, math.pi / 2)
+    angles = pose[2] - math.pi + np.arange(360) * (2 * math.pi / 360)
+    walls, _ = caster.cast(pose[:2], angles, 8.0)
+    person, _ = cast_circles(pose[:2], angles, [(5.6, -3.5)], [0.22])
+    ranges = np.minimum(walls, person)
+    ok = np.isfinite(ranges)
+    points = np.stack([pose[0] + ranges[ok] * np.cos(angles[ok]), pose[1] + ranges[ok] * np.sin(angles[ok])], -1)
+    costmap.update_obstacles(points, pose[:2])
+    plan = path_with_headings(np.stack([np.full(200, 5.7), np.linspace(-5.0, 5.0, 200)], -1), math.pi / 2)
+    times = time_calls(lambda: planner.compute_velocity(pose, (0.4, 0.0), plan, points, 0.1), repeats * 10)
+    return dict(timing(times), rollouts=planner.params.vx_samples * planner.params.vth_samples,
+                obstacle_points=int(len(points)))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'planning.json'))
+    parser.add_argument('--repeats', type=int, default=10)
+    args = parser.parse_args()
+    cfg = config()
+    results = {'global': bench_global(cfg, args.repeats), 'local': bench_local(cfg, args.repeats)}
+    results['goals'] = {'global_grid_2000_ms': 200.0, 'local_ms': 20.0}
+    results['load_average_1min'] = os.getloadavg()[0]      # other processes on the 2 cores
+    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+    with open(args.out, 'w') as f:
+        json.dump(results, f, indent=2)
+    print(json.dumps(results, indent=2))
+
+
+if __name__ == '__main__':
+    main()
