@@ -62,6 +62,7 @@ cmd_vel_topic: /cmd_vel          # -, any: geometry_msgs/Twist output (silent in
 map_frame: map                   # -, any: frame of the people positions and of the goals
 base_frame: base_link            # -, any: robot frame looked up in tf (map -> base_link)
 tf_timeout_s: 0.05               # s, > 0: wait for map -> base_link in each cycle
+tf_max_age_s: 1.0                # s, > 0: an older map -> base_link (dead localizer or base) counts as no pose
 predict_service: /trajectory_predictor/predict   # -, any: person_follower/PredictTrajectory service ('' = not used)
 predict_goal_topic: /trajectory_predictor/goal   # -, any: PoseStamped goal used when the service is unavailable ('' = not used)
 service_timeout_s: 0.2           # s, > 0: wait for the predictor service before giving up for this cycle

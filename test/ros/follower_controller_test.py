@@ -6,7 +6,7 @@ frames, serves a fake /test/predict and a fake /test/move_base action (goal succ
 The sequence (one controller, so the tests run in order): TRACKING with the eq. 9 signs, loss
 -> LOP driving forward, LOP reached -> LPP with the predicted goal sent to move_base and no
 /cmd_vel from the controller, goal reached -> SEARCHING, re-identified -> TRACKING, people
-stop arriving -> zero velocity within 0.5 s and STOPPED.
+stop arriving -> zero velocity within 0.5 s and STOPPED; tf stops -> STOPPED ('no pose').
 """
 import math
 import threading
@@ -33,6 +33,7 @@ class FakeRobot:
     def __init__(self):
         self.x = self.y = self.yaw = 0.0
         self.v = self.w = 0.0
+        self.publish_tf = True
         self.lock = threading.Lock()
         self.tf = tf2_ros.TransformBroadcaster()
         static = tf2_ros.StaticTransformBroadcaster()
@@ -67,7 +68,8 @@ class FakeRobot:
             self.y += self.v * math.sin(self.yaw) * dt
             self.yaw += self.w * dt
             x, y, yaw = self.x, self.y, self.yaw
-        self.tf.sendTransform(self.transform('odom', 'base_link', x, y, yaw))
+        if self.publish_tf:
+            self.tf.sendTransform(self.transform('odom', 'base_link', x, y, yaw))
         odom = Odometry()
         odom.header.stamp = rospy.Time.now()
         odom.header.frame_id, odom.child_frame_id = 'odom', 'base_link'
@@ -229,6 +231,20 @@ class FollowerControllerTest(unittest.TestCase):
         self.assertIn('people stale', state.reason)
         # Frames that stop coming are no target loss: no drive to the LOP on a dead camera.
         self.assertEqual(state.previous_state, FollowerState.TRACKING)
+
+    def test_6_a_dead_tf_stops_the_robot_with_the_reason(self):
+        start_s = rospy.get_time()
+        type(self).mode = 'centre'
+        self.wait_for_state('TRACKING', 2.0, since_s=start_s)
+        rospy.sleep(0.5)
+        self.robot.publish_tf = False        # odometry keeps coming, tf odom -> base_link stops
+        dead_s = rospy.get_time()
+        state = self.wait_for_state('STOPPED', 3.0, since_s=dead_s)
+        self.assertEqual(state.reason, 'inputs failed: no pose')
+        self.assertLess(state.header.stamp.to_sec() - dead_s, 1.0 + 0.3)   # tf_max_age_s = 1 s
+        rospy.sleep(0.2)
+        recent = self.cmds_since(rospy.get_time() - 0.15)
+        self.assertTrue(recent and all(m.linear.x == 0.0 and m.angular.z == 0.0 for m in recent))
 
 
 if __name__ == '__main__':
