@@ -13,7 +13,8 @@ latest one available) or a callable `predict(now_s) -> Prediction`, called only 
 the controller needs a prediction (on loss, then every `repredict_period_s` in LPP).
 
 Who drives: the controller in TRACKING (eq. 9), LOP (eq. 10) and SEARCHING; navigation
-(move_base) in LPP, where out.publish_cmd is false so the two never fight over /cmd_vel.
+(move_base) in LPP, and in LOP once eq. 10's straight line is blocked (`lop_mode: auto`);
+then out.publish_cmd is false so the two never fight over /cmd_vel.
 Any stale or missing input (people, odometry/pose, scan) gives zero velocity at once
 and STOPPED, with the reason; the target re-identified with fresh inputs resumes TRACKING.
 """

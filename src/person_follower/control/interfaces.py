@@ -9,7 +9,7 @@ fresh input from a stale one.
 import enum
 import math
 from dataclasses import dataclass, field
-from typing import Optional, Sequence, Tuple
+from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -166,10 +166,11 @@ class ControlOutput:
     """What the controller wants done after one update.
 
     - `cmd_v_mps`, `cmd_w_radps`: the safe velocity command; publish it when
-      `publish_cmd` is true. It is false only in LPP while navigation drives the
-      robot (move_base publishes /cmd_vel then; the controller must not fight it).
-    - `nav_goal`: a new goal to send to navigation now (None: keep the current one).
-    - `cancel_nav`: cancel the current navigation goal now.
+      `publish_cmd` is true. It is false only while navigation drives the robot (LPP,
+      or LOP handed to navigation): move_base publishes /cmd_vel then.
+    - `cancel_nav`: cancel the current navigation goal now (before sending `nav_goal`).
+    - `nav_goal`: a new goal to send to navigation now (None: keep the current one);
+      it pre-empts the previous goal.
     - `state`, `previous_state`, `reason`: the state and the last transition's reason;
       `transitions`: the transitions made during this update (usually none).
     - `note`: what limited the command this cycle (watchdog, obstacle stop, ...), '' if nothing.
@@ -182,7 +183,7 @@ class ControlOutput:
     reason: str
     nav_goal: Optional[NavGoal] = None
     cancel_nav: bool = False
-    transitions: list = field(default_factory=list)
+    transitions: List[Transition] = field(default_factory=list)
     note: str = ''
     target_visible: bool = False
     last_observed_xy: Optional[Point2D] = None
