@@ -1,12 +1,25 @@
-<!-- The simulated robot: the stage-free kinematic simulator on sim time, and rviz.
-     roslaunch person_follower sim.launch scenario:=paper_two_corners rviz:=true speed:=1.0 -->
+<!-- The whole follower on the simulated robot: simulator (sim time), perception with the
+     ground_truth detector backend (real HSV identification and depth positions on the
+     rendered images), trajectory prediction, follower_nav and the controller; rviz optional.
+       roslaunch person_follower sim.launch scenario:=paper_two_corners rviz:=true
+       roslaunch person_follower sim.launch scenario:=u_turn map:=u_turn strategy:=map_aware model:=map_aware
+     With stack:=false only the simulator (and rviz) run. -->
 <launch>
   <arg name="scenario" default="paper_two_corners" doc="scenario name under scenarios/ or a path to a YAML file"/>
+  <arg name="map" default="lab_corridor" doc="map name under maps/ (the scenario's map) for the map server"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/follow.rviz"/>
   <arg name="speed" default="1.0" doc="simulated seconds per wall-clock second"/>
   <arg name="camera_rate" default="30.0" doc="simulated RGB-D frame rate, Hz"/>
-  <arg name="publish_map_to_odom" default="true" doc="false when a localizer publishes map -> odom"/>
+  <arg name="stack" default="true" doc="run perception, prediction, navigation and control too"/>
+  <arg name="strategy" default="paper" doc="recovery strategy: paper, lop_search, predictive, map_aware"/>
+  <arg name="model" default="lr" doc="predictor: lr, lasso_cv, huber, vblr, constant_velocity, map_aware"/>
+  <arg name="localizer" default="false" doc="run the particle-filter localizer instead of the simulator's exact map -> odom"/>
   <arg name="odom_noise" default="0.0" doc="odometry noise, fraction of the motion (translation and rotation)"/>
+  <arg name="start_x" default="-0.5" doc="robot start x in map for the localizer, m"/>
+  <arg name="start_y" default="0.0" doc="robot start y in map for the localizer, m"/>
+  <arg name="start_yaw" default="0.0" doc="robot start yaw in map for the localizer, rad"/>
+  <arg name="gt_miss_rate" default="0.0" doc="ground_truth detector: probability of missing a visible person"/>
+  <arg name="gt_jitter_px" default="2.0" doc="ground_truth detector: box edge noise, px"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -15,10 +28,38 @@
     <param name="scenario" value="$(arg scenario)"/>
     <param name="speed_factor" value="$(arg speed)"/>
     <param name="camera_rate_hz" value="$(arg camera_rate)"/>
-    <param name="publish_map_to_odom" value="$(arg publish_map_to_odom)"/>
+    <param name="publish_map_to_odom" value="$(eval not arg('localizer'))"/>
     <param name="odom_noise_translation" value="$(arg odom_noise)"/>
     <param name="odom_noise_rotation" value="$(arg odom_noise)"/>
   </node>
+
+  <group if="$(arg stack)">
+    <include file="$(find person_follower)/launch/perception.launch">
+      <arg name="backend" value="ground_truth"/>
+      <arg name="surface_to_axis_m" value="0.2"/>
+      <arg name="gt_miss_rate" value="$(arg gt_miss_rate)"/>
+      <arg name="gt_jitter_px" value="$(arg gt_jitter_px)"/>
+    </include>
+    <include file="$(find person_follower)/launch/prediction.launch">
+      <arg name="model" value="$(arg model)"/>
+    </include>
+    <include file="$(find person_follower)/launch/nav.launch">
+      <arg name="map_file" value="$(find person_follower)/maps/$(arg map).yaml"/>
+      <arg name="use_localizer" value="$(arg localizer)"/>
+      <arg name="initial_pose_x" value="$(arg start_x)"/>
+      <arg name="initial_pose_y" value="$(arg start_y)"/>
+      <arg name="initial_pose_a" value="$(arg start_yaw)"/>
+    </include>
+    <include file="$(find person_follower)/launch/control_core.launch">
+      <arg name="strategy" value="$(arg strategy)"/>
+    </include>
+  </group>
+  <group unless="$(arg stack)">
+    <node pkg="person_follower" type="map_server" name="map_server" output="screen">
+      <rosparam file="$(find person_follower)/config/map_server.yaml" command="load"/>
+      <param name="map_file" value="$(find person_follower)/maps/$(arg map).yaml"/>
+    </node>
+  </group>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find person_follower)/rviz/follow.rviz"/>
 </launch>

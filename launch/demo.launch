@@ -1,0 +1,38 @@
+<!-- make demo: one scenario headless with the whole stack, recorded and reported.
+     The episode recorder prints the state transitions, ends the run when the robot has
+     followed the target to the destination (or at the timeout), writes
+     output_dir/{metrics.json, report.md, trajectory.png}, and takes the launch down. -->
+<launch>
+  <arg name="scenario" default="paper_two_corners" doc="scenario name under scenarios/ or a path"/>
+  <arg name="map" default="lab_corridor" doc="the scenario's map, by name under maps/"/>
+  <arg name="strategy" default="paper" doc="recovery strategy"/>
+  <arg name="model" default="lr" doc="predictor model"/>
+  <arg name="speed" default="1.0" doc="simulated seconds per wall-clock second"/>
+  <arg name="localizer" default="false" doc="particle-filter localization instead of the exact map -> odom"/>
+  <arg name="output_dir" default="$(find person_follower)/results/demo" doc="where the report goes"/>
+  <arg name="rviz" default="false"/>
+  <arg name="start_x" default="-0.5"/>
+  <arg name="start_y" default="0.0"/>
+  <arg name="start_yaw" default="0.0"/>
+
+  <include file="$(find person_follower)/launch/sim.launch">
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="map" value="$(arg map)"/>
+    <arg name="strategy" value="$(arg strategy)"/>
+    <arg name="model" value="$(arg model)"/>
+    <arg name="speed" value="$(arg speed)"/>
+    <arg name="localizer" value="$(arg localizer)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="start_x" value="$(arg start_x)"/>
+    <arg name="start_y" value="$(arg start_y)"/>
+    <arg name="start_yaw" value="$(arg start_yaw)"/>
+  </include>
+
+  <node pkg="person_follower" type="episode_recorder" name="episode_recorder" output="screen" required="true">
+    <rosparam file="$(find person_follower)/config/episode_recorder.yaml" command="load"/>
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="output_dir" value="$(arg output_dir)"/>
+    <param name="strategy" value="$(arg strategy)"/>
+    <param name="model" value="$(arg model)"/>
+  </node>
+</launch>

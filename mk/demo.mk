@@ -1,0 +1,22 @@
+# make demo [SCENARIO=name-or-path.yaml] [STRATEGY=paper] [MODEL=lr] [SPEED=1.0] [LOCALIZER=false]
+# Runs one scenario headless through the whole ROS stack on the simulator and writes
+# results/demo/{metrics.json, report.md, trajectory.png}; exit status 0 only on success.
+SCENARIO ?= paper_two_corners
+STRATEGY ?= paper
+MODEL ?= lr
+SPEED ?= 1.0
+LOCALIZER ?= false
+DEMO_PORT ?= 11377
+SCENARIO_FILE = $(if $(wildcard $(SCENARIO)),$(abspath $(SCENARIO)),$(CURDIR)/scenarios/$(SCENARIO:.yaml=).yaml)
+
+.PHONY: demo
+demo: setup
+	@test -f "$(SCENARIO_FILE)" || { echo "no scenario $(SCENARIO) ($(SCENARIO_FILE))"; exit 2; }
+	@rm -f results/demo/metrics.json
+	@$(ROS_ENV) && eval "$$($(PY) tools/scenario_launch_args.py $(SCENARIO_FILE))" && \
+	  ROS_MASTER_URI=http://localhost:$(DEMO_PORT) roslaunch -p $(DEMO_PORT) person_follower demo.launch \
+	    scenario:=$(SCENARIO_FILE) map:=$$MAP start_x:=$$START_X start_y:=$$START_Y start_yaw:=$$START_YAW \
+	    strategy:=$(STRATEGY) model:=$(MODEL) speed:=$(SPEED) localizer:=$(LOCALIZER) \
+	    output_dir:=$(CURDIR)/results/demo 2>&1 | grep --line-buffered -vE '^\s*$$|logging to|Checking log|roslaunch server|ros_comm version|^\s*\*|^SUMMARY|^=+$$|PARAMETERS|NODES|^\s+/|auto-starting|process\[|setting /run_id|started core|shutting down|done$$' ; true
+	@$(PY) -c "import json,sys; m=json.load(open('results/demo/metrics.json')); \
+	  print('success' if m['success'] else 'FAILED', '- report: results/demo/report.md'); sys.exit(0 if m['success'] else 1)"
