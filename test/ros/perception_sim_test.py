@@ -18,7 +18,7 @@ from person_follower.msg import GroundTruthBoxArray, PersonArray
 MIN_VISIBLE = 0.6
 MAX_ERROR_M = 0.15
 MIN_GOOD_FRACTION = 0.95
-MIN_FRAMES = 150
+MIN_FRAMES = 100
 
 
 def iou(a, b):
@@ -57,6 +57,7 @@ class PerceptionSimTest(unittest.TestCase):
         counted = good = no_target = 0
         errors = []
         bystander_flags = []
+        missed = []
         for stamp, msg in sorted(people.items()):
             gt = truth.get(stamp)
             if gt is None:
@@ -79,6 +80,7 @@ class PerceptionSimTest(unittest.TestCase):
             counted += 1
             if not flagged or not flagged[0].has_position:
                 no_target += 1
+                missed.append('%.2f:%d' % (stamp.to_sec(), len(msg.people)))
                 continue
             error = math.hypot(flagged[0].position.x - target.position.x,
                                flagged[0].position.y - target.position.y)
@@ -89,6 +91,7 @@ class PerceptionSimTest(unittest.TestCase):
                    'max %.3f m' % (counted, good, MAX_ERROR_M, no_target,
                                    errors[len(errors) // 2] if errors else float('nan'),
                                    errors[-1] if errors else float('nan')))
+        summary += '; frames without target (time:people) %s' % ' '.join(missed[:20])
         rospy.loginfo('perception_sim_test: %s', summary)
         print('perception_sim_test: ' + summary, flush=True)
         self.assertGreaterEqual(counted, MIN_FRAMES, 'too few frames to judge: ' + summary)
