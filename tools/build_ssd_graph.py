@@ -54,6 +54,14 @@ def fetch_pb(pb_path):
     os.replace(partial, pb_path)
 
 
+def graph_is_current(pbtxt_path, newest_input_mtime):
+    """The text graph exists, is newer than its inputs and ends with the rebuilt head."""
+    if not os.path.exists(pbtxt_path) or os.path.getmtime(pbtxt_path) < newest_input_mtime:
+        return False
+    with open(pbtxt_path) as f:
+        return 'op: "DetectionOutput"' in f.read()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument('--out-dir', default=os.path.join(ROOT, 'models', 'ssdlite_person'))
@@ -71,7 +79,7 @@ def main():
 
     generator = ssd_graph.__file__
     newest_input = max(os.path.getmtime(pb_path), os.path.getmtime(generator), os.path.getmtime(__file__))
-    if not args.force and os.path.exists(pbtxt_path) and os.path.getmtime(pbtxt_path) >= newest_input:
+    if not args.force and graph_is_current(pbtxt_path, newest_input):
         print('models: %s up to date' % os.path.relpath(pbtxt_path, ROOT))
         return 0
     info = ssd_graph.generate_text_graph(pb_path, pbtxt_path)
