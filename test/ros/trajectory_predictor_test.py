@@ -22,6 +22,7 @@ from nav_msgs.msg import OccupancyGrid, Path
 from visualization_msgs.msg import MarkerArray
 
 from follower_nav.map_io import load_map
+from follower_nav.ros_msgs import occupancy_grid
 from person_follower.msg import Person, PersonArray
 from person_follower.srv import PredictTrajectory
 
@@ -29,18 +30,6 @@ MAP_YAML = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.
                         'maps', 'lab_corridor.yaml')
 CORRIDOR_2 = (6.7, 13.2, 13.5, 15.2)      # x_min, y_min, x_max, y_max: past corner 2
 NODES = ('/trajectory_predictor', '/map_aware_predictor')
-
-
-def grid_message(occupancy_map):
-    msg = OccupancyGrid()
-    msg.header.frame_id = 'map'
-    msg.header.stamp = rospy.Time.now()
-    msg.info.resolution = occupancy_map.resolution
-    msg.info.width, msg.info.height = occupancy_map.width, occupancy_map.height
-    msg.info.origin.position.x, msg.info.origin.position.y = occupancy_map.origin_x, occupancy_map.origin_y
-    msg.info.origin.orientation.w = 1.0
-    msg.data = occupancy_map.data.ravel().tolist()
-    return msg
 
 
 def corner_2_walk(samples=60, speed_mps=0.5, dt_s=0.1):
@@ -115,7 +104,8 @@ class TrajectoryPredictorTest(unittest.TestCase):
             response = self.predict[node]()
             self.assertFalse(response.success)
             self.assertIn('no map', response.reason)
-        self.map_pub.publish(grid_message(load_map(MAP_YAML)))
+        occupancy_map = load_map(MAP_YAML)
+        self.map_pub.publish(occupancy_grid(occupancy_map.data, occupancy_map, 'map', rospy.Time.now()))
         rospy.sleep(1.0)
         for node in NODES:
             response = self.predict[node]()
