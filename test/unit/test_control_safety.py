@@ -136,3 +136,16 @@ def test_line_blocked_checks_the_straight_corridor_to_the_goal():
     assert not line_blocked(scan_with_wall(math.hypot(1.5, 0.35), math.atan2(0.35, 1.5)), (3.0, 0.0), 0.30)
     # A point beyond the goal does not block it.
     assert not line_blocked(scan_with_wall(4.0), (3.0, 0.0), 0.30)
+
+
+def test_blocked_going_forward_turns_away_whatever_the_law_asks():
+    # A corner 0.17 m ahead, 0.2 m to the right (inside the corridor: stop). Eq. 9 asks to turn
+    # right (w = -0.44, towards a target behind the corner): the layer turns left at 0.5 rad/s.
+    increment = 2 * math.pi / 360
+    ranges = [8.0] * 360
+    ranges[int(round((math.atan2(-0.2, 0.17) + math.pi) / increment))] = math.hypot(0.17, 0.2)
+    scan = Scan(0.0, ranges, -math.pi, increment, range_max_m=10.0)
+    layer = settled_layer(0.0, 0.5)
+    v, w, note = layer.filter(0.1, 0.6, -0.44, scan)
+    assert v == 0.0 and w == pytest.approx(0.5)
+    assert note.startswith('obstacle stop') and note.endswith('turning away')

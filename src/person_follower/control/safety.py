@@ -31,6 +31,15 @@ class SafetyLimits:
     clearance_margin_m: float = 0.05
 
 
+def nearest_front_lateral_m(scan: Optional[Scan]) -> float:
+    """Lateral offset y of the nearest scan point in front of the robot (x > 0); 0 if none."""
+    points = scan.points_xy() if scan is not None else np.zeros((0, 2))
+    front = points[points[:, 0] > 0.0]
+    if not front.size:
+        return 0.0
+    return float(front[int(np.argmin(np.hypot(front[:, 0], front[:, 1]))), 1])
+
+
 def arc_blocked(points_xy: np.ndarray, v_mps: float, w_radps: float, radius_m: float, travel_m: float,
                 samples: int = 8) -> bool:
     """True when driving (v, w) for `travel_m` brings the round robot (radius_m) closer than
@@ -171,6 +180,15 @@ class SafetyLayer:
             if arc_blocked(scan.points_xy(), v, w, lim.robot_half_width_m + lim.clearance_margin_m, travel_m):
                 v = 0.0
                 note = 'obstacle on the arc (v %.2f, w %.2f)' % (v_mps, w)
+        if v_mps > 0.0 and v == 0.0 and note and lim.avoid_turn_radps > 0.0:
+            # Blocked going forward: turn away from the nearest obstacle in front at no less
+            # than avoid_turn_radps, whatever the law asks, or eq. 9 pulling towards a target
+            # behind a corner and the avoidance pushing away would balance for ever.
+            lateral_m = nearest_front_lateral_m(scan)
+            away = -1.0 if lateral_m > 0.0 else 1.0
+            w = away * max(lim.avoid_turn_radps, abs(w) if w * away > 0.0 else 0.0)
+            w = clamp(w, -lim.max_angular_radps, lim.max_angular_radps)
+            note += ', turning away'
         if v == 0.0 and note:
             v_out = 0.0  # an obstacle stop is immediate, not ramped
         else:
