@@ -3,7 +3,7 @@
      rendered images), trajectory prediction, follower_nav and the controller; rviz optional.
        roslaunch person_follower sim.launch scenario:=paper_two_corners rviz:=true
        roslaunch person_follower sim.launch scenario:=u_turn map:=u_turn strategy:=map_aware model:=map_aware
-     With stack:=false only the simulator (and rviz) run. -->
+     With stack:=false only the simulator (and, with map_server:=true, the map server and rviz) run. -->
 <launch>
   <arg name="scenario" default="paper_two_corners" doc="scenario name under scenarios/ or a path to a YAML file"/>
   <arg name="map" default="lab_corridor" doc="map name under maps/ (the scenario's map) for the map server"/>
@@ -14,6 +14,8 @@
   <arg name="strategy" default="paper" doc="recovery strategy: paper, lop_search, predictive, map_aware"/>
   <arg name="model" default="lr" doc="predictor: lr, lasso_cv, huber, vblr, constant_velocity, map_aware"/>
   <arg name="localizer" default="false" doc="run the particle-filter localizer instead of the simulator's exact map -> odom"/>
+  <arg name="publish_map_to_odom" default="$(eval not arg('localizer'))" doc="the simulator publishes the exact map -> odom"/>
+  <arg name="map_server" default="false" doc="with stack:=false: start a map server for rviz"/>
   <arg name="odom_noise" default="0.0" doc="odometry noise, fraction of the motion (translation and rotation)"/>
   <arg name="start_x" default="-0.5" doc="robot start x in map for the localizer, m"/>
   <arg name="start_y" default="0.0" doc="robot start y in map for the localizer, m"/>
@@ -28,7 +30,7 @@
     <param name="scenario" value="$(arg scenario)"/>
     <param name="speed_factor" value="$(arg speed)"/>
     <param name="camera_rate_hz" value="$(arg camera_rate)"/>
-    <param name="publish_map_to_odom" value="$(eval not arg('localizer'))"/>
+    <param name="publish_map_to_odom" value="$(arg publish_map_to_odom)"/>
     <param name="odom_noise_translation" value="$(arg odom_noise)"/>
     <param name="odom_noise_rotation" value="$(arg odom_noise)"/>
   </node>
@@ -54,7 +56,7 @@
       <arg name="strategy" value="$(arg strategy)"/>
     </include>
   </group>
-  <group unless="$(arg stack)">
+  <group if="$(eval not arg('stack') and arg('map_server'))">
     <node pkg="person_follower" type="map_server" name="map_server" output="screen">
       <rosparam file="$(find person_follower)/config/map_server.yaml" command="load"/>
       <param name="map_file" value="$(find person_follower)/maps/$(arg map).yaml"/>
