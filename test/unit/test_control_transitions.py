@@ -418,3 +418,19 @@ def test_a_secondary_goal_is_named_in_the_reason():
     _, goals, rig = run_recovery('paper', secondary)
     lpp = [t for o in rig.outputs for t in o.transitions if t.current == State.LPP][0]
     assert 'secondary goal (5.70, 14.00)' in lpp.reason and goals == [(5.7, 14.0)]
+
+
+def test_a_prediction_object_is_used_only_while_fresh():
+    # Object mode (e.g. the node's goal-topic fallback): older than prediction_max_age_s = 2 s is ignored.
+    rig = tracking_rig(prediction_max_age_s=2.0)
+    rig.prediction = Prediction(rig.t - 3.0, True, goal_xy=(6.0, 2.0), confidence=0.9)
+    lose_target(rig)
+    rig.pose = (3.0, 0.0, 0.0)
+    out = rig.step()
+    assert out.state == State.SEARCHING and 'no prediction available' in out.reason
+    rig = tracking_rig(prediction_max_age_s=2.0)
+    rig.prediction = Prediction(rig.t, True, goal_xy=(6.0, 2.0), confidence=0.9)
+    lose_target(rig)
+    rig.pose = (3.0, 0.0, 0.0)
+    out = rig.step()
+    assert out.state == State.LPP and out.nav_goal.xy == (6.0, 2.0)
