@@ -26,19 +26,18 @@ from follower_nav.global_planner import CostmapPlanner, GlobalPlannerParams
 from follower_nav.local_planner import DWAPlanner, LocalPlannerParams
 from follower_nav.map_io import load_map
 from follower_nav.navigator import NavState, Navigator, NavigatorParams
+from follower_nav.ros_params import read_dataclass
 from person_follower.control.controller import ControllerConfig, FollowerController
 from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFrame, RobotPose, Scan,
                                                 TargetObservation, State)
-from person_follower.evaluation.metrics import EpisodeRecord, Frame, compute_metrics
+from person_follower.evaluation.metrics import EpisodeRecord, Frame, compute_metrics, success_time
 from person_follower.perception.detector import GroundTruthDetector
-from person_follower.perception.identifier import (ColourIdentifier, ExpectedPosition, HsvRange, TargetSelector,
-                                                   TorsoRoi)
+from person_follower.perception.identifier import (ColourIdentifier, HsvRange, TargetSelector, TorsoRoi,
+                                                   controller_gates)
 from person_follower.perception.pipeline import TargetIdentification
 from person_follower.perception.position import CameraIntrinsics, DepthPositionEstimator
 from person_follower.perception.tracker import PersonTracker
-from person_follower.prediction import make_predictor
-from person_follower.prediction.history import TargetHistory
-from person_follower.prediction.online import OnlinePredictor, to_control_prediction
+from person_follower.prediction.online import online_predictor_from_config, to_control_prediction
 from person_follower.simulation.lockstep import LockstepRunner, Policy
 
 CONFIG_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'config')
@@ -77,24 +76,24 @@ def build_identification(params):
     return TargetIdentification(identifier, estimator, selector)
 
 
-def build_online_predictor(model, params):
-    """OnlinePredictor from trajectory_predictor.yaml values for one model."""
-    options = {k: params[k] for k in ('min_points', 'num_predicted', 'hold_index', 'axis_constraint',
-                                      'goal_clearance_m', 'check_whole_path', 'confidence_residual_scale_m',
-                                      'constant_velocity_window_s') if k in params}
-    options.update(params.get('map_aware') or {})
-    predictor = make_predictor(model, **options)
-    history = TargetHistory(params['history_size'], params['min_sample_interval_s'], params['max_gap_s'])
-    return OnlinePredictor(predictor, history, params['lost_timeout_s'])
+def dict_getter(config):
+    """A rospy.get_param-like get(name, default) over a loaded YAML mapping ('~a/b' -> config['a']['b'])."""
+    def get(name, default=None):
+        node = config
+        *groups, key = name.lstrip('~').split('/')
+        for group in groups:
+            node = node.get(group) or {}
+        return node.get(key, default)
+    return get
 
 
-def build_navigator(occupancy_map, params=None):
-    """Navigator with the in-house costmap, global planner and DWA (defaults unless params given)."""
-    params = params or {}
-    costmap = Costmap(occupancy_map, CostmapParams(**params.get('costmap', {})))
-    planner = CostmapPlanner(costmap, GlobalPlannerParams(**params.get('global_planner', {})))
-    local = DWAPlanner(LocalPlannerParams(**params.get('local_planner', {})), costmap)
-    return Navigator(costmap, planner, local, NavigatorParams(**params.get('navigator', {})))
+def build_navigator(occupancy_map, config):
+    """Navigator from move_base.yaml values, as nodes/move_base builds it."""
+    get = dict_getter(config)
+    costmap = Costmap(occupancy_map, read_dataclass(CostmapParams, get, '~costmap/'))
+    planner = CostmapPlanner(costmap, read_dataclass(GlobalPlannerParams, get, '~global_planner/'))
+    local = DWAPlanner(read_dataclass(LocalPlannerParams, get, '~local_planner/'), costmap)
+    return Navigator(costmap, planner, local, read_dataclass(NavigatorParams, get, '~'))
 
 
 @dataclass
@@ -119,7 +118,11 @@ class FollowerPipeline(Policy):
         self.options = options
         cfg = options.config_dir
         self.identifier_params = load_config('target_identifier', cfg)
+        # The simulator's people are 0.22 m cylinders: their clothes' surface is ~0.2 m from the
+        # body axis (sim.launch sets the same for the ROS identifier).
+        self.identifier_params['surface_to_axis_m'] = 0.2
         self.predictor_params = load_config('trajectory_predictor', cfg)
+        self.navigation_params = load_config('move_base', cfg)
         controller_values = load_config('follower_controller', cfg)
         controller_values['strategy'] = options.strategy
         known = {f for f in ControllerConfig.__dataclass_fields__}
@@ -132,11 +135,11 @@ class FollowerPipeline(Policy):
                                             o.detector_false_positive_rate, seed=o.seed)
         self.tracker = PersonTracker()
         self.identification = build_identification(self.identifier_params)
-        self.online = build_online_predictor(o.model, self.predictor_params)
+        self.online = online_predictor_from_config(self.predictor_params, model=o.model)
         occupancy = load_map(world.scenario.map_path)
         self.online.set_map(occupancy)
         self.controller = FollowerController(self.controller_config)
-        self.navigator = build_navigator(occupancy)
+        self.navigator = build_navigator(occupancy, self.navigation_params)
         cam = world.camera
         self.intrinsics = CameraIntrinsics(cam.fx, cam.fy, cam.cx, cam.cy, width=cam.width, height=cam.height)
         self.record = EpisodeRecord(world.scenario.name, o.strategy, o.model, o.seed)
@@ -168,12 +171,13 @@ class FollowerPipeline(Policy):
         return translation, quaternion_multiply(yaw_q, OPTICAL_IN_CAMERA_LINK)
 
     def expected_gates(self):
+        """The controller's gates for the identifier while the target is lost (as nodes/target_identifier)."""
         out = self.last_output
-        if out is None or out.state not in (State.LOP, State.LPP, State.SEARCHING):
+        if out is None or out.target_visible:
             return ()
-        radius = self.identifier_params['state_gate_radius_m']
-        return tuple(ExpectedPosition(xy, radius) for xy in (out.last_observed_xy, out.last_predicted_xy)
-                     if xy is not None)
+        p = self.identifier_params
+        return controller_gates(out.last_observed_xy, out.last_predicted_xy, out.time_lost_s,
+                                p['state_gate_radius_m'], p['max_target_speed_mps'])
 
     def perceive(self, observation, pose):
         """One camera frame through detection, tracking and identification; fills the records."""
@@ -274,10 +278,7 @@ def run_episode(scenario, options, camera_rate_hz=25.0, physics_dt_s=0.02, confi
     start = time.perf_counter()
 
     def succeeded(world):  # the robot at the destination, tracking the target that is there too
-        out = pipeline.last_output
-        target = world.target
-        return (out is not None and out.state == State.TRACKING and world.in_success_region()
-                and target is not None and target.finished)
+        return world.in_success_region() and success_time(pipeline.record) is not None
     log = runner.run(duration_s=duration_s, stop_when_successful=False, stop_when=succeeded)
     record = pipeline.record
     record.collisions = len(log.collisions)
