@@ -12,6 +12,8 @@ import numpy as np
 class GridRayCaster:
     """Casts rays on a boolean obstacle grid ``blocked[iy, ix]`` with map_server geometry."""
 
+    CHUNK = 40     # grid crossings examined per pass
+
     def __init__(self, blocked, resolution, origin_xy, max_range_m=20.0):
         self.blocked = np.asarray(blocked, dtype=bool)
         self.resolution = float(resolution)
@@ -32,39 +34,49 @@ class GridRayCaster:
         Returns ``(ranges, hit_vertical_face)``; rays that hit nothing within
         ``max_range_m`` get ``inf``. ``hit_vertical_face`` tells, per ray, whether it
         entered the blocking cell through a line of constant x (useful for shading).
+        Crossings are examined CHUNK at a time, and only for rays not yet resolved,
+        since indoors most rays end a few metres away.
         """
         angles = np.asarray(angles_rad, dtype=float)
         gx, gy = (np.asarray(origin_xy, dtype=float) - self.origin) / self.resolution
         max_range_m = min(max_range_m, self.max_range_m)
         max_t = max_range_m / self.resolution          # in cells
         dx, dy = np.cos(angles), np.sin(angles)
-        ranges = np.full(angles.shape, np.inf)
+        # First hit so far through a line of constant x and of constant y, in cells along the ray.
+        best_x = np.full(angles.shape, np.inf)
+        best_y = np.full(angles.shape, np.inf)
         vertical = np.zeros(angles.shape, dtype=bool)
 
         ix0, iy0 = int(np.floor(gx)), int(np.floor(gy))
         if self._is_blocked(np.array([ix0]), np.array([iy0]))[0]:
             return np.zeros(angles.shape), vertical
 
-        steps = int(np.ceil(max_t)) + 2
-        k = np.arange(steps)
-        tx = self._crossings(gx, ix0, dx, k)           # (rays, steps) t of x-line crossings
-        ty = self._crossings(gy, iy0, dy, k)
-        sx = np.where(dx > 0, 1, -1)[:, None]
-        sy = np.where(dy > 0, 1, -1)[:, None]
-        # Cell entered at each crossing: one step across the line, the other index from the point.
-        with np.errstate(invalid='ignore'):
-            cells_x_ix = ix0 + (k[None, :] + 1) * sx
-            cells_x_iy = np.floor(gy + np.nan_to_num(tx, posinf=0.0) * dy[:, None]).astype(int)
-            cells_y_iy = iy0 + (k[None, :] + 1) * sy
-            cells_y_ix = np.floor(gx + np.nan_to_num(ty, posinf=0.0) * dx[:, None]).astype(int)
-        hit_x = self._is_blocked(cells_x_ix, cells_x_iy) & (tx <= max_t)
-        hit_y = self._is_blocked(cells_y_ix, cells_y_iy) & (ty <= max_t)
-        t_x = np.where(hit_x, tx, np.inf).min(axis=1)
-        t_y = np.where(hit_y, ty, np.inf).min(axis=1)
-        vertical = t_x <= t_y
-        t = np.minimum(t_x, t_y)
-        hit = np.isfinite(t)
-        ranges[hit] = t[hit] * self.resolution
+        total_steps = int(np.ceil(max_t)) + 2
+        active = np.arange(angles.size)
+        for k0 in range(0, total_steps, self.CHUNK):
+            if active.size == 0:
+                break
+            k = np.arange(k0, min(k0 + self.CHUNK, total_steps))
+            adx, ady = dx[active], dy[active]
+            tx = self._crossings(gx, ix0, adx, k)          # (rays, steps) t of x-line crossings
+            ty = self._crossings(gy, iy0, ady, k)
+            sx = np.where(adx > 0, 1, -1)[:, None]
+            sy = np.where(ady > 0, 1, -1)[:, None]
+            # Cell entered at each crossing: one step across the line, the other index from the point.
+            limit = max_t + 2.0                            # parallel rays have t = inf: keep indices finite
+            cells_x_iy = np.floor(gy + np.minimum(tx, limit) * ady[:, None]).astype(np.int64)
+            cells_y_ix = np.floor(gx + np.minimum(ty, limit) * adx[:, None]).astype(np.int64)
+            hit_x = self._is_blocked(ix0 + (k[None, :] + 1) * sx, cells_x_iy) & (tx <= max_t)
+            hit_y = self._is_blocked(cells_y_ix, iy0 + (k[None, :] + 1) * sy) & (ty <= max_t)
+            best_x[active] = np.minimum(best_x[active], np.where(hit_x, tx, np.inf).min(axis=1))
+            best_y[active] = np.minimum(best_y[active], np.where(hit_y, ty, np.inf).min(axis=1))
+            # Later crossings come after both sequences' last ones: a hit before them is final.
+            horizon = np.minimum(tx[:, -1], ty[:, -1])
+            unresolved = (np.minimum(best_x[active], best_y[active]) > horizon) & (horizon <= max_t)
+            active = active[unresolved]
+        best = np.minimum(best_x, best_y)
+        vertical = best_x <= best_y
+        ranges = np.where(np.isfinite(best), best * self.resolution, np.inf)
         return ranges, vertical
 
     @staticmethod
@@ -84,7 +96,7 @@ class GridRayCaster:
         if px.min() < 0 or py.min() < 0 or px.max() >= w or py.max() >= h:  # origin off the map
             px = np.clip(px, 0, w - 1)
             py = np.clip(py, 0, h - 1)
-        return self._flat[py * self._row + px]
+        return self._flat.take(py * self._row + px)
 
 
 def cast_circles(origin_xy, angles_rad, centers_xy, radii_m):
