@@ -9,6 +9,8 @@ HFoV; clipped to 7.5 m as vtest's walkers are far), in front of a wall at 8.5 m,
 Times are wall-clock per frame on this machine (2 cores shared with whatever else
 runs): each section is timed over ``--repeats`` passes and the least disturbed pass
 (lowest median) is reported, with every pass's median and the load average.
+``cpu_ms_median`` is the CPU time of all threads per frame: the cost of a frame,
+which other load does not inflate as it does the wall-clock times.
 Writes results/bench/perception.json.
 """
 import argparse
@@ -77,16 +79,18 @@ def best_pass(passes):
 
 
 def time_detector(detector, frames, repeats):
-    passes, counts = [], []
+    passes, counts, cpu_s = [], [], []
     for _ in range(repeats):
         times = []
         for frame in frames:
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             found = detector.detect(frame)
             times.append(time.perf_counter() - start)
+            cpu_s.append(time.process_time() - start_cpu)
             counts.append(len(found))
         passes.append(times)
     result = stats_ms(best_pass(passes))
+    result['cpu_ms_median'] = round(float(np.median(cpu_s)) * 1e3, 3)
     result['persons_per_frame_median'] = float(np.median(counts))
     result['pass_medians_ms'] = [round(float(np.median(p)) * 1e3, 3) for p in passes]
     return result
@@ -123,7 +127,7 @@ def main():
     camera_to_map = optical_frame_in_map((0.0, 0.0), 1.47, 0.0)
     core = TargetIdentification(identifier, estimator, TargetSelector())
     tracker = PersonTracker()
-    identify_passes, locate_passes, pipeline_passes, people = [], [], [], []
+    identify_passes, locate_passes, pipeline_passes, people, pipeline_cpu_s = [], [], [], [], []
     for _ in range(args.repeats):
         identify_s, locate_s, pipeline_s = [], [], []
         tracker.reset()
@@ -146,10 +150,11 @@ def main():
             identify_s.append(time.perf_counter() - start)
 
             # The whole Node 1 chain on the frame, as the two nodes run it.
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             tracked = tracker.update(ssd.detect(frame), k / 30.0)
             observations, _ = core.process(frame, depth, tracked, CAMERA, camera_to_map, k / 30.0)
             pipeline_s.append(time.perf_counter() - start)
+            pipeline_cpu_s.append(time.process_time() - start_cpu)
             people.append(sum(o.has_position for o in observations))
         identify_passes.append(identify_s)
         locate_passes.append(locate_s)
@@ -164,7 +169,9 @@ def main():
     results['pipeline'] = {'median_ms': pipeline['median_ms'], 'p90_ms': pipeline['p90_ms'],
                            'fps': pipeline['fps'],
                            'goal_fps': 30.0, 'meets_goal': bool(pipeline['fps'] and pipeline['fps'] >= 30.0),
-                           'pass_medians_ms': [round(float(np.median(p)) * 1e3, 3) for p in pipeline_passes]}
+                           'pass_medians_ms': [round(float(np.median(p)) * 1e3, 3) for p in pipeline_passes],
+                           # CPU time of all threads: what a frame costs, whatever else runs.
+                           'cpu_ms_median': round(float(np.median(pipeline_cpu_s)) * 1e3, 3)}
     results['load_average_1min_after'] = round(os.getloadavg()[0], 2)
     results['machine'] = {'cpus': os.cpu_count(), 'processor': platform.processor() or platform.machine(),
                           'opencv': cv2.__version__}
