@@ -1,0 +1,18 @@
+# make evaluate [EPISODES=10] [SEED=1] [SCENARIOS=a,b] [STRATEGIES=x,y] [MODELS=m,n] [ROS=1]
+# Many randomised episodes on the lockstep runner (tools/evaluate.py); results/eval/.
+EPISODES ?= 10
+SEED ?= 1
+SCENARIOS ?= paper_two_corners,paper_single_corner
+STRATEGIES ?= paper,lop_search,predictive
+MODELS ?= lr
+EVAL_ROS = $(if $(ROS),--ros,)
+BENCH_TARGETS += bench-evaluation
+
+.PHONY: evaluate bench-evaluation
+evaluate: setup
+	@$(ROS_ENV) && $(PY) tools/evaluate.py --episodes $(EPISODES) --seed $(SEED) --scenarios $(SCENARIOS) \
+	  --strategies $(STRATEGIES) --models $(MODELS) $(EVAL_ROS)
+
+# 100 episodes of the paper scenario (goal: <= 10 minutes on this 2-core machine).
+bench-evaluation:
+	@$(ROS_ENV) && $(PY) bench/bench_evaluation.py
