@@ -56,6 +56,7 @@ random_seed: 0                   # -, >= 0: seed of the random search
 # --- node only (nodes/follower_controller)
 rate_hz: 20.0                    # Hz, > 0: control and /cmd_vel publishing rate
 people_topic: /target_identifier/people   # -, any: PersonArray in map with the target flagged
+people_age_from_stamp: true      # -, {true, false}: age people by their image stamp (false: by arrival, for unsynchronised clocks)
 odom_topic: /odom                # -, any: nav_msgs/Odometry (freshness of odometry)
 scan_topic: /scan                # -, any: sensor_msgs/LaserScan for obstacles
 cmd_vel_topic: /cmd_vel          # -, any: geometry_msgs/Twist output (silent in LPP: move_base drives)

@@ -1,0 +1,153 @@
+#!/usr/bin/python3
+"""rostest: the whole follower on the simulator, judged against ground truth.
+
+Parameters (~name, all optional):
+  scenario (str)                the scenario being run (success region, duration)
+  expect_success (bool)         the robot follows the target into the destination region
+  min_recoveries (int)          at least this many losses, each recovered
+  expect_secondary_goal (bool)  an LPP outside the known map was replaced by the secondary goal
+  expect_direct_search (bool)   a loss within 1 m goes from LOP to SEARCHING at once
+  forbid_wrong_target (bool)    no non-target is ever flagged as the target
+  camera_cut_after_s (float)    > 0: switch the camera off this long after the first TRACKING;
+                                /cmd_vel must be zero within 0.5 s, and the robot standing still
+                                once it has braked from its speed at the base's deceleration limit
+"""
+import math
+import os
+import unittest
+
+import rospkg
+import rospy
+import rostest
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from std_msgs.msg import Bool, UInt32
+
+from person_follower.evaluation.metrics import EpisodeRecord, Frame, compute_metrics, success_time
+from person_follower.msg import FollowerState, PersonArray
+from person_follower.simulation.scenario import load_scenario, resolve_scenario_path
+
+WRONG_TARGET_RADIUS_M = 0.8       # an identified person farther than this from the true target is someone else
+
+
+class FollowIntegrationTest(unittest.TestCase):
+    def setUp(self):
+        rospy.init_node('follow_integration_test')
+        package = rospkg.RosPack().get_path('person_follower')
+        name = rospy.get_param('~scenario')
+        self.scenario = load_scenario(resolve_scenario_path(name, [os.path.join(package, 'scenarios')]))
+        self.record = EpisodeRecord(self.scenario.name)
+        if self.scenario.success is not None:
+            self.record.success_center = self.scenario.success.center
+            self.record.success_radius_m = self.scenario.success.radius_m
+        self.robot_xy = self.target_xy = None
+        self.robot_speed = (0.0, 0.0)
+        self.state = None
+        self.reasons = []
+        self.wrong_targets = []
+        self.first_tracking_s = None
+        rospy.Subscriber('/sim/ground_truth/robot', Odometry, self.on_robot, queue_size=20)
+        rospy.Subscriber('/sim/ground_truth/people', PersonArray, self.on_truth, queue_size=20)
+        rospy.Subscriber('/sim/collisions', UInt32, self.on_collisions, queue_size=5)
+        rospy.Subscriber('/target_identifier/people', PersonArray, self.on_people, queue_size=50)
+        rospy.Subscriber('/follower_controller/state', FollowerState, self.on_state, queue_size=100)
+        self.camera_pub = rospy.Publisher('/sim/camera_enabled', Bool, queue_size=1, latch=True)
+        self.last_moving_cmd_s = None
+        rospy.Subscriber('/cmd_vel', Twist, self.on_cmd_vel, queue_size=50)
+
+    def on_cmd_vel(self, msg):
+        if msg.linear.x != 0.0 or msg.angular.z != 0.0:
+            self.last_moving_cmd_s = rospy.get_time()
+
+    def on_robot(self, msg):
+        self.robot_xy = (msg.pose.pose.position.x, msg.pose.pose.position.y)
+        self.robot_speed = (msg.twist.twist.linear.x, msg.twist.twist.angular.z)
+        if self.target_xy is not None:
+            self.record.add_sample(msg.header.stamp.to_sec(), self.robot_xy, self.target_xy)
+
+    def on_truth(self, msg):
+        if 0 <= msg.target_index < len(msg.people):
+            p = msg.people[msg.target_index].position
+            self.target_xy = (p.x, p.y)
+
+    def on_collisions(self, msg):
+        self.record.collisions = msg.data
+
+    def on_people(self, msg):
+        seen = 0 <= msg.target_index < len(msg.people)
+        if seen and self.target_xy is not None and msg.people[msg.target_index].has_position:
+            p = msg.people[msg.target_index].position
+            off = math.dist((p.x, p.y), self.target_xy)
+            if off > WRONG_TARGET_RADIUS_M:
+                self.wrong_targets.append((msg.header.stamp.to_sec(), (p.x, p.y), off))
+        self.record.frames.append(Frame(msg.header.stamp.to_sec(), seen))
+
+    def on_state(self, msg):
+        if msg.state_name != self.state:
+            t = msg.header.stamp.to_sec()
+            self.record.add_transition(t, self.state or 'INIT', msg.state_name, msg.reason)
+            self.reasons.append(msg.reason)
+            if msg.state_name == 'TRACKING' and self.first_tracking_s is None:
+                self.first_tracking_s = t
+            self.state = msg.state_name
+
+    def wait_for_end(self, expect_success):
+        deadline = self.scenario.duration_s
+        while not rospy.is_shutdown() and rospy.get_time() < deadline:
+            if expect_success and self.record.samples and success_time(self.record) is not None:
+                return
+            rospy.sleep(0.25)
+
+    def test_follow(self):
+        expect_success = rospy.get_param('~expect_success', False)
+        cut_after = rospy.get_param('~camera_cut_after_s', 0.0)
+        if cut_after > 0:
+            self.check_camera_cut(cut_after)
+            return
+        self.wait_for_end(expect_success)
+        metrics = compute_metrics(self.record)
+        summary = '; '.join('%.1f %s->%s (%s)' % (c['time_s'], c['from'], c['to'], c['reason'])
+                            for c in metrics['transitions'])
+        self.assertEqual(metrics['collisions'], 0, 'collisions: %d' % metrics['collisions'])
+        if expect_success:
+            self.assertTrue(metrics['success'], 'did not reach the destination following the target: ' + summary)
+        losses = metrics['recoveries']
+        min_recoveries = rospy.get_param('~min_recoveries', 0)
+        recovered = [loss for loss in losses if loss['recovered']]
+        self.assertGreaterEqual(len(recovered), min_recoveries, summary)
+        if rospy.get_param('~expect_secondary_goal', False):
+            self.assertTrue(any('secondary goal' in r for r in self.reasons), summary)
+        if rospy.get_param('~expect_direct_search', False):
+            direct = [c for c in self.record.transitions if c.current == 'SEARCHING' and c.previous == 'LOP'
+                      and any(p.current == 'LOP' and abs(p.time_s - c.time_s) < 0.2 for p in self.record.transitions)]
+            self.assertTrue(direct, 'no LOP -> SEARCHING at once: ' + summary)
+            self.assertFalse(any(c.current == 'LPP' for c in self.record.transitions), summary)
+        if rospy.get_param('~forbid_wrong_target', False):
+            self.assertEqual(self.wrong_targets, [], 'a non-target was taken for the target')
+
+    def check_camera_cut(self, after_s):
+        while not rospy.is_shutdown() and (self.first_tracking_s is None
+                                           or rospy.get_time() < self.first_tracking_s + after_s):
+            rospy.sleep(0.05)
+        self.assertEqual(self.state, 'TRACKING')
+        self.assertGreater(abs(self.robot_speed[0]) + abs(self.robot_speed[1]), 0.01, 'robot should be moving')
+        cut = rospy.get_time()
+        speed = abs(self.robot_speed[0])
+        self.camera_pub.publish(Bool(False))
+        while not rospy.is_shutdown() and rospy.get_time() < cut + 3.0:
+            if self.robot_speed == (0.0, 0.0):
+                break
+            rospy.sleep(0.01)
+        stopped_after = rospy.get_time() - cut
+        self.assertEqual(self.robot_speed, (0.0, 0.0))
+        self.assertEqual(self.state, 'STOPPED')
+        last_cmd_after = self.last_moving_cmd_s - cut
+        self.assertLess(last_cmd_after, 0.5, 'a moving /cmd_vel %.2f s after the camera stopped' % last_cmd_after)
+        braking_s = speed / self.scenario.robot.max_linear_accel_mps2
+        self.assertLess(stopped_after, 0.5 + braking_s + 0.05,
+                        'standing still %.2f s after the camera stopped (braking from %.2f m/s takes %.2f s)'
+                        % (stopped_after, speed, braking_s))
+
+
+if __name__ == '__main__':
+    rostest.rosrun('person_follower', 'follow_integration', FollowIntegrationTest)

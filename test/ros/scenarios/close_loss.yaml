@@ -1,0 +1,16 @@
+# The target, standing 1.2 m in front of the robot (which closes in to about 0.8 m,
+# eq. 9's equilibrium), dashes sideways out of view: the
+# last observed distance is under 1 m, so the controller must go LOP -> SEARCHING at once.
+name: close_loss
+map: ../../../maps/lab_corridor.yaml
+duration_s: 40.0
+robot:
+  start: [0.0, 0.0, 0.0]
+target: target
+people:
+  - id: target
+    path: [[1.2, 0.0], [1.2, 1.9], [-2.0, 1.9]]
+    speed_mps: 2.0
+    start_delay_s: 5.0
+    shirt_rgb: [245, 245, 245]
+    trouser_rgb: [30, 35, 60]
