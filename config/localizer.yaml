@@ -22,9 +22,9 @@ odom_alpha3: 0.02             # -, >= 0: translation noise from translation
 odom_alpha4: 0.02             # -, >= 0: translation noise from rotation
 update_min_d: 0.1             # m, >= 0: translation before a filter update
 update_min_a: 0.2             # rad, >= 0: rotation before a filter update
-resample_interval: 1          # -, >= 1: filter updates between resamplings
+resample_interval: 2          # -, >= 1: filter updates between resamplings (amcl default)
 laser_model_type: likelihood_field   # -, {likelihood_field, likelihood_field_prob}: amcl's sum of cubes, or the product of beam probabilities
-laser_max_beams: 60           # -, >= 2: beams used per scan (evenly spaced)
+laser_max_beams: 120          # -, >= 2: beams used per scan (evenly spaced; 120 of 360 holds the corridor)
 laser_z_hit: 0.95             # -, [0, 1]: weight of the Gaussian hit part
 laser_z_rand: 0.05            # -, [0, 1]: weight of the uniform random part
 laser_sigma_hit: 0.2          # m, > 0: standard deviation of the hit part

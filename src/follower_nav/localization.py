@@ -58,9 +58,9 @@ class LocalizationParams:
     odom_alpha4: float = 0.02
     update_min_d: float = 0.1
     update_min_a: float = 0.2
-    resample_interval: int = 1
+    resample_interval: int = 2
     laser_model_type: str = 'likelihood_field'   # amcl's default, or 'likelihood_field_prob'
-    laser_max_beams: int = 60
+    laser_max_beams: int = 120
     laser_z_hit: float = 0.95
     laser_z_rand: float = 0.05
     laser_sigma_hit: float = 0.2

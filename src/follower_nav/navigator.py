@@ -19,8 +19,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from follower_nav.global_planner import PlanningError
-from follower_nav.local_planner import LocalStatus, OscillationDetector, wrap_angle
+from follower_nav.costmap import Costmap, CostmapParams
+from follower_nav.global_planner import CostmapPlanner, GlobalPlannerParams, PlanningError
+from follower_nav.local_planner import DWAPlanner, LocalPlannerParams, LocalStatus, OscillationDetector
+from follower_nav.ros_params import dict_getter, read_dataclass
 from follower_nav.recovery import BackUpRecovery, ClearCostmapRecovery, RotateRecovery
 
 
@@ -234,3 +236,14 @@ def path_with_headings(path_xy, goal_yaw):
     return poses
 
 
+
+
+def build_navigator(occupancy_map, config=None, get=None):
+    """Costmap + CostmapPlanner + DWAPlanner + Navigator from config/move_base.yaml
+    values (a loaded mapping, or a rospy.get_param-like ``get``), as nodes/move_base
+    builds them. Raises ros_params.ParamError naming a bad parameter."""
+    get = get if get is not None else dict_getter(config or {})
+    costmap = Costmap(occupancy_map, read_dataclass(CostmapParams, get, '~costmap/'))
+    planner = CostmapPlanner(costmap, read_dataclass(GlobalPlannerParams, get, '~global_planner/'))
+    local = DWAPlanner(read_dataclass(LocalPlannerParams, get, '~local_planner/'), costmap)
+    return Navigator(costmap, planner, local, read_dataclass(NavigatorParams, get, '~'))

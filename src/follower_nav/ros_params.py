@@ -67,3 +67,16 @@ def read_value(get, name, default, check, meaning):
     if not ok:
         raise ParamError('parameter %s = %r is invalid: %s' % (name, value, meaning))
     return value
+
+
+def dict_getter(config):
+    """A rospy.get_param-like ``get(name, default)`` over a loaded YAML mapping
+    (``'~a/b'`` -> ``config['a']['b']``), so that cores are built from config/*.yaml
+    without a master exactly as the nodes build them."""
+    def get(name, default=None):
+        node = config or {}
+        *groups, key = name.lstrip('~').split('/')
+        for group in groups:
+            node = node.get(group) or {}
+        return node.get(key, default)
+    return get
