@@ -30,7 +30,7 @@ import yaml
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
 
-from follower_nav.localization import (LocalizationParams, ParticleFilter, compose, inverse,  # noqa: E402
+from follower_nav.localization import (LocalizationParams, ParticleFilter, compose,  # noqa: E402
                                        map_to_odom, wrap_angle)
 from follower_nav.map_io import load_map  # noqa: E402
 from follower_nav.navigator import build_navigator  # noqa: E402
@@ -71,7 +71,8 @@ def bench_speed(count, updates=60, seed=0):
         if k > 0 and updated:
             wall.append((time.perf_counter() - t0) * 1000.0)
             cpu.append((time.process_time() - c0) * 1000.0)
-    return {'median_ms': statistics.median(wall), 'median_cpu_ms': statistics.median(cpu), 'updates': len(wall)}
+    return {'median_ms': statistics.median(wall), 'median_cpu_ms': statistics.median(cpu),
+            'updates': len(wall)}
 
 
 def bench_accuracy(seed=1, odom_noise=0.05):
@@ -95,10 +96,12 @@ def bench_accuracy(seed=1, odom_noise=0.05):
         estimate = compose(correction, world.robot.odom_pose)
         truth = world.robot.pose
         if world.time_s >= 5.0:
-            errors.append((math.dist(estimate[:2], truth[:2]), abs(float(wrap_angle(estimate[2] - truth[2])))))
+            yaw_error = abs(float(wrap_angle(estimate[2] - truth[2])))
+            errors.append((math.dist(estimate[:2], truth[:2]), yaw_error))
         ok = np.isfinite(ranges)
         angles = estimate[2] + lidar.angles()[ok]
-        points = np.stack([estimate[0] + ranges[ok] * np.cos(angles), estimate[1] + ranges[ok] * np.sin(angles)], -1)
+        points = np.stack([estimate[0] + ranges[ok] * np.cos(angles),
+                           estimate[1] + ranges[ok] * np.sin(angles)], -1)
         navigator.update_obstacles(points, estimate[:2])
         command = navigator.step(estimate, world.robot.odom_velocity, world.time_s, dt)
         if command.state not in ('active', 'recovering'):
@@ -108,13 +111,15 @@ def bench_accuracy(seed=1, odom_noise=0.05):
         world.step(dt, command.v_mps, command.w_radps)
     errors = np.array(errors)
     return {'error_m': float(errors[:, 0].max()), 'error_deg': float(math.degrees(errors[:, 1].max())),
-            'error_mean_m': float(errors[:, 0].mean()), 'error_mean_deg': float(math.degrees(errors[:, 1].mean())),
+            'error_mean_m': float(errors[:, 0].mean()),
+            'error_mean_deg': float(math.degrees(errors[:, 1].mean())),
             'samples': int(len(errors)), 'distance_m': world.robot_distance_m, 'goals_left': len(goals),
             'last_state': command.state, 'odom_noise': odom_noise}
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'localization.json'))
     args = parser.parse_args()
     results = {}

@@ -81,10 +81,9 @@ def bench_global(cfg, repeats):
     planner = CostmapPlanner(Costmap(lab, costmap_params), planner_params)
     times = time_calls(lambda: planner.make_plan((-0.5, 0.0), (11.5, 14.2)), repeats)
     path = planner.make_plan((-0.5, 0.0), (11.5, 14.2))
-    results['lab_corridor'] = dict(timing(times), **{'cells': lab.data.size,
-                               'path_length_m': float(np.sum(np.hypot(*np.diff(path, axis=0).T))),
-                               'method': 'full' if lab.data.size <= planner_params.hierarchical_min_cells
-                               else 'coarse_to_fine'})
+    results['lab_corridor'] = dict(
+        timing(times), cells=lab.data.size, path_length_m=float(np.sum(np.hypot(*np.diff(path, axis=0).T))),
+        method='full' if lab.data.size <= planner_params.hierarchical_min_cells else 'coarse_to_fine')
     for n in (200, 1000, 2000):
         grid = random_grid(n)
         costmap = Costmap(grid, CostmapParams(robot_radius_m=0.1, inflation_radius_m=0.3))
@@ -100,8 +99,8 @@ def bench_global(cfg, repeats):
             full.make_plan(start, goal)
             entry['optimal_cost_ratio'] = cost / full.last_cost
         results['grid_%d' % n] = entry
-        print('global grid_%d: %.1f ms wall, %.1f ms CPU (%s)' % (n, entry['median_ms'], entry['median_cpu_ms'],
-                                                                  entry['method']), flush=True)
+        print('global grid_%d: %.1f ms wall, %.1f ms CPU (%s)'
+              % (n, entry['median_ms'], entry['median_cpu_ms'], entry['method']), flush=True)
     return results
 
 
@@ -116,7 +115,8 @@ def bench_local(cfg, repeats):
     person, _ = cast_circles(pose[:2], angles, [(5.6, -3.5)], [0.22])
     ranges = np.minimum(walls, person)
     ok = np.isfinite(ranges)
-    points = np.stack([pose[0] + ranges[ok] * np.cos(angles[ok]), pose[1] + ranges[ok] * np.sin(angles[ok])], -1)
+    points = np.stack([pose[0] + ranges[ok] * np.cos(angles[ok]),
+                       pose[1] + ranges[ok] * np.sin(angles[ok])], -1)
     costmap.update_obstacles(points, pose[:2])
     plan = path_with_headings(np.stack([np.full(200, 5.7), np.linspace(-5.0, 5.0, 200)], -1), math.pi / 2)
     times = time_calls(lambda: planner.compute_velocity(pose, (0.4, 0.0), plan, points, 0.1), repeats * 10)
@@ -125,7 +125,8 @@ def bench_local(cfg, repeats):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'planning.json'))
     parser.add_argument('--repeats', type=int, default=10)
     args = parser.parse_args()

@@ -194,16 +194,17 @@ class ParticleFilter:
         rot2_noise = min(abs(rot2), abs(float(wrap_angle(rot2 - math.pi))))
         n = len(self.particles)
         normal = self.rng.standard_normal((n, 3))
-        rot1_hat = rot1 - normal[:, 0] * math.sqrt(p.odom_alpha1 * rot1_noise ** 2 + p.odom_alpha2 * trans ** 2)
-        trans_hat = trans - normal[:, 1] * math.sqrt(p.odom_alpha3 * trans ** 2 + p.odom_alpha4 * rot1_noise ** 2
-                                                     + p.odom_alpha4 * rot2_noise ** 2)
-        rot2_hat = rot2 - normal[:, 2] * math.sqrt(p.odom_alpha1 * rot2_noise ** 2 + p.odom_alpha2 * trans ** 2)
+        a1, a2, a3, a4 = p.odom_alpha1, p.odom_alpha2, p.odom_alpha3, p.odom_alpha4
+        rot1_hat = rot1 - normal[:, 0] * math.sqrt(a1 * rot1_noise ** 2 + a2 * trans ** 2)
+        trans_hat = trans - normal[:, 1] * math.sqrt(a3 * trans ** 2 + a4 * (rot1_noise ** 2 + rot2_noise ** 2))
+        rot2_hat = rot2 - normal[:, 2] * math.sqrt(a1 * rot2_noise ** 2 + a2 * trans ** 2)
         yaw = self.particles[:, 2]
         self.particles[:, 0] += trans_hat * np.cos(yaw + rot1_hat)
         self.particles[:, 1] += trans_hat * np.sin(yaw + rot1_hat)
         self.particles[:, 2] = wrap_angle(yaw + rot1_hat + rot2_hat)
 
-    def apply_scan(self, ranges, angles, laser_pose_in_base=(0.0, 0.0, 0.0), range_min=0.0, range_max=math.inf):
+    def apply_scan(self, ranges, angles, laser_pose_in_base=(0.0, 0.0, 0.0), range_min=0.0,
+                   range_max=math.inf):
         """Weight the particles with the likelihood field model."""
         p = self.params
         ranges = np.asarray(ranges, dtype=float).ravel()
@@ -246,8 +247,12 @@ class ParticleFilter:
         total_unscaled = total * math.exp(min(offset, 700.0))
         w_avg = total_unscaled / len(weights)      # the previous weights summed to 1
         if p.recovery_alpha_slow > 0:
-            self._w_slow = w_avg if self._w_slow == 0 else self._w_slow + p.recovery_alpha_slow * (w_avg - self._w_slow)
-            self._w_fast = w_avg if self._w_fast == 0 else self._w_fast + p.recovery_alpha_fast * (w_avg - self._w_fast)
+            # amcl's short- and long-term averages of the measurement likelihood.
+            if self._w_slow == 0:
+                self._w_slow = self._w_fast = w_avg
+            else:
+                self._w_slow += p.recovery_alpha_slow * (w_avg - self._w_slow)
+                self._w_fast += p.recovery_alpha_fast * (w_avg - self._w_fast)
         self.weights = weights / total
 
     def resample(self):

@@ -236,8 +236,6 @@ def path_with_headings(path_xy, goal_yaw):
     return poses
 
 
-
-
 def build_navigator(occupancy_map, config=None, get=None):
     """Costmap + CostmapPlanner + DWAPlanner + Navigator from config/move_base.yaml
     values (a loaded mapping, or a rospy.get_param-like ``get``), as nodes/move_base

@@ -29,9 +29,10 @@ class NavGoals(unittest.TestCase):
     def reach(self, x, y, yaw, timeout_s=60.0):
         start = rospy.get_time()
         self.sim.client.send_goal(goal_msg(x, y, yaw))
-        self.assertTrue(self.sim.client.wait_for_result(rospy.Duration(timeout_s)), 'no result for (%g, %g)' % (x, y))
+        client = self.sim.client
+        self.assertTrue(client.wait_for_result(rospy.Duration(timeout_s)), 'no result for (%g, %g)' % (x, y))
         end = rospy.get_time()
-        self.assertEqual(self.sim.client.get_state(), GoalStatus.SUCCEEDED, self.sim.client.get_goal_status_text())
+        self.assertEqual(client.get_state(), GoalStatus.SUCCEEDED, client.get_goal_status_text())
         rospy.sleep(0.3)
         tx, ty, tyaw, _ = self.sim.truth
         self.assertLess(math.hypot(tx - x, ty - y), 0.25, 'stopped at (%.2f, %.2f)' % (tx, ty))

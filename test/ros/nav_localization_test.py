@@ -38,8 +38,10 @@ class NavLocalization(unittest.TestCase):
                 if rospy.get_time() - start < CONVERGENCE_S:
                     continue
                 try:
-                    t = buffer.lookup_transform('map', 'base_link', rospy.Time.from_sec(stamp), rospy.Duration(0.2))
-                except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+                    t = buffer.lookup_transform('map', 'base_link', rospy.Time.from_sec(stamp),
+                                                rospy.Duration(0.2))
+                except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
+                        tf2_ros.ExtrapolationException):
                     continue
                 ex = t.transform.translation.x - tx
                 ey = t.transform.translation.y - ty

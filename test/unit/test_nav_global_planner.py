@@ -143,7 +143,8 @@ def test_unknown_space_is_used_only_when_allowed():
     data[:, :5] = 0
     data[:, 25:] = 0
     costmap = Costmap(OccupancyMap(data, 0.1), CostmapParams(robot_radius_m=0.05, inflation_radius_m=0.1))
-    assert len(CostmapPlanner(costmap, GlobalPlannerParams(allow_unknown=True)).make_plan((0.2, 0.5), (2.8, 0.5)))
+    planner = CostmapPlanner(costmap, GlobalPlannerParams(allow_unknown=True))
+    assert len(planner.make_plan((0.2, 0.5), (2.8, 0.5)))
     with pytest.raises(PlanningError):
         CostmapPlanner(costmap, GlobalPlannerParams(allow_unknown=False)).make_plan((0.2, 0.5), (2.8, 0.5))
 

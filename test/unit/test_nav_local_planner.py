@@ -57,7 +57,8 @@ def test_never_picks_a_colliding_trajectory_in_random_obstacle_fields(seed):
         assert abs(w) <= params.max_vel_theta + 1e-9
         # The chosen arc keeps the footprint clear of every point over the horizon.
         arc = rollout(pose, [v], [w], params.sim_dt_s, steps)[0]
-        clearance = np.min(np.hypot(arc[:, None, 0] - obstacles[None, :, 0], arc[:, None, 1] - obstacles[None, :, 1]))
+        gaps = arc[:, None, :2] - obstacles[None, :, :]
+        clearance = np.min(np.hypot(gaps[..., 0], gaps[..., 1]))
         assert clearance >= radius
         moving += v > 0.05
     assert moving >= 20          # the test is not satisfied by a planner that never moves
@@ -97,7 +98,8 @@ def test_points_in_convex_polygon():
 
 def test_drives_straight_at_a_goal_ahead_and_accelerates_within_limits():
     planner = DWAPlanner(LocalPlannerParams())
-    v, w, status = planner.compute_velocity((0.0, 0.0, 0.0), (0.0, 0.0), straight_plan((0, 0), (3, 0)), [], DT)
+    plan = straight_plan((0, 0), (3, 0))
+    v, w, status = planner.compute_velocity((0.0, 0.0, 0.0), (0.0, 0.0), plan, [], DT)
     assert status == LocalStatus.OK
     assert v == pytest.approx(0.1)                 # acc_lim_x 1.0 m/s^2 over 0.1 s
     assert abs(w) < 0.05
@@ -126,7 +128,8 @@ def test_goal_reached_and_rotation_to_the_goal_yaw():
     assert status == LocalStatus.OK and v == 0.0
     assert w == pytest.approx(params.acc_lim_theta * DT)       # turning left (+), acceleration-limited
     no_yaw = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, np.nan]])
-    assert planner.compute_velocity((0.9, 0.05, 3.0), (0.0, 0.0), no_yaw, [], DT)[2] == LocalStatus.GOAL_REACHED
+    _, _, status = planner.compute_velocity((0.9, 0.05, 3.0), (0.0, 0.0), no_yaw, [], DT)
+    assert status == LocalStatus.GOAL_REACHED
 
 
 def test_oscillation_detector():

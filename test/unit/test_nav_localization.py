@@ -37,13 +37,15 @@ def drive(pf, caster, poses, rng, odom_noise=0.02):
     for previous, current in zip(poses[:-1], poses[1:]):
         # Odometry: the true motion in the robot frame with proportional noise.
         step = compose(inverse(previous), current)
-        noisy = (step[0] * (1 + rng.normal(0, odom_noise)), step[1], step[2] * (1 + rng.normal(0, odom_noise)))
+        noise = 1.0 + rng.normal(0.0, odom_noise, 2)
+        noisy = (step[0] * noise[0], step[1], step[2] * noise[1])
         odom = compose(odom, noisy)
         if pf.update(odom, scan(caster, current, rng), BEAMS, range_min=0.15, range_max=8.0):
             correction = map_to_odom(pf.pose, odom)
         # Between filter updates the estimate follows the odometry, as map -> odom -> base_link does.
         estimate = compose(correction, odom)
-        errors.append((math.dist(estimate[:2], current[:2]), abs(float(wrap_angle(estimate[2] - current[2])))))
+        yaw_error = abs(float(wrap_angle(estimate[2] - current[2])))
+        errors.append((math.dist(estimate[:2], current[:2]), yaw_error))
     return np.array(errors)
 
 

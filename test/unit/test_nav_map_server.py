@@ -19,7 +19,8 @@ def run_node(*args):
     env = dict(os.environ)
     env['PYTHONPATH'] = os.path.join(ROOT, 'src') + os.pathsep + env.get('PYTHONPATH', '')
     env['ROS_MASTER_URI'] = 'http://127.0.0.1:1'     # nothing there: a bad file must fail before
-    return subprocess.run([sys.executable, NODE] + list(args), env=env, capture_output=True, text=True, timeout=20)
+    return subprocess.run([sys.executable, NODE] + list(args), env=env, capture_output=True, text=True,
+                          timeout=20)
 
 
 @pytest.mark.parametrize('content, field', [

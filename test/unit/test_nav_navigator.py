@@ -148,7 +148,8 @@ def test_a_robot_boxed_in_by_unseen_obstacles_recovers_then_aborts_stuck():
         commands.append(command)
         if command.state in NavState.TERMINAL:
             break
-        pose, velocity, t = integrate(pose, command.v_mps, command.w_radps), (command.v_mps, command.w_radps), t + DT
+        pose = integrate(pose, command.v_mps, command.w_radps)
+        velocity, t = (command.v_mps, command.w_radps), t + DT
     reasons = [c.reason for c in commands]
     assert command.state == NavState.ABORTED and command.reason.startswith('stuck: no progress')
     for name in ('conservative_reset', 'rotate', 'clear_costmap', 'back_up'):
