@@ -196,7 +196,8 @@ class ParticleFilter:
         normal = self.rng.standard_normal((n, 3))
         a1, a2, a3, a4 = p.odom_alpha1, p.odom_alpha2, p.odom_alpha3, p.odom_alpha4
         rot1_hat = rot1 - normal[:, 0] * math.sqrt(a1 * rot1_noise ** 2 + a2 * trans ** 2)
-        trans_hat = trans - normal[:, 1] * math.sqrt(a3 * trans ** 2 + a4 * (rot1_noise ** 2 + rot2_noise ** 2))
+        trans_sd = math.sqrt(a3 * trans ** 2 + a4 * (rot1_noise ** 2 + rot2_noise ** 2))
+        trans_hat = trans - normal[:, 1] * trans_sd
         rot2_hat = rot2 - normal[:, 2] * math.sqrt(a1 * rot2_noise ** 2 + a2 * trans ** 2)
         yaw = self.particles[:, 2]
         self.particles[:, 0] += trans_hat * np.cos(yaw + rot1_hat)
