@@ -1,0 +1,42 @@
+<!-- The paper's Node 2 on the robot's computer: trajectory prediction, follower_nav (map
+     server, localization, move_base) and the controller. Run with vision.launch on the
+     workstation; one master (on the robot).
+       roslaunch person_follower control.launch robot_host:=robot.local map_file:=/path/map.yaml -->
+<launch>
+  <arg name="robot_host" default="localhost" doc="address of the robot's computer"/>
+  <arg name="robot_user" default="" doc="ssh user on it ('' = current user)"/>
+  <arg name="env_loader" default="$(find person_follower)/../../devel/env.sh"
+       doc="script on the robot that sources its person_follower workspace"/>
+  <arg name="map_file" default="$(find person_follower)/maps/lab_corridor.yaml"/>
+  <arg name="scan_topic" default="/scan"/>
+  <arg name="odom_topic" default="/odom"/>
+  <arg name="cmd_vel_topic" default="/cmd_vel"/>
+  <arg name="strategy" default="paper"/>
+  <arg name="model" default="lr"/>
+  <arg name="initial_pose_x" default="0.0"/>
+  <arg name="initial_pose_y" default="0.0"/>
+  <arg name="initial_pose_a" default="0.0"/>
+
+  <machine name="robot" address="$(arg robot_host)" user="$(arg robot_user)" env-loader="$(arg env_loader)"
+           default="true"/>
+  <include file="$(find person_follower)/launch/prediction.launch">
+    <arg name="model" value="$(arg model)"/>
+  </include>
+  <group>  <!-- follower_nav subscribes scan and odom and publishes cmd_vel -->
+    <remap from="scan" to="$(arg scan_topic)"/>
+    <remap from="odom" to="$(arg odom_topic)"/>
+    <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
+    <include file="$(find person_follower)/launch/nav.launch">
+      <arg name="map_file" value="$(arg map_file)"/>
+      <arg name="initial_pose_x" value="$(arg initial_pose_x)"/>
+      <arg name="initial_pose_y" value="$(arg initial_pose_y)"/>
+      <arg name="initial_pose_a" value="$(arg initial_pose_a)"/>
+    </include>
+  </group>
+  <include file="$(find person_follower)/launch/control_core.launch">
+    <arg name="strategy" value="$(arg strategy)"/>
+    <arg name="odom_topic" value="$(arg odom_topic)"/>
+    <arg name="scan_topic" value="$(arg scan_topic)"/>
+    <arg name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
+  </include>
+</launch>

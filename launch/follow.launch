@@ -1,0 +1,55 @@
+<!-- The follower on a real robot: an RGB-D camera (openni2/astra-style topics), a 2D LiDAR,
+     wheel odometry and a map_server map. Perception, prediction, follower_nav (map server,
+     particle-filter localization, move_base) and the controller on one machine.
+       roslaunch person_follower follow.launch map_file:=/path/to/map.yaml
+     Set the robot's start pose with the args or with rviz's 2D Pose Estimate (/initialpose). -->
+<launch>
+  <arg name="map_file" default="$(find person_follower)/maps/lab_corridor.yaml" doc="map_server YAML of the building"/>
+  <arg name="rgb_topic" default="/camera/rgb/image_raw" doc="colour image (bgr8/rgb8)"/>
+  <arg name="depth_topic" default="/camera/depth_registered/image_raw" doc="registered depth (16UC1 mm or 32FC1 m)"/>
+  <arg name="camera_info_topic" default="/camera/rgb/camera_info" doc="colour camera intrinsics"/>
+  <arg name="scan_topic" default="/scan" doc="sensor_msgs/LaserScan"/>
+  <arg name="odom_topic" default="/odom" doc="nav_msgs/Odometry (the base also publishes odom -> base_link)"/>
+  <arg name="cmd_vel_topic" default="/cmd_vel" doc="geometry_msgs/Twist to the base"/>
+  <arg name="backend" default="ssd" doc="detector: ssd (make setup fetches the model), caffe, hog"/>
+  <arg name="caffe_prototxt" default="" doc="the paper's MobileNet-SSD prototxt (backend caffe)"/>
+  <arg name="caffe_model" default="" doc="the paper's MobileNet-SSD caffemodel (backend caffe)"/>
+  <arg name="learn_colour_at_start" default="true" doc="INIT: learn the target's HSV range from the person centred within 2 m"/>
+  <arg name="strategy" default="paper" doc="recovery: paper, lop_search, predictive, map_aware"/>
+  <arg name="model" default="lr" doc="predictor: lr, lasso_cv, huber, vblr, constant_velocity, map_aware"/>
+  <arg name="initial_pose_x" default="0.0" doc="robot start in the map, m"/>
+  <arg name="initial_pose_y" default="0.0" doc="robot start in the map, m"/>
+  <arg name="initial_pose_a" default="0.0" doc="robot start yaw in the map, rad"/>
+  <arg name="rviz" default="false" doc="start rviz with rviz/follow.rviz"/>
+
+  <include file="$(find person_follower)/launch/perception.launch">
+    <arg name="backend" value="$(arg backend)"/>
+    <arg name="image_topic" value="$(arg rgb_topic)"/>
+    <arg name="depth_topic" value="$(arg depth_topic)"/>
+    <arg name="camera_info_topic" value="$(arg camera_info_topic)"/>
+    <arg name="caffe_prototxt" value="$(arg caffe_prototxt)"/>
+    <arg name="caffe_model" value="$(arg caffe_model)"/>
+    <arg name="learn_colour_at_start" value="$(arg learn_colour_at_start)"/>
+  </include>
+  <include file="$(find person_follower)/launch/prediction.launch">
+    <arg name="model" value="$(arg model)"/>
+  </include>
+  <group>  <!-- follower_nav subscribes scan and odom and publishes cmd_vel -->
+    <remap from="scan" to="$(arg scan_topic)"/>
+    <remap from="odom" to="$(arg odom_topic)"/>
+    <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
+    <include file="$(find person_follower)/launch/nav.launch">
+      <arg name="map_file" value="$(arg map_file)"/>
+      <arg name="initial_pose_x" value="$(arg initial_pose_x)"/>
+      <arg name="initial_pose_y" value="$(arg initial_pose_y)"/>
+      <arg name="initial_pose_a" value="$(arg initial_pose_a)"/>
+    </include>
+  </group>
+  <include file="$(find person_follower)/launch/control_core.launch">
+    <arg name="strategy" value="$(arg strategy)"/>
+    <arg name="odom_topic" value="$(arg odom_topic)"/>
+    <arg name="scan_topic" value="$(arg scan_topic)"/>
+    <arg name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
+  </include>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find person_follower)/rviz/follow.rviz"/>
+</launch>

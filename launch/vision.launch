@@ -1,0 +1,26 @@
+<!-- The paper's Node 1 on a vision workstation: person detection + tracking, identification
+     and map positions, sharing the robot's ROS master. From either machine, with
+     ROS_MASTER_URI pointing at the robot and both hosts resolvable (ROS_IP/ROS_HOSTNAME set):
+       roslaunch person_follower vision.launch vision_host:=workstation.local
+     The camera stays on the robot; its images travel over the network as in the paper. -->
+<launch>
+  <arg name="vision_host" default="localhost" doc="address of the vision workstation"/>
+  <arg name="vision_user" default="" doc="ssh user on it ('' = current user)"/>
+  <arg name="env_loader" default="$(find person_follower)/../../devel/env.sh"
+       doc="script on the workstation that sources its person_follower workspace"/>
+  <arg name="backend" default="ssd" doc="detector: ssd, caffe, hog"/>
+  <arg name="rgb_topic" default="/camera/rgb/image_raw"/>
+  <arg name="depth_topic" default="/camera/depth_registered/image_raw"/>
+  <arg name="camera_info_topic" default="/camera/rgb/camera_info"/>
+  <arg name="learn_colour_at_start" default="true"/>
+
+  <machine name="vision" address="$(arg vision_host)" user="$(arg vision_user)" env-loader="$(arg env_loader)"
+           default="true"/>
+  <include file="$(find person_follower)/launch/perception.launch">
+    <arg name="backend" value="$(arg backend)"/>
+    <arg name="image_topic" value="$(arg rgb_topic)"/>
+    <arg name="depth_topic" value="$(arg depth_topic)"/>
+    <arg name="camera_info_topic" value="$(arg camera_info_topic)"/>
+    <arg name="learn_colour_at_start" value="$(arg learn_colour_at_start)"/>
+  </include>
+</launch>

@@ -1,0 +1,64 @@
+"""Every launch file parses with roslaunch and starts the nodes (and machines) it should."""
+import glob
+import os
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+needs_workspace = pytest.mark.skipif('.ws' not in os.environ.get('ROS_PACKAGE_PATH', ''),
+                                     reason='needs the sourced workspace (make unit / make test source it)')
+
+STACK = {'/person_detector', '/target_identifier', '/trajectory_predictor', '/map_server', '/move_base',
+         '/follower_controller'}
+EXPECTED = {
+    'follow': STACK | {'/localizer'},
+    'sim': STACK | {'/simulator'},
+    'demo': STACK | {'/simulator', '/episode_recorder'},
+    'vision': {'/person_detector', '/target_identifier'},
+    'control': {'/trajectory_predictor', '/map_server', '/localizer', '/move_base', '/follower_controller'},
+    'nav': {'/map_server', '/localizer', '/move_base'},
+    'perception': {'/person_detector', '/target_identifier'},
+    'prediction': {'/trajectory_predictor'},
+    'control_core': {'/follower_controller'},
+}
+
+
+def load(name, args=(), assign_machines=True):
+    import roslaunch.config
+    path = os.path.join(ROOT, 'launch', name + '.launch')
+    entry = (path, list(args)) if args else path
+    return roslaunch.config.load_config_default([entry], None, verbose=False, assign_machines=assign_machines)
+
+
+@needs_workspace
+def test_every_launch_file_is_covered():
+    names = {os.path.splitext(os.path.basename(p))[0] for p in glob.glob(os.path.join(ROOT, 'launch', '*.launch'))}
+    assert names == set(EXPECTED)
+
+
+@needs_workspace
+@pytest.mark.parametrize('name', sorted(EXPECTED))
+def test_launch_file_starts_its_nodes(name):
+    config = load(name)
+    nodes = {'/' + (n.namespace.strip('/') + '/' if n.namespace.strip('/') else '') + n.name for n in config.nodes}
+    assert nodes == EXPECTED[name]
+
+
+@needs_workspace
+def test_two_machine_split_assigns_machines():
+    # Host names that need not resolve here: the machines are checked, not connected to.
+    vision = load('vision', ['vision_host:=workstation.local'], assign_machines=False)
+    control = load('control', ['robot_host:=robot.local'], assign_machines=False)
+    assert {n.machine_name for n in vision.nodes} == {'vision'}
+    assert vision.machines['vision'].address == 'workstation.local'
+    assert {n.machine_name for n in control.nodes} == {'robot'}
+    assert control.machines['robot'].address == 'robot.local'
+
+
+@needs_workspace
+def test_robot_topics_are_remapped_for_follower_nav():
+    config = load('follow', ['scan_topic:=/base_scan', 'odom_topic:=/wheel_odom', 'cmd_vel_topic:=/base/cmd'])
+    move_base = next(n for n in config.nodes if n.name == 'move_base')
+    remaps = dict(move_base.remap_args)
+    assert {k: remaps.get(k) for k in ('scan', 'odom', 'cmd_vel')} == {
+        'scan': '/base_scan', 'odom': '/wheel_odom', 'cmd_vel': '/base/cmd'}
