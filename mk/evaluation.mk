@@ -1,17 +1,19 @@
-# make evaluate [EPISODES=10] [SEED=1] [SCENARIOS=a,b] [STRATEGIES=x,y] [MODELS=m,n] [ROS=1]
+# make evaluate [EPISODES=10] [SEED=1] [SCENARIOS=a,b] [STRATEGIES=x,y] [MODELS=m,n] [METHODS=s/m,...] [ROS=1]
 # Many randomised episodes on the lockstep runner (tools/evaluate.py); results/eval/.
 EPISODES ?= 10
 SEED ?= 1
 SCENARIOS ?= paper_two_corners,paper_single_corner
 STRATEGIES ?= paper,lop_search,predictive
 MODELS ?= lr
+METHODS ?=
 EVAL_ROS = $(if $(ROS),--ros,)
+EVAL_METHODS = $(if $(METHODS),--methods $(METHODS),)
 BENCH_TARGETS += bench-evaluation
 
 .PHONY: evaluate bench-evaluation
 evaluate: setup
 	@$(ROS_ENV) && $(PY) tools/evaluate.py --episodes $(EPISODES) --seed $(SEED) --scenarios $(SCENARIOS) \
-	  --strategies $(STRATEGIES) --models $(MODELS) $(EVAL_ROS)
+	  --strategies $(STRATEGIES) --models $(MODELS) $(EVAL_METHODS) $(EVAL_ROS)
 
 # 100 episodes of the paper scenario (goal: <= 10 minutes on this 2-core machine).
 bench-evaluation:

@@ -145,6 +145,8 @@ def main():
     parser.add_argument('--scenarios', default='paper_two_corners,paper_single_corner')
     parser.add_argument('--strategies', default='paper,lop_search,predictive')
     parser.add_argument('--models', default='lr')
+    parser.add_argument('--methods', default='',
+                        help='strategy/model pairs instead of the strategies x models product, e.g. paper/lr,map_aware/map_aware')
     parser.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'eval'))
     parser.add_argument('--no-randomise', action='store_true', help='run the scenarios as written')
@@ -158,9 +160,14 @@ def main():
         if not os.path.isfile(path):
             parser.error('no scenario %r (expected %s)' % (name, path))
         scenario_paths[name.strip()] = path
-    specs = [EpisodeSpec(path, strategy.strip(), model.strip(), episode, args.seed, not args.no_randomise)
-             for name, path in scenario_paths.items() for strategy in args.strategies.split(',')
-             for model in args.models.split(',') for episode in range(args.episodes)]
+    if args.methods:
+        methods = [tuple(m.strip().split('/')) for m in args.methods.split(',')]
+        if any(len(m) != 2 for m in methods):
+            parser.error('--methods takes strategy/model pairs')
+    else:
+        methods = [(s.strip(), m.strip()) for s in args.strategies.split(',') for m in args.models.split(',')]
+    specs = [EpisodeSpec(path, strategy, model, episode, args.seed, not args.no_randomise)
+             for path in scenario_paths.values() for strategy, model in methods for episode in range(args.episodes)]
     os.makedirs(args.out, exist_ok=True)
     start = time.time()
     results = {}
