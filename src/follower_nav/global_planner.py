@@ -168,12 +168,16 @@ class CostmapPlanner(GlobalPlanner):
         h, w = weight.shape
         f = max(2, int(math.ceil(math.sqrt(weight.size / self.params.coarse_target_cells))))
         ch, cw = -(-h // f), -(-w // f)
-        padded = np.full((ch * f, cw * f), np.inf)
-        padded[:h, :w] = weight
-        blocks = padded.reshape(ch, f, cw, f).transpose(0, 2, 1, 3).reshape(ch, cw, f * f)
-        finite = np.isfinite(blocks)
-        count = finite.sum(axis=2)
-        coarse = np.where(count > 0, np.where(finite, blocks, 0.0).sum(axis=2) / np.maximum(count, 1), np.inf)
+        if (ch * f, cw * f) != weight.shape:
+            padded = np.full((ch * f, cw * f), np.inf)
+            padded[:h, :w] = weight
+        else:
+            padded = weight
+        # Mean weight of the passable cells of each block (a view, summed over its two block axes).
+        finite = np.isfinite(padded)
+        count = finite.reshape(ch, f, cw, f).sum(axis=(1, 3))
+        total = np.where(finite, padded, 0.0).reshape(ch, f, cw, f).sum(axis=(1, 3))
+        coarse = np.where(count > 0, total / np.maximum(count, 1), np.inf)
         coarse_cells, _ = _mcp_search(coarse, (start[0] // f, start[1] // f), (goal[0] // f, goal[1] // f))
         if coarse_cells is None:
             return None, np.inf
@@ -239,41 +243,43 @@ def _mcp_search(weight, start, goal):
 def _corridor_search(weight, band, f, start, goal):
     """Dijkstra (scipy csgraph) on the 8-connected graph of the cells inside the coarse
     blocks marked in ``band``. A cell's node id is its block's slot * f^2 + its offset
-    in the block, so neighbours are found through the small block table, without any
-    full-size index array."""
+    in the block, so neighbours are found by offset arithmetic within a block and
+    through the small block table across blocks, without any full-size array."""
     h, w = weight.shape
     ch, cw = band.shape
     by, bx = np.nonzero(band)
-    slot = np.full((ch, cw), -1, dtype=np.int64)
-    slot[by, bx] = np.arange(len(by))
-    oy, ox = np.divmod(np.arange(f * f), f)
-    ys = (by[:, None] * f + oy[None, :]).ravel()              # node id = slot * f^2 + oy * f + ox
-    xs = (bx[:, None] * f + ox[None, :]).ravel()
+    cells = f * f
+    slot = np.full((ch + 2, cw + 2), -1, dtype=np.int64)        # one block of -1 around
+    slot[by + 1, bx + 1] = np.arange(len(by))
+    oy, ox = np.divmod(np.arange(cells), f)
+    ys = by[:, None] * f + oy[None, :]                          # (blocks, f^2)
+    xs = bx[:, None] * f + ox[None, :]
     inside = (ys < h) & (xs < w)
     node_weight = np.full(ys.shape, np.inf)
     node_weight[inside] = weight[ys[inside], xs[inside]]
-    valid = np.isfinite(node_weight)
-    ids = np.nonzero(valid)[0]
-    y, x, wv = ys[ids], xs[ids], node_weight[ids]
+    ids = np.arange(ys.size).reshape(ys.shape)
+    flat_weight = node_weight.ravel()
     rows, cols, vals = [], [], []
     for (dx, dy), length in zip(NEIGHBOURS, NEIGHBOUR_LENGTHS):
-        ny, nx = y + dy, x + dx
-        ok = (ny >= 0) & (ny < ch * f) & (nx >= 0) & (nx < cw * f)
-        block = np.full(ny.shape, -1, dtype=np.int64)
-        block[ok] = slot[ny[ok] // f, nx[ok] // f]
-        ok &= block >= 0
-        other = block * (f * f) + (ny % f) * f + (nx % f)
-        ok[ok] = valid[other[ok]]
-        rows.append(ids[ok])
-        cols.append(other[ok])
-        vals.append(length * 0.5 * (wv[ok] + node_weight[other[ok]]))
+        ny, nx = oy + dy, ox + dx                               # neighbour offsets, may leave the block
+        step_y, step_x = np.floor_divide(ny, f), np.floor_divide(nx, f)
+        block = slot[by[:, None] + 1 + step_y[None, :], bx[:, None] + 1 + step_x[None, :]]
+        other = block * cells + ((ny % f) * f + (nx % f))[None, :]
+        ok = (block >= 0) & np.isfinite(node_weight)
+        ok[ok] = np.isfinite(flat_weight[other[ok]])
+        src, dst = ids[ok], other[ok]
+        rows.append(src)
+        cols.append(dst)
+        vals.append(length * 0.5 * (flat_weight[src] + flat_weight[dst]))
+    ys, xs = ys.ravel(), xs.ravel()
+    valid = np.isfinite(flat_weight)
     n = len(ys)
     graph = csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
 
     def node_of(cell):
         r, c = cell
-        b = slot[r // f, c // f]
-        return -1 if b < 0 else b * (f * f) + (r % f) * f + (c % f)
+        b = slot[r // f + 1, c // f + 1]
+        return -1 if b < 0 else b * cells + (r % f) * f + (c % f)
     s, g = node_of(start), node_of(goal)
     if s < 0 or g < 0 or not (valid[s] and valid[g]):
         return None, np.inf

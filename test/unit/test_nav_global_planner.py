@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from follower_nav.costmap import Costmap, CostmapParams
-from follower_nav.global_planner import CostmapPlanner, GlobalPlannerParams, PlanningError
+from follower_nav.global_planner import CostmapPlanner, GlobalPlannerParams, PlanningError, _corridor_search
 from follower_nav.map_io import OccupancyMap
 
 
@@ -74,12 +74,41 @@ def test_coarse_to_fine_search_is_near_optimal_and_complete(seed):
     planner = CostmapPlanner(costmap, params)
     weight = planner.weights()
     expected = brute_force_dijkstra(weight, (0, 0), (59, 59))
-    cells, cost = planner.search(weight, (0, 0), (59, 59))
+    # The coarse-to-fine search itself, without the full-grid fallback of search().
+    cells, cost = planner._search_coarse_to_fine(weight, (0, 0), (59, 59))
     if not np.isfinite(expected):
         assert cells is None
         return
     assert expected - 1e-9 <= cost <= 1.05 * expected
     assert path_cost(cells, weight) == pytest.approx(cost, rel=1e-9)
+
+
+@pytest.mark.parametrize('seed, f', [(0, 4), (1, 7), (2, 5)])
+def test_corridor_search_over_every_block_is_the_exact_optimum(seed, f):
+    # The fine stage alone (no fallback), with every block in the corridor; 7 does not
+    # divide 30, so partial blocks at the border are exercised too.
+    rng = np.random.default_rng(200 + seed)
+    costmap = random_costmap(rng, size=30, fill=0.2)
+    weight = CostmapPlanner(costmap).weights()
+    band = np.ones((-(-30 // f), -(-30 // f)), dtype=bool)
+    expected = brute_force_dijkstra(weight, (0, 0), (29, 29))
+    cells, cost = _corridor_search(weight, band, f, (0, 0), (29, 29))
+    if not np.isfinite(expected):
+        assert cells is None
+        return
+    assert cost == pytest.approx(expected, rel=1e-9)
+    assert path_cost(cells, weight) == pytest.approx(expected, rel=1e-9)
+    assert tuple(cells[0]) == (0, 0) and tuple(cells[-1]) == (29, 29)
+
+
+def test_corridor_search_stays_in_the_corridor():
+    costmap = random_costmap(np.random.default_rng(5), size=30, fill=0.0)
+    weight = CostmapPlanner(costmap).weights()
+    band = np.zeros((6, 6), dtype=bool)
+    band[0, :] = True                     # blocks of 5 cells: the bottom row of blocks only
+    cells, _ = _corridor_search(weight, band, 5, (0, 0), (0, 29))     # (row, col) start and goal
+    assert cells is not None and cells[:, 1].max() < 5
+    assert _corridor_search(weight, band, 5, (0, 0), (29, 29))[0] is None   # goal outside the band
 
 
 def corridor_costmap():
