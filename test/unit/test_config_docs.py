@@ -27,3 +27,12 @@ def test_checker_rejects_an_undocumented_key(tmp_path):
     entries, problems = check_config_docs.parse(str(bad))
     assert [e[0] for e in entries] == ['good']
     assert len(problems) == 1 and "'bad'" in problems[0]
+
+
+def test_readme_parameter_tables_are_up_to_date():
+    with open(os.path.join(ROOT, 'README.md')) as f:
+        readme = f.read()
+    tables, problems = check_config_docs.markdown_tables()
+    assert not problems
+    assert check_config_docs.readme_with_tables(readme, tables) == readme, \
+        'README parameter tables are stale: run tools/check_config_docs.py --update-readme'
