@@ -76,7 +76,7 @@ bench: setup
 	@ls -1 results/bench/*.json
 
 lint:
-	flake8 --max-line-length=110 src nodes test tools bench
+	flake8 src nodes test tools bench
 
 map:
 	$(PY) tools/generate_lab_map.py --out maps

@@ -76,7 +76,7 @@ def report(summary, args, ros_comparison):
                                                           PAPER_TABLE_1['tracking_rate']),
               'Table 2 (one corner): recovery %.2f s with prediction against %.1f s for the earlier LOP + random '
               'search (3.7 times faster).' % (PAPER_TABLE_2['recovery_time_s'],
-                                               PAPER_TABLE_2['previous_work_recovery_time_s']), '']
+                                              PAPER_TABLE_2['previous_work_recovery_time_s']), '']
     single = {key: cells.get('paper_single_corner') for key, cells in summary['results'].items()}
     paper = next((c for k, c in single.items() if k.startswith('paper/') and c), None)
     previous = next((c for k, c in single.items() if k.startswith('lop_search/') and c), None)
@@ -89,12 +89,11 @@ def report(summary, args, ros_comparison):
     if ros_comparison:
         lines += ['## Lockstep against ROS (paper_two_corners, one episode, no perturbation)', '',
                   '| measure | lockstep | ROS |', '| --- | --- | --- |']
+        lockstep, ros = ros_comparison['lockstep'], ros_comparison['ros'] or {}
         for key in ('success', 'travel_time_s', 'robot_distance_m', 'tracking_rate'):
-            lines.append('| %s | %s | %s |' % (key, ros_comparison['lockstep'].get(key),
-                                               ros_comparison['ros'].get(key) if ros_comparison['ros'] else '-'))
-        lines.append('| losses | %d | %s |' % (len(ros_comparison['lockstep']['recoveries']),
-                                              len(ros_comparison['ros']['recoveries']) if ros_comparison['ros']
-                                              else '-'))
+            lines.append('| %s | %s | %s |' % (key, lockstep.get(key), ros.get(key, '-')))
+        ros_losses = len(ros['recoveries']) if ros else '-'
+        lines.append('| losses | %d | %s |' % (len(lockstep['recoveries']), ros_losses))
         lines.append('')
     lines += ['Figures: `recovery_times.png` (recovery-time distribution per method), `trajectory_<method>.png` '
               '(first episode of the first scenario, with the predicted trajectories).', '']
@@ -146,7 +145,8 @@ def main():
     parser.add_argument('--strategies', default='paper,lop_search,predictive')
     parser.add_argument('--models', default='lr')
     parser.add_argument('--methods', default='',
-                        help='strategy/model pairs instead of the strategies x models product, e.g. paper/lr,map_aware/map_aware')
+                        help='strategy/model pairs instead of the strategies x models product, '
+                             'e.g. paper/lr,map_aware/map_aware')
     parser.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'eval'))
     parser.add_argument('--no-randomise', action='store_true', help='run the scenarios as written')

@@ -75,8 +75,9 @@ def run_rostest(test_file):
         passed, failed, skipped, names = passed + p, failed + f, skipped + s, names + n
     if rc != 0 and failed == 0:
         failed, names = failed + 1, names + ['%s (rostest exit %s)' % (name, rc)]
-    print('   %s: %d passed, %d failed in %.0f s (log %s)' % (name, passed, failed, time.time() - start,
-                                                             os.path.relpath(log, ROOT)), flush=True)
+    elapsed_s = time.time() - start
+    log_name = os.path.relpath(log, ROOT)
+    print('   %s: %d passed, %d failed in %.0f s (log %s)' % (name, passed, failed, elapsed_s, log_name), flush=True)
     if failed:
         with open(log) as f:
             tail = f.read()[-3000:]

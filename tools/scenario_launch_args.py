@@ -25,9 +25,9 @@ def main():
                                                   % scenario.source))
         return
     x, y, yaw = scenario.robot.start
-    print('MAP=%s START_X=%.3f START_Y=%.3f START_YAW=%.4f' % (
-        shlex.quote(os.path.splitext(os.path.basename(scenario.map_path))[0]), x, y, math.atan2(math.sin(yaw),
-                                                                                               math.cos(yaw))))
+    map_name = os.path.splitext(os.path.basename(scenario.map_path))[0]
+    yaw = math.atan2(math.sin(yaw), math.cos(yaw))
+    print('MAP=%s START_X=%.3f START_Y=%.3f START_YAW=%.4f' % (shlex.quote(map_name), x, y, yaw))
 
 
 if __name__ == '__main__':

@@ -5,7 +5,7 @@ import os
 import numpy as np
 import pytest
 
-from follower_nav.map_io import FREE, OCCUPIED, OccupancyMap, load_map
+from follower_nav.map_io import FREE, OCCUPIED, load_map
 from person_follower.simulation.camera import TORSO, TORSO_CENTRE_FRACTION, CameraModel, PersonView, Renderer
 from person_follower.simulation.people import Walker
 from person_follower.simulation.raycast import GridRayCaster, cast_circles
@@ -87,6 +87,7 @@ def test_shirt_pixels_appear_where_the_projection_says():
     # Torso centre at 3 m ahead, 0.5 m to the left, height 1.1375 m.
     h = TORSO_CENTRE_FRACTION * 1.75
     u, v = camera.project(3.0 - 0.22, 0.5, h - camera.height_m)
+
     def is_shirt(pixel):  # white, shaded at most 30 % towards the silhouette's edge
         return min(pixel) >= 0.7 * 250 and max(pixel) - min(pixel) <= 2
 

@@ -21,15 +21,11 @@ from typing import Optional
 import numpy as np
 import yaml
 
-from follower_nav.costmap import Costmap, CostmapParams
-from follower_nav.global_planner import CostmapPlanner, GlobalPlannerParams
-from follower_nav.local_planner import DWAPlanner, LocalPlannerParams
 from follower_nav.map_io import load_map
-from follower_nav.navigator import NavState, Navigator, NavigatorParams
-from follower_nav.ros_params import read_dataclass
+from follower_nav.navigator import NavState, build_navigator
 from person_follower.control.controller import ControllerConfig, FollowerController
 from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFrame, RobotPose, Scan,
-                                                TargetObservation, State)
+                                                TargetObservation)
 from person_follower.evaluation.metrics import EpisodeRecord, Frame, compute_metrics, success_time
 from person_follower.perception.detector import GroundTruthDetector
 from person_follower.perception.identifier import (ColourIdentifier, HsvRange, TargetSelector, TorsoRoi,
@@ -74,26 +70,6 @@ def build_identification(params):
                               params['max_gate_radius_m'], params['gate_timeout_s'], params['height_tolerance_m'],
                               params['height_learning_frames'])
     return TargetIdentification(identifier, estimator, selector)
-
-
-def dict_getter(config):
-    """A rospy.get_param-like get(name, default) over a loaded YAML mapping ('~a/b' -> config['a']['b'])."""
-    def get(name, default=None):
-        node = config
-        *groups, key = name.lstrip('~').split('/')
-        for group in groups:
-            node = node.get(group) or {}
-        return node.get(key, default)
-    return get
-
-
-def build_navigator(occupancy_map, config):
-    """Navigator from move_base.yaml values, as nodes/move_base builds it."""
-    get = dict_getter(config)
-    costmap = Costmap(occupancy_map, read_dataclass(CostmapParams, get, '~costmap/'))
-    planner = CostmapPlanner(costmap, read_dataclass(GlobalPlannerParams, get, '~global_planner/'))
-    local = DWAPlanner(read_dataclass(LocalPlannerParams, get, '~local_planner/'), costmap)
-    return Navigator(costmap, planner, local, read_dataclass(NavigatorParams, get, '~'))
 
 
 @dataclass

@@ -62,8 +62,9 @@ def _fmt(value, pattern):
 
 def report_markdown(metrics, title='Demo'):
     """A Table-1-style comparison of one episode with the paper's averages."""
-    lines = ['# %s: %s (strategy %s, predictor %s)' % (title, metrics['scenario'], metrics['strategy'],
-                                                         metrics['model']), '',
+    heading = '# %s: %s (strategy %s, predictor %s)' % (title, metrics['scenario'], metrics['strategy'],
+                                                        metrics['model'])
+    lines = [heading, '',
              'Simulated run against the paper\'s Table 1 (averages of 10 runs on the real robot).', '',
              '| Performance measure | this run | paper (Table 1 average) |', '| --- | --- | --- |']
     for key, label, pattern, paper_key in OVERALL_ROWS:
@@ -143,8 +144,8 @@ def plot_trajectory(record, metrics, occupancy_map, path):
         ax.set_ylim(ys.min() - pad, ys.max() + pad)
     ax.set_xlabel('x (m)')
     ax.set_ylabel('y (m)')
-    ax.set_title('%s: %s, %s/%s' % (record.scenario, 'success' if metrics['success'] else 'failure',
-                                     record.strategy, record.model))
+    outcome = 'success' if metrics['success'] else 'failure'
+    ax.set_title('%s: %s, %s/%s' % (record.scenario, outcome, record.strategy, record.model))
     ax.legend(loc='best', fontsize=8)
     ax.set_aspect('equal')
     fig.tight_layout()

@@ -78,4 +78,3 @@ class DiffDriveRobot:
     def stop(self):
         self.velocity = (0.0, 0.0)
         self.odom_velocity = (0.0, 0.0)
-
