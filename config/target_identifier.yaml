@@ -51,3 +51,5 @@ voxel_size_m: 0.03                # m, >= 0: pcl: voxel grid leaf (0 = no voxel 
 outlier_mean_k: 10                # -, [1, 100]: pcl: neighbours of the statistical outlier filter
 outlier_std_mul: 1.0              # -, > 0: pcl: points beyond mean + this many std of neighbour distance are outliers
 surface_to_axis_m: 0.15           # m, [0, 0.5]: from the clothes' surface to the body axis (simulator people: 0.2)
+max_feet_height_m: 0.3            # m, > 0: box bottom farther from the floor at the measured depth: the depth is an occluder's
+feet_margin_px: 10                # px, [0, 100]: a box ending closer than this to the image bottom is cut there (no feet check)

@@ -180,3 +180,24 @@ def test_init_learns_the_range_from_the_centred_near_person():
     assert 100 <= core.identifier.hsv_range.lower[0] <= core.identifier.hsv_range.upper[0] <= 130
     assert core.selector.target_height_m is not None
     assert core.process(image, depth, detections, ASTRA, camera, 0.5)[1] == 0
+
+
+def test_a_box_whose_feet_are_off_the_floor_at_the_measured_depth_is_not_located_nor_taken():
+    """A far person's box (feet visible) filled by a nearer white-shirted person in front of it."""
+    far_box = (300, 214, 339, 376)   # 1.75 m tall, 6 m away: rows 240 - fx 0.28 / 6 .. 240 + fx 1.47 / 6
+    image = np.full((480, 640, 3), 90, np.uint8)
+    image[214:377, 300:340] = (240, 240, 240)
+    roi = TorsoRoi()
+    core = TargetIdentification(ColourIdentifier(HsvRange((0, 0, 170), (179, 50, 255)), roi),
+                                DepthPositionEstimator(roi, surface_to_axis_m=0.15), TargetSelector())
+    camera = optical_frame_in_map((0.0, 0.0), 1.47, 0.0)
+    depth = np.full((480, 640), 8.0, np.float32)
+    depth[214:377, 300:340] = 6.0 - 0.15
+    observations, target = core.process(image, depth, [Detection(*far_box, 0.9, 0)], ASTRA, camera, 0.0)
+    assert target == 0 and observations[0].has_position          # consistent: feet on the floor
+    assert observations[0].position_map[0] == pytest.approx(6.0, abs=0.05)
+    assert observations[0].height_m == pytest.approx(1.75, abs=0.05)
+    depth[214:377, 300:340] = 3.0                               # the box sees someone 3 m away
+    observations, target = core.process(image, depth, [Detection(*far_box, 0.9, 0)], ASTRA, camera, 0.1)
+    assert observations[0].depth_mismatch and not observations[0].has_position
+    assert target == -1

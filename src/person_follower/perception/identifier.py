@@ -245,6 +245,7 @@ class Candidate:
     colour_score: float
     position_xy: tuple = None      # map metres, None without valid depth
     height_m: float = float('nan')
+    reliable: bool = True          # false when the box's depth belongs to someone else (occlusion)
 
 
 @dataclass
@@ -273,7 +274,8 @@ def controller_gates(last_observed_xy, last_predicted_xy, time_lost_s, radius_m,
 class TargetSelector:
     """Picks the target among the candidates of a frame (index, or -1).
 
-    A candidate is eligible when its colour score reaches ``score_threshold``, it
+    A candidate is eligible when it is reliable (its box and depth agree), its
+    colour score reaches ``score_threshold``, it
     lies inside one of the expected-position gates (when any is active and the
     candidate has a position), and its height is within ``height_tolerance_m`` of
     the target's (once known). Among the eligible, the previous target's track
@@ -340,7 +342,7 @@ class TargetSelector:
         return best
 
     def _eligible(self, candidate, gates):
-        if candidate.colour_score < self.score_threshold:
+        if not candidate.reliable or candidate.colour_score < self.score_threshold:
             return False
         if gates and candidate.position_xy is not None:
             if not any(math.dist(candidate.position_xy, g.xy) <= g.radius_m for g in gates):

@@ -30,6 +30,7 @@ class PersonObservation:
     position_map: np.ndarray = None         # (x, y, z) body-axis point in map, None without depth/tf
     height_m: float = float('nan')          # top of the head above the map's floor (z = 0)
     is_target: bool = False
+    depth_mismatch: bool = False            # the box's feet are off the floor at the measured depth
 
     @property
     def has_position(self):
@@ -50,6 +51,7 @@ class TargetIdentification:
     selector: object                 # identifier.TargetSelector
     learner: HsvRangeLearner = None  # set to learn the range at start (INIT)
     init: InitSettings = field(default_factory=InitSettings)
+    max_feet_height_m: float = 0.3   # |height of the box bottom| above this: depth and box disagree
     _init_heights: list = field(default_factory=list, init=False, repr=False)
 
     @property
@@ -74,13 +76,7 @@ class TargetIdentification:
                 colour = self.identifier.match(image_bgr, box, roi)
             obs = PersonObservation(det, colour, estimate)
             if obs.estimate is not None and camera_to_map is not None:
-                points = [obs.estimate.point]
-                if obs.estimate.top_point is not None:
-                    points.append(obs.estimate.top_point)
-                in_map = transform_points(np.array(points), *camera_to_map)
-                obs.position_map = in_map[0]
-                if len(in_map) > 1:
-                    obs.height_m = float(in_map[1][2])
+                self._locate(obs, camera_to_map)
             observations.append(obs)
 
         if self.learning:
@@ -89,15 +85,39 @@ class TargetIdentification:
         candidates = [Candidate(o.detection.track_id, o.colour.score,
                                 None if o.position_map is None else (float(o.position_map[0]),
                                                                      float(o.position_map[1])),
-                                o.height_m) for o in observations]
+                                o.height_m, reliable=not o.depth_mismatch) for o in observations]
         target = self.selector.select(candidates, time_s, extra_gates)
         if target >= 0:
             observations[target].is_target = True
         return observations, target
 
+    def _locate(self, obs, camera_to_map):
+        """Map position and height; flag a box whose depth is someone else's.
+
+        With its bottom in the image, a person's box ends at the feet: at the depth
+        measured in the torso ROI they must be on the floor. When they are not, the ROI
+        saw a nearer person in front (or a farther one behind) through this box: its
+        depth, and its colour, are not this person's.
+        """
+        estimate = obs.estimate
+        points = [estimate.point]
+        for extra in (estimate.top_point, estimate.bottom_point):
+            if extra is not None:
+                points.append(extra)
+        in_map = transform_points(np.array(points), *camera_to_map)
+        index = 1
+        if estimate.top_point is not None:
+            obs.height_m = float(in_map[index][2])
+            index += 1
+        if estimate.bottom_point is not None and abs(in_map[index][2]) > self.max_feet_height_m:
+            obs.depth_mismatch = True
+            obs.height_m = float('nan')
+            return
+        obs.position_map = in_map[0]
+
     def _learn(self, image_bgr, observations, width_px):
         """INIT: sample the centred near person; fix the HSV range (and height) once done."""
-        centred = [o for o in observations if o.estimate is not None
+        centred = [o for o in observations if o.estimate is not None and not o.depth_mismatch
                    and o.estimate.distance_m < self.init.max_distance_m
                    and abs(o.detection.center[0] - 0.5 * width_px) / width_px < self.init.center_tolerance]
         if not centred:

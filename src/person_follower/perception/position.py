@@ -124,6 +124,7 @@ def depth_to_metres(depth, encoding):
 class PositionEstimate:
     point: np.ndarray          # body-axis point in the camera frame (x right, y down, z forward), m
     top_point: np.ndarray      # the top of the head at the body's depth, camera frame; None if cut off
+    bottom_point: np.ndarray   # the feet (box bottom) at the body's depth, camera frame; None if cut off
     distance_m: float          # eq. 2 of the axis point
     bearing_rad: float         # left positive
     valid_pixels: int          # depth pixels used
@@ -143,7 +144,7 @@ class DepthPositionEstimator:
 
     def __init__(self, torso_roi=None, min_depth_m=0.3, max_depth_m=8.0, min_valid_pixels=20, method='median',
                  pixel_stride=2, depth_band_m=0.4, voxel_size_m=0.03, outlier_mean_k=10, outlier_std_mul=1.0,
-                 surface_to_axis_m=0.15):
+                 surface_to_axis_m=0.15, feet_margin_px=10):
         if not 0.0 < min_depth_m < max_depth_m:
             raise ValueError('need 0 < min_depth_m < max_depth_m, got %r, %r' % (min_depth_m, max_depth_m))
         if method not in self.METHODS:
@@ -164,6 +165,9 @@ class DepthPositionEstimator:
         self.outlier_mean_k = int(outlier_mean_k)
         self.outlier_std_mul = float(outlier_std_mul)
         self.surface_to_axis_m = float(surface_to_axis_m)
+        # A box ending this close to the image bottom may be cut there (boxes are a few px
+        # off): its bottom row is not the feet.
+        self.feet_margin_px = int(feet_margin_px)
         if method == 'pcl':
             import pcl  # noqa: F401  (fail at start-up, not on the first person)
 
@@ -220,12 +224,17 @@ class DepthPositionEstimator:
         # From the clothes' surface to the body axis, along the viewing ray.
         surface_distance = float(np.linalg.norm(surface))
         axis = surface * (surface_distance + self.surface_to_axis_m) / surface_distance
-        top = None
-        if box[1] >= self.torso_roi.top_margin_px:  # the head is inside the image: its top is the box top
-            # Above the body axis, at its depth: only the height of this point matters.
+        # The box's top and bottom rows at the body's depth, above / below the body axis: only
+        # their heights matter (the person's height; the feet must be on the floor).
+        margin = self.torso_roi.top_margin_px
+        top = bottom = None
+        if box[1] >= margin:
             top = np.array([axis[0], (box[1] - intrinsics.cy) * axis[2] / intrinsics.fy, axis[2]])
-        return PositionEstimate(point=axis, top_point=top, distance_m=camera_distance(axis),
-                                bearing_rad=bearing_rad(axis), valid_pixels=len(samples[2]), roi=roi)
+        if intrinsics.height and box[3] <= intrinsics.height - 1 - self.feet_margin_px:
+            bottom = np.array([axis[0], (box[3] - intrinsics.cy) * axis[2] / intrinsics.fy, axis[2]])
+        return PositionEstimate(point=axis, top_point=top, bottom_point=bottom,
+                                distance_m=camera_distance(axis), bearing_rad=bearing_rad(axis),
+                                valid_pixels=len(samples[2]), roi=roi)
 
     def _robust_centre(self, points):
         if self.method == 'median':
