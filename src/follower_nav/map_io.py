@@ -137,17 +137,23 @@ def _read_image(path):
     return image.astype(np.uint8)
 
 
+def read_yaml_mapping(path, error, what):
+    """The mapping in a YAML file, or ``error(message)`` naming the file: missing, not YAML, not a mapping."""
+    if not os.path.isfile(path):
+        raise error('%s: %s file does not exist' % (path, what))
+    try:
+        with open(path) as f:
+            content = yaml.safe_load(f)
+    except yaml.YAMLError as exc:
+        raise error('%s: not valid YAML (%s)' % (path, exc))
+    if not isinstance(content, dict):
+        raise error('%s: expected a mapping of %s fields' % (path, what))
+    return content
+
+
 def load_map(yaml_path):
     """Load a map_server YAML file and its image into an OccupancyMap."""
-    if not os.path.isfile(yaml_path):
-        raise MapFileError('%s: map file does not exist' % yaml_path)
-    try:
-        with open(yaml_path) as f:
-            meta = yaml.safe_load(f)
-    except yaml.YAMLError as exc:
-        raise MapFileError('%s: not valid YAML (%s)' % (yaml_path, exc))
-    if not isinstance(meta, dict):
-        raise MapFileError('%s: expected a mapping of map fields' % yaml_path)
+    meta = read_yaml_mapping(yaml_path, MapFileError, 'map')
 
     image_name = _require(meta, 'image', yaml_path, str)
     resolution = _require(meta, 'resolution', yaml_path, float)

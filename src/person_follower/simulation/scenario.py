@@ -9,7 +9,7 @@ import os
 from dataclasses import dataclass, replace
 from typing import Optional, Tuple
 
-import yaml
+from follower_nav.map_io import read_yaml_mapping
 
 
 class ScenarioError(ValueError):
@@ -32,6 +32,11 @@ class PersonSpec:
     height_m: float = 1.75
     radius_m: float = 0.22
     is_target: bool = False
+
+
+def first_target(people):
+    """The person flagged as the target, or None."""
+    return next((person for person in people if person.is_target), None)
 
 
 @dataclass(frozen=True)
@@ -63,10 +68,7 @@ class Scenario:
 
     @property
     def target(self):
-        for person in self.people:
-            if person.is_target:
-                return person
-        return None
+        return first_target(self.people)
 
     def with_people(self, people):
         return replace(self, people=tuple(people))
@@ -163,15 +165,7 @@ def resolve_scenario_path(name, scenario_dirs):
 
 def load_scenario(path):
     """Read and validate a scenario YAML file; relative map paths are resolved from its folder."""
-    if not os.path.isfile(path):
-        raise ScenarioError('%s: scenario file does not exist' % path)
-    try:
-        with open(path) as f:
-            raw = yaml.safe_load(f)
-    except yaml.YAMLError as exc:
-        raise ScenarioError('%s: not valid YAML (%s)' % (path, exc))
-    if not isinstance(raw, dict):
-        raise ScenarioError('%s: expected a mapping of scenario fields' % path)
+    raw = read_yaml_mapping(path, ScenarioError, 'scenario')
     reader = _Reader(path)
 
     map_name = raw.get('map')

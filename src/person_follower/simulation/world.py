@@ -14,6 +14,7 @@ from person_follower.simulation.camera import CameraModel, PersonView, Renderer
 from person_follower.simulation.people import Walker
 from person_follower.simulation.raycast import GridRayCaster, cast_circles
 from person_follower.simulation.robot import DiffDriveRobot, DriveLimits, wrap_angle
+from person_follower.simulation.scenario import first_target
 
 
 CONTACT_MARGIN_M = 0.03          # a contact ends only once the robot is this far clear again
@@ -86,10 +87,7 @@ class SimulationWorld:
 
     @property
     def target(self):
-        for person in self.people:
-            if person.is_target:
-                return person
-        return None
+        return first_target(self.people)
 
     def camera_pose(self):
         """Optical centre (x, y) in the map and the camera's yaw."""
