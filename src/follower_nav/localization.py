@@ -221,18 +221,27 @@ class ParticleFilter:
         r, a = r[use], a[use]
         if len(r) == 0:
             return
+        pz_field, pz_outside = self._pz_field(r_max)
         lx, ly, lyaw = laser_pose_in_base
         x, y, yaw = self.particles[:, 0:1], self.particles[:, 1:2], self.particles[:, 2:3]
         c, s = np.cos(yaw), np.sin(yaw)
-        sensor_x = x + c * lx - s * ly
-        sensor_y = y + s * lx + c * ly
-        beam = yaw + lyaw + a[None, :]
-        hit = np.stack([sensor_x + r * np.cos(beam), sensor_y + r * np.sin(beam)], axis=-1)   # (N, B, 2)
-        cells = self.map.world_to_cell(hit)
-        inside = self.map.in_bounds(cells)
-        z = np.full(inside.shape, p.laser_likelihood_max_dist, dtype=np.float32)
-        z[inside] = self._field_m[cells[..., 1][inside], cells[..., 0][inside]]
-        pz = p.laser_z_hit * np.exp(-(z * z) / (2.0 * p.laser_sigma_hit ** 2)) + p.laser_z_rand / r_max
+        # Beam end points in grid coordinates (cells), in float32; the beam directions
+        # by angle addition, so only N + B sines and cosines are evaluated, not N x B.
+        m = self.map
+        mc, ms = math.cos(m.origin_yaw), math.sin(m.origin_yaw)
+        sensor_x = x + c * lx - s * ly - m.origin_x
+        sensor_y = y + s * lx + c * ly - m.origin_y
+        sensor_gx = ((mc * sensor_x + ms * sensor_y) / m.resolution).astype(np.float32)
+        sensor_gy = ((-ms * sensor_x + mc * sensor_y) / m.resolution).astype(np.float32)
+        heading_c = (c * mc + s * ms).astype(np.float32)        # particle heading in the grid frame
+        heading_s = (s * mc - c * ms).astype(np.float32)
+        beam_c = (np.cos(lyaw + a) * r / m.resolution).astype(np.float32)[None, :]
+        beam_s = (np.sin(lyaw + a) * r / m.resolution).astype(np.float32)[None, :]
+        ix = np.floor(sensor_gx + heading_c * beam_c - heading_s * beam_s).astype(np.int32)
+        iy = np.floor(sensor_gy + heading_s * beam_c + heading_c * beam_s).astype(np.int32)
+        inside = (ix >= 0) & (ix < m.width) & (iy >= 0) & (iy < m.height)
+        pz = pz_field[np.where(inside, iy * m.width + ix, 0)]
+        pz[~inside] = pz_outside
         if p.laser_model_type == 'likelihood_field':
             log_likelihood = np.log1p(np.sum(pz ** 3, axis=1))
         else:
@@ -255,6 +264,20 @@ class ParticleFilter:
                 self._w_slow += p.recovery_alpha_slow * (w_avg - self._w_slow)
                 self._w_fast += p.recovery_alpha_fast * (w_avg - self._w_fast)
         self.weights = weights / total
+
+    def _pz_field(self, r_max):
+        """Per-cell beam probability ``z_hit exp(-d^2 / 2 sigma^2) + z_rand / r_max`` (flat
+        float32), cached per range_max, and its value off the map (d = max distance)."""
+        if getattr(self, '_pz_key', None) != r_max:
+            p = self.params
+            d = self._field_m.ravel().astype(np.float64)
+            field = p.laser_z_hit * np.exp(-(d * d) / (2.0 * p.laser_sigma_hit ** 2)) + p.laser_z_rand / r_max
+            d_out = p.laser_likelihood_max_dist
+            outside = p.laser_z_hit * math.exp(-(d_out * d_out) / (2.0 * p.laser_sigma_hit ** 2)) + \
+                p.laser_z_rand / r_max
+            self._pz_cache = (field.astype(np.float32), np.float32(outside))
+            self._pz_key = r_max
+        return self._pz_cache
 
     def resample(self):
         """Low-variance resampling; the count follows the KLD bound when min < max."""
