@@ -187,6 +187,15 @@ class FollowerPipeline(Policy):
             self.record.predictions.append((now_s, list(prediction.path_xy), prediction.goal_xy))
         return prediction
 
+    def update_costmap(self, pose):
+        """The latest scan into the navigator's obstacle layer (map frame)."""
+        points = self.scan.points_xy()
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        world_points = np.column_stack((pose[0] + c * points[:, 0] - s * points[:, 1],
+                                        pose[1] + s * points[:, 0] + c * points[:, 1]))
+        offset = self.world.lidar.x_offset_m
+        self.navigator.update_obstacles(world_points, (pose[0] + offset * c, pose[1] + offset * s))
+
     def nav_feedback(self):
         state = self.navigator.state
         if state in (NavState.ACTIVE, NavState.RECOVERING):
@@ -207,12 +216,8 @@ class FollowerPipeline(Policy):
             lidar = self.world.lidar
             self.scan = Scan(t, observation.scan, float(lidar.angles()[0]), 2.0 * math.pi / lidar.beams,
                              lidar.range_min_m, lidar.range_max_m, lidar.x_offset_m)
-            points = self.scan.points_xy()
-            c, s = math.cos(pose[2]), math.sin(pose[2])
-            world_points = np.column_stack((pose[0] + c * points[:, 0] - s * points[:, 1],
-                                            pose[1] + s * points[:, 0] + c * points[:, 1]))
-            sensor = (pose[0] + lidar.x_offset_m * c, pose[1] + lidar.x_offset_m * s)
-            self.navigator.update_obstacles(world_points, sensor)
+            if self.navigator.state not in NavState.TERMINAL:
+                self.update_costmap(pose)
         new_frame = observation.image is not None
         if new_frame:
             self.perceive(observation, pose)
@@ -231,6 +236,12 @@ class FollowerPipeline(Policy):
             if out.cancel_nav:
                 self.navigator.cancel()
             if out.nav_goal is not None:
+                # The obstacle layer is kept only while navigating (it is most of the runner's
+                # cost): a new goal starts from the latest scan, as after move_base's clear_costmaps.
+                if self.navigator.state in NavState.TERMINAL:
+                    self.navigator.costmap.clear_obstacle_layer()
+                    if self.scan is not None:
+                        self.update_costmap(pose)
                 goal = out.nav_goal
                 self.navigator.set_goal((goal.x_m, goal.y_m, goal.yaw_rad), t)
                 self.nav_goal_id = goal.goal_id
