@@ -201,3 +201,26 @@ def test_a_box_whose_feet_are_off_the_floor_at_the_measured_depth_is_not_located
     observations, target = core.process(image, depth, [Detection(*far_box, 0.9, 0)], ASTRA, camera, 0.1)
     assert observations[0].depth_mismatch and not observations[0].has_position
     assert target == -1
+
+
+def test_an_occluders_shirt_in_front_does_not_colour_the_person_behind():
+    """A blue-shirted person 6 m away, the left 40 % of the torso ROI hidden by a white shirt at 3 m."""
+    box = (300, 214, 339, 376)
+    image = np.full((480, 640, 3), 90, np.uint8)
+    image[214:377, 300:340] = (200, 60, 30)
+    depth = np.full((480, 640), 8.0, np.float32)
+    depth[214:377, 300:340] = 5.85
+    image[214:377, 300:318] = (240, 240, 240)        # the occluder covers columns 300..317
+    depth[214:377, 300:318] = 3.0
+    roi = TorsoRoi()
+    estimator = DepthPositionEstimator(roi, surface_to_axis_m=0.15)
+    white = ColourIdentifier(HsvRange((0, 0, 170), (179, 50, 255)), roi)
+    core = TargetIdentification(white, estimator, TargetSelector(score_threshold=0.3))
+    camera = optical_frame_in_map((0.0, 0.0), 1.47, 0.0)
+    observations, target = core.process(image, depth, [Detection(*box, 0.9, 0)], ASTRA, camera, 0.0)
+    assert observations[0].has_position                          # the person's own depth is the majority
+    assert observations[0].position_map[0] == pytest.approx(6.0, abs=0.05)
+    u0, v0, u1, v1 = observations[0].estimate.roi
+    assert (318 - u0) / (u1 - u0 + 1) == pytest.approx(0.4, abs=0.05)   # 40 % of the ROI is the occluder's
+    assert white.match(image, box, observations[0].estimate.roi).score == pytest.approx(0.4, abs=0.05)
+    assert observations[0].colour.score == 0.0 and target == -1   # with the depth mask: not white at all

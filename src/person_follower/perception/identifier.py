@@ -121,10 +121,13 @@ class ColourIdentifier:
         self._erode_iterations = int(erode_iterations)
         self.min_blob_area_fraction = float(min_blob_area_fraction)
 
-    def match(self, image_bgr, box, roi_px=None):
+    def match(self, image_bgr, box, roi_px=None, person_mask=None):
         """ColourMatch of the person in ``box`` (u_min, v_min, u_max, v_max), image coordinates.
 
-        ``roi_px`` overrides the torso ROI (e.g. the depth-scaled one of the position estimate).
+        ``roi_px`` overrides the torso ROI (e.g. the depth-scaled one of the position
+        estimate). ``person_mask`` (uint8, ROI-sized, 255 = this person's pixel, e.g. from
+        depth) leaves out the ROI pixels of someone in front or behind: only the person's
+        own pixels are scored, and the score is over their count.
         """
         roi = roi_px if roi_px is not None else self.roi.of_box(*box)
         if roi is None:
@@ -133,13 +136,24 @@ class ColourIdentifier:
         patch = image_bgr[v0:v1 + 1, u0:u1 + 1]
         if patch.size == 0:
             return ColourMatch(0.0, roi)
+        if person_mask is not None and person_mask.shape != patch.shape[:2]:
+            raise ValueError('person_mask is %s, the ROI %s' % (person_mask.shape, patch.shape[:2]))
         mask = self.hsv_range.mask(cv2.cvtColor(patch, cv2.COLOR_BGR2HSV))
+        if person_mask is not None:
+            mask = cv2.bitwise_and(mask, person_mask)
         if self._dilate_iterations:
             mask = cv2.dilate(mask, self._kernel, iterations=self._dilate_iterations)
         if self._erode_iterations:
             mask = cv2.erode(mask, self._kernel, iterations=self._erode_iterations)
+        if person_mask is not None:
+            mask = cv2.bitwise_and(mask, person_mask)   # the dilation must not grow into others
         contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
-        roi_area = float(patch.shape[0] * patch.shape[1])
+        if person_mask is None:
+            roi_area = float(patch.shape[0] * patch.shape[1])
+        else:
+            roi_area = float(cv2.countNonZero(person_mask))
+        if roi_area == 0:
+            return ColourMatch(0.0, roi)
         min_area = self.min_blob_area_fraction * roi_area
         kept = np.zeros_like(mask)
         blobs = []

@@ -68,12 +68,14 @@ class TargetIdentification:
         for det in detections:
             box = (det.u_min, det.v_min, det.u_max, det.v_max)
             estimate = self.estimator.estimate(depth_m, box, intrinsics) if depth_m is not None else None
-            # The colour ROI is the depth-scaled torso ROI when depth is known (box fractions otherwise).
+            # The colour ROI is the depth-scaled torso ROI when depth is known (box fractions
+            # otherwise), and only the person's own pixels in it count (not an occluder's).
             roi = estimate.roi if estimate is not None else None
+            person_mask = self.estimator.person_mask(depth_m, estimate) if estimate is not None else None
             if self.learning:
                 colour = ColourMatch(0.0, roi if roi is not None else self.identifier.roi.of_box(*box))
             else:
-                colour = self.identifier.match(image_bgr, box, roi)
+                colour = self.identifier.match(image_bgr, box, roi, person_mask)
             obs = PersonObservation(det, colour, estimate)
             if obs.estimate is not None and camera_to_map is not None:
                 self._locate(obs, camera_to_map)

@@ -129,6 +129,7 @@ class PositionEstimate:
     bearing_rad: float         # left positive
     valid_pixels: int          # depth pixels used
     roi: tuple                 # (u0, v0, u1, v1) torso ROI the depth came from, px
+    surface_depth_m: float     # median depth (z) of the person's ROI pixels
 
 
 # First pass: a central strip of the box's upper half gives the rough depth that scales
@@ -194,6 +195,15 @@ class DepthPositionEstimator:
             return None
         return u[keep], v[keep], z[keep]
 
+    def person_mask(self, depth_m, estimate):
+        """uint8 mask of the estimate's ROI: 255 where the pixel is this person's (depth in the
+        band round the person's depth, or no depth), 0 where it is someone or something else."""
+        u0, v0, u1, v1 = estimate.roi
+        patch = depth_m[v0:v1 + 1, u0:u1 + 1]
+        with np.errstate(invalid='ignore'):
+            other = np.abs(patch - estimate.surface_depth_m) > self.depth_band_m   # NaN: False, kept
+        return np.where(other, 0, 255).astype(np.uint8)
+
     def rough_depth_m(self, depth_m, box):
         """Median depth of a central strip of the box's upper half, or None."""
         u_min, v_min, u_max, v_max = box
@@ -234,7 +244,8 @@ class DepthPositionEstimator:
             bottom = np.array([axis[0], (box[3] - intrinsics.cy) * axis[2] / intrinsics.fy, axis[2]])
         return PositionEstimate(point=axis, top_point=top, bottom_point=bottom,
                                 distance_m=camera_distance(axis), bearing_rad=bearing_rad(axis),
-                                valid_pixels=len(samples[2]), roi=roi)
+                                valid_pixels=len(samples[2]), roi=roi,
+                                surface_depth_m=float(np.median(samples[2])))
 
     def _robust_centre(self, points):
         if self.method == 'median':
