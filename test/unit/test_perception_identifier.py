@@ -178,3 +178,13 @@ def test_controller_gates_grow_round_the_lop_only():
     # A same-coloured person 5 m from the LOP and 4 m from the LPP is not the target; one near the LPP is.
     assert selector.select(candidates((3, 0.9, (5.7, -5.0))), 10.0, gates) == -1
     assert selector.select(candidates((3, 0.9, (5.7, -5.0)), (4, 0.7, (5.9, 3.2))), 10.1, gates) == 1
+
+
+def test_without_a_position_only_the_targets_own_track_passes_the_gates():
+    selector = TargetSelector(score_threshold=0.3, gate_radius_m=0.7)
+    assert selector.select(candidates((0, 0.9, (2.0, 0.0))), 0.0) == 0
+    # Gates active: an unlocated same-coloured stranger is refused, the unlocated target track kept.
+    assert selector.select(candidates((5, 0.95)), 0.1) == -1
+    assert selector.select(candidates((5, 0.95), (0, 0.8)), 0.2) == 1
+    # No gate yet (nobody identified so far): colour alone decides.
+    assert TargetSelector().select(candidates((5, 0.95)), 0.0) == 0

@@ -289,11 +289,11 @@ class TargetSelector:
     """Picks the target among the candidates of a frame (index, or -1).
 
     A candidate is eligible when it is reliable (its box and depth agree), its
-    colour score reaches ``score_threshold``, it
-    lies inside one of the expected-position gates (when any is active and the
-    candidate has a position), and its height is within ``height_tolerance_m`` of
-    the target's (once known). Among the eligible, the previous target's track
-    wins (continuity), otherwise the best colour score.
+    colour score reaches ``score_threshold``, it lies inside one of the
+    expected-position gates when any is active (a candidate without a position then
+    only when it is the previous target's track), and its height is within
+    ``height_tolerance_m`` of the target's (once known). Among the eligible, the
+    previous target's track wins (continuity), otherwise the best colour score.
 
     The own gate is centred on the last identified position with radius
     ``gate_radius_m + max_target_speed_mps * time_unseen``; it is dropped once it
@@ -358,7 +358,10 @@ class TargetSelector:
     def _eligible(self, candidate, gates):
         if not candidate.reliable or candidate.colour_score < self.score_threshold:
             return False
-        if gates and candidate.position_xy is not None:
+        if gates:
+            if candidate.position_xy is None:
+                # Cannot be checked against the gates: only the target's own track is trusted.
+                return self.last_track_id is not None and candidate.track_id == self.last_track_id >= 0
             if not any(math.dist(candidate.position_xy, g.xy) <= g.radius_m for g in gates):
                 return False
         if (self.target_height_m is not None and math.isfinite(candidate.height_m)
