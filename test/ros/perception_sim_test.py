@@ -39,6 +39,7 @@ class PerceptionSimTest(unittest.TestCase):
     def test_target_position_and_no_distractor(self):
         rospy.init_node('perception_sim_test')
         duration_s = rospy.get_param('~duration_s', 30.0)
+        static_robot = rospy.get_param('~static_robot', True)   # false: the controller drives
         truth = {}
         people = {}
         rospy.Subscriber('/sim/ground_truth/boxes', GroundTruthBoxArray,
@@ -51,7 +52,8 @@ class PerceptionSimTest(unittest.TestCase):
         start = rospy.Time.now()
         rate = rospy.Rate(5)
         while not rospy.is_shutdown() and (rospy.Time.now() - start).to_sec() < duration_s:
-            stop.publish(Twist())
+            if static_robot:
+                stop.publish(Twist())
             rate.sleep()
 
         counted = good = no_target = 0
