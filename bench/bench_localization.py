@@ -5,16 +5,16 @@ particles_N: median wall (and process CPU) time of one ParticleFilter.update (mo
 model, likelihood field on 120 of 360 beams, low-variance resampling, clustering)
 with a fixed count of N particles (min = max = N), over scans simulated with the
 simulator's ray caster along a drive through the lab of maps/lab_corridor.yaml,
-an update every 0.1 m (update_min_d).
+a filter update every 0.21 m step (update_min_d 0.2).
 
-error_m, error_deg: the worst error of map -> base_link (the filter's estimate
-carried forward by the odometry between updates, as the tf chain does) against the
-true pose, sampled every 0.1 s after the first 5 s, in a lockstep run of the
-simulator (person_follower.simulation.world) with 5 % odometry noise: the robot
-drives with follower_nav's navigator from the lab start through the door and up the
-corridor to (5.7, 8), then back to (5.7, -8); the filter starts 0.36 m / 0.1 rad off
-with config/localizer.yaml parameters (adaptive 500..2000 particles). error_mean_m is
-the mean over the same samples.
+error_m, error_deg: the worst error, over 4 runs (simulator seeds 1-4), of map ->
+base_link (the filter's estimate carried forward by the odometry between updates, as
+the tf chain does) against the true pose, sampled every 0.1 s after the first 5 s, in
+a lockstep run of the simulator (person_follower.simulation.world) with 5 % odometry
+noise: the robot drives with follower_nav's navigator from the lab start through the
+door and up the corridor to (5.7, 8), then back to (5.7, -8); the filter starts 0.36 m
+/ 0.1 rad off, with config/localizer.yaml parameters (adaptive 500..2000 particles). error_mean_m is
+the mean over the same samples (averaged over the runs); accuracy_runs has each run.
 """
 import argparse
 import json
@@ -39,6 +39,7 @@ from person_follower.simulation.scenario import load_scenario  # noqa: E402
 from person_follower.simulation.world import SimulationConfig, SimulationWorld  # noqa: E402
 
 BEAMS = -math.pi + np.arange(360) * (2.0 * math.pi / 360)
+ACCURACY_SEEDS = (1, 2, 3, 4)
 
 
 def localizer_params(**overrides):
@@ -50,7 +51,7 @@ def localizer_params(**overrides):
     return LocalizationParams(**values)
 
 
-def bench_speed(count, updates=60, seed=0):
+def bench_speed(count, updates=25, seed=0):
     occupancy = load_map(os.path.join(ROOT, 'maps', 'lab_corridor.yaml'))
     caster = GridRayCaster(occupancy.occupied_mask(), occupancy.resolution,
                            (occupancy.origin_x, occupancy.origin_y))
@@ -62,7 +63,7 @@ def bench_speed(count, updates=60, seed=0):
     wall, cpu = [], []
     pose, odom = start, (0.0, 0.0, 0.0)
     for k in range(updates + 1):
-        step = (0.11, 0.0, 0.03 * math.sin(k / 5.0))
+        step = (0.21, 0.0, 0.03 * math.sin(k / 5.0))
         pose, odom = compose(pose, step), compose(odom, step)
         ranges, _ = caster.cast(pose[:2], pose[2] + BEAMS, 8.0)
         ranges = ranges + rng.normal(0.0, 0.01, ranges.shape)
@@ -126,7 +127,12 @@ def main():
     for count in (500, 1000, 2000):
         results['particles_%d' % count] = bench_speed(count)
         print('particles_%d: %.2f ms' % (count, results['particles_%d' % count]['median_ms']), flush=True)
-    results.update(bench_accuracy())
+    runs = [bench_accuracy(seed=seed) for seed in ACCURACY_SEEDS]
+    results['error_m'] = max(r['error_m'] for r in runs)
+    results['error_deg'] = max(r['error_deg'] for r in runs)
+    results['error_mean_m'] = float(np.mean([r['error_mean_m'] for r in runs]))
+    results['error_mean_deg'] = float(np.mean([r['error_mean_deg'] for r in runs]))
+    results['accuracy_runs'] = runs
     results['goals'] = {'particles_1000_ms': 20.0, 'error_m': 0.10, 'error_deg': 5.0}
     results['load_average_1min'] = os.getloadavg()[0]
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)

@@ -20,7 +20,7 @@ odom_alpha1: 0.02             # -, >= 0: rotation noise from rotation (matches t
 odom_alpha2: 0.02             # -, >= 0: rotation noise from translation
 odom_alpha3: 0.02             # -, >= 0: translation noise from translation
 odom_alpha4: 0.02             # -, >= 0: translation noise from rotation
-update_min_d: 0.1             # m, >= 0: translation before a filter update
+update_min_d: 0.2             # m, >= 0: translation before a filter update (amcl default)
 update_min_a: 0.2             # rad, >= 0: rotation before a filter update
 resample_interval: 2          # -, >= 1: filter updates between resamplings (amcl default)
 laser_model_type: likelihood_field   # -, {likelihood_field, likelihood_field_prob}: amcl's sum of cubes, or the product of beam probabilities

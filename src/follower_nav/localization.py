@@ -56,7 +56,7 @@ class LocalizationParams:
     odom_alpha2: float = 0.02
     odom_alpha3: float = 0.02
     odom_alpha4: float = 0.02
-    update_min_d: float = 0.1
+    update_min_d: float = 0.2
     update_min_a: float = 0.2
     resample_interval: int = 2
     laser_model_type: str = 'likelihood_field'   # amcl's default, or 'likelihood_field_prob'

@@ -61,7 +61,9 @@ def lab_tour(n=120):
 def test_converges_from_a_rough_initial_pose(lab):
     occupancy, caster = lab
     rng = np.random.default_rng(3)
-    pf = ParticleFilter(occupancy, LocalizationParams(max_particles=1500, min_particles=300),
+    # An update every 0.1 m (half amcl's default) so that 3.5 m of driving gives 35 updates.
+    params = LocalizationParams(max_particles=1500, min_particles=300, update_min_d=0.1)
+    pf = ParticleFilter(occupancy, params,
                         rng=np.random.default_rng(0))
     poses = lab_tour()
     start = poses[0]
