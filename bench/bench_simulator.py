@@ -57,7 +57,8 @@ def ros_cpu_percent(measure_s=20.0):
         return None
     port = 11500 + os.getpid() % 400
     env = dict(os.environ, ROS_MASTER_URI='http://localhost:%d' % port)
-    launch = subprocess.Popen(['roslaunch', '-p', str(port), 'person_follower', 'sim.launch', 'speed:=1.0'],
+    launch = subprocess.Popen(['roslaunch', '-p', str(port), 'person_follower', 'sim.launch', 'speed:=1.0',
+                               'stack:=false'],
                               env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                               start_new_session=True)
     try:
