@@ -14,7 +14,7 @@ from geometry_msgs.msg import PoseArray, PoseWithCovarianceStamped
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from nav_common import SimWatcher, goal_msg, yaw_of  # noqa: E402
 
-CONVERGENCE_S = 3.0          # errors count from this long after the first goal is sent
+CONVERGENCE_M = 2.0          # errors count once the robot has driven this far (10 filter updates)
 
 
 class NavLocalization(unittest.TestCase):
@@ -30,12 +30,14 @@ class NavLocalization(unittest.TestCase):
         rospy.Subscriber('/localizer/particles', PoseArray, clouds.append, queue_size=5)
 
         errors = []
-        start = rospy.get_time()
+        driven_m, last_xy = 0.0, sim.truth[:2]
         for x, y, yaw in ((5.7, 0.0, math.pi / 2), (5.7, 7.0, math.pi / 2)):
             sim.client.send_goal(goal_msg(x, y, yaw))
             while not rospy.is_shutdown() and not sim.client.wait_for_result(rospy.Duration(0.2)):
                 tx, ty, tyaw, stamp = sim.truth
-                if rospy.get_time() - start < CONVERGENCE_S:
+                driven_m += math.hypot(tx - last_xy[0], ty - last_xy[1])
+                last_xy = (tx, ty)
+                if driven_m < CONVERGENCE_M:
                     continue
                 try:
                     t = buffer.lookup_transform('map', 'base_link', rospy.Time.from_sec(stamp),
