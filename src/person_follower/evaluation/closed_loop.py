@@ -28,10 +28,9 @@ from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFr
                                                 TargetObservation)
 from person_follower.evaluation.metrics import EpisodeRecord, Frame, compute_metrics, success_time
 from person_follower.perception.detector import GroundTruthDetector
-from person_follower.perception.identifier import (ColourIdentifier, HsvRange, TargetSelector, TorsoRoi,
-                                                   controller_gates)
-from person_follower.perception.pipeline import TargetIdentification
-from person_follower.perception.position import CameraIntrinsics, DepthPositionEstimator
+from person_follower.perception.identification_config import identification_from_config
+from person_follower.perception.identifier import controller_gates
+from person_follower.perception.position import CameraIntrinsics
 from person_follower.perception.tracker import PersonTracker
 from person_follower.prediction.online import online_predictor_from_config, to_control_prediction
 from person_follower.simulation.lockstep import LockstepRunner, Policy
@@ -53,23 +52,6 @@ def quaternion_multiply(a, b):
             aw * by - ax * bz + ay * bw + az * bx,
             aw * bz + ax * by - ay * bx + az * bw,
             aw * bw - ax * bx - ay * by - az * bz)
-
-
-def build_identification(params):
-    """TargetIdentification from target_identifier.yaml values (as nodes/target_identifier does)."""
-    roi = TorsoRoi(top=params['roi_top'], bottom=params['roi_bottom'], left=params['roi_left'],
-                   right=params['roi_right'], below_top_m=tuple(params['roi_below_top_m']))
-    identifier = ColourIdentifier(HsvRange(tuple(params['target_hsv_lower']), tuple(params['target_hsv_upper'])),
-                                  roi, params['kernel_size_px'], params['dilate_iterations'],
-                                  params['erode_iterations'], params['min_blob_area_fraction'])
-    estimator = DepthPositionEstimator(
-        roi, params['min_depth_m'], params['max_depth_m'], params['min_valid_pixels'], params['position_method'],
-        params['pixel_stride'], params['depth_band_m'], params['voxel_size_m'], params['outlier_mean_k'],
-        params['outlier_std_mul'], params['surface_to_axis_m'])
-    selector = TargetSelector(params['score_threshold'], params['gate_radius_m'], params['max_target_speed_mps'],
-                              params['max_gate_radius_m'], params['gate_timeout_s'], params['height_tolerance_m'],
-                              params['height_learning_frames'])
-    return TargetIdentification(identifier, estimator, selector)
 
 
 @dataclass
@@ -110,7 +92,7 @@ class FollowerPipeline(Policy):
         self.detector = GroundTruthDetector(o.detector_miss_rate, o.detector_jitter_px,
                                             o.detector_false_positive_rate, seed=o.seed)
         self.tracker = PersonTracker()
-        self.identification = build_identification(self.identifier_params)
+        self.identifier_params, self.identification = identification_from_config(self.identifier_params)
         self.online = online_predictor_from_config(self.predictor_params, model=o.model)
         occupancy = load_map(world.scenario.map_path)
         self.online.set_map(occupancy)

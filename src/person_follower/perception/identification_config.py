@@ -1,0 +1,113 @@
+"""The identifier's parameters and the identification core built from them, without rospy.
+
+``nodes/target_identifier`` reads ``SPECS`` with ``read_params(rospy get, SPECS)``; the
+lockstep runner reads the same ``config/target_identifier.yaml`` with a dict getter;
+both build the core with ``identification_from_params``, so they cannot drift apart.
+"""
+from person_follower.perception.identifier import (ColourIdentifier, HsvRange, HsvRangeLearner, TargetSelector,
+                                                   TorsoRoi)
+from person_follower.perception.params import (Spec, boolean, non_empty_string, number, number_list, one_of,
+                                               read_params)
+from person_follower.perception.pipeline import InitSettings, TargetIdentification
+from person_follower.perception.position import DepthPositionEstimator
+
+HSV_MEANING = '[H, S, V] with H in [0, 179], S and V in [0, 255]'
+
+SPECS = [
+    Spec('detections_topic', '/person_detector/detections', non_empty_string, 'a topic name'),
+    Spec('image_topic', '/camera/rgb/image_raw', non_empty_string, 'a topic name'),
+    Spec('depth_topic', '/camera/depth_registered/image_raw', non_empty_string, 'a topic name'),
+    Spec('camera_info_topic', '/camera/rgb/camera_info', non_empty_string, 'a topic name'),
+    Spec('follower_state_topic', '/follower_controller/state', non_empty_string, 'a topic name'),
+    Spec('use_follower_state', True, boolean, 'true or false'),
+    Spec('map_frame', 'map', non_empty_string, 'a frame id'),
+    Spec('tf_timeout_s', 0.1, number(0.0, 1.0), 'in [0, 1]'),
+    Spec('max_depth_offset_s', 0.05, number(0.0, 1.0), 'in [0, 1]'),
+    Spec('max_pending_s', 0.5, number(0.0, lo_open=True), '> 0'),
+    Spec('target_hsv_lower', [0, 0, 170], number_list(3, 0, 255), HSV_MEANING),
+    Spec('target_hsv_upper', [179, 50, 255], number_list(3, 0, 255), HSV_MEANING),
+    Spec('learn_colour_at_start', False, boolean, 'true or false'),
+    Spec('init_frames', 10, number(1, 300, integer=True), 'an integer in [1, 300]'),
+    Spec('init_max_distance_m', 2.0, number(0.0, lo_open=True), '> 0'),
+    Spec('init_center_tolerance', 0.15, number(0.0, 0.5, lo_open=True), 'in (0, 0.5]'),
+    Spec('learn_min_saturation', 60, number(0, 255, integer=True), 'an integer in [0, 255]'),
+    Spec('learn_hue_margin', 6, number(0, 90, integer=True), 'an integer in [0, 90]'),
+    Spec('learn_sv_margin', 30, number(0, 255, integer=True), 'an integer in [0, 255]'),
+    Spec('roi_left', 0.25, number(0.0, 1.0, hi_open=True), 'in [0, 1)'),
+    Spec('roi_right', 0.75, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
+    Spec('roi_top', 0.2, number(0.0, 1.0, hi_open=True), 'in [0, 1)'),
+    Spec('roi_bottom', 0.45, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
+    Spec('roi_below_top_m', [0.35, 0.65], number_list(2, 0.0, 2.0), '[near, far] metres in [0, 2]'),
+    Spec('kernel_size_px', 3, number(1, 31, integer=True), 'an integer in [1, 31]'),
+    Spec('dilate_iterations', 1, number(0, 10, integer=True), 'an integer in [0, 10]'),
+    Spec('erode_iterations', 1, number(0, 10, integer=True), 'an integer in [0, 10]'),
+    Spec('min_blob_area_fraction', 0.05, number(0.0, 1.0), 'in [0, 1]'),
+    Spec('score_threshold', 0.3, number(0.0, 1.0), 'in [0, 1]'),
+    Spec('gate_radius_m', 0.7, number(0.0, lo_open=True), '> 0'),
+    Spec('max_target_speed_mps', 1.5, number(0.0), '>= 0'),
+    Spec('max_gate_radius_m', 4.0, number(0.0, lo_open=True), '> 0'),
+    Spec('state_gate_radius_m', 1.5, number(0.0, lo_open=True), '> 0'),
+    Spec('follower_state_timeout_s', 1.0, number(0.0, lo_open=True), '> 0'),
+    Spec('gate_timeout_s', 20.0, number(0.0, lo_open=True), '> 0'),
+    Spec('height_tolerance_m', 0.15, number(0.0, lo_open=True), '> 0'),
+    Spec('height_learning_frames', 10, number(1, 1000, integer=True), 'an integer in [1, 1000]'),
+    Spec('position_method', 'median', one_of('median', 'pcl'), 'median or pcl'),
+    Spec('min_depth_m', 0.3, number(0.0, lo_open=True), '> 0'),
+    Spec('max_depth_m', 8.0, number(0.0, lo_open=True), '> min_depth_m'),
+    Spec('min_valid_pixels', 20, number(1, integer=True), 'an integer >= 1'),
+    Spec('pixel_stride', 2, number(1, 16, integer=True), 'an integer in [1, 16]'),
+    Spec('depth_band_m', 0.4, number(0.0, lo_open=True), '> 0'),
+    Spec('voxel_size_m', 0.03, number(0.0), '>= 0'),
+    Spec('outlier_mean_k', 10, number(1, 100, integer=True), 'an integer in [1, 100]'),
+    Spec('outlier_std_mul', 1.0, number(0.0, lo_open=True), '> 0'),
+    Spec('surface_to_axis_m', 0.15, number(0.0, 0.5), 'in [0, 0.5]'),
+    Spec('max_feet_height_m', 0.3, number(0.0, lo_open=True), '> 0'),
+    Spec('feet_margin_px', 10, number(0, 100, integer=True), 'an integer in [0, 100]'),
+]
+
+
+def identification_from_params(p):
+    """The plain-Python identification core from the checked parameters (ValueError when inconsistent)."""
+    if p['roi_right'] <= p['roi_left'] or p['roi_bottom'] <= p['roi_top']:
+        raise ValueError('~roi_right must exceed ~roi_left and ~roi_bottom must exceed ~roi_top')
+    if p['max_depth_m'] <= p['min_depth_m']:
+        raise ValueError('~max_depth_m must exceed ~min_depth_m')
+    roi = TorsoRoi(top=p['roi_top'], bottom=p['roi_bottom'], left=p['roi_left'], right=p['roi_right'],
+                   below_top_m=tuple(p['roi_below_top_m']))
+    hsv = None
+    if not p['learn_colour_at_start']:
+        try:
+            hsv = HsvRange(p['target_hsv_lower'], p['target_hsv_upper'])
+        except ValueError as exc:
+            raise ValueError('~target_hsv_lower / ~target_hsv_upper: %s' % exc)
+    identifier = ColourIdentifier(hsv, roi, kernel_size_px=p['kernel_size_px'],
+                                  dilate_iterations=p['dilate_iterations'],
+                                  erode_iterations=p['erode_iterations'],
+                                  min_blob_area_fraction=p['min_blob_area_fraction'])
+    estimator = DepthPositionEstimator(
+        roi, min_depth_m=p['min_depth_m'], max_depth_m=p['max_depth_m'],
+        min_valid_pixels=p['min_valid_pixels'],
+        method=p['position_method'], pixel_stride=p['pixel_stride'], depth_band_m=p['depth_band_m'],
+        voxel_size_m=p['voxel_size_m'], outlier_mean_k=p['outlier_mean_k'],
+        outlier_std_mul=p['outlier_std_mul'],
+        surface_to_axis_m=p['surface_to_axis_m'], feet_margin_px=p['feet_margin_px'])
+    selector = TargetSelector(score_threshold=p['score_threshold'], gate_radius_m=p['gate_radius_m'],
+                              max_target_speed_mps=p['max_target_speed_mps'],
+                              max_gate_radius_m=p['max_gate_radius_m'], gate_timeout_s=p['gate_timeout_s'],
+                              height_tolerance_m=p['height_tolerance_m'],
+                              height_learning_frames=p['height_learning_frames'])
+    learner = None
+    if p['learn_colour_at_start']:
+        learner = HsvRangeLearner(roi, min_saturation=p['learn_min_saturation'],
+                                  hue_margin=p['learn_hue_margin'],
+                                  sv_margin=p['learn_sv_margin'])
+    init = InitSettings(frames=p['init_frames'], max_distance_m=p['init_max_distance_m'],
+                        center_tolerance=p['init_center_tolerance'])
+    return TargetIdentification(identifier, estimator, selector, learner, init,
+                                max_feet_height_m=p['max_feet_height_m'])
+
+
+def identification_from_config(config):
+    """Checked parameters and the core from a loaded target_identifier.yaml mapping."""
+    params = read_params(lambda name, default: config.get(name, default), SPECS)
+    return params, identification_from_params(params)
