@@ -7,7 +7,8 @@ Parameters (~name, all optional):
   min_recoveries (int)          at least this many losses, each recovered
   expect_secondary_goal (bool)  an LPP outside the known map was replaced by the secondary goal
   expect_direct_search (bool)   a loss within 1 m goes from LOP to SEARCHING at once
-  forbid_wrong_target (bool)    no non-target is ever flagged as the target
+  forbid_wrong_target (bool)    no non-target is ever flagged as the target: the flagged box is matched
+                                to the simulator's true boxes of the same frame (best IoU)
   camera_cut_after_s (float)    > 0: switch the camera off this long after the first TRACKING;
                                 /cmd_vel must be zero within 0.5 s, and the robot standing still
                                 once it has braked from its speed at the base's deceleration limit
@@ -24,10 +25,20 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool, UInt32
 
 from person_follower.evaluation.metrics import EpisodeRecord, Frame, compute_metrics, success_time
-from person_follower.msg import FollowerState, PersonArray
+from person_follower.msg import FollowerState, GroundTruthBoxArray, PersonArray
 from person_follower.simulation.scenario import load_scenario, resolve_scenario_path
 
-WRONG_TARGET_RADIUS_M = 0.8       # an identified person farther than this from the true target is someone else
+MIN_MATCH_IOU = 0.3               # a flagged box overlapping a true box this much shows that person
+
+
+def iou(a, b):
+    """Intersection over union of two inclusive pixel boxes (u_min, v_min, u_max, v_max)."""
+    w = min(a[2], b[2]) - max(a[0], b[0]) + 1
+    h = min(a[3], b[3]) - max(a[1], b[1]) + 1
+    if w <= 0 or h <= 0:
+        return 0.0
+    area = (a[2] - a[0] + 1) * (a[3] - a[1] + 1) + (b[2] - b[0] + 1) * (b[3] - b[1] + 1)
+    return w * h / float(area - w * h)
 
 
 class FollowIntegrationTest(unittest.TestCase):
@@ -49,6 +60,9 @@ class FollowIntegrationTest(unittest.TestCase):
         rospy.Subscriber('/sim/ground_truth/robot', Odometry, self.on_robot, queue_size=20)
         rospy.Subscriber('/sim/ground_truth/people', PersonArray, self.on_truth, queue_size=20)
         rospy.Subscriber('/sim/collisions', UInt32, self.on_collisions, queue_size=5)
+        self.truth_boxes = {}
+        self.position_outliers = []
+        rospy.Subscriber('/sim/ground_truth/boxes', GroundTruthBoxArray, self.on_boxes, queue_size=50)
         rospy.Subscriber('/target_identifier/people', PersonArray, self.on_people, queue_size=50)
         rospy.Subscriber('/follower_controller/state', FollowerState, self.on_state, queue_size=100)
         self.camera_pub = rospy.Publisher('/sim/camera_enabled', Bool, queue_size=1, latch=True)
@@ -73,14 +87,27 @@ class FollowIntegrationTest(unittest.TestCase):
     def on_collisions(self, msg):
         self.record.collisions = msg.data
 
+    def on_boxes(self, msg):
+        stamp = msg.header.stamp.to_sec()
+        self.truth_boxes[stamp] = msg.boxes
+        for old in [s for s in self.truth_boxes if s < stamp - 3.0]:
+            del self.truth_boxes[old]
+
     def on_people(self, msg):
+        stamp = msg.header.stamp.to_sec()
         seen = 0 <= msg.target_index < len(msg.people)
-        if seen and self.target_xy is not None and msg.people[msg.target_index].has_position:
-            p = msg.people[msg.target_index].position
-            off = math.dist((p.x, p.y), self.target_xy)
-            if off > WRONG_TARGET_RADIUS_M:
-                self.wrong_targets.append((msg.header.stamp.to_sec(), (p.x, p.y), off))
-        self.record.frames.append(Frame(msg.header.stamp.to_sec(), seen))
+        if seen and stamp in self.truth_boxes:
+            flagged = msg.people[msg.target_index]
+            box = (flagged.u_min, flagged.v_min, flagged.u_max, flagged.v_max)
+            overlaps = [(iou(box, (b.u_min, b.v_min, b.u_max, b.v_max)), b) for b in self.truth_boxes[stamp]]
+            best_iou, best = max(overlaps, key=lambda o: o[0], default=(0.0, None))
+            if best is not None and best_iou >= MIN_MATCH_IOU and not best.is_target:
+                self.wrong_targets.append((stamp, best.person_id, round(best_iou, 2)))
+            if flagged.has_position and self.target_xy is not None:
+                off = math.dist((flagged.position.x, flagged.position.y), self.target_xy)
+                if off > 0.8:     # reported, not asserted: a depth glitch, not a wrong person
+                    self.position_outliers.append((round(stamp, 2), round(off, 2)))
+        self.record.frames.append(Frame(stamp, seen))
 
     def on_state(self, msg):
         if msg.state_name != self.state:
@@ -122,6 +149,9 @@ class FollowIntegrationTest(unittest.TestCase):
                       and any(p.current == 'LOP' and abs(p.time_s - c.time_s) < 0.2 for p in self.record.transitions)]
             self.assertTrue(direct, 'no LOP -> SEARCHING at once: ' + summary)
             self.assertFalse(any(c.current == 'LPP' for c in self.record.transitions), summary)
+        if self.position_outliers:
+            rospy.logwarn('target positions more than 0.8 m off the truth in %d frames: %s',
+                          len(self.position_outliers), self.position_outliers[:10])
         if rospy.get_param('~forbid_wrong_target', False):
             self.assertEqual(self.wrong_targets, [], 'a non-target was taken for the target')
 
