@@ -65,7 +65,7 @@ def ros_cpu_percent(measure_s=20.0):
         pid = None
         for _ in range(100):
             time.sleep(0.2)
-            found = subprocess.run(['pgrep', '-f', 'nodes/simulator __name:=simulator'], capture_output=True,
+            found = subprocess.run(['pgrep', '-f', 'simulator __name:=simulator '], capture_output=True,
                                    text=True).stdout.split()
             if found:
                 pid = int(found[0])
