@@ -90,8 +90,11 @@ def report(summary, args, ros_comparison):
         lines += ['## Lockstep against ROS (paper_two_corners, one episode, no perturbation)', '',
                   '| measure | lockstep | ROS |', '| --- | --- | --- |']
         lockstep, ros = ros_comparison['lockstep'], ros_comparison['ros'] or {}
+
+        def show(value):
+            return '%.2f' % value if isinstance(value, float) else str(value)
         for key in ('success', 'travel_time_s', 'robot_distance_m', 'tracking_rate'):
-            lines.append('| %s | %s | %s |' % (key, lockstep.get(key), ros.get(key, '-')))
+            lines.append('| %s | %s | %s |' % (key, show(lockstep.get(key)), show(ros.get(key, '-'))))
         ros_losses = len(ros['recoveries']) if ros else '-'
         lines.append('| losses | %d | %s |' % (len(lockstep['recoveries']), ros_losses))
         lines.append('')

@@ -70,6 +70,8 @@ def path_msg(poses_xyyaw, frame_id, stamp):
     msg.header.frame_id = frame_id
     msg.header.stamp = stamp
     poses = np.asarray(poses_xyyaw, dtype=float)
+    if poses.size == 0:               # no plan (e.g. the local planner found no safe rollout)
+        return msg
     for row in poses.reshape(len(poses), -1):
         ps = PoseStamped()
         ps.header = msg.header

@@ -1,0 +1,20 @@
+"""follower_nav's message conversions: a Path from poses, including none (an empty local plan)."""
+import math
+
+import numpy as np
+import pytest
+import rospy
+
+from follower_nav.ros_msgs import path_msg
+
+
+def test_path_from_poses_and_from_nothing():
+    stamp = rospy.Time(12, 0)
+    empty = path_msg(np.zeros((0, 3)), 'map', stamp)
+    assert empty.header.frame_id == 'map' and empty.poses == []
+    path = path_msg([[1.0, 2.0, math.pi / 2], [3.0, 4.0, float('nan')]], 'map', stamp)
+    assert [(p.pose.position.x, p.pose.position.y) for p in path.poses] == [(1.0, 2.0), (3.0, 4.0)]
+    q = path.poses[0].pose.orientation
+    assert (q.z, q.w) == pytest.approx((math.sin(math.pi / 4), math.cos(math.pi / 4)))
+    assert path.poses[1].pose.orientation.w == 1.0          # NaN yaw written as 0
+    assert path_msg([[0.5, 0.5]], 'odom', stamp).poses[0].pose.position.x == 0.5
