@@ -9,6 +9,8 @@ Parameters (~name, all optional):
   expect_direct_search (bool)   a loss within 1 m goes from LOP to SEARCHING at once
   forbid_wrong_target (bool)    no non-target is ever flagged as the target: the flagged box is matched
                                 to the simulator's true boxes of the same frame (best IoU)
+  max_wrong_target_run (int)    with forbid_wrong_target: the longest run of consecutive frames in
+                                which a non-target may be flagged (0, the default: never)
   camera_cut_after_s (float)    > 0: switch the camera off this long after the first TRACKING;
                                 /cmd_vel must be zero within 0.5 s, and the robot standing still
                                 once it has braked from its speed at the base's deceleration limit
@@ -62,6 +64,7 @@ class FollowIntegrationTest(unittest.TestCase):
         rospy.Subscriber('/sim/collisions', UInt32, self.on_collisions, queue_size=5)
         self.truth_boxes = {}
         self.position_outliers = []
+        self.wrong_run = self.longest_wrong_run = 0
         rospy.Subscriber('/sim/ground_truth/boxes', GroundTruthBoxArray, self.on_boxes, queue_size=50)
         rospy.Subscriber('/target_identifier/people', PersonArray, self.on_people, queue_size=50)
         rospy.Subscriber('/follower_controller/state', FollowerState, self.on_state, queue_size=100)
@@ -101,8 +104,11 @@ class FollowIntegrationTest(unittest.TestCase):
             box = (flagged.u_min, flagged.v_min, flagged.u_max, flagged.v_max)
             overlaps = [(iou(box, (b.u_min, b.v_min, b.u_max, b.v_max)), b) for b in self.truth_boxes[stamp]]
             best_iou, best = max(overlaps, key=lambda o: o[0], default=(0.0, None))
-            if best is not None and best_iou >= MIN_MATCH_IOU and not best.is_target:
+            wrong = best is not None and best_iou >= MIN_MATCH_IOU and not best.is_target
+            if wrong:
                 self.wrong_targets.append((stamp, best.person_id, round(best_iou, 2)))
+            self.wrong_run = self.wrong_run + 1 if wrong else 0
+            self.longest_wrong_run = max(self.longest_wrong_run, self.wrong_run)
             if flagged.has_position and self.target_xy is not None:
                 off = math.dist((flagged.position.x, flagged.position.y), self.target_xy)
                 if off > 0.8:     # reported, not asserted: a depth glitch, not a wrong person
@@ -153,7 +159,11 @@ class FollowIntegrationTest(unittest.TestCase):
             rospy.logwarn('target positions more than 0.8 m off the truth in %d frames: %s',
                           len(self.position_outliers), self.position_outliers[:10])
         if rospy.get_param('~forbid_wrong_target', False):
-            self.assertEqual(self.wrong_targets, [], 'a non-target was taken for the target')
+            if self.wrong_targets:
+                rospy.logwarn('non-target flagged in %d frames: %s', len(self.wrong_targets), self.wrong_targets[:10])
+            allowed = rospy.get_param('~max_wrong_target_run', 0)
+            self.assertLessEqual(self.longest_wrong_run, allowed,
+                                 'a non-target was taken for the target: %s' % self.wrong_targets[:10])
 
     def check_camera_cut(self, after_s):
         while not rospy.is_shutdown() and (self.first_tracking_s is None
