@@ -1,4 +1,4 @@
-"""SSD text graph: the protobuf text round trip, TF's anchors, and the real model on vtest.avi.
+"""SSD text graph: the protobuf text format (text_proto), TF's anchors, and the real model on vtest.avi.
 
 The model tests need `make models` (run by `make setup`, hence by `make test`): they
 fail, naming the command, when the files are missing, rather than passing silently.
@@ -10,7 +10,7 @@ import cv2
 import numpy as np
 import pytest
 
-from person_follower.perception import ssd_graph
+from person_follower.perception import ssd_graph, text_proto
 from person_follower.perception.detector import ModelFileMissing, SsdDetector, make_detector
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -43,19 +43,31 @@ def test_text_format_round_trip_keeps_nested_fields_and_quotes():
     text = ('node {\n  name: "a/b"\n  op: "Const"\n  attr {\n    key: "value"\n    value {\n      tensor {\n'
             '        dtype: DT_FLOAT\n        float_val: 0.5\n      }\n    }\n  }\n}\nnode {\n  name: "c"\n'
             '  op: "Mul"\n  input: "a/b"\n  input: "x:1"\n}\n')
-    nodes, others = ssd_graph.parse_text_graph(text)
+    nodes, others = text_proto.parse_text_graph(text)
     assert [n.name for n in nodes] == ['a/b', 'c']
     assert nodes[1].inputs == ['a/b', 'x:1']
     assert nodes[0].scalar_value() == 0.5
-    assert ssd_graph.format_text_graph(nodes, others) == text
+    assert text_proto.format_text_graph(nodes, others) == text
+
+
+def test_text_format_accepts_colon_before_a_message_and_rejects_unbalanced_braces():
+    assert text_proto.parse_message('a: { b: 1 } c: "x y"') == [['a', [['b', '1']]], ['c', '"x y"']]
+    for bad in ('a { b: 1', 'a: 1 }', 'a', 'a b'):
+        with pytest.raises(ValueError):
+            text_proto.parse_message(bad)
+
+
+def test_quoting_round_trips_escapes():
+    for text in ('plain', 'with "quotes"', 'back\\slash'):
+        assert text_proto.unquote(text_proto.quote(text)) == text
 
 
 def test_tensor_attribute_of_a_float_list():
-    assert ssd_graph.attr_value([0.1, 0.2]) == [['tensor', [
+    assert text_proto.attr_value([0.1, 0.2]) == [['tensor', [
         ['dtype', 'DT_FLOAT'], ['tensor_shape', [['dim', [['size', '2']]]]],
         ['float_val', '0.1'], ['float_val', '0.2']]]]
-    assert ssd_graph.attr_value(True) == [['b', 'true']]
-    assert ssd_graph.attr_value('CENTER_SIZE') == [['s', '"CENTER_SIZE"']]
+    assert text_proto.attr_value(True) == [['b', 'true']]
+    assert text_proto.attr_value('CENTER_SIZE') == [['s', '"CENTER_SIZE"']]
 
 
 def test_anchors_are_tensorflows_defaults():
@@ -88,7 +100,7 @@ def test_generated_graph_has_the_rebuilt_head(tmp_path):
     assert info['num_classes'] == 1
     assert info['nms_threshold'] == pytest.approx(0.6)
     assert info['anchors_per_location'] == [3, 6, 6, 6, 6, 6]
-    nodes, _ = ssd_graph.parse_text_graph(open(out).read())
+    nodes, _ = text_proto.parse_text_graph(open(out).read())
     ops = [n.op for n in nodes]
     assert ops.count('PriorBox') == 6 and ops.count('DetectionOutput') == 1 and ops.count('Sigmoid') == 1
     assert not any(n.name.startswith(('Postprocessor/', 'MultipleGridAnchorGenerator/')) for n in nodes)
