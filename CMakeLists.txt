@@ -35,7 +35,7 @@ file(GLOB NODE_SCRIPTS RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/node
 catkin_install_python(PROGRAMS ${NODE_SCRIPTS} tools/generate_lab_map.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(DIRECTORY config launch maps scenarios rviz
+install(DIRECTORY config launch maps scenarios rviz urdf
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

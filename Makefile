@@ -23,7 +23,8 @@ APT_PACKAGES := \
   python3-skimage python3-pcl python3-yaml python3-matplotlib python3-pytest \
   libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libactionlib-msgs-dev \
   libsensor-msgs-dev libvisualization-msgs-dev libmove-base-msgs-dev \
-  python3-pip rosbash rviz xvfb xauth imagemagick flake8 python3-std-srvs
+  python3-pip rosbash rviz xvfb xauth imagemagick flake8 python3-std-srvs \
+  ros-robot-state-publisher
 
 .PHONY: setup apt ws test unit rostest lint bench clean map help
 

@@ -2,7 +2,10 @@
      wheel odometry and a map_server map. Perception, prediction, follower_nav (map server,
      particle-filter localization, move_base) and the controller on one machine.
        roslaunch person_follower follow.launch map_file:=/path/to/map.yaml
-     Set the robot's start pose with the args or with rviz's 2D Pose Estimate (/initialpose). -->
+     Set the robot's start pose with the args or with rviz's 2D Pose Estimate (/initialpose).
+     The robot's own URDF: robot_description:=/path/robot.urdf loads it and runs
+     robot_state_publisher for its fixed joints (the sensors' static tf); leave it empty when
+     the robot's bringup already publishes robot_description and its tf. -->
 <launch>
   <arg name="map_file" default="$(find person_follower)/maps/lab_corridor.yaml" doc="map_server YAML of the building"/>
   <arg name="rgb_topic" default="/camera/rgb/image_raw" doc="colour image (bgr8/rgb8)"/>
@@ -21,6 +24,12 @@
   <arg name="initial_pose_y" default="0.0" doc="robot start in the map, m"/>
   <arg name="initial_pose_a" default="0.0" doc="robot start yaw in the map, rad"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/follow.rviz"/>
+  <arg name="robot_description" default="" doc="the robot's URDF file ('' = the robot's bringup publishes it and its tf)"/>
+
+  <group unless="$(eval robot_description == '')">
+    <param name="robot_description" textfile="$(arg robot_description)"/>
+    <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+  </group>
 
   <include file="$(find person_follower)/launch/perception.launch">
     <arg name="backend" value="$(arg backend)"/>

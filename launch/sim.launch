@@ -25,6 +25,11 @@
 
   <param name="/use_sim_time" value="true"/>
 
+  <!-- The simulated robot's URDF: robot_state_publisher alone publishes its sensor mountings
+       (static tf); the simulator checks them against what it renders and publishes odom -> base_link. -->
+  <param name="robot_description" textfile="$(find person_follower)/urdf/sim_robot.urdf"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+
   <node pkg="person_follower" type="simulator" name="simulator" output="screen" required="true">
     <rosparam file="$(find person_follower)/config/simulator.yaml" command="load"/>
     <param name="scenario" value="$(arg scenario)"/>

@@ -1,14 +1,20 @@
 #!/usr/bin/python3
-"""rostest: the simulator publishes its sensors at their rates, resolves the tf chain, obeys /cmd_vel."""
+"""rostest: the simulator publishes its sensors at their rates, resolves the tf chain, obeys /cmd_vel.
+
+The sensor mountings come from urdf/sim_robot.urdf through robot_state_publisher, once:
+it alone publishes /tf_static, and no sensor frame ever travels on /tf.
+"""
 import math
 import unittest
 
+import rosgraph
 import rospy
 import rostest
 import tf2_ros
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo, Image, LaserScan
+from tf2_msgs.msg import TFMessage
 
 from person_follower.msg import GroundTruthBoxArray
 
@@ -29,6 +35,8 @@ class SimulatorTest(unittest.TestCase):
         for topic, kind in topics.items():
             cls.stamps[topic] = []
             rospy.Subscriber(topic, kind, cls.recorder(topic), queue_size=50)
+        cls.tf_children = set()
+        rospy.Subscriber('/tf', TFMessage, cls.note_tf_children, queue_size=100)
         cls.tf_buffer = tf2_ros.Buffer()
         cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
         cls.cmd_pub = rospy.Publisher('/cmd_vel', Twist, queue_size=1)
@@ -37,6 +45,10 @@ class SimulatorTest(unittest.TestCase):
             rospy.sleep(0.05)
             if rospy.Time.now() > deadline:
                 break
+
+    @classmethod
+    def note_tf_children(cls, msg):
+        cls.tf_children.update(t.child_frame_id for t in msg.transforms)
 
     @classmethod
     def recorder(cls, topic):
@@ -80,6 +92,21 @@ class SimulatorTest(unittest.TestCase):
             self.assertIsNotNone(t)
         optical = self.tf_buffer.lookup_transform('map', 'camera_rgb_optical_frame', rospy.Time(0))
         self.assertAlmostEqual(optical.transform.translation.z, 1.47, places=3)
+        # The simulator renders the camera 0.10 m ahead of base_link, looking along +x (z forward).
+        camera = self.tf_buffer.lookup_transform('base_link', 'camera_depth_optical_frame', rospy.Time(0))
+        t, q = camera.transform.translation, camera.transform.rotation
+        sign = 1.0 if q.w >= 0.0 else -1.0          # q and -q are the same rotation
+        self.assertEqual([round(v, 4) for v in (t.x, t.y, t.z)], [0.1, 0.0, 1.47])
+        self.assertEqual([round(sign * v, 4) for v in (q.x, q.y, q.z, q.w)], [-0.5, 0.5, -0.5, 0.5])
+
+    def test_2b_sensor_tf_has_one_publisher(self):
+        state = rosgraph.Master('/simulator_test').getSystemState()
+        publishers = {topic: set(nodes) for topic, nodes in state[0]}
+        self.assertEqual(publishers.get('/tf_static'), {'/robot_state_publisher'})
+        # robot_state_publisher also advertises /tf (for moving joints; this robot has none).
+        rospy.sleep(1.0)
+        self.assertTrue(self.tf_children, 'nothing on /tf')
+        self.assertLessEqual(self.tf_children, {'odom', 'base_link'})
 
     def test_3_cmd_vel_moves_the_robot_as_integrated(self):
         rospy.wait_for_message('/sim/ground_truth/robot', Odometry, timeout=5.0)

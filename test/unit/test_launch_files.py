@@ -12,8 +12,8 @@ STACK = {'/person_detector', '/target_identifier', '/trajectory_predictor', '/ma
          '/follower_controller'}
 EXPECTED = {
     'follow': STACK | {'/localizer'},
-    'sim': STACK | {'/simulator'},
-    'demo': STACK | {'/simulator', '/episode_recorder'},
+    'sim': STACK | {'/simulator', '/robot_state_publisher'},
+    'demo': STACK | {'/simulator', '/episode_recorder', '/robot_state_publisher'},
     'vision': {'/person_detector', '/target_identifier'},
     'control': {'/trajectory_predictor', '/map_server', '/localizer', '/move_base', '/follower_controller'},
     'nav': {'/map_server', '/localizer', '/move_base'},
@@ -62,3 +62,17 @@ def test_robot_topics_are_remapped_for_follower_nav():
     remaps = dict(move_base.remap_args)
     assert {k: remaps.get(k) for k in ('scan', 'odom', 'cmd_vel')} == {
         'scan': '/base_scan', 'odom': '/wheel_odom', 'cmd_vel': '/base/cmd'}
+
+
+@needs_workspace
+def test_sim_loads_the_simulated_robot_and_follow_takes_the_users_urdf(tmp_path):
+    sim = load('sim')
+    assert sim.params['/robot_description'].value == open(os.path.join(ROOT, 'urdf', 'sim_robot.urdf')).read()
+    follow = load('follow')
+    assert '/robot_description' not in follow.params
+    assert '/robot_state_publisher' not in {'/' + n.name for n in follow.nodes}
+    urdf = tmp_path / 'my_robot.urdf'
+    urdf.write_text('<robot name="mine"><link name="base_link"/></robot>')
+    follow = load('follow', ['robot_description:=%s' % urdf])
+    assert follow.params['/robot_description'].value == urdf.read_text()
+    assert '/robot_state_publisher' in {'/' + n.name for n in follow.nodes}
