@@ -8,10 +8,17 @@ the floor (``v > cy``) at depth ``height_m * fy / (v - cy)`` and the ceiling
 is the per-pixel minimum of the column's wall depth and the row's plane depth.
 People are upright cylinders in three bands (legs, torso in the shirt colour,
 head) drawn with a z-buffer, which gives occlusion by walls and by each other.
+
+Lighting: the scenario's light regions (rectangles of the map with a gain) scale
+the colour of what lies in them: a floor or ceiling pixel by the map point it
+shows, a wall pixel by the point the ray hits, a person by where they stand.
+Gains are quantised to 1/LIGHT_STEPS (at most 255/LIGHT_STEPS) in a per-pixel gain
+image that multiplies the frame once at the end.
 """
 import math
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 
 # Colours in BGR, as the image is bgr8.
@@ -25,6 +32,23 @@ LEGS = (0.00, 0.47, 0.70)
 TORSO = (0.47, 0.82, 1.00)
 HEAD = (0.83, 1.00, 0.45)
 TORSO_CENTRE_FRACTION = 0.5 * (TORSO[0] + TORSO[1])
+
+LIGHT_STEPS = 64                 # gains are quantised to 1/64
+LIGHT_GRID_PX = 4                # floor and ceiling gains are looked up every this many pixels
+WALL_LIGHT_INSET_M = 0.05        # a wall's gain is read this far in front of its face (inside the room)
+
+
+def lighting_gain(lighting, x, y):
+    """Gain (float array shaped like x) at map points: the product of the regions containing each."""
+    gain = np.ones(np.shape(x), dtype=float)
+    for light in lighting:
+        gain = np.where(light.contains(x, y), gain * light.gain, gain)
+    return gain
+
+
+def light_level(gain):
+    """Quantised gain as uint8 (LIGHT_STEPS is a gain of 1; clipped to [1, 255])."""
+    return np.clip(np.rint(np.asarray(gain) * LIGHT_STEPS), 1, 255).astype(np.uint8)
 
 
 @dataclass(frozen=True)
@@ -99,11 +123,12 @@ class TruthBox:
 class Renderer:
     """Renders colour and depth images for a camera pose in a ray-cast world."""
 
-    def __init__(self, camera, wall_caster, wall_height_m=2.5, min_box_pixels=40):
+    def __init__(self, camera, wall_caster, wall_height_m=2.5, min_box_pixels=40, lighting=()):
         self.camera = camera
         self.caster = wall_caster
         self.wall_height_m = wall_height_m
         self.min_box_pixels = min_box_pixels
+        self.lighting = tuple(lighting)
         self._angles = camera.column_angles()
         self._cos_angles = np.cos(self._angles)
         step = max(1, int(camera.wall_column_step))
@@ -131,6 +156,13 @@ class Renderer:
         self._horizon = horizon
         self._strip_starts = self._wall_columns
         self._strip_ends = np.r_[self._wall_columns[1:], camera.width]
+        # Camera-centred (forward, left) metres of the floor or ceiling point seen by a coarse
+        # grid of pixels, for the lighting (rows at the horizon see neither: no point).
+        grid_v = np.arange(LIGHT_GRID_PX // 2, camera.height, LIGHT_GRID_PX)
+        grid_u = np.arange(LIGHT_GRID_PX // 2, camera.width, LIGHT_GRID_PX)
+        forward = np.nan_to_num(self._plane_depth[grid_v], posinf=1e6)[:, None]
+        self._grid_forward = np.broadcast_to(forward, (grid_v.size, grid_u.size))
+        self._grid_left = forward * ((camera.cx - grid_u) / camera.fx)[None, :]
 
     @staticmethod
     def _distance_shade(depth_m):
@@ -150,6 +182,16 @@ class Renderer:
                                                                           side='left')
         image = self._background.copy()
         depth = self._background_depth.copy()
+        light = None
+        if self.lighting:
+            light = self._plane_light(camera_xy, camera_yaw)
+            reach = np.minimum(ranges, cam.max_wall_range_m) - WALL_LIGHT_INSET_M
+            headings = camera_yaw + sparse_angles
+            wall_light = light_level(lighting_gain(self.lighting, camera_xy[0] + reach * np.cos(headings),
+                                                   camera_xy[1] + reach * np.sin(headings)))
+            for u0, u1, v0, v1, level in zip(self._strip_starts, self._strip_ends, top, bottom, wall_light):
+                if v1 > v0:
+                    light[v0:v1, u0:u1] = level
         for u0, u1, v0, v1, z, colour in zip(self._strip_starts, self._strip_ends, top, bottom, strip_depth,
                                              colours):
             if v1 > v0:
@@ -165,6 +207,12 @@ class Renderer:
             extent = self._draw_person(image, depth, wall_depth, owner, index, camera_xy, camera_yaw, person)
             if extent is not None:
                 drawn.append((index, person) + extent)
+        if light is not None:
+            for index, person, (u0, u1, v0, v1), _, _ in drawn:
+                level = light_level(lighting_gain(self.lighting, person.position[0], person.position[1]))
+                mine = owner[v0:v1 + 1, u0:u1 + 1] == index
+                np.copyto(light[v0:v1 + 1, u0:u1 + 1], level, where=mine[:, :, None])
+            cv2.multiply(image, light, dst=image, scale=1.0 / LIGHT_STEPS)
         boxes = []
         for index, person, (u0, u1, v0, v1), total_pixels, distance_m in drawn:
             mine = owner[v0:v1 + 1, u0:u1 + 1] == index
@@ -185,6 +233,15 @@ class Renderer:
 
         depth[(depth < cam.min_depth_m) | (depth > cam.max_depth_m)] = np.nan
         return image, depth, boxes
+
+    def _plane_light(self, camera_xy, camera_yaw):
+        """HxWx3 quantised gains of the floor and ceiling points the camera sees."""
+        c, s = math.cos(camera_yaw), math.sin(camera_yaw)
+        x = camera_xy[0] + c * self._grid_forward - s * self._grid_left
+        y = camera_xy[1] + s * self._grid_forward + c * self._grid_left
+        coarse = light_level(lighting_gain(self.lighting, x, y))
+        coarse = np.ascontiguousarray(np.repeat(coarse[:, :, None], 3, axis=2))
+        return cv2.resize(coarse, (self.camera.width, self.camera.height), interpolation=cv2.INTER_NEAREST)
 
     def _draw_person(self, image, depth, wall_depth, owner, index, camera_xy, camera_yaw, person):
         """Z-buffer one person into image/depth/owner; return its extent, unclipped pixel count, distance."""

@@ -56,6 +56,24 @@ class SuccessRegion:
 
 
 @dataclass(frozen=True)
+class LightRegion:
+    """A rectangle of the map lit brighter (gain > 1) or darker (gain < 1) than the rest.
+
+    The camera multiplies the colour of walls, floor, ceiling and people inside it by
+    ``gain``; where regions overlap their gains multiply.
+    """
+    region: Tuple[float, float, float, float]    # x_min, y_min, x_max, y_max in map, m
+    gain: float = 1.0
+
+    def contains(self, x, y):
+        x_min, y_min, x_max, y_max = self.region
+        return (x >= x_min) & (x <= x_max) & (y >= y_min) & (y <= y_max)
+
+
+MAX_LIGHT_GAIN = 3.0
+
+
+@dataclass(frozen=True)
 class Scenario:
     name: str
     map_path: str
@@ -65,6 +83,7 @@ class Scenario:
     success: Optional[SuccessRegion] = None
     description: str = ''
     source: Optional[str] = None
+    lighting: Tuple[LightRegion, ...] = ()
 
     @property
     def target(self):
@@ -152,6 +171,29 @@ def _read_person(reader, entry, index):
     )
 
 
+def _read_lighting(reader, raw):
+    """The optional ``lighting`` list: [{region: [x_min, y_min, x_max, y_max], gain: g}, ...]."""
+    entries = raw.get('lighting', [])
+    if entries is None:
+        return ()
+    if not isinstance(entries, list):
+        reader.fail('lighting', 'must be a list of {region: [x_min, y_min, x_max, y_max], gain: g}')
+    regions = []
+    for i, entry in enumerate(entries):
+        where = 'lighting[%d]' % i
+        if not isinstance(entry, dict) or set(entry) - {'region', 'gain'}:
+            reader.fail(where, 'must be a mapping with only region and gain, got %r' % (entry,))
+        x_min, y_min, x_max, y_max = reader.point(entry.get('region'), where + '.region', size=4)
+        if not (x_min < x_max and y_min < y_max):
+            reader.fail(where + '.region', 'must have x_min < x_max and y_min < y_max, got %r'
+                        % (entry.get('region'),))
+        gain = reader.number(entry, 'gain', where + '.', strictly_positive=True)
+        if gain > MAX_LIGHT_GAIN:
+            reader.fail(where + '.gain', 'must be in (0, %g], got %r' % (MAX_LIGHT_GAIN, gain))
+        regions.append(LightRegion((x_min, y_min, x_max, y_max), gain))
+    return tuple(regions)
+
+
 def resolve_scenario_path(name, scenario_dirs):
     """A scenario file path from a path, or from a bare name looked up in ``scenario_dirs``."""
     if os.path.isfile(name):
@@ -226,4 +268,5 @@ def load_scenario(path):
         success=success,
         description=str(raw.get('description', '')),
         source=os.path.abspath(path),
+        lighting=_read_lighting(reader, raw),
     )

@@ -70,7 +70,8 @@ class SimulationWorld:
                              spec.max_linear_accel_mps2, spec.max_angular_accel_radps2)
         self.robot = DiffDriveRobot(spec.start, spec.radius_m, limits, self.config.odom_noise, self.rng)
         self.people = [Walker(p) for p in scenario.people]
-        self.renderer = Renderer(self.config.camera, self.wall_caster, self.config.wall_height_m)
+        self.renderer = Renderer(self.config.camera, self.wall_caster, self.config.wall_height_m,
+                                 lighting=scenario.lighting)
         self.time_s = 0.0
         self.collisions = []
         self._in_contact = set()
