@@ -10,6 +10,7 @@ find_package(catkin REQUIRED COMPONENTS
   visualization_msgs
   actionlib_msgs
   move_base_msgs
+  dynamic_reconfigure
 )
 
 # Installs src/person_follower and src/follower_nav (see setup.py).
@@ -27,8 +28,14 @@ add_service_files(FILES
 )
 generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs)
 
+# Live tuning of the controller's gains and limits (defaults from config/follower_controller.yaml).
+generate_dynamic_reconfigure_options(cfg/FollowerController.cfg)
+# ... and regenerated when the YAML (or the docs parser the cfg uses) changes, not only the cfg.
+add_custom_command(OUTPUT ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_INCLUDE_DESTINATION}/FollowerControllerConfig.h
+  APPEND DEPENDS ${PROJECT_SOURCE_DIR}/config/follower_controller.yaml ${PROJECT_SOURCE_DIR}/tools/check_config_docs.py)
+
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs sensor_msgs nav_msgs
-                              visualization_msgs actionlib_msgs move_base_msgs)
+                              visualization_msgs actionlib_msgs move_base_msgs dynamic_reconfigure)
 
 # Every executable in nodes/ is a rospy node.
 file(GLOB NODE_SCRIPTS RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/nodes/*)

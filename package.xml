@@ -25,6 +25,7 @@
   <depend>visualization_msgs</depend>
   <depend>actionlib_msgs</depend>
   <depend>move_base_msgs</depend>
+  <depend>dynamic_reconfigure</depend>
 
   <exec_depend>rospy</exec_depend>
   <exec_depend>roslaunch</exec_depend>

@@ -7,12 +7,14 @@ The sequence (one controller, so the tests run in order): TRACKING with the eq. 
 -> LOP driving forward, LOP reached -> LPP with the predicted goal sent to move_base and no
 /cmd_vel from the controller, goal reached -> SEARCHING, re-identified -> TRACKING, people
 stop arriving -> zero velocity within 0.5 s and STOPPED; tf stops -> STOPPED ('no pose').
+While tracking, a dynamic_reconfigure call changes eq. 9's turn gain live (and an invalid one is refused).
 """
 import math
 import threading
 import unittest
 
 import actionlib
+import dynamic_reconfigure.client
 import rospy
 import rostest
 import tf2_ros
@@ -176,6 +178,29 @@ class FollowerControllerTest(unittest.TestCase):
         self.assertTrue(all(m.angular.z < 0.0 for m in recent), recent[-1])
         self.assertTrue(all(m.linear.x <= 0.6 + 1e-9 and abs(m.angular.z) <= 1.0 + 1e-9
                             for m in self.cmds_since(0)))
+        type(self).mode = 'centre'
+        rospy.sleep(0.5)
+
+    def test_1b_reconfigure_changes_the_turn_gain_live(self):
+        client = dynamic_reconfigure.client.Client('/follower_controller', timeout=10.0)
+        type(self).mode = 'left'
+        rospy.sleep(1.0)
+
+        def recent_w():
+            recent = self.cmds_since(rospy.get_time() - 0.3)
+            self.assertTrue(recent)
+            return sum(m.angular.z for m in recent) / len(recent)
+        # eq. 9 with c_u = 150: w = k_tw * 170^2 = 0.748 rad/s (k_tw = 258.8e-7).
+        self.assertAlmostEqual(recent_w(), 258.8e-7 * 170 ** 2, delta=0.02)
+        self.assertAlmostEqual(client.update_configuration({'k_tw': 1.0e-5})['k_tw'], 1.0e-5)
+        rospy.sleep(1.0)
+        self.assertAlmostEqual(recent_w(), 1.0e-5 * 170 ** 2, delta=0.02)      # 0.289 rad/s
+        # A change the start-up checks refuse (slow_distance_m must stay > stop_distance_m) is not taken.
+        self.assertEqual(client.update_configuration({'slow_distance_m': 0.4})['slow_distance_m'], 1.0)
+        self.assertEqual(self.wait_for_state('TRACKING', 1.0).state_name, 'TRACKING')
+        client.update_configuration({'k_tw': 258.8e-7})
+        rospy.sleep(1.0)
+        self.assertAlmostEqual(recent_w(), 258.8e-7 * 170 ** 2, delta=0.02)
         type(self).mode = 'centre'
         rospy.sleep(0.5)
 

@@ -38,6 +38,14 @@ PredictionSource = Union[None, Prediction, Callable[[float], Optional[Prediction
 SEARCH_MODES = ('strategy', 'rotate', 'random')
 LOP_MODES = ('auto', 'direct', 'navigation')
 CLOCK_EPSILON_S = 1e-6   # ages within this of a timeout count as on time (float clock noise)
+# Gains and limits that may change while the controller runs (FollowerController.retune,
+# dynamic_reconfigure's cfg/FollowerController.cfg); every other parameter is fixed at start-up.
+TUNABLE_PARAMETERS = (
+    'k_tv', 'k_tw', 'area_fraction',                                     # eq. 9
+    'k_lv', 'k_lw', 'lop_turn_in_place_rad',                             # eq. 10
+    'max_linear_mps', 'max_reverse_mps', 'max_angular_radps',            # limits
+    'max_linear_accel_mps2', 'max_linear_decel_mps2', 'max_angular_accel_radps2',
+    'stop_distance_m', 'slow_distance_m', 'clearance_margin_m', 'avoid_turn_radps')
 
 
 @dataclass(frozen=True)
@@ -122,6 +130,13 @@ class ControllerConfig:
         values.update(overrides)
         return cls.from_dict(values)
 
+    def tuned(self, values: dict) -> 'ControllerConfig':
+        """A copy with the TUNABLE_PARAMETERS found in `values` replaced (other keys ignored),
+        checked as from_dict checks: ValueError naming the parameter when one is wrong."""
+        merged = dataclasses.asdict(self)
+        merged.update({name: values[name] for name in TUNABLE_PARAMETERS if name in values})
+        return ControllerConfig.from_dict(merged, require_all=True)
+
     def validate(self) -> None:
         def need(name, ok, what):
             if not ok:
@@ -161,11 +176,7 @@ class FollowerController:
         self.machine = StateMachine()
         self.tracking_gains = TrackingGains(config.k_tv, config.k_tw, config.area_fraction)
         self.lop_gains = LopGains(config.k_lv, config.k_lw, config.lop_turn_in_place_rad)
-        self.safety = SafetyLayer(SafetyLimits(
-            config.max_linear_mps, config.max_reverse_mps, config.max_angular_radps,
-            config.max_linear_accel_mps2, config.max_linear_decel_mps2, config.max_angular_accel_radps2,
-            config.stop_distance_m, config.slow_distance_m, config.robot_half_width_m,
-            config.avoid_turn_radps, config.clearance_margin_m))
+        self.safety = SafetyLayer(self._safety_limits(config))
         self.watchdog = Watchdog({'people': config.people_timeout_s, 'pose': config.odom_timeout_s,
                                   'scan': config.scan_timeout_s})
         mode = self.strategy.search_mode if config.search_mode == 'strategy' else config.search_mode
@@ -194,6 +205,31 @@ class FollowerController:
         self.lop_via_navigation = False     # LOP handed to navigation (eq. 10's straight line blocked)
         self._out: Optional[ControlOutput] = None
         self._raw_v = self._raw_w = 0.0
+
+    @staticmethod
+    def _safety_limits(config: ControllerConfig) -> SafetyLimits:
+        return SafetyLimits(
+            config.max_linear_mps, config.max_reverse_mps, config.max_angular_radps,
+            config.max_linear_accel_mps2, config.max_linear_decel_mps2, config.max_angular_accel_radps2,
+            config.stop_distance_m, config.slow_distance_m, config.robot_half_width_m,
+            config.avoid_turn_radps, config.clearance_margin_m)
+
+    def retune(self, config: ControllerConfig) -> None:
+        """Take new gains and limits from the next update on, keeping the state, the recovery
+        and the smoothing's last command. Raises ValueError, naming the parameter, when
+        `config` is invalid or differs in a parameter outside TUNABLE_PARAMETERS."""
+        config.validate()
+        fixed = [f.name for f in dataclasses.fields(config)
+                 if f.name not in TUNABLE_PARAMETERS and getattr(config, f.name) != getattr(self.config, f.name)]
+        if fixed:
+            raise ValueError('parameter %r cannot change while running (tunable: %s)'
+                             % (fixed[0], ', '.join(TUNABLE_PARAMETERS)))
+        self.config = config
+        self.tracking_gains = TrackingGains(config.k_tv, config.k_tw, config.area_fraction)
+        self.lop_gains = LopGains(config.k_lv, config.k_lw, config.lop_turn_in_place_rad)
+        self.safety.limits = self._safety_limits(config)
+        if isinstance(self.searcher, RandomSearch):
+            self.searcher.min_clearance_m = config.slow_distance_m
 
     @property
     def state(self) -> State:
