@@ -24,7 +24,8 @@ APT_PACKAGES := \
   libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libactionlib-msgs-dev \
   libsensor-msgs-dev libvisualization-msgs-dev libmove-base-msgs-dev \
   python3-pip rosbash rviz xvfb xauth imagemagick flake8 python3-std-srvs \
-  ros-robot-state-publisher python3-dynamic-reconfigure libdynamic-reconfigure-config-init-mutex-dev
+  ros-robot-state-publisher python3-dynamic-reconfigure libdynamic-reconfigure-config-init-mutex-dev \
+  topic-tools libtopic-tools-dev
 
 .PHONY: setup apt ws test unit rostest lint bench clean map help
 

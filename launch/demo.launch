@@ -1,7 +1,10 @@
 <!-- make demo: one scenario headless with the whole stack, recorded and reported.
      The episode recorder prints the state transitions, ends the run when the robot has
      followed the target to the destination (or at the timeout), writes
-     output_dir/{metrics.json, report.md, trajectory.png}, and takes the launch down. -->
+     output_dir/{metrics.json, report.md, trajectory.png}, and takes the launch down.
+     With record:=true (default) rosbag records the run into output_dir/run.bag: tf, the map,
+     scan, odom, people, follower state, predictions, plans, cmd_vel, the markers and the camera
+     at camera_record_hz; replay it with roslaunch person_follower replay.launch bag:=... -->
 <launch>
   <arg name="scenario" default="paper_two_corners" doc="scenario name under scenarios/ or a path"/>
   <arg name="map" default="lab_corridor" doc="the scenario's map, by name under maps/"/>
@@ -14,6 +17,8 @@
   <arg name="start_x" default="-0.5"/>
   <arg name="start_y" default="0.0"/>
   <arg name="start_yaw" default="0.0"/>
+  <arg name="record" default="true" doc="record the run into output_dir/run.bag"/>
+  <arg name="camera_record_hz" default="2.0" doc="rate of the camera images in the bag, Hz"/>
 
   <include file="$(find person_follower)/launch/sim.launch">
     <arg name="scenario" value="$(arg scenario)"/>
@@ -35,4 +40,18 @@
     <param name="strategy" value="$(arg strategy)"/>
     <param name="model" value="$(arg model)"/>
   </node>
+
+  <group if="$(arg record)">
+    <!-- The camera at a reduced rate: /camera/rgb/image_throttled (replay.launch maps it back). -->
+    <node pkg="topic_tools" type="throttle" name="camera_throttle"
+          args="messages /camera/rgb/image_raw $(arg camera_record_hz) /camera/rgb/image_throttled"/>
+    <node pkg="rosbag" type="record" name="recorder" args="--lz4 -O $(arg output_dir)/run.bag
+          /tf /tf_static /map /scan /odom /cmd_vel /camera/rgb/image_throttled
+          /person_detector/detections /target_identifier/people /target_identifier/markers
+          /follower_controller/state /follower_controller/markers
+          /trajectory_predictor/predicted_path /trajectory_predictor/goal
+          /trajectory_predictor/last_predicted_position /trajectory_predictor/goal_hypotheses
+          /trajectory_predictor/markers /move_base/global_plan /move_base/local_plan
+          /sim/markers /sim/ground_truth/robot /sim/ground_truth/people"/>
+  </group>
 </launch>

@@ -12,7 +12,7 @@ SCENARIO_FILE = $(if $(wildcard $(SCENARIO)),$(abspath $(SCENARIO)),$(CURDIR)/sc
 .PHONY: demo
 demo: setup
 	@test -f "$(SCENARIO_FILE)" || { echo "no scenario $(SCENARIO) ($(SCENARIO_FILE))"; exit 2; }
-	@rm -f results/demo/metrics.json
+	@mkdir -p results/demo && rm -f results/demo/metrics.json results/demo/run.bag
 	@$(ROS_ENV) && eval "$$($(PY) tools/scenario_launch_args.py $(SCENARIO_FILE))" && \
 	  ROS_MASTER_URI=http://localhost:$(DEMO_PORT) roslaunch -p $(DEMO_PORT) person_follower demo.launch \
 	    scenario:=$(SCENARIO_FILE) map:=$$MAP start_x:=$$START_X start_y:=$$START_Y start_yaw:=$$START_YAW \

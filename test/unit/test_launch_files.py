@@ -13,7 +13,8 @@ STACK = {'/person_detector', '/target_identifier', '/trajectory_predictor', '/ma
 EXPECTED = {
     'follow': STACK | {'/localizer'},
     'sim': STACK | {'/simulator', '/robot_state_publisher'},
-    'demo': STACK | {'/simulator', '/episode_recorder', '/robot_state_publisher'},
+    'demo': STACK | {'/simulator', '/episode_recorder', '/robot_state_publisher', '/camera_throttle', '/recorder'},
+    'replay': {'/player', '/rviz'},
     'vision': {'/person_detector', '/target_identifier'},
     'control': {'/trajectory_predictor', '/map_server', '/localizer', '/move_base', '/follower_controller'},
     'nav': {'/map_server', '/localizer', '/move_base'},
@@ -23,8 +24,12 @@ EXPECTED = {
 }
 
 
+DEFAULT_ARGS = {'replay': ['bag:=/tmp/run.bag']}
+
+
 def load(name, args=(), assign_machines=True):
     import roslaunch.config
+    args = list(args) or DEFAULT_ARGS.get(name, [])
     path = os.path.join(ROOT, 'launch', name + '.launch')
     entry = (path, list(args)) if args else path
     return roslaunch.config.load_config_default([entry], None, verbose=False, assign_machines=assign_machines)
@@ -76,3 +81,26 @@ def test_sim_loads_the_simulated_robot_and_follow_takes_the_users_urdf(tmp_path)
     follow = load('follow', ['robot_description:=%s' % urdf])
     assert follow.params['/robot_description'].value == urdf.read_text()
     assert '/robot_state_publisher' in {'/' + n.name for n in follow.nodes}
+
+
+@needs_workspace
+def test_demo_records_the_run_and_replay_plays_it_on_its_clock():
+    demo = load('demo', ['output_dir:=/tmp/out'])
+    recorder = next(n for n in demo.nodes if n.name == 'recorder')
+    topics = recorder.args.split()
+    assert topics[:3] == ['--lz4', '-O', '/tmp/out/run.bag']
+    for topic in ('/tf', '/tf_static', '/scan', '/odom', '/target_identifier/people', '/follower_controller/state',
+                  '/trajectory_predictor/predicted_path', '/move_base/global_plan', '/move_base/local_plan',
+                  '/cmd_vel', '/camera/rgb/image_throttled'):
+        assert topic in topics
+    assert '/camera/rgb/image_raw' not in topics          # only the throttled camera
+    throttle = next(n for n in demo.nodes if n.name == 'camera_throttle')
+    assert throttle.args.split() == ['messages', '/camera/rgb/image_raw', '2.0', '/camera/rgb/image_throttled']
+    assert {n.name for n in load('demo', ['record:=false']).nodes}.isdisjoint({'recorder', 'camera_throttle'})
+    replay = load('replay', ['bag:=/tmp/out/run.bag', 'rviz:=false'])
+    player = next(n for n in replay.nodes if n.name == 'player')
+    assert player.args.split() == ['--clock', '--quiet', '-r', '1.0', '-s', '0.0', '/tmp/out/run.bag',
+                                   '/camera/rgb/image_throttled:=/camera/rgb/image_raw']
+    assert replay.params['/use_sim_time'].value is True
+    assert {n.name for n in replay.nodes} == {'player'}      # no robot_state_publisher: the bag has /tf_static
+    assert '-l' in next(n for n in load('replay', ['bag:=/b.bag', 'loop:=true']).nodes if n.name == 'player').args
