@@ -4,7 +4,12 @@ SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 PY := /usr/bin/python3
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
-WS := $(CURDIR)/.ws
+# The catkin workspace lives NEXT TO the clone (<clone>.ws), not inside it: rosrun searches the
+# whole package directory (find -L), and a workspace inside it would show rosrun its devel
+# relays, build copies and sources a second time (an interactive menu instead of the node).
+# .ws/devel/setup.bash in the clone is a small file that sources the real one.
+WS ?= $(CURDIR).ws
+SHIM := $(CURDIR)/.ws
 ROS_ENV := source $(WS)/devel/setup.bash
 
 # Debian bookworm packages: ROS Noetic as Debian ships it, and the libraries.
@@ -36,7 +41,7 @@ BENCH_TARGETS :=
 include $(sort $(wildcard mk/*.mk))
 
 help:
-	@echo "make setup   install Debian packages and build the catkin workspace in .ws/"
+	@echo "make setup   install Debian packages and build the catkin workspace ($(WS), sourced by .ws/devel/setup.bash)"
 	@echo "make test    setup, then pytest units and rostests; ends with 'N passed, N failed'"
 	@echo "make lint    flake8 on the Python sources"
 	@echo "make map     regenerate maps/*.pgm from tools/generate_lab_map.py"
@@ -54,13 +59,25 @@ apt:
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y --no-install-recommends $(APT_PACKAGES); \
 	else echo "apt: all $(words $(APT_PACKAGES)) packages present"; fi
 
+# A workspace of the old layout (catkin_make's own files in .ws/ inside the clone) is removed
+# first; CATKIN_IGNORE keeps catkin and rospack out of $(WS) when the clone itself sits in
+# another workspace's src/ (the workspace's own src/ is still crawled).
 ws:
-	@mkdir -p $(WS)/src
+	@case "$$(realpath -m $(WS))/" in "$$(realpath $(CURDIR))/"*) \
+	  echo "WS=$(WS) is inside the package: rosrun would find every node several times"; exit 2;; esac
+	@if [ -e $(SHIM)/.catkin_workspace ]; then echo "removing the old in-package workspace $(SHIM)"; rm -rf $(SHIM); fi
+	@mkdir -p $(WS)/src && touch $(WS)/CATKIN_IGNORE
 	@ln -sfn $(CURDIR) $(WS)/src/person_follower
 	@cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(PY) -DCATKIN_ENABLE_TESTING=ON \
 	    -DCMAKE_BUILD_TYPE=Release > $(WS)/build.log 2>&1 \
 	  || { tail -40 $(WS)/build.log; echo "catkin_make failed: see $(WS)/build.log"; exit 1; }
-	@echo "workspace ready: source $(WS)/devel/setup.bash"
+	@mkdir -p $(SHIM)/devel
+	@for f in setup.bash setup.sh setup.zsh; do \
+	  printf '# Written by make setup: this clone'"'"'s catkin workspace is %s (see the Makefile).\n. "%s/devel/%s" "$$@"\n' \
+	    "$(WS)" "$(WS)" "$$f" > $(SHIM)/devel/$$f; done
+	@printf '#!/bin/sh\n# Written by make setup (roslaunch machine env-loader): runs a command in %s.\nexec "%s/devel/env.sh" "$$@"\n' \
+	    "$(WS)" "$(WS)" > $(SHIM)/devel/env.sh && chmod 755 $(SHIM)/devel/env.sh
+	@echo "workspace ready in $(WS): source .ws/devel/setup.bash"
 
 test: setup
 	@$(ROS_ENV) && $(PY) tools/run_tests.py
@@ -84,4 +101,4 @@ map:
 	$(PY) tools/generate_lab_map.py --out maps
 
 clean:
-	rm -rf $(WS) results
+	rm -rf $(WS) $(SHIM) results

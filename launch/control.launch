@@ -5,7 +5,7 @@
 <launch>
   <arg name="robot_host" default="localhost" doc="address of the robot's computer"/>
   <arg name="robot_user" default="" doc="ssh user on it ('' = current user)"/>
-  <arg name="env_loader" default="$(find person_follower)/../../devel/env.sh"
+  <arg name="env_loader" default="$(find person_follower)/.ws/devel/env.sh"
        doc="script on the robot that sources its person_follower workspace"/>
   <arg name="map_file" default="$(find person_follower)/maps/lab_corridor.yaml"/>
   <arg name="scan_topic" default="/scan"/>

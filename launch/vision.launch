@@ -6,7 +6,7 @@
 <launch>
   <arg name="vision_host" default="localhost" doc="address of the vision workstation"/>
   <arg name="vision_user" default="" doc="ssh user on it ('' = current user)"/>
-  <arg name="env_loader" default="$(find person_follower)/../../devel/env.sh"
+  <arg name="env_loader" default="$(find person_follower)/.ws/devel/env.sh"
        doc="script on the workstation that sources its person_follower workspace"/>
   <arg name="backend" default="ssd" doc="detector: ssd, caffe, hog"/>
   <arg name="rgb_topic" default="/camera/rgb/image_raw"/>

@@ -85,6 +85,16 @@ def run_rostest(test_file):
     return passed, failed, skipped, names
 
 
+def workspace_is_this_clone():
+    """True when the sourced workspace's person_follower is this clone (not another one)."""
+    try:
+        found = subprocess.run(['rospack', 'find', 'person_follower'], capture_output=True, text=True,
+                               timeout=60).stdout.strip()
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+    return bool(found) and os.path.realpath(found) == os.path.realpath(ROOT)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument('--units-only', action='store_true')
@@ -92,9 +102,8 @@ def main():
     parser.add_argument('rostests', nargs='*', help='only these .test files')
     args = parser.parse_args()
     os.makedirs(RESULTS, exist_ok=True)
-    if not args.units_only and '.ws' not in os.environ.get('ROS_PACKAGE_PATH', '') + \
-            os.environ.get('CMAKE_PREFIX_PATH', ''):
-        print('run_tests: the workspace is not sourced: run `make test`, or '
+    if not args.units_only and not workspace_is_this_clone():
+        print('run_tests: this clone\'s workspace is not sourced: run `make test`, or '
               '`source .ws/devel/setup.bash` first', file=sys.stderr)
         return 2
     totals = [0, 0, 0]
