@@ -21,6 +21,10 @@ add_message_files(FILES
   FollowerState.msg
   GroundTruthBox.msg
   GroundTruthBoxArray.msg
+  TruthBox.msg
+  TruthBoxArray.msg
+  TruthPerson.msg
+  TruthPeople.msg
 )
 add_service_files(FILES
   PredictTrajectory.srv

@@ -18,3 +18,9 @@ depth_encoding: 32FC1             # -, {32FC1, 16UC1}: metres as float (NaN inva
 camera_hfov_deg: 60.0             # deg, (10, 170): horizontal field of view (the paper's Astra: 60)
 camera_height_m: 1.47             # m, > 0: optical centre above the floor (the paper: 1.47)
 seed: 0                           # -, >= 0: random seed of all noise
+patience: waits                   # -, {waits, natural}: walkers wait for a robot left behind (as the scenario says), or never and at one natural speed
+walker_speed_mps: 0.0             # m/s, [0, 3]: natural target's walking speed; 0 = drawn from 1.0-1.3 m/s with the seed
+robot_max_linear_mps: 0.0         # m/s, >= 0: the base's top speed; 0 = the scenario's robot
+robot_max_angular_radps: 0.0      # rad/s, >= 0: the base's top turn rate; 0 = the scenario's robot
+robot_max_linear_accel_mps2: 0.0  # m/s^2, >= 0: the base's linear acceleration limit; 0 = the scenario's robot
+robot_max_angular_accel_radps2: 0.0  # rad/s^2, >= 0: the base's angular acceleration limit; 0 = the scenario's robot

@@ -22,6 +22,10 @@
   <arg name="start_yaw" default="0.0" doc="robot start yaw in map for the localizer, rad"/>
   <arg name="gt_miss_rate" default="0.0" doc="ground_truth detector: probability of missing a visible person"/>
   <arg name="gt_jitter_px" default="2.0" doc="ground_truth detector: box edge noise, px"/>
+  <arg name="patience" default="waits" doc="walkers: waits (for a robot left behind, as in the paper's experiments) or natural (never; target at 1.0-1.3 m/s)"/>
+  <arg name="walker_speed" default="0.0" doc="natural target's speed, m/s; 0 = drawn from 1.0-1.3 m/s with the seed"/>
+  <arg name="seed" default="0" doc="simulator random seed (noise, natural walker's speed)"/>
+  <arg name="profile" default="$(eval 'natural' if arg('patience') == 'natural' else 'default')" doc="robot profile: default, or natural (config/robot_natural.yaml laid over the defaults: base and planners up to 1.4 m/s)"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -33,6 +37,9 @@
     <param name="publish_map_to_odom" value="$(arg publish_map_to_odom)"/>
     <param name="odom_noise_translation" value="$(arg odom_noise)"/>
     <param name="odom_noise_rotation" value="$(arg odom_noise)"/>
+    <param name="patience" value="$(arg patience)"/>
+    <param name="walker_speed_mps" value="$(arg walker_speed)"/>
+    <param name="seed" value="$(arg seed)"/>
   </node>
 
   <group if="$(arg stack)">
@@ -62,6 +69,11 @@
       <param name="map_file" value="$(find person_follower)/maps/$(arg map).yaml"/>
     </node>
   </group>
+
+  <!-- The robot profile: its keys (simulator/..., follower_controller/..., move_base/...) replace
+       the nodes' defaults loaded above. -->
+  <rosparam if="$(eval arg('profile') != 'default')" command="load"
+            file="$(find person_follower)/config/robot_$(arg profile).yaml"/>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find person_follower)/rviz/follow.rviz"/>
 </launch>

@@ -13,7 +13,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import Twist
 
-from person_follower.msg import GroundTruthBoxArray, PersonArray
+from person_follower.msg import PersonArray, TruthBoxArray
 
 MIN_VISIBLE = 0.6
 MAX_ERROR_M = 0.15
@@ -42,7 +42,7 @@ class PerceptionSimTest(unittest.TestCase):
         static_robot = rospy.get_param('~static_robot', True)   # false: the controller drives
         truth = {}
         people = {}
-        rospy.Subscriber('/sim/ground_truth/boxes', GroundTruthBoxArray,
+        rospy.Subscriber('/sim/ground_truth/labelled_boxes', TruthBoxArray,
                          lambda m: truth.__setitem__(m.header.stamp, m), queue_size=100)
         rospy.Subscriber('/target_identifier/people', PersonArray,
                          lambda m: people.__setitem__(m.header.stamp, m), queue_size=100)

@@ -10,7 +10,7 @@ from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo, Image, LaserScan
 
-from person_follower.msg import GroundTruthBoxArray
+from person_follower.msg import GroundTruthBoxArray, TruthBoxArray, TruthPeople
 
 
 def yaw_of(q):
@@ -25,7 +25,8 @@ class SimulatorTest(unittest.TestCase):
         cls.last = {}
         topics = {'/scan': LaserScan, '/odom': Odometry, '/camera/rgb/image_raw': Image,
                   '/camera/depth_registered/image_raw': Image, '/camera/rgb/camera_info': CameraInfo,
-                  '/sim/ground_truth/robot': Odometry, '/sim/ground_truth/boxes': GroundTruthBoxArray}
+                  '/sim/ground_truth/robot': Odometry, '/sim/ground_truth/boxes': GroundTruthBoxArray,
+                  '/sim/ground_truth/labelled_boxes': TruthBoxArray, '/sim/ground_truth/people': TruthPeople}
         for topic, kind in topics.items():
             cls.stamps[topic] = []
             rospy.Subscriber(topic, kind, cls.recorder(topic), queue_size=50)
@@ -55,7 +56,8 @@ class SimulatorTest(unittest.TestCase):
         end = rospy.Time.now().to_sec() - 0.2
         expected = {'/scan': 10.0, '/odom': 50.0, '/camera/rgb/image_raw': 30.0,
                     '/camera/depth_registered/image_raw': 30.0, '/camera/rgb/camera_info': 30.0,
-                    '/sim/ground_truth/boxes': 30.0}
+                    '/sim/ground_truth/boxes': 30.0, '/sim/ground_truth/labelled_boxes': 30.0,
+                    '/sim/ground_truth/people': 50.0}
         for topic, rate in expected.items():
             measured = self.rate_over(topic, start, end)
             self.assertAlmostEqual(measured, rate, delta=0.2 * rate, msg='%s at %.1f Hz' % (topic, measured))
@@ -70,8 +72,16 @@ class SimulatorTest(unittest.TestCase):
         scan = self.last['/scan']
         self.assertEqual(len(scan.ranges), 360)
         self.assertEqual(scan.header.frame_id, 'laser')
+        # The truth boundary: the detector's boxes carry corners and visibility only; who is
+        # who goes to the judge on its own types.
         boxes = self.last['/sim/ground_truth/boxes']
-        self.assertTrue(any(b.is_target for b in boxes.boxes), 'the target stands in view at the start')
+        self.assertTrue(boxes.boxes, 'the target stands in view at the start')
+        self.assertEqual(set(boxes.boxes[0].__slots__), {'u_min', 'v_min', 'u_max', 'v_max', 'visible_fraction'})
+        labelled = self.last['/sim/ground_truth/labelled_boxes']
+        self.assertTrue(any(b.is_target for b in labelled.boxes), 'the target stands in view at the start')
+        people = self.last['/sim/ground_truth/people']
+        self.assertTrue(0 <= people.target_index < len(people.people))
+        self.assertTrue(people.people[people.target_index].is_target)
 
     def test_2_tf_chain_resolves(self):
         for parent, child in (('map', 'odom'), ('odom', 'base_link'), ('base_link', 'camera_rgb_optical_frame'),

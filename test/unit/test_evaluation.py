@@ -1,4 +1,4 @@
-"""Evaluation: Table-1 metrics from a hand-built episode, Wilson intervals, determinism from the seed."""
+"""The judge on hand-built episodes, Wilson intervals, determinism from the seed."""
 import math
 import os
 
@@ -6,57 +6,169 @@ import pytest
 
 from person_follower.evaluation.experiment import (EpisodeSpec, episode_seed, run_spec, summarise,
                                                    wilson_interval)
-from person_follower.evaluation.metrics import EpisodeRecord, Frame, compute_metrics, recoveries
+from person_follower.evaluation.judge import (Verdict, box_iou, judge_choice, judge_episode, success_time,
+                                              verdicts)
+from person_follower.evaluation.metrics import Choice, EpisodeRecord, LabelledBox
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+TARGET_BOX = (100, 100, 199, 399)
+BYSTANDER_BOX = (400, 100, 449, 399)
 
 
-def hand_built_record():
-    """Robot drives along x at 0.5 m/s for 20 s; the target 1 m ahead; lost 6-10 s, re-found."""
+def hand_built_record(wrong_frames=(3,), reentry_onto_bystander=False):
+    """Robot along x at 0.5 m/s for 20 s, the target 1 m ahead, a bystander always in view.
+
+    Frames at 5 Hz; the target is out of view in [6, 10) s; the identifier reports the
+    target's box, except in ``wrong_frames`` (the bystander's box) and when it is out of
+    view (nobody). Lost at 6 s, LOP, LPP at 7 s, TRACKING again at 10 s.
+    """
     record = EpisodeRecord('hand', 'paper', 'lr', success_center=(10.0, 0.0), success_radius_m=0.6)
     for i in range(201):
         t = 0.1 * i
         record.add_sample(t, (0.5 * t, 0.0), (min(0.5 * t + 1.0, 10.4), 0.0))
-    for i in range(100):                            # 100 frames at 5 Hz over 20 s
+    for i in range(100):
         t = 0.2 * i
-        record.frames.append(Frame(t, not 6.0 <= t < 10.0, correct=(i != 3)))
+        visible = not 6.0 <= t < 10.0
+        boxes = [LabelledBox('bystander', False, BYSTANDER_BOX)]
+        if visible:
+            boxes.append(LabelledBox('target', True, TARGET_BOX))
+        record.add_truth_frame(t, boxes)
+        if not visible:
+            record.add_choice(t)
+        elif i in wrong_frames or (reentry_onto_bystander and i == 50):
+            record.add_choice(t, BYSTANDER_BOX)
+        else:
+            record.add_choice(t, TARGET_BOX)
     record.add_transition(0.2, 'INIT', 'TRACKING', 'target identified')
     record.add_transition(6.0, 'TRACKING', 'LOP', 'lost')
-    record.add_transition(7.0, 'LOP', 'LPP', 'not at LOP')
+    record.add_transition(7.0, 'LOP', 'LPP', 'not found at the LOP: LPP (5.00, 0.00)')
     record.add_transition(10.0, 'LPP', 'TRACKING', 're-identified')
     return record
 
 
-def test_metrics_of_a_hand_built_episode():
-    m = compute_metrics(hand_built_record())
+def test_box_iou_by_hand():
+    # 10 x 10 boxes overlapping on 5 x 10: 50 / (100 + 100 - 50) = 1/3.
+    assert box_iou((0, 0, 9, 9), (5, 0, 14, 9)) == pytest.approx(1.0 / 3.0)
+    assert box_iou((0, 0, 9, 9), (10, 0, 19, 9)) == 0.0
+    assert box_iou(TARGET_BOX, TARGET_BOX) == 1.0
+
+
+def test_a_choice_is_judged_by_box_then_by_position():
+    truth = [LabelledBox('t', True, (0, 0, 99, 99)), LabelledBox('b', False, (200, 0, 299, 99))]
+    # IoU of (0, 0, 99, 149) with the target's box: 100*100 / (100*150) = 0.667 >= 0.5.
+    assert judge_choice(Choice(1.0, (0, 0, 99, 149)), truth, None) == Verdict(1.0, True, True, 't', 'box')
+    # IoU 100*100 / (100*250) = 0.4 < 0.5: not the target, and nobody's box either.
+    assert judge_choice(Choice(1.0, (0, 0, 99, 249)), truth, None) == Verdict(1.0, True, False, '(nobody)', 'box')
+    assert judge_choice(Choice(1.0, (205, 0, 299, 99)), truth, None).identity == 'b'
+    # No truth for the frame: by position, 0.5 m.
+    assert judge_choice(Choice(1.0, (0, 0, 9, 9), (1.4, 0.0)), None, (1.0, 0.3)).correct is True
+    assert judge_choice(Choice(1.0, (0, 0, 9, 9), (1.4, 0.0)), None, (1.0, 0.4)).correct is False
+    unjudged = judge_choice(Choice(1.0, (0, 0, 9, 9)), None, (1.0, 0.0))
+    assert unjudged.identified and unjudged.correct is None
+    assert judge_choice(Choice(1.0), truth, (1.0, 0.0)) == Verdict(1.0, False, None)
+
+
+def test_judge_of_a_hand_built_episode():
+    m = judge_episode(hand_built_record())
     # The robot enters the 0.6 m region round (10, 0) at x = 9.4 m, t = 18.8 s (target at 10.4 m, inside + 0.5).
-    assert m['success'] is True
+    assert m['success'] is True and m['reached_destination'] is True and m['strict_success'] is True
     assert m['travel_time_s'] == pytest.approx(18.8)
     assert m['robot_distance_m'] == pytest.approx(9.4)
-    assert m['average_velocity_mps'] == pytest.approx(0.5)
-    assert m['target_distance_m'] == pytest.approx(9.4)
-    # Frames up to 18.8 s: t = 0, 0.2, ..., 18.8 -> 95; unseen in [6, 10) -> 20; frame 3 wrong.
+    # Frames up to 18.8 s: t = 0, 0.2, ..., 18.8 -> 95; nobody chosen in [6, 10) -> 20; frame 3 wrong.
     assert m['frames'] == 95
     assert m['tracked_frames'] == 95 - 20 - 1
-    assert m['wrong_target_frames'] == 1
+    assert m['wrong_target_frames'] == 1 and m['unjudged_frames'] == 0
     assert m['tracking_rate'] == pytest.approx(74 / 95)
+    assert m['identity_switches'] == 2                      # target -> bystander -> target
+    assert m['longest_wrong_follow_s'] == pytest.approx(0.2)  # one frame
+    assert m['wrong_target_time_fraction'] == pytest.approx(0.2 / 18.8)
+    assert m['longest_out_of_view_s'] == pytest.approx(4.0)
     [loss] = m['recoveries']
-    assert loss['states'] == ['LOP', 'LPP']
-    assert loss['recovery_time_s'] == pytest.approx(4.0)
+    assert loss['states'] == ['LOP', 'LPP', 'TRACKING']
+    assert loss['recovered'] and loss['recovery_time_s'] == pytest.approx(4.0)
+    assert loss['censored_time_s'] == pytest.approx(4.0) and loss['false_recoveries'] == 0
     assert loss['tdr_lost_m'] == pytest.approx(3.0)
     assert loss['tdr_recovered_m'] == pytest.approx(5.0)
     assert loss['recovery_distance_m'] == pytest.approx(2.0)
     assert loss['recovery_velocity_mps'] == pytest.approx(0.5)
 
 
-def test_an_unrecovered_loss_and_no_success():
+def test_reentry_onto_someone_else_is_a_false_recovery():
+    record = hand_built_record(reentry_onto_bystander=True)      # frame 50 (t = 10 s): the bystander
+    m = judge_episode(record)
+    [loss] = m['recoveries']
+    assert loss['false_recoveries'] == 1 and loss['false_recovery_onto'] == ['bystander']
+    assert loss['recovered_at_s'] == pytest.approx(10.2)         # the next frame, TRACKING the target
+    assert m['false_recoveries'] == 1
+    assert m['success'] is True                                  # 0.2 s on the bystander < 0.5 s
+
+
+def test_following_a_wrong_person_for_half_a_second_fails():
+    m = judge_episode(hand_built_record(wrong_frames=(3, 4, 5)))    # 0.6, 0.8, 1.0 s: 3 frames = 0.6 s
+    assert m['longest_wrong_follow_s'] == pytest.approx(0.6)
+    assert m['reached_destination'] is True and m['success'] is False
+    m = judge_episode(hand_built_record(wrong_frames=(3, 4)))        # 0.4 s
+    assert m['success'] is True
+
+
+def test_a_collision_fails_and_a_long_time_out_of_view_fails_strict_success():
+    record = hand_built_record()
+    record.collisions = 1
+    assert judge_episode(record)['success'] is False
+    record = hand_built_record()
+    for key in list(record.truth_frames):                # the target out of view from 2 s to 14 s
+        if 2.0e6 <= key < 14.0e6:
+            record.truth_frames[key] = [b for b in record.truth_frames[key] if not b.is_target]
+    for choice in record.choices:
+        if 2.0 <= choice.time_s < 14.0:
+            choice.box = None
+    m = judge_episode(record)
+    assert m['longest_out_of_view_s'] == pytest.approx(12.0)
+    assert m['success'] is True and m['strict_success'] is False
+
+
+def test_an_unrecovered_loss_is_censored_at_the_horizon():
     record = hand_built_record()
     record.transitions = record.transitions[:3]          # never back to TRACKING
-    [loss] = recoveries(record)
-    assert loss['recovered'] is False and loss['recovery_time_s'] is None
-    m = compute_metrics(record)
-    assert m['success'] is False
+    record.horizon_s = 30.0
+    m = judge_episode(record)
+    assert m['success'] is False and m['reached_destination'] is False
     assert m['travel_time_s'] == pytest.approx(20.0)
+    [loss] = m['recoveries']
+    assert loss['recovered'] is False and loss['recovery_time_s'] is None
+    assert loss['censored_time_s'] == pytest.approx(24.0)
+
+
+def test_success_needs_the_latest_choice_to_be_the_target():
+    record = hand_built_record()
+    for choice in record.choices:
+        if choice.time_s > 15.0:
+            choice.box = BYSTANDER_BOX
+    assert success_time(record) is None
+
+
+def test_goals_are_scored_against_the_true_target_when_reached():
+    record = hand_built_record()
+    record.add_goal(7.0, (5.0, 0.0), 'LPP', 'not found at the LOP: LPP (5.00, 0.00)')
+    [loss] = judge_episode(record)['recoveries']
+    [goal] = loss['goals']
+    # The robot (x = 0.5 t) is within 0.5 m of x = 5 at t = 9 s; the target is at 5.5 m then.
+    assert goal['reached'] and goal['scored_at_s'] == pytest.approx(9.0)
+    assert goal['distance_m'] == pytest.approx(0.5) and goal['hit'] and goal['kind'] == 'lpp'
+    record = hand_built_record()
+    record.add_goal(7.0, (20.0, 0.0), 'LPP', 'not found at the LOP: secondary goal (20.00, 0.00)')
+    record.add_goal(6.5, (4.0, 0.0), 'LOP', 'LOP by navigation')       # not an LPP goal: not scored
+    m = judge_episode(record)
+    [goal] = m['recoveries'][0]['goals']
+    # Never reached: scored when given up, at the recovery (10 s), the target at 6 m: 14 m off.
+    assert not goal['reached'] and goal['scored_at_s'] == pytest.approx(10.0)
+    assert goal['distance_m'] == pytest.approx(14.0) and not goal['hit'] and goal['kind'] == 'secondary'
+    assert m['goals'] == 1 and m['goal_hits_2m'] == 0
+
+
+def test_verdicts_follow_the_choices():
+    judged = verdicts(hand_built_record())
+    assert len(judged) == 100 and [v.correct for v in judged[2:5]] == [True, False, True]
 
 
 def test_wilson_interval_by_hand():

@@ -1,21 +1,28 @@
 """The whole follower in lockstep with the simulator, without ROS.
 
 ``FollowerPipeline`` is a lockstep Policy that runs, on each simulated frame, the
-same cores as the ROS nodes, built from the same ``config/*.yaml`` files:
+same cores as the ROS nodes, built from the same ``config/*.yaml`` files (and the
+robot profile overlay, when one is chosen):
 
-    rendered image -> ground_truth detector (misses, jitter, false positives) -> tracker
+    camera frame -> detector (ground_truth: the anonymous boxes, degraded) -> tracker
     -> HSV identification on the image + depth position in the map -> predictor history
     -> FollowerController (state machine, eq. 9/10, safety) -> Navigator (costmap,
     global planner, DWA) when the controller sends an LPP goal -> (v, w)
 
-Localization is exact here (the simulator's map -> odom); the ROS stack runs the
-particle filter instead. ``run_episode`` runs one scenario and returns its
-EpisodeRecord and the Table-1 metrics.
+The pipeline sees only the sensors (lockstep.Observation) and the robot's own setup
+(lockstep.RobotSetup); localization is exact here (the simulator's map -> odom; the
+ROS stack can run the particle filter instead). It reports what it decided (the
+identifier's choice per frame, transitions, goals, predictions) to a sink.
+
+``run_episode`` is the harness: it runs one scenario, records the truth beside the
+pipeline's outputs in an EpisodeRecord, and has the judge (evaluation/judge.py)
+measure it.
 """
+import copy
 import math
 import os
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Optional
 
 import numpy as np
@@ -24,9 +31,10 @@ import yaml
 from follower_nav.map_io import load_map
 from follower_nav.navigator import NavState, build_navigator
 from person_follower.control.controller import ControllerConfig, FollowerController
-from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFrame, RobotPose, Scan,
+from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFrame, RobotPose, Scan, State,
                                                 TargetObservation)
-from person_follower.evaluation.metrics import EpisodeRecord, Frame, compute_metrics, success_time
+from person_follower.evaluation.judge import at_destination, judge_choice, judge_episode
+from person_follower.evaluation.metrics import Choice, EpisodeRecord, LabelledBox
 from person_follower.perception.detector import GroundTruthDetector
 from person_follower.perception.identification_config import identification_from_config
 from person_follower.perception.identifier import controller_gates
@@ -37,12 +45,40 @@ from person_follower.simulation.lockstep import LockstepRunner, Policy
 
 CONFIG_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'config')
 OPTICAL_IN_CAMERA_LINK = (-0.5, 0.5, -0.5, 0.5)    # (x, y, z, w): z forward, x right, y down
-CORRECT_TARGET_RADIUS_M = 0.6                       # an identified person this close to the true target is it
+PROFILES = ('default', 'natural')                   # robot profiles: config/robot_<name>.yaml overlays
+BASE_PROFILE_KEYS = ('max_linear_mps', 'max_angular_radps', 'max_linear_accel_mps2', 'max_angular_accel_radps2')
 
 
 def load_config(name, config_dir=None):
     with open(os.path.join(config_dir or CONFIG_DIR, name + '.yaml')) as f:
         return yaml.safe_load(f)
+
+
+def merge_overlay(base, overlay):
+    """``base`` with the keys of ``overlay`` replacing its own, nested mappings merged (a copy)."""
+    merged = copy.deepcopy(base)
+    for key, value in (overlay or {}).items():
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = merge_overlay(merged[key], value)
+        else:
+            merged[key] = copy.deepcopy(value)
+    return merged
+
+
+def load_profile(name, config_dir=None):
+    """The overlay of a robot profile: {node name: {key: value}}; {} for 'default'."""
+    if name in (None, '', 'default'):
+        return {}
+    if name not in PROFILES:
+        raise ValueError('unknown robot profile %r, expected one of %s' % (name, ', '.join(PROFILES)))
+    return load_config('robot_' + name, config_dir) or {}
+
+
+def profile_base(robot_spec, profile):
+    """The scenario's robot spec with the profile's base limits (its ``simulator: robot_*`` keys)."""
+    values = {key: profile.get('simulator', {}).get('robot_' + key) for key in BASE_PROFILE_KEYS}
+    changes = {key: float(value) for key, value in values.items() if value}
+    return replace(robot_spec, **changes) if changes else robot_spec
 
 
 def quaternion_multiply(a, b):
@@ -58,52 +94,81 @@ def quaternion_multiply(a, b):
 class PipelineOptions:
     strategy: str = 'paper'
     model: str = 'lr'
+    profile: str = 'default'            # robot profile (PROFILES): config overlay for base and planners
     detector_miss_rate: float = 0.0
     detector_jitter_px: float = 2.0
     detector_false_positive_rate: float = 0.0
     control_every_frames: int = 1       # controller cycles per camera frame
     nav_period_s: float = 0.1           # navigator (local planner) cycle
     config_dir: Optional[str] = None
-    seed: int = 0
+    seed: int = 0                       # the episode's seed: detector noise and the random search
     on_transition: Optional[object] = None   # callable(Transition) for live printing
     extra: dict = field(default_factory=dict)
 
 
-class FollowerPipeline(Policy):
-    """Perception, prediction, control and navigation cores driven by the lockstep runner."""
+@dataclass
+class CameraFrame:
+    """One camera frame as the robot has it: images, the ground_truth backend's anonymous
+    boxes, and where the camera was (its pose in the map, from localization)."""
+    time_s: float
+    image: np.ndarray
+    depth: Optional[np.ndarray]
+    boxes: list
+    robot_pose: tuple                   # (x, y, yaw) of base_link in the map
+    camera_to_map: tuple                # (translation xyz, quaternion xyzw) of the optical frame
+
+
+def build_detector(options):
+    """The detector backend of the lockstep pipeline (the one place it is chosen)."""
+    return GroundTruthDetector(options.detector_miss_rate, options.detector_jitter_px,
+                               options.detector_false_positive_rate, seed=options.seed)
+
+
+class StackConfig:
+    """Every core's parameters from config/*.yaml with the robot profile laid over them."""
 
     def __init__(self, options):
-        self.options = options
         cfg = options.config_dir
-        self.identifier_params = load_config('target_identifier', cfg)
+        profile = load_profile(options.profile, cfg)
+        self.profile = profile
+        self.identifier = merge_overlay(load_config('target_identifier', cfg), profile.get('target_identifier'))
         # The simulator's people are 0.22 m cylinders: their clothes' surface is ~0.2 m from the
         # body axis (sim.launch sets the same for the ROS identifier).
-        self.identifier_params['surface_to_axis_m'] = 0.2
-        self.predictor_params = load_config('trajectory_predictor', cfg)
-        self.navigation_params = load_config('move_base', cfg)
-        controller_values = load_config('follower_controller', cfg)
+        self.identifier['surface_to_axis_m'] = 0.2
+        self.predictor = merge_overlay(load_config('trajectory_predictor', cfg), profile.get('trajectory_predictor'))
+        self.navigation = merge_overlay(load_config('move_base', cfg), profile.get('move_base'))
+        controller_values = merge_overlay(load_config('follower_controller', cfg), profile.get('follower_controller'))
         controller_values['strategy'] = options.strategy
+        controller_values['random_seed'] = int(options.seed) & 0x7FFFFFFF
         known = {f for f in ControllerConfig.__dataclass_fields__}
-        self.controller_config = ControllerConfig.from_dict({k: v for k, v in controller_values.items() if k in known})
+        self.controller = ControllerConfig.from_dict({k: v for k, v in controller_values.items() if k in known})
 
-    def reset(self, world):
+
+class FollowerPipeline(Policy):
+    """Perception, prediction, control and navigation cores driven by the lockstep runner.
+
+    ``sink`` receives what the stack decided: add_choice, add_transition, add_goal and
+    the ``predictions`` list (an EpisodeRecord does).
+    """
+
+    def __init__(self, options, sink=None):
+        self.options = options
+        self.config = StackConfig(options)
+        self.sink = sink if sink is not None else EpisodeRecord('')
+
+    def reset(self, setup):
         o = self.options
-        self.world = world
-        self.detector = GroundTruthDetector(o.detector_miss_rate, o.detector_jitter_px,
-                                            o.detector_false_positive_rate, seed=o.seed)
+        self.setup = setup
+        self.detector = build_detector(o)
         self.tracker = PersonTracker()
-        self.identifier_params, self.identification = identification_from_config(self.identifier_params)
-        self.online = online_predictor_from_config(self.predictor_params, model=o.model)
-        occupancy = load_map(world.scenario.map_path)
+        self.identifier_params, self.identification = identification_from_config(self.config.identifier)
+        self.online = online_predictor_from_config(self.config.predictor, model=o.model)
+        occupancy = load_map(setup.map_path)
         self.online.set_map(occupancy)
-        self.controller = FollowerController(self.controller_config)
-        self.navigator = build_navigator(occupancy, self.navigation_params)
-        cam = world.camera
+        self.controller = FollowerController(self.config.controller)
+        self.navigator = build_navigator(occupancy, self.config.navigation)
+        cam = setup.camera
         self.intrinsics = CameraIntrinsics(cam.fx, cam.fy, cam.cx, cam.cy, width=cam.width, height=cam.height)
-        self.record = EpisodeRecord(world.scenario.name, o.strategy, o.model, o.seed)
-        region = world.scenario.success
-        if region is not None:
-            self.record.success_center, self.record.success_radius_m = region.center, region.radius_m
         self.people_frame = None
         self.scan = None
         self.command = (0.0, 0.0)
@@ -112,17 +177,18 @@ class FollowerPipeline(Policy):
         self.nav_command = (0.0, 0.0)
         self.frame_count = 0
         self.last_output = None
-        self.predictions = []
+        self.last_choice = None
 
     # -- helpers -------------------------------------------------------------------------
-    def robot_pose(self, observation):
+    @staticmethod
+    def robot_pose(observation):
         mx, my, myaw = observation.map_to_odom
         ox, oy, oyaw = observation.odom_pose
         c, s = math.cos(myaw), math.sin(myaw)
         return mx + c * ox - s * oy, my + s * ox + c * oy, math.atan2(math.sin(myaw + oyaw), math.cos(myaw + oyaw))
 
     def camera_to_map(self, pose):
-        cam = self.world.camera
+        cam = self.setup.camera
         x, y, yaw = pose
         translation = (x + cam.x_offset_m * math.cos(yaw), y + cam.x_offset_m * math.sin(yaw), cam.height_m)
         yaw_q = (0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
@@ -137,36 +203,34 @@ class FollowerPipeline(Policy):
         return controller_gates(out.last_observed_xy, out.last_predicted_xy, out.time_lost_s,
                                 p['state_gate_radius_m'], p['max_target_speed_mps'])
 
-    def perceive(self, observation, pose):
-        """One camera frame through detection, tracking and identification; fills the records."""
-        t = observation.time_s
-        self.detector.set_ground_truth(observation.truth_boxes)
-        detections = self.tracker.update(self.detector.detect(observation.image), t)
+    def perceive(self, frame):
+        """One camera frame through detection, tracking and identification; returns the target or None."""
+        t = frame.time_s
+        self.detector.set_ground_truth(frame.boxes)
+        detections = self.tracker.update(self.detector.detect(frame.image), t)
         people, target_index = self.identification.process(
-            observation.image, observation.depth, detections, self.intrinsics, self.camera_to_map(pose), t,
-            self.expected_gates())
+            frame.image, frame.depth, detections, self.intrinsics, frame.camera_to_map, t, self.expected_gates())
         target = None
-        correct = True
+        box = xy = None
         if target_index >= 0:
             person = people[target_index]
             det = person.detection
-            xy = None if person.position_map is None else (float(person.position_map[0]),
-                                                           float(person.position_map[1]))
+            box = (det.u_min, det.v_min, det.u_max, det.v_max)
+            if person.position_map is not None:
+                xy = (float(person.position_map[0]), float(person.position_map[1]))
             distance = person.estimate.distance_m if person.estimate is not None else float('nan')
             target = TargetObservation(det.center[0], float(det.area_px), xy, distance)
-            true_xy = self.world.target.position
-            correct = xy is not None and math.dist(xy, true_xy) <= CORRECT_TARGET_RADIUS_M
-            if xy is None:   # without depth, judge by the true target's box
-                correct = any(b.is_target and b.u_min <= det.center[0] <= b.u_max for b in observation.truth_boxes)
         self.people_frame = PeopleFrame(t, target, self.intrinsics.width, self.intrinsics.height)
-        self.online.observe(t, t, target.position_xy if target is not None else None)
-        self.record.frames.append(Frame(t, target is not None, correct))
+        self.online.observe(t, t, xy if target is not None else None)
+        self.last_choice = Choice(t, box, xy)
+        self.sink.add_choice(t, box, xy)
+        return target
 
     def predict(self, now_s):
         result = self.online.predict()
         prediction = to_control_prediction(result, now_s)
         if prediction.success:
-            self.record.predictions.append((now_s, list(prediction.path_xy), prediction.goal_xy))
+            self.sink.predictions.append((now_s, list(prediction.path_xy), prediction.goal_xy))
         return prediction
 
     def update_costmap(self, pose):
@@ -175,7 +239,7 @@ class FollowerPipeline(Policy):
         c, s = math.cos(pose[2]), math.sin(pose[2])
         world_points = np.column_stack((pose[0] + c * points[:, 0] - s * points[:, 1],
                                         pose[1] + s * points[:, 0] + c * points[:, 1]))
-        offset = self.world.lidar.x_offset_m
+        offset = self.setup.lidar.x_offset_m
         self.navigator.update_obstacles(world_points, (pose[0] + offset * c, pose[1] + offset * s))
 
     def nav_feedback(self):
@@ -190,29 +254,32 @@ class FollowerPipeline(Policy):
             status = NavStatus.IDLE
         return NavFeedback(status, self.nav_goal_id, self.navigator.reason)
 
+    @property
+    def state(self):
+        return self.controller.state
+
     # -- the policy ----------------------------------------------------------------------
     def act(self, observation):
         t = observation.time_s
         pose = self.robot_pose(observation)
         if observation.scan is not None:
-            lidar = self.world.lidar
+            lidar = self.setup.lidar
             self.scan = Scan(t, observation.scan, float(lidar.angles()[0]), 2.0 * math.pi / lidar.beams,
                              lidar.range_min_m, lidar.range_max_m, lidar.x_offset_m)
             if self.navigator.state not in NavState.TERMINAL:
                 self.update_costmap(pose)
         new_frame = observation.image is not None
         if new_frame:
-            self.perceive(observation, pose)
+            self.perceive(CameraFrame(t, observation.image, observation.depth, observation.boxes or [], pose,
+                                      self.camera_to_map(pose)))
             self.frame_count += 1
-        target = self.world.target
-        self.record.add_sample(t, pose[:2], target.position if target else None)
 
         if new_frame and self.frame_count % self.options.control_every_frames == 0:
             robot = RobotPose(t, *pose)
             out = self.controller.update(t, robot, self.people_frame, self.predict, self.nav_feedback(), self.scan)
             self.last_output = out
             for change in out.transitions:
-                self.record.add_transition(change.stamp_s, change.previous.name, change.current.name, change.reason)
+                self.sink.add_transition(change.stamp_s, change.previous.name, change.current.name, change.reason)
                 if self.options.on_transition is not None:
                     self.options.on_transition(change)
             if out.cancel_nav:
@@ -227,6 +294,7 @@ class FollowerPipeline(Policy):
                 goal = out.nav_goal
                 self.navigator.set_goal((goal.x_m, goal.y_m, goal.yaw_rad), t)
                 self.nav_goal_id = goal.goal_id
+                self.sink.add_goal(t, goal.xy, out.state.name, out.reason)
             self.command = (out.cmd_v_mps, out.cmd_w_radps) if out.publish_cmd else None
 
         if self.command is None:            # LPP: navigation drives
@@ -239,19 +307,72 @@ class FollowerPipeline(Policy):
         return self.command
 
 
-def run_episode(scenario, options, camera_rate_hz=25.0, physics_dt_s=0.02, config=None, duration_s=None):
-    """Run one closed-loop episode; returns (EpisodeRecord, metrics dict)."""
-    pipeline = FollowerPipeline(options)
-    runner = LockstepRunner(scenario, pipeline, seed=options.seed, config=config, physics_dt_s=physics_dt_s,
-                            camera_rate_hz=camera_rate_hz)
-    start = time.perf_counter()
+def labelled(truth_boxes):
+    """The renderer's truth boxes as the judge's labelled boxes."""
+    return [LabelledBox(b.person_id, bool(b.is_target), (b.u_min, b.v_min, b.u_max, b.v_max), b.visible_fraction)
+            for b in truth_boxes]
 
-    def succeeded(world):  # the robot at the destination, tracking the target that is there too
-        return world.in_success_region() and success_time(pipeline.record) is not None
-    log = runner.run(duration_s=duration_s, stop_when_successful=False, stop_when=succeeded)
-    record = pipeline.record
+
+class TruthRecorder:
+    """The harness's observer: the world's truth into the record, and the judge's online view
+    (the latest verdict), so that an episode can end as soon as it has been decided."""
+
+    def __init__(self, record):
+        self.record = record
+        self.truth_boxes = None
+        self.truth_time_s = None
+
+    def __call__(self, world, observation, truth_boxes):
+        target = world.target
+        self.record.add_sample(world.time_s, world.robot.pose[:2], target.position if target else None)
+        if truth_boxes is not None:
+            self.truth_boxes = labelled(truth_boxes)
+            self.truth_time_s = world.time_s
+            self.record.add_truth_frame(world.time_s, self.truth_boxes)
+
+    def verdict(self, choice, target_xy):
+        boxes = self.truth_boxes if choice is not None and choice.time_s == self.truth_time_s else None
+        return judge_choice(choice, boxes, target_xy) if choice is not None else None
+
+
+def episode_frozen(world, pipeline):
+    """Nothing can change any more: the controller has STOPPED, the robot stands still,
+    and every person has finished walking (the rest of the episode would be the same)."""
+    return (pipeline.state == State.STOPPED and world.robot.velocity == (0.0, 0.0)
+            and all(p.finished for p in world.people))
+
+
+def run_episode(scenario, options, camera_rate_hz=25.0, physics_dt_s=0.02, config=None, duration_s=None,
+                patience=''):
+    """Run one closed-loop episode; returns (EpisodeRecord, metrics dict)."""
+    profile = load_profile(options.profile, options.config_dir)
+    scenario = replace(scenario, robot=profile_base(scenario.robot, profile))
+    record = EpisodeRecord(scenario.name, options.strategy, options.model, options.seed, patience)
+    if scenario.success is not None:
+        record.success_center, record.success_radius_m = scenario.success.center, scenario.success.radius_m
+    pipeline = FollowerPipeline(options, sink=record)
+    truth = TruthRecorder(record)
+    runner = LockstepRunner(scenario, pipeline, seed=options.seed, config=config, physics_dt_s=physics_dt_s,
+                            camera_rate_hz=camera_rate_hz, observer=truth)
+    start = time.perf_counter()
+    latest = {'verdict': None}
+
+    def decided(world):
+        # The judge's success condition on the tick just recorded, as judge_episode will see it.
+        sample = record.samples[-1]
+        choice = pipeline.last_choice
+        if choice is not None and choice.identified and (latest['verdict'] is None
+                                                         or latest['verdict'].time_s != choice.time_s):
+            latest['verdict'] = truth.verdict(choice, sample.target_xy)
+        if at_destination(record, sample.robot_xy, sample.target_xy, pipeline.state.name, latest['verdict']):
+            return True
+        latest['frozen'] = episode_frozen(world, pipeline)
+        return latest['frozen']
+    log = runner.run(duration_s=duration_s, stop_when_successful=False, stop_when=decided)
     record.collisions = len(log.collisions)
     record.wall_time_s = time.perf_counter() - start
+    # An episode stopped because it was frozen would have stayed so to its end.
+    record.horizon_s = (duration_s or scenario.duration_s) if latest.get('frozen') else None
     target = runner.world.target
     record.target_final_xy = target.position if target else None
-    return record, compute_metrics(record)
+    return record, judge_episode(record)

@@ -3,9 +3,11 @@
 Each episode of a scenario is perturbed the same way for every strategy and model
 compared (common random numbers: the perturbation depends only on the seed, the
 scenario and the episode index), so that differences come from the methods. The
-perturbations: the target's speed and its pauses at the corners, the LiDAR and depth
-noise, detector misses, jitter and false positives, and sometimes an extra standing
-non-target near the target's path.
+perturbations: the target's speed (natural walkers: one speed drawn from 1.0-1.3 m/s;
+waiting walkers: the written speeds scaled by 0.85-1.15), the LiDAR and depth noise,
+detector misses, jitter and false positives, and sometimes an extra standing
+non-target near the target's path. The scenario's own pauses are kept as written. The
+episode's seed also seeds the detector noise and the random search.
 """
 import hashlib
 import math
@@ -15,6 +17,7 @@ import numpy as np
 
 from follower_nav.map_io import load_map
 from person_follower.evaluation.closed_loop import PipelineOptions, run_episode
+from person_follower.simulation.people import NATURAL_SPEED_RANGE_MPS, PATIENCE_MODES, with_patience
 from person_follower.simulation.scenario import PersonSpec, load_scenario
 from person_follower.simulation.world import LidarModel, SimulationConfig
 
@@ -29,16 +32,24 @@ class EpisodeSpec:
     episode: int
     seed: int
     randomise: bool = True
+    patience: str = 'natural'
+    profile: str = 'auto'            # robot profile; auto: 'natural' for natural walkers, else 'default'
 
     @property
     def key(self):
         return '%s/%s' % (self.strategy, self.model)
 
+    @property
+    def robot_profile(self):
+        if self.profile != 'auto':
+            return self.profile
+        return 'natural' if self.patience == 'natural' else 'default'
+
 
 @dataclass(frozen=True)
 class Perturbation:
     speed_scale: float
-    corner_pause_s: tuple
+    natural_speed_mps: float
     scan_noise_std_m: float
     depth_noise_std_m: float
     miss_rate: float
@@ -56,7 +67,6 @@ def episode_seed(seed, scenario_name, episode):
 
 def draw_perturbation(rng, scenario, occupancy_map):
     target = scenario.target
-    corners = max(len(target.path) - 2, 0) if target else 0
     distractor_xy = distractor_rgb = None
     if target is not None and rng.random() < 0.3:
         # A bystander standing 0.8-1.5 m to the side of a random point of the target's path.
@@ -75,7 +85,7 @@ def draw_perturbation(rng, scenario, occupancy_map):
                 break
     return Perturbation(
         speed_scale=float(rng.uniform(0.85, 1.15)),
-        corner_pause_s=tuple(float(v) for v in rng.uniform(0.0, 1.5, corners)),
+        natural_speed_mps=float(rng.uniform(*NATURAL_SPEED_RANGE_MPS)),
         scan_noise_std_m=float(rng.uniform(0.005, 0.02)),
         depth_noise_std_m=float(rng.uniform(0.0, 0.01)),
         miss_rate=float(rng.uniform(0.0, 0.1)),
@@ -86,39 +96,49 @@ def draw_perturbation(rng, scenario, occupancy_map):
     )
 
 
-def apply_perturbation(scenario, perturbation):
+def apply_perturbation(scenario, perturbation, patience):
     people = []
     for person in scenario.people:
-        if person.is_target:
+        if person.is_target and patience == 'waits':
             speeds = person.segment_speeds_mps or (person.speed_mps,) * max(len(person.path) - 1, 1)
-            dwell = (0.0,) + perturbation.corner_pause_s + (0.0,)
-            person = replace(person, segment_speeds_mps=tuple(s * perturbation.speed_scale for s in speeds),
-                             dwell_s=dwell[:len(person.path)] if len(person.path) > 1 else ())
-        people.append(person)
+            person = replace(person, segment_speeds_mps=tuple(s * perturbation.speed_scale for s in speeds))
+        people.append(with_patience(person, patience, perturbation.natural_speed_mps))
     if perturbation.distractor_xy is not None:
         people.append(PersonSpec('random_bystander', (perturbation.distractor_xy,),
                                  shirt_rgb=perturbation.distractor_rgb, trouser_rgb=(70, 70, 70)))
     return scenario.with_people(people)
 
 
+def episode_scenario(scenario, patience, seed):
+    """The scenario as walked in ``patience`` mode without other perturbation (natural: speed from the seed)."""
+    rng = np.random.default_rng(seed)
+    speed = float(rng.uniform(*NATURAL_SPEED_RANGE_MPS))
+    return scenario.with_people([with_patience(p, patience, speed) for p in scenario.people])
+
+
 def run_spec(spec, keep_record=False):
     """One episode: returns its metrics (and the EpisodeRecord when keep_record)."""
+    if spec.patience not in PATIENCE_MODES:
+        raise ValueError('patience must be one of %s, got %r' % (', '.join(PATIENCE_MODES), spec.patience))
     scenario = load_scenario(spec.scenario_path)
     seed = episode_seed(spec.seed, scenario.name, spec.episode)
     config = SimulationConfig()
-    options = PipelineOptions(strategy=spec.strategy, model=spec.model, seed=seed)
+    options = PipelineOptions(strategy=spec.strategy, model=spec.model, seed=seed, profile=spec.robot_profile)
     if spec.randomise:
         rng = np.random.default_rng(seed)
         perturbation = draw_perturbation(rng, scenario, load_map(scenario.map_path))
-        scenario = apply_perturbation(scenario, perturbation)
+        scenario = apply_perturbation(scenario, perturbation, spec.patience)
         config = SimulationConfig(lidar=LidarModel(noise_std_m=perturbation.scan_noise_std_m),
                                   depth_noise_std_m=perturbation.depth_noise_std_m)
         options = replace(options, detector_miss_rate=perturbation.miss_rate,
                           detector_jitter_px=perturbation.jitter_px,
                           detector_false_positive_rate=perturbation.false_positive_rate)
-    record, metrics = run_episode(scenario, options, config=config)
+    else:
+        scenario = episode_scenario(scenario, spec.patience, seed)
+    record, metrics = run_episode(scenario, options, config=config, patience=spec.patience)
     metrics['episode'] = spec.episode
     metrics['episode_seed'] = seed
+    metrics['profile'] = spec.robot_profile
     return (metrics, record) if keep_record else metrics
 
 

@@ -1,31 +1,56 @@
-"""Episode records and the paper's performance measures (Tables 1 and 2), without ROS.
+"""Episode records: what the stack decided and what really happened, without ROS.
 
-An ``EpisodeRecord`` is filled while an episode runs — by the lockstep pipeline or by
-the ROS demo recorder — and ``compute_metrics`` turns it into the measures of the
-paper's Table 1: success, travel distances and time, frames and tracking rate, and
-per loss of the target the times, the robot's travel distance (TDR) when losing and
-when recovering, the recovery distance and velocity, and the recovery states passed.
+An ``EpisodeRecord`` is filled while an episode runs, by the lockstep harness
+(evaluation/closed_loop.py) or from ROS topics (nodes/episode_recorder, the
+rostests). It keeps the two sides apart:
+
+- the stack's outputs: the identifier's choice in each camera frame (``choices``),
+  the controller's state changes (``transitions``), the navigation goals it sent
+  (``goals``) and the predictions;
+- the simulator's truth: the robot's and the target's true positions (``samples``),
+  the labelled boxes of the people visible in each camera frame (``truth_frames``)
+  and the collisions.
+
+The one judge (evaluation/judge.py) turns a record into the measures; the helpers
+here only measure distances along the recorded paths.
 """
 import math
 from dataclasses import dataclass, field
-from typing import List, Optional, Tuple
+from typing import Dict, List, Optional, Tuple
 
 RECOVERY_STATE_NAMES = ('LOP', 'LPP', 'SEARCHING')
+LOSS_STATE_NAMES = RECOVERY_STATE_NAMES + ('STOPPED',)
+Box = Tuple[int, int, int, int]          # (u_min, v_min, u_max, v_max), inclusive pixels
 
 
 @dataclass
 class Sample:
+    """Truth at one instant: the robot's and the target's true positions in the map."""
     time_s: float
     robot_xy: Tuple[float, float]
     target_xy: Optional[Tuple[float, float]]
 
 
 @dataclass
-class Frame:
-    """One processed camera frame: was the target identified, and was it really the target."""
+class Choice:
+    """The identifier's answer for one camera frame: the box and map position of the person
+    it reported as the target (both None when it reported nobody)."""
     time_s: float
-    target_identified: bool
-    correct: bool = True            # the identified person is the true target (ground truth)
+    box: Optional[Box] = None
+    position_xy: Optional[Tuple[float, float]] = None
+
+    @property
+    def identified(self):
+        return self.box is not None or self.position_xy is not None
+
+
+@dataclass(frozen=True)
+class LabelledBox:
+    """Truth: a visible person's box in one camera frame, with who it is."""
+    person_id: str
+    is_target: bool
+    box: Box
+    visible_fraction: float = 1.0
 
 
 @dataclass
@@ -37,121 +62,80 @@ class StateChange:
 
 
 @dataclass
+class GoalSent:
+    """A navigation goal the controller sent, in the state it was in and with its reason."""
+    time_s: float
+    xy: Tuple[float, float]
+    state: str
+    reason: str
+
+
+def time_key(time_s):
+    """The key of a frame's stamp in ``truth_frames`` (stamps are matched to the microsecond)."""
+    return int(round(float(time_s) * 1e6))
+
+
+@dataclass
 class EpisodeRecord:
     scenario: str
     strategy: str = ''
     model: str = ''
     seed: int = 0
+    patience: str = ''
     samples: List[Sample] = field(default_factory=list)
-    frames: List[Frame] = field(default_factory=list)
+    choices: List[Choice] = field(default_factory=list)
+    truth_frames: Dict[int, List[LabelledBox]] = field(default_factory=dict)   # time_key -> boxes
     transitions: List[StateChange] = field(default_factory=list)
-    predictions: list = field(default_factory=list)   # (time_s, [(x, y), ...] path, goal_xy) at each loss
+    goals: List[GoalSent] = field(default_factory=list)
+    predictions: list = field(default_factory=list)   # (time_s, [(x, y), ...] path, goal_xy)
     collisions: int = 0
     success_center: Optional[Tuple[float, float]] = None
     success_radius_m: float = 0.0
     target_final_xy: Optional[Tuple[float, float]] = None
+    horizon_s: Optional[float] = None   # unrecovered losses are censored here (None: the last sample)
     wall_time_s: float = 0.0
 
     def add_sample(self, time_s, robot_xy, target_xy):
         self.samples.append(Sample(float(time_s), tuple(robot_xy), None if target_xy is None else tuple(target_xy)))
 
+    def add_choice(self, time_s, box=None, position_xy=None):
+        self.choices.append(Choice(float(time_s), None if box is None else tuple(int(v) for v in box),
+                                   None if position_xy is None else (float(position_xy[0]), float(position_xy[1]))))
+
+    def add_truth_frame(self, time_s, boxes):
+        self.truth_frames[time_key(time_s)] = list(boxes)
+
     def add_transition(self, time_s, previous, current, reason):
         self.transitions.append(StateChange(float(time_s), str(previous), str(current), str(reason)))
 
+    def add_goal(self, time_s, xy, state, reason):
+        self.goals.append(GoalSent(float(time_s), (float(xy[0]), float(xy[1])), str(state), str(reason)))
 
-def _path_length(points):
+    def truth_at(self, time_s):
+        """The labelled boxes of the frame stamped ``time_s``, or None when the truth has none."""
+        return self.truth_frames.get(time_key(time_s))
+
+
+def path_length(points):
     return sum(math.dist(a, b) for a, b in zip(points, points[1:]))
 
 
-def _distance_travelled_until(samples, time_s):
-    """Robot's travelled distance (TDR) from the start to time_s."""
-    points = [s.robot_xy for s in samples if s.time_s <= time_s]
-    return _path_length(points)
+def distance_travelled_until(samples, time_s):
+    """The robot's travelled distance (TDR of the paper) from the start to ``time_s``."""
+    return path_length([s.robot_xy for s in samples if s.time_s <= time_s])
 
 
-def success_time(record):
-    """First time the robot is in the destination region while the target is there too
-    and the controller is TRACKING; None when it never happens."""
-    if record.success_center is None:
+def sample_at(samples, time_s):
+    """The sample nearest in time to ``time_s`` (samples sorted by time), or None."""
+    if not samples:
         return None
-    state = 'INIT'
-    changes = iter(record.transitions)
-    change = next(changes, None)
-    for sample in record.samples:
-        while change is not None and change.time_s <= sample.time_s:
-            state = change.current
-            change = next(changes, None)
-        if sample.target_xy is None:
-            continue
-        robot_in = math.dist(sample.robot_xy, record.success_center) <= record.success_radius_m
-        target_in = math.dist(sample.target_xy, record.success_center) <= record.success_radius_m + 0.5
-        if robot_in and target_in and state == 'TRACKING':
-            return sample.time_s
-    return None
-
-
-def recoveries(record):
-    """One entry per loss: from leaving TRACKING for a recovery state to re-entering TRACKING."""
-    result = []
-    current = None
-    for change in record.transitions:
-        if change.previous == 'TRACKING' and change.current in RECOVERY_STATE_NAMES + ('STOPPED',):
-            current = {'lost_at_s': change.time_s, 'states': [change.current], 'reasons': [change.reason]}
-            result.append(current)
-        elif current is not None and 'recovered_at_s' not in current:
-            if change.current == 'TRACKING':
-                current['recovered_at_s'] = change.time_s
-            else:
-                current['states'].append(change.current)
-                current['reasons'].append(change.reason)
-    for loss in result:
-        loss['tdr_lost_m'] = _distance_travelled_until(record.samples, loss['lost_at_s'])
-        if 'recovered_at_s' in loss:
-            loss['recovery_time_s'] = loss['recovered_at_s'] - loss['lost_at_s']
-            loss['tdr_recovered_m'] = _distance_travelled_until(record.samples, loss['recovered_at_s'])
-            loss['recovery_distance_m'] = loss['tdr_recovered_m'] - loss['tdr_lost_m']
-            loss['recovery_velocity_mps'] = (loss['recovery_distance_m'] / loss['recovery_time_s']
-                                             if loss['recovery_time_s'] > 0 else 0.0)
-            loss['recovered'] = True
+    lo, hi = 0, len(samples) - 1
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if samples[mid].time_s < time_s:
+            lo = mid + 1
         else:
-            loss.update(recovered_at_s=None, recovery_time_s=None, tdr_recovered_m=None,
-                        recovery_distance_m=None, recovery_velocity_mps=None, recovered=False)
-    return result
-
-
-def compute_metrics(record):
-    """The measures of the paper's Table 1 for one episode, as a JSON-ready dict."""
-    end_s = success_time(record)
-    success = end_s is not None
-    if end_s is None:
-        end_s = record.samples[-1].time_s if record.samples else 0.0
-    start_s = record.samples[0].time_s if record.samples else 0.0
-    robot_points = [s.robot_xy for s in record.samples if s.time_s <= end_s]
-    target_points = [s.target_xy for s in record.samples if s.time_s <= end_s and s.target_xy is not None]
-    travel_time_s = end_s - start_s
-    robot_distance_m = _path_length(robot_points)
-    frames = [f for f in record.frames if f.time_s <= end_s]
-    tracked = [f for f in frames if f.target_identified and f.correct]
-    wrong = [f for f in frames if f.target_identified and not f.correct]
-    losses = recoveries(record)
-    return {
-        'scenario': record.scenario,
-        'strategy': record.strategy,
-        'model': record.model,
-        'seed': record.seed,
-        'success': bool(success),      # the paper's criterion: followed the target to the destination
-        'collisions': int(record.collisions),
-        'target_distance_m': _path_length(target_points),
-        'robot_distance_m': robot_distance_m,
-        'travel_time_s': travel_time_s,
-        'average_velocity_mps': robot_distance_m / travel_time_s if travel_time_s > 0 else 0.0,
-        'frames': len(frames),
-        'tracked_frames': len(tracked),
-        'wrong_target_frames': len(wrong),
-        'tracking_rate': len(tracked) / len(frames) if frames else 0.0,
-        'fps': len(frames) / travel_time_s if travel_time_s > 0 else 0.0,
-        'recoveries': [loss for loss in losses if loss['lost_at_s'] <= end_s],
-        'transitions': [{'time_s': c.time_s, 'from': c.previous, 'to': c.current, 'reason': c.reason}
-                        for c in record.transitions if c.time_s <= end_s],
-        'wall_time_s': record.wall_time_s,
-    }
+            hi = mid
+    if lo > 0 and abs(samples[lo - 1].time_s - time_s) <= abs(samples[lo].time_s - time_s):
+        return samples[lo - 1]
+    return samples[lo]

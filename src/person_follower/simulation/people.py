@@ -1,7 +1,40 @@
-"""Simulated people walking waypoint paths at a speed profile, or standing."""
+"""Simulated people walking waypoint paths at a speed profile, or standing.
+
+Patience: a scenario is written as the paper's experiments ran, with a target who
+waits while the robot is far behind (``wait_for_robot_m``). An episode is run in one
+of two modes:
+
+- ``waits``: as written (the paper's experiments);
+- ``natural``: nobody waits for the robot, and the target walks every segment at one
+  speed drawn per episode from NATURAL_SPEED_RANGE_MPS (1.0-1.3 m/s, people's usual
+  indoor pace); pauses written in the scenario (``dwell_s``, ``start_delay_s``) stay.
+"""
 import math
+from dataclasses import replace
 
 import numpy as np
+
+PATIENCE_MODES = ('natural', 'waits')
+NATURAL_SPEED_RANGE_MPS = (1.0, 1.3)
+
+
+def with_patience(spec, patience, natural_speed_mps=None):
+    """The person as walked in ``patience`` mode; ``natural_speed_mps`` is the target's drawn speed."""
+    if patience not in PATIENCE_MODES:
+        raise ValueError('patience must be one of %s, got %r' % (', '.join(PATIENCE_MODES), patience))
+    if patience == 'waits':
+        return spec
+    spec = replace(spec, wait_for_robot_m=0.0)
+    if spec.is_target and len(spec.path) > 1:
+        if natural_speed_mps is None or not natural_speed_mps > 0:
+            raise ValueError('a natural walker needs a speed > 0, got %r' % (natural_speed_mps,))
+        spec = replace(spec, speed_mps=float(natural_speed_mps), segment_speeds_mps=())
+    return spec
+
+
+def draw_natural_speed(rng):
+    """A natural walker's speed for one episode (m/s)."""
+    return float(rng.uniform(*NATURAL_SPEED_RANGE_MPS))
 
 
 class Walker:

@@ -5,11 +5,11 @@ control stack; they are not recovery strategies and are never used to score one.
 """
 import math
 
-from person_follower.simulation.lockstep import Policy
+from person_follower.simulation.lockstep import ReferencePolicy
 from person_follower.simulation.robot import wrap_angle
 
 
-class GroundTruthFollower(Policy):
+class GroundTruthFollower(ReferencePolicy):
     """Follows the true target along the path it walked (breadcrumbs), ``distance_m`` behind.
 
     Steering at the breadcrumbs rather than at the target takes the robot through
@@ -25,8 +25,7 @@ class GroundTruthFollower(Policy):
         self.crumbs = []
         self.next_crumb = 0
 
-    def reset(self, world):
-        self.world = world
+    def reset(self, setup):
         self.crumbs = []
         self.next_crumb = 0
 

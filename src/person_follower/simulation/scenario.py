@@ -9,7 +9,9 @@ import os
 from dataclasses import dataclass, replace
 from typing import Optional, Tuple
 
-from follower_nav.map_io import read_yaml_mapping
+import numpy as np
+
+from follower_nav.map_io import MapFileError, load_map, read_yaml_mapping
 
 
 class ScenarioError(ValueError):
@@ -163,8 +165,62 @@ def resolve_scenario_path(name, scenario_dirs):
     return name
 
 
-def load_scenario(path):
-    """Read and validate a scenario YAML file; relative map paths are resolved from its folder."""
+def _require_text(path):
+    """A scenario must be a UTF-8 text file (a binary file is named as such, not a decoding error)."""
+    if not os.path.isfile(path):
+        raise ScenarioError('%s: scenario file does not exist' % path)
+    try:
+        with open(path, 'rb') as f:
+            data = f.read()
+        data.decode('utf-8')
+    except UnicodeDecodeError as exc:
+        raise ScenarioError('%s: not a text (YAML) file: byte %d is not UTF-8' % (path, exc.start))
+    if b'\x00' in data:
+        raise ScenarioError('%s: not a text (YAML) file: it contains NUL bytes' % path)
+
+
+def _first_blocked_point(occupancy, a, b):
+    """The first point of segment a-b (sampled every half cell) outside known free space, or None."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    steps = max(1, int(math.ceil(np.linalg.norm(b - a) / (0.5 * occupancy.resolution))))
+    points = a + np.linspace(0.0, 1.0, steps + 1)[:, None] * (b - a)
+    free = occupancy.is_free(points)
+    if free.all():
+        return None
+    return tuple(float(v) for v in points[int(np.argmin(free))])
+
+
+def check_geometry(scenario, path, occupancy=None):
+    """ScenarioError naming the field when a person's path leaves known free space (through a
+    wall or into unknown space), or the robot's start or the success centre is not free."""
+    reader = _Reader(path)
+    if occupancy is None:
+        try:
+            occupancy = load_map(scenario.map_path)
+        except MapFileError as exc:
+            reader.fail('map', 'is not a valid map: %s' % exc)
+    if not occupancy.is_free(np.array([scenario.robot.start[:2]]))[0]:
+        reader.fail('robot.start', 'lies outside the map\'s free space: %r' % (scenario.robot.start[:2],))
+    if scenario.success is not None and not occupancy.is_free(np.array([scenario.success.center]))[0]:
+        reader.fail('success.center', 'lies outside the map\'s free space: %r' % (scenario.success.center,))
+    for index, person in enumerate(scenario.people):
+        points = person.path
+        for j, (a, b) in enumerate(zip(points, points[1:] if len(points) > 1 else points)):
+            blocked = _first_blocked_point(occupancy, a, b)
+            if blocked is not None:
+                where = ('people[%d].path[%d]' % (index, j) if len(points) == 1 else
+                         'people[%d].path[%d..%d]' % (index, j, j + 1))
+                reader.fail(where, 'of %r crosses a wall or unknown space at (%.2f, %.2f)'
+                            % (person.person_id, blocked[0], blocked[1]))
+
+
+def load_scenario(path, check_paths=True):
+    """Read and validate a scenario YAML file; relative map paths are resolved from its folder.
+
+    With ``check_paths`` the map is loaded too, and every person's path, the robot's start
+    and the success centre must lie in its known free space.
+    """
+    _require_text(path)
     raw = read_yaml_mapping(path, ScenarioError, 'scenario')
     reader = _Reader(path)
 
@@ -217,7 +273,7 @@ def load_scenario(path):
                                 radius_m=reader.number(region, 'radius_m', 'success.', strictly_positive=True))
 
     name = raw.get('name', os.path.splitext(os.path.basename(path))[0])
-    return Scenario(
+    scenario = Scenario(
         name=str(name),
         map_path=map_path,
         robot=robot,
@@ -227,3 +283,6 @@ def load_scenario(path):
         description=str(raw.get('description', '')),
         source=os.path.abspath(path),
     )
+    if check_paths:
+        check_geometry(scenario, path)
+    return scenario

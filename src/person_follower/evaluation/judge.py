@@ -1,0 +1,330 @@
+"""The one judge: what happened in an episode, measured against the simulator's truth.
+
+The lockstep evaluation, nodes/episode_recorder and the rostests all fill an
+``EpisodeRecord`` (evaluation/metrics.py) and call ``judge_episode``; nothing else
+decides whether the robot followed the right person. The rules:
+
+- **A frame's choice** (the person the identifier reported as the target) is
+  correct when its box overlaps the true target's box in that frame with an IoU of
+  at least ``IOU_MATCH`` (0.5); when there is no box to compare (no truth for that
+  frame, or a choice without a box), when its map position is within
+  ``POSITION_MATCH_M`` (0.5 m) of the target's true position. A choice that can be
+  judged neither way is *unjudged* (counted apart, never as correct). The chosen
+  person's identity is the truth box it overlaps best (IoU >= 0.5), ``NOBODY``
+  otherwise (a false detection); ``identity_switches`` counts the changes of that
+  identity between consecutive frames with a choice.
+- **A loss** starts when the controller leaves TRACKING for a recovery state (LOP,
+  LPP, SEARCHING) or STOPPED, and lasts until the robot is TRACKING with a correct
+  choice: re-entering TRACKING onto someone else is a ``false_recovery`` and the loss
+  goes on. A loss never recovered is censored at the episode's horizon (its
+  ``censored_time_s``), so that the time statistics keep it.
+- **Following a wrong person**: a run of frames whose choice is not the target,
+  ended by a correct choice or by ``WRONG_RUN_GAP_S`` without any wrong choice.
+- **Reaching the destination** (the paper's success): the robot in the scenario's
+  success region, the target within its radius + ``DESTINATION_TARGET_MARGIN_M``,
+  the controller TRACKING and the latest choice correct.
+- **success** = reached the destination, no collision, and never following a wrong
+  person for ``WRONG_FOLLOW_LIMIT_S`` (0.5 s) or more. **strict_success** (FollowBench
+  2.0's rule) = success and the target never out of the camera's view (no truth box
+  of it) for more than ``STRICT_OUT_OF_VIEW_LIMIT_S`` (10 s) at a stretch.
+- **Goals**: per loss, every goal the controller sent in LPP (the LPP, the secondary
+  goal, a hypothesis, or an updated goal) is scored by the distance from the goal to
+  the target's true position when the robot got there (within
+  ``GOAL_REACHED_RADIUS_M``) or, if it never did, when the goal was given up; a hit
+  is within ``GOAL_HIT_RADIUS_M`` (2 m).
+"""
+import math
+import statistics
+from dataclasses import dataclass
+from typing import Optional
+
+from person_follower.evaluation.metrics import (LOSS_STATE_NAMES, distance_travelled_until, path_length,
+                                                sample_at)
+
+IOU_MATCH = 0.5                       # -, a choice's box is the target's at this IoU or more
+POSITION_MATCH_M = 0.5                # m, without a box: a choice this close to the true target is it
+WRONG_FOLLOW_LIMIT_S = 0.5            # s, following a wrong person this long fails the episode
+WRONG_RUN_GAP_S = 0.5                 # s, this long without a wrong choice ends a wrong-following run
+STRICT_OUT_OF_VIEW_LIMIT_S = 10.0     # s, strict success: the target never out of view longer than this
+DESTINATION_TARGET_MARGIN_M = 0.5     # m, the target must be within the success radius + this
+GOAL_REACHED_RADIUS_M = 0.5           # m, the robot "got to" a goal this close to it
+GOAL_HIT_RADIUS_M = 2.0               # m, a goal this close to the true target when reached is a hit
+MAX_FRAME_DURATION_S = 0.5            # s, a frame counts for the time to the next one, at most this
+NOBODY = '(nobody)'                   # identity of a choice matching no true person's box
+ELSEWHERE = '(elsewhere)'             # identity of a position-judged wrong choice
+
+
+def box_iou(a, b):
+    """Intersection over union of two inclusive pixel boxes (u_min, v_min, u_max, v_max)."""
+    w = min(a[2], b[2]) - max(a[0], b[0]) + 1
+    h = min(a[3], b[3]) - max(a[1], b[1]) + 1
+    if w <= 0 or h <= 0:
+        return 0.0
+    area_a = (a[2] - a[0] + 1) * (a[3] - a[1] + 1)
+    area_b = (b[2] - b[0] + 1) * (b[3] - b[1] + 1)
+    return w * h / float(area_a + area_b - w * h)
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The judge's view of one frame's choice."""
+    time_s: float
+    identified: bool                 # the identifier reported someone
+    correct: Optional[bool]          # that someone is the true target; None: nobody reported, or unjudged
+    identity: Optional[str] = None   # who it is (a person id, NOBODY or ELSEWHERE); None when unknown
+    by: str = ''                     # 'box', 'position' or '' (not judged)
+
+
+def judge_choice(choice, truth_boxes, target_xy):
+    """The verdict on one choice, from the frame's labelled boxes (None: unknown) and the target's position."""
+    if not choice.identified:
+        return Verdict(choice.time_s, False, None)
+    if choice.box is not None and truth_boxes is not None:
+        overlaps = [(box_iou(choice.box, truth.box), truth) for truth in truth_boxes]
+        best_iou, best = max(overlaps, key=lambda o: o[0], default=(0.0, None))
+        identity = best.person_id if best is not None and best_iou >= IOU_MATCH else NOBODY
+        target_iou = max((iou for iou, truth in overlaps if truth.is_target), default=0.0)
+        return Verdict(choice.time_s, True, target_iou >= IOU_MATCH, identity, 'box')
+    if choice.position_xy is not None and target_xy is not None:
+        correct = math.dist(choice.position_xy, target_xy) <= POSITION_MATCH_M
+        return Verdict(choice.time_s, True, correct, 'target' if correct else ELSEWHERE, 'position')
+    return Verdict(choice.time_s, True, None)
+
+
+def verdicts(record):
+    """One verdict per recorded choice, in time order."""
+    result = []
+    for choice in sorted(record.choices, key=lambda c: c.time_s):
+        sample = sample_at(record.samples, choice.time_s)
+        target_xy = sample.target_xy if sample is not None else None
+        result.append(judge_choice(choice, record.truth_at(choice.time_s), target_xy))
+    return result
+
+
+def at_destination(record, robot_xy, target_xy, state, latest):
+    """The paper's success condition at one instant (``latest``: the latest verdict with a choice)."""
+    if record.success_center is None or target_xy is None:
+        return False
+    return (math.dist(robot_xy, record.success_center) <= record.success_radius_m
+            and math.dist(target_xy, record.success_center) <= record.success_radius_m + DESTINATION_TARGET_MARGIN_M
+            and state == 'TRACKING' and latest is not None and latest.correct is True)
+
+
+def _events(record, judged):
+    """Verdicts, transitions and samples merged in time order (in that order at equal times)."""
+    events = [(v.time_s, 0, v) for v in judged]
+    events += [(c.time_s, 1, c) for c in record.transitions]
+    events += [(s.time_s, 2, s) for s in record.samples]
+    events.sort(key=lambda e: (e[0], e[1]))
+    return events
+
+
+def success_time(record, judged=None):
+    """First time the robot reached the destination following the true target; None if never."""
+    if record.success_center is None:
+        return None
+    judged = verdicts(record) if judged is None else judged
+    state, latest = 'INIT', None
+    for time_s, kind, event in _events(record, judged):
+        if kind == 0:
+            if event.identified:
+                latest = event
+        elif kind == 1:
+            state = event.current
+        elif at_destination(record, event.robot_xy, event.target_xy, state, latest):
+            return time_s
+    return None
+
+
+def _losses(record, judged, end_s):
+    """The losses up to end_s, each recovered only onto the true target (see the module docstring)."""
+    losses = []
+    loss = None
+    state, latest = 'INIT', None
+
+    def recover(time_s):
+        loss['recovered_at_s'] = time_s
+    for time_s, kind, event in _events(record, judged):
+        if time_s > end_s:
+            break
+        if kind == 0:
+            if event.identified:
+                latest = event
+            if loss is not None and 'recovered_at_s' not in loss and state == 'TRACKING' and event.correct:
+                recover(time_s)
+        elif kind == 1:
+            state = event.current
+            if loss is None or 'recovered_at_s' in loss:
+                if event.previous == 'TRACKING' and event.current in LOSS_STATE_NAMES:
+                    loss = {'lost_at_s': time_s, 'states': [event.current], 'reasons': [event.reason],
+                            'false_recoveries': 0, 'false_recovery_onto': []}
+                    losses.append(loss)
+                continue
+            if event.current == 'TRACKING':
+                fresh = latest is not None and latest.time_s >= loss['lost_at_s']
+                if fresh and latest.correct:
+                    recover(time_s)
+                elif fresh and latest.correct is False:
+                    loss['false_recoveries'] += 1
+                    loss['false_recovery_onto'].append(latest.identity)
+            loss['states'].append(event.current)
+            loss['reasons'].append(event.reason)
+    return losses
+
+
+def _score_goals(record, loss, loss_end_s):
+    """The LPP-state goals of one loss, each scored against the target's true position."""
+    goals = [g for g in record.goals if g.state == 'LPP' and loss['lost_at_s'] <= g.time_s <= loss_end_s]
+    left_lpp = [c.time_s for c in record.transitions if c.previous == 'LPP']
+    scored = []
+    for index, goal in enumerate(goals):
+        ends = [loss_end_s] + [t for t in left_lpp if t >= goal.time_s]
+        if index + 1 < len(goals):
+            ends.append(goals[index + 1].time_s)
+        given_up_s = min(ends)
+        reached_s = next((s.time_s for s in record.samples if goal.time_s <= s.time_s <= given_up_s
+                          and math.dist(s.robot_xy, goal.xy) <= GOAL_REACHED_RADIUS_M), None)
+        at_s = reached_s if reached_s is not None else given_up_s
+        sample = sample_at(record.samples, at_s)
+        target_xy = sample.target_xy if sample is not None else None
+        distance = math.dist(goal.xy, target_xy) if target_xy is not None else None
+        reason = goal.reason
+        kind = ('secondary' if 'secondary goal' in reason else 'hypothesis' if 'hypothesis' in reason else 'lpp')
+        scored.append({'sent_at_s': goal.time_s, 'xy': list(goal.xy), 'kind': kind,
+                       'reached': reached_s is not None, 'scored_at_s': at_s,
+                       'target_xy': list(target_xy) if target_xy is not None else None,
+                       'distance_m': distance,
+                       'hit': distance is not None and distance <= GOAL_HIT_RADIUS_M})
+    return scored
+
+
+def _frame_durations(times):
+    """Each frame's share of time: until the next frame, at most MAX_FRAME_DURATION_S."""
+    if not times:
+        return []
+    gaps = [b - a for a, b in zip(times, times[1:])]
+    typical = statistics.median(gaps) if gaps else 0.0
+    return [min(g, MAX_FRAME_DURATION_S) for g in gaps] + [min(typical, MAX_FRAME_DURATION_S)]
+
+
+def _wrong_runs(judged):
+    """Durations (s) of the runs of following a wrong person."""
+    times = [v.time_s for v in judged]
+    period = statistics.median([b - a for a, b in zip(times, times[1:])]) if len(times) > 1 else 0.0
+    runs, start, last = [], None, None
+    for v in judged:
+        if v.identified and v.correct is False:
+            if start is None or v.time_s - last > WRONG_RUN_GAP_S:
+                if start is not None:
+                    runs.append(last - start + period)
+                start = v.time_s
+            last = v.time_s
+        elif v.identified and v.correct and start is not None:
+            runs.append(last - start + period)
+            start = None
+    if start is not None:
+        runs.append(last - start + period)
+    return runs
+
+
+def _longest_out_of_view(record, end_s):
+    """Longest stretch (s) of camera frames without the target's truth box, up to end_s."""
+    frames = sorted((key / 1e6, any(b.is_target for b in boxes)) for key, boxes in record.truth_frames.items()
+                    if key / 1e6 <= end_s)
+    longest, since = 0.0, None
+    for time_s, visible in frames:
+        if visible:
+            if since is not None:
+                longest = max(longest, time_s - since)
+            since = None
+        elif since is None:
+            since = time_s
+    if since is not None:
+        longest = max(longest, end_s - since)
+    return longest
+
+
+def _identity_switches(judged):
+    identities = [v.identity for v in judged if v.identified and v.identity is not None]
+    return sum(1 for a, b in zip(identities, identities[1:]) if a != b)
+
+
+def judge_episode(record):
+    """All the measures of one episode, as a JSON-ready dict (see the module docstring)."""
+    judged = verdicts(record)
+    arrived_s = success_time(record, judged)
+    last_s = record.samples[-1].time_s if record.samples else 0.0
+    end_s = arrived_s if arrived_s is not None else last_s
+    horizon_s = max(record.horizon_s if record.horizon_s is not None else last_s, end_s)
+    start_s = record.samples[0].time_s if record.samples else 0.0
+    samples = [s for s in record.samples if s.time_s <= end_s]
+    judged_until_end = [v for v in judged if v.time_s <= end_s]
+    travel_time_s = end_s - start_s
+    robot_distance_m = path_length([s.robot_xy for s in samples])
+
+    durations = _frame_durations([v.time_s for v in judged_until_end])
+    correct = [v for v in judged_until_end if v.correct is True]
+    wrong = [v for v in judged_until_end if v.correct is False]
+    unjudged = [v for v in judged_until_end if v.identified and v.correct is None]
+    wrong_time_s = sum(d for v, d in zip(judged_until_end, durations) if v.correct is False)
+    runs = _wrong_runs(judged_until_end)
+    longest_wrong_s = max(runs, default=0.0)
+    out_of_view_s = _longest_out_of_view(record, end_s)
+
+    losses = _losses(record, judged, end_s)
+    for loss in losses:
+        recovered_at = loss.get('recovered_at_s')
+        loss['recovered'] = recovered_at is not None
+        loss['tdr_lost_m'] = distance_travelled_until(record.samples, loss['lost_at_s'])
+        if recovered_at is not None:
+            loss['recovery_time_s'] = recovered_at - loss['lost_at_s']
+            loss['censored_time_s'] = loss['recovery_time_s']
+            loss['tdr_recovered_m'] = distance_travelled_until(record.samples, recovered_at)
+            loss['recovery_distance_m'] = loss['tdr_recovered_m'] - loss['tdr_lost_m']
+            loss['recovery_velocity_mps'] = (loss['recovery_distance_m'] / loss['recovery_time_s']
+                                             if loss['recovery_time_s'] > 0 else 0.0)
+        else:
+            loss.update(recovered_at_s=None, recovery_time_s=None, tdr_recovered_m=None,
+                        recovery_distance_m=None, recovery_velocity_mps=None,
+                        censored_time_s=horizon_s - loss['lost_at_s'])
+        loss['goals'] = _score_goals(record, loss, recovered_at if recovered_at is not None else end_s)
+
+    reached = arrived_s is not None
+    collisions = int(record.collisions)
+    success = reached and collisions == 0 and longest_wrong_s < WRONG_FOLLOW_LIMIT_S
+    frames = len(judged_until_end)
+    goals = [g for loss in losses for g in loss['goals']]
+    return {
+        'scenario': record.scenario,
+        'strategy': record.strategy,
+        'model': record.model,
+        'seed': record.seed,
+        'patience': record.patience,
+        'success': bool(success),
+        'reached_destination': bool(reached),   # the paper's criterion alone
+        'strict_success': bool(success and out_of_view_s <= STRICT_OUT_OF_VIEW_LIMIT_S),
+        'collisions': collisions,
+        'target_distance_m': path_length([s.target_xy for s in samples if s.target_xy is not None]),
+        'robot_distance_m': robot_distance_m,
+        'travel_time_s': travel_time_s,
+        'average_velocity_mps': robot_distance_m / travel_time_s if travel_time_s > 0 else 0.0,
+        'frames': frames,
+        'tracked_frames': len(correct),
+        'wrong_target_frames': len(wrong),
+        'unjudged_frames': len(unjudged),
+        'tracking_rate': len(correct) / frames if frames else 0.0,
+        'fps': frames / travel_time_s if travel_time_s > 0 else 0.0,
+        'identity_switches': _identity_switches(judged_until_end),
+        'wrong_target_time_fraction': wrong_time_s / travel_time_s if travel_time_s > 0 else 0.0,
+        'longest_wrong_follow_s': longest_wrong_s,
+        'longest_out_of_view_s': out_of_view_s,
+        'false_recoveries': int(sum(loss['false_recoveries'] for loss in losses)),
+        'goals': len(goals),
+        'goal_hits_2m': sum(1 for g in goals if g['hit']),
+        'recoveries': losses,
+        'transitions': [{'time_s': c.time_s, 'from': c.previous, 'to': c.current, 'reason': c.reason}
+                        for c in record.transitions if c.time_s <= end_s],
+        'end_s': end_s,
+        'horizon_s': horizon_s,
+        'wall_time_s': record.wall_time_s,
+    }
