@@ -52,6 +52,6 @@
           /trajectory_predictor/predicted_path /trajectory_predictor/goal
           /trajectory_predictor/last_predicted_position /trajectory_predictor/goal_hypotheses
           /trajectory_predictor/markers /move_base/global_plan /move_base/local_plan
-          /sim/markers /sim/ground_truth/robot /sim/ground_truth/people"/>
+          /sim/markers /sim/ground_truth/robot /sim/ground_truth/people /sim/ground_truth/labelled_boxes"/>
   </group>
 </launch>

@@ -38,7 +38,7 @@ RECORD_S = 8.0                 # sim seconds recorded
 CAMERA_RATE_HZ = 10.0
 TOPICS = ['/tf', '/tf_static', '/camera/rgb/image_raw', '/camera/rgb/camera_info',
           '/camera/depth_registered/image_raw', '/camera/depth_registered/camera_info', '/scan', '/odom',
-          '/sim/ground_truth/boxes']
+          '/sim/ground_truth/boxes', '/sim/ground_truth/labelled_boxes']
 PLAYED = ['/tf', '/tf_static', '/camera/rgb/image_raw', '/camera/rgb/camera_info', '/camera/depth_registered/image_raw',
           '/sim/ground_truth/boxes']
 MIN_VISIBLE, MAX_ERROR_M, MIN_GOOD_FRACTION = 0.6, 0.15, 0.95
@@ -117,7 +117,9 @@ class PerceptionBagTest(unittest.TestCase):
         self.record()
         with rosbag.Bag(self.bag_path) as bag:
             image_stamps = {m.header.stamp for _t, m, _ in bag.read_messages(['/camera/rgb/image_raw'])}
-            truth = {m.header.stamp: m for _t, m, _ in bag.read_messages(['/sim/ground_truth/boxes'])}
+            # The detector's anonymous boxes are played; the labelled ones judge (the truth boundary).
+            box_stamps = {m.header.stamp for _t, m, _ in bag.read_messages(['/sim/ground_truth/boxes'])}
+            truth = {m.header.stamp: m for _t, m, _ in bag.read_messages(['/sim/ground_truth/labelled_boxes'])}
             depth_stamps = {m.header.stamp for _t, m, _ in bag.read_messages(['/camera/depth_registered/image_raw'])}
             first_tf_s = min(t.header.stamp.to_sec() for _t, m, _ in bag.read_messages(['/tf']) for t in m.transforms)
             recorded = set(bag.get_type_and_topic_info().topics)
@@ -143,7 +145,7 @@ class PerceptionBagTest(unittest.TestCase):
         self.assertLessEqual(set(people), image_stamps, 'people stamped with stamps not in the bag')
         # An image can only be processed with its boxes and depth frame, after the first tf (the
         # recorder's subscriptions connect one after another).
-        complete = {s for s in image_stamps if s in truth and s in depth_stamps and s.to_sec() >= first_tf_s}
+        complete = {s for s in image_stamps if s in box_stamps and s in depth_stamps and s.to_sec() >= first_tf_s}
         missing = sorted('%.2f' % t.to_sec() for t in complete - set(people))
         # (How many frames the bag holds depends on the load: the simulator's image publisher keeps
         # only the newest 2 for a slow subscriber. MIN_FRAMES below says whether there are enough.)
