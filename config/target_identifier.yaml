@@ -9,7 +9,8 @@ map_frame: map                    # -, any: frame of the published positions
 tf_timeout_s: 0.1                 # s, [0, 1]: wait this long for the camera -> map transform
 max_depth_offset_s: 0.05          # s, [0, 1]: depth and colour frames this close in time belong together
 max_pending_s: 0.5                # s, > 0: detections waiting for their images longer than this are dropped
-# The target's HSV range (OpenCV: H [0, 179], S and V [0, 255]; lower H > upper H wraps round red).
+identity_model: appearance       # -, {appearance, hsv}: online appearance model (torso + legs colour, height, position; always learned at INIT) or the paper's HSV range + gates
+# hsv model: the target's HSV range (OpenCV: H [0, 179], S and V [0, 255]; lower H > upper H wraps round red).
 target_hsv_lower: [0, 0, 170]     # -, H [0, 179] S V [0, 255]: lower HSV bound (default: a white shirt)
 target_hsv_upper: [179, 50, 255]  # -, H [0, 179] S V [0, 255]: upper HSV bound
 learn_colour_at_start: false      # -, {true, false}: INIT: learn the range from the person centred within init_max_distance_m
@@ -40,6 +41,36 @@ follower_state_timeout_s: 1.0     # s, > 0: an older FollowerState is ignored
 gate_timeout_s: 20.0              # s, > 0: no position gating once the target has been unseen this long
 height_tolerance_m: 0.15          # m, > 0: a candidate taller or shorter than the target by more is rejected
 height_learning_frames: 10        # -, [1, 1000]: target frames whose median height is taken as the target's
+# Appearance model (identity_model: appearance; gate_radius_m .. height_tolerance_m above apply too).
+legs_roi_left: 0.3                # -, [0, 1): left edge of the legs ROI, fraction of the box width
+legs_roi_right: 0.7               # -, (0, 1]: right edge, > legs_roi_left
+legs_roi_top: 0.62                # -, [0, 1): legs ROI top without depth, fraction of the box height
+legs_roi_bottom: 0.8              # -, (0, 1]: legs ROI bottom without depth, > legs_roi_top
+legs_roi_below_top_m: [1.0, 1.35] # m, [0, 3]: with depth: legs rows from/to this far under the top of the head
+part_min_pixels: 40               # -, [1, 100000]: a body part with fewer own pixels (after the stride) is not seen
+part_pixel_stride: 2              # px, [1, 8]: every n-th pixel of a part, in u and v, is described
+model_learning_rate: 0.05         # -, (0, 1]: weight of a certain frame in the colour model (moving average)
+model_height_learning_rate: 0.02  # -, (0, 1]: weight of a certain frame in the model's height
+cue_floor_colour: 0.08            # -, (0, 1]: smallest spread of the target's own colour (Hellinger) distance
+cue_floor_brightness: 0.06        # -, > 0: smallest spread of its brightness residual (log V)
+cue_floor_gain: 0.15              # -, > 0: smallest spread of its light gain (|log|)
+cue_floor_height_m: 0.04          # m, > 0: smallest spread of its height difference
+cue_stats_rate: 0.05              # -, (0, 1]: weight of a certain frame in the cue statistics
+cue_z_max: 8.0                    # -, > 0: a cue's z-score is capped here (bounded evidence)
+prior_cue_weight: 1.0             # -, > 0: initial weight of every cue's z-score in the log-odds
+prior_intercept: 4.0              # -, any: initial log-odds of a candidate typical in every cue
+cue_weight_bounds: [0.5, 4.0]     # -, 0 < low <= high: learned cue weights are kept within these
+classifier_learning_rate: 0.02    # -, (0, 1]: SGD step of the online logistic combiner
+classifier_l2: 0.0001             # -, >= 0: its L2 penalty
+reid_probability: 0.8             # -, (0, 1): a new track must be at least this probable to become the target
+keep_probability: 0.5             # -, (0, 1): the target's continuing track keeps the flag down to this
+update_probability: 0.9           # -, (0, 1): the model learns only from frames at least this certain
+ambiguity_margin: 2.0             # -, >= 0: log-odds; a second candidate this close: ambiguous, nobody chosen
+continuity_bonus: 1.5             # -, >= 0: log-odds added to the target's continuing track
+track_keep_s: 0.5                 # s, > 0: the continuing-track bonus lasts this long after the last sighting
+prediction_horizon_s: 1.0         # s, >= 0: the target's map track is extrapolated at most this long
+others_memory_s: 3.0              # s, >= 0: people seen with the target are remembered this long unseen
+overlap_margin_px: 4              # px, [0, 100]: boxes this close overlap: the frame is not used for learning
 # Depth -> position.
 position_method: median           # -, {median, pcl}: per-axis median of the ROI points, or pcl voxel + outlier filter
 min_depth_m: 0.3                  # m, > 0: nearer depth pixels are ignored

@@ -14,7 +14,10 @@ float32 center_u              # c_u of the paper, px
 float32 center_v              # c_v of the paper, px
 float32 box_area_px           # a of eq. 9, px^2
 
-float32 colour_score          # fraction of the torso ROI matching the target's HSV range, [0, 1]
+float32 colour_score          # torso colour vs the target's, [0, 1]: hsv model: fraction of the torso ROI in the
+                              # target's HSV range; appearance model: 1 - Hellinger distance of the histograms
+float32 identity_score        # appearance model: probability that this is the target, [0, 1]; NaN when the
+                              # person could not be the target (outside the gates, no own pixels...) or hsv model
 bool is_target                # true for at most one person per array
 
 bool has_position             # false when the box had no valid depth: position is then meaningless

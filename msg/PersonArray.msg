@@ -4,5 +4,7 @@
 std_msgs/Header header
 Person[] people
 int32 target_index            # index into people of the target; -1 when the target is not seen
+bool target_ambiguous         # two people were too alike to choose between: target_index is -1 and the
+                              # target counts as not seen (no guess)
 uint32 image_width            # px, for the control law's A = width * height
 uint32 image_height           # px

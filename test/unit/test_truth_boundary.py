@@ -4,7 +4,6 @@ import itertools
 import math
 import os
 
-import pytest
 
 from person_follower.evaluation.closed_loop import OPTICAL_IN_CAMERA_LINK, load_config, quaternion_multiply
 from person_follower.perception.detector import Detection, GroundTruthBoxInput
@@ -95,12 +94,17 @@ def chosen_boxes(frame, order, frames=5):
     image, depth, truth, camera, intrinsics = frame
     config = load_config('target_identifier')
     config['surface_to_axis_m'] = 0.2
+    # INIT on the person nearest in front (the target, 2.6 m away and 0.21 of the width off centre).
+    config.update(init_max_distance_m=3.0, init_center_tolerance=0.3)
     _, identification = identification_from_config(config)
     boxes = [(b.u_min, b.v_min, b.u_max, b.v_max) for b in truth]
     picks = []
-    for i in range(frames):
+    init_frames = config['init_frames'] if identification.learning else 0
+    for i in range(init_frames + frames):
         detections = [Detection(*boxes[j], 0.9, track_id=10 + j) for j in order]
         people, index = identification.process(image, depth, detections, intrinsics, camera, 0.04 * i)
+        if i < init_frames:
+            continue
         picks.append(None if index < 0 else (people[index].detection.u_min, people[index].detection.v_min))
     return picks
 
@@ -112,9 +116,9 @@ def test_identification_does_not_depend_on_box_order_with_different_shirts(tmp_p
     assert all(pick is not None and pick[0] < 320 for pick in results[0])   # the white shirt, on the left
 
 
-@pytest.mark.xfail(strict=True, reason='TargetSelector breaks equal colour scores by list index (issue 13): '
-                                       'with two identical shirts the first box listed wins')
 def test_identification_does_not_depend_on_box_order_with_identical_shirts(tmp_path):
     frame = frame_of(two_people_scenario(tmp_path, shirts=((245, 245, 245), (245, 245, 245))))
     results = [chosen_boxes(frame, order) for order in itertools.permutations(range(2))]
     assert results[0] == results[1]
+    # The appearance model learned the person in front at INIT and keeps to them (issue 13).
+    assert all(pick is not None and pick[0] < 320 for pick in results[0])

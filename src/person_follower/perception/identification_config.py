@@ -4,11 +4,13 @@
 lockstep runner reads the same ``config/target_identifier.yaml`` with a dict getter;
 both build the core with ``identification_from_params``, so they cannot drift apart.
 """
+from person_follower.perception.appearance import (AppearanceModel, AppearanceSelector, CueStats,
+                                                   OnlineCombiner, SelectorSettings)
 from person_follower.perception.identifier import (ColourIdentifier, HsvRange, HsvRangeLearner, TargetSelector,
                                                    TorsoRoi)
 from person_follower.perception.params import (Spec, boolean, non_empty_string, number, number_list, one_of,
                                                read_params)
-from person_follower.perception.pipeline import InitSettings, TargetIdentification
+from person_follower.perception.pipeline import IDENTITY_MODELS, InitSettings, TargetIdentification
 from person_follower.perception.position import DepthPositionEstimator
 
 HSV_MEANING = '[H, S, V] with H in [0, 179], S and V in [0, 255]'
@@ -24,6 +26,7 @@ SPECS = [
     Spec('tf_timeout_s', 0.1, number(0.0, 1.0), 'in [0, 1]'),
     Spec('max_depth_offset_s', 0.05, number(0.0, 1.0), 'in [0, 1]'),
     Spec('max_pending_s', 0.5, number(0.0, lo_open=True), '> 0'),
+    Spec('identity_model', 'appearance', one_of(*IDENTITY_MODELS), ' or '.join(IDENTITY_MODELS)),
     Spec('target_hsv_lower', [0, 0, 170], number_list(3, 0, 255), HSV_MEANING),
     Spec('target_hsv_upper', [179, 50, 255], number_list(3, 0, 255), HSV_MEANING),
     Spec('learn_colour_at_start', False, boolean, 'true or false'),
@@ -51,6 +54,35 @@ SPECS = [
     Spec('gate_timeout_s', 20.0, number(0.0, lo_open=True), '> 0'),
     Spec('height_tolerance_m', 0.15, number(0.0, lo_open=True), '> 0'),
     Spec('height_learning_frames', 10, number(1, 1000, integer=True), 'an integer in [1, 1000]'),
+    Spec('legs_roi_left', 0.3, number(0.0, 1.0, hi_open=True), 'in [0, 1)'),
+    Spec('legs_roi_right', 0.7, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
+    Spec('legs_roi_top', 0.62, number(0.0, 1.0, hi_open=True), 'in [0, 1)'),
+    Spec('legs_roi_bottom', 0.8, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
+    Spec('legs_roi_below_top_m', [1.0, 1.35], number_list(2, 0.0, 3.0), '[near, far] metres in [0, 3]'),
+    Spec('part_min_pixels', 40, number(1, 100000, integer=True), 'an integer in [1, 100000]'),
+    Spec('part_pixel_stride', 2, number(1, 8, integer=True), 'an integer in [1, 8]'),
+    Spec('model_learning_rate', 0.05, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
+    Spec('model_height_learning_rate', 0.02, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
+    Spec('cue_floor_colour', 0.08, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
+    Spec('cue_floor_brightness', 0.06, number(0.0, lo_open=True), '> 0'),
+    Spec('cue_floor_gain', 0.15, number(0.0, lo_open=True), '> 0'),
+    Spec('cue_floor_height_m', 0.04, number(0.0, lo_open=True), '> 0'),
+    Spec('cue_stats_rate', 0.05, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
+    Spec('cue_z_max', 8.0, number(0.0, lo_open=True), '> 0'),
+    Spec('prior_cue_weight', 1.0, number(0.0, lo_open=True), '> 0, within cue_weight_bounds'),
+    Spec('prior_intercept', 4.0, number(), 'a number'),
+    Spec('cue_weight_bounds', [0.5, 4.0], number_list(2, 0.0), '[low, high], 0 < low <= high'),
+    Spec('classifier_learning_rate', 0.02, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
+    Spec('classifier_l2', 1e-4, number(0.0), '>= 0'),
+    Spec('reid_probability', 0.8, number(0.0, 1.0, lo_open=True, hi_open=True), 'in (0, 1)'),
+    Spec('keep_probability', 0.5, number(0.0, 1.0, lo_open=True, hi_open=True), 'in (0, 1)'),
+    Spec('update_probability', 0.9, number(0.0, 1.0, lo_open=True, hi_open=True), 'in (0, 1)'),
+    Spec('ambiguity_margin', 2.0, number(0.0), '>= 0'),
+    Spec('continuity_bonus', 1.5, number(0.0), '>= 0'),
+    Spec('track_keep_s', 0.5, number(0.0, lo_open=True), '> 0'),
+    Spec('prediction_horizon_s', 1.0, number(0.0), '>= 0'),
+    Spec('others_memory_s', 3.0, number(0.0), '>= 0'),
+    Spec('overlap_margin_px', 4, number(0, 100, integer=True), 'an integer in [0, 100]'),
     Spec('position_method', 'median', one_of('median', 'pcl'), 'median or pcl'),
     Spec('min_depth_m', 0.3, number(0.0, lo_open=True), '> 0'),
     Spec('max_depth_m', 8.0, number(0.0, lo_open=True), '> min_depth_m'),
@@ -91,6 +123,15 @@ def identification_from_params(p):
         voxel_size_m=p['voxel_size_m'], outlier_mean_k=p['outlier_mean_k'],
         outlier_std_mul=p['outlier_std_mul'],
         surface_to_axis_m=p['surface_to_axis_m'], feet_margin_px=p['feet_margin_px'])
+    init = InitSettings(frames=p['init_frames'], max_distance_m=p['init_max_distance_m'],
+                        center_tolerance=p['init_center_tolerance'])
+    if p['identity_model'] == 'appearance':
+        legs = TorsoRoi(top=p['legs_roi_top'], bottom=p['legs_roi_bottom'], left=p['legs_roi_left'],
+                        right=p['legs_roi_right'], below_top_m=tuple(p['legs_roi_below_top_m']))
+        return TargetIdentification(identifier, estimator, appearance_selector_from_params(p), None, init,
+                                    max_feet_height_m=p['max_feet_height_m'], identity_model='appearance',
+                                    legs_roi=legs, min_part_pixels=p['part_min_pixels'],
+                                    pixel_stride=p['part_pixel_stride'])
     selector = TargetSelector(score_threshold=p['score_threshold'], gate_radius_m=p['gate_radius_m'],
                               max_target_speed_mps=p['max_target_speed_mps'],
                               max_gate_radius_m=p['max_gate_radius_m'], gate_timeout_s=p['gate_timeout_s'],
@@ -101,10 +142,35 @@ def identification_from_params(p):
         learner = HsvRangeLearner(roi, min_saturation=p['learn_min_saturation'],
                                   hue_margin=p['learn_hue_margin'],
                                   sv_margin=p['learn_sv_margin'])
-    init = InitSettings(frames=p['init_frames'], max_distance_m=p['init_max_distance_m'],
-                        center_tolerance=p['init_center_tolerance'])
     return TargetIdentification(identifier, estimator, selector, learner, init,
                                 max_feet_height_m=p['max_feet_height_m'])
+
+
+def appearance_selector_from_params(p):
+    """The appearance model's selector (model, cue statistics, combiner, decision settings)."""
+    low, high = p['cue_weight_bounds']
+    if not 0.0 < low <= p['prior_cue_weight'] <= high:
+        raise ValueError('~cue_weight_bounds must be [low, high] with 0 < low <= ~prior_cue_weight <= high')
+    if p['legs_roi_right'] <= p['legs_roi_left'] or p['legs_roi_bottom'] <= p['legs_roi_top']:
+        raise ValueError('~legs_roi_right must exceed ~legs_roi_left and ~legs_roi_bottom ~legs_roi_top')
+    if p['keep_probability'] > p['reid_probability']:
+        raise ValueError('~keep_probability must not exceed ~reid_probability')
+    model = AppearanceModel(p['model_learning_rate'], p['model_height_learning_rate'])
+    stats = CueStats({'torso_colour': p['cue_floor_colour'], 'legs_colour': p['cue_floor_colour'],
+                      'brightness': p['cue_floor_brightness'], 'gain': p['cue_floor_gain'],
+                      'height': p['cue_floor_height_m']}, rate=p['cue_stats_rate'], z_max=p['cue_z_max'])
+    combiner = OnlineCombiner(prior_weight=p['prior_cue_weight'], prior_intercept=p['prior_intercept'],
+                              weight_bounds=(low, high), learning_rate=p['classifier_learning_rate'],
+                              l2=p['classifier_l2'])
+    settings = SelectorSettings(
+        reid_probability=p['reid_probability'], keep_probability=p['keep_probability'],
+        update_probability=p['update_probability'], ambiguity_margin=p['ambiguity_margin'],
+        continuity_bonus=p['continuity_bonus'], gate_radius_m=p['gate_radius_m'],
+        max_target_speed_mps=p['max_target_speed_mps'], max_gate_radius_m=p['max_gate_radius_m'],
+        gate_timeout_s=p['gate_timeout_s'], height_tolerance_m=p['height_tolerance_m'],
+        track_keep_s=p['track_keep_s'], prediction_horizon_s=p['prediction_horizon_s'],
+        others_memory_s=p['others_memory_s'], overlap_margin_px=p['overlap_margin_px'])
+    return AppearanceSelector(model, stats, combiner, settings)
 
 
 def identification_from_config(config):

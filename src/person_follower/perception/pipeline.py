@@ -2,10 +2,18 @@
 
 ``TargetIdentification.process`` takes the tracked detections of a frame, the colour
 and depth images, the intrinsics and the camera -> map transform, and returns one
-``PersonObservation`` per detection plus the index of the target (-1 when not seen).
-While the HSV range is still to be learned (INIT), the person standing centred in
-front of the robot within ``init_max_distance_m`` is sampled for ``init_frames``
-frames; no target is reported until then.
+``PersonObservation`` per detection plus the index of the target (-1 when not seen;
+``ambiguous`` then says whether two candidates were too alike to choose).
+
+People are handled nearest first (``front_to_back``): the pixels a nearer person's
+depth explains are theirs (``PixelOwnership``), so a person behind them gets neither
+their depth (position, height) nor their shirt (colour).
+
+Two identity models (``identity_model``): ``hsv``, the paper's HSV range (fixed, or
+learned at INIT) with the position and height gates of ``identifier.TargetSelector``;
+``appearance``, the online appearance model of ``appearance.py``. Until INIT is done
+(the range or the model learned from the person standing centred in front of the robot
+within ``init_max_distance_m`` for ``init_frames`` frames) no target is reported.
 """
 import math
 from dataclasses import dataclass, field
@@ -13,6 +21,7 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
+from .appearance import AppearanceCandidate, Descriptor, describe_part
 from .identifier import Candidate, ColourMatch, HsvRangeLearner
 from .position import transform_points
 
@@ -20,6 +29,7 @@ TARGET_BGR = (0, 200, 0)      # Figures 2 and 9: green target box,
 OTHER_BGR = (0, 0, 230)       # red boxes for the others,
 ROI_BGR = (230, 0, 0)         # a blue torso ROI,
 BLOB_BGR = (255, 255, 255)    # white rectangles on the colour blobs.
+IDENTITY_MODELS = ('hsv', 'appearance')
 
 
 @dataclass
@@ -31,6 +41,9 @@ class PersonObservation:
     height_m: float = float('nan')          # top of the head above the map's floor (z = 0)
     is_target: bool = False
     depth_mismatch: bool = False            # the box's feet are off the floor at the measured depth
+    descriptor: Descriptor = None           # appearance model: torso, legs and height (None in hsv mode)
+    identity_probability: float = float('nan')   # appearance model: P(target), NaN when not scored
+    rejected_because: str = ''              # appearance model: why the person could not be the target
 
     @property
     def has_position(self):
@@ -44,19 +57,103 @@ class InitSettings:
     center_tolerance: float = 0.15   # |c_u - width/2| / width must be under this
 
 
+def front_to_back(detections, image_height_px, feet_margin_px, rough_depths=None):
+    """Indices of the detections, nearest person first.
+
+    People stand on the floor, so the nearer of two has its feet lower in the image: a
+    box cut by the image bottom (feet below it) is nearer than any box whose feet are
+    seen, those are ordered by their bottom row, and the cut ones by their rough depth
+    (then by box area). A box whose lower part is hidden by someone nearer ends higher
+    and so comes later, as it should.
+    """
+    cut_row = image_height_px - 1 - feet_margin_px
+
+    def key(i):
+        det = detections[i]
+        if det.v_max >= cut_row:
+            rough = rough_depths[i] if rough_depths is not None and rough_depths[i] is not None else math.inf
+            return (0, rough, -det.area_px)
+        return (1, -det.v_max, -det.area_px)
+    return sorted(range(len(detections)), key=key)
+
+
+class PixelOwnership:
+    """Which depth pixels already belong to a nearer person of the frame.
+
+    Boxes are processed nearest first; each located person *claims* the pixels of its
+    box whose depth is within ``depth_band_m`` of its own. A farther box overlapping it
+    then sees those pixels as having no depth (``free_depth``), and its colour mask
+    leaves them out: an occluder's depth and shirt cannot become the occluded person's.
+    """
+
+    def __init__(self, depth_m, depth_band_m):
+        self.depth_m = depth_m
+        self.free_depth = np.array(depth_m, dtype=np.float32, copy=True)
+        self.claimed = np.zeros(depth_m.shape[:2], dtype=bool)
+        self.depth_band_m = float(depth_band_m)
+
+    def rough_depths(self, estimator, detections):
+        return [estimator.rough_depth_m(self.depth_m, (d.u_min, d.v_min, d.u_max, d.v_max)) for d in detections]
+
+    def _region(self, u0, v0, u1, v1):
+        height, width = self.claimed.shape
+        return slice(max(0, v0), min(height, v1 + 1)), slice(max(0, u0), min(width, u1 + 1))
+
+    def own_mask(self, roi, surface_depth_m=None):
+        """uint8 ROI-sized mask of a person's pixels in ``roi``: not claimed by a nearer person and,
+        with ``surface_depth_m``, within the depth band of it (pixels without depth kept)."""
+        rows, cols = self._region(*roi)
+        mask = ~self.claimed[rows, cols]
+        if surface_depth_m is not None:
+            with np.errstate(invalid='ignore'):
+                mask &= ~(np.abs(self.depth_m[rows, cols] - surface_depth_m) > self.depth_band_m)
+        return np.where(mask, 255, 0).astype(np.uint8)
+
+    def claim(self, box, surface_depth_m):
+        rows, cols = self._region(*box)
+        patch = self.free_depth[rows, cols]
+        with np.errstate(invalid='ignore'):
+            mine = np.abs(patch - surface_depth_m) <= self.depth_band_m
+        self.claimed[rows, cols] |= mine
+        patch[mine] = np.nan
+
+
 @dataclass
 class TargetIdentification:
-    identifier: object               # identifier.ColourIdentifier (hsv_range None until learned)
+    identifier: object               # identifier.ColourIdentifier (hsv_range None until learned); its ROI
     estimator: object                # position.DepthPositionEstimator
-    selector: object                 # identifier.TargetSelector
-    learner: HsvRangeLearner = None  # set to learn the range at start (INIT)
+    selector: object                 # identifier.TargetSelector (hsv) or appearance.AppearanceSelector
+    learner: HsvRangeLearner = None  # hsv: set to learn the range at start (INIT)
     init: InitSettings = field(default_factory=InitSettings)
     max_feet_height_m: float = 0.3   # |height of the box bottom| above this: depth and box disagree
+    identity_model: str = 'hsv'      # 'hsv' (TargetSelector) or 'appearance' (AppearanceSelector)
+    legs_roi: object = None          # appearance: identifier.TorsoRoi placed on the legs
+    min_part_pixels: int = 40        # appearance: fewer own pixels in a part: the part is not seen
+    pixel_stride: int = 2            # appearance: every n-th pixel of a part is described
     _init_heights: list = field(default_factory=list, init=False, repr=False)
+    _init_descriptors: list = field(default_factory=list, init=False, repr=False)
+
+    def __post_init__(self):
+        if self.identity_model not in IDENTITY_MODELS:
+            raise ValueError('identity_model must be one of %s, got %r' % (', '.join(IDENTITY_MODELS),
+                                                                           self.identity_model))
+        if self.identity_model == 'appearance' and self.legs_roi is None:
+            raise ValueError('the appearance model needs a legs ROI')
+
+    @property
+    def appearance(self):
+        return self.identity_model == 'appearance'
 
     @property
     def learning(self):
+        if self.appearance:
+            return not self.selector.model.ready
         return self.identifier.hsv_range is None
+
+    @property
+    def ambiguous(self):
+        """The last frame had two candidates too alike to choose (appearance model)."""
+        return bool(getattr(self.selector, 'ambiguous', False))
 
     def process(self, image_bgr, depth_m, detections, intrinsics, camera_to_map, time_s, extra_gates=()):
         """Observations of all detections and the target's index.
@@ -64,23 +161,35 @@ class TargetIdentification:
         ``camera_to_map`` is (translation xyz, quaternion xyzw) of the camera frame in
         map, or None (then no map positions, and no target choice by position).
         """
-        observations = []
-        for det in detections:
+        observations = [None] * len(detections)
+        pixels = PixelOwnership(depth_m, self.estimator.depth_band_m) if depth_m is not None else None
+        for index in front_to_back(detections, image_bgr.shape[0], self.estimator.feet_margin_px,
+                                   pixels.rough_depths(self.estimator, detections) if pixels else None):
+            det = detections[index]
             box = (det.u_min, det.v_min, det.u_max, det.v_max)
-            estimate = self.estimator.estimate(depth_m, box, intrinsics) if depth_m is not None else None
+            # Nearer people's pixels are theirs: this box's depth and colour come from what is left.
+            estimate = self.estimator.estimate(pixels.free_depth, box, intrinsics) if pixels else None
+            surface = estimate.surface_depth_m if estimate is not None else None
             # The colour ROI is the depth-scaled torso ROI when depth is known (box fractions
             # otherwise), and only the person's own pixels in it count (not an occluder's).
-            roi = estimate.roi if estimate is not None else None
-            person_mask = self.estimator.person_mask(depth_m, estimate) if estimate is not None else None
-            if self.learning:
-                colour = ColourMatch(0.0, roi if roi is not None else self.identifier.roi.of_box(*box))
+            roi = estimate.roi if estimate is not None else self.identifier.roi.of_box(*box)
+            person_mask = pixels.own_mask(roi, surface) if pixels is not None and roi is not None else None
+            if self.learning or self.appearance:
+                colour = ColourMatch(0.0, roi)
             else:
                 colour = self.identifier.match(image_bgr, box, roi, person_mask)
             obs = PersonObservation(det, colour, estimate)
             if obs.estimate is not None and camera_to_map is not None:
                 self._locate(obs, camera_to_map)
-            observations.append(obs)
+            if self.appearance:
+                obs.descriptor = self._describe(image_bgr, pixels, box, roi, person_mask, estimate, surface,
+                                                intrinsics, obs.height_m)
+            if estimate is not None and not obs.depth_mismatch:
+                pixels.claim(box, surface)
+            observations[index] = obs
 
+        if self.appearance:
+            return self._choose_by_appearance(observations, image_bgr.shape[1], time_s, extra_gates)
         if self.learning:
             self._learn(image_bgr, observations, image_bgr.shape[1])
             return observations, -1
@@ -92,6 +201,57 @@ class TargetIdentification:
         if target >= 0:
             observations[target].is_target = True
         return observations, target
+
+    # -- the appearance model ------------------------------------------------------------------
+    def _describe(self, image_bgr, pixels, box, torso_roi, torso_mask, estimate, surface, intrinsics, height_m):
+        torso = describe_part(image_bgr, torso_roi, torso_mask, self.min_part_pixels, self.pixel_stride)
+        legs_roi = self.legs_roi.of_box(*box, depth_m=estimate.distance_m if estimate is not None else None,
+                                        fy_px=intrinsics.fy)
+        legs = None
+        if legs_roi is not None:
+            legs_mask = pixels.own_mask(legs_roi, surface) if pixels is not None else None
+            legs = describe_part(image_bgr, legs_roi, legs_mask, self.min_part_pixels, self.pixel_stride)
+        return Descriptor(torso, legs, height_m)
+
+    @staticmethod
+    def _candidate(obs):
+        det = obs.detection
+        xy = None if obs.position_map is None else (float(obs.position_map[0]), float(obs.position_map[1]))
+        return AppearanceCandidate(det.track_id, obs.descriptor, xy, reliable=not obs.depth_mismatch,
+                                   box=(det.u_min, det.v_min, det.u_max, det.v_max))
+
+    def _choose_by_appearance(self, observations, width_px, time_s, extra_gates):
+        candidates = [self._candidate(o) for o in observations]
+        if self.learning:
+            self._learn_appearance(observations, candidates, width_px, time_s)
+            return observations, -1
+        target = self.selector.select(candidates, time_s, extra_gates)
+        for obs, c in zip(observations, candidates):
+            obs.identity_probability = c.probability if c.eligible else float('nan')
+            obs.rejected_because = c.why
+            # The colour score of an appearance frame: the torso histogram's similarity to the model.
+            distance = self.selector.model.distances(Descriptor(obs.descriptor.torso)).get('torso_colour')
+            obs.colour.score = 1.0 - distance if distance is not None else 0.0
+        if target >= 0:
+            observations[target].is_target = True
+        return observations, target
+
+    def _centred_near(self, observations, width_px):
+        centred = [i for i, o in enumerate(observations) if o.estimate is not None and not o.depth_mismatch
+                   and o.estimate.distance_m < self.init.max_distance_m
+                   and abs(o.detection.center[0] - 0.5 * width_px) / width_px < self.init.center_tolerance]
+        return min(centred, key=lambda i: observations[i].estimate.distance_m) if centred else None
+
+    def _learn_appearance(self, observations, candidates, width_px, time_s):
+        """INIT: sample the centred near person's descriptors; build the model once done."""
+        index = self._centred_near(observations, width_px)
+        if index is None or observations[index].descriptor.torso is None:
+            return
+        self._init_descriptors.append(observations[index].descriptor)
+        if len(self._init_descriptors) >= self.init.frames:
+            others = [c for i, c in enumerate(candidates) if i != index and c.position_xy is not None
+                      and c.reliable]
+            self.selector.initialise(self._init_descriptors, candidates[index], others, time_s)
 
     def _locate(self, obs, camera_to_map):
         """Map position and height; flag a box whose depth is someone else's.
@@ -119,12 +279,10 @@ class TargetIdentification:
 
     def _learn(self, image_bgr, observations, width_px):
         """INIT: sample the centred near person; fix the HSV range (and height) once done."""
-        centred = [o for o in observations if o.estimate is not None and not o.depth_mismatch
-                   and o.estimate.distance_m < self.init.max_distance_m
-                   and abs(o.detection.center[0] - 0.5 * width_px) / width_px < self.init.center_tolerance]
-        if not centred:
+        index = self._centred_near(observations, width_px)
+        if index is None:
             return
-        person = min(centred, key=lambda o: o.estimate.distance_m)
+        person = observations[index]
         det = person.detection
         if self.learner.add(image_bgr, (det.u_min, det.v_min, det.u_max, det.v_max), person.estimate.roi) \
                 and math.isfinite(person.height_m):

@@ -1,0 +1,519 @@
+"""The target's appearance, learned at INIT and updated online while its identity is certain.
+
+Beyond the paper's HSV range (Section 3.3), in the spirit of its authors' follow-up
+(Algabri & Choi, Sensors 2022, 22(21):8422: colour, height, position and box overlap
+joined by online boosting). Per person and frame, from the person's own pixels only
+(depth within their band, nobody nearer in front; pipeline.PixelOwnership):
+
+- **colour of the torso and of the legs, separately**: a hue x saturation histogram
+  (``HUE_BINS`` hues in each of the saturation bands ``SATURATION_EDGES``, plus one bin for
+  achromatic pixels: white, grey, black) — hue and saturation do not change when the
+  light gets brighter or darker — and the 10th / 50th / 90th percentiles of log V;
+- **height** (top of the head above the floor, from depth).
+
+A candidate is compared with the target's model (``AppearanceModel``) by *cues*, each a
+distance: Hellinger distance of the torso and of the legs histograms, brightness
+residual after the one gain (light level) that best explains both parts, that gain
+itself, the height difference, and the distance from where the target is expected
+(its map track, constant velocity, a radius growing at walking speed while unseen).
+``CueStats`` learns online how far the target itself strays from its model in each cue
+and turns every distance into a one-sided z-score (how unusual for the target; missing
+cues, e.g. legs below the image, are 0: no evidence). ``OnlineCombiner`` turns the
+z-scores into one probability with a logistic regression whose weights start from a
+calibrated prior and are updated by scikit-learn's ``SGDClassifier.partial_fit`` with
+the target as the positive and the other people of the same frames as negatives, so a
+cue that separates the hard cases (a same-shirted stranger) gains weight. Weights are
+kept within bounds: no cue can be switched off or inverted.
+
+``AppearanceSelector`` makes the choice: the best candidate if it is probable enough
+(a lower bar for the target's own continuing track), unless a second candidate is within
+``ambiguity_margin`` of it in log-odds, or the candidate is better explained by another
+person seen with the target (their map tracks are kept too): then nobody is chosen and
+the frame is *ambiguous*, which the controller treats as not seen. The model, the cue
+statistics and the combiner learn only from *certain* frames: the target chosen with a
+high probability, no second candidate near it, its box overlapping nobody else's.
+"""
+import math
+from dataclasses import dataclass, field
+from typing import Optional
+
+import cv2
+import numpy as np
+
+HUE_BINS = 12
+SATURATION_EDGES = (0.05, 0.12, 0.25, 0.45, 0.7)   # saturation bands (S / 255); below the first: achromatic
+DARK_VALUE = 30                                     # V below this: achromatic (hue and saturation are noise)
+HISTOGRAM_BINS = 1 + len(SATURATION_EDGES) * HUE_BINS
+PERCENTILES = (10, 50, 90)
+CUES = ('torso_colour', 'legs_colour', 'brightness', 'gain', 'height', 'position')
+MIN_VALUE = 8.0                                     # V floor before the log
+
+
+@dataclass
+class PartDescriptor:
+    """One body part's colour: a normalised histogram and log-V percentiles."""
+    histogram: np.ndarray       # (HISTOGRAM_BINS,) sums to 1
+    log_value: np.ndarray       # (len(PERCENTILES),) log V
+    pixels: int
+
+
+@dataclass
+class Descriptor:
+    """What the appearance model compares: torso and legs (None when not seen) and height."""
+    torso: Optional[PartDescriptor] = None
+    legs: Optional[PartDescriptor] = None
+    height_m: float = float('nan')
+
+
+def describe_part(image_bgr, roi, mask=None, min_pixels=40, stride=1):
+    """PartDescriptor of the pixels of ``roi`` (u0, v0, u1, v1) where ``mask`` (ROI-sized uint8) is
+    set; None with fewer than ``min_pixels`` of them."""
+    if roi is None:
+        return None
+    u0, v0, u1, v1 = roi
+    patch = image_bgr[v0:v1 + 1:stride, u0:u1 + 1:stride]
+    if patch.size == 0:
+        return None
+    hsv = cv2.cvtColor(np.ascontiguousarray(patch), cv2.COLOR_BGR2HSV)
+    if mask is not None:
+        keep = mask[::stride, ::stride] > 0
+        if keep.shape != hsv.shape[:2]:
+            raise ValueError('mask is %s, the ROI %s' % (mask.shape, hsv.shape[:2]))
+        pixels = hsv[keep]
+    else:
+        pixels = hsv.reshape(-1, 3)
+    if len(pixels) < min_pixels:
+        return None
+    return describe_hsv(pixels)
+
+
+def describe_hsv(pixels):
+    """PartDescriptor of an N x 3 array of OpenCV HSV pixels (H [0, 180), S and V [0, 255])."""
+    h = pixels[:, 0].astype(np.int32)
+    s = pixels[:, 1].astype(np.float32) / 255.0
+    v = pixels[:, 2].astype(np.float32)
+    band = np.searchsorted(np.asarray(SATURATION_EDGES, np.float32), s, side='right') - 1
+    chromatic = (band >= 0) & (v >= DARK_VALUE)
+    index = np.where(chromatic, 1 + band * HUE_BINS + (h * HUE_BINS) // 180, 0)
+    histogram = np.bincount(index, minlength=HISTOGRAM_BINS).astype(np.float64)
+    histogram /= histogram.sum()
+    log_value = np.percentile(np.log(np.maximum(v, MIN_VALUE)), PERCENTILES)
+    return PartDescriptor(histogram, np.asarray(log_value, dtype=np.float64), len(pixels))
+
+
+def hellinger(p, q):
+    """Hellinger distance of two normalised histograms, [0, 1]: 0 the same, 1 disjoint."""
+    return float(math.sqrt(max(0.0, 1.0 - float(np.sum(np.sqrt(p * q))))))
+
+
+class AppearanceModel:
+    """The target's torso and legs colour and height: learned at INIT, then an exponential
+    moving average over the certain frames (``learning_rate`` per frame)."""
+
+    def __init__(self, learning_rate=0.05, height_learning_rate=0.02):
+        if not (0.0 < learning_rate <= 1.0 and 0.0 < height_learning_rate <= 1.0):
+            raise ValueError('learning rates must be in (0, 1]')
+        self.learning_rate = float(learning_rate)
+        self.height_learning_rate = float(height_learning_rate)
+        self.torso = None
+        self.legs = None
+        self.height_m = None
+
+    @property
+    def ready(self):
+        return self.torso is not None
+
+    def learn(self, descriptors):
+        """The model from INIT's descriptors of the target (the mean histogram and percentiles,
+        the median height); parts never seen stay unknown until they are."""
+        for part in ('torso', 'legs'):
+            seen = [getattr(d, part) for d in descriptors if getattr(d, part) is not None]
+            if seen:
+                histogram = np.mean([p.histogram for p in seen], axis=0)
+                setattr(self, part, PartDescriptor(histogram / histogram.sum(),
+                                                   np.median([p.log_value for p in seen], axis=0),
+                                                   int(np.median([p.pixels for p in seen]))))
+        heights = [d.height_m for d in descriptors if math.isfinite(d.height_m)]
+        if heights:
+            self.height_m = float(np.median(heights))
+
+    def update(self, descriptor):
+        """One certain frame of the target into the model."""
+        rate = self.learning_rate
+        for part in ('torso', 'legs'):
+            new = getattr(descriptor, part)
+            if new is None:
+                continue
+            old = getattr(self, part)
+            if old is None:
+                setattr(self, part, PartDescriptor(new.histogram.copy(), new.log_value.copy(), new.pixels))
+                continue
+            histogram = (1.0 - rate) * old.histogram + rate * new.histogram
+            setattr(self, part, PartDescriptor(histogram / histogram.sum(),
+                                               (1.0 - rate) * old.log_value + rate * new.log_value, new.pixels))
+        if math.isfinite(descriptor.height_m):
+            if self.height_m is None:
+                self.height_m = float(descriptor.height_m)
+            else:
+                self.height_m += self.height_learning_rate * (descriptor.height_m - self.height_m)
+
+    def distances(self, descriptor):
+        """Cue distances (dict, missing cues absent) of a descriptor from the model, but position."""
+        out = {}
+        parts = []
+        for part in ('torso', 'legs'):
+            mine, model = getattr(descriptor, part), getattr(self, part)
+            if mine is not None and model is not None:
+                out[part + '_colour'] = hellinger(mine.histogram, model.histogram)
+                parts.append(mine.log_value - model.log_value)
+        if parts:
+            # One gain for the whole person (the light where they stand): the median shift of
+            # log V over the parts' percentiles; what it does not explain is the brightness residual.
+            shifts = np.concatenate(parts)
+            gain = float(np.median(shifts))
+            out['gain'] = abs(gain)
+            out['brightness'] = float(np.mean(np.abs(shifts - gain)))
+        if self.height_m is not None and math.isfinite(descriptor.height_m):
+            out['height'] = abs(descriptor.height_m - self.height_m)
+        return out
+
+
+class CueStats:
+    """How far the target itself strays from its model, per cue: an exponential moving mean and
+    variance over the certain frames; ``z`` is the one-sided z-score of a distance, capped.
+
+    ``floors`` (cue -> distance) bound the standard deviation from below: a flat-coloured
+    target that always matches its model to 0.01 must not make 0.05 look impossible.
+    """
+
+    def __init__(self, floors, rate=0.05, z_max=8.0):
+        self.floors = dict(floors)
+        self.rate = float(rate)
+        self.z_max = float(z_max)
+        self.mean = {cue: 0.0 for cue in self.floors}
+        self.var = {cue: self.floors[cue] ** 2 for cue in self.floors}
+
+    def z(self, cue, distance):
+        if distance is None:
+            return 0.0
+        sigma = max(self.floors[cue], math.sqrt(self.var[cue]))
+        return min(self.z_max, max(0.0, distance - self.mean[cue]) / sigma)
+
+    def update(self, distances):
+        for cue, d in distances.items():
+            if cue not in self.mean:
+                continue
+            delta = d - self.mean[cue]
+            self.mean[cue] += self.rate * delta
+            self.var[cue] = (1.0 - self.rate) * (self.var[cue] + self.rate * delta * delta)
+
+
+class OnlineCombiner:
+    """P(target | cue z-scores) = sigmoid(b - sum_k w_k z_k), learned online.
+
+    Starts from the calibrated prior (``prior_weight`` for every cue, intercept
+    ``prior_intercept``: all cues typical gives sigmoid(b)); each certain frame is one
+    ``SGDClassifier.partial_fit`` step (log loss) with the target as the positive and the
+    others as negatives, each class weighted to half of the step. Weights are clipped to
+    ``weight_bounds`` after each step.
+    """
+
+    def __init__(self, cues=CUES, prior_weight=1.0, prior_intercept=4.0, weight_bounds=(0.5, 4.0),
+                 learning_rate=0.02, l2=1e-4):
+        from sklearn.linear_model import SGDClassifier
+        if not 0.0 < weight_bounds[0] <= prior_weight <= weight_bounds[1]:
+            raise ValueError('need 0 < weight_bounds[0] <= prior_weight <= weight_bounds[1]')
+        self.cues = tuple(cues)
+        self.weight_bounds = (float(weight_bounds[0]), float(weight_bounds[1]))
+        self.prior_intercept = float(prior_intercept)
+        self._clf = SGDClassifier(loss='log_loss', learning_rate='constant', eta0=float(learning_rate),
+                                  alpha=float(l2))
+        n = len(self.cues)
+        self._clf.partial_fit(np.zeros((2, n)), [0, 1], classes=[0, 1], sample_weight=[0.0, 0.0])
+        # The features are -z: a larger distance can only lower the probability.
+        self._clf.coef_ = np.full((1, n), float(prior_weight))
+        self._clf.intercept_ = np.array([self.prior_intercept])
+        self.updates = 0
+
+    @property
+    def weights(self):
+        return dict(zip(self.cues, self._clf.coef_[0].tolist()))
+
+    @property
+    def intercept(self):
+        return float(self._clf.intercept_[0])
+
+    def features(self, z):
+        return -np.array([z.get(cue, 0.0) for cue in self.cues], dtype=float)
+
+    def log_odds(self, z):
+        """Log-odds of the target for a dict of z-scores (missing cues 0)."""
+        return float(self._clf.coef_[0] @ self.features(z) + self._clf.intercept_[0])
+
+    def update(self, positive_z, negative_zs):
+        rows = [self.features(positive_z)] + [self.features(z) for z in negative_zs]
+        labels = [1] + [0] * len(negative_zs)
+        weights = [0.5] + [0.5 / len(negative_zs)] * len(negative_zs) if negative_zs else [1.0]
+        self._clf.partial_fit(np.array(rows), labels, sample_weight=weights)
+        np.clip(self._clf.coef_, *self.weight_bounds, out=self._clf.coef_)
+        self.updates += 1
+
+
+def probability(log_odds):
+    if log_odds >= 0:
+        return 1.0 / (1.0 + math.exp(-log_odds))
+    e = math.exp(log_odds)
+    return e / (1.0 + e)
+
+
+def logit(p):
+    return math.log(p / (1.0 - p))
+
+
+@dataclass
+class MapTrack:
+    """A person's map position and velocity (alpha-beta filter), for the expected-position cue."""
+    xy: np.ndarray
+    velocity: np.ndarray
+    time_s: float
+
+    def predict(self, time_s, horizon_s):
+        """Where they should be at ``time_s``: constant velocity for at most ``horizon_s``."""
+        dt = min(max(0.0, time_s - self.time_s), horizon_s)
+        return self.xy + self.velocity * dt
+
+    def correct(self, xy, time_s, alpha, beta, max_speed_mps):
+        dt = time_s - self.time_s
+        xy = np.asarray(xy, dtype=float)
+        if dt <= 1e-6:
+            self.xy = xy
+            return
+        predicted = self.xy + self.velocity * dt
+        residual = xy - predicted
+        self.xy = predicted + alpha * residual
+        self.velocity = self.velocity + (beta / dt) * residual
+        speed = float(np.linalg.norm(self.velocity))
+        if speed > max_speed_mps:
+            self.velocity *= max_speed_mps / speed
+        self.time_s = time_s
+
+
+@dataclass
+class AppearanceCandidate:
+    """What the appearance selector knows of one person in a frame."""
+    track_id: int
+    descriptor: Descriptor
+    position_xy: Optional[tuple] = None   # map metres, None without valid depth
+    reliable: bool = True                 # false when the box's depth is someone else's
+    box: Optional[tuple] = None           # (u_min, v_min, u_max, v_max) px
+    # Filled by the selector:
+    z: dict = field(default_factory=dict)
+    log_odds: float = -math.inf
+    probability: float = 0.0
+    eligible: bool = False
+    why: str = ''
+
+
+@dataclass
+class SelectorSettings:
+    reid_probability: float = 0.8         # a new track must be at least this probable to be the target
+    keep_probability: float = 0.5         # the target's continuing track keeps the flag down to this
+    update_probability: float = 0.9       # the model learns from frames at least this certain
+    ambiguity_margin: float = 2.0         # log-odds: a second candidate this close makes the frame ambiguous
+    continuity_bonus: float = 1.5         # log-odds added to the target's continuing track
+    gate_radius_m: float = 0.7            # expected-position radius round the target's map track ...
+    max_target_speed_mps: float = 1.5     # ... growing this fast while the target is unseen
+    max_gate_radius_m: float = 4.0        # own gate dropped beyond this radius
+    gate_timeout_s: float = 20.0          # no position gating once unseen this long
+    height_tolerance_m: float = 0.15      # hard limit on the height difference (once known)
+    track_keep_s: float = 0.5             # the continuing-track bonus lasts this long after the last sighting
+    prediction_horizon_s: float = 1.0     # the map track is extrapolated at most this long
+    others_memory_s: float = 3.0          # other people's map tracks are remembered this long unseen
+    track_alpha: float = 0.5              # map-track alpha-beta gains
+    track_beta: float = 0.1
+    overlap_margin_px: int = 4            # boxes closer than this count as overlapping (no learning)
+
+
+class AppearanceSelector:
+    """The target among a frame's candidates from the appearance model, the expected
+    position and the people seen with it; or nobody (and why: not seen or ambiguous)."""
+
+    def __init__(self, model, stats, combiner, settings=None):
+        self.model = model
+        self.stats = stats
+        self.combiner = combiner
+        self.s = settings or SelectorSettings()
+        self.reset_tracks()
+
+    def reset_tracks(self):
+        self.target_track = None          # MapTrack of the target
+        self.target_id = None             # tracker id of the target's last sighting
+        self.last_seen_s = None
+        self.others = {}                  # tracker id -> MapTrack of people seen with the target
+        self.ambiguous = False
+
+    # -- INIT ------------------------------------------------------------------------------
+    def initialise(self, descriptors, target, others, time_s):
+        """INIT done: the model from the target's descriptors; ``target`` and ``others`` are the
+        last INIT frame's AppearanceCandidates (the others as the first negatives)."""
+        self.model.learn(descriptors)
+        for d in descriptors:
+            self.stats.update(self.model.distances(d))
+        self._remember(target, time_s)
+        for other in others:
+            self._remember_other(other, time_s)
+
+    # -- the choice ------------------------------------------------------------------------
+    def gate_radius(self, time_s):
+        if self.last_seen_s is None:
+            return None
+        return self.s.gate_radius_m + self.s.max_target_speed_mps * max(0.0, time_s - self.last_seen_s)
+
+    def expected_position(self, time_s):
+        if self.target_track is None:
+            return None
+        return self.target_track.predict(time_s, self.s.prediction_horizon_s)
+
+    def select(self, candidates, time_s, extra_gates=()):
+        """Index of the target among ``candidates`` (AppearanceCandidate), or -1; sets ``ambiguous``."""
+        self.ambiguous = False
+        unseen_s = math.inf if self.last_seen_s is None else time_s - self.last_seen_s
+        radius = self.gate_radius(time_s)
+        own_gate = (radius is not None and radius <= self.s.max_gate_radius_m and self.target_track is not None
+                    and unseen_s <= self.s.gate_timeout_s)
+        gates = []
+        if unseen_s <= self.s.gate_timeout_s:
+            if own_gate:
+                gates.append((self.expected_position(time_s), radius))
+            gates += [(np.asarray(g.xy, float), g.radius_m) for g in extra_gates]
+        continuing_id = self.target_id if unseen_s <= self.s.track_keep_s else None
+        for c in candidates:
+            self._score(c, time_s, gates, own_gate, radius, continuing_id)
+        eligible = [i for i, c in enumerate(candidates) if c.eligible]
+        if not eligible:
+            return -1
+        ranked = sorted(eligible, key=lambda i: -candidates[i].log_odds)
+        best = candidates[ranked[0]]
+        continuing = continuing_id is not None and best.track_id == continuing_id
+        bar = self.s.keep_probability if continuing else self.s.reid_probability
+        if best.probability < bar:
+            return -1
+        rivals = [candidates[i] for i in ranked[1:]
+                  if candidates[i].probability >= min(self.s.keep_probability, self.s.reid_probability)]
+        if rivals and best.log_odds - rivals[0].log_odds < self.s.ambiguity_margin:
+            self.ambiguous = True
+            best.why = rivals[0].why = 'ambiguous'
+            return -1
+        self._learn(best, candidates, time_s)
+        self._remember(best, time_s)
+        return ranked[0]
+
+    def _score(self, c, time_s, gates, own_gate, radius, continuing_id):
+        c.z, c.eligible, c.why = {}, False, ''
+        c.log_odds, c.probability = -math.inf, 0.0
+        if not c.reliable:
+            c.why = 'depth of someone else'
+            return
+        continuing = continuing_id is not None and c.track_id == continuing_id
+        if gates:
+            if c.position_xy is None:
+                if not continuing:
+                    c.why = 'no position to check against the gates'
+                    return
+            elif not any(math.dist(c.position_xy, g) <= r for g, r in gates):
+                c.why = 'outside the expected position'
+                return
+        if c.position_xy is not None and self._better_explained_by_other(c, time_s):
+            c.why = 'another person seen with the target'
+            return
+        distances = self.model.distances(c.descriptor)
+        if 'height' in distances and distances['height'] > self.s.height_tolerance_m:
+            c.why = 'height'
+            return
+        if c.descriptor.torso is None:
+            c.why = 'no torso pixels of its own'
+            return
+        z = {cue: self.stats.z(cue, d) for cue, d in distances.items()}
+        if own_gate and c.position_xy is not None:
+            # The gate is 3 sigma of the expected position.
+            z['position'] = min(self.stats.z_max,
+                                3.0 * math.dist(c.position_xy, self.expected_position(time_s)) / radius)
+        c.z = z
+        c.log_odds = self.combiner.log_odds(z) + (self.s.continuity_bonus if continuing else 0.0)
+        c.probability = probability(c.log_odds)
+        c.eligible = True
+
+    def _better_explained_by_other(self, c, time_s):
+        """The candidate is nearer (in gate units) to a person seen with the target than to the target."""
+        if self.target_track is None:
+            return False
+        radius = self.gate_radius(time_s)
+        to_target = math.dist(c.position_xy, self.expected_position(time_s)) / radius
+        for track_id, other in self.others.items():
+            other_radius = self.s.gate_radius_m + self.s.max_target_speed_mps * max(0.0, time_s - other.time_s)
+            to_other = math.dist(c.position_xy, other.predict(time_s, self.s.prediction_horizon_s)) / other_radius
+            if to_other < 1.0 and to_other < to_target:
+                return True
+        return False
+
+    # -- learning --------------------------------------------------------------------------
+    def _certain(self, best, candidates):
+        if best.probability < self.s.update_probability or best.box is None or best.position_xy is None:
+            return False
+        if best.descriptor.torso is None:
+            return False
+        for c in candidates:
+            if c is best or c.box is None:
+                continue
+            if boxes_touch(best.box, c.box, self.s.overlap_margin_px):
+                return False
+            if c.eligible and best.log_odds - c.log_odds < 2.0 * self.s.ambiguity_margin:
+                return False
+        return True
+
+    def _learn(self, best, candidates, time_s):
+        if not self._certain(best, candidates):
+            return
+        negatives = [c for c in candidates if c is not best and c.box is not None
+                     and not boxes_touch(best.box, c.box, self.s.overlap_margin_px)]
+        negative_zs = []
+        for c in negatives:
+            z = c.z or {cue: self.stats.z(cue, d) for cue, d in self.model.distances(c.descriptor).items()}
+            if c.position_xy is not None and self.target_track is not None and 'position' not in z:
+                radius = self.gate_radius(time_s)
+                z['position'] = min(self.stats.z_max, 3.0 * math.dist(c.position_xy,
+                                                                      self.expected_position(time_s)) / radius)
+            negative_zs.append(z)
+            if c.position_xy is not None and c.reliable:
+                self._remember_other(c, time_s)
+        self.combiner.update(best.z, negative_zs)
+        distances = self.model.distances(best.descriptor)
+        self.stats.update(distances)
+        self.model.update(best.descriptor)
+
+    def _remember(self, c, time_s):
+        self.target_id = c.track_id
+        self.others.pop(c.track_id, None)
+        if c.position_xy is not None:
+            s = self.s
+            if self.target_track is None or self.last_seen_s is None:
+                self.target_track = MapTrack(np.asarray(c.position_xy, float), np.zeros(2), time_s)
+            else:
+                self.target_track.correct(c.position_xy, time_s, s.track_alpha, s.track_beta,
+                                          s.max_target_speed_mps)
+            self.last_seen_s = time_s
+        for track_id in [k for k, o in self.others.items() if time_s - o.time_s > self.s.others_memory_s]:
+            del self.others[track_id]
+
+    def _remember_other(self, c, time_s):
+        track = self.others.get(c.track_id)
+        if track is None or time_s - track.time_s > self.s.others_memory_s:
+            self.others[c.track_id] = MapTrack(np.asarray(c.position_xy, float), np.zeros(2), time_s)
+        else:
+            track.correct(c.position_xy, time_s, self.s.track_alpha, self.s.track_beta, self.s.max_target_speed_mps)
+
+
+def boxes_touch(a, b, margin_px=0):
+    """True when two inclusive pixel boxes overlap or come within ``margin_px`` of each other."""
+    return not (a[2] + margin_px < b[0] or b[2] + margin_px < a[0]
+                or a[3] + margin_px < b[1] or b[3] + margin_px < a[1])

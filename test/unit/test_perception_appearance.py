@@ -1,0 +1,187 @@
+"""The appearance model: descriptors, cue distances, cue statistics, the online combiner, the selector."""
+import itertools
+import math
+
+import cv2
+import numpy as np
+import pytest
+
+from person_follower.perception.appearance import (HISTOGRAM_BINS, AppearanceCandidate, AppearanceModel,
+                                                   AppearanceSelector, CueStats, Descriptor, OnlineCombiner,
+                                                   SelectorSettings, boxes_touch, describe_hsv, describe_part,
+                                                   hellinger, probability)
+
+WHITE = (245, 245, 245)          # RGB
+OFF_WHITE = (235, 230, 215)      # the issue's off-white bystander
+NAVY = (30, 35, 60)
+BROWN = (120, 100, 70)
+FLOORS = {'torso_colour': 0.08, 'legs_colour': 0.08, 'brightness': 0.06, 'gain': 0.15, 'height': 0.04}
+
+
+def hsv_pixels(rgb, n=200, gain=1.0):
+    """n HSV pixels of a flat colour (RGB) lit by ``gain``."""
+    bgr = np.clip(np.array(rgb[::-1], float) * gain, 0, 255).astype(np.uint8)
+    return cv2.cvtColor(np.tile(bgr, (1, n, 1)), cv2.COLOR_BGR2HSV).reshape(-1, 3)
+
+
+def person(shirt=WHITE, trousers=NAVY, height=1.75, gain=1.0, legs=True):
+    return Descriptor(describe_hsv(hsv_pixels(shirt, gain=gain)),
+                      describe_hsv(hsv_pixels(trousers, gain=gain)) if legs else None, height)
+
+
+def test_histogram_bins_white_off_white_and_red_apart():
+    white = describe_hsv(hsv_pixels(WHITE))
+    off_white = describe_hsv(hsv_pixels(OFF_WHITE))
+    red = describe_hsv(hsv_pixels((255, 0, 0)))
+    assert white.histogram.shape == (HISTOGRAM_BINS,) and white.histogram.sum() == pytest.approx(1.0)
+    assert white.histogram[0] == 1.0                   # achromatic
+    # Off-white: S = 20/235 = 0.085 (first saturation band), hue 60 * 15/20 = 45 deg = OpenCV 22
+    # (second 15-unit hue bin): bin 1 + 0 * 12 + 1.
+    assert off_white.histogram[2] == 1.0
+    assert red.histogram[1 + 4 * 12 + 0] == 1.0        # saturation band 5 (>= 0.7), hue bin 0
+    assert hellinger(white.histogram, off_white.histogram) == pytest.approx(1.0)
+    assert white.log_value == pytest.approx([math.log(245)] * 3)
+
+
+def test_hellinger_by_hand():
+    assert hellinger(np.array([0.5, 0.5]), np.array([0.5, 0.5])) == pytest.approx(0.0, abs=1e-7)
+    assert hellinger(np.array([1.0, 0.0]), np.array([0.0, 1.0])) == pytest.approx(1.0)
+    assert hellinger(np.array([0.5, 0.5]), np.array([1.0, 0.0])) == pytest.approx(math.sqrt(1 - math.sqrt(0.5)))
+
+
+def test_describe_part_counts_only_the_masked_pixels():
+    image = np.zeros((20, 20, 3), np.uint8)
+    image[:, :10] = (245, 245, 245)
+    image[:, 10:] = (200, 60, 30)                      # blue (BGR)
+    mask = np.zeros((20, 20), np.uint8)
+    mask[:, :10] = 255
+    part = describe_part(image, (0, 0, 19, 19), mask, min_pixels=40)
+    assert part.pixels == 200 and part.histogram[0] == 1.0
+    assert describe_part(image, (0, 0, 19, 19), mask, min_pixels=201) is None
+    assert describe_part(image, (0, 0, 19, 19), mask, min_pixels=10, stride=2).pixels == 50
+
+
+def test_one_gain_explains_a_darker_corridor_but_not_a_grey_shirt():
+    model = AppearanceModel()
+    model.learn([person()])
+    dark = model.distances(person(gain=0.5))
+    assert dark['torso_colour'] == pytest.approx(0.0, abs=1e-6) and dark['legs_colour'] == pytest.approx(0.0, abs=1e-6)
+    assert dark['gain'] == pytest.approx(math.log(2), abs=0.02)       # all of it is the light ...
+    assert dark['brightness'] == pytest.approx(0.0, abs=0.02)         # ... nothing left over
+    grey = model.distances(person(shirt=(128, 128, 128)))
+    # Torso log V down by log(245/128) = 0.65, legs unchanged: the median shift is half of it and
+    # the residual is the other half, on average.
+    assert grey['gain'] == pytest.approx(0.325, abs=0.02)
+    assert grey['brightness'] == pytest.approx(0.325, abs=0.02)
+    assert model.distances(person(height=1.62))['height'] == pytest.approx(0.13)
+
+
+def test_model_learns_parts_seen_later_and_moves_slowly():
+    model = AppearanceModel(learning_rate=0.1)
+    model.learn([person(legs=False)] * 3)             # INIT up close: legs below the image
+    assert model.legs is None and model.height_m == pytest.approx(1.75)
+    model.update(person())                             # first time the legs are seen
+    assert model.legs is not None
+    model.update(person(shirt=(128, 128, 128)))
+    assert model.torso.histogram[0] == pytest.approx(1.0)               # grey is achromatic too
+    assert model.torso.log_value[1] == pytest.approx(0.9 * math.log(245) + 0.1 * math.log(128))
+
+
+def test_cue_statistics_are_one_sided_floored_and_capped():
+    stats = CueStats(FLOORS, rate=0.5, z_max=8.0)
+    assert stats.z('height', 0.02) == pytest.approx(0.5)               # 0.02 / floor 0.04
+    assert stats.z('height', 10.0) == 8.0                              # capped
+    stats.update({'height': 0.1})
+    stats.update({'height': 0.1})
+    assert stats.mean['height'] == pytest.approx(0.075)
+    assert stats.z('height', 0.0) == 0.0                               # closer than usual: no evidence against
+    assert stats.z('height', None) == 0.0
+
+
+def test_combiner_starts_from_the_prior_and_learns_which_cue_separates_the_hard_negative():
+    combiner = OnlineCombiner(prior_weight=1.0, prior_intercept=4.0, weight_bounds=(0.5, 4.0), learning_rate=0.05)
+    assert combiner.log_odds({}) == pytest.approx(4.0)
+    assert combiner.log_odds({'torso_colour': 2.0, 'height': 1.0}) == pytest.approx(1.0)
+    # A same-shirted stranger: torso typical, legs 3 sigma away; the target typical in everything.
+    before = combiner.weights
+    for _ in range(200):
+        combiner.update({}, [{'legs_colour': 3.0, 'height': 0.5}])
+    after = combiner.weights
+    assert after['legs_colour'] > before['legs_colour'] + 0.5
+    assert after['torso_colour'] == pytest.approx(before['torso_colour'], abs=0.05)
+    assert all(0.5 <= w <= 4.0 for w in after.values())
+    assert probability(combiner.log_odds({'legs_colour': 3.0, 'height': 0.5})) < 0.5
+
+
+def selector(**settings):
+    return AppearanceSelector(AppearanceModel(), CueStats(FLOORS), OnlineCombiner(), SelectorSettings(**settings))
+
+
+def cand(track_id, xy, descriptor=None, box=None):
+    return AppearanceCandidate(track_id, descriptor or person(), xy, box=box)
+
+
+def started(s, others=()):
+    """A selector after INIT on a white/navy 1.75 m target at (2, 0), track 1."""
+    target = cand(1, (2.0, 0.0), box=(280, 60, 360, 479))
+    s.initialise([person()] * 10, target, list(others), 0.0)
+    return s
+
+
+def test_two_identical_people_with_no_history_are_ambiguous_in_any_order():
+    for order in itertools.permutations([cand(5, (4.0, 1.0)), cand(6, (4.0, -1.0))]):
+        s = selector()
+        s.model.learn([person()])
+        assert s.select(list(order), 1.0) == -1
+        assert s.ambiguous
+
+
+def test_the_continuing_target_is_kept_and_a_stranger_in_its_shirt_but_other_trousers_is_not_taken():
+    s = started(selector())
+    stranger = person(trousers=BROWN)
+    for k in range(1, 30):
+        t = 0.04 * k
+        frame = [cand(9, (2.0, 1.5), stranger, (500, 100, 560, 470)),
+                 cand(1, (2.0 + 0.02 * k, 0.0), box=(280, 60, 360, 479))]
+        assert s.select(frame, t) == 1
+    # The target leaves the view; the stranger walks to where the target was heading.
+    for k in range(30, 60):
+        frame = [cand(9, (2.6 + 0.02 * (k - 30), 0.2), stranger, (300, 100, 360, 470))]
+        assert s.select(frame, 0.04 * k) == -1
+        assert not s.ambiguous
+
+
+def test_an_off_white_shirt_is_not_the_white_target():
+    s = started(selector())
+    assert s.select([cand(7, (2.1, 0.0), person(shirt=OFF_WHITE))], 0.5) == -1
+    assert s.select([cand(8, (2.1, 0.0), person())], 0.6) == 0
+
+
+def test_a_person_seen_beside_the_target_is_not_taken_when_the_target_hides():
+    """An identical twin walking 0.8 m beside the target: while the target is hidden the twin is
+    the only candidate, in the target's gate, and looks the same: it is not taken."""
+    s = started(selector())
+    for k in range(1, 20):
+        t = 0.04 * k
+        frame = [cand(1, (2.0 + 0.04 * k, 0.0), box=(200, 60, 300, 479)),
+                 cand(2, (2.0 + 0.04 * k, 0.8), box=(420, 60, 520, 479))]
+        assert s.select(frame, t) == 0
+    for k in range(20, 30):
+        t = 0.04 * k
+        assert s.select([cand(2, (2.0 + 0.04 * k, 0.8), box=(420, 60, 520, 479))], t) == -1
+    # The target back where it was heading: taken again.
+    assert s.select([cand(2, (3.2, 0.8), box=(420, 60, 520, 479)),
+                     cand(3, (3.2, 0.0), box=(200, 60, 300, 479))], 1.2) == 1
+
+
+def test_height_and_position_gates():
+    s = started(selector())
+    assert s.select([cand(4, (2.0, 0.0), person(height=1.95))], 0.04) == -1      # 0.2 m too tall
+    assert s.select([cand(4, (5.0, 0.0))], 0.08) == -1                           # 3 m away in 0.08 s
+    assert s.select([cand(4, (2.1, 0.0))], 0.12) == 0
+
+
+def test_boxes_touch():
+    assert boxes_touch((0, 0, 10, 10), (10, 0, 20, 10))
+    assert not boxes_touch((0, 0, 10, 10), (15, 0, 20, 10))
+    assert boxes_touch((0, 0, 10, 10), (15, 0, 20, 10), margin_px=5)
