@@ -44,6 +44,8 @@ HUE_BINS = 12
 SATURATION_EDGES = (0.05, 0.12, 0.25, 0.45, 0.7)   # saturation bands (S / 255); below the first: achromatic
 DARK_VALUE = 30                                     # V below this: achromatic (hue and saturation are noise)
 HISTOGRAM_BINS = 1 + len(SATURATION_EDGES) * HUE_BINS
+# The bands' lower edges in OpenCV's 8-bit S: the first S value of each band (S / 255 >= edge).
+SATURATION_EDGES_U8 = np.ceil(np.asarray(SATURATION_EDGES) * 255.0 - 1e-9).astype(np.uint8)
 PERCENTILES = (10, 50, 90)
 CUES = ('torso_colour', 'legs_colour', 'brightness', 'gain', 'height', 'position')
 MIN_VALUE = 8.0                                     # V floor before the log
@@ -65,40 +67,43 @@ class Descriptor:
     height_m: float = float('nan')
 
 
-def describe_part(image_bgr, roi, mask=None, min_pixels=40, stride=1):
-    """PartDescriptor of the pixels of ``roi`` (u0, v0, u1, v1) where ``mask`` (ROI-sized uint8) is
-    set; None with fewer than ``min_pixels`` of them."""
+def describe_part(image_bgr, roi, mask=None, min_pixels=40, stride=1, mask_strided=False):
+    """PartDescriptor of the pixels of ``roi`` (u0, v0, u1, v1) where ``mask`` (ROI-sized, non-zero:
+    kept; already sampled every ``stride``-th pixel when ``mask_strided``) is set, every
+    ``stride``-th in u and v; None with fewer than ``min_pixels`` of them."""
     if roi is None:
         return None
     u0, v0, u1, v1 = roi
     patch = image_bgr[v0:v1 + 1:stride, u0:u1 + 1:stride]
     if patch.size == 0:
         return None
-    hsv = cv2.cvtColor(np.ascontiguousarray(patch), cv2.COLOR_BGR2HSV)
     if mask is not None:
-        keep = mask[::stride, ::stride] > 0
-        if keep.shape != hsv.shape[:2]:
-            raise ValueError('mask is %s, the ROI %s' % (mask.shape, hsv.shape[:2]))
-        pixels = hsv[keep]
+        keep = (mask if mask_strided else mask[::stride, ::stride]) > 0
+        if keep.shape != patch.shape[:2]:
+            raise ValueError('mask is %s, the ROI %s' % (mask.shape, patch.shape[:2]))
+        bgr = patch[keep]
     else:
-        pixels = hsv.reshape(-1, 3)
-    if len(pixels) < min_pixels:
+        bgr = patch.reshape(-1, 3)
+    if len(bgr) < min_pixels:
         return None
-    return describe_hsv(pixels)
+    # One row of pixels: OpenCV converts it in the calling thread (no thread pool for a few pixels).
+    return describe_hsv(cv2.cvtColor(np.ascontiguousarray(bgr).reshape(1, -1, 3), cv2.COLOR_BGR2HSV)[0])
 
 
 def describe_hsv(pixels):
     """PartDescriptor of an N x 3 array of OpenCV HSV pixels (H [0, 180), S and V [0, 255])."""
     h = pixels[:, 0].astype(np.int32)
-    s = pixels[:, 1].astype(np.float32) / 255.0
-    v = pixels[:, 2].astype(np.float32)
-    band = np.searchsorted(np.asarray(SATURATION_EDGES, np.float32), s, side='right') - 1
-    chromatic = (band >= 0) & (v >= DARK_VALUE)
+    band = np.searchsorted(SATURATION_EDGES_U8, pixels[:, 1], side='right') - 1
+    chromatic = (band >= 0) & (pixels[:, 2] >= DARK_VALUE)
     index = np.where(chromatic, 1 + band * HUE_BINS + (h * HUE_BINS) // 180, 0)
     histogram = np.bincount(index, minlength=HISTOGRAM_BINS).astype(np.float64)
     histogram /= histogram.sum()
-    log_value = np.percentile(np.log(np.maximum(v, MIN_VALUE)), PERCENTILES)
-    return PartDescriptor(histogram, np.asarray(log_value, dtype=np.float64), len(pixels))
+    # Percentiles of V from its 256-bin cumulative histogram (V is uint8): the smallest V at or
+    # below which the fraction of pixels is reached.
+    cumulative = np.cumsum(np.bincount(pixels[:, 2], minlength=256)) / float(len(pixels))
+    value = np.searchsorted(cumulative, np.asarray(PERCENTILES, float) / 100.0 - 1e-9)
+    log_value = np.log(np.maximum(value.astype(np.float64), MIN_VALUE))
+    return PartDescriptor(histogram, log_value, len(pixels))
 
 
 def hellinger(p, q):
@@ -307,6 +312,7 @@ class AppearanceCandidate:
     reliable: bool = True                 # false when the box's depth is someone else's
     box: Optional[tuple] = None           # (u_min, v_min, u_max, v_max) px
     # Filled by the selector:
+    distances: dict = field(default_factory=dict)
     z: dict = field(default_factory=dict)
     log_odds: float = -math.inf
     probability: float = 0.0
@@ -411,6 +417,7 @@ class AppearanceSelector:
     def _score(self, c, time_s, gates, own_gate, radius, continuing_id):
         c.z, c.eligible, c.why = {}, False, ''
         c.log_odds, c.probability = -math.inf, 0.0
+        c.distances = self.model.distances(c.descriptor)
         if not c.reliable:
             c.why = 'depth of someone else'
             return
@@ -426,7 +433,7 @@ class AppearanceSelector:
         if c.position_xy is not None and self._better_explained_by_other(c, time_s):
             c.why = 'another person seen with the target'
             return
-        distances = self.model.distances(c.descriptor)
+        distances = c.distances
         if 'height' in distances and distances['height'] > self.s.height_tolerance_m:
             c.why = 'height'
             return
@@ -478,7 +485,7 @@ class AppearanceSelector:
                      and not boxes_touch(best.box, c.box, self.s.overlap_margin_px)]
         negative_zs = []
         for c in negatives:
-            z = c.z or {cue: self.stats.z(cue, d) for cue, d in self.model.distances(c.descriptor).items()}
+            z = c.z or {cue: self.stats.z(cue, d) for cue, d in c.distances.items()}
             if c.position_xy is not None and self.target_track is not None and 'position' not in z:
                 radius = self.gate_radius(time_s)
                 z['position'] = min(self.stats.z_max, 3.0 * math.dist(c.position_xy,
@@ -486,9 +493,9 @@ class AppearanceSelector:
             negative_zs.append(z)
             if c.position_xy is not None and c.reliable:
                 self._remember_other(c, time_s)
-        self.combiner.update(best.z, negative_zs)
-        distances = self.model.distances(best.descriptor)
-        self.stats.update(distances)
+        if negative_zs:
+            self.combiner.update(best.z, negative_zs)
+        self.stats.update(best.distances)
         self.model.update(best.descriptor)
 
     def _remember(self, c, time_s):

@@ -81,41 +81,60 @@ class PixelOwnership:
     """Which depth pixels already belong to a nearer person of the frame.
 
     Boxes are processed nearest first; each located person *claims* the pixels of its
-    box whose depth is within ``depth_band_m`` of its own. A farther box overlapping it
-    then sees those pixels as having no depth (``free_depth``), and its colour mask
-    leaves them out: an occluder's depth and shirt cannot become the occluded person's.
+    box whose depth is within ``depth_band_m`` of its own, where the box overlaps a box
+    still to come. A farther box then sees those pixels as having no depth
+    (``free_depth``), and its colour mask leaves them out: an occluder's depth and shirt
+    cannot become the occluded person's. Nothing is copied until a first claim.
     """
 
     def __init__(self, depth_m, depth_band_m):
         self.depth_m = depth_m
-        self.free_depth = np.array(depth_m, dtype=np.float32, copy=True)
-        self.claimed = np.zeros(depth_m.shape[:2], dtype=bool)
+        self.free_depth = depth_m
+        self.claimed = None
         self.depth_band_m = float(depth_band_m)
 
-    def rough_depths(self, estimator, detections):
-        return [estimator.rough_depth_m(self.depth_m, (d.u_min, d.v_min, d.u_max, d.v_max)) for d in detections]
+    def rough_depths(self, estimator, detections, image_height_px, feet_margin_px):
+        """Rough depths for ordering: only boxes cut by the image bottom need one (None for the rest)."""
+        cut_row = image_height_px - 1 - feet_margin_px
+        cut = [d.v_max >= cut_row for d in detections]
+        if sum(cut) < 2:
+            return None
+        return [estimator.rough_depth_m(self.depth_m, (d.u_min, d.v_min, d.u_max, d.v_max)) if c else None
+                for d, c in zip(detections, cut)]
 
     def _region(self, u0, v0, u1, v1):
-        height, width = self.claimed.shape
+        height, width = self.depth_m.shape[:2]
         return slice(max(0, v0), min(height, v1 + 1)), slice(max(0, u0), min(width, u1 + 1))
 
-    def own_mask(self, roi, surface_depth_m=None):
-        """uint8 ROI-sized mask of a person's pixels in ``roi``: not claimed by a nearer person and,
-        with ``surface_depth_m``, within the depth band of it (pixels without depth kept)."""
+    def own_mask(self, roi, surface_depth_m=None, stride=1):
+        """Bool mask of a person's pixels in ``roi`` (every ``stride``-th in u and v): not claimed by a
+        nearer person and, with ``surface_depth_m``, within the depth band of it (no depth: kept)."""
         rows, cols = self._region(*roi)
-        mask = ~self.claimed[rows, cols]
+        rows, cols = slice(rows.start, rows.stop, stride), slice(cols.start, cols.stop, stride)
         if surface_depth_m is not None:
             with np.errstate(invalid='ignore'):
-                mask &= ~(np.abs(self.depth_m[rows, cols] - surface_depth_m) > self.depth_band_m)
-        return np.where(mask, 255, 0).astype(np.uint8)
+                mask = ~(np.abs(self.depth_m[rows, cols] - surface_depth_m) > self.depth_band_m)
+        else:
+            mask = np.ones(self.depth_m[rows, cols].shape, dtype=bool)
+        if self.claimed is not None:
+            mask &= ~self.claimed[rows, cols]
+        return mask
 
-    def claim(self, box, surface_depth_m):
-        rows, cols = self._region(*box)
-        patch = self.free_depth[rows, cols]
-        with np.errstate(invalid='ignore'):
-            mine = np.abs(patch - surface_depth_m) <= self.depth_band_m
-        self.claimed[rows, cols] |= mine
-        patch[mine] = np.nan
+    def claim(self, box, surface_depth_m, later_boxes):
+        """This person's pixels where their box overlaps any of ``later_boxes`` (farther people's)."""
+        for other in later_boxes:
+            overlap = (max(box[0], other[0]), max(box[1], other[1]), min(box[2], other[2]), min(box[3], other[3]))
+            if overlap[0] > overlap[2] or overlap[1] > overlap[3]:
+                continue
+            if self.claimed is None:
+                self.free_depth = np.array(self.depth_m, dtype=np.float32, copy=True)
+                self.claimed = np.zeros(self.depth_m.shape[:2], dtype=bool)
+            rows, cols = self._region(*overlap)
+            patch = self.free_depth[rows, cols]
+            with np.errstate(invalid='ignore'):
+                mine = np.abs(patch - surface_depth_m) <= self.depth_band_m
+            self.claimed[rows, cols] |= mine
+            patch[mine] = np.nan
 
 
 @dataclass
@@ -163,8 +182,11 @@ class TargetIdentification:
         """
         observations = [None] * len(detections)
         pixels = PixelOwnership(depth_m, self.estimator.depth_band_m) if depth_m is not None else None
-        for index in front_to_back(detections, image_bgr.shape[0], self.estimator.feet_margin_px,
-                                   pixels.rough_depths(self.estimator, detections) if pixels else None):
+        height_px, margin_px = image_bgr.shape[0], self.estimator.feet_margin_px
+        order = front_to_back(detections, height_px, margin_px,
+                              pixels.rough_depths(self.estimator, detections, height_px, margin_px)
+                              if pixels else None)
+        for rank, index in enumerate(order):
             det = detections[index]
             box = (det.u_min, det.v_min, det.u_max, det.v_max)
             # Nearer people's pixels are theirs: this box's depth and colour come from what is left.
@@ -173,19 +195,22 @@ class TargetIdentification:
             # The colour ROI is the depth-scaled torso ROI when depth is known (box fractions
             # otherwise), and only the person's own pixels in it count (not an occluder's).
             roi = estimate.roi if estimate is not None else self.identifier.roi.of_box(*box)
-            person_mask = pixels.own_mask(roi, surface) if pixels is not None and roi is not None else None
             if self.learning or self.appearance:
                 colour = ColourMatch(0.0, roi)
             else:
+                person_mask = None
+                if pixels is not None and roi is not None:
+                    person_mask = np.where(pixels.own_mask(roi, surface), 255, 0).astype(np.uint8)
                 colour = self.identifier.match(image_bgr, box, roi, person_mask)
             obs = PersonObservation(det, colour, estimate)
             if obs.estimate is not None and camera_to_map is not None:
                 self._locate(obs, camera_to_map)
             if self.appearance:
-                obs.descriptor = self._describe(image_bgr, pixels, box, roi, person_mask, estimate, surface,
+                obs.descriptor = self._describe(image_bgr, pixels, box, roi, estimate, surface,
                                                 intrinsics, obs.height_m)
             if estimate is not None and not obs.depth_mismatch:
-                pixels.claim(box, surface)
+                later = [detections[i] for i in order[rank + 1:]]
+                pixels.claim(box, surface, [(d.u_min, d.v_min, d.u_max, d.v_max) for d in later])
             observations[index] = obs
 
         if self.appearance:
@@ -203,14 +228,14 @@ class TargetIdentification:
         return observations, target
 
     # -- the appearance model ------------------------------------------------------------------
-    def _describe(self, image_bgr, pixels, box, torso_roi, torso_mask, estimate, surface, intrinsics, height_m):
-        torso = describe_part(image_bgr, torso_roi, torso_mask, self.min_part_pixels, self.pixel_stride)
-        legs_roi = self.legs_roi.of_box(*box, depth_m=estimate.distance_m if estimate is not None else None,
-                                        fy_px=intrinsics.fy)
-        legs = None
-        if legs_roi is not None:
-            legs_mask = pixels.own_mask(legs_roi, surface) if pixels is not None else None
-            legs = describe_part(image_bgr, legs_roi, legs_mask, self.min_part_pixels, self.pixel_stride)
+    def _describe(self, image_bgr, pixels, box, torso_roi, estimate, surface, intrinsics, height_m):
+        stride = self.pixel_stride
+        parts = [torso_roi, self.legs_roi.of_box(*box, depth_m=estimate.distance_m if estimate is not None else None,
+                                                 fy_px=intrinsics.fy)]
+        torso, legs = (None if roi is None else
+                       describe_part(image_bgr, roi, pixels.own_mask(roi, surface, stride) if pixels else None,
+                                     self.min_part_pixels, stride, mask_strided=True)
+                       for roi in parts)
         return Descriptor(torso, legs, height_m)
 
     @staticmethod
@@ -230,7 +255,7 @@ class TargetIdentification:
             obs.identity_probability = c.probability if c.eligible else float('nan')
             obs.rejected_because = c.why
             # The colour score of an appearance frame: the torso histogram's similarity to the model.
-            distance = self.selector.model.distances(Descriptor(obs.descriptor.torso)).get('torso_colour')
+            distance = c.distances.get('torso_colour')
             obs.colour.score = 1.0 - distance if distance is not None else 0.0
         if target >= 0:
             observations[target].is_target = True

@@ -180,10 +180,10 @@ class DepthPositionEstimator:
         if u1 < u0 or v1 < v0:
             return None
         patch = depth_m[v0:v1 + 1:stride, u0:u1 + 1:stride]
-        vv, uu = np.mgrid[v0:v1 + 1:stride, u0:u1 + 1:stride]
         with np.errstate(invalid='ignore'):
-            valid = np.isfinite(patch) & (patch > self.min_depth_m) & (patch < self.max_depth_m)
-        return uu[valid], vv[valid], patch[valid].astype(float)
+            valid = (patch > self.min_depth_m) & (patch < self.max_depth_m)   # NaN compares false
+        rows, cols = np.nonzero(valid)
+        return u0 + cols * stride, v0 + rows * stride, patch[rows, cols].astype(float)
 
     def _banded(self, samples):
         """Keep the depths near the median: the person, not a wall seen past an arm or a nearer person."""
@@ -210,7 +210,8 @@ class DepthPositionEstimator:
         w, h = u_max - u_min + 1, v_max - v_min + 1
         strip = self._banded(self._valid_depths(
             depth_m, u_min + int(_STRIP_COLS[0] * w), v_min + int(_STRIP_ROWS[0] * h),
-            u_min + int(math.ceil(_STRIP_COLS[1] * w)), v_min + int(math.ceil(_STRIP_ROWS[1] * h)), 1))
+            u_min + int(math.ceil(_STRIP_COLS[1] * w)), v_min + int(math.ceil(_STRIP_ROWS[1] * h)),
+            self.pixel_stride))
         return None if strip is None else float(np.median(strip[2]))
 
     def estimate(self, depth_m, box, intrinsics):
