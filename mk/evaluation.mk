@@ -1,20 +1,26 @@
-# make evaluate [EPISODES=10] [SEED=1] [SCENARIOS=a,b] [STRATEGIES=x,y] [MODELS=m,n] [METHODS=s/m,...] [ROS=1]
-# Many randomised episodes on the lockstep runner (tools/evaluate.py); results/eval/.
-EPISODES ?= 10
+# make evaluate [EPISODES=30] [SEED=1] [SCENARIOS=all|a,b,path.yaml] [METHODS=s/m,...] [PATIENCE=natural|waits|natural,waits]
+#               [PROFILE=auto|default|natural] [PLOTS=none|grid|all] [JOBS=n] [ROS=1]
+# Many randomised episodes on the lockstep runner, judged by evaluation/judge.py (tools/evaluate.py);
+# results/eval/{summary.json, episodes.json, report.md, km_*.png, grid_*.png}.
+# The full evaluation of docs/evaluation.md: make evaluate PATIENCE=natural,waits
+EPISODES ?= 30
 SEED ?= 1
-SCENARIOS ?= paper_two_corners,paper_single_corner
-STRATEGIES ?= paper,lop_search,predictive
-MODELS ?= lr
-METHODS ?=
+SCENARIOS ?= all
+METHODS ?= paper/lr,lop_search/lr,predictive/lr,paper/constant_velocity,map_aware/map_aware
+PATIENCE ?= natural
+PROFILE ?= auto
+PLOTS ?= grid
+JOBS ?= $(shell nproc)
+EVAL_OUT ?= results/eval
 EVAL_ROS = $(if $(ROS),--ros,)
-EVAL_METHODS = $(if $(METHODS),--methods $(METHODS),)
 BENCH_TARGETS += bench-evaluation
 
 .PHONY: evaluate bench-evaluation
 evaluate: setup
 	@$(ROS_ENV) && $(PY) tools/evaluate.py --episodes $(EPISODES) --seed $(SEED) --scenarios $(SCENARIOS) \
-	  --strategies $(STRATEGIES) --models $(MODELS) $(EVAL_METHODS) $(EVAL_ROS)
+	  --methods $(METHODS) --patience $(PATIENCE) --profile $(PROFILE) --plots $(PLOTS) --jobs $(JOBS) \
+	  --out $(EVAL_OUT) $(EVAL_ROS)
 
-# 100 episodes of the paper scenario (goal: <= 10 minutes on this 2-core machine).
+# 100 ground_truth episodes of the paper scenario (goal: <= 10 minutes on this 2-core machine), profiled.
 bench-evaluation:
 	@$(ROS_ENV) && $(PY) bench/bench_evaluation.py

@@ -1,19 +1,29 @@
 #!/usr/bin/python3
 """Many-episode evaluation of recovery strategies and predictor models (make evaluate).
 
-    tools/evaluate.py --episodes 10 --seed 1 --scenarios paper_two_corners,paper_single_corner \
-                      --strategies paper,lop_search,predictive --models lr,vblr,map_aware
+    tools/evaluate.py --episodes 30 --seed 1 --scenarios all --patience natural,waits \\
+                      --methods paper/lr,lop_search/lr,predictive/lr,map_aware/map_aware
 
 Runs randomised episodes on the lockstep runner with the same cores as the nodes
-(deterministic from the seed; each episode perturbed identically for every method),
-on all cores, and writes results/eval/summary.json, report.md with Table-1 and
-Table-2-style tables, recovery_times.png and example trajectory plots. With --ros it
-also runs the paper scenario once through the ROS stack (demo.launch) and reports
-both side by side.
+(deterministic from the seed; each episode perturbed identically for every method)
+and judges each with the one judge (evaluation/judge.py). Scenarios are names in
+scenarios/ or paths, ``all`` for every scenarios/*.yaml; every scenario is checked
+(fields, map, paths through walls) before any episode runs. Writes to --out:
+
+  summary.json    one cell per patience, method and scenario (docs/evaluation.md lists the keys)
+  episodes.json   every episode's measures
+  report.md       Table 2 (Kaplan-Meier recovery times with bootstrap intervals, the
+                  lop_search/paper ratio), per-scenario tables, goal distances
+  km_<patience>_<scenario>.png    recovery-time survival curves per method
+  grid_<patience>_<scenario>.png  every episode of a scenario, one block per method (--plots grid)
+  episodes/<patience>/<scenario>/<method>_<episode>.png  one figure per episode (--plots all)
+
+With --ros it also runs the paper scenario once through the ROS stack (demo.launch)
+and reports both side by side.
 """
 import argparse
+import glob
 import json
-import math
 import multiprocessing
 import os
 import subprocess
@@ -23,10 +33,17 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
 
-from follower_nav.map_io import load_map  # noqa: E402
-from person_follower.evaluation.experiment import EpisodeSpec, run_spec, summarise  # noqa: E402
-from person_follower.evaluation.report import PAPER_TABLE_1, PAPER_TABLE_2, plot_trajectory  # noqa: E402
-from person_follower.simulation.scenario import load_scenario  # noqa: E402
+from follower_nav.map_io import MapFileError, load_map  # noqa: E402
+from person_follower.evaluation.experiment import (EpisodeSpec, recovery_time_ratios, run_spec,  # noqa: E402
+                                                   summarise)
+from person_follower.evaluation.report import (PAPER_TABLE_2, episode_trace, plot_episode_grid,  # noqa: E402
+                                               plot_survival, plot_trajectory, record_from_trace)
+from person_follower.evaluation.statistics import episode_losses, kaplan_meier  # noqa: E402
+from person_follower.simulation.people import PATIENCE_MODES  # noqa: E402
+from person_follower.simulation.scenario import ScenarioError, load_scenario, resolve_scenario_path  # noqa: E402
+
+SCENARIO_DIR = os.path.join(ROOT, 'scenarios')
+DEFAULT_METHODS = 'paper/lr,lop_search/lr,predictive/lr,paper/constant_velocity,map_aware/map_aware'
 
 
 def progress(done, total, start):
@@ -39,87 +56,170 @@ def progress(done, total, start):
     sys.stderr.flush()
 
 
-def fmt(mean, std, pattern='{:.2f}'):
-    if mean is None:
+def resolve_scenarios(names):
+    """{name: path} from a comma list of names (scenarios/) or paths, 'all' for every scenario;
+    and the list of problems (each naming the file and the field), all found before any run."""
+    paths, problems = [], []
+    for name in (n.strip() for n in names.split(',')):
+        if not name:
+            continue
+        if name == 'all':
+            paths += sorted(glob.glob(os.path.join(SCENARIO_DIR, '*.yaml')))
+            continue
+        path = resolve_scenario_path(name, [SCENARIO_DIR])
+        if not os.path.isfile(path):
+            problems.append('%s: no such scenario (not a file, nor a name in %s)' % (name, SCENARIO_DIR))
+            continue
+        paths.append(path)
+    scenarios = {}
+    for path in paths:
+        try:
+            scenario = load_scenario(path)          # fields, map, paths through walls
+            load_map(scenario.map_path)
+        except (ScenarioError, MapFileError) as exc:
+            problems.append(str(exc))
+            continue
+        if scenario.target is None:
+            problems.append('%s: field \'target\' is missing: an evaluation needs a target' % path)
+            continue
+        if scenario.success is None:
+            problems.append('%s: field \'success\' is missing: an evaluation needs a destination' % path)
+            continue
+        if scenario.name in scenarios and scenarios[scenario.name] != path:
+            problems.append('%s: field \'name\' %r is also the name of %s' % (path, scenario.name,
+                                                                                 scenarios[scenario.name]))
+            continue
+        scenarios[scenario.name] = path
+    return scenarios, problems
+
+
+def fmt(value, pattern='{:.1f}'):
+    return '-' if value is None else pattern.format(value)
+
+
+def fmt_ci(interval, pattern='{:.1f}'):
+    if interval is None:
         return '-'
-    return (pattern + ' ± ' + pattern).format(mean, std or 0.0)
+    low, high = interval
+    return '%s–%s' % (fmt(low, pattern), '∞' if high is None else pattern.format(high))
 
 
-def report(summary, args, ros_comparison):
+def fmt_time(value):
+    """A KM quantile: None means never reached (too many losses never recovered)."""
+    return 'not reached' if value is None else '%.1f' % value
+
+
+def fmt_ratio(value, interval):
+    if value is None:
+        return '-'
+    text = '∞' if value == float('inf') else '%.2f' % value
+    return '%s (%s)' % (text, fmt_ci(interval, '{:.2f}'))
+
+
+def cell_row(method, c):
+    recovered = '-' if c['recovery_success_rate'] is None else '%.0f %%' % (100 * c['recovery_success_rate'])
+    goals = '-' if c['goal_hit_rate_2m'] is None else '%.0f %% of %d' % (100 * c['goal_hit_rate_2m'], c['goals'])
+    return '| %s | %.0f %% (%s) | %.0f %% | %.0f %% | %d | %s | %s (%s) | %s (%s) | %d | %.1f %% | %d | %s | %d |' % (
+        method, 100 * c['success_rate'], fmt_ci([100 * v for v in c['success_ci95']], '{:.0f}'),
+        100 * c['strict_success_rate'], 100 * c['reached_destination_rate'], c['losses'], recovered,
+        fmt_time(c['recovery_time_s_median']), fmt_ci(c['recovery_time_s_ci95']),
+        fmt_time(c['recovery_time_s_p90']), fmt_ci(c['recovery_time_s_p90_ci95']), c['false_recoveries'],
+        100 * c['wrong_target_time_fraction'], c['identity_switches'], goals, c['collisions'])
+
+
+CELL_HEADER = ['| method | success (95 % CI) | strict | reached | losses | recovered | recovery median s (95 % CI) '
+               '| p90 s (95 % CI) | false recoveries | wrong-target time | identity switches | goals hit ≤ 2 m '
+               '| collisions |',
+               '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |']
+
+
+def goal_table(episodes):
+    """Per method, over all scenarios: the goals the robot drove to and how close to the target."""
+    lines = ['| method | goals | hit ≤ 2 m | median distance (m) | LPP | secondary | hypotheses |',
+             '| --- | --- | --- | --- | --- | --- | --- |']
+    by_method = {}
+    for (_, method, _), metrics_list in episodes.items():
+        for m in metrics_list:
+            by_method.setdefault(method, []).extend(g for loss in m['recoveries'] for g in loss['goals'])
+    for method, goals in sorted(by_method.items()):
+        if not goals:
+            lines.append('| %s | 0 | - | - | - | - | - |' % method)
+            continue
+        distances = sorted(g['distance_m'] for g in goals if g['distance_m'] is not None)
+        median = distances[len(distances) // 2] if distances else None
+
+        def kind(name):
+            chosen = [g for g in goals if g['kind'] == name]
+            return '-' if not chosen else '%d/%d' % (sum(g['hit'] for g in chosen), len(chosen))
+        lines.append('| %s | %d | %.0f %% | %s | %s | %s | %s |' % (
+            method, len(goals), 100.0 * sum(g['hit'] for g in goals) / len(goals), fmt(median),
+            kind('lpp'), kind('secondary'), kind('hypothesis')))
+    return lines
+
+
+def report(summary, figures, command):
     lines = ['# Evaluation', '',
-             '%d randomised episodes per scenario and method, seed %d, on the lockstep runner (the same cores as '
-             'the ROS nodes; localization exact). Success rates with 95 %% Wilson intervals; times mean ± std.'
-             % (summary['episodes'], summary['seed']), '']
-    scenarios = sorted({s for cells in summary['results'].values() for s in cells})
-    for scenario in scenarios:
-        lines += ['## %s' % scenario, '',
-                  '| method | success | 95 % CI | losses | recovered | recovery time (s) | recovery distance (m) '
-                  '| tracking rate | travel time (s) | collisions | wrong-target frames |',
-                  '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |']
-        for key, cells in sorted(summary['results'].items()):
-            if scenario not in cells:
-                continue
-            c = cells[scenario]
-            recovered = '-' if c['recovery_success_rate'] is None else '%.0f %%' % (100 * c['recovery_success_rate'])
-            lines.append('| %s | %.0f %% | %.0f–%.0f %% | %d | %s | %s | %s | %s | %s | %d | %d |' % (
-                key, 100 * c['success_rate'], 100 * c['success_ci95'][0], 100 * c['success_ci95'][1], c['losses'],
-                recovered, fmt(c['recovery_time_s_mean'], c['recovery_time_s_std']),
-                fmt(c['recovery_distance_m_mean'], c['recovery_distance_m_std']),
-                fmt(c['tracking_rate_mean'], c['tracking_rate_std']),
-                fmt(c['travel_time_s_mean'], c['travel_time_s_std'], '{:.1f}'), c['collisions'],
-                c['wrong_target_frames']))
+             '`%s`' % command, '',
+             '%d randomised episodes per cell, seed %d, on the lockstep runner (the same cores as the ROS '
+             'nodes; localization exact), judged by evaluation/judge.py. %d episodes in %.0f s (%.1f per '
+             'minute; load average before/after: %s / %s).' % (
+                 summary['episodes'], summary['seed'], summary['total_episodes'], summary['wall_time_s'],
+                 summary['episodes_per_minute'], summary['load_average_start'], summary['load_average_end']), '',
+             'Success: the robot reaches the destination following the true target, without collision and '
+             'without following a wrong person for 0.5 s or more; strict: and the target never out of view '
+             'longer than 10 s. Recovery times are Kaplan-Meier estimates over all losses, a loss never '
+             'recovered counting as censored at the end of its episode ("not reached": the curve never '
+             'falls that low); intervals are bootstraps over episodes. A recovery counts only onto the true '
+             'target; re-entering TRACKING onto someone else is a false recovery.', '']
+    for patience, part in summary['by_patience'].items():
+        table2 = part['table2']
+        lines += ['## Table 2, %s walkers: %s against %s' % (patience, table2['numerator'], table2['denominator']),
+                  '',
+                  'The paper (one corner, real robot): %.2f s with prediction against %.1f s for the earlier '
+                  'LOP + random search, a ratio of %.1f.' % (PAPER_TABLE_2['recovery_time_s'],
+                                                             PAPER_TABLE_2['previous_work_recovery_time_s'],
+                                                             table2['paper_ratio']), '',
+                  '| scenario | %s median (s) | %s median (s) | ratio %s / %s (95 %% CI) | episodes |' % (
+                      table2['denominator'], table2['numerator'], table2['numerator'].split('/')[0],
+                      table2['denominator'].split('/')[0]),
+                  '| --- | --- | --- | --- | --- |']
+        for scenario, row in table2['scenarios'].items():
+            lines.append('| %s | %s | %s | %s | %d |' % (
+                '**all**' if scenario == 'all' else scenario, fmt_time(row['denominator_median_s']),
+                fmt_time(row['numerator_median_s']), fmt_ratio(row['ratio'], row['ratio_ci95']), row['episodes']))
+        if not table2['scenarios']:
+            lines.append('| (both methods were not run) | | | | |')
         lines.append('')
-    lines += ['## Against the paper', '',
-              'Table 1 (two corners, real robot, 10 runs): success 90 %%, recovery time %.2f s (corner 1) and '
-              '%.2f s (corner 2), tracking rate %.2f.' % (PAPER_TABLE_1['corners'][0]['recovery_time_s'],
-                                                          PAPER_TABLE_1['corners'][1]['recovery_time_s'],
-                                                          PAPER_TABLE_1['tracking_rate']),
-              'Table 2 (one corner): recovery %.2f s with prediction against %.1f s for the earlier LOP + random '
-              'search (3.7 times faster).' % (PAPER_TABLE_2['recovery_time_s'],
-                                              PAPER_TABLE_2['previous_work_recovery_time_s']), '']
-    single = {key: cells.get('paper_single_corner') for key, cells in summary['results'].items()}
-    paper = next((c for k, c in single.items() if k.startswith('paper/') and c), None)
-    previous = next((c for k, c in single.items() if k.startswith('lop_search/') and c), None)
-    if paper and previous and paper['recovery_time_s_mean'] and previous['recovery_time_s_mean']:
-        lines.append('Measured here on paper_single_corner: %s s (paper) against %s s (lop_search): %.1f times '
-                     'faster.' % (fmt(paper['recovery_time_s_mean'], paper['recovery_time_s_std']),
-                                  fmt(previous['recovery_time_s_mean'], previous['recovery_time_s_std']),
-                                  previous['recovery_time_s_mean'] / paper['recovery_time_s_mean']))
-        lines.append('')
-    if ros_comparison:
+        lines += ['## %s walkers, per scenario' % patience.capitalize(), '']
+        scenarios = sorted({s for cells in part['results'].values() for s in cells})
+        for scenario in scenarios:
+            lines += ['### %s' % scenario, ''] + CELL_HEADER
+            for method, cells in sorted(part['results'].items()):
+                if scenario in cells:
+                    lines.append(cell_row(method, cells[scenario]))
+            lines.append('')
+            for key in ('km', 'grid'):
+                if (patience, scenario, key) in figures:
+                    lines.append('![%s %s](%s)' % (key, scenario, figures[(patience, scenario, key)]))
+            lines.append('')
+        lines += ['## %s walkers: the goals driven to (all scenarios)' % patience.capitalize(), '',
+                  'Per loss, each goal the controller sent in LPP, scored by the distance from the goal to the '
+                  "target's true position when the robot got within 0.5 m of it (or gave it up).", '']
+        lines += goal_table({k: v for k, v in part['episodes'].items()}) + ['']
+    ros = summary.get('ros_comparison')
+    if ros:
         lines += ['## Lockstep against ROS (paper_two_corners, one episode, no perturbation)', '',
                   '| measure | lockstep | ROS |', '| --- | --- | --- |']
-        lockstep, ros = ros_comparison['lockstep'], ros_comparison['ros'] or {}
+        lockstep, ros_run = ros['lockstep'], ros['ros'] or {}
 
         def show(value):
             return '%.2f' % value if isinstance(value, float) else str(value)
         for key in ('success', 'travel_time_s', 'robot_distance_m', 'tracking_rate'):
-            lines.append('| %s | %s | %s |' % (key, show(lockstep.get(key)), show(ros.get(key, '-'))))
-        ros_losses = len(ros['recoveries']) if ros else '-'
-        lines.append('| losses | %d | %s |' % (len(lockstep['recoveries']), ros_losses))
+            lines.append('| %s | %s | %s |' % (key, show(lockstep.get(key)), show(ros_run.get(key, '-'))))
+        lines.append('| losses | %d | %s |' % (len(lockstep['recoveries']),
+                                                len(ros_run['recoveries']) if ros_run else '-'))
         lines.append('')
-    lines += ['Figures: `recovery_times.png` (recovery-time distribution per method), `trajectory_<method>.png` '
-              '(first episode of the first scenario, with the predicted trajectories).', '']
     return '\n'.join(lines)
-
-
-def plot_recovery_times(summary, path):
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-    labels, data = [], []
-    for key, cells in sorted(summary['results'].items()):
-        for scenario, cell in sorted(cells.items()):
-            labels.append('%s\n%s' % (key, scenario))
-            data.append(cell['recovery_times_s'] or [math.nan])
-    fig, ax = plt.subplots(figsize=(max(6, 1.2 * len(labels)), 4.5))
-    ax.boxplot(data, labels=labels, showmeans=True)
-    ax.set_ylabel('recovery time (s)')
-    ax.set_title('Recovery time per method and scenario')
-    plt.setp(ax.get_xticklabels(), rotation=30, ha='right', fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def run_ros_episode(out_dir):
@@ -140,16 +240,39 @@ def run_ros_episode(out_dir):
         return None
 
 
+def load_average():
+    try:
+        with open('/proc/loadavg') as f:
+            return ' '.join(f.read().split()[:3])
+    except OSError:
+        return '?'
+
+
+def parse_methods(args, parser):
+    if args.methods:
+        methods = [tuple(m.strip().split('/')) for m in args.methods.split(',') if m.strip()]
+        if any(len(m) != 2 or not all(m) for m in methods):
+            parser.error('--methods takes strategy/model pairs, e.g. paper/lr,lop_search/lr')
+        return methods
+    return [(s.strip(), m.strip()) for s in args.strategies.split(',') for m in args.models.split(',')]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument('--episodes', type=int, default=10)
+    parser.add_argument('--episodes', type=int, default=30)
     parser.add_argument('--seed', type=int, default=1)
-    parser.add_argument('--scenarios', default='paper_two_corners,paper_single_corner')
-    parser.add_argument('--strategies', default='paper,lop_search,predictive')
+    parser.add_argument('--scenarios', default='all', help='names in scenarios/ or paths, comma separated; all')
+    parser.add_argument('--strategies', default='', help='with --models: their product instead of --methods')
     parser.add_argument('--models', default='lr')
-    parser.add_argument('--methods', default='',
-                        help='strategy/model pairs instead of the strategies x models product, '
-                             'e.g. paper/lr,map_aware/map_aware')
+    parser.add_argument('--methods', default='', help='strategy/model pairs (default %s)' % DEFAULT_METHODS)
+    parser.add_argument('--patience', default='natural',
+                        help='walkers: natural (never wait, 1.0-1.3 m/s), waits (the paper\'s), or both: '
+                             'natural,waits (the first fills summary.json\'s "results")')
+    parser.add_argument('--profile', default='auto', choices=('auto', 'default', 'natural'),
+                        help='robot profile; auto: natural for natural walkers, default for waiting ones')
+    parser.add_argument('--plots', default='grid', choices=('none', 'grid', 'all'),
+                        help='grid: per-method grid of all episodes of each scenario; all: also one figure '
+                             'per episode')
     parser.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'eval'))
     parser.add_argument('--no-randomise', action='store_true', help='run the scenarios as written')
@@ -157,63 +280,113 @@ def main():
     args = parser.parse_args()
     if args.episodes < 1:
         parser.error('--episodes must be >= 1')
-    scenario_paths = {}
-    for name in args.scenarios.split(','):
-        path = os.path.join(ROOT, 'scenarios', name.strip() + '.yaml')
-        if not os.path.isfile(path):
-            parser.error('no scenario %r (expected %s)' % (name, path))
-        scenario_paths[name.strip()] = path
-    if args.methods:
-        methods = [tuple(m.strip().split('/')) for m in args.methods.split(',')]
-        if any(len(m) != 2 for m in methods):
-            parser.error('--methods takes strategy/model pairs')
-    else:
-        methods = [(s.strip(), m.strip()) for s in args.strategies.split(',') for m in args.models.split(',')]
-    specs = [EpisodeSpec(path, strategy, model, episode, args.seed, not args.no_randomise)
-             for path in scenario_paths.values() for strategy, model in methods for episode in range(args.episodes)]
+    if args.strategies:
+        args.methods = args.methods or ''
+    elif not args.methods:
+        args.methods = DEFAULT_METHODS
+    patiences = [p.strip() for p in args.patience.split(',') if p.strip()]
+    if not patiences or any(p not in PATIENCE_MODES for p in patiences):
+        parser.error('--patience takes %s (or a comma list of them)' % ' or '.join(PATIENCE_MODES))
+    methods = parse_methods(args, parser)
+    scenario_paths, problems = resolve_scenarios(args.scenarios)
+    if problems or not scenario_paths:
+        for problem in problems:
+            print('evaluate: %s' % problem, file=sys.stderr)
+        if not scenario_paths and not problems:
+            print('evaluate: no scenario to run', file=sys.stderr)
+        print('evaluate: no episode was run', file=sys.stderr)
+        return 2
+
+    specs = [EpisodeSpec(path, strategy, model, episode, args.seed, not args.no_randomise, patience, args.profile)
+             for patience in patiences for path in scenario_paths.values() for strategy, model in methods
+             for episode in range(args.episodes)]
     os.makedirs(args.out, exist_ok=True)
-    start = time.time()
-    results = {}
+    start, load_start = time.time(), load_average()
+    results, traces = {}, {}
     progress(0, len(specs), start)
     with multiprocessing.get_context('fork').Pool(max(1, args.jobs)) as pool:
-        for done, (spec, metrics) in enumerate(pool.imap_unordered(_run, specs), 1):
-            results.setdefault((spec.key, metrics['scenario']), []).append(metrics)
+        for done, (spec, metrics, trace) in enumerate(pool.imap_unordered(_run, specs), 1):
+            key = (spec.patience, spec.key, metrics['scenario'])
+            results.setdefault(key, []).append(metrics)
+            traces.setdefault(key, {})[spec.episode] = trace
             progress(done, len(specs), start)
     sys.stderr.write('\n')
     wall_s = time.time() - start
-    summary = summarise(results, args.episodes, args.seed)
-    summary['wall_time_s'] = round(wall_s, 1)
-    summary['episodes_per_minute'] = round(60.0 * len(specs) / wall_s, 2)
-    with open(os.path.join(args.out, 'summary.json'), 'w') as f:
-        json.dump(summary, f, indent=2)
-    with open(os.path.join(args.out, 'episodes.json'), 'w') as f:
-        json.dump({'%s|%s' % key: value for key, value in results.items()}, f, indent=1)
 
-    plot_recovery_times(summary, os.path.join(args.out, 'recovery_times.png'))
-    first = next(iter(scenario_paths.values()))
-    occupancy = load_map(load_scenario(first).map_path)
-    for spec in specs:
-        if spec.scenario_path == first and spec.episode == 0:
-            metrics, record = run_spec(spec, keep_record=True)
-            plot_trajectory(record, metrics, occupancy,
-                            os.path.join(args.out, 'trajectory_%s_%s.png' % (spec.strategy, spec.model)))
-    ros_comparison = None
+    summary = {'episodes': args.episodes, 'seed': args.seed, 'patience': patiences[0], 'methods':
+               ['%s/%s' % m for m in methods], 'scenarios': sorted(scenario_paths), 'by_patience': {}}
+    for patience in patiences:
+        part = {(k, s): v for (p, k, s), v in results.items() if p == patience}
+        cells = summarise(part, args.episodes, args.seed, patience)
+        summary['by_patience'][patience] = {'results': cells['results'], 'table2': recovery_time_ratios(part)}
+    summary['results'] = summary['by_patience'][patiences[0]]['results']
+    summary['table2'] = summary['by_patience'][patiences[0]]['table2']
+    summary.update(total_episodes=len(specs), wall_time_s=round(wall_s, 1),
+                   episodes_per_minute=round(60.0 * len(specs) / wall_s, 2), jobs=args.jobs,
+                   load_average_start=load_start, load_average_end=load_average(),
+                   command=' '.join(['tools/evaluate.py'] + sys.argv[1:]))
+
+    figures = draw_figures(results, traces, scenario_paths, args)
     if args.ros:
-        lockstep = run_spec(EpisodeSpec(os.path.join(ROOT, 'scenarios', 'paper_two_corners.yaml'), 'paper', 'lr',
-                                        0, args.seed, randomise=False))
-        ros_comparison = {'lockstep': lockstep, 'ros': run_ros_episode(args.out)}
-        summary['ros_comparison'] = ros_comparison
-        with open(os.path.join(args.out, 'summary.json'), 'w') as f:
-            json.dump(summary, f, indent=2)
+        lockstep = run_spec(EpisodeSpec(os.path.join(SCENARIO_DIR, 'paper_two_corners.yaml'), 'paper', 'lr', 0,
+                                        args.seed, randomise=False, patience='waits'))
+        summary['ros_comparison'] = {'lockstep': lockstep, 'ros': run_ros_episode(args.out)}
+    with open(os.path.join(args.out, 'summary.json'), 'w') as f:
+        json.dump(summary, f, indent=1)
+    with open(os.path.join(args.out, 'episodes.json'), 'w') as f:
+        json.dump({'%s|%s|%s' % key: value for key, value in results.items()}, f, indent=1)
+    text_summary = dict(summary, by_patience={
+        p: dict(part, episodes={k: v for k, v in results.items() if k[0] == p})
+        for p, part in summary['by_patience'].items()})
     with open(os.path.join(args.out, 'report.md'), 'w') as f:
-        f.write(report(summary, args, ros_comparison))
+        f.write(report(text_summary, figures, summary['command']))
     print('%d episodes in %.0f s (%.1f per minute); results in %s' % (len(specs), wall_s,
                                                                       summary['episodes_per_minute'], args.out))
+    return 0
+
+
+def draw_figures(results, traces, scenario_paths, args):
+    """Survival curves and grids per patience and scenario; per-episode figures with --plots all."""
+    figures = {}
+    for patience in sorted({k[0] for k in results}):
+        for scenario, path in sorted(scenario_paths.items()):
+            cells = {method: metrics_list for (p, method, s), metrics_list in results.items()
+                     if p == patience and s == scenario}
+            if not cells:
+                continue
+            curves = {}
+            for method, metrics_list in cells.items():
+                losses = [loss for m in metrics_list for loss in episode_losses(m)]
+                horizon = max((d for d, _ in losses), default=0.0)
+                curves[method] = (kaplan_meier([d for d, _ in losses], [r for _, r in losses]), horizon)
+            name = 'km_%s_%s.png' % (patience, scenario)
+            plot_survival(curves, os.path.join(args.out, name), '%s (%s walkers): recovery time' % (scenario,
+                                                                                                 patience))
+            figures[(patience, scenario, 'km')] = name
+            if args.plots == 'none':
+                continue
+            occupancy = load_map(load_scenario(path, check_paths=False).map_path)
+            by_method = {}
+            for method, metrics_list in cells.items():
+                for m in metrics_list:
+                    record = record_from_trace(traces[(patience, method, scenario)][m['episode']])
+                    by_method.setdefault(method, []).append((record, m))
+                    if args.plots == 'all':
+                        folder = os.path.join(args.out, 'episodes', patience, scenario)
+                        os.makedirs(folder, exist_ok=True)
+                        plot_trajectory(record, m, occupancy, os.path.join(
+                            folder, '%s_%03d.png' % (method.replace('/', '_'), m['episode'])))
+            name = 'grid_%s_%s.png' % (patience, scenario)
+            plot_episode_grid(by_method, occupancy, os.path.join(args.out, name),
+                              '%s, %s walkers: every episode (red title: not a success)' % (scenario, patience))
+            figures[(patience, scenario, 'grid')] = name
+    return figures
 
 
 def _run(spec):
-    return spec, run_spec(spec)
+    metrics, record = run_spec(spec, keep_record=True)
+    return spec, metrics, episode_trace(record)
 
 
 if __name__ == '__main__':
-    main()
+    sys.exit(main())

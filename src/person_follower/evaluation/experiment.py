@@ -10,13 +10,14 @@ non-target near the target's path. The scenario's own pauses are kept as written
 episode's seed also seeds the detector noise and the random search.
 """
 import hashlib
-import math
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from follower_nav.map_io import load_map
 from person_follower.evaluation.closed_loop import PipelineOptions, run_episode
+from person_follower.evaluation.statistics import (bootstrap_quantile_ci, episode_losses, paired_ratio,
+                                                   pooled_quantile, wilson_interval)
 from person_follower.simulation.people import NATURAL_SPEED_RANGE_MPS, PATIENCE_MODES, with_patience
 from person_follower.simulation.scenario import PersonSpec, load_scenario
 from person_follower.simulation.world import LidarModel, SimulationConfig
@@ -142,16 +143,6 @@ def run_spec(spec, keep_record=False):
     return (metrics, record) if keep_record else metrics
 
 
-def wilson_interval(successes, trials, z=1.96):
-    """95 % Wilson score interval of a success rate."""
-    if trials == 0:
-        return (0.0, 0.0)
-    p = successes / trials
-    centre = (p + z * z / (2 * trials)) / (1 + z * z / trials)
-    half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / (1 + z * z / trials)
-    return (max(0.0, centre - half), min(1.0, centre + half))
-
-
 def _mean_std(values):
     values = [v for v in values if v is not None]
     if not values:
@@ -159,24 +150,38 @@ def _mean_std(values):
     return float(np.mean(values)), float(np.std(values))
 
 
-def summarise_cell(metrics_list):
-    """The summary of one strategy/model on one scenario."""
+def summarise_cell(metrics_list, patience=''):
+    """The summary of one strategy/model on one scenario (see docs/evaluation.md for each key)."""
     n = len(metrics_list)
     successes = sum(1 for m in metrics_list if m['success'])
+    strict = sum(1 for m in metrics_list if m['strict_success'])
     losses = [loss for m in metrics_list for loss in m['recoveries']]
     recovered = [loss for loss in losses if loss['recovered']]
+    episodes = [episode_losses(m) for m in metrics_list]
     time_mean, time_std = _mean_std([loss['recovery_time_s'] for loss in recovered])
     tracking_mean, tracking_std = _mean_std([m['tracking_rate'] for m in metrics_list])
     travel_mean, travel_std = _mean_std([m['travel_time_s'] for m in metrics_list if m['success']])
     distance_mean, distance_std = _mean_std([loss['recovery_distance_m'] for loss in recovered])
+    goals = [g for loss in losses for g in loss['goals']]
+    scored = [g for g in goals if g['distance_m'] is not None]
     return {
         'episodes': n,
+        'patience': patience,
         'success_rate': successes / n if n else 0.0,
         'success_ci95': list(wilson_interval(successes, n)),
+        'strict_success_rate': strict / n if n else 0.0,
+        'strict_success_ci95': list(wilson_interval(strict, n)),
+        'reached_destination_rate': sum(1 for m in metrics_list if m['reached_destination']) / n if n else 0.0,
         'losses': len(losses),
+        'censored_losses': len(losses) - len(recovered),
         'recovery_success_rate': len(recovered) / len(losses) if losses else None,
-        'recovery_time_s_mean': time_mean,
+        'recovery_time_s_mean': time_mean,          # over recovered losses only (the old measure)
         'recovery_time_s_std': time_std,
+        'recovery_time_s_median': pooled_quantile(episodes, 0.5),   # Kaplan-Meier, censored losses kept
+        'recovery_time_s_ci95': bootstrap_quantile_ci(episodes, 0.5),
+        'recovery_time_s_p90': pooled_quantile(episodes, 0.9),
+        'recovery_time_s_p90_ci95': bootstrap_quantile_ci(episodes, 0.9),
+        'recovery_time_s_worst_observed': max((loss['recovery_time_s'] for loss in recovered), default=None),
         'recovery_distance_m_mean': distance_mean,
         'recovery_distance_m_std': distance_std,
         'tracking_rate_mean': tracking_mean,
@@ -185,14 +190,50 @@ def summarise_cell(metrics_list):
         'travel_time_s_std': travel_std,
         'collisions': int(sum(m['collisions'] for m in metrics_list)),
         'wrong_target_frames': int(sum(m['wrong_target_frames'] for m in metrics_list)),
+        'false_recoveries': int(sum(m['false_recoveries'] for m in metrics_list)),
+        'identity_switches': int(sum(m['identity_switches'] for m in metrics_list)),
+        'wrong_target_time_fraction': float(np.mean([m['wrong_target_time_fraction'] for m in metrics_list]))
+        if n else 0.0,
+        'goals': len(goals),
+        'goal_hits_2m': sum(1 for g in goals if g['hit']),
+        'goal_hit_rate_2m': sum(1 for g in goals if g['hit']) / len(goals) if goals else None,
+        'goal_distance_m_median': float(np.median([g['distance_m'] for g in scored])) if scored else None,
         'recovery_times_s': [loss['recovery_time_s'] for loss in recovered],
+        'censored_times_s': [loss['censored_time_s'] for loss in losses if not loss['recovered']],
     }
 
 
-def summarise(results, episodes, seed):
+def summarise(results, episodes, seed, patience=''):
     """results: {(strategy/model, scenario): [metrics, ...]} -> the summary.json structure."""
-    summary = {'episodes': episodes, 'seed': seed, 'results': {}}
+    summary = {'episodes': episodes, 'seed': seed, 'patience': patience, 'results': {}}
     for (key, scenario), metrics_list in sorted(results.items()):
-        cell = summarise_cell(sorted(metrics_list, key=lambda m: m['episode']))
+        cell = summarise_cell(sorted(metrics_list, key=lambda m: m['episode']), patience)
         summary['results'].setdefault(key, {})[scenario] = cell
     return summary
+
+
+def recovery_time_ratios(results, numerator='lop_search/lr', denominator='paper/lr'):
+    """Table 2's comparison: KM median recovery time of ``numerator`` over ``denominator``, per
+    scenario and pooled over all scenarios both ran, with paired-bootstrap 95 % intervals
+    (the paper: 15.6 s / 4.13 s = 3.7 for the LOP + random search against prediction)."""
+    def by_episode(key, scenario):
+        return {m['episode']: episode_losses(m) for m in results.get((key, scenario), [])}
+    scenarios = sorted({s for k, s in results if k == numerator} & {s for k, s in results if k == denominator})
+    table = {}
+    pooled_num, pooled_den = [], []
+    for scenario in scenarios:
+        num, den = by_episode(numerator, scenario), by_episode(denominator, scenario)
+        common = sorted(set(num) & set(den))
+        a, b = [num[i] for i in common], [den[i] for i in common]
+        pooled_num += a
+        pooled_den += b
+        value, interval = paired_ratio(a, b)
+        table[scenario] = {'ratio': value, 'ratio_ci95': interval, 'episodes': len(common),
+                           'numerator_median_s': pooled_quantile(a, 0.5),
+                           'denominator_median_s': pooled_quantile(b, 0.5)}
+    if scenarios:
+        value, interval = paired_ratio(pooled_num, pooled_den)
+        table['all'] = {'ratio': value, 'ratio_ci95': interval, 'episodes': len(pooled_num),
+                        'numerator_median_s': pooled_quantile(pooled_num, 0.5),
+                        'denominator_median_s': pooled_quantile(pooled_den, 0.5)}
+    return {'numerator': numerator, 'denominator': denominator, 'paper_ratio': 15.6 / 4.13, 'scenarios': table}

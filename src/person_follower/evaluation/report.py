@@ -91,38 +91,43 @@ def _position_at(samples, time_s, which):
     return best.robot_xy if which == 'robot' else best.target_xy
 
 
-def plot_trajectory(record, metrics, occupancy_map, path):
-    """Figure 10b/c for one episode, as a PNG."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 9))
+def _draw_map(ax, occupancy_map):
     grid = np.full(occupancy_map.data.shape, 0.8)
     grid[occupancy_map.free_mask()] = 1.0
     grid[occupancy_map.occupied_mask()] = 0.0
     x0, y0 = occupancy_map.origin_x, occupancy_map.origin_y
     w, h = occupancy_map.size_m
     ax.imshow(grid, cmap='gray', origin='lower', extent=(x0, x0 + w, y0, y0 + h), vmin=0, vmax=1)
+
+
+def draw_trajectory(ax, record, metrics, occupancy_map, compact=False):
+    """Figure 10b/c of one episode into ``ax``: paths, losses, re-trackings, predictions and the
+    goals the robot drove to (a cross, joined to the target's true position when it was scored)."""
+    _draw_map(ax, occupancy_map)
     robot = np.array([s.robot_xy for s in record.samples])
     target = np.array([s.target_xy for s in record.samples if s.target_xy is not None])
+    lw = 1.0 if compact else 2.0
     if len(target):
-        ax.plot(target[:, 0], target[:, 1], '-', color='green', lw=2, label='target')
+        ax.plot(target[:, 0], target[:, 1], '-', color='green', lw=lw, label='target')
     if len(robot):
-        ax.plot(robot[:, 0], robot[:, 1], ':', color='blue', lw=2, label='robot')
-        ax.annotate('S', robot[0], color='black', fontsize=12, weight='bold')
-        ax.annotate('E', robot[-1], color='black', fontsize=12, weight='bold')
-    for time_s, predicted, goal in record.predictions:
-        predicted = np.asarray(predicted)
-        if len(predicted):
-            ax.plot(predicted[:, 0], predicted[:, 1], '--', color='orange', lw=1)
-        if goal is not None:
-            ax.plot(goal[0], goal[1], 'o', mfc='none', mec='darkorange', ms=9)
+        ax.plot(robot[:, 0], robot[:, 1], ':', color='blue', lw=lw, label='robot')
+        if not compact:
+            ax.annotate('S', robot[0], color='black', fontsize=12, weight='bold')
+            ax.annotate('E', robot[-1], color='black', fontsize=12, weight='bold')
+    if not compact:
+        for time_s, predicted, goal in record.predictions:
+            predicted = np.asarray(predicted)
+            if len(predicted):
+                ax.plot(predicted[:, 0], predicted[:, 1], '--', color='orange', lw=1)
+            if goal is not None:
+                ax.plot(goal[0], goal[1], 'o', mfc='none', mec='darkorange', ms=9)
     labelled = set()
+    ms = 0.5 if compact else 1.0
 
     def mark(xy, style, label, **kwargs):
         if xy is None:
             return
+        kwargs['ms'] = kwargs.get('ms', 8) * ms
         ax.plot(xy[0], xy[1], style, label=None if label in labelled else label, **kwargs)
         labelled.add(label)
     for loss in metrics['recoveries']:
@@ -134,23 +139,132 @@ def plot_trajectory(record, metrics, occupancy_map, path):
                  mfc='none', mec='black', ms=11, mew=2)
             mark(_position_at(record.samples, loss['recovered_at_s'], 'target'), 'o', 'target at re-tracking',
                  color='red', ms=7)
-    if record.predictions:
+        for goal in loss.get('goals', []):
+            colour = 'darkgreen' if goal['hit'] else 'crimson'
+            mark(goal['xy'], 'x', 'goal driven to (hit within 2 m: green)', color=colour, ms=9, mew=2)
+            if goal['target_xy'] is not None:
+                ax.plot([goal['xy'][0], goal['target_xy'][0]], [goal['xy'][1], goal['target_xy'][1]], '-',
+                        color=colour, lw=0.8)
+    if record.predictions and not compact:
         ax.plot([], [], '--', color='orange', label='predicted trajectories')
     if len(robot):
-        pad = 2.0
+        pad = 1.0 if compact else 2.0
         xs = np.r_[robot[:, 0], target[:, 0] if len(target) else []]
         ys = np.r_[robot[:, 1], target[:, 1] if len(target) else []]
         ax.set_xlim(xs.min() - pad, xs.max() + pad)
         ax.set_ylim(ys.min() - pad, ys.max() + pad)
-    ax.set_xlabel('x (m)')
-    ax.set_ylabel('y (m)')
-    outcome = 'success' if metrics['success'] else 'failure'
-    ax.set_title('%s: %s, %s/%s' % (record.scenario, outcome, record.strategy, record.model))
-    ax.legend(loc='best', fontsize=8)
     ax.set_aspect('equal')
+    if metrics['success']:
+        outcome = 'success'
+    else:
+        outcome = 'reached, not success' if metrics.get('reached_destination') else 'failure'
+    if compact:
+        ax.set_xticks([])
+        ax.set_yticks([])
+        ax.set_title('%d: %s' % (metrics.get('episode', 0), outcome), fontsize=7,
+                     color='black' if metrics['success'] else 'crimson')
+    else:
+        ax.set_xlabel('x (m)')
+        ax.set_ylabel('y (m)')
+        ax.set_title('%s: %s, %s/%s' % (record.scenario, outcome, record.strategy, record.model))
+        ax.legend(loc='best', fontsize=8)
+
+
+def plot_trajectory(record, metrics, occupancy_map, path):
+    """Figure 10b/c for one episode, as a PNG."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 9))
+    draw_trajectory(ax, record, metrics, occupancy_map)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def plot_episode_grid(episodes_by_method, occupancy_map, path, title, columns=10):
+    """All episodes of one scenario, one block of rows per method: [(record, metrics)] per method."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    methods = sorted(episodes_by_method)
+    rows_of = {m: max(1, math.ceil(len(episodes_by_method[m]) / columns)) for m in methods}
+    rows = sum(rows_of.values())
+    width = min(columns, max(len(v) for v in episodes_by_method.values()))
+    fig, axes = plt.subplots(rows, width, figsize=(1.7 * width, 1.9 * rows), squeeze=False)
+    row = 0
+    for method in methods:
+        episodes = sorted(episodes_by_method[method], key=lambda e: e[1].get('episode', 0))
+        for index in range(rows_of[method] * width):
+            ax = axes[row + index // width][index % width]
+            if index < len(episodes):
+                draw_trajectory(ax, episodes[index][0], episodes[index][1], occupancy_map, compact=True)
+            else:
+                ax.axis('off')
+        successes = sum(1 for _, m in episodes if m['success'])
+        axes[row][0].set_ylabel('%s\n%d/%d' % (method, successes, len(episodes)), fontsize=8)
+        row += rows_of[method]
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=70)
+    plt.close(fig)
+
+
+def plot_survival(curves, path, title):
+    """Kaplan-Meier curves of the recovery time, one per method: {method: [(t, S(t))], ...}."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for method, (steps, horizon_s) in sorted(curves.items()):
+        times = [0.0] + [t for t, _ in steps]
+        values = [1.0] + [v for _, v in steps]
+        times.append(max(horizon_s, times[-1]))
+        values.append(values[-1])
+        ax.step(times, values, where='post', label=method)
+    ax.axhline(0.5, color='grey', lw=0.5, ls=':')
+    ax.axhline(0.1, color='grey', lw=0.5, ls=':')
+    ax.set_xlabel('time since the loss (s)')
+    ax.set_ylabel('losses not yet recovered (Kaplan-Meier)')
+    ax.set_ylim(0, 1.02)
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def episode_trace(record, step_s=0.2, max_predictions=12, path_points=20):
+    """A compact, JSON-ready copy of what the figures need of an episode's record."""
+    samples, next_t = [], -math.inf
+    for s in record.samples:
+        if s.time_s >= next_t:
+            samples.append([round(s.time_s, 3), round(s.robot_xy[0], 3), round(s.robot_xy[1], 3),
+                            None if s.target_xy is None else round(s.target_xy[0], 3),
+                            None if s.target_xy is None else round(s.target_xy[1], 3)])
+            next_t = s.time_s + step_s
+    stride = max(1, math.ceil(len(record.predictions) / max_predictions))
+    predictions = []
+    for time_s, path, goal in record.predictions[::stride]:
+        every = max(1, math.ceil(len(path) / path_points))
+        predictions.append([round(time_s, 3), [[round(x, 3), round(y, 3)] for x, y in list(path)[::every]],
+                            None if goal is None else [round(goal[0], 3), round(goal[1], 3)]])
+    return {'scenario': record.scenario, 'strategy': record.strategy, 'model': record.model,
+            'samples': samples, 'predictions': predictions}
+
+
+def record_from_trace(trace):
+    """An EpisodeRecord holding a trace's samples and predictions (for the figures)."""
+    from person_follower.evaluation.metrics import EpisodeRecord
+    record = EpisodeRecord(trace['scenario'], trace['strategy'], trace['model'])
+    for t, rx, ry, tx, ty in trace['samples']:
+        record.add_sample(t, (rx, ry), None if tx is None else (tx, ty))
+    record.predictions = [(t, [tuple(p) for p in path], None if goal is None else tuple(goal))
+                          for t, path, goal in trace['predictions']]
+    return record
 
 
 def write_episode_report(record, metrics, occupancy_map, out_dir, title='Demo'):
