@@ -86,8 +86,8 @@ def resolve_scenarios(names):
             problems.append('%s: field \'success\' is missing: an evaluation needs a destination' % path)
             continue
         if scenario.name in scenarios and scenarios[scenario.name] != path:
-            problems.append('%s: field \'name\' %r is also the name of %s' % (path, scenario.name,
-                                                                                 scenarios[scenario.name]))
+            other = scenarios[scenario.name]
+            problems.append('%s: field \'name\' %r is also the name of %s' % (path, scenario.name, other))
             continue
         scenarios[scenario.name] = path
     return scenarios, problems
@@ -101,7 +101,9 @@ def fmt_ci(interval, pattern='{:.1f}'):
     if interval is None:
         return '-'
     low, high = interval
-    return '%s–%s' % (fmt(low, pattern), '∞' if high is None else pattern.format(high))
+    if low is None:
+        return 'not reached'
+    return '%s–%s' % (pattern.format(low), '∞' if high is None else pattern.format(high))
 
 
 def fmt_time(value):
@@ -216,8 +218,8 @@ def report(summary, figures, command):
             return '%.2f' % value if isinstance(value, float) else str(value)
         for key in ('success', 'travel_time_s', 'robot_distance_m', 'tracking_rate'):
             lines.append('| %s | %s | %s |' % (key, show(lockstep.get(key)), show(ros_run.get(key, '-'))))
-        lines.append('| losses | %d | %s |' % (len(lockstep['recoveries']),
-                                                len(ros_run['recoveries']) if ros_run else '-'))
+        ros_losses = len(ros_run['recoveries']) if ros_run else '-'
+        lines.append('| losses | %d | %s |' % (len(lockstep['recoveries']), ros_losses))
         lines.append('')
     return '\n'.join(lines)
 
@@ -360,8 +362,8 @@ def draw_figures(results, traces, scenario_paths, args):
                 horizon = max((d for d, _ in losses), default=0.0)
                 curves[method] = (kaplan_meier([d for d, _ in losses], [r for _, r in losses]), horizon)
             name = 'km_%s_%s.png' % (patience, scenario)
-            plot_survival(curves, os.path.join(args.out, name), '%s (%s walkers): recovery time' % (scenario,
-                                                                                                 patience))
+            title = '%s (%s walkers): recovery time' % (scenario, patience)
+            plot_survival(curves, os.path.join(args.out, name), title)
             figures[(patience, scenario, 'km')] = name
             if args.plots == 'none':
                 continue

@@ -195,3 +195,7 @@ def test_same_seed_gives_an_identical_summary():
     assert first == second
     cell = first['results']['paper/lr']['short_corner']
     assert cell['episodes'] == 1 and not math.isnan(cell['success_rate'])
+
+
+def test_top_speed_of_the_hand_built_robot():
+    assert judge_episode(hand_built_record())['top_speed_mps'] == pytest.approx(0.5)

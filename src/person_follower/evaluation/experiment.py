@@ -188,6 +188,7 @@ def summarise_cell(metrics_list, patience=''):
         'tracking_rate_std': tracking_std,
         'travel_time_s_mean': travel_mean,
         'travel_time_s_std': travel_std,
+        'top_speed_mps_mean': float(np.mean([m.get('top_speed_mps', 0.0) for m in metrics_list])) if n else 0.0,
         'collisions': int(sum(m['collisions'] for m in metrics_list)),
         'wrong_target_frames': int(sum(m['wrong_target_frames'] for m in metrics_list)),
         'false_recoveries': int(sum(m['false_recoveries'] for m in metrics_list)),

@@ -244,6 +244,18 @@ def _longest_out_of_view(record, end_s):
     return longest
 
 
+def _top_speed(samples, window_s=0.5):
+    """The robot's highest speed (m/s) over any ``window_s`` of the samples."""
+    best, j = 0.0, 0
+    for i, sample in enumerate(samples):
+        while samples[j].time_s < sample.time_s - window_s:
+            j += 1
+        dt = sample.time_s - samples[j].time_s
+        if dt >= 0.5 * window_s:
+            best = max(best, math.dist(sample.robot_xy, samples[j].robot_xy) / dt)
+    return best
+
+
 def _identity_switches(judged):
     identities = [v.identity for v in judged if v.identified and v.identity is not None]
     return sum(1 for a, b in zip(identities, identities[1:]) if a != b)
@@ -308,6 +320,7 @@ def judge_episode(record):
         'robot_distance_m': robot_distance_m,
         'travel_time_s': travel_time_s,
         'average_velocity_mps': robot_distance_m / travel_time_s if travel_time_s > 0 else 0.0,
+        'top_speed_mps': _top_speed(samples),
         'frames': frames,
         'tracked_frames': len(correct),
         'wrong_target_frames': len(wrong),

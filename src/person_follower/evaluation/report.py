@@ -192,8 +192,8 @@ def plot_episode_grid(episodes_by_method, occupancy_map, path, title, columns=10
     methods = sorted(episodes_by_method)
     rows_of = {m: max(1, math.ceil(len(episodes_by_method[m]) / columns)) for m in methods}
     rows = sum(rows_of.values())
-    width = min(columns, max(len(v) for v in episodes_by_method.values()))
-    fig, axes = plt.subplots(rows, width, figsize=(1.7 * width, 1.9 * rows), squeeze=False)
+    width = max(4, min(columns, max(len(v) for v in episodes_by_method.values())))
+    fig, axes = plt.subplots(rows, width, figsize=(2.0 * width, 2.2 * rows + 0.6), squeeze=False)
     row = 0
     for method in methods:
         episodes = sorted(episodes_by_method[method], key=lambda e: e[1].get('episode', 0))
