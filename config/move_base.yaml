@@ -8,9 +8,11 @@ odom_timeout_s: 0.5                  # s, > 0: an older /odom twist is replaced 
 planner_frequency_hz: 1.0            # Hz, >= 0: replanning rate (0: only on a new goal or when blocked)
 planner_patience_s: 5.0              # s, >= 0: planning may fail this long before the goal is aborted
 controller_patience_s: 3.0           # s, >= 0: no safe command this long starts a recovery behaviour
-oscillation_timeout_s: 10.0          # s, >= 0: no progress this long starts a recovery behaviour (0: off)
-oscillation_distance_m: 0.3          # m, >= 0: progress that resets the oscillation timer
-recovery_behavior_enabled: true      # -, {true, false}: run recoveries (clear, rotate, back up) before aborting
+oscillation_timeout_s: 3.0           # s, >= 0: no progress this long starts the next recovery behaviour (0: off)
+oscillation_distance_m: 0.2          # m, >= 0: progress that resets the oscillation timer
+oscillation_angle_rad: 1.0           # rad, > 0: a net turn this large is progress too (turning round on the spot)
+recovery_behavior_enabled: true      # -, {true, false}: run the recovery behaviours before aborting
+recovery_behaviors: [clear_costmap, back_up, rotate]   # -, list of {conservative_reset, clear_costmap, rotate, back_up}: tried in this order, one per stuck period
 conservative_reset_dist_m: 3.0       # m, >= 0: the first clearing keeps obstacles this close to the robot
 rotate_speed_radps: 1.0              # rad/s, > 0: in-place rotation speed of the rotate recovery
 back_up_distance_m: 0.3              # m, >= 0: distance of the back-up recovery

@@ -143,6 +143,13 @@ class ParticleFilter:
         yaw = self.rng.uniform(-math.pi, math.pi, n)
         self._reset(np.column_stack([xy, yaw]))
 
+    def restart_motion_from(self, odom_pose):
+        """Take ``odom_pose`` as the odometry at which the current particles hold: the
+        next update moves them by the odometry from there (an initial pose stamped in
+        the past is carried forward to the scan's time this way, as amcl does)."""
+        self._last_odom = None if odom_pose is None else tuple(float(v) for v in odom_pose)
+        self._force_update = True
+
     def _reset(self, particles):
         self.particles = particles
         self.weights = np.full(len(particles), 1.0 / len(particles))
@@ -171,7 +178,7 @@ class ParticleFilter:
                  or abs(delta[2]) > p.update_min_a)
         if not (moved or self._force_update):
             return False
-        if moved:
+        if any(d != 0.0 for d in delta):   # a forced update moves the particles too, as amcl
             self.apply_motion(self._last_odom, odom_pose)
         self._last_odom = odom_pose
         self._force_update = False
@@ -344,6 +351,97 @@ class ParticleFilter:
     @property
     def particle_count(self):
         return len(self.particles)
+
+
+class Localizer:
+    """What nodes/localizer and the lockstep runner run: a ParticleFilter fed the
+    odometry and the scans, answering map -> odom and the time to stamp it with.
+
+    map -> odom is post-dated ``transform_tolerance_s`` past the scan it was computed
+    from, as amcl does: tf then interpolates, instead of refusing to extrapolate, a
+    lookup at the time of the next scan or of a camera image taken before that scan
+    is filtered. That holds while the tolerance exceeds the scan period plus the
+    filter's latency; ``update`` counts the scans that arrive later than the stamp
+    already published (``uncovered_scans``), which would make such lookups fail.
+
+        localizer = Localizer(occupancy_map, LocalizationParams(), transform_tolerance_s=0.3)
+        localizer.set_initial_pose((x, y, yaw), covariance, odom_at_stamp)
+        for map_to_odom, stamp_s in localizer.update(scan_stamp_s, odom_pose, ranges, angles, ...):
+            publish(map_to_odom, stamp_s)
+    """
+
+    def __init__(self, occupancy_map, params=None, transform_tolerance_s=0.3, rng=None):
+        if not transform_tolerance_s >= 0.0:
+            raise ValueError('transform_tolerance_s must be >= 0')
+        self.filter = ParticleFilter(occupancy_map, params, rng)
+        self.transform_tolerance_s = float(transform_tolerance_s)
+        self.map_to_odom = None         # (x, y, yaw), the latest estimate
+        self.stamp_s = -math.inf        # the latest stamp handed out for it
+        self.last_scan_s = None
+        self.uncovered_scans = 0        # scans newer than the map -> odom already published
+        self.filter_updated = False     # whether the last update() ran the filter (a new estimate)
+
+    @property
+    def initialized(self):
+        return self.filter.initialized
+
+    def set_map(self, occupancy_map):
+        """A new map: the filter restarts around the current estimate (if any)."""
+        old = self.filter
+        self.filter = ParticleFilter(occupancy_map, old.params, old.rng)
+        if old.initialized:
+            self.filter.set_initial_pose(old.pose, old.covariance)
+            self.filter.restart_motion_from(old._last_odom)
+
+    def set_initial_pose(self, pose, covariance, odom_at_stamp=None):
+        """Particles around ``pose`` (x, y, yaw in map), which the robot held when its
+        odometry read ``odom_at_stamp`` (odom -> base_link at the pose's stamp); the
+        next scan carries it forward by the odometry since then. Without
+        ``odom_at_stamp`` the pose holds at the next scan."""
+        self.filter.set_initial_pose(pose, covariance)
+        self.filter.restart_motion_from(odom_at_stamp)
+        if odom_at_stamp is not None:
+            self.map_to_odom = map_to_odom(tuple(float(v) for v in pose), odom_at_stamp)
+
+    def global_localization(self):
+        self.filter.global_localization()
+        self.filter.restart_motion_from(self.filter._last_odom)
+
+    def pose_of(self, odom_pose):
+        """map -> base_link for an odometry pose, through the latest map -> odom (None before)."""
+        return None if self.map_to_odom is None else compose(self.map_to_odom, odom_pose)
+
+    def update(self, scan_stamp_s, odom_pose, ranges, angles, laser_pose_in_base=(0.0, 0.0, 0.0),
+               range_min=0.0, range_max=math.inf):
+        """Filter the scan taken at ``scan_stamp_s`` (odometry ``odom_pose`` then).
+
+        Returns the transforms to publish, [(map_to_odom, stamp_s), ...] with strictly
+        increasing stamps: none before the filter has a pose or for a scan older than
+        the last; the first one also at the scan's own time, so that lookups at that
+        scan's time find data to interpolate.
+        """
+        self.filter_updated = False
+        if not self.filter.initialized:
+            return []
+        scan_stamp_s = float(scan_stamp_s)
+        if self.last_scan_s is not None and scan_stamp_s <= self.last_scan_s:
+            return []
+        if scan_stamp_s > self.stamp_s and math.isfinite(self.stamp_s):
+            self.uncovered_scans += 1
+        self.last_scan_s = scan_stamp_s
+        updated = self.filter.update(odom_pose, ranges, angles, laser_pose_in_base, range_min, range_max)
+        self.filter_updated = updated
+        if updated or self.map_to_odom is None:
+            self.map_to_odom = map_to_odom(self.filter.pose, odom_pose)
+        out = []
+        if not math.isfinite(self.stamp_s):
+            out.append((self.map_to_odom, scan_stamp_s))
+        stamp_s = scan_stamp_s + self.transform_tolerance_s
+        if stamp_s > (out[-1][1] if out else self.stamp_s):
+            out.append((self.map_to_odom, stamp_s))
+        if out:
+            self.stamp_s = out[-1][1]
+        return out
 
 
 def _odom_delta(old, new):

@@ -26,6 +26,9 @@ from follower_nav.ros_params import dict_getter, read_dataclass
 from follower_nav.recovery import BackUpRecovery, ClearCostmapRecovery, RotateRecovery
 
 
+RECOVERY_BEHAVIORS = ('conservative_reset', 'clear_costmap', 'rotate', 'back_up')
+
+
 class NavState:
     IDLE = 'idle'
     ACTIVE = 'active'            # planning and controlling
@@ -42,9 +45,11 @@ class NavigatorParams:
     planner_frequency_hz: float = 1.0     # replanning rate while active (0: only when needed)
     planner_patience_s: float = 5.0       # planning may fail this long before aborting
     controller_patience_s: float = 3.0    # no safe command this long starts a recovery
-    oscillation_timeout_s: float = 10.0   # no progress this long starts a recovery (0: off)
-    oscillation_distance_m: float = 0.3   # progress that resets the oscillation timer
+    oscillation_timeout_s: float = 3.0    # no progress this long starts a recovery (0: off)
+    oscillation_distance_m: float = 0.2   # progress that resets the oscillation timer
+    oscillation_angle_rad: float = 1.0    # a net turn this large is progress too (turning round)
     recovery_behavior_enabled: bool = True
+    recovery_behaviors: tuple = ('clear_costmap', 'back_up', 'rotate')   # tried in this order
     conservative_reset_dist_m: float = 3.0   # first clearing keeps obstacles this close
     rotate_speed_radps: float = 1.0
     back_up_distance_m: float = 0.3
@@ -56,8 +61,14 @@ class NavigatorParams:
             raise ValueError('planner_frequency_hz must be >= 0')
         if not (self.planner_patience_s >= 0 and self.controller_patience_s >= 0):
             raise ValueError('planner_patience_s and controller_patience_s must be >= 0')
-        if not (self.oscillation_timeout_s >= 0 and self.oscillation_distance_m >= 0):
-            raise ValueError('oscillation_timeout_s and oscillation_distance_m must be >= 0')
+        if not (self.oscillation_timeout_s >= 0 and self.oscillation_distance_m >= 0
+                and self.oscillation_angle_rad > 0):
+            raise ValueError('oscillation_timeout_s and oscillation_distance_m must be >= 0, '
+                             'oscillation_angle_rad > 0')
+        unknown = [name for name in self.recovery_behaviors if name not in RECOVERY_BEHAVIORS]
+        if unknown:
+            raise ValueError('recovery_behaviors: unknown %s (known: %s)'
+                             % (', '.join(map(str, unknown)), ', '.join(RECOVERY_BEHAVIORS)))
 
 
 @dataclass
@@ -78,11 +89,11 @@ class Navigator:
         self.global_planner = global_planner
         self.local_planner = local_planner
         p = self.params
-        self.recoveries = [ClearCostmapRecovery(p.conservative_reset_dist_m),
-                           RotateRecovery(p.rotate_speed_radps),
-                           ClearCostmapRecovery(0.0),
-                           BackUpRecovery(p.back_up_distance_m, p.back_up_speed_mps, p.robot_radius_m),
-                           RotateRecovery(p.rotate_speed_radps)]
+        make = {'conservative_reset': lambda: ClearCostmapRecovery(p.conservative_reset_dist_m),
+                'clear_costmap': lambda: ClearCostmapRecovery(0.0),
+                'rotate': lambda: RotateRecovery(p.rotate_speed_radps),
+                'back_up': lambda: BackUpRecovery(p.back_up_distance_m, p.back_up_speed_mps, p.robot_radius_m)}
+        self.recoveries = [make[name]() for name in p.recovery_behaviors]
         self.state = NavState.IDLE
         self.reason = ''
         self.goal = None                   # (x, y, yaw or nan)
@@ -108,7 +119,8 @@ class Navigator:
         self._recovery_trigger = None
         self._recovery = None
         self._oscillation = OscillationDetector(self.params.oscillation_timeout_s,
-                                                self.params.oscillation_distance_m)
+                                                self.params.oscillation_distance_m,
+                                                self.params.oscillation_angle_rad)
         self._oscillation_started = False
         self.local_planner.reset()
 
