@@ -53,13 +53,18 @@ random_max_drive_s: 3.0          # s, >= random_min_drive_s: longest straight le
 search_timeout_s: 20.0           # s, > 0: SEARCHING gives up (STOPPED) after this long
 random_seed: 0                   # -, >= 0: seed of the random search
 
+# --- who drives the base
+stop_hold_s: 1.0                 # s, >= 0: STOPPED publishes zero velocity this long, then leaves /cmd_vel to other sources (INIT never publishes)
+
 # --- node only (nodes/follower_controller)
 rate_hz: 20.0                    # Hz, > 0: control and /cmd_vel publishing rate
 people_topic: /target_identifier/people   # -, any: PersonArray in map with the target flagged
 people_age_from_stamp: true      # -, {true, false}: age people by their image stamp (false: by arrival, for unsynchronised clocks)
 odom_topic: /odom                # -, any: nav_msgs/Odometry (freshness of odometry)
 scan_topic: /scan                # -, any: sensor_msgs/LaserScan for obstacles
-cmd_vel_topic: /cmd_vel          # -, any: geometry_msgs/Twist output (silent in LPP: move_base drives)
+cmd_vel_topic: /cmd_vel          # -, any: geometry_msgs/Twist output (silent in LPP: move_base drives; silent when idle)
+base_owner_topic: ''             # -, any: std_msgs/String naming who holds the base (cmd_vel_mux's ~active; '' = no mux)
+mux_input: follower              # -, any: this controller's input name in the mux (it stays silent while a higher one drives)
 map_frame: map                   # -, any: frame of the people positions and of the goals
 base_frame: base_link            # -, any: robot frame looked up in tf (map -> base_link)
 tf_timeout_s: 0.05               # s, > 0: wait for map -> base_link in each cycle

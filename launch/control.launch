@@ -22,10 +22,10 @@
   <include file="$(find person_follower)/launch/prediction.launch">
     <arg name="model" value="$(arg model)"/>
   </include>
-  <group>  <!-- follower_nav subscribes scan and odom and publishes cmd_vel -->
+  <group>  <!-- follower_nav subscribes scan and odom; move_base drives through the velocity mux -->
     <remap from="scan" to="$(arg scan_topic)"/>
     <remap from="odom" to="$(arg odom_topic)"/>
-    <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
+    <remap from="cmd_vel" to="/cmd_vel_mux/navigation"/>
     <include file="$(find person_follower)/launch/nav.launch">
       <arg name="map_file" value="$(arg map_file)"/>
       <arg name="initial_pose_x" value="$(arg initial_pose_x)"/>

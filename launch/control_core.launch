@@ -1,7 +1,9 @@
-<!-- The follower controller alone (Section 3.6), for inclusion by follow/control/sim launch files.
-     Wiring: people from the identifier, predictions from the trajectory predictor's service,
-     LPP goals to follower_nav's move_base action; /cmd_vel is published except in LPP,
-     where move_base drives. -->
+<!-- The follower controller (Section 3.6) and the velocity mux, for inclusion by follow/control/sim
+     launch files. Wiring: people from the identifier, predictions from the trajectory predictor's
+     service, LPP goals to follower_nav's move_base action. With mux:=true (default) cmd_vel_mux
+     alone publishes cmd_vel_topic: a safety stop (/cmd_vel_mux/stop) over teleoperation
+     (/cmd_vel_mux/teleop) over the follower (/cmd_vel_mux/follower) over navigation
+     (/cmd_vel_mux/navigation: remap move_base's cmd_vel there). -->
 <launch>
   <arg name="strategy" default="paper"/>                           <!-- paper, lop_search, predictive, map_aware -->
   <arg name="people_topic" default="/target_identifier/people"/>
@@ -13,6 +15,14 @@
   <arg name="move_base_action" default="move_base"/>
   <arg name="config" default="$(find person_follower)/config/follower_controller.yaml"/>
   <arg name="output" default="screen"/>
+  <arg name="mux" default="true" doc="run cmd_vel_mux, the one publisher of cmd_vel_topic"/>
+  <arg name="mux_config" default="$(find person_follower)/config/cmd_vel_mux.yaml"/>
+
+  <node if="$(arg mux)" pkg="person_follower" type="cmd_vel_mux" name="cmd_vel_mux" output="$(arg output)"
+        required="false">
+    <rosparam file="$(arg mux_config)" command="load"/>
+    <param name="output_topic" value="$(arg cmd_vel_topic)"/>
+  </node>
 
   <node pkg="person_follower" type="follower_controller" name="follower_controller" output="$(arg output)"
         required="false">
@@ -21,7 +31,8 @@
     <param name="people_topic" value="$(arg people_topic)"/>
     <param name="odom_topic" value="$(arg odom_topic)"/>
     <param name="scan_topic" value="$(arg scan_topic)"/>
-    <param name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
+    <param name="cmd_vel_topic" value="$(eval '/cmd_vel_mux/follower' if arg('mux') else arg('cmd_vel_topic'))"/>
+    <param name="base_owner_topic" value="$(eval '/cmd_vel_mux/active' if arg('mux') else '')"/>
     <param name="predict_service" value="$(arg predict_service)"/>
     <param name="predict_goal_topic" value="$(arg predict_goal_topic)"/>
     <param name="move_base_action" value="$(arg move_base_action)"/>

@@ -50,13 +50,16 @@
     <include file="$(find person_follower)/launch/prediction.launch">
       <arg name="model" value="$(arg model)"/>
     </include>
-    <include file="$(find person_follower)/launch/nav.launch">
-      <arg name="map_file" value="$(find person_follower)/maps/$(arg map).yaml"/>
-      <arg name="use_localizer" value="$(arg localizer)"/>
-      <arg name="initial_pose_x" value="$(arg start_x)"/>
-      <arg name="initial_pose_y" value="$(arg start_y)"/>
-      <arg name="initial_pose_a" value="$(arg start_yaw)"/>
-    </include>
+    <group>  <!-- move_base drives through the velocity mux (control_core.launch) -->
+      <remap from="cmd_vel" to="/cmd_vel_mux/navigation"/>
+      <include file="$(find person_follower)/launch/nav.launch">
+        <arg name="map_file" value="$(find person_follower)/maps/$(arg map).yaml"/>
+        <arg name="use_localizer" value="$(arg localizer)"/>
+        <arg name="initial_pose_x" value="$(arg start_x)"/>
+        <arg name="initial_pose_y" value="$(arg start_y)"/>
+        <arg name="initial_pose_a" value="$(arg start_yaw)"/>
+      </include>
+    </group>
     <include file="$(find person_follower)/launch/control_core.launch">
       <arg name="strategy" value="$(arg strategy)"/>
     </include>

@@ -17,6 +17,7 @@ The models are amcl's (Probabilistic Robotics, ch. 5 and 6):
   connected histogram bins.
 """
 import math
+import statistics
 from dataclasses import dataclass
 
 import numpy as np
@@ -358,7 +359,8 @@ class Localizer:
     odometry and the scans, answering map -> odom and the time to stamp it with.
 
     map -> odom is post-dated ``transform_tolerance_s`` past the scan it was computed
-    from, as amcl does: tf then interpolates, instead of refusing to extrapolate, a
+    from, as amcl does, or past the time it was filtered when that is later (a filter
+    that lags under load): tf then interpolates, instead of refusing to extrapolate, a
     lookup at the time of the next scan or of a camera image taken before that scan
     is filtered. That holds while the tolerance exceeds the scan period plus the
     filter's latency; ``update`` counts the scans that arrive later than the stamp
@@ -412,8 +414,9 @@ class Localizer:
         return None if self.map_to_odom is None else compose(self.map_to_odom, odom_pose)
 
     def update(self, scan_stamp_s, odom_pose, ranges, angles, laser_pose_in_base=(0.0, 0.0, 0.0),
-               range_min=0.0, range_max=math.inf):
-        """Filter the scan taken at ``scan_stamp_s`` (odometry ``odom_pose`` then).
+               range_min=0.0, range_max=math.inf, now_s=None):
+        """Filter the scan taken at ``scan_stamp_s`` (odometry ``odom_pose`` then), at
+        clock time ``now_s`` (default: the scan's stamp, as in lockstep).
 
         Returns the transforms to publish, [(map_to_odom, stamp_s), ...] with strictly
         increasing stamps: none before the filter has a pose or for a scan older than
@@ -436,7 +439,7 @@ class Localizer:
         out = []
         if not math.isfinite(self.stamp_s):
             out.append((self.map_to_odom, scan_stamp_s))
-        stamp_s = scan_stamp_s + self.transform_tolerance_s
+        stamp_s = max(scan_stamp_s, scan_stamp_s if now_s is None else float(now_s)) + self.transform_tolerance_s
         if stamp_s > (out[-1][1] if out else self.stamp_s):
             out.append((self.map_to_odom, stamp_s))
         if out:
@@ -455,8 +458,9 @@ def kld_sample_count(k_bins, err, z_quantile):
     n = (k - 1) / (2 err) * (1 - 2 / (9 (k - 1)) + sqrt(2 / (9 (k - 1))) z)^3, with
     z the upper ``z_quantile`` standard normal quantile.
     """
-    from scipy.stats import norm
-    z = norm.ppf(z_quantile)
+    # The stdlib's quantile: importing scipy.stats here cost the node a 1-3 s stall at its
+    # first resampling (the robot's first 0.4 m), during which map -> odom was not published.
+    z = statistics.NormalDist().inv_cdf(z_quantile)
     k = np.asarray(k_bins, dtype=float)
     km1 = np.maximum(k - 1.0, 1e-9)
     b = 2.0 / (9.0 * km1)

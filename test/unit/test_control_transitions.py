@@ -70,6 +70,7 @@ def test_init_waits_for_the_target_with_zero_velocity():
     rig = Rig()
     out = rig.step(n=10)
     assert out.state == State.INIT and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0)
+    assert out.publish_cmd is False      # idle: the base is left to rviz goals / teleoperation
     out = rig.step(seen())
     assert out.state == State.TRACKING
     assert [(t.previous, t.current, t.reason) for t in out.transitions] == [
@@ -434,3 +435,15 @@ def test_a_prediction_object_is_used_only_while_fresh():
     rig.pose = (3.0, 0.0, 0.0)
     out = rig.step()
     assert out.state == State.LPP and out.nav_goal.xy == (6.0, 2.0)
+
+
+def test_stopped_holds_zero_velocity_for_stop_hold_s_then_leaves_the_base():
+    rig = tracking_rig(stop_hold_s=1.0)
+    stopped = rig.step(people=False)                    # no people at all: STOPPED at once
+    assert stopped.state == State.STOPPED and stopped.reason == 'inputs failed: no people'
+    assert stopped.publish_cmd is True and (stopped.cmd_v_mps, stopped.cmd_w_radps) == (0.0, 0.0)
+    held = [rig.step(people=False) for _ in range(15)]  # 0.1 .. 1.5 s after entering STOPPED
+    assert [o.publish_cmd for o in held] == [True] * 10 + [False] * 5
+    assert all((o.cmd_v_mps, o.cmd_w_radps) == (0.0, 0.0) for o in held)
+    # The target back with fresh inputs: the controller drives again.
+    assert rig.step(seen()).publish_cmd is True

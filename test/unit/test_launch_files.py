@@ -9,17 +9,18 @@ needs_workspace = pytest.mark.skipif('.ws' not in os.environ.get('ROS_PACKAGE_PA
                                      reason='needs the sourced workspace (make unit / make test source it)')
 
 STACK = {'/person_detector', '/target_identifier', '/trajectory_predictor', '/map_server', '/move_base',
-         '/follower_controller'}
+         '/follower_controller', '/cmd_vel_mux'}
 EXPECTED = {
     'follow': STACK | {'/localizer'},
     'sim': STACK | {'/simulator', '/robot_state_publisher'},
     'demo': STACK | {'/simulator', '/episode_recorder', '/robot_state_publisher'},
     'vision': {'/person_detector', '/target_identifier'},
-    'control': {'/trajectory_predictor', '/map_server', '/localizer', '/move_base', '/follower_controller'},
+    'control': {'/trajectory_predictor', '/map_server', '/localizer', '/move_base', '/follower_controller',
+                '/cmd_vel_mux'},
     'nav': {'/map_server', '/localizer', '/move_base'},
     'perception': {'/person_detector', '/target_identifier'},
     'prediction': {'/trajectory_predictor'},
-    'control_core': {'/follower_controller'},
+    'control_core': {'/follower_controller', '/cmd_vel_mux'},
 }
 
 
@@ -61,7 +62,22 @@ def test_robot_topics_are_remapped_for_follower_nav():
     move_base = next(n for n in config.nodes if n.name == 'move_base')
     remaps = dict(move_base.remap_args)
     assert {k: remaps.get(k) for k in ('scan', 'odom', 'cmd_vel')} == {
-        'scan': '/base_scan', 'odom': '/wheel_odom', 'cmd_vel': '/base/cmd'}
+        'scan': '/base_scan', 'odom': '/wheel_odom', 'cmd_vel': '/cmd_vel_mux/navigation'}
+    # One publisher of the base's command: the velocity mux; the controller and move_base feed it.
+    assert config.params['/cmd_vel_mux/output_topic'].value == '/base/cmd'
+    assert config.params['/follower_controller/cmd_vel_topic'].value == '/cmd_vel_mux/follower'
+    assert config.params['/cmd_vel_mux/inputs/navigation/topic'].value == '/cmd_vel_mux/navigation'
+    assert config.params['/cmd_vel_mux/inputs/follower/topic'].value == '/cmd_vel_mux/follower'
+
+
+@needs_workspace
+@pytest.mark.parametrize('name', ['follow', 'sim', 'control'])
+def test_only_the_mux_publishes_the_base_command(name):
+    config = load(name)
+    move_base = next(n for n in config.nodes if n.name == 'move_base')
+    assert dict(move_base.remap_args).get('cmd_vel') == '/cmd_vel_mux/navigation'
+    assert config.params['/cmd_vel_mux/output_topic'].value == '/cmd_vel'
+    assert config.params['/follower_controller/base_owner_topic'].value == '/cmd_vel_mux/active'
 
 
 @needs_workspace

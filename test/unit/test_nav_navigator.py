@@ -152,9 +152,36 @@ def test_a_robot_boxed_in_by_unseen_obstacles_recovers_then_aborts_stuck():
         velocity, t = (command.v_mps, command.w_radps), t + DT
     reasons = [c.reason for c in commands]
     assert command.state == NavState.ABORTED and command.reason.startswith('stuck: no progress')
-    for name in ('conservative_reset', 'rotate', 'clear_costmap', 'back_up'):
-        assert 'recovery: %s' % name in reasons
+    # The default behaviours, each once, in order: clear the obstacle layer, back up, rotate.
+    started = [r for previous, r in zip([''] + reasons, reasons) if r.startswith('recovery:') and r != previous]
+    assert started == ['recovery: clear_costmap', 'recovery: back_up', 'recovery: rotate']
     assert math.dist(pose[:2], (1.0, 1.0)) < 0.3 - 0.2      # it never drove into the ring
+
+
+def test_recovery_behaviours_follow_the_configured_order():
+    navigator = make_navigator(oscillation_timeout_s=3.0,
+                               recovery_behaviors=('conservative_reset', 'rotate', 'clear_costmap', 'back_up'))
+    navigator.set_goal((5.0, 2.3), 0.0)
+    points = ring((1.0, 1.0), 0.3)
+    velocity, pose, t, reasons = (0.0, 0.0), (1.0, 1.0, 0.0), 0.0, []
+    first_s = None
+    while t < 120.0:
+        navigator.update_obstacles(points)
+        command = navigator.step(pose, velocity, t, DT)
+        if command.reason.startswith('recovery:') and first_s is None:
+            first_s = t
+        reasons.append(command.reason)
+        if command.state in NavState.TERMINAL:
+            break
+        pose = integrate(pose, command.v_mps, command.w_radps)
+        velocity, t = (command.v_mps, command.w_radps), t + DT
+    started = [r for previous, r in zip([''] + reasons, reasons) if r.startswith('recovery:') and r != previous]
+    assert started == ['recovery: conservative_reset', 'recovery: rotate', 'recovery: clear_costmap',
+                       'recovery: back_up']
+    # The first one starts once the robot has made no progress for oscillation_timeout_s.
+    assert first_s == pytest.approx(3.0 + DT, abs=DT + 1e-9)
+    with pytest.raises(ValueError, match='recovery_behaviors: unknown spin'):
+        NavigatorParams(recovery_behaviors=('clear_costmap', 'spin')).validate()
 
 
 def test_start_inside_an_obstacle_ring_runs_the_recoveries_then_aborts_with_the_planning_reason():

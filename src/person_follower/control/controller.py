@@ -14,7 +14,9 @@ the controller needs a prediction (on loss, then every `repredict_period_s` in L
 
 Who drives: the controller in TRACKING (eq. 9), LOP (eq. 10) and SEARCHING; navigation
 (move_base) in LPP, and in LOP once eq. 10's straight line is blocked (`lop_mode: auto`);
-then out.publish_cmd is false so the two never fight over /cmd_vel.
+then out.publish_cmd is false so the two never fight over /cmd_vel. Idle, it leaves the
+base to other sources too: nothing in INIT, zero velocity for `stop_hold_s` after entering
+STOPPED, then nothing (a velocity mux gives the base to rviz goals or teleoperation).
 Any stale or missing input (people, odometry/pose, scan) gives zero velocity at once
 and STOPPED, with the reason; the target re-identified with fresh inputs resumes TRACKING.
 """
@@ -94,6 +96,8 @@ class ControllerConfig:
     random_max_drive_s: float = 3.0
     search_timeout_s: float = 20.0
     random_seed: int = 0
+    # who drives the base
+    stop_hold_s: float = 1.0
 
     @classmethod
     def from_dict(cls, values: dict, require_all: bool = False) -> 'ControllerConfig':
@@ -160,6 +164,7 @@ class ControllerConfig:
                      'search_timeout_s', 'random_min_drive_s'):
             need(name, getattr(self, name) > 0.0, '> 0')
         need('close_loss_distance_m', self.close_loss_distance_m >= 0.0, '>= 0')
+        need('stop_hold_s', self.stop_hold_s >= 0.0, '>= 0')
         need('search_linear_speed_mps', self.search_linear_speed_mps >= 0.0, '>= 0')
         need('slow_distance_m', self.slow_distance_m > self.stop_distance_m, '> stop_distance_m')
         need('random_max_drive_s', self.random_max_drive_s >= self.random_min_drive_s,
@@ -264,6 +269,7 @@ class FollowerController:
                 self._cancel_goal()
                 self._go(State.STOPPED, now_s, 'inputs failed: %s' % stale)
             out.cmd_v_mps, out.cmd_w_radps = self.safety.stop(now_s)
+            out.publish_cmd = self._holds_stop(now_s)
             out.note = 'watchdog: %s' % stale
             return self._finish(now_s)
 
@@ -289,6 +295,7 @@ class FollowerController:
             self.safety.stop(now_s)
         elif self.state in (State.INIT, State.STOPPED):
             out.cmd_v_mps, out.cmd_w_radps = self.safety.stop(now_s)
+            out.publish_cmd = self._holds_stop(now_s)
         else:
             out.cmd_v_mps, out.cmd_w_radps, out.note = self.safety.filter(
                 now_s, self._raw_v, self._raw_w, scan)
@@ -350,6 +357,13 @@ class FollowerController:
         goal_in_robot = (c * dx + s * dy, -s * dx + c * dy)   # base_link, as Scan.points_xy
         radius_m = self.config.robot_half_width_m + self.config.clearance_margin_m
         return line_blocked(scan, goal_in_robot, radius_m)
+
+    def _holds_stop(self, now_s) -> bool:
+        """Idle, the controller leaves the base to other sources (rviz goals, teleoperation
+        through a velocity mux): nothing in INIT, zero velocity for `stop_hold_s` after
+        entering STOPPED (the robot brakes at once), then nothing."""
+        return self.state == State.STOPPED and \
+            self.machine.time_in_state_s(now_s) <= self.config.stop_hold_s + CLOCK_EPSILON_S
 
     def _navigation_drives(self) -> bool:
         return self.state == State.LPP or (self.state == State.LOP and self.lop_via_navigation)

@@ -166,8 +166,9 @@ class ControlOutput:
     """What the controller wants done after one update.
 
     - `cmd_v_mps`, `cmd_w_radps`: the safe velocity command; publish it when
-      `publish_cmd` is true. It is false only while navigation drives the robot (LPP,
-      or LOP handed to navigation): move_base publishes /cmd_vel then.
+      `publish_cmd` is true. It is false while navigation drives the robot (LPP, or LOP
+      handed to navigation: move_base publishes /cmd_vel then) and while the follower is
+      idle (INIT; STOPPED after `stop_hold_s` of zero velocity), leaving the base to others.
     - `cancel_nav`: cancel the current navigation goal now (before sending `nav_goal`).
     - `nav_goal`: a new goal to send to navigation now (None: keep the current one);
       it pre-empts the previous goal.
