@@ -9,6 +9,7 @@
   <arg name="model" default="lr" doc="predictor model"/>
   <arg name="speed" default="1.0" doc="simulated seconds per wall-clock second"/>
   <arg name="localizer" default="false" doc="particle-filter localization instead of the exact map -> odom"/>
+  <arg name="odom_noise" default="0.0" doc="odometry noise, fraction of the motion (0.05: a robot's wheel odometry)"/>
   <arg name="output_dir" default="$(find person_follower)/results/demo" doc="where the report goes"/>
   <arg name="rviz" default="false"/>
   <arg name="start_x" default="-0.5"/>
@@ -22,6 +23,7 @@
     <arg name="model" value="$(arg model)"/>
     <arg name="speed" value="$(arg speed)"/>
     <arg name="localizer" value="$(arg localizer)"/>
+    <arg name="odom_noise" value="$(arg odom_noise)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="start_x" value="$(arg start_x)"/>
     <arg name="start_y" value="$(arg start_y)"/>
