@@ -124,6 +124,16 @@ class Navigator:
         self._oscillation_started = False
         self.local_planner.reset()
 
+    @property
+    def recovery_trigger_text(self):
+        """Why the current recovery behaviour runs, for the log."""
+        p = self.params
+        return {'oscillation': 'no progress (%.2f m or %.1f rad) in %.1f s'
+                % (p.oscillation_distance_m, p.oscillation_angle_rad, p.oscillation_timeout_s),
+                'controller': 'no safe command for %.1f s' % p.controller_patience_s,
+                'planner': 'no plan for %.1f s' % p.planner_patience_s}.get(getattr(self, '_recovery_trigger', None),
+                                                                            'no trigger')
+
     def cancel(self):
         if self.state not in NavState.TERMINAL:
             self.state = NavState.CANCELLED
