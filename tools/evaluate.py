@@ -3,6 +3,7 @@
 
     tools/evaluate.py --episodes 10 --seed 1 --scenarios paper_two_corners,paper_single_corner \
                       --strategies paper,lop_search,predictive --models lr,vblr,map_aware
+    tools/evaluate.py --localizer pf --odom-noise 0.05      # as on a robot, beside exact localization
 
 Runs randomised episodes on the lockstep runner with the same cores as the nodes
 (deterministic from the seed; each episode perturbed identically for every method),
@@ -46,10 +47,13 @@ def fmt(mean, std, pattern='{:.2f}'):
 
 
 def report(summary, args, ros_comparison):
+    localization = ('localization exact' if summary.get('localizer', 'exact') == 'exact' else
+                    'methods marked @pf: follower_nav\'s particle filter with %.0f %% odometry noise, beside the '
+                    'same methods with exact localization' % (100 * summary.get('odom_noise', 0.0)))
     lines = ['# Evaluation', '',
              '%d randomised episodes per scenario and method, seed %d, on the lockstep runner (the same cores as '
-             'the ROS nodes; localization exact). Success rates with 95 %% Wilson intervals; times mean ± std.'
-             % (summary['episodes'], summary['seed']), '']
+             'the ROS nodes; %s). Success rates with 95 %% Wilson intervals; times mean ± std.'
+             % (summary['episodes'], summary['seed'], localization), '']
     scenarios = sorted({s for cells in summary['results'].values() for s in cells})
     for scenario in scenarios:
         lines += ['## %s' % scenario, '',
@@ -69,6 +73,15 @@ def report(summary, args, ros_comparison):
                 fmt(c['travel_time_s_mean'], c['travel_time_s_std'], '{:.1f}'), c['collisions'],
                 c['wrong_target_frames']))
         lines.append('')
+        located = [(key, cells[scenario]) for key, cells in sorted(summary['results'].items())
+                   if scenario in cells and cells[scenario].get('localization_error_p95_m_mean') is not None]
+        if located:
+            lines += ['| method | localization error, 95th percentile (mean of episodes / worst episode) '
+                      '| worst error |', '| --- | --- | --- |']
+            lines += ['| %s | %.3f / %.3f m | %.3f m |' % (
+                key, c['localization_error_p95_m_mean'], c['localization_error_p95_m_max'],
+                c['localization_error_max_m']) for key, c in located]
+            lines.append('')
     lines += ['## Against the paper', '',
               'Table 1 (two corners, real robot, 10 runs): success 90 %%, recovery time %.2f s (corner 1) and '
               '%.2f s (corner 2), tracking rate %.2f.' % (PAPER_TABLE_1['corners'][0]['recovery_time_s'],
@@ -153,6 +166,10 @@ def main():
     parser.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'eval'))
     parser.add_argument('--no-randomise', action='store_true', help='run the scenarios as written')
+    parser.add_argument('--localizer', choices=('exact', 'pf'), default='exact',
+                        help="pf: also run every method with follower_nav's particle filter, reported beside exact")
+    parser.add_argument('--odom-noise', type=float, default=0.0,
+                        help='odometry noise, fraction of the motion (0.05 as on a robot; with --localizer pf)')
     parser.add_argument('--ros', action='store_true', help='also run the paper scenario through ROS and compare')
     args = parser.parse_args()
     if args.episodes < 1:
@@ -169,8 +186,15 @@ def main():
             parser.error('--methods takes strategy/model pairs')
     else:
         methods = [(s.strip(), m.strip()) for s in args.strategies.split(',') for m in args.models.split(',')]
-    specs = [EpisodeSpec(path, strategy, model, episode, args.seed, not args.no_randomise)
-             for path in scenario_paths.values() for strategy, model in methods for episode in range(args.episodes)]
+    if not 0.0 <= args.odom_noise <= 0.5:
+        parser.error('--odom-noise must be in [0, 0.5]')
+    localizers = ('exact', 'pf') if args.localizer == 'pf' else ('exact',)
+    # Exact localization ignores the odometry's drift (map -> odom follows it), so the noise only
+    # matters to the particle filter; both see the same noisy odometry all the same.
+    specs = [EpisodeSpec(path, strategy, model, episode, args.seed, not args.no_randomise, localizer=localizer,
+                         odom_noise=args.odom_noise)
+             for path in scenario_paths.values() for strategy, model in methods for localizer in localizers
+             for episode in range(args.episodes)]
     os.makedirs(args.out, exist_ok=True)
     start = time.time()
     results = {}
@@ -182,6 +206,7 @@ def main():
     sys.stderr.write('\n')
     wall_s = time.time() - start
     summary = summarise(results, args.episodes, args.seed)
+    summary['localizer'], summary['odom_noise'] = args.localizer, args.odom_noise
     summary['wall_time_s'] = round(wall_s, 1)
     summary['episodes_per_minute'] = round(60.0 * len(specs) / wall_s, 2)
     with open(os.path.join(args.out, 'summary.json'), 'w') as f:

@@ -17,6 +17,7 @@ import numpy as np
 import rospy
 import rostest
 import tf2_ros
+from nav_msgs.msg import Odometry
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from follow_integration_test import FollowIntegrationTest  # noqa: E402
@@ -50,10 +51,10 @@ class FollowWithLocalizer(FollowIntegrationTest):
         self.errors = []
         self.truth_pose = None
         self.driven_m, self.last_xy = 0.0, None
+        rospy.Subscriber('/sim/ground_truth/robot', Odometry, self.on_truth_robot, queue_size=50)
         self.sampler = rospy.Timer(rospy.Duration(0.1), self.sample_error)
 
-    def on_robot(self, msg):
-        super().on_robot(msg)
+    def on_truth_robot(self, msg):
         self.truth_pose = (msg.header.stamp, msg.pose.pose.position.x, msg.pose.pose.position.y)
         xy = self.truth_pose[1:]
         if self.last_xy is not None:
@@ -73,8 +74,9 @@ class FollowWithLocalizer(FollowIntegrationTest):
     def test_follow(self):
         super().test_follow()
         self.sampler.shutdown()
-        start_s = next((c.time_s for c in self.record.transitions if c.current == 'TRACKING'), 0.0)
-        stall_s, stall_start = longest_stall_s(self.record.samples, start_s)
+        record = self.recorder.record
+        start_s = next((c.time_s for c in record.transitions if c.current == 'TRACKING'), 0.0)
+        stall_s, stall_start = longest_stall_s(record.samples, start_s)
         p95 = float(np.percentile(self.errors, 95)) if self.errors else float('nan')
         rospy.loginfo('nav_follow_localizer: longest stall %.1f s (from %s), localization error p95 %.3f m, '
                       'max %.3f m over %d samples', stall_s, stall_start, p95,

@@ -10,8 +10,11 @@ robot profile overlay, when one is chosen):
     global planner, DWA) when the controller sends an LPP goal -> (v, w)
 
 The pipeline sees only the sensors (lockstep.Observation) and the robot's own setup
-(lockstep.RobotSetup); localization is exact here (the simulator's map -> odom; the
-ROS stack can run the particle filter instead). It reports what it decided (the
+(lockstep.RobotSetup). Localization is exact by default (the simulator's map -> odom);
+with ``localizer='pf'`` the pipeline runs follower_nav's particle-filter core
+(``Localizer``, config/localizer.yaml, as nodes/localizer) on the odometry and the
+scans instead, started at the robot's start pose, and reports its pose estimate so that
+the judge measures the localization error against the truth. It reports what it decided (the
 identifier's choice per frame, transitions, goals, predictions) to a sink.
 
 ``run_episode`` is the harness: it runs one scenario, records the truth beside the
@@ -28,6 +31,7 @@ from typing import Optional
 import numpy as np
 import yaml
 
+from follower_nav.localization import LocalizationParams, Localizer, compose
 from follower_nav.map_io import load_map
 from follower_nav.navigator import NavState, build_navigator
 from person_follower.control.controller import ControllerConfig, FollowerController
@@ -46,6 +50,7 @@ from person_follower.simulation.lockstep import LockstepRunner, Policy
 CONFIG_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'config')
 OPTICAL_IN_CAMERA_LINK = (-0.5, 0.5, -0.5, 0.5)    # (x, y, z, w): z forward, x right, y down
 PROFILES = ('default', 'natural')                   # robot profiles: config/robot_<name>.yaml overlays
+LOCALIZERS = ('exact', 'pf')                        # the simulator's map -> odom, or follower_nav's particle filter
 BASE_PROFILE_KEYS = ('max_linear_mps', 'max_angular_radps', 'max_linear_accel_mps2', 'max_angular_accel_radps2')
 
 
@@ -95,6 +100,7 @@ class PipelineOptions:
     strategy: str = 'paper'
     model: str = 'lr'
     profile: str = 'default'            # robot profile (PROFILES): config overlay for base and planners
+    localizer: str = 'exact'            # LOCALIZERS: exact map -> odom, or the particle filter ('pf')
     detector_miss_rate: float = 0.0
     detector_jitter_px: float = 2.0
     detector_false_positive_rate: float = 0.0
@@ -137,6 +143,9 @@ class StackConfig:
         self.identifier['surface_to_axis_m'] = 0.2
         self.predictor = merge_overlay(load_config('trajectory_predictor', cfg), profile.get('trajectory_predictor'))
         self.navigation = merge_overlay(load_config('move_base', cfg), profile.get('move_base'))
+        if options.localizer not in LOCALIZERS:
+            raise ValueError('localizer must be one of %s, got %r' % (', '.join(LOCALIZERS), options.localizer))
+        self.localizer = merge_overlay(load_config('localizer', cfg), profile.get('localizer'))
         controller_values = merge_overlay(load_config('follower_controller', cfg), profile.get('follower_controller'))
         controller_values['strategy'] = options.strategy
         controller_values['random_seed'] = int(options.seed) & 0x7FFFFFFF
@@ -178,14 +187,36 @@ class FollowerPipeline(Policy):
         self.frame_count = 0
         self.last_output = None
         self.last_choice = None
+        self.localizer = self.build_localizer(occupancy, setup) if o.localizer == 'pf' else None
+
+    def build_localizer(self, occupancy, setup):
+        """The localizer node's core from config/localizer.yaml, started where the robot starts
+        (as the launch files give it the scenario's start) with the configured spread."""
+        values = self.config.localizer
+        fields = LocalizationParams.__dataclass_fields__
+        localizer = Localizer(occupancy, LocalizationParams(**{k: v for k, v in values.items() if k in fields}),
+                              values['transform_tolerance'], np.random.default_rng([self.options.seed, 0x10CA1]))
+        covariance = np.diag([values['initial_cov_xx'], values['initial_cov_yy'], values['initial_cov_aa']])
+        localizer.set_initial_pose(setup.base.start, covariance, (0.0, 0.0, 0.0))   # odometry starts at zero
+        return localizer
 
     # -- helpers -------------------------------------------------------------------------
-    @staticmethod
-    def robot_pose(observation):
-        mx, my, myaw = observation.map_to_odom
-        ox, oy, oyaw = observation.odom_pose
-        c, s = math.cos(myaw), math.sin(myaw)
-        return mx + c * ox - s * oy, my + s * ox + c * oy, math.atan2(math.sin(myaw + oyaw), math.cos(myaw + oyaw))
+    def robot_pose(self, observation):
+        """map -> base_link: map -> odom (the simulator's, or the particle filter's fed this
+        tick's scan) composed with the odometry."""
+        if self.localizer is None:
+            mx, my, myaw = observation.map_to_odom
+            ox, oy, oyaw = observation.odom_pose
+            c, s = math.cos(myaw), math.sin(myaw)
+            return (mx + c * ox - s * oy, my + s * ox + c * oy,
+                    math.atan2(math.sin(myaw + oyaw), math.cos(myaw + oyaw)))
+        if observation.scan is not None:
+            lidar = self.setup.lidar
+            self.localizer.update(observation.time_s, observation.odom_pose, observation.scan, lidar.angles(),
+                                  (lidar.x_offset_m, 0.0, 0.0), lidar.range_min_m, lidar.range_max_m)
+        pose = compose(self.localizer.map_to_odom, observation.odom_pose)
+        self.sink.add_pose_estimate(observation.time_s, pose)
+        return pose
 
     def camera_to_map(self, pose):
         cam = self.setup.camera

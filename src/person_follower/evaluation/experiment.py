@@ -34,10 +34,13 @@ class EpisodeSpec:
     randomise: bool = True
     patience: str = 'natural'
     profile: str = 'auto'            # robot profile; auto: 'natural' for natural walkers, else 'default'
+    localizer: str = 'exact'         # closed_loop.LOCALIZERS: exact map -> odom, or the particle filter
+    odom_noise: float = 0.0          # odometry noise, fraction of the motion (translation and rotation)
 
     @property
     def key(self):
-        return '%s/%s' % (self.strategy, self.model)
+        method = '%s/%s' % (self.strategy, self.model)
+        return method + '@pf' if self.localizer == 'pf' else method
 
     @property
     def robot_profile(self):
@@ -122,14 +125,16 @@ def run_spec(spec, keep_record=False):
         raise ValueError('patience must be one of %s, got %r' % (', '.join(PATIENCE_MODES), spec.patience))
     scenario = load_scenario(spec.scenario_path)
     seed = episode_seed(spec.seed, scenario.name, spec.episode)
-    config = SimulationConfig()
-    options = PipelineOptions(strategy=spec.strategy, model=spec.model, seed=seed, profile=spec.robot_profile)
+    odom_noise = (spec.odom_noise, spec.odom_noise)
+    config = SimulationConfig(odom_noise=odom_noise)
+    options = PipelineOptions(strategy=spec.strategy, model=spec.model, seed=seed, profile=spec.robot_profile,
+                              localizer=spec.localizer)
     if spec.randomise:
         rng = np.random.default_rng(seed)
         perturbation = draw_perturbation(rng, scenario, load_map(scenario.map_path))
         scenario = apply_perturbation(scenario, perturbation, spec.patience)
         config = SimulationConfig(lidar=LidarModel(noise_std_m=perturbation.scan_noise_std_m),
-                                  depth_noise_std_m=perturbation.depth_noise_std_m)
+                                  depth_noise_std_m=perturbation.depth_noise_std_m, odom_noise=odom_noise)
         options = replace(options, detector_miss_rate=perturbation.miss_rate,
                           detector_jitter_px=perturbation.jitter_px,
                           detector_false_positive_rate=perturbation.false_positive_rate)
@@ -169,6 +174,7 @@ def summarise_cell(metrics_list):
     tracking_mean, tracking_std = _mean_std([m['tracking_rate'] for m in metrics_list])
     travel_mean, travel_std = _mean_std([m['travel_time_s'] for m in metrics_list if m['success']])
     distance_mean, distance_std = _mean_std([loss['recovery_distance_m'] for loss in recovered])
+    localization = [m['localization_error'] for m in metrics_list if m.get('localization_error')]
     return {
         'episodes': n,
         'success_rate': successes / n if n else 0.0,
@@ -186,6 +192,11 @@ def summarise_cell(metrics_list):
         'collisions': int(sum(m['collisions'] for m in metrics_list)),
         'wrong_target_frames': int(sum(m['wrong_target_frames'] for m in metrics_list)),
         'recovery_times_s': [loss['recovery_time_s'] for loss in recovered],
+        # The localizer's error against the truth (None with exact localization): the mean and
+        # the worst of the episodes' 95th percentiles, and the worst error of all.
+        'localization_error_p95_m_mean': _mean_std([e['p95_m'] for e in localization])[0],
+        'localization_error_p95_m_max': max((e['p95_m'] for e in localization), default=None),
+        'localization_error_max_m': max((e['max_m'] for e in localization), default=None),
     }
 
 

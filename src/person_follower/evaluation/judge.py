@@ -32,6 +32,9 @@ decides whether the robot followed the right person. The rules:
   the target's true position when the robot got there (within
   ``GOAL_REACHED_RADIUS_M``) or, if it never did, when the goal was given up; a hit
   is within ``GOAL_HIT_RADIUS_M`` (2 m).
+- **Localization error** (when the stack ran a localizer and reported its estimates):
+  the distance between its map -> base_link and the robot's true position at the same
+  ticks, median, 95th percentile and worst.
 """
 import math
 import statistics
@@ -39,7 +42,7 @@ from dataclasses import dataclass
 from typing import Optional
 
 from person_follower.evaluation.metrics import (LOSS_STATE_NAMES, distance_travelled_until, path_length,
-                                                sample_at)
+                                                sample_at, time_key)
 
 IOU_MATCH = 0.5                       # -, a choice's box is the target's at this IoU or more
 POSITION_MATCH_M = 0.5                # m, without a box: a choice this close to the true target is it
@@ -249,6 +252,20 @@ def _identity_switches(judged):
     return sum(1 for a, b in zip(identities, identities[1:]) if a != b)
 
 
+def localization_error(record):
+    """The localizer's map -> base_link against the true robot position at the same instants:
+    {'p50_m', 'p95_m', 'max_m', 'samples'}, or None when no estimate was reported."""
+    truth = {time_key(s.time_s): s.robot_xy for s in record.samples}
+    errors = sorted(math.dist((x, y), truth[time_key(t)]) for t, x, y in record.pose_estimates
+                    if time_key(t) in truth)
+    if not errors:
+        return None
+
+    def quantile(q):      # nearest rank
+        return errors[min(len(errors) - 1, max(0, int(math.ceil(q * len(errors))) - 1))]
+    return {'p50_m': quantile(0.5), 'p95_m': quantile(0.95), 'max_m': errors[-1], 'samples': len(errors)}
+
+
 def judge_episode(record):
     """All the measures of one episode, as a JSON-ready dict (see the module docstring)."""
     judged = verdicts(record)
@@ -324,6 +341,7 @@ def judge_episode(record):
         'recoveries': losses,
         'transitions': [{'time_s': c.time_s, 'from': c.previous, 'to': c.current, 'reason': c.reason}
                         for c in record.transitions if c.time_s <= end_s],
+        'localization_error': localization_error(record),
         'end_s': end_s,
         'horizon_s': horizon_s,
         'wall_time_s': record.wall_time_s,

@@ -88,6 +88,7 @@ class EpisodeRecord:
     transitions: List[StateChange] = field(default_factory=list)
     goals: List[GoalSent] = field(default_factory=list)
     predictions: list = field(default_factory=list)   # (time_s, [(x, y), ...] path, goal_xy)
+    pose_estimates: list = field(default_factory=list)   # (time_s, x, y): the localizer's map -> base_link
     collisions: int = 0
     success_center: Optional[Tuple[float, float]] = None
     success_radius_m: float = 0.0
@@ -110,6 +111,9 @@ class EpisodeRecord:
 
     def add_goal(self, time_s, xy, state, reason):
         self.goals.append(GoalSent(float(time_s), (float(xy[0]), float(xy[1])), str(state), str(reason)))
+
+    def add_pose_estimate(self, time_s, pose):
+        self.pose_estimates.append((float(time_s), float(pose[0]), float(pose[1])))
 
     def truth_at(self, time_s):
         """The labelled boxes of the frame stamped ``time_s``, or None when the truth has none."""
