@@ -9,7 +9,7 @@ import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 
-from person_follower.msg import PersonArray
+from person_follower.msg import TruthPeople
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from nav_common import SimWatcher, goal_msg  # noqa: E402
@@ -26,11 +26,11 @@ class NavAvoid(unittest.TestCase):
 
         def on_people(msg):
             for person in msg.people:
-                people[person.track_id] = (person.position.x, person.position.y)
+                people[person.person_id] = (person.position.x, person.position.y)
             if sim.truth is not None and people:
                 x, y = sim.truth[:2]
                 gaps.append(min(math.hypot(px - x, py - y) for px, py in people.values()))
-        rospy.Subscriber('/sim/ground_truth/people', PersonArray, on_people, queue_size=10)
+        rospy.Subscriber('/sim/ground_truth/people', TruthPeople, on_people, queue_size=10)
         self.assertTrue(sim.wait_ready(), 'simulator or move_base did not come up')
         sim.client.send_goal(goal_msg(5.7, 5.0, math.pi / 2))
         self.assertTrue(sim.client.wait_for_result(rospy.Duration(60.0)))
@@ -40,7 +40,7 @@ class NavAvoid(unittest.TestCase):
         self.assertLess(math.hypot(tx - 5.7, ty - 5.0), 0.25)
         self.assertEqual(sim.collisions, 0)
         # The person did step into the corridor (x > 4.7 m) and stood in the robot's lane.
-        px, py = people[0]
+        px, py = next(iter(people.values()))
         self.assertGreater(px, 5.2)
         self.assertLess(abs(py), 0.1)
         # Centre distances: never touching (0.25 m robot + 0.22 m person), with a margin.
