@@ -1,5 +1,6 @@
 # make evaluate [EPISODES=30] [SEED=1] [SCENARIOS=all|a,b,path.yaml] [METHODS=s/m,...] [PATIENCE=natural|waits|natural,waits]
 #               [PROFILE=auto|default|natural] [PLOTS=none|grid|all] [JOBS=n] [ROS=1]
+#               [LOCALIZER=pf] [ODOM_NOISE=0.05]   (each method also with the particle filter, side by side)
 # Many randomised episodes on the lockstep runner, judged by evaluation/judge.py (tools/evaluate.py);
 # results/eval/{summary.json, episodes.json, report.md, km_*.png, grid_*.png}.
 # The full evaluation of docs/evaluation.md: make evaluate PATIENCE=natural,waits
@@ -12,6 +13,9 @@ PROFILE ?= auto
 PLOTS ?= grid
 JOBS ?= $(shell nproc)
 EVAL_OUT ?= results/eval
+ODOM_NOISE ?= 0.0
+# LOCALIZER is shared with make demo (true/false there): pf or true selects the particle filter here.
+EVAL_LOCALIZER = $(if $(filter pf true,$(LOCALIZER)),pf,exact)
 EVAL_ROS = $(if $(ROS),--ros,)
 BENCH_TARGETS += bench-evaluation
 
@@ -19,7 +23,7 @@ BENCH_TARGETS += bench-evaluation
 evaluate: setup
 	@$(ROS_ENV) && $(PY) tools/evaluate.py --episodes $(EPISODES) --seed $(SEED) --scenarios $(SCENARIOS) \
 	  --methods $(METHODS) --patience $(PATIENCE) --profile $(PROFILE) --plots $(PLOTS) --jobs $(JOBS) \
-	  --out $(EVAL_OUT) $(EVAL_ROS)
+	  --localizer $(EVAL_LOCALIZER) --odom-noise $(ODOM_NOISE) --out $(EVAL_OUT) $(EVAL_ROS)
 
 # 100 ground_truth episodes of the paper scenario (goal: <= 10 minutes on this 2-core machine), profiled.
 bench-evaluation:

@@ -3,6 +3,7 @@
 
     tools/evaluate.py --episodes 30 --seed 1 --scenarios all --patience natural,waits \\
                       --methods paper/lr,lop_search/lr,predictive/lr,map_aware/map_aware
+    tools/evaluate.py --localizer pf --odom-noise 0.05      # as on a robot, beside exact localization
 
 Runs randomised episodes on the lockstep runner with the same cores as the nodes
 (deterministic from the seed; each episode perturbed identically for every method)
@@ -159,14 +160,22 @@ def goal_table(episodes):
     return lines
 
 
+def localization_text(summary):
+    if summary.get('localizer', 'exact') == 'exact':
+        return 'localization exact'
+    return ('methods marked @pf: follower_nav\'s particle filter with %.0f %% odometry noise, beside the same '
+            'methods with exact localization' % (100 * summary.get('odom_noise', 0.0)))
+
+
 def report(summary, figures, command):
     lines = ['# Evaluation', '',
              '`%s`' % command, '',
              '%d randomised episodes per cell, seed %d, on the lockstep runner (the same cores as the ROS '
-             'nodes; localization exact), judged by evaluation/judge.py. %d episodes in %.0f s (%.1f per '
+             'nodes; %s), judged by evaluation/judge.py. %d episodes in %.0f s (%.1f per '
              'minute; load average before/after: %s / %s).' % (
-                 summary['episodes'], summary['seed'], summary['total_episodes'], summary['wall_time_s'],
-                 summary['episodes_per_minute'], summary['load_average_start'], summary['load_average_end']), '',
+                 summary['episodes'], summary['seed'], localization_text(summary), summary['total_episodes'],
+                 summary['wall_time_s'], summary['episodes_per_minute'], summary['load_average_start'],
+                 summary['load_average_end']), '',
              'Success: the robot reaches the destination following the true target, without collision and '
              'without following a wrong person for 0.5 s or more; strict: and the target never out of view '
              'longer than 10 s. Recovery times are Kaplan-Meier estimates over all losses, a loss never '
@@ -200,6 +209,15 @@ def report(summary, figures, command):
                 if scenario in cells:
                     lines.append(cell_row(method, cells[scenario]))
             lines.append('')
+            located = [(key, cells[scenario]) for key, cells in sorted(part['results'].items())
+                       if scenario in cells and cells[scenario].get('localization_error_p95_m_mean') is not None]
+            if located:
+                lines += ['| method | localization error, 95th percentile (mean of episodes / worst episode) '
+                          '| worst error |', '| --- | --- | --- |']
+                lines += ['| %s | %.3f / %.3f m | %.3f m |' % (
+                    key, c['localization_error_p95_m_mean'], c['localization_error_p95_m_max'],
+                    c['localization_error_max_m']) for key, c in located]
+                lines.append('')
             for key in ('km', 'grid'):
                 if (patience, scenario, key) in figures:
                     lines.append('![%s %s](%s)' % (key, scenario, figures[(patience, scenario, key)]))
@@ -278,6 +296,10 @@ def main():
     parser.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'eval'))
     parser.add_argument('--no-randomise', action='store_true', help='run the scenarios as written')
+    parser.add_argument('--localizer', choices=('exact', 'pf'), default='exact',
+                        help="pf: also run every method with follower_nav's particle filter, reported beside exact")
+    parser.add_argument('--odom-noise', type=float, default=0.0,
+                        help='odometry noise, fraction of the motion (0.05 as on a robot; with --localizer pf)')
     parser.add_argument('--ros', action='store_true', help='also run the paper scenario through ROS and compare')
     args = parser.parse_args()
     if args.episodes < 1:
@@ -323,7 +345,8 @@ def main():
         summary['by_patience'][patience] = {'results': cells['results'], 'table2': recovery_time_ratios(part)}
     summary['results'] = summary['by_patience'][patiences[0]]['results']
     summary['table2'] = summary['by_patience'][patiences[0]]['table2']
-    summary.update(total_episodes=len(specs), wall_time_s=round(wall_s, 1),
+    summary.update(localizer=args.localizer, odom_noise=args.odom_noise,
+                   total_episodes=len(specs), wall_time_s=round(wall_s, 1),
                    episodes_per_minute=round(60.0 * len(specs) / wall_s, 2), jobs=args.jobs,
                    load_average_start=load_start, load_average_end=load_average(),
                    command=' '.join(['tools/evaluate.py'] + sys.argv[1:]))
