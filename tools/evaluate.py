@@ -107,8 +107,10 @@ def fmt_ci(interval, pattern='{:.1f}'):
     return '%s–%s' % (pattern.format(low), '∞' if high is None else pattern.format(high))
 
 
-def fmt_time(value):
-    """A KM quantile: None means never reached (too many losses never recovered)."""
+def fmt_time(value, losses=1):
+    """A KM quantile: None means never reached (too many losses never recovered); '-' without losses."""
+    if not losses:
+        return '- (no loss)'
     return 'not reached' if value is None else '%.1f' % value
 
 
@@ -125,8 +127,8 @@ def cell_row(method, c):
     return '| %s | %.0f %% (%s) | %.0f %% | %.0f %% | %d | %s | %s (%s) | %s (%s) | %d | %.1f %% | %d | %s | %d |' % (
         method, 100 * c['success_rate'], fmt_ci([100 * v for v in c['success_ci95']], '{:.0f}'),
         100 * c['strict_success_rate'], 100 * c['reached_destination_rate'], c['losses'], recovered,
-        fmt_time(c['recovery_time_s_median']), fmt_ci(c['recovery_time_s_ci95']),
-        fmt_time(c['recovery_time_s_p90']), fmt_ci(c['recovery_time_s_p90_ci95']), c['false_recoveries'],
+        fmt_time(c['recovery_time_s_median'], c['losses']), fmt_ci(c['recovery_time_s_ci95']),
+        fmt_time(c['recovery_time_s_p90'], c['losses']), fmt_ci(c['recovery_time_s_p90_ci95']), c['false_recoveries'],
         100 * c['wrong_target_time_fraction'], c['identity_switches'], goals, c['collisions'])
 
 
@@ -196,8 +198,12 @@ def report(summary, figures, command):
                   '| --- | --- | --- | --- | --- |']
         for scenario, row in table2['scenarios'].items():
             lines.append('| %s | %s | %s | %s | %d |' % (
-                '**all**' if scenario == 'all' else scenario, fmt_time(row['denominator_median_s']),
-                fmt_time(row['numerator_median_s']), fmt_ratio(row['ratio'], row['ratio_ci95']), row['episodes']))
+                '**all**' if scenario == 'all' else scenario,
+                '%s, %d losses' % (fmt_time(row['denominator_median_s'], row['denominator_losses']),
+                                   row['denominator_losses']),
+                '%s, %d losses' % (fmt_time(row['numerator_median_s'], row['numerator_losses']),
+                                   row['numerator_losses']),
+                fmt_ratio(row['ratio'], row['ratio_ci95']), row['episodes']))
         if not table2['scenarios']:
             lines.append('| (both methods were not run) | | | | |')
         lines.append('')

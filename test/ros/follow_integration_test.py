@@ -61,7 +61,7 @@ class FollowIntegrationTest(unittest.TestCase):
     def wait_for_end(self, expect_success):
         deadline = self.scenario.duration_s
         while not rospy.is_shutdown() and rospy.get_time() < deadline:
-            if expect_success and self.recorder.record.samples and success_time(self.recorder.record) is not None:
+            if expect_success and self.recorder.record.samples and success_time(self.recorder.snapshot()) is not None:
                 return
             rospy.sleep(0.5)
 
@@ -72,7 +72,7 @@ class FollowIntegrationTest(unittest.TestCase):
             self.check_camera_cut(cut_after)
             return
         self.wait_for_end(expect_success)
-        record = self.recorder.record
+        record = self.recorder.snapshot()
         metrics = judge_episode(record)
         summary = '; '.join('%.1f %s->%s (%s)' % (c['time_s'], c['from'], c['to'], c['reason'])
                             for c in metrics['transitions'])

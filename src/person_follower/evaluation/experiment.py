@@ -224,6 +224,16 @@ def summarise(results, episodes, seed, patience=''):
     return summary
 
 
+def ratio_row(numerator, denominator):
+    """One row of Table 2: both methods' KM medians, their losses and the paired ratio."""
+    value, interval = paired_ratio(numerator, denominator)
+    return {'ratio': value, 'ratio_ci95': interval, 'episodes': len(numerator),
+            'numerator_median_s': pooled_quantile(numerator, 0.5),
+            'denominator_median_s': pooled_quantile(denominator, 0.5),
+            'numerator_losses': sum(len(e) for e in numerator),
+            'denominator_losses': sum(len(e) for e in denominator)}
+
+
 def recovery_time_ratios(results, numerator='lop_search/lr', denominator='paper/lr'):
     """Table 2's comparison: KM median recovery time of ``numerator`` over ``denominator``, per
     scenario and pooled over all scenarios both ran, with paired-bootstrap 95 % intervals
@@ -240,12 +250,7 @@ def recovery_time_ratios(results, numerator='lop_search/lr', denominator='paper/
         pooled_num += a
         pooled_den += b
         value, interval = paired_ratio(a, b)
-        table[scenario] = {'ratio': value, 'ratio_ci95': interval, 'episodes': len(common),
-                           'numerator_median_s': pooled_quantile(a, 0.5),
-                           'denominator_median_s': pooled_quantile(b, 0.5)}
+        table[scenario] = ratio_row(a, b)
     if scenarios:
-        value, interval = paired_ratio(pooled_num, pooled_den)
-        table['all'] = {'ratio': value, 'ratio_ci95': interval, 'episodes': len(pooled_num),
-                        'numerator_median_s': pooled_quantile(pooled_num, 0.5),
-                        'denominator_median_s': pooled_quantile(pooled_den, 0.5)}
+        table['all'] = ratio_row(pooled_num, pooled_den)
     return {'numerator': numerator, 'denominator': denominator, 'paper_ratio': 15.6 / 4.13, 'scenarios': table}

@@ -2,7 +2,8 @@
 
 nodes/episode_recorder and the rostests subscribe to the topics below and hand each
 message to the matching method; ``record`` is then judged by evaluation/judge.py
-exactly as a lockstep episode is.
+exactly as a lockstep episode is. The callbacks run on rospy's threads: judge
+``snapshot()``, a copy taken under the recorder's lock, never ``record`` itself.
 
     /sim/ground_truth/robot           nav_msgs/Odometry          robot(msg)            truth
     /sim/ground_truth/people          TruthPeople                people(msg)           truth
@@ -12,9 +13,20 @@ exactly as a lockstep episode is.
     /follower_controller/state        FollowerState              state(msg)            the stack
     /trajectory_predictor/predicted_path  nav_msgs/Path          prediction(msg)       the stack
 """
+import copy
+import functools
 import math
+import threading
 
 from person_follower.evaluation.metrics import EpisodeRecord, LabelledBox
+
+
+def _locked(method):
+    @functools.wraps(method)
+    def wrapper(self, *args):
+        with self.lock:
+            return method(self, *args)
+    return wrapper
 
 
 class TopicRecorder:
@@ -30,28 +42,46 @@ class TopicRecorder:
         self.goal_xy = None
         self.reasons = []
         self.first_tracking_s = None
+        self.lock = threading.Lock()
+
+    def snapshot(self):
+        """A copy of the record as it is now, safe to judge while messages keep coming."""
+        with self.lock:
+            record = copy.copy(self.record)
+            record.samples = list(self.record.samples)
+            record.choices = list(self.record.choices)
+            record.truth_frames = dict(self.record.truth_frames)
+            record.transitions = list(self.record.transitions)
+            record.goals = list(self.record.goals)
+            record.predictions = list(self.record.predictions)
+            return record
 
     # -- truth ---------------------------------------------------------------------------
+    @_locked
     def robot(self, msg):
         """True robot pose: one sample of the truth, with the latest true target position."""
         self.robot_xy = (msg.pose.pose.position.x, msg.pose.pose.position.y)
         self.robot_velocity = (msg.twist.twist.linear.x, msg.twist.twist.angular.z)
         self.record.add_sample(msg.header.stamp.to_sec(), self.robot_xy, self.target_xy)
 
+    @_locked
     def people(self, msg):
         if 0 <= msg.target_index < len(msg.people):
             p = msg.people[msg.target_index].position
             self.target_xy = (p.x, p.y)
 
+    @_locked
     def labelled_boxes(self, msg):
         self.record.add_truth_frame(msg.header.stamp.to_sec(), [
             LabelledBox(b.person_id, b.is_target, (b.u_min, b.v_min, b.u_max, b.v_max), b.visible_fraction)
             for b in msg.boxes])
 
+    @_locked
     def collisions(self, msg):
         self.record.collisions = int(msg.data)
 
     # -- the stack -----------------------------------------------------------------------
+    @_locked
     def choice(self, msg):
         """The identifier's PersonArray: its flagged person (box and map position) for this frame."""
         t = msg.header.stamp.to_sec()
@@ -64,6 +94,7 @@ class TopicRecorder:
             position = (person.position.x, person.position.y)
         self.record.add_choice(t, (person.u_min, person.v_min, person.u_max, person.v_max), position)
 
+    @_locked
     def state(self, msg):
         """FollowerState: transitions, and the goals sent to navigation while in LPP."""
         t = msg.header.stamp.to_sec()
@@ -84,6 +115,7 @@ class TopicRecorder:
         else:
             self.goal_xy = None
 
+    @_locked
     def prediction(self, msg):
         if msg.poses:
             path = [(p.pose.position.x, p.pose.position.y) for p in msg.poses]
