@@ -43,7 +43,7 @@ catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs sensor_msgs
 
 # Every executable in nodes/ is a rospy node.
 file(GLOB NODE_SCRIPTS RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/nodes/*)
-catkin_install_python(PROGRAMS ${NODE_SCRIPTS} tools/generate_lab_map.py
+catkin_install_python(PROGRAMS ${NODE_SCRIPTS} tools/generate_lab_map.py tools/rosdiagnostic
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch maps scenarios rviz urdf

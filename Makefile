@@ -30,7 +30,9 @@ APT_PACKAGES := \
   libsensor-msgs-dev libvisualization-msgs-dev libmove-base-msgs-dev \
   python3-pip rosbash rviz xvfb xauth imagemagick flake8 python3-std-srvs \
   ros-robot-state-publisher python3-dynamic-reconfigure libdynamic-reconfigure-config-init-mutex-dev \
-  topic-tools libtopic-tools-dev
+  topic-tools libtopic-tools-dev \
+  python3-diagnostic-updater python3-diagnostic-msgs libdiagnostic-aggregator-tools libdiagnostic-aggregator-dev \
+  rosdiagnostic python3-dateutil
 
 .PHONY: setup apt ws test unit rostest lint bench clean map help
 
