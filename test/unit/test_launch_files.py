@@ -21,6 +21,7 @@ EXPECTED = {
     'perception': {'/person_detector', '/target_identifier'},
     'prediction': {'/trajectory_predictor'},
     'control_core': {'/follower_controller'},
+    'diagnostics': {'/diagnostic_aggregator'},
 }
 
 

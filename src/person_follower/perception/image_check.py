@@ -4,8 +4,8 @@ A malformed frame (0x0, unknown encoding, data shorter than height x step, a row
 shorter than the row) is skipped by the perception nodes with the reason these functions
 give, before it can displace a good frame from a queue or reach cv_bridge (which raises a
 TypeError on truncated data). A depth image without one pixel in the sensor's range (all
-NaN, inf, negative or absurdly far) is malformed as well: a frame in which nothing can be
-located says nothing about whether the target is there.
+NaN, inf, negative or absurdly far) can still be used (its people have no positions), but
+the node reports it: a working depth camera always sees some floor or wall.
 """
 import numpy as np
 
