@@ -12,6 +12,8 @@ initial_cov_xx: 0.25          # m^2, >= 0: initial variance of x
 initial_cov_yy: 0.25          # m^2, >= 0: initial variance of y
 initial_cov_aa: 0.0685        # rad^2, >= 0: initial variance of yaw ((pi/12)^2)
 seed: 0                       # -, >= 0: random seed of the filter
+save_pose_period_s: 1.0       # s, >= 0: the estimate is saved into initial_pose_*/initial_cov_* this often, for a restart (0: never)
+saved_odom_pose: []           # -, [] or [x, y, yaw]: odometry at the saved pose (written by the localizer; [] at each launch)
 min_particles: 500            # -, [1, max_particles]: fewest particles KLD sampling keeps
 max_particles: 2000           # -, >= min_particles: most particles (and the count after an initial pose)
 kld_err: 0.01                 # -, (0, 1): KLD bound on the error between true and estimated distribution

@@ -16,10 +16,15 @@
   <arg name="initial_pose_x" default="0.0"/>
   <arg name="initial_pose_y" default="0.0"/>
   <arg name="initial_pose_a" default="0.0"/>
+  <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
+  <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
+  <arg name="diagnostics" default="true" doc="run diagnostic_aggregator: /diagnostics_agg, rosrun person_follower rosdiagnostic"/>
 
   <machine name="robot" address="$(arg robot_host)" user="$(arg robot_user)" env-loader="$(arg env_loader)"
            default="true"/>
   <include file="$(find person_follower)/launch/prediction.launch">
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
     <arg name="model" value="$(arg model)"/>
   </include>
   <group>  <!-- follower_nav subscribes scan and odom; move_base drives through the velocity mux -->
@@ -27,6 +32,8 @@
     <remap from="odom" to="$(arg odom_topic)"/>
     <remap from="cmd_vel" to="/cmd_vel_mux/navigation"/>
     <include file="$(find person_follower)/launch/nav.launch">
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg respawn_delay)"/>
       <arg name="map_file" value="$(arg map_file)"/>
       <arg name="initial_pose_x" value="$(arg initial_pose_x)"/>
       <arg name="initial_pose_y" value="$(arg initial_pose_y)"/>
@@ -34,9 +41,14 @@
     </include>
   </group>
   <include file="$(find person_follower)/launch/control_core.launch">
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
     <arg name="strategy" value="$(arg strategy)"/>
     <arg name="odom_topic" value="$(arg odom_topic)"/>
     <arg name="scan_topic" value="$(arg scan_topic)"/>
     <arg name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
+  </include>
+  <include if="$(arg diagnostics)" file="$(find person_follower)/launch/diagnostics.launch">
+    <arg name="simulator" value="false"/>
   </include>
 </launch>

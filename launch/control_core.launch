@@ -17,15 +17,17 @@
   <arg name="output" default="screen"/>
   <arg name="mux" default="true" doc="run cmd_vel_mux, the one publisher of cmd_vel_topic"/>
   <arg name="mux_config" default="$(find person_follower)/config/cmd_vel_mux.yaml"/>
+  <arg name="respawn" default="false" doc="restart a node that dies (follow.launch and sim.launch set true)"/>
+  <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
 
   <node if="$(arg mux)" pkg="person_follower" type="cmd_vel_mux" name="cmd_vel_mux" output="$(arg output)"
-        required="false">
+        required="false" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(arg mux_config)" command="load"/>
     <param name="output_topic" value="$(arg cmd_vel_topic)"/>
   </node>
 
   <node pkg="person_follower" type="follower_controller" name="follower_controller" output="$(arg output)"
-        required="false">
+        required="false" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(arg config)" command="load"/>
     <param name="strategy" value="$(arg strategy)"/>
     <param name="people_topic" value="$(arg people_topic)"/>

@@ -25,6 +25,9 @@
   <arg name="initial_pose_a" default="0.0" doc="robot start yaw in the map, rad"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/follow.rviz"/>
   <arg name="robot_description" default="" doc="the robot's URDF file ('' = the robot's bringup publishes it and its tf)"/>
+  <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
+  <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
+  <arg name="diagnostics" default="true" doc="run diagnostic_aggregator: /diagnostics_agg, rosrun person_follower rosdiagnostic"/>
 
   <group unless="$(eval robot_description == '')">
     <param name="robot_description" textfile="$(arg robot_description)"/>
@@ -32,6 +35,8 @@
   </group>
 
   <include file="$(find person_follower)/launch/perception.launch">
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
     <arg name="backend" value="$(arg backend)"/>
     <arg name="image_topic" value="$(arg rgb_topic)"/>
     <arg name="depth_topic" value="$(arg depth_topic)"/>
@@ -41,6 +46,8 @@
     <arg name="learn_colour_at_start" value="$(arg learn_colour_at_start)"/>
   </include>
   <include file="$(find person_follower)/launch/prediction.launch">
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
     <arg name="model" value="$(arg model)"/>
   </include>
   <group>  <!-- follower_nav subscribes scan and odom; move_base drives through the velocity mux -->
@@ -48,6 +55,8 @@
     <remap from="odom" to="$(arg odom_topic)"/>
     <remap from="cmd_vel" to="/cmd_vel_mux/navigation"/>
     <include file="$(find person_follower)/launch/nav.launch">
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg respawn_delay)"/>
       <arg name="map_file" value="$(arg map_file)"/>
       <arg name="initial_pose_x" value="$(arg initial_pose_x)"/>
       <arg name="initial_pose_y" value="$(arg initial_pose_y)"/>
@@ -55,10 +64,15 @@
     </include>
   </group>
   <include file="$(find person_follower)/launch/control_core.launch">
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
     <arg name="strategy" value="$(arg strategy)"/>
     <arg name="odom_topic" value="$(arg odom_topic)"/>
     <arg name="scan_topic" value="$(arg scan_topic)"/>
     <arg name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
   </include>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find person_follower)/rviz/follow.rviz"/>
+  <include if="$(arg diagnostics)" file="$(find person_follower)/launch/diagnostics.launch">
+    <arg name="simulator" value="false"/>
+  </include>
 </launch>

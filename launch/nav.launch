@@ -10,21 +10,25 @@
   <arg name="initial_pose_x" default="-0.5" doc="localizer initial x in map, m"/>
   <arg name="initial_pose_y" default="0.0" doc="localizer initial y in map, m"/>
   <arg name="initial_pose_a" default="0.0" doc="localizer initial yaw in map, rad"/>
+  <arg name="respawn" default="false" doc="restart a node that dies (follow.launch and sim.launch set true)"/>
+  <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
 
   <node if="$(arg use_map_server)" pkg="person_follower" type="map_server" name="map_server" output="screen"
-        required="true">
+        required="$(eval not arg('respawn'))" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(find person_follower)/config/map_server.yaml" command="load"/>
     <param name="map_file" value="$(arg map_file)"/>
   </node>
 
-  <node if="$(arg use_localizer)" pkg="person_follower" type="localizer" name="localizer" output="screen">
+  <node if="$(arg use_localizer)" pkg="person_follower" type="localizer" name="localizer" output="screen"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(find person_follower)/config/localizer.yaml" command="load"/>
     <param name="initial_pose_x" value="$(arg initial_pose_x)"/>
     <param name="initial_pose_y" value="$(arg initial_pose_y)"/>
     <param name="initial_pose_a" value="$(arg initial_pose_a)"/>
   </node>
 
-  <node pkg="person_follower" type="move_base" name="move_base" output="screen">
+  <node pkg="person_follower" type="move_base" name="move_base" output="screen"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(find person_follower)/config/move_base.yaml" command="load"/>
   </node>
 </launch>

@@ -16,9 +16,12 @@
   <arg name="caffe_model" default="" doc="MobileNet-SSD caffemodel (backend caffe)"/>
   <arg name="gt_miss_rate" default="0.0" doc="ground_truth backend: probability of missing a person"/>
   <arg name="gt_jitter_px" default="0.0" doc="ground_truth backend: box edge noise, px"/>
-  <arg name="required" default="false" doc="stop the launch when a perception node dies"/>
+  <arg name="required" default="false" doc="stop the launch when a perception node dies (not with respawn)"/>
+  <arg name="respawn" default="false" doc="restart a node that dies (follow.launch and sim.launch set true)"/>
+  <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
 
-  <node pkg="person_follower" type="person_detector" name="person_detector" output="screen" required="$(arg required)">
+  <node pkg="person_follower" type="person_detector" name="person_detector" output="screen" required="$(arg required)"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(find person_follower)/config/person_detector.yaml" command="load"/>
     <param name="backend" value="$(arg backend)"/>
     <param name="image_topic" value="$(arg image_topic)"/>
@@ -29,7 +32,8 @@
     <param name="gt_jitter_px" value="$(arg gt_jitter_px)"/>
   </node>
 
-  <node pkg="person_follower" type="target_identifier" name="target_identifier" output="screen" required="$(arg required)">
+  <node pkg="person_follower" type="target_identifier" name="target_identifier" output="screen" required="$(arg required)"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(find person_follower)/config/target_identifier.yaml" command="load"/>
     <param name="detections_topic" value="person_detector/detections"/>
     <param name="image_topic" value="$(arg image_topic)"/>

@@ -8,9 +8,11 @@
   <arg name="map_topic" default="/map" doc="latched nav_msgs/OccupancyGrid"/>
   <arg name="config" default="$(find person_follower)/config/trajectory_predictor.yaml" doc="parameter file"/>
   <arg name="output" default="screen" doc="node output: screen or log"/>
+  <arg name="respawn" default="false" doc="restart a node that dies (follow.launch and sim.launch set true)"/>
+  <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
 
   <node pkg="person_follower" type="trajectory_predictor" name="trajectory_predictor" output="$(arg output)"
-        required="false">
+        required="false" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(arg config)" command="load"/>
     <param name="model" value="$(arg model)"/>
     <remap from="~people" to="$(arg people_topic)"/>

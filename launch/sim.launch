@@ -26,6 +26,9 @@
   <arg name="walker_speed" default="0.0" doc="natural target's speed, m/s; 0 = drawn from 1.0-1.3 m/s with the seed"/>
   <arg name="seed" default="0" doc="simulator random seed (noise, natural walker's speed)"/>
   <arg name="profile" default="$(eval 'natural' if arg('patience') == 'natural' else 'default')" doc="robot profile: default, or natural (config/robot_natural.yaml laid over the defaults: base and planners up to 1.4 m/s)"/>
+  <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
+  <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
+  <arg name="diagnostics" default="true" doc="run diagnostic_aggregator: /diagnostics_agg, rosrun person_follower rosdiagnostic"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -49,17 +52,23 @@
 
   <group if="$(arg stack)">
     <include file="$(find person_follower)/launch/perception.launch">
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg respawn_delay)"/>
       <arg name="backend" value="ground_truth"/>
       <arg name="surface_to_axis_m" value="0.2"/>
       <arg name="gt_miss_rate" value="$(arg gt_miss_rate)"/>
       <arg name="gt_jitter_px" value="$(arg gt_jitter_px)"/>
     </include>
     <include file="$(find person_follower)/launch/prediction.launch">
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg respawn_delay)"/>
       <arg name="model" value="$(arg model)"/>
     </include>
     <group>  <!-- move_base drives through the velocity mux (control_core.launch) -->
       <remap from="cmd_vel" to="/cmd_vel_mux/navigation"/>
       <include file="$(find person_follower)/launch/nav.launch">
+        <arg name="respawn" value="$(arg respawn)"/>
+        <arg name="respawn_delay" value="$(arg respawn_delay)"/>
         <arg name="map_file" value="$(find person_follower)/maps/$(arg map).yaml"/>
         <arg name="use_localizer" value="$(arg localizer)"/>
         <arg name="initial_pose_x" value="$(arg start_x)"/>
@@ -68,6 +77,8 @@
       </include>
     </group>
     <include file="$(find person_follower)/launch/control_core.launch">
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg respawn_delay)"/>
       <arg name="strategy" value="$(arg strategy)"/>
     </include>
   </group>
@@ -84,4 +95,7 @@
             file="$(find person_follower)/config/robot_$(arg profile).yaml"/>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find person_follower)/rviz/follow.rviz"/>
+  <include if="$(arg diagnostics)" file="$(find person_follower)/launch/diagnostics.launch">
+    <arg name="simulator" value="true"/>
+  </include>
 </launch>

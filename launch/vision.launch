@@ -13,10 +13,14 @@
   <arg name="depth_topic" default="/camera/depth_registered/image_raw"/>
   <arg name="camera_info_topic" default="/camera/rgb/camera_info"/>
   <arg name="learn_colour_at_start" default="true"/>
+  <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
+  <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
 
   <machine name="vision" address="$(arg vision_host)" user="$(arg vision_user)" env-loader="$(arg env_loader)"
            default="true"/>
   <include file="$(find person_follower)/launch/perception.launch">
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
     <arg name="backend" value="$(arg backend)"/>
     <arg name="image_topic" value="$(arg rgb_topic)"/>
     <arg name="depth_topic" value="$(arg depth_topic)"/>

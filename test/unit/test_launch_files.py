@@ -9,7 +9,7 @@ needs_workspace = pytest.mark.skipif('.ws' not in os.environ.get('ROS_PACKAGE_PA
                                      reason='needs the sourced workspace (make unit / make test source it)')
 
 STACK = {'/person_detector', '/target_identifier', '/trajectory_predictor', '/map_server', '/move_base',
-         '/follower_controller', '/cmd_vel_mux'}
+         '/follower_controller', '/cmd_vel_mux', '/diagnostic_aggregator'}
 EXPECTED = {
     'follow': STACK | {'/localizer'},
     'sim': STACK | {'/simulator', '/robot_state_publisher'},
@@ -17,7 +17,7 @@ EXPECTED = {
     'replay': {'/player', '/rviz'},
     'vision': {'/person_detector', '/target_identifier'},
     'control': {'/trajectory_predictor', '/map_server', '/localizer', '/move_base', '/follower_controller',
-                '/cmd_vel_mux'},
+                '/cmd_vel_mux', '/diagnostic_aggregator'},
     'nav': {'/map_server', '/localizer', '/move_base'},
     'perception': {'/person_detector', '/target_identifier'},
     'prediction': {'/trajectory_predictor'},
@@ -121,3 +121,20 @@ def test_demo_records_the_run_and_replay_plays_it_on_its_clock():
     assert replay.params['/use_sim_time'].value is True
     assert {n.name for n in replay.nodes} == {'player'}      # no robot_state_publisher: the bag has /tf_static
     assert '-l' in next(n for n in load('replay', ['bag:=/b.bag', 'loop:=true']).nodes if n.name == 'player').args
+
+
+@needs_workspace
+@pytest.mark.parametrize('name', ['follow', 'sim', 'control', 'vision'])
+def test_stack_nodes_respawn(name):
+    """Every node of the stack comes back after a delay when it dies (the simulator, the robot
+    itself, is required instead); respawn:=false turns it off."""
+    config = load(name, ['localizer:=true'] if name == 'sim' else [])
+    stack = [n for n in config.nodes if n.package == 'person_follower' and n.type != 'simulator']
+    assert stack and all(n.respawn and n.respawn_delay == 1.0 and not n.required for n in stack), \
+        [(n.name, n.respawn, n.respawn_delay, n.required) for n in stack]
+    if name != 'vision':
+        assert next(n for n in config.nodes if n.name == 'diagnostic_aggregator').respawn
+    if name == 'sim':
+        assert next(n for n in config.nodes if n.type == 'simulator').required
+    quiet = load(name, ['respawn:=false'])
+    assert not any(n.respawn for n in quiet.nodes if n.package == 'person_follower')

@@ -19,6 +19,8 @@ base to other sources too: nothing in INIT, zero velocity for `stop_hold_s` afte
 STOPPED, then nothing (a velocity mux gives the base to rviz goals or teleoperation).
 Any stale or missing input (people, odometry/pose, scan) gives zero velocity at once
 and STOPPED, with the reason; the target re-identified with fresh inputs resumes TRACKING.
+A clock that jumps back (a bag played again) stops the robot too and forgets what was
+seen before the jump: inputs stamped ahead of the clock count as stale.
 """
 import dataclasses
 import math
@@ -40,6 +42,7 @@ PredictionSource = Union[None, Prediction, Callable[[float], Optional[Prediction
 SEARCH_MODES = ('strategy', 'rotate', 'random')
 LOP_MODES = ('auto', 'direct', 'navigation')
 CLOCK_EPSILON_S = 1e-6   # ages within this of a timeout count as on time (float clock noise)
+CLOCK_JUMP_S = 0.05      # the clock going back by more than this is a jump (a bag restarting), not noise
 # Gains and limits that may change while the controller runs (FollowerController.retune,
 # dynamic_reconfigure's cfg/FollowerController.cfg); every other parameter is fixed at start-up.
 TUNABLE_PARAMETERS = (
@@ -210,6 +213,7 @@ class FollowerController:
         self.lop_via_navigation = False     # LOP handed to navigation (eq. 10's straight line blocked)
         self._out: Optional[ControlOutput] = None
         self._raw_v = self._raw_w = 0.0
+        self.latest_now_s: Optional[float] = None
 
     @staticmethod
     def _safety_limits(config: ControllerConfig) -> SafetyLimits:
@@ -249,7 +253,11 @@ class FollowerController:
                             strategy=self.strategy.name)
         self._out = out
         self._raw_v = self._raw_w = 0.0
-        new_frame = people is not None and people.stamp_s > self.last_people_stamp_s
+        if self.latest_now_s is not None and now_s < self.latest_now_s - CLOCK_JUMP_S:
+            self._clock_jumped_back(now_s)
+        self.latest_now_s = now_s
+        new_frame = (people is not None and people.stamp_s > self.last_people_stamp_s
+                     and people.stamp_s <= now_s + Watchdog.FUTURE_TOLERANCE_S)   # not from before a jump
         target = people.target if people is not None else None
         if target is not None and not math.isfinite(target.center_u_px + target.box_area_px):
             target = None                     # a box without numbers is no sighting
@@ -409,6 +417,21 @@ class FollowerController:
             return
         front_m, _ = clearances_m(scan, self.config.robot_half_width_m)
         self._raw_v, self._raw_w = self.searcher.command(now_s, front_m)
+
+    def _clock_jumped_back(self, now_s):
+        """Stop, and forget the timeline before the jump: its sightings, LOP and prediction."""
+        why = 'clock jumped back by %.2f s' % (self.latest_now_s - now_s)
+        self.machine.entered_s = min(self.machine.entered_s, now_s)
+        if self.state not in (State.INIT, State.STOPPED):
+            self._cancel_goal()
+            self._go(State.STOPPED, now_s, why)
+        self.safety.stop(now_s)
+        self.last_people_stamp_s = -math.inf
+        self.last_seen_s = None
+        self.last_observed_xy = None
+        self.last_observed_distance_m = math.inf
+        self._reset_recovery()
+        self._out.note = why
 
     # ------------------------------------------------------------------ helpers
     def _enter(self, now_s, robot, step: RecoveryStep):

@@ -110,7 +110,9 @@ def line_blocked(scan: Optional[Scan], goal_xy: Tuple[float, float], radius_m: f
 
 
 class Watchdog:
-    """Names the inputs that are missing or older than their timeout."""
+    """Names the inputs that are missing, older than their timeout, or from the future (a
+    stamp ahead of the clock: the clock jumped back, e.g. a bag played again)."""
+    FUTURE_TOLERANCE_S = 0.05
 
     def __init__(self, timeouts_s: Dict[str, float]):
         self.timeouts_s = dict(timeouts_s)
@@ -124,6 +126,8 @@ class Watchdog:
                 problems.append('no %s' % name)
             elif now_s - stamp_s > timeout_s + 1e-6:   # 1 us: float clock noise is not staleness
                 problems.append('%s stale (%.2f s > %.2f s)' % (name, now_s - stamp_s, timeout_s))
+            elif stamp_s - now_s > self.FUTURE_TOLERANCE_S:
+                problems.append('%s from %.2f s in the future' % (name, stamp_s - now_s))
         return ', '.join(problems)
 
 
