@@ -45,14 +45,17 @@ def test_clone_holds_no_build_products():
 
 @pytest.mark.skipif(not os.environ.get('CMAKE_PREFIX_PATH'), reason='needs the sourced workspace')
 def test_sourced_workspace_runs_the_devel_relay():
-    """The layout in use (make setup's, or the user's): one path per node, catkin's devel relay."""
+    """The layout in use (make setup's, or the user's): one path per node, catkin's devel relay
+    (or the node's own file, for a node added since the workspace was last built)."""
     libexec = subprocess.run(['catkin_find', '--without-underlays', '--libexec', 'person_follower'],
                              capture_output=True, text=True).stdout.split()
-    if not libexec:
+    package = subprocess.run(['rospack', 'find', 'person_follower'], capture_output=True, text=True).stdout.strip()
+    if not libexec or not package:
         pytest.skip('person_follower is not in the sourced workspace')
     for node in NODES:
         status, lines, stderr = rosrun_resolves(node, dict(os.environ))
-        assert status == 0 and lines == [os.path.join(libexec[0], node)], (node, lines, stderr)
+        assert status == 0 and len(lines) == 1, (node, lines, stderr)
+        assert lines[0] in (os.path.join(libexec[0], node), os.path.join(package, 'nodes', node)), (node, lines)
         assert 'loop' not in stderr, stderr
 
 
