@@ -16,7 +16,7 @@ target_hsv_upper: [179, 50, 255]  # -, H [0, 179] S V [0, 255]: upper HSV bound
 learn_colour_at_start: false      # -, {true, false}: INIT: learn the range from the person centred within init_max_distance_m
 init_frames: 10                   # -, [1, 300]: frames of that person sampled before the range is fixed
 init_max_distance_m: 2.0          # m, > 0: INIT: the person must stand closer than this
-init_center_tolerance: 0.15       # -, (0, 0.5]: INIT: |c_u - width/2| / width must be below this
+init_center_tolerance: 0.25       # -, (0, 0.5]: INIT: |c_u - width/2| / width must be below this (about 16 deg off the axis)
 learn_min_saturation: 60          # -, [0, 255]: INIT: pixels at least this saturated are chromatic
 learn_hue_margin: 6               # -, [0, 90]: INIT: margin added to the learned hue band (OpenCV hue units)
 learn_sv_margin: 30               # -, [0, 255]: INIT: margin added to the learned S and V bounds
@@ -46,7 +46,7 @@ legs_roi_left: 0.3                # -, [0, 1): left edge of the legs ROI, fracti
 legs_roi_right: 0.7               # -, (0, 1]: right edge, > legs_roi_left
 legs_roi_top: 0.62                # -, [0, 1): legs ROI top without depth, fraction of the box height
 legs_roi_bottom: 0.8              # -, (0, 1]: legs ROI bottom without depth, > legs_roi_top
-legs_roi_below_top_m: [1.0, 1.35] # m, [0, 3]: with depth: legs rows from/to this far under the top of the head
+legs_roi_below_top_m: [1.05, 1.35] # m, [0, 3]: with depth: legs rows from/to this far under the top of the head
 part_min_pixels: 40               # -, [1, 100000]: a body part with fewer own pixels (after the stride) is not seen
 part_pixel_stride: 2              # px, [1, 8]: every n-th pixel of a part, in u and v, is described
 model_learning_rate: 0.05         # -, (0, 1]: weight of a certain frame in the colour model (moving average)

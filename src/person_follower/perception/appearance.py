@@ -503,7 +503,9 @@ class AppearanceSelector:
         self.others.pop(c.track_id, None)
         if c.position_xy is not None:
             s = self.s
-            if self.target_track is None or self.last_seen_s is None:
+            if (self.target_track is None or self.last_seen_s is None
+                    or time_s - self.last_seen_s > s.track_keep_s):
+                # A new sighting after a loss starts the track afresh (no velocity from the gap).
                 self.target_track = MapTrack(np.asarray(c.position_xy, float), np.zeros(2), time_s)
             else:
                 self.target_track.correct(c.position_xy, time_s, s.track_alpha, s.track_beta,

@@ -44,6 +44,7 @@ class PersonObservation:
     descriptor: Descriptor = None           # appearance model: torso, legs and height (None in hsv mode)
     identity_probability: float = float('nan')   # appearance model: P(target), NaN when not scored
     rejected_because: str = ''              # appearance model: why the person could not be the target
+    cue_z: dict = field(default_factory=dict)   # appearance model: each cue's z-score (how unusual for the target)
 
     @property
     def has_position(self):
@@ -230,8 +231,8 @@ class TargetIdentification:
     # -- the appearance model ------------------------------------------------------------------
     def _describe(self, image_bgr, pixels, box, torso_roi, estimate, surface, intrinsics, height_m):
         stride = self.pixel_stride
-        parts = [torso_roi, self.legs_roi.of_box(*box, depth_m=estimate.distance_m if estimate is not None else None,
-                                                 fy_px=intrinsics.fy)]
+        # Rows below the box top scale with the depth of the person's front (the head top is on it).
+        parts = [torso_roi, self.legs_roi.of_box(*box, depth_m=surface, fy_px=intrinsics.fy)]
         torso, legs = (None if roi is None else
                        describe_part(image_bgr, roi, pixels.own_mask(roi, surface, stride) if pixels else None,
                                      self.min_part_pixels, stride, mask_strided=True)
@@ -254,6 +255,7 @@ class TargetIdentification:
         for obs, c in zip(observations, candidates):
             obs.identity_probability = c.probability if c.eligible else float('nan')
             obs.rejected_because = c.why
+            obs.cue_z = c.z
             # The colour score of an appearance frame: the torso histogram's similarity to the model.
             distance = c.distances.get('torso_colour')
             obs.colour.score = 1.0 - distance if distance is not None else 0.0
