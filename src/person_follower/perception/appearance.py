@@ -314,7 +314,8 @@ class AppearanceCandidate:
     # Filled by the selector:
     distances: dict = field(default_factory=dict)
     z: dict = field(default_factory=dict)
-    log_odds: float = -math.inf
+    log_odds: float = -math.inf           # with the continuing-track bonus
+    appearance_log_odds: float = -math.inf  # without it: what the model alone says
     probability: float = 0.0
     eligible: bool = False
     why: str = ''
@@ -327,6 +328,7 @@ class SelectorSettings:
     update_probability: float = 0.9       # the model learns from frames at least this certain
     ambiguity_margin: float = 2.0         # log-odds: a second candidate this close makes the frame ambiguous
     continuity_bonus: float = 1.5         # log-odds added to the target's continuing track
+    unverified_cue_z: float = 2.0         # re-identification: z of a cue the model has and the candidate lacks
     gate_radius_m: float = 0.7            # expected-position radius round the target's map track ...
     max_target_speed_mps: float = 1.5     # ... growing this fast while the target is unseen
     max_gate_radius_m: float = 4.0        # own gate dropped beyond this radius
@@ -383,6 +385,7 @@ class AppearanceSelector:
     def select(self, candidates, time_s, extra_gates=()):
         """Index of the target among ``candidates`` (AppearanceCandidate), or -1; sets ``ambiguous``."""
         self.ambiguous = False
+        self._forget_others(time_s)
         unseen_s = math.inf if self.last_seen_s is None else time_s - self.last_seen_s
         radius = self.gate_radius(time_s)
         own_gate = (radius is not None and radius <= self.s.max_gate_radius_m and self.target_track is not None
@@ -416,7 +419,7 @@ class AppearanceSelector:
 
     def _score(self, c, time_s, gates, own_gate, radius, continuing_id):
         c.z, c.eligible, c.why = {}, False, ''
-        c.log_odds, c.probability = -math.inf, 0.0
+        c.log_odds, c.appearance_log_odds, c.probability = -math.inf, -math.inf, 0.0
         c.distances = self.model.distances(c.descriptor)
         if not c.reliable:
             c.why = 'depth of someone else'
@@ -441,12 +444,20 @@ class AppearanceSelector:
             c.why = 'no torso pixels of its own'
             return
         z = {cue: self.stats.z(cue, d) for cue, d in distances.items()}
+        if not continuing:
+            # A new track must show what the model knows: a part it cannot show (legs below the
+            # image, the head cut off) counts as mildly unusual, not as a match.
+            for cue, known in (('legs_colour', self.model.legs is not None),
+                               ('height', self.model.height_m is not None)):
+                if known and cue not in z:
+                    z[cue] = self.s.unverified_cue_z
         if own_gate and c.position_xy is not None:
             # The gate is 3 sigma of the expected position.
             z['position'] = min(self.stats.z_max,
                                 3.0 * math.dist(c.position_xy, self.expected_position(time_s)) / radius)
         c.z = z
-        c.log_odds = self.combiner.log_odds(z) + (self.s.continuity_bonus if continuing else 0.0)
+        c.appearance_log_odds = self.combiner.log_odds(z)
+        c.log_odds = c.appearance_log_odds + (self.s.continuity_bonus if continuing else 0.0)
         c.probability = probability(c.log_odds)
         c.eligible = True
 
@@ -465,7 +476,10 @@ class AppearanceSelector:
 
     # -- learning --------------------------------------------------------------------------
     def _certain(self, best, candidates):
-        if best.probability < self.s.update_probability or best.box is None or best.position_xy is None:
+        # The model alone (not the track's continuity) must be sure: a wrong track kept by its
+        # continuity must not teach the model its look.
+        if (probability(best.appearance_log_odds) < self.s.update_probability or best.box is None
+                or best.position_xy is None):
             return False
         if best.descriptor.torso is None:
             return False
@@ -511,6 +525,8 @@ class AppearanceSelector:
                 self.target_track.correct(c.position_xy, time_s, s.track_alpha, s.track_beta,
                                           s.max_target_speed_mps)
             self.last_seen_s = time_s
+
+    def _forget_others(self, time_s):
         for track_id in [k for k, o in self.others.items() if time_s - o.time_s > self.s.others_memory_s]:
             del self.others[track_id]
 

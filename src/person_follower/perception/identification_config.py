@@ -79,6 +79,7 @@ SPECS = [
     Spec('update_probability', 0.9, number(0.0, 1.0, lo_open=True, hi_open=True), 'in (0, 1)'),
     Spec('ambiguity_margin', 2.0, number(0.0), '>= 0'),
     Spec('continuity_bonus', 1.5, number(0.0), '>= 0'),
+    Spec('unverified_cue_z', 2.0, number(0.0), '>= 0'),
     Spec('track_keep_s', 0.5, number(0.0, lo_open=True), '> 0'),
     Spec('prediction_horizon_s', 1.0, number(0.0), '>= 0'),
     Spec('others_memory_s', 3.0, number(0.0), '>= 0'),
@@ -165,7 +166,8 @@ def appearance_selector_from_params(p):
     settings = SelectorSettings(
         reid_probability=p['reid_probability'], keep_probability=p['keep_probability'],
         update_probability=p['update_probability'], ambiguity_margin=p['ambiguity_margin'],
-        continuity_bonus=p['continuity_bonus'], gate_radius_m=p['gate_radius_m'],
+        continuity_bonus=p['continuity_bonus'], unverified_cue_z=p['unverified_cue_z'],
+        gate_radius_m=p['gate_radius_m'],
         max_target_speed_mps=p['max_target_speed_mps'], max_gate_radius_m=p['max_gate_radius_m'],
         gate_timeout_s=p['gate_timeout_s'], height_tolerance_m=p['height_tolerance_m'],
         track_keep_s=p['track_keep_s'], prediction_horizon_s=p['prediction_horizon_s'],

@@ -333,6 +333,8 @@ def draw_debug(image_bgr, observations):
         for u0, v0, u1, v1 in obs.colour.blobs:
             cv2.rectangle(out, (u0, v0), (u1, v1), BLOB_BGR, 1)
         label = 'id %d %.2f' % (det.track_id, obs.colour.score)
+        if math.isfinite(obs.identity_probability):
+            label += ' p%.2f' % obs.identity_probability
         if obs.estimate is not None:
             label += ' %.1fm' % obs.estimate.distance_m
         cv2.putText(out, label, (det.u_min, max(12, det.v_min - 4)), cv2.FONT_HERSHEY_SIMPLEX, 0.45, colour,
