@@ -150,8 +150,40 @@ class DWAPlanner(LocalPlanner):
                  + p.heading_bias * heading_error + p.occdist_scale * proximity)
         score[~valid] = np.inf
         best = int(np.argmin(score))
+        escape = self._escape(x, y, yaw, w0, dt, tree, vv[best])
+        if escape == 'forward':
+            forward = np.where(valid & (vv > 1e-9), score, np.inf)
+            if np.isfinite(forward).any():
+                best = int(np.argmin(forward))
+                escape = None
+            else:
+                escape = self._escape(x, y, yaw, w0, dt, tree, vv[best], turn_only=True)
+        if escape is not None:
+            return escape
         self.last_trajectory = trajectories[best]
         return float(vv[best]), float(ww[best]), LocalStatus.OK
+
+    def _escape(self, x, y, yaw, w0, dt, tree, best_v, turn_only=False):
+        """Inside the padded footprint of an obstacle (a door frame the robot was driven
+        against), every forward arc may come closer to it, so the scoring above would turn
+        on the spot towards the goal for ever (a local minimum; measured at the lab door).
+        Then turn to face away from the nearest obstacle point instead, and once facing
+        away ('forward') take the best valid forward arc, which moves away from it, until
+        the robot is out of the padding. None when not needed."""
+        if tree is None or best_v > 1e-9:
+            return None
+        distance, index = tree.query((x, y))
+        if distance >= self.inscribed_m + self.params.collision_padding_m or distance < 1e-6:
+            return None
+        p = self.params
+        px, py = tree.data[index]
+        error = float(wrap_angle(math.atan2(y - py, x - px) - yaw))
+        if abs(error) < 0.35 and not turn_only:     # facing away: drive out
+            return 'forward'
+        w = float(np.clip(math.copysign(min(p.max_vel_theta, p.rotate_gain * abs(error)), error),
+                          w0 - p.acc_lim_theta * max(dt, 1e-3), w0 + p.acc_lim_theta * max(dt, 1e-3)))
+        self.last_trajectory = np.array([[x, y, yaw]])
+        return 0.0, w, LocalStatus.OK
 
     # -- pieces -----------------------------------------------------------------------
     def _window(self, v0, w0, dt):
@@ -218,13 +250,33 @@ class DWAPlanner(LocalPlanner):
         radius = self.inscribed_m + self.params.collision_padding_m
         d, _ = tree.query(poses[:, :2])
         start_d, _ = tree.query(np.asarray(start_pose[:2]))
-        hits = self._footprint_hits(poses, d, tree).reshape(n, k)
-        d = d.reshape(n, k)
-        # A robot already touching an obstacle (start clearance under the radius) may
-        # still move as long as it does not get closer.
-        if start_d < radius:
-            hits &= d < start_d - 1e-3
-        return d.min(axis=1), hits.any(axis=1)
+        if start_d >= radius:
+            hits = self._footprint_hits(poses, d, tree).reshape(n, k)
+        else:
+            # Already inside the padding (driven against a door frame): it may still move,
+            # as long as no point inside the padded footprint comes closer, each point judged
+            # by its own distance (the nearest one's let another, a scan point 2 cm behind an
+            # obstacle-layer cell centre, come within that cell's distance: into the frame).
+            hits = self._contact_hits(poses, d, tree, start_pose).reshape(n, k)
+        return d.reshape(n, k).min(axis=1), hits.any(axis=1)
+
+    def _contact_hits(self, poses, d, tree, start_pose):
+        """Poses at which a point inside the padded footprint is closer than it was at
+        ``start_pose`` (each point by its own distance)."""
+        pad = self.params.collision_padding_m
+        hits = self._footprint_hits(poses, d, tree)
+        index = np.nonzero(hits)[0]
+        if len(index) == 0:
+            return hits
+        reach = (self.inscribed_m if len(self.polygon) == 0 else self.circumscribed_m) + pad
+        neighbours = tree.query_ball_point(poses[index, :2], reach)
+        counts = np.array([len(n) for n in neighbours])
+        pose_index = np.repeat(index, counts)
+        points = tree.data[np.concatenate([np.asarray(n, dtype=int) for n in neighbours])]
+        now = np.hypot(points[:, 0] - poses[pose_index, 0], points[:, 1] - poses[pose_index, 1])
+        before = np.hypot(points[:, 0] - start_pose[0], points[:, 1] - start_pose[1])
+        closer = np.bincount(pose_index[now < before - 1e-3], minlength=len(poses)) > 0
+        return hits & closer
 
     def _footprint_hits(self, poses, d, tree):
         pad = self.params.collision_padding_m

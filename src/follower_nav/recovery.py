@@ -62,8 +62,9 @@ class RotateRecovery(RecoveryBehavior):
 
 
 class BackUpRecovery(RecoveryBehavior):
-    """Reverse ``distance_m`` straight back if nothing is within the footprint's reach
-    behind the robot; otherwise skip."""
+    """Reverse ``distance_m`` straight back unless that would bring the robot closer than
+    its radius + 5 cm to an obstacle point (closer than it already is, for a robot already
+    that close: backing away from a door frame it touches is allowed); otherwise stop."""
     name = 'back_up'
 
     def __init__(self, distance_m=0.3, speed_mps=0.1, robot_radius_m=0.25, timeout_s=10.0):
@@ -82,14 +83,17 @@ class BackUpRecovery(RecoveryBehavior):
         if moved >= self.distance_m or now_s - self._start_s > self.timeout_s:
             return 0.0, 0.0, True
         if obstacles_xy is not None and len(obstacles_xy):
-            # Points inside the swept corridor behind the robot block the manoeuvre.
+            # The closest each point comes while the robot reverses the remaining distance:
+            # at the foot of the perpendicular if that lies on the way, else at either end.
             rel = np.asarray(obstacles_xy, dtype=float).reshape(-1, 2) - np.asarray(pose[:2], dtype=float)
             c, s = math.cos(pose[2]), math.sin(pose[2])
-            along = c * rel[:, 0] + s * rel[:, 1]
+            along = c * rel[:, 0] + s * rel[:, 1]          # > 0: ahead of the robot
             across = -s * rel[:, 0] + c * rel[:, 1]
             remaining = self.distance_m - moved
-            behind = (along < 0) & (along > -(remaining + self.robot_radius_m + 0.05)) & \
-                (np.abs(across) < self.robot_radius_m + 0.05)
-            if behind.any():
+            now = np.hypot(along, across)
+            back = np.clip(-along, 0.0, remaining)          # reversing by b brings along to along + b
+            closest = np.hypot(along + back, across)
+            allowed = np.minimum(self.robot_radius_m + 0.05, now - 1e-3)
+            if np.any(closest < allowed):
                 return 0.0, 0.0, True
         return -self.speed_mps, 0.0, False

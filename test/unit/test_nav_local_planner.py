@@ -149,3 +149,27 @@ def test_bad_plan_gives_no_trajectory():
         (0.0, 0.0, LocalStatus.NO_TRAJECTORY)
     assert planner.compute_velocity((0, 0, 0), (0, 0), [[np.nan, 0.0], [1.0, 0.0]], [], DT)[2] == \
         LocalStatus.NO_TRAJECTORY
+
+
+def door_frame():
+    """The end of a wall along y = 0.6 m from x = -1 to the frame's corner at (0.0, 0.6)."""
+    xs = np.arange(-1.0, 0.001, 0.02)
+    return np.column_stack([xs, np.full_like(xs, 0.6)])
+
+
+def test_inside_the_padding_it_turns_to_face_away_then_drives_out():
+    # The robot 0.26 m from the frame's corner (inside 0.25 + 0.05 padding), heading 30 deg
+    # left: every forward arc comes closer to the corner, the goal is ahead-left beyond it.
+    params = LocalPlannerParams(robot_radius_m=0.25, collision_padding_m=0.05)
+    planner = DWAPlanner(params)
+    pose = (0.03, 0.34, math.radians(30.0))
+    plan = straight_plan(pose[:2], (2.0, 1.5))
+    v, w, status = planner.compute_velocity(pose, (0.0, 0.0), plan, door_frame(), DT)
+    # Away from the corner is straight down (-90 deg): turn right, on the spot.
+    assert status == LocalStatus.OK and v == 0.0 and w < -0.2
+    # Facing away (-80 deg): the best forward arc, which moves away from the corner.
+    pose = (0.03, 0.34, math.radians(-80.0))
+    v, w, status = planner.compute_velocity(pose, (0.0, 0.0), plan, door_frame(), DT)
+    assert status == LocalStatus.OK and v > 0.0
+    end = rollout(pose, np.array([v]), np.array([w]), params.sim_dt_s, 16)[0, -1]
+    assert math.dist(end[:2], (0.0, 0.6)) > math.dist(pose[:2], (0.0, 0.6))

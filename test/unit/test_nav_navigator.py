@@ -200,3 +200,17 @@ def test_cancel_stops_and_ends():
     navigator.cancel()
     command = navigator.step((1.0, 1.0, 0.0), (0.3, 0.0), 0.1, DT)
     assert command.state == NavState.CANCELLED and (command.v_mps, command.w_radps) == (0.0, 0.0)
+
+
+def test_back_up_leaves_a_door_frame_it_touches_but_not_into_a_wall_behind():
+    from follower_nav.recovery import BackUpRecovery
+    frame = np.array([[0.03, 0.24]])                   # beside the robot, a little ahead: touching
+    recovery = BackUpRecovery(distance_m=0.3, speed_mps=0.1, robot_radius_m=0.25)
+    recovery.start((0.0, 0.0, 0.0), 0.0, None)
+    assert recovery.step((0.0, 0.0, 0.0), 0.1, frame) == (-0.1, 0.0, False)
+    wall_behind = np.array([[-0.45, 0.0]])             # reversing 0.3 m would leave 0.15 m
+    recovery.start((0.0, 0.0, 0.0), 0.0, None)
+    assert recovery.step((0.0, 0.0, 0.0), 0.1, wall_behind) == (0.0, 0.0, True)
+    beside_behind = np.array([[-0.03, 0.24]])          # touching, a little behind: it would graze it
+    recovery.start((0.0, 0.0, 0.0), 0.0, None)
+    assert recovery.step((0.0, 0.0, 0.0), 0.1, beside_behind) == (0.0, 0.0, True)
