@@ -74,7 +74,10 @@ class Prediction:
 
     `goal_xy` is the LPP when it lies in known free space, otherwise the secondary
     goal; `hypotheses_xy` are the map-aware predictor's ranked goal hypotheses (best
-    first), empty for the paper's models.
+    first), empty for the paper's models. The belief predictor's goal is a viewpoint:
+    `goal_yaw_rad` is where to look from it (None: any heading), and
+    `near_last_seen_probability` how likely the target is still near the last observed
+    position when the robot gets there.
     """
     stamp_s: float
     success: bool
@@ -85,6 +88,8 @@ class Prediction:
     confidence: float = 0.0
     path_xy: Tuple[Point2D, ...] = ()
     hypotheses_xy: Tuple[Point2D, ...] = ()
+    goal_yaw_rad: Optional[float] = None
+    near_last_seen_probability: float = 0.0
 
     @staticmethod
     def failure(stamp_s: float, reason: str) -> 'Prediction':

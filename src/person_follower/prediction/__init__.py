@@ -3,21 +3,24 @@
 ``make_predictor(name, **params)`` gives an object with
 ``predict(times_s, positions_m, occupancy_map) -> PredictionResult`` for every name in
 ``PREDICTORS``: the regression models of models.MODELS (``lr`` is the paper's) through
-TrajectoryPredictor, and ``map_aware`` through MapAwarePredictor.
+TrajectoryPredictor, ``map_aware`` through MapAwarePredictor and ``belief`` (particles of
+where the lost target may be, thinned by what the camera saw) through BeliefPredictor.
 """
 import inspect
 
 
 def _predictor_classes():
+    from person_follower.prediction.belief import BeliefPredictor
     from person_follower.prediction.map_aware import MapAwarePredictor
     from person_follower.prediction.models import MODELS
     from person_follower.prediction.trajectory import TrajectoryPredictor
     classes = {name: TrajectoryPredictor for name in MODELS}
     classes['map_aware'] = MapAwarePredictor
+    classes['belief'] = BeliefPredictor
     return classes
 
 
-PREDICTORS = ('lr', 'lasso_cv', 'huber', 'vblr', 'constant_velocity', 'map_aware')
+PREDICTORS = ('lr', 'lasso_cv', 'huber', 'vblr', 'constant_velocity', 'map_aware', 'belief')
 
 
 def make_predictor(name, **params):

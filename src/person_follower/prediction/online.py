@@ -10,7 +10,7 @@ from person_follower.prediction.history import TargetHistory
 from person_follower.prediction.result import PredictionResult
 
 # The keys of config/trajectory_predictor.yaml: the online layer's, the predictors' and, under
-# map_aware/, the map-aware predictor's.
+# map_aware/, the map-aware predictor's; under belief/, the belief's (belief.BeliefParams).
 ONLINE_KEYS = ('model', 'frame_id', 'history_size', 'min_sample_interval_s', 'max_gap_s', 'lost_timeout_s',
                'predict_on_loss')
 PREDICTOR_KEYS = ('num_predicted', 'hold_index', 'axis_constraint', 'min_points', 'goal_clearance_m',
@@ -30,13 +30,18 @@ def online_predictor_from_config(config, model=None):
     """
     from person_follower.prediction import make_predictor
     config = dict(config)
+    from person_follower.prediction.belief import BeliefParams
     map_aware = dict(config.pop('map_aware', None) or {})
+    belief = dict(config.pop('belief', None) or {})
+    belief_keys = [f for f in BeliefParams.__dataclass_fields__]
     missing = [k for k in ONLINE_KEYS + PREDICTOR_KEYS if k not in config]
     missing += ['map_aware/' + k for k in MAP_AWARE_KEYS if k not in map_aware]
+    missing += ['belief/' + k for k in belief_keys if k not in belief]
     if missing:
         raise ValueError('missing parameter(s): %s' % ', '.join(missing))
     unknown = sorted(set(config) - set(ONLINE_KEYS + PREDICTOR_KEYS))
     unknown += sorted('map_aware/' + k for k in set(map_aware) - set(MAP_AWARE_KEYS))
+    unknown += sorted('belief/' + k for k in set(belief) - set(belief_keys))
     if unknown:
         raise ValueError('unknown parameter(s): %s' % ', '.join(unknown))
     for key in BOOLEAN_KEYS:
@@ -52,7 +57,8 @@ def online_predictor_from_config(config, model=None):
         raise ValueError('parameter history_size must be an integer >= 3, got %r' % config['history_size'])
     params = {key: config[key] for key in PREDICTOR_KEYS}
     params.update(map_aware)
-    # Both predictor classes check their parameters, so that a bad value fails whatever the model.
+    params['belief'] = BeliefParams.from_dict(belief)
+    # Every predictor class checks its parameters, so that a bad value fails whatever the model.
     make_predictor('lr', **params)
     make_predictor('map_aware', **params)
     predictor = make_predictor(model or config['model'], **params)
@@ -78,36 +84,64 @@ class OnlinePredictor:
     def set_map(self, occupancy_map):
         self.occupancy_map = occupancy_map
 
-    def observe(self, now_s, stamp_s=None, target_xy=None):
+    @property
+    def keeps_belief(self):
+        """The predictor tracks a belief over the lost target (it wants every frame's view)."""
+        return hasattr(self.predictor, 'observe_unseen')
+
+    def observe(self, now_s, stamp_s=None, target_xy=None, view=None):
         """One people frame received at now_s: the target at target_xy (stamped stamp_s) or unseen.
 
         Returns True exactly once, on the frame where a tracked target is first
         missing. The history's verdict on the sample is left in last_sample (a
         history.SampleResult, None for an unseen target); a rejected sample (NaN,
         stamp not moving forward) changes neither the history nor the tracking state.
+        view (a belief.CameraView, optional) is what the camera saw in this frame: for a
+        belief predictor, a frame without the target thins the belief where it looked.
         """
         self.last_frame_s = now_s
         self.last_sample = None
         if target_xy is None:
             lost, self.tracking = self.tracking, False
+            if self.keeps_belief:
+                if lost:
+                    self.predictor.start(*self.history.arrays(), self.occupancy_map)
+                if view is not None:
+                    self.predictor.observe_unseen(view)
             return lost
         self.last_sample = self.history.add(now_s if stamp_s is None else stamp_s, target_xy[0], target_xy[1])
         if self.last_sample.valid:   # a frame skipped by the decimation still shows the target
             self.tracking = True
+            if self.keeps_belief:
+                self.predictor.stop()
         return False
 
     def check_timeout(self, now_s):
         """True once when no people frame came for lost_timeout_s while tracking."""
         if self.tracking and now_s - self.last_frame_s > self.lost_timeout_s:
             self.tracking = False
+            if self.keeps_belief:
+                self.predictor.start(*self.history.arrays(), self.occupancy_map)
             return True
         return False
 
-    def predict(self):
-        """PredictionResult from the stored history and the map; never raises on bad data."""
+    def set_robot_pose(self, x_m, y_m, yaw_rad):
+        """The robot's pose in the map, for a belief predictor's viewpoints when no view gives it."""
+        if self.keeps_belief:
+            self.predictor.set_robot_pose(x_m, y_m, yaw_rad)
+
+    def predict(self, now_s=None):
+        """PredictionResult from the stored history and the map; never raises on bad data.
+
+        A belief predictor with a belief answers from it, at now_s (the last frame's time
+        by default).
+        """
         if self.occupancy_map is None:
             result = PredictionResult.failure('no map received yet',
                                               getattr(self.predictor, 'model_name', ''))
+        elif self.keeps_belief and self.predictor.active:
+            now_s = self.last_frame_s if now_s is None else max(now_s, self.last_frame_s)
+            result = self.predictor.online_result(now_s)
         else:
             times_s, positions_m = self.history.arrays()
             result = self.predictor.predict(times_s, positions_m, self.occupancy_map)
@@ -127,4 +161,6 @@ def to_control_prediction(result, stamp_s):
                       lpp_xy=point(result.last_predicted_position),
                       goal_is_secondary=result.goal_is_secondary,
                       confidence=float(result.confidence), path_xy=tuple(point(p) for p in result.path_m),
-                      hypotheses_xy=tuple(point(h.goal) for h in result.hypotheses))
+                      hypotheses_xy=tuple(point(h.goal) for h in result.hypotheses),
+                      goal_yaw_rad=None if result.goal_yaw_rad is None else float(result.goal_yaw_rad),
+                      near_last_seen_probability=float(result.near_last_seen_probability))

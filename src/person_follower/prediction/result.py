@@ -30,6 +30,10 @@ class PredictionResult:
     constrained_axis: str = ''             # 'x', 'y' or '' : the coordinate held by eq. 7
     hypotheses: List[GoalHypothesis] = field(default_factory=list)   # ranked, best first
     fitted_m: Optional[np.ndarray] = None  # (k, 2) the regression's values at the history times
+    goal_yaw_rad: Optional[float] = None   # look direction at the goal (belief: the viewpoint's), None: any
+    near_last_seen_probability: float = 0.0   # belief: mass still near the LOP when the robot gets there
+    particles_xy: Optional[np.ndarray] = None      # belief: (N, 2) particle positions now
+    particle_weights: Optional[np.ndarray] = None  # belief: (N,) their weights (sum 1)
 
     @classmethod
     def failure(cls, reason, model=''):

@@ -1,0 +1,861 @@
+"""A belief over where the lost target is: particles walking the map's free space,
+thinned by what the camera saw without finding the target.
+
+Past the paper, whose recovery drives to one extrapolated point: after a loss the
+target may be anywhere it could have walked to since, and every camera frame that
+does not show it says where it is not (negative information).
+
+1. **Seed** (``TargetBelief.seed``): N particles of position, heading and speed drawn
+   round the last observed track (a line fit over the last ``velocity_window_s``),
+   a few with a random heading (the target turned back) or stopping.
+2. **Walk** (``TargetBelief.advance``): each particle walks on at its speed, its
+   heading diffusing; near a wall the component of its heading into the wall is
+   removed (people walk along corridors and round corners; head-on it slides either
+   way, so a T-junction splits), and a step into a wall slides along it or stays. As
+   a side opening (a doorway, a branch) appears beside it, a particle turns into it
+   with probability ``branch_probability``. Without a map (an open scene) this is a
+   constant-velocity walk with a diffusing heading.
+3. **Negative information** (``TargetBelief.observe_unseen``): a CameraView is what
+   one frame saw: for each image column the depth of the first surface (from the
+   depth image: walls and other people both occlude). A particle inside the field of
+   view, within the depth range and in front of its column's surface would have been
+   seen: its weight is multiplied by 1 - ``detection_probability``. Nothing of the
+   simulator's truth is used, only the depth the robot measured.
+4. **Viewpoints** (``ViewpointPlanner``): candidate robot positions along the
+   shortest paths from the robot to where the mass is (the global plans' route), each
+   scored with the same visibility (ray-cast in the map from the candidate, within the
+   camera's range and 60 degrees of view) as the mass it would reveal per second of
+   travel, the particles forecast to the arrival time.
+
+The numbers (speeds, noise, probabilities) are in ``BeliefParams`` and
+config/trajectory_predictor.yaml (``belief/``).
+"""
+import math
+from dataclasses import dataclass, fields
+from typing import List, Optional
+
+import numpy as np
+from scipy import ndimage
+
+from person_follower.prediction.result import GoalHypothesis, PredictionResult
+from person_follower.prediction.trajectory import PAPER_NUM_PREDICTED, FreeSpaceCache, validate_history
+
+TWO_PI = 2.0 * math.pi
+
+
+def wrap(angle_rad):
+    return (np.asarray(angle_rad) + math.pi) % TWO_PI - math.pi
+
+
+@dataclass(frozen=True)
+class BeliefParams:
+    """Every tunable of the belief (documented in config/trajectory_predictor.yaml, belief/)."""
+    num_particles: int = 2000
+    step_s: float = 0.1                     # longest propagation step
+    velocity_window_s: float = 1.0          # the seed velocity: line fit over this last stretch
+    seed_position_std_m: float = 0.1
+    seed_heading_std_rad: float = 0.2
+    seed_speed_std_fraction: float = 0.2
+    random_heading_fraction: float = 0.05  # particles seeded with any heading (turned back)
+    stop_fraction: float = 0.05             # particles that stop where they are
+    standing_speed_mps: float = 0.15        # a slower track is a standing target
+    walking_speed_mps: float = 0.8          # mean speed a standing target may start walking at
+    max_speed_mps: float = 1.8
+    heading_diffusion_rad: float = 0.25     # heading random walk, rad per sqrt(s)
+    speed_diffusion_mps: float = 0.05       # speed random walk, m/s per sqrt(s)
+    speed_relaxation_s: float = 2.0         # speed returns to the particle's own walking speed
+    body_clearance_m: float = 0.2           # a particle's centre keeps this far from walls
+    wall_comfort_m: float = 0.5             # closer than this to a wall, headings turn along it
+    opening_range_m: float = 1.5            # a side direction free this far is an opening
+    branch_probability: float = 0.35        # chance to turn into an opening as it appears
+    detection_probability: float = 0.85     # a target in view is found (identified) with this chance
+    fov_margin_rad: float = 0.05            # this close to the image edge a person is not counted seen
+    occlusion_margin_m: float = 0.1         # a person must stand this far in front of the surface seen
+    min_range_m: float = 0.5                # the camera finds people from this depth
+    max_range_m: float = 7.0                # ... up to this one
+    resample_fraction: float = 0.5          # resample when the effective sample size falls below N * this
+    forecast_particles: int = 400           # particles forecast ahead (paths, viewpoints)
+    forecast_horizon_s: float = 8.0
+    forecast_period_s: float = 0.5
+    exhausted_evidence: float = 0.02        # less than this of the seeded belief left: it is refuted
+    # viewpoints
+    robot_speed_mps: float = 0.5            # travel time to a viewpoint
+    robot_turn_radps: float = 0.8
+    robot_clearance_m: float = 0.3          # viewpoints and routes keep this far from walls
+    graph_resolution_m: float = 0.2
+    candidate_spacing_m: float = 0.6
+    max_travel_m: float = 20.0
+    max_clusters: int = 3
+    cluster_cell_m: float = 1.5
+    camera_fov_rad: float = 1.047
+    min_travel_time_s: float = 0.5          # score = mass / max(travel + turn, this)
+    hysteresis: float = 1.3                 # a new viewpoint must score this much better than the current
+    near_last_seen_radius_m: float = 1.0    # "still near the LOP" when the robot gets there
+    seed: int = 0
+
+    @classmethod
+    def from_dict(cls, values):
+        values = dict(values or {})
+        known = {f.name: f for f in fields(cls)}
+        unknown = sorted(set(values) - set(known))
+        if unknown:
+            raise ValueError('unknown belief parameter(s): %s' % ', '.join(unknown))
+        kwargs = {}
+        for name, value in values.items():
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError('belief parameter %s must be a number, got %r' % (name, value))
+            if known[name].type is int:
+                if int(value) != value:
+                    raise ValueError('belief parameter %s must be an integer, got %r' % (name, value))
+                value = int(value)
+            kwargs[name] = value
+        params = cls(**kwargs)
+        params.validate()
+        return params
+
+    def validate(self):
+        def need(name, ok, what):
+            if not ok:
+                raise ValueError('belief parameter %s = %r: must be %s' % (name, getattr(self, name), what))
+        for name in ('num_particles', 'forecast_particles', 'max_clusters'):
+            need(name, getattr(self, name) >= 1, '>= 1')
+        for name in ('step_s', 'velocity_window_s', 'max_speed_mps', 'speed_relaxation_s', 'wall_comfort_m',
+                     'opening_range_m', 'max_range_m', 'forecast_horizon_s', 'forecast_period_s',
+                     'robot_speed_mps', 'robot_turn_radps', 'graph_resolution_m', 'candidate_spacing_m',
+                     'max_travel_m', 'cluster_cell_m', 'camera_fov_rad', 'min_travel_time_s',
+                     'near_last_seen_radius_m', 'walking_speed_mps'):
+            need(name, getattr(self, name) > 0, '> 0')
+        for name in ('seed_position_std_m', 'seed_heading_std_rad', 'seed_speed_std_fraction',
+                     'heading_diffusion_rad', 'speed_diffusion_mps', 'body_clearance_m', 'fov_margin_rad',
+                     'occlusion_margin_m', 'min_range_m', 'robot_clearance_m', 'standing_speed_mps', 'seed'):
+            need(name, getattr(self, name) >= 0, '>= 0')
+        for name in ('random_heading_fraction', 'stop_fraction', 'branch_probability', 'detection_probability',
+                     'resample_fraction', 'exhausted_evidence'):
+            need(name, 0.0 <= getattr(self, name) <= 1.0, 'in [0, 1]')
+        need('random_heading_fraction', self.random_heading_fraction + self.stop_fraction <= 1.0,
+             'such that random_heading_fraction + stop_fraction <= 1')
+        need('wall_comfort_m', self.wall_comfort_m > self.body_clearance_m, '> body_clearance_m')
+        need('max_range_m', self.max_range_m > self.min_range_m, '> min_range_m')
+        need('hysteresis', self.hysteresis >= 1.0, '>= 1')
+
+
+# ---------------------------------------------------------------------------------- the map
+class WalkableSpace:
+    """Where a person can walk in one OccupancyMap: clearance to walls, its gradient and side openings.
+
+    Occupied and unknown cells are walls. Directions are the 16 compass directions;
+    ``open[d]`` is True at a cell from which the free space extends at least
+    ``opening_range_m`` in direction d.
+    """
+
+    DIRECTIONS = 16
+
+    def __init__(self, occupancy_map, body_clearance_m, opening_range_m):
+        self.map = occupancy_map
+        self.resolution = occupancy_map.resolution
+        free = occupancy_map.free_mask()
+        # Distance from a cell centre to the nearest non-free cell's edge (the grid's edge counts).
+        centre_to_centre, nearest = ndimage.distance_transform_edt(np.pad(free, 1), return_indices=True)
+        self.clearance_m = ((centre_to_centre[1:-1, 1:-1] - 0.5) * self.resolution).clip(min=0.0)
+        self.clearance_m[~free] = 0.0
+        smooth = ndimage.gaussian_filter(self.clearance_m, 1.0)
+        grad_y, grad_x = np.gradient(smooth)
+        norm = np.hypot(grad_x, grad_y)
+        norm[norm < 1e-9] = 1.0
+        c, s = math.cos(occupancy_map.origin_yaw), math.sin(occupancy_map.origin_yaw)
+        gx, gy = grad_x / norm, grad_y / norm
+        self.gradient = np.stack([c * gx - s * gy, s * gx + c * gy], axis=-1)     # world frame, away from walls
+        self.walkable = self.clearance_m >= body_clearance_m
+        # Nearest walkable cell of every cell (to put a seed measured inside a wall back in free space).
+        _, self._nearest_walkable = ndimage.distance_transform_edt(~self.walkable, return_indices=True)
+        self.has_walkable = bool(self.walkable.any())
+        self.direction_angles = np.arange(self.DIRECTIONS) * TWO_PI / self.DIRECTIONS
+        self.open = self._openings(opening_range_m)
+
+    def _openings(self, range_m):
+        height, width = self.walkable.shape
+        steps = max(1, int(math.ceil(range_m / self.resolution)))
+        result = np.zeros((self.DIRECTIONS,) + self.walkable.shape, dtype=bool)
+        for d, angle in enumerate(self.direction_angles):
+            ok = self.walkable.copy()
+            for k in range(1, steps + 1):
+                dx = int(round(k * math.cos(angle + self.map.origin_yaw)))
+                dy = int(round(k * math.sin(angle + self.map.origin_yaw)))
+                shifted = np.zeros_like(ok)
+                ys, yd = (slice(dy, height), slice(0, height - dy)) if dy >= 0 else \
+                    (slice(0, height + dy), slice(-dy, height))
+                xs, xd = (slice(dx, width), slice(0, width - dx)) if dx >= 0 else \
+                    (slice(0, width + dx), slice(-dx, width))
+                shifted[yd, xd] = self.walkable[ys, xs]
+                ok &= shifted
+            result[d] = ok
+        return result
+
+    def cells(self, xy):
+        """(ix, iy, inside) of world points (N, 2)."""
+        grid = np.floor(self.map.world_to_grid(xy)).astype(np.int64)
+        ix, iy = grid[:, 0], grid[:, 1]
+        inside = (ix >= 0) & (ix < self.walkable.shape[1]) & (iy >= 0) & (iy < self.walkable.shape[0])
+        return np.where(inside, ix, 0), np.where(inside, iy, 0), inside
+
+    def clearance_at(self, xy):
+        ix, iy, inside = self.cells(xy)
+        return np.where(inside, self.clearance_m[iy, ix], 0.0)
+
+    def is_walkable(self, xy):
+        ix, iy, inside = self.cells(xy)
+        return inside & self.walkable[iy, ix]
+
+    def gradient_at(self, xy):
+        ix, iy, inside = self.cells(xy)
+        return np.where(inside[:, None], self.gradient[iy, ix], 0.0)
+
+    def is_open(self, xy, angles_rad):
+        """Whether the free space extends opening_range_m from each point along its angle."""
+        ix, iy, inside = self.cells(xy)
+        d = np.round(np.mod(angles_rad, TWO_PI) / (TWO_PI / self.DIRECTIONS)).astype(np.int64) % self.DIRECTIONS
+        return inside & self.open[d, iy, ix]
+
+    def nearest_walkable(self, xy):
+        """The centre of the walkable cell nearest to each point (the point itself when walkable)."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        out = xy.copy()
+        ix, iy, inside = self.cells(xy)
+        fix = inside & ~self.walkable[iy, ix]
+        if np.any(fix) and self.has_walkable:
+            ny = self._nearest_walkable[0][iy[fix], ix[fix]]
+            nx = self._nearest_walkable[1][iy[fix], ix[fix]]
+            out[fix] = self.map.cell_to_world(np.column_stack([nx, ny]))
+        return out
+
+
+# ---------------------------------------------------------------------------------- the camera
+@dataclass
+class CameraView:
+    """What one camera frame saw (all in the map frame).
+
+    ``bearings_rad`` (k,), ascending: the horizontal angle of each sampled image column
+    from the optical axis, left positive. ``depths_m`` (k,): forward depth (along the
+    axis) of the first surface that column saw at the height of a person's body; inf
+    where it saw nothing within the camera's range.
+    """
+    stamp_s: float
+    origin_xy: tuple
+    yaw_rad: float
+    bearings_rad: np.ndarray
+    depths_m: np.ndarray
+
+    def __post_init__(self):
+        self.bearings_rad = np.asarray(self.bearings_rad, dtype=float).reshape(-1)
+        self.depths_m = np.asarray(self.depths_m, dtype=float).reshape(-1)
+        if self.bearings_rad.size < 2 or self.bearings_rad.shape != self.depths_m.shape:
+            raise ValueError('a camera view needs >= 2 columns of bearing and depth, got %s and %s'
+                             % (self.bearings_rad.shape, self.depths_m.shape))
+        if np.any(np.diff(self.bearings_rad) <= 0):
+            order = np.argsort(self.bearings_rad)
+            self.bearings_rad, self.depths_m = self.bearings_rad[order], self.depths_m[order]
+        self.depths_m = np.where(np.isnan(self.depths_m), np.inf, self.depths_m)
+        if not (math.isfinite(self.stamp_s) and all(math.isfinite(v) for v in self.origin_xy)
+                and math.isfinite(self.yaw_rad)):
+            raise ValueError('camera view pose or stamp is not finite')
+
+    def seen(self, xy, params):
+        """Boolean per point (N, 2): a person standing there would have been in this frame."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
+        rel = xy - np.asarray(self.origin_xy, dtype=float)
+        forward = rel[:, 0] * c + rel[:, 1] * s
+        left = -rel[:, 0] * s + rel[:, 1] * c
+        bearing = np.arctan2(left, forward)
+        lo = self.bearings_rad[0] + params.fov_margin_rad
+        hi = self.bearings_rad[-1] - params.fov_margin_rad
+        in_view = (forward > 0) & (bearing >= lo) & (bearing <= hi)
+        column = np.clip(np.searchsorted(self.bearings_rad, bearing), 0, self.bearings_rad.size - 1)
+        in_range = (forward >= params.min_range_m) & (forward <= params.max_range_m)
+        unoccluded = forward <= self.depths_m[column] - params.occlusion_margin_m
+        return in_view & in_range & unoccluded
+
+
+def view_from_depth_image(stamp_s, depth_m, fx, cx, cy, origin_xy, yaw_rad, band_rows=10, column_step=4):
+    """A CameraView from a depth image (metres, NaN/0 invalid) and the camera's pose in the map.
+
+    The horizon band (rows cy +- band_rows, where a standing person's chest and head
+    are for a camera at head height) gives each column's first surface: the band's
+    median of the valid depths; a column with no valid depth in the band saw nothing
+    within range (inf). ``yaw_rad`` is the optical axis's heading in the map.
+    """
+    depth = np.asarray(depth_m, dtype=np.float32)
+    if depth.ndim != 2 or depth.size == 0:
+        raise ValueError('depth image must be 2D, got shape %s' % (depth.shape,))
+    height, width = depth.shape
+    top = int(max(0, math.floor(cy - band_rows)))
+    bottom = int(min(height, math.ceil(cy + band_rows) + 1))
+    columns = np.arange(column_step // 2, width, column_step)
+    band = depth[top:bottom][:, columns].astype(float)
+    band[~np.isfinite(band) | (band <= 0)] = np.nan
+    valid = np.isfinite(band).any(axis=0)
+    depths = np.full(columns.size, np.inf)
+    if np.any(valid):
+        depths[valid] = np.nanmedian(band[:, valid], axis=0)
+    bearings = np.arctan2(cx - columns.astype(float), fx)
+    return CameraView(stamp_s, (float(origin_xy[0]), float(origin_xy[1])), float(yaw_rad),
+                      bearings[::-1], depths[::-1])
+
+
+# ---------------------------------------------------------------------------------- the particles
+class TargetBelief:
+    """Particles of where the lost target is (no rospy; numpy in, numpy out)."""
+
+    def __init__(self, params: BeliefParams, space: Optional[WalkableSpace], rng=None):
+        self.params = params
+        self.space = space
+        self.rng = rng if rng is not None else np.random.default_rng(params.seed)
+        self.time_s = self.seed_time_s = None
+        self.last_seen_xy = None
+        self.log_evidence = 0.0
+        self.frames_seen = 0
+        n = params.num_particles
+        self.xy = np.zeros((n, 2))
+        self.heading = np.zeros(n)
+        self.speed = np.zeros(n)
+        self.walk_speed = np.zeros(n)
+        self.weights = np.full(n, 1.0 / n)
+        self.left_open = np.zeros(n, dtype=bool)
+        self.right_open = np.zeros(n, dtype=bool)
+
+    @property
+    def active(self):
+        return self.time_s is not None
+
+    # -- seeding -------------------------------------------------------------------
+    def seed(self, times_s, positions_m):
+        """Start from the last observed track (times (k,), positions (k, 2), k >= 2)."""
+        p = self.params
+        n = p.num_particles
+        times_s = np.asarray(times_s, dtype=float)
+        positions_m = np.asarray(positions_m, dtype=float)
+        position, velocity = track_velocity(times_s, positions_m, p.velocity_window_s)
+        speed0 = float(np.hypot(*velocity))
+        heading0 = math.atan2(velocity[1], velocity[0])
+        rng = self.rng
+        self.time_s = self.seed_time_s = float(times_s[-1])
+        self.last_seen_xy = position.copy()
+        self.log_evidence = 0.0
+        self.frames_seen = 0
+        self.xy = position + rng.normal(0.0, p.seed_position_std_m, (n, 2))
+        if self.space is not None:
+            self.xy = self.space.nearest_walkable(self.xy)
+        kind = rng.random(n)
+        random_heading = kind < p.random_heading_fraction
+        stopping = (kind >= p.random_heading_fraction) & (kind < p.random_heading_fraction + p.stop_fraction)
+        if speed0 < p.standing_speed_mps:
+            # A standing target: any direction, at a walking speed if it starts walking.
+            self.heading = rng.uniform(-math.pi, math.pi, n)
+            self.walk_speed = np.abs(rng.normal(p.walking_speed_mps, 0.2 * p.walking_speed_mps, n))
+            self.walk_speed[rng.random(n) < 0.5] = 0.0
+            self.speed = self.walk_speed * 0.5
+        else:
+            self.heading = heading0 + rng.normal(0.0, p.seed_heading_std_rad, n)
+            self.heading[random_heading] = rng.uniform(-math.pi, math.pi, np.count_nonzero(random_heading))
+            self.walk_speed = speed0 * (1.0 + rng.normal(0.0, p.seed_speed_std_fraction, n))
+            self.speed = self.walk_speed.copy()
+        self.walk_speed[stopping] = 0.0
+        self.walk_speed = np.clip(self.walk_speed, 0.0, p.max_speed_mps)
+        self.speed = np.clip(self.speed, 0.0, p.max_speed_mps)
+        self.weights = np.full(n, 1.0 / n)
+        self._reset_openings()
+
+    def _reset_openings(self):
+        if self.space is None:
+            self.left_open = np.ones(self.xy.shape[0], dtype=bool)
+            self.right_open = np.ones(self.xy.shape[0], dtype=bool)
+        else:
+            self.left_open = self.space.is_open(self.xy, self.heading + 0.5 * math.pi)
+            self.right_open = self.space.is_open(self.xy, self.heading - 0.5 * math.pi)
+
+    # -- motion --------------------------------------------------------------------
+    def advance(self, time_s):
+        """Walk every particle on to time_s (no-op for an earlier time)."""
+        if not self.active:
+            raise RuntimeError('the belief has not been seeded')
+        total = float(time_s) - self.time_s
+        if total <= 0:
+            return
+        steps = max(1, int(math.ceil(total / self.params.step_s - 1e-9)))
+        dt = total / steps
+        for _ in range(steps):
+            self._step(dt)
+        self.time_s = float(time_s)
+
+    def _step(self, dt):
+        self._walk(self.xy, self.heading, self.speed, self.walk_speed, self.left_open, self.right_open, dt,
+                   self.rng)
+
+    def _walk(self, xy, heading, speed, walk_speed, left_open, right_open, dt, rng):
+        """One step of the walk on the given state arrays, in place."""
+        p = self.params
+        n = xy.shape[0]
+        sqrt_dt = math.sqrt(dt)
+        heading += rng.normal(0.0, p.heading_diffusion_rad * sqrt_dt, n)
+        speed += (walk_speed - speed) * min(1.0, dt / p.speed_relaxation_s) \
+            + rng.normal(0.0, p.speed_diffusion_mps * sqrt_dt, n) * (walk_speed > 0)
+        np.clip(speed, 0.0, p.max_speed_mps, out=speed)
+        space = self.space
+        if space is None:
+            xy[:, 0] += speed * np.cos(heading) * dt
+            xy[:, 1] += speed * np.sin(heading) * dt
+            return
+        # Side openings appearing beside a walker: it may turn into them.
+        new_left = space.is_open(xy, heading + 0.5 * math.pi)
+        new_right = space.is_open(xy, heading - 0.5 * math.pi)
+        appear_left = new_left & ~left_open
+        appear_right = new_right & ~right_open
+        turn = (appear_left | appear_right) & (rng.random(n) < p.branch_probability) & (speed > 0.05)
+        if np.any(turn):
+            both = appear_left & appear_right
+            go_left = np.where(both, rng.random(n) < 0.5, appear_left)
+            side = np.where(go_left, 0.5 * math.pi, -0.5 * math.pi)
+            heading[turn] = heading[turn] + side[turn] + rng.normal(0.0, 0.15, np.count_nonzero(turn))
+            new_left[turn] = space.is_open(xy[turn], heading[turn] + 0.5 * math.pi)
+            new_right[turn] = space.is_open(xy[turn], heading[turn] - 0.5 * math.pi)
+        left_open[:] = new_left
+        right_open[:] = new_right
+        # Turn along walls: remove the heading's component into a near wall.
+        clearance = space.clearance_at(xy)
+        gradient = space.gradient_at(xy)
+        direction = np.column_stack([np.cos(heading), np.sin(heading)])
+        into = np.sum(direction * gradient, axis=1)
+        near = (clearance < p.wall_comfort_m) & (into < 0)
+        if np.any(near):
+            strength = np.clip((p.wall_comfort_m - clearance[near]) / (p.wall_comfort_m - p.body_clearance_m),
+                               0.0, 1.0)
+            d = direction[near] - (strength * into[near])[:, None] * gradient[near]
+            norm = np.hypot(d[:, 0], d[:, 1])
+            head_on = norm < 0.25
+            if np.any(head_on):     # facing the wall: along it, either way
+                g = gradient[near][head_on]
+                sign = np.where(rng.random(np.count_nonzero(head_on)) < 0.5, 1.0, -1.0)
+                d[head_on] = np.column_stack([-g[:, 1], g[:, 0]]) * sign[:, None]
+            heading[near] = np.arctan2(d[:, 1], d[:, 0])
+            direction[near] = np.column_stack([np.cos(heading[near]), np.sin(heading[near])])
+        step = direction * (speed * dt)[:, None]
+        target = xy + step
+        blocked = ~space.is_walkable(target)
+        if np.any(blocked):
+            g = gradient[blocked]
+            along = step[blocked] - np.sum(step[blocked] * g, axis=1)[:, None] * g
+            slid = xy[blocked] + along
+            still = ~space.is_walkable(slid)
+            slid[still] = xy[blocked][still]
+            target[blocked] = slid
+            # Stuck against a wall: turn round, roughly.
+            stuck = np.nonzero(blocked)[0][still]
+            heading[stuck] += math.pi + rng.normal(0.0, 0.5, stuck.size)
+        xy[:] = target
+
+    # -- negative information -----------------------------------------------------
+    def observe_unseen(self, view: CameraView):
+        """A frame at view.stamp_s without the target: walk on to it, then thin what it saw.
+
+        Returns the probability mass (before the update) inside what the camera saw.
+        """
+        self.advance(view.stamp_s)
+        seen = view.seen(self.xy, self.params)
+        mass = float(np.sum(self.weights[seen]))
+        if mass <= 0:
+            return 0.0
+        keep = 1.0 - self.params.detection_probability * mass
+        self.weights[seen] *= 1.0 - self.params.detection_probability
+        total = float(np.sum(self.weights))
+        if total <= 0 or not math.isfinite(total):     # everything seen with certainty: start again
+            self.weights[:] = 1.0 / self.weights.size
+        else:
+            self.weights /= total
+        self.log_evidence += math.log(max(keep, 1e-300))
+        self.frames_seen += 1
+        self._maybe_resample()
+        return mass
+
+    @property
+    def evidence(self):
+        """How much of the seeded belief the frames since the loss have left unrefuted, in (0, 1]."""
+        return math.exp(self.log_evidence)
+
+    @property
+    def exhausted(self):
+        return self.evidence < self.params.exhausted_evidence
+
+    def effective_sample_size(self):
+        return 1.0 / float(np.sum(self.weights ** 2))
+
+    def _maybe_resample(self):
+        n = self.weights.size
+        if self.effective_sample_size() >= self.params.resample_fraction * n:
+            return
+        index = systematic_resample(self.weights, n, self.rng)
+        self.xy = self.xy[index] + self.rng.normal(0.0, 0.03, (n, 2))
+        if self.space is not None:
+            self.xy = self.space.nearest_walkable(self.xy)
+        self.heading = self.heading[index] + self.rng.normal(0.0, 0.05, n)
+        self.speed = self.speed[index]
+        self.walk_speed = self.walk_speed[index]
+        self.left_open = self.left_open[index]
+        self.right_open = self.right_open[index]
+        self.weights = np.full(n, 1.0 / n)
+
+    # -- what it says ------------------------------------------------------------
+    def mean(self):
+        return np.sum(self.xy * self.weights[:, None], axis=0)
+
+    def forecast(self, times_s, count=None):
+        """Positions (T, M, 2) of M particles (drawn by weight) walked on to each of times_s (ascending).
+
+        The belief itself is not changed; M = forecast_particles by default.
+        """
+        times_s = np.asarray(times_s, dtype=float)
+        count = count or self.params.forecast_particles
+        index = systematic_resample(self.weights, count, self.rng)
+        xy = self.xy[index].copy()
+        heading = self.heading[index].copy()
+        speed = self.speed[index].copy()
+        walk_speed = self.walk_speed[index].copy()
+        left, right = self.left_open[index].copy(), self.right_open[index].copy()
+        out = np.zeros((times_s.size, count, 2))
+        t = self.time_s
+        for i, target_s in enumerate(times_s):
+            total = target_s - t
+            if total > 0:
+                steps = max(1, int(math.ceil(total / self.params.step_s - 1e-9)))
+                dt = total / steps
+                for _ in range(steps):
+                    self._walk(xy, heading, speed, walk_speed, left, right, dt, self.rng)
+                t = target_s
+            out[i] = xy
+        return out
+
+    def mass_near(self, xy, radius_m, positions=None):
+        """Probability mass within radius_m of xy (of the given equally weighted positions, or now)."""
+        if positions is None:
+            d = np.hypot(*(self.xy - np.asarray(xy)).T)
+            return float(np.sum(self.weights[d <= radius_m]))
+        d = np.hypot(*(positions - np.asarray(xy)).T)
+        return float(np.mean(d <= radius_m))
+
+
+def systematic_resample(weights, count, rng):
+    """Indices of count draws by weight, low variance."""
+    cumulative = np.cumsum(weights)
+    cumulative /= cumulative[-1]
+    points = (rng.random() + np.arange(count)) / count
+    return np.minimum(np.searchsorted(cumulative, points), weights.size - 1)
+
+
+def track_velocity(times_s, positions_m, window_s):
+    """(position at the newest sample, velocity) of a line fit over the last window_s (>= 2 samples)."""
+    recent = times_s >= times_s[-1] - window_s
+    if np.count_nonzero(recent) < 2:
+        recent = np.arange(times_s.size) >= times_s.size - 2
+    tau = times_s[recent] - times_s[-1]
+    design = np.column_stack([np.ones_like(tau), tau])
+    coefficients, *_ = np.linalg.lstsq(design, positions_m[recent], rcond=None)
+    return np.asarray(coefficients[0], dtype=float), np.asarray(coefficients[1], dtype=float)
+
+
+# ---------------------------------------------------------------------------------- viewpoints
+@dataclass
+class Viewpoint:
+    """Where to drive and look: the position, the look direction, and why."""
+    xy: np.ndarray
+    yaw_rad: float
+    score: float                 # revealed mass per second of travel
+    mass: float                  # probability mass it reveals at the arrival time
+    travel_s: float
+    is_last_seen: bool = False   # the candidate at the last observed position
+
+
+class ViewpointPlanner:
+    """Scores candidate viewpoints by the mass they reveal per second of travel."""
+
+    RAYS = 72
+
+    def __init__(self, params: BeliefParams, occupancy_map):
+        from person_follower.prediction.map_aware import FreeSpaceGraph
+        from person_follower.simulation.raycast import GridRayCaster
+        self.params = params
+        self.map = occupancy_map
+        self.graph = FreeSpaceGraph(occupancy_map, params.graph_resolution_m, params.robot_clearance_m, 0.0, 0.0)
+        blocked = ~occupancy_map.free_mask()
+        self.caster = GridRayCaster(blocked, occupancy_map.resolution,
+                                    (occupancy_map.origin_x, occupancy_map.origin_y), params.max_range_m + 1.0)
+        self.ray_angles = np.arange(self.RAYS) * TWO_PI / self.RAYS
+
+    def route_distances(self, start_xy):
+        """(start node, walking distance to every graph node, predecessors) from start_xy."""
+        from scipy.sparse.csgraph import dijkstra
+        start = self.graph.nearest_node(start_xy, 2.0)
+        if start < 0:
+            return -1, None, None
+        distances, predecessors = dijkstra(self.graph.matrix, directed=False, indices=start,
+                                           return_predecessors=True, limit=self.params.max_travel_m)
+        return start, distances, predecessors
+
+    def candidates(self, belief_xy, belief_weights, start, distances, predecessors, extra_xy=()):
+        """Candidate positions (K, 2) and their travel distances: along the routes to the mass."""
+        p = self.params
+        graph = self.graph
+        cell = np.floor(belief_xy / p.cluster_cell_m).astype(np.int64)
+        keys, inverse = np.unique(cell, axis=0, return_inverse=True)
+        mass = np.bincount(inverse.reshape(-1), weights=belief_weights, minlength=len(keys))
+        nodes = []
+        for k in np.argsort(mass)[::-1][:p.max_clusters]:
+            members = inverse.reshape(-1) == k
+            centre = np.sum(belief_xy[members] * belief_weights[members, None], axis=0) / mass[k]
+            goal = graph.nearest_node(centre, p.cluster_cell_m)
+            if goal < 0 or not np.isfinite(distances[goal]):
+                continue
+            route = [goal]
+            while route[-1] != start and route[-1] >= 0:
+                route.append(predecessors[route[-1]])
+            route = np.array(route[::-1])
+            arc = distances[route]
+            marks = np.arange(0.0, arc[-1] + 1e-9, p.candidate_spacing_m)
+            picks = np.unique(np.searchsorted(arc, marks).clip(0, len(route) - 1))
+            nodes.extend(route[picks].tolist())
+            nodes.append(int(goal))
+        for xy in extra_xy:
+            node = graph.nearest_node(xy, 1.0)
+            if node >= 0 and np.isfinite(distances[node]):
+                nodes.append(node)
+        nodes = np.unique(np.array(nodes, dtype=np.int64)) if nodes else np.zeros(0, dtype=np.int64)
+        return nodes
+
+    def visible_mass(self, origin_xy, positions, approach_yaw):
+        """(mass in the best field of view, its look direction, turn needed) from origin_xy.
+
+        positions (M, 2) are equally weighted particles; occlusion by the map's walls.
+        """
+        p = self.params
+        ranges, _ = self.caster.cast(origin_xy, self.ray_angles, p.max_range_m)
+        rel = positions - np.asarray(origin_xy)
+        distance = np.hypot(rel[:, 0], rel[:, 1])
+        bearing = np.arctan2(rel[:, 1], rel[:, 0])
+        ray = np.round(np.mod(bearing, TWO_PI) / (TWO_PI / self.RAYS)).astype(np.int64) % self.RAYS
+        visible = (distance >= p.min_range_m) & (distance <= p.max_range_m) & \
+            (distance <= ranges[ray] - p.occlusion_margin_m)
+        if not np.any(visible):
+            return 0.0, approach_yaw, 0.0
+        histogram = np.bincount(ray[visible], minlength=self.RAYS).astype(float) / positions.shape[0]
+        width = max(1, int(round((p.camera_fov_rad - 2 * p.fov_margin_rad) / (TWO_PI / self.RAYS))))
+        window = np.convolve(np.concatenate([histogram, histogram[:width - 1]]), np.ones(width), mode='valid')
+        best = int(np.argmax(window))
+        yaw = float(wrap(self.ray_angles[best] + 0.5 * (width - 1) * TWO_PI / self.RAYS))
+        return float(window[best]), yaw, abs(float(wrap(yaw - approach_yaw)))
+
+    def choose(self, robot_xy, robot_yaw, now_s, belief, snapshots_s, snapshots, last_seen_xy=None,
+               current=None):
+        """The best Viewpoint (or None) and the ranked list [Viewpoint].
+
+        snapshots (T, M, 2): the belief forecast to the times snapshots_s (ascending).
+        current: the viewpoint being driven to, kept unless another scores hysteresis times better.
+        """
+        p = self.params
+        start, distances, predecessors = self.route_distances(robot_xy)
+        if start < 0:
+            return None, []
+        extra = [robot_xy]
+        if last_seen_xy is not None:
+            extra.append(last_seen_xy)
+        if current is not None:
+            extra.append(current.xy)
+        nodes = self.candidates(belief.xy, belief.weights, start, distances, predecessors, extra)
+        graph = self.graph
+        ranked = []
+        for node in nodes:
+            xy = graph.positions_m[node]
+            travel_m = float(distances[node])
+            travel_s = travel_m / p.robot_speed_mps
+            if node == start:
+                approach = robot_yaw
+            else:
+                before = predecessors[node]
+                approach = math.atan2(*(xy - graph.positions_m[before])[::-1]) if before >= 0 else robot_yaw
+            k = int(np.clip(np.searchsorted(snapshots_s, now_s + travel_s), 0, len(snapshots_s) - 1))
+            mass, yaw, turn_rad = self.visible_mass(xy, snapshots[k], approach)
+            total_s = max(travel_s + turn_rad / p.robot_turn_radps, p.min_travel_time_s)
+            mass *= p.detection_probability
+            is_last = last_seen_xy is not None and math.dist(xy, last_seen_xy) <= 1.5 * p.graph_resolution_m
+            ranked.append(Viewpoint(xy.copy(), yaw, mass / total_s, mass, travel_s, is_last))
+        ranked.sort(key=lambda v: v.score, reverse=True)
+        if not ranked:
+            return None, []
+        best = ranked[0]
+        if current is not None:
+            same = [v for v in ranked if math.dist(v.xy, current.xy) <= 1.5 * p.graph_resolution_m]
+            if same and same[0].score > 0 and best.score < p.hysteresis * same[0].score:
+                best = same[0]
+        return best, ranked
+
+
+# ---------------------------------------------------------------------------------- the predictor
+class BeliefPredictor:
+    """The belief as a predictor (same interface as TrajectoryPredictor) and as an online tracker.
+
+    ``predict(times, positions, map)`` seeds a belief from the history and returns its
+    mean path (for benchmarks; the goal is the mean's last point). Online, the
+    OnlinePredictor calls ``start`` on a loss, ``observe_unseen`` on every camera frame
+    without the target, ``stop`` when it is seen again, and ``online_result`` for the
+    current belief: the mean path from now, the chosen viewpoint as the goal (its look
+    direction in ``goal_yaw_rad``), the next viewpoints as hypotheses.
+    """
+
+    model_name = 'belief'
+
+    def __init__(self, num_predicted=PAPER_NUM_PREDICTED, min_points=10, goal_clearance_m=0.0, belief=None):
+        if int(num_predicted) != num_predicted or num_predicted < 1:
+            raise ValueError('num_predicted must be an integer >= 1, got %r' % (num_predicted,))
+        self.params = belief if isinstance(belief, BeliefParams) else BeliefParams.from_dict(belief)
+        self.num_predicted = int(num_predicted)
+        self.min_points = max(int(min_points), 2)
+        self._free_space = FreeSpaceCache(goal_clearance_m)
+        self.rng = np.random.default_rng(self.params.seed)
+        self._space_map = self._space = None
+        self._planner_map = self._planner = None
+        self.belief: Optional[TargetBelief] = None
+        self.robot_pose = None           # (x, y, yaw) of the camera, from the latest view
+        self.viewpoint: Optional[Viewpoint] = None
+        self.ranked: List[Viewpoint] = []
+        self.last_interval_s = 0.1
+        self.occupancy_map = None
+
+    # -- caches ----------------------------------------------------------------------
+    def space(self, occupancy_map):
+        if occupancy_map is None:
+            return None
+        if occupancy_map is not self._space_map:
+            self._space_map = occupancy_map
+            self._space = WalkableSpace(occupancy_map, self.params.body_clearance_m, self.params.opening_range_m)
+        return self._space
+
+    def planner(self, occupancy_map):
+        if occupancy_map is None:
+            return None
+        if occupancy_map is not self._planner_map:
+            self._planner_map = occupancy_map
+            self._planner = ViewpointPlanner(self.params, occupancy_map)
+        return self._planner
+
+    # -- as a predictor ------------------------------------------------------------
+    def predict(self, times_s, positions_m, occupancy_map):
+        """Seed from the history and forecast num_predicted points at its sampling interval.
+
+        occupancy_map None: an open scene, no walls (the walk is constant velocity with a
+        diffusing heading; the mean is then a damped constant-velocity prediction).
+        """
+        times_s, positions_m, reason = validate_history(times_s, positions_m, self.min_points)
+        if reason:
+            return PredictionResult.failure(reason, self.model_name)
+        belief = TargetBelief(self.params, self.space(occupancy_map), self.rng)
+        belief.seed(times_s, positions_m)
+        interval_s = float(np.median(np.diff(times_s)))
+        times_ahead = times_s[-1] + interval_s * np.arange(1, self.num_predicted + 1)
+        return self._result(belief, times_ahead, occupancy_map, viewpoint=None,
+                            why='belief of %d particles seeded at the last position' % belief.xy.shape[0])
+
+    def _result(self, belief, times_ahead, occupancy_map, viewpoint, why, ranked=()):
+        forecast = belief.forecast(times_ahead)
+        path = forecast.mean(axis=0)
+        lpp = path[-1].copy()
+        spread = float(np.sqrt(np.mean(np.sum((forecast[-1] - lpp) ** 2, axis=1))))
+        result = PredictionResult(success=True, reason=why, model=self.model_name, times_s=times_ahead,
+                                  path_m=path, last_predicted_position=lpp,
+                                  confidence=float(math.exp(-spread / 2.0)))
+        if viewpoint is not None:
+            result.goal = viewpoint.xy.copy()
+            result.goal_yaw_rad = viewpoint.yaw_rad
+            # The chosen viewpoint first (hysteresis may keep it over a slightly better one).
+            order = [viewpoint] + [v for v in ranked if v is not viewpoint][:3]
+            result.hypotheses = [GoalHypothesis(goal=v.xy.copy(), probability=v.mass, path_m=v.xy[None].copy(),
+                                                length_m=v.travel_s * self.params.robot_speed_mps,
+                                                heading_agreement=1.0) for v in order]
+            return result
+        if occupancy_map is None:
+            result.goal = lpp.copy()
+            return result
+        free_space = self._free_space.get(occupancy_map)
+        goal, secondary, why_goal = free_space.select_goal(path, True)
+        if goal is None:
+            return PredictionResult.failure(why_goal, self.model_name)
+        result.goal, result.goal_is_secondary = goal, secondary
+        result.reason = '%s; %s' % (why, why_goal)
+        return result
+
+    # -- online ----------------------------------------------------------------------
+    def start(self, times_s, positions_m, occupancy_map):
+        """The target was just lost: seed a belief from its history (False when it is too short)."""
+        times_s, positions_m, reason = validate_history(times_s, positions_m, self.min_points)
+        self.viewpoint, self.ranked = None, []
+        if reason:
+            self.belief = None
+            return False
+        self.occupancy_map = occupancy_map
+        self.last_interval_s = float(np.median(np.diff(times_s)))
+        self.belief = TargetBelief(self.params, self.space(occupancy_map), self.rng)
+        self.belief.seed(times_s, positions_m)
+        return True
+
+    def stop(self):
+        self.belief = None
+        self.viewpoint, self.ranked = None, []
+
+    @property
+    def active(self):
+        return self.belief is not None
+
+    def observe_unseen(self, view: CameraView):
+        """One camera frame without the target; returns the mass it saw (0 with no belief)."""
+        self.robot_pose = (float(view.origin_xy[0]), float(view.origin_xy[1]), float(view.yaw_rad))
+        if self.belief is None or view.stamp_s < self.belief.time_s:
+            return 0.0
+        return self.belief.observe_unseen(view)
+
+    def set_robot_pose(self, x_m, y_m, yaw_rad):
+        self.robot_pose = (float(x_m), float(y_m), float(yaw_rad))
+
+    def online_result(self, now_s):
+        """PredictionResult of the current belief at now_s, the goal a viewpoint when the robot's pose is known."""
+        belief = self.belief
+        if belief is None:
+            return PredictionResult.failure('no belief: the target has not been lost', self.model_name)
+        belief.advance(now_s)
+        if belief.exhausted:
+            return PredictionResult.failure(
+                'belief refuted: the camera saw %.0f %% of it without the target'
+                % (100.0 * (1.0 - belief.evidence)), self.model_name)
+        p = self.params
+        times_ahead = belief.time_s + self.last_interval_s * np.arange(1, self.num_predicted + 1)
+        viewpoint, ranked = None, []
+        planner = self.planner(self.occupancy_map)
+        why = 'belief of %d particles, %.2f s after the loss, %d frames without the target (%.0f %% left)' % (
+            belief.xy.shape[0], belief.time_s - belief.seed_time_s, belief.frames_seen, 100.0 * belief.evidence)
+        near = 0.0
+        if planner is not None and self.robot_pose is not None:
+            snapshots_s = belief.time_s + np.arange(0.0, p.forecast_horizon_s + 1e-9, p.forecast_period_s)
+            snapshots = belief.forecast(snapshots_s)
+            x, y, yaw = self.robot_pose
+            viewpoint, ranked = planner.choose(np.array([x, y]), yaw, belief.time_s, belief, snapshots_s,
+                                               snapshots, belief.last_seen_xy, self.viewpoint)
+            # Is the target most likely still near the LOP by the time the robot gets there?
+            lop_travel_s = math.dist((x, y), belief.last_seen_xy) / p.robot_speed_mps
+            k = int(np.clip(np.searchsorted(snapshots_s, belief.time_s + lop_travel_s), 0, len(snapshots_s) - 1))
+            near = belief.mass_near(belief.last_seen_xy, p.near_last_seen_radius_m, snapshots[k])
+            self.viewpoint, self.ranked = viewpoint, ranked
+            if viewpoint is not None:
+                why += '; viewpoint (%.2f, %.2f) looking %.0f deg reveals %.2f in %.1f s' % (
+                    viewpoint.xy[0], viewpoint.xy[1], math.degrees(viewpoint.yaw_rad), viewpoint.mass,
+                    viewpoint.travel_s)
+        result = self._result(belief, times_ahead, self.occupancy_map, viewpoint, why, ranked)
+        if result.success:
+            result.near_last_seen_probability = near
+            result.particles_xy = belief.xy
+            result.particle_weights = belief.weights
+        return result
