@@ -2,7 +2,7 @@
 # Core keys are read by person_follower.control.ControllerConfig; node keys by nodes/follower_controller.
 
 # --- recovery strategy
-strategy: paper                  # -, {paper, lop_search, predictive, map_aware}: recovery after a loss (paper = LOP -> LPP -> SEARCHING)
+strategy: paper                  # -, {paper, lop_search, predictive, map_aware, belief}: recovery after a loss (paper = LOP -> LPP -> SEARCHING; belief = viewpoints chosen on the belief predictor's particles)
 search_mode: strategy            # -, {strategy, rotate, random}: SEARCHING behaviour; strategy = the strategy's own (random for lop_search)
 confidence_threshold: 0.5        # -, [0, 1]: prediction confidence from which predictive/map_aware skip the LOP
 
@@ -45,6 +45,9 @@ lop_timeout_s: 15.0              # s, > 0: give up the LOP after this long
 lpp_timeout_s: 30.0              # s, > 0: give up an LPP goal after this long
 goal_update_distance_m: 0.5      # m, > 0: a new prediction re-sends the goal when it moved farther than this
 repredict_period_s: 1.0          # s, > 0: re-ask the predictor this often while in LPP
+viewpoint_period_s: 0.4          # s, > 0: belief strategy: re-choose the viewpoint this often while driving to one (>= 2 Hz)
+goal_update_yaw_rad: 0.5         # rad, > 0: a viewpoint whose look direction turned more than this is re-sent
+max_viewpoints: 6                # -, >= 1: belief strategy: viewpoints visited before searching
 prediction_max_age_s: 2.0        # s, > 0: an older prediction (from the goal topic) is not used
 search_angular_speed_radps: 0.6  # rad/s, > 0: turn rate while searching
 search_linear_speed_mps: 0.3     # m/s, >= 0: forward speed of the random search's straight legs

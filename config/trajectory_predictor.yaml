@@ -1,5 +1,5 @@
 # nodes/trajectory_predictor: online target trajectory prediction (paper Section 3.4).
-model: lr                          # -, {lr, lasso_cv, huber, vblr, constant_velocity, map_aware}: predictor; lr is the paper's
+model: lr                          # -, {lr, lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware, belief}: predictor; lr is the paper's (lr_map: its eq. 7 hold only before a wall)
 frame_id: map                      # -, any: frame the people positions and the map must be in
 history_size: 50                   # samples, [3, 1000]: m of eq. 4, target positions the fit uses
 min_sample_interval_s: 0.1         # s, [0, 1]: keep at most one target position per interval (0 keeps every frame)
@@ -14,6 +14,13 @@ confidence_residual_scale_m: 0.1   # m, > 0: regression confidence = exp(-rms fi
 constant_velocity_window_s: 1.0    # s, > 0: the constant_velocity model fits a line to this last stretch
 lost_timeout_s: 1.0                # s, > 0: no people message for this long while tracking counts as losing the target
 predict_on_loss: true              # -, {true, false}: predict and publish automatically when the target is lost
+depth_topic: /camera/depth_registered/image_raw    # -, any: belief model: depth image (16UC1 mm or 32FC1 m) whose frames without the target thin the belief ('' = none)
+camera_info_topic: /camera/depth_registered/camera_info   # -, any: belief model: intrinsics of the depth image
+base_frame: base_link              # -, any: belief model: robot frame, for the viewpoints when no depth frame gave the camera's pose
+view_band_rows: 10                 # px, [0, 240]: belief model: the depth image's rows cy +- this give each column's first surface
+view_column_step: 4                # px, [1, 64]: belief model: every this many depth image columns are used
+tf_timeout_s: 0.05                 # s, > 0: belief model: wait this long for the camera's pose in tf
+particles_rate_hz: 2.0             # Hz, > 0: belief model: ~particles publishing rate while the target is lost
 map_aware:                         # -, any: parameters of the map_aware predictor
   graph_resolution_m: 0.1          # m, [0.05, 0.5]: cell size of the free-space graph
   body_clearance_m: 0.15           # m, [0, 1]: cells closer than this to a wall are not walkable
@@ -29,3 +36,45 @@ map_aware:                         # -, any: parameters of the map_aware predict
   frontier_band_m: 0.3             # m, > 0: cells this close to the walked horizon distance end a branch
   min_branch_length_m: 0.5         # m, [0, 10]: dead ends shallower than this are corners, not branches
   max_start_offset_m: 1.0          # m, > 0: the target must be this close to walkable free space
+belief:                            # -, any: parameters of the belief predictor (particles of the lost target, src/person_follower/prediction/belief.py)
+  num_particles: 2000              # -, [100, 20000]: particles of the belief
+  step_s: 0.1                      # s, > 0: longest step of the particles' walk
+  velocity_window_s: 1.0           # s, > 0: the seed's velocity is a line fit over this last stretch of the track
+  seed_position_std_m: 0.1         # m, >= 0: spread of the seed round the last observed position
+  seed_heading_std_rad: 0.2        # rad, >= 0: spread of the seed's heading round the track's
+  seed_speed_std_fraction: 0.2     # -, >= 0: spread of the seed's speed, as a fraction of the track's
+  random_heading_fraction: 0.02    # -, [0, 1]: particles seeded with any heading (the target turned back)
+  stop_fraction: 0.02              # -, [0, 1]: particles that stop walking (the target waits)
+  standing_speed_mps: 0.15         # m/s, >= 0: a slower track is a standing target: headings anywhere
+  walking_speed_mps: 0.8           # m/s, > 0: mean speed at which a standing target may start walking
+  max_speed_mps: 3.0               # m/s, > 0: no particle walks faster
+  heading_diffusion_rad: 0.1       # rad/sqrt(s), >= 0: random walk of each particle's heading
+  speed_diffusion_mps: 0.05        # m/s/sqrt(s), >= 0: random walk of each particle's speed
+  speed_relaxation_s: 2.0          # s, > 0: a particle's speed returns to its own walking speed in about this time
+  body_clearance_m: 0.2            # m, >= 0: a particle's centre keeps this far from walls
+  wall_comfort_m: 0.5              # m, > body_clearance_m: closer than this to a wall, a heading turns along it
+  opening_range_m: 1.5             # m, > 0: a side direction free this far is an opening (doorway, branch)
+  branch_probability: 0.35         # -, [0, 1]: chance that a particle turns into a side opening as it appears
+  detection_probability: 0.85      # -, [0, 1]: a target in the camera's view is found with this chance (the weight of what was seen drops by it)
+  fov_margin_rad: 0.05             # rad, >= 0: a person this close to the image's edge is not counted as seen
+  occlusion_margin_m: 0.1          # m, >= 0: a person must stand this far in front of the surface a column saw
+  min_range_m: 0.5                 # m, >= 0: the camera finds people from this depth
+  max_range_m: 7.0                 # m, > min_range_m: ... up to this depth
+  resample_fraction: 0.5           # -, [0, 1]: resample when the effective sample size falls below this fraction
+  forecast_particles: 400          # -, >= 1: particles walked ahead for the predicted path and the viewpoints
+  forecast_horizon_s: 8.0          # s, > 0: how far ahead viewpoints look at the belief
+  forecast_period_s: 0.5           # s, > 0: spacing of the forecast snapshots
+  forecast_step_s: 0.25            # s, > 0: longest step of a forecast's walk
+  exhausted_evidence: 0.02         # -, [0, 1]: with less of the seeded belief left unrefuted, the belief gives no prediction
+  robot_speed_mps: 0.5             # m/s, > 0: the robot's travel speed, for a viewpoint's travel time
+  robot_turn_radps: 0.8            # rad/s, > 0: the robot's turn rate, for the time to look the right way
+  robot_clearance_m: 0.3           # m, >= 0: viewpoints and routes keep this far from walls
+  graph_resolution_m: 0.2          # m, > 0: cell of the free-space graph the routes are found on
+  candidate_spacing_m: 0.75        # m, > 0: spacing of the lattice of candidate viewpoints
+  bin_cell_m: 0.5                  # m, > 0: the particles are counted by patches of floor this size for the viewpoints
+  max_travel_m: 20.0               # m, > 0: farthest viewpoint considered (along the route)
+  camera_fov_rad: 1.047            # rad, > 0: the camera's horizontal field of view (60 deg)
+  min_travel_time_s: 0.5           # s, > 0: a viewpoint's score is mass / max(travel + turn time, this)
+  hysteresis: 1.3                  # -, >= 1: a new viewpoint must score this much better than the current one
+  near_last_seen_radius_m: 1.0     # m, > 0: "still near the LOP": within this of it when the robot gets there
+  seed: 0                          # -, >= 0: seed of the belief's random numbers

@@ -87,6 +87,9 @@ class ControllerConfig:
     lpp_timeout_s: float = 30.0
     goal_update_distance_m: float = 0.5
     repredict_period_s: float = 1.0
+    viewpoint_period_s: float = 0.4
+    goal_update_yaw_rad: float = 0.5
+    max_viewpoints: int = 6
     prediction_max_age_s: float = 2.0
     search_angular_speed_radps: float = 0.6
     search_linear_speed_mps: float = 0.3
@@ -156,10 +159,12 @@ class ControllerConfig:
                      'max_angular_accel_radps2', 'stop_distance_m', 'robot_half_width_m',
                      'people_timeout_s', 'odom_timeout_s', 'scan_timeout_s', 'lost_timeout_s',
                      'lop_tolerance_m', 'lop_timeout_s', 'lpp_timeout_s', 'goal_update_distance_m',
-                     'repredict_period_s', 'prediction_max_age_s', 'search_angular_speed_radps',
+                     'repredict_period_s', 'viewpoint_period_s', 'goal_update_yaw_rad',
+                     'prediction_max_age_s', 'search_angular_speed_radps',
                      'search_timeout_s', 'random_min_drive_s'):
             need(name, getattr(self, name) > 0.0, '> 0')
         need('close_loss_distance_m', self.close_loss_distance_m >= 0.0, '>= 0')
+        need('max_viewpoints', self.max_viewpoints >= 1, '>= 1')
         need('search_linear_speed_mps', self.search_linear_speed_mps >= 0.0, '>= 0')
         need('slow_distance_m', self.slow_distance_m > self.stop_distance_m, '> stop_distance_m')
         need('random_max_drive_s', self.random_max_drive_s >= self.random_min_drive_s,
@@ -310,7 +315,7 @@ class FollowerController:
         lost_for = 'target not seen for %.2f s' % unseen_s
         if self.strategy.uses_prediction:
             self._refresh_prediction(now_s, prediction_source, force=True)
-        if self.last_observed_distance_m < self.config.close_loss_distance_m:
+        if self.strategy.close_loss_searches and self.last_observed_distance_m < self.config.close_loss_distance_m:
             self._go(State.LOP, now_s, lost_for)
             self._enter(now_s, robot, RecoveryStep(
                 State.SEARCHING, 'last observed distance %.2f m < %.2f m: searching at once'
@@ -357,7 +362,8 @@ class FollowerController:
     def _leave_lop(self, now_s, robot, prediction_source, why):
         if self.lop_via_navigation:
             self._cancel_goal()
-        if self.strategy.uses_prediction and not (self.prediction and self.prediction.success):
+        if self.strategy.uses_prediction and (self.strategy.fresh_prediction_each_step
+                                              or not (self.prediction and self.prediction.success)):
             self._refresh_prediction(now_s, prediction_source, force=True)
         step = self.strategy.after_lop(self._context(now_s))
         self._enter(now_s, robot, dataclasses.replace(step, reason='%s; %s' % (why, step.reason)))
@@ -366,24 +372,29 @@ class FollowerController:
         if nav.goal_id == self.goal.goal_id and nav.status in (NavStatus.SUCCEEDED, NavStatus.FAILED):
             why = ('goal reached' if nav.status == NavStatus.SUCCEEDED
                    else 'navigation failed: %s' % (nav.reason or 'no reason given'))
-            return self._leave_goal(now_s, robot, why, cancel=False)
+            return self._leave_goal(now_s, robot, why, cancel=False, prediction_source=prediction_source)
         if self.machine.time_in_state_s(now_s) > self.config.lpp_timeout_s:
             return self._leave_goal(now_s, robot, 'goal not reached in %.1f s' % self.config.lpp_timeout_s,
-                                    cancel=True)
+                                    cancel=True, prediction_source=prediction_source)
         # Re-ask the predictor as the prediction may change, and re-send a goal that moved.
         if self._refresh_prediction(now_s, prediction_source, force=False):
             goals = self.prediction.ranked_goals() if self.prediction.success else ()
             if self.goal_index < len(goals):
                 goal_xy = goals[self.goal_index]
-                if math.hypot(goal_xy[0] - self.goal.x_m, goal_xy[1] - self.goal.y_m) \
+                yaw = self.prediction.goal_yaw_rad
+                turned = yaw is not None and abs(math.remainder(yaw - self.goal.yaw_rad, 2.0 * math.pi)) \
+                    > self.config.goal_update_yaw_rad
+                if turned or math.hypot(goal_xy[0] - self.goal.x_m, goal_xy[1] - self.goal.y_m) \
                         > self.config.goal_update_distance_m:
                     self._send_goal(robot, goal_xy)
         self._raw_v = self._raw_w = 0.0
 
-    def _leave_goal(self, now_s, robot, why, cancel):
+    def _leave_goal(self, now_s, robot, why, cancel, prediction_source=None):
         if cancel:
             self._cancel_goal()
         self.goals_tried += 1
+        if self.strategy.fresh_prediction_each_step:
+            self._refresh_prediction(now_s, prediction_source, force=True)
         step = self.strategy.after_goal(self._context(now_s))
         self._enter(now_s, robot, dataclasses.replace(step, reason='%s; %s' % (why, step.reason)))
 
@@ -402,7 +413,7 @@ class FollowerController:
         self._go(step.state, now_s, step.reason)
         self.lop_via_navigation = False
         if step.state == State.LPP:
-            self.goal_index = self.goals_tried
+            self.goal_index = self.strategy.goal_index(self.goals_tried)
             self._send_goal(robot, step.goal_xy)
         elif step.state == State.SEARCHING:
             width = self.last_image_size[0]
@@ -425,7 +436,11 @@ class FollowerController:
     def _goal_heading(self, robot, goal_xy) -> float:
         """Arrive looking where the target is walking: along the end of the predicted path
         when the goal is its end, else along LOP -> goal, else along robot -> goal."""
-        path = self.prediction.path_xy if (self.prediction is not None and self.prediction.success) else ()
+        usable = self.prediction is not None and self.prediction.success
+        if usable and self.prediction.goal_yaw_rad is not None and self.prediction.goal_xy is not None \
+                and math.dist(self.prediction.goal_xy, goal_xy) < 0.5:
+            return self.prediction.goal_yaw_rad    # a viewpoint's look direction
+        path = self.prediction.path_xy if usable else ()
         if len(path) >= 2 and math.dist(path[-1], goal_xy) < 0.5:
             end = path[-1]
             for before in reversed(path[:-1]):
@@ -451,7 +466,9 @@ class FollowerController:
                 return False
             self.prediction = source
             return True
-        if not force and now_s - self.prediction_asked_s < self.config.repredict_period_s:
+        period_s = self.config.viewpoint_period_s if self.strategy.replans_viewpoint \
+            else self.config.repredict_period_s
+        if not force and now_s - self.prediction_asked_s < period_s:
             return False
         self.prediction_asked_s = now_s
         try:
@@ -482,7 +499,8 @@ class FollowerController:
         self.goals_tried = self.goal_index = 0
 
     def _context(self, now_s) -> RecoveryContext:
-        return RecoveryContext(now_s, self.prediction, self.goals_tried, self.config.confidence_threshold)
+        return RecoveryContext(now_s, self.prediction, self.goals_tried, self.config.confidence_threshold,
+                               self.config.max_viewpoints)
 
     def _finish(self, now_s) -> ControlOutput:
         out = self._out

@@ -7,7 +7,9 @@ A strategy answers three questions, each with the next recovery step:
 The controller handles everything else the same way for all of them (re-identification
 -> TRACKING, LOP -> SEARCHING under 1 m, search timeout -> STOPPED, stale inputs), so
 the strategies can be compared fairly. To add one: subclass RecoveryStrategy here and
-add the class to STRATEGIES (one line).
+add the class to STRATEGIES (one line). A few class attributes say how the controller
+serves a strategy (how often it re-asks the predictor, whether the paper's 1 m rule
+applies, which goal of a prediction it drives to).
 """
 from dataclasses import dataclass
 from typing import Dict, Optional, Type
@@ -30,6 +32,7 @@ class RecoveryContext:
     prediction: Optional[Prediction]   # latest prediction for this loss, None if none was asked
     goals_tried: int                   # LPP goals already finished in this recovery
     confidence_threshold: float
+    max_viewpoints: int = 0            # belief: viewpoints visited before searching
 
 
 def _prediction_problem(ctx: RecoveryContext) -> str:
@@ -56,6 +59,13 @@ class RecoveryStrategy:
     name = ''
     uses_prediction = True       # ask the predictor on loss
     search_mode = 'rotate'       # 'rotate' or 'random' when the config says 'strategy'
+    close_loss_searches = True   # the paper's rule: lost closer than 1 m, search at once
+    fresh_prediction_each_step = False   # re-ask the predictor before after_lop / after_goal
+    replans_viewpoint = False    # re-ask every viewpoint_period_s (not repredict_period_s) in LPP
+
+    def goal_index(self, goals_tried: int) -> int:
+        """Which of the prediction's ranked goals an LPP step drives to."""
+        return goals_tried
 
     def on_lost(self, ctx: RecoveryContext) -> RecoveryStep:
         return RecoveryStep(State.LOP, 'target lost: going to the LOP')
@@ -112,8 +122,57 @@ class MapAwareStrategy(PredictiveStrategy):
         return RecoveryStep(State.SEARCHING, 'not found at any goal hypothesis: searching')
 
 
+class BeliefStrategy(RecoveryStrategy):
+    """Ours: drive to the viewpoint that reveals the most of the belief's mass per second of
+    travel (the belief predictor's goal, looking along goal_yaw_rad), re-chosen every
+    viewpoint_period_s on the way; the LOP first only when the belief says the target is
+    most likely still near it when the robot gets there; after a viewpoint, the next one
+    (what the camera saw on the way has thinned the belief), up to max_viewpoints, then
+    searching. A failed prediction (no belief, or one the camera has refuted) falls back
+    to the paper's LOP, then searching."""
+    name = 'belief'
+    close_loss_searches = False
+    fresh_prediction_each_step = True
+    replans_viewpoint = True
+
+    def goal_index(self, goals_tried: int) -> int:
+        return 0        # always the viewpoint the belief chose last
+
+    def on_lost(self, ctx: RecoveryContext) -> RecoveryStep:
+        problem = _prediction_problem(ctx)
+        if problem:
+            return RecoveryStep(State.LOP, 'target lost, %s: going to the LOP' % problem)
+        near = ctx.prediction.near_last_seen_probability
+        if near >= 0.5:
+            return RecoveryStep(State.LOP, 'target lost, most likely still near the LOP (p=%.2f): going there'
+                                % near)
+        return self._viewpoint_step(ctx, 'target lost (p=%.2f near the LOP)' % near)
+
+    def after_lop(self, ctx: RecoveryContext) -> RecoveryStep:
+        problem = _prediction_problem(ctx)
+        if problem:
+            return RecoveryStep(State.SEARCHING, 'not found at the LOP, %s: searching' % problem)
+        return self._viewpoint_step(ctx, 'not found at the LOP')
+
+    def after_goal(self, ctx: RecoveryContext) -> RecoveryStep:
+        problem = _prediction_problem(ctx)
+        if problem:
+            return RecoveryStep(State.SEARCHING, 'not found at the viewpoint, %s: searching' % problem)
+        if ctx.goals_tried >= ctx.max_viewpoints:
+            return RecoveryStep(State.SEARCHING, 'not found from %d viewpoints: searching' % ctx.goals_tried)
+        return self._viewpoint_step(ctx, 'not found from viewpoint %d' % ctx.goals_tried)
+
+    @staticmethod
+    def _viewpoint_step(ctx: RecoveryContext, why: str) -> RecoveryStep:
+        goal = ctx.prediction.goal_xy
+        yaw = ctx.prediction.goal_yaw_rad
+        look = '' if yaw is None else ' looking %.0f deg' % (yaw * 57.29577951308232)
+        return RecoveryStep(State.LPP, '%s: viewpoint (%.2f, %.2f)%s' % (why, goal[0], goal[1], look), goal)
+
+
 STRATEGIES: Dict[str, Type[RecoveryStrategy]] = {
-    cls.name: cls for cls in (PaperStrategy, LopSearchStrategy, PredictiveStrategy, MapAwareStrategy)}
+    cls.name: cls for cls in (PaperStrategy, LopSearchStrategy, PredictiveStrategy, MapAwareStrategy,
+                              BeliefStrategy)}
 
 
 def make_strategy(name: str) -> RecoveryStrategy:

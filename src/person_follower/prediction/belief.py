@@ -21,11 +21,10 @@ does not show it says where it is not (negative information).
    view, within the depth range and in front of its column's surface would have been
    seen: its weight is multiplied by 1 - ``detection_probability``. Nothing of the
    simulator's truth is used, only the depth the robot measured.
-4. **Viewpoints** (``ViewpointPlanner``): candidate robot positions along the
-   shortest paths from the robot to where the mass is (the global plans' route), each
-   scored with the same visibility (ray-cast in the map from the candidate, within the
-   camera's range and 60 degrees of view) as the mass it would reveal per second of
-   travel, the particles forecast to the arrival time.
+4. **Viewpoints** (viewpoints.ViewpointPlanner): robot positions scored, with the
+   same visibility model (field of view, depth range, occlusion by the map's walls),
+   by the mass they would reveal beyond what the camera sees now, per second of travel
+   along the planner's route, the particles forecast to the arrival time.
 
 The numbers (speeds, noise, probabilities) are in ``BeliefParams`` and
 config/trajectory_predictor.yaml (``belief/``).
@@ -39,6 +38,7 @@ from scipy import ndimage
 
 from person_follower.prediction.result import GoalHypothesis, PredictionResult
 from person_follower.prediction.trajectory import PAPER_NUM_PREDICTED, FreeSpaceCache, validate_history
+from person_follower.prediction.viewpoints import Viewpoint, ViewpointPlanner, best_first
 
 TWO_PI = 2.0 * math.pi
 
@@ -56,12 +56,12 @@ class BeliefParams:
     seed_position_std_m: float = 0.1
     seed_heading_std_rad: float = 0.2
     seed_speed_std_fraction: float = 0.2
-    random_heading_fraction: float = 0.05  # particles seeded with any heading (turned back)
-    stop_fraction: float = 0.05             # particles that stop where they are
+    random_heading_fraction: float = 0.02  # particles seeded with any heading (turned back)
+    stop_fraction: float = 0.02             # particles that stop where they are
     standing_speed_mps: float = 0.15        # a slower track is a standing target
     walking_speed_mps: float = 0.8          # mean speed a standing target may start walking at
-    max_speed_mps: float = 1.8
-    heading_diffusion_rad: float = 0.25     # heading random walk, rad per sqrt(s)
+    max_speed_mps: float = 3.0
+    heading_diffusion_rad: float = 0.1      # heading random walk, rad per sqrt(s)
     speed_diffusion_mps: float = 0.05       # speed random walk, m/s per sqrt(s)
     speed_relaxation_s: float = 2.0         # speed returns to the particle's own walking speed
     body_clearance_m: float = 0.2           # a particle's centre keeps this far from walls
@@ -77,16 +77,16 @@ class BeliefParams:
     forecast_particles: int = 400           # particles forecast ahead (paths, viewpoints)
     forecast_horizon_s: float = 8.0
     forecast_period_s: float = 0.5
+    forecast_step_s: float = 0.25           # longest step of a forecast's walk
     exhausted_evidence: float = 0.02        # less than this of the seeded belief left: it is refuted
     # viewpoints
     robot_speed_mps: float = 0.5            # travel time to a viewpoint
     robot_turn_radps: float = 0.8
     robot_clearance_m: float = 0.3          # viewpoints and routes keep this far from walls
     graph_resolution_m: float = 0.2
-    candidate_spacing_m: float = 0.6
+    candidate_spacing_m: float = 0.75
+    bin_cell_m: float = 0.5
     max_travel_m: float = 20.0
-    max_clusters: int = 3
-    cluster_cell_m: float = 1.5
     camera_fov_rad: float = 1.047
     min_travel_time_s: float = 0.5          # score = mass / max(travel + turn, this)
     hysteresis: float = 1.3                 # a new viewpoint must score this much better than the current
@@ -117,12 +117,13 @@ class BeliefParams:
         def need(name, ok, what):
             if not ok:
                 raise ValueError('belief parameter %s = %r: must be %s' % (name, getattr(self, name), what))
-        for name in ('num_particles', 'forecast_particles', 'max_clusters'):
+        for name in ('num_particles', 'forecast_particles'):
             need(name, getattr(self, name) >= 1, '>= 1')
         for name in ('step_s', 'velocity_window_s', 'max_speed_mps', 'speed_relaxation_s', 'wall_comfort_m',
                      'opening_range_m', 'max_range_m', 'forecast_horizon_s', 'forecast_period_s',
+                     'forecast_step_s',
                      'robot_speed_mps', 'robot_turn_radps', 'graph_resolution_m', 'candidate_spacing_m',
-                     'max_travel_m', 'cluster_cell_m', 'camera_fov_rad', 'min_travel_time_s',
+                     'max_travel_m', 'bin_cell_m', 'camera_fov_rad', 'min_travel_time_s',
                      'near_last_seen_radius_m', 'walking_speed_mps'):
             need(name, getattr(self, name) > 0, '> 0')
         for name in ('seed_position_std_m', 'seed_heading_std_rad', 'seed_speed_std_fraction',
@@ -171,6 +172,7 @@ class WalkableSpace:
         self.has_walkable = bool(self.walkable.any())
         self.direction_angles = np.arange(self.DIRECTIONS) * TWO_PI / self.DIRECTIONS
         self.open = self._openings(opening_range_m)
+        self._flatten()
 
     def _openings(self, range_m):
         height, width = self.walkable.shape
@@ -191,30 +193,50 @@ class WalkableSpace:
             result[d] = ok
         return result
 
+    def _flatten(self):
+        """Flat copies of the fields with one extra 'outside the map' cell at the end."""
+        height, width = self.walkable.shape
+        self._shape = (height, width)
+        self._outside = height * width
+        self._clearance_flat = np.append(self.clearance_m.ravel(), 0.0)
+        self._walkable_flat = np.append(self.walkable.ravel(), False)
+        self._gradient_flat = np.vstack([self.gradient.reshape(-1, 2), np.zeros((1, 2))])
+        self._open_flat = np.hstack([self.open.reshape(self.DIRECTIONS, -1),
+                                     np.zeros((self.DIRECTIONS, 1), dtype=bool)])
+        m = self.map
+        self._cos, self._sin = math.cos(m.origin_yaw) / m.resolution, math.sin(m.origin_yaw) / m.resolution
+        self._origin = (m.origin_x, m.origin_y)
+
+    def index(self, xy):
+        """Flat cell index of each world point (N, 2); points off the map get the 'outside' cell."""
+        dx = xy[:, 0] - self._origin[0]
+        dy = xy[:, 1] - self._origin[1]
+        ix = np.floor(self._cos * dx + self._sin * dy).astype(np.int64)
+        iy = np.floor(-self._sin * dx + self._cos * dy).astype(np.int64)
+        height, width = self._shape
+        inside = (ix >= 0) & (ix < width) & (iy >= 0) & (iy < height)
+        return np.where(inside, iy * width + ix, self._outside)
+
     def cells(self, xy):
         """(ix, iy, inside) of world points (N, 2)."""
-        grid = np.floor(self.map.world_to_grid(xy)).astype(np.int64)
-        ix, iy = grid[:, 0], grid[:, 1]
-        inside = (ix >= 0) & (ix < self.walkable.shape[1]) & (iy >= 0) & (iy < self.walkable.shape[0])
-        return np.where(inside, ix, 0), np.where(inside, iy, 0), inside
+        index = self.index(np.asarray(xy, dtype=float).reshape(-1, 2))
+        inside = index < self._outside
+        index = np.where(inside, index, 0)
+        return index % self._shape[1], index // self._shape[1], inside
 
-    def clearance_at(self, xy):
-        ix, iy, inside = self.cells(xy)
-        return np.where(inside, self.clearance_m[iy, ix], 0.0)
+    def clearance_at(self, xy, index=None):
+        return self._clearance_flat[self.index(xy) if index is None else index]
 
-    def is_walkable(self, xy):
-        ix, iy, inside = self.cells(xy)
-        return inside & self.walkable[iy, ix]
+    def is_walkable(self, xy, index=None):
+        return self._walkable_flat[self.index(xy) if index is None else index]
 
-    def gradient_at(self, xy):
-        ix, iy, inside = self.cells(xy)
-        return np.where(inside[:, None], self.gradient[iy, ix], 0.0)
+    def gradient_at(self, xy, index=None):
+        return self._gradient_flat[self.index(xy) if index is None else index]
 
-    def is_open(self, xy, angles_rad):
+    def is_open(self, xy, angles_rad, index=None):
         """Whether the free space extends opening_range_m from each point along its angle."""
-        ix, iy, inside = self.cells(xy)
-        d = np.round(np.mod(angles_rad, TWO_PI) / (TWO_PI / self.DIRECTIONS)).astype(np.int64) % self.DIRECTIONS
-        return inside & self.open[d, iy, ix]
+        d = np.round(np.mod(angles_rad, TWO_PI) * (self.DIRECTIONS / TWO_PI)).astype(np.int64) % self.DIRECTIONS
+        return self._open_flat[d, self.index(xy) if index is None else index]
 
     def nearest_walkable(self, xy):
         """The centre of the walkable cell nearest to each point (the point itself when walkable)."""
@@ -405,9 +427,10 @@ class TargetBelief:
             xy[:, 0] += speed * np.cos(heading) * dt
             xy[:, 1] += speed * np.sin(heading) * dt
             return
+        index = space.index(xy)
         # Side openings appearing beside a walker: it may turn into them.
-        new_left = space.is_open(xy, heading + 0.5 * math.pi)
-        new_right = space.is_open(xy, heading - 0.5 * math.pi)
+        new_left = space.is_open(xy, heading + 0.5 * math.pi, index)
+        new_right = space.is_open(xy, heading - 0.5 * math.pi, index)
         appear_left = new_left & ~left_open
         appear_right = new_right & ~right_open
         turn = (appear_left | appear_right) & (rng.random(n) < p.branch_probability) & (speed > 0.05)
@@ -416,13 +439,13 @@ class TargetBelief:
             go_left = np.where(both, rng.random(n) < 0.5, appear_left)
             side = np.where(go_left, 0.5 * math.pi, -0.5 * math.pi)
             heading[turn] = heading[turn] + side[turn] + rng.normal(0.0, 0.15, np.count_nonzero(turn))
-            new_left[turn] = space.is_open(xy[turn], heading[turn] + 0.5 * math.pi)
-            new_right[turn] = space.is_open(xy[turn], heading[turn] - 0.5 * math.pi)
+            new_left[turn] = space.is_open(xy[turn], heading[turn] + 0.5 * math.pi, index[turn])
+            new_right[turn] = space.is_open(xy[turn], heading[turn] - 0.5 * math.pi, index[turn])
         left_open[:] = new_left
         right_open[:] = new_right
         # Turn along walls: remove the heading's component into a near wall.
-        clearance = space.clearance_at(xy)
-        gradient = space.gradient_at(xy)
+        clearance = space.clearance_at(xy, index)
+        gradient = space.gradient_at(xy, index)
         direction = np.column_stack([np.cos(heading), np.sin(heading)])
         into = np.sum(direction * gradient, axis=1)
         near = (clearance < p.wall_comfort_m) & (into < 0)
@@ -525,7 +548,7 @@ class TargetBelief:
         for i, target_s in enumerate(times_s):
             total = target_s - t
             if total > 0:
-                steps = max(1, int(math.ceil(total / self.params.step_s - 1e-9)))
+                steps = max(1, int(math.ceil(total / self.params.forecast_step_s - 1e-9)))
                 dt = total / steps
                 for _ in range(steps):
                     self._walk(xy, heading, speed, walk_speed, left, right, dt, self.rng)
@@ -561,141 +584,6 @@ def track_velocity(times_s, positions_m, window_s):
     return np.asarray(coefficients[0], dtype=float), np.asarray(coefficients[1], dtype=float)
 
 
-# ---------------------------------------------------------------------------------- viewpoints
-@dataclass
-class Viewpoint:
-    """Where to drive and look: the position, the look direction, and why."""
-    xy: np.ndarray
-    yaw_rad: float
-    score: float                 # revealed mass per second of travel
-    mass: float                  # probability mass it reveals at the arrival time
-    travel_s: float
-    is_last_seen: bool = False   # the candidate at the last observed position
-
-
-class ViewpointPlanner:
-    """Scores candidate viewpoints by the mass they reveal per second of travel."""
-
-    RAYS = 72
-
-    def __init__(self, params: BeliefParams, occupancy_map):
-        from person_follower.prediction.map_aware import FreeSpaceGraph
-        from person_follower.simulation.raycast import GridRayCaster
-        self.params = params
-        self.map = occupancy_map
-        self.graph = FreeSpaceGraph(occupancy_map, params.graph_resolution_m, params.robot_clearance_m, 0.0, 0.0)
-        blocked = ~occupancy_map.free_mask()
-        self.caster = GridRayCaster(blocked, occupancy_map.resolution,
-                                    (occupancy_map.origin_x, occupancy_map.origin_y), params.max_range_m + 1.0)
-        self.ray_angles = np.arange(self.RAYS) * TWO_PI / self.RAYS
-
-    def route_distances(self, start_xy):
-        """(start node, walking distance to every graph node, predecessors) from start_xy."""
-        from scipy.sparse.csgraph import dijkstra
-        start = self.graph.nearest_node(start_xy, 2.0)
-        if start < 0:
-            return -1, None, None
-        distances, predecessors = dijkstra(self.graph.matrix, directed=False, indices=start,
-                                           return_predecessors=True, limit=self.params.max_travel_m)
-        return start, distances, predecessors
-
-    def candidates(self, belief_xy, belief_weights, start, distances, predecessors, extra_xy=()):
-        """Candidate positions (K, 2) and their travel distances: along the routes to the mass."""
-        p = self.params
-        graph = self.graph
-        cell = np.floor(belief_xy / p.cluster_cell_m).astype(np.int64)
-        keys, inverse = np.unique(cell, axis=0, return_inverse=True)
-        mass = np.bincount(inverse.reshape(-1), weights=belief_weights, minlength=len(keys))
-        nodes = []
-        for k in np.argsort(mass)[::-1][:p.max_clusters]:
-            members = inverse.reshape(-1) == k
-            centre = np.sum(belief_xy[members] * belief_weights[members, None], axis=0) / mass[k]
-            goal = graph.nearest_node(centre, p.cluster_cell_m)
-            if goal < 0 or not np.isfinite(distances[goal]):
-                continue
-            route = [goal]
-            while route[-1] != start and route[-1] >= 0:
-                route.append(predecessors[route[-1]])
-            route = np.array(route[::-1])
-            arc = distances[route]
-            marks = np.arange(0.0, arc[-1] + 1e-9, p.candidate_spacing_m)
-            picks = np.unique(np.searchsorted(arc, marks).clip(0, len(route) - 1))
-            nodes.extend(route[picks].tolist())
-            nodes.append(int(goal))
-        for xy in extra_xy:
-            node = graph.nearest_node(xy, 1.0)
-            if node >= 0 and np.isfinite(distances[node]):
-                nodes.append(node)
-        nodes = np.unique(np.array(nodes, dtype=np.int64)) if nodes else np.zeros(0, dtype=np.int64)
-        return nodes
-
-    def visible_mass(self, origin_xy, positions, approach_yaw):
-        """(mass in the best field of view, its look direction, turn needed) from origin_xy.
-
-        positions (M, 2) are equally weighted particles; occlusion by the map's walls.
-        """
-        p = self.params
-        ranges, _ = self.caster.cast(origin_xy, self.ray_angles, p.max_range_m)
-        rel = positions - np.asarray(origin_xy)
-        distance = np.hypot(rel[:, 0], rel[:, 1])
-        bearing = np.arctan2(rel[:, 1], rel[:, 0])
-        ray = np.round(np.mod(bearing, TWO_PI) / (TWO_PI / self.RAYS)).astype(np.int64) % self.RAYS
-        visible = (distance >= p.min_range_m) & (distance <= p.max_range_m) & \
-            (distance <= ranges[ray] - p.occlusion_margin_m)
-        if not np.any(visible):
-            return 0.0, approach_yaw, 0.0
-        histogram = np.bincount(ray[visible], minlength=self.RAYS).astype(float) / positions.shape[0]
-        width = max(1, int(round((p.camera_fov_rad - 2 * p.fov_margin_rad) / (TWO_PI / self.RAYS))))
-        window = np.convolve(np.concatenate([histogram, histogram[:width - 1]]), np.ones(width), mode='valid')
-        best = int(np.argmax(window))
-        yaw = float(wrap(self.ray_angles[best] + 0.5 * (width - 1) * TWO_PI / self.RAYS))
-        return float(window[best]), yaw, abs(float(wrap(yaw - approach_yaw)))
-
-    def choose(self, robot_xy, robot_yaw, now_s, belief, snapshots_s, snapshots, last_seen_xy=None,
-               current=None):
-        """The best Viewpoint (or None) and the ranked list [Viewpoint].
-
-        snapshots (T, M, 2): the belief forecast to the times snapshots_s (ascending).
-        current: the viewpoint being driven to, kept unless another scores hysteresis times better.
-        """
-        p = self.params
-        start, distances, predecessors = self.route_distances(robot_xy)
-        if start < 0:
-            return None, []
-        extra = [robot_xy]
-        if last_seen_xy is not None:
-            extra.append(last_seen_xy)
-        if current is not None:
-            extra.append(current.xy)
-        nodes = self.candidates(belief.xy, belief.weights, start, distances, predecessors, extra)
-        graph = self.graph
-        ranked = []
-        for node in nodes:
-            xy = graph.positions_m[node]
-            travel_m = float(distances[node])
-            travel_s = travel_m / p.robot_speed_mps
-            if node == start:
-                approach = robot_yaw
-            else:
-                before = predecessors[node]
-                approach = math.atan2(*(xy - graph.positions_m[before])[::-1]) if before >= 0 else robot_yaw
-            k = int(np.clip(np.searchsorted(snapshots_s, now_s + travel_s), 0, len(snapshots_s) - 1))
-            mass, yaw, turn_rad = self.visible_mass(xy, snapshots[k], approach)
-            total_s = max(travel_s + turn_rad / p.robot_turn_radps, p.min_travel_time_s)
-            mass *= p.detection_probability
-            is_last = last_seen_xy is not None and math.dist(xy, last_seen_xy) <= 1.5 * p.graph_resolution_m
-            ranked.append(Viewpoint(xy.copy(), yaw, mass / total_s, mass, travel_s, is_last))
-        ranked.sort(key=lambda v: v.score, reverse=True)
-        if not ranked:
-            return None, []
-        best = ranked[0]
-        if current is not None:
-            same = [v for v in ranked if math.dist(v.xy, current.xy) <= 1.5 * p.graph_resolution_m]
-            if same and same[0].score > 0 and best.score < p.hysteresis * same[0].score:
-                best = same[0]
-        return best, ranked
-
-
 # ---------------------------------------------------------------------------------- the predictor
 class BeliefPredictor:
     """The belief as a predictor (same interface as TrajectoryPredictor) and as an online tracker.
@@ -722,6 +610,7 @@ class BeliefPredictor:
         self._planner_map = self._planner = None
         self.belief: Optional[TargetBelief] = None
         self.robot_pose = None           # (x, y, yaw) of the camera, from the latest view
+        self.last_view: Optional[CameraView] = None
         self.viewpoint: Optional[Viewpoint] = None
         self.ranked: List[Viewpoint] = []
         self.last_interval_s = 0.1
@@ -744,13 +633,25 @@ class BeliefPredictor:
             self._planner = ViewpointPlanner(self.params, occupancy_map)
         return self._planner
 
+    def prepare(self, occupancy_map):
+        """Build the map's walkable space and viewpoint tables now (they take a second), not on the first loss."""
+        self.space(occupancy_map)
+        self.planner(occupancy_map)
+
     # -- as a predictor ------------------------------------------------------------
     def predict(self, times_s, positions_m, occupancy_map):
-        """Seed from the history and forecast num_predicted points at its sampling interval.
+        """Seed from the history and forecast num_predicted points at its sampling interval."""
+        if occupancy_map is None:
+            return PredictionResult.failure('no map received yet', self.model_name)
+        return self._predict(times_s, positions_m, occupancy_map)
 
-        occupancy_map None: an open scene, no walls (the walk is constant velocity with a
-        diffusing heading; the mean is then a damped constant-velocity prediction).
-        """
+    def extrapolate(self, times_s, positions_m):
+        """As predict in an open scene, without walls: the walk is then constant velocity with a
+        diffusing heading (and a few stopping or turned-back particles), so the mean is a damped
+        constant-velocity prediction. The goal is the mean's last point."""
+        return self._predict(times_s, positions_m, None)
+
+    def _predict(self, times_s, positions_m, occupancy_map):
         times_s, positions_m, reason = validate_history(times_s, positions_m, self.min_points)
         if reason:
             return PredictionResult.failure(reason, self.model_name)
@@ -761,11 +662,20 @@ class BeliefPredictor:
         return self._result(belief, times_ahead, occupancy_map, viewpoint=None,
                             why='belief of %d particles seeded at the last position' % belief.xy.shape[0])
 
-    def _result(self, belief, times_ahead, occupancy_map, viewpoint, why, ranked=()):
-        forecast = belief.forecast(times_ahead)
-        path = forecast.mean(axis=0)
+    def _result(self, belief, times_ahead, occupancy_map, viewpoint, why, ranked=(), forecast=None):
+        """PredictionResult: the forecast mean at times_ahead (forecast: (times, positions) to
+        interpolate it from, else walked at exactly those times)."""
+        if forecast is None:
+            positions = belief.forecast(times_ahead)
+            path, last = positions.mean(axis=1), positions[-1]
+        else:
+            snapshot_s, positions = forecast
+            means = positions.mean(axis=1)
+            path = np.column_stack([np.interp(times_ahead, snapshot_s, means[:, 0]),
+                                    np.interp(times_ahead, snapshot_s, means[:, 1])])
+            last = positions[min(int(np.searchsorted(snapshot_s, times_ahead[-1])), len(snapshot_s) - 1)]
         lpp = path[-1].copy()
-        spread = float(np.sqrt(np.mean(np.sum((forecast[-1] - lpp) ** 2, axis=1))))
+        spread = float(np.sqrt(np.mean(np.sum((last - lpp) ** 2, axis=1))))
         result = PredictionResult(success=True, reason=why, model=self.model_name, times_s=times_ahead,
                                   path_m=path, last_predicted_position=lpp,
                                   confidence=float(math.exp(-spread / 2.0)))
@@ -773,7 +683,7 @@ class BeliefPredictor:
             result.goal = viewpoint.xy.copy()
             result.goal_yaw_rad = viewpoint.yaw_rad
             # The chosen viewpoint first (hysteresis may keep it over a slightly better one).
-            order = [viewpoint] + [v for v in ranked if v is not viewpoint][:3]
+            order = best_first(viewpoint, ranked)
             result.hypotheses = [GoalHypothesis(goal=v.xy.copy(), probability=v.mass, path_m=v.xy[None].copy(),
                                                 length_m=v.travel_s * self.params.robot_speed_mps,
                                                 heading_agreement=1.0) for v in order]
@@ -814,6 +724,7 @@ class BeliefPredictor:
     def observe_unseen(self, view: CameraView):
         """One camera frame without the target; returns the mass it saw (0 with no belief)."""
         self.robot_pose = (float(view.origin_xy[0]), float(view.origin_xy[1]), float(view.yaw_rad))
+        self.last_view = view
         if self.belief is None or view.stamp_s < self.belief.time_s:
             return 0.0
         return self.belief.observe_unseen(view)
@@ -838,12 +749,15 @@ class BeliefPredictor:
         why = 'belief of %d particles, %.2f s after the loss, %d frames without the target (%.0f %% left)' % (
             belief.xy.shape[0], belief.time_s - belief.seed_time_s, belief.frames_seen, 100.0 * belief.evidence)
         near = 0.0
+        horizon_s = max(p.forecast_horizon_s, times_ahead[-1] - belief.time_s)
+        snapshots_s = belief.time_s + np.arange(0.0, horizon_s + p.forecast_period_s - 1e-9, p.forecast_period_s)
+        snapshots = belief.forecast(snapshots_s)
         if planner is not None and self.robot_pose is not None:
-            snapshots_s = belief.time_s + np.arange(0.0, p.forecast_horizon_s + 1e-9, p.forecast_period_s)
-            snapshots = belief.forecast(snapshots_s)
             x, y, yaw = self.robot_pose
-            viewpoint, ranked = planner.choose(np.array([x, y]), yaw, belief.time_s, belief, snapshots_s,
-                                               snapshots, belief.last_seen_xy, self.viewpoint)
+            view = self.last_view if (self.last_view is not None
+                                      and self.last_view.stamp_s >= belief.time_s - 0.5) else None
+            viewpoint, ranked = planner.choose(np.array([x, y]), yaw, belief.time_s, snapshots_s, snapshots,
+                                               view, self.viewpoint)
             # Is the target most likely still near the LOP by the time the robot gets there?
             lop_travel_s = math.dist((x, y), belief.last_seen_xy) / p.robot_speed_mps
             k = int(np.clip(np.searchsorted(snapshots_s, belief.time_s + lop_travel_s), 0, len(snapshots_s) - 1))
@@ -853,7 +767,8 @@ class BeliefPredictor:
                 why += '; viewpoint (%.2f, %.2f) looking %.0f deg reveals %.2f in %.1f s' % (
                     viewpoint.xy[0], viewpoint.xy[1], math.degrees(viewpoint.yaw_rad), viewpoint.mass,
                     viewpoint.travel_s)
-        result = self._result(belief, times_ahead, self.occupancy_map, viewpoint, why, ranked)
+        result = self._result(belief, times_ahead, self.occupancy_map, viewpoint, why, ranked,
+                              forecast=(snapshots_s, snapshots))
         if result.success:
             result.near_last_seen_probability = near
             result.particles_xy = belief.xy

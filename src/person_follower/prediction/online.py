@@ -12,7 +12,9 @@ from person_follower.prediction.result import PredictionResult
 # The keys of config/trajectory_predictor.yaml: the online layer's, the predictors' and, under
 # map_aware/, the map-aware predictor's; under belief/, the belief's (belief.BeliefParams).
 ONLINE_KEYS = ('model', 'frame_id', 'history_size', 'min_sample_interval_s', 'max_gap_s', 'lost_timeout_s',
-               'predict_on_loss')
+               'predict_on_loss', 'depth_topic', 'camera_info_topic', 'base_frame', 'view_band_rows',
+               'view_column_step', 'tf_timeout_s', 'particles_rate_hz')
+STRING_KEYS = ('model', 'frame_id', 'depth_topic', 'camera_info_topic', 'base_frame')
 PREDICTOR_KEYS = ('num_predicted', 'hold_index', 'axis_constraint', 'min_points', 'goal_clearance_m',
                   'check_whole_path', 'confidence_residual_scale_m', 'constant_velocity_window_s')
 MAP_AWARE_KEYS = ('graph_resolution_m', 'body_clearance_m', 'comfort_clearance_m', 'wall_cost_gain',
@@ -47,7 +49,10 @@ def online_predictor_from_config(config, model=None):
     for key in BOOLEAN_KEYS:
         if not isinstance(config[key], bool):
             raise ValueError('parameter %s must be true or false, got %r' % (key, config[key]))
-    not_numbers = BOOLEAN_KEYS + ('model', 'frame_id')
+    not_numbers = BOOLEAN_KEYS + STRING_KEYS
+    for key in STRING_KEYS:
+        if not isinstance(config[key], str):
+            raise ValueError('parameter %s must be a string, got %r' % (key, config[key]))
     numbers = [(k, config[k]) for k in ONLINE_KEYS + PREDICTOR_KEYS if k not in not_numbers]
     numbers += [('map_aware/' + k, v) for k, v in map_aware.items()]
     for key, value in numbers:
@@ -55,6 +60,13 @@ def online_predictor_from_config(config, model=None):
             raise ValueError('parameter %s must be a number, got %r' % (key, value))
     if int(config['history_size']) != config['history_size'] or config['history_size'] < 3:
         raise ValueError('parameter history_size must be an integer >= 3, got %r' % config['history_size'])
+    for key in ('view_band_rows', 'view_column_step'):
+        if int(config[key]) != config[key] or config[key] < (0 if key == 'view_band_rows' else 1):
+            raise ValueError('parameter %s must be an integer >= %d, got %r'
+                             % (key, 0 if key == 'view_band_rows' else 1, config[key]))
+    for key in ('tf_timeout_s', 'particles_rate_hz'):
+        if not config[key] > 0:
+            raise ValueError('parameter %s must be > 0, got %r' % (key, config[key]))
     params = {key: config[key] for key in PREDICTOR_KEYS}
     params.update(map_aware)
     params['belief'] = BeliefParams.from_dict(belief)
@@ -83,6 +95,8 @@ class OnlinePredictor:
 
     def set_map(self, occupancy_map):
         self.occupancy_map = occupancy_map
+        if self.keeps_belief and occupancy_map is not None:
+            self.predictor.prepare(occupancy_map)
 
     @property
     def keeps_belief(self):
@@ -115,6 +129,16 @@ class OnlinePredictor:
             if self.keeps_belief:
                 self.predictor.stop()
         return False
+
+    def observe_view(self, view):
+        """A camera frame (belief.CameraView) while the target is not being seen: thins the belief.
+
+        Returns the probability mass the frame saw (0 without an active belief, or while the
+        target is tracked).
+        """
+        if not self.keeps_belief or self.tracking or not self.predictor.active:
+            return 0.0
+        return self.predictor.observe_unseen(view)
 
     def check_timeout(self, now_s):
         """True once when no people frame came for lost_timeout_s while tracking."""

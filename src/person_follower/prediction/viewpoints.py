@@ -1,0 +1,219 @@
+"""Where to look for the lost target: viewpoints scored by the belief mass they reveal per second.
+
+A viewpoint is a robot position (on a lattice of the places the robot fits) and a
+look direction. It is scored, for the belief forecast to the time the robot would get
+there, by the probability mass a camera there would see that the camera does not see
+now (a viewpoint only pays for what it adds), divided by the time to get there along
+the global planner's route (Dijkstra on the free space the robot fits through) and to
+turn to look:
+
+    score = detection_probability * gain / max(travel_s + turn_s, min_travel_time_s)
+
+Visibility is the same model as the negative information of belief.CameraView: the
+camera's field of view, its depth range, and occlusion, here by the map's walls (a
+line-of-sight table from every lattice place to every patch of walkable floor within
+range, computed once per map). The particles are counted by patch (``bin_cell_m``).
+The current viewpoint is kept until another scores ``hysteresis`` times better.
+"""
+import math
+from dataclasses import dataclass
+from typing import List, Optional
+
+import numpy as np
+from scipy import ndimage
+from scipy.sparse.csgraph import dijkstra
+
+TWO_PI = 2.0 * math.pi
+BEARING_BINS = 36          # 10 degrees
+
+
+def wrap(angle_rad):
+    return (angle_rad + math.pi) % TWO_PI - math.pi
+
+
+@dataclass
+class Viewpoint:
+    """Where to drive and look: the position, the look direction, and why."""
+    xy: np.ndarray
+    yaw_rad: float
+    score: float                 # revealed mass per second of travel and turning
+    mass: float                  # the probability mass it adds to what the camera sees now
+    travel_s: float
+
+
+class ViewpointPlanner:
+    """Lattice of viewpoints, patches of floor, the line of sight between them, routes to them."""
+
+    def __init__(self, params, occupancy_map):
+        from person_follower.prediction.map_aware import FreeSpaceGraph
+        self.params = p = params
+        self.map = occupancy_map
+        free = occupancy_map.free_mask()
+        resolution = occupancy_map.resolution
+        clearance_m = (ndimage.distance_transform_edt(np.pad(free, 1))[1:-1, 1:-1] - 0.5) * resolution
+        self._free = free
+        # Patches of floor where a person can stand, and places where the robot fits.
+        self.bins_xy = self._lattice(clearance_m >= p.body_clearance_m, p.bin_cell_m)
+        self.candidates_xy = self._lattice(clearance_m >= p.robot_clearance_m, p.candidate_spacing_m)
+        self.graph = FreeSpaceGraph(occupancy_map, p.graph_resolution_m, p.robot_clearance_m, 0.0, 0.0)
+        self._candidate_node = np.array([self.graph.nearest_node(xy, p.candidate_spacing_m)
+                                         for xy in self.candidates_xy], dtype=np.int64) \
+            if len(self.candidates_xy) else np.zeros(0, dtype=np.int64)
+        self._bin_origin = np.array([occupancy_map.origin_x, occupancy_map.origin_y])
+        self._bin_shape = (int(math.ceil(occupancy_map.height * resolution / p.bin_cell_m)),
+                           int(math.ceil(occupancy_map.width * resolution / p.bin_cell_m)))
+        self._bin_of_cell = np.full(self._bin_shape[0] * self._bin_shape[1] + 1, -1, dtype=np.int64)
+        if len(self.bins_xy):
+            cells = np.floor((self.bins_xy - self._bin_origin) / p.bin_cell_m).astype(np.int64)
+            self._bin_of_cell[cells[:, 1] * self._bin_shape[1] + cells[:, 0]] = np.arange(len(self.bins_xy))
+        self._line_of_sight()
+
+    def _lattice(self, mask, spacing_m):
+        """Centres of the lattice cells (spacing_m) whose centre point lies in mask."""
+        m = self.map
+        if not mask.any():
+            return np.zeros((0, 2))
+        width_m, height_m = m.width * m.resolution, m.height * m.resolution
+        xs = m.origin_x + (np.arange(int(width_m / spacing_m)) + 0.5) * spacing_m
+        ys = m.origin_y + (np.arange(int(height_m / spacing_m)) + 0.5) * spacing_m
+        gx, gy = np.meshgrid(xs, ys)
+        points = np.column_stack([gx.ravel(), gy.ravel()])
+        cells = m.world_to_cell(points)
+        inside = m.in_bounds(cells)
+        ok = np.zeros(len(points), dtype=bool)
+        ok[inside] = mask[cells[inside, 1], cells[inside, 0]]
+        return points[ok]
+
+    def _line_of_sight(self):
+        """Sparse table: for every candidate, the patches within range it sees, and their bearings."""
+        p = self.params
+        m = self.map
+        entries_c, entries_b, entries_bearing, entries_range = [], [], [], []
+        if len(self.candidates_xy) and len(self.bins_xy):
+            from scipy.spatial import cKDTree
+            tree = cKDTree(self.bins_xy)
+            step_m = m.resolution
+            for c, origin in enumerate(self.candidates_xy):
+                near = np.array(tree.query_ball_point(origin, p.max_range_m), dtype=np.int64)
+                if near.size == 0:
+                    continue
+                rel = self.bins_xy[near] - origin
+                distance = np.hypot(rel[:, 0], rel[:, 1])
+                keep = distance >= p.min_range_m
+                near, rel, distance = near[keep], rel[keep], distance[keep]
+                if near.size == 0:
+                    continue
+                samples = int(math.ceil(p.max_range_m / step_m))
+                fractions = np.linspace(0.0, 1.0, samples)
+                points = origin + fractions[None, :, None] * rel[:, None, :]          # (K, S, 2)
+                cells = m.world_to_cell(points)
+                inside = m.in_bounds(cells)
+                free = np.zeros(inside.shape, dtype=bool)
+                free[inside] = self._free[cells[..., 1][inside], cells[..., 0][inside]]
+                # Only the samples up to each patch count (the fractions are of its own distance).
+                visible = free.all(axis=1)
+                near, rel, distance = near[visible], rel[visible], distance[visible]
+                entries_c.append(np.full(near.size, c, dtype=np.int64))
+                entries_b.append(near)
+                entries_bearing.append(np.arctan2(rel[:, 1], rel[:, 0]))
+                entries_range.append(distance)
+        cat = (lambda parts, dtype: np.concatenate(parts).astype(dtype) if parts else np.zeros(0, dtype=dtype))
+        self.los_candidate = cat(entries_c, np.int64)
+        self.los_bin = cat(entries_b, np.int64)
+        self.los_bearing = cat(entries_bearing, float)
+        self.los_bearing_bin = (np.floor(np.mod(self.los_bearing, TWO_PI) / (TWO_PI / BEARING_BINS))
+                                .astype(np.int64) % BEARING_BINS)
+
+    # -- helpers -----------------------------------------------------------------------
+    def bin_index(self, xy):
+        """Patch of each point (N, 2), -1 off the walkable floor."""
+        cells = np.floor((np.asarray(xy, dtype=float) - self._bin_origin) / self.params.bin_cell_m).astype(np.int64)
+        rows, cols = self._bin_shape
+        inside = (cells[:, 0] >= 0) & (cells[:, 0] < cols) & (cells[:, 1] >= 0) & (cells[:, 1] < rows)
+        flat = np.where(inside, cells[:, 1] * cols + cells[:, 0], rows * cols)
+        return self._bin_of_cell[flat]
+
+    def bin_masses(self, snapshots):
+        """(T, B) probability mass per patch of equally weighted forecast particles (T, M, 2)."""
+        count = len(self.bins_xy)
+        out = np.zeros((snapshots.shape[0], count))
+        for k, positions in enumerate(snapshots):
+            index = self.bin_index(positions)
+            ok = index >= 0
+            out[k] = np.bincount(index[ok], minlength=count) / positions.shape[0]
+        return out
+
+    def seen_now(self, view, caster_free=None):
+        """Boolean per patch: inside what the camera sees from its present pose (belief.CameraView)."""
+        if view is None or not len(self.bins_xy):
+            return np.zeros(len(self.bins_xy), dtype=bool)
+        return view.seen(self.bins_xy, self.params)
+
+    # -- the choice --------------------------------------------------------------------
+    def choose(self, robot_xy, robot_yaw, now_s, snapshots_s, snapshots, view=None, current=None):
+        """(best Viewpoint or None, ranked [Viewpoint] best first, up to 8).
+
+        snapshots (T, M, 2): the belief forecast to the times snapshots_s (ascending,
+        the first one now). view: what the camera sees now (a belief.CameraView), whose
+        mass a viewpoint does not get credit for. current: the viewpoint being driven to.
+        """
+        p = self.params
+        if not len(self.candidates_xy) or not len(self.los_candidate):
+            return None, []
+        start = self.graph.nearest_node(robot_xy, 2.0)
+        if start < 0:
+            return None, []
+        distances, predecessors = dijkstra(self.graph.matrix, directed=False, indices=start,
+                                           return_predecessors=True, limit=p.max_travel_m)
+        node = self._candidate_node
+        reachable = (node >= 0)
+        travel_m = np.full(len(node), np.inf)
+        travel_m[reachable] = distances[node[reachable]]
+        reachable &= np.isfinite(travel_m)
+        if not reachable.any():
+            return None, []
+        travel_s = travel_m / p.robot_speed_mps
+        # Heading on arrival: along the route's last step (the robot's own heading where it is).
+        approach = np.full(len(node), robot_yaw)
+        before = np.where(reachable, predecessors[np.where(node >= 0, node, 0)], -9999)
+        moved = reachable & (before >= 0)
+        if moved.any():
+            last_step = self.graph.positions_m[node[moved]] - self.graph.positions_m[before[moved]]
+            approach[moved] = np.arctan2(last_step[:, 1], last_step[:, 0])
+        # The belief at each candidate's arrival time, less what the camera already sees.
+        masses = self.bin_masses(snapshots)
+        masses[:, self.seen_now(view)] = 0.0
+        arrival = np.clip(np.searchsorted(snapshots_s, now_s + travel_s), 0, len(snapshots_s) - 1)
+        entry_mass = masses[arrival[self.los_candidate], self.los_bin] * reachable[self.los_candidate]
+        histogram = np.bincount(self.los_candidate * BEARING_BINS + self.los_bearing_bin, weights=entry_mass,
+                                minlength=len(node) * BEARING_BINS).reshape(len(node), BEARING_BINS)
+        width = max(1, int(round((p.camera_fov_rad - 2.0 * p.fov_margin_rad) / (TWO_PI / BEARING_BINS))))
+        circular = np.concatenate([histogram, histogram[:, :width - 1]], axis=1)
+        cumulative = np.concatenate([np.zeros((len(node), 1)), np.cumsum(circular, axis=1)], axis=1)
+        windows = cumulative[:, width:width + BEARING_BINS] - cumulative[:, :BEARING_BINS]
+        best_window = np.argmax(windows, axis=1)
+        gain = windows[np.arange(len(node)), best_window]
+        yaw = wrap((best_window + 0.5 * width) * (TWO_PI / BEARING_BINS))
+        turn_s = np.abs(wrap(yaw - approach)) / p.robot_turn_radps
+        total_s = np.maximum(travel_s + turn_s, p.min_travel_time_s)
+        score = np.where(reachable, p.detection_probability * gain / total_s, -1.0)
+        order = np.argsort(score)[::-1][:8]
+        ranked = [Viewpoint(self.candidates_xy[i].copy(), float(yaw[i]), float(score[i]),
+                            float(p.detection_probability * gain[i]), float(travel_s[i]))
+                  for i in order if score[i] > 0]
+        if not ranked:
+            return None, []
+        best = ranked[0]
+        if current is not None:
+            i = int(np.argmin(np.hypot(*(self.candidates_xy - current.xy).T)))
+            if score[i] > 0 and best.score < p.hysteresis * score[i]:
+                best = Viewpoint(self.candidates_xy[i].copy(), float(yaw[i]), float(score[i]),
+                                 float(p.detection_probability * gain[i]), float(travel_s[i]))
+        return best, ranked
+
+
+def best_first(best: Optional[Viewpoint], ranked: List[Viewpoint]) -> List[Viewpoint]:
+    """The chosen viewpoint, then the others of ranked."""
+    if best is None:
+        return []
+    return [best] + [v for v in ranked if math.dist(v.xy, best.xy) > 1e-6][:3]
