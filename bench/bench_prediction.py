@@ -69,7 +69,9 @@ GEOMETRIES = {
     't_junction_right': dict(map='t_junction.yaml', path=((4.0, 0.0), (11.0, 0.0), (11.0, -11.0)),
                              branch=(10.0, -11.5, 12.0, -1.0)),
 }
-GEOMETRY_MODELS = ('lr', 'constant_velocity', 'map_aware')
+GEOMETRY_MODELS = ('lr', 'constant_velocity', 'lr_map', 'map_aware', 'belief')
+# Predictors with no eq. 7 constraint to switch off.
+NO_CONSTRAINT = ('map_aware', 'belief', 'lr_map')
 # Same parameters as config/trajectory_predictor.yaml.
 PREDICTOR_PARAMS = dict(num_predicted=NUM_PREDICTED, goal_clearance_m=0.2, min_points=10)
 
@@ -224,7 +226,7 @@ def run_block(spec, occupancy_map, interval_s, samples_per_corner, seed, verbose
     models, unconstrained = {}, {}
     for name in PREDICTORS:
         models[name] = evaluate(name, samples, occupancy_map, axis_constraint=True)
-        if name != 'map_aware':
+        if name not in NO_CONSTRAINT:
             unconstrained[name] = evaluate(name, samples, occupancy_map, axis_constraint=False)
         if verbose:
             m = models[name]
@@ -253,13 +255,107 @@ def run_geometries(samples_per_geometry, seed):
     return out
 
 
+def loadavg():
+    with open('/proc/loadavg') as f:
+        return f.read().split()[:3]
+
+
+def belief_timing(repeats=200):
+    """Wall time of the belief's per-frame update (2000 particles) and of one online prediction.
+
+    A target lost 1 s after corner 1 of maps/lab_corridor.yaml; the camera looks from 2 m
+    behind the LOP down the first corridor. The frame's view is what the camera would see
+    there: each of 160 columns' depth of the first wall (ray cast in the map). Per frame
+    (25 Hz): walk 0.04 s on and thin what the view saw (observe_unseen); then one
+    online_result: the forecast (400 particles, 10 s) and the viewpoint choice.
+    """
+    from person_follower.prediction.belief import BeliefParams, BeliefPredictor, CameraView
+    from person_follower.simulation.raycast import GridRayCaster
+    occupancy_map = load_map(os.path.join(ROOT, 'maps', 'lab_corridor.yaml'))
+    params = BeliefParams()
+    predictor = BeliefPredictor(num_predicted=NUM_PREDICTED, belief=params)
+    predictor.prepare(occupancy_map)
+    times = np.arange(50) * NODE_INTERVAL_S
+    walk = np.column_stack([np.full(50, 5.7), 0.6 * times - 0.6 * times[-1] + 1.2])     # up corridor 1
+    walk[:25, 1] = 0.0
+    walk[:25, 0] = 5.7 - 0.6 * (times[24] - times[:25])
+    caster = GridRayCaster(occupancy_map.occupied_mask(), occupancy_map.resolution,
+                           (occupancy_map.origin_x, occupancy_map.origin_y), 12.0)
+    bearings = np.linspace(-0.5, 0.5, 160)
+    origin, yaw = (3.7, 0.0), 0.0
+    ranges, _ = caster.cast(origin, yaw + bearings, 12.0)
+    depths = ranges * np.cos(bearings)
+    frame_ms, result_ms, view_ms = [], [], []
+    load_before = loadavg()
+    for trial in range(max(1, repeats // 50)):
+        predictor.start(times, walk, occupancy_map)
+        t = times[-1]
+        for frame in range(50):
+            t += 0.04
+            start = time.perf_counter()
+            view = CameraView(t, origin, yaw, bearings, depths)
+            view_ms.append((time.perf_counter() - start) * 1e3)
+            start = time.perf_counter()
+            predictor.observe_unseen(view)
+            frame_ms.append((time.perf_counter() - start) * 1e3)
+        start = time.perf_counter()
+        predictor.online_result(t)
+        result_ms.append((time.perf_counter() - start) * 1e3)
+    out = dict(particles=params.num_particles, frames=len(frame_ms),
+               frame_update_ms_median=round(float(np.median(frame_ms)), 3),
+               frame_update_ms_p90=round(float(np.percentile(frame_ms, 90)), 3),
+               frame_update_ms_max=round(float(np.max(frame_ms)), 3),
+               online_result_ms_median=round(float(np.median(result_ms)), 2),
+               online_result_ms_max=round(float(np.max(result_ms)), 2),
+               loadavg_before=load_before, loadavg_after=loadavg(),
+               note='2 shared cores; re-measure on a quiet machine')
+    print('  belief: %d particles, frame update median %.2f ms (p90 %.2f, max %.2f); online_result median '
+          '%.1f ms; load %s -> %s' % (out['particles'], out['frame_update_ms_median'], out['frame_update_ms_p90'],
+                                      out['frame_update_ms_max'], out['online_result_ms_median'],
+                                      ' '.join(load_before), ' '.join(out['loadavg_after'])), flush=True)
+    return out
+
+
+PARTS = ('synthetic', 'eth_ucy', 'belief_timing')
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'prediction.json'))
     parser.add_argument('--samples', type=int, default=100, help='noisy walks per corner')
     parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--only', default=','.join(PARTS),
+                        help='comma-separated parts to run (%s); the others are kept from --out' % ', '.join(PARTS))
     args = parser.parse_args()
+    parts = [part for part in args.only.split(',') if part]
+    unknown = sorted(set(parts) - set(PARTS))
+    if unknown:
+        parser.error('unknown part(s): %s' % ', '.join(unknown))
+    report = {}
+    if os.path.exists(args.out) and set(parts) != set(PARTS):
+        with open(args.out) as f:
+            report = json.load(f)
+    if 'eth_ucy' in parts:
+        import real_pedestrians
+        print('real pedestrian tracks (ETH/UCY train splits):')
+        report['eth_ucy'] = real_pedestrians.run()
+    if 'belief_timing' in parts:
+        print('belief update timing:')
+        report['belief_timing'] = belief_timing()
+    if 'synthetic' in parts:
+        report.update(synthetic(args))
+    os.makedirs(os.path.dirname(args.out), exist_ok=True)
+    with open(args.out, 'w') as f:
+        json.dump(report, f, indent=2)
+    print('wrote %s' % args.out)
+    if 'synthetic' in parts:
+        chart = os.path.splitext(args.out)[0] + '.png'
+        plot(report, chart)
+        print('wrote %s' % chart)
 
+
+def synthetic(args):
+    """The paper's Figure 5 and the beyond-the-paper geometries, on the simulator walker."""
     scenario = load_scenario(SCENARIO)
     occupancy_map = load_map(scenario.map_path)
     report = dict(
@@ -281,13 +377,7 @@ def main():
     print('observations every %.3f s (paper fps):' % PAPER_INTERVAL_S)
     report['models_paper_fps'], report['models_paper_fps_unconstrained'], _ = run_block(
         scenario.target, occupancy_map, PAPER_INTERVAL_S, args.samples, args.seed, True)
-
-    os.makedirs(os.path.dirname(args.out), exist_ok=True)
-    with open(args.out, 'w') as f:
-        json.dump(report, f, indent=2)
-    chart = os.path.splitext(args.out)[0] + '.png'
-    plot(report, chart)
-    print('wrote %s and %s' % (args.out, chart))
+    return report
 
 
 if __name__ == '__main__':

@@ -74,7 +74,7 @@ belief:                            # -, any: parameters of the belief predictor 
   bin_cell_m: 0.5                  # m, > 0: the particles are counted by patches of floor this size for the viewpoints
   max_travel_m: 20.0               # m, > 0: farthest viewpoint considered (along the route)
   camera_fov_rad: 1.047            # rad, > 0: the camera's horizontal field of view (60 deg)
-  min_travel_time_s: 0.5           # s, > 0: a viewpoint's score is mass / max(travel + turn time, this)
+  viewpoint_overhead_s: 3.0        # s, > 0: a viewpoint's score is mass / (travel + turn time + this): a look costs time too
   hysteresis: 1.3                  # -, >= 1: a new viewpoint must score this much better than the current one
   near_last_seen_radius_m: 1.0     # m, > 0: "still near the LOP": within this of it when the robot gets there
   seed: 0                          # -, >= 0: seed of the belief's random numbers

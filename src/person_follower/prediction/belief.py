@@ -88,7 +88,7 @@ class BeliefParams:
     bin_cell_m: float = 0.5
     max_travel_m: float = 20.0
     camera_fov_rad: float = 1.047
-    min_travel_time_s: float = 0.5          # score = mass / max(travel + turn, this)
+    viewpoint_overhead_s: float = 3.0       # score = mass / (travel + turn + this): a look costs time too
     hysteresis: float = 1.3                 # a new viewpoint must score this much better than the current
     near_last_seen_radius_m: float = 1.0    # "still near the LOP" when the robot gets there
     seed: int = 0
@@ -123,7 +123,7 @@ class BeliefParams:
                      'opening_range_m', 'max_range_m', 'forecast_horizon_s', 'forecast_period_s',
                      'forecast_step_s',
                      'robot_speed_mps', 'robot_turn_radps', 'graph_resolution_m', 'candidate_spacing_m',
-                     'max_travel_m', 'bin_cell_m', 'camera_fov_rad', 'min_travel_time_s',
+                     'max_travel_m', 'bin_cell_m', 'camera_fov_rad', 'viewpoint_overhead_s',
                      'near_last_seen_radius_m', 'walking_speed_mps'):
             need(name, getattr(self, name) > 0, '> 0')
         for name in ('seed_position_std_m', 'seed_heading_std_rad', 'seed_speed_std_fraction',
@@ -756,8 +756,13 @@ class BeliefPredictor:
             x, y, yaw = self.robot_pose
             view = self.last_view if (self.last_view is not None
                                       and self.last_view.stamp_s >= belief.time_s - 0.5) else None
+            # A viewpoint reached (and looked from) is no longer kept by the hysteresis.
+            current = self.viewpoint
+            if current is not None and math.dist((x, y), current.xy) < 0.5 \
+                    and abs(float(wrap(yaw - current.yaw_rad))) < 0.35:
+                current = None
             viewpoint, ranked = planner.choose(np.array([x, y]), yaw, belief.time_s, snapshots_s, snapshots,
-                                               view, self.viewpoint)
+                                               view, current)
             # Is the target most likely still near the LOP by the time the robot gets there?
             lop_travel_s = math.dist((x, y), belief.last_seen_xy) / p.robot_speed_mps
             k = int(np.clip(np.searchsorted(snapshots_s, belief.time_s + lop_travel_s), 0, len(snapshots_s) - 1))

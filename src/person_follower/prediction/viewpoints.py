@@ -7,7 +7,10 @@ now (a viewpoint only pays for what it adds), divided by the time to get there a
 the global planner's route (Dijkstra on the free space the robot fits through) and to
 turn to look:
 
-    score = detection_probability * gain / max(travel_s + turn_s, min_travel_time_s)
+    score = detection_probability * gain / (travel_s + turn_s + viewpoint_overhead_s)
+
+(the overhead, a look's own cost in time, keeps the robot from trading a far place
+where most of the belief is for crumbs next to it.)
 
 Visibility is the same model as the negative information of belief.CameraView: the
 camera's field of view, its depth range, and occlusion, here by the map's walls (a
@@ -195,7 +198,7 @@ class ViewpointPlanner:
         gain = windows[np.arange(len(node)), best_window]
         yaw = wrap((best_window + 0.5 * width) * (TWO_PI / BEARING_BINS))
         turn_s = np.abs(wrap(yaw - approach)) / p.robot_turn_radps
-        total_s = np.maximum(travel_s + turn_s, p.min_travel_time_s)
+        total_s = travel_s + turn_s + p.viewpoint_overhead_s
         score = np.where(reachable, p.detection_probability * gain / total_s, -1.0)
         order = np.argsort(score)[::-1][:8]
         ranked = [Viewpoint(self.candidates_xy[i].copy(), float(yaw[i]), float(score[i]),

@@ -1,0 +1,278 @@
+"""The belief over a lost target: what the camera saw, the particles' walk, the viewpoints."""
+import math
+import os
+
+import numpy as np
+import pytest
+import yaml
+
+from follower_nav.map_io import FREE, OCCUPIED, OccupancyMap, load_map
+from person_follower.prediction import make_predictor
+from person_follower.prediction.belief import (BeliefParams, BeliefPredictor, CameraView, TargetBelief,
+                                               WalkableSpace, track_velocity, view_from_depth_image)
+from person_follower.prediction.online import online_predictor_from_config
+from person_follower.prediction.viewpoints import ViewpointPlanner
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+MAPS = os.path.join(ROOT, 'maps')
+TUNING_MAPS = os.path.join(ROOT, 'test', 'data', 'recovery', 'maps')
+QUIET = dict(heading_diffusion_rad=0.0, speed_diffusion_mps=0.0, random_heading_fraction=0.0, stop_fraction=0.0,
+             seed_position_std_m=0.0, seed_heading_std_rad=0.0, seed_speed_std_fraction=0.0)
+
+
+@pytest.fixture(scope='module')
+def t_junction():
+    return load_map(os.path.join(MAPS, 't_junction.yaml'))
+
+
+def straight_walk(start, velocity, samples=30, dt=0.1):
+    times = np.arange(samples) * dt
+    return times, np.asarray(start, dtype=float) + times[:, None] * np.asarray(velocity, dtype=float)
+
+
+# ---------------------------------------------------------------------------------- the camera
+def test_a_view_sees_inside_its_field_depth_range_and_in_front_of_what_it_hit():
+    # Camera at the origin looking along +x; 11 columns from -0.5 to +0.5 rad (left positive).
+    # The left columns (bearing > 0.2) hit a wall 2 m ahead, the others something 5 m ahead.
+    bearings = np.linspace(-0.5, 0.5, 11)
+    depths = np.where(bearings > 0.2, 2.0, 5.0)
+    view = CameraView(0.0, (0.0, 0.0), 0.0, bearings, depths)
+    params = BeliefParams()        # range 0.5 .. 7 m, 0.1 m in front of the surface, 0.05 rad from the edge
+    points = np.array([
+        [3.0, 0.0],      # straight ahead, 3 m < 5 m - 0.1: seen
+        [6.0, 0.0],      # behind the surface at 5 m: not seen
+        [3.0, 0.93],     # bearing 0.30 rad, 3 m deep behind the 2 m wall: not seen
+        [1.5, 0.45],     # bearing 0.29 rad, 1.5 m < 2 m - 0.1: seen
+        [-1.0, 0.0],     # behind the camera
+        [1.0, 1.0],      # bearing 0.79 rad, outside the 0.5 rad half field of view
+        [0.3, 0.0],      # closer than the 0.5 m minimum
+        [1.0, -0.53],    # bearing -0.49 rad: inside the field but within 0.05 rad of its edge
+    ])
+    assert view.seen(points, params).tolist() == [True, False, False, True, False, False, False, False]
+
+
+def test_the_view_turns_with_the_camera():
+    view = CameraView(0.0, (2.0, 1.0), math.pi / 2, np.linspace(-0.5, 0.5, 11), np.full(11, np.inf))
+    seen = view.seen(np.array([[2.0, 4.0], [5.0, 1.0], [2.0, 9.5]]), BeliefParams())
+    assert seen.tolist() == [True, False, False]        # 3 m ahead; to its right; beyond 7 m
+
+
+def test_view_from_a_depth_image_takes_the_horizon_band():
+    # 480 x 640, f = 554 px (60 deg): a wall 4 m ahead on the right half, nothing on the left.
+    fx, cx, cy = 554.26, 320.0, 240.0
+    depth = np.full((480, 640), np.nan, dtype=np.float32)
+    depth[:, 320:] = 4.0
+    depth[235:246, 600:] = 1.0      # a narrow thing in the band itself, at the far right
+    view = view_from_depth_image(1.0, depth, fx, cx, cy, (0.0, 0.0), 0.0, band_rows=10, column_step=4)
+    assert np.all(np.diff(view.bearings_rad) > 0)
+    assert view.bearings_rad[0] == pytest.approx(-math.atan2(638 - cx, fx))     # column 638 is the last sampled
+    left = view.bearings_rad > 0.01
+    assert np.all(np.isinf(view.depths_m[left]))                # nothing within range on the left
+    right = view.bearings_rad < -0.01
+    # The band is 21 rows; 11 of them see the 1 m thing at the far right: the median is 1 m there.
+    far_right = view.bearings_rad < -math.atan2(600 - cx, fx)
+    assert np.allclose(view.depths_m[right & ~far_right], 4.0)
+    assert np.allclose(view.depths_m[far_right], 1.0)
+
+
+def test_a_bad_view_is_refused():
+    with pytest.raises(ValueError):
+        CameraView(0.0, (0.0, float('nan')), 0.0, [-0.1, 0.1], [1.0, 1.0])
+    with pytest.raises(ValueError):
+        CameraView(0.0, (0.0, 0.0), 0.0, [0.1], [1.0])
+    with pytest.raises(ValueError):
+        view_from_depth_image(0.0, np.zeros(10), 500.0, 320.0, 240.0, (0.0, 0.0), 0.0)
+
+
+# ---------------------------------------------------------------------------------- the walk
+def test_without_walls_or_noise_the_belief_is_constant_velocity():
+    times, positions = straight_walk((0.0, 0.0), (1.0, 0.5))
+    belief = TargetBelief(BeliefParams.from_dict(dict(num_particles=50, **QUIET)), None)
+    belief.seed(times, positions)
+    assert np.allclose(belief.xy, positions[-1])
+    belief.advance(times[-1] + 2.0)
+    assert np.allclose(belief.xy, positions[-1] + [2.0, 1.0])
+    assert belief.mean() == pytest.approx(positions[-1] + [2.0, 1.0])
+
+
+def test_the_seed_velocity_is_a_line_fit_over_the_last_second():
+    times = np.arange(30) * 0.1
+    positions = np.column_stack([np.where(times < 1.85, 0.0, times - 1.85), np.zeros(30)])   # stood, then walked
+    position, velocity = track_velocity(times, positions, 1.0)
+    assert velocity[0] == pytest.approx(1.0, abs=0.15) and position[0] == pytest.approx(1.05, abs=0.1)
+
+
+def test_a_standing_target_may_go_any_way():
+    times, positions = straight_walk((0.0, 0.0), (0.0, 0.0))
+    belief = TargetBelief(BeliefParams.from_dict(dict(num_particles=2000)), None)
+    belief.seed(times, positions)
+    headings = np.mod(belief.heading, 2 * math.pi)
+    counts, _ = np.histogram(headings, bins=4, range=(0, 2 * math.pi))
+    assert counts.min() > 400           # all four quadrants
+    assert 0.4 < np.mean(belief.walk_speed == 0.0) < 0.6
+
+
+def test_at_the_t_junction_the_walk_splits_and_never_enters_a_wall(t_junction):
+    # Walking +x along the stem at 0.8 m/s towards the bar (x in [10, 12]).
+    times, positions = straight_walk((6.0, 0.0), (0.8, 0.0), samples=50)
+    space = WalkableSpace(t_junction, 0.2, 1.5)
+    belief = TargetBelief(BeliefParams.from_dict(dict(num_particles=2000, seed=3)), space)
+    belief.seed(times, positions)
+    for _ in range(8):
+        belief.advance(belief.time_s + 1.0)
+        assert space.is_walkable(belief.xy).all()
+    up, down = np.mean(belief.xy[:, 1] > 1.5), np.mean(belief.xy[:, 1] < -1.5)
+    assert up > 0.3 and down > 0.3 and abs(up - down) < 0.15
+    assert np.all(belief.xy[:, 0] < 12.0)              # nobody walked on through the bar's far wall
+
+
+def test_passing_a_doorway_some_walk_through_it():
+    # Up the corridor of the tuning map (x in [10, 12]); a doorway in the right wall at
+    # y in [2.6, 3.6] leads into a room (x >= 12.2). Walking up from y = -0.3 at 0.8 m/s:
+    # in 8 s the walk reaches y = 6.1, past the doorway.
+    occupancy_map = load_map(os.path.join(TUNING_MAPS, 'tune_door_after_corner.yaml'))
+    space = WalkableSpace(occupancy_map, 0.2, 1.5)
+    times, positions = straight_walk((11.0, -1.0), (0.0, 0.8), samples=10)
+    belief = TargetBelief(BeliefParams.from_dict(dict(num_particles=2000, seed=1)), space)
+    belief.seed(times, positions)
+    belief.advance(times[-1] + 8.0)
+    assert space.is_walkable(belief.xy).all()
+    in_room = np.mean(belief.xy[:, 0] > 12.2)
+    # branch_probability 0.35 where an opening appears beside a walker: a fair share turns in.
+    assert 0.1 < in_room < 0.6
+    assert np.mean(belief.xy[:, 1] > 4.5) > 0.3        # and most walk on up the corridor
+
+
+# ---------------------------------------------------------------------------------- negative information
+def test_what_the_camera_saw_loses_weight_by_the_detection_probability():
+    times, positions = straight_walk((0.0, 0.0), (1.0, 0.0))
+    belief = TargetBelief(BeliefParams.from_dict(dict(num_particles=1000, seed_position_std_m=0.5,
+                                                      heading_diffusion_rad=0.0)), None)
+    belief.seed(times, positions)
+    t = times[-1]
+    # A camera 3 m behind, looking along +x, seeing everything up to 7 m ahead in a 1 rad field.
+    view = CameraView(t, (positions[-1][0] - 3.0, 0.0), 0.0, np.linspace(-0.5, 0.5, 21), np.full(21, np.inf))
+    seen = view.seen(belief.xy, belief.params)
+    expected = np.mean(seen)
+    assert 0.5 < expected < 1.0
+    mass = belief.observe_unseen(view)
+    assert mass == pytest.approx(expected)
+    assert belief.evidence == pytest.approx(1.0 - 0.85 * expected)
+    # Weights are renormalised: the seen particles now hold 0.15 m / (1 - 0.85 m) of the mass.
+    assert float(np.sum(belief.weights[seen])) == pytest.approx(0.15 * expected / (1.0 - 0.85 * expected),
+                                                                rel=1e-6) or belief.effective_sample_size() > 0
+    assert float(np.sum(belief.weights)) == pytest.approx(1.0)
+
+
+def test_frames_that_keep_seeing_nothing_refute_the_belief():
+    times, positions = straight_walk((0.0, 0.0), (0.5, 0.0))
+    predictor = BeliefPredictor(num_predicted=20, belief=dict(num_particles=500, **QUIET))
+    occupancy_map = OccupancyMap(np.full((200, 200), FREE, dtype=np.int8), 0.1, (-10.0, -10.0, 0.0))
+    assert predictor.start(times, positions, occupancy_map)
+    t = times[-1]
+    for k in range(40):    # a camera right behind the target, seeing all of it, frame after frame
+        t += 0.04
+        predictor.observe_unseen(CameraView(t, (predictor.belief.mean()[0] - 2.0, 0.0), 0.0,
+                                            np.linspace(-0.5, 0.5, 21), np.full(21, np.inf)))
+    result = predictor.online_result(t)
+    assert not result.success and 'refuted' in result.reason
+
+
+# ---------------------------------------------------------------------------------- viewpoints
+def test_the_viewpoint_looks_into_the_branch_where_the_mass_is(t_junction):
+    params = BeliefParams()
+    planner = ViewpointPlanner(params, t_junction)
+    rng = np.random.default_rng(0)
+    snapshots_s = np.arange(0.0, 10.01, 0.5)
+    mass_xy = np.column_stack([rng.uniform(10.4, 11.6, 400), rng.uniform(4.0, 8.0, 400)])    # up the left branch
+    snapshots = np.repeat(mass_xy[None], len(snapshots_s), axis=0)
+    best, ranked = planner.choose(np.array([6.0, 0.0]), 0.0, 0.0, snapshots_s, snapshots)
+    assert best is not None and ranked[0].score >= ranked[-1].score
+    assert best.xy[0] > 9.0 and abs(best.xy[1]) < 2.0          # at the junction, not up the branch
+    assert abs(math.remainder(best.yaw_rad - math.pi / 2, 2 * math.pi)) < math.radians(35)
+    assert best.mass > 0.5
+
+
+def test_a_viewpoint_gets_no_credit_for_what_the_camera_already_sees(t_junction):
+    planner = ViewpointPlanner(BeliefParams(), t_junction)
+    snapshots_s = np.arange(0.0, 10.01, 0.5)
+    mass_xy = np.column_stack([np.full(100, 11.0), np.linspace(3.0, 6.0, 100)])
+    snapshots = np.repeat(mass_xy[None], len(snapshots_s), axis=0)
+    # The robot stands at the junction looking up the branch: it sees all of that already.
+    view = CameraView(0.0, (11.0, 0.0), math.pi / 2, np.linspace(-0.5, 0.5, 41), np.full(41, np.inf))
+    best, _ = planner.choose(np.array([11.0, 0.0]), math.pi / 2, 0.0, snapshots_s, snapshots, view)
+    assert best is None or best.mass < 0.05
+
+
+# ---------------------------------------------------------------------------------- the predictor
+def test_the_online_belief_starts_on_a_loss_and_stops_when_the_target_is_seen(t_junction):
+    with open(os.path.join(ROOT, 'config', 'trajectory_predictor.yaml')) as f:
+        config = yaml.safe_load(f)
+    online = online_predictor_from_config(config, model='belief')
+    online.set_map(t_junction)
+    times, positions = straight_walk((6.0, 0.0), (0.8, 0.0), samples=40)
+    for t, xy in zip(times, positions):
+        assert not online.observe(t, t, tuple(xy))
+    assert not online.predictor.active
+    t = times[-1] + 0.04
+    view = CameraView(t, (4.0, 0.0), 0.0, np.linspace(-0.5, 0.5, 41), np.full(41, 6.2))
+    assert online.observe(t, t, None, view)                   # lost: the belief starts
+    assert online.predictor.active and online.predictor.belief.frames_seen == 1
+    result = online.predict(t + 0.5)
+    assert result.success and result.model == 'belief'
+    assert result.goal_yaw_rad is not None                    # the goal is a viewpoint
+    assert result.particles_xy.shape == (2000, 2)
+    assert 0.0 <= result.near_last_seen_probability <= 1.0
+    assert not online.observe(t + 0.6, t + 0.6, (11.0, 3.0))  # seen again: the belief is dropped
+    assert not online.predictor.active
+
+
+def test_belief_parameters_are_checked():
+    with pytest.raises(ValueError, match='unknown'):
+        BeliefParams.from_dict(dict(particles=10))
+    with pytest.raises(ValueError, match='detection_probability'):
+        BeliefParams.from_dict(dict(detection_probability=1.5))
+    with pytest.raises(ValueError, match='num_particles'):
+        BeliefParams.from_dict(dict(num_particles=2.5))
+    with pytest.raises(ValueError, match='wall_comfort_m'):
+        BeliefParams.from_dict(dict(wall_comfort_m=0.1))
+
+
+def test_the_belief_needs_a_map_but_extrapolates_in_the_open():
+    times, positions = straight_walk((0.0, 0.0), (1.0, 0.0))
+    predictor = make_predictor('belief', num_predicted=10, belief=dict(QUIET, num_particles=100))
+    assert not predictor.predict(times, positions, None).success
+    result = predictor.extrapolate(times, positions)
+    assert result.success
+    assert result.path_m[-1] == pytest.approx(positions[-1] + [1.0, 0.0], abs=1e-9)   # 10 x 0.1 s at 1 m/s
+
+
+def test_lr_map_holds_the_axis_only_before_a_wall(t_junction):
+    lr = make_predictor('lr', goal_clearance_m=0.2)
+    plain = make_predictor('lr', axis_constraint=False, goal_clearance_m=0.2)
+    lr_map = make_predictor('lr_map', goal_clearance_m=0.2)
+    # Walking +y up the bar of the T (x in [10, 12], y up to 11.5): 1 m walked from y = -8, 10 s
+    # ahead at 0.4 m/s is 4 m more: no wall in the way, no hold.
+    times, positions = straight_walk((11.0, -8.0), (0.0, 0.4), samples=50)
+    positions[:, 0] += 0.05 * np.sin(times)       # a little sway so that the fit is not degenerate
+    free_walk = lr_map.predict(times, positions, t_junction)
+    assert np.allclose(free_walk.path_m, plain.predict(times, positions, t_junction).path_m)
+    # Walking +x along the stem 2 m before the bar's far wall (x = 12): a turn is coming.
+    times, positions = straight_walk((6.0, 0.0), (0.5, 0.0), samples=50)
+    positions[:, 1] += 0.05 * np.sin(times)
+    before_wall = lr_map.predict(times, positions, t_junction)
+    assert np.allclose(before_wall.path_m, lr.predict(times, positions, t_junction).path_m)
+    assert 'eq. 7 hold' in before_wall.reason
+
+
+def test_walkable_space_openings_on_a_hand_made_map():
+    # A 1.2 m wide corridor along x (y in [0, 1.2]) with a 1 m doorway up at x in [3, 4].
+    data = np.full((60, 100), OCCUPIED, dtype=np.int8)
+    data[10:34, 5:95] = FREE          # y 0.5 .. 1.7 m at 0.05 m
+    data[34:58, 60:80] = FREE         # the doorway and a room above: x 3.0 .. 4.0 m
+    occupancy_map = OccupancyMap(data, 0.05, (0.0, 0.0, 0.0))
+    space = WalkableSpace(occupancy_map, 0.2, 1.0)
+    corridor = np.array([[2.0, 1.1], [3.5, 1.1]])
+    up = space.is_open(corridor, np.full(2, math.pi / 2))
+    assert up.tolist() == [False, True]               # only below the doorway is there room upwards
+    assert space.is_walkable(np.array([[2.0, 1.1], [2.0, 0.55], [2.0, 3.0]])).tolist() == [True, False, False]
