@@ -266,8 +266,10 @@ def belief_timing(repeats=200):
     A target lost 1 s after corner 1 of maps/lab_corridor.yaml; the camera looks from 2 m
     behind the LOP down the first corridor. The frame's view is what the camera would see
     there: each of 160 columns' depth of the first wall (ray cast in the map). Per frame
-    (25 Hz): walk 0.04 s on and thin what the view saw (observe_unseen); then one
-    online_result: the forecast (400 particles, 10 s) and the viewpoint choice.
+    (25 Hz): walk 0.04 s on and thin what the view saw (observe_unseen, resampling
+    included when it is due); then one online_result: the forecast (400 particles, 10 s)
+    and the viewpoint choice. Wall time and this process's CPU time (what the other work
+    on the shared cores does not inflate) are both reported.
     """
     from person_follower.prediction.belief import BeliefParams, BeliefPredictor, CameraView
     from person_follower.simulation.raycast import GridRayCaster
@@ -285,7 +287,7 @@ def belief_timing(repeats=200):
     origin, yaw = (3.7, 0.0), 0.0
     ranges, _ = caster.cast(origin, yaw + bearings, 12.0)
     depths = ranges * np.cos(bearings)
-    frame_ms, result_ms, view_ms = [], [], []
+    frame_ms, result_ms, view_ms, frame_cpu_ms, result_cpu_ms = [], [], [], [], []
     load_before = loadavg()
     for trial in range(max(1, repeats // 50)):
         predictor.start(times, walk, occupancy_map)
@@ -295,24 +297,31 @@ def belief_timing(repeats=200):
             start = time.perf_counter()
             view = CameraView(t, origin, yaw, bearings, depths)
             view_ms.append((time.perf_counter() - start) * 1e3)
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), time.process_time()
             predictor.observe_unseen(view)
             frame_ms.append((time.perf_counter() - start) * 1e3)
-        start = time.perf_counter()
+            frame_cpu_ms.append((time.process_time() - cpu) * 1e3)
+        start, cpu = time.perf_counter(), time.process_time()
         predictor.online_result(t)
         result_ms.append((time.perf_counter() - start) * 1e3)
+        result_cpu_ms.append((time.process_time() - cpu) * 1e3)
     out = dict(particles=params.num_particles, frames=len(frame_ms),
                frame_update_ms_median=round(float(np.median(frame_ms)), 3),
                frame_update_ms_p90=round(float(np.percentile(frame_ms, 90)), 3),
                frame_update_ms_max=round(float(np.max(frame_ms)), 3),
+               frame_update_cpu_ms_median=round(float(np.median(frame_cpu_ms)), 3),
+               frame_update_cpu_ms_p90=round(float(np.percentile(frame_cpu_ms, 90)), 3),
+               frame_update_cpu_ms_max=round(float(np.max(frame_cpu_ms)), 3),
                online_result_ms_median=round(float(np.median(result_ms)), 2),
                online_result_ms_max=round(float(np.max(result_ms)), 2),
+               online_result_cpu_ms_median=round(float(np.median(result_cpu_ms)), 2),
                loadavg_before=load_before, loadavg_after=loadavg(),
                note='2 shared cores; re-measure on a quiet machine')
-    print('  belief: %d particles, frame update median %.2f ms (p90 %.2f, max %.2f); online_result median '
-          '%.1f ms; load %s -> %s' % (out['particles'], out['frame_update_ms_median'], out['frame_update_ms_p90'],
-                                      out['frame_update_ms_max'], out['online_result_ms_median'],
-                                      ' '.join(load_before), ' '.join(out['loadavg_after'])), flush=True)
+    print('  belief: %d particles, frame update median %.2f ms (p90 %.2f, max %.2f; CPU time p90 %.2f, max %.2f); '
+          'online_result median %.1f ms (CPU %.1f); load %s -> %s'
+          % (out['particles'], out['frame_update_ms_median'], out['frame_update_ms_p90'], out['frame_update_ms_max'],
+             out['frame_update_cpu_ms_p90'], out['frame_update_cpu_ms_max'], out['online_result_ms_median'],
+             out['online_result_cpu_ms_median'], ' '.join(load_before), ' '.join(out['loadavg_after'])), flush=True)
     return out
 
 

@@ -18,3 +18,6 @@ move_base:
     max_vel_x: 1.4                   # m/s, > 0: the local planner's top speed
     max_vel_theta: 2.0               # rad/s, > 0: the local planner's top turn rate
     acc_lim_x: 1.2                   # m/s^2, > 0: linear acceleration limit of the rollouts
+trajectory_predictor:
+  belief:
+    robot_speed_mps: 1.2             # m/s, > 0: the belief's estimate of the robot's travel speed to a viewpoint

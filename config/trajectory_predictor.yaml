@@ -68,7 +68,8 @@ belief:                            # -, any: parameters of the belief predictor 
   exhausted_evidence: 0.02         # -, [0, 1]: with less of the seeded belief left unrefuted, the belief gives no prediction
   robot_speed_mps: 0.5             # m/s, > 0: the robot's travel speed, for a viewpoint's travel time
   robot_turn_radps: 0.8            # rad/s, > 0: the robot's turn rate, for the time to look the right way
-  robot_clearance_m: 0.3           # m, >= 0: viewpoints and routes keep this far from walls
+  robot_clearance_m: 0.35          # m, >= 0: routes to the viewpoints keep this far from walls
+  viewpoint_clearance_m: 0.5       # m, >= 0: a viewpoint keeps this far from walls (where the planner can take the robot)
   graph_resolution_m: 0.2          # m, > 0: cell of the free-space graph the routes are found on
   candidate_spacing_m: 0.75        # m, > 0: spacing of the lattice of candidate viewpoints
   bin_cell_m: 0.5                  # m, > 0: the particles are counted by patches of floor this size for the viewpoints
@@ -76,5 +77,6 @@ belief:                            # -, any: parameters of the belief predictor 
   camera_fov_rad: 1.047            # rad, > 0: the camera's horizontal field of view (60 deg)
   viewpoint_overhead_s: 3.0        # s, > 0: a viewpoint's score is mass / (travel + turn time + this): a look costs time too
   hysteresis: 1.3                  # -, >= 1: a new viewpoint must score this much better than the current one
+  release_distance_m: 1.0          # m, > 0: ... unless the robot is this close to the current one (it drives on without stopping)
   near_last_seen_radius_m: 1.0     # m, > 0: "still near the LOP": within this of it when the robot gets there
   seed: 0                          # -, >= 0: seed of the belief's random numbers

@@ -18,8 +18,8 @@
   <arg name="caffe_prototxt" default="" doc="the paper's MobileNet-SSD prototxt (backend caffe)"/>
   <arg name="caffe_model" default="" doc="the paper's MobileNet-SSD caffemodel (backend caffe)"/>
   <arg name="learn_colour_at_start" default="true" doc="INIT: learn the target's HSV range from the person centred within 2 m"/>
-  <arg name="strategy" default="paper" doc="recovery: paper, lop_search, predictive, map_aware"/>
-  <arg name="model" default="lr" doc="predictor: lr, lasso_cv, huber, vblr, constant_velocity, map_aware"/>
+  <arg name="strategy" default="paper" doc="recovery: paper, lop_search, predictive, map_aware, belief"/>
+  <arg name="model" default="lr" doc="predictor: lr, lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware, belief"/>
   <arg name="initial_pose_x" default="0.0" doc="robot start in the map, m"/>
   <arg name="initial_pose_y" default="0.0" doc="robot start in the map, m"/>
   <arg name="initial_pose_a" default="0.0" doc="robot start yaw in the map, rad"/>
@@ -42,6 +42,8 @@
   </include>
   <include file="$(find person_follower)/launch/prediction.launch">
     <arg name="model" value="$(arg model)"/>
+    <arg name="depth_topic" value="$(arg depth_topic)"/>
+    <arg name="camera_info_topic" value="$(arg camera_info_topic)"/>
   </include>
   <group>  <!-- follower_nav subscribes scan and odom and publishes cmd_vel -->
     <remap from="scan" to="$(arg scan_topic)"/>

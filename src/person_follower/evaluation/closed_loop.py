@@ -40,6 +40,7 @@ from person_follower.perception.identification_config import identification_from
 from person_follower.perception.identifier import controller_gates
 from person_follower.perception.position import CameraIntrinsics
 from person_follower.perception.tracker import PersonTracker
+from person_follower.prediction.belief import view_from_camera
 from person_follower.prediction.online import online_predictor_from_config, to_control_prediction
 from person_follower.simulation.lockstep import LockstepRunner, Policy
 
@@ -221,13 +222,17 @@ class FollowerPipeline(Policy):
             distance = person.estimate.distance_m if person.estimate is not None else float('nan')
             target = TargetObservation(det.center[0], float(det.area_px), xy, distance)
         self.people_frame = PeopleFrame(t, target, self.intrinsics.width, self.intrinsics.height)
-        self.online.observe(t, t, xy if target is not None else None)
+        view = None       # a belief predictor thins its belief where a frame without the target looked
+        if target is None and frame.depth is not None and self.online.keeps_belief:
+            i = self.intrinsics
+            view = view_from_camera(t, frame.depth, i.fx, i.cx, i.cy, *frame.camera_to_map)
+        self.online.observe(t, t, xy if target is not None else None, view)
         self.last_choice = Choice(t, box, xy)
         self.sink.add_choice(t, box, xy)
         return target
 
     def predict(self, now_s):
-        result = self.online.predict()
+        result = self.online.predict(now_s)
         prediction = to_control_prediction(result, now_s)
         if prediction.success:
             self.sink.predictions.append((now_s, list(prediction.path_xy), prediction.goal_xy))

@@ -82,7 +82,8 @@ class BeliefParams:
     # viewpoints
     robot_speed_mps: float = 0.5            # travel time to a viewpoint
     robot_turn_radps: float = 0.8
-    robot_clearance_m: float = 0.3          # viewpoints and routes keep this far from walls
+    robot_clearance_m: float = 0.35         # routes to viewpoints keep this far from walls
+    viewpoint_clearance_m: float = 0.5      # a viewpoint keeps this far from walls (the planner must reach it)
     graph_resolution_m: float = 0.2
     candidate_spacing_m: float = 0.75
     bin_cell_m: float = 0.5
@@ -90,6 +91,7 @@ class BeliefParams:
     camera_fov_rad: float = 1.047
     viewpoint_overhead_s: float = 3.0       # score = mass / (travel + turn + this): a look costs time too
     hysteresis: float = 1.3                 # a new viewpoint must score this much better than the current
+    release_distance_m: float = 1.0         # ... unless the robot is this close to the current one
     near_last_seen_radius_m: float = 1.0    # "still near the LOP" when the robot gets there
     seed: int = 0
 
@@ -124,11 +126,12 @@ class BeliefParams:
                      'forecast_step_s',
                      'robot_speed_mps', 'robot_turn_radps', 'graph_resolution_m', 'candidate_spacing_m',
                      'max_travel_m', 'bin_cell_m', 'camera_fov_rad', 'viewpoint_overhead_s',
-                     'near_last_seen_radius_m', 'walking_speed_mps'):
+                     'near_last_seen_radius_m', 'walking_speed_mps', 'release_distance_m'):
             need(name, getattr(self, name) > 0, '> 0')
         for name in ('seed_position_std_m', 'seed_heading_std_rad', 'seed_speed_std_fraction',
                      'heading_diffusion_rad', 'speed_diffusion_mps', 'body_clearance_m', 'fov_margin_rad',
-                     'occlusion_margin_m', 'min_range_m', 'robot_clearance_m', 'standing_speed_mps', 'seed'):
+                     'occlusion_margin_m', 'min_range_m', 'robot_clearance_m', 'viewpoint_clearance_m',
+                     'standing_speed_mps', 'seed'):
             need(name, getattr(self, name) >= 0, '>= 0')
         for name in ('random_heading_fraction', 'stop_fraction', 'branch_probability', 'detection_probability',
                      'resample_fraction', 'exhausted_evidence'):
@@ -322,6 +325,27 @@ def view_from_depth_image(stamp_s, depth_m, fx, cx, cy, origin_xy, yaw_rad, band
     bearings = np.arctan2(cx - columns.astype(float), fx)
     return CameraView(stamp_s, (float(origin_xy[0]), float(origin_xy[1])), float(yaw_rad),
                       bearings[::-1], depths[::-1])
+
+
+def optical_axis_yaw(quaternion_xyzw):
+    """Heading in the map of an optical frame's z axis (its viewing direction), or None when it
+    does not look roughly horizontally."""
+    qx, qy, qz, qw = quaternion_xyzw
+    zx = 2.0 * (qx * qz + qw * qy)
+    zy = 2.0 * (qy * qz - qw * qx)
+    if math.hypot(zx, zy) < 0.3:
+        return None
+    return math.atan2(zy, zx)
+
+
+def view_from_camera(stamp_s, depth_m, fx, cx, cy, translation, quaternion_xyzw, band_rows=10, column_step=4):
+    """A CameraView from a depth image and the optical frame's pose in the map (translation xyz,
+    quaternion xyzw), as the node and the lockstep pipeline both have them; None when the camera
+    does not look horizontally."""
+    yaw = optical_axis_yaw(quaternion_xyzw)
+    if yaw is None:
+        return None
+    return view_from_depth_image(stamp_s, depth_m, fx, cx, cy, translation[:2], yaw, band_rows, column_step)
 
 
 # ---------------------------------------------------------------------------------- the particles
@@ -756,10 +780,10 @@ class BeliefPredictor:
             x, y, yaw = self.robot_pose
             view = self.last_view if (self.last_view is not None
                                       and self.last_view.stamp_s >= belief.time_s - 0.5) else None
-            # A viewpoint reached (and looked from) is no longer kept by the hysteresis.
+            # A viewpoint nearly reached is no longer kept by the hysteresis: the robot can drive
+            # on to the next without stopping there (the camera sees most of what it would).
             current = self.viewpoint
-            if current is not None and math.dist((x, y), current.xy) < 0.5 \
-                    and abs(float(wrap(yaw - current.yaw_rad))) < 0.35:
+            if current is not None and math.dist((x, y), current.xy) < p.release_distance_m:
                 current = None
             viewpoint, ranked = planner.choose(np.array([x, y]), yaw, belief.time_s, snapshots_s, snapshots,
                                                view, current)

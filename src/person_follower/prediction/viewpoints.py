@@ -57,7 +57,7 @@ class ViewpointPlanner:
         self._free = free
         # Patches of floor where a person can stand, and places where the robot fits.
         self.bins_xy = self._lattice(clearance_m >= p.body_clearance_m, p.bin_cell_m)
-        self.candidates_xy = self._lattice(clearance_m >= p.robot_clearance_m, p.candidate_spacing_m)
+        self.candidates_xy = self._lattice(clearance_m >= p.viewpoint_clearance_m, p.candidate_spacing_m)
         self.graph = FreeSpaceGraph(occupancy_map, p.graph_resolution_m, p.robot_clearance_m, 0.0, 0.0)
         self._candidate_node = np.array([self.graph.nearest_node(xy, p.candidate_spacing_m)
                                          for xy in self.candidates_xy], dtype=np.int64) \

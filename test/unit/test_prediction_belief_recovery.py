@@ -1,0 +1,127 @@
+"""The belief recovery strategy on the controller: viewpoints, re-choice rate, the LOP rule."""
+import math
+
+from person_follower.control import (ControllerConfig, FollowerController, NavFeedback, NavStatus, PeopleFrame,
+                                     Prediction, RobotPose, Scan, State, TargetObservation)
+from person_follower.control.strategies import BeliefStrategy, RecoveryContext
+
+DT_S = 0.1
+
+
+class Rig:
+    """A controller at 10 Hz, a free scan, a predictor stub that counts its calls."""
+
+    def __init__(self, predictions, **config):
+        self.controller = FollowerController(ControllerConfig(strategy='belief', **config))
+        self.t = 0.0
+        self.nav = NavFeedback()
+        self.predictions = predictions      # callable(now_s, call index) -> Prediction
+        self.calls = []
+        self.outputs = []
+
+    def predict(self, now_s):
+        self.calls.append(now_s)
+        return self.predictions(now_s, len(self.calls) - 1)
+
+    def step(self, target=None, n=1):
+        for _ in range(n):
+            self.t = round(self.t + DT_S, 6)
+            out = self.controller.update(self.t, RobotPose(self.t, 0.0, 0.0, 0.0), PeopleFrame(self.t, target),
+                                         self.predict, self.nav, Scan(self.t, [8.0] * 360, -math.pi,
+                                                                      2 * math.pi / 360))
+            self.outputs.append(out)
+        return out
+
+    def goals(self):
+        return [out.nav_goal for out in self.outputs if out.nav_goal is not None]
+
+
+def seen(distance_m=3.0):
+    return TargetObservation(320.0, 100000.0, (distance_m, 0.0), distance_m)
+
+
+def viewpoint(xy=(4.0, 2.0), yaw=1.2, near=0.1):
+    return lambda now_s, k: Prediction(now_s, True, goal_xy=xy, lpp_xy=(6.0, 3.0), confidence=0.5,
+                                       hypotheses_xy=(xy, (1.0, 1.0)), goal_yaw_rad=yaw,
+                                       near_last_seen_probability=near)
+
+
+def lost(rig, distance_m=3.0):
+    rig.step(seen(distance_m), n=5)
+    for _ in range(20):
+        out = rig.step()
+        if out.state != State.TRACKING:
+            return out
+    raise AssertionError('never lost')
+
+
+def test_lost_goes_to_the_viewpoint_looking_along_its_yaw():
+    rig = Rig(viewpoint())
+    out = lost(rig)
+    assert out.state == State.LPP and 'viewpoint (4.00, 2.00) looking 69 deg' in out.reason
+    goal = out.nav_goal
+    assert (goal.x_m, goal.y_m) == (4.0, 2.0) and goal.yaw_rad == 1.2
+
+
+def test_most_likely_near_the_lop_goes_there_first():
+    rig = Rig(viewpoint(near=0.7))
+    out = lost(rig)
+    assert out.state == State.LOP and 'most likely still near the LOP (p=0.70)' in out.reason
+
+
+def test_the_paper_1m_rule_does_not_apply_to_the_belief():
+    rig = Rig(viewpoint())
+    out = lost(rig, distance_m=0.8)
+    assert out.state == State.LPP
+
+
+def test_the_viewpoint_is_rechosen_at_least_twice_a_second_and_resent_when_it_moves():
+    moving = lambda now_s, k: viewpoint(xy=(4.0 + 0.3 * k, 2.0))(now_s, k)    # noqa: E731
+    rig = Rig(moving, viewpoint_period_s=0.4)
+    lost(rig)
+    start = len(rig.calls)
+    rig.step(n=20)                                  # 2 s in LPP
+    gaps = [b - a for a, b in zip(rig.calls[start - 1:], rig.calls[start:])]
+    assert len(rig.calls) - start >= 4 and max(gaps) <= 0.5 + 1e-9
+    goals = rig.goals()
+    # Re-sent only once the viewpoint moved more than goal_update_distance_m (0.5 m): every 2nd call.
+    assert len(goals) >= 3
+    assert all(math.dist(a.xy, b.xy) > 0.5 for a, b in zip(goals, goals[1:]))
+    assert all(out.state == State.LPP and not out.publish_cmd for out in rig.outputs[-20:])   # no stop
+
+
+def test_a_turned_look_direction_is_resent():
+    turning = lambda now_s, k: viewpoint(yaw=1.2 if k < 2 else 2.0)(now_s, k)   # noqa: E731
+    rig = Rig(turning)
+    lost(rig)
+    rig.step(n=10)
+    yaws = [g.yaw_rad for g in rig.goals()]
+    assert yaws[0] == 1.2 and yaws[-1] == 2.0
+
+
+def test_after_a_viewpoint_the_next_one_then_searching_after_max_viewpoints():
+    rig = Rig(viewpoint(), max_viewpoints=2)
+    lost(rig)
+    for expected in (State.LPP, State.SEARCHING):
+        goal = rig.controller.goal
+        rig.nav = NavFeedback(NavStatus.SUCCEEDED, goal.goal_id)
+        out = rig.step()
+        assert out.state == expected, out.reason
+    assert 'not found from 2 viewpoints: searching' in out.reason
+
+
+def test_a_refuted_belief_falls_back_to_the_lop_then_searching():
+    refuted = lambda now_s, k: Prediction.failure(now_s, 'belief refuted')      # noqa: E731
+    rig = Rig(refuted)
+    out = lost(rig)
+    assert out.state == State.LOP and 'belief refuted' in out.reason
+
+
+def test_the_strategy_alone():
+    strategy = BeliefStrategy()
+    context = RecoveryContext(0.0, viewpoint()(0.0, 0), goals_tried=3, confidence_threshold=0.5, max_viewpoints=3)
+    assert strategy.after_goal(context).state == State.SEARCHING
+    context = RecoveryContext(0.0, viewpoint()(0.0, 0), goals_tried=1, confidence_threshold=0.5, max_viewpoints=3)
+    step = strategy.after_goal(context)
+    assert step.state == State.LPP and step.goal_xy == (4.0, 2.0)
+    assert strategy.goal_index(5) == 0 and not strategy.close_loss_searches
