@@ -21,6 +21,7 @@ view_band_rows: 10                 # px, [0, 240]: belief model: the depth image
 view_column_step: 4                # px, [1, 64]: belief model: every this many depth image columns are used
 tf_timeout_s: 0.05                 # s, > 0: belief model: wait this long for the camera's pose in tf
 particles_rate_hz: 2.0             # Hz, > 0: belief model: ~particles publishing rate while the target is lost
+belief_predict_rate_hz: 2.5        # Hz, > 0: belief model: the belief's prediction (its viewpoint) is recomputed this often while the target is lost; ~predict answers with the latest
 map_aware:                         # -, any: parameters of the map_aware predictor
   graph_resolution_m: 0.1          # m, [0.05, 0.5]: cell size of the free-space graph
   body_clearance_m: 0.15           # m, [0, 1]: cells closer than this to a wall are not walkable
