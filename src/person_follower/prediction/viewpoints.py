@@ -70,6 +70,7 @@ class ViewpointPlanner:
             cells = np.floor((self.bins_xy - self._bin_origin) / p.bin_cell_m).astype(np.int64)
             self._bin_of_cell[cells[:, 1] * self._bin_shape[1] + cells[:, 0]] = np.arange(len(self.bins_xy))
         self._line_of_sight()
+        self._caster = None
 
     def _lattice(self, mask, spacing_m):
         """Centres of the lattice cells (spacing_m) whose centre point lies in mask."""
@@ -204,6 +205,11 @@ class ViewpointPlanner:
         ranked = [Viewpoint(self.candidates_xy[i].copy(), float(yaw[i]), float(score[i]),
                             float(p.detection_probability * gain[i]), float(travel_s[i]))
                   for i in order if score[i] > 0]
+        # Looking from where the robot is (turning only) is a candidate too: near a corner the
+        # planner is slow to creep half a metre, and a turn shows the same.
+        here = self._look_from_here(np.asarray(robot_xy, dtype=float), robot_yaw, masses[0])
+        if here is not None:
+            ranked = sorted(ranked + [here], key=lambda v: v.score, reverse=True)[:8]
         if not ranked:
             return None, []
         best = ranked[0]
@@ -213,6 +219,34 @@ class ViewpointPlanner:
                 best = Viewpoint(self.candidates_xy[i].copy(), float(yaw[i]), float(score[i]),
                                  float(p.detection_probability * gain[i]), float(travel_s[i]))
         return best, ranked
+
+    def _look_from_here(self, origin_xy, robot_yaw, masses_now):
+        """The Viewpoint of turning where the robot stands (visibility ray cast in the map), or None."""
+        p = self.params
+        if self._caster is None:
+            from person_follower.simulation.raycast import GridRayCaster
+            m = self.map
+            self._caster = GridRayCaster(~self._free, m.resolution, (m.origin_x, m.origin_y), p.max_range_m + 1.0)
+        ray_angles = (np.arange(BEARING_BINS) + 0.5) * (TWO_PI / BEARING_BINS)
+        ranges, _ = self._caster.cast(origin_xy, ray_angles, p.max_range_m)
+        rel = self.bins_xy - origin_xy
+        distance = np.hypot(rel[:, 0], rel[:, 1])
+        bearing_bin = (np.floor(np.mod(np.arctan2(rel[:, 1], rel[:, 0]), TWO_PI) / (TWO_PI / BEARING_BINS))
+                       .astype(np.int64) % BEARING_BINS)
+        visible = (distance >= p.min_range_m) & (distance <= np.minimum(ranges[bearing_bin], p.max_range_m))
+        if not visible.any():
+            return None
+        histogram = np.bincount(bearing_bin[visible], weights=masses_now[visible], minlength=BEARING_BINS)
+        width = max(1, int(round((p.camera_fov_rad - 2.0 * p.fov_margin_rad) / (TWO_PI / BEARING_BINS))))
+        cumulative = np.concatenate([[0.0], np.cumsum(np.concatenate([histogram, histogram[:width - 1]]))])
+        windows = cumulative[width:width + BEARING_BINS] - cumulative[:BEARING_BINS]
+        best = int(np.argmax(windows))
+        if windows[best] <= 0:
+            return None
+        yaw = float(wrap((best + 0.5 * width) * (TWO_PI / BEARING_BINS)))
+        turn_s = abs(float(wrap(yaw - robot_yaw))) / p.robot_turn_radps
+        mass = p.detection_probability * float(windows[best])
+        return Viewpoint(origin_xy.copy(), yaw, mass / (turn_s + p.viewpoint_overhead_s), mass, 0.0)
 
 
 def best_first(best: Optional[Viewpoint], ranked: List[Viewpoint]) -> List[Viewpoint]:
