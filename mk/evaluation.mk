@@ -1,25 +1,30 @@
-# make evaluate [EPISODES=10] [SEED=1] [SCENARIOS=a,b] [STRATEGIES=x,y] [MODELS=m,n] [METHODS=s/m,...] [ROS=1]
+# make evaluate [EPISODES=30] [SEED=1] [SCENARIOS=all|a,b,path.yaml] [METHODS=s/m,...] [PATIENCE=natural|waits|natural,waits]
+#               [PROFILE=auto|default|natural] [PLOTS=none|grid|all] [JOBS=n] [ROS=1]
 #               [LOCALIZER=pf] [ODOM_NOISE=0.05]   (each method also with the particle filter, side by side)
-# Many randomised episodes on the lockstep runner (tools/evaluate.py); results/eval/.
-EPISODES ?= 10
+# Many randomised episodes on the lockstep runner, judged by evaluation/judge.py (tools/evaluate.py);
+# results/eval/{summary.json, episodes.json, report.md, km_*.png, grid_*.png}.
+# The full evaluation of docs/evaluation.md: make evaluate PATIENCE=natural,waits
+EPISODES ?= 30
 SEED ?= 1
-SCENARIOS ?= paper_two_corners,paper_single_corner
-STRATEGIES ?= paper,lop_search,predictive
-MODELS ?= lr
-METHODS ?=
+SCENARIOS ?= all
+METHODS ?= paper/lr,lop_search/lr,predictive/lr,paper/constant_velocity,map_aware/map_aware
+PATIENCE ?= natural
+PROFILE ?= auto
+PLOTS ?= grid
+JOBS ?= $(shell nproc)
+EVAL_OUT ?= results/eval
 ODOM_NOISE ?= 0.0
 # LOCALIZER is shared with make demo (true/false there): pf or true selects the particle filter here.
 EVAL_LOCALIZER = $(if $(filter pf true,$(LOCALIZER)),pf,exact)
 EVAL_ROS = $(if $(ROS),--ros,)
-EVAL_METHODS = $(if $(METHODS),--methods $(METHODS),)
 BENCH_TARGETS += bench-evaluation
 
 .PHONY: evaluate bench-evaluation
 evaluate: setup
 	@$(ROS_ENV) && $(PY) tools/evaluate.py --episodes $(EPISODES) --seed $(SEED) --scenarios $(SCENARIOS) \
-	  --strategies $(STRATEGIES) --models $(MODELS) $(EVAL_METHODS) $(EVAL_ROS) \
-	  --localizer $(EVAL_LOCALIZER) --odom-noise $(ODOM_NOISE)
+	  --methods $(METHODS) --patience $(PATIENCE) --profile $(PROFILE) --plots $(PLOTS) --jobs $(JOBS) \
+	  --localizer $(EVAL_LOCALIZER) --odom-noise $(ODOM_NOISE) --out $(EVAL_OUT) $(EVAL_ROS)
 
-# 100 episodes of the paper scenario (goal: <= 10 minutes on this 2-core machine).
+# 100 ground_truth episodes of the paper scenario (goal: <= 10 minutes on this 2-core machine), profiled.
 bench-evaluation:
 	@$(ROS_ENV) && $(PY) bench/bench_evaluation.py
