@@ -3,7 +3,7 @@ global_frame_id: map          # -, frame name: frame of the map and of amcl_pose
 odom_frame_id: odom           # -, frame name: odometry frame (the localizer publishes map -> odom)
 base_frame_id: base_link      # -, frame name: robot base frame
 transform_tolerance: 0.3      # s, >= 0: map -> odom is post-dated this far past its scan, or past when it was filtered if later (> scan period + latency)
-tf_timeout_s: 0.1             # s, > 0: how long to wait for odom -> base_link at a scan's time
+tf_timeout_s: 0.3             # s, > 0: how long to wait for odom -> base_link at a scan's time (late under load)
 tf_broadcast: true            # -, {true, false}: publish map -> odom
 initial_pose_x: -0.5          # m, any: initial pose x in map (the scenarios' robot start)
 initial_pose_y: 0.0           # m, any: initial pose y in map
