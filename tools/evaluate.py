@@ -327,9 +327,15 @@ def main():
         print('evaluate: no episode was run', file=sys.stderr)
         return 2
 
-    specs = [EpisodeSpec(path, strategy, model, episode, args.seed, not args.no_randomise, patience, args.profile)
+    if not 0.0 <= args.odom_noise <= 0.5:
+        parser.error('--odom-noise must be in [0, 0.5]')
+    # pf: every method also with the particle filter, beside exact localization (which ignores
+    # the odometry's drift: map -> odom follows it; both see the same noisy odometry).
+    localizers = ('exact', 'pf') if args.localizer == 'pf' else ('exact',)
+    specs = [EpisodeSpec(path, strategy, model, episode, args.seed, not args.no_randomise, patience, args.profile,
+                         localizer=localizer, odom_noise=args.odom_noise)
              for patience in patiences for path in scenario_paths.values() for strategy, model in methods
-             for episode in range(args.episodes)]
+             for localizer in localizers for episode in range(args.episodes)]
     os.makedirs(args.out, exist_ok=True)
     start, load_start = time.time(), load_average()
     results, traces = {}, {}
