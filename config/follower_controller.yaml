@@ -33,9 +33,10 @@ clearance_margin_m: 0.05         # m, >= 0: no arc (v, w) may bring an obstacle 
 avoid_turn_radps: 0.5            # rad/s, >= 0: turn away from an obstacle ahead, scaled 0 at slow_distance_m to this at stop_distance_m (0 = off)
 
 # --- watchdog: zero velocity and STOPPED when an input is older than this
-people_timeout_s: 0.4            # s, > 0: largest age of the latest PersonArray
-odom_timeout_s: 0.4              # s, > 0: largest age of the robot pose (its odometry); "pose" in reasons
-scan_timeout_s: 0.4              # s, > 0: largest age of the latest scan
+people_timeout_s: 0.3            # s, > 0: largest age of the latest PersonArray (from its image stamp): older stops the robot
+odom_timeout_s: 0.3              # s, > 0: largest age of the robot pose (its odometry); "pose" in reasons
+scan_timeout_s: 0.3              # s, > 0: largest age of the latest scan
+input_slowdown_fraction: 0.5     # -, [0, 1]: an input older than this fraction of its timeout lowers the speed and turn limits linearly to 0 at the timeout (1: no slowdown)
 
 # --- recovery
 lost_timeout_s: 0.3              # s, > 0: target unseen this long (in fresh frames) is lost

@@ -45,3 +45,61 @@ def test_clock_noise_is_not_a_jump():
         out = update(controller, t)
     out = update(controller, 1.09, stamp=1.09)                      # 10 ms back: the same timeline
     assert out.state == State.TRACKING
+
+
+def test_a_watchdog_stop_resumes_the_interrupted_recovery():
+    controller = FollowerController(ControllerConfig())
+    for i in range(1, 11):
+        out = update(controller, 0.05 * i)
+    for i in range(11, 30):                                        # the target walks out of view
+        out = update(controller, 0.05 * i, target=None)
+    assert out.state == State.LOP
+    robot = RobotPose(1.5, 0.0, 0.0, 0.0)
+    scan = Scan(1.5, FREE_SCAN, -math.pi, 2 * math.pi / 360)
+    out = controller.update(1.5, robot, PeopleFrame(1.0, None), None, NavFeedback(), scan)   # people 0.5 s old
+    assert out.state == State.STOPPED and out.reason.startswith('inputs failed: people stale')
+    assert (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0)
+    out = update(controller, 1.55, target=None)                    # the detector is back
+    assert out.state == State.LOP and out.reason == 'inputs fresh again: resuming LOP'
+    assert out.last_observed_xy == (3.0, 0.0)
+
+
+def test_a_stop_after_searching_in_vain_does_not_resume():
+    controller = FollowerController(ControllerConfig(search_timeout_s=0.5, close_loss_distance_m=5.0))
+    for i in range(1, 11):
+        out = update(controller, 0.05 * i)
+    t = 0.5
+    while out.state != State.STOPPED:
+        t = round(t + 0.05, 6)
+        out = update(controller, t, target=None)
+        assert t < 5.0
+    assert out.reason.startswith('target not found after searching')
+    out = update(controller, t + 0.05, target=None)
+    assert out.state == State.STOPPED
+
+
+def test_aging_inputs_scale_the_speed_down_before_the_stop():
+    watchdog = Watchdog({'people': 0.3, 'scan': 0.3})
+    assert watchdog.speed_scale(10.0, {'people': 9.9, 'scan': 10.0}, 0.5) == (1.0, '')     # 0.1 s < 0.15 s
+    scale, oldest = watchdog.speed_scale(10.0, {'people': 9.75, 'scan': 9.95}, 0.5)       # 0.25 s of 0.15..0.3
+    assert oldest == 'people' and abs(scale - 1.0 / 3.0) < 1e-9
+    assert watchdog.speed_scale(10.0, {'people': 9.75}, 1.0) == (1.0, '')                  # slowdown off
+
+
+def test_a_stopping_camera_brakes_the_robot_from_half_the_timeout():
+    controller = FollowerController(ControllerConfig())
+    for i in range(1, 41):                                          # 2 s of tracking at 20 Hz: full speed
+        out = update(controller, 0.05 * i)
+    assert out.cmd_v_mps > 0.5
+    last_frame_s = 2.0
+    commands = []
+    for i in range(1, 9):                                           # the camera stops: frames stay at 2.0 s
+        t = round(last_frame_s + 0.05 * i, 6)
+        out = controller.update(t, RobotPose(t, 0.0, 0.0, 0.0), PeopleFrame(last_frame_s, TARGET), None,
+                                NavFeedback(), Scan(t, FREE_SCAN, -math.pi, 2 * math.pi / 360))
+        commands.append((round(t - last_frame_s, 2), out.cmd_v_mps, out.state))
+    by_age = {age: (v, state) for age, v, state in commands}
+    assert by_age[0.1][0] > 0.5                                     # young: full speed
+    assert 0.0 < by_age[0.25][0] <= 0.6 / 3.0 + 1e-9                # a third of the limit left at 0.25 s
+    assert by_age[0.3][0] == 0.0 or by_age[0.3][1] == State.TRACKING
+    assert by_age[0.35] == (0.0, State.STOPPED)                     # past the 0.3 s timeout: stopped

@@ -19,13 +19,15 @@ base to other sources too: nothing in INIT, zero velocity for `stop_hold_s` afte
 STOPPED, then nothing (a velocity mux gives the base to rviz goals or teleoperation).
 Any stale or missing input (people, odometry/pose, scan) gives zero velocity at once
 and STOPPED, with the reason; the target re-identified with fresh inputs resumes TRACKING.
-A clock that jumps back (a bag played again) stops the robot too and forgets what was
-seen before the jump: inputs stamped ahead of the clock count as stale.
+When the inputs are fresh again the interrupted state resumes (TRACKING, or the recovery
+with its LOP or goal), so a node that died and came back, or a load spike, costs a pause,
+not the run. A clock that jumps back (a bag played again) stops the robot too and forgets
+what was seen before the jump: inputs stamped ahead of the clock count as stale.
 """
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Callable, Optional, Union
+from typing import Callable, Optional, Tuple, Union
 
 import yaml
 
@@ -81,9 +83,10 @@ class ControllerConfig:
     avoid_turn_radps: float = 0.5
     clearance_margin_m: float = 0.05
     # watchdog
-    people_timeout_s: float = 0.4
-    odom_timeout_s: float = 0.4
-    scan_timeout_s: float = 0.4
+    people_timeout_s: float = 0.3
+    odom_timeout_s: float = 0.3
+    scan_timeout_s: float = 0.3
+    input_slowdown_fraction: float = 0.5
     # recovery
     lost_timeout_s: float = 0.3
     close_loss_distance_m: float = 1.0
@@ -167,6 +170,7 @@ class ControllerConfig:
                      'search_timeout_s', 'random_min_drive_s'):
             need(name, getattr(self, name) > 0.0, '> 0')
         need('close_loss_distance_m', self.close_loss_distance_m >= 0.0, '>= 0')
+        need('input_slowdown_fraction', 0.0 <= self.input_slowdown_fraction <= 1.0, 'in [0, 1]')
         need('stop_hold_s', self.stop_hold_s >= 0.0, '>= 0')
         need('search_linear_speed_mps', self.search_linear_speed_mps >= 0.0, '>= 0')
         need('slow_distance_m', self.slow_distance_m > self.stop_distance_m, '> stop_distance_m')
@@ -214,6 +218,7 @@ class FollowerController:
         self._out: Optional[ControlOutput] = None
         self._raw_v = self._raw_w = 0.0
         self.latest_now_s: Optional[float] = None
+        self.interrupted: Optional[Tuple[State, Optional[Point2D]]] = None   # (state, goal) a watchdog stop cut
 
     @staticmethod
     def _safety_limits(config: ControllerConfig) -> SafetyLimits:
@@ -269,11 +274,12 @@ class FollowerController:
             if target is not None:
                 self._remember_target(people.stamp_s, target, robot)
 
-        stale = self.watchdog.stale(now_s, {'people': people.stamp_s if people else None,
-                                            'pose': robot.stamp_s if robot else None,
-                                            'scan': scan.stamp_s if scan else None})
+        stamps = {'people': people.stamp_s if people else None, 'pose': robot.stamp_s if robot else None,
+                  'scan': scan.stamp_s if scan else None}
+        stale = self.watchdog.stale(now_s, stamps)
         if stale:
             if self.state not in (State.INIT, State.STOPPED):
+                self.interrupted = (self.state, self.goal.xy if self.goal is not None else None)
                 self._cancel_goal()
                 self._go(State.STOPPED, now_s, 'inputs failed: %s' % stale)
             out.cmd_v_mps, out.cmd_w_radps = self.safety.stop(now_s)
@@ -282,6 +288,9 @@ class FollowerController:
             return self._finish(now_s)
 
         seen_now = new_frame and target is not None
+        if self.state == State.STOPPED and self.interrupted is not None and not seen_now:
+            self._resume(now_s, robot)
+        self.interrupted = None if self.state != State.STOPPED else self.interrupted
         if seen_now and self.state != State.TRACKING:
             if self._navigation_drives():
                 self._cancel_goal()
@@ -305,8 +314,11 @@ class FollowerController:
             out.cmd_v_mps, out.cmd_w_radps = self.safety.stop(now_s)
             out.publish_cmd = self._holds_stop(now_s)
         else:
+            scale, oldest = self.watchdog.speed_scale(now_s, stamps, self.config.input_slowdown_fraction)
             out.cmd_v_mps, out.cmd_w_radps, out.note = self.safety.filter(
-                now_s, self._raw_v, self._raw_w, scan)
+                now_s, self._raw_v, self._raw_w, scan, scale)
+            if scale < 1.0:
+                out.note = '; '.join(n for n in (out.note, 'speed x%.2f: %s aging' % (scale, oldest)) if n)
         return self._finish(now_s)
 
     # ------------------------------------------------------------------ states
@@ -418,6 +430,19 @@ class FollowerController:
         front_m, _ = clearances_m(scan, self.config.robot_half_width_m)
         self._raw_v, self._raw_w = self.searcher.command(now_s, front_m)
 
+    def _resume(self, now_s, robot):
+        """Back to the state a watchdog stop interrupted, its inputs being fresh again."""
+        state, goal_xy = self.interrupted
+        self.interrupted = None
+        why = 'inputs fresh again: resuming %s' % state.name
+        if state == State.LPP and goal_xy is not None:
+            self._enter(now_s, robot, RecoveryStep(State.LPP, why, goal_xy))
+        elif state == State.SEARCHING:
+            self._enter(now_s, robot, RecoveryStep(State.SEARCHING, why))
+        elif state in (State.TRACKING, State.LOP):
+            self._go(state, now_s, why)
+            self.lop_via_navigation = False
+
     def _clock_jumped_back(self, now_s):
         """Stop, and forget the timeline before the jump: its sightings, LOP and prediction."""
         why = 'clock jumped back by %.2f s' % (self.latest_now_s - now_s)
@@ -431,6 +456,7 @@ class FollowerController:
         self.last_observed_xy = None
         self.last_observed_distance_m = math.inf
         self._reset_recovery()
+        self.interrupted = None
         self._out.note = why
 
     # ------------------------------------------------------------------ helpers

@@ -2,7 +2,8 @@
 
 Order in `SafetyLayer.filter` (the watchdog is applied before, by the controller):
 obstacle slow-down/stop from the scan with a turn away from the nearest obstacle ahead,
-clamp to the robot's limits, then acceleration smoothing.
+clamp to the robot's limits (scaled down while the inputs age, `Watchdog.speed_scale`),
+then acceleration smoothing.
 Stops (watchdog, obstacle inside the stop distance) bypass the smoothing: a stop must
 not wait for a deceleration ramp. Turning in place is never blocked (the footprint is
 taken as round).
@@ -130,6 +131,22 @@ class Watchdog:
                 problems.append('%s from %.2f s in the future' % (name, stamp_s - now_s))
         return ', '.join(problems)
 
+    def speed_scale(self, now_s: float, stamps_s: Dict[str, Optional[float]],
+                    slowdown_fraction: float) -> Tuple[float, str]:
+        """(scale in [0, 1], the oldest input's name): 1 while every input is younger than
+        slowdown_fraction x its timeout, falling linearly to 0 at the timeout, so that the
+        robot brakes while an input may be stopping and a late message costs speed, not a stop."""
+        scale, oldest = 1.0, ''
+        for name, timeout_s in self.timeouts_s.items():
+            stamp_s = stamps_s.get(name)
+            if stamp_s is None or not math.isfinite(stamp_s) or slowdown_fraction >= 1.0:
+                continue
+            start_s = slowdown_fraction * timeout_s
+            own = clamp((timeout_s - (now_s - stamp_s)) / (timeout_s - start_s), 0.0, 1.0)
+            if own < scale:
+                scale, oldest = own, name
+        return scale, oldest
+
 
 class SafetyLayer:
     """Clamp, obstacle-limit and smooth velocity commands; remembers the last output."""
@@ -149,14 +166,15 @@ class SafetyLayer:
         return 0.0, 0.0
 
     def filter(self, now_s: float, v_mps: float, w_radps: float,
-               scan: Optional[Scan]) -> Tuple[float, float, str]:
-        """Safe (v, w) for the raw command, and a note on what limited it ('' if nothing)."""
+               scan: Optional[Scan], speed_scale: float = 1.0) -> Tuple[float, float, str]:
+        """Safe (v, w) for the raw command, and a note on what limited it ('' if nothing).
+        `speed_scale` (0..1) scales the speed and turn-rate limits (aging inputs)."""
         lim = self.limits
         if not (math.isfinite(v_mps) and math.isfinite(w_radps)):
             v, w = self.stop(now_s)
             return v, w, 'non-finite command'
         dt_s = 0.0 if self.last_s is None else max(0.0, now_s - self.last_s)
-        v = clamp(v_mps, -lim.max_reverse_mps, lim.max_linear_mps)
+        v = clamp(v_mps, -lim.max_reverse_mps * speed_scale, lim.max_linear_mps * speed_scale)
         w = w_radps
         note = ''
         if v > 0.0 and lim.avoid_turn_radps > 0.0:
@@ -169,7 +187,7 @@ class SafetyLayer:
             if closeness > 0.0:
                 away = -1.0 if lateral_m > 0.0 else 1.0 if lateral_m < 0.0 else math.copysign(1.0, w or 1.0)
                 w += away * lim.avoid_turn_radps * closeness
-        w = clamp(w, -lim.max_angular_radps, lim.max_angular_radps)
+        w = clamp(w, -lim.max_angular_radps * speed_scale, lim.max_angular_radps * speed_scale)
         if v != 0.0:
             front_m, rear_m = clearances_m(scan, lim.robot_half_width_m)
             clearance_m = front_m if v > 0.0 else rear_m
@@ -200,6 +218,9 @@ class SafetyLayer:
                                lim.max_linear_decel_mps2, dt_s)
         w_out = self._ramp(self.last_w_radps, w, lim.max_angular_accel_radps2,
                            lim.max_angular_accel_radps2, dt_s)
+        if speed_scale < 1.0:   # aging inputs brake at once, not at the smoothing's deceleration
+            v_out = clamp(v_out, -lim.max_reverse_mps * speed_scale, lim.max_linear_mps * speed_scale)
+            w_out = clamp(w_out, -lim.max_angular_radps * speed_scale, lim.max_angular_radps * speed_scale)
         self.last_v_mps, self.last_w_radps, self.last_s = v_out, w_out, now_s
         return v_out, w_out, note
 

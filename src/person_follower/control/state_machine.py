@@ -12,6 +12,8 @@ Ours, past the figure:
     LPP -> LPP                   `map_aware`: on to the next ranked goal hypothesis
     any -> STOPPED               searching timed out, or stale inputs / no pose (degraded)
     STOPPED -> TRACKING          the target is re-identified with fresh inputs
+    STOPPED -> TRACKING/LOP/LPP/SEARCHING  inputs fresh again after a watchdog stop: the
+                                 interrupted state resumes (a respawned node, a load spike)
 Which edge is taken when is decided by `FollowerController` and the recovery strategy;
 this class only refuses an edge that is not in the list, so a bug cannot invent one.
 """
@@ -33,7 +35,7 @@ EXTENSION_EDGES: Dict[State, FrozenSet[State]] = {
     State.LOP: frozenset({State.STOPPED}),
     State.LPP: frozenset({State.LPP, State.STOPPED}),
     State.SEARCHING: frozenset({State.STOPPED}),
-    State.STOPPED: frozenset({State.TRACKING}),
+    State.STOPPED: frozenset({State.TRACKING, State.LOP, State.LPP, State.SEARCHING}),
 }
 ALLOWED_EDGES: Dict[State, FrozenSet[State]] = {
     s: PAPER_EDGES[s] | EXTENSION_EDGES[s] for s in State}
