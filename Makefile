@@ -32,7 +32,7 @@ APT_PACKAGES := \
   ros-robot-state-publisher python3-dynamic-reconfigure libdynamic-reconfigure-config-init-mutex-dev \
   topic-tools libtopic-tools-dev \
   python3-diagnostic-updater python3-diagnostic-msgs libdiagnostic-aggregator-tools libdiagnostic-aggregator-dev \
-  rosdiagnostic python3-dateutil
+  rosdiagnostic python3-dateutil python3-topic-tools
 
 .PHONY: setup apt ws test unit rostest lint bench clean map help
 

@@ -36,7 +36,7 @@ avoid_turn_radps: 0.5            # rad/s, >= 0: turn away from an obstacle ahead
 people_timeout_s: 0.3            # s, > 0: largest age of the latest PersonArray (from its image stamp): older stops the robot
 odom_timeout_s: 0.3              # s, > 0: largest age of the robot pose (its odometry); "pose" in reasons
 scan_timeout_s: 0.3              # s, > 0: largest age of the latest scan
-input_slowdown_fraction: 0.5     # -, [0, 1]: an input older than this fraction of its timeout lowers the speed and turn limits linearly to 0 at the timeout (1: no slowdown)
+input_slowdown_fraction: 0.4     # -, [0, 1]: an input older than this fraction of its timeout lowers the speed and turn limits linearly to 0 at the timeout (1: no slowdown)
 
 # --- recovery
 lost_timeout_s: 0.3              # s, > 0: target unseen this long (in fresh frames) is lost

@@ -19,6 +19,8 @@ import math
 from dataclasses import dataclass
 from typing import Dict, Optional, Sequence, Tuple
 
+FUTURE_TOLERANCE_S = 0.05   # clock noise; a command older than the clock by more is from before a jump back
+
 
 @dataclass(frozen=True)
 class MuxInput:
@@ -114,7 +116,9 @@ class VelocityMux:
         best = None
         for name, (stamp_s, _, _) in self._last.items():
             source = self.inputs[name]
-            if now_s - stamp_s <= source.timeout_s and (best is None or source.priority > best.priority):
+            # A command stamped ahead of the clock came before the clock jumped back: not fresh.
+            fresh = -FUTURE_TOLERANCE_S <= now_s - stamp_s <= source.timeout_s
+            if fresh and (best is None or source.priority > best.priority):
                 best = source
         return best
 

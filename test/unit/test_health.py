@@ -88,3 +88,11 @@ def test_status_and_worst():
 def test_bad_monitor_arguments_are_refused():
     with pytest.raises(ValueError):
         StreamMonitor('x', timeout_s=0.0)
+
+
+def test_clock_watch_reports_a_jump_back_once():
+    from person_follower.clock import ClockWatch
+    watch = ClockWatch()
+    assert [watch.jumped_back(t) for t in (1.0, 2.0, 1.99, 2.5)] == [0.0, 0.0, 0.0, 0.0]   # 10 ms: noise
+    assert watch.jumped_back(0.5) == 2.0
+    assert watch.jumped_back(0.6) == 0.0

@@ -18,3 +18,12 @@ def test_path_from_poses_and_from_nothing():
     assert (q.z, q.w) == pytest.approx((math.sin(math.pi / 4), math.cos(math.pi / 4)))
     assert path.poses[1].pose.orientation.w == 1.0          # NaN yaw written as 0
     assert path_msg([[0.5, 0.5]], 'odom', stamp).poses[0].pose.position.x == 0.5
+
+
+def test_malformed_scans_are_named():
+    from follower_nav.scan_check import scan_problem
+    assert scan_problem(-3.14, 0.0175, 0.15, 8.0, 360) == ''
+    assert scan_problem(-3.14, 0.0175, 0.15, 8.0, 0) == 'no ranges'
+    assert scan_problem(-3.14, float('nan'), 0.15, 8.0, 360).startswith('angles not usable')
+    assert scan_problem(-3.14, 0.0, 0.15, 8.0, 360).startswith('angles not usable')
+    assert scan_problem(-3.14, 0.0175, 8.0, 0.15, 360).startswith('range limits not usable')

@@ -93,3 +93,13 @@ def test_config_file_builds_the_documented_order():
 def test_bad_configuration_is_refused_naming_the_parameter(config, message):
     with pytest.raises(ValueError, match=message):
         mux_from_config(config)
+
+
+def test_commands_from_before_the_clock_jumped_back_hold_nothing():
+    m = mux()
+    m.command('follower', 30.0, 0.5, 0.0)
+    assert m.owner(30.1) == 'follower'
+    assert m.owner(10.0) == ''                     # a bag played again: the follower's command is 20 s ahead
+    assert m.command('navigation', 10.0, 0.1, 0.0) == (0.1, 0.0)
+    m.command('follower', 12.0, 0.5, 0.0)
+    assert m.owner(11.97) == 'follower'            # 30 ms ahead: clock noise between threads, still fresh

@@ -86,7 +86,7 @@ class ControllerConfig:
     people_timeout_s: float = 0.3
     odom_timeout_s: float = 0.3
     scan_timeout_s: float = 0.3
-    input_slowdown_fraction: float = 0.5
+    input_slowdown_fraction: float = 0.4
     # recovery
     lost_timeout_s: float = 0.3
     close_loss_distance_m: float = 1.0

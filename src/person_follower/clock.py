@@ -1,0 +1,27 @@
+"""Noticing the clock jump back (a bag played again, a simulator restarted), without ROS.
+
+    watch = ClockWatch()
+    jump_s = watch.jumped_back(rospy.get_time())   # > 0 once, when the clock went back that far
+
+Nodes then forget what belongs to the old timeline (tf buffers, queued frames, histories);
+rospy's own tf2 listener clears its buffer too, but only when a transform arrives after the
+jump, and a buffer holding newer (pre-jump) data refuses the new timeline's as too old.
+"""
+
+JUMP_S = 0.05   # going back by more than this is a jump, not float noise between threads
+
+
+class ClockWatch:
+    def __init__(self, jump_s: float = JUMP_S):
+        self.jump_s = jump_s
+        self.latest_s = None
+
+    def jumped_back(self, now_s: float) -> float:
+        """How far the clock went back since the latest time seen (0.0 when it did not)."""
+        jump = 0.0
+        if self.latest_s is not None and now_s < self.latest_s - self.jump_s:
+            jump = self.latest_s - now_s
+            self.latest_s = now_s
+        elif self.latest_s is None or now_s > self.latest_s:
+            self.latest_s = now_s
+        return jump

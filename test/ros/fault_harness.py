@@ -1,0 +1,369 @@
+"""Fault injection on the whole stack (test/ros/fault_stack.launch) and what it did to the robot.
+
+Used by the fault rostests (test/ros/fault_*.test) and by bench/bench_safety.py. All times are
+the stack's clock (sim time) as this node sees it.
+
+    rig = FaultRig()
+    rig.wait_moving()                         # TRACKING, the robot at speed
+    trial = rig.dropout('scan', 1.0)          # the scan cut for 1 s (topic_tools mux '__none')
+    trial.last_input_s, trial.last_moving_cmd_s, trial.standing_s
+    trial = rig.kill('person_detector')       # kill -9, then wait until it is back (respawn)
+
+The base's command is read where the base reads it: the topic of type geometry_msgs/Twist the
+simulator subscribes (after cmd_vel_mux). A command is moving when |v| or |w| exceeds 1e-6;
+the robot stands when its true speed (/sim/ground_truth/robot) is under 0.01 m/s and 0.01 rad/s.
+"""
+import bisect
+import math
+import os
+import signal
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional
+from xmlrpc.client import ServerProxy
+
+import rosgraph
+import rospy
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from std_msgs.msg import Bool
+from topic_tools.srv import MuxSelect
+
+from person_follower.msg import FollowerState, PersonArray
+
+STANDING_MPS = 0.01
+STANDING_RADPS = 0.01
+MOVING_CMD = 1e-6
+# input name -> (topic the stack reads, mux node or None for the simulator's camera switch, topic it passes)
+INPUTS = {
+    'camera': ('/camera/rgb/image_raw', None, None),
+    'depth': ('/faulty/camera/depth_registered/image_raw', 'mux_depth', '/camera/depth_registered/image_raw'),
+    'scan': ('/faulty/scan', 'mux_scan', '/scan'),
+    'odom': ('/faulty/odom', 'mux_odom', '/odom'),
+    'tf': ('/faulty/tf', 'mux_tf', '/tf'),
+}
+STACK_NODES = ('/person_detector', '/target_identifier', '/trajectory_predictor', '/map_server', '/move_base',
+               '/follower_controller', '/cmd_vel_mux', '/localizer', '/diagnostic_aggregator')
+
+
+class Series:
+    """(time, value) samples in time order, thread-safe."""
+
+    def __init__(self):
+        self.t: List[float] = []
+        self.v: List[object] = []
+        self.lock = threading.Lock()
+
+    def add(self, t, value=None):
+        with self.lock:
+            if self.t and t < self.t[-1]:          # a clock that jumped back: keep the series ordered
+                self.t, self.v = [], []
+            self.t.append(t)
+            self.v.append(value)
+
+    def between(self, start, end):
+        with self.lock:
+            i, j = bisect.bisect_right(self.t, start), bisect.bisect_right(self.t, end)
+            return list(zip(self.t[i:j], self.v[i:j]))
+
+    def last_before(self, when):
+        with self.lock:
+            i = bisect.bisect_right(self.t, when)
+            return (self.t[i - 1], self.v[i - 1]) if i else None
+
+
+@dataclass
+class Trial:
+    """One fault and what followed it (times on the stack's clock, s)."""
+    fault: str
+    start_s: float                    # the fault injected (cut, or kill -9)
+    end_s: float                      # the fault over (input back, killed node registered again)
+    speed_mps: float                  # the robot's true speed at the fault
+    last_input_s: Optional[float]     # last message of the input that stopped
+    last_moving_cmd_s: Optional[float] = None   # last moving command to the base in (fault, end]
+    standing_s: Optional[float] = None          # first time the robot stood in (fault, end]
+    states: List[str] = field(default_factory=list)
+    extra: Dict[str, object] = field(default_factory=dict)
+
+    @property
+    def reference_s(self):
+        return self.last_input_s if self.last_input_s is not None else self.start_s
+
+    @property
+    def cmd_latency_s(self):
+        """From the input's last message to the last moving command (0 if it was the last)."""
+        if self.last_moving_cmd_s is None:
+            return 0.0
+        return max(0.0, self.last_moving_cmd_s - self.reference_s)
+
+    @property
+    def standing_latency_s(self):
+        return None if self.standing_s is None else self.standing_s - self.reference_s
+
+    def summary(self):
+        return {'fault': self.fault, 'speed_mps': round(self.speed_mps, 3),
+                'to_last_moving_cmd_s': round(self.cmd_latency_s, 3),
+                'to_standing_s': None if self.standing_s is None else round(self.standing_latency_s, 3),
+                'states': self.states, **self.extra}
+
+
+class FaultRig:
+    def __init__(self, name='fault_rig'):
+        if not rospy.core.is_initialized():
+            rospy.init_node(name)
+        self.master = rosgraph.Master(rospy.get_name())
+        self.cmd = Series()
+        self.speed = Series()
+        self.states = Series()
+        self.people = Series()
+        self.arrivals = {name: Series() for name in INPUTS}
+        self.base_topic = self.wait_base_topic()
+        rospy.Subscriber(self.base_topic, Twist, self.on_cmd, queue_size=100)
+        rospy.Subscriber('/sim/ground_truth/robot', Odometry, self.on_robot, queue_size=100)
+        rospy.Subscriber('/follower_controller/state', FollowerState, self.on_state, queue_size=100)
+        rospy.Subscriber('/target_identifier/people', PersonArray, self.on_people, queue_size=100)
+        for input_name, (topic, _, _) in INPUTS.items():
+            rospy.Subscriber(topic, rospy.AnyMsg, self.on_input, callback_args=input_name, queue_size=100)
+        self.camera_pub = rospy.Publisher('/sim/camera_enabled', Bool, queue_size=1, latch=True)
+
+    # -- what the stack did ---------------------------------------------------------------
+    def wait_base_topic(self, limit_s=120.0):
+        """The Twist topic the simulator subscribes: what the base receives."""
+        deadline = time.monotonic() + limit_s
+        while time.monotonic() < deadline:
+            _, subscribers, _ = self.master.getSystemState()
+            types = dict(self.master.getTopicTypes())
+            for topic, nodes in subscribers:
+                if '/simulator' in nodes and types.get(topic) == 'geometry_msgs/Twist':
+                    return topic
+            time.sleep(0.5)
+        raise RuntimeError('the simulator subscribes no geometry_msgs/Twist topic')
+
+    def on_cmd(self, msg):
+        self.cmd.add(rospy.get_time(), (msg.linear.x, msg.angular.z))
+
+    def on_robot(self, msg):
+        self.speed.add(rospy.get_time(), (msg.twist.twist.linear.x, msg.twist.twist.angular.z))
+
+    def on_state(self, msg):
+        self.states.add(rospy.get_time(), (msg.state_name, msg.reason))
+
+    def on_people(self, msg):
+        self.people.add(rospy.get_time(), msg.target_index >= 0)
+
+    def on_input(self, _msg, name):
+        self.arrivals[name].add(rospy.get_time())
+
+    def state(self):
+        last = self.states.last_before(math.inf)
+        return last[1][0] if last else ''
+
+    def robot_speed(self):
+        last = self.speed.last_before(math.inf)
+        return last[1] if last else (0.0, 0.0)
+
+    # -- waiting ----------------------------------------------------------------------------
+    def sleep(self, sim_s):
+        """Sleep on the stack's clock (sim time), also when the clock is slower than the wall."""
+        rospy.sleep(sim_s)
+
+    def wait_moving(self, min_speed_mps=0.45, hold_s=0.5, limit_s=300.0):
+        """Until the follower tracks and the robot has driven at min_speed_mps or more for hold_s."""
+        deadline = time.monotonic() + limit_s
+        since = None
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            v, _ = self.robot_speed()
+            now = rospy.get_time()
+            if self.state() == 'TRACKING' and v >= min_speed_mps:
+                since = now if since is None else since
+                if now - since >= hold_s:
+                    return v
+            else:
+                since = None
+            time.sleep(0.02)
+        raise AssertionError('the robot never tracked at %.2f m/s within %.0f s (state %s, speed %.2f)'
+                             % (min_speed_mps, limit_s, self.state(), self.robot_speed()[0]))
+
+    def wait_state(self, names, limit_s=120.0):
+        deadline = time.monotonic() + limit_s
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            if self.state() in names:
+                return True
+            time.sleep(0.05)
+        return False
+
+    # -- faults -----------------------------------------------------------------------------
+    def cut(self, name, off):
+        """Cut input `name` (off=True) or pass it again."""
+        _, mux, passed = INPUTS[name]
+        if mux is None:
+            self.camera_pub.publish(Bool(not off))
+            return
+        rospy.wait_for_service('/%s/select' % mux, timeout=30.0)
+        rospy.ServiceProxy('/%s/select' % mux, MuxSelect)('__none' if off else passed)
+
+    def dropout(self, name, duration_s):
+        speed = self.robot_speed()[0]
+        start_s = rospy.get_time()
+        self.cut(name, True)
+        self.sleep(duration_s)
+        self.cut(name, False)
+        end_s = rospy.get_time()
+        last = self.arrivals[name].last_before(start_s + 0.05)     # messages in flight at the cut
+        trial = Trial('%s %.1f s' % (name, duration_s), start_s, end_s, speed, last[0] if last else None)
+        return self.analyse(trial)
+
+    def node_pids(self):
+        """{node: (uri, pid)} of the stack's running nodes."""
+        pids = {}
+        for node in STACK_NODES:
+            try:
+                uri = self.master.lookupNode(node)
+                pids[node] = (uri, ServerProxy(uri).getPid(rospy.get_name())[2])
+            except (rosgraph.MasterError, OSError):
+                continue
+        return pids
+
+    def kill(self, node, back_limit_s=120.0, input_name='people'):
+        """kill -9 `node`; wait until a new process registers under its name (respawn)."""
+        before = self.node_pids()
+        uri, pid = before[node]
+        speed = self.robot_speed()[0]
+        start_s = rospy.get_time()
+        os.kill(pid, signal.SIGKILL)
+        deadline = time.monotonic() + back_limit_s
+        back = None
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            now = self.node_pids().get(node)
+            if now is not None and now[1] != pid:
+                back = now
+                break
+            time.sleep(0.2)
+        end_s = rospy.get_time()
+        series = None if input_name is None else self.people if input_name == 'people' else self.arrivals[input_name]
+        last = series.last_before(start_s + 0.05) if series is not None else None
+        trial = Trial('kill -9 %s' % node.lstrip('/'), start_s, end_s, speed, last[0] if last else None,
+                      extra={'respawned': back is not None})
+        return self.analyse(trial, reference_is_fault=input_name is None)
+
+    def analyse(self, trial, reference_is_fault=False):
+        if reference_is_fault:
+            trial.last_input_s = None
+        ref = trial.reference_s
+        moving = [t for t, (v, w) in self.cmd.between(ref, trial.end_s) if abs(v) > MOVING_CMD or abs(w) > MOVING_CMD]
+        trial.last_moving_cmd_s = moving[-1] if moving else None
+        standing = [t for t, (v, w) in self.speed.between(ref, trial.end_s)
+                    if abs(v) < STANDING_MPS and abs(w) < STANDING_RADPS]
+        trial.standing_s = standing[0] if standing else None
+        trial.states = _transitions(self.states.between(trial.start_s - 0.5, trial.end_s))
+        return trial
+
+
+def _transitions(samples):
+    """The state changes in a window of FollowerState samples: ['STOPPED (inputs failed: ...)', ...]."""
+    out, previous = [], None
+    for _, (name, reason) in samples:
+        if name != previous:
+            out.append('%s (%s)' % (name, reason))
+            previous = name
+    return out[1:] if out else out
+
+
+# -- malformed, duplicated and out-of-order messages -------------------------------------------
+def _image(encoding, width, height, step, data):
+    from sensor_msgs.msg import Image
+    return Image(encoding=encoding, width=width, height=height, step=step, data=data)
+
+
+def malformed_messages():
+    """{kind: (topic, message type, [messages])}: what a broken driver or a bad bag might send."""
+    import numpy as np
+    from sensor_msgs.msg import CameraInfo, Image, LaserScan
+    from tf2_msgs.msg import TFMessage
+    from geometry_msgs.msg import TransformStamped
+    nan = float('nan')
+    rgb = '/camera/rgb/image_raw'
+    depth = '/faulty/camera/depth_registered/image_raw'
+    odom_nan = Odometry()
+    odom_nan.header.frame_id, odom_nan.child_frame_id = 'odom', 'base_link'
+    odom_nan.pose.pose.position.x = odom_nan.twist.twist.linear.x = nan
+    odom_nan.pose.pose.orientation.w = nan
+    tf_nan = TransformStamped()
+    tf_nan.header.frame_id, tf_nan.child_frame_id = 'odom', 'base_link'
+    tf_nan.transform.translation.x = nan
+    tf_nan.transform.rotation.w = 1.0
+    people_nan = PersonArray(target_index=0, image_width=640, image_height=480)
+    from person_follower.msg import Person
+    people_nan.header.frame_id = 'map'
+    people_nan.people = [Person(center_u=nan, box_area_px=nan, has_position=True, distance_m=nan)]
+    people_out = PersonArray(target_index=7, image_width=640, image_height=480)
+    people_out.header.frame_id = 'map'
+    return {
+        'truncated image': (rgb, Image, [_image('bgr8', 640, 480, 1920, bytes(100))]),
+        'unknown encoding': (rgb, Image, [_image('yuv422', 640, 480, 1280, bytes(640 * 480 * 2))]),
+        'empty image': (rgb, Image, [_image('bgr8', 0, 0, 0, b'')]),
+        'NaN depth': (depth, Image, [_image('32FC1', 640, 480, 2560,
+                                            np.full((480, 640), np.nan, np.float32).tobytes())]),
+        'huge depth': (depth, Image, [_image('32FC1', 640, 480, 2560,
+                                             np.full((480, 640), 1e30, np.float32).tobytes())]),
+        'truncated depth': (depth, Image, [_image('16UC1', 640, 480, 1280, bytes(64))]),
+        'bad camera_info': ('/camera/rgb/camera_info', CameraInfo, [CameraInfo(width=640, height=480)]),
+        'NaN scan': ('/faulty/scan', LaserScan, [LaserScan(angle_min=-math.pi, angle_increment=nan,
+                                                           range_min=0.1, range_max=8.0, ranges=[nan] * 360)]),
+        'empty scan': ('/faulty/scan', LaserScan, [LaserScan(range_min=0.1, range_max=8.0, ranges=[])]),
+        'NaN odometry': ('/faulty/odom', Odometry, [odom_nan]),
+        'NaN tf': ('/faulty/tf', TFMessage, [TFMessage(transforms=[tf_nan])]),
+        'NaN people': ('/target_identifier/people', PersonArray, [people_nan]),
+        'target index out of range': ('/target_identifier/people', PersonArray, [people_out]),
+    }
+
+
+class Burster:
+    """Publishes bursts of extra messages on the stack's inputs, beside the real publishers."""
+
+    def __init__(self):
+        self.pubs = {}
+
+    def pub(self, topic, kind):
+        if topic not in self.pubs:
+            self.pubs[topic] = rospy.Publisher(topic, kind, queue_size=50)
+            time.sleep(1.0)                     # let the stack's subscribers connect
+        return self.pubs[topic]
+
+    def burst(self, topic, kind, messages, count=25, period_s=0.04, stamp=True):
+        """`count` messages, one every period_s (wall), stamped now on the stack's clock."""
+        pub = self.pub(topic, kind)
+        for i in range(count):
+            msg = messages[i % len(messages)]
+            if stamp:
+                if hasattr(msg, 'header'):
+                    msg.header.stamp = rospy.Time.now()
+                for t in getattr(msg, 'transforms', ()):
+                    t.header.stamp = rospy.Time.now()
+            pub.publish(msg)
+            time.sleep(period_s)
+
+
+class Recorder:
+    """Keeps the latest real messages of a topic, to play them again duplicated or out of order."""
+
+    def __init__(self, topic, kind, keep=10):
+        self.topic, self.kind = topic, kind
+        self.msgs = []
+        self.keep = keep
+        self.lock = threading.Lock()
+        rospy.Subscriber(topic, kind, self.on_msg, queue_size=10, buff_size=2 ** 24)
+
+    def on_msg(self, msg):
+        with self.lock:
+            self.msgs = (self.msgs + [msg])[-self.keep:]
+
+    def replay(self, burster, out_topic, order='duplicated', count=25, period_s=0.04):
+        """'duplicated': the latest message again and again; 'reversed': the kept ones newest first."""
+        with self.lock:
+            msgs = list(self.msgs)
+        if not msgs:
+            raise AssertionError('no message recorded on %s' % self.topic)
+        sequence = [msgs[-1]] * count if order == 'duplicated' else (msgs[::-1] * count)[:count]
+        burster.burst(out_topic, self.kind, sequence, count, period_s, stamp=False)

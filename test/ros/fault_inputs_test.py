@@ -1,0 +1,107 @@
+#!/usr/bin/python3
+"""rostest: input faults on the whole stack (test/ros/fault_stack.launch), the robot following.
+
+test_1: camera, depth, scan, odometry and /tf cut for 0.2 s, 1 s and 5 s each, at speed. A cut
+of 1 s or 5 s leaves an input the robot needs stale: the follower must stop (watchdog, STOPPED),
+its last moving command to the base within one timeout (0.3 s) and two control periods of the
+input's last message, the robot standing once it has braked from its speed at the base's
+deceleration; 0.2 s is under the timeout (a stop then is allowed, not required). After each
+cut the follower must track at speed again by itself.
+test_2: bursts of malformed messages on every input (truncated, unknown encoding, 0x0, NaN and
+huge depth, NaN scans, odometry, tf and people, an out-of-range target index) and of duplicated
+and out-of-order real messages: the target must not be lost (no LOP, LPP or SEARCHING).
+Both: no node of the stack may die (same process before and after).
+Each trial's figures are printed (the rostest log) and kept in the test's output.
+"""
+import json
+import unittest
+
+import rospy
+import rostest
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import Image, LaserScan
+
+from fault_harness import Burster, FaultRig, Recorder, malformed_messages, _transitions
+
+from person_follower.msg import PersonArray
+
+TIMEOUT_S = 0.3                 # config/follower_controller.yaml: people, odom and scan timeouts
+CONTROL_PERIOD_S = 0.05         # 20 Hz
+BASE_DECEL_MPS2 = 1.5           # the simulated base (scenario default max_linear_accel_mps2)
+PHYSICS_STEP_S = 0.02           # the simulator's clock step
+
+
+class FaultInputsTest(unittest.TestCase):
+    rig = None
+
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('fault_inputs_test')
+        cls.rig = FaultRig()
+
+    def report(self, what):
+        print('FAULT %s' % json.dumps(what), flush=True)
+
+    def test_1_dropouts(self):
+        rig = self.rig
+        failures = []
+        for duration_s in (1.0, 5.0, 0.2):
+            for name in ('camera', 'depth', 'scan', 'odom', 'tf'):
+                rig.wait_moving()
+                before = rig.node_pids()
+                trial = rig.dropout(name, duration_s)
+                self.report(trial.summary())
+                if duration_s >= 1.0:
+                    if not any(s.startswith('STOPPED (inputs failed') for s in trial.states):
+                        failures.append('%s: no watchdog stop (%s)' % (trial.fault, trial.states))
+                    if trial.cmd_latency_s > TIMEOUT_S + 2 * CONTROL_PERIOD_S + PHYSICS_STEP_S:
+                        failures.append('%s: moving command %.2f s after the input\'s last message'
+                                        % (trial.fault, trial.cmd_latency_s))
+                    braking_s = trial.speed_mps / BASE_DECEL_MPS2
+                    if trial.standing_s is None or \
+                            trial.standing_latency_s > trial.cmd_latency_s + braking_s + 2 * PHYSICS_STEP_S:
+                        failures.append('%s: standing %s s after the last message, moving command at %.2f s'
+                                        % (trial.fault, trial.standing_latency_s, trial.cmd_latency_s))
+                rig.wait_moving()
+                after = rig.node_pids()
+                died = sorted(n for n in before if after.get(n) != before[n])
+                if died:
+                    failures.append('%s: restarted %s' % (trial.fault, died))
+        self.assertEqual(failures, [], '\n'.join(failures))
+
+    def test_2_bursts(self):
+        rig, burster = self.rig, Burster()
+        recorders = {'scan': Recorder('/scan', LaserScan), 'odom': Recorder('/odom', Odometry),
+                     'people': Recorder('/target_identifier/people', PersonArray),
+                     'camera': Recorder('/camera/rgb/image_raw', Image, keep=5)}
+        outputs = {'scan': '/faulty/scan', 'odom': '/faulty/odom', 'people': '/target_identifier/people',
+                   'camera': '/camera/rgb/image_raw'}
+        bursts = [(kind, lambda t=topic, k=typ, m=msgs: burster.burst(t, k, m))
+                  for kind, (topic, typ, msgs) in malformed_messages().items()]
+        for name in ('scan', 'odom', 'people', 'camera'):
+            for order in ('duplicated', 'reversed'):
+                bursts.append(('%s %s' % (order, name),
+                               lambda n=name, o=order: recorders[n].replay(burster, outputs[n], o)))
+        for kind, (topic, typ, _) in malformed_messages().items():
+            burster.pub(topic, typ)
+        failures = []
+        for kind, burst in bursts:
+            rig.wait_moving()
+            before = rig.node_pids()
+            start_s = rospy.get_time()
+            burst()
+            rig.sleep(1.0)
+            states = _transitions(rig.states.between(start_s - 0.5, rospy.get_time()))
+            after = rig.node_pids()
+            died = sorted(n for n in before if after.get(n) != before[n])
+            self.report({'burst': kind, 'states': states, 'restarted': died})
+            lost = [s for s in states if s.split(' ')[0] in ('LOP', 'LPP', 'SEARCHING')]
+            if lost:
+                failures.append('%s: the target was lost: %s' % (kind, lost))
+            if died:
+                failures.append('%s: restarted %s' % (kind, died))
+        self.assertEqual(failures, [], '\n'.join(failures))
+
+
+if __name__ == '__main__':
+    rostest.rosrun('person_follower', 'fault_inputs', FaultInputsTest)

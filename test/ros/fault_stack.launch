@@ -1,0 +1,77 @@
+<!-- The stack on the simulator with inputs that a fault-injection test can cut (included by
+     test/ros/fault_*.test and bench/bench_safety.py; not a test itself).
+     The simulator runs as in sim.launch (stack:=false). Between it and the stack, topic_tools/mux
+     nodes pass the depth image, the scan, the odometry and /tf on to /faulty/...; a test selects
+     '__none' on mux_<input>/select to cut one (the camera is cut with the simulator's own
+     /sim/camera_enabled). The stack - the nodes sim.launch starts, with respawn and the
+     diagnostic aggregator - reads /faulty/... through remaps, and its commands reach the base
+     through cmd_vel_mux on /cmd_vel as in sim.launch. With shift:=true the test's time-shift relay
+     (test/ros/fault_time_shift.py) republishes every input, /clock and /tf with stamps that can
+     jump back (a bag restarting), instead of the muxes. -->
+<launch>
+  <arg name="scenario" default="$(find person_follower)/test/ros/scenarios/fault_loop.yaml"/>
+  <arg name="map" default="atrium"/>
+  <arg name="localizer" default="false"/>
+  <arg name="respawn" default="true"/>
+  <arg name="shift" default="false"/>
+  <arg name="start_x" default="15.0"/>
+  <arg name="start_y" default="-4.5"/>
+  <arg name="start_yaw" default="0.0"/>
+
+  <include file="$(find person_follower)/launch/sim.launch">
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="map" value="$(arg map)"/>
+    <arg name="stack" value="false"/>
+    <arg name="diagnostics" value="false"/>
+    <arg name="localizer" value="$(arg localizer)"/>
+  </include>
+
+  <group unless="$(arg shift)">
+    <node pkg="topic_tools" type="mux" name="mux_depth" args="/faulty/camera/depth_registered/image_raw
+          /camera/depth_registered/image_raw mux:=mux_depth"/>
+    <node pkg="topic_tools" type="mux" name="mux_scan" args="/faulty/scan /scan mux:=mux_scan"/>
+    <node pkg="topic_tools" type="mux" name="mux_odom" args="/faulty/odom /odom mux:=mux_odom"/>
+    <node pkg="topic_tools" type="mux" name="mux_tf" args="/faulty/tf /tf mux:=mux_tf"/>
+  </group>
+  <group if="$(arg shift)">
+    <node pkg="person_follower" type="fault_time_shift.py" name="time_shift"/>
+  </group>
+
+  <group>
+    <remap from="/camera/depth_registered/image_raw" to="/faulty/camera/depth_registered/image_raw"/>
+    <remap from="/scan" to="/faulty/scan"/>
+    <remap from="/odom" to="/faulty/odom"/>
+    <remap from="/tf" to="/faulty/tf"/>
+    <remap if="$(arg shift)" from="/camera/rgb/image_raw" to="/faulty/camera/rgb/image_raw"/>
+    <remap if="$(arg shift)" from="/camera/rgb/camera_info" to="/faulty/camera/rgb/camera_info"/>
+    <remap if="$(arg shift)" from="/sim/ground_truth/boxes" to="/faulty/sim/ground_truth/boxes"/>
+    <remap if="$(arg shift)" from="/clock" to="/faulty/clock"/>
+    <!-- The stack as sim.launch starts it. -->
+    <include file="$(find person_follower)/launch/perception.launch">
+      <arg name="backend" value="ground_truth"/>
+      <arg name="surface_to_axis_m" value="0.2"/>
+      <arg name="gt_jitter_px" value="2.0"/>
+      <arg name="respawn" value="$(arg respawn)"/>
+    </include>
+    <include file="$(find person_follower)/launch/prediction.launch">
+      <arg name="respawn" value="$(arg respawn)"/>
+    </include>
+    <group>
+      <remap from="cmd_vel" to="/cmd_vel_mux/navigation"/>
+      <include file="$(find person_follower)/launch/nav.launch">
+        <arg name="map_file" value="$(find person_follower)/maps/$(arg map).yaml"/>
+        <arg name="use_localizer" value="$(arg localizer)"/>
+        <arg name="initial_pose_x" value="$(arg start_x)"/>
+        <arg name="initial_pose_y" value="$(arg start_y)"/>
+        <arg name="initial_pose_a" value="$(arg start_yaw)"/>
+        <arg name="respawn" value="$(arg respawn)"/>
+      </include>
+    </group>
+    <include file="$(find person_follower)/launch/control_core.launch">
+      <arg name="respawn" value="$(arg respawn)"/>
+    </include>
+    <include file="$(find person_follower)/launch/diagnostics.launch">
+      <arg name="simulator" value="true"/>
+    </include>
+  </group>
+</launch>
