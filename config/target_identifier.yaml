@@ -13,6 +13,7 @@ max_pending_s: 0.5                # s, > 0: detections waiting for their images 
 target_hsv_lower: [0, 0, 170]     # -, H [0, 179] S V [0, 255]: lower HSV bound (default: a white shirt)
 target_hsv_upper: [179, 50, 255]  # -, H [0, 179] S V [0, 255]: upper HSV bound
 learn_colour_at_start: false      # -, {true, false}: INIT: learn the range from the person centred within init_max_distance_m
+learned_target: ''                # -, any: the colour and height learned at start, written by the node for its restart ('' at each launch)
 init_frames: 10                   # -, [1, 300]: frames of that person sampled before the range is fixed
 init_max_distance_m: 2.0          # m, > 0: INIT: the person must stand closer than this
 init_center_tolerance: 0.15       # -, (0, 0.5]: INIT: |c_u - width/2| / width must be below this
