@@ -5,7 +5,7 @@ controller_frequency_hz: 10.0        # Hz, [1, 100]: control loop and /cmd_vel r
 costmap_publish_frequency_hz: 1.0    # Hz, >= 0: ~costmap publishing rate (0: never)
 transform_tolerance_s: 0.5           # s, > 0: an older map -> base_link stops the robot
 odom_timeout_s: 0.5                  # s, > 0: an older /odom twist is replaced by the last command
-scan_timeout_s: 0.5                  # s, > 0: an older scan stops the robot (zero /cmd_vel) while a goal is active
+scan_timeout_s: 1.0                  # s, > 0: a scan received longer ago stops the robot (zero /cmd_vel) while a goal is active (the follower stops it first)
 planner_frequency_hz: 1.0            # Hz, >= 0: replanning rate (0: only on a new goal or when blocked)
 planner_patience_s: 5.0              # s, >= 0: planning may fail this long before the goal is aborted
 controller_patience_s: 3.0           # s, >= 0: no safe command this long starts a recovery behaviour

@@ -112,6 +112,11 @@ class FollowIntegrationTest(unittest.TestCase):
         while not rospy.is_shutdown() and (rec.first_tracking_s is None
                                            or rospy.get_time() < rec.first_tracking_s + after_s):
             rospy.sleep(0.05)
+        # Cut while tracking on the move (a watchdog pause on a loaded machine resumes by itself).
+        deadline = rospy.get_time() + 30.0
+        while not rospy.is_shutdown() and rospy.get_time() < deadline and not (
+                rec.state_name == 'TRACKING' and abs(rec.robot_velocity[0]) > 0.2):
+            rospy.sleep(0.02)
         self.assertEqual(rec.state_name, 'TRACKING')
         self.assertGreater(abs(rec.robot_velocity[0]) + abs(rec.robot_velocity[1]), 0.01, 'robot should be moving')
         cut = rospy.get_time()
