@@ -73,7 +73,7 @@ class FaultKillsTest(unittest.TestCase):
                 cmd_bound_s = 0.0
                 stand_bound_s = MUX_FOLLOWER_TIMEOUT_S + CONTROL_PERIOD_S + braking_s + 2 * PHYSICS_STEP_S
             elif node == '/cmd_vel_mux':
-                cmd_bound_s = 0.0
+                cmd_bound_s = None      # nothing reaches the base until the new mux passes the follower on
                 stand_bound_s = BASE_CMD_TIMEOUT_S + braking_s + 2 * PHYSICS_STEP_S
             else:
                 cmd_bound_s = stand_bound_s = None      # the localizer: a stop is required, reported
