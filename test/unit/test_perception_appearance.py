@@ -87,6 +87,27 @@ def test_model_learns_parts_seen_later_and_moves_slowly():
     assert model.torso.log_value[1] == pytest.approx(0.9 * math.log(245) + 0.1 * math.log(128))
 
 
+def test_model_saved_as_a_parameter_comes_back_the_same_and_a_bad_one_is_refused():
+    model = AppearanceModel()
+    model.learn([person(), person(height=1.71)])
+    restored = AppearanceModel()
+    restored.take_param(model.to_param())
+    assert restored.ready and restored.height_m == pytest.approx(1.73)
+    assert restored.distances(person(height=1.73)) == pytest.approx(model.distances(person(height=1.73)))
+    legless = AppearanceModel()
+    legless.learn([person(legs=False, height=float('nan'))])
+    back = AppearanceModel()
+    back.take_param(legless.to_param())
+    assert back.legs is None and back.height_m is None
+    for bad in ({}, {'torso': {'histogram': [1.0], 'log_value': [5.0] * 3, 'pixels': 9}},
+                {'torso': dict(model.to_param()['torso'], log_value=[float('nan')] * 3)},
+                dict(model.to_param(), height_m='tall')):
+        fresh = AppearanceModel()
+        with pytest.raises(ValueError):
+            fresh.take_param(bad)
+        assert not fresh.ready
+
+
 def test_cue_statistics_are_one_sided_floored_and_capped():
     stats = CueStats(FLOORS, rate=0.5, z_max=8.0)
     assert stats.z('height', 0.02) == pytest.approx(0.5)               # 0.02 / floor 0.04

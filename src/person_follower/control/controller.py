@@ -19,13 +19,15 @@ base to other sources too: nothing in INIT, zero velocity for `stop_hold_s` afte
 STOPPED, then nothing (a velocity mux gives the base to rviz goals or teleoperation).
 Any stale or missing input (people, odometry/pose, scan) gives zero velocity at once
 and STOPPED, with the reason; the target re-identified with fresh inputs resumes TRACKING.
-A clock that jumps back (a bag played again) stops the robot too and forgets what was
-seen before the jump: inputs stamped ahead of the clock count as stale.
+When the inputs are fresh again the interrupted state resumes (TRACKING, or the recovery
+with its LOP or goal), so a node that died and came back, or a load spike, costs a pause,
+not the run. A clock that jumps back (a bag played again) stops the robot too and forgets
+what was seen before the jump: inputs stamped ahead of the clock count as stale.
 """
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Callable, Optional, Union
+from typing import Callable, Optional, Tuple, Union
 
 import yaml
 
@@ -81,9 +83,10 @@ class ControllerConfig:
     avoid_turn_radps: float = 0.5
     clearance_margin_m: float = 0.05
     # watchdog
-    people_timeout_s: float = 0.4
-    odom_timeout_s: float = 0.4
-    scan_timeout_s: float = 0.4
+    people_timeout_s: float = 0.3
+    odom_timeout_s: float = 0.3
+    scan_timeout_s: float = 0.3
+    input_slowdown_fraction: float = 0.4
     # recovery
     lost_timeout_s: float = 0.3
     close_loss_distance_m: float = 1.0
@@ -92,6 +95,9 @@ class ControllerConfig:
     lpp_timeout_s: float = 30.0
     goal_update_distance_m: float = 0.5
     repredict_period_s: float = 1.0
+    viewpoint_period_s: float = 0.4
+    goal_update_yaw_rad: float = 0.5
+    max_viewpoints: int = 6
     prediction_max_age_s: float = 2.0
     search_angular_speed_radps: float = 0.6
     search_linear_speed_mps: float = 0.3
@@ -163,10 +169,13 @@ class ControllerConfig:
                      'max_angular_accel_radps2', 'stop_distance_m', 'robot_half_width_m',
                      'people_timeout_s', 'odom_timeout_s', 'scan_timeout_s', 'lost_timeout_s',
                      'lop_tolerance_m', 'lop_timeout_s', 'lpp_timeout_s', 'goal_update_distance_m',
-                     'repredict_period_s', 'prediction_max_age_s', 'search_angular_speed_radps',
+                     'repredict_period_s', 'viewpoint_period_s', 'goal_update_yaw_rad',
+                     'prediction_max_age_s', 'search_angular_speed_radps',
                      'search_timeout_s', 'random_min_drive_s'):
             need(name, getattr(self, name) > 0.0, '> 0')
         need('close_loss_distance_m', self.close_loss_distance_m >= 0.0, '>= 0')
+        need('input_slowdown_fraction', 0.0 <= self.input_slowdown_fraction <= 1.0, 'in [0, 1]')
+        need('max_viewpoints', self.max_viewpoints >= 1, '>= 1')
         need('stop_hold_s', self.stop_hold_s >= 0.0, '>= 0')
         need('search_linear_speed_mps', self.search_linear_speed_mps >= 0.0, '>= 0')
         need('slow_distance_m', self.slow_distance_m > self.stop_distance_m, '> stop_distance_m')
@@ -214,6 +223,7 @@ class FollowerController:
         self._out: Optional[ControlOutput] = None
         self._raw_v = self._raw_w = 0.0
         self.latest_now_s: Optional[float] = None
+        self.interrupted: Optional[Tuple[State, Optional[Point2D]]] = None   # (state, goal) a watchdog stop cut
 
     @staticmethod
     def _safety_limits(config: ControllerConfig) -> SafetyLimits:
@@ -269,11 +279,12 @@ class FollowerController:
             if target is not None:
                 self._remember_target(people.stamp_s, target, robot)
 
-        stale = self.watchdog.stale(now_s, {'people': people.stamp_s if people else None,
-                                            'pose': robot.stamp_s if robot else None,
-                                            'scan': scan.stamp_s if scan else None})
+        stamps = {'people': people.stamp_s if people else None, 'pose': robot.stamp_s if robot else None,
+                  'scan': scan.stamp_s if scan else None}
+        stale = self.watchdog.stale(now_s, stamps)
         if stale:
             if self.state not in (State.INIT, State.STOPPED):
+                self.interrupted = (self.state, self.goal.xy if self.goal is not None else None)
                 self._cancel_goal()
                 self._go(State.STOPPED, now_s, 'inputs failed: %s' % stale)
             out.cmd_v_mps, out.cmd_w_radps = self.safety.stop(now_s)
@@ -282,6 +293,9 @@ class FollowerController:
             return self._finish(now_s)
 
         seen_now = new_frame and target is not None
+        if self.state == State.STOPPED and self.interrupted is not None and not seen_now:
+            self._resume(now_s, robot)
+        self.interrupted = None if self.state != State.STOPPED else self.interrupted
         if seen_now and self.state != State.TRACKING:
             if self._navigation_drives():
                 self._cancel_goal()
@@ -305,8 +319,11 @@ class FollowerController:
             out.cmd_v_mps, out.cmd_w_radps = self.safety.stop(now_s)
             out.publish_cmd = self._holds_stop(now_s)
         else:
+            scale, oldest = self.watchdog.speed_scale(now_s, stamps, self.config.input_slowdown_fraction)
             out.cmd_v_mps, out.cmd_w_radps, out.note = self.safety.filter(
-                now_s, self._raw_v, self._raw_w, scan)
+                now_s, self._raw_v, self._raw_w, scan, scale)
+            if scale < 1.0:
+                out.note = '; '.join(n for n in (out.note, 'speed x%.2f: %s aging' % (scale, oldest)) if n)
         return self._finish(now_s)
 
     # ------------------------------------------------------------------ states
@@ -325,7 +342,7 @@ class FollowerController:
         lost_for = 'target not seen for %.2f s' % unseen_s
         if self.strategy.uses_prediction:
             self._refresh_prediction(now_s, prediction_source, force=True)
-        if self.last_observed_distance_m < self.config.close_loss_distance_m:
+        if self.strategy.close_loss_searches and self.last_observed_distance_m < self.config.close_loss_distance_m:
             self._go(State.LOP, now_s, lost_for)
             self._enter(now_s, robot, RecoveryStep(
                 State.SEARCHING, 'last observed distance %.2f m < %.2f m: searching at once'
@@ -379,7 +396,8 @@ class FollowerController:
     def _leave_lop(self, now_s, robot, prediction_source, why):
         if self.lop_via_navigation:
             self._cancel_goal()
-        if self.strategy.uses_prediction and not (self.prediction and self.prediction.success):
+        if self.strategy.uses_prediction and (self.strategy.fresh_prediction_each_step
+                                              or not (self.prediction and self.prediction.success)):
             self._refresh_prediction(now_s, prediction_source, force=True)
         step = self.strategy.after_lop(self._context(now_s))
         self._enter(now_s, robot, dataclasses.replace(step, reason='%s; %s' % (why, step.reason)))
@@ -388,24 +406,29 @@ class FollowerController:
         if nav.goal_id == self.goal.goal_id and nav.status in (NavStatus.SUCCEEDED, NavStatus.FAILED):
             why = ('goal reached' if nav.status == NavStatus.SUCCEEDED
                    else 'navigation failed: %s' % (nav.reason or 'no reason given'))
-            return self._leave_goal(now_s, robot, why, cancel=False)
+            return self._leave_goal(now_s, robot, why, cancel=False, prediction_source=prediction_source)
         if self.machine.time_in_state_s(now_s) > self.config.lpp_timeout_s:
             return self._leave_goal(now_s, robot, 'goal not reached in %.1f s' % self.config.lpp_timeout_s,
-                                    cancel=True)
+                                    cancel=True, prediction_source=prediction_source)
         # Re-ask the predictor as the prediction may change, and re-send a goal that moved.
         if self._refresh_prediction(now_s, prediction_source, force=False):
             goals = self.prediction.ranked_goals() if self.prediction.success else ()
             if self.goal_index < len(goals):
                 goal_xy = goals[self.goal_index]
-                if math.hypot(goal_xy[0] - self.goal.x_m, goal_xy[1] - self.goal.y_m) \
+                yaw = self.prediction.goal_yaw_rad
+                turned = yaw is not None and abs(math.remainder(yaw - self.goal.yaw_rad, 2.0 * math.pi)) \
+                    > self.config.goal_update_yaw_rad
+                if turned or math.hypot(goal_xy[0] - self.goal.x_m, goal_xy[1] - self.goal.y_m) \
                         > self.config.goal_update_distance_m:
                     self._send_goal(robot, goal_xy)
         self._raw_v = self._raw_w = 0.0
 
-    def _leave_goal(self, now_s, robot, why, cancel):
+    def _leave_goal(self, now_s, robot, why, cancel, prediction_source=None):
         if cancel:
             self._cancel_goal()
         self.goals_tried += 1
+        if self.strategy.fresh_prediction_each_step:
+            self._refresh_prediction(now_s, prediction_source, force=True)
         step = self.strategy.after_goal(self._context(now_s))
         self._enter(now_s, robot, dataclasses.replace(step, reason='%s; %s' % (why, step.reason)))
 
@@ -417,6 +440,19 @@ class FollowerController:
             return
         front_m, _ = clearances_m(scan, self.config.robot_half_width_m)
         self._raw_v, self._raw_w = self.searcher.command(now_s, front_m)
+
+    def _resume(self, now_s, robot):
+        """Back to the state a watchdog stop interrupted, its inputs being fresh again."""
+        state, goal_xy = self.interrupted
+        self.interrupted = None
+        why = 'inputs fresh again: resuming %s' % state.name
+        if state == State.LPP and goal_xy is not None:
+            self._enter(now_s, robot, RecoveryStep(State.LPP, why, goal_xy))
+        elif state == State.SEARCHING:
+            self._enter(now_s, robot, RecoveryStep(State.SEARCHING, why))
+        elif state in (State.TRACKING, State.LOP):
+            self._go(state, now_s, why)
+            self.lop_via_navigation = False
 
     def _clock_jumped_back(self, now_s):
         """Stop, and forget the timeline before the jump: its sightings, LOP and prediction."""
@@ -431,6 +467,7 @@ class FollowerController:
         self.last_observed_xy = None
         self.last_observed_distance_m = math.inf
         self._reset_recovery()
+        self.interrupted = None
         self._out.note = why
 
     # ------------------------------------------------------------------ helpers
@@ -439,7 +476,7 @@ class FollowerController:
         self._go(step.state, now_s, step.reason)
         self.lop_via_navigation = False
         if step.state == State.LPP:
-            self.goal_index = self.goals_tried
+            self.goal_index = self.strategy.goal_index(self.goals_tried)
             self._send_goal(robot, step.goal_xy)
         elif step.state == State.SEARCHING:
             width = self.last_image_size[0]
@@ -462,7 +499,11 @@ class FollowerController:
     def _goal_heading(self, robot, goal_xy) -> float:
         """Arrive looking where the target is walking: along the end of the predicted path
         when the goal is its end, else along LOP -> goal, else along robot -> goal."""
-        path = self.prediction.path_xy if (self.prediction is not None and self.prediction.success) else ()
+        usable = self.prediction is not None and self.prediction.success
+        if usable and self.prediction.goal_yaw_rad is not None and self.prediction.goal_xy is not None \
+                and math.dist(self.prediction.goal_xy, goal_xy) < 0.5:
+            return self.prediction.goal_yaw_rad    # a viewpoint's look direction
+        path = self.prediction.path_xy if usable else ()
         if len(path) >= 2 and math.dist(path[-1], goal_xy) < 0.5:
             end = path[-1]
             for before in reversed(path[:-1]):
@@ -488,7 +529,9 @@ class FollowerController:
                 return False
             self.prediction = source
             return True
-        if not force and now_s - self.prediction_asked_s < self.config.repredict_period_s:
+        period_s = self.config.viewpoint_period_s if self.strategy.replans_viewpoint \
+            else self.config.repredict_period_s
+        if not force and now_s - self.prediction_asked_s < period_s:
             return False
         self.prediction_asked_s = now_s
         try:
@@ -519,7 +562,8 @@ class FollowerController:
         self.goals_tried = self.goal_index = 0
 
     def _context(self, now_s) -> RecoveryContext:
-        return RecoveryContext(now_s, self.prediction, self.goals_tried, self.config.confidence_threshold)
+        return RecoveryContext(now_s, self.prediction, self.goals_tried, self.config.confidence_threshold,
+                               self.config.max_viewpoints)
 
     def _finish(self, now_s) -> ControlOutput:
         out = self._out

@@ -162,6 +162,42 @@ class AppearanceModel:
             else:
                 self.height_m += self.height_learning_rate * (descriptor.height_m - self.height_m)
 
+    def to_param(self):
+        """The model as plain lists and floats (a ROS parameter), for a restart."""
+        out = {'height_m': -1.0 if self.height_m is None else float(self.height_m)}
+        for part in ('torso', 'legs'):
+            d = getattr(self, part)
+            if d is not None:
+                out[part] = {'histogram': d.histogram.tolist(), 'log_value': d.log_value.tolist(),
+                             'pixels': int(d.pixels)}
+        return out
+
+    def take_param(self, saved):
+        """The model of ``to_param``; ValueError (the model unchanged) when ``saved`` is not one."""
+        parts = {}
+        for part in ('torso', 'legs'):
+            if part not in saved:
+                continue
+            try:
+                histogram = np.asarray(saved[part]['histogram'], dtype=np.float64)
+                log_value = np.asarray(saved[part]['log_value'], dtype=np.float64)
+                pixels = int(saved[part]['pixels'])
+            except (KeyError, TypeError) as exc:
+                raise ValueError('%s: %s' % (part, exc))
+            if (histogram.shape != (HISTOGRAM_BINS,) or log_value.shape != (len(PERCENTILES),)
+                    or not (np.all(np.isfinite(histogram)) and np.all(histogram >= 0) and histogram.sum() > 0)
+                    or not np.all(np.isfinite(log_value))):
+                raise ValueError('%s: not a histogram of %d bins and %d percentiles'
+                                 % (part, HISTOGRAM_BINS, len(PERCENTILES)))
+            parts[part] = PartDescriptor(histogram / histogram.sum(), log_value, pixels)
+        if 'torso' not in parts:
+            raise ValueError('no torso')
+        height = saved.get('height_m', -1.0)
+        if not isinstance(height, (int, float)) or not math.isfinite(height):
+            raise ValueError('height_m %r' % (height,))
+        self.torso, self.legs = parts['torso'], parts.get('legs')
+        self.height_m = float(height) if height > 0 else None
+
     def distances(self, descriptor):
         """Cue distances (dict, missing cues absent) of a descriptor from the model, but position."""
         out = {}
