@@ -126,6 +126,12 @@ class PerceptionBadInputTest(unittest.TestCase):
         self.publish_camera_info()
         self.assertIsNone(self.output_for(self.send()), 'published without a map transform')
         self.publish_tf()
+        # INIT: the appearance model learns the person centred within 2 m from init_frames good frames
+        # (nobody is the target meanwhile), then flags them.
+        for _ in range(rospy.get_param('/target_identifier/init_frames')):
+            learning = self.output_for(self.send())
+            self.assertIsNotNone(learning, 'no output for a good frame in INIT')
+            self.assertEqual(learning.target_index, -1)
 
         good = self.output_for(self.send())
         self.assertIsNotNone(good, 'no output for a good frame')

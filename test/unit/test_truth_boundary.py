@@ -4,7 +4,6 @@ import itertools
 import math
 import os
 
-
 from person_follower.evaluation.closed_loop import OPTICAL_IN_CAMERA_LINK, load_config, quaternion_multiply
 from person_follower.perception.detector import Detection, GroundTruthBoxInput
 from person_follower.perception.identification_config import identification_from_config
