@@ -18,3 +18,4 @@ depth_encoding: 32FC1             # -, {32FC1, 16UC1}: metres as float (NaN inva
 camera_hfov_deg: 60.0             # deg, (10, 170): horizontal field of view (the paper's Astra: 60)
 camera_height_m: 1.47             # m, > 0: optical centre above the floor (the paper: 1.47)
 seed: 0                           # -, >= 0: random seed of all noise
+person_model: sprites             # -, {sprites, blocks}: people as photo-real sprites (the SSD sees them) or block figures

@@ -1,6 +1,20 @@
-# Simulator: benchmark (see bench/bench_simulator.py).
-BENCH_TARGETS += bench-simulator
+# Simulator: the people sprite library (built at make setup) and the benchmarks.
+SPRITE_DIR := data/sprites
 
-.PHONY: bench-simulator
+SETUP_TARGETS += sprites
+BENCH_TARGETS += bench-simulator bench-sim-detection
+
+.PHONY: sprites bench-simulator bench-sim-detection
+
+# Cuts walking people out of Debian's vtest.avi (opencv-doc) into data/sprites/ (git-ignored);
+# does nothing when the library is complete and its checksums hold.
+sprites:
+	@$(PY) tools/build_sprites.py --out $(SPRITE_DIR)
+
 bench-simulator:
 	@$(ROS_ENV) && $(PY) bench/bench_simulator.py
+
+# The SSD on rendered frames against the true boxes; render time of sprites and blocks.
+bench-sim-detection: models sprites
+	@mkdir -p results/bench
+	@$(PY) bench/bench_sim_detection.py --out results/bench/sim_detection.json

@@ -6,8 +6,20 @@ a wall hit at range ``r`` has depth ``Z = r cos(angle)``. A pixel row ``v`` meet
 the floor (``v > cy``) at depth ``height_m * fy / (v - cy)`` and the ceiling
 (``v < cy``) at ``(wall_height_m - height_m) * fy / (cy - v)``, so the depth image
 is the per-pixel minimum of the column's wall depth and the row's plane depth.
-People are upright cylinders in three bands (legs, torso in the shirt colour,
-head) drawn with a z-buffer, which gives occlusion by walls and by each other.
+People are drawn one of two ways (``person_model``):
+
+- ``sprites`` (given a SpriteLibrary): a photo-real billboard of a walking person
+  from the library (person_follower.simulation.sprites), scaled to the person's
+  height at their distance, standing on the floor at their position, its view
+  (back, front, left, right) chosen by the walking direction relative to the line
+  of sight, its gait frame by the distance walked (STRIDE_PER_HEIGHT), the standing
+  frame when still; torso and legs recoloured to the scenario's shirt and trousers.
+  Alpha-blended and z-buffered against walls and other people (drawn far to near);
+  where the sprite is opaque (alpha >= 0.5) the depth image holds the surface of an
+  upright cylinder of the person's radius, and truth boxes and visible fractions
+  come from the opaque pixels left visible.
+- ``blocks`` (no library): upright cylinders in three bands (legs, torso in the
+  shirt colour, head), z-buffered the same way.
 
 Lighting: the scenario's light regions (rectangles of the map with a gain) scale
 the colour of what lies in them: a floor or ceiling pixel by the map point it
@@ -21,6 +33,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from person_follower.simulation.sprites import OPAQUE, recolour
+
 # Colours in BGR, as the image is bgr8.
 FLOOR_BGR = np.array([150, 160, 170], dtype=float)
 CEILING_BGR = np.array([215, 215, 210], dtype=float)
@@ -32,6 +46,10 @@ LEGS = (0.00, 0.47, 0.70)
 TORSO = (0.47, 0.82, 1.00)
 HEAD = (0.83, 1.00, 0.45)
 TORSO_CENTRE_FRACTION = 0.5 * (TORSO[0] + TORSO[1])
+STRIDE_PER_HEIGHT = 0.7          # a gait cycle (two steps) covers this many body heights of walking
+SPRITE_INTERPOLATION = cv2.INTER_LINEAR
+SPRITE_WIDTH_FACTOR = 1.0        # sprites are drawn this much narrower than their height scale
+MOVING_MPS = 0.05                # slower people are drawn standing
 
 LIGHT_STEPS = 64                 # gains are quantised to 1/64
 LIGHT_GRID_PX = 4                # floor and ceiling gains are looked up every this many pixels
@@ -104,6 +122,10 @@ class PersonView:
     trouser_bgr: tuple
     skin_bgr: tuple
     is_target: bool = False
+    heading_rad: float = 0.0        # walking direction in the map
+    walked_m: float = 0.0           # distance walked so far (the gait phase)
+    speed_mps: float = 0.0
+    appearance: int = 0             # which person of the sprite library (modulo its size)
 
 
 @dataclass
@@ -123,12 +145,16 @@ class TruthBox:
 class Renderer:
     """Renders colour and depth images for a camera pose in a ray-cast world."""
 
-    def __init__(self, camera, wall_caster, wall_height_m=2.5, min_box_pixels=40, lighting=()):
+    def __init__(self, camera, wall_caster, wall_height_m=2.5, min_box_pixels=40, lighting=(), sprites=None,
+                 texture_contrast=1.0):
         self.camera = camera
         self.caster = wall_caster
         self.wall_height_m = wall_height_m
         self.min_box_pixels = min_box_pixels
         self.lighting = tuple(lighting)
+        self.sprites = sprites                    # a SpriteLibrary: photo-real people; None: blocks
+        self.texture_contrast = float(texture_contrast)
+        self._sprite_cache = {}
         self._angles = camera.column_angles()
         self._cos_angles = np.cos(self._angles)
         step = max(1, int(camera.wall_column_step))
@@ -203,10 +229,12 @@ class Renderer:
         # nearer people drawn later have covered it.
         owner = np.full(depth.shape, -1, dtype=np.int16)
         drawn = []
-        for index, person in enumerate(people):
-            extent = self._draw_person(image, depth, wall_depth, owner, index, camera_xy, camera_yaw, person)
+        draw = self._draw_block_person if self.sprites is None else self._draw_sprite_person
+        for index, person in self._far_to_near(camera_xy, people):
+            extent = draw(image, depth, wall_depth, owner, index, camera_xy, camera_yaw, person)
             if extent is not None:
                 drawn.append((index, person) + extent)
+        drawn.sort(key=lambda item: item[0])
         if light is not None:
             for index, person, (u0, u1, v0, v1), _, _ in drawn:
                 level = light_level(lighting_gain(self.lighting, person.position[0], person.position[1]))
@@ -243,7 +271,85 @@ class Renderer:
         coarse = np.ascontiguousarray(np.repeat(coarse[:, :, None], 3, axis=2))
         return cv2.resize(coarse, (self.camera.width, self.camera.height), interpolation=cv2.INTER_NEAREST)
 
-    def _draw_person(self, image, depth, wall_depth, owner, index, camera_xy, camera_yaw, person):
+    @staticmethod
+    def _far_to_near(camera_xy, people):
+        def distance(item):
+            return -math.dist(item[1].position, camera_xy)
+        return sorted(enumerate(people), key=distance)
+
+    def _sprite_frame(self, person, view, k):
+        """The library frame and its BGRA uint8 picture recoloured to the person's clothes (cached).
+
+        Transparent pixels take the colour of the nearest opaque one, so that the
+        interpolation at the sprite's edge mixes the person's colours only."""
+        key = (person.appearance % len(self.sprites), view, k, tuple(person.shirt_bgr), tuple(person.trouser_bgr))
+        cached = self._sprite_cache.get(key)
+        if cached is None:
+            frames, _ = self.sprites.people[key[0]].cycle(view)
+            frame = frames[k]
+            bgr = recolour(frame, person.shirt_bgr, person.trouser_bgr, self.texture_contrast)
+            bgr = cv2.inpaint(bgr, (frame.alpha < OPAQUE).astype(np.uint8), 2, cv2.INPAINT_TELEA)
+            alpha = np.clip(frame.alpha * 255.0 + 0.5, 0, 255).astype(np.uint8)
+            cached = (frame, np.ascontiguousarray(np.dstack([bgr, alpha])))
+            self._sprite_cache[key] = cached
+        return cached
+
+    def _draw_sprite_person(self, image, depth, wall_depth, owner, index, camera_xy, camera_yaw, person):
+        """Z-buffer one person's sprite into image/depth/owner; return its extent, pixel count, distance."""
+        cam = self.camera
+        dx = person.position[0] - camera_xy[0]
+        dy = person.position[1] - camera_xy[1]
+        forward = dx * math.cos(camera_yaw) + dy * math.sin(camera_yaw)
+        left = -dx * math.sin(camera_yaw) + dy * math.cos(camera_yaw)
+        r = person.radius_m
+        if forward < r + 0.05:
+            return None
+        sprite = self.sprites.people[person.appearance % len(self.sprites)]
+        view = sprite.view_for(person.heading_rad - math.atan2(dy, dx))
+        moving = person.speed_mps > MOVING_MPS
+        k = sprite.frame_index(view, person.walked_m, moving, STRIDE_PER_HEIGHT * person.height_m)
+        frame, bgra = self._sprite_frame(person, view, k)
+
+        # Sprite pixel (su, sv) -> image (u, v): the body axis column on the person's bearing, the
+        # feet's lower edge on the floor line, the head's upper edge at the person's height.
+        scale = person.height_m * cam.fy / forward / frame.body_height_px
+        scale_u = scale * SPRITE_WIDTH_FACTOR
+        u_axis = cam.cx - cam.fx * left / forward
+        v_floor = cam.cy + cam.fy * cam.height_m / forward
+        u_of_su0 = u_axis - frame.axis_u * scale_u
+        v_of_sv0 = v_floor - (frame.bottom + 0.5) * scale
+        h_px, w_px = frame.alpha.shape
+        u_lo = int(math.floor(u_of_su0 - 0.5 * scale_u))
+        u_hi = int(math.ceil(u_of_su0 + (w_px - 0.5) * scale_u))
+        v_lo = int(math.floor(v_of_sv0 - 0.5 * scale))
+        v_hi = int(math.ceil(v_of_sv0 + (h_px - 0.5) * scale))
+        u0, u1 = max(u_lo, 0), min(u_hi, cam.width - 1)
+        v0, v1 = max(v_lo, 0), min(v_hi, cam.height - 1)
+        total_pixels = frame.opaque_px * scale * scale_u
+        if u0 > u1 or v0 > v1 or wall_depth[u0:u1 + 1].max() < forward - r:   # off-image or behind walls
+            return None
+
+        m = np.array([[scale_u, 0.0, u_of_su0 - u0], [0.0, scale, v_of_sv0 - v0]])
+        size = (u1 - u0 + 1, v1 - v0 + 1)
+        warped = cv2.warpAffine(bgra, m, size, flags=SPRITE_INTERPOLATION, borderMode=cv2.BORDER_CONSTANT,
+                                borderValue=(0, 0, 0, 0))
+        alpha = warped[:, :, 3]
+        lateral = (np.arange(u0, u1 + 1, dtype=np.float32) - u_axis) * (forward / cam.fx)
+        roundness = np.sqrt(np.clip(1.0 - (lateral / r) ** 2, 0.0, 1.0))
+        surface = (forward - r * roundness).astype(np.float32)               # an upright cylinder's front
+        sub_depth = depth[v0:v1 + 1, u0:u1 + 1]
+        sub_image = image[v0:v1 + 1, u0:u1 + 1]
+        sub_owner = owner[v0:v1 + 1, u0:u1 + 1]
+        nearer = surface[None, :] < sub_depth                                  # the z-buffer test
+        weight = alpha * (nearer * np.float32(1.0 / 255.0))
+        sub_image[...] = cv2.blendLinear(np.ascontiguousarray(warped[:, :, :3]), np.ascontiguousarray(sub_image),
+                                         weight, 1.0 - weight)
+        opaque = nearer & (alpha >= int(OPAQUE * 255))
+        np.copyto(sub_depth, np.broadcast_to(surface[None, :], opaque.shape), where=opaque)
+        np.copyto(sub_owner, np.int16(index), where=opaque)
+        return (u0, u1, v0, v1), total_pixels, math.hypot(forward, left)
+
+    def _draw_block_person(self, image, depth, wall_depth, owner, index, camera_xy, camera_yaw, person):
         """Z-buffer one person into image/depth/owner; return its extent, unclipped pixel count, distance."""
         cam = self.camera
         dx = person.position[0] - camera_xy[0]

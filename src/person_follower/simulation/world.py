@@ -5,6 +5,7 @@ many-episode evaluation and a live rviz session see the same physics and sensors
 """
 import math
 from dataclasses import dataclass, field
+from typing import Optional
 
 import numpy as np
 from scipy import ndimage
@@ -15,6 +16,9 @@ from person_follower.simulation.people import Walker
 from person_follower.simulation.raycast import GridRayCaster, cast_circles
 from person_follower.simulation.robot import DiffDriveRobot, DriveLimits, wrap_angle
 from person_follower.simulation.scenario import first_target
+from person_follower.simulation.sprites import load_library
+
+PERSON_MODELS = ('sprites', 'blocks')
 
 
 CONTACT_MARGIN_M = 0.03          # a contact ends only once the robot is this far clear again
@@ -42,6 +46,9 @@ class SimulationConfig:
     wall_height_m: float = 2.5
     odom_noise: tuple = (0.0, 0.0)   # (translation, rotation) noise as fractions of the motion
     depth_noise_std_m: float = 0.0   # Gaussian noise added to the depth image
+    person_model: str = 'sprites'    # 'sprites': photo-real people from the sprite library; 'blocks': figures
+    sprite_dir: Optional[str] = None  # the sprite library's folder (None: data/sprites of the package)
+    sprite_texture_contrast: float = 1.0   # how much of the sprite's own shading the recoloured clothes keep
 
 
 @dataclass
@@ -70,8 +77,12 @@ class SimulationWorld:
                              spec.max_linear_accel_mps2, spec.max_angular_accel_radps2)
         self.robot = DiffDriveRobot(spec.start, spec.radius_m, limits, self.config.odom_noise, self.rng)
         self.people = [Walker(p) for p in scenario.people]
+        if self.config.person_model not in PERSON_MODELS:
+            raise ValueError('person_model must be one of %s, got %r' % (PERSON_MODELS, self.config.person_model))
+        sprites = load_library(self.config.sprite_dir) if self.config.person_model == 'sprites' else None
         self.renderer = Renderer(self.config.camera, self.wall_caster, self.config.wall_height_m,
-                                 lighting=scenario.lighting)
+                                 lighting=scenario.lighting, sprites=sprites,
+                                 texture_contrast=self.config.sprite_texture_contrast)
         self.time_s = 0.0
         self.collisions = []
         self._in_contact = set()
@@ -185,10 +196,14 @@ class SimulationWorld:
         return walls.astype(np.float32)
 
     def person_views(self):
+        """What the camera draws of each person; the k-th person of the scenario looks like the
+        k-th person of the sprite library."""
         def bgr(rgb):
             return (rgb[2], rgb[1], rgb[0])
         return [PersonView(p.person_id, p.position, p.radius_m, p.spec.height_m, bgr(p.spec.shirt_rgb),
-                           bgr(p.spec.trouser_rgb), bgr(p.spec.skin_rgb), p.is_target) for p in self.people]
+                           bgr(p.spec.trouser_rgb), bgr(p.spec.skin_rgb), p.is_target,
+                           heading_rad=p.heading_rad, walked_m=p.walked_m, speed_mps=math.hypot(*p.velocity),
+                           appearance=k) for k, p in enumerate(self.people)]
 
     def render_camera(self):
         """(bgr uint8, depth float32 metres with NaN outside range, [TruthBox]) for the current pose."""

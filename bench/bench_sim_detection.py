@@ -1,0 +1,254 @@
+#!/usr/bin/python3
+"""The SSD on the simulator's rendered frames, against the simulator's true boxes.
+
+Two sets of frames, both deterministic from the seed:
+  placements  the robot at random free poses of lab_corridor, one to three people
+              at random free positions 1-10 m in front (random heading, gait phase,
+              standing or walking, scenario clothes, library person), so every
+              distance and occlusion is covered evenly;
+  episodes    every shipped scenario with the reference ground-truth follower,
+              a frame every 1/3 s, as the stack sees them.
+Each detection is matched to at most one true box (IoU >= 0.5, highest confidence
+first); a true box is found when a detection is matched to it; an unmatched
+detection is a false positive. Recall by distance (1-3, 3-6, 6-10 m) and visible
+fraction (< 0.3, 0.3-0.5, 0.5-0.7, >= 0.7), precision, and the render time per
+frame of both person models go to results/bench/sim_detection.json with the load
+average.
+
+Goals (issue 10): recall >= 0.95 for visible fraction >= 0.7 within 1-6 m,
+precision >= 0.98, sprite rendering <= 8 ms per frame.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, 'src'))
+from person_follower.perception.detector_config import build_ssd_from_config  # noqa: E402
+from person_follower.simulation.camera import PersonView  # noqa: E402
+from person_follower.simulation.lockstep import LockstepRunner  # noqa: E402
+from person_follower.simulation.policies import GroundTruthFollower  # noqa: E402
+from person_follower.simulation.scenario import load_scenario  # noqa: E402
+from person_follower.simulation.world import SimulationConfig, SimulationWorld  # noqa: E402
+
+SCENARIOS = os.path.join(ROOT, 'scenarios')
+DISTANCE_BINS = ((1.0, 3.0), (3.0, 6.0), (6.0, 10.0))
+VISIBLE_BINS = ((0.0, 0.3), (0.3, 0.5), (0.5, 0.7), (0.7, 1.01))
+MATCH_IOU = 0.5
+
+
+def iou(a, b):
+    u0, v0 = max(a[0], b[0]), max(a[1], b[1])
+    u1, v1 = min(a[2], b[2]), min(a[3], b[3])
+    inter = max(0, u1 - u0 + 1) * max(0, v1 - v0 + 1)
+    area = (a[2] - a[0] + 1) * (a[3] - a[1] + 1) + (b[2] - b[0] + 1) * (b[3] - b[1] + 1) - inter
+    return inter / area if area > 0 else 0.0
+
+
+def match(detections, truth):
+    """(found flags per true box, number of false positives)."""
+    found = [False] * len(truth)
+    false_positives = 0
+    for det in sorted(detections, key=lambda d: -d.confidence):
+        box = (det.u_min, det.v_min, det.u_max, det.v_max)
+        best, best_iou = None, MATCH_IOU
+        for k, t in enumerate(truth):
+            overlap = iou(box, (t.u_min, t.v_min, t.u_max, t.v_max))
+            if not found[k] and overlap >= best_iou:
+                best, best_iou = k, overlap
+        if best is None:
+            false_positives += 1
+        else:
+            found[best] = True
+    return found, false_positives
+
+
+class Tally:
+    """True boxes found / seen per (distance bin, visible bin), and detections."""
+
+    def __init__(self):
+        self.seen = np.zeros((len(DISTANCE_BINS) + 1, len(VISIBLE_BINS)), int)
+        self.found = np.zeros_like(self.seen)
+        self.detections = 0
+        self.false_positives = 0
+        self.frames = 0
+        self.empty_frames = 0
+        self.empty_frames_with_box = 0
+        self.misses = []                 # (distance, visible fraction) of missed well-visible people
+
+    def add(self, truth, detections):
+        found, fp = match(detections, truth)
+        self.frames += 1
+        self.detections += len(detections)
+        self.false_positives += fp
+        if not truth:
+            self.empty_frames += 1
+            self.empty_frames_with_box += bool(detections)
+        for t, hit in zip(truth, found):
+            d = next((i for i, (lo, hi) in enumerate(DISTANCE_BINS) if lo <= t.distance_m < hi), len(DISTANCE_BINS))
+            v = next(i for i, (lo, hi) in enumerate(VISIBLE_BINS) if lo <= t.visible_fraction < hi)
+            self.seen[d, v] += 1
+            self.found[d, v] += hit
+            if not hit and t.visible_fraction >= 0.7 and t.distance_m < 6.0:
+                self.misses.append((round(t.distance_m, 2), round(t.visible_fraction, 2)))
+
+    def recall(self, distances, min_visible):
+        rows = [i for i, (lo, hi) in enumerate(DISTANCE_BINS) if lo >= distances[0] and hi <= distances[1]]
+        cols = [i for i, (lo, hi) in enumerate(VISIBLE_BINS) if lo >= min_visible]
+        seen = int(self.seen[np.ix_(rows, cols)].sum())
+        found = int(self.found[np.ix_(rows, cols)].sum())
+        return (found / seen if seen else None), found, seen
+
+    def summary(self):
+        table = {}
+        for i, (lo, hi) in enumerate(DISTANCE_BINS):
+            for j, (vlo, vhi) in enumerate(VISIBLE_BINS):
+                key = '%g-%g m, visible %g-%g' % (lo, hi, vlo, min(vhi, 1.0))
+                seen, found = int(self.seen[i, j]), int(self.found[i, j])
+                table[key] = {'seen': seen, 'found': found, 'recall': round(found / seen, 3) if seen else None}
+        matched = self.detections - self.false_positives
+        goal_recall, found, seen = self.recall((1.0, 6.0), 0.7)
+        half_recall, hfound, hseen = self.recall((1.0, 10.0), 0.5)
+        return {
+            'frames': self.frames,
+            'true_boxes': int(self.seen.sum()),
+            'detections': self.detections,
+            'false_positives': self.false_positives,
+            'precision': round(matched / self.detections, 4) if self.detections else None,
+            'recall_visible_0.7_1_6m': round(goal_recall, 4) if goal_recall is not None else None,
+            'recall_visible_0.7_1_6m_counts': [found, seen],
+            'recall_visible_0.5_1_10m': round(half_recall, 4) if half_recall is not None else None,
+            'recall_visible_0.5_1_10m_counts': [hfound, hseen],
+            'by_distance_and_visibility': table,
+            'missed_visible_0.7_within_6m': self.misses[:40],
+        }
+
+
+def free_points(world, clearance_m):
+    grid = world.map
+    free = np.argwhere(world._wall_distance_m >= clearance_m)         # (row, col) of cells
+    xs = grid.origin_x + (free[:, 1] + 0.5) * grid.resolution
+    ys = grid.origin_y + (free[:, 0] + 0.5) * grid.resolution
+    return np.column_stack([xs, ys])
+
+
+# Clothes (RGB): the shipped scenarios' shirts and trousers, and grey, black and jeans.
+SHIRTS = [(245, 245, 245), (200, 40, 40), (40, 90, 200), (40, 160, 60), (128, 128, 128), (20, 20, 20)]
+TROUSERS = [(30, 35, 60), (60, 60, 60), (90, 70, 50), (120, 100, 70), (40, 40, 40), (60, 80, 130),
+            (200, 190, 160)]
+
+
+def placements(world, detector, frames, seed, tally, render_times):
+    """Random poses and people; people at 1-10 m in the camera's field of view, walls permitting."""
+    rng = np.random.default_rng(seed)
+    cam = world.camera
+    robot_points = free_points(world, 0.4)
+    person_points = free_points(world, 0.3)
+    renderer = world.renderer
+    for _ in range(frames):
+        x, y = robot_points[rng.integers(len(robot_points))]
+        yaw = rng.uniform(-math.pi, math.pi)
+        cam_xy = (x + cam.x_offset_m * math.cos(yaw), y + cam.x_offset_m * math.sin(yaw))
+        rel = person_points - np.array(cam_xy)
+        forward = rel[:, 0] * math.cos(yaw) + rel[:, 1] * math.sin(yaw)
+        left = -rel[:, 0] * math.sin(yaw) + rel[:, 1] * math.cos(yaw)
+        half_fov = math.radians(cam.hfov_deg) / 2.0
+        ok = (forward > 0.8) & (np.hypot(forward, left) < 10.0) & (np.abs(np.arctan2(left, forward)) < half_fov + 0.1)
+        candidates = person_points[ok]
+        people = []
+        for k in range(int(rng.integers(1, 4)) if len(candidates) else 0):
+            px, py = candidates[rng.integers(len(candidates))]
+            if any(math.dist((px, py), p.position) < 0.5 for p in people):
+                continue
+            shirt, trousers = SHIRTS[rng.integers(len(SHIRTS))], TROUSERS[rng.integers(len(TROUSERS))]
+            moving = rng.random() < 0.7
+            people.append(PersonView('p%d' % k, (float(px), float(py)), 0.22, float(rng.uniform(1.6, 1.9)),
+                                     shirt[::-1], trousers[::-1], (130, 160, 200), k == 0,
+                                     heading_rad=float(rng.uniform(-math.pi, math.pi)),
+                                     walked_m=float(rng.uniform(0, 10)), speed_mps=0.6 if moving else 0.0,
+                                     appearance=int(rng.integers(0, 64))))
+        start = time.perf_counter()
+        image, _, truth = renderer.render(cam_xy, yaw, people)
+        render_times.append(time.perf_counter() - start)
+        tally.add(truth, detector.detect(image))
+
+
+def episodes(detector, tally, config, every_s=1.0 / 3.0, names=None):
+    names = names or sorted(f[:-5] for f in os.listdir(SCENARIOS) if f.endswith('.yaml'))
+    for name in names:
+        runner = LockstepRunner(load_scenario(os.path.join(SCENARIOS, name + '.yaml')), GroundTruthFollower(),
+                                seed=0, config=config, camera_rate_hz=1.0 / every_s)
+
+        class Tap:
+            def __init__(self, policy):
+                self.policy = policy
+
+            def reset(self, world):
+                self.policy.reset(world)
+
+            def act(self, observation):
+                if observation.image is not None:
+                    tally.add(observation.truth_boxes, detector.detect(observation.image))
+                return self.policy.act(observation)
+        runner.policy = Tap(runner.policy)
+        runner.run()
+
+
+def render_ms(person_model, frames=120):
+    """Median time of one 640x480 RGB-D frame of paper_distractors while the robot follows."""
+    config = SimulationConfig(person_model=person_model)
+    runner = LockstepRunner(load_scenario(os.path.join(SCENARIOS, 'paper_distractors.yaml')),
+                            GroundTruthFollower(), seed=0, config=config, render_camera=False)
+    world, policy = runner.world, runner.policy
+    policy.reset(world)
+    world.render_camera()
+    times = []
+    for tick in range(frames * 5):
+        obs = None
+        v, w = policy.act(obs)
+        world.step(0.02, v, w)
+        if tick % 5 == 0:
+            start = time.perf_counter()
+            world.render_camera()
+            times.append(1e3 * (time.perf_counter() - start))
+    return float(np.median(times)), float(np.percentile(times, 90))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('--placements', type=int, default=1500, help='random placement frames')
+    parser.add_argument('--no-episodes', action='store_true')
+    parser.add_argument('--seed', type=int, default=1)
+    parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'sim_detection.json'))
+    args = parser.parse_args()
+    detector = build_ssd_from_config()
+    detector.warm_up()
+    load_before = open('/proc/loadavg').read().split()[:3]
+    world = SimulationWorld(load_scenario(os.path.join(SCENARIOS, 'paper_two_corners.yaml')).with_people([]))
+    placed, render_times = Tally(), []
+    placements(world, detector, args.placements, args.seed, placed, render_times)
+    result = {'detector': 'ssd', 'score_threshold': detector.score_threshold, 'seed': args.seed,
+              'placements': placed.summary()}
+    if not args.no_episodes:
+        ep = Tally()
+        episodes(detector, ep, SimulationConfig())
+        result['episodes'] = ep.summary()
+    sprites_ms = render_ms('sprites')
+    blocks_ms = render_ms('blocks')
+    result['render_ms'] = {'sprites_median': round(sprites_ms[0], 2), 'sprites_p90': round(sprites_ms[1], 2),
+                           'blocks_median': round(blocks_ms[0], 2), 'blocks_p90': round(blocks_ms[1], 2)}
+    result['loadavg'] = {'before': load_before, 'after': open('/proc/loadavg').read().split()[:3]}
+    result['goals'] = {'recall_visible_0.7_1_6m': '>= 0.95', 'precision': '>= 0.98', 'sprites_median': '<= 8 ms'}
+    os.makedirs(os.path.dirname(args.out), exist_ok=True)
+    with open(args.out, 'w') as f:
+        json.dump(result, f, indent=2)
+    print(json.dumps(result, indent=2))
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,272 @@
+"""The people sprite library: photo-real walking people cut out of Debian's vtest.avi.
+
+``tools/build_sprites.py`` (run by ``make setup``) writes the library into a
+git-ignored folder (``data/sprites/``): per person and view (``back``, ``front``,
+``left``, ``right``: which way the person walks relative to the camera) one gait
+cycle of BGRA PNG frames, each with the rows of the head top, neck, hip and feet
+and the column of the body axis, listed in ``manifest.json`` with each file's
+sha256 and the manifest's own checksum.
+
+``SpriteLibrary.load(folder)`` checks all of it and raises SpriteLibraryError,
+naming ``make setup``, when anything is missing or does not match: the simulator
+never falls back to something else silently.
+
+``recolour`` gives a frame the scenario's shirt and trouser colours: hue and
+saturation from the scenario, value from the scenario's colour modulated by the
+sprite's own luminance around its mean (texture and shading kept).
+"""
+import hashlib
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from typing import Dict, Tuple
+
+import cv2
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+DEFAULT_DIR = os.path.join(ROOT, 'data', 'sprites')
+MANIFEST = 'manifest.json'
+FORMAT_VERSION = 1
+SETUP_HINT = 'run `make setup` to build it from vtest.avi (Debian package opencv-doc)'
+
+HIP_FROM_TOP = 0.52               # the hip (top of the trousers) as a fraction of the height from the head top
+VIEWS = ('back', 'front', 'left', 'right')
+# Walking direction relative to the line of sight from the camera to the person (rad, left positive).
+VIEW_ANGLES = {'back': 0.0, 'left': 0.5 * math.pi, 'front': math.pi, 'right': -0.5 * math.pi}
+MIRRORED = {'left': 'right', 'right': 'left'}
+OPAQUE = 0.5                      # alpha at or above this is the person's surface (depth, boxes)
+
+
+class SpriteLibraryError(RuntimeError):
+    """The sprite library is missing or corrupt; the message says how to rebuild it."""
+
+
+@dataclass(frozen=True, eq=False)
+class SpriteFrame:
+    """One picture of a person: colour, alpha and where the body parts are (rows, px)."""
+    bgr: np.ndarray                  # h x w x 3 uint8
+    alpha: np.ndarray                # h x w float32 in [0, 1]
+    top: int                         # first row of the head
+    neck: int                        # first row of the torso
+    hip: int                         # first row of the legs
+    bottom: int                      # last row of the feet
+    axis_u: float                    # column of the body axis
+    opaque_px: int                   # pixels with alpha >= OPAQUE
+
+    @property
+    def body_height_px(self):
+        return self.bottom - self.top + 1
+
+    def mirrored(self):
+        return SpriteFrame(np.ascontiguousarray(self.bgr[:, ::-1]), np.ascontiguousarray(self.alpha[:, ::-1]),
+                           self.top, self.neck, self.hip, self.bottom, self.bgr.shape[1] - 1 - self.axis_u,
+                           self.opaque_px)
+
+
+@dataclass
+class SpritePerson:
+    """One person of the library: a gait cycle per view and its standing frame."""
+    person_id: str
+    cycles: Dict[str, Tuple[SpriteFrame, ...]]
+    standing: Dict[str, int]
+    _mirrors: dict = field(default_factory=dict, repr=False)
+
+    def views(self):
+        return sorted(self.cycles)
+
+    def view_for(self, relative_heading_rad):
+        """The view to draw a person walking at this angle to the line of sight (0: away, pi/2: to the left).
+
+        The nearest of back, left, front, right; a missing side view is the other
+        side mirrored; a missing back or front view is the other one (the gait along
+        the line of sight looks alike), and only then a side; a missing side view
+        with no other side is the back (else the front) view."""
+        def gap(view):
+            d = relative_heading_rad - VIEW_ANGLES[view]
+            return abs(math.atan2(math.sin(d), math.cos(d)))
+        wanted = min(VIEWS, key=gap)
+        have = set(self.cycles) | {MIRRORED[v] for v in self.cycles if v in MIRRORED}
+        if wanted in have:
+            return wanted
+        along, across = ('back', 'front'), ('left', 'right')
+        order = ([v for v in along if v != wanted] + sorted(across, key=gap) if wanted in along
+                 else list(along))
+        return next(v for v in order if v in have)
+
+    def cycle(self, view):
+        """The frames of a view; a missing side view is the other side mirrored."""
+        if view in self.cycles:
+            return self.cycles[view], self.standing[view]
+        if view not in self._mirrors:
+            source = MIRRORED[view]
+            self._mirrors[view] = tuple(f.mirrored() for f in self.cycles[source])
+        return self._mirrors[view], self.standing[MIRRORED[view]]
+
+    def frame_index(self, view, walked_m, moving, stride_m):
+        """Index into the view's cycle: the gait phase from the distance walked, or the standing frame."""
+        frames, standing = self.cycle(view)
+        if not moving:
+            return standing
+        phase = (walked_m / stride_m) % 1.0
+        return min(int(phase * len(frames)), len(frames) - 1)
+
+
+def manifest_checksum(manifest):
+    """sha256 of the manifest's canonical JSON without its 'checksum' field."""
+    body = {k: v for k, v in manifest.items() if k != 'checksum'}
+    return hashlib.sha256(json.dumps(body, sort_keys=True, separators=(',', ':')).encode()).hexdigest()
+
+
+def decode_frame(data, meta):
+    """A SpriteFrame from PNG bytes (BGRA) and its manifest entry."""
+    image = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_UNCHANGED)
+    if image is None or image.ndim != 3 or image.shape[2] != 4:
+        raise ValueError('not a BGRA PNG')
+    alpha = image[:, :, 3].astype(np.float32) / 255.0
+    return SpriteFrame(np.ascontiguousarray(image[:, :, :3]), alpha, int(meta['top']), int(meta['neck']),
+                       int(meta['hip']), int(meta['bottom']), float(meta['axis_u']),
+                       int(np.count_nonzero(alpha >= OPAQUE)))
+
+
+class SpriteLibrary:
+    """The people of a built library, checked against its manifest."""
+
+    def __init__(self, people, folder=None, source=None):
+        if not people:
+            raise SpriteLibraryError('sprite library %s holds no people; %s' % (folder, SETUP_HINT))
+        self.people = list(people)
+        self.folder = folder
+        self.source = source or {}
+
+    def __len__(self):
+        return len(self.people)
+
+    @classmethod
+    def load(cls, folder=None):
+        folder = folder or DEFAULT_DIR
+        path = os.path.join(folder, MANIFEST)
+
+        def fail(problem):
+            raise SpriteLibraryError('people sprite library %s: %s; %s' % (folder, problem, SETUP_HINT))
+        if not os.path.isfile(path):
+            fail('no %s' % MANIFEST)
+        try:
+            with open(path) as f:
+                manifest = json.load(f)
+        except (OSError, ValueError) as exc:
+            fail('unreadable %s (%s)' % (MANIFEST, exc))
+        if not isinstance(manifest, dict) or manifest.get('format_version') != FORMAT_VERSION:
+            fail('%s is not format version %d' % (MANIFEST, FORMAT_VERSION))
+        if manifest.get('checksum') != manifest_checksum(manifest):
+            fail('%s does not match its checksum' % MANIFEST)
+        people = []
+        try:
+            for entry in manifest['people']:
+                cycles, standing = {}, {}
+                for view, cycle in entry['views'].items():
+                    if view not in VIEWS:
+                        fail('unknown view %r of %s' % (view, entry['id']))
+                    frames = []
+                    for meta in cycle['frames']:
+                        file_path = os.path.join(folder, meta['file'])
+                        try:
+                            with open(file_path, 'rb') as f:
+                                data = f.read()
+                        except OSError:
+                            fail('missing %s' % meta['file'])
+                        if hashlib.sha256(data).hexdigest() != meta['sha256']:
+                            fail('%s does not match its sha256' % meta['file'])
+                        try:
+                            frames.append(decode_frame(data, meta))
+                        except ValueError as exc:
+                            fail('%s: %s' % (meta['file'], exc))
+                    cycles[view] = tuple(frames)
+                    standing[view] = int(cycle['standing'])
+                    if not frames or not 0 <= standing[view] < len(frames):
+                        fail('view %s of %s has no frames or a bad standing frame' % (view, entry['id']))
+                if not cycles:
+                    fail('%s has no views' % entry['id'])
+                people.append(SpritePerson(str(entry['id']), cycles, standing))
+        except (KeyError, TypeError) as exc:
+            fail('malformed %s (%r)' % (MANIFEST, exc))
+        return cls(people, folder, manifest.get('source'))
+
+
+SHOE_ROWS = 0.05                  # the lowest rows of the body (this fraction of its height) are shoes, kept
+HEM_ROWS = 0.25                   # a coat may reach this fraction of the height below the hip
+GARMENT_LAB = 30.0                # a pixel belongs to a garment within this CIELAB distance of its median colour
+GARMENT_MARGIN = 8.0              # ... and this much closer to it than to the other garment's colour
+KEEP, SHIRT, TROUSERS = 0, 1, 2
+
+
+def garment_labels(frame):
+    """Per pixel KEEP (head, shoes, background), SHIRT or TROUSERS.
+
+    Rows from the neck to the hip are the shirt. Below the hip the sprite's own
+    colours decide: a pixel is the shirt's (a coat reaching below the hip, at most
+    HEM_ROWS) when its CIELAB colour is within GARMENT_LAB of the shirt's median and
+    nearer to it than to the legs' median by GARMENT_MARGIN, else the trousers'.
+    The lowest SHOE_ROWS rows are kept (shoes). When shirt and trousers are of one colour (a suit) the rows alone
+    decide."""
+    opaque = frame.alpha >= OPAQUE
+    h = frame.body_height_px
+    rows = np.arange(frame.alpha.shape[0])[:, None]
+    shoes_from = frame.bottom + 1 - max(1, int(round(SHOE_ROWS * h)))
+    upper = opaque & (rows >= frame.neck) & (rows < frame.hip)
+    lower = opaque & (rows >= frame.hip) & (rows < shoes_from)
+    labels = np.zeros(frame.alpha.shape, np.uint8)
+    labels[upper] = SHIRT
+    core_legs = lower & (rows >= frame.hip + int(0.1 * h))
+    if not upper.any() or not core_legs.any():
+        labels[lower] = TROUSERS
+        return labels
+    lab = cv2.cvtColor(frame.bgr, cv2.COLOR_BGR2LAB).astype(np.float32)
+    shirt_colour, trousers_colour = np.median(lab[upper], axis=0), np.median(lab[core_legs], axis=0)
+    if np.linalg.norm(shirt_colour - trousers_colour) < GARMENT_LAB:    # alike (a suit): the rows decide
+        labels[lower] = TROUSERS
+        return labels
+    d_shirt = np.linalg.norm(lab - shirt_colour, axis=2)
+    d_trousers = np.linalg.norm(lab - trousers_colour, axis=2)
+    hem = lower & (rows < frame.hip + int(HEM_ROWS * h)) & (d_shirt < d_trousers - GARMENT_MARGIN) & \
+        (d_shirt < GARMENT_LAB)
+    labels[lower & ~hem] = TROUSERS
+    labels[hem] = SHIRT
+    return labels
+
+
+def recolour(frame, shirt_bgr, trouser_bgr, texture_contrast=1.0, labels=None):
+    """The frame's colours with its shirt and trousers (``garment_labels``) in the given colours.
+
+    In CIELAB, each garment takes the chroma (a, b: hue and saturation) of the given
+    colour and its lightness L plus the sprite's own lightness deviation from the
+    garment's median (times ``texture_contrast``), so folds, seams, shading and the
+    arms' outlines stay as they were in the video whatever the new colour (a white
+    shirt shows its folds darker, saturating where the video was brighter).
+    Everything else keeps its own colour.
+    """
+    labels = garment_labels(frame) if labels is None else labels
+    lab = cv2.cvtColor(frame.bgr.astype(np.float32) / 255.0, cv2.COLOR_BGR2LAB)   # L [0, 100], a, b
+    out = lab.copy()
+    for label, colour in ((SHIRT, shirt_bgr), (TROUSERS, trouser_bgr)):
+        region = labels == label
+        if not region.any():
+            continue
+        target = cv2.cvtColor(np.array([[colour]], dtype=np.float32) / 255.0, cv2.COLOR_BGR2LAB)[0, 0]
+        lightness = target[0] + texture_contrast * (lab[:, :, 0] - float(np.median(lab[:, :, 0][region])))
+        out[:, :, 0] = np.where(region, np.clip(lightness, 0.0, 100.0), out[:, :, 0])
+        out[:, :, 1] = np.where(region, target[1], out[:, :, 1])
+        out[:, :, 2] = np.where(region, target[2], out[:, :, 2])
+    return np.clip(cv2.cvtColor(out, cv2.COLOR_LAB2BGR) * 255.0 + 0.5, 0, 255).astype(np.uint8)
+
+
+_LOADED = {}
+
+
+def load_library(folder=None):
+    """SpriteLibrary.load, once per folder and process (the lockstep runner builds many worlds)."""
+    folder = os.path.abspath(folder or DEFAULT_DIR)
+    if folder not in _LOADED:
+        _LOADED[folder] = SpriteLibrary.load(folder)
+    return _LOADED[folder]
