@@ -2,7 +2,7 @@
 global_frame_id: map          # -, frame name: frame of the map and of amcl_pose
 odom_frame_id: odom           # -, frame name: odometry frame (the localizer publishes map -> odom)
 base_frame_id: base_link      # -, frame name: robot base frame
-transform_tolerance: 0.1      # s, >= 0: map -> odom is stamped this far after the scan (as amcl does)
+transform_tolerance: 0.3      # s, >= 0: map -> odom is post-dated this far past its scan, or past when it was filtered if later (> scan period + latency)
 tf_timeout_s: 0.1             # s, > 0: how long to wait for odom -> base_link at a scan's time
 tf_broadcast: true            # -, {true, false}: publish map -> odom
 initial_pose_x: -0.5          # m, any: initial pose x in map (the scenarios' robot start)
@@ -12,6 +12,8 @@ initial_cov_xx: 0.25          # m^2, >= 0: initial variance of x
 initial_cov_yy: 0.25          # m^2, >= 0: initial variance of y
 initial_cov_aa: 0.0685        # rad^2, >= 0: initial variance of yaw ((pi/12)^2)
 seed: 0                       # -, >= 0: random seed of the filter
+save_pose_period_s: 1.0       # s, >= 0: the estimate is saved into initial_pose_*/initial_cov_* this often, for a restart (0: never)
+saved_odom_pose: []           # -, [] or [x, y, yaw]: odometry at the saved pose (written by the localizer; [] at each launch)
 min_particles: 500            # -, [1, max_particles]: fewest particles KLD sampling keeps
 max_particles: 2000           # -, >= min_particles: most particles (and the count after an initial pose)
 kld_err: 0.01                 # -, (0, 1): KLD bound on the error between true and estimated distribution

@@ -22,8 +22,20 @@
   <arg name="start_yaw" default="0.0" doc="robot start yaw in map for the localizer, rad"/>
   <arg name="gt_miss_rate" default="0.0" doc="ground_truth detector: probability of missing a visible person"/>
   <arg name="gt_jitter_px" default="2.0" doc="ground_truth detector: box edge noise, px"/>
+  <arg name="patience" default="waits" doc="walkers: waits (for a robot left behind, as in the paper's experiments) or natural (never; target at 1.0-1.3 m/s)"/>
+  <arg name="walker_speed" default="0.0" doc="natural target's speed, m/s; 0 = drawn from 1.0-1.3 m/s with the seed"/>
+  <arg name="seed" default="0" doc="simulator random seed (noise, natural walker's speed)"/>
+  <arg name="profile" default="$(eval 'natural' if arg('patience') == 'natural' else 'default')" doc="robot profile: default, or natural (config/robot_natural.yaml laid over the defaults: base and planners up to 1.4 m/s)"/>
+  <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
+  <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
+  <arg name="diagnostics" default="true" doc="run diagnostic_aggregator: /diagnostics_agg, rosrun person_follower rosdiagnostic"/>
 
   <param name="/use_sim_time" value="true"/>
+
+  <!-- The simulated robot's URDF: robot_state_publisher alone publishes its sensor mountings
+       (static tf); the simulator checks them against what it renders and publishes odom -> base_link. -->
+  <param name="robot_description" textfile="$(find person_follower)/urdf/sim_robot.urdf"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
 
   <node pkg="person_follower" type="simulator" name="simulator" output="screen" required="true">
     <rosparam file="$(find person_follower)/config/simulator.yaml" command="load"/>
@@ -33,26 +45,40 @@
     <param name="publish_map_to_odom" value="$(arg publish_map_to_odom)"/>
     <param name="odom_noise_translation" value="$(arg odom_noise)"/>
     <param name="odom_noise_rotation" value="$(arg odom_noise)"/>
+    <param name="patience" value="$(arg patience)"/>
+    <param name="walker_speed_mps" value="$(arg walker_speed)"/>
+    <param name="seed" value="$(arg seed)"/>
   </node>
 
   <group if="$(arg stack)">
     <include file="$(find person_follower)/launch/perception.launch">
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg respawn_delay)"/>
       <arg name="backend" value="ground_truth"/>
       <arg name="surface_to_axis_m" value="0.2"/>
       <arg name="gt_miss_rate" value="$(arg gt_miss_rate)"/>
       <arg name="gt_jitter_px" value="$(arg gt_jitter_px)"/>
     </include>
     <include file="$(find person_follower)/launch/prediction.launch">
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg respawn_delay)"/>
       <arg name="model" value="$(arg model)"/>
     </include>
-    <include file="$(find person_follower)/launch/nav.launch">
-      <arg name="map_file" value="$(find person_follower)/maps/$(arg map).yaml"/>
-      <arg name="use_localizer" value="$(arg localizer)"/>
-      <arg name="initial_pose_x" value="$(arg start_x)"/>
-      <arg name="initial_pose_y" value="$(arg start_y)"/>
-      <arg name="initial_pose_a" value="$(arg start_yaw)"/>
-    </include>
+    <group>  <!-- move_base drives through the velocity mux (control_core.launch) -->
+      <remap from="cmd_vel" to="/cmd_vel_mux/navigation"/>
+      <include file="$(find person_follower)/launch/nav.launch">
+        <arg name="respawn" value="$(arg respawn)"/>
+        <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+        <arg name="map_file" value="$(find person_follower)/maps/$(arg map).yaml"/>
+        <arg name="use_localizer" value="$(arg localizer)"/>
+        <arg name="initial_pose_x" value="$(arg start_x)"/>
+        <arg name="initial_pose_y" value="$(arg start_y)"/>
+        <arg name="initial_pose_a" value="$(arg start_yaw)"/>
+      </include>
+    </group>
     <include file="$(find person_follower)/launch/control_core.launch">
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg respawn_delay)"/>
       <arg name="strategy" value="$(arg strategy)"/>
     </include>
   </group>
@@ -63,5 +89,13 @@
     </node>
   </group>
 
+  <!-- The robot profile: its keys (simulator/..., follower_controller/..., move_base/...) replace
+       the nodes' defaults loaded above. -->
+  <rosparam if="$(eval arg('profile') != 'default')" command="load"
+            file="$(find person_follower)/config/robot_$(arg profile).yaml"/>
+
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find person_follower)/rviz/follow.rviz"/>
+  <include if="$(arg diagnostics)" file="$(find person_follower)/launch/diagnostics.launch">
+    <arg name="simulator" value="true"/>
+  </include>
 </launch>
