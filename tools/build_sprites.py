@@ -584,8 +584,8 @@ def main():
     manifest = build(args.video, args.out)
     library = sprites.SpriteLibrary.load(args.out)
     frames = sum(len(v['frames']) for p in manifest['people'] for v in p['views'].values())
-    print('sprites: built %s from %s: %d people, %d frames' % (where, os.path.basename(args.video),
-                                                                len(library), frames))
+    print('sprites: built %s from %s: %d people, %d frames'
+          % (where, os.path.basename(args.video), len(library), frames))
     if args.sheet:
         contact_sheet(library, args.sheet)
     return 0

@@ -62,7 +62,8 @@ def write_library(folder, people):
 @pytest.fixture
 def library_dir(tmp_path):
     folder = str(tmp_path / 'sprites')
-    write_library(folder, {'a': {'back': [make_frame(0), make_frame(30, stride_px=4)], 'left': [make_frame(60, hair=(30, 30, 30))]},
+    write_library(folder, {'a': {'back': [make_frame(0), make_frame(30, stride_px=4)],
+                                 'left': [make_frame(60, hair=(30, 30, 30))]},
                            'b': {'front': [make_frame(90)]}})
     return folder
 
