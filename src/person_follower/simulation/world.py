@@ -196,14 +196,15 @@ class SimulationWorld:
         return walls.astype(np.float32)
 
     def person_views(self):
-        """What the camera draws of each person; the k-th person of the scenario looks like the
-        k-th person of the sprite library."""
+        """What the camera draws of each person. The people, sorted by id, look like the sprite
+        library's people in its order, so a scenario's list order changes nothing."""
         def bgr(rgb):
             return (rgb[2], rgb[1], rgb[0])
+        appearance = {pid: k for k, pid in enumerate(sorted(p.person_id for p in self.people))}
         return [PersonView(p.person_id, p.position, p.radius_m, p.spec.height_m, bgr(p.spec.shirt_rgb),
                            bgr(p.spec.trouser_rgb), bgr(p.spec.skin_rgb), p.is_target,
                            heading_rad=p.heading_rad, walked_m=p.walked_m, speed_mps=math.hypot(*p.velocity),
-                           appearance=k) for k, p in enumerate(self.people)]
+                           appearance=appearance[p.person_id]) for p in self.people]
 
     def render_camera(self):
         """(bgr uint8, depth float32 metres with NaN outside range, [TruthBox]) for the current pose."""
