@@ -10,6 +10,7 @@
   <arg name="map" default="lab_corridor" doc="the scenario's map, by name under maps/"/>
   <arg name="strategy" default="paper" doc="recovery strategy"/>
   <arg name="model" default="lr" doc="predictor model"/>
+  <arg name="detector" default="ssd" doc="person detector: ssd (the real SSD on the rendered sprites) or ground_truth"/>
   <arg name="speed" default="1.0" doc="simulated seconds per wall-clock second"/>
   <arg name="localizer" default="false" doc="particle-filter localization instead of the exact map -> odom"/>
   <arg name="odom_noise" default="0.0" doc="odometry noise, fraction of the motion (0.05: a robot's wheel odometry)"/>
@@ -26,6 +27,7 @@
     <arg name="map" value="$(arg map)"/>
     <arg name="strategy" value="$(arg strategy)"/>
     <arg name="model" value="$(arg model)"/>
+    <arg name="detector" value="$(arg detector)"/>
     <arg name="speed" value="$(arg speed)"/>
     <arg name="localizer" value="$(arg localizer)"/>
     <arg name="odom_noise" value="$(arg odom_noise)"/>
@@ -41,6 +43,7 @@
     <param name="output_dir" value="$(arg output_dir)"/>
     <param name="strategy" value="$(arg strategy)"/>
     <param name="model" value="$(arg model)"/>
+    <param name="detector" value="$(arg detector)"/>
   </node>
 
   <group if="$(arg record)">

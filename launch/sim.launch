@@ -1,7 +1,10 @@
-<!-- The whole follower on the simulated robot: simulator (sim time), perception with the
-     ground_truth detector backend (real HSV identification and depth positions on the
-     rendered images), trajectory prediction, follower_nav and the controller; rviz optional.
+<!-- The whole follower on the simulated robot: simulator (sim time, photo-real sprite people),
+     perception with the detector chosen by detector:= (ssd: the real SSD on the rendered frames;
+     ground_truth: the simulator's boxes with misses and jitter), real HSV identification and
+     depth positions on the rendered images, trajectory prediction, follower_nav and the
+     controller; rviz optional.
        roslaunch person_follower sim.launch scenario:=paper_two_corners rviz:=true
+       roslaunch person_follower sim.launch detector:=ssd
        roslaunch person_follower sim.launch scenario:=u_turn map:=u_turn strategy:=map_aware model:=map_aware
      With stack:=false only the simulator (and, with map_server:=true, the map server and rviz) run. -->
 <launch>
@@ -20,6 +23,8 @@
   <arg name="start_x" default="-0.5" doc="robot start x in map for the localizer, m"/>
   <arg name="start_y" default="0.0" doc="robot start y in map for the localizer, m"/>
   <arg name="start_yaw" default="0.0" doc="robot start yaw in map for the localizer, rad"/>
+  <arg name="detector" default="ground_truth" doc="person detector: ssd (the SSD on the rendered sprites) or ground_truth (the simulator's boxes)"/>
+  <arg name="person_model" default="sprites" doc="people drawn as sprites (photo-real, the SSD sees them) or blocks"/>
   <arg name="gt_miss_rate" default="0.0" doc="ground_truth detector: probability of missing a visible person"/>
   <arg name="gt_jitter_px" default="2.0" doc="ground_truth detector: box edge noise, px"/>
   <arg name="patience" default="waits" doc="walkers: waits (for a robot left behind, as in the paper's experiments) or natural (never; target at 1.0-1.3 m/s)"/>
@@ -48,13 +53,14 @@
     <param name="patience" value="$(arg patience)"/>
     <param name="walker_speed_mps" value="$(arg walker_speed)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="person_model" value="$(arg person_model)"/>
   </node>
 
   <group if="$(arg stack)">
     <include file="$(find person_follower)/launch/perception.launch">
       <arg name="respawn" value="$(arg respawn)"/>
       <arg name="respawn_delay" value="$(arg respawn_delay)"/>
-      <arg name="backend" value="ground_truth"/>
+      <arg name="backend" value="$(arg detector)"/>
       <arg name="surface_to_axis_m" value="0.2"/>
       <arg name="gt_miss_rate" value="$(arg gt_miss_rate)"/>
       <arg name="gt_jitter_px" value="$(arg gt_jitter_px)"/>
