@@ -5,7 +5,7 @@
 SCENARIO ?= paper_two_corners
 STRATEGY ?= paper
 MODEL ?= lr
-DETECTOR ?= ssd
+demo: DETECTOR ?= ssd
 SPEED ?= 1.0
 LOCALIZER ?= false
 ODOM_NOISE ?= 0.0

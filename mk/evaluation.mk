@@ -1,6 +1,7 @@
 # make evaluate [EPISODES=30] [SEED=1] [SCENARIOS=all|a,b,path.yaml] [METHODS=s/m,...] [PATIENCE=natural|waits|natural,waits]
 #               [PROFILE=auto|default|natural] [PLOTS=none|grid|all] [JOBS=n] [ROS=1]
 #               [LOCALIZER=pf] [ODOM_NOISE=0.05]   (each method also with the particle filter, side by side)
+#               [DETECTOR=ground_truth|ssd] [DETECTOR_RATE_HZ=0]   (ssd: the real detector on the sprites)
 # Many randomised episodes on the lockstep runner, judged by evaluation/judge.py (tools/evaluate.py);
 # results/eval/{summary.json, episodes.json, report.md, km_*.png, grid_*.png}.
 # The full evaluation of docs/evaluation.md: make evaluate PATIENCE=natural,waits
@@ -14,6 +15,9 @@ PLOTS ?= grid
 JOBS ?= $(shell nproc)
 EVAL_OUT ?= results/eval
 ODOM_NOISE ?= 0.0
+# DETECTOR is shared with make demo (default ssd there); here the default is ground_truth.
+evaluate: DETECTOR ?= ground_truth
+DETECTOR_RATE_HZ ?= 0
 # LOCALIZER is shared with make demo (true/false there): pf or true selects the particle filter here.
 EVAL_LOCALIZER = $(if $(filter pf true,$(LOCALIZER)),pf,exact)
 EVAL_ROS = $(if $(ROS),--ros,)
@@ -23,7 +27,8 @@ BENCH_TARGETS += bench-evaluation
 evaluate: setup
 	@$(ROS_ENV) && $(PY) tools/evaluate.py --episodes $(EPISODES) --seed $(SEED) --scenarios $(SCENARIOS) \
 	  --methods $(METHODS) --patience $(PATIENCE) --profile $(PROFILE) --plots $(PLOTS) --jobs $(JOBS) \
-	  --localizer $(EVAL_LOCALIZER) --odom-noise $(ODOM_NOISE) --out $(EVAL_OUT) $(EVAL_ROS)
+	  --localizer $(EVAL_LOCALIZER) --odom-noise $(ODOM_NOISE) --detector $(DETECTOR) \
+	  --detector-rate-hz $(DETECTOR_RATE_HZ) --out $(EVAL_OUT) $(EVAL_ROS)
 
 # 100 ground_truth episodes of the paper scenario (goal: <= 10 minutes on this 2-core machine), profiled.
 bench-evaluation:

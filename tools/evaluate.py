@@ -306,6 +306,10 @@ def main():
                         help="pf: also run every method with follower_nav's particle filter, reported beside exact")
     parser.add_argument('--odom-noise', type=float, default=0.0,
                         help='odometry noise, fraction of the motion (0.05 as on a robot; with --localizer pf)')
+    parser.add_argument('--detector', choices=('ground_truth', 'ssd'), default='ground_truth',
+                        help='ssd: the SSD on the rendered sprites, as the node runs it (slower)')
+    parser.add_argument('--detector-rate-hz', type=float, default=0.0,
+                        help='frames through the detector per second, the newest each time (0: every frame)')
     parser.add_argument('--ros', action='store_true', help='also run the paper scenario through ROS and compare')
     args = parser.parse_args()
     if args.episodes < 1:
@@ -327,7 +331,8 @@ def main():
         print('evaluate: no episode was run', file=sys.stderr)
         return 2
 
-    specs = [EpisodeSpec(path, strategy, model, episode, args.seed, not args.no_randomise, patience, args.profile)
+    specs = [EpisodeSpec(path, strategy, model, episode, args.seed, not args.no_randomise, patience, args.profile,
+                         detector=args.detector, detector_rate_hz=args.detector_rate_hz)
              for patience in patiences for path in scenario_paths.values() for strategy, model in methods
              for episode in range(args.episodes)]
     os.makedirs(args.out, exist_ok=True)
@@ -351,7 +356,8 @@ def main():
         summary['by_patience'][patience] = {'results': cells['results'], 'table2': recovery_time_ratios(part)}
     summary['results'] = summary['by_patience'][patiences[0]]['results']
     summary['table2'] = summary['by_patience'][patiences[0]]['table2']
-    summary.update(localizer=args.localizer, odom_noise=args.odom_noise,
+    summary.update(localizer=args.localizer, odom_noise=args.odom_noise, detector=args.detector,
+                   detector_rate_hz=args.detector_rate_hz,
                    total_episodes=len(specs), wall_time_s=round(wall_s, 1),
                    episodes_per_minute=round(60.0 * len(specs) / wall_s, 2), jobs=args.jobs,
                    load_average_start=load_start, load_average_end=load_average(),

@@ -4,7 +4,9 @@
 same cores as the ROS nodes, built from the same ``config/*.yaml`` files (and the
 robot profile overlay, when one is chosen):
 
-    camera frame -> detector (ground_truth: the anonymous boxes, degraded) -> tracker
+    camera frame -> detector (ground_truth: the anonymous boxes, degraded; ssd: the SSD on the
+    rendered image, built from config/person_detector.yaml as nodes/person_detector builds it,
+    on the newest frame at ``detector_rate_hz``) -> tracker
     -> HSV identification on the image + depth position in the map -> predictor history
     -> FollowerController (state machine, eq. 9/10, safety) -> Navigator (costmap,
     global planner, DWA) when the controller sends an LPP goal -> (v, w)
@@ -40,10 +42,10 @@ from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFr
 from person_follower.evaluation.judge import at_destination, judge_choice, judge_episode
 from person_follower.evaluation.metrics import Choice, EpisodeRecord, LabelledBox
 from person_follower.perception.detector import GroundTruthDetector
+from person_follower.perception.detector_config import detector_from_params, params_from_config, tracker_from_params
 from person_follower.perception.identification_config import identification_from_config
 from person_follower.perception.identifier import controller_gates
 from person_follower.perception.position import CameraIntrinsics
-from person_follower.perception.tracker import PersonTracker
 from person_follower.prediction.belief import view_from_camera
 from person_follower.prediction.online import online_predictor_from_config, to_control_prediction
 from person_follower.simulation.lockstep import LockstepRunner, Policy
@@ -52,6 +54,7 @@ CONFIG_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..'
 OPTICAL_IN_CAMERA_LINK = (-0.5, 0.5, -0.5, 0.5)    # (x, y, z, w): z forward, x right, y down
 PROFILES = ('default', 'natural')                   # robot profiles: config/robot_<name>.yaml overlays
 LOCALIZERS = ('exact', 'pf')                        # the simulator's map -> odom, or follower_nav's particle filter
+DETECTORS = ('ground_truth', 'ssd')                # the simulator's anonymous boxes, or the SSD on the image
 BASE_PROFILE_KEYS = ('max_linear_mps', 'max_angular_radps', 'max_linear_accel_mps2', 'max_angular_accel_radps2')
 
 
@@ -105,6 +108,8 @@ class PipelineOptions:
     detector_miss_rate: float = 0.0
     detector_jitter_px: float = 2.0
     detector_false_positive_rate: float = 0.0
+    detector: str = 'ground_truth'      # DETECTORS
+    detector_rate_hz: float = 0.0       # frames through the detector per second, the newest each time (0: every frame)
     control_every_frames: int = 1       # controller cycles per camera frame
     nav_period_s: float = 0.1           # navigator (local planner) cycle
     config_dir: Optional[str] = None
@@ -125,8 +130,11 @@ class CameraFrame:
     camera_to_map: tuple                # (translation xyz, quaternion xyzw) of the optical frame
 
 
-def build_detector(options):
-    """The detector backend of the lockstep pipeline (the one place it is chosen)."""
+def build_detector(options, detector_params):
+    """The detector backend of the lockstep pipeline (the one place it is chosen): the SSD as the
+    node builds it from its parameters, or the ground_truth backend with the options' degradations."""
+    if options.detector == 'ssd':
+        return detector_from_params(dict(detector_params, backend='ssd'))
     return GroundTruthDetector(options.detector_miss_rate, options.detector_jitter_px,
                                options.detector_false_positive_rate, seed=options.seed)
 
@@ -142,6 +150,10 @@ class StackConfig:
         # The simulator's people are 0.22 m cylinders: their clothes' surface is ~0.2 m from the
         # body axis (sim.launch sets the same for the ROS identifier).
         self.identifier['surface_to_axis_m'] = 0.2
+        if options.detector not in DETECTORS:
+            raise ValueError('detector must be one of %s, got %r' % (', '.join(DETECTORS), options.detector))
+        self.detector = params_from_config(merge_overlay(load_config('person_detector', cfg),
+                                                         profile.get('person_detector')))
         self.predictor = merge_overlay(load_config('trajectory_predictor', cfg), profile.get('trajectory_predictor'))
         self.navigation = merge_overlay(load_config('move_base', cfg), profile.get('move_base'))
         if options.localizer not in LOCALIZERS:
@@ -169,8 +181,9 @@ class FollowerPipeline(Policy):
     def reset(self, setup):
         o = self.options
         self.setup = setup
-        self.detector = build_detector(o)
-        self.tracker = PersonTracker()
+        self.detector = build_detector(o, self.config.detector)
+        self.tracker = tracker_from_params(self.config.detector)
+        self.last_detection_s = -math.inf
         self.identifier_params, self.identification = identification_from_config(self.config.identifier)
         self.online = online_predictor_from_config(self.config.predictor, model=o.model)
         occupancy = load_map(setup.map_path)
@@ -235,10 +248,20 @@ class FollowerPipeline(Policy):
         return controller_gates(out.last_observed_xy, out.last_predicted_xy, out.time_lost_s,
                                 p['state_gate_radius_m'], p['max_target_speed_mps'])
 
+    def detection_due(self, now_s):
+        """Whether the detector takes this frame: every frame, or at detector_rate_hz (the node skips
+        the frames that arrive while it is busy and takes the newest)."""
+        rate = self.options.detector_rate_hz
+        if rate > 0 and now_s - self.last_detection_s < 1.0 / rate - 1e-6:
+            return False
+        self.last_detection_s = now_s
+        return True
+
     def perceive(self, frame):
         """One camera frame through detection, tracking and identification; returns the target or None."""
         t = frame.time_s
-        self.detector.set_ground_truth(frame.boxes)
+        if isinstance(self.detector, GroundTruthDetector):
+            self.detector.set_ground_truth(frame.boxes)
         detections = self.tracker.update(self.detector.detect(frame.image), t)
         people, target_index = self.identification.process(
             frame.image, frame.depth, detections, self.intrinsics, frame.camera_to_map, t, self.expected_gates())
@@ -305,7 +328,7 @@ class FollowerPipeline(Policy):
             if self.navigator.state not in NavState.TERMINAL:
                 self.update_costmap(pose)
         new_frame = observation.image is not None
-        if new_frame:
+        if new_frame and self.detection_due(t):
             self.perceive(CameraFrame(t, observation.image, observation.depth, observation.boxes or [], pose,
                                       self.camera_to_map(pose)))
             self.frame_count += 1

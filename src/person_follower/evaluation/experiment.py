@@ -37,6 +37,8 @@ class EpisodeSpec:
     profile: str = 'auto'            # robot profile; auto: 'natural' for natural walkers, else 'default'
     localizer: str = 'exact'         # closed_loop.LOCALIZERS: exact map -> odom, or the particle filter
     odom_noise: float = 0.0          # odometry noise, fraction of the motion (translation and rotation)
+    detector: str = 'ground_truth'   # closed_loop.DETECTORS
+    detector_rate_hz: float = 0.0    # frames through the detector per second (0: every camera frame)
 
     @property
     def key(self):
@@ -129,7 +131,8 @@ def run_spec(spec, keep_record=False):
     odom_noise = (spec.odom_noise, spec.odom_noise)
     config = SimulationConfig(odom_noise=odom_noise)
     options = PipelineOptions(strategy=spec.strategy, model=spec.model, seed=seed, profile=spec.robot_profile,
-                              localizer=spec.localizer)
+                              localizer=spec.localizer, detector=spec.detector,
+                              detector_rate_hz=spec.detector_rate_hz)
     if spec.randomise:
         rng = np.random.default_rng(seed)
         perturbation = draw_perturbation(rng, scenario, load_map(scenario.map_path))
@@ -145,6 +148,7 @@ def run_spec(spec, keep_record=False):
     metrics['episode'] = spec.episode
     metrics['episode_seed'] = seed
     metrics['profile'] = spec.robot_profile
+    metrics['detector'] = spec.detector
     return (metrics, record) if keep_record else metrics
 
 
@@ -173,6 +177,7 @@ def summarise_cell(metrics_list, patience=''):
     return {
         'episodes': n,
         'patience': patience,
+        'detector': metrics_list[0].get('detector', 'ground_truth') if n else None,
         'success_rate': successes / n if n else 0.0,
         'success_ci95': list(wilson_interval(successes, n)),
         'strict_success_rate': strict / n if n else 0.0,
