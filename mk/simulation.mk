@@ -4,7 +4,7 @@ SPRITE_DIR := data/sprites
 SETUP_TARGETS += sprites
 BENCH_TARGETS += bench-simulator bench-sim-detection
 
-.PHONY: sprites bench-simulator bench-sim-detection
+.PHONY: sprites bench-simulator bench-sim-detection test-ssd
 
 # Cuts walking people out of Debian's vtest.avi (opencv-doc) into data/sprites/ (git-ignored);
 # does nothing when the library is complete and its checksums hold.
@@ -18,3 +18,8 @@ bench-simulator:
 bench-sim-detection: models sprites
 	@mkdir -p results/bench
 	@$(PY) bench/bench_sim_detection.py --out results/bench/sim_detection.json
+
+# The real SSD in the closed loop on the simulator (test/ros_ssd/*.test): not part of make test,
+# whose 20-minute CI budget they do not fit (each 2-4 minutes with the SSD on 2 cores).
+test-ssd: setup
+	@$(ROS_ENV) && $(PY) tools/run_tests.py $(sort $(wildcard test/ros_ssd/*.test))
