@@ -199,3 +199,17 @@ def test_same_seed_gives_an_identical_summary():
 
 def test_top_speed_of_the_hand_built_robot():
     assert judge_episode(hand_built_record())['top_speed_mps'] == pytest.approx(0.5)
+
+
+def test_each_episode_seeds_its_random_search_and_the_profile_overlays_the_defaults():
+    from person_follower.evaluation.closed_loop import PipelineOptions, StackConfig, merge_overlay
+    assert StackConfig(PipelineOptions(seed=5)).controller.random_seed == 5
+    assert StackConfig(PipelineOptions(seed=6)).controller.random_seed == 6
+    default = StackConfig(PipelineOptions())
+    natural = StackConfig(PipelineOptions(profile='natural'))
+    assert natural.controller.max_linear_mps == 1.4 > default.controller.max_linear_mps
+    assert natural.navigation['local_planner']['max_vel_x'] == 1.4
+    assert natural.navigation['local_planner']['sim_time_s'] == default.navigation['local_planner']['sim_time_s']
+    assert merge_overlay({'a': {'b': 1, 'c': 2}}, {'a': {'b': 3}}) == {'a': {'b': 3, 'c': 2}}
+    with pytest.raises(ValueError):
+        StackConfig(PipelineOptions(profile='rocket'))

@@ -65,6 +65,7 @@ class SimulationWorld:
                                          max(self.config.camera.max_wall_range_m, self.config.lidar.range_max_m))
         # Distance (m) from each cell centre to the nearest wall cell's edge, for collisions.
         self._wall_distance_m = (ndimage.distance_transform_edt(~occupied) - 0.5) * self.map.resolution
+        self._map_rotation = (math.cos(self.map.origin_yaw), math.sin(self.map.origin_yaw))
         spec = scenario.robot
         limits = DriveLimits(spec.max_linear_mps, spec.max_angular_radps,
                              spec.max_linear_accel_mps2, spec.max_angular_accel_radps2)
@@ -128,10 +129,16 @@ class SimulationWorld:
         self._record_contacts(blocked_by)
 
     def _wall_clearance(self, xy):
-        cell = self.map.world_to_cell(np.asarray(xy))
-        if not self.map.in_bounds(cell):
+        """Clearance (m) of one point from the walls; -1 off the map. Scalar arithmetic: this
+        runs a few times per physics step, where numpy's per-call overhead dominated."""
+        m = self.map
+        c, s = self._map_rotation
+        dx, dy = xy[0] - m.origin_x, xy[1] - m.origin_y
+        ix = math.floor((c * dx + s * dy) / m.resolution)
+        iy = math.floor((-s * dx + c * dy) / m.resolution)
+        if not (0 <= ix < m.width and 0 <= iy < m.height):
             return -1.0
-        return float(self._wall_distance_m[cell[1], cell[0]])
+        return float(self._wall_distance_m[iy, ix])
 
     def _contacts(self, pose, margin_m=0.0):
         """Names of what a robot at ``pose`` would touch (or come within ``margin_m`` of)."""
