@@ -6,8 +6,9 @@ all cores) and profiles one episode of the lockstep runner with cProfile, splitt
 CPU time into the simulator (camera rendering, LiDAR, physics), the stack (perception,
 prediction, control, navigation) and the judge's recording.
 
-Writes results/bench/evaluation.json: episodes, wall_time_s, episodes_per_minute,
-success_rate, load averages, and the profile's shares (goal: 100 episodes in <= 10
+Writes results/bench/evaluation.json: episodes, wall_time_s, episodes_per_minute, the
+episodes' CPU time (and the wall time it projects on idle cores), success_rate, load
+averages, and the profile's shares (goal: 100 episodes in <= 10
 minutes on 2 cores). BENCH_EVAL_EPISODES and BENCH_EVAL_PATIENCE override the defaults.
 """
 import cProfile
@@ -77,11 +78,18 @@ def main():
     with open(os.path.join(out, 'summary.json')) as f:
         summary = json.load(f)
     cell = summary['results']['paper/lr']['paper_two_corners']
+    with open(os.path.join(out, 'episodes.json')) as f:
+        episodes = [m for metrics in json.load(f).values() for m in metrics]
+    cpu_s = sum(m['cpu_time_s'] for m in episodes)
     result = {
         'scenario': 'paper_two_corners', 'strategy': 'paper', 'model': 'lr', 'patience': PATIENCE,
         'episodes': EPISODES, 'jobs': os.cpu_count(), 'wall_time_s': round(wall_s, 1),
         'episodes_per_minute': round(60.0 * EPISODES / wall_s, 2),
         'episodes_wall_time_s': summary['wall_time_s'],
+        # CPU seconds of the episodes themselves: on a loaded machine the wall time says little,
+        # their CPU time over the cores says what an idle machine would take (contention inflates it).
+        'episodes_cpu_time_s': round(cpu_s, 1), 'cpu_time_per_episode_s': round(cpu_s / len(episodes), 2),
+        'projected_wall_time_s_idle': round(cpu_s / (os.cpu_count() or 1), 1),
         'success_rate': cell['success_rate'], 'success_ci95': cell['success_ci95'],
         'recovery_time_s_median': cell['recovery_time_s_median'],
         'load_average_before': load_before, 'load_average_after': load_after,

@@ -10,6 +10,7 @@ non-target near the target's path. The scenario's own pauses are kept as written
 episode's seed also seeds the detector noise and the random search.
 """
 import hashlib
+import time
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -141,7 +142,9 @@ def run_spec(spec, keep_record=False):
                           detector_false_positive_rate=perturbation.false_positive_rate)
     else:
         scenario = episode_scenario(scenario, spec.patience, seed)
+    cpu_start = time.process_time()
     record, metrics = run_episode(scenario, options, config=config, patience=spec.patience)
+    metrics['cpu_time_s'] = time.process_time() - cpu_start
     metrics['episode'] = spec.episode
     metrics['episode_seed'] = seed
     metrics['profile'] = spec.robot_profile
