@@ -17,6 +17,7 @@ scenarios/ or paths, ``all`` for every scenarios/*.yaml; every scenario is check
                   lop_search/paper ratio), per-scenario tables, goal distances
   km_<patience>_<scenario>.png    recovery-time survival curves per method
   grid_<patience>_<scenario>.png  every episode of a scenario, one block per method (--plots grid)
+  worst_<patience>_<scenario>_<method>.png  the cell's worst episode (--plots grid or all)
   episodes/<patience>/<scenario>/<method>_<episode>.png  one figure per episode (--plots all)
 
 With --ros it also runs the paper scenario once through the ROS stack (demo.launch)
@@ -36,7 +37,7 @@ sys.path.insert(0, os.path.join(ROOT, 'src'))
 
 from follower_nav.map_io import MapFileError, load_map  # noqa: E402
 from person_follower.evaluation.experiment import (EpisodeSpec, recovery_time_ratios, run_spec,  # noqa: E402
-                                                   summarise)
+                                                   summarise, worst_episode)
 from person_follower.evaluation.report import (PAPER_TABLE_2, episode_trace, plot_episode_grid,  # noqa: E402
                                                plot_survival, plot_trajectory, record_from_trace)
 from person_follower.evaluation.statistics import episode_losses, kaplan_meier  # noqa: E402
@@ -138,6 +139,24 @@ CELL_HEADER = ['| method | success (95 % CI) | strict | reached | losses | recov
                '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |']
 
 
+def worst_lines(results, scenario, patience, figures):
+    """Per method, the scenario's worst episode (experiment.worst_episode), with its figure."""
+    lines = []
+    for method, cells in sorted(results.items()):
+        worst = cells.get(scenario, {}).get('worst_episode')
+        if worst is None:
+            continue
+        lines.append('- worst episode of %s: episode %d (seed %s), %s, longest loss %.1f s (%d of %d losses '
+                     'never recovered), tracking %.0f %%: %s' % (
+                         method, worst['episode'], worst['episode_seed'], 'a success' if worst['success']
+                         else 'a failure', worst['longest_loss_s'], worst['unrecovered_losses'], worst['losses'],
+                         100 * worst['tracking_rate'], worst['why']))
+        figure = figures.get((patience, scenario, 'worst', method))
+        if figure:
+            lines.append('  ![worst episode of %s on %s](%s)' % (method, scenario, figure))
+    return lines + ([''] if lines else [])
+
+
 def goal_table(episodes):
     """Per method, over all scenarios: the goals the robot drove to and how close to the target."""
     lines = ['| method | goals | hit ≤ 2 m | median distance (m) | LPP | secondary | hypotheses |',
@@ -224,6 +243,7 @@ def report(summary, figures, command):
                     key, c['localization_error_p95_m_mean'], c['localization_error_p95_m_max'],
                     c['localization_error_max_m']) for key, c in located]
                 lines.append('')
+            lines += worst_lines(part['results'], scenario, patience, figures)
             for key in ('km', 'grid'):
                 if (patience, scenario, key) in figures:
                     lines.append('![%s %s](%s)' % (key, scenario, figures[(patience, scenario, key)]))
@@ -405,9 +425,14 @@ def draw_figures(results, traces, scenario_paths, args):
             occupancy = load_map(load_scenario(path, check_paths=False).map_path)
             by_method = {}
             for method, metrics_list in cells.items():
+                worst = worst_episode(metrics_list)
                 for m in metrics_list:
                     record = record_from_trace(traces[(patience, method, scenario)][m['episode']])
                     by_method.setdefault(method, []).append((record, m))
+                    if m['episode'] == worst['episode']:
+                        name = 'worst_%s_%s_%s.png' % (patience, scenario, method.replace('/', '_'))
+                        plot_trajectory(record, m, occupancy, os.path.join(args.out, name))
+                        figures[(patience, scenario, 'worst', method)] = name
                     if args.plots == 'all':
                         folder = os.path.join(args.out, 'episodes', patience, scenario)
                         os.makedirs(folder, exist_ok=True)

@@ -5,7 +5,7 @@ import os
 import pytest
 
 from person_follower.evaluation.experiment import (EpisodeSpec, episode_seed, run_spec, summarise,
-                                                   wilson_interval)
+                                                   wilson_interval, worst_episode)
 from person_follower.evaluation.judge import (Verdict, box_iou, judge_choice, judge_episode, success_time,
                                               verdicts)
 from person_follower.evaluation.metrics import Choice, EpisodeRecord, LabelledBox
@@ -213,3 +213,24 @@ def test_each_episode_seeds_its_random_search_and_the_profile_overlays_the_defau
     assert merge_overlay({'a': {'b': 1, 'c': 2}}, {'a': {'b': 3}}) == {'a': {'b': 3, 'c': 2}}
     with pytest.raises(ValueError):
         StackConfig(PipelineOptions(profile='rocket'))
+
+
+def test_the_worst_episode_is_a_failure_first_then_the_longest_loss():
+    def episode(index, success, losses, tracking=0.8, **extra):
+        m = {'episode': index, 'episode_seed': 100 + index, 'success': success, 'reached_destination': success,
+             'tracking_rate': tracking, 'collisions': 0, 'false_recoveries': 0, 'longest_wrong_follow_s': 0.0,
+             'recoveries': [{'censored_time_s': t, 'recovered': r} for t, r in losses]}
+        m.update(extra)
+        return m
+    a = episode(0, True, [(3.0, True)])
+    b = episode(1, True, [(9.0, True), (1.0, True)])          # the longest loss of the successes
+    c = episode(2, False, [(2.0, True), (6.0, False)])        # a failure: worst whatever its losses
+    d = episode(3, False, [(4.0, False)], longest_wrong_follow_s=0.7)
+    assert worst_episode([a, b])['episode'] == 1
+    assert worst_episode([a, b])['why'] == 'a success: the longest loss of the cell'
+    worst = worst_episode([a, b, c, d])
+    assert (worst['episode'], worst['episode_seed'], worst['longest_loss_s']) == (2, 102, 6.0)
+    assert (worst['losses'], worst['unrecovered_losses']) == (2, 1)
+    assert worst['why'] == 'destination not reached; 1 loss(es) never recovered'
+    assert 'followed a wrong person for 0.7 s' in worst_episode([a, d])['why']
+    assert worst_episode([]) is None

@@ -17,6 +17,7 @@ import numpy as np
 
 from follower_nav.map_io import load_map
 from person_follower.evaluation.closed_loop import PipelineOptions, run_episode
+from person_follower.evaluation.judge import WRONG_FOLLOW_LIMIT_S
 from person_follower.evaluation.statistics import (bootstrap_quantile_ci, episode_losses, paired_ratio,
                                                    pooled_quantile, wilson_interval)
 from person_follower.simulation.people import NATURAL_SPEED_RANGE_MPS, PATIENCE_MODES, with_patience
@@ -158,6 +159,37 @@ def _mean_std(values):
     return float(np.mean(values)), float(np.std(values))
 
 
+def worst_episode(metrics_list):
+    """The cell's worst episode, the one to look at first: failures before successes, then the
+    longest loss (a loss never recovered counts its censored time), then the lowest tracking
+    rate. None for an empty cell. Its episode index and seed rerun it exactly."""
+    if not metrics_list:
+        return None
+
+    def longest_loss(m):
+        return max((loss['censored_time_s'] for loss in m['recoveries']), default=0.0)
+
+    worst = min(metrics_list, key=lambda m: (m['success'], -longest_loss(m), m['tracking_rate'], m['episode']))
+    reasons = []
+    if not worst['reached_destination']:
+        reasons.append('destination not reached')
+    unrecovered = sum(1 for loss in worst['recoveries'] if not loss['recovered'])
+    if unrecovered:
+        reasons.append('%d loss(es) never recovered' % unrecovered)
+    if worst['collisions']:
+        reasons.append('%d collision(s)' % worst['collisions'])
+    if worst.get('longest_wrong_follow_s', 0.0) >= WRONG_FOLLOW_LIMIT_S:
+        reasons.append('followed a wrong person for %.1f s' % worst['longest_wrong_follow_s'])
+    if worst['false_recoveries']:
+        reasons.append('%d false recovery(ies)' % worst['false_recoveries'])
+    if worst['success'] and not reasons:
+        reasons.append('a success: the longest loss of the cell' if worst['recoveries']
+                       else 'a success without a loss: the lowest tracking rate of the cell')
+    return {'episode': worst['episode'], 'episode_seed': worst.get('episode_seed'), 'success': worst['success'],
+            'longest_loss_s': longest_loss(worst), 'losses': len(worst['recoveries']),
+            'unrecovered_losses': unrecovered, 'tracking_rate': worst['tracking_rate'], 'why': '; '.join(reasons)}
+
+
 def summarise_cell(metrics_list, patience=''):
     """The summary of one strategy/model on one scenario (see docs/evaluation.md for each key)."""
     n = len(metrics_list)
@@ -208,6 +240,7 @@ def summarise_cell(metrics_list, patience=''):
         'goal_hits_2m': sum(1 for g in goals if g['hit']),
         'goal_hit_rate_2m': sum(1 for g in goals if g['hit']) / len(goals) if goals else None,
         'goal_distance_m_median': float(np.median([g['distance_m'] for g in scored])) if scored else None,
+        'worst_episode': worst_episode(metrics_list),
         'recovery_times_s': [loss['recovery_time_s'] for loss in recovered],
         'censored_times_s': [loss['censored_time_s'] for loss in losses if not loss['recovered']],
         # The localizer's error against the truth (None with exact localization): the mean and
