@@ -7,7 +7,7 @@
 EPISODES ?= 30
 SEED ?= 1
 SCENARIOS ?= all
-METHODS ?= paper/lr,lop_search/lr,predictive/lr,paper/constant_velocity,map_aware/map_aware
+METHODS ?= paper/lr,lop_search/lr,predictive/lr,paper/constant_velocity,map_aware/map_aware,belief/belief
 PATIENCE ?= natural
 PROFILE ?= auto
 PLOTS ?= grid

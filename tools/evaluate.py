@@ -45,7 +45,7 @@ from person_follower.simulation.people import PATIENCE_MODES  # noqa: E402
 from person_follower.simulation.scenario import ScenarioError, load_scenario, resolve_scenario_path  # noqa: E402
 
 SCENARIO_DIR = os.path.join(ROOT, 'scenarios')
-DEFAULT_METHODS = 'paper/lr,lop_search/lr,predictive/lr,paper/constant_velocity,map_aware/map_aware'
+DEFAULT_METHODS = 'paper/lr,lop_search/lr,predictive/lr,paper/constant_velocity,map_aware/map_aware,belief/belief'
 
 
 def progress(done, total, start):
