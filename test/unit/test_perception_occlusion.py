@@ -2,7 +2,8 @@
 
 Right after a re-identification in LPP the robot stands in the corridor looking north;
 the target walks north past the corridor bystander (blue shirt, 6.2, 8.0), 1.1-1.4 m
-in front of him. The frames are rendered by the simulator (blocks people), the
+in front of him. The frames are rendered by the simulator (blocks people, as when the flicker was
+seen; the fix is also checked on today's photo-real people), the
 detections are the simulator's boxes, the bystander's listed first (the simulator
 shuffles them). Cause: the bystander's box, half covered by the target, had its torso
 ROI filled by the target's pixels: their depth gave him the target's position and a
@@ -24,7 +25,7 @@ from person_follower.perception.identifier import Candidate, ExpectedPosition, T
 from person_follower.perception.pipeline import front_to_back
 from person_follower.perception.position import CameraIntrinsics, transform_points
 from person_follower.perception.tracker import iou
-from person_follower.simulation.world import SimulationWorld
+from person_follower.simulation.world import SimulationConfig, SimulationWorld
 
 from test_truth_boundary import MAP
 
@@ -35,7 +36,7 @@ TARGET_Y = [6.8 + 0.05 * k for k in range(6)]  # the target walking north at x =
 LPP_GATES = (ExpectedPosition((5.7, 0.7), 1.5 + 1.5 * 5.0), ExpectedPosition((5.8, 14.9), 1.5))
 
 
-def scene(tmp_path, target_y):
+def scene(tmp_path, target_y, person_model='blocks'):
     path = tmp_path / ('corridor_%.2f.yaml' % target_y)
     path.write_text(
         'name: lpp_flicker\nmap: %s\nduration_s: 1.0\nrobot:\n  start: [%.2f, %.2f, %.1f]\ntarget: target\n'
@@ -44,7 +45,7 @@ def scene(tmp_path, target_y):
         '  - id: corridor_bystander\n    path: [[%.1f, %.1f]]\n    shirt_rgb: [40, 90, 200]\n'
         '    trouser_rgb: [90, 70, 50]\n' % ((MAP,) + ROBOT + (target_y,) + BYSTANDER))
     from person_follower.simulation.scenario import load_scenario
-    world = SimulationWorld(load_scenario(str(path)))
+    world = SimulationWorld(load_scenario(str(path)), config=SimulationConfig(person_model=person_model))
     image, depth, truth = world.render_camera()
     (x, y), yaw = world.camera_pose()
     camera = ((x, y, world.camera.height_m),
@@ -63,8 +64,16 @@ def hsv_core():
 
 @pytest.fixture(scope='module')
 def frames(tmp_path_factory):
+    """The frames as recorded when the flicker was seen (the simulator's people were blocks then)."""
     tmp_path = tmp_path_factory.mktemp('corridor')
     return [scene(tmp_path, y) for y in TARGET_Y]
+
+
+@pytest.fixture(scope='module')
+def sprite_frames(tmp_path_factory):
+    """The same scene with today's photo-real people."""
+    tmp_path = tmp_path_factory.mktemp('corridor_sprites')
+    return [scene(tmp_path, y, 'sprites') for y in TARGET_Y]
 
 
 def test_the_bystanders_box_took_the_targets_depth_and_shirt_before_the_fix(frames):
@@ -102,8 +111,11 @@ def test_old_choice_flagged_the_bystander_on_a_re_identification(frames):
     assert flagged >= 2
 
 
+@pytest.mark.parametrize('people', ['frames', 'sprite_frames'])
 @pytest.mark.parametrize('identity_model', ['hsv', 'appearance'])
-def test_with_pixel_ownership_the_bystander_is_scored_on_his_own_pixels_and_never_flagged(frames, identity_model):
+def test_with_pixel_ownership_the_bystander_is_scored_on_his_own_pixels_and_never_flagged(
+        request, people, identity_model):
+    frames = request.getfixturevalue(people)
     for image, depth, boxes, camera, intrinsics in frames:
         config = load_config('target_identifier')
         config.update(surface_to_axis_m=0.2, identity_model=identity_model)
