@@ -35,12 +35,23 @@ def test_histogram_bins_white_off_white_and_red_apart():
     red = describe_hsv(hsv_pixels((255, 0, 0)))
     assert white.histogram.shape == (HISTOGRAM_BINS,) and white.histogram.sum() == pytest.approx(1.0)
     assert white.histogram[0] == 1.0                   # achromatic
-    # Off-white: S = 20/235 = 0.085 (first saturation band), hue 60 * 15/20 = 45 deg = OpenCV 22
-    # (second 15-unit hue bin): bin 1 + 0 * 12 + 1.
-    assert off_white.histogram[2] == 1.0
+    # Off-white: S = 255 * 20/235 = 22 (8-bit), 0.0863: the first saturation band (centre 0.085,
+    # the next 0.185), sharing (0.0863 - 0.085) / 0.1 = 0.013 of its weight with the second;
+    # hue 60 * 15/20 = 45 deg = OpenCV 22 (second 15-unit hue bin): bins 1 + 0 * 12 + 1 and 1 + 12 + 1.
+    assert off_white.histogram[2] == pytest.approx(1.0 - (22 / 255 - 0.085) / 0.1)
+    assert off_white.histogram[14] == pytest.approx((22 / 255 - 0.085) / 0.1)
     assert red.histogram[1 + 4 * 12 + 0] == 1.0        # saturation band 5 (>= 0.7), hue bin 0
     assert hellinger(white.histogram, off_white.histogram) == pytest.approx(1.0)
     assert white.log_value == pytest.approx([math.log(245)] * 3)
+
+
+def test_a_colour_shaded_across_a_saturation_edge_moves_its_weight_gradually():
+    # Dark trousers, S 0.43 and 0.47 either side of the 0.45 edge: hard bands would put them in
+    # different bins (Hellinger 1); soft ones share them between the bands centred at 0.35 and 0.575.
+    shade, light = (describe_hsv(np.array([[112, round(s * 255), 60]] * 50, np.uint8)) for s in (0.43, 0.47))
+    assert hellinger(shade.histogram, light.histogram) < 0.2
+    assert shade.histogram[1 + 2 * 12 + 7] + shade.histogram[1 + 3 * 12 + 7] == pytest.approx(1.0)
+    assert shade.histogram[1 + 3 * 12 + 7] == pytest.approx((110 / 255 - 0.35) / 0.225)
 
 
 def test_hellinger_by_hand():
@@ -63,7 +74,7 @@ def test_describe_part_counts_only_the_masked_pixels():
 
 def test_one_gain_explains_a_darker_corridor_but_not_a_grey_shirt():
     model = AppearanceModel()
-    model.learn([person()])
+    model.learn([person()] * model.min_part_samples)
     dark = model.distances(person(gain=0.5))
     assert dark['torso_colour'] == pytest.approx(0.0, abs=1e-6) and dark['legs_colour'] == pytest.approx(0.0, abs=1e-6)
     assert dark['gain'] == pytest.approx(math.log(2), abs=0.02)       # all of it is the light ...
@@ -80,8 +91,16 @@ def test_model_learns_parts_seen_later_and_moves_slowly():
     model = AppearanceModel(learning_rate=0.1)
     model.learn([person(legs=False)] * 3)             # INIT up close: legs below the image
     assert model.legs is None and model.height_m == pytest.approx(1.75)
-    model.update(person())                             # first time the legs are seen
-    assert model.legs is not None
+    model.update(person())                             # first time the legs are seen ...
+    assert model.legs is not None and 'legs_colour' not in model.distances(person())   # ... not a cue yet
+    for _ in range(model.min_part_samples - 2):
+        model.update(person(trousers=BROWN))
+    assert 'legs_colour' not in model.distances(person())
+    model.update(person(trousers=BROWN))
+    # The mean of its first frames: 1 navy, 9 brown.
+    expected = (describe_hsv(hsv_pixels(NAVY)).histogram + 9 * describe_hsv(hsv_pixels(BROWN)).histogram) / 10
+    assert model.legs.histogram == pytest.approx(expected)
+    assert 'legs_colour' in model.distances(person())
     model.update(person(shirt=(128, 128, 128)))
     assert model.torso.histogram[0] == pytest.approx(1.0)               # grey is achromatic too
     assert model.torso.log_value[1] == pytest.approx(0.9 * math.log(245) + 0.1 * math.log(128))

@@ -6,8 +6,9 @@ joined by online boosting). Per person and frame, from the person's own pixels o
 (depth within their band, nobody nearer in front; pipeline.PixelOwnership):
 
 - **colour of the torso and of the legs, separately**: a hue x saturation histogram
-  (``HUE_BINS`` hues in each of the saturation bands ``SATURATION_EDGES``, plus one bin for
-  achromatic pixels: white, grey, black) — hue and saturation do not change when the
+  (``HUE_BINS`` hues in each of the saturation bands ``SATURATION_EDGES``, soft: a pixel
+  shares its weight between the two nearest bands, plus one bin for achromatic pixels:
+  white, grey, black) — hue and saturation do not change when the
   light gets brighter or darker — and the 10th / 50th / 90th percentiles of log V;
 - **height** (top of the head above the floor, from depth).
 
@@ -46,6 +47,15 @@ DARK_VALUE = 30                                     # V below this: achromatic (
 HISTOGRAM_BINS = 1 + len(SATURATION_EDGES) * HUE_BINS
 # The bands' lower edges in OpenCV's 8-bit S: the first S value of each band (S / 255 >= edge).
 SATURATION_EDGES_U8 = np.ceil(np.asarray(SATURATION_EDGES) * 255.0 - 1e-9).astype(np.uint8)
+# Soft saturation bands: a pixel's weight is shared linearly between the two bands whose centres
+# (the last band's: halfway to S = 1) enclose its S, so shading that moves a colour across an
+# edge (dark trousers: S 0.4 in the shade, 0.5 in the light) moves its weight gradually.
+_CENTRES = np.array([0.5 * (a + b) for a, b in zip(SATURATION_EDGES, SATURATION_EDGES[1:] + (1.0,))])
+# Per 8-bit S: the lower band (-1: achromatic) and the weight of the band above it.
+SATURATION_BAND_U8 = np.searchsorted(SATURATION_EDGES_U8, np.arange(256), side='right') - 1
+_POSITION = np.interp(np.arange(256) / 255.0, _CENTRES, np.arange(len(_CENTRES), dtype=float))
+SATURATION_LOWER_U8 = np.where(SATURATION_BAND_U8 >= 0, np.floor(_POSITION), -1).astype(np.int64)
+SATURATION_UPPER_WEIGHT_U8 = np.where(SATURATION_BAND_U8 >= 0, _POSITION - np.floor(_POSITION), 0.0)
 PERCENTILES = (10, 50, 90)
 CUES = ('torso_colour', 'legs_colour', 'brightness', 'gain', 'height', 'position')
 MIN_VALUE = 8.0                                     # V floor before the log
@@ -93,10 +103,14 @@ def describe_part(image_bgr, roi, mask=None, min_pixels=40, stride=1, mask_strid
 def describe_hsv(pixels):
     """PartDescriptor of an N x 3 array of OpenCV HSV pixels (H [0, 180), S and V [0, 255])."""
     h = pixels[:, 0].astype(np.int32)
-    band = np.searchsorted(SATURATION_EDGES_U8, pixels[:, 1], side='right') - 1
+    band = SATURATION_LOWER_U8[pixels[:, 1]]
     chromatic = (band >= 0) & (pixels[:, 2] >= DARK_VALUE)
-    index = np.where(chromatic, 1 + band * HUE_BINS + (h * HUE_BINS) // 180, 0)
-    histogram = np.bincount(index, minlength=HISTOGRAM_BINS).astype(np.float64)
+    upper = np.where(chromatic, SATURATION_UPPER_WEIGHT_U8[pixels[:, 1]], 0.0)
+    hue = (h * HUE_BINS) // 180
+    lower_index = np.where(chromatic, 1 + band * HUE_BINS + hue, 0)
+    upper_index = np.where(chromatic, 1 + np.minimum(band + 1, len(SATURATION_EDGES) - 1) * HUE_BINS + hue, 0)
+    histogram = (np.bincount(lower_index, 1.0 - upper, minlength=HISTOGRAM_BINS)
+                 + np.bincount(upper_index, upper, minlength=HISTOGRAM_BINS))
     histogram /= histogram.sum()
     # Percentiles of V from its 256-bin cumulative histogram (V is uint8): the smallest V at or
     # below which the fraction of pixels is reached.
@@ -115,14 +129,18 @@ class AppearanceModel:
     """The target's torso and legs colour and height: learned at INIT, then an exponential
     moving average over the certain frames (``learning_rate`` per frame)."""
 
-    def __init__(self, learning_rate=0.05, height_learning_rate=0.02):
+    def __init__(self, learning_rate=0.05, height_learning_rate=0.02, min_part_samples=10):
         if not (0.0 < learning_rate <= 1.0 and 0.0 < height_learning_rate <= 1.0):
             raise ValueError('learning rates must be in (0, 1]')
         self.learning_rate = float(learning_rate)
         self.height_learning_rate = float(height_learning_rate)
+        # A part first seen after INIT (legs below the image up close) is the mean of its first
+        # frames, and is no cue until it has this many: one frame is no model of a walking person.
+        self.min_part_samples = int(min_part_samples)
         self.torso = None
         self.legs = None
         self.height_m = None
+        self.samples = {'torso': 0, 'legs': 0}
 
     @property
     def ready(self):
@@ -134,6 +152,7 @@ class AppearanceModel:
         for part in ('torso', 'legs'):
             seen = [getattr(d, part) for d in descriptors if getattr(d, part) is not None]
             if seen:
+                self.samples[part] = len(seen)
                 histogram = np.mean([p.histogram for p in seen], axis=0)
                 setattr(self, part, PartDescriptor(histogram / histogram.sum(),
                                                    np.median([p.log_value for p in seen], axis=0),
@@ -144,15 +163,16 @@ class AppearanceModel:
 
     def update(self, descriptor):
         """One certain frame of the target into the model."""
-        rate = self.learning_rate
         for part in ('torso', 'legs'):
             new = getattr(descriptor, part)
             if new is None:
                 continue
             old = getattr(self, part)
+            self.samples[part] += 1
             if old is None:
                 setattr(self, part, PartDescriptor(new.histogram.copy(), new.log_value.copy(), new.pixels))
                 continue
+            rate = max(self.learning_rate, 1.0 / self.samples[part])    # the mean of the first frames
             histogram = (1.0 - rate) * old.histogram + rate * new.histogram
             setattr(self, part, PartDescriptor(histogram / histogram.sum(),
                                                (1.0 - rate) * old.log_value + rate * new.log_value, new.pixels))
@@ -162,6 +182,11 @@ class AppearanceModel:
             else:
                 self.height_m += self.height_learning_rate * (descriptor.height_m - self.height_m)
 
+    def mature(self, part):
+        """The part's model is a cue: learned from at least min_part_samples frames (the torso at INIT
+        always is)."""
+        return part == 'torso' or self.samples[part] >= self.min_part_samples
+
     def to_param(self):
         """The model as plain lists and floats (a ROS parameter), for a restart."""
         out = {'height_m': -1.0 if self.height_m is None else float(self.height_m)}
@@ -169,7 +194,7 @@ class AppearanceModel:
             d = getattr(self, part)
             if d is not None:
                 out[part] = {'histogram': d.histogram.tolist(), 'log_value': d.log_value.tolist(),
-                             'pixels': int(d.pixels)}
+                             'pixels': int(d.pixels), 'samples': int(self.samples[part])}
         return out
 
     def take_param(self, saved):
@@ -182,20 +207,22 @@ class AppearanceModel:
                 histogram = np.asarray(saved[part]['histogram'], dtype=np.float64)
                 log_value = np.asarray(saved[part]['log_value'], dtype=np.float64)
                 pixels = int(saved[part]['pixels'])
-            except (KeyError, TypeError) as exc:
+                samples = int(saved[part].get('samples', self.min_part_samples))
+            except (KeyError, TypeError, AttributeError) as exc:
                 raise ValueError('%s: %s' % (part, exc))
             if (histogram.shape != (HISTOGRAM_BINS,) or log_value.shape != (len(PERCENTILES),)
                     or not (np.all(np.isfinite(histogram)) and np.all(histogram >= 0) and histogram.sum() > 0)
                     or not np.all(np.isfinite(log_value))):
                 raise ValueError('%s: not a histogram of %d bins and %d percentiles'
                                  % (part, HISTOGRAM_BINS, len(PERCENTILES)))
-            parts[part] = PartDescriptor(histogram / histogram.sum(), log_value, pixels)
+            parts[part] = (PartDescriptor(histogram / histogram.sum(), log_value, pixels), samples)
         if 'torso' not in parts:
             raise ValueError('no torso')
         height = saved.get('height_m', -1.0)
         if not isinstance(height, (int, float)) or not math.isfinite(height):
             raise ValueError('height_m %r' % (height,))
-        self.torso, self.legs = parts['torso'], parts.get('legs')
+        self.torso, self.samples['torso'] = parts['torso']
+        self.legs, self.samples['legs'] = parts.get('legs', (None, 0))
         self.height_m = float(height) if height > 0 else None
 
     def distances(self, descriptor):
@@ -204,7 +231,7 @@ class AppearanceModel:
         parts = []
         for part in ('torso', 'legs'):
             mine, model = getattr(descriptor, part), getattr(self, part)
-            if mine is not None and model is not None:
+            if mine is not None and model is not None and self.mature(part):
                 out[part + '_colour'] = hellinger(mine.histogram, model.histogram)
                 parts.append(mine.log_value - model.log_value)
         if parts:
@@ -483,7 +510,7 @@ class AppearanceSelector:
         if not continuing:
             # A new track must show what the model knows: a part it cannot show (legs below the
             # image, the head cut off) counts as mildly unusual, not as a match.
-            for cue, known in (('legs_colour', self.model.legs is not None),
+            for cue, known in (('legs_colour', self.model.legs is not None and self.model.mature('legs')),
                                ('height', self.model.height_m is not None)):
                 if known and cue not in z:
                     z[cue] = self.s.unverified_cue_z
