@@ -10,7 +10,8 @@ target_identifier) and plays the bag's perception inputs with `rosbag play --clo
 --wait-for-subscribers` (so the first frames are not published before the nodes connect). Out must come one
 PersonArray per played image (stamped with that image's stamp), the target located
 within 0.15 m of its true position in >= 95 % of the frames where it is visible and
-unoccluded, and no bystander flagged. The bag is written to a temporary folder at run
+unoccluded (INIT's frames, the appearance model learned, not counted; INIT must end within
+INIT_SLACK_FRAMES of init_frames), and no bystander flagged. The bag is written to a temporary folder at run
 time and deleted: nothing recorded is committed.
 """
 import math
@@ -35,6 +36,7 @@ from person_follower.msg import PersonArray
 
 PACKAGE = rospkg.RosPack().get_path('person_follower')
 RECORD_S = 8.0                 # sim seconds recorded
+INIT_SLACK_FRAMES = 5          # INIT may take this many frames beyond init_frames (a missed detection)
 CAMERA_RATE_HZ = 10.0
 TOPICS = ['/tf', '/tf_static', '/camera/rgb/image_raw', '/camera/rgb/camera_info',
           '/camera/depth_registered/image_raw', '/camera/depth_registered/camera_info', '/scan', '/odom',
@@ -128,7 +130,10 @@ class PerceptionBagTest(unittest.TestCase):
         people = {}
         rospy.Subscriber('/target_identifier/people', PersonArray,
                          lambda m: people.__setitem__(m.header.stamp, m), queue_size=200)
-        perception = launch(self.run_id, 'perception.launch', ['backend:=ground_truth', 'surface_to_axis_m:=0.2'])
+        # INIT learns the target where it stands ahead (the bag starts when the recorder is up: it may
+        # have walked off).
+        perception = launch(self.run_id, 'perception.launch', ['backend:=ground_truth', 'surface_to_axis_m:=0.2',
+                                                               'init_max_distance_m:=6.0'])
         try:
             wait_until(lambda: subscribed('/target_identifier', '/camera/rgb/image_raw')
                        and subscribed('/person_detector', '/sim/ground_truth/boxes'), 30.0, 'perception')
@@ -154,9 +159,16 @@ class PerceptionBagTest(unittest.TestCase):
                                 % (len(people), len(complete), ' '.join(missing)))
         counted = good = 0
         errors, bystanders = [], []
+        # INIT: the appearance model is learned from the first init_frames frames (nobody is the
+        # target meanwhile); they are not counted, and INIT must not take much longer than that.
+        init_frames = rospy.get_param('/target_identifier/init_frames')
+        first_choice = min((s for s, m in people.items() if any(p.is_target for p in m.people)), default=None)
+        self.assertIsNotNone(first_choice, 'the target was never identified')
+        in_init = sum(1 for s in people if s < first_choice and s in truth)
+        self.assertLessEqual(in_init, init_frames + INIT_SLACK_FRAMES, 'INIT took %d frames' % in_init)
         for stamp, msg in sorted(people.items()):
             gt = truth.get(stamp)
-            if gt is None:
+            if gt is None or stamp < first_choice:
                 continue
             flagged = [p for p in msg.people if p.is_target]
             self.assertLessEqual(len(flagged), 1)

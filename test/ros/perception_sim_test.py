@@ -4,7 +4,9 @@
 Frames count as "visible and unoccluded" when the target's ground-truth box shows at
 least MIN_VISIBLE of its figure (cropping by the image bottom at close range is allowed)
 and no other person's box overlaps it. The robot stays put (zero /cmd_vel); the
-target walks away from it and waits, as the scenario makes it.
+target walks away from it and waits, as the scenario makes it. The frames of INIT (the
+appearance model learned from the first init_frames frames) are not counted; INIT must end
+within INIT_SLACK_FRAMES of them.
 """
 import math
 import unittest
@@ -19,6 +21,7 @@ MIN_VISIBLE = 0.6
 MAX_ERROR_M = 0.15
 MIN_GOOD_FRACTION = 0.95
 MIN_FRAMES = 100
+INIT_SLACK_FRAMES = 5    # INIT may take this many frames beyond init_frames (a missed detection)
 
 
 def iou(a, b):
@@ -60,9 +63,16 @@ class PerceptionSimTest(unittest.TestCase):
         errors = []
         bystander_flags = []
         missed = []
+        # INIT: the appearance model is learned from the first init_frames frames (nobody is the
+        # target meanwhile); they are not counted, and INIT must not take much longer than that.
+        init_frames = rospy.get_param('/target_identifier/init_frames')
+        first_choice = min((s for s, m in people.items() if any(p.is_target for p in m.people)), default=None)
+        self.assertIsNotNone(first_choice, 'the target was never identified')
+        in_init = sum(1 for s in people if s < first_choice and s in truth)
+        self.assertLessEqual(in_init, init_frames + INIT_SLACK_FRAMES, 'INIT took %d frames' % in_init)
         for stamp, msg in sorted(people.items()):
             gt = truth.get(stamp)
-            if gt is None:
+            if gt is None or stamp < first_choice:
                 continue
             flagged = [p for p in msg.people if p.is_target]
             self.assertLessEqual(len(flagged), 1, 'more than one target at %.2f s' % stamp.to_sec())
