@@ -181,41 +181,29 @@ def placements(world, detector, frames, seed, tally, render_times):
 def episodes(detector, tally, config, every_s=1.0 / 3.0, names=None):
     names = names or sorted(f[:-5] for f in os.listdir(SCENARIOS) if f.endswith('.yaml'))
     for name in names:
+        def observe(world, observation, truth_boxes):
+            if observation.image is not None:
+                tally.add(truth_boxes, detector.detect(observation.image))
         runner = LockstepRunner(load_scenario(os.path.join(SCENARIOS, name + '.yaml')), GroundTruthFollower(),
-                                seed=0, config=config, camera_rate_hz=1.0 / every_s)
-
-        class Tap:
-            def __init__(self, policy):
-                self.policy = policy
-
-            def reset(self, world):
-                self.policy.reset(world)
-
-            def act(self, observation):
-                if observation.image is not None:
-                    tally.add(observation.truth_boxes, detector.detect(observation.image))
-                return self.policy.act(observation)
-        runner.policy = Tap(runner.policy)
+                                seed=0, config=config, camera_rate_hz=1.0 / every_s, observer=observe)
         runner.run()
 
 
 def render_ms(person_model, frames=120):
-    """Median time of one 640x480 RGB-D frame of paper_distractors while the robot follows."""
-    config = SimulationConfig(person_model=person_model)
-    runner = LockstepRunner(load_scenario(os.path.join(SCENARIOS, 'paper_distractors.yaml')),
-                            GroundTruthFollower(), seed=0, config=config, render_camera=False)
-    world, policy = runner.world, runner.policy
-    policy.reset(world)
-    world.render_camera()
+    """Median and 90th percentile time (ms) of one 640x480 RGB-D frame of paper_distractors while the
+    reference follower follows (every 5th physics step of 20 ms, i.e. at 10 Hz of sim time)."""
     times = []
-    for tick in range(frames * 5):
-        obs = None
-        v, w = policy.act(obs)
-        world.step(0.02, v, w)
-        if tick % 5 == 0:
+
+    def observe(world, observation, truth_boxes):
+        if len(times) < frames and round(world.time_s / 0.02) % 5 == 0:
             start = time.perf_counter()
             world.render_camera()
             times.append(1e3 * (time.perf_counter() - start))
+
+    runner = LockstepRunner(load_scenario(os.path.join(SCENARIOS, 'paper_distractors.yaml')),
+                            GroundTruthFollower(), seed=0, config=SimulationConfig(person_model=person_model),
+                            render_camera=False, observer=observe)
+    runner.run(stop_when=lambda world: len(times) >= frames)
     return float(np.median(times)), float(np.percentile(times, 90))
 
 
