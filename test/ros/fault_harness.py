@@ -10,13 +10,17 @@ the stack's clock (sim time) as this node sees it.
     trial = rig.kill('person_detector')       # kill -9, then wait until it is back (respawn)
 
 The base's command is read where the base reads it: the topic of type geometry_msgs/Twist the
-simulator subscribes (after cmd_vel_mux). A command is moving when |v| or |w| exceeds 1e-6;
-the robot stands when its true speed (/sim/ground_truth/robot) is under 0.01 m/s and 0.01 rad/s.
+simulator subscribes (after cmd_vel_mux), timed by its arrival here. A command is moving when
+|v| or |w| exceeds 1e-6; the robot stands when its true speed (/sim/ground_truth/robot) is under
+0.01 m/s and 0.01 rad/s, timed by that message's stamp; the inputs' messages are timed by their
+own stamps too, so that a starved observer does not move them. The observer raises its own
+priority (nice -5, where allowed) for the same reason.
 """
 import bisect
 import math
 import os
 import signal
+import struct
 import threading
 import time
 from dataclasses import dataclass, field
@@ -57,10 +61,11 @@ class Series:
 
     def add(self, t, value=None):
         with self.lock:
-            if self.t and t < self.t[-1]:          # a clock that jumped back: keep the series ordered
+            if self.t and t < self.t[-1] - 1.0:    # a clock that jumped back: start again
                 self.t, self.v = [], []
-            self.t.append(t)
-            self.v.append(value)
+            i = bisect.bisect_right(self.t, t)      # stamps may come a little out of order
+            self.t.insert(i, t)
+            self.v.insert(i, value)
 
     def between(self, start, end):
         with self.lock:
@@ -112,6 +117,10 @@ class FaultRig:
     def __init__(self, name='fault_rig'):
         if not rospy.core.is_initialized():
             rospy.init_node(name)
+        try:
+            os.nice(-5)
+        except OSError:
+            pass
         self.master = rosgraph.Master(rospy.get_name())
         self.cmd = Series()
         self.speed = Series()
@@ -126,6 +135,11 @@ class FaultRig:
         for input_name, (topic, _, _) in INPUTS.items():
             rospy.Subscriber(topic, rospy.AnyMsg, self.on_input, callback_args=input_name, queue_size=100)
         self.camera_pub = rospy.Publisher('/sim/camera_enabled', Bool, queue_size=1, latch=True)
+        self.selects = {}
+        for name, (_, mux, _) in INPUTS.items():
+            if mux is not None:
+                rospy.wait_for_service('/%s/select' % mux, timeout=120.0)
+                self.selects[name] = rospy.ServiceProxy('/%s/select' % mux, MuxSelect, persistent=True)
 
     # -- what the stack did ---------------------------------------------------------------
     def wait_base_topic(self, limit_s=120.0):
@@ -144,16 +158,23 @@ class FaultRig:
         self.cmd.add(rospy.get_time(), (msg.linear.x, msg.angular.z))
 
     def on_robot(self, msg):
-        self.speed.add(rospy.get_time(), (msg.twist.twist.linear.x, msg.twist.twist.angular.z))
+        self.speed.add(msg.header.stamp.to_sec(), (msg.twist.twist.linear.x, msg.twist.twist.angular.z))
 
     def on_state(self, msg):
         self.states.add(rospy.get_time(), (msg.state_name, msg.reason))
 
     def on_people(self, msg):
-        self.people.add(rospy.get_time(), msg.target_index >= 0)
+        self.people.add(msg.header.stamp.to_sec() or rospy.get_time(), msg.target_index >= 0)
 
-    def on_input(self, _msg, name):
-        self.arrivals[name].add(rospy.get_time())
+    def on_input(self, msg, name):
+        """Timed by the message's own stamp, read from its bytes (images are not deserialized)."""
+        offset = 8 if name == 'tf' else 4          # tf2_msgs/TFMessage: the first transform's header
+        try:
+            secs, nsecs = struct.unpack_from('<II', msg._buff, offset)
+            stamp_s = secs + 1e-9 * nsecs
+        except struct.error:
+            stamp_s = rospy.get_time()
+        self.arrivals[name].add(stamp_s)
 
     def state(self):
         last = self.states.last_before(math.inf)
@@ -200,8 +221,7 @@ class FaultRig:
         if mux is None:
             self.camera_pub.publish(Bool(not off))
             return
-        rospy.wait_for_service('/%s/select' % mux, timeout=30.0)
-        rospy.ServiceProxy('/%s/select' % mux, MuxSelect)('__none' if off else passed)
+        self.selects[name]('__none' if off else passed)
 
     def dropout(self, name, duration_s):
         speed = self.robot_speed()[0]
@@ -210,8 +230,14 @@ class FaultRig:
         self.sleep(duration_s)
         self.cut(name, False)
         end_s = rospy.get_time()
-        last = self.arrivals[name].last_before(start_s + 0.05)     # messages in flight at the cut
-        trial = Trial('%s %.1f s' % (name, duration_s), start_s, end_s, speed, last[0] if last else None)
+        self.sleep(0.5)
+        # The input's last message: the one before the longest gap in its arrivals (the cut takes
+        # effect when the mux's service call returns, a little after start_s).
+        times = [t for t, _ in self.arrivals[name].between(start_s - 0.5, end_s + 0.5)]
+        gaps = [(b - a, a) for a, b in zip(times, times[1:])]
+        gap_s, last_s = max(gaps) if gaps else (0.0, None)
+        trial = Trial('%s %.1f s' % (name, duration_s), start_s, end_s, speed, last_s,
+                      extra={'gap_s': round(gap_s, 3)})
         return self.analyse(trial)
 
     def node_pids(self):

@@ -1,0 +1,217 @@
+#!/usr/bin/python3
+"""Stop latency as a benchmark: results/bench/safety.json.
+
+The whole stack on the simulator (test/ros/fault_stack.launch: the robot following a target
+round the atrium hall at its top speed, 0.6 m/s) and, per fault, --trials trials of:
+- an input cut for 1 s (camera, depth, scan, odometry, tf: topic_tools/mux or the simulator's
+  camera switch), from the input's last message;
+- kill -9 of the detector, the identifier (from the last people message), the controller and,
+  in a second launch with the particle-filter localizer, the localizer (from the kill);
+the time to the last moving command the base received (the topic the simulator subscribes,
+after cmd_vel_mux) and to the robot standing (true speed < 0.01 m/s and rad/s), p50/p95/max.
+Goals (issue 14): a zero command within 0.3 s of an input's last message, the robot standing
+within 0.6 s from 0.6 m/s.
+Then --load-minutes of following with two busy processes beside the stack (and as long
+without): the watchdog stops (STOPPED, 'inputs failed') counted; the goal is none.
+The machine's load average is recorded with every phase: figures from a loaded machine are
+provisional. Times are the stack's clock (sim time at 1x).
+
+    bench/bench_safety.py [--trials 20] [--phases inputs,kills,localizer,load] [--load-minutes 5]
+"""
+import argparse
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, 'test', 'ros'))
+LAUNCH = os.path.join(ROOT, 'test', 'ros', 'fault_stack.launch')
+CMD_GOAL_S = 0.3
+STANDING_GOAL_S = 0.6
+INPUTS = ('camera', 'depth', 'scan', 'odom', 'tf')
+KILLS = (('/person_detector', 'people'), ('/target_identifier', 'people'), ('/follower_controller', None))
+
+
+def loadavg():
+    with open('/proc/loadavg') as f:
+        return [float(x) for x in f.read().split()[:3]]
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(('localhost', 0))
+        return s.getsockname()[1]
+
+
+def stats(values):
+    values = [v for v in values if v is not None]
+    if not values:
+        return None
+    a = np.asarray(values, dtype=float)
+    return {'n': len(values), 'p50': round(float(np.percentile(a, 50)), 3),
+            'p95': round(float(np.percentile(a, 95)), 3), 'max': round(float(a.max()), 3)}
+
+
+class Stack:
+    """fault_stack.launch under roslaunch on its own master."""
+
+    def __init__(self, args):
+        self.port = free_port()
+        os.environ['ROS_MASTER_URI'] = 'http://localhost:%d' % self.port
+        logs = os.path.join(ROOT, 'results', 'bench', 'safety_logs')
+        os.makedirs(logs, exist_ok=True)
+        self.log = open(os.path.join(logs, 'roslaunch_%d.log' % self.port), 'w')
+        self.proc = subprocess.Popen(['roslaunch', '-p', str(self.port), LAUNCH] + list(args),
+                                     stdout=self.log, stderr=subprocess.STDOUT, start_new_session=True)
+
+    def close(self):
+        if self.proc.poll() is None:
+            os.killpg(self.proc.pid, signal.SIGINT)
+            try:
+                self.proc.wait(60)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.proc.pid, signal.SIGKILL)
+                self.proc.wait()
+        self.log.close()
+
+
+def fault_entry(trials):
+    cmd = stats([t.cmd_latency_s for t in trials])
+    standing = stats([t.standing_latency_s for t in trials])
+    entry = {'trials': len(trials), 'to_last_moving_cmd_s': cmd, 'to_standing_s': standing,
+             'stopped': sum(t.standing_s is not None for t in trials),
+             'speed_at_fault_mps': stats([t.speed_mps for t in trials]),
+             'reference': 'the input\'s last message' if trials and trials[0].last_input_s is not None
+             else 'the fault'}
+    if cmd is not None:
+        entry['zero_cmd_goal_met'] = cmd['max'] <= CMD_GOAL_S
+    if standing is not None:
+        entry['standing_goal_met'] = standing['max'] <= STANDING_GOAL_S and entry['stopped'] == len(trials)
+    return entry
+
+
+def run_faults(rig, plan, trials_per_fault, results, log):
+    """plan: [(name, callable -> Trial)]; trials interleaved so that load changes hit all faults."""
+    done = {name: [] for name, _ in plan}
+    for i in range(trials_per_fault):
+        for name, inject in plan:
+            rig.wait_moving(min_speed_mps=0.55, limit_s=300.0)
+            trial = inject()
+            done[name].append(trial)
+            log('%s #%d: %s' % (name, i + 1, json.dumps(trial.summary())))
+            rig.wait_moving(min_speed_mps=0.3, limit_s=300.0)
+    for name, trials in done.items():
+        results[name] = fault_entry(trials)
+        results[name]['trials_detail'] = [t.summary() for t in trials]
+
+
+def watchdog_stops(rig, minutes, log, busy):
+    """Follow for `minutes` of sim time with `busy` busy processes; count watchdog stops."""
+    hogs = [subprocess.Popen([sys.executable, '-c', 'while True: pass']) for _ in range(busy)]
+    try:
+        import rospy
+        rig.wait_moving(min_speed_mps=0.3, limit_s=300.0)
+        load_before = loadavg()
+        start_s, wall0 = rospy.get_time(), time.monotonic()
+        while rospy.get_time() < start_s + 60.0 * minutes and not rospy.is_shutdown():
+            time.sleep(0.5)
+        end_s = rospy.get_time()
+        changes = [s for _, s in rig.states.between(start_s, end_s)]
+        stops, previous = [], None
+        for name, reason in changes:
+            if name == 'STOPPED' and previous != 'STOPPED' and reason.startswith('inputs failed'):
+                stops.append(reason)
+            previous = name
+        moving = [v for _, (v, _) in rig.speed.between(start_s, end_s)]
+        entry = {'busy_processes': busy, 'sim_minutes': round((end_s - start_s) / 60.0, 2),
+                 'wall_minutes': round((time.monotonic() - wall0) / 60.0, 2),
+                 'watchdog_stops': len(stops), 'reasons': stops[:20],
+                 'mean_speed_mps': round(float(np.mean(moving)), 3) if moving else None,
+                 'loadavg_before': load_before, 'loadavg_after': loadavg()}
+        log('load %d busy: %s' % (busy, json.dumps(entry)))
+        return entry
+    finally:
+        for hog in hogs:
+            hog.kill()
+            hog.wait()
+
+
+def run_phase(phase, args, log):
+    """One phase on its own stack and master (rospy allows one node per process): its figures."""
+    import rospy
+    from fault_harness import FaultRig
+    stack = Stack(['localizer:=true'] if phase == 'localizer' else [])
+    result = {'faults': {}, 'phase': {}}
+    try:
+        rospy.init_node('bench_safety', disable_signals=True)
+        rig = FaultRig()
+        result['phase']['loadavg_before'] = loadavg()
+        if phase == 'inputs':
+            plan = [('%s 1.0 s' % name, lambda n=name: rig.dropout(n, 1.0)) for name in INPUTS]
+            run_faults(rig, plan, args.trials, result['faults'], log)
+        elif phase == 'kills':
+            plan = [('kill -9 %s' % node.lstrip('/'), lambda n=node, i=input_name: rig.kill(n, input_name=i))
+                    for node, input_name in KILLS]
+            run_faults(rig, plan, args.trials, result['faults'], log)
+        elif phase == 'localizer':
+            plan = [('kill -9 localizer', lambda: rig.kill('/localizer', input_name=None))]
+            run_faults(rig, plan, args.trials, result['faults'], log)
+        elif phase == 'load':
+            result['phase']['followed'] = [watchdog_stops(rig, args.load_minutes, log, busy) for busy in (0, 2)]
+        else:
+            raise ValueError('unknown phase %r' % phase)
+        result['phase']['loadavg_after'] = loadavg()
+    finally:
+        stack.close()
+    return result
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument('--trials', type=int, default=20)
+    parser.add_argument('--phases', default='inputs,kills,localizer,load')
+    parser.add_argument('--load-minutes', type=float, default=5.0)
+    parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'safety.json'))
+    parser.add_argument('--one-phase', help=argparse.SUPPRESS)     # internal: run one phase, write --out
+    args = parser.parse_args()
+    started = time.monotonic()
+
+    def log(text):
+        print('[bench_safety %.0f s] %s' % (time.monotonic() - started, text), flush=True)
+
+    if args.one_phase:
+        with open(args.out, 'w') as f:
+            json.dump(run_phase(args.one_phase, args, log), f)
+        return 0
+    os.makedirs(os.path.dirname(args.out), exist_ok=True)
+    out = {'goals': {'zero_cmd_within_s': CMD_GOAL_S, 'standing_within_s_from_0.6_mps': STANDING_GOAL_S,
+                     'watchdog_stops_with_two_busy_processes': 0},
+           'cpus': os.cpu_count(), 'trials_per_fault': args.trials, 'clock': 'sim time at speed 1.0',
+           'faults': {}, 'phases': {}}
+    for phase in args.phases.split(','):
+        part = args.out + '.%s.part' % phase
+        code = subprocess.call([sys.executable, os.path.abspath(__file__), '--one-phase', phase, '--out', part,
+                                '--trials', str(args.trials), '--load-minutes', str(args.load_minutes)])
+        if code != 0 or not os.path.exists(part):
+            out['phases'][phase] = {'error': 'phase exited with %s' % code}
+        else:
+            with open(part) as f:
+                result = json.load(f)
+            os.remove(part)
+            out['faults'].update(result['faults'])
+            out['phases'][phase] = result['phase']
+        out['wall_minutes'] = round((time.monotonic() - started) / 60.0, 1)
+        with open(args.out, 'w') as f:
+            json.dump(out, f, indent=1)
+    log('wrote %s' % args.out)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
