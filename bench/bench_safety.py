@@ -142,13 +142,30 @@ def watchdog_stops(rig, minutes, log, busy):
             hog.wait()
 
 
+def wait_for_sim_time(limit_s=120.0):
+    """rospy reads /use_sim_time once, at init_node: wait until roslaunch has set it."""
+    import rosgraph
+    master = rosgraph.Master('/bench_safety_probe')
+    deadline = time.monotonic() + limit_s
+    while time.monotonic() < deadline:
+        try:
+            if master.getParam('/use_sim_time'):
+                return
+        except (rosgraph.MasterError, OSError):
+            pass
+        time.sleep(0.5)
+    raise RuntimeError('the stack never set /use_sim_time')
+
+
 def run_phase(phase, args, log):
     """One phase on its own stack and master (rospy allows one node per process): its figures."""
     import rospy
     from fault_harness import FaultRig
     stack = Stack(['localizer:=true'] if phase == 'localizer' else [])
     result = {'faults': {}, 'phase': {}}
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))     # take the stack down with us
     try:
+        wait_for_sim_time()
         rospy.init_node('bench_safety', disable_signals=True)
         rig = FaultRig()
         result['phase']['loadavg_before'] = loadavg()

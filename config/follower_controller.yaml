@@ -31,6 +31,10 @@ slow_distance_m: 1.0             # m, > stop_distance_m: speed limit falls linea
 robot_half_width_m: 0.25         # m, > 0: robot radius (round base): half width of the corridor checked for obstacles
 clearance_margin_m: 0.05         # m, >= 0: no arc (v, w) may bring an obstacle closer than robot_half_width_m + this
 avoid_turn_radps: 0.5            # rad/s, >= 0: turn away from an obstacle ahead, scaled 0 at slow_distance_m to this at stop_distance_m (0 = off)
+person_clearance_m: 0.3          # m, >= 0: kept between the robot and every predicted person (0.2 m required + 0.1 m for prediction errors)
+person_radius_m: 0.25            # m, > 0: radius taken for a person (a camera track or a moving scan blob)
+crossing_horizon_s: 2.0          # s, >= 0: people predicted at constant velocity this far ahead; the speed falls until nobody comes closer (0 = off)
+scan_movers: true                # -, {true, false}: also predict person-sized moving blobs of the scan (the LiDAR sees all round, the camera 60 degrees)
 
 # --- watchdog: zero velocity and STOPPED when an input is older than this
 people_timeout_s: 0.3            # s, > 0: largest age of the latest PersonArray (from its image stamp): older stops the robot

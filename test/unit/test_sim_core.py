@@ -244,3 +244,50 @@ def test_lab_corridor_map_matches_the_paper_geometry():
     assert not grid.is_free(np.array([[4.6, 0.65], [4.6, -0.65]])).any()
     assert grid.values_at(np.array([[20.0, 0.0]]))[0] == -1
     assert FREE == 0
+
+
+def test_a_walker_steps_into_the_moving_robots_path():
+    from person_follower.simulation.people import Walker
+    from person_follower.simulation.scenario import PersonSpec
+    walker = Walker(PersonSpec('crosser', ((3.0, 2.0),), speed_mps=1.0, step_in_m=3.0, step_in_ahead_m=1.5))
+    walker.step(0.1, (0.0, 0.0))
+    walker.step(0.1, (0.5, 0.0))                    # the robot moves +x; 3.2 m away: not yet
+    assert walker.stepped_in_s is None and walker.position == (3.0, 2.0)
+    walker.step(0.1, (1.0, 0.0))                    # 2.83 m away: it steps in, towards (2.5, 0.0)
+    assert walker.stepped_in_s is not None
+    for _ in range(60):
+        walker.step(0.1, (1.0, 0.0))
+    # across (2.5, 0) - (3, 2) = (-0.5, -2) of 2.06 m, then 2 m on along it, and stands
+    k = 2.0 / (0.25 + 4.0) ** 0.5
+    assert abs(walker.position[0] - (2.5 - 0.5 * k)) < 1e-6 and abs(walker.position[1] + 2.0 * k) < 1e-6
+
+
+def test_collisions_tell_a_moving_robot_from_a_standing_one():
+    import os
+    from person_follower.simulation.scenario import load_scenario
+    from person_follower.simulation.world import SimulationWorld
+    scenario = load_scenario(os.path.join(os.path.dirname(__file__), '..', '..', 'scenarios',
+                                          'paper_single_corner.yaml'))
+    world = SimulationWorld(scenario, seed=1)        # the target stands 1.5 m ahead for 3 s
+    world.step(0.02, 0.0, 0.0)
+    assert world.collisions == [] and world.min_person_clearance_moving_m == float('inf')
+    for _ in range(140):                             # drive into them at 0.5 m/s
+        world.step(0.02, 0.5, 0.0)
+    assert [c.what for c in world.collisions] == ['target'] and world.collisions[0].robot_moving
+    assert world.min_person_clearance_moving_m < 0.01
+
+
+def test_a_person_walking_into_a_standing_robot_is_counted_apart():
+    import os
+    from dataclasses import replace
+    from person_follower.simulation.scenario import load_scenario
+    from person_follower.simulation.world import SimulationWorld
+    scenario = load_scenario(os.path.join(os.path.dirname(__file__), '..', '..', 'scenarios',
+                                          'paper_single_corner.yaml'))
+    walker = replace(scenario.people[0], path=((1.5, 0.0), (-2.0, 0.0)), start_delay_s=0.0, wait_for_robot_m=0.0,
+                     segment_speeds_mps=(), speed_mps=1.0)
+    world = SimulationWorld(replace(scenario, people=(walker,)), seed=1)
+    for _ in range(100):                             # the robot stands at (-0.5, 0); they walk through it
+        world.step(0.02, 0.0, 0.0)
+    assert len(world.collisions) == 1 and not world.collisions[0].robot_moving
+    assert world.min_person_clearance_moving_m == float('inf')

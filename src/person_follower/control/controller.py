@@ -36,6 +36,7 @@ from person_follower.control.control_laws import (LopGains, RandomSearch, Rotate
 from person_follower.control.interfaces import (ControlOutput, NavFeedback, NavGoal, NavStatus, PeopleFrame,
                                                 Point2D, Prediction, RobotPose, Scan, State,
                                                 TargetObservation)
+from person_follower.control.crossing import PersonTracks, ScanMovers, to_robot_frame
 from person_follower.control.safety import SafetyLayer, SafetyLimits, Watchdog, clearances_m, line_blocked
 from person_follower.control.state_machine import StateMachine
 from person_follower.control.strategies import (STRATEGIES, RecoveryContext, RecoveryStep, make_strategy)
@@ -82,6 +83,10 @@ class ControllerConfig:
     robot_half_width_m: float = 0.25
     avoid_turn_radps: float = 0.5
     clearance_margin_m: float = 0.05
+    person_clearance_m: float = 0.3
+    person_radius_m: float = 0.25
+    crossing_horizon_s: float = 2.0
+    scan_movers: bool = True
     # watchdog
     people_timeout_s: float = 0.3
     odom_timeout_s: float = 0.3
@@ -124,6 +129,8 @@ class ControllerConfig:
             value = values[f.name]
             if f.type is str:
                 ok = isinstance(value, str)
+            elif f.type is bool:
+                ok = isinstance(value, bool)
             elif f.type is int:
                 ok = isinstance(value, int) and not isinstance(value, bool)
             else:
@@ -162,6 +169,9 @@ class ControllerConfig:
         need('max_reverse_mps', self.max_reverse_mps >= 0.0, '>= 0')
         need('avoid_turn_radps', self.avoid_turn_radps >= 0.0, '>= 0')
         need('clearance_margin_m', self.clearance_margin_m >= 0.0, '>= 0')
+        need('person_clearance_m', self.person_clearance_m >= 0.0, '>= 0')
+        need('person_radius_m', self.person_radius_m > 0.0, '> 0')
+        need('crossing_horizon_s', self.crossing_horizon_s >= 0.0, '>= 0')
         need('stop_distance_m', self.stop_distance_m > self.robot_half_width_m, '> robot_half_width_m')
         need('random_seed', self.random_seed >= 0, '>= 0')
         for name in ('k_tv', 'k_tw', 'k_lv', 'k_lw', 'lop_turn_in_place_rad', 'max_linear_mps',
@@ -223,6 +233,9 @@ class FollowerController:
         self._out: Optional[ControlOutput] = None
         self._raw_v = self._raw_w = 0.0
         self.latest_now_s: Optional[float] = None
+        self.person_tracks = PersonTracks(radius_m=config.person_radius_m)
+        self.scan_movers = ScanMovers(radius_m=config.person_radius_m) if config.scan_movers else None
+        self.last_scan_stamp_s = -math.inf
         self.interrupted: Optional[Tuple[State, Optional[Point2D]]] = None   # (state, goal) a watchdog stop cut
 
     @staticmethod
@@ -231,7 +244,8 @@ class FollowerController:
             config.max_linear_mps, config.max_reverse_mps, config.max_angular_radps,
             config.max_linear_accel_mps2, config.max_linear_decel_mps2, config.max_angular_accel_radps2,
             config.stop_distance_m, config.slow_distance_m, config.robot_half_width_m,
-            config.avoid_turn_radps, config.clearance_margin_m)
+            config.avoid_turn_radps, config.clearance_margin_m, config.person_clearance_m,
+            config.crossing_horizon_s)
 
     def retune(self, config: ControllerConfig) -> None:
         """Take new gains and limits from the next update on, keeping the state, the recovery
@@ -273,6 +287,7 @@ class FollowerController:
             target = None                     # a box without numbers is no sighting
             out.note = 'target box not finite: ignored'
         if new_frame:
+            self.person_tracks.update(people.stamp_s, people.people)
             self.last_people_stamp_s = people.stamp_s
             if people.image_width_px > 0 and people.image_height_px > 0:
                 self.last_image_size = (people.image_width_px, people.image_height_px)
@@ -321,7 +336,7 @@ class FollowerController:
         else:
             scale, oldest = self.watchdog.speed_scale(now_s, stamps, self.config.input_slowdown_fraction)
             out.cmd_v_mps, out.cmd_w_radps, out.note = self.safety.filter(
-                now_s, self._raw_v, self._raw_w, scan, scale)
+                now_s, self._raw_v, self._raw_w, scan, scale, self._people_around(now_s, robot, scan))
             if scale < 1.0:
                 out.note = '; '.join(n for n in (out.note, 'speed x%.2f: %s aging' % (scale, oldest)) if n)
         return self._finish(now_s)
@@ -440,6 +455,17 @@ class FollowerController:
             return
         front_m, _ = clearances_m(scan, self.config.robot_half_width_m)
         self._raw_v, self._raw_w = self.searcher.command(now_s, front_m)
+
+    def _people_around(self, now_s, robot, scan):
+        """The people predicted round the robot (camera tracks and moving scan blobs), robot frame."""
+        if robot is None:
+            return None
+        pose = (robot.x_m, robot.y_m, robot.yaw_rad)
+        if self.scan_movers is not None and scan is not None and scan.stamp_s > self.last_scan_stamp_s:
+            self.last_scan_stamp_s = scan.stamp_s
+            self.scan_movers.update(scan.stamp_s, pose, scan.points_xy())
+        movers = self.person_tracks.current(now_s) + (self.scan_movers.current() if self.scan_movers else [])
+        return to_robot_frame(movers, pose)
 
     def _resume(self, now_s, robot):
         """Back to the state a watchdog stop interrupted, its inputs being fresh again."""

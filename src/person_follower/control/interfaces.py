@@ -61,11 +61,14 @@ class PeopleFrame:
 
     A frame without the target (`target=None`) still proves the camera pipeline is
     alive; no frame at all (None given to update) or an old one trips the watchdog.
+    `people` are everyone located in the frame, target included: (track id, x, y) in the
+    map, for predicting who may walk into the robot's way.
     """
     stamp_s: float
     target: Optional[TargetObservation]
     image_width_px: int = 640
     image_height_px: int = 480
+    people: Tuple[Tuple[int, float, float], ...] = ()
 
 
 @dataclass(frozen=True)

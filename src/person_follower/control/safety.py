@@ -14,6 +14,7 @@ from typing import Dict, Optional, Tuple
 
 import numpy as np
 
+from person_follower.control.crossing import yield_scale
 from person_follower.control.interfaces import Scan
 
 
@@ -30,6 +31,8 @@ class SafetyLimits:
     robot_half_width_m: float = 0.25
     avoid_turn_radps: float = 0.5
     clearance_margin_m: float = 0.05
+    person_clearance_m: float = 0.3
+    crossing_horizon_s: float = 2.0
 
 
 def nearest_front_lateral_m(scan: Optional[Scan]) -> float:
@@ -166,9 +169,12 @@ class SafetyLayer:
         return 0.0, 0.0
 
     def filter(self, now_s: float, v_mps: float, w_radps: float,
-               scan: Optional[Scan], speed_scale: float = 1.0) -> Tuple[float, float, str]:
+               scan: Optional[Scan], speed_scale: float = 1.0,
+               people: Optional[np.ndarray] = None) -> Tuple[float, float, str]:
         """Safe (v, w) for the raw command, and a note on what limited it ('' if nothing).
-        `speed_scale` (0..1) scales the speed and turn-rate limits (aging inputs)."""
+        `speed_scale` (0..1) scales the speed and turn-rate limits (aging inputs); `people`
+        (N x [x, y, vx, vy, radius] in the robot frame, crossing.to_robot_frame) are kept
+        person_clearance_m away over crossing_horizon_s (crossing.yield_scale)."""
         lim = self.limits
         if not (math.isfinite(v_mps) and math.isfinite(w_radps)):
             v, w = self.stop(now_s)
@@ -202,6 +208,16 @@ class SafetyLayer:
             if arc_blocked(scan.points_xy(), v, w, lim.robot_half_width_m + lim.clearance_margin_m, travel_m):
                 v = 0.0
                 note = 'obstacle on the arc (v %.2f, w %.2f)' % (v_mps, w)
+        if v != 0.0 and people is not None and len(people):
+            scale, who = yield_scale(v, w, people, lim.robot_half_width_m, lim.person_clearance_m,
+                                     lim.crossing_horizon_s)
+            if scale < 1.0:
+                v *= scale
+                x, y = people[who, 0], people[who, 1]
+                note = '; '.join(n for n in (note, '%s for a person at (%.1f, %.1f) m' % (
+                    'yielding' if scale == 0.0 else 'slowing x%.1f' % scale, x, y)) if n)
+                if scale == 0.0:
+                    v_mps = 0.0         # standing for someone is not a turn away from an obstacle
         if v_mps > 0.0 and v == 0.0 and note and lim.avoid_turn_radps > 0.0:
             # Blocked going forward: turn away from the nearest obstacle in front at no less
             # than avoid_turn_radps, whatever the law asks, or eq. 9 pulling towards a target

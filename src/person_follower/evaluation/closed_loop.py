@@ -252,7 +252,9 @@ class FollowerPipeline(Policy):
                 xy = (float(person.position_map[0]), float(person.position_map[1]))
             distance = person.estimate.distance_m if person.estimate is not None else float('nan')
             target = TargetObservation(det.center[0], float(det.area_px), xy, distance)
-        self.people_frame = PeopleFrame(t, target, self.intrinsics.width, self.intrinsics.height)
+        located = tuple((p.detection.track_id, float(p.position_map[0]), float(p.position_map[1]))
+                        for p in people if p.position_map is not None)
+        self.people_frame = PeopleFrame(t, target, self.intrinsics.width, self.intrinsics.height, located)
         view = None       # a belief predictor thins its belief where a frame without the target looked
         if target is None and frame.depth is not None and self.online.keeps_belief:
             i = self.intrinsics
@@ -406,6 +408,10 @@ def run_episode(scenario, options, camera_rate_hz=25.0, physics_dt_s=0.02, confi
         return latest['frozen']
     log = runner.run(duration_s=duration_s, stop_when_successful=False, stop_when=decided)
     record.collisions = len(log.collisions)
+    record.collisions_moving = sum(1 for c in log.collisions if c.robot_moving)
+    record.collisions_standing = record.collisions - record.collisions_moving
+    clearance = runner.world.min_person_clearance_moving_m
+    record.min_person_clearance_moving_m = clearance if clearance != float('inf') else None
     record.wall_time_s = time.perf_counter() - start
     # An episode stopped because it was frozen would have stayed so to its end.
     record.horizon_s = (duration_s or scenario.duration_s) if latest.get('frozen') else None

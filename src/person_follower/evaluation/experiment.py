@@ -155,6 +155,17 @@ def _mean_std(values):
     return float(np.mean(values)), float(np.std(values))
 
 
+def _sum_known(values):
+    """Sum of the values known (None where an episode does not tell), None if none is."""
+    known = [v for v in values if v is not None]
+    return int(sum(known)) if known else None
+
+
+def _min_known(values):
+    known = [v for v in values if v is not None]
+    return float(min(known)) if known else None
+
+
 def summarise_cell(metrics_list, patience=''):
     """The summary of one strategy/model on one scenario (see docs/evaluation.md for each key)."""
     n = len(metrics_list)
@@ -196,6 +207,9 @@ def summarise_cell(metrics_list, patience=''):
         'travel_time_s_std': travel_std,
         'top_speed_mps_mean': float(np.mean([m.get('top_speed_mps', 0.0) for m in metrics_list])) if n else 0.0,
         'collisions': int(sum(m['collisions'] for m in metrics_list)),
+        'collisions_moving': _sum_known(m.get('collisions_moving') for m in metrics_list),
+        'collisions_standing': _sum_known(m.get('collisions_standing') for m in metrics_list),
+        'min_person_clearance_moving_m': _min_known(m.get('min_person_clearance_moving_m') for m in metrics_list),
         'wrong_target_frames': int(sum(m['wrong_target_frames'] for m in metrics_list)),
         'false_recoveries': int(sum(m['false_recoveries'] for m in metrics_list)),
         'identity_switches': int(sum(m['identity_switches'] for m in metrics_list)),

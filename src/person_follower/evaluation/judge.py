@@ -333,6 +333,9 @@ def judge_episode(record):
         'reached_destination': bool(reached),   # the paper's criterion alone
         'strict_success': bool(success and out_of_view_s <= STRICT_OUT_OF_VIEW_LIMIT_S),
         'collisions': collisions,
+        'collisions_moving': record.collisions_moving,
+        'collisions_standing': record.collisions_standing,
+        'min_person_clearance_moving_m': record.min_person_clearance_moving_m,
         'target_distance_m': path_length([s.target_xy for s in samples if s.target_xy is not None]),
         'robot_distance_m': robot_distance_m,
         'travel_time_s': travel_time_s,

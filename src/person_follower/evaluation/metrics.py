@@ -90,6 +90,9 @@ class EpisodeRecord:
     predictions: list = field(default_factory=list)   # (time_s, [(x, y), ...] path, goal_xy)
     pose_estimates: list = field(default_factory=list)   # (time_s, x, y): the localizer's map -> base_link
     collisions: int = 0
+    collisions_moving: Optional[int] = None      # the robot moving into something (None: not known)
+    collisions_standing: Optional[int] = None    # someone walking into the standing robot
+    min_person_clearance_moving_m: Optional[float] = None   # closest to a person while moving
     success_center: Optional[Tuple[float, float]] = None
     success_radius_m: float = 0.0
     target_final_xy: Optional[Tuple[float, float]] = None

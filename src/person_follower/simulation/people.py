@@ -43,8 +43,12 @@ class Walker:
     The person stands at the first waypoint for ``start_delay_s``, then walks each
     segment at its speed, pausing ``dwell_s[i]`` at waypoint i. With
     ``wait_for_robot_m`` > 0 the person stops while the robot is farther away than
-    that, as the paper's walkers did so as not to outpace the robot.
+    that, as the paper's walkers did so as not to outpace the robot. With ``step_in_m``
+    > 0 the person steps into the robot's way, once: when the moving robot comes that
+    close, they walk (at ``speed_mps``) across its path through the point
+    ``step_in_ahead_m`` ahead of it on its heading, 2 m on past it, and stand there.
     """
+    STEP_IN_BEYOND_M = 2.0
 
     def __init__(self, spec):
         self.spec = spec
@@ -59,6 +63,9 @@ class Walker:
         self.position = tuple(self._path[0])
         self.velocity = (0.0, 0.0)
         self.walked_m = 0.0
+        self._robot_xy = None              # the robot's last position (its heading, for step_in)
+        self.stepped_in_s = None
+        self._clock_s = 0.0
 
     @property
     def finished(self):
@@ -79,8 +86,29 @@ class Walker:
             return self.spec.segment_speeds_mps[segment]
         return self.spec.speed_mps
 
+    def _step_in(self, robot_xy):
+        """Cross the robot's path now, if it is moving and close enough (see the class docstring)."""
+        previous, self._robot_xy = self._robot_xy, robot_xy
+        if self.spec.step_in_m <= 0 or self.stepped_in_s is not None or previous is None or robot_xy is None:
+            return
+        heading = np.asarray(robot_xy) - np.asarray(previous)
+        if np.linalg.norm(heading) < 1e-4 or math.dist(self.position, robot_xy) > self.spec.step_in_m:
+            return
+        crossing = np.asarray(robot_xy) + self.spec.step_in_ahead_m * heading / np.linalg.norm(heading)
+        here = np.asarray(self.position)
+        across = crossing - here
+        if np.linalg.norm(across) < 1e-6:
+            return
+        beyond = crossing + self.STEP_IN_BEYOND_M * across / np.linalg.norm(across)
+        self._path = np.array([here, crossing, beyond])
+        self._segment, self._along_m, self._dwell_left_s, self._delay_left_s = 0, 0.0, 0.0, 0.0
+        self.spec = replace(self.spec, segment_speeds_mps=(), dwell_s=(), wait_for_robot_m=0.0)
+        self.stepped_in_s = self._clock_s
+
     def step(self, dt_s, robot_xy=None):
         """Advance by dt; returns the new position."""
+        self._clock_s += dt_s
+        self._step_in(robot_xy)
         before = np.asarray(self.position)
         budget_s = dt_s
         if self._delay_left_s > 0:

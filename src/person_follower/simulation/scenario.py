@@ -28,6 +28,8 @@ class PersonSpec:
     dwell_s: Tuple[float, ...] = ()                # optional pause at each waypoint
     start_delay_s: float = 0.0                     # standing still at the first waypoint until then
     wait_for_robot_m: float = 0.0                  # > 0: pause while the robot is farther than this
+    step_in_m: float = 0.0                         # > 0: once the robot is this close, cross its path
+    step_in_ahead_m: float = 1.5                   # ... through the point this far ahead of the robot
     shirt_rgb: Tuple[int, int, int] = (240, 240, 240)
     trouser_rgb: Tuple[int, int, int] = (40, 40, 60)
     skin_rgb: Tuple[int, int, int] = (200, 160, 130)
@@ -165,6 +167,8 @@ def _read_person(reader, entry, index):
         dwell_s=tuple(float(s) for s in dwell),
         start_delay_s=reader.number(entry, 'start_delay_s', where, default=0.0, minimum=0.0),
         wait_for_robot_m=reader.number(entry, 'wait_for_robot_m', where, default=0.0, minimum=0.0),
+        step_in_m=reader.number(entry, 'step_in_m', where, default=0.0, minimum=0.0),
+        step_in_ahead_m=reader.number(entry, 'step_in_ahead_m', where, default=1.5, minimum=0.0),
         shirt_rgb=reader.colour(entry, 'shirt_rgb', where, PersonSpec.shirt_rgb),
         trouser_rgb=reader.colour(entry, 'trouser_rgb', where, PersonSpec.trouser_rgb),
         skin_rgb=reader.colour(entry, 'skin_rgb', where, PersonSpec.skin_rgb),

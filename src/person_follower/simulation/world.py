@@ -49,6 +49,10 @@ class CollisionEvent:
     time_s: float
     what: str                        # 'wall' or the person's id
     position: tuple
+    robot_moving: bool = True        # False: the robot stood still and someone walked into it
+
+
+MOVING_MPS = 0.01    # slower than this the robot stands (turning in place, a round base sweeps nobody)
 
 
 class SimulationWorld:
@@ -74,6 +78,8 @@ class SimulationWorld:
                                  lighting=scenario.lighting)
         self.time_s = 0.0
         self.collisions = []
+        self._moving = False
+        self.min_person_clearance_moving_m = math.inf   # closest the robot came to a person while moving
         self._in_contact = set()
         self.robot_distance_m = 0.0
 
@@ -118,6 +124,7 @@ class SimulationWorld:
         for person in self.people:
             person.step(dt_s, robot_xy)
         pose, velocity = self.robot.propose(v_cmd, w_cmd, dt_s)
+        self._moving = abs(velocity[0]) > MOVING_MPS
         blocked_by = self._blocking(pose)
         if blocked_by:
             self.robot.stop()                      # a bump: the base stalls instead of passing through
@@ -126,6 +133,10 @@ class SimulationWorld:
             self.robot.commit(pose, velocity, dt_s)
         self.time_s += dt_s
         self._record_contacts(blocked_by)
+        if self._moving and self.people:
+            clearance = min(math.dist(self.robot.pose[:2], p.position) - self.robot.radius_m - p.radius_m
+                            for p in self.people)
+            self.min_person_clearance_moving_m = min(self.min_person_clearance_moving_m, clearance)
 
     def _wall_clearance(self, xy):
         cell = self.map.world_to_cell(np.asarray(xy))
@@ -165,7 +176,8 @@ class SimulationWorld:
         """
         touching = self._contacts(self.robot.pose) | blocked_by
         for what in sorted(touching - self._in_contact):
-            self.collisions.append(CollisionEvent(self.time_s, what, tuple(self.robot.pose[:2])))
+            moving = what in blocked_by or self._moving     # blocked: it was driving into them
+            self.collisions.append(CollisionEvent(self.time_s, what, tuple(self.robot.pose[:2]), moving))
         self._in_contact = (self._in_contact & self._contacts(self.robot.pose, CONTACT_MARGIN_M)) | touching
 
     # -- sensors -------------------------------------------------------------------------

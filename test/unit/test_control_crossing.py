@@ -1,0 +1,69 @@
+"""person_follower.control.crossing: predicting people in the way, with hand-checkable geometry."""
+import math
+
+import numpy as np
+
+from person_follower.control.crossing import MovingPerson, PersonTracks, ScanMovers, to_robot_frame, yield_scale
+
+R = 0.25          # robot radius
+CLEAR = 0.2       # required clearance
+
+
+def person(x, y, vx=0.0, vy=0.0, r=0.25):
+    return np.array([[x, y, vx, vy, r]])
+
+
+def test_nobody_or_standing_robot_is_not_limited():
+    assert yield_scale(0.6, 0.0, np.zeros((0, 5)), R, CLEAR, 2.0) == (1.0, -1)
+    assert yield_scale(0.0, 0.5, person(1.0, 0.0), R, CLEAR, 2.0) == (1.0, -1)
+
+
+def test_a_walker_crossing_in_front_makes_the_robot_wait():
+    # 2 m ahead, 2 m to the right, walking left at 1 m/s: at the robot's line in 2 s, where a
+    # robot at 0.6 m/s would be 1.2 m on (0.8 m short): too close at full speed.
+    scale, who = yield_scale(0.6, 0.0, person(2.0, -2.0, 0.0, 1.0), R, CLEAR, 3.0)
+    assert scale < 1.0 and who == 0
+    # the scale found keeps 0.7 m (0.25 + 0.25 + 0.2) at every 0.1 s over 3 s
+    t = np.arange(0.1, 3.0 + 1e-9, 0.1)
+    d = np.hypot(2.0 - scale * 0.6 * t, -2.0 + 1.0 * t)
+    assert d.min() >= 0.7
+
+
+def test_a_walker_already_past_or_walking_away_is_no_conflict():
+    assert yield_scale(0.6, 0.0, person(1.0, 1.5, 0.0, 1.0), R, CLEAR, 2.0) == (1.0, -1)     # crossed, leaving
+    assert yield_scale(0.6, 0.0, person(2.0, 0.0, 1.0, 0.0), R, CLEAR, 2.0) == (1.0, -1)     # the target ahead
+
+
+def test_someone_walking_at_the_robot_stops_it():
+    assert yield_scale(0.6, 0.0, person(1.5, 0.0, -1.0, 0.0), R, CLEAR, 2.0) == (0.0, 0)
+
+
+def test_a_close_person_allows_moving_away_only():
+    assert yield_scale(0.6, 0.0, person(-0.6, 0.0), R, CLEAR, 2.0)[0] == 1.0                   # behind: drive off
+    assert yield_scale(0.6, 0.0, person(0.6, 0.0), R, CLEAR, 2.0)[0] == 0.0                    # ahead: stand
+
+
+def test_robot_frame_rotation():
+    rows = to_robot_frame([MovingPerson(1.0, 2.0, 1.0, 0.0, 0.3)], (1.0, 1.0, math.pi / 2))
+    assert np.allclose(rows, [[1.0, 0.0, 0.0, -1.0, 0.3]])
+
+
+def test_tracks_give_velocities_and_forget_old_people():
+    tracks = PersonTracks(window_s=1.0, max_age_s=0.6)
+    for i in range(11):                                    # track 4 walks +x at 1 m/s, 10 Hz
+        tracks.update(10.0 + 0.1 * i, [(4, 0.1 * i, 2.0)])
+    (p,) = tracks.current(11.1)
+    assert math.isclose(p.vx_mps, 1.0) and math.isclose(p.vy_mps, 0.0, abs_tol=1e-9)
+    assert math.isclose(p.x_m, 1.1)                         # extrapolated 0.1 s past the last sighting
+    assert tracks.current(12.0) == []
+
+
+def test_scan_movers_find_a_walking_blob_and_not_the_wall():
+    movers = ScanMovers(min_updates=3, min_speed_mps=0.3)
+    wall = np.column_stack((np.full(40, 3.0), np.linspace(-2.0, 2.0, 40)))       # 4 m wall, 0.1 m apart
+    for k in range(6):                                     # a 0.3 m blob walking +y at 1 m/s, 10 Hz scans
+        blob = np.column_stack((np.full(4, 1.5), np.linspace(-1.0, -0.7, 4) + 0.1 * k))
+        movers.update(0.1 * k, (0.0, 0.0, 0.0), np.vstack((blob, wall)))
+    (m,) = movers.current()
+    assert m.source == 'scan' and abs(m.vy_mps - 1.0) < 1e-6 and abs(m.vx_mps) < 1e-6
+    assert abs(m.x_m - 1.5) < 1e-6
