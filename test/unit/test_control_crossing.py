@@ -67,3 +67,48 @@ def test_scan_movers_find_a_walking_blob_and_not_the_wall():
     (m,) = movers.current()
     assert m.source == 'scan' and abs(m.vy_mps - 1.0) < 1e-6 and abs(m.vx_mps) < 1e-6
     assert abs(m.x_m - 1.5) < 1e-6
+
+
+def _drive(controller, t, people=(), target=None, v=0.0):
+    """One update at t: the robot at the origin facing +x (measured speed v), people by track."""
+    from person_follower.control import NavFeedback, PeopleFrame, Prediction, RobotPose, Scan
+
+    def predict(now_s):
+        return Prediction(now_s, True, goal_xy=(6.0, 0.0), lpp_xy=(6.0, 0.0), confidence=0.9)
+    return controller.update(t, RobotPose(t, 0.0, 0.0, 0.0, v, 0.0), PeopleFrame(t, target, people=people),
+                             predict, NavFeedback(), Scan(t, [8.0] * 360, -math.pi, 2 * math.pi / 360))
+
+
+def test_the_follower_yields_to_a_walker_crossing_its_way():
+    from person_follower.control import ControllerConfig, FollowerController, TargetObservation
+    controller = FollowerController(ControllerConfig())
+    target = TargetObservation(320.0, 30000.0, (3.0, 0.0), 3.0)        # far: eq. 9 drives at full speed
+    t = 0.0
+    for _ in range(30):
+        t = round(t + 0.05, 6)
+        out = _drive(controller, t, ((1, 3.0, 0.0),), target)
+    assert out.cmd_v_mps > 0.5
+    for k in range(12):                          # track 2 walks across at 1 m/s, from 1.5 m to the right
+        t = round(t + 0.05, 6)
+        out = _drive(controller, t, ((1, 3.0, 0.0), (2, 1.2, -1.5 + 0.05 * k)), target)
+    # slower than the 0.6 m/s it drove at, to let the walker cross first (the base brakes at 1.5 m/s^2)
+    assert out.cmd_v_mps < 0.5 and ('slowing' in out.note or 'yielding' in out.note), out
+
+
+def test_navigation_is_paused_for_a_walker_in_the_way():
+    from person_follower.control import ControllerConfig, FollowerController, State, TargetObservation
+    controller = FollowerController(ControllerConfig(strategy='predictive'))
+    target = TargetObservation(320.0, 30000.0, (3.0, 0.0), 3.0)
+    t = 0.0
+    for _ in range(20):
+        t = round(t + 0.05, 6)
+        _drive(controller, t, ((1, 3.0, 0.0),), target)
+    for _ in range(10):                          # lost; a confident prediction: straight to LPP
+        t = round(t + 0.05, 6)
+        out = _drive(controller, t, ())
+    assert out.state == State.LPP and not out.publish_cmd
+    for k in range(8):                           # driving at 0.5 m/s, someone walks at it from 1.5 m
+        t = round(t + 0.05, 6)
+        out = _drive(controller, t, ((5, 1.5 - 0.05 * k, 0.0),), v=0.5)
+    assert out.publish_cmd and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0)
+    assert out.note.startswith('navigation paused')

@@ -36,7 +36,7 @@ from person_follower.control.control_laws import (LopGains, RandomSearch, Rotate
 from person_follower.control.interfaces import (ControlOutput, NavFeedback, NavGoal, NavStatus, PeopleFrame,
                                                 Point2D, Prediction, RobotPose, Scan, State,
                                                 TargetObservation)
-from person_follower.control.crossing import PersonTracks, ScanMovers, to_robot_frame
+from person_follower.control.crossing import PersonTracks, ScanMovers, to_robot_frame, yield_scale
 from person_follower.control.safety import SafetyLayer, SafetyLimits, Watchdog, clearances_m, line_blocked
 from person_follower.control.state_machine import StateMachine
 from person_follower.control.strategies import (STRATEGIES, RecoveryContext, RecoveryStep, make_strategy)
@@ -330,6 +330,7 @@ class FollowerController:
         if self._navigation_drives():
             out.publish_cmd = False          # navigation drives; the controller stays quiet
             self.safety.stop(now_s)
+            self._pause_navigation_for_people(now_s, robot, scan)
         elif self.state in (State.INIT, State.STOPPED):
             out.cmd_v_mps, out.cmd_w_radps = self.safety.stop(now_s)
             out.publish_cmd = self._holds_stop(now_s)
@@ -466,6 +467,21 @@ class FollowerController:
             self.scan_movers.update(scan.stamp_s, pose, scan.points_xy())
         movers = self.person_tracks.current(now_s) + (self.scan_movers.current() if self.scan_movers else [])
         return to_robot_frame(movers, pose)
+
+    def _pause_navigation_for_people(self, now_s, robot, scan):
+        """While navigation drives, a person predicted to come too close at the robot's measured
+        velocity makes the controller command zero (over navigation, through the velocity mux)."""
+        people = self._people_around(now_s, robot, scan)
+        if people is None or not len(people):
+            return
+        lim = self.safety.limits
+        scale, who = yield_scale(robot.v_mps, robot.w_radps, people, lim.robot_half_width_m,
+                                 lim.person_clearance_m, lim.crossing_horizon_s)
+        if scale < 1.0:
+            self._out.publish_cmd = True
+            self._out.cmd_v_mps, self._out.cmd_w_radps = self.safety.stop(now_s)
+            self._out.note = 'navigation paused: yielding for a person at (%.1f, %.1f) m' % (
+                people[who, 0], people[who, 1])
 
     def _resume(self, now_s, robot):
         """Back to the state a watchdog stop interrupted, its inputs being fresh again."""

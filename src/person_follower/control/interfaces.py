@@ -31,11 +31,14 @@ RECOVERY_STATES = (State.LOP, State.LPP, State.SEARCHING)
 
 @dataclass(frozen=True)
 class RobotPose:
-    """Robot pose in the map; `stamp_s` is when odometry last produced it."""
+    """Robot pose in the map; `stamp_s` is when odometry last produced it; its measured
+    velocity (odometry's twist), which matters while navigation drives."""
     stamp_s: float
     x_m: float
     y_m: float
     yaw_rad: float
+    v_mps: float = 0.0
+    w_radps: float = 0.0
 
     @property
     def xy(self) -> Point2D:

@@ -313,7 +313,7 @@ class FollowerPipeline(Policy):
             self.frame_count += 1
 
         if new_frame and self.frame_count % self.options.control_every_frames == 0:
-            robot = RobotPose(t, *pose)
+            robot = RobotPose(t, *pose, *observation.odom_velocity)
             out = self.controller.update(t, robot, self.people_frame, self.predict, self.nav_feedback(), self.scan)
             self.last_output = out
             for change in out.transitions:
