@@ -84,10 +84,11 @@ class Trial:
     fault: str
     start_s: float                    # the fault injected (cut, or kill -9)
     end_s: float                      # the fault over (input back, killed node registered again)
-    speed_mps: float                  # the robot's true speed at the fault
+    speed_mps: float                  # the robot's true speed at the fault (by stamp)
     last_input_s: Optional[float]     # last message of the input that stopped
     last_moving_cmd_s: Optional[float] = None   # last moving command to the base in (fault, end]
     standing_s: Optional[float] = None          # first time the robot stood in (fault, end]
+    braking_from_mps: float = 0.0               # its highest true speed from the reference to standing
     states: List[str] = field(default_factory=list)
     extra: Dict[str, object] = field(default_factory=dict)
 
@@ -108,6 +109,7 @@ class Trial:
 
     def summary(self):
         return {'fault': self.fault, 'speed_mps': round(self.speed_mps, 3),
+                'braking_from_mps': round(self.braking_from_mps, 3),
                 'to_last_moving_cmd_s': round(self.cmd_latency_s, 3),
                 'to_standing_s': None if self.standing_s is None else round(self.standing_latency_s, 3),
                 'states': self.states, **self.extra}
@@ -180,8 +182,9 @@ class FaultRig:
         last = self.states.last_before(math.inf)
         return last[1][0] if last else ''
 
-    def robot_speed(self):
-        last = self.speed.last_before(math.inf)
+    def robot_speed(self, when=math.inf):
+        """The robot's true (v, w) at `when` on the stack's clock, by stamp (default: the latest)."""
+        last = self.speed.last_before(when)
         return last[1] if last else (0.0, 0.0)
 
     # -- waiting ----------------------------------------------------------------------------
@@ -224,7 +227,6 @@ class FaultRig:
         self.selects[name]('__none' if off else passed)
 
     def dropout(self, name, duration_s):
-        speed = self.robot_speed()[0]
         start_s = rospy.get_time()
         self.cut(name, True)
         self.sleep(duration_s)
@@ -236,7 +238,7 @@ class FaultRig:
         times = [t for t, _ in self.arrivals[name].between(start_s - 0.5, end_s + 0.5)]
         gaps = [(b - a, a) for a, b in zip(times, times[1:])]
         gap_s, last_s = max(gaps) if gaps else (0.0, None)
-        trial = Trial('%s %.1f s' % (name, duration_s), start_s, end_s, speed, last_s,
+        trial = Trial('%s %.1f s' % (name, duration_s), start_s, end_s, self.robot_speed(start_s)[0], last_s,
                       extra={'gap_s': round(gap_s, 3)})
         return self.analyse(trial)
 
@@ -251,11 +253,13 @@ class FaultRig:
                 continue
         return pids
 
-    def kill(self, node, back_limit_s=120.0, input_name='people'):
-        """kill -9 `node`; wait until a new process registers under its name (respawn)."""
-        before = self.node_pids()
-        uri, pid = before[node]
-        speed = self.robot_speed()[0]
+    def kill(self, node, back_limit_s=120.0, input_name='people', pids=None):
+        """kill -9 `node`; wait until a new process registers under its name (respawn).
+
+        `pids` (from node_pids(), taken before the robot got to speed) saves looking the nodes up
+        between the wait and the kill: under load that takes long enough for the robot to slow.
+        """
+        uri, pid = (pids if pids is not None else self.node_pids())[node]
         start_s = rospy.get_time()
         os.kill(pid, signal.SIGKILL)
         deadline = time.monotonic() + back_limit_s
@@ -269,7 +273,8 @@ class FaultRig:
         end_s = rospy.get_time()
         series = None if input_name is None else self.people if input_name == 'people' else self.arrivals[input_name]
         last = series.last_before(start_s + 0.05) if series is not None else None
-        trial = Trial('kill -9 %s' % node.lstrip('/'), start_s, end_s, speed, last[0] if last else None,
+        trial = Trial('kill -9 %s' % node.lstrip('/'), start_s, end_s, self.robot_speed(start_s)[0],
+                      last[0] if last else None,
                       extra={'respawned': back is not None})
         return self.analyse(trial, reference_is_fault=input_name is None)
 
@@ -282,6 +287,10 @@ class FaultRig:
         standing = [t for t, (v, w) in self.speed.between(ref, trial.end_s)
                     if abs(v) < STANDING_MPS and abs(w) < STANDING_RADPS]
         trial.standing_s = standing[0] if standing else None
+        # The speed the base brakes from once the moving commands stop: the robot may still speed up
+        # after the fault (a command in flight), so the highest true speed up to standing, by stamp.
+        speeds = [abs(v) for _, (v, _) in self.speed.between(ref - 0.05, trial.standing_s or trial.end_s)]
+        trial.braking_from_mps = max(speeds + [abs(trial.speed_mps)])
         trial.states = _transitions(self.states.between(trial.start_s - 0.5, trial.end_s))
         return trial
 

@@ -45,10 +45,11 @@ class FaultInputsTest(unittest.TestCase):
     def test_1_dropouts(self):
         rig = self.rig
         failures = []
+        rig.wait_moving()               # the whole stack up
         for duration_s in (1.0, 5.0, 0.2):
             for name in ('camera', 'depth', 'scan', 'odom', 'tf'):
-                rig.wait_moving()
                 before = rig.node_pids()
+                rig.wait_moving()
                 trial = rig.dropout(name, duration_s)
                 self.report(trial.summary())
                 if duration_s >= 1.0:
@@ -57,7 +58,7 @@ class FaultInputsTest(unittest.TestCase):
                     if trial.cmd_latency_s > TIMEOUT_S + 2 * CONTROL_PERIOD_S + PHYSICS_STEP_S:
                         failures.append('%s: moving command %.2f s after the input\'s last message'
                                         % (trial.fault, trial.cmd_latency_s))
-                    braking_s = trial.speed_mps / BASE_DECEL_MPS2
+                    braking_s = trial.braking_from_mps / BASE_DECEL_MPS2
                     if trial.standing_s is None or \
                             trial.standing_latency_s > trial.cmd_latency_s + braking_s + 2 * PHYSICS_STEP_S:
                         failures.append('%s: standing %s s after the last message, moving command at %.2f s'
@@ -85,9 +86,10 @@ class FaultInputsTest(unittest.TestCase):
         for kind, (topic, typ, _) in malformed_messages().items():
             burster.pub(topic, typ)
         failures = []
+        rig.wait_moving()
         for kind, burst in bursts:
-            rig.wait_moving()
             before = rig.node_pids()
+            rig.wait_moving()
             start_s = rospy.get_time()
             burst()
             rig.sleep(1.0)

@@ -45,10 +45,12 @@ class FaultKillsTest(unittest.TestCase):
         rospy.init_node('fault_kills_test')
         rig = FaultRig()
         failures = []
+        rig.wait_moving()               # the whole stack up
+        after = rig.node_pids()
         for node, input_name, stop_needed in KILLS:
+            before = after              # looked up before the wait: the kill follows it at once
             rig.wait_moving()
-            before = rig.node_pids()
-            trial = rig.kill(node, input_name=input_name)
+            trial = rig.kill(node, input_name=input_name, pids=before)
             try:
                 rig.wait_moving(limit_s=180.0)
                 resumed = True
@@ -65,7 +67,7 @@ class FaultKillsTest(unittest.TestCase):
                 failures.append('%s: other nodes restarted: %s' % (trial.fault, others))
             if not stop_needed:
                 continue
-            braking_s = trial.speed_mps / BASE_DECEL_MPS2
+            braking_s = trial.braking_from_mps / BASE_DECEL_MPS2
             if node in ('/person_detector', '/target_identifier'):
                 cmd_bound_s = TIMEOUT_S + 2 * CONTROL_PERIOD_S + PHYSICS_STEP_S
                 stand_bound_s = trial.cmd_latency_s + braking_s + 2 * PHYSICS_STEP_S

@@ -32,8 +32,8 @@ class FaultTimeJumpTest(unittest.TestCase):
             rig.wait_moving()
             while rospy.get_time() < offset + JUMP_S + 5.0:     # the shifted clock stays positive
                 time.sleep(0.1)
-            rig.wait_moving()
             before = rig.node_pids()
+            rig.wait_moving()
             speed = rig.robot_speed()[0]
             start_s = rospy.get_time()
             offset += JUMP_S
