@@ -28,6 +28,7 @@ from scipy.sparse.csgraph import dijkstra
 
 TWO_PI = 2.0 * math.pi
 BEARING_BINS = 36          # 10 degrees
+MIN_TURN_RAD = 0.35        # a look from where the robot stands must turn it at least this much
 
 
 def wrap(angle_rad):
@@ -244,6 +245,8 @@ class ViewpointPlanner:
         if windows[best] <= 0:
             return None
         yaw = float(wrap((best + 0.5 * width) * (TWO_PI / BEARING_BINS)))
+        if abs(float(wrap(yaw - robot_yaw))) < MIN_TURN_RAD:
+            return None          # that is the view the camera has now: nothing to turn for
         turn_s = abs(float(wrap(yaw - robot_yaw))) / p.robot_turn_radps
         mass = p.detection_probability * float(windows[best])
         return Viewpoint(origin_xy.copy(), yaw, mass / (turn_s + p.viewpoint_overhead_s), mass, 0.0)
