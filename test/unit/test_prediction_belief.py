@@ -204,6 +204,20 @@ def test_a_viewpoint_gets_no_credit_for_what_the_camera_already_sees(t_junction)
     assert best is None or best.mass < 0.05
 
 
+def test_turning_where_the_robot_stands_is_a_viewpoint(t_junction):
+    # At the junction looking along the stem's +x: the mass up the left branch is seen by
+    # turning left on the spot, which costs no travel.
+    planner = ViewpointPlanner(BeliefParams(), t_junction)
+    snapshots_s = np.arange(0.0, 10.01, 0.5)
+    mass_xy = np.column_stack([np.full(100, 11.0), np.linspace(3.0, 6.0, 100)])
+    snapshots = np.repeat(mass_xy[None], len(snapshots_s), axis=0)
+    view = CameraView(0.0, (11.0, 0.0), 0.0, np.linspace(-0.5, 0.5, 41), np.full(41, np.inf))
+    best, _ = planner.choose(np.array([11.0, 0.0]), 0.0, 0.0, snapshots_s, snapshots, view)
+    assert best is not None and best.travel_s == 0.0 and tuple(best.xy) == (11.0, 0.0)
+    assert abs(math.remainder(best.yaw_rad - math.pi / 2, 2 * math.pi)) < math.radians(30)
+    assert best.mass > 0.5
+
+
 # ---------------------------------------------------------------------------------- the predictor
 def test_the_online_belief_starts_on_a_loss_and_stops_when_the_target_is_seen(t_junction):
     with open(os.path.join(ROOT, 'config', 'trajectory_predictor.yaml')) as f:
