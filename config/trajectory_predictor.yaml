@@ -78,6 +78,6 @@ belief:                            # -, any: parameters of the belief predictor 
   camera_fov_rad: 1.047            # rad, > 0: the camera's horizontal field of view (60 deg)
   viewpoint_overhead_s: 3.0        # s, > 0: a viewpoint's score is mass / (travel + turn time + this): a look costs time too
   hysteresis: 1.3                  # -, >= 1: a new viewpoint must score this much better than the current one
-  release_distance_m: 1.0          # m, > 0: ... unless the robot is this close to the current one (it drives on without stopping)
+  release_distance_m: 0.5          # m, > 0: ... unless the robot is this close to it, looking its way (reached)
   near_last_seen_radius_m: 1.0     # m, > 0: "still near the LOP": within this of it when the robot gets there
   seed: 0                          # -, >= 0: seed of the belief's random numbers

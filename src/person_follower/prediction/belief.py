@@ -91,7 +91,7 @@ class BeliefParams:
     camera_fov_rad: float = 1.047
     viewpoint_overhead_s: float = 3.0       # score = mass / (travel + turn + this): a look costs time too
     hysteresis: float = 1.3                 # a new viewpoint must score this much better than the current
-    release_distance_m: float = 1.0         # ... unless the robot is this close to the current one
+    release_distance_m: float = 0.5         # ... unless the robot is this close to it, looking its way
     near_last_seen_radius_m: float = 1.0    # "still near the LOP" when the robot gets there
     seed: int = 0
 
@@ -780,10 +780,12 @@ class BeliefPredictor:
             x, y, yaw = self.robot_pose
             view = self.last_view if (self.last_view is not None
                                       and self.last_view.stamp_s >= belief.time_s - 0.5) else None
-            # A viewpoint nearly reached is no longer kept by the hysteresis: the robot can drive
-            # on to the next without stopping there (the camera sees most of what it would).
+            # A viewpoint reached and looked from is no longer kept by the hysteresis. (On the way,
+            # what the camera already sees of a viewpoint's view does not count for it, so
+            # another wins once the current one's view is seen.)
             current = self.viewpoint
-            if current is not None and math.dist((x, y), current.xy) < p.release_distance_m:
+            if current is not None and math.dist((x, y), current.xy) < p.release_distance_m \
+                    and abs(float(wrap(yaw - current.yaw_rad))) < 0.35:
                 current = None
             viewpoint, ranked = planner.choose(np.array([x, y]), yaw, belief.time_s, snapshots_s, snapshots,
                                                view, current)

@@ -215,10 +215,17 @@ class ViewpointPlanner:
             return None, []
         best = ranked[0]
         if current is not None:
-            i = int(np.argmin(np.hypot(*(self.candidates_xy - current.xy).T)))
-            if score[i] > 0 and best.score < p.hysteresis * score[i]:
-                best = Viewpoint(self.candidates_xy[i].copy(), float(yaw[i]), float(score[i]),
-                                 float(p.detection_probability * gain[i]), float(travel_s[i]))
+            kept = None
+            if current.travel_s == 0.0:          # a look from where the robot stood
+                if here is not None and math.dist(here.xy, current.xy) <= 0.5:
+                    kept = here
+            else:
+                i = int(np.argmin(np.hypot(*(self.candidates_xy - current.xy).T)))
+                if score[i] > 0:
+                    kept = Viewpoint(self.candidates_xy[i].copy(), float(yaw[i]), float(score[i]),
+                                     float(p.detection_probability * gain[i]), float(travel_s[i]))
+            if kept is not None and best.score < p.hysteresis * kept.score:
+                best = kept
         return best, ranked
 
     def _look_from_here(self, origin_xy, robot_yaw, masses_now):
