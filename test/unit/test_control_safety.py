@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from person_follower.control.interfaces import Scan
-from person_follower.control.safety import (SafetyLayer, SafetyLimits, Watchdog, arc_blocked, clearances_m,
+from person_follower.control.safety import (SafetyLayer, SafetyLimits, Watchdog, arc_blocked, arc_free_m,
+                                            clearances_m,
                                             line_blocked, nearest_ahead, obstacle_speed_limit_mps)
 
 LIMITS = SafetyLimits(max_linear_mps=0.6, max_reverse_mps=0.3, max_angular_radps=1.0,
@@ -128,6 +129,43 @@ def test_an_arc_that_clips_a_point_beside_the_corridor_is_blocked():
     assert not arc_blocked(corner, 0.3, 1.0, 0.30, 0.2)     # turning left moves away from it
     # Already touching a point behind-left: driving away from it is allowed.
     assert not arc_blocked(np.array([[-0.1, 0.2]]), 0.3, 0.0, 0.30, 0.2)
+
+
+def test_arc_free_length_is_where_the_robot_first_comes_too_close():
+    # Straight ahead, a corner at (0.6, 0.28): the 0.30 m circle at (x, 0) reaches it once
+    # (0.6 - x)^2 + 0.28^2 < 0.30^2, i.e. x > 0.4923. Samples every 0.8 / 16 = 0.05 m: the first
+    # blocked one is 0.50, so 0.45 m is free; nothing within 0.45 m: all of it is free.
+    corner = np.array([[0.6, 0.28]])
+    assert arc_free_m(corner, 1.3, 0.0, 0.30, 0.8) == pytest.approx(0.45)
+    assert arc_free_m(corner, 1.3, 0.0, 0.30, 0.45) == pytest.approx(0.45)
+    # Turning right (radius 1.3 m about (0, -1.3)): the corner stays 1.69 - 1.3 = 0.39 m away.
+    assert arc_free_m(corner, 1.3, -1.0, 0.30, 0.8) == pytest.approx(0.8)
+
+
+def test_a_fast_robot_brakes_for_a_corner_beside_its_path_beyond_the_stop_margin():
+    # Natural-profile speeds: 1.3 m/s needs 1.3^2 / (2 * 1.5) = 0.563 m to brake, more than the
+    # 0.45 - 0.25 = 0.20 m stop margin. A corner 0.28 m beside the path (outside the straight
+    # corridor, so no corridor slow-down) blocks the straight arc at 0.4923 m (see above); within
+    # the 0.763 m looked at (16 samples of 0.0477 m) the last free sample is 10 * 0.0477 = 0.4771 m,
+    # so the robot may go no faster than sqrt(2 * 1.5 * (0.4771 - 0.20)) = 0.912 m/s.
+    limits = SafetyLimits(**dict(LIMITS.__dict__, max_linear_mps=1.4, max_linear_accel_mps2=1.0,
+                                 slow_distance_m=1.4, avoid_turn_radps=0.0))
+    points = np.array([[0.6, 0.28], [0.6, 3.0]])
+    bearings, ranges = np.arctan2(points[:, 1], points[:, 0]), np.hypot(points[:, 0], points[:, 1])
+    scan = Scan(0.0, list(ranges), float(bearings[0]), float(bearings[1] - bearings[0]), range_max_m=10.0)
+    assert np.allclose(scan.points_xy(), points)
+    layer = SafetyLayer(limits)
+    layer.last_v_mps, layer.last_w_radps, layer.last_s = 0.95, 0.0, 0.0   # within one 0.15 m/s braking step
+    v, w, note = layer.filter(0.1, 1.3, 0.0, scan)
+    assert v == pytest.approx(math.sqrt(2 * 1.5 * (10 * 0.7633 / 16 - 0.20)), abs=1e-3)
+    # From 1.3 m/s it brakes at the full 1.5 m/s^2: 0.15 m/s in the 0.1 s cycle.
+    fast = SafetyLayer(limits)
+    fast.last_v_mps, fast.last_w_radps, fast.last_s = 1.3, 0.0, 0.0
+    assert fast.filter(0.1, 1.3, 0.0, scan)[0] == pytest.approx(1.15)
+    assert v == pytest.approx(0.912, abs=1e-3) and w == 0.0
+    assert note.startswith('obstacle slow-down on the arc')
+    # The old margin alone (0.20 m) saw nothing: without the braking look-ahead it would drive on at 1.3.
+    assert not arc_blocked(points, 1.3, 0.0, 0.30, 0.20)
 
 
 def test_line_blocked_checks_the_straight_corridor_to_the_goal():

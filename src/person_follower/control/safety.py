@@ -45,9 +45,20 @@ def arc_blocked(points_xy: np.ndarray, v_mps: float, w_radps: float, radius_m: f
                 samples: int = 8) -> bool:
     """True when driving (v, w) for `travel_m` brings the round robot (radius_m) closer than
     radius_m to a scan point it is approaching; moving away from a touching point is allowed."""
-    if points_xy.size == 0 or v_mps == 0.0 or travel_m <= 0.0:
+    if travel_m <= 0.0:
         return False
-    t = np.linspace(0.0, travel_m / abs(v_mps), samples + 1)
+    return arc_free_m(points_xy, v_mps, w_radps, radius_m, travel_m, travel_m / samples) < travel_m
+
+
+def arc_free_m(points_xy: np.ndarray, v_mps: float, w_radps: float, radius_m: float, travel_m: float,
+               step_m: float = 0.05) -> float:
+    """How far (m, along the arc) the round robot (radius_m) can drive (v, w) before it comes
+    closer than radius_m to a scan point it is approaching; travel_m when nothing is in the way
+    within travel_m. Moving away from a touching point is allowed."""
+    if points_xy.size == 0 or v_mps == 0.0 or travel_m <= 0.0:
+        return travel_m
+    s = np.linspace(0.0, travel_m, max(1, int(math.ceil(travel_m / step_m - 1e-9))) + 1)
+    t = s / abs(v_mps)
     if abs(w_radps * t[-1]) < 1e-6:
         centres = np.column_stack((v_mps * t, np.zeros_like(t)))
     else:
@@ -55,7 +66,9 @@ def arc_blocked(points_xy: np.ndarray, v_mps: float, w_radps: float, radius_m: f
         centres = np.column_stack((r * np.sin(w_radps * t), r * (1.0 - np.cos(w_radps * t))))
     distances = np.linalg.norm(points_xy[None, :, :] - centres[:, None, :], axis=2)
     closer = distances[1:] < distances[0] - 1e-4
-    return bool(np.any((distances[1:] < radius_m) & closer))
+    blocked = np.any((distances[1:] < radius_m) & closer, axis=1)
+    # The last sample before the first blocked one.
+    return float(s[int(np.argmax(blocked))]) if blocked.any() else travel_m
 
 
 def nearest_ahead(scan: Optional[Scan], half_width_m: float) -> Tuple[float, float]:
@@ -198,10 +211,21 @@ class SafetyLayer:
                 note = 'obstacle %s (%.2f m %s)' % (kind, clearance_m, 'ahead' if v_mps > 0 else 'behind')
         if v != 0.0 and scan is not None:
             # The corridor check above is straight; an arc can still clip a door frame beside it.
-            travel_m = lim.stop_distance_m - lim.robot_half_width_m
-            if arc_blocked(scan.points_xy(), v, w, lim.robot_half_width_m + lim.clearance_margin_m, travel_m):
+            # Blocked within the stop margin: stop. Blocked further on, but within what the base
+            # needs to brake from v: no faster than it can still stop before the margin (at
+            # 1.3 m/s it needs 0.56 m, more than the margin alone: the corner is seen too late).
+            margin_m = lim.stop_distance_m - lim.robot_half_width_m
+            brake_m = v * v / (2.0 * lim.max_linear_decel_mps2)
+            free_m = arc_free_m(scan.points_xy(), v, w, lim.robot_half_width_m + lim.clearance_margin_m,
+                                margin_m + brake_m)
+            if free_m < margin_m:
                 v = 0.0
                 note = 'obstacle on the arc (v %.2f, w %.2f)' % (v_mps, w)
+            elif free_m < margin_m + brake_m:
+                allowed_mps = math.sqrt(2.0 * lim.max_linear_decel_mps2 * (free_m - margin_m))
+                if allowed_mps < abs(v):
+                    v = math.copysign(allowed_mps, v)
+                    note = 'obstacle slow-down on the arc (%.2f m free, v %.2f, w %.2f)' % (free_m, v_mps, w)
         if v_mps > 0.0 and v == 0.0 and note and lim.avoid_turn_radps > 0.0:
             # Blocked going forward: turn away from the nearest obstacle in front at no less
             # than avoid_turn_radps, whatever the law asks, or eq. 9 pulling towards a target
