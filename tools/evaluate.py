@@ -17,6 +17,7 @@ scenarios/ or paths, ``all`` for every scenarios/*.yaml; every scenario is check
                   lop_search/paper ratio), per-scenario tables, goal distances
   km_<patience>_<scenario>.png    recovery-time survival curves per method
   grid_<patience>_<scenario>.png  every episode of a scenario, one block per method (--plots grid)
+  worst_<patience>_<scenario>_<method>.png  the cell's worst episode (--plots grid or all)
   episodes/<patience>/<scenario>/<method>_<episode>.png  one figure per episode (--plots all)
 
 With --ros it also runs the paper scenario once through the ROS stack (demo.launch)
@@ -36,7 +37,7 @@ sys.path.insert(0, os.path.join(ROOT, 'src'))
 
 from follower_nav.map_io import MapFileError, load_map  # noqa: E402
 from person_follower.evaluation.experiment import (EpisodeSpec, recovery_time_ratios, run_spec,  # noqa: E402
-                                                   summarise)
+                                                   summarise, worst_episode)
 from person_follower.evaluation.report import (PAPER_TABLE_2, episode_trace, plot_episode_grid,  # noqa: E402
                                                plot_survival, plot_trajectory, record_from_trace)
 from person_follower.evaluation.statistics import episode_losses, kaplan_meier  # noqa: E402
@@ -44,7 +45,7 @@ from person_follower.simulation.people import PATIENCE_MODES  # noqa: E402
 from person_follower.simulation.scenario import ScenarioError, load_scenario, resolve_scenario_path  # noqa: E402
 
 SCENARIO_DIR = os.path.join(ROOT, 'scenarios')
-DEFAULT_METHODS = 'paper/lr,lop_search/lr,predictive/lr,paper/constant_velocity,map_aware/map_aware'
+DEFAULT_METHODS = 'paper/lr,lop_search/lr,predictive/lr,paper/constant_velocity,map_aware/map_aware,belief/belief'
 
 
 def progress(done, total, start):
@@ -138,6 +139,24 @@ CELL_HEADER = ['| method | success (95 % CI) | strict | reached | losses | recov
                '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |']
 
 
+def worst_lines(results, scenario, patience, figures):
+    """Per method, the scenario's worst episode (experiment.worst_episode), with its figure."""
+    lines = []
+    for method, cells in sorted(results.items()):
+        worst = cells.get(scenario, {}).get('worst_episode')
+        if worst is None:
+            continue
+        lines.append('- worst episode of %s: episode %d (seed %s), %s, longest loss %.1f s (%d of %d losses '
+                     'never recovered), tracking %.0f %%: %s' % (
+                         method, worst['episode'], worst['episode_seed'], 'a success' if worst['success']
+                         else 'a failure', worst['longest_loss_s'], worst['unrecovered_losses'], worst['losses'],
+                         100 * worst['tracking_rate'], worst['why']))
+        figure = figures.get((patience, scenario, 'worst', method))
+        if figure:
+            lines.append('  ![worst episode of %s on %s](%s)' % (method, scenario, figure))
+    return lines + ([''] if lines else [])
+
+
 def goal_table(episodes):
     """Per method, over all scenarios: the goals the robot drove to and how close to the target."""
     lines = ['| method | goals | hit ≤ 2 m | median distance (m) | LPP | secondary | hypotheses |',
@@ -224,6 +243,7 @@ def report(summary, figures, command):
                     key, c['localization_error_p95_m_mean'], c['localization_error_p95_m_max'],
                     c['localization_error_max_m']) for key, c in located]
                 lines.append('')
+            lines += worst_lines(part['results'], scenario, patience, figures)
             for key in ('km', 'grid'):
                 if (patience, scenario, key) in figures:
                     lines.append('![%s %s](%s)' % (key, scenario, figures[(patience, scenario, key)]))
@@ -306,6 +326,10 @@ def main():
                         help="pf: also run every method with follower_nav's particle filter, reported beside exact")
     parser.add_argument('--odom-noise', type=float, default=0.0,
                         help='odometry noise, fraction of the motion (0.05 as on a robot; with --localizer pf)')
+    parser.add_argument('--detector', choices=('ground_truth', 'ssd'), default='ground_truth',
+                        help='ssd: the SSD on the rendered sprites, as the node runs it (slower)')
+    parser.add_argument('--detector-rate-hz', type=float, default=0.0,
+                        help='frames through the detector per second, the newest each time (0: every frame)')
     parser.add_argument('--ros', action='store_true', help='also run the paper scenario through ROS and compare')
     args = parser.parse_args()
     if args.episodes < 1:
@@ -333,7 +357,8 @@ def main():
     # the odometry's drift: map -> odom follows it; both see the same noisy odometry).
     localizers = ('exact', 'pf') if args.localizer == 'pf' else ('exact',)
     specs = [EpisodeSpec(path, strategy, model, episode, args.seed, not args.no_randomise, patience, args.profile,
-                         localizer=localizer, odom_noise=args.odom_noise)
+                         localizer=localizer, odom_noise=args.odom_noise,
+                         detector=args.detector, detector_rate_hz=args.detector_rate_hz)
              for patience in patiences for path in scenario_paths.values() for strategy, model in methods
              for localizer in localizers for episode in range(args.episodes)]
     os.makedirs(args.out, exist_ok=True)
@@ -357,7 +382,8 @@ def main():
         summary['by_patience'][patience] = {'results': cells['results'], 'table2': recovery_time_ratios(part)}
     summary['results'] = summary['by_patience'][patiences[0]]['results']
     summary['table2'] = summary['by_patience'][patiences[0]]['table2']
-    summary.update(localizer=args.localizer, odom_noise=args.odom_noise,
+    summary.update(localizer=args.localizer, odom_noise=args.odom_noise, detector=args.detector,
+                   detector_rate_hz=args.detector_rate_hz,
                    total_episodes=len(specs), wall_time_s=round(wall_s, 1),
                    episodes_per_minute=round(60.0 * len(specs) / wall_s, 2), jobs=args.jobs,
                    load_average_start=load_start, load_average_end=load_average(),
@@ -405,9 +431,14 @@ def draw_figures(results, traces, scenario_paths, args):
             occupancy = load_map(load_scenario(path, check_paths=False).map_path)
             by_method = {}
             for method, metrics_list in cells.items():
+                worst = worst_episode(metrics_list)
                 for m in metrics_list:
                     record = record_from_trace(traces[(patience, method, scenario)][m['episode']])
                     by_method.setdefault(method, []).append((record, m))
+                    if m['episode'] == worst['episode']:
+                        name = 'worst_%s_%s_%s.png' % (patience, scenario, method.replace('/', '_'))
+                        plot_trajectory(record, m, occupancy, os.path.join(args.out, name))
+                        figures[(patience, scenario, 'worst', method)] = name
                     if args.plots == 'all':
                         folder = os.path.join(args.out, 'episodes', patience, scenario)
                         os.makedirs(folder, exist_ok=True)
