@@ -65,9 +65,15 @@ class BeliefRecoveryTest(unittest.TestCase):
         summary = '; '.join('%.1f %s->%s (%s)' % (c['time_s'], c['from'], c['to'], c['reason'])
                             for c in metrics['transitions'])
         losses = [{k: loss[k] for k in ('lost_at_s', 'recovered_at_s', 'states')} for loss in metrics['recoveries']]
+        # How often the viewpoint was re-chosen (published) while lost: sim-time gaps under 2 s
+        # (longer ones are the target in view between losses).
+        gaps = sorted(b[0] - a[0] for a, b in zip(self.viewpoints, self.viewpoints[1:]) if b[0] - a[0] < 2.0)
         print('judge: ' + json.dumps(dict(success=metrics['success'], collisions=metrics['collisions'],
                                           losses=losses, particle_messages=len(self.particles),
-                                          viewpoints=len(self.viewpoints)), default=str), flush=True)
+                                          viewpoints=len(self.viewpoints),
+                                          viewpoint_gap_s_median=gaps[len(gaps) // 2] if gaps else None,
+                                          viewpoint_gap_s_max=gaps[-1] if gaps else None), default=str),
+              flush=True)
         self.assertEqual(metrics['collisions'], 0, 'collisions: %d' % metrics['collisions'])
         self.assertGreaterEqual(len(metrics['recoveries']), 1, 'the target was never lost: ' + summary)
         self.assertTrue(all(loss['recovered'] for loss in metrics['recoveries']), summary)
