@@ -1,6 +1,25 @@
-# Simulator: benchmark (see bench/bench_simulator.py).
-BENCH_TARGETS += bench-simulator
+# Simulator: the people sprite library (built at make setup) and the benchmarks.
+SPRITE_DIR := data/sprites
 
-.PHONY: bench-simulator
+SETUP_TARGETS += sprites
+BENCH_TARGETS += bench-simulator bench-sim-detection
+
+.PHONY: sprites bench-simulator bench-sim-detection test-ssd
+
+# Cuts walking people out of Debian's vtest.avi (opencv-doc) into data/sprites/ (git-ignored);
+# does nothing when the library is complete and its checksums hold.
+sprites:
+	@$(PY) tools/build_sprites.py --out $(SPRITE_DIR)
+
 bench-simulator:
 	@$(ROS_ENV) && $(PY) bench/bench_simulator.py
+
+# The SSD on rendered frames against the true boxes; render time of sprites and blocks.
+bench-sim-detection: models sprites
+	@mkdir -p results/bench
+	@$(PY) bench/bench_sim_detection.py --out results/bench/sim_detection.json
+
+# The real SSD in the closed loop on the simulator (test/ros_ssd/*.test): not part of make test,
+# whose 20-minute CI budget they do not fit (each 2-4 minutes with the SSD on 2 cores).
+test-ssd: setup
+	@$(ROS_ENV) && $(PY) tools/run_tests.py $(sort $(wildcard test/ros_ssd/*.test))
