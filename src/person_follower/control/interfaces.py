@@ -31,11 +31,14 @@ RECOVERY_STATES = (State.LOP, State.LPP, State.SEARCHING)
 
 @dataclass(frozen=True)
 class RobotPose:
-    """Robot pose in the map; `stamp_s` is when odometry last produced it."""
+    """Robot pose in the map; `stamp_s` is when odometry last produced it; its measured
+    velocity (odometry's twist), which matters while navigation drives."""
     stamp_s: float
     x_m: float
     y_m: float
     yaw_rad: float
+    v_mps: float = 0.0
+    w_radps: float = 0.0
 
     @property
     def xy(self) -> Point2D:
@@ -61,11 +64,14 @@ class PeopleFrame:
 
     A frame without the target (`target=None`) still proves the camera pipeline is
     alive; no frame at all (None given to update) or an old one trips the watchdog.
+    `people` are everyone located in the frame, target included: (track id, x, y) in the
+    map, for predicting who may walk into the robot's way.
     """
     stamp_s: float
     target: Optional[TargetObservation]
     image_width_px: int = 640
     image_height_px: int = 480
+    people: Tuple[Tuple[int, float, float], ...] = ()
 
 
 @dataclass(frozen=True)
