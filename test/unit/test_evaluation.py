@@ -234,3 +234,10 @@ def test_the_worst_episode_is_a_failure_first_then_the_longest_loss():
     assert worst['why'] == 'destination not reached; 1 loss(es) never recovered'
     assert 'followed a wrong person for 0.7 s' in worst_episode([a, d])['why']
     assert worst_episode([]) is None
+
+
+def test_time_lost_sums_every_loss_of_an_episode():
+    from person_follower.evaluation.experiment import summarise_cell
+    first = dict(judge_episode(hand_built_record()), episode=0)      # lost at 6 s, the target again at 10 s
+    second = dict(first, episode=1, recoveries=[])
+    assert summarise_cell([first, second])['time_lost_s_mean'] == pytest.approx((4.0 + 0.0) / 2)

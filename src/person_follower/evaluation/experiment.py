@@ -222,6 +222,9 @@ def summarise_cell(metrics_list, patience=''):
         'recovery_time_s_ci95': bootstrap_quantile_ci(episodes, 0.5),
         'recovery_time_s_p90': pooled_quantile(episodes, 0.9),
         'recovery_time_s_p90_ci95': bootstrap_quantile_ci(episodes, 0.9),
+        # Time spent lost per episode (every loss, a censored one to its censoring time): a method
+        # that loses the target often for short spells has a low median but may lose more time.
+        'time_lost_s_mean': float(np.mean([sum(d for d, _ in e) for e in episodes])) if n else 0.0,
         'recovery_time_s_worst_observed': max((loss['recovery_time_s'] for loss in recovered), default=None),
         'recovery_distance_m_mean': distance_mean,
         'recovery_distance_m_std': distance_std,
