@@ -24,3 +24,4 @@ robot_max_linear_mps: 0.0         # m/s, >= 0: the base's top speed; 0 = the sce
 robot_max_angular_radps: 0.0      # rad/s, >= 0: the base's top turn rate; 0 = the scenario's robot
 robot_max_linear_accel_mps2: 0.0  # m/s^2, >= 0: the base's linear acceleration limit; 0 = the scenario's robot
 robot_max_angular_accel_radps2: 0.0  # rad/s^2, >= 0: the base's angular acceleration limit; 0 = the scenario's robot
+person_model: sprites             # -, {sprites, blocks}: people as photo-real sprites (the SSD sees them) or block figures
