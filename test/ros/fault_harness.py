@@ -10,13 +10,17 @@ the stack's clock (sim time) as this node sees it.
     trial = rig.kill('person_detector')       # kill -9, then wait until it is back (respawn)
 
 The base's command is read where the base reads it: the topic of type geometry_msgs/Twist the
-simulator subscribes (after cmd_vel_mux). A command is moving when |v| or |w| exceeds 1e-6;
-the robot stands when its true speed (/sim/ground_truth/robot) is under 0.01 m/s and 0.01 rad/s.
+simulator subscribes (after cmd_vel_mux), timed by its arrival here. A command is moving when
+|v| or |w| exceeds 1e-6; the robot stands when its true speed (/sim/ground_truth/robot) is under
+0.01 m/s and 0.01 rad/s, timed by that message's stamp; the inputs' messages are timed by their
+own stamps too, so that a starved observer does not move them. The observer raises its own
+priority (nice -5, where allowed) for the same reason.
 """
 import bisect
 import math
 import os
 import signal
+import struct
 import threading
 import time
 from dataclasses import dataclass, field
@@ -57,10 +61,11 @@ class Series:
 
     def add(self, t, value=None):
         with self.lock:
-            if self.t and t < self.t[-1]:          # a clock that jumped back: keep the series ordered
+            if self.t and t < self.t[-1] - 1.0:    # a clock that jumped back: start again
                 self.t, self.v = [], []
-            self.t.append(t)
-            self.v.append(value)
+            i = bisect.bisect_right(self.t, t)      # stamps may come a little out of order
+            self.t.insert(i, t)
+            self.v.insert(i, value)
 
     def between(self, start, end):
         with self.lock:
@@ -79,10 +84,11 @@ class Trial:
     fault: str
     start_s: float                    # the fault injected (cut, or kill -9)
     end_s: float                      # the fault over (input back, killed node registered again)
-    speed_mps: float                  # the robot's true speed at the fault
+    speed_mps: float                  # the robot's true speed at the fault (by stamp)
     last_input_s: Optional[float]     # last message of the input that stopped
     last_moving_cmd_s: Optional[float] = None   # last moving command to the base in (fault, end]
     standing_s: Optional[float] = None          # first time the robot stood in (fault, end]
+    braking_from_mps: float = 0.0               # its highest true speed from the reference to standing
     states: List[str] = field(default_factory=list)
     extra: Dict[str, object] = field(default_factory=dict)
 
@@ -103,6 +109,7 @@ class Trial:
 
     def summary(self):
         return {'fault': self.fault, 'speed_mps': round(self.speed_mps, 3),
+                'braking_from_mps': round(self.braking_from_mps, 3),
                 'to_last_moving_cmd_s': round(self.cmd_latency_s, 3),
                 'to_standing_s': None if self.standing_s is None else round(self.standing_latency_s, 3),
                 'states': self.states, **self.extra}
@@ -112,6 +119,10 @@ class FaultRig:
     def __init__(self, name='fault_rig'):
         if not rospy.core.is_initialized():
             rospy.init_node(name)
+        try:
+            os.nice(-5)
+        except OSError:
+            pass
         self.master = rosgraph.Master(rospy.get_name())
         self.cmd = Series()
         self.speed = Series()
@@ -126,6 +137,11 @@ class FaultRig:
         for input_name, (topic, _, _) in INPUTS.items():
             rospy.Subscriber(topic, rospy.AnyMsg, self.on_input, callback_args=input_name, queue_size=100)
         self.camera_pub = rospy.Publisher('/sim/camera_enabled', Bool, queue_size=1, latch=True)
+        self.selects = {}
+        for name, (_, mux, _) in INPUTS.items():
+            if mux is not None:
+                rospy.wait_for_service('/%s/select' % mux, timeout=120.0)
+                self.selects[name] = rospy.ServiceProxy('/%s/select' % mux, MuxSelect, persistent=True)
 
     # -- what the stack did ---------------------------------------------------------------
     def wait_base_topic(self, limit_s=120.0):
@@ -144,23 +160,31 @@ class FaultRig:
         self.cmd.add(rospy.get_time(), (msg.linear.x, msg.angular.z))
 
     def on_robot(self, msg):
-        self.speed.add(rospy.get_time(), (msg.twist.twist.linear.x, msg.twist.twist.angular.z))
+        self.speed.add(msg.header.stamp.to_sec(), (msg.twist.twist.linear.x, msg.twist.twist.angular.z))
 
     def on_state(self, msg):
         self.states.add(rospy.get_time(), (msg.state_name, msg.reason))
 
     def on_people(self, msg):
-        self.people.add(rospy.get_time(), msg.target_index >= 0)
+        self.people.add(msg.header.stamp.to_sec() or rospy.get_time(), msg.target_index >= 0)
 
-    def on_input(self, _msg, name):
-        self.arrivals[name].add(rospy.get_time())
+    def on_input(self, msg, name):
+        """Timed by the message's own stamp, read from its bytes (images are not deserialized)."""
+        offset = 8 if name == 'tf' else 4          # tf2_msgs/TFMessage: the first transform's header
+        try:
+            secs, nsecs = struct.unpack_from('<II', msg._buff, offset)
+            stamp_s = secs + 1e-9 * nsecs
+        except struct.error:
+            stamp_s = rospy.get_time()
+        self.arrivals[name].add(stamp_s)
 
     def state(self):
         last = self.states.last_before(math.inf)
         return last[1][0] if last else ''
 
-    def robot_speed(self):
-        last = self.speed.last_before(math.inf)
+    def robot_speed(self, when=math.inf):
+        """The robot's true (v, w) at `when` on the stack's clock, by stamp (default: the latest)."""
+        last = self.speed.last_before(when)
         return last[1] if last else (0.0, 0.0)
 
     # -- waiting ----------------------------------------------------------------------------
@@ -200,18 +224,22 @@ class FaultRig:
         if mux is None:
             self.camera_pub.publish(Bool(not off))
             return
-        rospy.wait_for_service('/%s/select' % mux, timeout=30.0)
-        rospy.ServiceProxy('/%s/select' % mux, MuxSelect)('__none' if off else passed)
+        self.selects[name]('__none' if off else passed)
 
     def dropout(self, name, duration_s):
-        speed = self.robot_speed()[0]
         start_s = rospy.get_time()
         self.cut(name, True)
         self.sleep(duration_s)
         self.cut(name, False)
         end_s = rospy.get_time()
-        last = self.arrivals[name].last_before(start_s + 0.05)     # messages in flight at the cut
-        trial = Trial('%s %.1f s' % (name, duration_s), start_s, end_s, speed, last[0] if last else None)
+        self.sleep(0.5)
+        # The input's last message: the one before the longest gap in its arrivals (the cut takes
+        # effect when the mux's service call returns, a little after start_s).
+        times = [t for t, _ in self.arrivals[name].between(start_s - 0.5, end_s + 0.5)]
+        gaps = [(b - a, a) for a, b in zip(times, times[1:])]
+        gap_s, last_s = max(gaps) if gaps else (0.0, None)
+        trial = Trial('%s %.1f s' % (name, duration_s), start_s, end_s, self.robot_speed(start_s)[0], last_s,
+                      extra={'gap_s': round(gap_s, 3)})
         return self.analyse(trial)
 
     def node_pids(self):
@@ -225,11 +253,13 @@ class FaultRig:
                 continue
         return pids
 
-    def kill(self, node, back_limit_s=120.0, input_name='people'):
-        """kill -9 `node`; wait until a new process registers under its name (respawn)."""
-        before = self.node_pids()
-        uri, pid = before[node]
-        speed = self.robot_speed()[0]
+    def kill(self, node, back_limit_s=120.0, input_name='people', pids=None):
+        """kill -9 `node`; wait until a new process registers under its name (respawn).
+
+        `pids` (from node_pids(), taken before the robot got to speed) saves looking the nodes up
+        between the wait and the kill: under load that takes long enough for the robot to slow.
+        """
+        uri, pid = (pids if pids is not None else self.node_pids())[node]
         start_s = rospy.get_time()
         os.kill(pid, signal.SIGKILL)
         deadline = time.monotonic() + back_limit_s
@@ -243,7 +273,8 @@ class FaultRig:
         end_s = rospy.get_time()
         series = None if input_name is None else self.people if input_name == 'people' else self.arrivals[input_name]
         last = series.last_before(start_s + 0.05) if series is not None else None
-        trial = Trial('kill -9 %s' % node.lstrip('/'), start_s, end_s, speed, last[0] if last else None,
+        trial = Trial('kill -9 %s' % node.lstrip('/'), start_s, end_s, self.robot_speed(start_s)[0],
+                      last[0] if last else None,
                       extra={'respawned': back is not None})
         return self.analyse(trial, reference_is_fault=input_name is None)
 
@@ -256,6 +287,10 @@ class FaultRig:
         standing = [t for t, (v, w) in self.speed.between(ref, trial.end_s)
                     if abs(v) < STANDING_MPS and abs(w) < STANDING_RADPS]
         trial.standing_s = standing[0] if standing else None
+        # The speed the base brakes from once the moving commands stop: the robot may still speed up
+        # after the fault (a command in flight), so the highest true speed up to standing, by stamp.
+        speeds = [abs(v) for _, (v, _) in self.speed.between(ref - 0.05, trial.standing_s or trial.end_s)]
+        trial.braking_from_mps = max(speeds + [abs(trial.speed_mps)])
         trial.states = _transitions(self.states.between(trial.start_s - 0.5, trial.end_s))
         return trial
 
