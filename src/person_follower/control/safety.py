@@ -14,6 +14,7 @@ from typing import Dict, Optional, Tuple
 
 import numpy as np
 
+from person_follower.control.crossing import yield_scale
 from person_follower.control.interfaces import Scan
 
 
@@ -30,6 +31,8 @@ class SafetyLimits:
     robot_half_width_m: float = 0.25
     avoid_turn_radps: float = 0.5
     clearance_margin_m: float = 0.05
+    person_clearance_m: float = 0.3
+    crossing_horizon_s: float = 2.0
 
 
 def nearest_front_lateral_m(scan: Optional[Scan]) -> float:
@@ -45,9 +48,20 @@ def arc_blocked(points_xy: np.ndarray, v_mps: float, w_radps: float, radius_m: f
                 samples: int = 8) -> bool:
     """True when driving (v, w) for `travel_m` brings the round robot (radius_m) closer than
     radius_m to a scan point it is approaching; moving away from a touching point is allowed."""
-    if points_xy.size == 0 or v_mps == 0.0 or travel_m <= 0.0:
+    if travel_m <= 0.0:
         return False
-    t = np.linspace(0.0, travel_m / abs(v_mps), samples + 1)
+    return arc_free_m(points_xy, v_mps, w_radps, radius_m, travel_m, travel_m / samples) < travel_m
+
+
+def arc_free_m(points_xy: np.ndarray, v_mps: float, w_radps: float, radius_m: float, travel_m: float,
+               step_m: float = 0.05) -> float:
+    """How far (m, along the arc) the round robot (radius_m) can drive (v, w) before it comes
+    closer than radius_m to a scan point it is approaching; travel_m when nothing is in the way
+    within travel_m. Moving away from a touching point is allowed."""
+    if points_xy.size == 0 or v_mps == 0.0 or travel_m <= 0.0:
+        return travel_m
+    s = np.linspace(0.0, travel_m, max(1, int(math.ceil(travel_m / step_m - 1e-9))) + 1)
+    t = s / abs(v_mps)
     if abs(w_radps * t[-1]) < 1e-6:
         centres = np.column_stack((v_mps * t, np.zeros_like(t)))
     else:
@@ -55,7 +69,9 @@ def arc_blocked(points_xy: np.ndarray, v_mps: float, w_radps: float, radius_m: f
         centres = np.column_stack((r * np.sin(w_radps * t), r * (1.0 - np.cos(w_radps * t))))
     distances = np.linalg.norm(points_xy[None, :, :] - centres[:, None, :], axis=2)
     closer = distances[1:] < distances[0] - 1e-4
-    return bool(np.any((distances[1:] < radius_m) & closer))
+    blocked = np.any((distances[1:] < radius_m) & closer, axis=1)
+    # The last sample before the first blocked one.
+    return float(s[int(np.argmax(blocked))]) if blocked.any() else travel_m
 
 
 def nearest_ahead(scan: Optional[Scan], half_width_m: float) -> Tuple[float, float]:
@@ -166,9 +182,12 @@ class SafetyLayer:
         return 0.0, 0.0
 
     def filter(self, now_s: float, v_mps: float, w_radps: float,
-               scan: Optional[Scan], speed_scale: float = 1.0) -> Tuple[float, float, str]:
+               scan: Optional[Scan], speed_scale: float = 1.0,
+               people: Optional[np.ndarray] = None) -> Tuple[float, float, str]:
         """Safe (v, w) for the raw command, and a note on what limited it ('' if nothing).
-        `speed_scale` (0..1) scales the speed and turn-rate limits (aging inputs)."""
+        `speed_scale` (0..1) scales the speed and turn-rate limits (aging inputs); `people`
+        (N x [x, y, vx, vy, radius] in the robot frame, crossing.to_robot_frame) are kept
+        person_clearance_m away over crossing_horizon_s (crossing.yield_scale)."""
         lim = self.limits
         if not (math.isfinite(v_mps) and math.isfinite(w_radps)):
             v, w = self.stop(now_s)
@@ -198,10 +217,31 @@ class SafetyLayer:
                 note = 'obstacle %s (%.2f m %s)' % (kind, clearance_m, 'ahead' if v_mps > 0 else 'behind')
         if v != 0.0 and scan is not None:
             # The corridor check above is straight; an arc can still clip a door frame beside it.
-            travel_m = lim.stop_distance_m - lim.robot_half_width_m
-            if arc_blocked(scan.points_xy(), v, w, lim.robot_half_width_m + lim.clearance_margin_m, travel_m):
+            # Blocked within the stop margin: stop. Blocked further on, but within what the base
+            # needs to brake from v: no faster than it can still stop before the margin (at
+            # 1.3 m/s it needs 0.56 m, more than the margin alone: the corner is seen too late).
+            margin_m = lim.stop_distance_m - lim.robot_half_width_m
+            brake_m = v * v / (2.0 * lim.max_linear_decel_mps2)
+            free_m = arc_free_m(scan.points_xy(), v, w, lim.robot_half_width_m + lim.clearance_margin_m,
+                                margin_m + brake_m)
+            if free_m < margin_m:
                 v = 0.0
                 note = 'obstacle on the arc (v %.2f, w %.2f)' % (v_mps, w)
+            elif free_m < margin_m + brake_m:
+                allowed_mps = math.sqrt(2.0 * lim.max_linear_decel_mps2 * (free_m - margin_m))
+                if allowed_mps < abs(v):
+                    v = math.copysign(allowed_mps, v)
+                    note = 'obstacle slow-down on the arc (%.2f m free, v %.2f, w %.2f)' % (free_m, v_mps, w)
+        if v != 0.0 and people is not None and len(people):
+            scale, who = yield_scale(v, w, people, lim.robot_half_width_m, lim.person_clearance_m,
+                                     lim.crossing_horizon_s)
+            if scale < 1.0:
+                v *= scale
+                x, y = people[who, 0], people[who, 1]
+                note = '; '.join(n for n in (note, '%s for a person at (%.1f, %.1f) m' % (
+                    'yielding' if scale == 0.0 else 'slowing x%.1f' % scale, x, y)) if n)
+                if scale == 0.0:
+                    v_mps = 0.0         # standing for someone is not a turn away from an obstacle
         if v_mps > 0.0 and v == 0.0 and note and lim.avoid_turn_radps > 0.0:
             # Blocked going forward: turn away from the nearest obstacle in front at no less
             # than avoid_turn_radps, whatever the law asks, or eq. 9 pulling towards a target

@@ -28,6 +28,7 @@ from scipy.sparse.csgraph import dijkstra
 
 TWO_PI = 2.0 * math.pi
 BEARING_BINS = 36          # 10 degrees
+MIN_TURN_RAD = 0.35        # a look from where the robot stands must turn it at least this much
 
 
 def wrap(angle_rad):
@@ -214,10 +215,17 @@ class ViewpointPlanner:
             return None, []
         best = ranked[0]
         if current is not None:
-            i = int(np.argmin(np.hypot(*(self.candidates_xy - current.xy).T)))
-            if score[i] > 0 and best.score < p.hysteresis * score[i]:
-                best = Viewpoint(self.candidates_xy[i].copy(), float(yaw[i]), float(score[i]),
-                                 float(p.detection_probability * gain[i]), float(travel_s[i]))
+            kept = None
+            if current.travel_s == 0.0:          # a look from where the robot stood
+                if here is not None and math.dist(here.xy, current.xy) <= 0.5:
+                    kept = here
+            else:
+                i = int(np.argmin(np.hypot(*(self.candidates_xy - current.xy).T)))
+                if score[i] > 0:
+                    kept = Viewpoint(self.candidates_xy[i].copy(), float(yaw[i]), float(score[i]),
+                                     float(p.detection_probability * gain[i]), float(travel_s[i]))
+            if kept is not None and best.score < p.hysteresis * kept.score:
+                best = kept
         return best, ranked
 
     def _look_from_here(self, origin_xy, robot_yaw, masses_now):
@@ -244,6 +252,8 @@ class ViewpointPlanner:
         if windows[best] <= 0:
             return None
         yaw = float(wrap((best + 0.5 * width) * (TWO_PI / BEARING_BINS)))
+        if abs(float(wrap(yaw - robot_yaw))) < MIN_TURN_RAD:
+            return None          # that is the view the camera has now: nothing to turn for
         turn_s = abs(float(wrap(yaw - robot_yaw))) / p.robot_turn_radps
         mass = p.detection_probability * float(windows[best])
         return Viewpoint(origin_xy.copy(), yaw, mass / (turn_s + p.viewpoint_overhead_s), mass, 0.0)
