@@ -97,12 +97,14 @@ def fault_entry(trials):
 
 
 def run_faults(rig, plan, trials_per_fault, results, log):
-    """plan: [(name, callable -> Trial)]; trials interleaved so that load changes hit all faults."""
+    """plan: [(name, callable(pids) -> Trial)]; trials interleaved so that load changes hit all faults.
+    The nodes' pids are looked up before the wait for speed, so that the fault follows it at once."""
     done = {name: [] for name, _ in plan}
     for i in range(trials_per_fault):
         for name, inject in plan:
+            pids = rig.node_pids()
             rig.wait_moving(min_speed_mps=0.55, limit_s=300.0)
-            trial = inject()
+            trial = inject(pids)
             done[name].append(trial)
             log('%s #%d: %s' % (name, i + 1, json.dumps(trial.summary())))
             rig.wait_moving(min_speed_mps=0.3, limit_s=300.0)
@@ -170,14 +172,15 @@ def run_phase(phase, args, log):
         rig = FaultRig()
         result['phase']['loadavg_before'] = loadavg()
         if phase == 'inputs':
-            plan = [('%s 1.0 s' % name, lambda n=name: rig.dropout(n, 1.0)) for name in INPUTS]
+            plan = [('%s 1.0 s' % name, lambda pids, n=name: rig.dropout(n, 1.0)) for name in INPUTS]
             run_faults(rig, plan, args.trials, result['faults'], log)
         elif phase == 'kills':
-            plan = [('kill -9 %s' % node.lstrip('/'), lambda n=node, i=input_name: rig.kill(n, input_name=i))
+            plan = [('kill -9 %s' % node.lstrip('/'),
+                     lambda pids, n=node, i=input_name: rig.kill(n, input_name=i, pids=pids))
                     for node, input_name in KILLS]
             run_faults(rig, plan, args.trials, result['faults'], log)
         elif phase == 'localizer':
-            plan = [('kill -9 localizer', lambda: rig.kill('/localizer', input_name=None))]
+            plan = [('kill -9 localizer', lambda pids: rig.kill('/localizer', input_name=None, pids=pids))]
             run_faults(rig, plan, args.trials, result['faults'], log)
         elif phase == 'load':
             result['phase']['followed'] = [watchdog_stops(rig, args.load_minutes, log, busy) for busy in (0, 2)]
