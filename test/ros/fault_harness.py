@@ -137,11 +137,7 @@ class FaultRig:
         for input_name, (topic, _, _) in INPUTS.items():
             rospy.Subscriber(topic, rospy.AnyMsg, self.on_input, callback_args=input_name, queue_size=100)
         self.camera_pub = rospy.Publisher('/sim/camera_enabled', Bool, queue_size=1, latch=True)
-        self.selects = {}
-        for name, (_, mux, _) in INPUTS.items():
-            if mux is not None:
-                rospy.wait_for_service('/%s/select' % mux, timeout=120.0)
-                self.selects[name] = rospy.ServiceProxy('/%s/select' % mux, MuxSelect, persistent=True)
+        self.selects = {}       # input -> persistent proxy of its mux's select, made at the first cut
 
     # -- what the stack did ---------------------------------------------------------------
     def wait_base_topic(self, limit_s=120.0):
@@ -224,9 +220,20 @@ class FaultRig:
         if mux is None:
             self.camera_pub.publish(Bool(not off))
             return
-        self.selects[name]('__none' if off else passed)
+        self.select(name)('__none' if off else passed)
+
+    def select(self, name):
+        """The persistent proxy of input `name`'s mux select, connected at its first use (the muxes
+        are there only without shift:=true)."""
+        if name not in self.selects:
+            mux = INPUTS[name][1]
+            rospy.wait_for_service('/%s/select' % mux, timeout=120.0)
+            self.selects[name] = rospy.ServiceProxy('/%s/select' % mux, MuxSelect, persistent=True)
+        return self.selects[name]
 
     def dropout(self, name, duration_s):
+        if INPUTS[name][1] is not None:
+            self.select(name)           # connected before the fault, not between it and the cut
         start_s = rospy.get_time()
         self.cut(name, True)
         self.sleep(duration_s)
