@@ -225,3 +225,24 @@ def test_boxes_touch():
     assert boxes_touch((0, 0, 10, 10), (10, 0, 20, 10))
     assert not boxes_touch((0, 0, 10, 10), (15, 0, 20, 10))
     assert boxes_touch((0, 0, 10, 10), (15, 0, 20, 10), margin_px=5)
+
+
+def legs_showing_floor(fraction):
+    """The white/navy target with ``fraction`` of its legs box showing the grey floor between the legs."""
+    n = int(round(200 * fraction))
+    legs = np.concatenate([hsv_pixels(NAVY, n=200 - n), hsv_pixels((128, 128, 128), n=200)[:n]])
+    return Descriptor(describe_hsv(hsv_pixels(WHITE)), describe_hsv(legs), 1.75)
+
+
+def test_a_cue_that_varies_with_the_gait_widens_its_spread_and_keeps_the_walking_target():
+    # A gait cycle of three frames: legs together, 10 % and 20 % floor between the legs. Shirt,
+    # height and position say it is the target. With the legs spread learned only from frames where
+    # the legs looked typical it stayed narrow and the 20 % frame was dropped at every step (13 of
+    # the last 40 frames here; the once-a-second losses in plain view of the simulator's people).
+    s = started(selector())
+    gait = [person(), legs_showing_floor(0.1), legs_showing_floor(0.2)]
+    chosen = [s.select([cand(1, (2.0 + 0.04 * k, 0.0), gait[k % 3], (280, 60, 360, 479))], 0.04 * k)
+              for k in range(1, 151)]
+    assert chosen[-40:] == [0] * 40
+    # The wider legs spread does not take a stranger whose trousers differ entirely.
+    assert s.select([cand(9, (8.1, 0.0), person(trousers=BROWN), (280, 60, 360, 479))], 6.1) == -1

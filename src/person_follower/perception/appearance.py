@@ -538,10 +538,14 @@ class AppearanceSelector:
         return False
 
     # -- learning --------------------------------------------------------------------------
-    def _certain(self, best, candidates):
+    def _certain(self, best, candidates, without=None):
         # The model alone (not the track's continuity) must be sure: a wrong track kept by its
-        # continuity must not teach the model its look.
-        if (probability(best.appearance_log_odds) < self.s.update_probability or best.box is None
+        # continuity must not teach the model its look. ``without``: sure on the other cues alone.
+        if without is None:
+            appearance_log_odds = best.appearance_log_odds
+        else:
+            appearance_log_odds = self.combiner.log_odds({k: v for k, v in best.z.items() if k != without})
+        if (probability(appearance_log_odds) < self.s.update_probability or best.box is None
                 or best.position_xy is None):
             return False
         if best.descriptor.torso is None:
@@ -557,6 +561,14 @@ class AppearanceSelector:
 
     def _learn(self, best, candidates, time_s):
         if not self._certain(best, candidates):
+            # One cue may look unusual while the others are sure (the legs mid-stride, a shirt in a
+            # shadow): its spread is learned from such frames too. Learned only from frames where it
+            # looked typical, a cue's spread would stay as narrow as those frames and reject the
+            # target at every step of its gait (the once-a-second losses in plain view).
+            spread = {cue: d for cue, d in best.distances.items()
+                      if best.z.get(cue, 0.0) > 0.0 and self._certain(best, candidates, without=cue)}
+            if spread:
+                self.stats.update(spread)
             return
         negatives = [c for c in candidates if c is not best and c.box is not None
                      and not boxes_touch(best.box, c.box, self.s.overlap_margin_px)]
