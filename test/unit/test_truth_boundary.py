@@ -4,6 +4,8 @@ import itertools
 import math
 import os
 
+import pytest
+
 from person_follower.evaluation.closed_loop import OPTICAL_IN_CAMERA_LINK, load_config, quaternion_multiply
 from person_follower.perception.detector import Detection, GroundTruthBoxInput
 from person_follower.perception.identification_config import identification_from_config
@@ -88,11 +90,11 @@ def frame_of(scenario):
     return image, depth, truth, camera, intrinsics
 
 
-def chosen_boxes(frame, order, frames=5):
+def chosen_boxes(frame, order, identity_model, frames=5):
     """The box the identifier picks in each of ``frames`` frames, detections given in ``order``."""
     image, depth, truth, camera, intrinsics = frame
     config = load_config('target_identifier')
-    config['surface_to_axis_m'] = 0.2
+    config.update(surface_to_axis_m=0.2, identity_model=identity_model)
     # INIT on the person nearest in front (the target, 2.6 m away and 0.21 of the width off centre).
     config.update(init_max_distance_m=3.0, init_center_tolerance=0.3)
     _, identification = identification_from_config(config)
@@ -108,16 +110,22 @@ def chosen_boxes(frame, order, frames=5):
     return picks
 
 
-def test_identification_does_not_depend_on_box_order_with_different_shirts(tmp_path):
+HSV_TIE = pytest.mark.xfail(strict=True, reason='identity_model hsv breaks colour-score ties by the order of '
+                            'the boxes (issue 13); the appearance model does not')
+
+
+@pytest.mark.parametrize('identity_model', ['appearance', 'hsv'])
+def test_identification_does_not_depend_on_box_order_with_different_shirts(tmp_path, identity_model):
     frame = frame_of(two_people_scenario(tmp_path))
-    results = [chosen_boxes(frame, order) for order in itertools.permutations(range(2))]
+    results = [chosen_boxes(frame, order, identity_model) for order in itertools.permutations(range(2))]
     assert results[0] == results[1]
     assert all(pick is not None and pick[0] < 320 for pick in results[0])   # the white shirt, on the left
 
 
-def test_identification_does_not_depend_on_box_order_with_identical_shirts(tmp_path):
+@pytest.mark.parametrize('identity_model', ['appearance', pytest.param('hsv', marks=HSV_TIE)])
+def test_identification_does_not_depend_on_box_order_with_identical_shirts(tmp_path, identity_model):
     frame = frame_of(two_people_scenario(tmp_path, shirts=((245, 245, 245), (245, 245, 245))))
-    results = [chosen_boxes(frame, order) for order in itertools.permutations(range(2))]
+    results = [chosen_boxes(frame, order, identity_model) for order in itertools.permutations(range(2))]
     assert results[0] == results[1]
     # The appearance model learned the person in front at INIT and keeps to them (issue 13).
     assert all(pick is not None and pick[0] < 320 for pick in results[0])
