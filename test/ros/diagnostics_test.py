@@ -90,7 +90,9 @@ class DiagnosticsTest(unittest.TestCase):
         self.wait_for(TF, DiagnosticStatus.ERROR, 'no transform camera_rgb_optical_frame -> map', 30.0, frames)
         _, message = self.wait_for(DETECTOR, DiagnosticStatus.WARN, 'nobody detected for', 40.0, frames)
         quiet_s = float(message.split('nobody detected for ')[1].split(' s')[0])
-        self.assertGreater(quiet_s, 10.0)
+        # The monitor warns only once more than 10 s have passed (test_health); its message rounds
+        # to 0.1 s, so 10.04 s reads '10.0'.
+        self.assertGreaterEqual(quiet_s, 10.0)
         self.assertEqual(self.statuses[CAMERA][0], DiagnosticStatus.OK)   # images kept coming all along
 
         grid = OccupancyGrid()

@@ -56,6 +56,7 @@ def test_events_in_the_window():
 def test_quiet_counts_from_the_start_and_from_the_last_mark():
     nobody = QuietMonitor('nobody detected', after_s=10.0)
     assert nobody.report(0.0).level == OK
+    assert nobody.report(10.0).level == OK       # more than after_s, not as long
     r = nobody.report(10.5)
     assert r.level == WARN and r.message == 'nobody detected for 10.5 s'
     nobody.mark(11.0)
