@@ -4,7 +4,7 @@ SPRITE_DIR := data/sprites
 SETUP_TARGETS += sprites
 BENCH_TARGETS += bench-simulator bench-sim-detection
 
-.PHONY: sprites bench-simulator bench-sim-detection test-ssd
+.PHONY: sprites bench-simulator bench-sim-detection test-ssd test-episodes
 
 # Cuts walking people out of Debian's vtest.avi (opencv-doc) into data/sprites/ (git-ignored);
 # does nothing when the library is complete and its checksums hold.
@@ -23,3 +23,9 @@ bench-sim-detection: models sprites
 # whose 20-minute CI budget they do not fit (each 2-4 minutes with the SSD on 2 cores).
 test-ssd: setup
 	@$(ROS_ENV) && $(PY) tools/run_tests.py $(sort $(wildcard test/ros_ssd/*.test))
+
+# Single natural-walker episodes whose method succeeds only in most episodes (test/ros_episodes/*.test:
+# lop_search at the door after a corner, 4 of 5 in the lockstep evaluation): not part of make test,
+# where one stochastic episode would make CI flaky; their rate is measured by make evaluate.
+test-episodes: setup
+	@$(ROS_ENV) && $(PY) tools/run_tests.py $(sort $(wildcard test/ros_episodes/*.test))
