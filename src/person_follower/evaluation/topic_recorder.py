@@ -12,6 +12,10 @@ exactly as a lockstep episode is. The callbacks run on rospy's threads: judge
     /target_identifier/people         PersonArray                choice(msg)           the stack
     /follower_controller/state        FollowerState              state(msg)            the stack
     /trajectory_predictor/predicted_path  nav_msgs/Path          prediction(msg)       the stack
+    /amcl_pose                        PoseWithCovarianceStamped  pose_estimate(msg)    the stack (localizer)
+
+The localizer's amcl_pose is stamped with the scan it filtered, a simulator tick at which
+/sim/ground_truth/robot is also published, so the judge compares the two at the same stamp.
 """
 import copy
 import functools
@@ -54,6 +58,7 @@ class TopicRecorder:
             record.transitions = list(self.record.transitions)
             record.goals = list(self.record.goals)
             record.predictions = list(self.record.predictions)
+            record.pose_estimates = list(self.record.pose_estimates)
             return record
 
     # -- truth ---------------------------------------------------------------------------
@@ -120,3 +125,10 @@ class TopicRecorder:
         if msg.poses:
             path = [(p.pose.position.x, p.pose.position.y) for p in msg.poses]
             self.record.predictions.append((msg.header.stamp.to_sec(), path, path[-1]))
+
+    @_locked
+    def pose_estimate(self, msg):
+        """The localizer's map -> base_link (amcl_pose), judged against the truth at its stamp."""
+        p = msg.pose.pose.position
+        if math.isfinite(p.x) and math.isfinite(p.y):
+            self.record.add_pose_estimate(msg.header.stamp.to_sec(), (p.x, p.y))
