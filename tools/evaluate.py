@@ -306,6 +306,9 @@ def parse_methods(args, parser):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--episodes', type=int, default=30)
+    parser.add_argument('--first-episode', type=int, default=0,
+                        help='run episodes first .. first + episodes - 1 (each seeded by seed, scenario and '
+                             'index only, so runs with disjoint ranges add up to one run of all of them)')
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--scenarios', default='all', help='names in scenarios/ or paths, comma separated; all')
     parser.add_argument('--strategies', default='', help='with --models: their product instead of --methods')
@@ -334,6 +337,8 @@ def main():
     args = parser.parse_args()
     if args.episodes < 1:
         parser.error('--episodes must be >= 1')
+    if args.first_episode < 0:
+        parser.error('--first-episode must be >= 0')
     if args.strategies:
         args.methods = args.methods or ''
     elif not args.methods:
@@ -360,7 +365,8 @@ def main():
                          localizer=localizer, odom_noise=args.odom_noise,
                          detector=args.detector, detector_rate_hz=args.detector_rate_hz)
              for patience in patiences for path in scenario_paths.values() for strategy, model in methods
-             for localizer in localizers for episode in range(args.episodes)]
+             for localizer in localizers
+             for episode in range(args.first_episode, args.first_episode + args.episodes)]
     os.makedirs(args.out, exist_ok=True)
     start, load_start = time.time(), load_average()
     results, traces = {}, {}
