@@ -372,11 +372,14 @@ class Localizer:
             publish(map_to_odom, stamp_s)
     """
 
-    def __init__(self, occupancy_map, params=None, transform_tolerance_s=0.3, rng=None):
+    def __init__(self, occupancy_map, params=None, transform_tolerance_s=0.3, rng=None, startup_backdate_s=0.0):
         if not transform_tolerance_s >= 0.0:
             raise ValueError('transform_tolerance_s must be >= 0')
+        if not startup_backdate_s >= 0.0:
+            raise ValueError('startup_backdate_s must be >= 0')
         self.filter = ParticleFilter(occupancy_map, params, rng)
         self.transform_tolerance_s = float(transform_tolerance_s)
+        self.startup_backdate_s = float(startup_backdate_s)
         self.map_to_odom = None         # (x, y, yaw), the latest estimate
         self.stamp_s = -math.inf        # the latest stamp handed out for it
         self.last_scan_s = None
@@ -421,7 +424,10 @@ class Localizer:
         Returns the transforms to publish, [(map_to_odom, stamp_s), ...] with strictly
         increasing stamps: none before the filter has a pose or for a scan older than
         the last; the first one also at the scan's own time, so that lookups at that
-        scan's time find data to interpolate.
+        scan's time find data to interpolate, and before that ``startup_backdate_s``
+        earlier (no earlier than 1 ns): a robot starting up stands at its initial pose,
+        and the images and scans taken while the stack started then transform instead
+        of extrapolating into the past.
         """
         self.filter_updated = False
         if not self.filter.initialized:
@@ -438,6 +444,9 @@ class Localizer:
             self.map_to_odom = map_to_odom(self.filter.pose, odom_pose)
         out = []
         if not math.isfinite(self.stamp_s):
+            earliest_s = max(1e-9, scan_stamp_s - self.startup_backdate_s)
+            if self.startup_backdate_s > 0.0 and earliest_s < scan_stamp_s:
+                out.append((self.map_to_odom, earliest_s))
             out.append((self.map_to_odom, scan_stamp_s))
         stamp_s = max(scan_stamp_s, scan_stamp_s if now_s is None else float(now_s)) + self.transform_tolerance_s
         if stamp_s > (out[-1][1] if out else self.stamp_s):

@@ -150,3 +150,39 @@ def test_a_forced_update_applies_a_motion_below_update_min_d():
     core.set_initial_pose((1.0, 0.0, 0.0), np.diag([1e-6, 1e-6, 1e-6]), (0.0, 0.0, 0.0))
     core.update(0.1, (0.1, 0.0, 0.0), ranges, angles)
     assert core.filter.pose == pytest.approx((1.1, 0.0, 0.0), abs=1e-3)
+
+
+def image_before_the_first_scan_transforms(startup_backdate_s):
+    """The stack starting up: odometry from 0 s, the first scan the localizer filters is
+    stamped 0.1 s (the one at 0 s came before its map), and the identifier then looks up
+    map -> camera for an image stamped 0.04 s (as the demo's identifier did)."""
+    buffer, rospy = tf_buffer()
+    core = Localizer(open_floor(), LocalizationParams(**dict(NO_NOISE, min_particles=50, max_particles=50)),
+                     0.3, rng=np.random.default_rng(0), startup_backdate_s=startup_backdate_s)
+    core.set_initial_pose((1.0, 2.0, 0.0), np.diag([1e-6, 1e-6, 1e-6]))
+    buffer.set_transform_static(transform(rospy, 'base_link', 'laser', 0.0, LASER_IN_BASE), 'test')
+    for j in range(11):
+        buffer.set_transform(transform(rospy, 'odom', 'base_link', 0.02 * j, (0.0, 0.0, 0.0)), 'test')
+    ranges, angles = no_returns()
+    published = core.update(0.1, (0.0, 0.0, 0.0), ranges, angles, LASER_IN_BASE)
+    for map_to_odom, stamp_s in published:
+        buffer.set_transform(transform(rospy, 'map', 'odom', stamp_s, map_to_odom), 'test')
+    return [stamp for _, stamp in published], buffer.can_transform_core('map', 'laser', rospy.Time.from_sec(0.04))[0]
+
+
+def test_on_a_fresh_start_the_first_transform_also_covers_images_before_the_first_scan():
+    stamps, covered = image_before_the_first_scan_transforms(1.0)
+    assert stamps == [pytest.approx(1e-9), 0.1, pytest.approx(0.4)]    # 0.1 - 1.0 s clamped to 1 ns
+    assert covered
+    stamps, covered = image_before_the_first_scan_transforms(0.0)     # amcl's: from the first scan on
+    assert stamps == [0.1, pytest.approx(0.4)]
+    assert not covered
+
+
+def test_the_startup_backdate_stays_after_zero_and_is_refused_negative():
+    core = localizer(0.3)
+    core.startup_backdate_s = 0.5
+    ranges, angles = no_returns()
+    assert [s for _, s in core.update(5.0, (0.0, 0.0, 0.0), ranges, angles)] == [4.5, 5.0, pytest.approx(5.3)]
+    with pytest.raises(ValueError):
+        Localizer(open_floor(), LocalizationParams(), 0.3, startup_backdate_s=-1.0)
