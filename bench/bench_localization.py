@@ -30,8 +30,8 @@ import yaml
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
 
-from follower_nav.localization import (LocalizationParams, ParticleFilter, compose,  # noqa: E402
-                                       map_to_odom, wrap_angle)
+from follower_nav.geometry import wrap_angle  # noqa: E402
+from follower_nav.localization import LocalizationParams, ParticleFilter, compose, map_to_odom  # noqa: E402
 from follower_nav.map_io import load_map  # noqa: E402
 from follower_nav.navigator import build_navigator  # noqa: E402
 from person_follower.simulation.raycast import GridRayCaster  # noqa: E402

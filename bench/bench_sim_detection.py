@@ -29,6 +29,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
+from person_follower.geometry import match_detections  # noqa: E402
 from person_follower.perception.detector_config import build_ssd_from_config  # noqa: E402
 from person_follower.simulation.camera import PersonView  # noqa: E402
 from person_follower.simulation.lockstep import LockstepRunner  # noqa: E402
@@ -42,30 +43,13 @@ VISIBLE_BINS = ((0.0, 0.3), (0.3, 0.5), (0.5, 0.7), (0.7, 1.01))
 MATCH_IOU = 0.5
 
 
-def iou(a, b):
-    u0, v0 = max(a[0], b[0]), max(a[1], b[1])
-    u1, v1 = min(a[2], b[2]), min(a[3], b[3])
-    inter = max(0, u1 - u0 + 1) * max(0, v1 - v0 + 1)
-    area = (a[2] - a[0] + 1) * (a[3] - a[1] + 1) + (b[2] - b[0] + 1) * (b[3] - b[1] + 1) - inter
-    return inter / area if area > 0 else 0.0
+def corners(box):
+    return (box.u_min, box.v_min, box.u_max, box.v_max)
 
 
 def match(detections, truth):
     """(found flags per true box, number of false positives)."""
-    found = [False] * len(truth)
-    false_positives = 0
-    for det in sorted(detections, key=lambda d: -d.confidence):
-        box = (det.u_min, det.v_min, det.u_max, det.v_max)
-        best, best_iou = None, MATCH_IOU
-        for k, t in enumerate(truth):
-            overlap = iou(box, (t.u_min, t.v_min, t.u_max, t.v_max))
-            if not found[k] and overlap >= best_iou:
-                best, best_iou = k, overlap
-        if best is None:
-            false_positives += 1
-        else:
-            found[best] = True
-    return found, false_positives
+    return match_detections([(d.confidence, corners(d)) for d in detections], [corners(t) for t in truth], MATCH_IOU)
 
 
 class Tally:

@@ -31,7 +31,6 @@ checksums hold (``--force`` rebuilds). The simulator refuses a missing or corrup
 library (person_follower.simulation.sprites).
 """
 import argparse
-import hashlib
 import json
 import os
 import shutil
@@ -43,6 +42,7 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
 from person_follower.simulation import sprites  # noqa: E402
+from checksums import sha256_of  # noqa: E402  (tools/, this script's folder)
 
 VIDEO = '/usr/share/doc/opencv-doc/examples/data/vtest.avi'
 BACKGROUND_STRIDE = 4             # frames between the samples of the median background
@@ -75,14 +75,6 @@ MASK_GRID = (24, 64)              # masks compared at this (width, height)
 NECK_RANGE = (0.13, 0.21)         # the neck: the narrowest row this far below the head top (fractions of height)
 MIN_PEOPLE = 8
 DIFFERENT_LAB = 30.0              # people apart in time are distinct when a part's mean CIELAB differs more
-
-
-def sha256_of(path):
-    digest = hashlib.sha256()
-    with open(path, 'rb') as f:
-        for chunk in iter(lambda: f.read(1 << 20), b''):
-            digest.update(chunk)
-    return digest.hexdigest()
 
 
 def read_frames(video):

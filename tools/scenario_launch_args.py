@@ -4,12 +4,12 @@
 The map server and the localizer need the scenario's map and start pose as launch
 arguments; reading them from the scenario keeps the two in step.
 """
-import math
 import os
 import shlex
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'src'))
+from follower_nav.geometry import wrap_angle  # noqa: E402
 from person_follower.simulation.scenario import ScenarioError, load_scenario  # noqa: E402
 
 
@@ -26,7 +26,7 @@ def main():
         return
     x, y, yaw = scenario.robot.start
     map_name = os.path.splitext(os.path.basename(scenario.map_path))[0]
-    yaw = math.atan2(math.sin(yaw), math.cos(yaw))
+    yaw = wrap_angle(yaw)
     print('MAP=%s START_X=%.3f START_Y=%.3f START_YAW=%.4f' % (shlex.quote(map_name), x, y, yaw))
 
 

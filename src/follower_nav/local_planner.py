@@ -16,11 +16,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from follower_nav.costmap import footprint_radii
-
-
-def wrap_angle(angle_rad):
-    """Angle(s) wrapped to [-pi, pi)."""
-    return (np.asarray(angle_rad) + math.pi) % (2.0 * math.pi) - math.pi
+from follower_nav.geometry import wrap_angle
 
 
 class LocalStatus:

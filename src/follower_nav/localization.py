@@ -23,9 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-
-def wrap_angle(angle_rad):
-    return (np.asarray(angle_rad) + math.pi) % (2.0 * math.pi) - math.pi
+from follower_nav.geometry import wrap_angle
 
 
 def compose(a, b):

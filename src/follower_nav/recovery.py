@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from follower_nav.local_planner import wrap_angle
+from follower_nav.geometry import wrap_angle
 
 
 class RecoveryBehavior(abc.ABC):

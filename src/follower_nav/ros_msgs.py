@@ -8,20 +8,18 @@ import numpy as np
 from geometry_msgs.msg import Pose, PoseStamped, Quaternion
 from nav_msgs.msg import MapMetaData, OccupancyGrid, Path
 
+from follower_nav.geometry import quaternion_from_yaw, yaw_from_quaternion
 from follower_nav.map_io import OccupancyMap
 
 
 def yaw_to_quaternion(yaw):
-    return Quaternion(0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
+    """geometry_msgs/Quaternion of a yaw (rad)."""
+    return Quaternion(*quaternion_from_yaw(yaw))
 
 
 def quaternion_to_yaw(q):
     """Yaw of a quaternion message; NaN when it is not a valid rotation (all zeros)."""
-    norm = math.sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w)
-    if not norm > 1e-6 or not math.isfinite(norm):
-        return math.nan
-    x, y, z, w = q.x / norm, q.y / norm, q.z / norm, q.w / norm
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    return yaw_from_quaternion(q.x, q.y, q.z, q.w)
 
 
 def pose_msg(x, y, yaw):

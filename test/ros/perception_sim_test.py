@@ -15,6 +15,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import Twist
 
+from person_follower.geometry import iou
 from person_follower.msg import PersonArray, TruthBoxArray
 
 MIN_VISIBLE = 0.6
@@ -24,18 +25,33 @@ MIN_FRAMES = 100
 INIT_SLACK_FRAMES = 5    # INIT may take this many frames beyond init_frames (a missed detection)
 
 
-def iou(a, b):
-    iw = min(a[2], b[2]) - max(a[0], b[0]) + 1
-    ih = min(a[3], b[3]) - max(a[1], b[1]) + 1
-    if iw <= 0 or ih <= 0:
-        return 0.0
-    inter = iw * ih
-    area = lambda r: (r[2] - r[0] + 1) * (r[3] - r[1] + 1)  # noqa: E731
-    return inter / float(area(a) + area(b) - inter)
-
-
 def corners(box):
     return (box.u_min, box.v_min, box.u_max, box.v_max)
+
+
+def record_by_stamp(topic, kind):
+    """A dict, header stamp -> message, of every message on topic (an image's detections, people and
+    true boxes carry that image's stamp)."""
+    messages = {}
+    rospy.Subscriber(topic, kind, lambda m: messages.__setitem__(m.header.stamp, m), queue_size=100)
+    return messages
+
+
+def drive_for(duration_s, rate_hz, command=None, done=None):
+    """Once the simulated clock runs, publish command (a Twist; None: nothing) on /cmd_vel at rate_hz for
+    duration_s of simulated time or until done() holds. Returns the /cmd_vel publisher."""
+    publisher = rospy.Publisher('/cmd_vel', Twist, queue_size=1)
+    while not rospy.is_shutdown() and rospy.Time.now().to_sec() < 0.1:
+        rospy.sleep(0.05)
+    start = rospy.Time.now()
+    rate = rospy.Rate(rate_hz)
+    while not rospy.is_shutdown() and (rospy.Time.now() - start).to_sec() < duration_s:
+        if done is not None and done():
+            break
+        if command is not None:
+            publisher.publish(command)
+        rate.sleep()
+    return publisher
 
 
 class PerceptionSimTest(unittest.TestCase):
@@ -43,21 +59,9 @@ class PerceptionSimTest(unittest.TestCase):
         rospy.init_node('perception_sim_test')
         duration_s = rospy.get_param('~duration_s', 30.0)
         static_robot = rospy.get_param('~static_robot', True)   # false: the controller drives
-        truth = {}
-        people = {}
-        rospy.Subscriber('/sim/ground_truth/labelled_boxes', TruthBoxArray,
-                         lambda m: truth.__setitem__(m.header.stamp, m), queue_size=100)
-        rospy.Subscriber('/target_identifier/people', PersonArray,
-                         lambda m: people.__setitem__(m.header.stamp, m), queue_size=100)
-        stop = rospy.Publisher('/cmd_vel', Twist, queue_size=1)
-        while not rospy.is_shutdown() and rospy.Time.now().to_sec() < 0.1:
-            rospy.sleep(0.05)
-        start = rospy.Time.now()
-        rate = rospy.Rate(5)
-        while not rospy.is_shutdown() and (rospy.Time.now() - start).to_sec() < duration_s:
-            if static_robot:
-                stop.publish(Twist())
-            rate.sleep()
+        truth = record_by_stamp('/sim/ground_truth/labelled_boxes', TruthBoxArray)
+        people = record_by_stamp('/target_identifier/people', PersonArray)
+        drive_for(duration_s, 5, Twist() if static_robot else None)
 
         counted = good = no_target = 0
         errors = []

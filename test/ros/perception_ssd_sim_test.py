@@ -16,6 +16,8 @@ import rospy
 import rostest
 from geometry_msgs.msg import Twist
 
+from perception_sim_test import corners, drive_for, record_by_stamp
+from person_follower.geometry import match_detections
 from person_follower.msg import PersonArray, TruthBoxArray
 
 MATCH_IOU = 0.5
@@ -23,35 +25,9 @@ MIN_VISIBLE = 0.5
 MIN_DISTANCE_M, MAX_DISTANCE_M = 1.0, 8.0
 
 
-def iou(a, b):
-    iw = min(a[2], b[2]) - max(a[0], b[0]) + 1
-    ih = min(a[3], b[3]) - max(a[1], b[1]) + 1
-    if iw <= 0 or ih <= 0:
-        return 0.0
-    inter = iw * ih
-    area = lambda r: (r[2] - r[0] + 1) * (r[3] - r[1] + 1)  # noqa: E731
-    return inter / float(area(a) + area(b) - inter)
-
-
-def corners(box):
-    return (box.u_min, box.v_min, box.u_max, box.v_max)
-
-
 def match(detections, truth):
     """Found flags per true box and the number of detections matching nobody."""
-    found = [False] * len(truth)
-    unmatched = 0
-    for det in sorted(detections, key=lambda d: -d.confidence):
-        best, best_iou = None, MATCH_IOU
-        for k, box in enumerate(truth):
-            overlap = iou(corners(det), corners(box))
-            if not found[k] and overlap >= best_iou:
-                best, best_iou = k, overlap
-        if best is None:
-            unmatched += 1
-        else:
-            found[best] = True
-    return found, unmatched
+    return match_detections([(d.confidence, corners(d)) for d in detections], [corners(b) for b in truth], MATCH_IOU)
 
 
 class PerceptionSsdSimTest(unittest.TestCase):
@@ -64,21 +40,9 @@ class PerceptionSsdSimTest(unittest.TestCase):
         cmd = Twist()
         cmd.linear.x = rospy.get_param('~cmd_v_mps', 0.0)
         cmd.angular.z = rospy.get_param('~cmd_w_radps', 0.0)
-        truth, detections = {}, {}
-        rospy.Subscriber('/sim/ground_truth/labelled_boxes', TruthBoxArray,
-                         lambda m: truth.__setitem__(m.header.stamp, m), queue_size=100)
-        rospy.Subscriber('/person_detector/detections', PersonArray,
-                         lambda m: detections.__setitem__(m.header.stamp, m), queue_size=100)
-        drive = rospy.Publisher('/cmd_vel', Twist, queue_size=1)
-        while not rospy.is_shutdown() and rospy.Time.now().to_sec() < 0.1:
-            rospy.sleep(0.05)
-        start = rospy.Time.now()
-        rate = rospy.Rate(10)
-        while not rospy.is_shutdown() and (rospy.Time.now() - start).to_sec() < duration_s:
-            if mode == 'empty' and len(detections) >= wanted_frames:
-                break
-            drive.publish(cmd)
-            rate.sleep()
+        truth = record_by_stamp('/sim/ground_truth/labelled_boxes', TruthBoxArray)
+        detections = record_by_stamp('/person_detector/detections', PersonArray)
+        drive = drive_for(duration_s, 10, cmd, done=lambda: mode == 'empty' and len(detections) >= wanted_frames)
         drive.publish(Twist())
 
         frames = seen = found = unmatched = boxes = 0

@@ -5,7 +5,8 @@ import pytest
 
 from person_follower.control.control_laws import (LopGains, RandomSearch, RotateSearch, TrackingGains,
                                                   lop_command, tracking_command)
-from person_follower.control.interfaces import RobotPose, wrap_angle
+from follower_nav.geometry import wrap_angle
+from person_follower.control.interfaces import RobotPose
 
 
 def test_eq9_forward_speed_from_box_area():

@@ -6,8 +6,7 @@ import pytest
 
 from person_follower.evaluation.experiment import (EpisodeSpec, episode_seed, run_spec, summarise,
                                                    wilson_interval, worst_episode)
-from person_follower.evaluation.judge import (Verdict, box_iou, judge_choice, judge_episode, success_time,
-                                              verdicts)
+from person_follower.evaluation.judge import Verdict, judge_choice, judge_episode, success_time, verdicts
 from person_follower.evaluation.metrics import Choice, EpisodeRecord, LabelledBox
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -44,13 +43,6 @@ def hand_built_record(wrong_frames=(3,), reentry_onto_bystander=False):
     record.add_transition(7.0, 'LOP', 'LPP', 'not found at the LOP: LPP (5.00, 0.00)')
     record.add_transition(10.0, 'LPP', 'TRACKING', 're-identified')
     return record
-
-
-def test_box_iou_by_hand():
-    # 10 x 10 boxes overlapping on 5 x 10: 50 / (100 + 100 - 50) = 1/3.
-    assert box_iou((0, 0, 9, 9), (5, 0, 14, 9)) == pytest.approx(1.0 / 3.0)
-    assert box_iou((0, 0, 9, 9), (10, 0, 19, 9)) == 0.0
-    assert box_iou(TARGET_BOX, TARGET_BOX) == 1.0
 
 
 def test_a_choice_is_judged_by_box_then_by_position():

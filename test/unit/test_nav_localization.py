@@ -5,8 +5,9 @@ import os
 import numpy as np
 import pytest
 
+from follower_nav.geometry import wrap_angle
 from follower_nav.localization import (LocalizationParams, ParticleFilter, compose, inverse, kld_sample_count,
-                                       map_to_odom, wrap_angle)
+                                       map_to_odom)
 from follower_nav.map_io import OccupancyMap, load_map
 from person_follower.simulation.raycast import GridRayCaster
 

@@ -7,7 +7,7 @@ import pytest
 
 from person_follower.perception.detector import (Detection, GroundTruthBoxInput, GroundTruthDetector,
                                                  HogDetector, clip_box, make_detector)
-from person_follower.perception.tracker import PersonTracker, iou
+from person_follower.perception.tracker import PersonTracker
 
 VTEST = '/usr/share/doc/opencv-doc/examples/data/vtest.avi'
 BLANK = np.zeros((480, 640, 3), np.uint8)
@@ -76,12 +76,6 @@ def test_hog_finds_pedestrians_in_vtest_where_the_ssd_would():
 
 def box_at(cu, cv, w=40, h=100):
     return Detection(int(cu - w / 2), int(cv - h / 2), int(cu + w / 2) - 1, int(cv + h / 2) - 1, 0.9)
-
-
-def test_iou_by_hand():
-    assert iou((0, 0, 9, 9), (0, 0, 9, 9)) == pytest.approx(1.0)
-    assert iou((0, 0, 9, 9), (5, 0, 14, 9)) == pytest.approx(50 / 150)
-    assert iou((0, 0, 9, 9), (10, 0, 19, 9)) == 0.0
 
 
 def test_track_ids_stay_with_two_walkers_and_a_new_person_gets_a_new_id():

@@ -19,12 +19,12 @@ import numpy as np
 import pytest
 
 from person_follower.evaluation.closed_loop import OPTICAL_IN_CAMERA_LINK, load_config, quaternion_multiply
+from person_follower.geometry import iou
 from person_follower.perception.detector import Detection
 from person_follower.perception.identification_config import identification_from_config
 from person_follower.perception.identifier import Candidate, ExpectedPosition, TargetSelector
 from person_follower.perception.pipeline import front_to_back
 from person_follower.perception.position import CameraIntrinsics, transform_points
-from person_follower.perception.tracker import iou
 from person_follower.simulation.world import SimulationConfig, SimulationWorld
 
 from test_truth_boundary import MAP

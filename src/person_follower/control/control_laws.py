@@ -19,7 +19,8 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from person_follower.control.interfaces import Point2D, RobotPose, wrap_angle
+from follower_nav.geometry import wrap_angle
+from person_follower.control.interfaces import Point2D, RobotPose
 
 
 @dataclass(frozen=True)

@@ -31,6 +31,7 @@ from typing import Callable, Optional, Tuple, Union
 
 import yaml
 
+from follower_nav.geometry import wrap_angle
 from person_follower.control.control_laws import (LopGains, RandomSearch, RotateSearch, TrackingGains,
                                                   lop_command, tracking_command)
 from person_follower.control.interfaces import (ControlOutput, NavFeedback, NavGoal, NavStatus, PeopleFrame,
@@ -432,7 +433,7 @@ class FollowerController:
             if self.goal_index < len(goals):
                 goal_xy = goals[self.goal_index]
                 yaw = self.prediction.goal_yaw_rad
-                turned = yaw is not None and abs(math.remainder(yaw - self.goal.yaw_rad, 2.0 * math.pi)) \
+                turned = yaw is not None and abs(wrap_angle(yaw - self.goal.yaw_rad)) \
                     > self.config.goal_update_yaw_rad
                 if turned or math.hypot(goal_xy[0] - self.goal.x_m, goal_xy[1] - self.goal.y_m) \
                         > self.config.goal_update_distance_m:

@@ -7,7 +7,6 @@ Every input carries the time it was measured (`stamp_s`, on the same clock as th
 fresh input from a stale one.
 """
 import enum
-import math
 from dataclasses import dataclass, field
 from typing import List, Optional, Sequence, Tuple
 
@@ -204,8 +203,3 @@ class ControlOutput:
     time_lost_s: float = 0.0
     time_in_state_s: float = 0.0
     strategy: str = ''
-
-
-def wrap_angle(angle_rad: float) -> float:
-    """Angle wrapped to [-pi, pi)."""
-    return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi

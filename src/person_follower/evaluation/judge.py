@@ -43,6 +43,7 @@ from typing import Optional
 
 from person_follower.evaluation.metrics import (LOSS_STATE_NAMES, distance_travelled_until, path_length,
                                                 sample_at, time_key)
+from person_follower.geometry import iou
 
 IOU_MATCH = 0.5                       # -, a choice's box is the target's at this IoU or more
 POSITION_MATCH_M = 0.5                # m, without a box: a choice this close to the true target is it
@@ -55,17 +56,6 @@ GOAL_HIT_RADIUS_M = 2.0               # m, a goal this close to the true target 
 MAX_FRAME_DURATION_S = 0.5            # s, a frame counts for the time to the next one, at most this
 NOBODY = '(nobody)'                   # identity of a choice matching no true person's box
 ELSEWHERE = '(elsewhere)'             # identity of a position-judged wrong choice
-
-
-def box_iou(a, b):
-    """Intersection over union of two inclusive pixel boxes (u_min, v_min, u_max, v_max)."""
-    w = min(a[2], b[2]) - max(a[0], b[0]) + 1
-    h = min(a[3], b[3]) - max(a[1], b[1]) + 1
-    if w <= 0 or h <= 0:
-        return 0.0
-    area_a = (a[2] - a[0] + 1) * (a[3] - a[1] + 1)
-    area_b = (b[2] - b[0] + 1) * (b[3] - b[1] + 1)
-    return w * h / float(area_a + area_b - w * h)
 
 
 @dataclass(frozen=True)
@@ -83,10 +73,10 @@ def judge_choice(choice, truth_boxes, target_xy):
     if not choice.identified:
         return Verdict(choice.time_s, False, None)
     if choice.box is not None and truth_boxes is not None:
-        overlaps = [(box_iou(choice.box, truth.box), truth) for truth in truth_boxes]
+        overlaps = [(iou(choice.box, truth.box), truth) for truth in truth_boxes]
         best_iou, best = max(overlaps, key=lambda o: o[0], default=(0.0, None))
         identity = best.person_id if best is not None and best_iou >= IOU_MATCH else NOBODY
-        target_iou = max((iou for iou, truth in overlaps if truth.is_target), default=0.0)
+        target_iou = max((overlap for overlap, truth in overlaps if truth.is_target), default=0.0)
         return Verdict(choice.time_s, True, target_iou >= IOU_MATCH, identity, 'box')
     if choice.position_xy is not None and target_xy is not None:
         correct = math.dist(choice.position_xy, target_xy) <= POSITION_MATCH_M

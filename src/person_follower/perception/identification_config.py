@@ -15,6 +15,30 @@ from person_follower.perception.position import DepthPositionEstimator
 
 HSV_MEANING = '[H, S, V] with H in [0, 179], S and V in [0, 255]'
 
+
+def roi_specs(prefix, left_right_top_bottom, below_top_m, max_below_top_m):
+    """The five specs of one part's ROI in a box (identifier.TorsoRoi): ``<prefix>roi_left`` ...
+    ``<prefix>roi_below_top_m``, with their defaults."""
+    left, right, top, bottom = left_right_top_bottom
+    return [
+        Spec(prefix + 'roi_left', left, number(0.0, 1.0, hi_open=True), 'in [0, 1)'),
+        Spec(prefix + 'roi_right', right, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
+        Spec(prefix + 'roi_top', top, number(0.0, 1.0, hi_open=True), 'in [0, 1)'),
+        Spec(prefix + 'roi_bottom', bottom, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
+        Spec(prefix + 'roi_below_top_m', below_top_m, number_list(2, 0.0, float(max_below_top_m)),
+             '[near, far] metres in [0, %g]' % max_below_top_m),
+    ]
+
+
+def roi_from_params(p, prefix):
+    """The TorsoRoi of ``roi_specs(prefix, ...)``'s checked parameters (ValueError when inverted)."""
+    left, right, top, bottom = (p[prefix + k] for k in ('roi_left', 'roi_right', 'roi_top', 'roi_bottom'))
+    if right <= left or bottom <= top:
+        raise ValueError('~{0}roi_right must exceed ~{0}roi_left and ~{0}roi_bottom must exceed ~{0}roi_top'
+                         .format(prefix))
+    return TorsoRoi(top=top, bottom=bottom, left=left, right=right, below_top_m=tuple(p[prefix + 'roi_below_top_m']))
+
+
 SPECS = [
     Spec('detections_topic', '/person_detector/detections', non_empty_string, 'a topic name'),
     Spec('image_topic', '/camera/rgb/image_raw', non_empty_string, 'a topic name'),
@@ -36,11 +60,7 @@ SPECS = [
     Spec('learn_min_saturation', 60, number(0, 255, integer=True), 'an integer in [0, 255]'),
     Spec('learn_hue_margin', 6, number(0, 90, integer=True), 'an integer in [0, 90]'),
     Spec('learn_sv_margin', 30, number(0, 255, integer=True), 'an integer in [0, 255]'),
-    Spec('roi_left', 0.25, number(0.0, 1.0, hi_open=True), 'in [0, 1)'),
-    Spec('roi_right', 0.75, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
-    Spec('roi_top', 0.2, number(0.0, 1.0, hi_open=True), 'in [0, 1)'),
-    Spec('roi_bottom', 0.45, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
-    Spec('roi_below_top_m', [0.35, 0.65], number_list(2, 0.0, 2.0), '[near, far] metres in [0, 2]'),
+    *roi_specs('', (0.25, 0.75, 0.2, 0.45), [0.35, 0.65], 2),
     Spec('kernel_size_px', 3, number(1, 31, integer=True), 'an integer in [1, 31]'),
     Spec('dilate_iterations', 1, number(0, 10, integer=True), 'an integer in [0, 10]'),
     Spec('erode_iterations', 1, number(0, 10, integer=True), 'an integer in [0, 10]'),
@@ -54,11 +74,7 @@ SPECS = [
     Spec('gate_timeout_s', 20.0, number(0.0, lo_open=True), '> 0'),
     Spec('height_tolerance_m', 0.15, number(0.0, lo_open=True), '> 0'),
     Spec('height_learning_frames', 10, number(1, 1000, integer=True), 'an integer in [1, 1000]'),
-    Spec('legs_roi_left', 0.3, number(0.0, 1.0, hi_open=True), 'in [0, 1)'),
-    Spec('legs_roi_right', 0.7, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
-    Spec('legs_roi_top', 0.62, number(0.0, 1.0, hi_open=True), 'in [0, 1)'),
-    Spec('legs_roi_bottom', 0.8, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
-    Spec('legs_roi_below_top_m', [1.05, 1.35], number_list(2, 0.0, 3.0), '[near, far] metres in [0, 3]'),
+    *roi_specs('legs_', (0.3, 0.7, 0.62, 0.8), [1.05, 1.35], 3),
     Spec('part_min_pixels', 40, number(1, 100000, integer=True), 'an integer in [1, 100000]'),
     Spec('part_pixel_stride', 2, number(1, 8, integer=True), 'an integer in [1, 8]'),
     Spec('model_learning_rate', 0.05, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
@@ -101,12 +117,9 @@ SPECS = [
 
 def identification_from_params(p):
     """The plain-Python identification core from the checked parameters (ValueError when inconsistent)."""
-    if p['roi_right'] <= p['roi_left'] or p['roi_bottom'] <= p['roi_top']:
-        raise ValueError('~roi_right must exceed ~roi_left and ~roi_bottom must exceed ~roi_top')
+    roi = roi_from_params(p, '')
     if p['max_depth_m'] <= p['min_depth_m']:
         raise ValueError('~max_depth_m must exceed ~min_depth_m')
-    roi = TorsoRoi(top=p['roi_top'], bottom=p['roi_bottom'], left=p['roi_left'], right=p['roi_right'],
-                   below_top_m=tuple(p['roi_below_top_m']))
     hsv = None
     if not p['learn_colour_at_start']:
         try:
@@ -127,11 +140,10 @@ def identification_from_params(p):
     init = InitSettings(frames=p['init_frames'], max_distance_m=p['init_max_distance_m'],
                         center_tolerance=p['init_center_tolerance'])
     if p['identity_model'] == 'appearance':
-        legs = TorsoRoi(top=p['legs_roi_top'], bottom=p['legs_roi_bottom'], left=p['legs_roi_left'],
-                        right=p['legs_roi_right'], below_top_m=tuple(p['legs_roi_below_top_m']))
-        return TargetIdentification(identifier, estimator, appearance_selector_from_params(p), None, init,
+        selector = appearance_selector_from_params(p)
+        return TargetIdentification(identifier, estimator, selector, None, init,
                                     max_feet_height_m=p['max_feet_height_m'], identity_model='appearance',
-                                    legs_roi=legs, min_part_pixels=p['part_min_pixels'],
+                                    legs_roi=roi_from_params(p, 'legs_'), min_part_pixels=p['part_min_pixels'],
                                     pixel_stride=p['part_pixel_stride'])
     selector = TargetSelector(score_threshold=p['score_threshold'], gate_radius_m=p['gate_radius_m'],
                               max_target_speed_mps=p['max_target_speed_mps'],
@@ -152,8 +164,6 @@ def appearance_selector_from_params(p):
     low, high = p['cue_weight_bounds']
     if not 0.0 < low <= p['prior_cue_weight'] <= high:
         raise ValueError('~cue_weight_bounds must be [low, high] with 0 < low <= ~prior_cue_weight <= high')
-    if p['legs_roi_right'] <= p['legs_roi_left'] or p['legs_roi_bottom'] <= p['legs_roi_top']:
-        raise ValueError('~legs_roi_right must exceed ~legs_roi_left and ~legs_roi_bottom ~legs_roi_top')
     if p['keep_probability'] > p['reid_probability']:
         raise ValueError('~keep_probability must not exceed ~reid_probability')
     model = AppearanceModel(p['model_learning_rate'], p['model_height_learning_rate'])

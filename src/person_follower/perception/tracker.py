@@ -13,19 +13,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from person_follower.geometry import iou
+
 _INFEASIBLE = 1e6
-
-
-def iou(box_a, box_b):
-    """Intersection over union of two (u_min, v_min, u_max, v_max) pixel boxes (inclusive)."""
-    iw = min(box_a[2], box_b[2]) - max(box_a[0], box_b[0]) + 1
-    ih = min(box_a[3], box_b[3]) - max(box_a[1], box_b[1]) + 1
-    if iw <= 0 or ih <= 0:
-        return 0.0
-    inter = iw * ih
-    area_a = (box_a[2] - box_a[0] + 1) * (box_a[3] - box_a[1] + 1)
-    area_b = (box_b[2] - box_b[0] + 1) * (box_b[3] - box_b[1] + 1)
-    return float(inter) / float(area_a + area_b - inter)
 
 
 @dataclass

@@ -36,15 +36,12 @@ from typing import List, Optional
 import numpy as np
 from scipy import ndimage
 
+from follower_nav.geometry import wrap_angle
 from person_follower.prediction.result import GoalHypothesis, PredictionResult
 from person_follower.prediction.trajectory import PAPER_NUM_PREDICTED, FreeSpaceCache, validate_history
 from person_follower.prediction.viewpoints import Viewpoint, ViewpointPlanner, best_first
 
 TWO_PI = 2.0 * math.pi
-
-
-def wrap(angle_rad):
-    return (np.asarray(angle_rad) + math.pi) % TWO_PI - math.pi
 
 
 @dataclass(frozen=True)
@@ -785,7 +782,7 @@ class BeliefPredictor:
             # another wins once the current one's view is seen.)
             current = self.viewpoint
             if current is not None and math.dist((x, y), current.xy) < p.release_distance_m \
-                    and abs(float(wrap(yaw - current.yaw_rad))) < 0.35:
+                    and abs(float(wrap_angle(yaw - current.yaw_rad))) < 0.35:
                 current = None
             viewpoint, ranked = planner.choose(np.array([x, y]), yaw, belief.time_s, snapshots_s, snapshots,
                                                view, current)

@@ -29,16 +29,13 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 from scipy.spatial import cKDTree
 
+from follower_nav.geometry import wrap_angle
 from person_follower.prediction.result import GoalHypothesis, PredictionResult
 from person_follower.prediction.trajectory import PAPER_NUM_PREDICTED, FreeSpaceCache, validate_history
 
 # The 4 forward neighbour offsets (dix, diy) of an 8-connected grid; the graph is undirected.
 _OFFSETS = ((1, 0), (0, 1), (1, 1), (1, -1))
 _EIGHT = np.ones((3, 3), dtype=bool)
-
-
-def _wrap(angle_rad):
-    return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def _line_fit_velocity(times_s, positions_m):
@@ -205,7 +202,7 @@ class MapAwarePredictor:
         if np.count_nonzero(earlier) >= 2 and speed > self.min_speed_mps:
             _, earlier_velocity = _line_fit_velocity(times_s[earlier], positions_m[earlier])
             if np.hypot(*earlier_velocity) > self.min_speed_mps:
-                turn = _wrap(heading - math.atan2(earlier_velocity[1], earlier_velocity[0]))
+                turn = wrap_angle(heading - math.atan2(earlier_velocity[1], earlier_velocity[0]))
                 mean_speed = 0.5 * (speed + float(np.hypot(*earlier_velocity)))
                 curvature = float(np.clip(turn / (mean_speed * w), -self.max_curvature_per_m,
                                           self.max_curvature_per_m))

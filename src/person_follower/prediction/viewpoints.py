@@ -26,13 +26,11 @@ import numpy as np
 from scipy import ndimage
 from scipy.sparse.csgraph import dijkstra
 
+from follower_nav.geometry import wrap_angle
+
 TWO_PI = 2.0 * math.pi
 BEARING_BINS = 36          # 10 degrees
 MIN_TURN_RAD = 0.35        # a look from where the robot stands must turn it at least this much
-
-
-def wrap(angle_rad):
-    return (angle_rad + math.pi) % TWO_PI - math.pi
 
 
 @dataclass
@@ -198,8 +196,8 @@ class ViewpointPlanner:
         windows = cumulative[:, width:width + BEARING_BINS] - cumulative[:, :BEARING_BINS]
         best_window = np.argmax(windows, axis=1)
         gain = windows[np.arange(len(node)), best_window]
-        yaw = wrap((best_window + 0.5 * width) * (TWO_PI / BEARING_BINS))
-        turn_s = np.abs(wrap(yaw - approach)) / p.robot_turn_radps
+        yaw = wrap_angle((best_window + 0.5 * width) * (TWO_PI / BEARING_BINS))
+        turn_s = np.abs(wrap_angle(yaw - approach)) / p.robot_turn_radps
         total_s = travel_s + turn_s + p.viewpoint_overhead_s
         score = np.where(reachable, p.detection_probability * gain / total_s, -1.0)
         order = np.argsort(score)[::-1][:8]
@@ -251,10 +249,10 @@ class ViewpointPlanner:
         best = int(np.argmax(windows))
         if windows[best] <= 0:
             return None
-        yaw = float(wrap((best + 0.5 * width) * (TWO_PI / BEARING_BINS)))
-        if abs(float(wrap(yaw - robot_yaw))) < MIN_TURN_RAD:
+        yaw = float(wrap_angle((best + 0.5 * width) * (TWO_PI / BEARING_BINS)))
+        if abs(float(wrap_angle(yaw - robot_yaw))) < MIN_TURN_RAD:
             return None          # that is the view the camera has now: nothing to turn for
-        turn_s = abs(float(wrap(yaw - robot_yaw))) / p.robot_turn_radps
+        turn_s = abs(float(wrap_angle(yaw - robot_yaw))) / p.robot_turn_radps
         mass = p.detection_probability * float(windows[best])
         return Viewpoint(origin_xy.copy(), yaw, mass / (turn_s + p.viewpoint_overhead_s), mass, 0.0)
 

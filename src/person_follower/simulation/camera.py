@@ -50,10 +50,19 @@ STRIDE_PER_HEIGHT = 0.7          # a gait cycle (two steps) covers this many bod
 SPRITE_INTERPOLATION = cv2.INTER_LINEAR
 SPRITE_WIDTH_FACTOR = 1.0        # sprites are drawn this much narrower than their height scale
 MOVING_MPS = 0.05                # slower people are drawn standing
+NEAREST_BEYOND_RADIUS_M = 0.05   # a person whose axis is nearer than radius + this in front is not drawn
 
 LIGHT_STEPS = 64                 # gains are quantised to 1/64
 LIGHT_GRID_PX = 4                # floor and ceiling gains are looked up every this many pixels
 WALL_LIGHT_INSET_M = 0.05        # a wall's gain is read this far in front of its face (inside the room)
+
+
+def in_camera_frame(xy, camera_xy, camera_yaw):
+    """(forward, left) metres of the floor point xy from a camera at camera_xy looking along camera_yaw."""
+    dx = xy[0] - camera_xy[0]
+    dy = xy[1] - camera_xy[1]
+    return (dx * math.cos(camera_yaw) + dy * math.sin(camera_yaw),
+            -dx * math.sin(camera_yaw) + dy * math.cos(camera_yaw))
 
 
 def lighting_gain(lighting, x, y):
@@ -297,15 +306,13 @@ class Renderer:
     def _draw_sprite_person(self, image, depth, wall_depth, owner, index, camera_xy, camera_yaw, person):
         """Z-buffer one person's sprite into image/depth/owner; return its extent, pixel count, distance."""
         cam = self.camera
-        dx = person.position[0] - camera_xy[0]
-        dy = person.position[1] - camera_xy[1]
-        forward = dx * math.cos(camera_yaw) + dy * math.sin(camera_yaw)
-        left = -dx * math.sin(camera_yaw) + dy * math.cos(camera_yaw)
+        forward, left = in_camera_frame(person.position, camera_xy, camera_yaw)
         r = person.radius_m
-        if forward < r + 0.05:
+        if forward < r + NEAREST_BEYOND_RADIUS_M:
             return None
         sprite = self.sprites.people[person.appearance % len(self.sprites)]
-        view = sprite.view_for(person.heading_rad - math.atan2(dy, dx))
+        bearing = math.atan2(person.position[1] - camera_xy[1], person.position[0] - camera_xy[0])
+        view = sprite.view_for(person.heading_rad - bearing)
         moving = person.speed_mps > MOVING_MPS
         k = sprite.frame_index(view, person.walked_m, moving, STRIDE_PER_HEIGHT * person.height_m)
         frame, bgra = self._sprite_frame(person, view, k)
@@ -352,11 +359,8 @@ class Renderer:
     def _draw_block_person(self, image, depth, wall_depth, owner, index, camera_xy, camera_yaw, person):
         """Z-buffer one person into image/depth/owner; return its extent, unclipped pixel count, distance."""
         cam = self.camera
-        dx = person.position[0] - camera_xy[0]
-        dy = person.position[1] - camera_xy[1]
-        forward = dx * math.cos(camera_yaw) + dy * math.sin(camera_yaw)
-        left = -dx * math.sin(camera_yaw) + dy * math.cos(camera_yaw)
-        if forward < person.radius_m + 0.05:
+        forward, left = in_camera_frame(person.position, camera_xy, camera_yaw)
+        if forward < person.radius_m + NEAREST_BEYOND_RADIUS_M:
             return None
         right = -left
         r = person.radius_m

@@ -6,7 +6,7 @@ control stack; they are not recovery strategies and are never used to score one.
 import math
 
 from person_follower.simulation.lockstep import ReferencePolicy
-from person_follower.simulation.robot import wrap_angle
+from follower_nav.geometry import wrap_angle
 
 
 class GroundTruthFollower(ReferencePolicy):

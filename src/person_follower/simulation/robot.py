@@ -4,10 +4,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-
-def wrap_angle(angle_rad):
-    """Angle wrapped to [-pi, pi)."""
-    return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
+from follower_nav.geometry import wrap_angle
 
 
 def integrate_unicycle(x, y, yaw, v_mps, w_radps, dt_s):

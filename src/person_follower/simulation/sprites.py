@@ -25,6 +25,8 @@ from typing import Dict, Tuple
 import cv2
 import numpy as np
 
+from follower_nav.geometry import wrap_angle
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 DEFAULT_DIR = os.path.join(ROOT, 'data', 'sprites')
 MANIFEST = 'manifest.json'
@@ -85,7 +87,7 @@ class SpritePerson:
         with no other side is the back (else the front) view."""
         def gap(view):
             d = relative_heading_rad - VIEW_ANGLES[view]
-            return abs(math.atan2(math.sin(d), math.cos(d)))
+            return abs(wrap_angle(d))
         wanted = min(VIEWS, key=gap)
         have = set(self.cycles) | {MIRRORED[v] for v in self.cycles if v in MIRRORED}
         if wanted in have:

@@ -10,11 +10,12 @@ from typing import Optional
 import numpy as np
 from scipy import ndimage
 
+from follower_nav.geometry import wrap_angle
 from follower_nav.map_io import load_map
 from person_follower.simulation.camera import CameraModel, PersonView, Renderer
 from person_follower.simulation.people import Walker
 from person_follower.simulation.raycast import GridRayCaster, cast_circles
-from person_follower.simulation.robot import DiffDriveRobot, DriveLimits, wrap_angle
+from person_follower.simulation.robot import DiffDriveRobot, DriveLimits
 from person_follower.simulation.scenario import first_target
 from person_follower.simulation.sprites import load_library
 
