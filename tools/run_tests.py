@@ -31,12 +31,24 @@ def count_junit(path):
         name = '%s.%s' % (case.get('classname', ''), case.get('name', ''))
         if kinds & {'failure', 'error'}:
             failed += 1
-            names.append(name)
+            names.append('%s%s' % (name, failure_reason(case)))
         elif 'skipped' in kinds:
             skipped += 1
         else:
             passed += 1
     return passed, failed, skipped, names
+
+
+def failure_reason(case, limit=600):
+    """': <why>' for a failed JUnit test case, on one line and at most `limit` characters, so that
+    the closing lines of a CI log (often all that is kept of it) say why, not only what, failed."""
+    for child in case:
+        if child.tag in ('failure', 'error'):
+            text = ' '.join(((child.get('message') or '') + ' ' + (child.text or '')).split())
+            if len(text) > limit:
+                text = text[:limit - 3] + '...'
+            return ': ' + text if text else ''
+    return ''
 
 
 def run_units():

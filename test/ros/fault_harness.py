@@ -9,8 +9,9 @@ the stack's clock (sim time) as this node sees it.
     trial.last_input_s, trial.last_moving_cmd_s, trial.standing_s
     trial = rig.kill('person_detector')       # kill -9, then wait until it is back (respawn)
 
-The base's command is read where the base reads it: the topic of type geometry_msgs/Twist the
-simulator subscribes (after cmd_vel_mux), timed by its arrival here. A command is moving when
+The base's command is read where the base reads it: the simulator republishes every /cmd_vel it
+accepts on /sim/base_command, stamped with the sim time it arrived at the base (not at this
+observer, whose own delays would otherwise count as the stack's). A command is moving when
 |v| or |w| exceeds 1e-6; the robot stands when its true speed (/sim/ground_truth/robot) is under
 0.01 m/s and 0.01 rad/s, timed by that message's stamp; the inputs' messages are timed by their
 own stamps too, so that a starved observer does not move them. The observer raises its own
@@ -29,7 +30,7 @@ from xmlrpc.client import ServerProxy
 
 import rosgraph
 import rospy
-from geometry_msgs.msg import Twist
+from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool
 from topic_tools.srv import MuxSelect
@@ -129,8 +130,7 @@ class FaultRig:
         self.states = Series()
         self.people = Series()
         self.arrivals = {name: Series() for name in INPUTS}
-        self.base_topic = self.wait_base_topic()
-        rospy.Subscriber(self.base_topic, Twist, self.on_cmd, queue_size=100)
+        rospy.Subscriber('/sim/base_command', TwistStamped, self.on_cmd, queue_size=100)
         rospy.Subscriber('/sim/ground_truth/robot', Odometry, self.on_robot, queue_size=100)
         rospy.Subscriber('/follower_controller/state', FollowerState, self.on_state, queue_size=100)
         rospy.Subscriber('/target_identifier/people', PersonArray, self.on_people, queue_size=100)
@@ -140,20 +140,8 @@ class FaultRig:
         self.selects = {}       # input -> persistent proxy of its mux's select, made at the first cut
 
     # -- what the stack did ---------------------------------------------------------------
-    def wait_base_topic(self, limit_s=120.0):
-        """The Twist topic the simulator subscribes: what the base receives."""
-        deadline = time.monotonic() + limit_s
-        while time.monotonic() < deadline:
-            _, subscribers, _ = self.master.getSystemState()
-            types = dict(self.master.getTopicTypes())
-            for topic, nodes in subscribers:
-                if '/simulator' in nodes and types.get(topic) == 'geometry_msgs/Twist':
-                    return topic
-            time.sleep(0.5)
-        raise RuntimeError('the simulator subscribes no geometry_msgs/Twist topic')
-
     def on_cmd(self, msg):
-        self.cmd.add(rospy.get_time(), (msg.linear.x, msg.angular.z))
+        self.cmd.add(msg.header.stamp.to_sec(), (msg.twist.linear.x, msg.twist.angular.z))
 
     def on_robot(self, msg):
         self.speed.add(msg.header.stamp.to_sec(), (msg.twist.twist.linear.x, msg.twist.twist.angular.z))
@@ -259,6 +247,19 @@ class FaultRig:
             except (rosgraph.MasterError, OSError):
                 continue
         return pids
+
+    def restarted(self, before, recheck_s=5.0):
+        """The nodes of `before` (from node_pids()) that died since: running under another pid, or
+        not answering for recheck_s of wall time. A node that misses one lookup under load (its
+        XML-RPC server busy, a refused connection) and then answers with the same pid did not die."""
+        deadline = time.monotonic() + recheck_s
+        while True:
+            after = self.node_pids()
+            moved = sorted(n for n in before if n in after and after[n] != before[n])
+            missing = sorted(n for n in before if n not in after)
+            if moved or not missing or time.monotonic() >= deadline:
+                return sorted(moved + missing)
+            time.sleep(0.5)
 
     def kill(self, node, back_limit_s=120.0, input_name='people', pids=None):
         """kill -9 `node`; wait until a new process registers under its name (respawn).

@@ -64,8 +64,7 @@ class FaultInputsTest(unittest.TestCase):
                         failures.append('%s: standing %s s after the last message, moving command at %.2f s'
                                         % (trial.fault, trial.standing_latency_s, trial.cmd_latency_s))
                 rig.wait_moving()
-                after = rig.node_pids()
-                died = sorted(n for n in before if after.get(n) != before[n])
+                died = rig.restarted(before)
                 if died:
                     failures.append('%s: restarted %s' % (trial.fault, died))
         self.assertEqual(failures, [], '\n'.join(failures))
@@ -94,8 +93,7 @@ class FaultInputsTest(unittest.TestCase):
             burst()
             rig.sleep(1.0)
             states = _transitions(rig.states.between(start_s - 0.5, rospy.get_time()))
-            after = rig.node_pids()
-            died = sorted(n for n in before if after.get(n) != before[n])
+            died = rig.restarted(before)
             self.report({'burst': kind, 'states': states, 'restarted': died})
             lost = [s for s in states if s.split(' ')[0] in ('LOP', 'LPP', 'SEARCHING')]
             if lost:

@@ -57,8 +57,8 @@ class FaultKillsTest(unittest.TestCase):
             except AssertionError as exc:
                 resumed = False
                 failures.append('%s: the follower did not resume: %s' % (trial.fault, exc))
+            others = rig.restarted({n: pid for n, pid in before.items() if n != node})
             after = rig.node_pids()
-            others = sorted(n for n in before if n != node and after.get(n) != before[n])
             trial.extra.update({'resumed': resumed, 'others_restarted': others})
             print('FAULT %s' % json.dumps(trial.summary()), flush=True)
             if not trial.extra['respawned']:

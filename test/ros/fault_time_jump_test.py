@@ -46,8 +46,7 @@ class FaultTimeJumpTest(unittest.TestCase):
             except AssertionError as exc:
                 resumed = False
                 failures.append('%s: the follower did not resume: %s' % (trial.fault, exc))
-            after = rig.node_pids()
-            died = sorted(n for n in before if after.get(n) != before[n])
+            died = rig.restarted(before)
             trial.extra.update({'resumed': resumed, 'restarted': died})
             if not any('clock jumped back' in s for s in trial.states):
                 failures.append('%s: no stop for the jump (%s)' % (trial.fault, trial.states))
