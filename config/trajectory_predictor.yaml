@@ -41,6 +41,7 @@ belief:                            # -, any: parameters of the belief predictor 
   num_particles: 2000              # -, [100, 20000]: particles of the belief
   step_s: 0.1                      # s, > 0: longest step of the particles' walk
   velocity_window_s: 1.0           # s, > 0: the seed's velocity is a line fit over this last stretch of the track
+  heading_window_s: 0.25           # s, > 0: ... and its heading a line fit over this newest stretch (a turn in progress goes on along it)
   seed_position_std_m: 0.1         # m, >= 0: spread of the seed round the last observed position
   seed_heading_std_rad: 0.2        # rad, >= 0: spread of the seed's heading round the track's
   seed_speed_std_fraction: 0.2     # -, >= 0: spread of the seed's speed, as a fraction of the track's

@@ -53,6 +53,7 @@ class BeliefParams:
     num_particles: int = 2000
     step_s: float = 0.1                     # longest propagation step
     velocity_window_s: float = 1.0          # the seed velocity: line fit over this last stretch
+    heading_window_s: float = 0.25          # ... its heading: over this shorter, newest stretch (a turn in progress)
     seed_position_std_m: float = 0.1
     seed_heading_std_rad: float = 0.2
     seed_speed_std_fraction: float = 0.2
@@ -121,7 +122,8 @@ class BeliefParams:
                 raise ValueError('belief parameter %s = %r: must be %s' % (name, getattr(self, name), what))
         for name in ('num_particles', 'forecast_particles'):
             need(name, getattr(self, name) >= 1, '>= 1')
-        for name in ('step_s', 'velocity_window_s', 'max_speed_mps', 'speed_relaxation_s', 'wall_comfort_m',
+        for name in ('step_s', 'velocity_window_s', 'heading_window_s', 'max_speed_mps', 'speed_relaxation_s',
+                     'wall_comfort_m',
                      'opening_range_m', 'max_range_m', 'forecast_horizon_s', 'forecast_period_s',
                      'forecast_step_s',
                      'robot_speed_mps', 'robot_turn_radps', 'graph_resolution_m', 'candidate_spacing_m',
@@ -382,7 +384,7 @@ class TargetBelief:
         positions_m = np.asarray(positions_m, dtype=float)
         position, velocity = track_velocity(times_s, positions_m, p.velocity_window_s)
         speed0 = float(np.hypot(*velocity))
-        heading0 = math.atan2(velocity[1], velocity[0])
+        heading0 = seed_heading(times_s, positions_m, velocity, p.heading_window_s)
         rng = self.rng
         self.time_s = self.seed_time_s = float(times_s[-1])
         self.last_seen_xy = position.copy()
@@ -606,6 +608,20 @@ def track_velocity(times_s, positions_m, window_s):
     design = np.column_stack([np.ones_like(tau), tau])
     coefficients, *_ = np.linalg.lstsq(design, positions_m[recent], rcond=None)
     return np.asarray(coefficients[0], dtype=float), np.asarray(coefficients[1], dtype=float)
+
+
+def seed_heading(times_s, positions_m, velocity, window_s):
+    """Heading (rad) of the newest window_s of the track; the longer fit's velocity when that stretch
+    is too short (fewer than 3 samples) or moved less than 0.1 m (a standing target's noise).
+
+    A target turning a corner or into a door as it vanishes walks on along its newest heading,
+    not along the average of the last second (which points between the old and new headings)."""
+    recent = times_s >= times_s[-1] - window_s
+    if np.count_nonzero(recent) >= 3:
+        _, short = track_velocity(times_s[recent], positions_m[recent], window_s)
+        if float(np.hypot(*short)) * (times_s[-1] - times_s[recent][0]) >= 0.1:
+            return math.atan2(short[1], short[0])
+    return math.atan2(velocity[1], velocity[0])
 
 
 # ---------------------------------------------------------------------------------- the predictor

@@ -56,6 +56,7 @@ class ViewpointPlanner:
         resolution = occupancy_map.resolution
         clearance_m = (ndimage.distance_transform_edt(np.pad(free, 1))[1:-1, 1:-1] - 0.5) * resolution
         self._free = free
+        self._clearance_m = clearance_m
         # Patches of floor where a person can stand, and places where the robot fits.
         self.bins_xy = self._lattice(clearance_m >= p.body_clearance_m, p.bin_cell_m)
         self.candidates_xy = self._lattice(clearance_m >= p.viewpoint_clearance_m, p.candidate_spacing_m)
@@ -138,6 +139,13 @@ class ViewpointPlanner:
         flat = np.where(inside, cells[:, 1] * cols + cells[:, 0], rows * cols)
         return self._bin_of_cell[flat]
 
+    def clearance_at(self, xy):
+        """Distance (m) from the point to the nearest wall or unknown cell (0 off the map)."""
+        cell = self.map.world_to_cell(np.asarray(xy, dtype=float).reshape(1, 2))
+        if not self.map.in_bounds(cell)[0]:
+            return 0.0
+        return float(self._clearance_m[cell[0, 1], cell[0, 0]])
+
     def bin_masses(self, snapshots):
         """(T, B) probability mass per patch of equally weighted forecast particles (T, M, 2)."""
         count = len(self.bins_xy)
@@ -208,7 +216,11 @@ class ViewpointPlanner:
                   for i in order if score[i] > 0]
         # Looking from where the robot is (turning only) is a candidate too: near a corner the
         # planner is slow to creep half a metre, and a turn shows the same.
-        here = self._look_from_here(np.asarray(robot_xy, dtype=float), robot_yaw, masses[0])
+        # Not where the robot stands closer to a wall than a viewpoint may be (hugging a corner it cut
+        # while tracking): the wall's edge hides half of what it would see, and eq. 9 cannot drive on.
+        here = None
+        if self.clearance_at(robot_xy) >= p.viewpoint_clearance_m:
+            here = self._look_from_here(np.asarray(robot_xy, dtype=float), robot_yaw, masses[0])
         if here is not None:
             ranked = sorted(ranked + [here], key=lambda v: v.score, reverse=True)[:8]
         if not ranked:
