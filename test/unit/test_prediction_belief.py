@@ -9,7 +9,8 @@ import yaml
 from follower_nav.map_io import FREE, OCCUPIED, OccupancyMap, load_map
 from person_follower.prediction import make_predictor
 from person_follower.prediction.belief import (BeliefParams, BeliefPredictor, CameraView, TargetBelief,
-                                               WalkableSpace, track_velocity, view_from_depth_image)
+                                               WalkableSpace, seed_heading, track_velocity,
+                                               view_from_depth_image)
 from person_follower.prediction.online import online_predictor_from_config
 from person_follower.prediction.viewpoints import ViewpointPlanner
 
@@ -100,6 +101,23 @@ def test_the_seed_velocity_is_a_line_fit_over_the_last_second():
     positions = np.column_stack([np.where(times < 1.85, 0.0, times - 1.85), np.zeros(30)])   # stood, then walked
     position, velocity = track_velocity(times, positions, 1.0)
     assert velocity[0] == pytest.approx(1.0, abs=0.15) and position[0] == pytest.approx(1.05, abs=0.1)
+
+
+def test_the_seed_heading_is_the_newest_stretch_of_a_turning_track():
+    # North at 1 m/s for 2 s, then the last 0.2 s west (into a door just after the corner):
+    # the 0.25 s window holds (0, 2), (-0.1, 2), (-0.2, 2): heading 180 deg exactly; the 1 s
+    # line fit points between north and west.
+    times = np.arange(23) * 0.1
+    positions = np.column_stack([-np.clip(times - 2.0, 0.0, None), np.minimum(times, 2.0)])
+    turning = TargetBelief(BeliefParams.from_dict(dict(QUIET, num_particles=10)), None)
+    turning.seed(times, positions)
+    assert turning.heading == pytest.approx(np.full(10, math.pi))
+    averaged = TargetBelief(BeliefParams.from_dict(dict(QUIET, num_particles=10, heading_window_s=1.0)), None)
+    averaged.seed(times, positions)
+    assert math.radians(90) < averaged.heading[0] < math.radians(135)
+    # A standing track's jitter (< 0.1 m in the window) keeps the longer fit's heading.
+    assert seed_heading(times, positions * 0.0 + [[0.0, 0.0]], np.array([0.0, 1.0]), 0.25) == \
+        pytest.approx(math.pi / 2)
 
 
 def test_a_standing_target_may_go_any_way():
@@ -216,6 +234,24 @@ def test_turning_where_the_robot_stands_is_a_viewpoint(t_junction):
     assert best is not None and best.travel_s == 0.0 and tuple(best.xy) == (11.0, 0.0)
     assert abs(math.remainder(best.yaw_rad - math.pi / 2, 2 * math.pi)) < math.radians(30)
     assert best.mass > 0.5
+
+
+def test_no_look_from_where_the_robot_hugs_a_wall(t_junction):
+    # The same mass up the left branch, but the robot stands 0.25 m from the bar's far wall
+    # (x = 12), as after cutting a corner while tracking: turning there would score best
+    # (0.18 against 0.14), but a viewpoint keeps viewpoint_clearance_m (0.5 m) from walls,
+    # so the robot moves to the lattice place at the junction instead.
+    planner = ViewpointPlanner(BeliefParams(), t_junction)
+    assert planner.clearance_at((11.0, 0.0)) == pytest.approx(0.975)
+    assert planner.clearance_at((11.75, 0.0)) < 0.3
+    snapshots_s = np.arange(0.0, 10.01, 0.5)
+    mass_xy = np.column_stack([np.full(100, 11.0), np.linspace(3.0, 6.0, 100)])
+    snapshots = np.repeat(mass_xy[None], len(snapshots_s), axis=0)
+    view = CameraView(0.0, (11.75, 0.0), 0.0, np.linspace(-0.5, 0.5, 41), np.full(41, 0.2))
+    best, ranked = planner.choose(np.array([11.75, 0.0]), 0.0, 0.0, snapshots_s, snapshots, view)
+    assert best is not None and best.travel_s > 0.0
+    assert all(v.travel_s > 0.0 for v in ranked)
+    assert planner.clearance_at(best.xy) >= BeliefParams().viewpoint_clearance_m
 
 
 # ---------------------------------------------------------------------------------- the predictor
