@@ -55,7 +55,7 @@ belief:                            # -, any: parameters of the belief predictor 
   speed_relaxation_s: 2.0          # s, > 0: a particle's speed returns to its own walking speed in about this time
   body_clearance_m: 0.2            # m, >= 0: a particle's centre keeps this far from walls
   wall_comfort_m: 0.5              # m, > body_clearance_m: closer than this to a wall, a heading turns along it
-  opening_range_m: 1.5             # m, > 0: a side direction free this far is an opening (doorway, branch)
+  opening_range_m: 3.0             # m, > 0: a side direction free this far is an opening (doorway, branch; farther than a wide corridor is wide)
   branch_probability: 0.35         # -, [0, 1]: chance that a particle turns into a side opening as it appears
   detection_probability: 0.85      # -, [0, 1]: a target in the camera's view is found with this chance (the weight of what was seen drops by it)
   fov_margin_rad: 0.05             # rad, >= 0: a person this close to the image's edge is not counted as seen

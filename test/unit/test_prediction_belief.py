@@ -144,6 +144,28 @@ def test_at_the_t_junction_the_walk_splits_and_never_enters_a_wall(t_junction):
     assert np.all(belief.xy[:, 0] < 12.0)              # nobody walked on through the bar's far wall
 
 
+def test_a_door_across_a_wide_corridor_is_an_opening_to_a_walker_on_the_far_side():
+    # office_wing (door_after_corner): the corridor up from the corner spans x in [12.9, 15.2],
+    # the room's doorway is in its left wall (x = 12.9, y in [1.1, 2.5]). A walker going north
+    # at x = 14.7 (where a particle that met the corridor's end wall head-on slides along it) is
+    # 1.8 m from the doorway: a 1.5 m side ray never reaches it, so nobody turns in; with 3 m
+    # the doorway appears and about branch_probability (0.35) of the walkers turn into the room.
+    occupancy_map = load_map(os.path.join(MAPS, 'office_wing.yaml'))
+    times = np.arange(10) * 0.1
+    positions = np.column_stack([np.full(10, 14.7), -0.5 + 1.1 * times])
+    into_room = {}
+    for range_m in (1.5, 3.0):
+        params = BeliefParams.from_dict(dict(QUIET, num_particles=1000, opening_range_m=range_m))
+        belief = TargetBelief(params, WalkableSpace(occupancy_map, params.body_clearance_m, range_m),
+                              np.random.default_rng(0))
+        belief.seed(times, positions)
+        belief.advance(times[-1] + 5.0)
+        into_room[range_m] = np.mean((belief.xy[:, 0] < 12.85) & (belief.xy[:, 1] > 1.15))
+    assert into_room[1.5] == 0.0
+    assert 0.2 < into_room[3.0] < 0.45
+    assert BeliefParams().opening_range_m == 3.0
+
+
 def test_passing_a_doorway_some_walk_through_it():
     # Up the corridor of the tuning map (x in [10, 12]); a doorway in the right wall at
     # y in [2.6, 3.6] leads into a room (x >= 12.2). Walking up from y = -0.3 at 0.8 m/s:

@@ -67,7 +67,7 @@ class BeliefParams:
     speed_relaxation_s: float = 2.0         # speed returns to the particle's own walking speed
     body_clearance_m: float = 0.2           # a particle's centre keeps this far from walls
     wall_comfort_m: float = 0.5             # closer than this to a wall, headings turn along it
-    opening_range_m: float = 1.5            # a side direction free this far is an opening
+    opening_range_m: float = 3.0            # a side direction free this far is an opening (across a corridor)
     branch_probability: float = 0.35        # chance to turn into an opening as it appears
     detection_probability: float = 0.85     # a target in view is found (identified) with this chance
     fov_margin_rad: float = 0.05            # this close to the image edge a person is not counted seen
