@@ -69,6 +69,27 @@ def test_most_likely_near_the_lop_goes_there_first():
     assert out.state == State.LOP and 'most likely still near the LOP (p=0.70)' in out.reason
 
 
+def test_a_viewpoint_at_the_lop_goes_to_the_lop_by_eq_10_first():
+    # Last seen at (3, 0): the LOP. A viewpoint 1.41 m from it (<= 1.5 m) goes to the LOP by
+    # eq. 10 (the robot drives itself: it publishes cmd_vel), one 1.56 m from it straight there.
+    rig = Rig(viewpoint(xy=(4.0, 1.0)))
+    out = lost(rig)
+    assert out.state == State.LOP and 'the viewpoint (4.00, 1.00) is at the LOP' in out.reason
+    assert out.publish_cmd and out.nav_goal is None
+    assert Rig(viewpoint(xy=(4.1, 1.0))).controller.strategy.lop_viewpoint_radius_m == 1.5
+    assert lost(Rig(viewpoint(xy=(4.2, 1.0)))).state == State.LPP
+
+
+def test_the_strategy_without_a_lop_goes_to_the_viewpoint():
+    strategy = BeliefStrategy()
+    at_lop = viewpoint(xy=(4.0, 1.0))(0.0, 0)
+    assert strategy.on_lost(RecoveryContext(0.0, at_lop, 0, 0.5, 3, lop_xy=(3.0, 0.0))).state == State.LOP
+    assert strategy.on_lost(RecoveryContext(0.0, at_lop, 0, 0.5, 3, lop_xy=None)).state == State.LPP
+    # Reached the LOP without finding the target: the viewpoint.
+    step = strategy.after_lop(RecoveryContext(0.0, at_lop, 0, 0.5, 3, lop_xy=(3.0, 0.0)))
+    assert step.state == State.LPP and step.goal_xy == (4.0, 1.0)
+
+
 def test_the_paper_1m_rule_does_not_apply_to_the_belief():
     rig = Rig(viewpoint())
     out = lost(rig, distance_m=0.8)

@@ -605,7 +605,7 @@ class FollowerController:
 
     def _context(self, now_s) -> RecoveryContext:
         return RecoveryContext(now_s, self.prediction, self.goals_tried, self.config.confidence_threshold,
-                               self.config.max_viewpoints)
+                               self.config.max_viewpoints, self.last_observed_xy)
 
     def _finish(self, now_s) -> ControlOutput:
         out = self._out

@@ -11,6 +11,7 @@ add the class to STRATEGIES (one line). A few class attributes say how the contr
 serves a strategy (how often it re-asks the predictor, whether the paper's 1 m rule
 applies, which goal of a prediction it drives to).
 """
+import math
 from dataclasses import dataclass
 from typing import Dict, Optional, Type
 
@@ -33,6 +34,7 @@ class RecoveryContext:
     goals_tried: int                   # LPP goals already finished in this recovery
     confidence_threshold: float
     max_viewpoints: int = 0            # belief: viewpoints visited before searching
+    lop_xy: Optional[Point2D] = None   # the last observed position (eq. 10's goal), None if unknown
 
 
 def _prediction_problem(ctx: RecoveryContext) -> str:
@@ -131,6 +133,11 @@ class BeliefStrategy(RecoveryStrategy):
     searching. A failed prediction (no belief, or one the camera has refuted) falls back
     to the paper's LOP, then searching."""
     name = 'belief'
+    # The belief's first viewpoint this close to the LOP: drive to the LOP by eq. 10 first. The
+    # belief agrees the LOP is where to look from, and eq. 10 gets there and turns the camera
+    # down the target's way faster than a navigation goal (paper_single_corner: the LOP found
+    # the target in 2.1 s, the viewpoint 0.6 m from it by move_base in 4.5 s).
+    lop_viewpoint_radius_m = 1.5
     close_loss_searches = False
     fresh_prediction_each_step = True
     replans_viewpoint = True
@@ -146,6 +153,11 @@ class BeliefStrategy(RecoveryStrategy):
         if near >= 0.5:
             return RecoveryStep(State.LOP, 'target lost, most likely still near the LOP (p=%.2f): going there'
                                 % near)
+        goal = ctx.prediction.goal_xy
+        if ctx.lop_xy is not None and goal is not None and \
+                math.hypot(goal[0] - ctx.lop_xy[0], goal[1] - ctx.lop_xy[1]) <= self.lop_viewpoint_radius_m:
+            return RecoveryStep(State.LOP, 'target lost, the viewpoint (%.2f, %.2f) is at the LOP: going there'
+                                % (goal[0], goal[1]))
         return self._viewpoint_step(ctx, 'target lost (p=%.2f near the LOP)' % near)
 
     def after_lop(self, ctx: RecoveryContext) -> RecoveryStep:
