@@ -26,11 +26,10 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
-from person_follower.evaluation.closed_loop import (OPTICAL_IN_CAMERA_LINK, load_config,  # noqa: E402
-                                                    quaternion_multiply)
+from person_follower.evaluation.closed_loop import load_config  # noqa: E402
 from person_follower.perception.detector import GroundTruthDetector  # noqa: E402
 from person_follower.perception.identification_config import identification_from_config  # noqa: E402
-from person_follower.perception.position import CameraIntrinsics  # noqa: E402
+from person_follower.perception.position import CameraIntrinsics, optical_frame_in_map  # noqa: E402
 from person_follower.perception.tracker import PersonTracker  # noqa: E402
 from person_follower.simulation.scenario import load_scenario  # noqa: E402
 from person_follower.simulation.world import SimulationWorld  # noqa: E402
@@ -92,8 +91,7 @@ def render_frames(count, rng):
         detector.set_ground_truth(truth)
         detections = tracker.update(detector.detect(image), t)
         (x, y), yaw = world.camera_pose()
-        camera = ((x, y, world.camera.height_m),
-                  quaternion_multiply((0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)), OPTICAL_IN_CAMERA_LINK))
+        camera = optical_frame_in_map((x, y), world.camera.height_m, yaw)
         frames.append((t, image, depth, detections, camera))
     cam = world.camera
     return frames, CameraIntrinsics(cam.fx, cam.fy, cam.cx, cam.cy, width=cam.width, height=cam.height)

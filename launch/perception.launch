@@ -1,7 +1,8 @@
 <!-- The paper's Node 1: person detection + tracking, target identification and map positions.
      roslaunch person_follower perception.launch backend:=ssd
-     Include it from sim.launch / vision.launch; in the simulator use backend:=ground_truth
-     (the SSD does not see the simulator's block figures) and surface_to_axis_m:=0.2. -->
+     Include it from sim.launch / vision.launch. sim.launch lays config/sim_world.yaml over its
+     parameters (surface_to_axis_m 0.2 for the simulator's people); a launch file including this one
+     after sim.launch passes surface_to_axis_m:=0.2 itself (its parameter comes later and wins). -->
 <launch>
   <arg name="backend" default="ssd" doc="detector backend: ssd, caffe, hog or ground_truth"/>
   <arg name="image_topic" default="/camera/rgb/image_raw" doc="colour image"/>

@@ -61,7 +61,6 @@
       <arg name="respawn" value="$(arg respawn)"/>
       <arg name="respawn_delay" value="$(arg respawn_delay)"/>
       <arg name="backend" value="$(arg detector)"/>
-      <arg name="surface_to_axis_m" value="0.2"/>
       <arg name="gt_miss_rate" value="$(arg gt_miss_rate)"/>
       <arg name="gt_jitter_px" value="$(arg gt_jitter_px)"/>
     </include>
@@ -95,6 +94,9 @@
     </node>
   </group>
 
+  <!-- What the stack is told about the simulated world (target_identifier/surface_to_axis_m), the
+       same overlay the lockstep runner lays over the defaults: config/sim_world.yaml. -->
+  <rosparam command="load" file="$(find person_follower)/config/sim_world.yaml"/>
   <!-- The robot profile: its keys (simulator/..., follower_controller/..., move_base/...) replace
        the nodes' defaults loaded above. -->
   <rosparam if="$(eval arg('profile') != 'default')" command="load"

@@ -139,6 +139,13 @@ class Navigator:
             self.state = NavState.CANCELLED
             self.reason = 'cancelled'
 
+    def update_from_scan(self, sensor_pose, ranges, angle_min_rad, angle_increment_rad, range_min_m, range_max_m):
+        """One laser scan into the costmap, as nodes/move_base and the lockstep runner feed it:
+        ``scan_in_map`` with the costmap's ``raytrace_range_m``, then ``update_obstacles``."""
+        points, free_points = scan_in_map(sensor_pose, ranges, angle_min_rad, angle_increment_rad, range_min_m,
+                                          range_max_m, self.costmap.params.raytrace_range_m)
+        self.update_obstacles(points, sensor_pose[:2], free_points)
+
     def update_obstacles(self, points_xy, sensor_xy=None, free_points_xy=None):
         """New scan points in the map frame; marks/clears the costmap when the sensor
         position is given. ``free_points_xy`` are end points of beams that returned
@@ -258,12 +265,52 @@ def path_with_headings(path_xy, goal_yaw):
     return poses
 
 
+def scan_in_map(sensor_pose, ranges, angle_min_rad, angle_increment_rad, range_min_m, range_max_m,
+                raytrace_range_m):
+    """(obstacle points, free end points), both (N, 2) in the map, of a laser scan taken from
+    ``sensor_pose`` (x, y, yaw of the laser in the map). Returns within [range_min, range_max] are
+    obstacles; beams that returned nothing (+inf, or beyond range_max) clear free space up to
+    ``raytrace_range_m`` (move_base's clearing on max-range readings); NaN and too-near returns
+    are neither."""
+    x, y, yaw = sensor_pose
+    ranges = np.asarray(ranges, dtype=float)
+    angles = yaw + angle_min_rad + np.arange(len(ranges)) * angle_increment_rad
+    hit = np.isfinite(ranges) & (ranges >= range_min_m) & (ranges <= range_max_m)
+    free = np.isposinf(ranges) | (np.isfinite(ranges) & (ranges > range_max_m))
+    points = np.stack([x + ranges[hit] * np.cos(angles[hit]), y + ranges[hit] * np.sin(angles[hit])], axis=-1)
+    free_points = np.stack([x + raytrace_range_m * np.cos(angles[free]),
+                            y + raytrace_range_m * np.sin(angles[free])], axis=-1)
+    return points, free_points
+
+
+@dataclass
+class NavigationParams:
+    """Every parameter of a Navigator and its parts, as config/move_base.yaml holds them."""
+    costmap: CostmapParams
+    global_planner: GlobalPlannerParams
+    local_planner: LocalPlannerParams
+    navigator: NavigatorParams
+
+
+def read_navigation_params(get):
+    """NavigationParams from a rospy.get_param-like ``get`` (``~costmap/...``, ``~global_planner/...``,
+    ``~local_planner/...`` and the navigator's own ``~...``). Raises ros_params.ParamError naming a bad one."""
+    return NavigationParams(read_dataclass(CostmapParams, get, '~costmap/'),
+                            read_dataclass(GlobalPlannerParams, get, '~global_planner/'),
+                            read_dataclass(LocalPlannerParams, get, '~local_planner/'),
+                            read_dataclass(NavigatorParams, get, '~'))
+
+
+def navigator_from_params(occupancy_map, params):
+    """Costmap + CostmapPlanner + DWAPlanner + Navigator on a map (nodes/move_base: on every /map)."""
+    costmap = Costmap(occupancy_map, params.costmap)
+    return Navigator(costmap, CostmapPlanner(costmap, params.global_planner),
+                     DWAPlanner(params.local_planner, costmap), params.navigator)
+
+
 def build_navigator(occupancy_map, config=None, get=None):
-    """Costmap + CostmapPlanner + DWAPlanner + Navigator from config/move_base.yaml
-    values (a loaded mapping, or a rospy.get_param-like ``get``), as nodes/move_base
-    builds them. Raises ros_params.ParamError naming a bad parameter."""
+    """The Navigator of config/move_base.yaml values (a loaded mapping, or a rospy.get_param-like
+    ``get``) on a map: what nodes/move_base builds (read_navigation_params + navigator_from_params).
+    Raises ros_params.ParamError naming a bad parameter."""
     get = get if get is not None else dict_getter(config or {})
-    costmap = Costmap(occupancy_map, read_dataclass(CostmapParams, get, '~costmap/'))
-    planner = CostmapPlanner(costmap, read_dataclass(GlobalPlannerParams, get, '~global_planner/'))
-    local = DWAPlanner(read_dataclass(LocalPlannerParams, get, '~local_planner/'), costmap)
-    return Navigator(costmap, planner, local, read_dataclass(NavigatorParams, get, '~'))
+    return navigator_from_params(occupancy_map, read_navigation_params(get))

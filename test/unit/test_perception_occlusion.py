@@ -18,13 +18,13 @@ import math
 import numpy as np
 import pytest
 
-from person_follower.evaluation.closed_loop import OPTICAL_IN_CAMERA_LINK, load_config, quaternion_multiply
+from person_follower.evaluation.closed_loop import load_config
 from person_follower.geometry import iou
 from person_follower.perception.detector import Detection
 from person_follower.perception.identification_config import identification_from_config
 from person_follower.perception.identifier import Candidate, ExpectedPosition, TargetSelector
 from person_follower.perception.pipeline import front_to_back
-from person_follower.perception.position import CameraIntrinsics, transform_points
+from person_follower.perception.position import CameraIntrinsics, optical_frame_in_map, transform_points
 from person_follower.simulation.world import SimulationConfig, SimulationWorld
 
 from test_truth_boundary import MAP
@@ -48,8 +48,7 @@ def scene(tmp_path, target_y, person_model='blocks'):
     world = SimulationWorld(load_scenario(str(path)), config=SimulationConfig(person_model=person_model))
     image, depth, truth = world.render_camera()
     (x, y), yaw = world.camera_pose()
-    camera = ((x, y, world.camera.height_m),
-              quaternion_multiply((0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)), OPTICAL_IN_CAMERA_LINK))
+    camera = optical_frame_in_map((x, y), world.camera.height_m, yaw)
     cam = world.camera
     intrinsics = CameraIntrinsics(cam.fx, cam.fy, cam.cx, cam.cy, width=cam.width, height=cam.height)
     boxes = {b.person_id: (b.u_min, b.v_min, b.u_max, b.v_max) for b in truth}

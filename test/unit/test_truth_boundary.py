@@ -1,15 +1,14 @@
 """The truth boundary: the robot's software gets sensor data only, and box order tells nothing."""
 import dataclasses
 import itertools
-import math
 import os
 
 import pytest
 
-from person_follower.evaluation.closed_loop import OPTICAL_IN_CAMERA_LINK, load_config, quaternion_multiply
+from person_follower.evaluation.closed_loop import load_config
 from person_follower.perception.detector import Detection, GroundTruthBoxInput
 from person_follower.perception.identification_config import identification_from_config
-from person_follower.perception.position import CameraIntrinsics
+from person_follower.perception.position import CameraIntrinsics, optical_frame_in_map
 from person_follower.simulation.lockstep import LockstepRunner, Observation, Policy, RobotSetup
 from person_follower.simulation.scenario import load_scenario
 
@@ -82,9 +81,7 @@ def frame_of(scenario):
     world = runner.world
     image, depth, truth = world.render_camera()
     (x, y), yaw = world.camera_pose()
-    translation = (x, y, world.camera.height_m)
-    camera = (translation, quaternion_multiply((0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)),
-                                               OPTICAL_IN_CAMERA_LINK))
+    camera = optical_frame_in_map((x, y), world.camera.height_m, yaw)
     cam = world.camera
     intrinsics = CameraIntrinsics(cam.fx, cam.fy, cam.cx, cam.cy, width=cam.width, height=cam.height)
     return image, depth, truth, camera, intrinsics

@@ -1,8 +1,9 @@
 """The whole follower in lockstep with the simulator, without ROS.
 
 ``FollowerPipeline`` is a lockstep Policy that runs, on each simulated frame, the
-same cores as the ROS nodes, built from the same ``config/*.yaml`` files (and the
-robot profile overlay, when one is chosen):
+same cores as the ROS nodes, built from the same ``config/*.yaml`` files (with
+config/sim_world.yaml laid over them, as sim.launch does, and the robot profile overlay
+when one is chosen):
 
     camera frame -> detector (ground_truth: the anonymous boxes, degraded; ssd: the SSD on the
     rendered image, built from config/person_detector.yaml as nodes/person_detector builds it,
@@ -36,6 +37,7 @@ import yaml
 from follower_nav.localization import LocalizationParams, Localizer, compose
 from follower_nav.map_io import load_map
 from follower_nav.navigator import NavState, build_navigator
+from follower_nav.ros_params import dict_getter, read_dataclass
 from person_follower.control.controller import ControllerConfig, FollowerController
 from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFrame, RobotPose, Scan, State,
                                                 TargetObservation)
@@ -45,14 +47,14 @@ from person_follower.perception.detector import GroundTruthDetector
 from person_follower.perception.detector_config import detector_from_params, params_from_config, tracker_from_params
 from person_follower.perception.identification_config import identification_from_config
 from person_follower.perception.identifier import controller_gates
-from person_follower.perception.position import CameraIntrinsics
+from person_follower.perception.position import CameraIntrinsics, optical_frame_in_map
 from person_follower.prediction.belief import view_from_camera
 from person_follower.prediction.online import online_predictor_from_config, to_control_prediction
 from person_follower.simulation.lockstep import LockstepRunner, Policy
 
 CONFIG_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'config')
-OPTICAL_IN_CAMERA_LINK = (-0.5, 0.5, -0.5, 0.5)    # (x, y, z, w): z forward, x right, y down
 PROFILES = ('default', 'natural')                   # robot profiles: config/robot_<name>.yaml overlays
+SIM_WORLD = 'sim_world'                             # config/sim_world.yaml: the simulator's world, laid under a profile
 LOCALIZERS = ('exact', 'pf')                        # the simulator's map -> odom, or follower_nav's particle filter
 DETECTORS = ('ground_truth', 'ssd')                # the simulator's anonymous boxes, or the SSD on the image
 BASE_PROFILE_KEYS = ('max_linear_mps', 'max_angular_radps', 'max_linear_accel_mps2', 'max_angular_accel_radps2')
@@ -88,15 +90,6 @@ def profile_base(robot_spec, profile):
     values = {key: profile.get('simulator', {}).get('robot_' + key) for key in BASE_PROFILE_KEYS}
     changes = {key: float(value) for key, value in values.items() if value}
     return replace(robot_spec, **changes) if changes else robot_spec
-
-
-def quaternion_multiply(a, b):
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return (aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-            aw * bw - ax * bx - ay * by - az * bz)
 
 
 @dataclass
@@ -140,16 +133,14 @@ def build_detector(options, detector_params):
 
 
 class StackConfig:
-    """Every core's parameters from config/*.yaml with the robot profile laid over them."""
+    """Every core's parameters from config/*.yaml with the simulated world's overlay
+    (config/sim_world.yaml, as sim.launch loads it) and the robot profile laid over them."""
 
     def __init__(self, options):
         cfg = options.config_dir
-        profile = load_profile(options.profile, cfg)
+        profile = merge_overlay(load_config(SIM_WORLD, cfg) or {}, load_profile(options.profile, cfg))
         self.profile = profile
         self.identifier = merge_overlay(load_config('target_identifier', cfg), profile.get('target_identifier'))
-        # The simulator's people are 0.22 m cylinders: their clothes' surface is ~0.2 m from the
-        # body axis (sim.launch sets the same for the ROS identifier).
-        self.identifier['surface_to_axis_m'] = 0.2
         if options.detector not in DETECTORS:
             raise ValueError('detector must be one of %s, got %r' % (', '.join(DETECTORS), options.detector))
         self.detector = params_from_config(merge_overlay(load_config('person_detector', cfg),
@@ -162,8 +153,7 @@ class StackConfig:
         controller_values = merge_overlay(load_config('follower_controller', cfg), profile.get('follower_controller'))
         controller_values['strategy'] = options.strategy
         controller_values['random_seed'] = int(options.seed) & 0x7FFFFFFF
-        known = {f for f in ControllerConfig.__dataclass_fields__}
-        self.controller = ControllerConfig.from_dict({k: v for k, v in controller_values.items() if k in known})
+        self.controller = ControllerConfig.from_dict(controller_values, require_all=True)   # as the node
 
 
 class FollowerPipeline(Policy):
@@ -207,8 +197,7 @@ class FollowerPipeline(Policy):
         """The localizer node's core from config/localizer.yaml, started where the robot starts
         (as the launch files give it the scenario's start) with the configured spread."""
         values = self.config.localizer
-        fields = LocalizationParams.__dataclass_fields__
-        localizer = Localizer(occupancy, LocalizationParams(**{k: v for k, v in values.items() if k in fields}),
+        localizer = Localizer(occupancy, read_dataclass(LocalizationParams, dict_getter(values), '~'),
                               values['transform_tolerance'], np.random.default_rng([self.options.seed, 0x10CA1]))
         covariance = np.diag([values['initial_cov_xx'], values['initial_cov_yy'], values['initial_cov_aa']])
         localizer.set_initial_pose(setup.base.start, covariance, (0.0, 0.0, 0.0))   # odometry starts at zero
@@ -219,11 +208,7 @@ class FollowerPipeline(Policy):
         """map -> base_link: map -> odom (the simulator's, or the particle filter's fed this
         tick's scan) composed with the odometry."""
         if self.localizer is None:
-            mx, my, myaw = observation.map_to_odom
-            ox, oy, oyaw = observation.odom_pose
-            c, s = math.cos(myaw), math.sin(myaw)
-            return (mx + c * ox - s * oy, my + s * ox + c * oy,
-                    math.atan2(math.sin(myaw + oyaw), math.cos(myaw + oyaw)))
+            return compose(observation.map_to_odom, observation.odom_pose)
         if observation.scan is not None:
             lidar = self.setup.lidar
             self.localizer.update(observation.time_s, observation.odom_pose, observation.scan, lidar.angles(),
@@ -233,11 +218,11 @@ class FollowerPipeline(Policy):
         return pose
 
     def camera_to_map(self, pose):
+        """(translation, quaternion) of the optical frame in the map for base_link at pose."""
         cam = self.setup.camera
         x, y, yaw = pose
-        translation = (x + cam.x_offset_m * math.cos(yaw), y + cam.x_offset_m * math.sin(yaw), cam.height_m)
-        yaw_q = (0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
-        return translation, quaternion_multiply(yaw_q, OPTICAL_IN_CAMERA_LINK)
+        return optical_frame_in_map((x + cam.x_offset_m * math.cos(yaw), y + cam.x_offset_m * math.sin(yaw)),
+                                    cam.height_m, yaw)
 
     def expected_gates(self):
         """The controller's gates for the identifier while the target is lost (as nodes/target_identifier)."""
@@ -295,13 +280,13 @@ class FollowerPipeline(Policy):
         return prediction
 
     def update_costmap(self, pose):
-        """The latest scan into the navigator's obstacle layer (map frame)."""
-        points = self.scan.points_xy()
-        c, s = math.cos(pose[2]), math.sin(pose[2])
-        world_points = np.column_stack((pose[0] + c * points[:, 0] - s * points[:, 1],
-                                        pose[1] + s * points[:, 0] + c * points[:, 1]))
-        offset = self.setup.lidar.x_offset_m
-        self.navigator.update_obstacles(world_points, (pose[0] + offset * c, pose[1] + offset * s))
+        """The latest scan into the navigator's costmap, as nodes/move_base feeds it (returns marked,
+        beams that returned nothing cleared up to raytrace_range_m), from the laser's pose in the map."""
+        scan = self.scan
+        x, y, yaw = pose
+        laser_pose = (x + scan.origin_x_m * math.cos(yaw), y + scan.origin_x_m * math.sin(yaw), yaw)
+        self.navigator.update_from_scan(laser_pose, scan.ranges_m, scan.angle_min_rad, scan.angle_increment_rad,
+                                        scan.range_min_m, scan.range_max_m)
 
     def nav_feedback(self):
         state = self.navigator.state
