@@ -8,7 +8,7 @@ from follower_nav.costmap import Costmap, CostmapParams
 from follower_nav.global_planner import CostmapPlanner, GlobalPlannerParams
 from follower_nav.local_planner import DWAPlanner, LocalPlannerParams
 from follower_nav.map_io import OccupancyMap
-from follower_nav.navigator import NavState, Navigator, NavigatorParams
+from follower_nav.navigator import NavState, Navigator, NavigatorParams, scan_in_map
 
 DT = 0.1
 
@@ -214,3 +214,13 @@ def test_back_up_leaves_a_door_frame_it_touches_but_not_into_a_wall_behind():
     beside_behind = np.array([[-0.03, 0.24]])          # touching, a little behind: it would graze it
     recovery.start((0.0, 0.0, 0.0), 0.0, None)
     assert recovery.step((0.0, 0.0, 0.0), 0.1, beside_behind) == (0.0, 0.0, True)
+
+
+def test_scan_in_map_marks_returns_and_clears_along_max_range_beams():
+    # A laser at (1, 2) facing +y; 4 beams at -90, 0, 90, 180 deg from its heading (+x, +y, -x, -y).
+    ranges = [2.0, math.inf, 0.01, 9.0]          # a return, nothing, too near, beyond range_max
+    points, free = scan_in_map((1.0, 2.0, math.pi / 2), ranges, -math.pi / 2, math.pi / 2, 0.05, 8.0, 3.0)
+    assert points == pytest.approx(np.array([[3.0, 2.0]]))              # 2 m along +x
+    assert free == pytest.approx(np.array([[1.0, 5.0], [1.0, -1.0]]))  # 3 m along +y and along -y
+    points, free = scan_in_map((0.0, 0.0, 0.0), [math.nan, 1.0], 0.0, 1.0, 0.05, 8.0, 3.0)
+    assert points == pytest.approx(np.array([[math.cos(1.0), math.sin(1.0)]])) and free.shape == (0, 2)

@@ -90,11 +90,10 @@ ROUTES = {
         recorded_keys(read_navigation_params),
         ('read_navigation_params(', 'build_navigator('),
         {'global_frame': 'the runner works in the map frame', 'robot_base_frame': 'no tf',
-         'controller_frequency_hz': 'the runner steps the navigator every PipelineOptions.nav_period_s',
          'costmap_publish_frequency_hz': 'nothing to publish', 'transform_tolerance_s': 'no tf',
          'odom_timeout_s': 'odometry comes every tick', 'scan_timeout_s': 'the scan comes every tick',
          'scan_tf_timeout_s': 'no tf'},
-        set()),
+        {'controller_frequency_hz'}),
     'localizer': (
         fields(LocalizationParams),
         ("read_dataclass(LocalizationParams, get, '~')",
@@ -138,9 +137,11 @@ def test_node_only_and_both_keys_are_read_where_declared():
         for key in set(node_only) | both:
             assert "'~%s'" % key in text or "'%s'" % key in text, 'nodes/%s does not read %s' % (node, key)
         for key in both:
-            assert "'%s'" % key in closed_loop, 'closed_loop.py does not read %s/%s' % (node, key)
+            assert "'%s'" % key in closed_loop or "'~%s'" % key in closed_loop, \
+                'closed_loop.py does not read %s/%s' % (node, key)
         for key in node_only:
-            assert "'%s'" % key not in closed_loop, '%s/%s is read by closed_loop.py: not node-only' % (node, key)
+            assert "'%s'" % key not in closed_loop and "'~%s'" % key not in closed_loop, \
+                '%s/%s is read by closed_loop.py: not node-only' % (node, key)
 
 
 def test_the_navigation_builder_reads_its_dataclasses():

@@ -37,7 +37,7 @@ import yaml
 from follower_nav.localization import LocalizationParams, Localizer, compose
 from follower_nav.map_io import load_map
 from follower_nav.navigator import NavState, build_navigator
-from follower_nav.ros_params import dict_getter, read_dataclass
+from follower_nav.ros_params import dict_getter, read_dataclass, read_value
 from person_follower.control.controller import ControllerConfig, FollowerController
 from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFrame, RobotPose, Scan, State,
                                                 TargetObservation)
@@ -104,7 +104,7 @@ class PipelineOptions:
     detector: str = 'ground_truth'      # DETECTORS
     detector_rate_hz: float = 0.0       # frames through the detector per second, the newest each time (0: every frame)
     control_every_frames: int = 1       # controller cycles per camera frame
-    nav_period_s: float = 0.1           # navigator (local planner) cycle
+    nav_period_s: Optional[float] = None   # navigator cycle, s (None: 1 / move_base's controller_frequency_hz)
     config_dir: Optional[str] = None
     seed: int = 0                       # the episode's seed: detector noise and the random search
     on_transition: Optional[object] = None   # callable(Transition) for live printing
@@ -147,6 +147,9 @@ class StackConfig:
                                                          profile.get('person_detector')))
         self.predictor = merge_overlay(load_config('trajectory_predictor', cfg), profile.get('trajectory_predictor'))
         self.navigation = merge_overlay(load_config('move_base', cfg), profile.get('move_base'))
+        frequency_hz = read_value(dict_getter(self.navigation), '~controller_frequency_hz', 10.0,
+                                  lambda v: 1 <= v <= 100, 'must be in [1, 100]')       # as nodes/move_base
+        self.nav_period_s = options.nav_period_s or 1.0 / frequency_hz
         if options.localizer not in LOCALIZERS:
             raise ValueError('localizer must be one of %s, got %r' % (', '.join(LOCALIZERS), options.localizer))
         self.localizer = merge_overlay(load_config('localizer', cfg), profile.get('localizer'))
@@ -344,8 +347,9 @@ class FollowerPipeline(Policy):
             self.command = (out.cmd_v_mps, out.cmd_w_radps) if out.publish_cmd else None
 
         if self.command is None:            # LPP: navigation drives
-            if t - self.last_nav_s >= self.options.nav_period_s - 1e-9:
-                dt = t - self.last_nav_s if math.isfinite(self.last_nav_s) else self.options.nav_period_s
+            period_s = self.config.nav_period_s
+            if t - self.last_nav_s >= period_s - 1e-9:
+                dt = t - self.last_nav_s if math.isfinite(self.last_nav_s) else period_s
                 self.last_nav_s = t
                 cmd = self.navigator.step(pose, observation.odom_velocity, t, dt)
                 self.nav_command = (cmd.v_mps, cmd.w_radps)
