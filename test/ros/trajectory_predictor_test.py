@@ -155,6 +155,13 @@ class TrajectoryPredictorTest(unittest.TestCase):
         self.assertAlmostEqual(aware.goal.pose.position.x, 11.6, delta=0.5)
         hypotheses = self.received['/map_aware_predictor'].wait_count('goal_hypotheses', 1)
         self.assertGreaterEqual(len(hypotheses.poses), 1)
+        # The service carries the same ranked hypotheses, the goal first (the controller's LPP
+        # tries them in turn, as in the lockstep runner); the paper's LR has none.
+        self.assertEqual([(p.position.x, p.position.y) for p in aware.hypotheses.poses],
+                         [(p.position.x, p.position.y) for p in hypotheses.poses])
+        self.assertAlmostEqual(aware.hypotheses.poses[0].position.x, aware.goal.pose.position.x, places=6)
+        self.assertAlmostEqual(aware.hypotheses.poses[0].position.y, aware.goal.pose.position.y, places=6)
+        self.assertEqual(len(lr.hypotheses.poses), 0)
 
     def test_3_timeout_without_frames_predicts_again(self):
         before = {node: self.received[node].count.get('predicted_path', 0) for node in NODES}
