@@ -12,6 +12,14 @@ joined by online boosting). Per person and frame, from the person's own pixels o
   light gets brighter or darker — and the 10th / 50th / 90th percentiles of log V;
 - **height** (top of the head above the floor, from depth).
 
+Where a person has no usable depth (NaN, out of range), the parts cannot be placed at their
+depth nor masked to the person's own pixels: they are the box fractions, every pixel of them,
+and that descriptor differs from the depth-owned one even for the same person. Like is
+compared with like: the selector keeps a second model of the box-fraction descriptor
+(``box_model``, with its own cue statistics), learned alongside from the same certain frames,
+and a candidate described by box fractions is compared with that one; its depth-based cues
+(height, expected position) are then absent, not failed.
+
 A candidate is compared with the target's model (``AppearanceModel``) by *cues*, each a
 distance: Hellinger distance of the torso and of the legs histograms, brightness
 residual after the one gain (light level) that best explains both parts, that gain
@@ -36,7 +44,7 @@ high probability, no second candidate near it, its box overlapping nobody else's
 """
 import math
 from dataclasses import dataclass, field
-from typing import Optional
+from typing import Callable, Optional
 
 import cv2
 import numpy as np
@@ -75,6 +83,7 @@ class Descriptor:
     torso: Optional[PartDescriptor] = None
     legs: Optional[PartDescriptor] = None
     height_m: float = float('nan')
+    depth_placed: bool = True   # parts placed at the person's depth and masked to its pixels; False: box fractions
 
 
 def describe_part(image_bgr, roi, mask=None, min_pixels=40, stride=1, mask_strided=False):
@@ -374,6 +383,9 @@ class AppearanceCandidate:
     position_xy: Optional[tuple] = None   # map metres, None without valid depth
     reliable: bool = True                 # false when the box's depth is someone else's
     box: Optional[tuple] = None           # (u_min, v_min, u_max, v_max) px
+    # () -> the box-fraction Descriptor of the same person, for the box model to learn alongside
+    # (called only for a certain frame's target; None: not available).
+    describe_by_box: Optional[Callable[[], Descriptor]] = None
     # Filled by the selector:
     distances: dict = field(default_factory=dict)
     z: dict = field(default_factory=dict)
@@ -409,27 +421,44 @@ class AppearanceSelector:
     """The target among a frame's candidates from the appearance model, the expected
     position and the people seen with it; or nobody (and why: not seen or ambiguous)."""
 
-    def __init__(self, model, stats, combiner, settings=None):
+    def __init__(self, model, stats, combiner, settings=None, box_model=None, box_stats=None):
         self.model = model
         self.stats = stats
+        # The model of the box-fraction descriptor (people without usable depth) and its statistics:
+        # by default alike to the depth model's, learned alongside it.
+        self.box_model = box_model or AppearanceModel(model.learning_rate, model.height_learning_rate,
+                                                      model.min_part_samples)
+        self.box_stats = box_stats or CueStats(stats.floors, stats.rate, stats.z_max)
         self.combiner = combiner
         self.s = settings or SelectorSettings()
         self.reset_tracks()
 
+    def model_for(self, descriptor):
+        """(model, cue statistics) that describe like ``descriptor``: depth-placed or box fractions."""
+        if descriptor is None or descriptor.depth_placed:
+            return self.model, self.stats
+        return self.box_model, self.box_stats
+
     def reset_tracks(self):
         self.target_track = None          # MapTrack of the target
         self.target_id = None             # tracker id of the target's last sighting
-        self.last_seen_s = None
+        self.last_seen_s = None           # the target's last sighting with a map position
+        self.last_chosen_s = None         # its last sighting, with or without one
         self.others = {}                  # tracker id -> MapTrack of people seen with the target
         self.ambiguous = False
 
     # -- INIT ------------------------------------------------------------------------------
-    def initialise(self, descriptors, target, others, time_s):
-        """INIT done: the model from the target's descriptors; ``target`` and ``others`` are the
-        last INIT frame's AppearanceCandidates (the others as the first negatives)."""
-        self.model.learn(descriptors)
-        for d in descriptors:
-            self.stats.update(self.model.distances(d))
+    def initialise(self, descriptors, target, others, time_s, box_descriptors=()):
+        """INIT done: the model from the target's descriptors (and the box model from the same frames'
+        box-fraction descriptors); ``target`` and ``others`` are the last INIT frame's
+        AppearanceCandidates (the others as the first negatives)."""
+        for model, stats, seen in ((self.model, self.stats, descriptors),
+                                   (self.box_model, self.box_stats, list(box_descriptors))):
+            if not seen:
+                continue
+            model.learn(seen)
+            for d in seen:
+                stats.update(model.distances(d))
         self._remember(target, time_s)
         for other in others:
             self._remember_other(other, time_s)
@@ -458,7 +487,9 @@ class AppearanceSelector:
             if own_gate:
                 gates.append((self.expected_position(time_s), radius))
             gates += [(np.asarray(g.xy, float), g.radius_m) for g in extra_gates]
-        continuing_id = self.target_id if unseen_s <= self.s.track_keep_s else None
+        # The track's continuity counts any sighting, with a position or without (depth unusable).
+        unchosen_s = math.inf if self.last_chosen_s is None else time_s - self.last_chosen_s
+        continuing_id = self.target_id if unchosen_s <= self.s.track_keep_s else None
         for c in candidates:
             self._score(c, time_s, gates, own_gate, radius, continuing_id)
         eligible = [i for i, c in enumerate(candidates) if c.eligible]
@@ -483,7 +514,8 @@ class AppearanceSelector:
     def _score(self, c, time_s, gates, own_gate, radius, continuing_id):
         c.z, c.eligible, c.why = {}, False, ''
         c.log_odds, c.appearance_log_odds, c.probability = -math.inf, -math.inf, 0.0
-        c.distances = self.model.distances(c.descriptor)
+        model, stats = self.model_for(c.descriptor)
+        c.distances = model.distances(c.descriptor) if model.ready else {}
         if not c.reliable:
             c.why = 'depth of someone else'
             return
@@ -506,11 +538,14 @@ class AppearanceSelector:
         if c.descriptor.torso is None:
             c.why = 'no torso pixels of its own'
             return
-        z = {cue: self.stats.z(cue, d) for cue, d in distances.items()}
+        if not model.ready:
+            c.why = 'no depth, and no model of the box-fraction descriptor'
+            return
+        z = {cue: stats.z(cue, d) for cue, d in distances.items()}
         if not continuing:
             # A new track must show what the model knows: a part it cannot show (legs below the
-            # image, the head cut off) counts as mildly unusual, not as a match.
-            for cue, known in (('legs_colour', self.model.legs is not None and self.model.mature('legs')),
+            # image, the head cut off, no depth for the height) counts as mildly unusual, not as a match.
+            for cue, known in (('legs_colour', model.legs is not None and model.mature('legs')),
                                ('height', self.model.height_m is not None)):
                 if known and cue not in z:
                     z[cue] = self.s.unverified_cue_z
@@ -574,7 +609,8 @@ class AppearanceSelector:
                      and not boxes_touch(best.box, c.box, self.s.overlap_margin_px)]
         negative_zs = []
         for c in negatives:
-            z = c.z or {cue: self.stats.z(cue, d) for cue, d in c.distances.items()}
+            stats = self.model_for(c.descriptor)[1]
+            z = c.z or {cue: stats.z(cue, d) for cue, d in c.distances.items()}
             if c.position_xy is not None and self.target_track is not None and 'position' not in z:
                 radius = self.gate_radius(time_s)
                 z['position'] = min(self.stats.z_max, 3.0 * math.dist(c.position_xy,
@@ -586,9 +622,17 @@ class AppearanceSelector:
             self.combiner.update(best.z, negative_zs)
         self.stats.update(best.distances)
         self.model.update(best.descriptor)
+        if best.describe_by_box is not None:
+            # The same frame described by box fractions, into the box model (used without depth).
+            by_box = best.describe_by_box()
+            if by_box is not None and by_box.torso is not None:
+                if self.box_model.ready:
+                    self.box_stats.update(self.box_model.distances(by_box))
+                self.box_model.update(by_box)
 
     def _remember(self, c, time_s):
         self.target_id = c.track_id
+        self.last_chosen_s = time_s
         self.others.pop(c.track_id, None)
         if c.position_xy is not None:
             s = self.s

@@ -14,6 +14,10 @@ learned at INIT) with the position and height gates of ``identifier.TargetSelect
 ``appearance``, the online appearance model of ``appearance.py``. Until INIT is done
 (the range or the model learned from the person standing centred in front of the robot
 within ``init_max_distance_m`` for ``init_frames`` frames) no target is reported.
+
+Frames come in time order: one stamped before the newest frame processed (a camera driver or
+a bag replaying old images) raises ``StaleFrame`` and changes nothing; the node skips it
+(``forget_timeline`` after the clock jumped back starts a new order).
 """
 import math
 from dataclasses import dataclass, field
@@ -30,6 +34,10 @@ OTHER_BGR = (0, 0, 230)       # red boxes for the others,
 ROI_BGR = (230, 0, 0)         # a blue torso ROI,
 BLOB_BGR = (255, 255, 255)    # white rectangles on the colour blobs.
 IDENTITY_MODELS = ('hsv', 'appearance')
+
+
+class StaleFrame(ValueError):
+    """A frame older than the newest one processed: it belongs to the past and is not used."""
 
 
 @dataclass
@@ -150,8 +158,10 @@ class TargetIdentification:
     legs_roi: object = None          # appearance: identifier.TorsoRoi placed on the legs
     min_part_pixels: int = 40        # appearance: fewer own pixels in a part: the part is not seen
     pixel_stride: int = 2            # appearance: every n-th pixel of a part is described
+    newest_time_s: float = field(default=None, init=False)   # stamp of the newest frame processed
     _init_heights: list = field(default_factory=list, init=False, repr=False)
     _init_descriptors: list = field(default_factory=list, init=False, repr=False)
+    _init_box_descriptors: list = field(default_factory=list, init=False, repr=False)
 
     def __post_init__(self):
         if self.identity_model not in IDENTITY_MODELS:
@@ -181,6 +191,9 @@ class TargetIdentification:
         ``camera_to_map`` is (translation xyz, quaternion xyzw) of the camera frame in
         map, or None (then no map positions, and no target choice by position).
         """
+        if self.newest_time_s is not None and time_s < self.newest_time_s:
+            raise StaleFrame('a frame %.3f s older than the newest processed' % (self.newest_time_s - time_s))
+        self.newest_time_s = time_s
         observations = [None] * len(detections)
         pixels = PixelOwnership(depth_m, self.estimator.depth_band_m) if depth_m is not None else None
         height_px, margin_px = image_bgr.shape[0], self.estimator.feet_margin_px
@@ -215,7 +228,7 @@ class TargetIdentification:
             observations[index] = obs
 
         if self.appearance:
-            return self._choose_by_appearance(observations, image_bgr.shape[1], time_s, extra_gates)
+            return self._choose_by_appearance(observations, image_bgr, time_s, extra_gates)
         if self.learning:
             self._learn(image_bgr, observations, image_bgr.shape[1])
             return observations, -1
@@ -228,8 +241,33 @@ class TargetIdentification:
             observations[target].is_target = True
         return observations, target
 
+    def forget_timeline(self):
+        """The clock jumped back: the frame order and the target's last sightings start again
+        (the learned colour or appearance and the height stay)."""
+        self.newest_time_s = None
+        if self.appearance:
+            self.selector.reset_tracks()
+            return
+        height_m = self.selector.target_height_m
+        self.selector.reset()
+        if height_m is not None:
+            self.selector.set_target_height(height_m)
+
     # -- the appearance model ------------------------------------------------------------------
+    def _describe_by_box(self, image_bgr, pixels, box):
+        """The box-fraction descriptor (no depth: parts at fractions of the box, every pixel of them
+        but a nearer person's; no height), what a person without usable depth is described by."""
+        stride = self.pixel_stride
+        parts = (self.identifier.roi.of_box(*box), self.legs_roi.of_box(*box))
+        torso, legs = (None if roi is None else
+                       describe_part(image_bgr, roi, pixels.own_mask(roi, None, stride) if pixels else None,
+                                     self.min_part_pixels, stride, mask_strided=True)
+                       for roi in parts)
+        return Descriptor(torso, legs, float('nan'), depth_placed=False)
+
     def _describe(self, image_bgr, pixels, box, torso_roi, estimate, surface, intrinsics, height_m):
+        if estimate is None:
+            return self._describe_by_box(image_bgr, pixels, box)
         stride = self.pixel_stride
         # Rows below the box top scale with the depth of the person's front (the head top is on it).
         parts = [torso_roi, self.legs_roi.of_box(*box, depth_m=surface, fy_px=intrinsics.fy)]
@@ -239,15 +277,21 @@ class TargetIdentification:
                        for roi in parts)
         return Descriptor(torso, legs, height_m)
 
-    @staticmethod
-    def _candidate(obs):
+    def _candidate(self, obs, image_bgr):
         det = obs.detection
         xy = None if obs.position_map is None else (float(obs.position_map[0]), float(obs.position_map[1]))
+        box = (det.u_min, det.v_min, det.u_max, det.v_max)
+        by_box = None
+        if obs.descriptor.depth_placed:
+            # For learning (a certain frame: nobody overlaps, so every box pixel is the person's).
+            def by_box():
+                return self._describe_by_box(image_bgr, None, box)
         return AppearanceCandidate(det.track_id, obs.descriptor, xy, reliable=not obs.depth_mismatch,
-                                   box=(det.u_min, det.v_min, det.u_max, det.v_max))
+                                   box=box, describe_by_box=by_box)
 
-    def _choose_by_appearance(self, observations, width_px, time_s, extra_gates):
-        candidates = [self._candidate(o) for o in observations]
+    def _choose_by_appearance(self, observations, image_bgr, time_s, extra_gates):
+        width_px = image_bgr.shape[1]
+        candidates = [self._candidate(o, image_bgr) for o in observations]
         if self.learning:
             self._learn_appearance(observations, candidates, width_px, time_s)
             return observations, -1
@@ -275,10 +319,14 @@ class TargetIdentification:
         if index is None or observations[index].descriptor.torso is None:
             return
         self._init_descriptors.append(observations[index].descriptor)
+        by_box = candidates[index].describe_by_box()
+        if by_box.torso is not None:
+            self._init_box_descriptors.append(by_box)
         if len(self._init_descriptors) >= self.init.frames:
             others = [c for i, c in enumerate(candidates) if i != index and c.position_xy is not None
                       and c.reliable]
-            self.selector.initialise(self._init_descriptors, candidates[index], others, time_s)
+            self.selector.initialise(self._init_descriptors, candidates[index], others, time_s,
+                                     self._init_box_descriptors)
 
     def _locate(self, obs, camera_to_map):
         """Map position and height; flag a box whose depth is someone else's.
