@@ -12,6 +12,7 @@
   <arg name="map_frame" default="map" doc="frame of the published positions"/>
   <arg name="learn_colour_at_start" default="false" doc="INIT: learn the target HSV range at start"/>
   <arg name="init_max_distance_m" default="" doc="INIT: learn the person centred nearer than this, m ('': the config's)"/>
+  <arg name="identity_model" default="" doc="hsv or appearance ('': the config's, hsv)"/>
   <arg name="surface_to_axis_m" default="0.15" doc="clothes surface to body axis, m (simulator people: 0.2)"/>
   <arg name="caffe_prototxt" default="" doc="MobileNet-SSD prototxt (backend caffe)"/>
   <arg name="caffe_model" default="" doc="MobileNet-SSD caffemodel (backend caffe)"/>
@@ -44,6 +45,7 @@
     <param name="map_frame" value="$(arg map_frame)"/>
     <param name="learn_colour_at_start" value="$(arg learn_colour_at_start)"/>
     <param name="surface_to_axis_m" value="$(arg surface_to_axis_m)"/>
+    <param if="$(eval arg('identity_model') != '')" name="identity_model" value="$(arg identity_model)"/>
     <param if="$(eval arg('init_max_distance_m') != '')" name="init_max_distance_m" type="double"
            value="$(arg init_max_distance_m)"/>
   </node>

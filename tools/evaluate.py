@@ -330,8 +330,15 @@ def main():
                         help='ssd: the SSD on the rendered sprites, as the node runs it (slower)')
     parser.add_argument('--detector-rate-hz', type=float, default=0.0,
                         help='frames through the detector per second, the newest each time (0: every frame)')
+    parser.add_argument('--config-dir', default=None,
+                        help='a folder of config/*.yaml to run the stack with instead of config/ (e.g. a copy '
+                             'with target_identifier.yaml\'s identity_model changed); every file must be there')
     parser.add_argument('--ros', action='store_true', help='also run the paper scenario through ROS and compare')
     args = parser.parse_args()
+    if args.config_dir is not None:
+        args.config_dir = os.path.abspath(args.config_dir)
+        if not os.path.isdir(args.config_dir):
+            parser.error('--config-dir %s is not a folder' % args.config_dir)
     if args.episodes < 1:
         parser.error('--episodes must be >= 1')
     if args.strategies:
@@ -358,7 +365,8 @@ def main():
     localizers = ('exact', 'pf') if args.localizer == 'pf' else ('exact',)
     specs = [EpisodeSpec(path, strategy, model, episode, args.seed, not args.no_randomise, patience, args.profile,
                          localizer=localizer, odom_noise=args.odom_noise,
-                         detector=args.detector, detector_rate_hz=args.detector_rate_hz)
+                         detector=args.detector, detector_rate_hz=args.detector_rate_hz,
+                         config_dir=args.config_dir)
              for patience in patiences for path in scenario_paths.values() for strategy, model in methods
              for localizer in localizers for episode in range(args.episodes)]
     os.makedirs(args.out, exist_ok=True)
@@ -383,6 +391,7 @@ def main():
     summary['results'] = summary['by_patience'][patiences[0]]['results']
     summary['table2'] = summary['by_patience'][patiences[0]]['table2']
     summary.update(localizer=args.localizer, odom_noise=args.odom_noise, detector=args.detector,
+                   config_dir=args.config_dir,
                    detector_rate_hz=args.detector_rate_hz,
                    total_episodes=len(specs), wall_time_s=round(wall_s, 1),
                    episodes_per_minute=round(60.0 * len(specs) / wall_s, 2), jobs=args.jobs,

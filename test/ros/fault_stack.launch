@@ -17,6 +17,10 @@
   <arg name="start_x" default="15.0"/>
   <arg name="start_y" default="-4.5"/>
   <arg name="start_yaw" default="0.0"/>
+  <arg name="identity_model" default=""/>   <!-- '' the config's (hsv), or appearance -->
+  <!-- The appearance model learns the target at INIT from the person centred nearer than this
+       ('' the config's, 2 m); the loop's target walks off at 2 s and waits 2.5 m ahead. -->
+  <arg name="init_max_distance_m" default=""/>
 
   <include file="$(find person_follower)/launch/sim.launch">
     <arg name="scenario" value="$(arg scenario)"/>
@@ -52,6 +56,8 @@
       <arg name="surface_to_axis_m" value="0.2"/>
       <arg name="gt_jitter_px" value="2.0"/>
       <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="identity_model" value="$(arg identity_model)"/>
+      <arg name="init_max_distance_m" value="$(arg init_max_distance_m)"/>
     </include>
     <include file="$(find person_follower)/launch/prediction.launch">
       <arg name="respawn" value="$(arg respawn)"/>

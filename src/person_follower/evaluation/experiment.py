@@ -12,6 +12,7 @@ episode's seed also seeds the detector noise and the random search.
 import hashlib
 import time
 from dataclasses import dataclass, replace
+from typing import Optional
 
 import numpy as np
 
@@ -41,6 +42,7 @@ class EpisodeSpec:
     odom_noise: float = 0.0          # odometry noise, fraction of the motion (translation and rotation)
     detector: str = 'ground_truth'   # closed_loop.DETECTORS
     detector_rate_hz: float = 0.0    # frames through the detector per second (0: every camera frame)
+    config_dir: Optional[str] = None  # the config/*.yaml to run with (None: the package's config/)
 
     @property
     def key(self):
@@ -134,7 +136,7 @@ def run_spec(spec, keep_record=False):
     config = SimulationConfig(odom_noise=odom_noise)
     options = PipelineOptions(strategy=spec.strategy, model=spec.model, seed=seed, profile=spec.robot_profile,
                               localizer=spec.localizer, detector=spec.detector,
-                              detector_rate_hz=spec.detector_rate_hz)
+                              detector_rate_hz=spec.detector_rate_hz, config_dir=spec.config_dir)
     if spec.randomise:
         rng = np.random.default_rng(seed)
         perturbation = draw_perturbation(rng, scenario, load_map(scenario.map_path))
