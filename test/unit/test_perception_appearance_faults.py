@@ -21,14 +21,14 @@ import math
 import numpy as np
 import pytest
 
-from person_follower.evaluation.closed_loop import OPTICAL_IN_CAMERA_LINK, load_config, quaternion_multiply
+from person_follower.evaluation.closed_loop import load_config
 from person_follower.perception.appearance import (AppearanceCandidate, AppearanceModel, AppearanceSelector,
                                                    CueStats, Descriptor, OnlineCombiner, SelectorSettings,
                                                    describe_hsv)
 from person_follower.perception.detector import Detection
 from person_follower.perception.identification_config import identification_from_config
 from person_follower.perception.pipeline import StaleFrame
-from person_follower.perception.position import CameraIntrinsics
+from person_follower.perception.position import CameraIntrinsics, optical_frame_in_map
 from person_follower.simulation.scenario import load_scenario
 from person_follower.simulation.world import SimulationConfig, SimulationWorld
 
@@ -57,8 +57,7 @@ def frames(tmp_path_factory):
     for k in range(FRAMES):
         image, depth, truth = world.render_camera()
         (x, y), yaw = world.camera_pose()
-        camera = ((x, y, cam.height_m),
-                  quaternion_multiply((0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)), OPTICAL_IN_CAMERA_LINK))
+        camera = optical_frame_in_map((x, y), cam.height_m, yaw)
         detections = [Detection(b.u_min, b.v_min, b.u_max, b.v_max, 1.0, 1) for b in truth]
         out.append((k * DT_S, image, depth, detections, camera, intrinsics))
         world.step(DT_S, 1.0 if k * DT_S >= WALK_FROM_S else 0.0, 0.0)
