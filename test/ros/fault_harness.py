@@ -229,12 +229,15 @@ class FaultRig:
         end_s = rospy.get_time()
         self.sleep(0.5)
         # The input's last message: the one before the longest gap in its arrivals (the cut takes
-        # effect when the mux's service call returns, a little after start_s).
+        # effect when the mux's service call returns, a little after start_s). The fault is over
+        # at the first message after the gap: from then on the stack may drive again, and it can
+        # do so before this observer reads end_s (its own delay), which must not count as a
+        # moving command during the fault.
         times = [t for t, _ in self.arrivals[name].between(start_s - 0.5, end_s + 0.5)]
-        gaps = [(b - a, a) for a, b in zip(times, times[1:])]
-        gap_s, last_s = max(gaps) if gaps else (0.0, None)
-        trial = Trial('%s %.1f s' % (name, duration_s), start_s, end_s, self.robot_speed(start_s)[0], last_s,
-                      extra={'gap_s': round(gap_s, 3)})
+        gaps = [(b - a, a, b) for a, b in zip(times, times[1:])]
+        gap_s, last_s, back_s = max(gaps) if gaps else (0.0, None, None)
+        trial = Trial('%s %.1f s' % (name, duration_s), start_s, min(end_s, back_s) if back_s else end_s,
+                      self.robot_speed(start_s)[0], last_s, extra={'gap_s': round(gap_s, 3)})
         return self.analyse(trial)
 
     def node_pids(self):
