@@ -24,6 +24,7 @@ import numpy as np
 from scipy import ndimage
 
 from follower_nav.geometry import wrap_angle
+from follower_nav.ros_params import read_dataclass, read_value
 
 
 def compose(a, b):
@@ -473,3 +474,17 @@ def kld_sample_count(k_bins, err, z_quantile):
     b = 2.0 / (9.0 * km1)
     n = km1 / (2.0 * err) * (1.0 - b + np.sqrt(b) * z) ** 3
     return np.where(k <= 1, 1, np.ceil(n)).astype(int)
+
+
+def read_localizer_params(get):
+    """(LocalizationParams, transform tolerance s, initial covariance 3 x 3) from a rospy.get_param-like
+    ``get``: what nodes/localizer and the lockstep runner's ``pf`` localizer read of config/localizer.yaml
+    for the filter, its stamps and its start. Raises ros_params.ParamError naming a bad one."""
+    def non_negative(value):
+        return value >= 0
+    params = read_dataclass(LocalizationParams, get, '~')
+    tolerance_s = read_value(get, '~transform_tolerance', 0.3, non_negative, 'must be >= 0')
+    covariance = np.diag([read_value(get, '~initial_cov_xx', 0.25, non_negative, 'must be >= 0'),
+                          read_value(get, '~initial_cov_yy', 0.25, non_negative, 'must be >= 0'),
+                          read_value(get, '~initial_cov_aa', (math.pi / 12) ** 2, non_negative, 'must be >= 0')])
+    return params, tolerance_s, covariance

@@ -17,7 +17,7 @@ import yaml
 from follower_nav.costmap import CostmapParams
 from follower_nav.global_planner import GlobalPlannerParams
 from follower_nav.local_planner import LocalPlannerParams
-from follower_nav.localization import LocalizationParams
+from follower_nav.localization import LocalizationParams, read_localizer_params
 from follower_nav.navigator import NavigatorParams, read_navigation_params
 from person_follower.control.controller import ControllerConfig
 from person_follower.perception import detector_config, identification_config
@@ -95,16 +95,15 @@ ROUTES = {
          'scan_tf_timeout_s': 'no tf'},
         {'controller_frequency_hz'}),
     'localizer': (
-        fields(LocalizationParams),
-        ("read_dataclass(LocalizationParams, get, '~')",
-         "read_dataclass(LocalizationParams, dict_getter(values), '~')"),
+        recorded_keys(read_localizer_params),
+        ('read_localizer_params(', 'read_localizer_params('),
         {'global_frame_id': 'no tf', 'odom_frame_id': 'no tf', 'base_frame_id': 'no tf', 'tf_timeout_s': 'no tf',
          'tf_broadcast': 'no tf', 'startup_backdate_s': 'stamps of map -> odom in tf; the runner has no tf',
          'initial_pose_x': "the runner starts at the scenario's start (launch args)",
          'initial_pose_y': 'as initial_pose_x', 'initial_pose_a': 'as initial_pose_x',
          'seed': "the runner's filter is seeded from the episode's seed",
          'save_pose_period_s': 'no parameter server to save the pose to', 'saved_odom_pose': 'as save_pose_period_s'},
-        {'transform_tolerance', 'initial_cov_xx', 'initial_cov_yy', 'initial_cov_aa'}),
+        set()),
     'follower_controller': (
         fields(ControllerConfig),
         ('ControllerConfig.from_dict(', 'ControllerConfig.from_dict('),
@@ -143,6 +142,11 @@ def test_node_only_and_both_keys_are_read_where_declared():
         for key in node_only:
             assert "'%s'" % key not in closed_loop and "'~%s'" % key not in closed_loop, \
                 '%s/%s is read by closed_loop.py: not node-only' % (node, key)
+
+
+def test_the_localizer_reader_reads_the_filter_its_stamps_and_its_start():
+    assert recorded_keys(read_localizer_params) == fields(LocalizationParams) | {
+        'transform_tolerance', 'initial_cov_xx', 'initial_cov_yy', 'initial_cov_aa'}
 
 
 def test_the_navigation_builder_reads_its_dataclasses():

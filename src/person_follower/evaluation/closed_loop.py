@@ -34,10 +34,10 @@ from typing import Optional
 import numpy as np
 import yaml
 
-from follower_nav.localization import LocalizationParams, Localizer, compose
+from follower_nav.localization import Localizer, compose, read_localizer_params
 from follower_nav.map_io import load_map
 from follower_nav.navigator import NavState, build_navigator
-from follower_nav.ros_params import dict_getter, read_dataclass, read_value
+from follower_nav.ros_params import dict_getter, read_value
 from person_follower.control.controller import ControllerConfig, FollowerController
 from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFrame, RobotPose, Scan, State,
                                                 TargetObservation)
@@ -199,10 +199,8 @@ class FollowerPipeline(Policy):
     def build_localizer(self, occupancy, setup):
         """The localizer node's core from config/localizer.yaml, started where the robot starts
         (as the launch files give it the scenario's start) with the configured spread."""
-        values = self.config.localizer
-        localizer = Localizer(occupancy, read_dataclass(LocalizationParams, dict_getter(values), '~'),
-                              values['transform_tolerance'], np.random.default_rng([self.options.seed, 0x10CA1]))
-        covariance = np.diag([values['initial_cov_xx'], values['initial_cov_yy'], values['initial_cov_aa']])
+        params, tolerance_s, covariance = read_localizer_params(dict_getter(self.config.localizer))
+        localizer = Localizer(occupancy, params, tolerance_s, np.random.default_rng([self.options.seed, 0x10CA1]))
         localizer.set_initial_pose(setup.base.start, covariance, (0.0, 0.0, 0.0))   # odometry starts at zero
         return localizer
 
