@@ -23,6 +23,7 @@ from move_base_msgs.msg import MoveBaseAction, MoveBaseResult
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 
+from follower_nav.ros_msgs import yaw_to_quaternion
 from person_follower.msg import FollowerState, Person, PersonArray
 from person_follower.srv import PredictTrajectory, PredictTrajectoryResponse
 
@@ -54,7 +55,7 @@ class FakeRobot:
         t.header.stamp = rospy.Time.now()
         t.header.frame_id, t.child_frame_id = parent, child
         t.transform.translation.x, t.transform.translation.y = x, y
-        t.transform.rotation.z, t.transform.rotation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+        t.transform.rotation = yaw_to_quaternion(yaw)
         return t
 
     def on_cmd(self, msg):

@@ -1,5 +1,4 @@
 """Helpers shared by the follower_nav rostests (not a test node itself)."""
-import math
 import threading
 
 import actionlib
@@ -9,9 +8,7 @@ from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import Odometry
 from std_msgs.msg import UInt32
 
-
-def yaw_of(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+from follower_nav.ros_msgs import quaternion_to_yaw, yaw_to_quaternion
 
 
 def goal_msg(x, y, yaw=None):
@@ -23,8 +20,7 @@ def goal_msg(x, y, yaw=None):
     if yaw is None:
         goal.target_pose.pose.orientation.w = 0.0       # all zeros: any final heading
     else:
-        goal.target_pose.pose.orientation.z = math.sin(yaw / 2.0)
-        goal.target_pose.pose.orientation.w = math.cos(yaw / 2.0)
+        goal.target_pose.pose.orientation = yaw_to_quaternion(yaw)
     return goal
 
 
@@ -44,7 +40,7 @@ class SimWatcher:
     def on_truth(self, msg):
         p = msg.pose.pose
         with self.lock:
-            self.truth = (p.position.x, p.position.y, yaw_of(p.orientation), msg.header.stamp.to_sec())
+            self.truth = (p.position.x, p.position.y, quaternion_to_yaw(p.orientation), msg.header.stamp.to_sec())
 
     def on_collisions(self, msg):
         self.collisions = msg.data

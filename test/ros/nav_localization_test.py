@@ -12,7 +12,8 @@ from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseArray, PoseWithCovarianceStamped
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from nav_common import SimWatcher, goal_msg, yaw_of  # noqa: E402
+from follower_nav.ros_msgs import quaternion_to_yaw  # noqa: E402
+from nav_common import SimWatcher, goal_msg  # noqa: E402
 
 CONVERGENCE_M = 2.0          # errors count once the robot has driven this far (10 filter updates)
 
@@ -47,7 +48,7 @@ class NavLocalization(unittest.TestCase):
                     continue
                 ex = t.transform.translation.x - tx
                 ey = t.transform.translation.y - ty
-                eyaw = math.remainder(yaw_of(t.transform.rotation) - tyaw, 2 * math.pi)
+                eyaw = math.remainder(quaternion_to_yaw(t.transform.rotation) - tyaw, 2 * math.pi)
                 errors.append((math.hypot(ex, ey), abs(eyaw)))
             self.assertEqual(sim.client.get_state(), GoalStatus.SUCCEEDED, sim.client.get_goal_status_text())
         self.assertGreater(len(errors), 50)

@@ -16,11 +16,9 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo, Image, LaserScan
 from tf2_msgs.msg import TFMessage
 
+from follower_nav.geometry import wrap_angle
+from follower_nav.ros_msgs import quaternion_to_yaw
 from person_follower.msg import GroundTruthBoxArray, TruthBoxArray, TruthPeople
-
-
-def yaw_of(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 class SimulatorTest(unittest.TestCase):
@@ -132,8 +130,7 @@ class SimulatorTest(unittest.TestCase):
         self.cmd_pub.publish(Twist())
         rospy.sleep(1.0)
         end = self.last['/sim/ground_truth/robot'].pose.pose
-        turned = math.atan2(math.sin(yaw_of(end.orientation) - yaw_of(start.orientation)),
-                            math.cos(yaw_of(end.orientation) - yaw_of(start.orientation)))
+        turned = wrap_angle(quaternion_to_yaw(end.orientation) - quaternion_to_yaw(start.orientation))
         self.assertAlmostEqual(turned, 0.969 + 0.031, delta=0.06)   # stop ramp adds 0.5*0.5*0.125
         self.assertAlmostEqual(end.position.x, start.position.x, delta=0.01)
         self.assertAlmostEqual(end.position.y, start.position.y, delta=0.01)
