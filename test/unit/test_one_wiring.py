@@ -165,3 +165,17 @@ def test_overlays_only_replace_keys_the_nodes_read():
             keys = set(flat_keys(values))
             unknown = sorted(keys - yaml_keys(node))
             assert not unknown, '%s.yaml sets keys %s.yaml has not: %s' % (overlay, node, unknown)
+
+
+def test_the_runner_lays_sim_world_over_the_defaults_even_from_an_older_config_folder(tmp_path):
+    import shutil
+    from person_follower.evaluation.closed_loop import PipelineOptions, StackConfig
+    with open(os.path.join(ROOT, 'config', 'target_identifier.yaml')) as f:
+        assert yaml.safe_load(f)['surface_to_axis_m'] != 0.2           # real people: the overlay makes it 0.2
+    assert StackConfig(PipelineOptions()).identifier['surface_to_axis_m'] == 0.2
+    for name in os.listdir(os.path.join(ROOT, 'config')):
+        if name != 'sim_world.yaml':
+            shutil.copy(os.path.join(ROOT, 'config', name), str(tmp_path))
+    assert StackConfig(PipelineOptions(config_dir=str(tmp_path))).identifier['surface_to_axis_m'] == 0.2
+    (tmp_path / 'sim_world.yaml').write_text('target_identifier:\n  surface_to_axis_m: 0.1\n')
+    assert StackConfig(PipelineOptions(config_dir=str(tmp_path))).identifier['surface_to_axis_m'] == 0.1

@@ -85,6 +85,14 @@ def load_profile(name, config_dir=None):
     return load_config('robot_' + name, config_dir) or {}
 
 
+def load_sim_world(config_dir=None):
+    """The simulated world's overlay: config_dir's sim_world.yaml, or the package's when config_dir
+    has none (a config folder copied before the file existed, or one with only the nodes' files)."""
+    if config_dir and not os.path.isfile(os.path.join(config_dir, SIM_WORLD + '.yaml')):
+        config_dir = None
+    return load_config(SIM_WORLD, config_dir) or {}
+
+
 def profile_base(robot_spec, profile):
     """The scenario's robot spec with the profile's base limits (its ``simulator: robot_*`` keys)."""
     values = {key: profile.get('simulator', {}).get('robot_' + key) for key in BASE_PROFILE_KEYS}
@@ -138,7 +146,7 @@ class StackConfig:
 
     def __init__(self, options):
         cfg = options.config_dir
-        profile = merge_overlay(load_config(SIM_WORLD, cfg) or {}, load_profile(options.profile, cfg))
+        profile = merge_overlay(load_sim_world(cfg), load_profile(options.profile, cfg))
         self.profile = profile
         self.identifier = merge_overlay(load_config('target_identifier', cfg), profile.get('target_identifier'))
         if options.detector not in DETECTORS:
