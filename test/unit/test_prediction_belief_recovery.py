@@ -138,6 +138,38 @@ def test_a_refuted_belief_falls_back_to_the_lop_then_searching():
     assert out.state == State.LOP and 'belief refuted' in out.reason
 
 
+def test_a_predictor_that_does_not_answer_once_keeps_its_last_viewpoint():
+    # Answers once (on the loss), then is too slow: reaching the viewpoint goes on to the (last) viewpoint,
+    # not to SEARCHING (the ROS run under load that stopped after "did not answer within 0.20 s").
+    slow = lambda now_s, k: viewpoint()(now_s, k) if k < 1 else Prediction.failure(     # noqa: E731
+        now_s, 'predictor did not answer within 0.20 s', unanswered=True)
+    rig = Rig(slow)
+    lost(rig)
+    rig.step(n=3)
+    goal = rig.controller.goal
+    rig.nav = NavFeedback(NavStatus.SUCCEEDED, goal.goal_id)
+    out = rig.step()
+    assert out.state == State.LPP and 'viewpoint (4.00, 2.00)' in out.reason, out.reason
+    # A verdict (the belief refuted) is taken at once.
+    refuted = lambda now_s, k: viewpoint()(now_s, k) if k < 1 else Prediction.failure(  # noqa: E731
+        now_s, 'belief refuted')
+    rig = Rig(refuted)
+    lost(rig)
+    rig.step(n=3)
+    rig.nav = NavFeedback(NavStatus.SUCCEEDED, rig.controller.goal.goal_id)
+    assert rig.step().state == State.SEARCHING
+
+
+def test_an_unanswered_ask_does_not_keep_a_stale_prediction():
+    # The last answer is older than prediction_max_age_s (2 s): the failure is taken.
+    slow = lambda now_s, k: viewpoint()(now_s, k) if k < 1 else Prediction.failure(     # noqa: E731
+        now_s, 'predictor did not answer within 0.20 s', unanswered=True)
+    rig = Rig(slow)
+    lost(rig)
+    rig.step(n=25)                                  # 2.5 s of re-asking without an answer
+    assert not rig.controller.prediction.success and rig.controller.prediction.unanswered
+
+
 def test_the_strategy_alone():
     strategy = BeliefStrategy()
     context = RecoveryContext(0.0, viewpoint()(0.0, 0), goals_tried=3, confidence_threshold=0.5, max_viewpoints=3)

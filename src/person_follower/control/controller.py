@@ -583,6 +583,12 @@ class FollowerController:
             result = Prediction.failure(now_s, 'predictor raised %s: %s' % (type(exc).__name__, exc))
         if result is None:
             result = Prediction.failure(now_s, 'predictor returned nothing')
+        previous = self.prediction
+        if result.unanswered and previous is not None and previous.success \
+                and previous.stamp_s >= now_s - self.config.prediction_max_age_s:
+            # A predictor too slow to answer this once is not a verdict: keep its last answer
+            # while it is fresh (a belief's viewpoint, the paper's LPP), rather than search.
+            return False
         self.prediction = result
         return True
 

@@ -95,10 +95,11 @@ class Prediction:
     hypotheses_xy: Tuple[Point2D, ...] = ()
     goal_yaw_rad: Optional[float] = None
     near_last_seen_probability: float = 0.0
+    unanswered: bool = False     # a failure because the predictor did not answer (slow, away), not a verdict
 
     @staticmethod
-    def failure(stamp_s: float, reason: str) -> 'Prediction':
-        return Prediction(stamp_s=stamp_s, success=False, reason=reason)
+    def failure(stamp_s: float, reason: str, unanswered: bool = False) -> 'Prediction':
+        return Prediction(stamp_s=stamp_s, success=False, reason=reason, unanswered=unanswered)
 
     def ranked_goals(self) -> Tuple[Point2D, ...]:
         """Goal hypotheses best first; the single goal when there are none."""
