@@ -12,9 +12,9 @@ walking target three times where the HSV range did not ("target not seen for 0.3
   the track's continuity counts sightings without a position too.
 - *reversed camera frames*: the last five images played again newest first. Processed, an
   old frame places the target where it was up to a second ago, outside the gate round its
-  map track: published as "not seen". Fixed: a frame older than the newest one processed is
-  refused (``StaleFrame``) and the node skips it, publishing nothing, as tf and
-  message_filters drop old data: the map track, the gates and the controller are about now.
+  map track: published as "not seen". Fixed: a frame not newer than the newest one processed
+  (old, or a duplicate) is refused (``StaleFrame``) and the node skips it, publishing nothing,
+  as tf2 ignores old and repeated data: the map track, the gates and the controller are about now.
 """
 import math
 
@@ -121,8 +121,12 @@ def test_old_frames_replayed_newest_first_are_refused_and_the_target_kept(frames
             with pytest.raises(StaleFrame):
                 c.process(old[1], old[2], old[3], old[5], old[4], old[0])
             assert c.newest_time_s == t
-    # The same frame again (a duplicate, same stamp) is not older: it is used.
-    assert c.process(image, depth, detections, intrinsics, camera, t)[1] == 0
+    # The same frame again (a duplicate, same stamp) is not newer: refused too, and learned from once
+    # (25 copies would shrink every cue's spread 0.95^25 = 0.28 times).
+    variance = dict(c.selector.stats.var)
+    with pytest.raises(StaleFrame):
+        c.process(image, depth, detections, intrinsics, camera, t)
+    assert c.selector.stats.var == variance
 
 
 @pytest.mark.parametrize('model', ['hsv', 'appearance'])

@@ -15,9 +15,10 @@ learned at INIT) with the position and height gates of ``identifier.TargetSelect
 (the range or the model learned from the person standing centred in front of the robot
 within ``init_max_distance_m`` for ``init_frames`` frames) no target is reported.
 
-Frames come in time order: one stamped before the newest frame processed (a camera driver or
-a bag replaying old images) raises ``StaleFrame`` and changes nothing; the node skips it
-(``forget_timeline`` after the clock jumped back starts a new order).
+Frames come in time order: one not newer than the newest frame processed (a duplicate, or a
+camera driver or bag replaying old images) raises ``StaleFrame`` and changes nothing; the node
+skips it, as tf2 ignores repeated and old data (``forget_timeline`` after the clock jumped back
+starts a new order).
 """
 import math
 from dataclasses import dataclass, field
@@ -37,7 +38,7 @@ IDENTITY_MODELS = ('hsv', 'appearance')
 
 
 class StaleFrame(ValueError):
-    """A frame older than the newest one processed: it belongs to the past and is not used."""
+    """A frame not newer than the newest one processed: a duplicate, or the past; not used."""
 
 
 @dataclass
@@ -191,8 +192,9 @@ class TargetIdentification:
         ``camera_to_map`` is (translation xyz, quaternion xyzw) of the camera frame in
         map, or None (then no map positions, and no target choice by position).
         """
-        if self.newest_time_s is not None and time_s < self.newest_time_s:
-            raise StaleFrame('a frame %.3f s older than the newest processed' % (self.newest_time_s - time_s))
+        if self.stale(time_s):
+            raise StaleFrame('a frame %.3f s older than the newest processed' % (self.newest_time_s - time_s)
+                             if time_s < self.newest_time_s else 'the newest frame processed again')
         self.newest_time_s = time_s
         observations = [None] * len(detections)
         pixels = PixelOwnership(depth_m, self.estimator.depth_band_m) if depth_m is not None else None
@@ -240,6 +242,10 @@ class TargetIdentification:
         if target >= 0:
             observations[target].is_target = True
         return observations, target
+
+    def stale(self, time_s):
+        """The frame at ``time_s`` is not newer than the newest one processed (``process`` refuses it)."""
+        return self.newest_time_s is not None and time_s <= self.newest_time_s
 
     def forget_timeline(self):
         """The clock jumped back: the frame order and the target's last sightings start again
