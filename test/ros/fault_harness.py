@@ -9,9 +9,11 @@ the stack's clock (sim time) as this node sees it.
     trial.last_input_s, trial.last_moving_cmd_s, trial.standing_s
     trial = rig.kill('person_detector')       # kill -9, then wait until it is back (respawn)
 
-The base's command is read where the base reads it: the simulator republishes every /cmd_vel it
-accepts on /sim/base_command, stamped with the sim time it arrived at the base (not at this
-observer, whose own delays would otherwise count as the stack's). A command is moving when
+The base's command is read where the base reads it: the topic of type geometry_msgs/Twist the
+simulator subscribes (after cmd_vel_mux), timed by its arrival here, on this node's clock like the
+kills and cuts it is compared with. (Stamping it at the base instead puts it on the simulator's
+clock, a physics step or more ahead of this node's: a command in flight at a kill then counts as
+sent after it.) A command is moving when
 |v| or |w| exceeds 1e-6; the robot stands when its true speed (/sim/ground_truth/robot) is under
 0.01 m/s and 0.01 rad/s, timed by that message's stamp; the inputs' messages are timed by their
 own stamps too, so that a starved observer does not move them. The observer raises its own
@@ -30,7 +32,7 @@ from xmlrpc.client import ServerProxy
 
 import rosgraph
 import rospy
-from geometry_msgs.msg import TwistStamped
+from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool
 from topic_tools.srv import MuxSelect
@@ -130,7 +132,8 @@ class FaultRig:
         self.states = Series()
         self.people = Series()
         self.arrivals = {name: Series() for name in INPUTS}
-        rospy.Subscriber('/sim/base_command', TwistStamped, self.on_cmd, queue_size=100)
+        self.base_topic = self.wait_base_topic()
+        rospy.Subscriber(self.base_topic, Twist, self.on_cmd, queue_size=100)
         rospy.Subscriber('/sim/ground_truth/robot', Odometry, self.on_robot, queue_size=100)
         rospy.Subscriber('/follower_controller/state', FollowerState, self.on_state, queue_size=100)
         rospy.Subscriber('/target_identifier/people', PersonArray, self.on_people, queue_size=100)
@@ -140,8 +143,20 @@ class FaultRig:
         self.selects = {}       # input -> persistent proxy of its mux's select, made at the first cut
 
     # -- what the stack did ---------------------------------------------------------------
+    def wait_base_topic(self, limit_s=120.0):
+        """The Twist topic the simulator subscribes: what the base receives."""
+        deadline = time.monotonic() + limit_s
+        while time.monotonic() < deadline:
+            _, subscribers, _ = self.master.getSystemState()
+            types = dict(self.master.getTopicTypes())
+            for topic, nodes in subscribers:
+                if '/simulator' in nodes and types.get(topic) == 'geometry_msgs/Twist':
+                    return topic
+            time.sleep(0.5)
+        raise RuntimeError('the simulator subscribes no geometry_msgs/Twist topic')
+
     def on_cmd(self, msg):
-        self.cmd.add(msg.header.stamp.to_sec(), (msg.twist.linear.x, msg.twist.angular.z))
+        self.cmd.add(rospy.get_time(), (msg.linear.x, msg.angular.z))
 
     def on_robot(self, msg):
         self.speed.add(msg.header.stamp.to_sec(), (msg.twist.twist.linear.x, msg.twist.twist.angular.z))
@@ -284,6 +299,12 @@ class FaultRig:
         end_s = rospy.get_time()
         series = None if input_name is None else self.people if input_name == 'people' else self.arrivals[input_name]
         last = series.last_before(start_s + 0.05) if series is not None else None
+        if last is not None:
+            # As for a drop-out, the fault is over when the input comes back: the follower may
+            # drive again before this observer sees the respawned node registered.
+            times = [t for t, _ in series.between(last[0] - 0.5, end_s)]
+            gaps = [(b - a, b) for a, b in zip(times, times[1:]) if b > start_s]
+            end_s = min(end_s, max(gaps)[1]) if gaps else end_s
         trial = Trial('kill -9 %s' % node.lstrip('/'), start_s, end_s, self.robot_speed(start_s)[0],
                       last[0] if last else None,
                       extra={'respawned': back is not None})
