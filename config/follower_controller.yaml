@@ -60,6 +60,7 @@ random_min_drive_s: 1.0          # s, > 0: shortest straight leg of the random s
 random_max_drive_s: 3.0          # s, >= random_min_drive_s: longest straight leg of the random search
 search_timeout_s: 20.0           # s, > 0: SEARCHING gives up (STOPPED) after this long
 random_seed: 0                   # -, >= 0: seed of the random search
+restart_search_after_s: 1.0      # s, > 0: a restarted controller (respawn) whose target was acquired before searches when it is not in view this long
 
 # --- who drives the base
 stop_hold_s: 1.0                 # s, >= 0: STOPPED publishes zero velocity this long, then leaves /cmd_vel to other sources (INIT never publishes)

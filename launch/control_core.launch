@@ -38,5 +38,8 @@
     <param name="predict_service" value="$(arg predict_service)"/>
     <param name="predict_goal_topic" value="$(arg predict_goal_topic)"/>
     <param name="move_base_action" value="$(arg move_base_action)"/>
+    <!-- State, not configuration: set true by the node once it has the target, kept by a respawn
+         (roslaunch sets parameters at launch only), so a restarted controller searches for it. -->
+    <param name="target_acquired" value="false"/>
   </node>
 </launch>

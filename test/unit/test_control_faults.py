@@ -103,3 +103,29 @@ def test_a_stopping_camera_brakes_the_robot_from_half_the_timeout():
     assert 0.0 < by_age[0.25][0] <= 0.6 / 3.0 + 1e-9                # a third of the limit left at 0.25 s
     assert by_age[0.3][0] == 0.0 or by_age[0.3][1] == State.TRACKING
     assert by_age[0.35] == (0.0, State.STOPPED)                     # past the 0.3 s timeout: stopped
+
+
+def test_a_restarted_controller_searches_for_a_target_out_of_view():
+    # The controller was killed at a corner and respawned: the target stands out of the camera's
+    # view. A fresh controller would wait in INIT for ever; a restarted one searches after 1 s.
+    fresh = FollowerController(ControllerConfig())
+    restarted = FollowerController(ControllerConfig(restart_search_after_s=1.0))
+    restarted.resume_after_restart()
+    for i in range(0, 20):                                         # 500.0 .. 500.95 s: nobody in view
+        t = 500.0 + 0.05 * i
+        out_fresh, out = update(fresh, t, target=None), update(restarted, t, target=None)
+        assert out.state == State.INIT and out_fresh.state == State.INIT
+    out_fresh, out = update(fresh, 501.0, target=None), update(restarted, 501.0, target=None)
+    assert out_fresh.state == State.INIT
+    assert out.state == State.SEARCHING
+    assert out.reason == 'restarted after the target was acquired; not in view for 1.0 s: searching'
+    assert out.cmd_w_radps != 0.0 and out.publish_cmd                # it turns to look
+    out = update(restarted, 501.05)                                # the target comes into view
+    assert out.state == State.TRACKING and out.reason == 'target re-identified in SEARCHING'
+
+
+def test_a_restarted_controller_that_sees_the_target_tracks_at_once():
+    restarted = FollowerController(ControllerConfig())
+    restarted.resume_after_restart()
+    out = update(restarted, 42.0)
+    assert out.state == State.TRACKING and out.reason == 'target identified'

@@ -111,6 +111,7 @@ class ControllerConfig:
     random_max_drive_s: float = 3.0
     search_timeout_s: float = 20.0
     random_seed: int = 0
+    restart_search_after_s: float = 1.0
     # who drives the base
     stop_hold_s: float = 1.0
 
@@ -182,7 +183,7 @@ class ControllerConfig:
                      'lop_tolerance_m', 'lop_timeout_s', 'lpp_timeout_s', 'goal_update_distance_m',
                      'repredict_period_s', 'viewpoint_period_s', 'goal_update_yaw_rad',
                      'prediction_max_age_s', 'search_angular_speed_radps',
-                     'search_timeout_s', 'random_min_drive_s'):
+                     'search_timeout_s', 'random_min_drive_s', 'restart_search_after_s'):
             need(name, getattr(self, name) > 0.0, '> 0')
         need('close_loss_distance_m', self.close_loss_distance_m >= 0.0, '>= 0')
         need('input_slowdown_fraction', 0.0 <= self.input_slowdown_fraction <= 1.0, 'in [0, 1]')
@@ -202,6 +203,8 @@ class FollowerController:
         self.config = config
         self.strategy = make_strategy(config.strategy)
         self.machine = StateMachine()
+        self.target_acquired_before = False    # resume_after_restart(): INIT may search
+        self.restarted_s = None
         self.tracking_gains = TrackingGains(config.k_tv, config.k_tw, config.area_fraction)
         self.lop_gains = LopGains(config.k_lv, config.k_lw, config.lop_turn_in_place_rad)
         self.safety = SafetyLayer(self._safety_limits(config))
@@ -319,6 +322,15 @@ class FollowerController:
                      else 'target re-identified in %s' % self.state.name)
             self._reset_recovery()
 
+        if self.state == State.INIT and self.target_acquired_before and not seen_now:
+            # A restarted controller (a respawn): the identifier knows the target, but it may be out
+            # of view, and INIT alone would wait for it for ever. Look for it.
+            self.restarted_s = now_s if self.restarted_s is None else self.restarted_s
+            if now_s - self.restarted_s >= self.config.restart_search_after_s:
+                self._enter(now_s, robot, RecoveryStep(
+                    State.SEARCHING, 'restarted after the target was acquired; not in view for %.1f s: searching'
+                    % (now_s - self.restarted_s)))
+
         if self.state == State.TRACKING:
             self._track(now_s, robot, prediction)
         if self.state == State.LOP:
@@ -342,6 +354,13 @@ class FollowerController:
             if scale < 1.0:
                 out.note = '; '.join(n for n in (out.note, 'speed x%.2f: %s aging' % (scale, oldest)) if n)
         return self._finish(now_s)
+
+    def resume_after_restart(self):
+        """This controller replaces one that had acquired the target (a respawned node): in INIT,
+        a target not in view for `restart_search_after_s` is searched for (INIT -> SEARCHING)
+        instead of waited for; the identifier still knows it."""
+        self.target_acquired_before = True
+        self.restarted_s = None
 
     # ------------------------------------------------------------------ states
     def _track(self, now_s, robot, prediction_source):

@@ -14,6 +14,8 @@ Ours, past the figure:
     STOPPED -> TRACKING          the target is re-identified with fresh inputs
     STOPPED -> TRACKING/LOP/LPP/SEARCHING  inputs fresh again after a watchdog stop: the
                                  interrupted state resumes (a respawned node, a load spike)
+    INIT -> SEARCHING            a restarted controller (respawn) whose target, already acquired,
+                                 is not in view
 Which edge is taken when is decided by `FollowerController` and the recovery strategy;
 this class only refuses an edge that is not in the list, so a bug cannot invent one.
 """
@@ -30,7 +32,7 @@ PAPER_EDGES: Dict[State, FrozenSet[State]] = {
     State.STOPPED: frozenset(),
 }
 EXTENSION_EDGES: Dict[State, FrozenSet[State]] = {
-    State.INIT: frozenset(),
+    State.INIT: frozenset({State.SEARCHING}),
     State.TRACKING: frozenset({State.LPP, State.STOPPED}),
     State.LOP: frozenset({State.STOPPED}),
     State.LPP: frozenset({State.LPP, State.STOPPED}),
