@@ -251,7 +251,8 @@ class FaultRig:
         times = [t for t, _ in self.arrivals[name].between(start_s - 0.5, end_s + 0.5)]
         gaps = [(b - a, a, b) for a, b in zip(times, times[1:])]
         gap_s, last_s, back_s = max(gaps) if gaps else (0.0, None, None)
-        trial = Trial('%s %.1f s' % (name, duration_s), start_s, min(end_s, back_s) if back_s else end_s,
+        # (Strictly before it: a command recorded at the same clock tick answers the message.)
+        trial = Trial('%s %.1f s' % (name, duration_s), start_s, min(end_s, back_s - 1e-6) if back_s else end_s,
                       self.robot_speed(start_s)[0], last_s, extra={'gap_s': round(gap_s, 3)})
         return self.analyse(trial)
 
@@ -304,7 +305,7 @@ class FaultRig:
             # drive again before this observer sees the respawned node registered.
             times = [t for t, _ in series.between(last[0] - 0.5, end_s)]
             gaps = [(b - a, b) for a, b in zip(times, times[1:]) if b > start_s]
-            end_s = min(end_s, max(gaps)[1]) if gaps else end_s
+            end_s = min(end_s, max(gaps)[1] - 1e-6) if gaps else end_s
         trial = Trial('kill -9 %s' % node.lstrip('/'), start_s, end_s, self.robot_speed(start_s)[0],
                       last[0] if last else None,
                       extra={'respawned': back is not None})

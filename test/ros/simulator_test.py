@@ -5,6 +5,7 @@ The sensor mountings come from urdf/sim_robot.urdf through robot_state_publisher
 it alone publishes /tf_static, and no sensor frame ever travels on /tf.
 """
 import math
+import time
 import unittest
 
 import rosgraph
@@ -61,6 +62,14 @@ class SimulatorTest(unittest.TestCase):
         return len(stamps) / (end - start)
 
     def test_1_sensor_rates_and_formats(self):
+        # Count from when every topic is connected and flowing: a subscription that connects late
+        # (a slow start-up) would otherwise count as messages the simulator did not send.
+        topics = ('/scan', '/odom', '/camera/rgb/image_raw', '/camera/depth_registered/image_raw',
+                  '/camera/rgb/camera_info', '/sim/ground_truth/boxes', '/sim/ground_truth/labelled_boxes',
+                  '/sim/ground_truth/people')
+        deadline = time.monotonic() + 60.0
+        while not all(self.stamps[t] for t in topics) and time.monotonic() < deadline:
+            time.sleep(0.05)
         start = rospy.Time.now().to_sec()
         rospy.sleep(3.0)
         end = rospy.Time.now().to_sec() - 0.2
