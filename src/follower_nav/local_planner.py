@@ -124,9 +124,31 @@ class DWAPlanner(LocalPlanner):
         v_samples, w_samples = self._window(v0, w0, dt)
         vv, ww = np.meshgrid(v_samples, w_samples, indexing='ij')
         vv, ww = vv.ravel(), ww.ravel()
-        trajectories = rollout((x, y, yaw), vv, ww, p.sim_dt_s, int(round(p.sim_time_s / p.sim_dt_s)))
+        steps = int(round(p.sim_time_s / p.sim_dt_s))
+        trajectories = rollout((x, y, yaw), vv, ww, p.sim_dt_s, steps)
         clearance, collides = self._check(trajectories, tree, (x, y, yaw))
         valid = ~collides
+        # Speeding up: the window's fastest command held for one period, then accelerating
+        # towards a faster target as the base would if the next commands kept asking for it.
+        # Without these, from rest every forward arc crawled at acc_lim_x * dt for the whole
+        # horizon (0.16 m), too short to outscore standing still beside a door frame.
+        targets = self._faster_targets(v0, v_samples[-1])
+        if len(targets):
+            tv, tw = np.meshgrid(targets, w_samples, indexing='ij')
+            tv, tw = tv.ravel(), tw.ravel()
+            faster = rollout_accelerating((x, y, yaw), v_samples[-1], tv, p.acc_lim_x, tw, dt,
+                                          p.sim_dt_s, steps)
+            faster_clearance, faster_collides = self._check(faster, tree, (x, y, yaw))
+            # The command itself (the fastest window speed at that turn rate) must be safe to hold.
+            held = valid[(len(v_samples) - 1) * len(w_samples):]
+            faster_valid = ~faster_collides & np.tile(held, len(targets))
+            command_v = np.r_[vv, np.full(len(tv), v_samples[-1])]
+            vv, ww = np.r_[vv, tv], np.r_[ww, tw]
+            trajectories = np.concatenate([trajectories, faster])
+            clearance = np.r_[clearance, faster_clearance]
+            valid = np.r_[valid, faster_valid]
+        else:
+            command_v = vv
         if not valid.any():
             self.last_trajectory = np.zeros((0, 3))
             return 0.0, 0.0, LocalStatus.NO_TRAJECTORY
@@ -157,7 +179,7 @@ class DWAPlanner(LocalPlanner):
         if escape is not None:
             return escape
         self.last_trajectory = trajectories[best]
-        return float(vv[best]), float(ww[best]), LocalStatus.OK
+        return float(command_v[best]), float(ww[best]), LocalStatus.OK
 
     def _escape(self, x, y, yaw, w0, dt, tree, best_v, turn_only=False):
         """Inside the padded footprint of an obstacle (a door frame the robot was driven
@@ -198,6 +220,16 @@ class DWAPlanner(LocalPlanner):
         v_samples = np.unique(np.r_[np.linspace(v_lo, v_hi, p.vx_samples), np.clip(0.0, v_lo, v_hi)])
         w_samples = np.unique(np.r_[np.linspace(w_lo, w_hi, p.vth_samples), np.clip(0.0, w_lo, w_hi)])
         return v_samples, w_samples
+
+    def _faster_targets(self, v0, v_hi):
+        """Forward speeds above the window's fastest, ``v_hi``, reachable within the horizon
+        (none when already at max_vel_x)."""
+        p = self.params
+        v_reach = min(p.max_vel_x, max(v0, v_hi) + p.acc_lim_x * p.sim_time_s)
+        if v_reach <= v_hi + 1e-6:
+            return np.zeros(0)
+        count = max(2, (p.vx_samples + 1) // 2)
+        return np.linspace(v_hi, v_reach, count + 1)[1:]
 
     def _obstacle_points(self, center_xy, obstacles_xy):
         p = self.params
@@ -334,6 +366,33 @@ def rollout(pose, v, w, dt_s, steps):
     xs = np.where(straight, x + v * t * math.cos(yaw), x + v / safe_w * (np.sin(heading) - math.sin(yaw)))
     ys = np.where(straight, y + v * t * math.sin(yaw), y - v / safe_w * (np.cos(heading) - math.cos(yaw)))
     return np.stack([xs, ys, np.broadcast_to(heading, xs.shape)], axis=-1)
+
+
+def rollout_accelerating(pose, v_start, v_target, acc, w, hold_s, dt_s, steps, substeps=4):
+    """Poses (n, steps, 3) at t = dt, 2 dt, ... of n arcs at constant turn rates ``w`` whose
+    speed is ``v_start`` for ``hold_s`` and then rises at ``acc`` to ``v_target`` (n,) and
+    stays there. The distance travelled is exact; between the ``substeps`` points of each
+    step the speed is taken as constant (a position error of order acc * (dt / substeps)^2)."""
+    x, y, yaw = pose
+    v_target = np.asarray(v_target, dtype=float)[:, None]
+    w = np.asarray(w, dtype=float)[:, None]
+    t = (dt_s / substeps) * np.arange(0, steps * substeps + 1)[None, :]
+    ramp_s = np.maximum(v_target - v_start, 0.0) / acc
+    tau = np.maximum(t - hold_s, 0.0)
+    rising = np.minimum(tau, ramp_s)
+    s = v_start * np.minimum(t, hold_s) + v_start * rising + 0.5 * acc * rising ** 2 + \
+        v_target * np.maximum(tau - ramp_s, 0.0)
+    ds = np.diff(s, axis=1)
+    heading = yaw + w * t
+    h0, h1 = heading[:, :-1], heading[:, 1:]
+    straight = np.abs(w) < 1e-6
+    turn = np.where(straight, 1.0, w) * (dt_s / substeps)
+    # Exact arc of each substep; for w ~ 0 the straight line.
+    dx = np.where(straight, ds * np.cos(h0), ds / turn * (np.sin(h1) - np.sin(h0)))
+    dy = np.where(straight, ds * np.sin(h0), -ds / turn * (np.cos(h1) - np.cos(h0)))
+    xs = x + np.cumsum(dx, axis=1)[:, substeps - 1::substeps]
+    ys = y + np.cumsum(dy, axis=1)[:, substeps - 1::substeps]
+    return np.stack([xs, ys, np.broadcast_to(h1[:, substeps - 1::substeps], xs.shape)], axis=-1)
 
 
 def densify(points, spacing_m):

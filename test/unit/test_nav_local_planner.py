@@ -1,15 +1,19 @@
 """DWA local planner: never a colliding command in random obstacle fields, limits, goal handling."""
+import json
 import math
+import os
 
 import numpy as np
 import pytest
+import yaml
 
 from follower_nav.costmap import Costmap, CostmapParams
 from follower_nav.local_planner import (DWAPlanner, LocalPlannerParams, LocalStatus, OscillationDetector,
-                                        points_in_convex_polygon, rollout)
+                                        points_in_convex_polygon, rollout, rollout_accelerating)
 from follower_nav.map_io import OccupancyMap
 
 DT = 0.1
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def straight_plan(start_xy, goal_xy, spacing=0.05):
@@ -173,3 +177,47 @@ def test_inside_the_padding_it_turns_to_face_away_then_drives_out():
     assert status == LocalStatus.OK and v > 0.0
     end = rollout(pose, np.array([v]), np.array([w]), params.sim_dt_s, 16)[0, -1]
     assert math.dist(end[:2], (0.0, 0.6)) > math.dist(pose[:2], (0.0, 0.6))
+
+
+def move_base_local_planner_params():
+    with open(os.path.join(ROOT, 'config', 'move_base.yaml')) as f:
+        return LocalPlannerParams(**yaml.safe_load(f)['local_planner'])
+
+
+def test_from_rest_in_the_lab_door_it_drives_instead_of_standing():
+    # Recorded (test/unit/data/dwa_lab_door.json): the robot at rest in the lab door, 0.47 m
+    # from the nearest obstacle point, its local goal (1 m along the plan) 1.6 deg left of
+    # its heading. Every rollout
+    # is collision-free, yet arcs at the only speed reachable in one period from rest
+    # (0.1 m/s for the whole horizon) gained less than they lost to the door frame's
+    # proximity and the plan's distance, and the robot turned on the spot for 6 s.
+    with open(os.path.join(ROOT, 'test', 'unit', 'data', 'dwa_lab_door.json')) as f:
+        case = json.load(f)
+    params = move_base_local_planner_params()
+    planner = DWAPlanner(params)
+    obstacles = np.array(case['obstacles'])
+    v, w, status = planner.compute_velocity(case['pose'], case['velocity'], case['plan'], obstacles, case['dt'])
+    assert status == LocalStatus.OK
+    assert v == pytest.approx(params.acc_lim_x * case['dt'])       # accelerating, within the limit
+    assert abs(w - case['velocity'][1]) <= params.acc_lim_theta * case['dt'] + 1e-9
+    # The trajectory it scored (speeding up towards a faster target) and the command held
+    # over the horizon both keep the footprint clear of every point.
+    radius = params.robot_radius_m + params.collision_padding_m
+    held = rollout(case['pose'], [v], [w], params.sim_dt_s, int(round(params.sim_time_s / params.sim_dt_s)))[0]
+    for trajectory in (planner.last_trajectory, held):
+        gaps = trajectory[:, None, :2] - obstacles[None, :, :]
+        assert np.min(np.hypot(gaps[..., 0], gaps[..., 1])) >= radius
+    # And it leaves the door: the scored trajectory ends farther along the plan than it starts.
+    plan = np.array(case['plan'])[:, :2]
+    assert math.dist(planner.last_trajectory[-1, :2], plan[-1]) < math.dist(case['pose'][:2], plan[-1]) - 0.3
+
+
+def test_accelerating_rollout_distance_and_its_constant_limit():
+    # 0.1 m/s held 0.1 s, then +1 m/s^2 to 0.5 m/s (0.4 s), then 0.5 m/s for 1.1 s:
+    # 0.01 + (0.1 * 0.4 + 0.5 * 0.16) + 0.55 = 0.68 m straight ahead in 1.6 s.
+    poses = rollout_accelerating((0.0, 0.0, 0.0), 0.1, [0.5], 1.0, [0.0], 0.1, 0.1, 16)
+    assert poses[0, -1] == pytest.approx([0.68, 0.0, 0.0])
+    assert poses[0, 0] == pytest.approx([0.01, 0.0, 0.0])
+    # A target equal to the start speed is the constant arc.
+    same = rollout_accelerating((1.0, 2.0, 0.3), 0.4, [0.4], 1.0, [0.8], 0.1, 0.1, 16)
+    assert same == pytest.approx(rollout((1.0, 2.0, 0.3), [0.4], [0.8], 0.1, 16), abs=1e-9)
