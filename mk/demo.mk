@@ -23,3 +23,13 @@ demo: setup
 	    output_dir:=$(CURDIR)/results/demo 2>&1 | grep --line-buffered -vE '^\s*$$|logging to|Checking log|roslaunch server|ros_comm version|^\s*\*|^SUMMARY|^=+$$|PARAMETERS|NODES|^\s+/|auto-starting|process\[|setting /run_id|started core|shutting down|done$$' ; true
 	@$(PY) -c "import json,sys; m=json.load(open('results/demo/metrics.json')); \
 	  print('success' if m['success'] else 'FAILED', '- report: results/demo/report.md'); sys.exit(0 if m['success'] else 1)"
+
+# make demo-repeat RUNS=10 [any make demo variable, e.g. LOCALIZER=true ODOM_NOISE=0.05]
+# Runs make demo RUNS times; results/demo/repeat/{run_NN/, repeat.json} (successes with
+# their interval, tracking rates, tf extrapolation warnings). Exit 0 only if every run succeeded.
+RUNS ?= 10
+.PHONY: demo-repeat
+demo-repeat: setup
+	@$(PY) tools/repeat_demo.py --runs $(RUNS) --out results/demo/repeat -- \
+	  SCENARIO=$(SCENARIO) STRATEGY=$(STRATEGY) MODEL=$(MODEL) DETECTOR=$(or $(DETECTOR),ssd) SPEED=$(SPEED) \
+	  LOCALIZER=$(LOCALIZER) ODOM_NOISE=$(ODOM_NOISE) DEMO_PORT=$(DEMO_PORT)
