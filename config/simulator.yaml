@@ -15,7 +15,7 @@ scan_range_max_m: 8.0             # m, > scan_range_min_m: longer returns are re
 scan_noise_std_m: 0.01            # m, >= 0: Gaussian range noise
 depth_noise_std_m: 0.0            # m, >= 0: Gaussian noise on the depth image
 depth_encoding: 32FC1             # -, {32FC1, 16UC1}: metres as float (NaN invalid) or millimetres (0 invalid)
-camera_hfov_deg: 60.0             # deg, (10, 170): horizontal field of view (the paper's Astra: 60)
+camera_hfov_deg: 60.0             # deg, (10, 170]: horizontal field of view (the paper's Astra: 60)
 camera_height_m: 1.47             # m, > 0: optical centre above the floor (the paper: 1.47)
 seed: 0                           # -, >= 0: random seed of all noise
 patience: waits                   # -, {waits, natural}: walkers wait for a robot left behind (as the scenario says), or never and at one natural speed

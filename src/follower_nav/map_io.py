@@ -7,11 +7,14 @@ with ``negate``) gives 100 above ``occupied_thresh``, 0 below ``free_thresh`` an
 -1 (unknown) between. Grid row 0 is the bottom row of the image, as in
 nav_msgs/OccupancyGrid.
 """
+import dataclasses
 import math
 import os
 
 import numpy as np
 import yaml
+
+from follower_nav.ros_params import parameter
 
 FREE = 0
 OCCUPIED = 100
@@ -25,6 +28,17 @@ PGM_UNKNOWN = 205
 
 class MapFileError(ValueError):
     """A map file is missing or malformed; the message names the file and the field."""
+
+
+@dataclasses.dataclass
+class MapServerParams:
+    """nodes/map_server's parameters (config/map_server.yaml); the map file may be the argument instead."""
+    map_file: str = parameter('', doc_range='path')
+    frame_id: str = parameter('map', doc_range='frame name')
+
+    def validate(self):
+        if not self.frame_id:
+            raise ValueError('frame_id must be a non-empty frame name')
 
 
 class OccupancyMap:
