@@ -10,7 +10,7 @@ the costmap is built once, outside the timing):
   250 000 cells are searched coarse-to-fine (``hierarchical_min_cells``): the
   "method" field says which search ran, "optimal_cost_ratio" compares its path
   cost with the full-grid Dijkstra (1.0 = optimal) where measured.
-local: median wall (and CPU) time of one DWAPlanner.compute_velocity (9 x 21 rollouts of 1.6 s)
+local: median wall (and CPU) time of one DWAPlanner.compute_velocity (9 x 21 + 2 x 21 rollouts of 1.6 s)
 in the corridor of lab_corridor with a 360-beam scan (a person 1.5 m ahead) and the
 costmap's lethal cells, with the config/move_base.yaml parameters.
 """
@@ -120,7 +120,7 @@ def bench_local(cfg, repeats):
     costmap.update_obstacles(points, pose[:2])
     plan = path_with_headings(np.stack([np.full(200, 5.7), np.linspace(-5.0, 5.0, 200)], -1), math.pi / 2)
     times = time_calls(lambda: planner.compute_velocity(pose, (0.4, 0.0), plan, points, 0.1), repeats * 10)
-    return dict(timing(times), rollouts=planner.params.vx_samples * planner.params.vth_samples,
+    return dict(timing(times), rollouts=planner.last_rollouts,
                 obstacle_points=int(len(points)))
 
 

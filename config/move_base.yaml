@@ -51,6 +51,7 @@ local_planner:
   acc_lim_theta: 2.5                 # rad/s^2, > 0: angular acceleration limit
   vx_samples: 9                      # -, >= 2: linear velocity samples in the dynamic window
   vth_samples: 21                    # -, >= 3: angular velocity samples in the dynamic window
+  accel_samples: 2                   # -, >= 0: faster target speeds, up to max_vel_x, whose rollouts keep accelerating beyond the window (0: none; from rest the window's arcs alone let standing still win)
   sim_time_s: 1.6                    # s, > 0: rollout horizon
   sim_dt_s: 0.1                      # s, (0, sim_time_s]: rollout step
   robot_radius_m: 0.25               # m, > 0: circular footprint for collision checks (the simulator's robot)

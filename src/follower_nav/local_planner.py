@@ -49,6 +49,7 @@ class LocalPlannerParams:
     acc_lim_theta: float = 2.5         # rad/s^2
     vx_samples: int = 9
     vth_samples: int = 21
+    accel_samples: int = 2             # faster target speeds beyond the one-period window (0: none)
     sim_time_s: float = 1.6
     sim_dt_s: float = 0.1
     robot_radius_m: float = 0.25
@@ -72,6 +73,7 @@ class LocalPlannerParams:
             (self.max_vel_theta > 0, 'max_vel_theta must be > 0'),
             (self.acc_lim_x > 0 and self.acc_lim_theta > 0, 'acceleration limits must be > 0'),
             (self.vx_samples >= 2 and self.vth_samples >= 3, 'need vx_samples >= 2, vth_samples >= 3'),
+            (self.accel_samples >= 0, 'accel_samples must be >= 0'),
             (self.sim_time_s > 0 and 0 < self.sim_dt_s <= self.sim_time_s, 'need 0 < sim_dt_s <= sim_time_s'),
             (self.xy_goal_tolerance_m > 0 and self.yaw_goal_tolerance_rad > 0, 'goal tolerances must be > 0'),
             (self.lookahead_m > 0, 'lookahead_m must be > 0'),
@@ -93,6 +95,7 @@ class DWAPlanner(LocalPlanner):
                                                                  self.params.robot_radius_m)
         self.polygon = np.asarray(self.params.footprint, dtype=float).reshape(-1, 2)
         self.last_trajectory = np.zeros((0, 3))   # best rollout (K, 3) for ~local_plan
+        self.last_rollouts = 0                    # how many rollouts the last cycle scored
         self.reset()
 
     def reset(self):
@@ -149,6 +152,7 @@ class DWAPlanner(LocalPlanner):
             valid = np.r_[valid, faster_valid]
         else:
             command_v = vv
+        self.last_rollouts = len(vv)
         if not valid.any():
             self.last_trajectory = np.zeros((0, 3))
             return 0.0, 0.0, LocalStatus.NO_TRAJECTORY
@@ -226,10 +230,9 @@ class DWAPlanner(LocalPlanner):
         (none when already at max_vel_x)."""
         p = self.params
         v_reach = min(p.max_vel_x, max(v0, v_hi) + p.acc_lim_x * p.sim_time_s)
-        if v_reach <= v_hi + 1e-6:
+        if v_reach <= v_hi + 1e-6 or p.accel_samples == 0:
             return np.zeros(0)
-        count = max(2, (p.vx_samples + 1) // 2)
-        return np.linspace(v_hi, v_reach, count + 1)[1:]
+        return np.linspace(v_hi, v_reach, p.accel_samples + 1)[1:]
 
     def _obstacle_points(self, center_xy, obstacles_xy):
         p = self.params

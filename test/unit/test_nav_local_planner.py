@@ -210,6 +210,11 @@ def test_from_rest_in_the_lab_door_it_drives_instead_of_standing():
     # And it leaves the door: the scored trajectory ends farther along the plan than it starts.
     plan = np.array(case['plan'])[:, :2]
     assert math.dist(planner.last_trajectory[-1, :2], plan[-1]) < math.dist(case['pose'][:2], plan[-1]) - 0.3
+    # Without the accelerating rollouts (the planner as it was) it stands, turning on the spot.
+    params.accel_samples = 0
+    v, w, status = DWAPlanner(params).compute_velocity(case['pose'], case['velocity'], case['plan'], obstacles,
+                                                       case['dt'])
+    assert status == LocalStatus.OK and v == 0.0
 
 
 def test_accelerating_rollout_distance_and_its_constant_limit():
