@@ -28,12 +28,13 @@ Gains are quantised to 1/LIGHT_STEPS (at most 255/LIGHT_STEPS) in a per-pixel ga
 image that multiplies the frame once at the end.
 """
 import math
+import threading
 from dataclasses import dataclass
 
 import cv2
 import numpy as np
 
-from person_follower.simulation.sprites import OPAQUE, recolour
+from person_follower.simulation.sprites import OPAQUE
 
 # Colours in BGR, as the image is bgr8.
 FLOOR_BGR = np.array([150, 160, 170], dtype=float)
@@ -163,7 +164,6 @@ class Renderer:
         self.lighting = tuple(lighting)
         self.sprites = sprites                    # a SpriteLibrary: photo-real people; None: blocks
         self.texture_contrast = float(texture_contrast)
-        self._sprite_cache = {}
         self._angles = camera.column_angles()
         self._cos_angles = np.cos(self._angles)
         step = max(1, int(camera.wall_column_step))
@@ -189,8 +189,17 @@ class Renderer:
         self._upper_depth = self._plane_depth[:horizon]          # rising towards the horizon
         self._lower_depth = self._plane_depth[horizon:][::-1]    # rising towards the horizon
         self._horizon = horizon
-        self._strip_starts = self._wall_columns
-        self._strip_ends = np.r_[self._wall_columns[1:], camera.width]
+        # Each pixel's row, to tell the rows [top, bottom) of a column that show its wall.
+        self._row_index = np.ascontiguousarray(np.broadcast_to(
+            np.arange(camera.height, dtype=np.int32)[:, None], (camera.height, camera.width)))
+        # Scratch images reused by every frame (fresh megabyte arrays cost page faults, ~0.3 ms each),
+        # never returned: render() allocates only the image and depth it returns.
+        shape = (camera.height, camera.width)
+        self._scratch = {'top': np.empty(shape, np.int32), 'last': np.empty(shape, np.int32),
+                         'wall_rows': np.empty(shape, np.uint8), 'wall_depth': np.empty(shape, np.float32),
+                         'wall_colour': np.empty(shape + (3,), np.uint8), 'owner': np.empty(shape, np.int16),
+                         'in_range': np.empty(shape, np.uint8)}
+        self._lock = threading.Lock()
         # Camera-centred (forward, left) metres of the floor or ceiling point seen by a coarse
         # grid of pixels, for the lighting (rows at the horizon see neither: no point).
         grid_v = np.arange(LIGHT_GRID_PX // 2, camera.height, LIGHT_GRID_PX)
@@ -199,12 +208,23 @@ class Renderer:
         self._grid_forward = np.broadcast_to(forward, (grid_v.size, grid_u.size))
         self._grid_left = forward * ((camera.cx - grid_u) / camera.fx)[None, :]
 
+    def _rows_image(self, row, out=None):
+        """An image of the camera's height whose every row is ``row`` (W values, or W x channels), into out."""
+        row = np.asarray(row)
+        if row.dtype == np.int64:
+            row = row.astype(np.int32)
+        return cv2.repeat(np.ascontiguousarray(row[None]), self.camera.height, 1, dst=out)
+
     @staticmethod
     def _distance_shade(depth_m):
         return 0.55 + 0.45 * np.exp(-np.nan_to_num(depth_m, posinf=1e3) / 12.0)
 
     def render(self, camera_xy, camera_yaw, people):
         """Return (bgr uint8 HxWx3, depth float32 HxW in metres with NaN outside range, [TruthBox])."""
+        with self._lock:                          # the scratch images are one frame's
+            return self._render(camera_xy, camera_yaw, people)
+
+    def _render(self, camera_xy, camera_yaw, people):
         cam = self.camera
         sparse_angles = self._angles[self._wall_columns]
         ranges, vertical = self.caster.cast(camera_xy, camera_yaw + sparse_angles, cam.max_wall_range_m)
@@ -215,8 +235,17 @@ class Renderer:
         top = np.searchsorted(self._upper_depth, strip_depth, side='left')
         bottom = self._horizon + len(self._lower_depth) - np.searchsorted(self._lower_depth, strip_depth,
                                                                           side='left')
+        # The walls, whole-image operations of OpenCV on per-column rows (a loop over the strips
+        # cost 4 ms of 10): a column shows its wall in rows [top, bottom), where the plane's depth
+        # is at least the wall's, so the depth image is the smaller of the two.
+        columns = self._wall_repeat
+        scratch = self._scratch
+        wall_rows = cv2.inRange(self._row_index, self._rows_image(top[columns], scratch['top']),
+                                self._rows_image(bottom[columns] - 1, scratch['last']), dst=scratch['wall_rows'])
+        wall_depth = strip_depth[columns].astype(np.float32)
+        depth = cv2.min(self._background_depth, self._rows_image(wall_depth, scratch['wall_depth']))
         image = self._background.copy()
-        depth = self._background_depth.copy()
+        cv2.copyTo(self._rows_image(colours[columns], scratch['wall_colour']), wall_rows, image)
         light = None
         if self.lighting:
             light = self._plane_light(camera_xy, camera_yaw)
@@ -224,19 +253,12 @@ class Renderer:
             headings = camera_yaw + sparse_angles
             wall_light = light_level(lighting_gain(self.lighting, camera_xy[0] + reach * np.cos(headings),
                                                    camera_xy[1] + reach * np.sin(headings)))
-            for u0, u1, v0, v1, level in zip(self._strip_starts, self._strip_ends, top, bottom, wall_light):
-                if v1 > v0:
-                    light[v0:v1, u0:u1] = level
-        for u0, u1, v0, v1, z, colour in zip(self._strip_starts, self._strip_ends, top, bottom, strip_depth,
-                                             colours):
-            if v1 > v0:
-                image[v0:v1, u0:u1] = colour
-                depth[v0:v1, u0:u1] = z
-        wall_depth = strip_depth[self._wall_repeat].astype(np.float32)
+            cv2.copyTo(self._rows_image(np.repeat(wall_light[columns][:, None], 3, axis=1)), wall_rows, light)
 
         # Which person each pixel shows, so that a box counts only what is left after
         # nearer people drawn later have covered it.
-        owner = np.full(depth.shape, -1, dtype=np.int16)
+        owner = scratch['owner']
+        owner.fill(-1)
         drawn = []
         draw = self._draw_block_person if self.sprites is None else self._draw_sprite_person
         for index, person in self._far_to_near(camera_xy, people):
@@ -268,7 +290,8 @@ class Renderer:
                 distance_m=distance_m,
             ))
 
-        depth[(depth < cam.min_depth_m) | (depth > cam.max_depth_m)] = np.nan
+        in_range = cv2.inRange(depth, cam.min_depth_m, cam.max_depth_m, dst=scratch['in_range'])
+        np.copyto(depth, np.float32(np.nan), where=in_range == 0)
         return image, depth, boxes
 
     def _plane_light(self, camera_xy, camera_yaw):
@@ -286,23 +309,6 @@ class Renderer:
             return -math.dist(item[1].position, camera_xy)
         return sorted(enumerate(people), key=distance)
 
-    def _sprite_frame(self, person, view, k):
-        """The library frame and its BGRA uint8 picture recoloured to the person's clothes (cached).
-
-        Transparent pixels take the colour of the nearest opaque one, so that the
-        interpolation at the sprite's edge mixes the person's colours only."""
-        key = (person.appearance % len(self.sprites), view, k, tuple(person.shirt_bgr), tuple(person.trouser_bgr))
-        cached = self._sprite_cache.get(key)
-        if cached is None:
-            frames, _ = self.sprites.people[key[0]].cycle(view)
-            frame = frames[k]
-            bgr = recolour(frame, person.shirt_bgr, person.trouser_bgr, self.texture_contrast)
-            bgr = cv2.inpaint(bgr, (frame.alpha < OPAQUE).astype(np.uint8), 2, cv2.INPAINT_TELEA)
-            alpha = np.clip(frame.alpha * 255.0 + 0.5, 0, 255).astype(np.uint8)
-            cached = (frame, np.ascontiguousarray(np.dstack([bgr, alpha])))
-            self._sprite_cache[key] = cached
-        return cached
-
     def _draw_sprite_person(self, image, depth, wall_depth, owner, index, camera_xy, camera_yaw, person):
         """Z-buffer one person's sprite into image/depth/owner; return its extent, pixel count, distance."""
         cam = self.camera
@@ -315,7 +321,8 @@ class Renderer:
         view = sprite.view_for(person.heading_rad - bearing)
         moving = person.speed_mps > MOVING_MPS
         k = sprite.frame_index(view, person.walked_m, moving, STRIDE_PER_HEIGHT * person.height_m)
-        frame, bgra = self._sprite_frame(person, view, k)
+        frame, bgr, alpha_u8 = self.sprites.dressed(person.appearance % len(self.sprites), view, k,
+                                                    person.shirt_bgr, person.trouser_bgr, self.texture_contrast)
 
         # Sprite pixel (su, sv) -> image (u, v): the body axis column on the person's bearing, the
         # feet's lower edge on the floor line, the head's upper edge at the person's height.
@@ -338,9 +345,10 @@ class Renderer:
 
         m = np.array([[scale_u, 0.0, u_of_su0 - u0], [0.0, scale, v_of_sv0 - v0]])
         size = (u1 - u0 + 1, v1 - v0 + 1)
-        warped = cv2.warpAffine(bgra, m, size, flags=SPRITE_INTERPOLATION, borderMode=cv2.BORDER_CONSTANT,
-                                borderValue=(0, 0, 0, 0))
-        alpha = warped[:, :, 3]
+        warped = cv2.warpAffine(bgr, m, size, flags=SPRITE_INTERPOLATION, borderMode=cv2.BORDER_CONSTANT,
+                                borderValue=(0, 0, 0))
+        alpha = cv2.warpAffine(alpha_u8, m, size, flags=SPRITE_INTERPOLATION, borderMode=cv2.BORDER_CONSTANT,
+                               borderValue=0)
         lateral = (np.arange(u0, u1 + 1, dtype=np.float32) - u_axis) * (forward / cam.fx)
         roundness = np.sqrt(np.clip(1.0 - (lateral / r) ** 2, 0.0, 1.0))
         surface = (forward - r * roundness).astype(np.float32)               # an upright cylinder's front
@@ -349,8 +357,7 @@ class Renderer:
         sub_owner = owner[v0:v1 + 1, u0:u1 + 1]
         nearer = surface[None, :] < sub_depth                                  # the z-buffer test
         weight = alpha * (nearer * np.float32(1.0 / 255.0))
-        sub_image[...] = cv2.blendLinear(np.ascontiguousarray(warped[:, :, :3]), np.ascontiguousarray(sub_image),
-                                         weight, 1.0 - weight)
+        cv2.blendLinear(warped, sub_image, weight, 1.0 - weight, dst=sub_image)     # in place, in the ROI
         opaque = nearer & (alpha >= int(OPAQUE * 255))
         np.copyto(sub_depth, np.broadcast_to(surface[None, :], opaque.shape), where=opaque)
         np.copyto(sub_owner, np.int16(index), where=opaque)

@@ -141,9 +141,33 @@ class SpriteLibrary:
         self.people = list(people)
         self.folder = folder
         self.source = source or {}
+        self._dressed = {}               # (person, view, frame, clothes, contrast) -> dressed()
+        self._labels = {}                # id(SpriteFrame) -> garment_labels (frames live as long as the library)
 
     def __len__(self):
         return len(self.people)
+
+    def dressed(self, index, view, k, shirt_bgr, trouser_bgr, texture_contrast=1.0):
+        """(SpriteFrame, bgr uint8, alpha uint8) of frame k of person index's view in these clothes.
+
+        Recoloured (``recolour``) once per process and kept: the library is shared by
+        every world of a process (``load_library``), so an evaluation's episodes and a
+        renderer's frames reuse it. Transparent pixels take the colour of the nearest
+        opaque one, so that the interpolation at the sprite's edge mixes the person's
+        colours only."""
+        key = (index, view, k, tuple(shirt_bgr), tuple(trouser_bgr), float(texture_contrast))
+        cached = self._dressed.get(key)
+        if cached is None:
+            frames, _ = self.people[index].cycle(view)
+            frame = frames[k]
+            labels = self._labels.get(id(frame))
+            if labels is None:
+                labels = self._labels[id(frame)] = garment_labels(frame)
+            bgr = recolour(frame, shirt_bgr, trouser_bgr, texture_contrast, labels=labels)
+            bgr = cv2.inpaint(bgr, (frame.alpha < OPAQUE).astype(np.uint8), 2, cv2.INPAINT_TELEA)
+            alpha = np.clip(frame.alpha * 255.0 + 0.5, 0, 255).astype(np.uint8)
+            cached = self._dressed[key] = (frame, np.ascontiguousarray(bgr), alpha)
+        return cached
 
     @classmethod
     def load(cls, folder=None):
