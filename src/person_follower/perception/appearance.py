@@ -150,6 +150,9 @@ class AppearanceModel:
         self.legs = None
         self.height_m = None
         self.samples = {'torso': 0, 'legs': 0}
+        # The frames (whole descriptors) a part not yet mature is being learned from: once it is, the
+        # cue statistics learn from them how far the target strays in the cues the part joins.
+        self.forming = {'torso': [], 'legs': []}
 
     @property
     def ready(self):
@@ -162,6 +165,8 @@ class AppearanceModel:
             seen = [getattr(d, part) for d in descriptors if getattr(d, part) is not None]
             if seen:
                 self.samples[part] = len(seen)
+                self.forming[part] = [d for d in descriptors if getattr(d, part) is not None
+                                      and not self.mature(part)]
                 histogram = np.mean([p.histogram for p in seen], axis=0)
                 setattr(self, part, PartDescriptor(histogram / histogram.sum(),
                                                    np.median([p.log_value for p in seen], axis=0),
@@ -171,13 +176,19 @@ class AppearanceModel:
             self.height_m = float(np.median(heights))
 
     def update(self, descriptor):
-        """One certain frame of the target into the model."""
+        """One certain frame of the target into the model; returns the parts it made mature (a cue)."""
+        matured = []
         for part in ('torso', 'legs'):
             new = getattr(descriptor, part)
             if new is None:
                 continue
             old = getattr(self, part)
+            was_mature = self.mature(part)
             self.samples[part] += 1
+            if not was_mature:
+                self.forming[part].append(descriptor)
+                if self.mature(part):
+                    matured.append(part)
             if old is None:
                 setattr(self, part, PartDescriptor(new.histogram.copy(), new.log_value.copy(), new.pixels))
                 continue
@@ -190,6 +201,12 @@ class AppearanceModel:
                 self.height_m = float(descriptor.height_m)
             else:
                 self.height_m += self.height_learning_rate * (descriptor.height_m - self.height_m)
+        return matured
+
+    def formed_from(self, part):
+        """The frames a part that just became mature was learned from (then forgotten)."""
+        frames, self.forming[part] = self.forming[part], []
+        return frames
 
     def mature(self, part):
         """The part's model is a cue: learned from at least min_part_samples frames (the torso at INIT
@@ -275,6 +292,18 @@ class CueStats:
             return 0.0
         sigma = max(self.floors[cue], math.sqrt(self.var[cue]))
         return min(self.z_max, max(0.0, distance - self.mean[cue]) / sigma)
+
+    def widen(self, samples, cues):
+        """A part joined the model: the spread of ``cues`` over the frames it was learned from
+        (distance dicts), where larger than what was learned so far; never narrower. Without it a
+        new cue (the legs, first seen after INIT) would start at its floor and reject the target
+        itself, and nothing is learned from a target that is no longer chosen."""
+        for cue in cues:
+            values = [d[cue] for d in samples if cue in d]
+            if cue not in self.mean or len(values) < 2:
+                continue
+            self.mean[cue] = max(self.mean[cue], float(np.mean(values)))
+            self.var[cue] = max(self.var[cue], float(np.var(values, ddof=1)))
 
     def update(self, distances):
         for cue, d in distances.items():
@@ -621,14 +650,23 @@ class AppearanceSelector:
         if negative_zs:
             self.combiner.update(best.z, negative_zs)
         self.stats.update(best.distances)
-        self.model.update(best.descriptor)
+        self._update_model(self.model, self.stats, best.descriptor)
         if best.describe_by_box is not None:
             # The same frame described by box fractions, into the box model (used without depth).
             by_box = best.describe_by_box()
             if by_box is not None and by_box.torso is not None:
                 if self.box_model.ready:
                     self.box_stats.update(self.box_model.distances(by_box))
-                self.box_model.update(by_box)
+                self._update_model(self.box_model, self.box_stats, by_box)
+
+    @staticmethod
+    def _update_model(model, stats, descriptor):
+        """A certain frame into a model; a part it makes mature brings its frames' spread into the
+        statistics of the cues it joins (its colour, and the light gain and brightness residual,
+        which are then computed over it too)."""
+        for part in model.update(descriptor):
+            frames = model.formed_from(part)
+            stats.widen([model.distances(d) for d in frames], (part + '_colour', 'gain', 'brightness'))
 
     def _remember(self, c, time_s):
         self.target_id = c.track_id
