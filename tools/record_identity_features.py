@@ -42,7 +42,7 @@ def descriptor(d):
     if d is None:
         return None
     return {'torso': part(d.torso), 'legs': part(d.legs), 'height_m': float(d.height_m),
-            'depth_placed': bool(d.depth_placed)}
+            'depth_placed': bool(d.depth_placed), 'hidden': list(d.hidden)}
 
 
 def candidate(c):
@@ -90,8 +90,9 @@ def main(argv=None):
             return select(self, candidates, time_s, extra_gates)
         appearance.AppearanceSelector.initialise = record_initialise
         appearance.AppearanceSelector.select = record_select
-        scenario = args.scenario if os.path.exists(args.scenario) else os.path.join(ROOT, 'scenarios',
-                                                                                   args.scenario + '.yaml')
+        scenario = args.scenario
+        if not os.path.exists(scenario):
+            scenario = os.path.join(ROOT, 'scenarios', scenario + '.yaml')
         spec = EpisodeSpec(scenario, 'paper', 'lr', args.episode, args.seed, patience=args.patience,
                            config_dir=config_dir)
         metrics, record = run_spec(spec, keep_record=True)

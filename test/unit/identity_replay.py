@@ -34,7 +34,8 @@ def part(p):
 def descriptor(d):
     if d is None:
         return None
-    return Descriptor(part(d['torso']), part(d['legs']), float(d['height_m']), bool(d['depth_placed']))
+    return Descriptor(part(d['torso']), part(d['legs']), float(d['height_m']), bool(d['depth_placed']),
+                      tuple(d.get('hidden', ())))
 
 
 def candidate(c):

@@ -44,3 +44,35 @@ def test_a_part_that_joins_late_does_not_reject_the_walking_target(name):
     assert wrong == []
     assert sum(1 for f in frames if any(f.is_target)) > 150
     assert runs_not_chosen(frames) < LOST_TIMEOUT_S
+
+
+def test_a_box_handed_the_targets_track_id_without_a_position_is_not_the_continuing_track():
+    """crowd_two_way ep0 (head to head, main be76146: 2 wrong-target frames, 4 identity switches).
+    At 0.80 s and 13.16 s the detector missed the target, and the tracker gave the target's id to
+    another box inside the target's: a false detection on its shirt, the green walker behind it.
+    Neither had a depth of its own (the box model, by box fractions: the target's white shirt
+    filled them), and as the continuing track (bonus, the lower bar) they were chosen with P 0.78
+    and 0.88. Fixed: without a map position to gate it, the continuing track must overlap the
+    target's last box (IoU ``continuity_box_iou``; those two: 0.12 and 0.10)."""
+    frames = replay(load('crowd_two_way_ep0.json.gz'))
+    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong == []
+    assert sum(1 for f in frames if f.chosen >= 0) > 300
+    assert runs_not_chosen(frames) < LOST_TIMEOUT_S
+
+
+def test_a_torso_alone_does_not_re_identify_when_the_legs_are_in_view_but_not_seen():
+    """identity_lighting ep1 (head to head: 8 wrong-target frames, a false recovery, failed). At
+    17.4 s, the target lost in the dark segment, the grey shirt (185) standing 8 m away in the
+    bright one (gain 1.35) was as white as the target's: torso z 0.2, gain 0.1. Its legs, in the
+    image but with too few valid pixels at that range, were "unverified" (z 2): P 0.85, above the
+    re-identification bar, and then the continuing track. Fixed: a part in view but not seen
+    (``Descriptor.hidden``, not a part cut off by the image's border) leaves a new track
+    ineligible; the file records ``hidden`` as the pipeline computed it.
+
+    Still open (not asserted here): the target itself in the dark segment (gain 0.55) scores gain
+    z 4 and is not re-identified for 9.6 s."""
+    frames = replay(load('lighting_ep1.json.gz'))
+    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong == []
+    assert sum(1 for f in frames if f.chosen >= 0) > 150

@@ -49,6 +49,8 @@ from typing import Callable, Optional
 import cv2
 import numpy as np
 
+from person_follower.geometry import iou
+
 HUE_BINS = 12
 SATURATION_EDGES = (0.05, 0.12, 0.25, 0.45, 0.7)   # saturation bands (S / 255); below the first: achromatic
 DARK_VALUE = 30                                     # V below this: achromatic (hue and saturation are noise)
@@ -84,6 +86,9 @@ class Descriptor:
     legs: Optional[PartDescriptor] = None
     height_m: float = float('nan')
     depth_placed: bool = True   # parts placed at the person's depth and masked to its pixels; False: box fractions
+    # Parts whose region is in the image but showed too few of the person's own pixels (occluded,
+    # too far, no valid depth), as opposed to a part cut off by the image's border (legs up close).
+    hidden: tuple = ()
 
 
 def describe_part(image_bgr, roi, mask=None, min_pixels=40, stride=1, mask_strided=False):
@@ -422,6 +427,7 @@ class AppearanceCandidate:
     appearance_log_odds: float = -math.inf  # without it: what the model alone says
     probability: float = 0.0
     eligible: bool = False
+    continuing: bool = False              # the target's continuing track (the continuity bonus, the lower bar)
     why: str = ''
 
 
@@ -433,6 +439,7 @@ class SelectorSettings:
     ambiguity_margin: float = 2.0         # log-odds: a second candidate this close makes the frame ambiguous
     continuity_bonus: float = 1.5         # log-odds added to the target's continuing track
     unverified_cue_z: float = 2.0         # re-identification: z of a cue the model has and the candidate lacks
+    continuity_box_iou: float = 0.3       # a continuing track without a map position: IoU with the last box
     gate_radius_m: float = 0.7            # expected-position radius round the target's map track ...
     max_target_speed_mps: float = 1.5     # ... growing this fast while the target is unseen
     max_gate_radius_m: float = 4.0        # own gate dropped beyond this radius
@@ -471,6 +478,7 @@ class AppearanceSelector:
     def reset_tracks(self):
         self.target_track = None          # MapTrack of the target
         self.target_id = None             # tracker id of the target's last sighting
+        self.last_box = None              # and its box
         self.last_seen_s = None           # the target's last sighting with a map position
         self.last_chosen_s = None         # its last sighting, with or without one
         self.others = {}                  # tracker id -> MapTrack of people seen with the target
@@ -526,8 +534,7 @@ class AppearanceSelector:
             return -1
         ranked = sorted(eligible, key=lambda i: -candidates[i].log_odds)
         best = candidates[ranked[0]]
-        continuing = continuing_id is not None and best.track_id == continuing_id
-        bar = self.s.keep_probability if continuing else self.s.reid_probability
+        bar = self.s.keep_probability if best.continuing else self.s.reid_probability
         if best.probability < bar:
             return -1
         rivals = [candidates[i] for i in ranked[1:]
@@ -541,14 +548,14 @@ class AppearanceSelector:
         return ranked[0]
 
     def _score(self, c, time_s, gates, own_gate, radius, continuing_id):
-        c.z, c.eligible, c.why = {}, False, ''
+        c.z, c.eligible, c.why, c.continuing = {}, False, '', False
         c.log_odds, c.appearance_log_odds, c.probability = -math.inf, -math.inf, 0.0
         model, stats = self.model_for(c.descriptor)
         c.distances = model.distances(c.descriptor) if model.ready else {}
         if not c.reliable:
             c.why = 'depth of someone else'
             return
-        continuing = continuing_id is not None and c.track_id == continuing_id
+        continuing = c.continuing = self._continues(c, continuing_id)
         if gates:
             if c.position_xy is None:
                 if not continuing:
@@ -577,6 +584,11 @@ class AppearanceSelector:
             for cue, known in (('legs_colour', model.legs is not None and model.mature('legs')),
                                ('height', self.model.height_m is not None)):
                 if known and cue not in z:
+                    if cue == 'legs_colour' and 'legs' in c.descriptor.hidden:
+                        # In the image but hidden (too far, occluded): the torso alone does not
+                        # re-identify (a grey shirt in bright light is as white as the target's).
+                        c.why = 'legs in view but not seen: nothing to check them against'
+                        return
                     z[cue] = self.s.unverified_cue_z
         if own_gate and c.position_xy is not None:
             # The gate is 3 sigma of the expected position.
@@ -587,6 +599,16 @@ class AppearanceSelector:
         c.log_odds = c.appearance_log_odds + (self.s.continuity_bonus if continuing else 0.0)
         c.probability = probability(c.log_odds)
         c.eligible = True
+
+    def _continues(self, c, continuing_id):
+        """The candidate is the target's continuing track: the tracker's id, and, without a map position
+        to gate it, a box that overlaps the target's last one (the tracker hands a missed target's id to
+        a box nearby: a person behind it, a false detection inside it)."""
+        if continuing_id is None or c.track_id != continuing_id:
+            return False
+        if c.position_xy is not None or self.last_box is None or c.box is None:
+            return True
+        return iou(c.box, self.last_box) >= self.s.continuity_box_iou
 
     def _better_explained_by_other(self, c, time_s):
         """The candidate is nearer (in gate units) to a person seen with the target than to the target."""
@@ -670,6 +692,7 @@ class AppearanceSelector:
 
     def _remember(self, c, time_s):
         self.target_id = c.track_id
+        self.last_box = c.box
         self.last_chosen_s = time_s
         self.others.pop(c.track_id, None)
         if c.position_xy is not None:

@@ -269,7 +269,15 @@ class TargetIdentification:
                        describe_part(image_bgr, roi, pixels.own_mask(roi, None, stride) if pixels else None,
                                      self.min_part_pixels, stride, mask_strided=True)
                        for roi in parts)
-        return Descriptor(torso, legs, float('nan'), depth_placed=False)
+        return Descriptor(torso, legs, float('nan'), depth_placed=False,
+                          hidden=self._hidden(image_bgr, box, parts, (torso, legs)))
+
+    def _hidden(self, image_bgr, box, rois, described):
+        """The parts in view but not described (too few own pixels); none for a box cut off at the
+        image's bottom, whose legs region may lie partly below the image."""
+        if box[3] >= image_bgr.shape[0] - 1 - self.estimator.feet_margin_px:
+            return ()
+        return tuple(name for name, roi, d in zip(('torso', 'legs'), rois, described) if roi is not None and d is None)
 
     def _describe(self, image_bgr, pixels, box, torso_roi, estimate, surface, intrinsics, height_m):
         if estimate is None:
@@ -281,7 +289,7 @@ class TargetIdentification:
                        describe_part(image_bgr, roi, pixels.own_mask(roi, surface, stride) if pixels else None,
                                      self.min_part_pixels, stride, mask_strided=True)
                        for roi in parts)
-        return Descriptor(torso, legs, height_m)
+        return Descriptor(torso, legs, height_m, hidden=self._hidden(image_bgr, box, parts, (torso, legs)))
 
     def _candidate(self, obs, image_bgr):
         det = obs.detection
