@@ -49,6 +49,8 @@ from typing import Callable, Optional
 import cv2
 import numpy as np
 
+from person_follower.geometry import iou
+
 HUE_BINS = 12
 SATURATION_EDGES = (0.05, 0.12, 0.25, 0.45, 0.7)   # saturation bands (S / 255); below the first: achromatic
 DARK_VALUE = 30                                     # V below this: achromatic (hue and saturation are noise)
@@ -84,6 +86,9 @@ class Descriptor:
     legs: Optional[PartDescriptor] = None
     height_m: float = float('nan')
     depth_placed: bool = True   # parts placed at the person's depth and masked to its pixels; False: box fractions
+    # Parts whose region is in the image but showed too few of the person's own pixels (occluded,
+    # too far, no valid depth), as opposed to a part cut off by the image's border (legs up close).
+    hidden: tuple = ()
 
 
 def describe_part(image_bgr, roi, mask=None, min_pixels=40, stride=1, mask_strided=False):
@@ -150,6 +155,9 @@ class AppearanceModel:
         self.legs = None
         self.height_m = None
         self.samples = {'torso': 0, 'legs': 0}
+        # The frames (whole descriptors) a part not yet mature is being learned from: once it is, the
+        # cue statistics learn from them how far the target strays in the cues the part joins.
+        self.forming = {'torso': [], 'legs': []}
 
     @property
     def ready(self):
@@ -162,6 +170,8 @@ class AppearanceModel:
             seen = [getattr(d, part) for d in descriptors if getattr(d, part) is not None]
             if seen:
                 self.samples[part] = len(seen)
+                self.forming[part] = [d for d in descriptors if getattr(d, part) is not None
+                                      and not self.mature(part)]
                 histogram = np.mean([p.histogram for p in seen], axis=0)
                 setattr(self, part, PartDescriptor(histogram / histogram.sum(),
                                                    np.median([p.log_value for p in seen], axis=0),
@@ -171,13 +181,19 @@ class AppearanceModel:
             self.height_m = float(np.median(heights))
 
     def update(self, descriptor):
-        """One certain frame of the target into the model."""
+        """One certain frame of the target into the model; returns the parts it made mature (a cue)."""
+        matured = []
         for part in ('torso', 'legs'):
             new = getattr(descriptor, part)
             if new is None:
                 continue
             old = getattr(self, part)
+            was_mature = self.mature(part)
             self.samples[part] += 1
+            if not was_mature:
+                self.forming[part].append(descriptor)
+                if self.mature(part):
+                    matured.append(part)
             if old is None:
                 setattr(self, part, PartDescriptor(new.histogram.copy(), new.log_value.copy(), new.pixels))
                 continue
@@ -190,6 +206,12 @@ class AppearanceModel:
                 self.height_m = float(descriptor.height_m)
             else:
                 self.height_m += self.height_learning_rate * (descriptor.height_m - self.height_m)
+        return matured
+
+    def formed_from(self, part):
+        """The frames a part that just became mature was learned from (then forgotten)."""
+        frames, self.forming[part] = self.forming[part], []
+        return frames
 
     def mature(self, part):
         """The part's model is a cue: learned from at least min_part_samples frames (the torso at INIT
@@ -275,6 +297,18 @@ class CueStats:
             return 0.0
         sigma = max(self.floors[cue], math.sqrt(self.var[cue]))
         return min(self.z_max, max(0.0, distance - self.mean[cue]) / sigma)
+
+    def widen(self, samples, cues):
+        """A part joined the model: the spread of ``cues`` over the frames it was learned from
+        (distance dicts), where larger than what was learned so far; never narrower. Without it a
+        new cue (the legs, first seen after INIT) would start at its floor and reject the target
+        itself, and nothing is learned from a target that is no longer chosen."""
+        for cue in cues:
+            values = [d[cue] for d in samples if cue in d]
+            if cue not in self.mean or len(values) < 2:
+                continue
+            self.mean[cue] = max(self.mean[cue], float(np.mean(values)))
+            self.var[cue] = max(self.var[cue], float(np.var(values, ddof=1)))
 
     def update(self, distances):
         for cue, d in distances.items():
@@ -393,6 +427,7 @@ class AppearanceCandidate:
     appearance_log_odds: float = -math.inf  # without it: what the model alone says
     probability: float = 0.0
     eligible: bool = False
+    continuing: bool = False              # the target's continuing track (the continuity bonus, the lower bar)
     why: str = ''
 
 
@@ -404,6 +439,7 @@ class SelectorSettings:
     ambiguity_margin: float = 2.0         # log-odds: a second candidate this close makes the frame ambiguous
     continuity_bonus: float = 1.5         # log-odds added to the target's continuing track
     unverified_cue_z: float = 2.0         # re-identification: z of a cue the model has and the candidate lacks
+    continuity_box_iou: float = 0.3       # a continuing track without a map position: IoU with the last box
     gate_radius_m: float = 0.7            # expected-position radius round the target's map track ...
     max_target_speed_mps: float = 1.5     # ... growing this fast while the target is unseen
     max_gate_radius_m: float = 4.0        # own gate dropped beyond this radius
@@ -442,6 +478,7 @@ class AppearanceSelector:
     def reset_tracks(self):
         self.target_track = None          # MapTrack of the target
         self.target_id = None             # tracker id of the target's last sighting
+        self.last_box = None              # and its box
         self.last_seen_s = None           # the target's last sighting with a map position
         self.last_chosen_s = None         # its last sighting, with or without one
         self.others = {}                  # tracker id -> MapTrack of people seen with the target
@@ -497,8 +534,7 @@ class AppearanceSelector:
             return -1
         ranked = sorted(eligible, key=lambda i: -candidates[i].log_odds)
         best = candidates[ranked[0]]
-        continuing = continuing_id is not None and best.track_id == continuing_id
-        bar = self.s.keep_probability if continuing else self.s.reid_probability
+        bar = self.s.keep_probability if best.continuing else self.s.reid_probability
         if best.probability < bar:
             return -1
         rivals = [candidates[i] for i in ranked[1:]
@@ -512,14 +548,14 @@ class AppearanceSelector:
         return ranked[0]
 
     def _score(self, c, time_s, gates, own_gate, radius, continuing_id):
-        c.z, c.eligible, c.why = {}, False, ''
+        c.z, c.eligible, c.why, c.continuing = {}, False, '', False
         c.log_odds, c.appearance_log_odds, c.probability = -math.inf, -math.inf, 0.0
         model, stats = self.model_for(c.descriptor)
         c.distances = model.distances(c.descriptor) if model.ready else {}
         if not c.reliable:
             c.why = 'depth of someone else'
             return
-        continuing = continuing_id is not None and c.track_id == continuing_id
+        continuing = c.continuing = self._continues(c, continuing_id)
         if gates:
             if c.position_xy is None:
                 if not continuing:
@@ -548,6 +584,11 @@ class AppearanceSelector:
             for cue, known in (('legs_colour', model.legs is not None and model.mature('legs')),
                                ('height', self.model.height_m is not None)):
                 if known and cue not in z:
+                    if cue == 'legs_colour' and 'legs' in c.descriptor.hidden:
+                        # In the image but hidden (too far, occluded): the torso alone does not
+                        # re-identify (a grey shirt in bright light is as white as the target's).
+                        c.why = 'legs in view but not seen: nothing to check them against'
+                        return
                     z[cue] = self.s.unverified_cue_z
         if own_gate and c.position_xy is not None:
             # The gate is 3 sigma of the expected position.
@@ -558,6 +599,16 @@ class AppearanceSelector:
         c.log_odds = c.appearance_log_odds + (self.s.continuity_bonus if continuing else 0.0)
         c.probability = probability(c.log_odds)
         c.eligible = True
+
+    def _continues(self, c, continuing_id):
+        """The candidate is the target's continuing track: the tracker's id, and, without a map position
+        to gate it, a box that overlaps the target's last one (the tracker hands a missed target's id to
+        a box nearby: a person behind it, a false detection inside it)."""
+        if continuing_id is None or c.track_id != continuing_id:
+            return False
+        if c.position_xy is not None or self.last_box is None or c.box is None:
+            return True
+        return iou(c.box, self.last_box) >= self.s.continuity_box_iou
 
     def _better_explained_by_other(self, c, time_s):
         """The candidate is nearer (in gate units) to a person seen with the target than to the target."""
@@ -621,17 +672,27 @@ class AppearanceSelector:
         if negative_zs:
             self.combiner.update(best.z, negative_zs)
         self.stats.update(best.distances)
-        self.model.update(best.descriptor)
+        self._update_model(self.model, self.stats, best.descriptor)
         if best.describe_by_box is not None:
             # The same frame described by box fractions, into the box model (used without depth).
             by_box = best.describe_by_box()
             if by_box is not None and by_box.torso is not None:
                 if self.box_model.ready:
                     self.box_stats.update(self.box_model.distances(by_box))
-                self.box_model.update(by_box)
+                self._update_model(self.box_model, self.box_stats, by_box)
+
+    @staticmethod
+    def _update_model(model, stats, descriptor):
+        """A certain frame into a model; a part it makes mature brings its frames' spread into the
+        statistics of the cues it joins (its colour, and the light gain and brightness residual,
+        which are then computed over it too)."""
+        for part in model.update(descriptor):
+            frames = model.formed_from(part)
+            stats.widen([model.distances(d) for d in frames], (part + '_colour', 'gain', 'brightness'))
 
     def _remember(self, c, time_s):
         self.target_id = c.track_id
+        self.last_box = c.box
         self.last_chosen_s = time_s
         self.others.pop(c.track_id, None)
         if c.position_xy is not None:
