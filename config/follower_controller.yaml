@@ -36,11 +36,13 @@ person_radius_m: 0.25            # m, > 0: radius taken for a person (a camera t
 crossing_horizon_s: 2.0          # s, >= 0: people predicted at constant velocity this far ahead; the speed falls until nobody comes closer (0 = off)
 scan_movers: true                # -, {true, false}: also predict person-sized moving blobs of the scan (the LiDAR sees all round, the camera 60 degrees)
 
-# --- watchdog: zero velocity and STOPPED when an input is older than this
-people_timeout_s: 0.3            # s, > 0: largest age of the latest PersonArray (from its image stamp): older stops the robot
-odom_timeout_s: 0.3              # s, > 0: largest age of the robot pose (its odometry); "pose" in reasons
-scan_timeout_s: 0.3              # s, > 0: largest age of the latest scan
-input_slowdown_fraction: 0.4     # -, [0, 1]: an input older than this fraction of its timeout lowers the speed and turn limits linearly to 0 at the timeout (1: no slowdown)
+# --- watchdog: zero velocity and STOPPED when an input would be older than its timeout by the time
+#     the next cycle's command reaches the base (age + measured control period + cmd_latency_s)
+people_timeout_s: 0.3            # s, > 0: budget from the latest PersonArray's image stamp to a zero command at the base
+odom_timeout_s: 0.3              # s, > 0: budget from the latest odometry's stamp to a zero command at the base; "pose" in reasons
+scan_timeout_s: 0.3              # s, > 0: budget from the latest scan's stamp to a zero command at the base
+input_slowdown_fraction: 0.65    # -, [0, 1]: an input aged (as above) past this fraction of its timeout lowers the speed and turn limits linearly to 0 at the timeout (1: no slowdown)
+cmd_latency_s: 0.02              # s, [0, timeouts): a command's way from the cycle's clock reading to the base (the cycle's work, cmd_vel_mux; one 0.02 s simulator clock step)
 
 # --- recovery
 lost_timeout_s: 0.3              # s, > 0: target unseen this long (in fresh frames) is lost
@@ -69,6 +71,7 @@ stop_hold_s: 1.0                 # s, >= 0: STOPPED publishes zero velocity this
 rate_hz: 20.0                    # Hz, > 0: control and /cmd_vel publishing rate
 people_topic: /target_identifier/people   # -, any: PersonArray in map with the target flagged
 people_age_from_stamp: true      # -, {true, false}: age people by their image stamp (false: by arrival, for unsynchronised clocks)
+sensors_age_from_stamp: true     # -, {true, false}: age odometry and scans by their stamps (false: by arrival, for a driver that stamps on another clock)
 odom_topic: /odom                # -, any: nav_msgs/Odometry (freshness of odometry)
 scan_topic: /scan                # -, any: sensor_msgs/LaserScan for obstacles
 cmd_vel_topic: /cmd_vel          # -, any: geometry_msgs/Twist output (silent in LPP: move_base drives; silent when idle)

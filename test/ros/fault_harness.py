@@ -90,6 +90,7 @@ class Trial:
     speed_mps: float                  # the robot's true speed at the fault (by stamp)
     last_input_s: Optional[float]     # last message of the input that stopped
     last_moving_cmd_s: Optional[float] = None   # last moving command to the base in (fault, end]
+    zero_cmd_s: Optional[float] = None          # the first zero command after it (or after the reference)
     standing_s: Optional[float] = None          # first time the robot stood in (fault, end]
     braking_from_mps: float = 0.0               # its highest true speed from the reference to standing
     states: List[str] = field(default_factory=list)
@@ -107,6 +108,11 @@ class Trial:
         return max(0.0, self.last_moving_cmd_s - self.reference_s)
 
     @property
+    def zero_cmd_latency_s(self):
+        """From the input's last message to the zero command that followed the last moving one."""
+        return None if self.zero_cmd_s is None else max(0.0, self.zero_cmd_s - self.reference_s)
+
+    @property
     def standing_latency_s(self):
         return None if self.standing_s is None else self.standing_s - self.reference_s
 
@@ -114,6 +120,7 @@ class Trial:
         return {'fault': self.fault, 'speed_mps': round(self.speed_mps, 3),
                 'braking_from_mps': round(self.braking_from_mps, 3),
                 'to_last_moving_cmd_s': round(self.cmd_latency_s, 3),
+                'to_zero_cmd_s': None if self.zero_cmd_s is None else round(self.zero_cmd_latency_s, 3),
                 'to_standing_s': None if self.standing_s is None else round(self.standing_latency_s, 3),
                 'states': self.states, **self.extra}
 
@@ -132,6 +139,7 @@ class FaultRig:
         self.states = Series()
         self.people = Series()
         self.arrivals = {name: Series() for name in INPUTS}
+        self.latency = {name: Series() for name in list(INPUTS) + ['people']}   # arrival - stamp (s), by stamp
         self.base_topic = self.wait_base_topic()
         rospy.Subscriber(self.base_topic, Twist, self.on_cmd, queue_size=100)
         rospy.Subscriber('/sim/ground_truth/robot', Odometry, self.on_robot, queue_size=100)
@@ -165,7 +173,10 @@ class FaultRig:
         self.states.add(rospy.get_time(), (msg.state_name, msg.reason))
 
     def on_people(self, msg):
-        self.people.add(msg.header.stamp.to_sec() or rospy.get_time(), msg.target_index >= 0)
+        now = rospy.get_time()
+        stamp_s = msg.header.stamp.to_sec() or now
+        self.people.add(stamp_s, msg.target_index >= 0)
+        self.latency['people'].add(stamp_s, now - stamp_s)
 
     def on_input(self, msg, name):
         """Timed by the message's own stamp, read from its bytes (images are not deserialized)."""
@@ -176,6 +187,7 @@ class FaultRig:
         except struct.error:
             stamp_s = rospy.get_time()
         self.arrivals[name].add(stamp_s)
+        self.latency[name].add(stamp_s, rospy.get_time() - stamp_s)
 
     def state(self):
         last = self.states.last_before(math.inf)
@@ -315,8 +327,12 @@ class FaultRig:
         if reference_is_fault:
             trial.last_input_s = None
         ref = trial.reference_s
-        moving = [t for t, (v, w) in self.cmd.between(ref, trial.end_s) if abs(v) > MOVING_CMD or abs(w) > MOVING_CMD]
+        commands = self.cmd.between(ref, trial.end_s)
+        moving = [t for t, (v, w) in commands if abs(v) > MOVING_CMD or abs(w) > MOVING_CMD]
         trial.last_moving_cmd_s = moving[-1] if moving else None
+        zeros = [t for t, (v, w) in commands if abs(v) <= MOVING_CMD and abs(w) <= MOVING_CMD
+                 and t > (trial.last_moving_cmd_s if moving else ref)]
+        trial.zero_cmd_s = zeros[0] if zeros else None
         standing = [t for t, (v, w) in self.speed.between(ref, trial.end_s)
                     if abs(v) < STANDING_MPS and abs(w) < STANDING_RADPS]
         trial.standing_s = standing[0] if standing else None

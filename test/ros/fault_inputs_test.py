@@ -3,10 +3,10 @@
 
 test_1: camera, depth, scan, odometry and /tf cut for 0.2 s, 1 s and 5 s each, at speed. A cut
 of 1 s or 5 s leaves an input the robot needs stale: the follower must stop (watchdog, STOPPED),
-its last moving command to the base within one timeout (0.3 s) and two control periods of the
-input's last message, the robot standing once it has braked from its speed at the base's
-deceleration; 0.2 s is under the timeout (a stop then is allowed, not required). After each
-cut the follower must track at speed again by itself.
+the zero command after its last moving one at the base within one timeout (0.3 s) of the
+input's last message (issue 14's goal, the watchdog's budget), the robot standing once it has
+braked from its speed at the base's deceleration; 0.2 s is under the timeout (a stop then is
+allowed, not required). After each cut the follower must track at speed again by itself.
 test_2: bursts of malformed messages on every input (truncated, unknown encoding, 0x0, NaN and
 huge depth, NaN scans, odometry, tf and people, an out-of-range target index) and of duplicated
 and out-of-order real messages: the target must not be lost (no LOP, LPP or SEARCHING).
@@ -26,7 +26,6 @@ from fault_harness import Burster, FaultRig, Recorder, malformed_messages, _tran
 from person_follower.msg import PersonArray
 
 TIMEOUT_S = 0.3                 # config/follower_controller.yaml: people, odom and scan timeouts
-CONTROL_PERIOD_S = 0.05         # 20 Hz
 BASE_DECEL_MPS2 = 1.5           # the simulated base (scenario default max_linear_accel_mps2)
 PHYSICS_STEP_S = 0.02           # the simulator's clock step
 
@@ -55,9 +54,9 @@ class FaultInputsTest(unittest.TestCase):
                 if duration_s >= 1.0:
                     if not any(s.startswith('STOPPED (inputs failed') for s in trial.states):
                         failures.append('%s: no watchdog stop (%s)' % (trial.fault, trial.states))
-                    if trial.cmd_latency_s > TIMEOUT_S + 2 * CONTROL_PERIOD_S + PHYSICS_STEP_S:
-                        failures.append('%s: moving command %.2f s after the input\'s last message'
-                                        % (trial.fault, trial.cmd_latency_s))
+                    if trial.zero_cmd_s is None or trial.zero_cmd_latency_s > TIMEOUT_S + 1e-9:
+                        failures.append('%s: zero command %s s after the input\'s last message (last moving %.2f s)'
+                                        % (trial.fault, trial.zero_cmd_latency_s, trial.cmd_latency_s))
                     braking_s = trial.braking_from_mps / BASE_DECEL_MPS2
                     if trial.standing_s is None or \
                             trial.standing_latency_s > trial.cmd_latency_s + braking_s + 2 * PHYSICS_STEP_S:

@@ -7,8 +7,8 @@ follower_controller, localizer and cmd_vel_mux: the node is killed with SIGKILL;
 started again by roslaunch (respawn) and the follower must track at speed again by itself,
 with no other node of the stack restarted (nothing else crashed). Where the robot needs the
 killed node while tracking, it must stop:
-- the detector or the identifier: people stop; the last moving command to the base within one
-  timeout (0.3 s) and two control periods of the last people message, as for a stopped input;
+- the detector or the identifier: people stop; the zero command after the last moving one at
+  the base within one timeout (0.3 s) of the last people message, as for a stopped input;
 - the controller: its commands stop; cmd_vel_mux gives zero once its follower input times out;
 - the localizer: map -> odom stops; the people (located through it) and the pose go stale;
 - cmd_vel_mux: nothing reaches the base, which stops on its own command timeout.
@@ -69,7 +69,10 @@ class FaultKillsTest(unittest.TestCase):
                 continue
             braking_s = trial.braking_from_mps / BASE_DECEL_MPS2
             if node in ('/person_detector', '/target_identifier'):
-                cmd_bound_s = TIMEOUT_S + 2 * CONTROL_PERIOD_S + PHYSICS_STEP_S
+                if trial.zero_cmd_s is None or trial.zero_cmd_latency_s > TIMEOUT_S + 1e-9:
+                    failures.append('%s: zero command %s s after the last people message'
+                                    % (trial.fault, trial.zero_cmd_latency_s))
+                cmd_bound_s = None      # the zero command's bound above
                 stand_bound_s = trial.cmd_latency_s + braking_s + 2 * PHYSICS_STEP_S
             elif node == '/follower_controller':
                 cmd_bound_s = 0.0

@@ -86,7 +86,10 @@ def test_aging_inputs_scale_the_speed_down_before_the_stop():
     assert watchdog.speed_scale(10.0, {'people': 9.75}, 1.0) == (1.0, '')                  # slowdown off
 
 
-def test_a_stopping_camera_brakes_the_robot_from_half_the_timeout():
+def test_a_stopping_camera_brakes_the_robot_before_the_timeout():
+    # 20 Hz: each command drives the base until the next one arrives, 0.05 + 0.02 s later, so the
+    # frames are judged 0.07 s older than they are (Watchdog); the slowdown runs from 0.195 s
+    # (0.65 x 0.3 s) of that age to the stop at 0.3 s.
     controller = FollowerController(ControllerConfig())
     for i in range(1, 41):                                          # 2 s of tracking at 20 Hz: full speed
         out = update(controller, 0.05 * i)
@@ -99,10 +102,12 @@ def test_a_stopping_camera_brakes_the_robot_from_half_the_timeout():
                                 NavFeedback(), Scan(t, FREE_SCAN, -math.pi, 2 * math.pi / 360))
         commands.append((round(t - last_frame_s, 2), out.cmd_v_mps, out.state))
     by_age = {age: (v, state) for age, v, state in commands}
-    assert by_age[0.1][0] > 0.5                                     # young: full speed
-    assert 0.0 < by_age[0.25][0] <= 0.6 / 3.0 + 1e-9                # a third of the limit left at 0.25 s
-    assert by_age[0.3][0] == 0.0 or by_age[0.3][1] == State.TRACKING
-    assert by_age[0.35] == (0.0, State.STOPPED)                     # past the 0.3 s timeout: stopped
+    assert by_age[0.1][0] > 0.5                                     # 0.17 s: full speed
+    assert 0.0 < by_age[0.15][0] <= 0.6 * 0.08 / 0.105 + 1e-9       # 0.22 s: braking, 76 % of the limit
+    assert 0.0 < by_age[0.2][0] <= 0.6 * 0.03 / 0.105 + 1e-9        # 0.27 s: 29 % left
+    assert by_age[0.25] == (0.0, State.STOPPED)                     # 0.32 s > 0.3 s: stopped
+    # (the zero reaches the base 0.27 s after the frame)
+    assert out.reason == 'inputs failed: people stale (0.25 + 0.07 s > 0.30 s)'
 
 
 def test_a_restarted_controller_searches_for_a_target_out_of_view():

@@ -247,11 +247,12 @@ def test_old_people_frames_trip_the_watchdog_after_the_timeout():
         now_s = frame_s + k * DT_S
         out = rig.controller.update(now_s, RobotPose(now_s, 0, 0, 0), PeopleFrame(frame_s, seen()), None,
                                     NavFeedback(), Scan(now_s, [8.0] * 360, -math.pi, 2 * math.pi / 360))
-        # A repeated frame is neither a sighting nor a frame without the target: no loss,
-        # and 0.3 s old is still fresh; at 0.4 s the watchdog stops.
-        assert out.state == (State.TRACKING if k <= 3 else State.STOPPED), k
+        # A repeated frame is neither a sighting nor a frame without the target: no loss. 0.1 s
+        # old it is fresh; 0.2 s old it would be 0.32 s old when the next cycle's command reached
+        # the base (10 Hz: 0.1 s, and cmd_latency_s 0.02 s), past the 0.3 s budget: stopped now.
+        assert out.state == (State.TRACKING if k <= 1 else State.STOPPED), k
     assert out.state == State.STOPPED and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0)
-    assert out.reason == 'inputs failed: people stale (0.40 s > 0.30 s)'
+    assert out.reason == 'inputs failed: people stale (0.20 + 0.12 s > 0.30 s)'
 
 
 def test_tf_failure_in_lpp_cancels_navigation_and_stops():

@@ -18,7 +18,9 @@ then out.publish_cmd is false so the two never fight over /cmd_vel. Idle, it lea
 base to other sources too: nothing in INIT, zero velocity for `stop_hold_s` after entering
 STOPPED, then nothing (a velocity mux gives the base to rviz goals or teleoperation).
 Any stale or missing input (people, odometry/pose, scan) gives zero velocity at once
-and STOPPED, with the reason; the target re-identified with fresh inputs resumes TRACKING.
+and STOPPED, with the reason (stale: older than its timeout by the time the next cycle's
+command reaches the base, so that the zero is at the base within the timeout of the input's
+last message; the inputs age by their stamps); the target re-identified with fresh inputs resumes TRACKING.
 When the inputs are fresh again the interrupted state resumes (TRACKING, or the recovery
 with its LOP or goal), so a node that died and came back, or a load spike, costs a pause,
 not the run. A clock that jumps back (a bag played again) stops the robot too and forgets
@@ -38,7 +40,8 @@ from person_follower.control.interfaces import (ControlOutput, NavFeedback, NavG
                                                 Point2D, Prediction, RobotPose, Scan, State,
                                                 TargetObservation)
 from person_follower.control.crossing import PersonTracks, ScanMovers, to_robot_frame, yield_scale
-from person_follower.control.safety import SafetyLayer, SafetyLimits, Watchdog, clearances_m, line_blocked
+from person_follower.control.safety import (CyclePeriod, SafetyLayer, SafetyLimits, Watchdog, clearances_m,
+                                            line_blocked)
 from person_follower.control.state_machine import StateMachine
 from person_follower.control.strategies import (STRATEGIES, RecoveryContext, RecoveryStep, make_strategy)
 
@@ -92,7 +95,8 @@ class ControllerConfig:
     people_timeout_s: float = 0.3
     odom_timeout_s: float = 0.3
     scan_timeout_s: float = 0.3
-    input_slowdown_fraction: float = 0.4
+    input_slowdown_fraction: float = 0.65
+    cmd_latency_s: float = 0.02
     # recovery
     lost_timeout_s: float = 0.3
     close_loss_distance_m: float = 1.0
@@ -187,6 +191,8 @@ class ControllerConfig:
             need(name, getattr(self, name) > 0.0, '> 0')
         need('close_loss_distance_m', self.close_loss_distance_m >= 0.0, '>= 0')
         need('input_slowdown_fraction', 0.0 <= self.input_slowdown_fraction <= 1.0, 'in [0, 1]')
+        shortest_timeout_s = min(self.people_timeout_s, self.odom_timeout_s, self.scan_timeout_s)
+        need('cmd_latency_s', 0.0 <= self.cmd_latency_s < shortest_timeout_s, '>= 0 and < the input timeouts')
         need('max_viewpoints', self.max_viewpoints >= 1, '>= 1')
         need('stop_hold_s', self.stop_hold_s >= 0.0, '>= 0')
         need('search_linear_speed_mps', self.search_linear_speed_mps >= 0.0, '>= 0')
@@ -210,6 +216,7 @@ class FollowerController:
         self.safety = SafetyLayer(self._safety_limits(config))
         self.watchdog = Watchdog({'people': config.people_timeout_s, 'pose': config.odom_timeout_s,
                                   'scan': config.scan_timeout_s})
+        self.cycle_period = CyclePeriod()
         mode = self.strategy.search_mode if config.search_mode == 'strategy' else config.search_mode
         if mode == 'random':
             self.searcher = RandomSearch(config.search_angular_speed_radps, config.search_linear_speed_mps,
@@ -300,7 +307,10 @@ class FollowerController:
 
         stamps = {'people': people.stamp_s if people else None, 'pose': robot.stamp_s if robot else None,
                   'scan': scan.stamp_s if scan else None}
-        stale = self.watchdog.stale(now_s, stamps)
+        # Until the next cycle's command reaches the base, this one drives it: the watchdog judges
+        # the inputs by the age they will have then (Watchdog).
+        lead_s = self.cycle_period.tick(now_s) + self.config.cmd_latency_s
+        stale = self.watchdog.stale(now_s, stamps, lead_s)
         if stale:
             if self.state not in (State.INIT, State.STOPPED):
                 self.interrupted = (self.state, self.goal.xy if self.goal is not None else None)
@@ -348,7 +358,7 @@ class FollowerController:
             out.cmd_v_mps, out.cmd_w_radps = self.safety.stop(now_s)
             out.publish_cmd = self._holds_stop(now_s)
         else:
-            scale, oldest = self.watchdog.speed_scale(now_s, stamps, self.config.input_slowdown_fraction)
+            scale, oldest = self.watchdog.speed_scale(now_s, stamps, self.config.input_slowdown_fraction, lead_s)
             out.cmd_v_mps, out.cmd_w_radps, out.note = self.safety.filter(
                 now_s, self._raw_v, self._raw_w, scan, scale, self._people_around(now_s, robot, scan))
             if scale < 1.0:
@@ -524,6 +534,7 @@ class FollowerController:
             self._cancel_goal()
             self._go(State.STOPPED, now_s, why)
         self.safety.stop(now_s)
+        self.cycle_period.reset()
         self.last_people_stamp_s = -math.inf
         self.last_seen_s = None
         self.last_observed_xy = None

@@ -126,39 +126,73 @@ def line_blocked(scan: Optional[Scan], goal_xy: Tuple[float, float], radius_m: f
     return bool(np.any((along > 0.0) & (along < length_m) & (across < radius_m)))
 
 
+class CyclePeriod:
+    """The control loop's period as it runs: the 75th percentile of the last `window` intervals
+    between cycles (a timer on sim time alternates 0.04 and 0.06 s for 20 Hz on a 0.02 s clock;
+    one late tick under load does not move it, a loop that keeps running slow does). Intervals
+    of `max_interval_s` or more are pauses (the node idle, the clock jumping), not the period."""
+
+    def __init__(self, window: int = 20, max_interval_s: float = 1.0):
+        self.window, self.max_interval_s = window, max_interval_s
+        self.intervals: list = []
+        self.last_s: Optional[float] = None
+        self.period_s = 0.0
+
+    def reset(self) -> None:
+        self.intervals, self.last_s, self.period_s = [], None, 0.0
+
+    def tick(self, now_s: float) -> float:
+        """Note a cycle at now_s; the period (s, 0 until a first interval)."""
+        if self.last_s is not None and 0.0 < now_s - self.last_s < self.max_interval_s:
+            self.intervals = (self.intervals + [now_s - self.last_s])[-self.window:]
+            self.period_s = float(np.percentile(self.intervals, 75))
+        self.last_s = now_s
+        return self.period_s
+
+
 class Watchdog:
-    """Names the inputs that are missing, older than their timeout, or from the future (a
-    stamp ahead of the clock: the clock jumped back, e.g. a bag played again)."""
+    """Names the inputs that are missing, too old, or from the future (a stamp ahead of the
+    clock: the clock jumped back, e.g. a bag played again).
+
+    A timeout is a budget: from an input's last message (its stamp) to a zero command at the
+    base. The command sent now is the base's until the next cycle's command arrives, `lead_s`
+    later (one control period plus the command's way to the base), so an input is stale as soon
+    as it would be older than its timeout then: age + lead_s > timeout. Judged at the cycle
+    itself (age > timeout) the zero would come up to a period and a latency late."""
     FUTURE_TOLERANCE_S = 0.05
 
     def __init__(self, timeouts_s: Dict[str, float]):
         self.timeouts_s = dict(timeouts_s)
 
-    def stale(self, now_s: float, stamps_s: Dict[str, Optional[float]]) -> str:
-        """'' when every input is fresh, else e.g. 'people stale (0.62 s > 0.50 s)'."""
+    def stale(self, now_s: float, stamps_s: Dict[str, Optional[float]], lead_s: float = 0.0) -> str:
+        """'' when every input is fresh, else e.g. 'people stale (0.23 + 0.08 s > 0.30 s)'."""
         problems = []
         for name, timeout_s in self.timeouts_s.items():
             stamp_s = stamps_s.get(name)
             if stamp_s is None or not math.isfinite(stamp_s):
                 problems.append('no %s' % name)
-            elif now_s - stamp_s > timeout_s + 1e-6:   # 1 us: float clock noise is not staleness
-                problems.append('%s stale (%.2f s > %.2f s)' % (name, now_s - stamp_s, timeout_s))
+            elif now_s - stamp_s + lead_s > timeout_s + 1e-6:   # 1 us: float clock noise is not staleness
+                if lead_s > 0.0:
+                    problems.append('%s stale (%.2f + %.2f s > %.2f s)' % (name, now_s - stamp_s, lead_s, timeout_s))
+                else:
+                    problems.append('%s stale (%.2f s > %.2f s)' % (name, now_s - stamp_s, timeout_s))
             elif stamp_s - now_s > self.FUTURE_TOLERANCE_S:
                 problems.append('%s from %.2f s in the future' % (name, stamp_s - now_s))
         return ', '.join(problems)
 
     def speed_scale(self, now_s: float, stamps_s: Dict[str, Optional[float]],
-                    slowdown_fraction: float) -> Tuple[float, str]:
-        """(scale in [0, 1], the oldest input's name): 1 while every input is younger than
-        slowdown_fraction x its timeout, falling linearly to 0 at the timeout, so that the
-        robot brakes while an input may be stopping and a late message costs speed, not a stop."""
+                    slowdown_fraction: float, lead_s: float = 0.0) -> Tuple[float, str]:
+        """(scale in [0, 1], the oldest input's name): 1 while every input, aged by lead_s more
+        (as in `stale`), is younger than slowdown_fraction x its timeout, falling linearly to 0
+        at the timeout, so that the robot brakes while an input may be stopping and a late
+        message costs speed, not a stop."""
         scale, oldest = 1.0, ''
         for name, timeout_s in self.timeouts_s.items():
             stamp_s = stamps_s.get(name)
             if stamp_s is None or not math.isfinite(stamp_s) or slowdown_fraction >= 1.0:
                 continue
             start_s = slowdown_fraction * timeout_s
-            own = clamp((timeout_s - (now_s - stamp_s)) / (timeout_s - start_s), 0.0, 1.0)
+            own = clamp((timeout_s - (now_s - stamp_s + lead_s)) / (timeout_s - start_s), 0.0, 1.0)
             if own < scale:
                 scale, oldest = own, name
         return scale, oldest
