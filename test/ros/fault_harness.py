@@ -189,6 +189,17 @@ class FaultRig:
         self.arrivals[name].add(stamp_s)
         self.latency[name].add(stamp_s, rospy.get_time() - stamp_s)
 
+    def latency_summary(self):
+        """{input: {p50, p95, max}} of arrival here minus stamp (s) so far: how far behind its
+        data each input reaches the stack (for people, the vision pipeline's latency)."""
+        out = {}
+        for name, series in self.latency.items():
+            values = sorted(v for _, v in series.between(-math.inf, math.inf))
+            if values:
+                out[name] = {'n': len(values), 'p50': round(values[len(values) // 2], 3),
+                             'p95': round(values[int(0.95 * (len(values) - 1))], 3), 'max': round(values[-1], 3)}
+        return out
+
     def state(self):
         last = self.states.last_before(math.inf)
         return last[1][0] if last else ''

@@ -9,7 +9,9 @@ braked from its speed at the base's deceleration; 0.2 s is under the timeout (a 
 allowed, not required). After each cut the follower must track at speed again by itself.
 test_2: bursts of malformed messages on every input (truncated, unknown encoding, 0x0, NaN and
 huge depth, NaN scans, odometry, tf and people, an out-of-range target index) and of duplicated
-and out-of-order real messages: the target must not be lost (no LOP, LPP or SEARCHING).
+and out-of-order real messages: the target must not be lost (no LOP, LPP or SEARCHING) and the
+watchdog must not stop the robot for the burst's input (the real messages keep coming beside
+the burst). The inputs' latencies (arrival here minus stamp) are printed after each test.
 Both: no node of the stack may die (same process before and after).
 Each trial's figures are printed (the rostest log) and kept in the test's output.
 """
@@ -28,6 +30,8 @@ from person_follower.msg import PersonArray
 TIMEOUT_S = 0.3                 # config/follower_controller.yaml: people, odom and scan timeouts
 BASE_DECEL_MPS2 = 1.5           # the simulated base (scenario default max_linear_accel_mps2)
 PHYSICS_STEP_S = 0.02           # the simulator's clock step
+# a burst's last word -> the watchdog's name of the input it lands on ('people' for the rest)
+BURST_INPUT = {'scan': 'scan', 'odom': 'pose', 'odometry': 'pose'}
 
 
 class FaultInputsTest(unittest.TestCase):
@@ -66,6 +70,7 @@ class FaultInputsTest(unittest.TestCase):
                 died = rig.restarted(before)
                 if died:
                     failures.append('%s: restarted %s' % (trial.fault, died))
+        self.report({'latency': rig.latency_summary()})
         self.assertEqual(failures, [], '\n'.join(failures))
 
     def test_2_bursts(self):
@@ -97,8 +102,15 @@ class FaultInputsTest(unittest.TestCase):
             lost = [s for s in states if s.split(' ')[0] in ('LOP', 'LPP', 'SEARCHING')]
             if lost:
                 failures.append('%s: the target was lost: %s' % (kind, lost))
+            # The real messages keep coming beside the burst: its input must not go stale (a
+            # stop for another input is the machine's load, reported with the latencies below).
+            own = BURST_INPUT.get(kind.split(' ')[-1], 'people')
+            stops = [s for s in states if s.startswith('STOPPED (inputs failed: %s stale' % own)]
+            if stops:
+                failures.append('%s: watchdog stop: %s' % (kind, stops))
             if died:
                 failures.append('%s: restarted %s' % (kind, died))
+        self.report({'latency': rig.latency_summary()})
         self.assertEqual(failures, [], '\n'.join(failures))
 
 
