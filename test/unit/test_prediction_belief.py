@@ -166,6 +166,42 @@ def test_a_door_across_a_wide_corridor_is_an_opening_to_a_walker_on_the_far_side
     assert BeliefParams().opening_range_m == 3.0
 
 
+def test_a_target_lost_as_it_reached_a_doorway_may_still_turn_into_it():
+    # door_after_corner (office_wing): the target walks north up the corridor x in [12.9, 15.2]
+    # and is last seen at (14.05, 1.79), beside the doorway (x = 12.9, y 1.3-2.5; due west of the
+    # walker the free space reaches 3 m for y in [1.6, 2.15]). Seeded there, a walker already has
+    # the doorway beside it: without the lookback no opening "appears" and nobody turns in (the
+    # two failed episodes: 4 % of the belief in the room). With the lookback (the doorway was not
+    # beside the target 0.2 m back) about branch_probability (0.35) of them turn into the room.
+    occupancy_map = load_map(os.path.join(MAPS, 'office_wing.yaml'))
+    times = np.arange(10) * 0.1
+    positions = np.column_stack([np.full(10, 14.05), 0.8 + 1.1 * times])     # last (14.05, 1.79)
+    into_room = {}
+    for lookback_m in (0.0, 1.0):
+        params = BeliefParams.from_dict(dict(QUIET, num_particles=1000, opening_lookback_m=lookback_m))
+        belief = TargetBelief(params, WalkableSpace(occupancy_map, params.body_clearance_m,
+                                                    params.opening_range_m), np.random.default_rng(0))
+        belief.seed(times, positions)
+        belief.advance(times[-1] + 5.0)
+        into_room[lookback_m] = np.mean((belief.xy[:, 0] < 12.85) & (belief.xy[:, 1] > 1.15))
+    assert into_room[0.0] < 0.05
+    assert 0.2 < into_room[1.0] < 0.5
+    assert BeliefParams().opening_lookback_m == 1.0
+
+
+def test_in_a_corridor_without_openings_the_lookback_turns_nobody():
+    occupancy_map = load_map(os.path.join(MAPS, 'office_wing.yaml'))
+    times = np.arange(10) * 0.1
+    positions = np.column_stack([4.0 + 1.1 * times, np.zeros(10)])       # mid-corridor, walls both sides
+    params = BeliefParams.from_dict(dict(QUIET, num_particles=500))
+    belief = TargetBelief(params, WalkableSpace(occupancy_map, params.body_clearance_m, params.opening_range_m),
+                          np.random.default_rng(0))
+    belief.seed(times, positions)
+    assert not belief.left_open.any() and not belief.right_open.any()
+    belief.advance(times[-1] + 2.0)
+    assert np.all(np.abs(belief.xy[:, 1]) < 1.0) and np.all(belief.xy[:, 0] > 6.0)
+
+
 def test_passing_a_doorway_some_walk_through_it():
     # Up the corridor of the tuning map (x in [10, 12]); a doorway in the right wall at
     # y in [2.6, 3.6] leads into a room (x >= 12.2). Walking up from y = -0.3 at 0.8 m/s:

@@ -66,6 +66,7 @@ class BeliefParams:
     wall_comfort_m: float = 0.5             # closer than this to a wall, headings turn along it
     opening_range_m: float = 3.0            # a side direction free this far is an opening (across a corridor)
     branch_probability: float = 0.35        # chance to turn into an opening as it appears
+    opening_lookback_m: float = 1.0         # at the seed: an opening not beside it on its last metre appears
     detection_probability: float = 0.85     # a target in view is found (identified) with this chance
     fov_margin_rad: float = 0.05            # this close to the image edge a person is not counted seen
     occlusion_margin_m: float = 0.1         # a person must stand this far in front of the surface seen
@@ -130,7 +131,7 @@ class BeliefParams:
         for name in ('seed_position_std_m', 'seed_heading_std_rad', 'seed_speed_std_fraction',
                      'heading_diffusion_rad', 'speed_diffusion_mps', 'body_clearance_m', 'fov_margin_rad',
                      'occlusion_margin_m', 'min_range_m', 'robot_clearance_m', 'viewpoint_clearance_m',
-                     'standing_speed_mps', 'seed'):
+                     'standing_speed_mps', 'opening_lookback_m', 'seed'):
             need(name, getattr(self, name) >= 0, '>= 0')
         for name in ('random_heading_fraction', 'stop_fraction', 'branch_probability', 'detection_probability',
                      'resample_fraction', 'exhausted_evidence'):
@@ -408,15 +409,30 @@ class TargetBelief:
         self.walk_speed = np.clip(self.walk_speed, 0.0, p.max_speed_mps)
         self.speed = np.clip(self.speed, 0.0, p.max_speed_mps)
         self.weights = np.full(n, 1.0 / n)
-        self._reset_openings()
+        self._reset_openings(p.opening_lookback_m)
 
-    def _reset_openings(self):
+    def _reset_openings(self, lookback_m=0.0):
+        """Which side openings each particle already walks beside (those do not make it turn).
+
+        With lookback_m, an opening counts as beside the particle only if it was open all along the
+        last lookback_m of its way (back along its heading): a target lost just as it reached a doorway
+        (the loss is noticed a few tenths of a second after the last sighting) may still turn into it.
+        """
         if self.space is None:
             self.left_open = np.ones(self.xy.shape[0], dtype=bool)
             self.right_open = np.ones(self.xy.shape[0], dtype=bool)
-        else:
-            self.left_open = self.space.is_open(self.xy, self.heading + 0.5 * math.pi)
-            self.right_open = self.space.is_open(self.xy, self.heading - 0.5 * math.pi)
+            return
+        space, heading = self.space, self.heading
+        self.left_open = space.is_open(self.xy, heading + 0.5 * math.pi)
+        self.right_open = space.is_open(self.xy, heading - 0.5 * math.pi)
+        back = np.column_stack([-np.cos(heading), -np.sin(heading)])
+        step_m = space.resolution
+        for k in range(1, int(math.floor(lookback_m / step_m + 1e-9)) + 1):
+            behind = self.xy + back * (k * step_m)
+            index = space.index(behind)
+            walkable = space.is_walkable(behind, index)    # behind a wall the target was not
+            self.left_open &= space.is_open(behind, heading + 0.5 * math.pi, index) | ~walkable
+            self.right_open &= space.is_open(behind, heading - 0.5 * math.pi, index) | ~walkable
 
     # -- motion --------------------------------------------------------------------
     def advance(self, time_s):
