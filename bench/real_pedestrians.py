@@ -43,6 +43,7 @@ MODELS = {
     'lr': ('lr', True),
     'lr_no_hold': ('lr', False),
     'lr_map': ('lr_map', True),
+    'cv_map': ('cv_map', True),
     'constant_velocity': ('constant_velocity', True),
     'constant_velocity_no_hold': ('constant_velocity', False),
     'vblr': ('vblr', True),
@@ -110,7 +111,7 @@ def predict_path(label, predictor, times, history, occupancy_map):
         result = predictor.extrapolate(times, history)
     elif name == 'map_aware':
         result = predictor.predict(times, history, occupancy_map)
-    elif name == 'lr_map':
+    elif name in ('lr_map', 'cv_map'):
         result = predictor.extrapolate(times, history, occupancy_map)
     else:
         result = predictor.extrapolate(times, history)

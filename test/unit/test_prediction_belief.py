@@ -373,6 +373,27 @@ def test_lr_map_holds_the_axis_only_before_a_wall(t_junction):
     assert 'eq. 7 hold' in before_wall.reason
 
 
+def test_cv_map_is_constant_velocity_held_only_before_a_wall(t_junction):
+    cv = make_predictor('constant_velocity', goal_clearance_m=0.2)
+    plain = make_predictor('constant_velocity', axis_constraint=False, goal_clearance_m=0.2)
+    cv_map = make_predictor('cv_map', goal_clearance_m=0.2)
+    # Up the bar of the T at 0.4 m/s from y = -8: 4 m ahead in 10 s, no wall: the plain line, which
+    # at its 100th point (10 s at 0.1 s) is 4 m up the bar.
+    times, positions = straight_walk((11.0, -8.0), (0.0, 0.4), samples=50)
+    free_walk = cv_map.predict(times, positions, t_junction)
+    assert np.allclose(free_walk.path_m, plain.predict(times, positions, t_junction).path_m)
+    assert np.allclose(free_walk.path_m[-1], (11.0, -8.0 + 0.4 * 4.9 + 0.4 * 10.0), atol=1e-6)
+    assert 'no hold' in free_walk.reason
+    # Along the stem 2 m before the bar's far wall: held as eq. 7 holds the LR (x stays at its
+    # value at k = hold_index = 5, 6 steps of 0.05 m past the last position x = 8.45).
+    times, positions = straight_walk((6.0, 0.0), (0.5, 0.0), samples=50)
+    positions[:, 1] += 0.05 * np.sin(times)
+    before_wall = cv_map.predict(times, positions, t_junction)
+    assert np.allclose(before_wall.path_m, cv.predict(times, positions, t_junction).path_m)
+    assert np.allclose(before_wall.path_m[5:, 0], 8.75)
+    assert 'eq. 7 hold' in before_wall.reason and before_wall.model == 'cv_map'
+
+
 def test_walkable_space_openings_on_a_hand_made_map():
     # A 1.2 m wide corridor along x (y in [0, 1.2]) with a 1 m doorway up at x in [3, 4].
     data = np.full((60, 100), OCCUPIED, dtype=np.int8)

@@ -3,8 +3,8 @@
 ``make_predictor(name, **params)`` gives an object with
 ``predict(times_s, positions_m, occupancy_map) -> PredictionResult`` for every name in
 ``PREDICTORS``: the regression models of models.MODELS (``lr`` is the paper's) through
-TrajectoryPredictor, ``lr_map`` (the paper's LR with eq. 7's hold only before a wall,
-turn_hold.TurnHoldPredictor), ``map_aware`` through MapAwarePredictor and ``belief`` (particles of
+TrajectoryPredictor, ``lr_map`` and ``cv_map`` (the paper's LR, or constant velocity, with eq. 7's
+hold only before a wall, turn_hold), ``map_aware`` through MapAwarePredictor and ``belief`` (particles of
 where the lost target may be, thinned by what the camera saw) through BeliefPredictor.
 """
 import inspect
@@ -15,15 +15,16 @@ def _predictor_classes():
     from person_follower.prediction.map_aware import MapAwarePredictor
     from person_follower.prediction.models import MODELS
     from person_follower.prediction.trajectory import TrajectoryPredictor
-    from person_follower.prediction.turn_hold import TurnHoldPredictor
+    from person_follower.prediction.turn_hold import ConstantVelocityTurnHoldPredictor, TurnHoldPredictor
     classes = {name: TrajectoryPredictor for name in MODELS}
     classes['lr_map'] = TurnHoldPredictor
+    classes['cv_map'] = ConstantVelocityTurnHoldPredictor
     classes['map_aware'] = MapAwarePredictor
     classes['belief'] = BeliefPredictor
     return classes
 
 
-PREDICTORS = ('lr', 'lasso_cv', 'huber', 'vblr', 'constant_velocity', 'lr_map', 'map_aware', 'belief')
+PREDICTORS = ('lr', 'lasso_cv', 'huber', 'vblr', 'constant_velocity', 'lr_map', 'cv_map', 'map_aware', 'belief')
 
 
 def make_predictor(name, **params):

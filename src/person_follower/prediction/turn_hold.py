@@ -1,4 +1,4 @@
-"""The paper's LR with its eq. 7 axis hold used only where the map says a turn is coming.
+"""The paper's LR (or constant velocity) with its eq. 7 axis hold used only where the map says a turn is coming.
 
 Eq. 7 holds the history's dominant axis from the 5th predicted point on: right at a
 corner it carries the prediction round it, but on a straight walk it bends the
@@ -7,6 +7,10 @@ times worse than constant velocity; see docs/prediction.md). Here the hold is ap
 only when walking straight on at the current velocity for the horizon's distance
 would leave the map's free space: a wall ahead means the walk must turn. Otherwise the
 plain polynomial of eq. 6 is returned. ``lr`` itself stays the paper's.
+
+``cv_map`` does the same with the constant-velocity line in place of the quadratic: on
+real tracks (no wall ahead) it is plain constant velocity; before a wall its hold keeps
+the prediction on the corridor it is in, as the paper's eq. 7 does for the LR.
 """
 import numpy as np
 
@@ -21,10 +25,12 @@ class TurnHoldPredictor:
     """``lr_map``: eq. 6 everywhere, eq. 7's hold only before a wall; same interface as TrajectoryPredictor."""
 
     model_name = 'lr_map'
+    base_model = 'lr'
 
     def __init__(self, num_predicted=100, hold_index=5, min_points=10, goal_clearance_m=0.0, check_whole_path=False,
                  confidence_residual_scale_m=0.1, constant_velocity_window_s=1.0):
-        common = dict(model='lr', num_predicted=num_predicted, hold_index=hold_index, min_points=min_points,
+        common = dict(model=self.base_model, constant_velocity_window_s=constant_velocity_window_s,
+                      num_predicted=num_predicted, hold_index=hold_index, min_points=min_points,
                       goal_clearance_m=goal_clearance_m, check_whole_path=check_whole_path,
                       confidence_residual_scale_m=confidence_residual_scale_m)
         self.held = TrajectoryPredictor(axis_constraint=True, **common)
@@ -84,3 +90,10 @@ class TurnHoldPredictor:
             result.reason = '%s (%s)' % (result.reason, 'wall ahead: eq. 7 hold' if predictor is self.held
                                          else 'no wall ahead: no hold')
         return result
+
+
+class ConstantVelocityTurnHoldPredictor(TurnHoldPredictor):
+    """``cv_map``: a constant-velocity line everywhere, eq. 7's hold of it only before a wall."""
+
+    model_name = 'cv_map'
+    base_model = 'constant_velocity'
