@@ -1,0 +1,19 @@
+# Confirmation scenario (pred, session 4, written after the belief's doorway lookback was
+# frozen at 892b521): door_after_corner mirrored on a new map: round a right-hand corner and,
+# 2 m on, through a doorway on the corner's inner side (the right-hand wall) into a room.
+name: fresh_door_inner_right
+description: Right turn, then a door on the inner side within 2 m of the corner (confirmation)
+map: ../maps/fresh_door_inner_right.yaml
+duration_s: 70.0
+robot:
+  start: [-1.0, 0.0, 0.0]
+target: target
+people:
+  - id: target
+    path: [[0.5, 0.0], [10.1, 0.0], [10.1, -2.0], [7.5, -2.0], [5.5, -4.5]]
+    start_delay_s: 3.0
+    shirt_rgb: [245, 245, 245]
+    trouser_rgb: [30, 35, 60]
+success:
+  center: [5.5, -4.5]
+  radius_m: 1.5
