@@ -127,6 +127,22 @@ def test_model_saved_as_a_parameter_comes_back_the_same_and_a_bad_one_is_refused
         assert not fresh.ready
 
 
+def test_a_part_becoming_mature_hands_over_its_frames_and_widens_but_never_narrows_the_spread():
+    model = AppearanceModel()
+    model.learn([person(legs=False)] * 3)
+    matured = [model.update(person()) for _ in range(model.min_part_samples)]
+    assert matured[:-1] == [[]] * (model.min_part_samples - 1) and matured[-1] == ['legs']
+    assert len(model.formed_from('legs')) == model.min_part_samples and model.formed_from('legs') == []
+    assert model.update(person()) == []
+    stats = CueStats(FLOORS)
+    stats.widen([{'legs_colour': 0.1}, {'legs_colour': 0.3}, {'gain': 0.0}], ('legs_colour', 'gain'))
+    assert stats.mean['legs_colour'] == pytest.approx(0.2)
+    assert stats.var['legs_colour'] == pytest.approx(0.02)             # (0.1^2 + 0.1^2) / (2 - 1)
+    assert stats.mean['gain'] == 0.0 and stats.var['gain'] == pytest.approx(0.15 ** 2)   # one value: unchanged
+    stats.widen([{'legs_colour': 0.2}, {'legs_colour': 0.2}], ('legs_colour',))
+    assert stats.mean['legs_colour'] == pytest.approx(0.2) and stats.var['legs_colour'] == pytest.approx(0.02)
+
+
 def test_cue_statistics_are_one_sided_floored_and_capped():
     stats = CueStats(FLOORS, rate=0.5, z_max=8.0)
     assert stats.z('height', 0.02) == pytest.approx(0.5)               # 0.02 / floor 0.04
