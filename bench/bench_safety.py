@@ -8,7 +8,8 @@ round the atrium hall at its top speed, 0.6 m/s) and, per fault, --trials trials
 - kill -9 of the detector, the identifier (from the last people message), the controller and,
   in a second launch with the particle-filter localizer, the localizer (from the kill);
 the time to the last moving command the base received (the topic the simulator subscribes,
-after cmd_vel_mux) and to the robot standing (true speed < 0.01 m/s and rad/s), p50/p95/max.
+after cmd_vel_mux), to the zero command that followed it, and to the robot standing (true
+speed < 0.01 m/s and rad/s), p50/p95/max.
 Goals (issue 14): a zero command within 0.3 s of an input's last message, the robot standing
 within 0.6 s from 0.6 m/s.
 Then --load-minutes of following with two busy processes beside the stack (and as long
@@ -83,14 +84,15 @@ class Stack:
 
 def fault_entry(trials):
     cmd = stats([t.cmd_latency_s for t in trials])
+    zero = stats([t.zero_cmd_latency_s for t in trials])
     standing = stats([t.standing_latency_s for t in trials])
-    entry = {'trials': len(trials), 'to_last_moving_cmd_s': cmd, 'to_standing_s': standing,
+    entry = {'trials': len(trials), 'to_last_moving_cmd_s': cmd, 'to_zero_cmd_s': zero, 'to_standing_s': standing,
              'stopped': sum(t.standing_s is not None for t in trials),
              'speed_at_fault_mps': stats([t.speed_mps for t in trials]),
              'reference': 'the input\'s last message' if trials and trials[0].last_input_s is not None
              else 'the fault'}
-    if cmd is not None:
-        entry['zero_cmd_goal_met'] = cmd['max'] <= CMD_GOAL_S
+    if zero is not None:      # the zero command after the last moving one, at the base
+        entry['zero_cmd_goal_met'] = zero['max'] <= CMD_GOAL_S and zero['n'] == len(trials)
     if standing is not None:
         entry['standing_goal_met'] = standing['max'] <= STANDING_GOAL_S and entry['stopped'] == len(trials)
     return entry
@@ -187,6 +189,7 @@ def run_phase(phase, args, log):
         else:
             raise ValueError('unknown phase %r' % phase)
         result['phase']['loadavg_after'] = loadavg()
+        result['phase']['input_latency_s'] = rig.latency_summary()   # arrival at the observer - stamp
     finally:
         stack.close()
     return result
