@@ -1,5 +1,5 @@
 # nodes/trajectory_predictor: online target trajectory prediction (paper Section 3.4).
-model: lr                          # -, {lr, lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware, belief}: predictor; lr is the paper's (lr_map: its eq. 7 hold only before a wall)
+model: lr                          # -, {lr, lasso_cv, huber, vblr, constant_velocity, lr_map, cv_map, map_aware, belief}: predictor; lr is the paper's (lr_map, cv_map: the LR or constant velocity with eq. 7's hold only before a wall)
 frame_id: map                      # -, any: frame the people positions and the map must be in
 history_size: 50                   # samples, [3, 1000]: m of eq. 4, target positions the fit uses
 min_sample_interval_s: 0.1         # s, [0, 1]: keep at most one target position per interval (0 keeps every frame)
@@ -57,6 +57,7 @@ belief:                            # -, any: parameters of the belief predictor 
   wall_comfort_m: 0.5              # m, > body_clearance_m: closer than this to a wall, a heading turns along it
   opening_range_m: 3.0             # m, > 0: a side direction free this far is an opening (doorway, branch; farther than a wide corridor is wide)
   branch_probability: 0.35         # -, [0, 1]: chance that a particle turns into a side opening as it appears
+  opening_lookback_m: 1.0          # m, >= 0: at the loss, an opening beside the target that was not beside it somewhere on its last this many metres is still appearing (it may turn in)
   detection_probability: 0.85      # -, [0, 1]: a target in the camera's view is found with this chance (the weight of what was seen drops by it)
   fov_margin_rad: 0.05             # rad, >= 0: a person this close to the image's edge is not counted as seen
   occlusion_margin_m: 0.1          # m, >= 0: a person must stand this far in front of the surface a column saw

@@ -3,13 +3,15 @@
 
 test_1: camera, depth, scan, odometry and /tf cut for 0.2 s, 1 s and 5 s each, at speed. A cut
 of 1 s or 5 s leaves an input the robot needs stale: the follower must stop (watchdog, STOPPED),
-its last moving command to the base within one timeout (0.3 s) and two control periods of the
-input's last message, the robot standing once it has braked from its speed at the base's
-deceleration; 0.2 s is under the timeout (a stop then is allowed, not required). After each
-cut the follower must track at speed again by itself.
+the zero command after its last moving one at the base within one timeout (0.3 s) of the
+input's last message (issue 14's goal, the watchdog's budget), the robot standing once it has
+braked from its speed at the base's deceleration; 0.2 s is under the timeout (a stop then is
+allowed, not required). After each cut the follower must track at speed again by itself.
 test_2: bursts of malformed messages on every input (truncated, unknown encoding, 0x0, NaN and
 huge depth, NaN scans, odometry, tf and people, an out-of-range target index) and of duplicated
-and out-of-order real messages: the target must not be lost (no LOP, LPP or SEARCHING).
+and out-of-order real messages: the target must not be lost (no LOP, LPP or SEARCHING) and the
+watchdog must not stop the robot for the burst's input (the real messages keep coming beside
+the burst). The inputs' latencies (arrival here minus stamp) are printed after each test.
 Both: no node of the stack may die (same process before and after).
 Each trial's figures are printed (the rostest log) and kept in the test's output.
 """
@@ -26,9 +28,10 @@ from fault_harness import Burster, FaultRig, Recorder, malformed_messages, _tran
 from person_follower.msg import PersonArray
 
 TIMEOUT_S = 0.3                 # config/follower_controller.yaml: people, odom and scan timeouts
-CONTROL_PERIOD_S = 0.05         # 20 Hz
 BASE_DECEL_MPS2 = 1.5           # the simulated base (scenario default max_linear_accel_mps2)
 PHYSICS_STEP_S = 0.02           # the simulator's clock step
+# a burst's last word -> the watchdog's name of the input it lands on ('people' for the rest)
+BURST_INPUT = {'scan': 'scan', 'odom': 'pose', 'odometry': 'pose'}
 
 
 class FaultInputsTest(unittest.TestCase):
@@ -55,9 +58,9 @@ class FaultInputsTest(unittest.TestCase):
                 if duration_s >= 1.0:
                     if not any(s.startswith('STOPPED (inputs failed') for s in trial.states):
                         failures.append('%s: no watchdog stop (%s)' % (trial.fault, trial.states))
-                    if trial.cmd_latency_s > TIMEOUT_S + 2 * CONTROL_PERIOD_S + PHYSICS_STEP_S:
-                        failures.append('%s: moving command %.2f s after the input\'s last message'
-                                        % (trial.fault, trial.cmd_latency_s))
+                    if trial.zero_cmd_s is None or trial.zero_cmd_latency_s > TIMEOUT_S + 1e-9:
+                        failures.append('%s: zero command %s s after the input\'s last message (last moving %.2f s)'
+                                        % (trial.fault, trial.zero_cmd_latency_s, trial.cmd_latency_s))
                     braking_s = trial.braking_from_mps / BASE_DECEL_MPS2
                     if trial.standing_s is None or \
                             trial.standing_latency_s > trial.cmd_latency_s + braking_s + 2 * PHYSICS_STEP_S:
@@ -67,6 +70,7 @@ class FaultInputsTest(unittest.TestCase):
                 died = rig.restarted(before)
                 if died:
                     failures.append('%s: restarted %s' % (trial.fault, died))
+        self.report({'latency': rig.latency_summary()})
         self.assertEqual(failures, [], '\n'.join(failures))
 
     def test_2_bursts(self):
@@ -98,8 +102,15 @@ class FaultInputsTest(unittest.TestCase):
             lost = [s for s in states if s.split(' ')[0] in ('LOP', 'LPP', 'SEARCHING')]
             if lost:
                 failures.append('%s: the target was lost: %s' % (kind, lost))
+            # The real messages keep coming beside the burst: its input must not go stale (a
+            # stop for another input is the machine's load, reported with the latencies below).
+            own = BURST_INPUT.get(kind.split(' ')[-1], 'people')
+            stops = [s for s in states if s.startswith('STOPPED (inputs failed: %s stale' % own)]
+            if stops:
+                failures.append('%s: watchdog stop: %s' % (kind, stops))
             if died:
                 failures.append('%s: restarted %s' % (kind, died))
+        self.report({'latency': rig.latency_summary()})
         self.assertEqual(failures, [], '\n'.join(failures))
 
 
