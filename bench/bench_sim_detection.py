@@ -31,10 +31,11 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
 from person_follower.geometry import match_detections  # noqa: E402
 from person_follower.perception.detector_config import build_ssd_from_config  # noqa: E402
-from person_follower.simulation.camera import PersonView  # noqa: E402
+from person_follower.simulation.camera import PersonView, Renderer  # noqa: E402
 from person_follower.simulation.lockstep import LockstepRunner  # noqa: E402
 from person_follower.simulation.policies import GroundTruthFollower  # noqa: E402
 from person_follower.simulation.scenario import load_scenario  # noqa: E402
+from person_follower.simulation.sprites import SpriteLibrary  # noqa: E402
 from person_follower.simulation.world import SimulationConfig, SimulationWorld  # noqa: E402
 
 SCENARIOS = os.path.join(ROOT, 'scenarios')
@@ -162,6 +163,50 @@ def placements(world, detector, frames, seed, tally, render_times):
         tally.add(truth, detector.detect(image))
 
 
+PROBE_DISTANCES_M = (2.0, 3.0, 4.5, 6.0)
+PROBE_VIEWS = {'back': 0.0, 'front': math.pi, 'left': 0.5 * math.pi, 'right': -0.5 * math.pi}
+PROBE_CLOTHES = (((200, 40, 40), (60, 60, 60)), ((245, 245, 245), (30, 35, 60)), ((40, 90, 200), (120, 100, 70)))
+
+
+def per_person(world, detector, phases=4, own_clothes=True):
+    """Each library person alone, 2-6 m straight ahead down the lab corridor, walking away, towards,
+    to the left and to the right (the view the renderer picks), at `phases` gait phases, in three
+    sets of scenario clothes and in the video's own (recolouring off): the share of frames in
+    which the SSD finds them (IoU >= 0.5). Says which library people the SSD cannot see."""
+    drawn = world.renderer.sprites
+    library = SpriteLibrary(drawn.all_people, drawn.folder, drawn.source)        # every person, drawn or not
+    renderer = Renderer(world.camera, world.wall_caster, world.config.wall_height_m, sprites=library,
+                        texture_contrast=world.config.sprite_texture_contrast)
+    cam_xy, yaw = (-0.5 + world.camera.x_offset_m, 0.0), 0.0
+    table = {}
+    for index, sprite in enumerate(library.people):
+        row = {'views': sprite.views(), 'drawn': sprite in drawn.people}
+        modes = (('recoloured', PROBE_CLOTHES), ('own clothes', (None,)))
+        for clothes_name, clothes in modes if own_clothes else modes[:1]:
+            by = {}
+            for distance in PROBE_DISTANCES_M:
+                for view, angle in PROBE_VIEWS.items():
+                    for k, colours in enumerate(clothes):
+                        for phase in range(phases):
+                            stride = 0.7 * 1.75
+                            person = PersonView('p', (cam_xy[0] + distance, cam_xy[1]), 0.22, 1.75,
+                                                (0, 0, 0), (0, 0, 0), (130, 160, 200), True, heading_rad=angle,
+                                                walked_m=stride * (phase + 0.5) / phases, speed_mps=0.8,
+                                                appearance=index)
+                            renderer.recolour_clothes = colours is not None
+                            if colours is not None:
+                                person.shirt_bgr, person.trouser_bgr = colours[0][::-1], colours[1][::-1]
+                            image, _, truth = renderer.render(cam_xy, yaw, [person])
+                            found, _ = match(detector.detect(image), truth)
+                            for key in ('%g m' % distance, view, 'all'):
+                                seen_found = by.setdefault(key, [0, 0])
+                                seen_found[0] += len(truth)
+                                seen_found[1] += int(sum(found))
+            row[clothes_name] = {key: round(f / s, 2) if s else None for key, (s, f) in by.items()}
+        table[sprite.person_id] = row
+    return table
+
+
 def episodes(detector, tally, config, every_s=1.0 / 3.0, names=None):
     names = names or sorted(f[:-5] for f in os.listdir(SCENARIOS) if f.endswith('.yaml'))
     for name in names:
@@ -196,6 +241,8 @@ def main():
     parser.add_argument('--placements', type=int, default=1500, help='random placement frames')
     parser.add_argument('--no-episodes', action='store_true')
     parser.add_argument('--seed', type=int, default=1)
+    parser.add_argument('--per-person', action='store_true', help='also the per library person probe (per_person)')
+    parser.add_argument('--no-render-time', action='store_true')
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'sim_detection.json'))
     args = parser.parse_args()
     detector = build_ssd_from_config()
@@ -206,14 +253,17 @@ def main():
     placements(world, detector, args.placements, args.seed, placed, render_times)
     result = {'detector': 'ssd', 'score_threshold': detector.score_threshold, 'seed': args.seed,
               'placements': placed.summary()}
+    if args.per_person:
+        result['per_person'] = per_person(world, detector)
     if not args.no_episodes:
         ep = Tally()
         episodes(detector, ep, SimulationConfig())
         result['episodes'] = ep.summary()
-    sprites_ms = render_ms('sprites')
-    blocks_ms = render_ms('blocks')
-    result['render_ms'] = {'sprites_median': round(sprites_ms[0], 2), 'sprites_p90': round(sprites_ms[1], 2),
-                           'blocks_median': round(blocks_ms[0], 2), 'blocks_p90': round(blocks_ms[1], 2)}
+    if not args.no_render_time:
+        sprites_ms = render_ms('sprites')
+        blocks_ms = render_ms('blocks')
+        result['render_ms'] = {'sprites_median': round(sprites_ms[0], 2), 'sprites_p90': round(sprites_ms[1], 2),
+                               'blocks_median': round(blocks_ms[0], 2), 'blocks_p90': round(blocks_ms[1], 2)}
     result['loadavg'] = {'before': load_before, 'after': open('/proc/loadavg').read().split()[:3]}
     result['goals'] = {'recall_visible_0.7_1_6m': '>= 0.95', 'precision': '>= 0.98', 'sprites_median': '<= 8 ms'}
     os.makedirs(os.path.dirname(args.out), exist_ok=True)

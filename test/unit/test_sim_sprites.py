@@ -238,7 +238,11 @@ def test_the_gait_frame_and_the_view_change_the_picture(library_dir):
 
 def test_the_built_library_has_eight_people_seen_from_front_and_back():
     library = SpriteLibrary.load(sprites.DEFAULT_DIR)
-    assert len(library) >= 8
+    assert library.selection_measured, (
+        'no selection (sprites.NOT_DRAWN) for the library with manifest checksum %s: measure it with '
+        'bench/bench_sim_detection.py --per-person' % library.checksum)
+    assert len(library) >= 8                                        # the people scenarios show
+    assert len(library.all_people) - len(library) == len(sprites.NOT_DRAWN[library.checksum])
     views = {v for p in library.people for v in p.views()}
     assert {'front', 'back'} <= views
     for p in library.people:

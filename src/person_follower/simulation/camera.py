@@ -164,6 +164,7 @@ class Renderer:
         self.lighting = tuple(lighting)
         self.sprites = sprites                    # a SpriteLibrary: photo-real people; None: blocks
         self.texture_contrast = float(texture_contrast)
+        self.recolour_clothes = True              # False: sprites in the video's own clothes (a benchmark's probe)
         self._angles = camera.column_angles()
         self._cos_angles = np.cos(self._angles)
         step = max(1, int(camera.wall_column_step))
@@ -321,8 +322,9 @@ class Renderer:
         view = sprite.view_for(person.heading_rad - bearing)
         moving = person.speed_mps > MOVING_MPS
         k = sprite.frame_index(view, person.walked_m, moving, STRIDE_PER_HEIGHT * person.height_m)
-        frame, bgr, alpha_u8 = self.sprites.dressed(person.appearance % len(self.sprites), view, k,
-                                                    person.shirt_bgr, person.trouser_bgr, self.texture_contrast)
+        clothes = (person.shirt_bgr, person.trouser_bgr) if self.recolour_clothes else (None, None)
+        frame, bgr, alpha_u8 = self.sprites.dressed(person.appearance % len(self.sprites), view, k, *clothes,
+                                                    texture_contrast=self.texture_contrast)
 
         # Sprite pixel (su, sv) -> image (u, v): the body axis column on the person's bearing, the
         # feet's lower edge on the floor line, the head's upper edge at the person's height.

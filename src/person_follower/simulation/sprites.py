@@ -41,6 +41,22 @@ MIRRORED = {'left': 'right', 'right': 'left'}
 OPAQUE = 0.5                      # alpha at or above this is the person's surface (depth, boxes)
 
 
+# Library people the simulator does not draw, per library (its manifest checksum; the build is
+# deterministic): the SSD finds them in too few renders even in the video's own clothes, so a
+# missed detection of them says nothing about the stack. Measured with
+# `bench/bench_sim_detection.py --per-person` (each person alone 2-6 m ahead, four walking
+# directions, gait phases): the share of frames with a detection, in the video's own clothes;
+# below 70 % a person is not drawn (the others: 75-100 %).
+# A library built otherwise (another checksum) draws everyone, and test_sim_sprites fails until
+# its selection is measured and entered here.
+NOT_DRAWN = {
+    '96ddb0ba7dfdcd4465ac50cc53bbf4daea93a19c37b8f675de97f9dc8acdb206': {
+        'p01': 'found in 67 % of own-clothes renders (41 % recoloured)',
+        'p09': 'found in 14 % of own-clothes renders (7 % recoloured; a white hood, side view only)',
+    },
+}
+
+
 class SpriteLibraryError(RuntimeError):
     """The sprite library is missing or corrupt; the message says how to rebuild it."""
 
@@ -135,10 +151,14 @@ def decode_frame(data, meta):
 class SpriteLibrary:
     """The people of a built library, checked against its manifest."""
 
-    def __init__(self, people, folder=None, source=None):
+    def __init__(self, people, folder=None, source=None, checksum=None):
         if not people:
             raise SpriteLibraryError('sprite library %s holds no people; %s' % (folder, SETUP_HINT))
-        self.people = list(people)
+        self.all_people = list(people)
+        self.checksum = checksum
+        self.selection_measured = checksum in NOT_DRAWN
+        not_drawn = NOT_DRAWN.get(checksum, {})
+        self.people = [p for p in self.all_people if p.person_id not in not_drawn]   # what scenarios show
         self.folder = folder
         self.source = source or {}
         self._dressed = {}               # (person, view, frame, clothes, contrast) -> dressed()
@@ -148,14 +168,16 @@ class SpriteLibrary:
         return len(self.people)
 
     def dressed(self, index, view, k, shirt_bgr, trouser_bgr, texture_contrast=1.0):
-        """(SpriteFrame, bgr uint8, alpha uint8) of frame k of person index's view in these clothes.
+        """(SpriteFrame, bgr uint8, alpha uint8) of frame k of person index's view in these clothes
+        (``shirt_bgr`` None: in the video's own).
 
         Recoloured (``recolour``) once per process and kept: the library is shared by
         every world of a process (``load_library``), so an evaluation's episodes and a
         renderer's frames reuse it. Transparent pixels take the colour of the nearest
         opaque one, so that the interpolation at the sprite's edge mixes the person's
         colours only."""
-        key = (index, view, k, tuple(shirt_bgr), tuple(trouser_bgr), float(texture_contrast))
+        clothes = None if shirt_bgr is None else (tuple(shirt_bgr), tuple(trouser_bgr))   # None: the video's own
+        key = (index, view, k, clothes, float(texture_contrast))
         cached = self._dressed.get(key)
         if cached is None:
             frames, _ = self.people[index].cycle(view)
@@ -163,7 +185,8 @@ class SpriteLibrary:
             labels = self._labels.get(id(frame))
             if labels is None:
                 labels = self._labels[id(frame)] = garment_labels(frame)
-            bgr = recolour(frame, shirt_bgr, trouser_bgr, texture_contrast, labels=labels)
+            bgr = frame.bgr if clothes is None else recolour(frame, shirt_bgr, trouser_bgr, texture_contrast,
+                                                             labels=labels)
             bgr = cv2.inpaint(bgr, (frame.alpha < OPAQUE).astype(np.uint8), 2, cv2.INPAINT_TELEA)
             alpha = np.clip(frame.alpha * 255.0 + 0.5, 0, 255).astype(np.uint8)
             cached = self._dressed[key] = (frame, np.ascontiguousarray(bgr), alpha)
@@ -217,7 +240,7 @@ class SpriteLibrary:
                 people.append(SpritePerson(str(entry['id']), cycles, standing))
         except (KeyError, TypeError) as exc:
             fail('malformed %s (%r)' % (MANIFEST, exc))
-        return cls(people, folder, manifest.get('source'))
+        return cls(people, folder, manifest.get('source'), manifest['checksum'])
 
 
 SHOE_ROWS = 0.05                  # the lowest rows of the body (this fraction of its height) are shoes, kept

@@ -49,7 +49,7 @@ class SimulationConfig:
     depth_noise_std_m: float = 0.0   # Gaussian noise added to the depth image
     person_model: str = 'sprites'    # 'sprites': photo-real people from the sprite library; 'blocks': figures
     sprite_dir: Optional[str] = None  # the sprite library's folder (None: data/sprites of the package)
-    sprite_texture_contrast: float = 1.0   # how much of the sprite's own shading the recoloured clothes keep
+    sprite_texture_contrast: float = 1.6   # x the sprite's own lightness texture the recoloured clothes keep
 
 
 @dataclass
