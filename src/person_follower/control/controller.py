@@ -31,7 +31,6 @@ import math
 from dataclasses import dataclass
 from typing import Callable, Optional, Tuple, Union
 
-import numpy as np
 import yaml
 
 from follower_nav.geometry import wrap_angle
@@ -49,7 +48,6 @@ from person_follower.control.strategies import (STRATEGIES, RecoveryContext, Rec
 PredictionSource = Union[None, Prediction, Callable[[float], Optional[Prediction]]]
 SEARCH_MODES = ('strategy', 'rotate', 'random')
 LOP_MODES = ('auto', 'direct', 'navigation')
-WALKING_MPS = 0.2        # a person (track or scan blob) this fast walks; slower ones are obstacles to plan round
 CLOCK_EPSILON_S = 1e-6   # ages within this of a timeout count as on time (float clock noise)
 CLOCK_JUMP_S = 0.05      # the clock going back by more than this is a jump (a bag restarting), not noise
 # Gains and limits that may change while the controller runs (FollowerController.retune,
@@ -504,18 +502,13 @@ class FollowerController:
         return to_robot_frame(movers, pose)
 
     def _pause_navigation_for_people(self, now_s, robot, scan):
-        """While navigation drives, a walking person predicted to come too close at the robot's
-        measured velocity makes the controller command zero (over navigation, through the
-        velocity mux); standing people are obstacles navigation plans round. The pause holds
-        while anyone walking is in conflict at the velocity navigation drove at when it began
-        (paused, the robot stands: judged at its measured speed, zero, the conflict vanished,
-        navigation drove for a cycle, and the robot crept at a few cm/s towards the walker), and
-        while a walker is still within `person_clearance_m` (one passing the standing robot's
-        back is not approaching it any more, but moving off then passed 0.035 m from them:
-        same_colour_crossing)."""
+        """While navigation drives, a person predicted to come too close at the robot's measured
+        velocity makes the controller command zero (over navigation, through the velocity mux).
+        The pause holds until nobody is in conflict at the velocity navigation drove at when it
+        began: paused, the robot slows and stands, and judged at its measured speed (zero) the
+        conflict would vanish, navigation drive again for a cycle, and the robot creep towards
+        the person at a few cm/s (same_colour_crossing: 0.05 m from a walker while moving)."""
         people = self._people_around(now_s, robot, scan)
-        if people is not None and len(people):
-            people = people[np.hypot(people[:, 2], people[:, 3]) >= WALKING_MPS]
         if people is None or not len(people):
             self.nav_paused_for = None
             return
@@ -525,10 +518,6 @@ class FollowerController:
         lim = self.safety.limits
         scale, who = yield_scale(v_mps, w_radps, people, lim.robot_half_width_m,
                                  lim.person_clearance_m, lim.crossing_horizon_s)
-        if scale >= 1.0 and self.nav_paused_for is not None:
-            clearance = np.hypot(people[:, 0], people[:, 1]) - lim.robot_half_width_m - people[:, 4]
-            if clearance.min() < lim.person_clearance_m:
-                scale, who = 0.0, int(np.argmin(clearance))
         if scale < 1.0:
             if self.nav_paused_for is None:
                 self.nav_paused_for = (robot.v_mps, robot.w_radps)
