@@ -112,16 +112,3 @@ def test_navigation_is_paused_for_a_walker_in_the_way():
         out = _drive(controller, t, ((5, 1.5 - 0.05 * k, 0.0),), v=0.5)
     assert out.publish_cmd and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0)
     assert out.note.startswith('navigation paused')
-    # Paused, the robot stands (measured speed 0): the pause holds while the walker still comes
-    # (judged at the 0.5 m/s navigation drove at), not every other cycle, which let navigation
-    # creep the robot at a few cm/s towards a walker (same_colour_crossing, 0.05 m while moving).
-    for k in range(8, 12):
-        t = round(t + 0.05, 6)
-        out = _drive(controller, t, ((5, 1.5 - 0.05 * k, 0.0),), v=0.0)
-        assert out.publish_cmd and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0), k
-        assert out.note.startswith('navigation paused'), k
-    # The walker turns off the robot's way (to 3 m to the left): navigation drives again.
-    for k in range(12, 20):
-        t = round(t + 0.05, 6)
-        out = _drive(controller, t, ((5, 0.9, 0.3 * (k - 11)),), v=0.0)
-    assert not out.publish_cmd and not out.note.startswith('navigation paused')

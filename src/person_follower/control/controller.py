@@ -248,7 +248,6 @@ class FollowerController:
         self.scan_movers = ScanMovers(radius_m=config.person_radius_m) if config.scan_movers else None
         self.last_scan_stamp_s = -math.inf
         self.interrupted: Optional[Tuple[State, Optional[Point2D]]] = None   # (state, goal) a watchdog stop cut
-        self.nav_paused_for: Optional[Tuple[float, float]] = None   # (v, w) navigation drove at, paused for people
 
     @staticmethod
     def _safety_limits(config: ControllerConfig) -> SafetyLimits:
@@ -351,8 +350,6 @@ class FollowerController:
         if self.state == State.SEARCHING:
             self._search(now_s, scan)
 
-        if not self._navigation_drives():
-            self.nav_paused_for = None
         if self._navigation_drives():
             out.publish_cmd = False          # navigation drives; the controller stays quiet
             self.safety.stop(now_s)
@@ -503,30 +500,18 @@ class FollowerController:
 
     def _pause_navigation_for_people(self, now_s, robot, scan):
         """While navigation drives, a person predicted to come too close at the robot's measured
-        velocity makes the controller command zero (over navigation, through the velocity mux).
-        The pause holds until nobody is in conflict at the velocity navigation drove at when it
-        began: paused, the robot slows and stands, and judged at its measured speed (zero) the
-        conflict would vanish, navigation drive again for a cycle, and the robot creep towards
-        the person at a few cm/s (same_colour_crossing: 0.05 m from a walker while moving)."""
+        velocity makes the controller command zero (over navigation, through the velocity mux)."""
         people = self._people_around(now_s, robot, scan)
         if people is None or not len(people):
-            self.nav_paused_for = None
             return
-        v_mps, w_radps = robot.v_mps, robot.w_radps
-        if self.nav_paused_for is not None and abs(v_mps) < abs(self.nav_paused_for[0]):
-            v_mps, w_radps = self.nav_paused_for
         lim = self.safety.limits
-        scale, who = yield_scale(v_mps, w_radps, people, lim.robot_half_width_m,
+        scale, who = yield_scale(robot.v_mps, robot.w_radps, people, lim.robot_half_width_m,
                                  lim.person_clearance_m, lim.crossing_horizon_s)
         if scale < 1.0:
-            if self.nav_paused_for is None:
-                self.nav_paused_for = (robot.v_mps, robot.w_radps)
             self._out.publish_cmd = True
             self._out.cmd_v_mps, self._out.cmd_w_radps = self.safety.stop(now_s)
             self._out.note = 'navigation paused: yielding for a person at (%.1f, %.1f) m' % (
                 people[who, 0], people[who, 1])
-        else:
-            self.nav_paused_for = None
 
     def _resume(self, now_s, robot):
         """Back to the state a watchdog stop interrupted, its inputs being fresh again."""
