@@ -1,5 +1,5 @@
 # nodes/trajectory_predictor: online target trajectory prediction (paper Section 3.4).
-model: lr                          # -, {lr, lasso_cv, huber, vblr, constant_velocity, lr_map, cv_map, map_aware, belief}: predictor; lr is the paper's (lr_map, cv_map: the LR or constant velocity with eq. 7's hold only before a wall)
+model: cv_map                      # -, {lr, lasso_cv, huber, vblr, constant_velocity, lr_map, cv_map, map_aware, belief}: predictor; cv_map (constant velocity, eq. 7's hold only before a wall) is the default, lr the paper's (lr_map: its LR held only before a wall)
 frame_id: map                      # -, any: frame the people positions and the map must be in
 history_size: 50                   # samples, [3, 1000]: m of eq. 4, target positions the fit uses
 min_sample_interval_s: 0.1         # s, [0, 1]: keep at most one target position per interval (0 keeps every frame)

@@ -12,7 +12,7 @@
   <arg name="odom_topic" default="/odom"/>
   <arg name="cmd_vel_topic" default="/cmd_vel"/>
   <arg name="strategy" default="paper"/>
-  <arg name="model" default="lr"/>
+  <arg name="model" default="cv_map"/>
   <arg name="initial_pose_x" default="0.0"/>
   <arg name="initial_pose_y" default="0.0"/>
   <arg name="initial_pose_a" default="0.0"/>

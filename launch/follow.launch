@@ -19,7 +19,7 @@
   <arg name="caffe_model" default="" doc="the paper's MobileNet-SSD caffemodel (backend caffe)"/>
   <arg name="learn_colour_at_start" default="true" doc="INIT: learn the target's HSV range from the person centred within 2 m"/>
   <arg name="strategy" default="paper" doc="recovery: paper, lop_search, predictive, map_aware, belief"/>
-  <arg name="model" default="lr" doc="predictor: lr, lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware, belief"/>
+  <arg name="model" default="cv_map" doc="predictor: cv_map (default), lr (the paper), lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware, belief"/>
   <arg name="initial_pose_x" default="0.0" doc="robot start in the map, m"/>
   <arg name="initial_pose_y" default="0.0" doc="robot start in the map, m"/>
   <arg name="initial_pose_a" default="0.0" doc="robot start yaw in the map, rad"/>

@@ -1,10 +1,10 @@
 <!-- The trajectory predictor (Section 3.4) alone, for inclusion by follow/control/sim launch files.
-     roslaunch person_follower prediction.launch model:=lr
+     roslaunch person_follower prediction.launch model:=cv_map
      Wiring: target positions from the identifier's ~people (PersonArray in map), the latched /map;
      the controller calls /trajectory_predictor/predict and reads /trajectory_predictor/goal.
      With model:=belief the depth frames thin the belief; ~particles and ~viewpoint show it in rviz. -->
 <launch>
-  <arg name="model" default="lr" doc="lr (the paper), lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware or belief"/>
+  <arg name="model" default="cv_map" doc="cv_map (default), lr (the paper), lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware or belief"/>
   <arg name="people_topic" default="/target_identifier/people" doc="PersonArray with the target flagged, in map"/>
   <arg name="map_topic" default="/map" doc="latched nav_msgs/OccupancyGrid"/>
   <arg name="depth_topic" default="/camera/depth_registered/image_raw" doc="belief model: registered depth (16UC1 mm or 32FC1 m); '' for none"/>

@@ -15,7 +15,7 @@
   <arg name="camera_rate" default="30.0" doc="simulated RGB-D frame rate, Hz"/>
   <arg name="stack" default="true" doc="run perception, prediction, navigation and control too"/>
   <arg name="strategy" default="paper" doc="recovery strategy: paper, lop_search, predictive, map_aware, belief"/>
-  <arg name="model" default="lr" doc="predictor: lr, lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware, belief"/>
+  <arg name="model" default="cv_map" doc="predictor: cv_map (default), lr (the paper), lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware, belief"/>
   <arg name="localizer" default="false" doc="run the particle-filter localizer instead of the simulator's exact map -> odom"/>
   <arg name="publish_map_to_odom" default="$(eval not arg('localizer'))" doc="the simulator publishes the exact map -> odom"/>
   <arg name="map_server" default="false" doc="with stack:=false: start a map server for rviz"/>
