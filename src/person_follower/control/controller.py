@@ -31,6 +31,7 @@ import math
 from dataclasses import dataclass
 from typing import Callable, Optional, Tuple, Union
 
+import numpy as np
 import yaml
 
 from follower_nav.geometry import wrap_angle
@@ -48,6 +49,7 @@ from person_follower.control.strategies import (STRATEGIES, RecoveryContext, Rec
 PredictionSource = Union[None, Prediction, Callable[[float], Optional[Prediction]]]
 SEARCH_MODES = ('strategy', 'rotate', 'random')
 LOP_MODES = ('auto', 'direct', 'navigation')
+WALKING_MPS = 0.2        # a person (track or scan blob) this fast walks; slower ones are obstacles to plan round
 CLOCK_EPSILON_S = 1e-6   # ages within this of a timeout count as on time (float clock noise)
 CLOCK_JUMP_S = 0.05      # the clock going back by more than this is a jump (a bag restarting), not noise
 # Gains and limits that may change while the controller runs (FollowerController.retune,
@@ -248,6 +250,7 @@ class FollowerController:
         self.scan_movers = ScanMovers(radius_m=config.person_radius_m) if config.scan_movers else None
         self.last_scan_stamp_s = -math.inf
         self.interrupted: Optional[Tuple[State, Optional[Point2D]]] = None   # (state, goal) a watchdog stop cut
+        self.nav_paused_for: Optional[Tuple[float, float]] = None   # (v, w) navigation drove at, paused for people
 
     @staticmethod
     def _safety_limits(config: ControllerConfig) -> SafetyLimits:
@@ -350,6 +353,8 @@ class FollowerController:
         if self.state == State.SEARCHING:
             self._search(now_s, scan)
 
+        if not self._navigation_drives():
+            self.nav_paused_for = None
         if self._navigation_drives():
             out.publish_cmd = False          # navigation drives; the controller stays quiet
             self.safety.stop(now_s)
@@ -499,19 +504,40 @@ class FollowerController:
         return to_robot_frame(movers, pose)
 
     def _pause_navigation_for_people(self, now_s, robot, scan):
-        """While navigation drives, a person predicted to come too close at the robot's measured
-        velocity makes the controller command zero (over navigation, through the velocity mux)."""
+        """While navigation drives, a walking person predicted to come too close at the robot's
+        measured velocity makes the controller command zero (over navigation, through the
+        velocity mux); standing people are obstacles navigation plans round. The pause holds
+        while anyone walking is in conflict at the velocity navigation drove at when it began
+        (paused, the robot stands: judged at its measured speed, zero, the conflict vanished,
+        navigation drove for a cycle, and the robot crept at a few cm/s towards the walker), and
+        while a walker is still within `person_clearance_m` (one passing the standing robot's
+        back is not approaching it any more, but moving off then passed 0.035 m from them:
+        same_colour_crossing)."""
         people = self._people_around(now_s, robot, scan)
+        if people is not None and len(people):
+            people = people[np.hypot(people[:, 2], people[:, 3]) >= WALKING_MPS]
         if people is None or not len(people):
+            self.nav_paused_for = None
             return
+        v_mps, w_radps = robot.v_mps, robot.w_radps
+        if self.nav_paused_for is not None and abs(v_mps) < abs(self.nav_paused_for[0]):
+            v_mps, w_radps = self.nav_paused_for
         lim = self.safety.limits
-        scale, who = yield_scale(robot.v_mps, robot.w_radps, people, lim.robot_half_width_m,
+        scale, who = yield_scale(v_mps, w_radps, people, lim.robot_half_width_m,
                                  lim.person_clearance_m, lim.crossing_horizon_s)
+        if scale >= 1.0 and self.nav_paused_for is not None:
+            clearance = np.hypot(people[:, 0], people[:, 1]) - lim.robot_half_width_m - people[:, 4]
+            if clearance.min() < lim.person_clearance_m:
+                scale, who = 0.0, int(np.argmin(clearance))
         if scale < 1.0:
+            if self.nav_paused_for is None:
+                self.nav_paused_for = (robot.v_mps, robot.w_radps)
             self._out.publish_cmd = True
             self._out.cmd_v_mps, self._out.cmd_w_radps = self.safety.stop(now_s)
             self._out.note = 'navigation paused: yielding for a person at (%.1f, %.1f) m' % (
                 people[who, 0], people[who, 1])
+        else:
+            self.nav_paused_for = None
 
     def _resume(self, now_s, robot):
         """Back to the state a watchdog stop interrupted, its inputs being fresh again."""
