@@ -9,7 +9,7 @@ map_frame: map                    # -, any: frame of the published positions
 tf_timeout_s: 0.1                 # s, [0, 1]: wait this long for the camera -> map transform
 max_depth_offset_s: 0.05          # s, [0, 1]: depth and colour frames this close in time belong together
 max_pending_s: 0.5                # s, > 0: detections waiting for their images longer than this are dropped
-identity_model: hsv              # -, {appearance, hsv}: the paper's HSV range + gates, or the online appearance model (torso + legs colour, height, position; learned at INIT; not the default yet: see docs/perception.md)
+identity_model: appearance       # -, {appearance, hsv}: the online appearance model (torso + legs colour, height, position; learned at INIT; ambiguous = not seen), or the paper's HSV range + gates (its baseline; see docs/perception.md)
 # hsv model: the target's HSV range (OpenCV: H [0, 179], S and V [0, 255]; lower H > upper H wraps round red).
 target_hsv_lower: [0, 0, 170]     # -, H [0, 179] S V [0, 255]: lower HSV bound (default: a white shirt)
 target_hsv_upper: [179, 50, 255]  # -, H [0, 179] S V [0, 255]: upper HSV bound

@@ -13,7 +13,7 @@
   <arg name="map_frame" default="map" doc="frame of the published positions"/>
   <arg name="learn_colour_at_start" default="false" doc="INIT: learn the target HSV range at start"/>
   <arg name="init_max_distance_m" default="" doc="INIT: learn the person centred nearer than this, m ('': the config's)"/>
-  <arg name="identity_model" default="" doc="hsv or appearance ('': the config's, hsv)"/>
+  <arg name="identity_model" default="" doc="appearance or hsv ('': the config's, appearance; hsv is the paper's)"/>
   <arg name="surface_to_axis_m" default="0.15" doc="clothes surface to body axis, m (simulator people: 0.2)"/>
   <arg name="caffe_prototxt" default="" doc="MobileNet-SSD prototxt (backend caffe)"/>
   <arg name="caffe_model" default="" doc="MobileNet-SSD caffemodel (backend caffe)"/>

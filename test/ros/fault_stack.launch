@@ -17,7 +17,7 @@
   <arg name="start_x" default="15.0"/>
   <arg name="start_y" default="-4.5"/>
   <arg name="start_yaw" default="0.0"/>
-  <arg name="identity_model" default=""/>   <!-- '' the config's (hsv), or appearance -->
+  <arg name="identity_model" default=""/>   <!-- '' the config's (appearance), or hsv -->
   <!-- The appearance model learns the target at INIT from the person centred nearer than this
        ('' the config's, 2 m); the loop's target walks off at 2 s and waits 2.5 m ahead. -->
   <arg name="init_max_distance_m" default=""/>
