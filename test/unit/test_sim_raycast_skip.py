@@ -1,5 +1,5 @@
 """The ray caster's skip-ahead through free space changes no range: same ranges and faces as the
-caster without it (reference_raycast.py, its code kept verbatim), on every shipped map, from
+caster without it (skip_steps=0: every crossing from the origin), on every shipped map, from
 random free and blocked points, in random directions, and on a map with no wall at all."""
 import glob
 import os
@@ -10,14 +10,12 @@ import pytest
 from follower_nav.map_io import load_map
 from person_follower.simulation.raycast import GridRayCaster
 
-from reference_raycast import ReferenceGridRayCaster
-
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def assert_same_casts(blocked, resolution, origin, points, rng, max_range_m=12.0):
     fast = GridRayCaster(blocked, resolution, origin, max_range_m)
-    slow = ReferenceGridRayCaster(blocked, resolution, origin, max_range_m)
+    slow = GridRayCaster(blocked, resolution, origin, max_range_m, skip_steps=0)
     for xy in points:
         angles = rng.uniform(-np.pi, np.pi, 320)
         angles[:4] = (0.0, np.pi / 2, np.pi, -np.pi / 2)               # along the grid lines

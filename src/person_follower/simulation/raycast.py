@@ -18,7 +18,10 @@ class GridRayCaster:
 
     CHUNK = 40     # grid crossings examined per pass
 
-    def __init__(self, blocked, resolution, origin_xy, max_range_m=20.0):
+    def __init__(self, blocked, resolution, origin_xy, max_range_m=20.0, skip_steps=SKIP_STEPS):
+        """skip_steps: free-disc steps before the exact traversal (0: traverse every crossing from
+        the origin; the ranges are the same either way, test_sim_raycast_skip checks it)."""
+        self.skip_steps = int(skip_steps)
         self.blocked = np.asarray(blocked, dtype=bool)
         self.resolution = float(resolution)
         self.origin = np.asarray(origin_xy, dtype=float)
@@ -100,10 +103,10 @@ class GridRayCaster:
 
     def _free_run(self, gx, gy, dx, dy, max_t):
         """Per ray, a t (cells) before which the ray crosses only free cells: steps from free disc
-        to free disc (sphere tracing on the clearance), SKIP_STEPS times, at most max_t."""
+        to free disc (sphere tracing on the clearance), skip_steps times, at most max_t."""
         t = np.zeros(dx.shape)
         h, w = self._padded.shape
-        for _ in range(SKIP_STEPS):
+        for _ in range(self.skip_steps):
             px = np.clip(np.floor(gx + t * dx).astype(np.int64) + self._pad, 0, w - 1)
             py = np.clip(np.floor(gy + t * dy).astype(np.int64) + self._pad, 0, h - 1)
             t = np.minimum(t + self._free_flat.take(py * self._row + px), max_t)
