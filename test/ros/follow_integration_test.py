@@ -12,6 +12,8 @@ Parameters (~name, all optional):
   min_recoveries (int)          at least this many losses, each recovered onto the true target
   min_losses (int)              at least this many losses (recovered or not)
   expect_secondary_goal (bool)  an LPP outside the known map was replaced by the secondary goal
+  expect_prediction_goal (bool) a recovery drove LOP -> LPP to a goal of the prediction (the LPP
+                                or the secondary goal that replaced it)
   expect_direct_search (bool)   a loss within 1 m goes from LOP to SEARCHING at once
   forbid_wrong_target (bool)    strict: no frame in which the identifier's choice is not the true
                                 target (judged by IoU >= 0.5 with the true target's box)
@@ -100,6 +102,11 @@ class FollowIntegrationTest(unittest.TestCase):
         reasons = self.recorder.reasons
         if rospy.get_param('~expect_secondary_goal', False):
             self.assertTrue(any('secondary goal' in r for r in reasons), summary)
+        if rospy.get_param('~expect_prediction_goal', False):
+            changes = record.transitions
+            self.assertTrue(any(c.previous == 'LOP' and c.current == 'LPP'
+                                and ('LPP (' in c.reason or 'secondary goal (' in c.reason) for c in changes),
+                            'no LOP -> LPP to a predicted goal: ' + summary)
         if rospy.get_param('~expect_direct_search', False):
             changes = record.transitions
             direct = [c for c in changes if c.current == 'SEARCHING' and c.previous == 'LOP'
