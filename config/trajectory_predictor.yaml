@@ -19,6 +19,7 @@ camera_info_topic: /camera/depth_registered/camera_info   # -, any: belief model
 base_frame: base_link              # -, any: belief model: robot frame, for the viewpoints when no depth frame gave the camera's pose
 view_band_rows: 10                 # px, [0, 240]: belief model: the depth image's rows cy +- this give each column's first surface
 view_column_step: 4                # px, [1, 64]: belief model: every this many depth image columns are used
+frame_match_tolerance_s: 0.005     # s, [0, 0.1]: belief model: a depth frame thins the belief when the identifier's people message of the same frame (stamps this close) has no target
 tf_timeout_s: 0.05                 # s, > 0: belief model: wait this long for the camera's pose in tf
 particles_rate_hz: 2.0             # Hz, > 0: belief model: ~particles publishing rate while the target is lost
 belief_predict_rate_hz: 2.5        # Hz, > 0: belief model: the belief's prediction (its viewpoint) is recomputed this often while the target is lost; ~predict answers with the latest
@@ -61,6 +62,7 @@ belief:                            # -, any: parameters of the belief predictor 
   detection_probability: 0.85      # -, [0, 1]: a target in the camera's view is found with this chance (the weight of what was seen drops by it)
   fov_margin_rad: 0.05             # rad, >= 0: a person this close to the image's edge is not counted as seen
   occlusion_margin_m: 0.1          # m, >= 0: a person must stand this far in front of the surface a column saw
+  unidentified_person_radius_m: 0.6   # m, >= 0: round a person the frame showed but the identifier did not take for the target (perhaps the target, unrecognised), the frame refutes nothing
   min_range_m: 0.5                 # m, >= 0: the camera finds people from this depth
   max_range_m: 7.0                 # m, > min_range_m: ... up to this depth
   resample_fraction: 0.5           # -, [0, 1]: resample when the effective sample size falls below this fraction

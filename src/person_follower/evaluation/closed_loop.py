@@ -275,7 +275,9 @@ class FollowerPipeline(Policy):
         view = None       # a belief predictor thins its belief where a frame without the target looked
         if target is None and frame.depth is not None and self.online.keeps_belief:
             i = self.intrinsics
-            view = view_from_camera(t, frame.depth, i.fx, i.cx, i.cy, *frame.camera_to_map)
+            # The people the frame showed but did not identify: as the node passes them on (FrameVerdict).
+            others = [p.position_map[:2] for p in people if p.position_map is not None]
+            view = view_from_camera(t, frame.depth, i.fx, i.cx, i.cy, *frame.camera_to_map, people_xy=others)
         self.online.observe(t, t, xy if target is not None else None, view)
         self.last_choice = Choice(t, box, xy)
         self.sink.add_choice(t, box, xy)

@@ -30,7 +30,7 @@ The numbers (speeds, noise, probabilities) are in ``BeliefParams`` and
 config/trajectory_predictor.yaml (``belief/``).
 """
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from typing import List, Optional
 
 import numpy as np
@@ -70,6 +70,7 @@ class BeliefParams:
     detection_probability: float = 0.85     # a target in view is found (identified) with this chance
     fov_margin_rad: float = 0.05            # this close to the image edge a person is not counted seen
     occlusion_margin_m: float = 0.1         # a person must stand this far in front of the surface seen
+    unidentified_person_radius_m: float = 0.6   # round a person seen but not identified, nothing is refuted
     min_range_m: float = 0.5                # the camera finds people from this depth
     max_range_m: float = 7.0                # ... up to this one
     resample_fraction: float = 0.5          # resample when the effective sample size falls below N * this
@@ -131,7 +132,7 @@ class BeliefParams:
         for name in ('seed_position_std_m', 'seed_heading_std_rad', 'seed_speed_std_fraction',
                      'heading_diffusion_rad', 'speed_diffusion_mps', 'body_clearance_m', 'fov_margin_rad',
                      'occlusion_margin_m', 'min_range_m', 'robot_clearance_m', 'viewpoint_clearance_m',
-                     'standing_speed_mps', 'opening_lookback_m', 'seed'):
+                     'standing_speed_mps', 'opening_lookback_m', 'unidentified_person_radius_m', 'seed'):
             need(name, getattr(self, name) >= 0, '>= 0')
         for name in ('random_heading_fraction', 'stop_fraction', 'branch_probability', 'detection_probability',
                      'resample_fraction', 'exhausted_evidence'):
@@ -262,17 +263,22 @@ class CameraView:
     ``bearings_rad`` (k,), ascending: the horizontal angle of each sampled image column
     from the optical axis, left positive. ``depths_m`` (k,): forward depth (along the
     axis) of the first surface that column saw at the height of a person's body; inf
-    where it saw nothing within the camera's range.
+    where it saw nothing within the camera's range. ``people_xy`` (p, 2): where the frame
+    showed people the identifier did not take for the target (bystanders, or the target
+    not recognised in this frame): the frame proves nothing round them.
     """
     stamp_s: float
     origin_xy: tuple
     yaw_rad: float
     bearings_rad: np.ndarray
     depths_m: np.ndarray
+    people_xy: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
     def __post_init__(self):
         self.bearings_rad = np.asarray(self.bearings_rad, dtype=float).reshape(-1)
         self.depths_m = np.asarray(self.depths_m, dtype=float).reshape(-1)
+        people = np.asarray(self.people_xy, dtype=float).reshape(-1, 2)
+        self.people_xy = people[np.all(np.isfinite(people), axis=1)]
         if self.bearings_rad.size < 2 or self.bearings_rad.shape != self.depths_m.shape:
             raise ValueError('a camera view needs >= 2 columns of bearing and depth, got %s and %s'
                              % (self.bearings_rad.shape, self.depths_m.shape))
@@ -298,10 +304,18 @@ class CameraView:
         column = np.clip(np.searchsorted(self.bearings_rad, bearing), 0, self.bearings_rad.size - 1)
         in_range = (forward >= params.min_range_m) & (forward <= params.max_range_m)
         unoccluded = forward <= self.depths_m[column] - params.occlusion_margin_m
-        return in_view & in_range & unoccluded
+        seen = in_view & in_range & unoccluded
+        if self.people_xy.size:
+            # A person there who was not identified may be the target, unrecognised (seen from a
+            # new side, half hidden, in other light): the frame only shows the target is not
+            # elsewhere.
+            gap = np.hypot(xy[:, None, 0] - self.people_xy[None, :, 0], xy[:, None, 1] - self.people_xy[None, :, 1])
+            seen &= ~np.any(gap <= params.unidentified_person_radius_m, axis=1)
+        return seen
 
 
-def view_from_depth_image(stamp_s, depth_m, fx, cx, cy, origin_xy, yaw_rad, band_rows=10, column_step=4):
+def view_from_depth_image(stamp_s, depth_m, fx, cx, cy, origin_xy, yaw_rad, band_rows=10, column_step=4,
+                          people_xy=()):
     """A CameraView from a depth image (metres, NaN/0 invalid) and the camera's pose in the map.
 
     The horizon band (rows cy +- band_rows, where a standing person's chest and head
@@ -324,7 +338,7 @@ def view_from_depth_image(stamp_s, depth_m, fx, cx, cy, origin_xy, yaw_rad, band
         depths[valid] = np.nanmedian(band[:, valid], axis=0)
     bearings = np.arctan2(cx - columns.astype(float), fx)
     return CameraView(stamp_s, (float(origin_xy[0]), float(origin_xy[1])), float(yaw_rad),
-                      bearings[::-1], depths[::-1])
+                      bearings[::-1], depths[::-1], np.asarray(people_xy, dtype=float).reshape(-1, 2))
 
 
 def optical_axis_yaw(quaternion_xyzw):
@@ -338,14 +352,16 @@ def optical_axis_yaw(quaternion_xyzw):
     return math.atan2(zy, zx)
 
 
-def view_from_camera(stamp_s, depth_m, fx, cx, cy, translation, quaternion_xyzw, band_rows=10, column_step=4):
+def view_from_camera(stamp_s, depth_m, fx, cx, cy, translation, quaternion_xyzw, band_rows=10, column_step=4,
+                     people_xy=()):
     """A CameraView from a depth image and the optical frame's pose in the map (translation xyz,
     quaternion xyzw), as the node and the lockstep pipeline both have them; None when the camera
     does not look horizontally."""
     yaw = optical_axis_yaw(quaternion_xyzw)
     if yaw is None:
         return None
-    return view_from_depth_image(stamp_s, depth_m, fx, cx, cy, translation[:2], yaw, band_rows, column_step)
+    return view_from_depth_image(stamp_s, depth_m, fx, cx, cy, translation[:2], yaw, band_rows, column_step,
+                                 people_xy)
 
 
 # ---------------------------------------------------------------------------------- the particles

@@ -13,7 +13,8 @@ from person_follower.prediction.result import PredictionResult
 # map_aware/, the map-aware predictor's; under belief/, the belief's (belief.BeliefParams).
 ONLINE_KEYS = ('model', 'frame_id', 'history_size', 'min_sample_interval_s', 'max_gap_s', 'lost_timeout_s',
                'predict_on_loss', 'depth_topic', 'camera_info_topic', 'base_frame', 'view_band_rows',
-               'view_column_step', 'tf_timeout_s', 'particles_rate_hz', 'belief_predict_rate_hz')
+               'view_column_step', 'tf_timeout_s', 'particles_rate_hz', 'belief_predict_rate_hz',
+               'frame_match_tolerance_s')
 STRING_KEYS = ('model', 'frame_id', 'depth_topic', 'camera_info_topic', 'base_frame')
 PREDICTOR_KEYS = ('num_predicted', 'hold_index', 'axis_constraint', 'min_points', 'goal_clearance_m',
                   'check_whole_path', 'confidence_residual_scale_m', 'constant_velocity_window_s')
@@ -67,6 +68,9 @@ def online_predictor_from_config(config, model=None):
     for key in ('tf_timeout_s', 'particles_rate_hz', 'belief_predict_rate_hz'):
         if not config[key] > 0:
             raise ValueError('parameter %s must be > 0, got %r' % (key, config[key]))
+    if not 0 <= config['frame_match_tolerance_s'] <= 0.1:
+        raise ValueError('parameter frame_match_tolerance_s must be in [0, 0.1], got %r'
+                         % config['frame_match_tolerance_s'])
     params = {key: config[key] for key in PREDICTOR_KEYS}
     params.update(map_aware)
     params['belief'] = BeliefParams.from_dict(belief)
