@@ -56,12 +56,12 @@ class BeliefRecoveryTest(unittest.TestCase):
                                 yaw))
 
     def test_door_after_corner(self):
-        record = self.recorder.record
+        # The recorder's callbacks run on rospy's threads: judge a snapshot (taken under its lock).
         while not rospy.is_shutdown() and rospy.get_time() < self.scenario.duration_s:
-            if record.samples and success_time(record) is not None:
+            if self.recorder.record.samples and success_time(self.recorder.snapshot()) is not None:
                 break
             rospy.sleep(0.5)
-        metrics = judge_episode(record)
+        metrics = judge_episode(self.recorder.snapshot())
         summary = '; '.join('%.1f %s->%s (%s)' % (c['time_s'], c['from'], c['to'], c['reason'])
                             for c in metrics['transitions'])
         losses = [{k: loss[k] for k in ('lost_at_s', 'recovered_at_s', 'states')} for loss in metrics['recoveries']]

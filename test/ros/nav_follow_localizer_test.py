@@ -74,7 +74,7 @@ class FollowWithLocalizer(FollowIntegrationTest):
     def test_follow(self):
         super().test_follow()
         self.sampler.shutdown()
-        record = self.recorder.record
+        record = self.recorder.snapshot()     # callbacks still run on rospy's threads
         start_s = next((c.time_s for c in record.transitions if c.current == 'TRACKING'), 0.0)
         stall_s, stall_start = longest_stall_s(record.samples, start_s)
         p95 = float(np.percentile(self.errors, 95)) if self.errors else float('nan')
