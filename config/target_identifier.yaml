@@ -1,11 +1,11 @@
 # Parameters of nodes/target_identifier (paper Sections 3.2 and 3.3: position and identification).
-detections_topic: /person_detector/detections         # -, any: PersonArray from the detector
-image_topic: /camera/rgb/image_raw                    # -, any: colour image (bgr8, rgb8 or mono8)
-depth_topic: /camera/depth_registered/image_raw       # -, any: registered depth (32FC1 m or 16UC1 mm)
-camera_info_topic: /camera/rgb/camera_info            # -, any: intrinsics of the colour (= registered depth) image
-follower_state_topic: /follower_controller/state      # -, any: FollowerState for the expected-position gates
+detections_topic: /person_detector/detections         # -, non-empty: PersonArray from the detector
+image_topic: /camera/rgb/image_raw                    # -, non-empty: colour image (bgr8, rgb8 or mono8)
+depth_topic: /camera/depth_registered/image_raw       # -, non-empty: registered depth (32FC1 m or 16UC1 mm)
+camera_info_topic: /camera/rgb/camera_info            # -, non-empty: intrinsics of the colour (= registered depth) image
+follower_state_topic: /follower_controller/state      # -, non-empty: FollowerState for the expected-position gates
 use_follower_state: true          # -, {true, false}: gate with the controller's last observed / predicted position
-map_frame: map                    # -, any: frame of the published positions
+map_frame: map                    # -, non-empty: frame of the published positions
 tf_timeout_s: 0.1                 # s, [0, 1]: wait this long for the camera -> map transform
 max_depth_offset_s: 0.05          # s, [0, 1]: depth and colour frames this close in time belong together
 max_pending_s: 0.5                # s, > 0: detections waiting for their images longer than this are dropped

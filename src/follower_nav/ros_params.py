@@ -3,10 +3,11 @@
 Every field is read under ``prefix`` (``~costmap/inflation_radius_m``); its type must
 match the default's (an int is accepted for a float). A field declared with
 ``parameter(default, unit, rule)`` carries its unit and its range as data: read_dataclass
-checks the rule (``Bounds`` or ``OneOf``), and the range's text is what the field's
+checks the rule (``Bounds``, ``OneOf``, ``NonEmpty`` or ``Each``), and the range's text is what the field's
 ``config/*.yaml`` comment must say (test_config_docs compares them), so the range a user
 reads is the range the node enforces. Then the dataclass's own ``validate()``, when it
-has one, checks what spans fields. Errors are ParamError naming the parameter and the
+has one, checks what spans fields. A field declared with ``group(cls)`` is a nested
+dataclass read under ``prefix + field + '/'`` (``~tracker/alpha``). Errors are ParamError naming the parameter and the
 rule, so that a node can refuse to start with a clear message.
 """
 import dataclasses
@@ -63,6 +64,41 @@ class OneOf:
         return 'one of %s' % self
 
 
+@dataclasses.dataclass(frozen=True)
+class NonEmpty:
+    """A string that is not empty (a topic, a frame, a file that must be given)."""
+
+    def contains(self, value):
+        return isinstance(value, str) and bool(value)
+
+    def __str__(self):
+        return 'non-empty'
+
+    def rule(self):
+        return 'a non-empty string'
+
+
+def _is_number(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+@dataclasses.dataclass(frozen=True)
+class Each:
+    """A list of ``length`` numbers, each within ``bounds``: [near, far] metres in [0, 2]."""
+    bounds: Bounds
+    length: int
+
+    def contains(self, value):
+        return (isinstance(value, (list, tuple)) and len(value) == self.length
+                and all(_is_number(x) and self.bounds.contains(x) for x in value))
+
+    def __str__(self):
+        return str(self.bounds)
+
+    def rule(self):
+        return '%d numbers, each %s' % (self.length, self.bounds.rule())
+
+
 def parameter(default, unit='-', rule=None, doc_range=None):
     """A dataclass field with its unit and range as data.
 
@@ -72,13 +108,39 @@ def parameter(default, unit='-', rule=None, doc_range=None):
     """
     if doc_range is None:
         doc_range = str(rule) if rule is not None else ('{true, false}' if isinstance(default, bool) else 'any')
+    if isinstance(default, list):
+        default = tuple(default)            # a dataclass default must not be mutable; a list is read as a tuple
     return dataclasses.field(default=default, metadata={'unit': unit, 'rule': rule, 'range': doc_range})
 
 
-def documented(cls):
-    """{field name: (unit, range text)} of the fields of ``cls`` declared with parameter()."""
-    return {f.name: (f.metadata['unit'], f.metadata['range'])
-            for f in dataclasses.fields(cls) if 'range' in f.metadata}
+def group(cls):
+    """A dataclass field holding the nested dataclass ``cls``, read under ``<field>/``."""
+    return dataclasses.field(default_factory=cls, metadata={'group': cls})
+
+
+def documented(cls, prefix=''):
+    """{field name: (unit, range text)} of the fields of ``cls`` declared with parameter();
+    a group's fields as ``group/field``."""
+    out = {}
+    for f in dataclasses.fields(cls):
+        if 'group' in f.metadata:
+            out.update(documented(f.metadata['group'], prefix + f.name + '/'))
+        elif 'range' in f.metadata:
+            out[prefix + f.name] = (f.metadata['unit'], f.metadata['range'])
+    return out
+
+
+def defaults(cls, prefix=''):
+    """{field name: default} of ``cls``, a group's fields as ``group/field`` (what its YAML must hold)."""
+    out = {}
+    for f in dataclasses.fields(cls):
+        if 'group' in f.metadata:
+            out.update(defaults(f.metadata['group'], prefix + f.name + '/'))
+        elif f.default is not dataclasses.MISSING:
+            out[prefix + f.name] = f.default
+        elif f.default_factory is not dataclasses.MISSING:
+            out[prefix + f.name] = f.default_factory()
+    return out
 
 
 def _check_type(name, value, default):
@@ -93,6 +155,7 @@ def _check_type(name, value, default):
         ok = isinstance(value, str)
     elif isinstance(default, (list, tuple)):
         ok = isinstance(value, (list, tuple))
+        value = tuple(value) if ok and isinstance(default, tuple) else value
     else:
         ok = True
     if not ok:
@@ -105,6 +168,9 @@ def read_dataclass(cls, get, prefix='~', skip=()):
     values = {}
     for f in dataclasses.fields(cls):
         if f.name in skip:
+            continue
+        if 'group' in f.metadata:
+            values[f.name] = read_dataclass(f.metadata['group'], get, prefix + f.name + '/')
             continue
         if f.default is not dataclasses.MISSING:
             default = f.default
@@ -128,6 +194,11 @@ def read_dataclass(cls, get, prefix='~', skip=()):
         where = 'parameters %s*: ' % prefix if prefix.strip('~') else 'parameters: '
         raise ParamError(where + str(exc))
     return instance
+
+
+def read_config(cls, config, prefix='~'):
+    """``cls`` read from a loaded YAML mapping (dict_getter), as the node reads it from the server."""
+    return read_dataclass(cls, dict_getter(config), prefix)
 
 
 def read_value(get, name, default, check, meaning):

@@ -12,10 +12,10 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from follower_nav.ros_params import read_config
 from person_follower.evaluation.closed_loop import load_config
 from person_follower.perception.appearance import AppearanceCandidate, Descriptor, PartDescriptor
-from person_follower.perception.identification_config import appearance_selector_from_params, SPECS
-from person_follower.perception.params import read_params
+from person_follower.perception.identification_config import TargetIdentifierParams, appearance_selector_from_params
 
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'data', 'identity')
 
@@ -48,7 +48,7 @@ def candidate(c):
 
 def selector(overrides=None):
     config = dict(load_config('target_identifier'), **(overrides or {}))
-    return appearance_selector_from_params(read_params(lambda name, default: config.get(name, default), SPECS))
+    return appearance_selector_from_params(read_config(TargetIdentifierParams, config))
 
 
 def replay(recorded, sel=None):

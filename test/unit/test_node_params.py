@@ -1,7 +1,6 @@
 """Parameters as typed dataclasses (follower_nav.ros_params.parameter): the range a
 config/*.yaml comment documents is the range the node enforces, and the YAML's values are
 the dataclass's defaults."""
-import dataclasses
 import os
 import sys
 
@@ -9,15 +8,21 @@ import pytest
 import yaml
 
 from follower_nav.map_io import MapServerParams
-from follower_nav.ros_params import Bounds, OneOf, ParamError, dict_getter, documented, read_dataclass
+from follower_nav.ros_params import (Bounds, Each, NonEmpty, OneOf, ParamError, defaults, dict_getter, documented,
+                                     read_dataclass)
 from person_follower.evaluation.recorder_params import EpisodeRecorderParams
+from person_follower.perception.detector_config import PersonDetectorParams, params_from_config
+from person_follower.perception.identification_config import TargetIdentifierParams, identification_from_config
 from person_follower.simulation.node_params import SimulatorParams
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 sys.path.insert(0, os.path.join(ROOT, 'tools'))
 import check_config_docs  # noqa: E402
 
-DECLARED = {'simulator': SimulatorParams, 'episode_recorder': EpisodeRecorderParams, 'map_server': MapServerParams}
+DECLARED = {'simulator': SimulatorParams, 'episode_recorder': EpisodeRecorderParams, 'map_server': MapServerParams,
+            'person_detector': PersonDetectorParams, 'target_identifier': TargetIdentifierParams}
+# Keys a node reads beside its dataclass, and why (each must still be read by the node).
+BESIDE = {'target_identifier': {'learned_target': 'written by the node for its own restart'}}
 
 
 def normalised(range_text):
@@ -32,7 +37,8 @@ def normalised(range_text):
 def test_yaml_documents_exactly_the_rules_the_node_checks(node):
     entries, problems = check_config_docs.parse(os.path.join(ROOT, 'config', node + '.yaml'))
     assert not problems
-    in_yaml = {key: (unit.strip(), normalised(rng)) for key, _value, unit, rng, _meaning in entries}
+    in_yaml = {key: (unit.strip(), normalised(rng)) for key, _value, unit, rng, _meaning in entries
+               if key not in BESIDE.get(node, {})}
     declared = {key: (unit, normalised(rng)) for key, (unit, rng) in documented(DECLARED[node]).items()}
     assert in_yaml == declared
 
@@ -40,9 +46,26 @@ def test_yaml_documents_exactly_the_rules_the_node_checks(node):
 @pytest.mark.parametrize('node', sorted(DECLARED))
 def test_yaml_values_are_the_defaults(node):
     with open(os.path.join(ROOT, 'config', node + '.yaml')) as f:
-        values = yaml.safe_load(f)
-    defaults = {f.name: f.default for f in dataclasses.fields(DECLARED[node])}
-    assert values == defaults
+        values = dict(flat(yaml.safe_load(f)))
+    for key in BESIDE.get(node, {}):
+        values.pop(key)
+    assert values == {key: list(v) if isinstance(v, tuple) else v for key, v in defaults(DECLARED[node]).items()}
+
+
+@pytest.mark.parametrize('node', sorted(BESIDE))
+def test_keys_beside_the_dataclass_are_read_by_the_node(node):
+    with open(os.path.join(ROOT, 'nodes', node)) as f:
+        text = f.read()
+    for key in BESIDE[node]:
+        assert "'~%s'" % key in text, 'nodes/%s does not read ~%s' % (node, key)
+
+
+def flat(mapping, prefix=''):
+    for key, value in mapping.items():
+        if isinstance(value, dict):
+            yield from flat(value, prefix + key + '/')
+        else:
+            yield prefix + key, value
 
 
 def read(cls, **values):
@@ -92,3 +115,59 @@ def test_range_texts():
     assert str(Bounds(high=1.0, high_open=True)) == '< 1'
     assert str(OneOf(('a', 'b'))) == '{a, b}'
     assert Bounds(10.0, 170.0, low_open=True).contains(170.0) and not Bounds(10.0, 170.0, low_open=True).contains(10.0)
+
+
+def test_the_detector_reads_its_tracker_group_under_tracker_slash():
+    params = params_from_config({'tracker': {'alpha': 1}, 'backend': 'hog'})
+    assert params.backend == 'hog' and params.tracker.alpha == 1.0 and isinstance(params.tracker.alpha, float)
+    assert params.tracker.beta == 0.2                                   # the default of a key not given
+    assert documented(PersonDetectorParams)['tracker/alpha'] == ('-', '(0, 1]')
+    with pytest.raises(ParamError, match=r'~tracker/alpha = 0 must be in \(0, 1\]'):
+        params_from_config({'tracker': {'alpha': 0}})
+    with pytest.raises(ParamError, match=r"~backend = 'yolo' must be one of \{ssd, caffe, hog, ground_truth\}"):
+        params_from_config(backend='yolo')
+    with pytest.raises(ParamError, match="~image_topic = '' must be a non-empty string"):
+        params_from_config(image_topic='')
+    with pytest.raises(ParamError, match='~num_threads = 2.5 must be of type int'):
+        params_from_config(num_threads=2.5)
+
+
+def identifier(**values):
+    with open(os.path.join(ROOT, 'config', 'target_identifier.yaml')) as f:
+        config = yaml.safe_load(f)
+    config.update(values)
+    return identification_from_config(config)
+
+
+def test_the_identifier_refuses_bad_lists_and_inconsistent_values_naming_them():
+    params, _ = identifier(target_hsv_lower=[0, 0, 170.0], roi_below_top_m=[0.3, 0.6])
+    assert params.roi_below_top_m == (0.3, 0.6)
+    with pytest.raises(ParamError, match=r'~target_hsv_lower = \[0, 0, 300\] must be 3 numbers, each in \[0, 255\]'):
+        identifier(target_hsv_lower=[0, 0, 300])
+    with pytest.raises(ParamError, match=r'~roi_below_top_m = \[0.3\] must be 2 numbers'):
+        identifier(roi_below_top_m=[0.3])
+    with pytest.raises(ParamError, match=r'~target_hsv_lower .* must be 3 numbers'):
+        identifier(target_hsv_lower=[0, True, 170])
+    with pytest.raises(ParamError, match='~target_hsv_lower / ~target_hsv_upper: HSV bound .* out of range'):
+        identifier(target_hsv_lower=[200, 0, 170])                      # H < 180: HsvRange's rule
+    identifier(target_hsv_lower=[200, 0, 170], learn_colour_at_start=True)   # learned at INIT: not used
+    with pytest.raises(ParamError, match='~roi_right must exceed ~roi_left'):
+        identifier(roi_left=0.8)
+    with pytest.raises(ParamError, match='~legs_roi_right must exceed ~legs_roi_left'):
+        identifier(legs_roi_left=0.8)
+    identifier(legs_roi_left=0.8, identity_model='hsv')                  # the hsv model has no legs ROI
+    with pytest.raises(ParamError, match='~max_depth_m must exceed ~min_depth_m'):
+        identifier(max_depth_m=0.2)
+    with pytest.raises(ParamError, match='~cue_weight_bounds must be'):
+        identifier(cue_weight_bounds=[2.0, 4.0])                        # prior_cue_weight 1 outside
+    with pytest.raises(ParamError, match='~keep_probability must not exceed ~reid_probability'):
+        identifier(keep_probability=0.85)
+    with pytest.raises(ParamError, match="~position_method = 'mean' must be one of"):
+        identifier(position_method='mean')
+
+
+def test_rule_texts_of_strings_and_lists():
+    assert str(NonEmpty()) == 'non-empty' and not NonEmpty().contains('') and not NonEmpty().contains(3)
+    assert str(Each(Bounds(0.0, 2.0), 2)) == '[0, 2]'
+    assert Each(Bounds(0.0, 2.0), 2).contains((0.0, 2.0)) and not Each(Bounds(0.0, 2.0), 2).contains([0.0, 2.5])
+    assert not Each(Bounds(0.0), 2).contains([0.0, float('nan')])

@@ -19,6 +19,7 @@ from follower_nav.global_planner import GlobalPlannerParams
 from follower_nav.local_planner import LocalPlannerParams
 from follower_nav.localization import LocalizationParams, read_localizer_params
 from follower_nav.navigator import NavigatorParams, read_navigation_params
+from follower_nav.ros_params import documented
 from person_follower.control.controller import ControllerConfig
 from person_follower.perception import detector_config, identification_config
 from person_follower.prediction.belief import BeliefParams
@@ -75,11 +76,11 @@ def fields(cls, prefix=''):
 #        node_only {key: why the runner needs none}, both: keys read beside the builder by both)
 ROUTES = {
     'person_detector': (
-        {s.name for s in detector_config.SPECS},
-        ('read_params(', 'params_from_config('), {}, set()),
+        set(documented(detector_config.PersonDetectorParams)),
+        ('read_dataclass(PersonDetectorParams', 'params_from_config('), {}, set()),
     'target_identifier': (
-        {s.name for s in identification_config.SPECS},
-        ('read_params(', 'identification_from_config('),
+        set(documented(identification_config.TargetIdentifierParams)),
+        ('read_dataclass(TargetIdentifierParams', 'identification_from_config('),
         {'learned_target': 'written by the node on the parameter server for its own restart; a run starts empty'},
         set()),
     'trajectory_predictor': (

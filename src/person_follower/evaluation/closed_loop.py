@@ -135,7 +135,7 @@ def build_detector(options, detector_params):
     """The detector backend of the lockstep pipeline (the one place it is chosen): the SSD as the
     node builds it from its parameters, or the ground_truth backend with the options' degradations."""
     if options.detector == 'ssd':
-        return detector_from_params(dict(detector_params, backend='ssd'))
+        return detector_from_params(replace(detector_params, backend='ssd'))
     return GroundTruthDetector(options.detector_miss_rate, options.detector_jitter_px,
                                options.detector_false_positive_rate, seed=options.seed)
 
@@ -240,7 +240,7 @@ class FollowerPipeline(Policy):
             return ()
         p = self.identifier_params
         return controller_gates(out.last_observed_xy, out.last_predicted_xy, out.time_lost_s,
-                                p['state_gate_radius_m'], p['max_target_speed_mps'])
+                                p.state_gate_radius_m, p.max_target_speed_mps)
 
     def detection_due(self, now_s):
         """Whether the detector takes this frame: every frame, or at detector_rate_hz (the node skips

@@ -1,52 +1,67 @@
 """The detector node's parameters and the detector and tracker built from them, without rospy.
 
-``nodes/person_detector`` reads ``SPECS`` with ``read_params(rospy get, SPECS)``; the
+``nodes/person_detector`` reads ``PersonDetectorParams`` with ``read_dataclass(.., rospy.get_param)``; the
 lockstep runner and the benchmarks read the same ``config/person_detector.yaml``
 (``detector_from_config``); both build with ``detector_from_params`` and
 ``tracker_from_params``, so the SSD in the loop is the one the node runs.
 """
+import dataclasses
 import os
+from dataclasses import dataclass
 
 import cv2
 import yaml
 
+from follower_nav.ros_params import Bounds, NonEmpty, OneOf, group, parameter, read_config
 from person_follower.perception.detector import make_detector
-from person_follower.perception.params import Spec, non_empty_string, number, one_of, read_params, string
 from person_follower.perception.tracker import PersonTracker
 
 PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 CONFIG_FILE = os.path.join(PACKAGE_ROOT, 'config', 'person_detector.yaml')
 
-SPECS = [
-    Spec('backend', 'ssd', one_of('ssd', 'caffe', 'hog', 'ground_truth'),
-         'one of ssd, caffe, hog, ground_truth'),
-    Spec('image_topic', '/camera/rgb/image_raw', non_empty_string, 'a topic name'),
-    Spec('ground_truth_topic', '/sim/ground_truth/boxes', non_empty_string, 'a topic name'),
-    Spec('score_threshold', 0.5, number(0.0, 1.0), 'in [0, 1]'),
-    Spec('num_threads', 2, number(0, 64, integer=True), 'an integer in [0, 64]'),
-    Spec('ssd_model', 'models/ssdlite_person/frozen_inference_graph.pb', non_empty_string, 'a file path'),
-    Spec('ssd_graph', 'models/ssdlite_person/ssdlite_person.pbtxt', non_empty_string, 'a file path'),
-    Spec('ssd_input_size_px', 300, number(96, 1024, integer=True), 'an integer in [96, 1024]'),
-    Spec('caffe_prototxt', '', string, 'a file path'),
-    Spec('caffe_model', '', string, 'a file path'),
-    Spec('hog_resize_width_px', 640, number(64, 4096, integer=True), 'an integer in [64, 4096]'),
-    Spec('hog_win_stride_px', 8, number(1, 64, integer=True), 'an integer in [1, 64]'),
-    Spec('hog_scale_step', 1.05, number(1.0, 2.0, lo_open=True), 'in (1, 2]'),
-    Spec('hog_nms_threshold', 0.4, number(0.0, 1.0), 'in [0, 1]'),
-    Spec('gt_miss_rate', 0.0, number(0.0, 1.0), 'in [0, 1]'),
-    Spec('gt_jitter_px', 0.0, number(0.0), '>= 0'),
-    Spec('gt_false_positive_rate', 0.0, number(0.0), '>= 0'),
-    Spec('gt_min_visible_fraction', 0.3, number(0.0, 1.0), 'in [0, 1]'),
-    Spec('gt_max_age_s', 0.5, number(0.0, lo_open=True), '> 0'),
-    Spec('seed', 0, number(0, integer=True), 'an integer >= 0'),
-    Spec('tracker/iou_weight', 0.5, number(0.0, 1.0), 'in [0, 1]'),
-    Spec('tracker/min_iou', 0.1, number(0.0, 1.0), 'in [0, 1]'),
-    Spec('tracker/max_center_distance_heights', 0.6, number(0.0, lo_open=True), '> 0'),
-    Spec('tracker/alpha', 0.6, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
-    Spec('tracker/beta', 0.2, number(0.0, 1.0), 'in [0, 1]'),
-    Spec('tracker/size_smoothing', 0.5, number(0.0, 1.0, hi_open=True), 'in [0, 1)'),
-    Spec('tracker/max_unseen_s', 1.0, number(0.0, lo_open=True), '> 0'),
-]
+UNIT = Bounds(0.0, 1.0)
+POSITIVE = Bounds(0.0, low_open=True)
+NON_NEGATIVE = Bounds(0.0)
+
+
+@dataclass
+class TrackerParams:
+    """~tracker/*: the PersonTracker's arguments (perception/tracker.py)."""
+    iou_weight: float = parameter(0.5, '-', UNIT)
+    min_iou: float = parameter(0.1, '-', UNIT)
+    max_center_distance_heights: float = parameter(0.6, '-', POSITIVE)
+    alpha: float = parameter(0.6, '-', Bounds(0.0, 1.0, low_open=True))
+    beta: float = parameter(0.2, '-', UNIT)
+    size_smoothing: float = parameter(0.5, '-', Bounds(0.0, 1.0, high_open=True))
+    max_unseen_s: float = parameter(1.0, 's', POSITIVE)
+
+
+@dataclass
+class PersonDetectorParams:
+    """The parameters of nodes/person_detector, as config/person_detector.yaml documents them."""
+    backend: str = parameter('ssd', '-', OneOf(('ssd', 'caffe', 'hog', 'ground_truth')))
+    image_topic: str = parameter('/camera/rgb/image_raw', '-', NonEmpty())
+    ground_truth_topic: str = parameter('/sim/ground_truth/boxes', '-', NonEmpty())
+    score_threshold: float = parameter(0.5, '-', UNIT)
+    num_threads: int = parameter(2, '-', Bounds(0, 64))
+    ssd_model: str = parameter('models/ssdlite_person/frozen_inference_graph.pb', '-', NonEmpty(),
+                               doc_range='non-empty path')
+    ssd_graph: str = parameter('models/ssdlite_person/ssdlite_person.pbtxt', '-', NonEmpty(),
+                               doc_range='non-empty path')
+    ssd_input_size_px: int = parameter(300, 'px', Bounds(96, 1024))
+    caffe_prototxt: str = parameter('', '-', doc_range='path')
+    caffe_model: str = parameter('', '-', doc_range='path')
+    hog_resize_width_px: int = parameter(640, 'px', Bounds(64, 4096))
+    hog_win_stride_px: int = parameter(8, 'px', Bounds(1, 64))
+    hog_scale_step: float = parameter(1.05, '-', Bounds(1.0, 2.0, low_open=True))
+    hog_nms_threshold: float = parameter(0.4, '-', UNIT)
+    gt_miss_rate: float = parameter(0.0, '-', UNIT)
+    gt_jitter_px: float = parameter(0.0, 'px', NON_NEGATIVE)
+    gt_false_positive_rate: float = parameter(0.0, '-', NON_NEGATIVE)
+    gt_min_visible_fraction: float = parameter(0.3, '-', UNIT)
+    gt_max_age_s: float = parameter(0.5, 's', POSITIVE)
+    seed: int = parameter(0, '-', Bounds(0))
+    tracker: TrackerParams = group(TrackerParams)
 
 
 def package_path(path, package_root=PACKAGE_ROOT):
@@ -55,44 +70,34 @@ def package_path(path, package_root=PACKAGE_ROOT):
 
 
 def detector_from_params(p, package_root=PACKAGE_ROOT):
-    """The DetectorBackend named by ~backend (ModelFileMissing, cv2.error or ValueError when it cannot be built)."""
-    backend = p['backend']
+    """The DetectorBackend named by ``p.backend`` (PersonDetectorParams); ModelFileMissing, cv2.error or
+    ValueError when it cannot be built."""
+    backend = p.backend
     if backend == 'ssd':
-        return make_detector('ssd', model_path=package_path(p['ssd_model'], package_root),
-                             graph_path=package_path(p['ssd_graph'], package_root),
-                             score_threshold=p['score_threshold'], input_size_px=p['ssd_input_size_px'],
-                             num_threads=p['num_threads'])
+        return make_detector('ssd', model_path=package_path(p.ssd_model, package_root),
+                             graph_path=package_path(p.ssd_graph, package_root),
+                             score_threshold=p.score_threshold, input_size_px=p.ssd_input_size_px,
+                             num_threads=p.num_threads)
     if backend == 'caffe':
         return make_detector('caffe',
-                             prototxt_path=p['caffe_prototxt'] and package_path(p['caffe_prototxt'], package_root),
-                             caffemodel_path=p['caffe_model'] and package_path(p['caffe_model'], package_root),
-                             score_threshold=p['score_threshold'], input_size_px=p['ssd_input_size_px'],
-                             num_threads=p['num_threads'])
-    if p['num_threads'] > 0:
-        cv2.setNumThreads(p['num_threads'])
+                             prototxt_path=p.caffe_prototxt and package_path(p.caffe_prototxt, package_root),
+                             caffemodel_path=p.caffe_model and package_path(p.caffe_model, package_root),
+                             score_threshold=p.score_threshold, input_size_px=p.ssd_input_size_px,
+                             num_threads=p.num_threads)
+    if p.num_threads > 0:
+        cv2.setNumThreads(p.num_threads)
     if backend == 'hog':
-        return make_detector('hog', score_threshold=p['score_threshold'],
-                             resize_width_px=p['hog_resize_width_px'],
-                             win_stride_px=p['hog_win_stride_px'], scale_step=p['hog_scale_step'],
-                             nms_threshold=p['hog_nms_threshold'])
-    return make_detector('ground_truth', miss_rate=p['gt_miss_rate'], jitter_px=p['gt_jitter_px'],
-                         false_positive_rate=p['gt_false_positive_rate'],
-                         min_visible_fraction=p['gt_min_visible_fraction'], seed=p['seed'])
+        return make_detector('hog', score_threshold=p.score_threshold,
+                             resize_width_px=p.hog_resize_width_px,
+                             win_stride_px=p.hog_win_stride_px, scale_step=p.hog_scale_step,
+                             nms_threshold=p.hog_nms_threshold)
+    return make_detector('ground_truth', miss_rate=p.gt_miss_rate, jitter_px=p.gt_jitter_px,
+                         false_positive_rate=p.gt_false_positive_rate,
+                         min_visible_fraction=p.gt_min_visible_fraction, seed=p.seed)
 
 
 def tracker_from_params(p):
-    return PersonTracker(**{key.split('/', 1)[1]: value for key, value in p.items() if key.startswith('tracker/')})
-
-
-def flatten(config, prefix=''):
-    """{'tracker': {'alpha': 1}} -> {'tracker/alpha': 1}, as rosparam names them."""
-    flat = {}
-    for key, value in (config or {}).items():
-        if isinstance(value, dict):
-            flat.update(flatten(value, prefix + key + '/'))
-        else:
-            flat[prefix + key] = value
-    return flat
+    return PersonTracker(**dataclasses.asdict(p.tracker))
 
 
 def load_config(path=CONFIG_FILE):
@@ -101,10 +106,11 @@ def load_config(path=CONFIG_FILE):
 
 
 def params_from_config(config=None, **overrides):
-    """Checked parameters from a loaded person_detector.yaml mapping (the package's by default) and overrides."""
-    values = flatten(load_config() if config is None else config)
+    """PersonDetectorParams from a loaded person_detector.yaml mapping (the package's by default) and
+    top-level overrides (``backend='ssd'``), read as the node reads the parameter server."""
+    values = dict(load_config() if config is None else config)
     values.update(overrides)
-    return read_params(lambda name, default: values.get(name, default), SPECS)
+    return read_config(PersonDetectorParams, values)
 
 
 def build_ssd_from_config(config=None, **overrides):
