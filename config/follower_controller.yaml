@@ -69,19 +69,19 @@ stop_hold_s: 1.0                 # s, >= 0: STOPPED publishes zero velocity this
 
 # --- node only (nodes/follower_controller)
 rate_hz: 20.0                    # Hz, > 0: control and /cmd_vel publishing rate
-people_topic: /target_identifier/people   # -, any: PersonArray in map with the target flagged
+people_topic: /target_identifier/people   # -, non-empty: PersonArray in map with the target flagged
 people_age_from_stamp: true      # -, {true, false}: age people by their image stamp (false: by arrival, for unsynchronised clocks)
 sensors_age_from_stamp: true     # -, {true, false}: age odometry and scans by their stamps (false: by arrival, for a driver that stamps on another clock)
-odom_topic: /odom                # -, any: nav_msgs/Odometry (freshness of odometry)
-scan_topic: /scan                # -, any: sensor_msgs/LaserScan for obstacles
-cmd_vel_topic: /cmd_vel          # -, any: geometry_msgs/Twist output (silent in LPP: move_base drives; silent when idle)
+odom_topic: /odom                # -, non-empty: nav_msgs/Odometry (freshness of odometry)
+scan_topic: /scan                # -, non-empty: sensor_msgs/LaserScan for obstacles
+cmd_vel_topic: /cmd_vel          # -, non-empty: geometry_msgs/Twist output (silent in LPP: move_base drives; silent when idle)
 base_owner_topic: ''             # -, any: std_msgs/String naming who holds the base (cmd_vel_mux's ~active; '' = no mux)
-mux_input: follower              # -, any: this controller's input name in the mux (it stays silent while a higher one drives)
-map_frame: map                   # -, any: frame of the people positions and of the goals
-base_frame: base_link            # -, any: robot frame looked up in tf (map -> base_link)
+mux_input: follower              # -, non-empty: this controller's input name in the mux (it stays silent while a higher one drives)
+map_frame: map                   # -, non-empty: frame of the people positions and of the goals
+base_frame: base_link            # -, non-empty: robot frame looked up in tf (map -> base_link)
 tf_timeout_s: 0.05               # s, > 0: wait for map -> base_link in each cycle
 tf_max_age_s: 1.0                # s, > 0: an older map -> base_link (dead localizer or base) counts as no pose
 predict_service: /trajectory_predictor/predict   # -, any: person_follower/PredictTrajectory service ('' = not used)
 predict_goal_topic: /trajectory_predictor/goal   # -, any: PoseStamped goal used when the service is unavailable ('' = not used)
 service_timeout_s: 0.2           # s, > 0: wait for the predictor service before giving up for this cycle
-move_base_action: move_base      # -, any: move_base_msgs/MoveBaseAction server for LPP goals
+move_base_action: move_base      # -, non-empty: move_base_msgs/MoveBaseAction server for LPP goals

@@ -163,14 +163,18 @@ def _check_type(name, value, default):
     return value
 
 
-def read_dataclass(cls, get, prefix='~', skip=()):
-    """An instance of dataclass ``cls`` with each field from ``get(prefix + field, default)``."""
+_MISSING = object()
+
+
+def read_dataclass(cls, get, prefix='~', skip=(), required=False):
+    """An instance of dataclass ``cls`` with each field from ``get(prefix + field, default)``;
+    ``required``: a parameter not given is an error (no default is used silently)."""
     values = {}
     for f in dataclasses.fields(cls):
         if f.name in skip:
             continue
         if 'group' in f.metadata:
-            values[f.name] = read_dataclass(f.metadata['group'], get, prefix + f.name + '/')
+            values[f.name] = read_dataclass(f.metadata['group'], get, prefix + f.name + '/', required=required)
             continue
         if f.default is not dataclasses.MISSING:
             default = f.default
@@ -179,7 +183,9 @@ def read_dataclass(cls, get, prefix='~', skip=()):
         else:
             default = None
         name = prefix + f.name
-        given = get(name, default)
+        given = get(name, _MISSING if required else default)
+        if given is _MISSING:
+            raise ParamError('parameter %s is missing' % name)
         value = _check_type(name, given, default)
         rule = f.metadata.get('rule')
         if rule is not None and not rule.contains(value):
@@ -190,15 +196,35 @@ def read_dataclass(cls, get, prefix='~', skip=()):
     try:
         if validate is not None:
             validate()
+    except ParamError:
+        raise
     except ValueError as exc:
         where = 'parameters %s*: ' % prefix if prefix.strip('~') else 'parameters: '
         raise ParamError(where + str(exc))
     return instance
 
 
-def read_config(cls, config, prefix='~'):
+def check_fields(instance, prefix='~'):
+    """Each field's type and rule, for a dataclass built in code rather than read (its
+    ``validate()`` calls this): ParamError naming the first field that breaks its rule."""
+    for f in dataclasses.fields(instance):
+        value = getattr(instance, f.name)
+        if 'group' in f.metadata:
+            check_fields(value, prefix + f.name + '/')
+            continue
+        if 'range' not in f.metadata:
+            continue
+        default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
+        name = prefix + f.name
+        checked = _check_type(name, value, default)
+        rule = f.metadata['rule']
+        if rule is not None and not rule.contains(checked):
+            raise ParamError('parameter %s = %r must be %s' % (name, value, rule.rule()))
+
+
+def read_config(cls, config, prefix='~', required=False):
     """``cls`` read from a loaded YAML mapping (dict_getter), as the node reads it from the server."""
-    return read_dataclass(cls, dict_getter(config), prefix)
+    return read_dataclass(cls, dict_getter(config), prefix, required=required)
 
 
 def read_value(get, name, default, check, meaning):

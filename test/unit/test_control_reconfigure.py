@@ -52,9 +52,9 @@ def test_retune_changes_the_tracking_law_and_the_limits_without_leaving_tracking
 
 def test_tuned_config_is_checked_like_the_yaml():
     config = ControllerConfig()
-    with pytest.raises(ValueError, match="'slow_distance_m'"):
+    with pytest.raises(ValueError, match='~slow_distance_m'):
         config.tuned({'slow_distance_m': 0.4})          # must stay > stop_distance_m (0.45)
-    with pytest.raises(ValueError, match="'k_tv'"):
+    with pytest.raises(ValueError, match='~k_tv'):
         config.tuned({'k_tv': 'fast'})
     # Only tunable keys are taken: dynamic_reconfigure's 'groups' and the fixed parameters are ignored.
     assert config.tuned({'groups': {}, 'strategy': 'lop_search', 'k_lv': 2}) == \

@@ -346,13 +346,13 @@ def test_lpp_resends_the_goal_only_when_the_prediction_moved():
 
 
 def test_config_errors_name_the_parameter():
-    with pytest.raises(ValueError, match="'strategy'"):
+    with pytest.raises(ValueError, match='~strategy'):
         ControllerConfig.from_dict({'strategy': 'teleport'})
-    with pytest.raises(ValueError, match="'slow_distance_m'"):
+    with pytest.raises(ValueError, match='~slow_distance_m'):
         ControllerConfig.from_dict({'stop_distance_m': 1.0, 'slow_distance_m': 0.5})
-    with pytest.raises(ValueError, match="'max_linear_mps'"):
+    with pytest.raises(ValueError, match='~max_linear_mps'):
         ControllerConfig.from_dict({'max_linear_mps': 'fast'})
-    with pytest.raises(ValueError, match="'strategy' is missing"):
+    with pytest.raises(ValueError, match='~strategy is missing'):
         ControllerConfig.from_dict({}, require_all=True)
 
 

@@ -10,6 +10,8 @@ import yaml
 from follower_nav.map_io import MapServerParams
 from follower_nav.ros_params import (Bounds, Each, NonEmpty, OneOf, ParamError, defaults, dict_getter, documented,
                                      read_dataclass)
+from person_follower.control.controller import ControllerConfig
+from person_follower.control.node_params import FollowerControllerNodeParams
 from person_follower.evaluation.recorder_params import EpisodeRecorderParams
 from person_follower.perception.detector_config import PersonDetectorParams, params_from_config
 from person_follower.perception.identification_config import TargetIdentifierParams, identification_from_config
@@ -19,8 +21,11 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 sys.path.insert(0, os.path.join(ROOT, 'tools'))
 import check_config_docs  # noqa: E402
 
-DECLARED = {'simulator': SimulatorParams, 'episode_recorder': EpisodeRecorderParams, 'map_server': MapServerParams,
-            'person_detector': PersonDetectorParams, 'target_identifier': TargetIdentifierParams}
+# node: the dataclasses its YAML's keys are read into
+DECLARED = {'simulator': (SimulatorParams,), 'episode_recorder': (EpisodeRecorderParams,),
+            'map_server': (MapServerParams,), 'person_detector': (PersonDetectorParams,),
+            'target_identifier': (TargetIdentifierParams,),
+            'follower_controller': (ControllerConfig, FollowerControllerNodeParams)}
 # Keys a node reads beside its dataclass, and why (each must still be read by the node).
 BESIDE = {'target_identifier': {'learned_target': 'written by the node for its own restart'}}
 
@@ -39,7 +44,7 @@ def test_yaml_documents_exactly_the_rules_the_node_checks(node):
     assert not problems
     in_yaml = {key: (unit.strip(), normalised(rng)) for key, _value, unit, rng, _meaning in entries
                if key not in BESIDE.get(node, {})}
-    declared = {key: (unit, normalised(rng)) for key, (unit, rng) in documented(DECLARED[node]).items()}
+    declared = {key: (unit, normalised(rng)) for cls in DECLARED[node] for key, (unit, rng) in documented(cls).items()}
     assert in_yaml == declared
 
 
@@ -49,7 +54,8 @@ def test_yaml_values_are_the_defaults(node):
         values = dict(flat(yaml.safe_load(f)))
     for key in BESIDE.get(node, {}):
         values.pop(key)
-    assert values == {key: list(v) if isinstance(v, tuple) else v for key, v in defaults(DECLARED[node]).items()}
+    assert values == {key: list(v) if isinstance(v, tuple) else v
+                      for cls in DECLARED[node] for key, v in defaults(cls).items()}
 
 
 @pytest.mark.parametrize('node', sorted(BESIDE))
@@ -171,3 +177,20 @@ def test_rule_texts_of_strings_and_lists():
     assert str(Each(Bounds(0.0, 2.0), 2)) == '[0, 2]'
     assert Each(Bounds(0.0, 2.0), 2).contains((0.0, 2.0)) and not Each(Bounds(0.0, 2.0), 2).contains([0.0, 2.5])
     assert not Each(Bounds(0.0), 2).contains([0.0, float('nan')])
+
+
+def test_the_controller_reads_every_key_required_and_checks_a_config_built_in_code():
+    with open(os.path.join(ROOT, 'config', 'follower_controller.yaml')) as f:
+        values = yaml.safe_load(f)
+    assert read_dataclass(ControllerConfig, dict_getter(values), required=True) == ControllerConfig()
+    del values['mux_input']
+    with pytest.raises(ParamError, match='parameter ~mux_input is missing'):
+        read_dataclass(FollowerControllerNodeParams, dict_getter(values), required=True)
+    with pytest.raises(ParamError, match=r'~k_tv = -1.0 must be > 0'):
+        ControllerConfig(k_tv=-1.0).validate()
+    with pytest.raises(ParamError, match=r"~lop_mode = 'fly' must be one of \{auto, direct, navigation\}"):
+        ControllerConfig(lop_mode='fly').validate()
+    with pytest.raises(ParamError, match=r'~cmd_latency_s = 0.3 must be < the input timeouts'):
+        ControllerConfig.from_dict({'cmd_latency_s': 0.3})
+    with pytest.raises(ParamError, match=r"~max_viewpoints = 1.5 must be of type int"):
+        ControllerConfig.from_dict({'max_viewpoints': 1.5})

@@ -8,7 +8,6 @@ Every key of a node's YAML takes exactly one declared route:
 A key added to a YAML, or to a builder, without a route fails here, as does a route that went
 stale (a node_only key the node no longer names, a builder neither path calls).
 """
-import ast
 import dataclasses
 import os
 
@@ -21,6 +20,7 @@ from follower_nav.localization import LocalizationParams, read_localizer_params
 from follower_nav.navigator import NavigatorParams, read_navigation_params
 from follower_nav.ros_params import documented
 from person_follower.control.controller import ControllerConfig
+from person_follower.control.node_params import FollowerControllerNodeParams
 from person_follower.perception import detector_config, identification_config
 from person_follower.prediction.belief import BeliefParams
 from person_follower.prediction.online import MAP_AWARE_KEYS, ONLINE_KEYS, PREDICTOR_KEYS
@@ -57,15 +57,6 @@ def recorded_keys(read):
         return default
     read(get)
     return set(asked)
-
-
-def node_params_keys():
-    """The keys of NODE_PARAMS in nodes/follower_controller (a script: read with ast)."""
-    tree = ast.parse(source('nodes/follower_controller'))
-    for node in tree.body:
-        if isinstance(node, ast.Assign) and any(getattr(t, 'id', '') == 'NODE_PARAMS' for t in node.targets):
-            return {k.value for k in node.value.keys}
-    raise AssertionError('nodes/follower_controller has no NODE_PARAMS')
 
 
 def fields(cls, prefix=''):
@@ -107,11 +98,14 @@ ROUTES = {
         set()),
     'follower_controller': (
         fields(ControllerConfig),
-        ('ControllerConfig.from_dict(', 'ControllerConfig.from_dict('),
-        dict.fromkeys(node_params_keys() - {'rate_hz'}, 'topics, frames, tf, services and the mux: ROS wiring'),
+        ('read_config(ControllerConfig', 'read_config(ControllerConfig'),
+        dict.fromkeys(fields(FollowerControllerNodeParams) - {'rate_hz'},
+                      'topics, frames, tf, services and the mux: ROS wiring'),
         set()),
 }
 ROUTES['follower_controller'][2]['rate_hz'] = 'the runner controls on every camera frame (control_every_frames)'
+# Node-only keys a node reads as one dataclass of its own rather than by name.
+NODE_DATACLASSES = {'follower_controller': FollowerControllerNodeParams}
 
 
 def test_every_key_has_one_route():
@@ -135,7 +129,14 @@ def test_node_only_and_both_keys_are_read_where_declared():
     closed_loop = source(CLOSED_LOOP)
     for node, (_, _, node_only, both) in ROUTES.items():
         text = source(os.path.join('nodes', node))
-        for key in set(node_only) | both:
+        by_dataclass = set()
+        if node in NODE_DATACLASSES:
+            cls = NODE_DATACLASSES[node]
+            assert 'read_config(%s' % cls.__name__ in text or 'read_dataclass(%s' % cls.__name__ in text, \
+                'nodes/%s does not read %s' % (node, cls.__name__)
+            assert cls.__name__ not in closed_loop, '%s is read by closed_loop.py: not node-only' % cls.__name__
+            by_dataclass = fields(cls)
+        for key in (set(node_only) | both) - by_dataclass:
             assert "'~%s'" % key in text or "'%s'" % key in text, 'nodes/%s does not read %s' % (node, key)
         for key in both:
             assert "'%s'" % key in closed_loop or "'~%s'" % key in closed_loop, \

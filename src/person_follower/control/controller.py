@@ -34,6 +34,7 @@ from typing import Callable, Optional, Tuple, Union
 import yaml
 
 from follower_nav.geometry import wrap_angle
+from follower_nav.ros_params import Bounds, OneOf, check_fields, parameter, read_config
 from person_follower.control.control_laws import (LopGains, RandomSearch, RotateSearch, TrackingGains,
                                                   lop_command, tracking_command)
 from person_follower.control.interfaces import (ControlOutput, NavFeedback, NavGoal, NavStatus, PeopleFrame,
@@ -50,6 +51,9 @@ SEARCH_MODES = ('strategy', 'rotate', 'random')
 LOP_MODES = ('auto', 'direct', 'navigation')
 CLOCK_EPSILON_S = 1e-6   # ages within this of a timeout count as on time (float clock noise)
 CLOCK_JUMP_S = 0.05      # the clock going back by more than this is a jump (a bag restarting), not noise
+POSITIVE = Bounds(0.0, low_open=True)
+NON_NEGATIVE = Bounds(0.0)
+UNIT = Bounds(0.0, 1.0)
 # Gains and limits that may change while the controller runs (FollowerController.retune,
 # dynamic_reconfigure's cfg/FollowerController.cfg); every other parameter is fixed at start-up.
 TUNABLE_PARAMETERS = (
@@ -63,91 +67,68 @@ TUNABLE_PARAMETERS = (
 @dataclass(frozen=True)
 class ControllerConfig:
     """Every parameter of the controller core (documented in config/follower_controller.yaml)."""
-    strategy: str = 'paper'
-    search_mode: str = 'strategy'
-    confidence_threshold: float = 0.5
+    strategy: str = parameter('paper', '-', OneOf(tuple(STRATEGIES)))
+    search_mode: str = parameter('strategy', '-', OneOf(SEARCH_MODES))
+    confidence_threshold: float = parameter(0.5, '-', UNIT)
     # eq. 9
-    k_tv: float = 85e-7
-    k_tw: float = 258.8e-7
-    area_fraction: float = 0.5
+    k_tv: float = parameter(85e-7, 'm/s/px^2', POSITIVE)
+    k_tw: float = parameter(258.8e-7, 'rad/s/px^2', POSITIVE)
+    area_fraction: float = parameter(0.5, '-', Bounds(0.0, 1.0, low_open=True, high_open=True))
     # eq. 10
-    k_lv: float = 1.0
-    k_lw: float = 1.0
-    lop_turn_in_place_rad: float = 0.6
-    lop_mode: str = 'auto'
+    k_lv: float = parameter(1.0, '1/s', POSITIVE)
+    k_lw: float = parameter(1.0, '1/s', POSITIVE)
+    lop_turn_in_place_rad: float = parameter(0.6, 'rad', POSITIVE)
+    lop_mode: str = parameter('auto', '-', OneOf(LOP_MODES))
     # limits and safety
-    max_linear_mps: float = 0.6
-    max_reverse_mps: float = 0.3
-    max_angular_radps: float = 1.0
-    max_linear_accel_mps2: float = 0.8
-    max_linear_decel_mps2: float = 1.5
-    max_angular_accel_radps2: float = 2.0
-    stop_distance_m: float = 0.45
-    slow_distance_m: float = 1.0
-    robot_half_width_m: float = 0.25
-    avoid_turn_radps: float = 0.5
-    clearance_margin_m: float = 0.05
-    person_clearance_m: float = 0.3
-    person_radius_m: float = 0.25
-    crossing_horizon_s: float = 2.0
-    scan_movers: bool = True
+    max_linear_mps: float = parameter(0.6, 'm/s', POSITIVE)
+    max_reverse_mps: float = parameter(0.3, 'm/s', NON_NEGATIVE)
+    max_angular_radps: float = parameter(1.0, 'rad/s', POSITIVE)
+    max_linear_accel_mps2: float = parameter(0.8, 'm/s^2', POSITIVE)
+    max_linear_decel_mps2: float = parameter(1.5, 'm/s^2', POSITIVE)
+    max_angular_accel_radps2: float = parameter(2.0, 'rad/s^2', POSITIVE)
+    stop_distance_m: float = parameter(0.45, 'm', POSITIVE, doc_range='> robot_half_width_m')
+    slow_distance_m: float = parameter(1.0, 'm', doc_range='> stop_distance_m')
+    robot_half_width_m: float = parameter(0.25, 'm', POSITIVE)
+    avoid_turn_radps: float = parameter(0.5, 'rad/s', NON_NEGATIVE)
+    clearance_margin_m: float = parameter(0.05, 'm', NON_NEGATIVE)
+    person_clearance_m: float = parameter(0.3, 'm', NON_NEGATIVE)
+    person_radius_m: float = parameter(0.25, 'm', POSITIVE)
+    crossing_horizon_s: float = parameter(2.0, 's', NON_NEGATIVE)
+    scan_movers: bool = parameter(True, '-')
     # watchdog
-    people_timeout_s: float = 0.3
-    odom_timeout_s: float = 0.3
-    scan_timeout_s: float = 0.3
-    input_slowdown_fraction: float = 0.65
-    cmd_latency_s: float = 0.02
+    people_timeout_s: float = parameter(0.3, 's', POSITIVE)
+    odom_timeout_s: float = parameter(0.3, 's', POSITIVE)
+    scan_timeout_s: float = parameter(0.3, 's', POSITIVE)
+    input_slowdown_fraction: float = parameter(0.65, '-', UNIT)
+    cmd_latency_s: float = parameter(0.02, 's', NON_NEGATIVE, doc_range='[0, timeouts)')
     # recovery
-    lost_timeout_s: float = 0.3
-    close_loss_distance_m: float = 1.0
-    lop_tolerance_m: float = 0.4
-    lop_timeout_s: float = 15.0
-    lpp_timeout_s: float = 30.0
-    goal_update_distance_m: float = 0.5
-    repredict_period_s: float = 1.0
-    viewpoint_period_s: float = 0.4
-    goal_update_yaw_rad: float = 0.5
-    max_viewpoints: int = 6
-    prediction_max_age_s: float = 2.0
-    search_angular_speed_radps: float = 0.6
-    search_linear_speed_mps: float = 0.3
-    random_min_drive_s: float = 1.0
-    random_max_drive_s: float = 3.0
-    search_timeout_s: float = 20.0
-    random_seed: int = 0
-    restart_search_after_s: float = 1.0
+    lost_timeout_s: float = parameter(0.3, 's', POSITIVE)
+    close_loss_distance_m: float = parameter(1.0, 'm', NON_NEGATIVE)
+    lop_tolerance_m: float = parameter(0.4, 'm', POSITIVE)
+    lop_timeout_s: float = parameter(15.0, 's', POSITIVE)
+    lpp_timeout_s: float = parameter(30.0, 's', POSITIVE)
+    goal_update_distance_m: float = parameter(0.5, 'm', POSITIVE)
+    repredict_period_s: float = parameter(1.0, 's', POSITIVE)
+    viewpoint_period_s: float = parameter(0.4, 's', POSITIVE)
+    goal_update_yaw_rad: float = parameter(0.5, 'rad', POSITIVE)
+    max_viewpoints: int = parameter(6, '-', Bounds(1))
+    prediction_max_age_s: float = parameter(2.0, 's', POSITIVE)
+    search_angular_speed_radps: float = parameter(0.6, 'rad/s', POSITIVE)
+    search_linear_speed_mps: float = parameter(0.3, 'm/s', NON_NEGATIVE)
+    random_min_drive_s: float = parameter(1.0, 's', POSITIVE)
+    random_max_drive_s: float = parameter(3.0, 's', doc_range='>= random_min_drive_s')
+    search_timeout_s: float = parameter(20.0, 's', POSITIVE)
+    random_seed: int = parameter(0, '-', Bounds(0))
+    restart_search_after_s: float = parameter(1.0, 's', POSITIVE)
     # who drives the base
-    stop_hold_s: float = 1.0
+    stop_hold_s: float = parameter(1.0, 's', NON_NEGATIVE)
 
     @classmethod
     def from_dict(cls, values: dict, require_all: bool = False) -> 'ControllerConfig':
-        """Config from a dict of parameters (extra keys are ignored: node parameters).
-
-        Raises ValueError naming the parameter when one is missing (require_all),
-        has the wrong type or is out of range.
-        """
-        kwargs = {}
-        for f in dataclasses.fields(cls):
-            if f.name not in values:
-                if require_all:
-                    raise ValueError('parameter %r is missing' % f.name)
-                continue
-            value = values[f.name]
-            if f.type is str:
-                ok = isinstance(value, str)
-            elif f.type is bool:
-                ok = isinstance(value, bool)
-            elif f.type is int:
-                ok = isinstance(value, int) and not isinstance(value, bool)
-            else:
-                ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-                value = float(value) if ok else value
-            if not ok:
-                raise ValueError('parameter %r must be a %s, got %r' % (f.name, f.type.__name__, value))
-            kwargs[f.name] = value
-        config = cls(**kwargs)
-        config.validate()
-        return config
+        """Config from a dict of parameters, as read_dataclass reads the parameter server (extra
+        keys are ignored: node parameters). Raises ParamError (a ValueError) naming the parameter
+        when one is missing (require_all), has the wrong type or breaks its rule."""
+        return read_config(cls, values, required=require_all)
 
     @classmethod
     def from_yaml(cls, path: str, **overrides) -> 'ControllerConfig':
@@ -164,41 +145,18 @@ class ControllerConfig:
         return ControllerConfig.from_dict(merged, require_all=True)
 
     def validate(self) -> None:
+        """Each field's rule (a config built in code is checked too), then what spans fields."""
+        check_fields(self)
+
         def need(name, ok, what):
             if not ok:
-                raise ValueError('parameter %r = %r: must be %s' % (name, getattr(self, name), what))
-        need('strategy', self.strategy in STRATEGIES, 'one of %s' % ', '.join(sorted(STRATEGIES)))
-        need('search_mode', self.search_mode in SEARCH_MODES, 'one of %s' % ', '.join(SEARCH_MODES))
-        need('lop_mode', self.lop_mode in LOP_MODES, 'one of %s' % ', '.join(LOP_MODES))
-        need('confidence_threshold', 0.0 <= self.confidence_threshold <= 1.0, 'in [0, 1]')
-        need('area_fraction', 0.0 < self.area_fraction < 1.0, 'in (0, 1)')
-        need('max_reverse_mps', self.max_reverse_mps >= 0.0, '>= 0')
-        need('avoid_turn_radps', self.avoid_turn_radps >= 0.0, '>= 0')
-        need('clearance_margin_m', self.clearance_margin_m >= 0.0, '>= 0')
-        need('person_clearance_m', self.person_clearance_m >= 0.0, '>= 0')
-        need('person_radius_m', self.person_radius_m > 0.0, '> 0')
-        need('crossing_horizon_s', self.crossing_horizon_s >= 0.0, '>= 0')
-        need('stop_distance_m', self.stop_distance_m > self.robot_half_width_m, '> robot_half_width_m')
-        need('random_seed', self.random_seed >= 0, '>= 0')
-        for name in ('k_tv', 'k_tw', 'k_lv', 'k_lw', 'lop_turn_in_place_rad', 'max_linear_mps',
-                     'max_angular_radps', 'max_linear_accel_mps2', 'max_linear_decel_mps2',
-                     'max_angular_accel_radps2', 'stop_distance_m', 'robot_half_width_m',
-                     'people_timeout_s', 'odom_timeout_s', 'scan_timeout_s', 'lost_timeout_s',
-                     'lop_tolerance_m', 'lop_timeout_s', 'lpp_timeout_s', 'goal_update_distance_m',
-                     'repredict_period_s', 'viewpoint_period_s', 'goal_update_yaw_rad',
-                     'prediction_max_age_s', 'search_angular_speed_radps',
-                     'search_timeout_s', 'random_min_drive_s', 'restart_search_after_s'):
-            need(name, getattr(self, name) > 0.0, '> 0')
-        need('close_loss_distance_m', self.close_loss_distance_m >= 0.0, '>= 0')
-        need('input_slowdown_fraction', 0.0 <= self.input_slowdown_fraction <= 1.0, 'in [0, 1]')
+                raise ValueError('~%s = %r must be %s' % (name, getattr(self, name), what))
+        need('stop_distance_m', self.stop_distance_m > self.robot_half_width_m, '> ~robot_half_width_m')
         shortest_timeout_s = min(self.people_timeout_s, self.odom_timeout_s, self.scan_timeout_s)
-        need('cmd_latency_s', 0.0 <= self.cmd_latency_s < shortest_timeout_s, '>= 0 and < the input timeouts')
-        need('max_viewpoints', self.max_viewpoints >= 1, '>= 1')
-        need('stop_hold_s', self.stop_hold_s >= 0.0, '>= 0')
-        need('search_linear_speed_mps', self.search_linear_speed_mps >= 0.0, '>= 0')
-        need('slow_distance_m', self.slow_distance_m > self.stop_distance_m, '> stop_distance_m')
+        need('cmd_latency_s', self.cmd_latency_s < shortest_timeout_s, '< the input timeouts')
+        need('slow_distance_m', self.slow_distance_m > self.stop_distance_m, '> ~stop_distance_m')
         need('random_max_drive_s', self.random_max_drive_s >= self.random_min_drive_s,
-             '>= random_min_drive_s')
+             '>= ~random_min_drive_s')
 
 
 class FollowerController:

@@ -37,7 +37,7 @@ import yaml
 from follower_nav.localization import Localizer, compose, read_localizer_params
 from follower_nav.map_io import load_map
 from follower_nav.navigator import NavState, build_navigator
-from follower_nav.ros_params import dict_getter, read_value
+from follower_nav.ros_params import dict_getter, read_config, read_value
 from person_follower.control.controller import ControllerConfig, FollowerController
 from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFrame, RobotPose, Scan, State,
                                                 TargetObservation)
@@ -164,7 +164,7 @@ class StackConfig:
         controller_values = merge_overlay(load_config('follower_controller', cfg), profile.get('follower_controller'))
         controller_values['strategy'] = options.strategy
         controller_values['random_seed'] = int(options.seed) & 0x7FFFFFFF
-        self.controller = ControllerConfig.from_dict(controller_values, require_all=True)   # as the node
+        self.controller = read_config(ControllerConfig, controller_values, required=True)   # as the node
 
 
 class FollowerPipeline(Policy):
