@@ -7,7 +7,9 @@ target, the destination reached. And the belief shows itself: /trajectory_predic
 (PoseArray, not empty) and /trajectory_predictor/viewpoint (PoseStamped in map) published
 while the target was lost, and the controller's reasons name the viewpoints it drove to.
 
-Parameters: ~scenario (str, a scenario file or a name under scenarios/).
+Parameters: ~scenario (str, a scenario file or a name under scenarios/). The episode's
+metrics, report and trajectory plot are written to results/tests/follow_belief_door/ (what
+a failure in CI is diagnosed from).
 """
 import json
 import math
@@ -18,10 +20,12 @@ import rospkg
 import rospy
 import rostest
 from geometry_msgs.msg import PoseArray, PoseStamped
-from nav_msgs.msg import Odometry
+from nav_msgs.msg import Odometry, Path
 from std_msgs.msg import UInt32
 
+from follower_nav.map_io import load_map
 from person_follower.evaluation.judge import judge_episode, success_time
+from person_follower.evaluation.report import write_episode_report
 from person_follower.evaluation.topic_recorder import TopicRecorder
 from person_follower.msg import FollowerState, PersonArray, TruthBoxArray, TruthPeople
 from person_follower.simulation.scenario import load_scenario, resolve_scenario_path
@@ -40,6 +44,8 @@ class BeliefRecoveryTest(unittest.TestCase):
         rospy.Subscriber('/sim/collisions', UInt32, rec.collisions, queue_size=5)
         rospy.Subscriber('/target_identifier/people', PersonArray, rec.choice, queue_size=50)
         rospy.Subscriber('/follower_controller/state', FollowerState, rec.state, queue_size=100)
+        rospy.Subscriber('/trajectory_predictor/predicted_path', Path, rec.prediction, queue_size=10)
+        self.out_dir = os.path.join(package, 'results', 'tests', 'follow_belief_door')
         self.particles = []       # (time, count, all finite)
         self.viewpoints = []      # (time, frame, x, y, yaw)
         rospy.Subscriber('/trajectory_predictor/particles', PoseArray, self.on_particles, queue_size=5)
@@ -61,7 +67,10 @@ class BeliefRecoveryTest(unittest.TestCase):
             if self.recorder.record.samples and success_time(self.recorder.snapshot()) is not None:
                 break
             rospy.sleep(0.5)
-        metrics = judge_episode(self.recorder.snapshot())
+        record = self.recorder.snapshot()
+        metrics = judge_episode(record)
+        write_episode_report(record, metrics, load_map(self.scenario.map_path), self.out_dir,
+                             'follow_belief_door (ROS)')
         summary = '; '.join('%.1f %s->%s (%s)' % (c['time_s'], c['from'], c['to'], c['reason'])
                             for c in metrics['transitions'])
         losses = [{k: loss[k] for k in ('lost_at_s', 'recovered_at_s', 'states')} for loss in metrics['recoveries']]
