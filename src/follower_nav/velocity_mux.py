@@ -19,6 +19,8 @@ import math
 from dataclasses import dataclass
 from typing import Dict, Optional, Sequence, Tuple
 
+from follower_nav.ros_params import Bounds, NonEmpty, ParamError, dict_getter, parameter, read_dataclass
+
 FUTURE_TOLERANCE_S = 0.05   # clock noise; a command older than the clock by more is from before a jump back
 
 
@@ -140,30 +142,50 @@ class VelocityMux:
         return bool(owner) and owner != name and self.priority_of(owner) >= self.priority_of(name)
 
 
+@dataclass(frozen=True)
+class MuxInputParams:
+    """~inputs/<name>/*: one velocity source (config/cmd_vel_mux.yaml)."""
+    topic: str = parameter('', '-', NonEmpty())
+    priority: int = parameter(0, '-', Bounds(0, 255))
+    timeout_s: float = parameter(0.5, 's', Bounds(0.0, low_open=True))
+
+
+@dataclass(frozen=True)
+class MuxLockParams:
+    """~locks/<name>/*: one stop switch (config/cmd_vel_mux.yaml)."""
+    topic: str = parameter('', '-', NonEmpty())
+    priority: int = parameter(0, '-', Bounds(0, 255))
+    timeout_s: float = parameter(0.0, 's', Bounds(0.0))
+
+
+@dataclass(frozen=True)
+class CmdVelMuxParams:
+    """The node's own keys beside ``inputs`` and ``locks``."""
+    output_topic: str = parameter('/cmd_vel', '-', NonEmpty())
+    rate_hz: float = parameter(20.0, 'Hz', Bounds(0.0, 100.0, low_open=True))
+
+
+MUX_GROUPS = (('inputs', MuxInputParams, MuxInput), ('locks', MuxLockParams, MuxLock))
+
+
 def mux_from_config(config: dict):
     """(VelocityMux, {name: topic}) from config/cmd_vel_mux.yaml's ``inputs`` and ``locks``
-    mappings (``{name: {topic, priority, timeout_s}}``); ValueError naming the parameter."""
+    mappings (``{name: {topic, priority, timeout_s}}``, each entry read as MuxInputParams or
+    MuxLockParams, every key required); ValueError (ParamError) naming the parameter."""
     built = {'inputs': [], 'locks': []}
     topics = {}
-    for group, kind in (('inputs', MuxInput), ('locks', MuxLock)):
+    get = dict_getter(config)
+    for group, params_class, kind in MUX_GROUPS:
         entries = config.get(group) or {}
         if not isinstance(entries, dict):
-            raise ValueError('parameter %s must be a mapping of name: {topic, priority, timeout_s}' % group)
+            raise ParamError('parameter ~%s must be a mapping of name: {topic, priority, timeout_s}' % group)
         for name, entry in entries.items():
-            where = '%s/%s' % (group, name)
+            where = '~%s/%s/' % (group, name)
             if not isinstance(entry, dict):
-                raise ValueError('parameter %s must be a mapping {topic, priority, timeout_s}' % where)
-            topic, priority, timeout_s = entry.get('topic'), entry.get('priority'), entry.get('timeout_s')
-            if not (isinstance(topic, str) and topic):
-                raise ValueError('parameter %s/topic must be a topic name, got %r' % (where, topic))
-            if isinstance(priority, bool) or not isinstance(priority, int) or not 0 <= priority <= 255:
-                raise ValueError('parameter %s/priority must be an integer in [0, 255], got %r' % (where, priority))
-            if isinstance(timeout_s, bool) or not isinstance(timeout_s, (int, float)) or \
-                    not math.isfinite(timeout_s) or timeout_s < 0 or (kind is MuxInput and timeout_s == 0):
-                raise ValueError('parameter %s/timeout_s must be %s, got %r'
-                                 % (where, '> 0' if kind is MuxInput else '>= 0', timeout_s))
-            built[group].append(kind(str(name), priority, float(timeout_s)))
-            topics[str(name)] = topic
+                raise ParamError('parameter %s must be a mapping {topic, priority, timeout_s}' % where.rstrip('/'))
+            p = read_dataclass(params_class, get, where, required=True)
+            built[group].append(kind(str(name), p.priority, p.timeout_s))
+            topics[str(name)] = p.topic
     if len(set(topics.values())) != len(topics):
-        raise ValueError('parameters inputs/*/topic and locks/*/topic must all differ')
+        raise ParamError('parameters ~inputs/*/topic and ~locks/*/topic must all differ')
     return VelocityMux(built['inputs'], built['locks']), topics

@@ -83,7 +83,7 @@ def test_config_file_builds_the_documented_order():
 @pytest.mark.parametrize('config, message', [
     ({'inputs': {'a': {'topic': '/a', 'priority': 300, 'timeout_s': 0.5}}}, 'inputs/a/priority'),
     ({'inputs': {'a': {'topic': '', 'priority': 1, 'timeout_s': 0.5}}}, 'inputs/a/topic'),
-    ({'inputs': {'a': {'topic': '/a', 'priority': 1, 'timeout_s': 0.0}}}, 'inputs/a/timeout_s must be > 0'),
+    ({'inputs': {'a': {'topic': '/a', 'priority': 1, 'timeout_s': 0.0}}}, 'inputs/a/timeout_s = 0.0 must be > 0'),
     ({'inputs': {'a': {'topic': '/a', 'priority': 1, 'timeout_s': 0.5},
                  'b': {'topic': '/a', 'priority': 2, 'timeout_s': 0.5}}}, 'must all differ'),
     ({'inputs': {'a': {'topic': '/a', 'priority': 1, 'timeout_s': 0.5},

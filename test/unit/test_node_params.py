@@ -10,6 +10,7 @@ import yaml
 from follower_nav.map_io import MapServerParams
 from follower_nav.ros_params import (Bounds, Each, NonEmpty, OneOf, ParamError, defaults, dict_getter, documented,
                                      read_dataclass)
+from follower_nav.velocity_mux import CmdVelMuxParams, MuxInputParams, MuxLockParams, mux_from_config
 from person_follower.control.controller import ControllerConfig
 from person_follower.control.node_params import FollowerControllerNodeParams
 from person_follower.evaluation.recorder_params import EpisodeRecorderParams
@@ -194,3 +195,21 @@ def test_the_controller_reads_every_key_required_and_checks_a_config_built_in_co
         ControllerConfig.from_dict({'cmd_latency_s': 0.3})
     with pytest.raises(ParamError, match=r"~max_viewpoints = 1.5 must be of type int"):
         ControllerConfig.from_dict({'max_viewpoints': 1.5})
+
+
+def test_the_mux_yaml_documents_the_rules_of_each_input_and_lock():
+    entries, problems = check_config_docs.parse(os.path.join(ROOT, 'config', 'cmd_vel_mux.yaml'))
+    assert not problems
+    groups = {'inputs': MuxInputParams, 'locks': MuxLockParams}
+    in_yaml, declared = {}, {}
+    for key, _value, unit, rng, _meaning in entries:
+        in_yaml[key] = (unit.strip(), rng)
+        *group, field = key.split('/')
+        cls = groups[group[0]] if group else CmdVelMuxParams
+        declared[key] = documented(cls)[field]
+    assert in_yaml == declared
+    assert {key for key, *_ in entries if '/' not in key} == set(documented(CmdVelMuxParams))
+    with pytest.raises(ParamError, match=r'parameter ~inputs/a/priority is missing'):
+        mux_from_config({'inputs': {'a': {'topic': '/a', 'timeout_s': 0.5}}})
+    with pytest.raises(ParamError, match=r'~rate_hz = 0 must be in \(0, 100\]'):
+        read_dataclass(CmdVelMuxParams, dict_getter({'rate_hz': 0}))
