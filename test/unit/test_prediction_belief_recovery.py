@@ -160,6 +160,23 @@ def test_a_predictor_that_does_not_answer_once_keeps_its_last_viewpoint():
     assert rig.step().state == State.SEARCHING
 
 
+def test_a_belief_refuted_on_the_way_drops_the_viewpoint_at_once():
+    refuted = lambda now_s, k: viewpoint()(now_s, k) if k < 1 else Prediction.failure(  # noqa: E731
+        now_s, 'belief refuted: the camera saw 99 % of it without the target')
+    rig = Rig(refuted, viewpoint_period_s=0.4)
+    out = lost(rig)
+    assert out.state == State.LPP
+    lost_s = rig.t
+    for _ in range(5):                              # the next ask is due within 0.4 s; no goal reached
+        out = rig.step()
+        if out.state != State.LPP:
+            break
+    assert out.state == State.SEARCHING and rig.t - lost_s <= 0.4 + 1e-9, out.reason
+    assert out.reason.startswith('viewpoint dropped') and 'belief refuted' in out.reason
+    assert out.cancel_nav
+    # Unanswered asks are no verdict: the viewpoint is kept (see the test above).
+
+
 def test_an_unanswered_ask_does_not_keep_a_stale_prediction():
     # The last answer is older than prediction_max_age_s (2 s): the failure is taken.
     slow = lambda now_s, k: viewpoint()(now_s, k) if k < 1 else Prediction.failure(     # noqa: E731

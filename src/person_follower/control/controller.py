@@ -416,6 +416,11 @@ class FollowerController:
                                     cancel=True, prediction_source=prediction_source)
         # Re-ask the predictor as the prediction may change, and re-send a goal that moved.
         if self._refresh_prediction(now_s, prediction_source, force=False):
+            if self.strategy.replans_viewpoint and not self.prediction.success and not self.prediction.unanswered:
+                # The belief the viewpoint came from is refuted (the camera saw where it was without
+                # the target): driving on looks where the target is not (a ROS run drove 24 s back
+                # towards the start after "belief refuted"). A slow answer is no verdict.
+                return self._leave_goal(now_s, robot, 'viewpoint dropped', cancel=True)
             goals = self.prediction.ranked_goals() if self.prediction.success else ()
             if self.goal_index < len(goals):
                 goal_xy = goals[self.goal_index]

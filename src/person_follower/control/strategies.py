@@ -131,7 +131,8 @@ class BeliefStrategy(RecoveryStrategy):
     most likely still near it when the robot gets there; after a viewpoint, the next one
     (what the camera saw on the way has thinned the belief), up to max_viewpoints, then
     searching. A failed prediction (no belief, or one the camera has refuted) falls back
-    to the paper's LOP, then searching."""
+    to the paper's LOP, then searching; refuted on the way to a viewpoint, the controller
+    drops the viewpoint and searches at once (a slow answer is no verdict)."""
     name = 'belief'
     # The belief's first viewpoint this close to the LOP: drive to the LOP by eq. 10 first. The
     # belief agrees the LOP is where to look from, and eq. 10 gets there and turns the camera
