@@ -34,7 +34,7 @@ APT_PACKAGES := \
   python3-diagnostic-updater python3-diagnostic-msgs libdiagnostic-aggregator-tools libdiagnostic-aggregator-dev \
   rosdiagnostic python3-dateutil python3-topic-tools
 
-.PHONY: setup apt ws test unit rostest lint bench clean map help
+.PHONY: rostest-repeat setup apt ws test unit rostest lint bench clean map help
 
 # Each area adds its own rules in mk/<area>.mk: SETUP_TARGETS (run by make setup
 # after the workspace is built) and BENCH_TARGETS (run by make bench).
@@ -89,6 +89,15 @@ unit: setup
 
 rostest: setup
 	@$(ROS_ENV) && $(PY) tools/run_tests.py --rostests-only
+
+# make rostest-repeat [TIMES=5] [BUSY=2] [TESTS="test/ros/a.test ..."]: each rostest TIMES times in a
+# row beside BUSY processes spinning on the CPU; results/tests/repeat/repeat.json (passes, streaks,
+# failures with their logs). Exit 0 only if every run passed. Not part of make test (long).
+TIMES ?= 5
+BUSY ?= 2
+TESTS ?=
+rostest-repeat: setup
+	@$(ROS_ENV) && $(PY) tools/repeat_rostests.py --times $(TIMES) --busy $(BUSY) $(TESTS)
 
 # Benchmarks report figures as JSON under results/bench/ (tests assert behaviour, not speed).
 bench: setup
