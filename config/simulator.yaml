@@ -25,3 +25,4 @@ robot_max_angular_radps: 0.0      # rad/s, >= 0: the base's top turn rate; 0 = t
 robot_max_linear_accel_mps2: 0.0  # m/s^2, >= 0: the base's linear acceleration limit; 0 = the scenario's robot
 robot_max_angular_accel_radps2: 0.0  # rad/s^2, >= 0: the base's angular acceleration limit; 0 = the scenario's robot
 person_model: sprites             # -, {sprites, blocks}: people as photo-real sprites (the SSD sees them) or block figures
+follower_state_topic: ''          # -, topic: while this FollowerState topic says INIT (or nothing yet), the target stays at its start past its start_delay_s, as the paper's target stood until learned ('' = the scenario's times as written; sim.launch sets /follower_controller/state)

@@ -34,6 +34,7 @@
   <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
   <arg name="diagnostics" default="true" doc="run diagnostic_aggregator: /diagnostics_agg, rosrun person_follower rosdiagnostic"/>
+  <arg name="target_waits_for_init" default="true" doc="the target stays at its start (past its start delay) while /follower_controller/state says INIT, as the paper's target stood until learned"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -54,6 +55,7 @@
     <param name="walker_speed_mps" value="$(arg walker_speed)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="person_model" value="$(arg person_model)"/>
+    <param name="follower_state_topic" value="$(eval '/follower_controller/state' if arg('target_waits_for_init') else '')"/>
   </node>
 
   <group if="$(arg stack)">

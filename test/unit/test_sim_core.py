@@ -147,6 +147,40 @@ def test_walker_follows_its_path_and_waits_for_the_robot():
     assert walker.position == pytest.approx((2.0, 2.0)) and walker.finished
 
 
+def test_a_held_walker_stays_at_its_start_while_its_delay_runs_on():
+    spec = PersonSpec('t', ((0.0, 0.0), (4.0, 0.0)), speed_mps=1.0, start_delay_s=1.0)
+    walker = Walker(spec)
+    walker.step(0.5, may_leave=False)
+    walker.step(1.5, may_leave=False)                   # the delay is over, but it is held
+    assert walker.position == (0.0, 0.0) and walker.at_start
+    walker.step(1.0)                                     # released: walks at once (its delay was spent)
+    assert walker.position == pytest.approx((1.0, 0.0)) and not walker.at_start
+    walker.step(1.0, may_leave=False)                    # once on its way, a hold does not stop it
+    assert walker.position == pytest.approx((2.0, 0.0))
+    # Released before its delay is over: exactly as a walker never held.
+    free, held = Walker(spec), Walker(spec)
+    held.step(0.6, may_leave=False)
+    free.step(0.6)
+    for walker in (free, held):
+        walker.step(1.4)
+    assert held.position == free.position == pytest.approx((1.0, 0.0))
+
+
+def test_the_world_holds_only_the_target():
+    scenario = load_scenario(os.path.join(ROOT, 'scenarios', 'same_colour_crossing.yaml'))   # a crosser at 6.5 s
+    world = SimulationWorld(scenario, seed=0)
+    world.hold_target = True
+    starts = {p.person_id: p.position for p in world.people}
+    for _ in range(500):                                 # 10 s: past every start delay
+        world.step(0.02, 0.0, 0.0)
+    target = world.target
+    assert target.position == starts[target.person_id]
+    assert any(p.position != starts[p.person_id] for p in world.people if not p.is_target)
+    world.hold_target = False
+    world.step(0.5, 0.0, 0.0)
+    assert target.position != starts[target.person_id]
+
+
 def test_world_scan_sees_the_corridor_walls_and_a_person():
     scenario = load_scenario(os.path.join(ROOT, 'scenarios', 'paper_two_corners.yaml'))
     world = SimulationWorld(scenario, seed=0)

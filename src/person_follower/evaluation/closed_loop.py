@@ -315,6 +315,10 @@ class FollowerPipeline(Policy):
     def state(self):
         return self.controller.state
 
+    @property
+    def learning_target(self):
+        return self.controller.state == State.INIT
+
     # -- the policy ----------------------------------------------------------------------
     def act(self, observation):
         t = observation.time_s

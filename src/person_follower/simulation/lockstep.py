@@ -77,6 +77,12 @@ class Policy:
     def act(self, observation):
         raise NotImplementedError
 
+    @property
+    def learning_target(self):
+        """True while the policy is still learning its target (INIT): the world's target then
+        stays at its start (SimulationWorld.hold_target), as the ROS simulator does."""
+        return False
+
 
 class ReferencePolicy(Policy):
     """A policy that cheats: it is handed the world itself. For simulator tests and
@@ -133,6 +139,7 @@ class LockstepRunner:
             if self.observer is not None:
                 self.observer(world, observation, truth_boxes)
             v, w = self.policy.act(observation)
+            world.hold_target = self.policy.learning_target
             world.step(self.physics_dt_s, v, w)
             log.ticks += 1
             target = world.target

@@ -45,6 +45,7 @@ class SimulatorParams:
     robot_max_linear_accel_mps2: float = parameter(0.0, 'm/s^2', NON_NEGATIVE)
     robot_max_angular_accel_radps2: float = parameter(0.0, 'rad/s^2', NON_NEGATIVE)
     person_model: str = parameter('sprites', '-', OneOf(PERSON_MODELS))
+    follower_state_topic: str = parameter('', '-', doc_range='topic')
 
     def validate(self):
         if not self.scenario:

@@ -105,8 +105,14 @@ class Walker:
         self.spec = replace(self.spec, segment_speeds_mps=(), dwell_s=(), wait_for_robot_m=0.0)
         self.stepped_in_s = self._clock_s
 
-    def step(self, dt_s, robot_xy=None):
-        """Advance by dt; returns the new position."""
+    @property
+    def at_start(self):
+        """True until the person has taken a step from the first waypoint."""
+        return self._segment == 0 and self._along_m == 0.0
+
+    def step(self, dt_s, robot_xy=None, may_leave=True):
+        """Advance by dt; returns the new position. ``may_leave`` False keeps a person still at
+        their start once their start delay is over (the delay itself runs on)."""
         self._clock_s += dt_s
         self._step_in(robot_xy)
         before = np.asarray(self.position)
@@ -115,6 +121,8 @@ class Walker:
             used = min(self._delay_left_s, budget_s)
             self._delay_left_s -= used
             budget_s -= used
+        if not may_leave and self.at_start:
+            budget_s = 0.0
         if (budget_s > 0 and self.spec.wait_for_robot_m > 0 and robot_xy is not None
                 and math.dist(self.position, robot_xy) > self.spec.wait_for_robot_m):
             budget_s = 0.0

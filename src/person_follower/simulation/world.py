@@ -90,6 +90,11 @@ class SimulationWorld:
                                  lighting=scenario.lighting, sprites=sprites,
                                  texture_contrast=self.config.sprite_texture_contrast)
         self.time_s = 0.0
+        # True while the follower is still learning its target (INIT): the target then stays at
+        # its start even after its start_delay_s, as the paper's target stood in front of the
+        # robot until it was learned. A stack that starts slowly (loaded cores) would otherwise
+        # watch its target walk out of INIT's 2 m before it had seen it. The runners set it.
+        self.hold_target = False
         self.collisions = []
         self._moving = False
         self.min_person_clearance_moving_m = math.inf   # closest the robot came to a person while moving
@@ -135,7 +140,7 @@ class SimulationWorld:
             v_cmd = w_cmd = 0.0
         robot_xy = self.robot.pose[:2]
         for person in self.people:
-            person.step(dt_s, robot_xy)
+            person.step(dt_s, robot_xy, may_leave=not (person.is_target and self.hold_target))
         pose, velocity = self.robot.propose(v_cmd, w_cmd, dt_s)
         self._moving = abs(velocity[0]) > MOVING_MPS
         blocked_by = self._blocking(pose)
