@@ -128,7 +128,8 @@ def main():
     # vtest was not filmed by a level camera 1.47 m up, so the feet check would (rightly)
     # find the synthetic depth inconsistent and drop every position; it costs the same
     # either way, so it is switched off here to time the whole locate path.
-    core = TargetIdentification(identifier, estimator, TargetSelector(), max_feet_height_m=float('inf'))
+    core = TargetIdentification(identifier, estimator, TargetSelector(), max_feet_height_m=float('inf'),
+                                identity_model='hsv')
     tracker = PersonTracker()
     identify_passes, locate_passes, pipeline_passes, people, pipeline_cpu_s = [], [], [], [], []
     for _ in range(args.repeats):

@@ -138,7 +138,8 @@ def test_pipeline_flags_the_white_shirt_and_locates_everyone_in_map():
     depth[120:480, 470:475] = np.nan
     roi = TorsoRoi()
     core = TargetIdentification(ColourIdentifier(HsvRange((0, 0, 170), (179, 50, 255)), roi),
-                                DepthPositionEstimator(roi, surface_to_axis_m=0.2), TargetSelector())
+                                DepthPositionEstimator(roi, surface_to_axis_m=0.2), TargetSelector(),
+                                identity_model='hsv')
     detections = [Detection(*target_box, 0.9, 0), Detection(*other_box, 0.8, 1)]
     camera = optical_frame_in_map((0.0, 0.0), 1.47, 0.0)
     observations, target = core.process(image, depth, detections, ASTRA, camera, 0.0)
@@ -170,7 +171,7 @@ def test_init_learns_the_range_from_the_centred_near_person():
     depth[150:480, 500:540] = 3.5
     roi = TorsoRoi()
     core = TargetIdentification(ColourIdentifier(None, roi), DepthPositionEstimator(roi), TargetSelector(),
-                                learner=HsvRangeLearner(roi), init=InitSettings(frames=3))
+                                learner=HsvRangeLearner(roi), init=InitSettings(frames=3), identity_model='hsv')
     detections = [Detection(*near, 0.9, 0), Detection(*far, 0.9, 1)]
     camera = optical_frame_in_map((0.0, 0.0), 1.47, 0.0)
     for k in range(3):
@@ -189,7 +190,8 @@ def test_a_box_whose_feet_are_off_the_floor_at_the_measured_depth_is_not_located
     image[214:377, 300:340] = (240, 240, 240)
     roi = TorsoRoi()
     core = TargetIdentification(ColourIdentifier(HsvRange((0, 0, 170), (179, 50, 255)), roi),
-                                DepthPositionEstimator(roi, surface_to_axis_m=0.15), TargetSelector())
+                                DepthPositionEstimator(roi, surface_to_axis_m=0.15), TargetSelector(),
+                                identity_model='hsv')
     camera = optical_frame_in_map((0.0, 0.0), 1.47, 0.0)
     depth = np.full((480, 640), 8.0, np.float32)
     depth[214:377, 300:340] = 6.0 - 0.15
@@ -215,7 +217,7 @@ def test_an_occluders_shirt_in_front_does_not_colour_the_person_behind():
     roi = TorsoRoi()
     estimator = DepthPositionEstimator(roi, surface_to_axis_m=0.15)
     white = ColourIdentifier(HsvRange((0, 0, 170), (179, 50, 255)), roi)
-    core = TargetIdentification(white, estimator, TargetSelector(score_threshold=0.3))
+    core = TargetIdentification(white, estimator, TargetSelector(score_threshold=0.3), identity_model='hsv')
     camera = optical_frame_in_map((0.0, 0.0), 1.47, 0.0)
     observations, target = core.process(image, depth, [Detection(*box, 0.9, 0)], ASTRA, camera, 0.0)
     assert observations[0].has_position                          # the person's own depth is the majority
@@ -224,3 +226,17 @@ def test_an_occluders_shirt_in_front_does_not_colour_the_person_behind():
     assert (318 - u0) / (u1 - u0 + 1) == pytest.approx(0.4, abs=0.05)   # 40 % of the ROI is the occluder's
     assert white.match(image, box, observations[0].estimate.roi).score == pytest.approx(0.4, abs=0.05)
     assert observations[0].colour.score == 0.0 and target == -1   # with the depth mask: not white at all
+
+
+def test_the_identity_model_has_one_default_the_identifiers_parameter():
+    """The core takes the model explicitly; the default is the parameter's (SPECS), which the YAML states."""
+    from person_follower.evaluation.closed_loop import load_config
+    from person_follower.perception.identification_config import SPECS, identification_from_config
+    roi = TorsoRoi()
+    with pytest.raises(TypeError, match='identity_model'):
+        TargetIdentification(ColourIdentifier(None, roi), DepthPositionEstimator(roi), TargetSelector())
+    default = next(s.default for s in SPECS if s.name == 'identity_model')
+    assert default == 'appearance'
+    assert load_config('target_identifier')['identity_model'] == default
+    assert identification_from_config({})[1].identity_model == default
+    assert identification_from_config({'identity_model': 'hsv'})[1].identity_model == 'hsv'

@@ -157,7 +157,7 @@ def identification_from_params(p):
                                   hue_margin=p['learn_hue_margin'],
                                   sv_margin=p['learn_sv_margin'])
     return TargetIdentification(identifier, estimator, selector, learner, init,
-                                max_feet_height_m=p['max_feet_height_m'])
+                                max_feet_height_m=p['max_feet_height_m'], identity_model='hsv')
 
 
 def appearance_selector_from_params(p):

@@ -155,10 +155,12 @@ class TargetIdentification:
     learner: HsvRangeLearner = None  # hsv: set to learn the range at start (INIT)
     init: InitSettings = field(default_factory=InitSettings)
     max_feet_height_m: float = 0.3   # |height of the box bottom| above this: depth and box disagree
-    identity_model: str = 'hsv'      # 'hsv' (TargetSelector) or 'appearance' (AppearanceSelector)
     legs_roi: object = None          # appearance: identifier.TorsoRoi placed on the legs
     min_part_pixels: int = 40        # appearance: fewer own pixels in a part: the part is not seen
     pixel_stride: int = 2            # appearance: every n-th pixel of a part is described
+    # 'hsv' (TargetSelector) or 'appearance' (AppearanceSelector); no default here: the one default is
+    # the identifier's parameter (identification_config.SPECS, config/target_identifier.yaml).
+    identity_model: str = field(kw_only=True)
     newest_time_s: float = field(default=None, init=False)   # stamp of the newest frame processed
     _init_heights: list = field(default_factory=list, init=False, repr=False)
     _init_descriptors: list = field(default_factory=list, init=False, repr=False)
