@@ -56,6 +56,7 @@ cue_floor_colour: 0.08            # -, (0, 1]: smallest spread of the target's o
 cue_floor_brightness: 0.06        # -, > 0: smallest spread of its brightness residual (log V)
 cue_floor_gain: 0.15              # -, > 0: smallest spread of its light gain (|log|)
 cue_floor_height_m: 0.04          # m, > 0: smallest spread of its height difference
+cue_floor_feet_m: 0.05            # m, > 0: smallest spread of its feet's height above the floor (the box's bottom row at its depth, when in the image)
 cue_stats_rate: 0.05              # -, (0, 1]: weight of a certain frame in the cue statistics
 cue_z_max: 8.0                    # -, > 0: a cue's z-score is capped here (bounded evidence)
 prior_cue_weight: 1.0             # -, > 0: initial weight of every cue's z-score in the log-odds

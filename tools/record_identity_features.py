@@ -42,7 +42,7 @@ def descriptor(d):
     if d is None:
         return None
     return {'torso': part(d.torso), 'legs': part(d.legs), 'height_m': float(d.height_m),
-            'depth_placed': bool(d.depth_placed), 'hidden': list(d.hidden)}
+            'depth_placed': bool(d.depth_placed), 'hidden': list(d.hidden), 'feet_height_m': float(d.feet_height_m)}
 
 
 def candidate(c):

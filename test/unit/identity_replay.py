@@ -34,8 +34,9 @@ def part(p):
 def descriptor(d):
     if d is None:
         return None
+    # Files recorded before the feet cue have no feet height: the cue is then absent (no evidence).
     return Descriptor(part(d['torso']), part(d['legs']), float(d['height_m']), bool(d['depth_placed']),
-                      tuple(d.get('hidden', ())))
+                      tuple(d.get('hidden', ())), float(d.get('feet_height_m', float('nan'))))
 
 
 def candidate(c):

@@ -76,3 +76,28 @@ def test_a_torso_alone_does_not_re_identify_when_the_legs_are_in_view_but_not_se
     wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
     assert wrong == []
     assert sum(1 for f in frames if f.chosen >= 0) > 150
+
+
+def test_a_false_detection_on_part_of_the_targets_body_is_not_kept_as_its_track():
+    """identity_fresh_lookalike_ahead ep0 (recorded on main 6be3401's tree with the feet height added to
+    the recorder: 1 wrong-target frame, the only one of appearance's 5 episodes; written after the model
+    was frozen, a confirmation scenario until this fix). At 56.32 s the detector missed the target
+    standing at the destination, and a false detection on its body, (284, 224, 355, 400) inside its
+    box (292, 208, 384, 432), took its track id: head and feet cut off (height z 3.2 inside the 0.15 m
+    limit; its bottom row 0.29 m above the floor, inside the 0.3 m feet check), the target's depth and
+    torso; kept as the continuing track with P 0.80. Fixed: the feet's height above the floor is a cue
+    (z 5.4 there: P 0.02); see test_perception_partial_box.py."""
+    recorded = load('fresh_lookalike_ahead_ep0.json.gz')
+    frames = replay(recorded)
+    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong == []
+    visible = sum(1 for f in frames if any(f.is_target))
+    chosen = sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen])
+    assert visible > 900 and chosen > 0.95 * visible     # 990 of 1005 (992 without the feet cue)
+    # The target's longest time visible but not chosen ends in a re-identification after a loss (31.1 s,
+    # 7.9 s), with the feet cue as without it.
+    for frame in recorded['frames']:
+        for c in frame['candidates']:
+            if c['descriptor'] is not None:
+                c['descriptor']['feet_height_m'] = float('nan')
+    assert runs_not_chosen(frames) <= runs_not_chosen(replay(recorded))

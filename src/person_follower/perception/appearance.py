@@ -10,7 +10,10 @@ joined by online boosting). Per person and frame, from the person's own pixels o
   shares its weight between the two nearest bands, plus one bin for achromatic pixels:
   white, grey, black) — hue and saturation do not change when the
   light gets brighter or darker — and the 10th / 50th / 90th percentiles of log V;
-- **height** (top of the head above the floor, from depth).
+- **height** (top of the head above the floor, from depth);
+- **feet**: where the box's bottom row is in the image, its height above the floor at the person's
+  depth (a person's feet are on it: a box that ends above them, a false detection on part of the
+  body, is not the whole person).
 
 Where a person has no usable depth (NaN, out of range), the parts cannot be placed at their
 depth nor masked to the person's own pixels: they are the box fractions, every pixel of them,
@@ -23,8 +26,9 @@ and a candidate described by box fractions is compared with that one; its depth-
 A candidate is compared with the target's model (``AppearanceModel``) by *cues*, each a
 distance: Hellinger distance of the torso and of the legs histograms, brightness
 residual after the one gain (light level) that best explains both parts, that gain
-itself, the height difference, and the distance from where the target is expected
-(its map track, constant velocity, a radius growing at walking speed while unseen).
+itself, the height difference, the feet's height above the floor, and the distance from
+where the target is expected (its map track, constant velocity, a radius growing at walking
+speed while unseen).
 ``CueStats`` learns online how far the target itself strays from its model in each cue
 and turns every distance into a one-sided z-score (how unusual for the target; missing
 cues, e.g. legs below the image, are 0: no evidence). ``OnlineCombiner`` turns the
@@ -67,7 +71,7 @@ _POSITION = np.interp(np.arange(256) / 255.0, _CENTRES, np.arange(len(_CENTRES),
 SATURATION_LOWER_U8 = np.where(SATURATION_BAND_U8 >= 0, np.floor(_POSITION), -1).astype(np.int64)
 SATURATION_UPPER_WEIGHT_U8 = np.where(SATURATION_BAND_U8 >= 0, _POSITION - np.floor(_POSITION), 0.0)
 PERCENTILES = (10, 50, 90)
-CUES = ('torso_colour', 'legs_colour', 'brightness', 'gain', 'height', 'position')
+CUES = ('torso_colour', 'legs_colour', 'brightness', 'gain', 'height', 'feet', 'position')
 MIN_VALUE = 8.0                                     # V floor before the log
 
 
@@ -89,6 +93,9 @@ class Descriptor:
     # Parts whose region is in the image but showed too few of the person's own pixels (occluded,
     # too far, no valid depth), as opposed to a part cut off by the image's border (legs up close).
     hidden: tuple = ()
+    # Height of the box's bottom row above the floor at the person's depth (m; NaN: the bottom is cut off by
+    # the image, or no depth). A person's feet are on the floor: a box ending above them is not all of them.
+    feet_height_m: float = float('nan')
 
 
 def describe_part(image_bgr, roi, mask=None, min_pixels=40, stride=1, mask_strided=False):
@@ -274,6 +281,8 @@ class AppearanceModel:
             out['brightness'] = float(np.mean(np.abs(shifts - gain)))
         if self.height_m is not None and math.isfinite(descriptor.height_m):
             out['height'] = abs(descriptor.height_m - self.height_m)
+        if math.isfinite(descriptor.feet_height_m):
+            out['feet'] = abs(descriptor.feet_height_m)     # from the floor, where the feet are
         return out
 
 

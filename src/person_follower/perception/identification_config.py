@@ -83,6 +83,7 @@ SPECS = [
     Spec('cue_floor_brightness', 0.06, number(0.0, lo_open=True), '> 0'),
     Spec('cue_floor_gain', 0.15, number(0.0, lo_open=True), '> 0'),
     Spec('cue_floor_height_m', 0.04, number(0.0, lo_open=True), '> 0'),
+    Spec('cue_floor_feet_m', 0.05, number(0.0, lo_open=True), '> 0'),
     Spec('cue_stats_rate', 0.05, number(0.0, 1.0, lo_open=True), 'in (0, 1]'),
     Spec('cue_z_max', 8.0, number(0.0, lo_open=True), '> 0'),
     Spec('prior_cue_weight', 1.0, number(0.0, lo_open=True), '> 0, within cue_weight_bounds'),
@@ -170,7 +171,8 @@ def appearance_selector_from_params(p):
     model = AppearanceModel(p['model_learning_rate'], p['model_height_learning_rate'])
     stats = CueStats({'torso_colour': p['cue_floor_colour'], 'legs_colour': p['cue_floor_colour'],
                       'brightness': p['cue_floor_brightness'], 'gain': p['cue_floor_gain'],
-                      'height': p['cue_floor_height_m']}, rate=p['cue_stats_rate'], z_max=p['cue_z_max'])
+                      'height': p['cue_floor_height_m'], 'feet': p['cue_floor_feet_m']},
+                     rate=p['cue_stats_rate'], z_max=p['cue_z_max'])
     combiner = OnlineCombiner(prior_weight=p['prior_cue_weight'], prior_intercept=p['prior_intercept'],
                               weight_bounds=(low, high), learning_rate=p['classifier_learning_rate'],
                               l2=p['classifier_l2'])

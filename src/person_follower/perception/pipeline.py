@@ -48,6 +48,7 @@ class PersonObservation:
     estimate: object = None                 # position.PositionEstimate or None
     position_map: np.ndarray = None         # (x, y, z) body-axis point in map, None without depth/tf
     height_m: float = float('nan')          # top of the head above the map's floor (z = 0)
+    feet_height_m: float = float('nan')     # the box's bottom row above the floor at the person's depth (NaN: cut)
     is_target: bool = False
     depth_mismatch: bool = False            # the box's feet are off the floor at the measured depth
     descriptor: Descriptor = None           # appearance model: torso, legs and height (None in hsv mode)
@@ -225,7 +226,7 @@ class TargetIdentification:
                 self._locate(obs, camera_to_map)
             if self.appearance:
                 obs.descriptor = self._describe(image_bgr, pixels, box, roi, estimate, surface,
-                                                intrinsics, obs.height_m)
+                                                intrinsics, obs.height_m, obs.feet_height_m)
             if estimate is not None and not obs.depth_mismatch:
                 later = [detections[i] for i in order[rank + 1:]]
                 pixels.claim(box, surface, [(d.u_min, d.v_min, d.u_max, d.v_max) for d in later])
@@ -281,7 +282,8 @@ class TargetIdentification:
             return ()
         return tuple(name for name, roi, d in zip(('torso', 'legs'), rois, described) if roi is not None and d is None)
 
-    def _describe(self, image_bgr, pixels, box, torso_roi, estimate, surface, intrinsics, height_m):
+    def _describe(self, image_bgr, pixels, box, torso_roi, estimate, surface, intrinsics, height_m,
+                  feet_height_m=float('nan')):
         if estimate is None:
             return self._describe_by_box(image_bgr, pixels, box)
         stride = self.pixel_stride
@@ -291,7 +293,8 @@ class TargetIdentification:
                        describe_part(image_bgr, roi, pixels.own_mask(roi, surface, stride) if pixels else None,
                                      self.min_part_pixels, stride, mask_strided=True)
                        for roi in parts)
-        return Descriptor(torso, legs, height_m, hidden=self._hidden(image_bgr, box, parts, (torso, legs)))
+        return Descriptor(torso, legs, height_m, hidden=self._hidden(image_bgr, box, parts, (torso, legs)),
+                          feet_height_m=feet_height_m)
 
     def _candidate(self, obs, image_bgr):
         det = obs.detection
@@ -362,6 +365,8 @@ class TargetIdentification:
         if estimate.top_point is not None:
             obs.height_m = float(in_map[index][2])
             index += 1
+        if estimate.bottom_point is not None:
+            obs.feet_height_m = float(in_map[index][2])
         if estimate.bottom_point is not None and abs(in_map[index][2]) > self.max_feet_height_m:
             obs.depth_mismatch = True
             obs.height_m = float('nan')
