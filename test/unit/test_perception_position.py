@@ -229,13 +229,14 @@ def test_an_occluders_shirt_in_front_does_not_colour_the_person_behind():
 
 
 def test_the_identity_model_has_one_default_the_identifiers_parameter():
-    """The core takes the model explicitly; the default is the parameter's (SPECS), which the YAML states."""
+    """The core takes the model explicitly; the default is the parameter's (TargetIdentifierParams), which
+    the YAML states."""
     from person_follower.evaluation.closed_loop import load_config
-    from person_follower.perception.identification_config import SPECS, identification_from_config
+    from person_follower.perception.identification_config import TargetIdentifierParams, identification_from_config
     roi = TorsoRoi()
     with pytest.raises(TypeError, match='identity_model'):
         TargetIdentification(ColourIdentifier(None, roi), DepthPositionEstimator(roi), TargetSelector())
-    default = next(s.default for s in SPECS if s.name == 'identity_model')
+    default = TargetIdentifierParams().identity_model
     assert default == 'appearance'
     assert load_config('target_identifier')['identity_model'] == default
     assert identification_from_config({})[1].identity_model == default

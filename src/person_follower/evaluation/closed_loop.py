@@ -37,7 +37,7 @@ import yaml
 from follower_nav.localization import Localizer, compose, read_localizer_params
 from follower_nav.map_io import load_map
 from follower_nav.navigator import NavState, build_navigator
-from follower_nav.ros_params import dict_getter, read_value
+from follower_nav.ros_params import dict_getter, read_config, read_value
 from person_follower.control.controller import ControllerConfig, FollowerController
 from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFrame, RobotPose, Scan, State,
                                                 TargetObservation)
@@ -135,7 +135,7 @@ def build_detector(options, detector_params):
     """The detector backend of the lockstep pipeline (the one place it is chosen): the SSD as the
     node builds it from its parameters, or the ground_truth backend with the options' degradations."""
     if options.detector == 'ssd':
-        return detector_from_params(dict(detector_params, backend='ssd'))
+        return detector_from_params(replace(detector_params, backend='ssd'))
     return GroundTruthDetector(options.detector_miss_rate, options.detector_jitter_px,
                                options.detector_false_positive_rate, seed=options.seed)
 
@@ -164,7 +164,7 @@ class StackConfig:
         controller_values = merge_overlay(load_config('follower_controller', cfg), profile.get('follower_controller'))
         controller_values['strategy'] = options.strategy
         controller_values['random_seed'] = int(options.seed) & 0x7FFFFFFF
-        self.controller = ControllerConfig.from_dict(controller_values, require_all=True)   # as the node
+        self.controller = read_config(ControllerConfig, controller_values, required=True)   # as the node
 
 
 class FollowerPipeline(Policy):
@@ -240,7 +240,7 @@ class FollowerPipeline(Policy):
             return ()
         p = self.identifier_params
         return controller_gates(out.last_observed_xy, out.last_predicted_xy, out.time_lost_s,
-                                p['state_gate_radius_m'], p['max_target_speed_mps'])
+                                p.state_gate_radius_m, p.max_target_speed_mps)
 
     def detection_due(self, now_s):
         """Whether the detector takes this frame: every frame, or at detector_rate_hz (the node skips
