@@ -101,6 +101,17 @@ class PerceptionBadInputTest(unittest.TestCase):
             time.sleep(0.05)
         return None
 
+    @staticmethod
+    def received(messages, stamp_of, stamp, wait_s=1.0):
+        """The messages of ``stamp`` (waiting up to ``wait_s``): the node publishes its markers and debug
+        image after ~people, so they may arrive a little later."""
+        deadline = time.time() + wait_s
+        while True:
+            found = [m for m in messages if stamp_of(m) == stamp]
+            if found or time.time() >= deadline:
+                return found
+            time.sleep(0.05)
+
     def publish_camera_info(self, width=640, height=480):
         info = CameraInfo()
         info.header.frame_id = FRAME
@@ -147,7 +158,8 @@ class PerceptionBadInputTest(unittest.TestCase):
         self.assertTrue(math.isfinite(target.height_m))
 
         # rviz: a green cylinder for the target, a red one for the other, both labelled with their ids.
-        markers = [m for m in self.markers if m.markers and m.markers[0].header.stamp == good.header.stamp]
+        markers = self.received(self.markers, lambda m: m.markers[0].header.stamp if m.markers else None,
+                                good.header.stamp)
         self.assertTrue(markers, 'no markers for the good frame')
         bodies = [m for m in markers[0].markers if m.type == Marker.CYLINDER]
         self.assertEqual(len(bodies), 2)
@@ -156,7 +168,7 @@ class PerceptionBadInputTest(unittest.TestCase):
         self.assertAlmostEqual(bodies[0].pose.position.x, target.position.x, delta=1e-6)
         labels = [m.text for m in markers[0].markers if m.type == Marker.TEXT_VIEW_FACING]
         self.assertTrue(labels[0].startswith('target 0') and labels[1].startswith('id 1'), labels)
-        debug = [m for m in self.debug_images if m.header.stamp == good.header.stamp]
+        debug = self.received(self.debug_images, lambda m: m.header.stamp, good.header.stamp)
         self.assertTrue(debug, 'no debug image for the good frame')
         picture = self.bridge.imgmsg_to_cv2(debug[0], 'bgr8')
         self.assertEqual(tuple(picture[TARGET_BOX[1], 300]), (0, 200, 0))   # green target box edge
