@@ -8,10 +8,15 @@ exactly as costmap_2d's InflationLayer::computeCost; distances are Euclidean bet
 cell centres (scipy's exact distance transform instead of costmap_2d's wavefront).
 """
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from scipy import ndimage
+
+from follower_nav.ros_params import Bounds, check_fields, parameter
+
+POSITIVE = Bounds(0.0, low_open=True)
+NON_NEGATIVE = Bounds(0.0)
 
 FREE_SPACE = 0
 INSCRIBED_INFLATED_OBSTACLE = 253
@@ -58,23 +63,20 @@ def inflation_cost(distance_m, inscribed_radius_m, inflation_radius_m, cost_scal
 
 @dataclass
 class CostmapParams:
-    robot_radius_m: float = 0.25
-    footprint: list = field(default_factory=list)   # polygon (x, y) vertices; overrides the radius
-    inflation_radius_m: float = 0.55
-    cost_scaling_factor: float = 10.0
-    track_unknown_space: bool = True       # unknown map cells stay NO_INFORMATION (else free)
-    inflate_unknown: bool = False          # inflation may raise unknown cells below inscribed
-    obstacle_range_m: float = 2.5          # scan points farther than this are not marked
-    raytrace_range_m: float = 3.0          # free space is cleared along rays up to this range
-    min_obstacle_distance_m: float = 0.0   # points closer to the sensor than this are ignored
+    robot_radius_m: float = parameter(0.25, 'm', POSITIVE)
+    footprint: tuple = parameter([], 'm', doc_range='convex polygon')   # polygon (x, y) vertices; overrides the radius
+    inflation_radius_m: float = parameter(0.55, 'm', NON_NEGATIVE)
+    cost_scaling_factor: float = parameter(10.0, '1/m', NON_NEGATIVE)
+    track_unknown_space: bool = parameter(True, '-')       # unknown map cells stay NO_INFORMATION (else free)
+    inflate_unknown: bool = parameter(False, '-')          # inflation may raise unknown cells below inscribed
+    obstacle_range_m: float = parameter(2.5, 'm', POSITIVE)          # scan points farther than this are not marked
+    raytrace_range_m: float = parameter(3.0, 'm', POSITIVE)          # free space is cleared along rays up to this range
+    # points closer to the sensor than this are ignored
+    min_obstacle_distance_m: float = parameter(0.0, 'm', NON_NEGATIVE)
 
     def validate(self):
-        if not self.inflation_radius_m >= 0:
-            raise ValueError('inflation_radius_m must be >= 0, got %r' % self.inflation_radius_m)
-        if not self.cost_scaling_factor >= 0:
-            raise ValueError('cost_scaling_factor must be >= 0, got %r' % self.cost_scaling_factor)
-        if not (self.obstacle_range_m > 0 and self.raytrace_range_m > 0):
-            raise ValueError('obstacle_range_m and raytrace_range_m must be > 0')
+        """Each field's rule (ros_params.check_fields), then the footprint's shape."""
+        check_fields(self, '~costmap/')
         footprint_radii(self.footprint, self.robot_radius_m)
 
 

@@ -23,7 +23,8 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 from skimage.graph import MCP_Geometric
 
-from follower_nav.costmap import INSCRIBED_INFLATED_OBSTACLE, MAX_NON_OBSTACLE, NO_INFORMATION
+from follower_nav.costmap import INSCRIBED_INFLATED_OBSTACLE, MAX_NON_OBSTACLE, NO_INFORMATION, NON_NEGATIVE, POSITIVE
+from follower_nav.ros_params import Bounds, check_fields, parameter
 
 # 8-connected neighbour offsets (dx, dy) and their lengths in cells.
 NEIGHBOURS = np.array([(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)])
@@ -60,28 +61,25 @@ class GlobalPlanner(abc.ABC):
 
 @dataclass
 class GlobalPlannerParams:
-    allow_unknown: bool = True          # plan through NO_INFORMATION cells
-    neutral_cost: float = 1.0           # weight of a free cell (per cell length)
-    cost_factor: float = 3.0            # extra weight of a cell of cost 252
-    unknown_cost: float = 50.0          # costmap cost assumed for unknown cells (0..252)
-    goal_tolerance_m: float = 0.5       # a blocked goal moves to a free cell this close
-    start_escape_m: float = 0.5         # a blocked start (robot in inflation) moves this far
-    smooth_iterations: int = 30         # gradient smoothing passes over the path
-    smooth_weight_data: float = 0.2     # pull of each point towards the grid path
-    smooth_weight_smooth: float = 0.3   # pull of each point towards its neighbours' mean
-    hierarchical_min_cells: int = 250000    # grids larger than this are searched coarse-to-fine
-    coarse_target_cells: int = 40000    # the coarse grid gets about this many cells
-    corridor_blocks: int = 1            # coarse path dilated by this many blocks
+    allow_unknown: bool = parameter(True, '-')          # plan through NO_INFORMATION cells
+    neutral_cost: float = parameter(1.0, '-', POSITIVE)           # weight of a free cell (per cell length)
+    cost_factor: float = parameter(3.0, '-', NON_NEGATIVE)            # extra weight of a cell of cost 252
+    unknown_cost: float = parameter(50.0, '-', Bounds(0.0, 252.0))  # costmap cost assumed for unknown cells (0..252)
+    goal_tolerance_m: float = parameter(0.5, 'm', NON_NEGATIVE)       # a blocked goal moves to a free cell this close
+    start_escape_m: float = parameter(0.5, 'm', NON_NEGATIVE)  # a blocked start (robot in inflation) moves this far
+    smooth_iterations: int = parameter(30, '-', NON_NEGATIVE)         # gradient smoothing passes over the path
+    smooth_weight_data: float = parameter(0.2, '-', Bounds(0.0, 1.0))     # pull of each point towards the grid path
+    # pull of each point towards its neighbours' mean
+    smooth_weight_smooth: float = parameter(0.3, '-', Bounds(0.0, 0.5))
+    # grids larger than this are searched coarse-to-fine
+    hierarchical_min_cells: int = parameter(250000, '-', Bounds(1))
+    coarse_target_cells: int = parameter(40000, '-', Bounds(1))    # the coarse grid gets about this many cells
+    corridor_blocks: int = parameter(1, '-', NON_NEGATIVE)            # coarse path dilated by this many blocks
 
     def validate(self):
-        if not (self.neutral_cost > 0 and self.cost_factor >= 0):
-            raise ValueError('neutral_cost must be > 0 and cost_factor >= 0')
-        if not 0 <= self.unknown_cost <= MAX_NON_OBSTACLE:
-            raise ValueError('unknown_cost must be in [0, 252], got %r' % self.unknown_cost)
-        if not (self.goal_tolerance_m >= 0 and self.start_escape_m >= 0):
-            raise ValueError('goal_tolerance_m and start_escape_m must be >= 0')
-        if not (0 <= self.smooth_weight_data <= 1 and 0 <= self.smooth_weight_smooth <= 0.5):
-            raise ValueError('smooth_weight_data must be in [0, 1], smooth_weight_smooth in [0, 0.5]')
+        """Each field's rule (ros_params.check_fields; unknown_cost's [0, 252] is MAX_NON_OBSTACLE)."""
+        assert MAX_NON_OBSTACLE == 252
+        check_fields(self, '~global_planner/')
 
 
 class CostmapPlanner(GlobalPlanner):

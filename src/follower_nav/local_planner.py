@@ -10,12 +10,13 @@ obstacles. All rollouts are evaluated at once with numpy and a KD-tree.
 """
 import abc
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial import cKDTree
 
-from follower_nav.costmap import footprint_radii
+from follower_nav.costmap import NON_NEGATIVE, POSITIVE, footprint_radii
+from follower_nav.ros_params import Bounds, check_fields, parameter
 from follower_nav.geometry import wrap_angle
 
 
@@ -42,45 +43,39 @@ class LocalPlanner(abc.ABC):
 
 @dataclass
 class LocalPlannerParams:
-    max_vel_x: float = 0.55            # m/s forward
-    min_vel_x: float = 0.0             # m/s (negative allows reversing)
-    max_vel_theta: float = 1.5         # rad/s
-    acc_lim_x: float = 1.0             # m/s^2
-    acc_lim_theta: float = 2.5         # rad/s^2
-    vx_samples: int = 9
-    vth_samples: int = 21
-    accel_samples: int = 2             # faster target speeds beyond the one-period window (0: none)
-    sim_time_s: float = 1.6
-    sim_dt_s: float = 0.1
-    robot_radius_m: float = 0.25
-    footprint: list = field(default_factory=list)   # convex polygon; overrides the radius
-    collision_padding_m: float = 0.03  # extra margin around the footprint
-    path_distance_bias: float = 1.0    # per m of end-pose distance from the plan
-    goal_distance_bias: float = 1.5    # per m of end-pose distance from the local goal
-    heading_bias: float = 0.3          # per rad of heading error to the local goal
-    occdist_scale: float = 0.6         # weight of obstacle proximity (0..1 per rollout)
-    safe_distance_m: float = 0.35      # clearance beyond the footprint below which cost grows
-    lookahead_m: float = 1.0           # local goal distance along the plan
-    xy_goal_tolerance_m: float = 0.2
-    yaw_goal_tolerance_rad: float = 0.2   # >= pi: ignore the goal yaw
-    latch_xy_goal_tolerance: bool = True  # once in xy tolerance, only rotate
-    rotate_gain: float = 1.5           # 1/s, in-place rotation towards the goal yaw
+    max_vel_x: float = parameter(0.55, 'm/s', POSITIVE)            # m/s forward
+    min_vel_x: float = parameter(0.0, 'm/s', doc_range='<= max_vel_x')             # m/s (negative allows reversing)
+    max_vel_theta: float = parameter(1.5, 'rad/s', POSITIVE)         # rad/s
+    acc_lim_x: float = parameter(1.0, 'm/s^2', POSITIVE)             # m/s^2
+    acc_lim_theta: float = parameter(2.5, 'rad/s^2', POSITIVE)         # rad/s^2
+    vx_samples: int = parameter(9, '-', Bounds(2))
+    vth_samples: int = parameter(21, '-', Bounds(3))
+    accel_samples: int = parameter(2, '-', NON_NEGATIVE)  # faster target speeds beyond the one-period window (0: none)
+    sim_time_s: float = parameter(1.6, 's', POSITIVE)
+    sim_dt_s: float = parameter(0.1, 's', POSITIVE, doc_range='(0, sim_time_s]')
+    robot_radius_m: float = parameter(0.25, 'm', POSITIVE)
+    footprint: tuple = parameter([], 'm', doc_range='convex polygon')   # convex polygon; overrides the radius
+    collision_padding_m: float = parameter(0.03, 'm', NON_NEGATIVE)  # extra margin around the footprint
+    path_distance_bias: float = parameter(1.0, '1/m', NON_NEGATIVE)    # per m of end-pose distance from the plan
+    goal_distance_bias: float = parameter(1.5, '1/m', NON_NEGATIVE)    # per m of end-pose distance from the local goal
+    heading_bias: float = parameter(0.3, '1/rad', NON_NEGATIVE)          # per rad of heading error to the local goal
+    occdist_scale: float = parameter(0.6, '-', NON_NEGATIVE)         # weight of obstacle proximity (0..1 per rollout)
+    safe_distance_m: float = parameter(0.35, 'm', POSITIVE)      # clearance beyond the footprint below which cost grows
+    lookahead_m: float = parameter(1.0, 'm', POSITIVE)           # local goal distance along the plan
+    xy_goal_tolerance_m: float = parameter(0.2, 'm', POSITIVE)
+    yaw_goal_tolerance_rad: float = parameter(0.2, 'rad', POSITIVE)   # >= pi: ignore the goal yaw
+    latch_xy_goal_tolerance: bool = parameter(True, '-')  # once in xy tolerance, only rotate
+    rotate_gain: float = parameter(1.5, '1/s', POSITIVE)           # 1/s, in-place rotation towards the goal yaw
 
     def validate(self):
-        checks = [
-            (self.max_vel_x > 0, 'max_vel_x must be > 0'),
-            (self.min_vel_x <= self.max_vel_x, 'min_vel_x must be <= max_vel_x'),
-            (self.max_vel_theta > 0, 'max_vel_theta must be > 0'),
-            (self.acc_lim_x > 0 and self.acc_lim_theta > 0, 'acceleration limits must be > 0'),
-            (self.vx_samples >= 2 and self.vth_samples >= 3, 'need vx_samples >= 2, vth_samples >= 3'),
-            (self.accel_samples >= 0, 'accel_samples must be >= 0'),
-            (self.sim_time_s > 0 and 0 < self.sim_dt_s <= self.sim_time_s, 'need 0 < sim_dt_s <= sim_time_s'),
-            (self.xy_goal_tolerance_m > 0 and self.yaw_goal_tolerance_rad > 0, 'goal tolerances must be > 0'),
-            (self.lookahead_m > 0, 'lookahead_m must be > 0'),
-        ]
-        for ok, message in checks:
-            if not ok:
-                raise ValueError(message)
+        """Each field's rule (ros_params.check_fields), then what spans fields and the footprint."""
+        check_fields(self, '~local_planner/')
+        if not self.min_vel_x <= self.max_vel_x:
+            raise ValueError('~local_planner/min_vel_x = %r must be <= max_vel_x = %r'
+                             % (self.min_vel_x, self.max_vel_x))
+        if not self.sim_dt_s <= self.sim_time_s:
+            raise ValueError('~local_planner/sim_dt_s = %r must be <= sim_time_s = %r'
+                             % (self.sim_dt_s, self.sim_time_s))
         footprint_radii(self.footprint, self.robot_radius_m)
 
 

@@ -7,7 +7,11 @@ import sys
 import pytest
 import yaml
 
+from follower_nav.costmap import CostmapParams
+from follower_nav.global_planner import GlobalPlannerParams
+from follower_nav.local_planner import LocalPlannerParams
 from follower_nav.map_io import MapServerParams
+from follower_nav.navigator import read_navigation_params
 from follower_nav.ros_params import (Bounds, Each, NonEmpty, OneOf, ParamError, defaults, dict_getter, documented,
                                      read_dataclass)
 from follower_nav.velocity_mux import CmdVelMuxParams, MuxInputParams, MuxLockParams, mux_from_config
@@ -213,3 +217,29 @@ def test_the_mux_yaml_documents_the_rules_of_each_input_and_lock():
         mux_from_config({'inputs': {'a': {'topic': '/a', 'timeout_s': 0.5}}})
     with pytest.raises(ParamError, match=r'~rate_hz = 0 must be in \(0, 100\]'):
         read_dataclass(CmdVelMuxParams, dict_getter({'rate_hz': 0}))
+
+
+MOVE_BASE_GROUPS = {'costmap': CostmapParams, 'global_planner': GlobalPlannerParams,
+                    'local_planner': LocalPlannerParams}
+
+
+def test_move_base_yaml_documents_the_rules_of_its_costmap_and_planners():
+    """The three groups' dataclasses (their code defaults are the libraries' and differ from the
+    node's YAML in places, e.g. the padded costmap radius: only the rules are compared here)."""
+    entries, problems = check_config_docs.parse(os.path.join(ROOT, 'config', 'move_base.yaml'))
+    assert not problems
+    in_yaml = {key: (unit.strip(), rng) for key, _value, unit, rng, _meaning in entries
+               if key.split('/')[0] in MOVE_BASE_GROUPS}
+    declared = {group + '/' + key: doc
+                for group, cls in MOVE_BASE_GROUPS.items() for key, doc in documented(cls).items()}
+    assert in_yaml == declared
+    with open(os.path.join(ROOT, 'config', 'move_base.yaml')) as f:
+        config = yaml.safe_load(f)
+    with pytest.raises(ParamError, match=r'~global_planner/smooth_iterations = -1 must be >= 0'):
+        read_navigation_params(dict_getter(dict(config, global_planner=dict(config['global_planner'],
+                                                                            smooth_iterations=-1))))
+    with pytest.raises(ParamError, match=r'~local_planner/sim_dt_s = 2.0 must be <= sim_time_s = 1.6'):
+        read_navigation_params(dict_getter(dict(config, local_planner=dict(config['local_planner'],
+                                                                           sim_dt_s=2.0))))
+    with pytest.raises(ParamError, match=r'~costmap/inflation_radius_m = -0.1 must be >= 0'):
+        CostmapParams(inflation_radius_m=-0.1).validate()
