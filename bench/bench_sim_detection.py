@@ -14,6 +14,10 @@ detection is a false positive. Recall by distance (1-3, 3-6, 6-10 m) and visible
 fraction (< 0.3, 0.3-0.5, 0.5-0.7, >= 0.7), precision, and the render time per
 frame of both person models go to results/bench/sim_detection.json with the load
 average.
+The well-visible people at 1-6 m (the goal's set) are also counted by library person,
+view, shirt and trousers. Options: --own-clothes-control (the same placements in the
+video's own clothes: what the recolouring costs), --garment-sweep (the shirt's colour
+alone, everything else fixed), --per-person (each library person alone).
 
 Goals (issue 10): recall >= 0.95 for visible fraction >= 0.7 within 1-6 m,
 precision >= 0.98, sprite rendering <= 8 ms per frame.
@@ -31,11 +35,11 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
 from person_follower.geometry import match_detections  # noqa: E402
 from person_follower.perception.detector_config import build_ssd_from_config  # noqa: E402
-from person_follower.simulation.camera import PersonView, Renderer  # noqa: E402
+from person_follower.simulation.camera import STRIDE_PER_HEIGHT, PersonView, Renderer  # noqa: E402
 from person_follower.simulation.lockstep import LockstepRunner  # noqa: E402
 from person_follower.simulation.policies import GroundTruthFollower  # noqa: E402
 from person_follower.simulation.scenario import load_scenario  # noqa: E402
-from person_follower.simulation.sprites import SpriteLibrary  # noqa: E402
+from person_follower.simulation.sprites import TROUSERS as TROUSERS_LABEL, SpriteLibrary, garment_labels  # noqa: E402
 from person_follower.simulation.world import SimulationConfig, SimulationWorld  # noqa: E402
 
 SCENARIOS = os.path.join(ROOT, 'scenarios')
@@ -65,8 +69,11 @@ class Tally:
         self.empty_frames = 0
         self.empty_frames_with_box = 0
         self.misses = []                 # (distance, visible fraction) of missed well-visible people
+        self.goal_by = {}                # attribute -> value -> [seen, found] of well-visible people at 1-6 m
 
-    def add(self, truth, detections):
+    def add(self, truth, detections, attributes=None):
+        """Count one frame; ``attributes`` (one dict per true box, e.g. {'sprite': 'p02'}) splits
+        the well-visible people at 1-6 m (the goal's set) by each attribute's value."""
         found, fp = match(detections, truth)
         self.frames += 1
         self.detections += len(detections)
@@ -74,13 +81,19 @@ class Tally:
         if not truth:
             self.empty_frames += 1
             self.empty_frames_with_box += bool(detections)
-        for t, hit in zip(truth, found):
+        for i, (t, hit) in enumerate(zip(truth, found)):
             d = next((i for i, (lo, hi) in enumerate(DISTANCE_BINS) if lo <= t.distance_m < hi), len(DISTANCE_BINS))
             v = next(i for i, (lo, hi) in enumerate(VISIBLE_BINS) if lo <= t.visible_fraction < hi)
             self.seen[d, v] += 1
             self.found[d, v] += hit
-            if not hit and t.visible_fraction >= 0.7 and t.distance_m < 6.0:
+            in_goal = t.visible_fraction >= 0.7 and 1.0 <= t.distance_m < 6.0
+            if not hit and in_goal:
                 self.misses.append((round(t.distance_m, 2), round(t.visible_fraction, 2)))
+            if attributes is not None and in_goal:
+                for key, value in attributes[i].items():
+                    seen_found = self.goal_by.setdefault(key, {}).setdefault(str(value), [0, 0])
+                    seen_found[0] += 1
+                    seen_found[1] += int(hit)
 
     def recall(self, distances, min_visible):
         rows = [i for i, (lo, hi) in enumerate(DISTANCE_BINS) if lo >= distances[0] and hi <= distances[1]]
@@ -111,6 +124,9 @@ class Tally:
             'recall_visible_0.5_1_10m_counts': [hfound, hseen],
             'by_distance_and_visibility': table,
             'missed_visible_0.7_within_6m': self.misses[:40],
+            'recall_visible_0.7_1_6m_by': {key: {value: {'seen': s, 'found': f, 'recall': round(f / s, 3)}
+                                                 for value, (s, f) in sorted(values.items())}
+                                           for key, values in sorted(self.goal_by.items())},
         }
 
 
@@ -128,13 +144,21 @@ TROUSERS = [(30, 35, 60), (60, 60, 60), (90, 70, 50), (120, 100, 70), (40, 40, 4
             (200, 190, 160)]
 
 
-def placements(world, detector, frames, seed, tally, render_times):
-    """Random poses and people; people at 1-10 m in the camera's field of view, walls permitting."""
+def colour_name(rgb):
+    return 'rgb(%d,%d,%d)' % tuple(rgb)
+
+
+def placements(world, detector, frames, seed, tally, render_times, recolour=True):
+    """Random poses and people; people at 1-10 m in the camera's field of view, walls permitting.
+    ``recolour`` False: the same frames with the sprites in the video's own clothes (the control
+    that says what the recolouring costs). Each true box is counted by its library person, view,
+    shirt and trousers (the scenario colours it was given, whether drawn or not)."""
     rng = np.random.default_rng(seed)
     cam = world.camera
     robot_points = free_points(world, 0.4)
     person_points = free_points(world, 0.3)
     renderer = world.renderer
+    renderer.recolour_clothes = recolour
     for _ in range(frames):
         x, y = robot_points[rng.integers(len(robot_points))]
         yaw = rng.uniform(-math.pi, math.pi)
@@ -160,7 +184,17 @@ def placements(world, detector, frames, seed, tally, render_times):
         start = time.perf_counter()
         image, _, truth = renderer.render(cam_xy, yaw, people)
         render_times.append(time.perf_counter() - start)
-        tally.add(truth, detector.detect(image))
+        tally.add(truth, detector.detect(image), [attributes(renderer.sprites, cam_xy, people, t) for t in truth])
+    renderer.recolour_clothes = True
+
+
+def attributes(library, camera_xy, people, truth_box):
+    """Library person, view, shirt and trousers of a true box's person, as the renderer chose them."""
+    person = next(p for p in people if p.person_id == truth_box.person_id)
+    sprite = library.people[person.appearance % len(library)]
+    bearing = math.atan2(person.position[1] - camera_xy[1], person.position[0] - camera_xy[0])
+    return {'sprite': sprite.person_id, 'view': sprite.view_for(person.heading_rad - bearing),
+            'shirt': colour_name(person.shirt_bgr[::-1]), 'trousers': colour_name(person.trouser_bgr[::-1])}
 
 
 PROBE_DISTANCES_M = (2.0, 3.0, 4.5, 6.0)
@@ -207,6 +241,62 @@ def per_person(world, detector, phases=4, own_clothes=True):
     return table
 
 
+def grey_of_lightness(lightness):
+    """The sRGB grey level (0-255) of a CIELAB lightness L (0-100)."""
+    linear = ((lightness + 16.0) / 116.0) ** 3 if lightness > 8.0 else lightness / 903.3
+    srgb = 12.92 * linear if linear <= 0.0031308 else 1.055 * linear ** (1.0 / 2.4) - 0.055
+    return int(round(255.0 * srgb))
+
+
+SWEEP_SHIRTS = dict([('grey L%d' % lightness, (grey_of_lightness(lightness),) * 3)
+                     for lightness in (10, 30, 50, 70, 90)]
+                    + [('black', (20, 20, 20)), ('white', (245, 245, 245)), ('red', (200, 40, 40)),
+                       ('blue', (40, 90, 200)), ('navy', (20, 40, 90)), ('green', (40, 160, 60))])
+
+
+def garment_sweep(world, detector, phases=3):
+    """The shirt's colour alone: each drawn library person alone at 2.5 and 4 m straight ahead down
+    the lab corridor, walking away and to the left, at ``phases`` gait phases, the shirt recoloured
+    to each of SWEEP_SHIRTS and the trousers to their own median colour (so only the shirt
+    changes), and once in the video's own clothes: the share of frames found (IoU >= 0.5)."""
+    renderer = world.renderer
+    library = renderer.sprites
+    cam_xy, yaw = (-0.5 + world.camera.x_offset_m, 0.0), 0.0
+    stride = STRIDE_PER_HEIGHT * 1.75
+    table = {}
+    for name, shirt in [('own clothes', None)] + list(SWEEP_SHIRTS.items()):
+        seen = found = 0
+        for index, sprite in enumerate(library.people):
+            for distance in (2.5, 4.0):
+                for heading in (0.0, 0.5 * math.pi):
+                    for phase in range(phases):
+                        walked = stride * (phase + 0.5) / phases
+                        person = PersonView('p', (cam_xy[0] + distance, cam_xy[1]), 0.22, 1.75, (0, 0, 0), (0, 0, 0),
+                                            (130, 160, 200), True, heading_rad=heading, walked_m=walked,
+                                            speed_mps=0.8, appearance=index)
+                        renderer.recolour_clothes = shirt is not None
+                        if shirt is not None:
+                            view = sprite.view_for(heading)
+                            frames, _ = sprite.cycle(view)
+                            frame = frames[sprite.frame_index(view, walked, True, stride)]
+                            person.shirt_bgr = shirt[::-1]
+                            person.trouser_bgr = median_colour(frame, garment_labels(frame), TROUSERS_LABEL)
+                        image, _, truth = renderer.render(cam_xy, yaw, [person])
+                        hits, _ = match(detector.detect(image), truth)
+                        seen += len(truth)
+                        found += int(sum(hits))
+        table[name if shirt is None else '%s %s' % (name, colour_name(shirt))] = {
+            'seen': seen, 'found': found, 'recall': round(found / seen, 3) if seen else None}
+    renderer.recolour_clothes = True
+    return table
+
+
+def median_colour(frame, labels, label):
+    """BGR median of a garment's pixels in the video (black when the frame has none)."""
+    region = labels == label
+    return tuple(int(c) for c in np.median(frame.bgr[region], axis=0)) if region.any() else (0, 0, 0)
+
+
 def episodes(detector, tally, config, every_s=1.0 / 3.0, names=None):
     names = names or sorted(f[:-5] for f in os.listdir(SCENARIOS) if f.endswith('.yaml'))
     for name in names:
@@ -242,6 +332,10 @@ def main():
     parser.add_argument('--no-episodes', action='store_true')
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--per-person', action='store_true', help='also the per library person probe (per_person)')
+    parser.add_argument('--own-clothes-control', action='store_true',
+                        help='also the same placements in the video\'s own clothes (what the recolouring costs)')
+    parser.add_argument('--garment-sweep', action='store_true',
+                        help='also the recall by shirt colour, everything else fixed (garment_sweep)')
     parser.add_argument('--no-render-time', action='store_true')
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'sim_detection.json'))
     args = parser.parse_args()
@@ -253,8 +347,14 @@ def main():
     placements(world, detector, args.placements, args.seed, placed, render_times)
     result = {'detector': 'ssd', 'score_threshold': detector.score_threshold, 'seed': args.seed,
               'placements': placed.summary()}
+    if args.own_clothes_control:
+        own = Tally()
+        placements(world, detector, args.placements, args.seed, own, [], recolour=False)
+        result['placements_own_clothes'] = own.summary()
     if args.per_person:
         result['per_person'] = per_person(world, detector)
+    if args.garment_sweep:
+        result['garment_sweep'] = garment_sweep(world, detector)
     if not args.no_episodes:
         ep = Tally()
         episodes(detector, ep, SimulationConfig())
