@@ -135,14 +135,21 @@ class PerceptionBadInputTest(unittest.TestCase):
     def test_1_identifier_skips_bad_frames_and_locates_good_ones(self):
         self.assertIsNone(self.output_for(self.send()), 'published without camera_info')
         self.publish_camera_info()
-        self.assertIsNone(self.output_for(self.send()), 'published without a map transform')
+        before_tf = self.send()
+        self.assertIsNone(self.output_for(before_tf), 'published without a map transform')
         self.publish_tf()
         # INIT: the appearance model learns the person centred within 2 m from init_frames good frames
-        # (nobody is the target meanwhile), then flags them.
-        for _ in range(rospy.get_param('/target_identifier/init_frames')):
+        # (nobody is the target meanwhile), then flags them. The first is the frame sent before the
+        # transform: it waited for it (as behind tf2's MessageFilter) and is used once the transform
+        # (static: valid at any time) is there.
+        for k in range(rospy.get_param('/target_identifier/init_frames') - 1):
             learning = self.output_for(self.send())
             self.assertIsNotNone(learning, 'no output for a good frame in INIT')
             self.assertEqual(learning.target_index, -1)
+            if k == 0:
+                waited = self.output_for(before_tf, wait_s=0.5)
+                self.assertIsNotNone(waited, 'the frame that waited for its transform was dropped')
+                self.assertEqual(waited.target_index, -1)
 
         good = self.output_for(self.send())
         self.assertIsNotNone(good, 'no output for a good frame')
