@@ -24,7 +24,7 @@ import numpy as np
 from scipy import ndimage
 
 from follower_nav.geometry import wrap_angle
-from follower_nav.ros_params import read_dataclass, read_value
+from follower_nav.ros_params import Bounds, OneOf, check_fields, parameter, read_dataclass, read_value
 
 
 def compose(a, b):
@@ -44,56 +44,46 @@ def map_to_odom(map_to_base, odom_to_base):
 
 
 LASER_MODELS = ('likelihood_field', 'likelihood_field_prob')
+POSITIVE = Bounds(0.0, low_open=True)
+NON_NEGATIVE = Bounds(0.0)
+UNIT = Bounds(0.0, 1.0)
+OPEN_UNIT = Bounds(0.0, 1.0, low_open=True, high_open=True)
 
 
 @dataclass
 class LocalizationParams:
-    min_particles: int = 500
-    max_particles: int = 2000
-    kld_err: float = 0.01
-    kld_z: float = 0.99
-    odom_alpha1: float = 0.02
-    odom_alpha2: float = 0.02
-    odom_alpha3: float = 0.02
-    odom_alpha4: float = 0.02
-    update_min_d: float = 0.2
-    update_min_a: float = 0.2
-    resample_interval: int = 2
-    laser_model_type: str = 'likelihood_field'   # amcl's default, or 'likelihood_field_prob'
-    laser_max_beams: int = 120
-    laser_z_hit: float = 0.95
-    laser_z_rand: float = 0.05
-    laser_sigma_hit: float = 0.2
-    laser_likelihood_max_dist: float = 2.0
-    laser_min_range: float = -1.0      # <= 0: the scan's own range_min
-    laser_max_range: float = -1.0      # <= 0: the scan's own range_max
-    recovery_alpha_slow: float = 0.0   # 0: no random particles injected
-    recovery_alpha_fast: float = 0.0
-    bin_size_xy_m: float = 0.5         # KLD / clustering histogram
-    bin_size_yaw_rad: float = math.radians(10.0)
+    min_particles: int = parameter(500, '-', Bounds(1), doc_range='[1, max_particles]')
+    max_particles: int = parameter(2000, '-', doc_range='>= min_particles')
+    kld_err: float = parameter(0.01, '-', OPEN_UNIT)
+    kld_z: float = parameter(0.99, '-', OPEN_UNIT)
+    odom_alpha1: float = parameter(0.02, '-', NON_NEGATIVE)
+    odom_alpha2: float = parameter(0.02, '-', NON_NEGATIVE)
+    odom_alpha3: float = parameter(0.02, '-', NON_NEGATIVE)
+    odom_alpha4: float = parameter(0.02, '-', NON_NEGATIVE)
+    update_min_d: float = parameter(0.2, 'm', NON_NEGATIVE)
+    update_min_a: float = parameter(0.2, 'rad', NON_NEGATIVE)
+    resample_interval: int = parameter(2, '-', Bounds(1))
+    laser_model_type: str = parameter('likelihood_field', '-', OneOf(LASER_MODELS))   # amcl's default first
+    laser_max_beams: int = parameter(120, '-', Bounds(2))
+    laser_z_hit: float = parameter(0.95, '-', UNIT)
+    laser_z_rand: float = parameter(0.05, '-', UNIT)
+    laser_sigma_hit: float = parameter(0.2, 'm', POSITIVE)
+    laser_likelihood_max_dist: float = parameter(2.0, 'm', POSITIVE)
+    laser_min_range: float = parameter(-1.0, 'm')      # <= 0: the scan's own range_min
+    laser_max_range: float = parameter(-1.0, 'm')      # <= 0: the scan's own range_max
+    recovery_alpha_slow: float = parameter(0.0, '-', UNIT)   # 0: no random particles injected
+    recovery_alpha_fast: float = parameter(0.0, '-', UNIT)
+    bin_size_xy_m: float = parameter(0.5, 'm', POSITIVE)         # KLD / clustering histogram
+    bin_size_yaw_rad: float = parameter(math.radians(10.0), 'rad', POSITIVE)
 
     def validate(self):
-        checks = [
-            (1 <= self.min_particles <= self.max_particles, 'need 1 <= min_particles <= max_particles'),
-            (0 < self.kld_err < 1 and 0 < self.kld_z < 1, 'kld_err and kld_z must be in (0, 1)'),
-            (min(self.odom_alpha1, self.odom_alpha2, self.odom_alpha3, self.odom_alpha4) >= 0,
-             'odom_alpha1..4 must be >= 0'),
-            (self.update_min_d >= 0 and self.update_min_a >= 0, 'update_min_d/update_min_a must be >= 0'),
-            (self.resample_interval >= 1, 'resample_interval must be >= 1'),
-            (self.laser_max_beams >= 2, 'laser_max_beams must be >= 2'),
-            (self.laser_model_type in LASER_MODELS,
-             'laser_model_type must be one of %s' % (LASER_MODELS,)),
-            (self.laser_z_hit >= 0 and self.laser_z_rand >= 0 and self.laser_z_hit + self.laser_z_rand > 0,
-             'laser_z_hit and laser_z_rand must be >= 0, not both 0'),
-            (self.laser_sigma_hit > 0 and self.laser_likelihood_max_dist > 0,
-             'laser_sigma_hit and laser_likelihood_max_dist must be > 0'),
-            (0 <= self.recovery_alpha_slow <= 1 and 0 <= self.recovery_alpha_fast <= 1,
-             'recovery alphas must be in [0, 1]'),
-            (self.bin_size_xy_m > 0 and self.bin_size_yaw_rad > 0, 'bin sizes must be > 0'),
-        ]
-        for ok, message in checks:
-            if not ok:
-                raise ValueError(message)
+        """Each field's rule (ros_params.check_fields), then what spans fields."""
+        check_fields(self)
+        if not self.min_particles <= self.max_particles:
+            raise ValueError('~min_particles = %r must be <= max_particles = %r'
+                             % (self.min_particles, self.max_particles))
+        if not self.laser_z_hit + self.laser_z_rand > 0:
+            raise ValueError('~laser_z_hit and ~laser_z_rand must not both be 0')
 
 
 class ParticleFilter:

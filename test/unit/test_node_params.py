@@ -10,6 +10,7 @@ import yaml
 from follower_nav.costmap import CostmapParams
 from follower_nav.global_planner import GlobalPlannerParams
 from follower_nav.local_planner import LocalPlannerParams
+from follower_nav.localization import LocalizationParams
 from follower_nav.map_io import MapServerParams
 from follower_nav.navigator import read_navigation_params
 from follower_nav.ros_params import (Bounds, Each, NonEmpty, OneOf, ParamError, defaults, dict_getter, documented,
@@ -243,3 +244,17 @@ def test_move_base_yaml_documents_the_rules_of_its_costmap_and_planners():
                                                                            sim_dt_s=2.0))))
     with pytest.raises(ParamError, match=r'~costmap/inflation_radius_m = -0.1 must be >= 0'):
         CostmapParams(inflation_radius_m=-0.1).validate()
+
+
+def test_localizer_yaml_documents_the_rules_of_the_filter():
+    entries, problems = check_config_docs.parse(os.path.join(ROOT, 'config', 'localizer.yaml'))
+    assert not problems
+    declared = documented(LocalizationParams)
+    in_yaml = {key: (unit.strip(), normalised(rng)) for key, _value, unit, rng, _meaning in entries if key in declared}
+    assert in_yaml == {key: (unit, normalised(rng)) for key, (unit, rng) in declared.items()}
+    with pytest.raises(ParamError, match=r'~kld_z = 1.0 must be in \(0, 1\)'):
+        LocalizationParams(kld_z=1.0).validate()
+    with pytest.raises(ParamError, match=r'~min_particles = 3000 must be <= max_particles = 2000'):
+        read_dataclass(LocalizationParams, dict_getter({'min_particles': 3000}))
+    with pytest.raises(ParamError, match=r"~laser_model_type = 'beam' must be one of"):
+        read_dataclass(LocalizationParams, dict_getter({'laser_model_type': 'beam'}))
