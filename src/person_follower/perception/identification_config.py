@@ -90,6 +90,7 @@ class TargetIdentifierParams:
     cue_floor_brightness: float = parameter(0.06, '-', POSITIVE)
     cue_floor_gain: float = parameter(0.15, '-', POSITIVE)
     cue_floor_height_m: float = parameter(0.04, 'm', POSITIVE)
+    cue_floor_feet_m: float = parameter(0.05, 'm', POSITIVE)
     cue_stats_rate: float = parameter(0.05, '-', Bounds(0.0, 1.0, low_open=True))
     cue_z_max: float = parameter(8.0, '-', POSITIVE)
     prior_cue_weight: float = parameter(1.0, '-', POSITIVE)
@@ -173,7 +174,7 @@ def identification_from_params(p):
                                   hue_margin=p.learn_hue_margin,
                                   sv_margin=p.learn_sv_margin)
     return TargetIdentification(identifier, estimator, selector, learner, init,
-                                max_feet_height_m=p.max_feet_height_m)
+                                max_feet_height_m=p.max_feet_height_m, identity_model='hsv')
 
 
 def appearance_selector_from_params(p):
@@ -182,7 +183,8 @@ def appearance_selector_from_params(p):
     model = AppearanceModel(p.model_learning_rate, p.model_height_learning_rate)
     stats = CueStats({'torso_colour': p.cue_floor_colour, 'legs_colour': p.cue_floor_colour,
                       'brightness': p.cue_floor_brightness, 'gain': p.cue_floor_gain,
-                      'height': p.cue_floor_height_m}, rate=p.cue_stats_rate, z_max=p.cue_z_max)
+                      'height': p.cue_floor_height_m, 'feet': p.cue_floor_feet_m},
+                     rate=p.cue_stats_rate, z_max=p.cue_z_max)
     combiner = OnlineCombiner(prior_weight=p.prior_cue_weight, prior_intercept=p.prior_intercept,
                               weight_bounds=(low, high), learning_rate=p.classifier_learning_rate,
                               l2=p.classifier_l2)
