@@ -3,7 +3,8 @@ import math
 
 import numpy as np
 
-from person_follower.control.crossing import MovingPerson, PersonTracks, ScanMovers, to_robot_frame, yield_scale
+from person_follower.control.crossing import (MovingPerson, PersonTracks, ScanMovers, robot_path, speed_profile,
+                                              to_robot_frame, yield_scale)
 
 R = 0.25          # robot radius
 CLEAR = 0.2       # required clearance
@@ -41,6 +42,34 @@ def test_someone_walking_at_the_robot_stops_it():
 def test_a_close_person_allows_moving_away_only():
     assert yield_scale(0.6, 0.0, person(-0.6, 0.0), R, CLEAR, 2.0)[0] == 1.0                   # behind: drive off
     assert yield_scale(0.6, 0.0, person(0.6, 0.0), R, CLEAR, 2.0)[0] == 0.0                    # ahead: stand
+
+
+def test_speed_profile_and_path_follow_the_base_limits():
+    t = np.array([0.1, 0.3, 0.6, 1.0])
+    assert np.allclose(speed_profile(0.0, 0.6, t, 1.0, 2.0), [0.1, 0.3, 0.6, 0.6])    # speeding up at 1 m/s^2
+    assert np.allclose(speed_profile(0.6, 0.0, t, 1.0, 2.0), [0.4, 0.0, 0.0, 0.0])    # braking at 2 m/s^2
+    assert np.allclose(speed_profile(0.2, 0.6, t, math.inf, 2.0), 0.6)                 # no limit: at once
+    x, y = robot_path(0.0, 0.6, 0.0, 0.1, 3, 1.0, 2.0)
+    assert np.allclose(x, [0.01, 0.03, 0.06]) and np.allclose(y, 0.0)                   # 0.1, 0.2, 0.3 m/s x 0.1 s
+
+
+def test_a_standing_robot_waits_for_a_walker_passing_close_behind():
+    # Measured in same_colour_crossing (episode 1): a walker crossing 0.6 m behind the robot at
+    # 0.7 m/s, 0.67 m away and closing. The robot stands (v0 = 0) and navigation would speed up at
+    # 0.8 m/s^2: in 0.1 s it gains 8 mm, the walker closes in anyway: no speed keeps them clear, and
+    # driving off past a walker at arm's length is not allowed. Judged at the measured speed
+    # (0: nothing to limit) the pause ended and the robot crept on beside them.
+    walker = person(-0.6, -0.3, 0.0, 0.7)
+    assert yield_scale(0.6, 0.0, walker, R, CLEAR, 2.0, v0_mps=0.0, accel_mps2=0.8, decel_mps2=1.5) == (0.0, 0)
+    # once they are past (1.0 m away, leaving) it drives on
+    assert yield_scale(0.6, 0.0, person(-0.6, 0.8, 0.0, 0.7), R, CLEAR, 2.0, v0_mps=0.0, accel_mps2=0.8)[0] == 1.0
+
+
+def test_someone_overtaking_from_behind_is_driven_away_from():
+    # 1.5 m behind, walking at the robot at 1.2 m/s; 0.7 m (0.25 + 0.25 + 0.2) is kept. Standing,
+    # they are within 0.7 m after (1.5 - 0.7) / 1.2 = 0.67 s (the 7th 0.1 s step); at 0.6 m/s
+    # they close at 0.6 m/s, after 1.33 s (the 14th step): full speed puts the conflict off longest.
+    assert yield_scale(0.6, 0.0, person(-1.5, 0.0, 1.2, 0.0), R, CLEAR, 2.0) == (1.0, 0)
 
 
 def test_robot_frame_rotation():
@@ -112,3 +141,28 @@ def test_navigation_is_paused_for_a_walker_in_the_way():
         out = _drive(controller, t, ((5, 1.5 - 0.05 * k, 0.0),), v=0.5)
     assert out.publish_cmd and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0)
     assert out.note.startswith('navigation paused')
+
+
+def test_a_navigation_pause_holds_while_the_robot_stands():
+    """The pause is judged at the speed navigation would take, not at the robot's measured 0."""
+    from person_follower.control import ControllerConfig, FollowerController, State, TargetObservation
+    controller = FollowerController(ControllerConfig(strategy='predictive'))
+    target = TargetObservation(320.0, 30000.0, (3.0, 0.0), 3.0)
+    t = 0.0
+    for _ in range(20):
+        t = round(t + 0.05, 6)
+        _drive(controller, t, ((1, 3.0, 0.0),), target)
+    for _ in range(10):
+        t = round(t + 0.05, 6)
+        out = _drive(controller, t, ())
+    assert out.state == State.LPP and not out.publish_cmd
+    for k in range(13):                          # standing; a walker crosses 0.9 m ahead at 1 m/s, from 1 m right
+        t = round(t + 0.05, 6)
+        out = _drive(controller, t, ((6, 0.9, -1.0 + 0.05 * k),), v=0.0)
+        if k >= 5:      # a velocity from 0.2 s of sightings on; navigation speeding up would meet them
+            assert out.publish_cmd and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0), (k, out)
+            assert out.note.startswith('navigation paused'), out.note
+    for k in range(12):                          # past, 1.5 m to the left and walking on: navigation drives
+        t = round(t + 0.05, 6)
+        out = _drive(controller, t, ((6, 0.9, 1.5 + 0.05 * k),), v=0.0)
+    assert not out.publish_cmd, out

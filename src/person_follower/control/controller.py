@@ -499,14 +499,20 @@ class FollowerController:
         return to_robot_frame(movers, pose)
 
     def _pause_navigation_for_people(self, now_s, robot, scan):
-        """While navigation drives, a person predicted to come too close at the robot's measured
-        velocity makes the controller command zero (over navigation, through the velocity mux)."""
+        """While navigation drives, a person predicted to come too close makes the controller
+        command zero (over navigation, through the velocity mux). The controller does not see
+        navigation's command: it judges navigation speeding up from the measured speed to
+        max_linear_mps (at max_linear_accel_mps2) on the measured turn. Judged at the measured
+        speed alone, a pause would end as soon as the robot stood (a standing robot meets nobody)
+        and navigation would creep on into the person, pause after pause."""
         people = self._people_around(now_s, robot, scan)
         if people is None or not len(people):
             return
         lim = self.safety.limits
-        scale, who = yield_scale(robot.v_mps, robot.w_radps, people, lim.robot_half_width_m,
-                                 lim.person_clearance_m, lim.crossing_horizon_s)
+        v_mps = robot.v_mps if robot.v_mps < 0.0 else max(robot.v_mps, lim.max_linear_mps)
+        scale, who = yield_scale(v_mps, robot.w_radps, people, lim.robot_half_width_m,
+                                 lim.person_clearance_m, lim.crossing_horizon_s, v0_mps=robot.v_mps,
+                                 accel_mps2=lim.max_linear_accel_mps2, decel_mps2=lim.max_linear_decel_mps2)
         if scale < 1.0:
             self._out.publish_cmd = True
             self._out.cmd_v_mps, self._out.cmd_w_radps = self.safety.stop(now_s)

@@ -7,10 +7,12 @@ its path from the side is in front only when it is too late. Here the people are
   their velocity over the last `window_s`;
 - ScanMovers: person-sized blobs of the scan that move (the camera sees 60 degrees, the LiDAR
   all round), tracked from scan to scan in the map;
-- yield_scale: the largest fraction of the commanded speed at which the robot, driving its arc,
-  keeps every predicted person (constant velocity over `horizon_s`) farther than the robot's
-  radius + the person's radius + the clearance; 0 when even standing, or moving as asked, would
-  bring one closer inside that distance (the robot stands and lets them pass).
+- yield_scale: the largest fraction of the commanded speed at which the robot, driving its arc
+  from the speed it has now at the base's acceleration limits, keeps every predicted person
+  (constant velocity over `horizon_s`) farther than the robot's radius + the person's radius +
+  the clearance; 0 (stand, braking at the base's limit) when no speed keeps them clear and
+  standing is no worse (the robot lets them pass), or the speed that puts the first conflict
+  off longest (driving away from someone overtaking it from behind).
 Plain numpy, no ROS: the controller node and the lockstep runner feed the same objects.
 """
 import math
@@ -156,31 +158,67 @@ def to_robot_frame(people: Sequence[MovingPerson], pose_xy_yaw: Tuple[float, flo
     return np.array(out, dtype=float)
 
 
+WALKING_MPS = 0.3   # a person this fast is walking (ScanMovers' default min_speed_mps): not to be driven past
+
+
+def speed_profile(v0_mps: float, target_mps: float, t_s: np.ndarray, accel_mps2: float,
+                  decel_mps2: float) -> np.ndarray:
+    """The robot's speed at the times t_s going from v0 to target at the base's limits: `accel`
+    while |v| rises (same sign), `decel` while it falls or reverses (math.inf: at once)."""
+    rising = abs(target_mps) > abs(v0_mps) and v0_mps * target_mps >= 0.0
+    rate = accel_mps2 if rising else decel_mps2
+    if not math.isfinite(rate):
+        return np.full_like(t_s, target_mps)
+    return v0_mps + np.clip(target_mps - v0_mps, -rate * t_s, rate * t_s)
+
+
+def robot_path(v0_mps: float, target_mps: float, w_radps: float, dt_s: float, steps: int,
+               accel_mps2: float, decel_mps2: float) -> Tuple[np.ndarray, np.ndarray]:
+    """(x, y) of the robot (robot frame) at dt, 2 dt, ... steps dt, turning at w while its speed
+    follows speed_profile (each interval driven at its end speed, heading at its middle)."""
+    t = dt_s * np.arange(1, steps + 1)
+    v = speed_profile(v0_mps, target_mps, t, accel_mps2, decel_mps2)
+    heading = w_radps * (t - 0.5 * dt_s)
+    return np.cumsum(v * np.cos(heading) * dt_s), np.cumsum(v * np.sin(heading) * dt_s)
+
+
 def yield_scale(v_mps: float, w_radps: float, people_robot: np.ndarray, robot_radius_m: float,
                 clearance_m: float, horizon_s: float, dt_s: float = 0.1,
-                scales: Sequence[float] = (1.0, 0.8, 0.6, 0.4, 0.2)) -> Tuple[float, int]:
-    """(largest scale of v that keeps everyone clear over the horizon, index of the person that
-    limits it or -1). A person who gets closer than robot + person radius + clearance while the
-    robot drives the arc (scale x v, w) is a conflict; one already that close is a conflict only
-    if the distance shrinks. Scale 0 (standing) is the answer when no scale is clear."""
+                scales: Sequence[float] = (1.0, 0.8, 0.6, 0.4, 0.2), v0_mps: Optional[float] = None,
+                accel_mps2: float = math.inf, decel_mps2: float = math.inf) -> Tuple[float, int]:
+    """(the scale of v to drive at, index of the person that limits it or -1).
+
+    Each candidate, scale x v for each of `scales` and then standing (0), is driven on the arc
+    (w) from the robot's speed now, v0_mps (default: already at the candidate's speed), at the
+    base's acceleration and deceleration limits, for horizon_s. A person who gets closer than
+    robot + person radius + clearance is a conflict; one already that close is a conflict only
+    if the distance shrinks, or, walking (WALKING_MPS or faster), if the robot moves at all: it
+    does not drive off past someone walking by at arm's length (nor a robot standing for a
+    passer-by creep on beside them). The answer is the largest clear candidate; when none is
+    clear, the one whose first conflict comes latest, standing when equal."""
     if not len(people_robot) or v_mps == 0.0:
         return 1.0, -1
-    t = np.arange(dt_s, horizon_s + 1e-9, dt_s)
+    steps = max(1, int(round(horizon_s / dt_s)))
+    t = dt_s * np.arange(1, steps + 1)
     px = people_robot[:, 0][:, None] + people_robot[:, 2][:, None] * t[None, :]
     py = people_robot[:, 1][:, None] + people_robot[:, 3][:, None] * t[None, :]
     limit = robot_radius_m + people_robot[:, 4] + clearance_m
     now = np.hypot(people_robot[:, 0], people_robot[:, 1])
-    worst = -1
-    for scale in scales:
-        v = scale * v_mps
-        if abs(w_radps) < 1e-6:
-            rx, ry = v * t, np.zeros_like(t)
-        else:
-            r = v / w_radps
-            rx, ry = r * np.sin(w_radps * t), r * (1.0 - np.cos(w_radps * t))
+    walking_close = (now < limit) & (np.hypot(people_robot[:, 2], people_robot[:, 3]) >= WALKING_MPS)
+    best = (-1, 0.0, -1)              # (first conflict step, scale, who) of the least bad candidate
+    worst = -1                        # the person limiting the last candidate ruled out
+    for scale in tuple(scales) + (0.0,):
+        target = scale * v_mps
+        start = target if v0_mps is None else v0_mps
+        rx, ry = robot_path(start, target, w_radps, dt_s, steps, accel_mps2, decel_mps2)
         d = np.hypot(px - rx[None, :], py - ry[None, :])
         conflict = (d < limit[:, None]) & (d < now[:, None] - 1e-3)
+        moves = np.abs(speed_profile(start, target, t, accel_mps2, decel_mps2)) > 1e-6
+        conflict |= walking_close[:, None] & moves[None, :]
         if not conflict.any():
             return scale, worst
-        worst = int(np.argmax(conflict.any(axis=1)))
-    return 0.0, worst
+        step = int(np.argmax(conflict.any(axis=0)))
+        who = worst = int(np.argmax(conflict[:, step]))
+        if step >= best[0]:
+            best = (step, scale, who)
+    return best[1], best[2]

@@ -268,7 +268,8 @@ class SafetyLayer:
                     note = 'obstacle slow-down on the arc (%.2f m free, v %.2f, w %.2f)' % (free_m, v_mps, w)
         if v != 0.0 and people is not None and len(people):
             scale, who = yield_scale(v, w, people, lim.robot_half_width_m, lim.person_clearance_m,
-                                     lim.crossing_horizon_s)
+                                     lim.crossing_horizon_s, v0_mps=self.last_v_mps,
+                                     accel_mps2=lim.max_linear_accel_mps2, decel_mps2=lim.max_linear_decel_mps2)
             if scale < 1.0:
                 v *= scale
                 x, y = people[who, 0], people[who, 1]
