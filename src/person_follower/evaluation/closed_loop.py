@@ -37,7 +37,7 @@ import yaml
 from follower_nav.localization import Localizer, compose, read_localizer_params
 from follower_nav.map_io import load_map
 from follower_nav.navigator import NavState, build_navigator
-from follower_nav.ros_params import dict_getter, read_value
+from follower_nav.ros_params import dict_getter, read_config, read_value
 from person_follower.control.controller import ControllerConfig, FollowerController
 from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFrame, RobotPose, Scan, State,
                                                 TargetObservation)
@@ -164,7 +164,7 @@ class StackConfig:
         controller_values = merge_overlay(load_config('follower_controller', cfg), profile.get('follower_controller'))
         controller_values['strategy'] = options.strategy
         controller_values['random_seed'] = int(options.seed) & 0x7FFFFFFF
-        self.controller = ControllerConfig.from_dict(controller_values, require_all=True)   # as the node
+        self.controller = read_config(ControllerConfig, controller_values, required=True)   # as the node
 
 
 class FollowerPipeline(Policy):
@@ -275,7 +275,9 @@ class FollowerPipeline(Policy):
         view = None       # a belief predictor thins its belief where a frame without the target looked
         if target is None and frame.depth is not None and self.online.keeps_belief:
             i = self.intrinsics
-            view = view_from_camera(t, frame.depth, i.fx, i.cx, i.cy, *frame.camera_to_map)
+            # The people the frame showed but did not identify: as the node passes them on (FrameVerdict).
+            others = [p.position_map[:2] for p in people if p.position_map is not None]
+            view = view_from_camera(t, frame.depth, i.fx, i.cx, i.cy, *frame.camera_to_map, people_xy=others)
         self.online.observe(t, t, xy if target is not None else None, view)
         self.last_choice = Choice(t, box, xy)
         self.sink.add_choice(t, box, xy)
