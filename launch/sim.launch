@@ -34,7 +34,7 @@
   <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
   <arg name="diagnostics" default="true" doc="run diagnostic_aggregator: /diagnostics_agg, rosrun person_follower rosdiagnostic"/>
-  <arg name="target_waits_for_init" default="true" doc="the target stays at its start (past its start delay) while /follower_controller/state says INIT, as the paper's target stood until learned"/>
+  <arg name="target_waits_for_init" default="$(arg stack)" doc="the target stays at its start (past its start delay) while /follower_controller/state says INIT (or nothing yet), as the paper's target stood until learned; only with a follower that publishes it (default: with stack)"/>
 
   <param name="/use_sim_time" value="true"/>
 
