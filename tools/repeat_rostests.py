@@ -2,7 +2,7 @@
 """Run rostests several times in a row, optionally beside busy processes (make rostest-repeat).
 
     tools/repeat_rostests.py --times 5 --busy 2                        # every test/ros/*.test
-    tools/repeat_rostests.py --times 10 test/ros/follow_belief_door.test
+    tools/repeat_rostests.py --times 10 test/ros_episodes/follow_belief_door.test
 
 A flaky test is a failing test, and one green run says little about the next: CI runs on
 two cores that may be shared. Each run is tools/run_tests.py's own rostest run (its own
@@ -11,7 +11,9 @@ on the CPU for the whole repetition, as a loaded machine would (issue 14, item 7
 rostest passes 5 times in a row with two busy processes beside it). The load average is
 recorded with every run. A failed run's console log is kept as
 ``--out``/<test>_<run>.log; ``--out``/repeat.json gathers, per test: runs, passes, the
-longest streak of passes, the failures with their reasons and the wall times.
+longest streak of passes, the failures with their reasons and the wall times; a failed run's
+report folder (results/tests/<test>/, written by tests such as follow_belief_door) is kept as
+``--out``/<test>_<run>/.
 
 Exit status 0 only when every run of every test passed.
 """
@@ -66,7 +68,7 @@ def summarise(runs_by_test, times, busy):
         tests[name] = dict(
             runs=len(runs), passed=sum(flags), longest_pass_streak=longest_streak(flags),
             wall_s=[r['wall_s'] for r in runs],
-            failures=[{k: r[k] for k in ('run', 'reasons', 'loadavg', 'log') if k in r} for r in runs
+            failures=[{k: r[k] for k in ('run', 'reasons', 'loadavg', 'log', 'report') if k in r} for r in runs
                       if not r['passed']])
     total_runs = sum(t['runs'] for t in tests.values())
     total_passed = sum(t['passed'] for t in tests.values())
@@ -113,6 +115,14 @@ def main(argv=None):
                     kept = os.path.join(args.out, '%s_%d.log' % (name, k))
                     shutil.copyfile(os.path.join(run_tests.RESULTS, 'rostest-%s.log' % name), kept)
                     record['log'] = os.path.relpath(kept, run_tests.ROOT)
+                    # A test's own report folder (results/tests/<test>/: metrics, trajectory plot),
+                    # which the next run would overwrite.
+                    report = os.path.join(run_tests.RESULTS, name)
+                    if os.path.isdir(report):
+                        kept_report = os.path.join(args.out, '%s_%d' % (name, k))
+                        shutil.rmtree(kept_report, ignore_errors=True)
+                        shutil.copytree(report, kept_report)
+                        record['report'] = os.path.relpath(kept_report, run_tests.ROOT)
                 runs.append(record)
                 verdict = 'passed' if record['passed'] else 'FAILED'
                 print('repeat: %s run %d/%d %s (load %s)' % (name, k, args.times, verdict,
