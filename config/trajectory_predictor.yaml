@@ -71,6 +71,7 @@ belief:                            # -, any: parameters of the belief predictor 
   forecast_period_s: 0.5           # s, > 0: spacing of the forecast snapshots
   forecast_step_s: 0.25            # s, > 0: longest step of a forecast's walk
   exhausted_evidence: 0.02         # -, [0, 1]: with less of the seeded belief left unrefuted, the belief gives no prediction
+  loss_settle_s: 0.3               # s, >= 0: frames this soon after the last sighting (the follower's lost_timeout_s) thin the seed but are not evidence against it (the target was lost because it went out of view)
   robot_speed_mps: 0.5             # m/s, > 0: the robot's travel speed, for a viewpoint's travel time
   robot_turn_radps: 0.8            # rad/s, > 0: the robot's turn rate, for the time to look the right way
   robot_clearance_m: 0.35          # m, >= 0: routes to the viewpoints keep this far from walls

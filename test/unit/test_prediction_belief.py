@@ -223,7 +223,7 @@ def test_passing_a_doorway_some_walk_through_it():
 def test_what_the_camera_saw_loses_weight_by_the_detection_probability():
     times, positions = straight_walk((0.0, 0.0), (1.0, 0.0))
     belief = TargetBelief(BeliefParams.from_dict(dict(num_particles=1000, seed_position_std_m=0.5,
-                                                      heading_diffusion_rad=0.0)), None)
+                                                      heading_diffusion_rad=0.0, loss_settle_s=0.0)), None)
     belief.seed(times, positions)
     t = times[-1]
     # A camera 3 m behind, looking along +x, seeing everything up to 7 m ahead in a 1 rad field.
@@ -238,6 +238,16 @@ def test_what_the_camera_saw_loses_weight_by_the_detection_probability():
     assert float(np.sum(belief.weights[seen])) == pytest.approx(0.15 * expected / (1.0 - 0.85 * expected),
                                                                 rel=1e-6) or belief.effective_sample_size() > 0
     assert float(np.sum(belief.weights)) == pytest.approx(1.0)
+    # With loss_settle_s (0.3 s), the same frame at the loss thins the seed alike but is no evidence.
+    settling = TargetBelief(BeliefParams.from_dict(dict(num_particles=1000, seed_position_std_m=0.5,
+                                                        heading_diffusion_rad=0.0)), None)
+    settling.seed(times, positions)
+    assert settling.observe_unseen(view) == pytest.approx(expected)
+    assert settling.evidence == 1.0
+    assert float(np.sum(settling.weights[seen])) == pytest.approx(float(np.sum(belief.weights[seen])))
+    later = CameraView(t + 0.31, view.origin_xy, 0.0, view.bearings_rad, view.depths_m)
+    settling.observe_unseen(later)
+    assert settling.evidence < 1.0
 
 
 def test_frames_that_keep_seeing_nothing_refute_the_belief():
@@ -405,3 +415,47 @@ def test_walkable_space_openings_on_a_hand_made_map():
     up = space.is_open(corridor, np.full(2, math.pi / 2))
     assert up.tolist() == [False, True]               # only below the doorway is there room upwards
     assert space.is_walkable(np.array([[2.0, 1.1], [2.0, 0.55], [2.0, 3.0]])).tolist() == [True, False, False]
+
+
+def recorded_door_loss():
+    """The track and the camera frames of a recorded loss (lockstep, tune_door_after_corner, belief,
+    seed 1 episode 0, natural walker; test/data/recovery/recorded/README.md)."""
+    data = np.load(os.path.join(ROOT, 'test', 'data', 'recovery', 'recorded', 'tune_door_loss.npz'))
+    offsets = np.concatenate([[0], np.cumsum(data['view_people_count'])])
+    views = [CameraView(float(t), tuple(data['view_origin_xy'][i]), float(data['view_yaw_rad'][i]),
+                        data['view_bearings_rad'][i], data['view_depths_m'][i],
+                        data['view_people_xy'][offsets[i]:offsets[i + 1]])
+             for i, t in enumerate(data['view_stamp_s'])]
+    return data['track_times_s'], data['track_xy_m'], views
+
+
+def test_the_frames_of_the_loss_itself_are_no_evidence_against_the_belief():
+    # Recorded: the target walks north up the corridor (x in [10, 12]) toward the doorway in its
+    # right wall (y in [2.6, 3.6]) and goes out of view behind the corner (10, 1.1); it is last
+    # measured at (11.14, 2.30), 0.14 m east of where it was. In the next 0.2 s the camera sees
+    # 92 %, 69 %, 28 %, 11 % of the belief: the seed's part on the visible side of the occluding
+    # corner. The target then walks into the room (it is never in view again before 21 s). Counted
+    # as evidence, those first frames leave 6 % of the seed, and the corridor's views take the
+    # rest below exhausted_evidence (2 %) at 18.5 s with about two thirds of the belief in the
+    # room, where the target is: "refuted". Conditioning the seed on them instead (loss_settle_s)
+    # keeps the belief alive with the same particles.
+    occupancy_map = load_map(os.path.join(TUNING_MAPS, 'tune_door_after_corner.yaml'))
+    times, positions, views = recorded_door_loss()
+    outcome = {}
+    for settle_s in (0.0, 0.3):
+        params = BeliefParams.from_dict(dict(loss_settle_s=settle_s))
+        belief = TargetBelief(params, WalkableSpace(occupancy_map, params.body_clearance_m, params.opening_range_m),
+                              np.random.default_rng(0))
+        belief.seed(times, positions)
+        exhausted_at = None
+        for view in views:
+            belief.observe_unseen(view)
+            if belief.exhausted and exhausted_at is None:
+                exhausted_at = view.stamp_s
+        in_room = float(np.sum(belief.weights[belief.xy[:, 0] > 12.2]))
+        outcome[settle_s] = (exhausted_at, belief.evidence, in_room)
+    exhausted_at, evidence, in_room = outcome[0.0]
+    assert exhausted_at is not None and exhausted_at < 19.5 and in_room > 0.5
+    exhausted_at, evidence, in_room = outcome[0.3]
+    assert exhausted_at is None and evidence > 0.05 and in_room > 0.5
+    assert BeliefParams().loss_settle_s == 0.3

@@ -79,6 +79,7 @@ class BeliefParams:
     forecast_period_s: float = 0.5
     forecast_step_s: float = 0.25           # longest step of a forecast's walk
     exhausted_evidence: float = 0.02        # less than this of the seeded belief left: it is refuted
+    loss_settle_s: float = 0.3              # frames this soon after the last sighting: seed, not evidence
     # viewpoints
     robot_speed_mps: float = 0.5            # travel time to a viewpoint
     robot_turn_radps: float = 0.8
@@ -132,7 +133,8 @@ class BeliefParams:
         for name in ('seed_position_std_m', 'seed_heading_std_rad', 'seed_speed_std_fraction',
                      'heading_diffusion_rad', 'speed_diffusion_mps', 'body_clearance_m', 'fov_margin_rad',
                      'occlusion_margin_m', 'min_range_m', 'robot_clearance_m', 'viewpoint_clearance_m',
-                     'standing_speed_mps', 'opening_lookback_m', 'unidentified_person_radius_m', 'seed'):
+                     'standing_speed_mps', 'opening_lookback_m', 'unidentified_person_radius_m', 'loss_settle_s',
+                     'seed'):
             need(name, getattr(self, name) >= 0, '>= 0')
         for name in ('random_heading_fraction', 'stop_fraction', 'branch_probability', 'detection_probability',
                      'resample_fraction', 'exhausted_evidence'):
@@ -549,14 +551,22 @@ class TargetBelief:
             self.weights[:] = 1.0 / self.weights.size
         else:
             self.weights /= total
-        self.log_evidence += math.log(max(keep, 1e-300))
+        if view.stamp_s - self.seed_time_s >= self.params.loss_settle_s:
+            # The frames before the loss is declared show where the target just went out of view:
+            # they condition the seed (its spread round a last position measured at the edge of an
+            # occluder falls partly on the visible side) but are no evidence against it: the target
+            # was lost because it was hidden. Counted, they refuted 94 % of a seed whose hidden part
+            # was right (tune_door_after_corner: the belief was then "refuted" with the target in
+            # the room where 72 % of it was; docs/prediction.md).
+            self.log_evidence += math.log(max(keep, 1e-300))
         self.frames_seen += 1
         self._maybe_resample()
         return mass
 
     @property
     def evidence(self):
-        """How much of the seeded belief the frames since the loss have left unrefuted, in (0, 1]."""
+        """How much of the seeded belief (conditioned on the frames of the loss, the first loss_settle_s
+        after the last sighting) the later frames have left unrefuted, in (0, 1]."""
         return math.exp(self.log_evidence)
 
     @property
