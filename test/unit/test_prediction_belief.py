@@ -459,3 +459,11 @@ def test_the_frames_of_the_loss_itself_are_no_evidence_against_the_belief():
     exhausted_at, evidence, in_room = outcome[0.3]
     assert exhausted_at is None and evidence > 0.05 and in_room > 0.5
     assert BeliefParams().loss_settle_s == 0.3
+    # The doorway branch itself is not thin: walked on 6 s without any frame, about
+    # branch_probability (0.35) of the seed turns into the room.
+    params = BeliefParams()
+    belief = TargetBelief(params, WalkableSpace(occupancy_map, params.body_clearance_m, params.opening_range_m),
+                          np.random.default_rng(0))
+    belief.seed(times, positions)
+    belief.advance(times[-1] + 6.0)
+    assert 0.25 < np.mean(belief.xy[:, 0] > 12.2) < 0.5
