@@ -8,7 +8,7 @@ from person_follower.perception.detector import Detection
 from person_follower.perception.identifier import (ColourIdentifier, HsvRange, HsvRangeLearner,
                                                    TargetSelector, TorsoRoi)
 from person_follower.perception.pipeline import InitSettings, TargetIdentification, draw_debug
-from person_follower.perception.position import (CameraIntrinsics, DepthPositionEstimator, back_project,
+from person_follower.perception.position import (CameraIntrinsics, DepthPositionEstimator, back_project, median,
                                                  bearing_rad, camera_distance, depth_to_metres,
                                                  matrix_quaternion,
                                                  optical_frame_in_map, paper_bearing_rad, paper_map_position,
@@ -241,3 +241,21 @@ def test_the_identity_model_has_one_default_the_identifiers_parameter():
     assert load_config('target_identifier')['identity_model'] == default
     assert identification_from_config({})[1].identity_model == default
     assert identification_from_config({'identity_model': 'hsv'})[1].identity_model == 'hsv'
+
+
+def test_median_is_numpys_to_the_bit():
+    """The partition median the hot path uses is np.median's value, bit for bit (decisions unchanged)."""
+    assert median(np.array([3.0, 1.0, 2.0])) == 2.0
+    assert median(np.array([4.0, 1.0, 3.0, 2.0])) == 2.5
+    rng = np.random.default_rng(3)
+    for n in (1, 2, 3, 10, 11, 257, 400):
+        for dtype in (np.float64, np.float32):
+            values = (rng.random(n) * 7.3).astype(dtype)
+            assert median(values) == np.median(values)
+            assert median(values).dtype == np.median(values).dtype
+            points = rng.normal(size=(n, 3)).astype(dtype)
+            assert np.array_equal(median(points, axis=0), np.median(points, axis=0))
+    with_nan = np.array([1.0, np.nan, 2.0])
+    assert math.isnan(median(with_nan)) and math.isnan(np.median(with_nan))
+    assert np.isnan(median(np.array([[1.0, 2.0], [np.nan, 3.0], [0.0, 1.0]]), axis=0)[0])
+    assert median(np.array([5, 1, 2])) == np.median(np.array([5, 1, 2]))      # integers: np.median itself

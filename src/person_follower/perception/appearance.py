@@ -54,6 +54,7 @@ import cv2
 import numpy as np
 
 from person_follower.geometry import iou
+from person_follower.perception.position import median
 
 HUE_BINS = 12
 SATURATION_EDGES = (0.05, 0.12, 0.25, 0.45, 0.7)   # saturation bands (S / 255); below the first: achromatic
@@ -276,7 +277,7 @@ class AppearanceModel:
             # One gain for the whole person (the light where they stand): the median shift of
             # log V over the parts' percentiles; what it does not explain is the brightness residual.
             shifts = np.concatenate(parts)
-            gain = float(np.median(shifts))
+            gain = float(median(shifts))
             out['gain'] = abs(gain)
             out['brightness'] = float(np.mean(np.abs(shifts - gain)))
         if self.height_m is not None and math.isfinite(descriptor.height_m):

@@ -45,6 +45,24 @@ class CameraIntrinsics:
         return cls(fx=k[0], fy=k[4], cx=k[2], cy=k[5], skew=k[1], width=int(width), height=int(height))
 
 
+def median(values, axis=None):
+    """``np.median(values, axis)`` for a float array of 1 dimension (``axis`` None) or 2 (``axis`` 0), the
+    same value, without np.median's generic machinery (ten times slower than the partition it does on the
+    few hundred depths of a person; some 25 medians a frame). NaN anywhere: NaN, as np.median."""
+    a = np.asarray(values)
+    if a.dtype.kind != 'f' or a.ndim != (1 if axis is None else 2) or axis not in (None, 0) or a.shape[0] == 0:
+        return np.median(a, axis=axis)
+    n = a.shape[0]
+    half = n // 2
+    kth = [half - 1, half, n - 1] if n % 2 == 0 else [half, n - 1]
+    part = np.partition(a, kth, axis=0)     # NaN sorts last, as np.median checks
+    if np.isnan(part[n - 1]).any():
+        return np.median(a, axis=axis)
+    if n % 2:
+        return part[half] if axis is None else part[half].copy()
+    return (part[half - 1] + part[half]) / a.dtype.type(2)
+
+
 def project(points, intrinsics):
     """Eq. 1: pixels (u, v) of camera-frame points (N x 3 or 3,)."""
     p = np.asarray(points, dtype=float)
@@ -190,7 +208,7 @@ class DepthPositionEstimator:
         if samples is None or len(samples[2]) < self.min_valid_pixels:
             return None
         u, v, z = samples
-        keep = np.abs(z - np.median(z)) <= self.depth_band_m
+        keep = np.abs(z - median(z)) <= self.depth_band_m
         if int(keep.sum()) < self.min_valid_pixels:
             return None
         return u[keep], v[keep], z[keep]
@@ -212,7 +230,7 @@ class DepthPositionEstimator:
             depth_m, u_min + int(_STRIP_COLS[0] * w), v_min + int(_STRIP_ROWS[0] * h),
             u_min + int(math.ceil(_STRIP_COLS[1] * w)), v_min + int(math.ceil(_STRIP_ROWS[1] * h)),
             self.pixel_stride))
-        return None if strip is None else float(np.median(strip[2]))
+        return None if strip is None else float(median(strip[2]))
 
     def estimate(self, depth_m, box, intrinsics):
         """PositionEstimate of the person in ``box``, or None without enough valid depth.
@@ -246,11 +264,11 @@ class DepthPositionEstimator:
         return PositionEstimate(point=axis, top_point=top, bottom_point=bottom,
                                 distance_m=camera_distance(axis), bearing_rad=bearing_rad(axis),
                                 valid_pixels=len(samples[2]), roi=roi,
-                                surface_depth_m=float(np.median(samples[2])))
+                                surface_depth_m=float(median(samples[2])))
 
     def _robust_centre(self, points):
         if self.method == 'median':
-            return np.median(points, axis=0)
+            return median(points, axis=0)
         import pcl
         cloud = pcl.PointCloud(points.astype(np.float32))
         if self.voxel_size_m > 0:
