@@ -169,6 +169,19 @@ def test_combiner_starts_from_the_prior_and_learns_which_cue_separates_the_hard_
     assert probability(combiner.log_odds({'legs_colour': 3.0, 'height': 0.5})) < 0.5
 
 
+def test_combiner_learns_the_same_model_from_the_same_frames():
+    """SGDClassifier shuffled each step's rows with numpy's unseeded global random state: two runs of
+    one evaluation episode learned different weights (log-odds apart by 1e-12 after 44 frames of the
+    identification bench, then growing) and were not reproducible."""
+    def learned():
+        combiner = OnlineCombiner(learning_rate=0.05)
+        for k in range(30):
+            combiner.update({'torso_colour': 0.1 * (k % 3)},
+                            [{'legs_colour': 3.0, 'height': 0.5}, {'torso_colour': 2.5}, {'gain': 1.0 + 0.1 * k}])
+        return combiner.weights, combiner.intercept
+    assert learned() == learned()
+
+
 def selector(**settings):
     return AppearanceSelector(AppearanceModel(), CueStats(FLOORS), OnlineCombiner(), SelectorSettings(**settings))
 

@@ -335,7 +335,8 @@ class OnlineCombiner:
     Starts from the calibrated prior (``prior_weight`` for every cue, intercept
     ``prior_intercept``: all cues typical gives sigmoid(b)); each certain frame is one
     ``SGDClassifier.partial_fit`` step (log loss) with the target as the positive and the
-    others as negatives, each class weighted to half of the step. Weights are clipped to
+    others as negatives, each class weighted to half of the step, the rows in that order
+    (deterministic: the same frames, the same model). Weights are clipped to
     ``weight_bounds`` after each step.
     """
 
@@ -347,8 +348,10 @@ class OnlineCombiner:
         self.cues = tuple(cues)
         self.weight_bounds = (float(weight_bounds[0]), float(weight_bounds[1]))
         self.prior_intercept = float(prior_intercept)
+        # No shuffle: SGDClassifier shuffles each step's rows with numpy's global random state, unseeded
+        # here, so the same frames gave another model on every run (an evaluation was not reproducible).
         self._clf = SGDClassifier(loss='log_loss', learning_rate='constant', eta0=float(learning_rate),
-                                  alpha=float(l2))
+                                  alpha=float(l2), shuffle=False)
         n = len(self.cues)
         self._clf.partial_fit(np.zeros((2, n)), [0, 1], classes=[0, 1], sample_weight=[0.0, 0.0])
         # The features are -z: a larger distance can only lower the probability.
