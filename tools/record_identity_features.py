@@ -2,13 +2,14 @@
 """Record what the appearance selector was given in one evaluation episode, for a unit test.
 
     tools/record_identity_features.py SCENARIO EPISODE OUT.json.gz [--until S] [--seed 1]
-        [--config-dir DIR] [--patience waits]
+        [--config-dir DIR] [--patience waits] [--no-randomise]
 
 Runs the episode as tools/evaluate.py does (paper/lr, ground_truth boxes, the same
 perturbation from seed, scenario and episode) with ``identity_model: appearance`` and writes,
 up to ``--until`` seconds, INIT's descriptors and every frame's candidates (descriptor,
-box-fraction descriptor, map position, box, reliability), the controller's gates, and which
-candidate the judge's truth says is the target (IoU >= 0.5 with the target's truth box).
+box-fraction descriptor, map position, box, reliability), the controller's gates, which
+candidate the judge's truth says is the target (IoU >= 0.5 with the target's truth box) and
+whether the target is in the image at all (``target_in_view``).
 test/unit/identity_replay.py replays such a file through a fresh selector built from
 config/target_identifier.yaml: features of our own renderer, no image is stored.
 """
@@ -60,6 +61,7 @@ def main(argv=None):
     ap.add_argument('--until', type=float, default=float('inf'))
     ap.add_argument('--seed', type=int, default=1)
     ap.add_argument('--patience', default='waits')
+    ap.add_argument('--no-randomise', action='store_true', help='the scenario as written (as the ROS demo runs it)')
     ap.add_argument('--config-dir', default=os.path.join(ROOT, 'config'))
     args = ap.parse_args(argv)
     work = tempfile.mkdtemp(prefix='identity_features_')
@@ -93,18 +95,20 @@ def main(argv=None):
         scenario = args.scenario
         if not os.path.exists(scenario):
             scenario = os.path.join(ROOT, 'scenarios', scenario + '.yaml')
-        spec = EpisodeSpec(scenario, 'paper', 'lr', args.episode, args.seed, patience=args.patience,
-                           config_dir=config_dir)
+        spec = EpisodeSpec(scenario, 'paper', 'lr', args.episode, args.seed, randomise=not args.no_randomise,
+                           patience=args.patience, config_dir=config_dir)
         metrics, record = run_spec(spec, keep_record=True)
     finally:
         shutil.rmtree(work, ignore_errors=True)
     for frame in recorded['frames']:
         truth = record.truth_frames.get(time_key(frame['time_s']), [])
         target_boxes = [b.box for b in truth if b.is_target]
+        frame['target_in_view'] = bool(target_boxes)     # the judge's truth: the target is in the image
         for c in frame['candidates']:
             c['is_target'] = bool(c['box'] is not None and target_boxes
                                   and iou(tuple(c['box']), target_boxes[0]) >= IOU_MATCH)
-    recorded['episode_metrics'] = {k: metrics[k] for k in ('success', 'wrong_target_frames', 'tracking_rate')}
+    recorded['episode_metrics'] = {k: metrics[k] for k in ('success', 'wrong_target_frames', 'tracking_rate', 'frames',
+                                                           'tracked_frames')}
     with gzip.open(args.out, 'wt') as f:
         json.dump(recorded, f, separators=(',', ':'))
     print('%s: %d frames, episode %s' % (args.out, len(recorded['frames']), recorded['episode_metrics']))

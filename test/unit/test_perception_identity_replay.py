@@ -101,3 +101,26 @@ def test_a_false_detection_on_part_of_the_targets_body_is_not_kept_as_its_track(
             if c['descriptor'] is not None:
                 c['descriptor']['feet_height_m'] = float('nan')
     assert runs_not_chosen(frames) <= runs_not_chosen(replay(recorded))
+
+
+def test_the_identifier_is_not_what_bounds_the_tracking_rate_on_paper_two_corners():
+    """paper_two_corners as written (``--no-randomise``: no detector misses, the walkers' own speeds; as
+    make demo runs it), lockstep, ground_truth boxes, the sprites, recorded on main 7831e10: tracking
+    rate 0.811 (883 of 1089 judged frames). The target was in the image in 922 frames and detected in
+    887; the selector chose it in 883 of them, each frame it missed alone (the legs colour and
+    brightness residual mid-stride, 4 frames). The suspicion that the legs model, learned from 10
+    frames at INIT (less than a gait cycle), rejects the walking target for runs of frames does not
+    hold on this scenario: what the tracking rate lacks is the time the target is out of view round
+    the corners (4.7 s and 3.0 s) and the frames the detector misses. This fails if a change to the
+    model makes it refuse the visible target (more than 1 % of its detected frames, or any run of
+    misses as long as the controller's lost timeout) or take anyone else."""
+    recorded = load('two_corners_as_written.json.gz')
+    frames = replay(recorded)
+    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong == []
+    detected = sum(1 for f in frames if any(f.is_target))
+    chosen = sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen])
+    in_view = sum(1 for f in recorded['frames'] if f['target_in_view'])
+    assert (in_view, detected) == (922, 887)     # the recording itself: what no identifier can raise
+    assert chosen >= 0.99 * detected              # 883
+    assert runs_not_chosen(frames) < LOST_TIMEOUT_S
