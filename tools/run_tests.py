@@ -8,6 +8,7 @@ import argparse
 import glob
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -16,6 +17,22 @@ import xml.etree.ElementTree as ET
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RESULTS = os.path.join(ROOT, 'results', 'tests')
 ROSTEST_TIMEOUT_S = 600
+
+
+def stop_group(proc, grace_s=15.0):
+    """SIGINT to the process group of ``proc`` (roslaunch shuts its nodes down), SIGKILL after grace_s."""
+    try:
+        os.killpg(proc.pid, signal.SIGINT)
+        proc.wait(timeout=grace_s)
+    except subprocess.TimeoutExpired:
+        pass
+    except ProcessLookupError:
+        return
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    proc.wait()
 
 
 def count_junit(path):
@@ -75,10 +92,14 @@ def run_rostest(test_file):
     start = time.time()
     log = os.path.join(RESULTS, 'rostest-%s.log' % name)
     with open(log, 'w') as out:
+        # Its own process group: on a timeout the launched nodes are stopped with rostest (killing
+        # rostest alone left them running, orphaned, for the rest of the session).
+        proc = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, cwd=ROOT, start_new_session=True)
         try:
-            rc = subprocess.call(cmd, stdout=out, stderr=subprocess.STDOUT, cwd=ROOT, timeout=ROSTEST_TIMEOUT_S)
+            rc = proc.wait(timeout=ROSTEST_TIMEOUT_S)
         except subprocess.TimeoutExpired:
             rc = 'timeout after %d s' % ROSTEST_TIMEOUT_S
+            stop_group(proc)
     passed = failed = skipped = 0
     names = []
     # rosunit-<test-name>.xml holds each test node's cases; rostest's own file only says it ran.
