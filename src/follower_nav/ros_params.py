@@ -8,7 +8,9 @@ checks the rule (``Bounds``, ``OneOf``, ``NonEmpty`` or ``Each``), and the range
 reads is the range the node enforces. Then the dataclass's own ``validate()``, when it
 has one, checks what spans fields. A field declared with ``group(cls)`` is a nested
 dataclass read under ``prefix + field + '/'`` (``~tracker/alpha``). Errors are ParamError naming the parameter and the
-rule, so that a node can refuse to start with a clear message.
+rule, so that a node can refuse to start with a clear message. ``read_config_strict`` reads a
+node's whole loaded ``~`` mapping (or one group's) and also refuses a key the dataclass does
+not declare (nodes/trajectory_predictor and the lockstep runner read its YAML so).
 """
 import dataclasses
 import math
@@ -225,6 +227,34 @@ def check_fields(instance, prefix='~'):
 def read_config(cls, config, prefix='~', required=False):
     """``cls`` read from a loaded YAML mapping (dict_getter), as the node reads it from the server."""
     return read_dataclass(cls, dict_getter(config), prefix, required=required)
+
+
+def unknown_keys(cls, config, prefix='~'):
+    """The keys of a loaded mapping that ``cls`` does not declare (a group's as ``group/key``),
+    sorted: a misspelt parameter would otherwise be ignored and its default used silently."""
+    out = []
+    declared = {f.name: f for f in dataclasses.fields(cls)}
+    for key, value in (config or {}).items():
+        f = declared.get(key)
+        if f is None:
+            out.append(prefix + str(key))
+        elif 'group' in f.metadata and isinstance(value, dict):
+            out += unknown_keys(f.metadata['group'], value, prefix + key + '/')
+    return sorted(out)
+
+
+def read_config_strict(cls, config, prefix='~', required=True):
+    """``cls`` read from the loaded mapping ``config`` of the names under ``prefix`` (a node's
+    whole ``~`` namespace, or one group's mapping under ``~group/``) as read_config reads it,
+    a key ``cls`` does not declare refused: ParamError naming the parameters."""
+    unknown = unknown_keys(cls, config, prefix)
+    if unknown:
+        raise ParamError('unknown parameter(s): %s' % ', '.join(unknown))
+    inner = dict_getter(config)
+
+    def get(name, default=None):
+        return inner(name[len(prefix):], default)
+    return read_dataclass(cls, get, prefix, required=required)
 
 
 def read_value(get, name, default, check, meaning):

@@ -22,8 +22,7 @@ from follower_nav.ros_params import documented
 from person_follower.control.controller import ControllerConfig
 from person_follower.control.node_params import FollowerControllerNodeParams
 from person_follower.perception import detector_config, identification_config
-from person_follower.prediction.belief import BeliefParams
-from person_follower.prediction.online import MAP_AWARE_KEYS, ONLINE_KEYS, PREDICTOR_KEYS
+from person_follower.prediction.online import TrajectoryPredictorParams
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CLOSED_LOOP = os.path.join(ROOT, 'src', 'person_follower', 'evaluation', 'closed_loop.py')
@@ -75,9 +74,8 @@ ROUTES = {
         {'learned_target': 'written by the node on the parameter server for its own restart; a run starts empty'},
         set()),
     'trajectory_predictor': (
-        (set(ONLINE_KEYS + PREDICTOR_KEYS) | {'map_aware/' + k for k in MAP_AWARE_KEYS}
-         | fields(BeliefParams, 'belief/')),
-        ('online_predictor_from_config(', 'online_predictor_from_config('), {}, set()),
+        set(documented(TrajectoryPredictorParams)),
+        ('trajectory_predictor_params(', 'trajectory_predictor_params('), {}, set()),
     'move_base': (
         recorded_keys(read_navigation_params),
         ('read_navigation_params(', 'build_navigator('),

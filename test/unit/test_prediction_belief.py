@@ -88,7 +88,7 @@ def test_a_bad_view_is_refused():
 # ---------------------------------------------------------------------------------- the walk
 def test_without_walls_or_noise_the_belief_is_constant_velocity():
     times, positions = straight_walk((0.0, 0.0), (1.0, 0.5))
-    belief = TargetBelief(BeliefParams.from_dict(dict(num_particles=50, **QUIET)), None)
+    belief = TargetBelief(BeliefParams(num_particles=50, **QUIET), None)
     belief.seed(times, positions)
     assert np.allclose(belief.xy, positions[-1])
     belief.advance(times[-1] + 2.0)
@@ -109,10 +109,10 @@ def test_the_seed_heading_is_the_newest_stretch_of_a_turning_track():
     # line fit points between north and west.
     times = np.arange(23) * 0.1
     positions = np.column_stack([-np.clip(times - 2.0, 0.0, None), np.minimum(times, 2.0)])
-    turning = TargetBelief(BeliefParams.from_dict(dict(QUIET, num_particles=10)), None)
+    turning = TargetBelief(BeliefParams(**dict(QUIET, num_particles=10)), None)
     turning.seed(times, positions)
     assert turning.heading == pytest.approx(np.full(10, math.pi))
-    averaged = TargetBelief(BeliefParams.from_dict(dict(QUIET, num_particles=10, heading_window_s=1.0)), None)
+    averaged = TargetBelief(BeliefParams(**dict(QUIET, num_particles=10, heading_window_s=1.0)), None)
     averaged.seed(times, positions)
     assert math.radians(90) < averaged.heading[0] < math.radians(135)
     # A standing track's jitter (< 0.1 m in the window) keeps the longer fit's heading.

@@ -49,7 +49,8 @@ from person_follower.perception.identification_config import identification_from
 from person_follower.perception.identifier import controller_gates
 from person_follower.perception.position import CameraIntrinsics, optical_frame_in_map
 from person_follower.prediction.belief import view_from_camera
-from person_follower.prediction.online import online_predictor_from_config, to_control_prediction
+from person_follower.prediction.online import (online_predictor_from_params, to_control_prediction,
+                                               trajectory_predictor_params)
 from person_follower.simulation.lockstep import LockstepRunner, Policy
 
 CONFIG_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'config')
@@ -153,7 +154,8 @@ class StackConfig:
             raise ValueError('detector must be one of %s, got %r' % (', '.join(DETECTORS), options.detector))
         self.detector = params_from_config(merge_overlay(load_config('person_detector', cfg),
                                                          profile.get('person_detector')))
-        self.predictor = merge_overlay(load_config('trajectory_predictor', cfg), profile.get('trajectory_predictor'))
+        self.predictor = trajectory_predictor_params(   # as nodes/trajectory_predictor, the episode's model
+            merge_overlay(load_config('trajectory_predictor', cfg), profile.get('trajectory_predictor')), options.model)
         self.navigation = merge_overlay(load_config('move_base', cfg), profile.get('move_base'))
         frequency_hz = read_value(dict_getter(self.navigation), '~controller_frequency_hz', 10.0,
                                   lambda v: 1 <= v <= 100, 'must be in [1, 100]')       # as nodes/move_base
@@ -186,7 +188,7 @@ class FollowerPipeline(Policy):
         self.tracker = tracker_from_params(self.config.detector)
         self.last_detection_s = -math.inf
         self.identifier_params, self.identification = identification_from_config(self.config.identifier)
-        self.online = online_predictor_from_config(self.config.predictor, model=o.model)
+        self.online = online_predictor_from_params(self.config.predictor)
         occupancy = load_map(setup.map_path)
         self.online.set_map(occupancy)
         self.controller = FollowerController(self.config.controller)

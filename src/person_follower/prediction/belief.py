@@ -30,90 +30,81 @@ The numbers (speeds, noise, probabilities) are in ``BeliefParams`` and
 config/trajectory_predictor.yaml (``belief/``).
 """
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from typing import List, Optional
 
 import numpy as np
 from scipy import ndimage
 
 from follower_nav.geometry import wrap_angle
+from follower_nav.ros_params import Bounds, parameter, read_config_strict
 from person_follower.prediction.result import GoalHypothesis, PredictionResult
 from person_follower.prediction.trajectory import PAPER_NUM_PREDICTED, FreeSpaceCache, validate_history
 from person_follower.prediction.viewpoints import Viewpoint, ViewpointPlanner, best_first
 
 TWO_PI = 2.0 * math.pi
+UNIT = Bounds(0.0, 1.0)
+POSITIVE = Bounds(0.0, low_open=True)
+NON_NEGATIVE = Bounds(0.0)
 
 
 @dataclass(frozen=True)
 class BeliefParams:
-    """Every tunable of the belief (documented in config/trajectory_predictor.yaml, belief/)."""
-    num_particles: int = 2000
-    step_s: float = 0.1                     # longest propagation step
-    velocity_window_s: float = 1.0          # the seed velocity: line fit over this last stretch
-    heading_window_s: float = 0.25          # ... its heading: over this shorter, newest stretch (a turn in progress)
-    seed_position_std_m: float = 0.1
-    seed_heading_std_rad: float = 0.2
-    seed_speed_std_fraction: float = 0.2
-    random_heading_fraction: float = 0.02  # particles seeded with any heading (turned back)
-    stop_fraction: float = 0.02             # particles that stop where they are
-    standing_speed_mps: float = 0.15        # a slower track is a standing target
-    walking_speed_mps: float = 0.8          # mean speed a standing target may start walking at
-    max_speed_mps: float = 3.0
-    heading_diffusion_rad: float = 0.1      # heading random walk, rad per sqrt(s)
-    speed_diffusion_mps: float = 0.05       # speed random walk, m/s per sqrt(s)
-    speed_relaxation_s: float = 2.0         # speed returns to the particle's own walking speed
-    body_clearance_m: float = 0.2           # a particle's centre keeps this far from walls
-    wall_comfort_m: float = 0.5             # closer than this to a wall, headings turn along it
-    opening_range_m: float = 3.0            # a side direction free this far is an opening (across a corridor)
-    branch_probability: float = 0.35        # chance to turn into an opening as it appears
-    opening_lookback_m: float = 1.0         # at the seed: an opening not beside it on its last metre appears
-    detection_probability: float = 0.85     # a target in view is found (identified) with this chance
-    fov_margin_rad: float = 0.05            # this close to the image edge a person is not counted seen
-    occlusion_margin_m: float = 0.1         # a person must stand this far in front of the surface seen
-    unidentified_person_radius_m: float = 0.6   # round a person seen but not identified, nothing is refuted
-    min_range_m: float = 0.5                # the camera finds people from this depth
-    max_range_m: float = 7.0                # ... up to this one
-    resample_fraction: float = 0.5          # resample when the effective sample size falls below N * this
-    forecast_particles: int = 400           # particles forecast ahead (paths, viewpoints)
-    forecast_horizon_s: float = 8.0
-    forecast_period_s: float = 0.5
-    forecast_step_s: float = 0.25           # longest step of a forecast's walk
-    exhausted_evidence: float = 0.02        # less than this of the seeded belief left: it is refuted
+    """Every tunable of the belief: unit and range as data (follower_nav.ros_params.parameter), their
+    meanings in config/trajectory_predictor.yaml (belief/), whose comments must give these ranges."""
+    num_particles: int = parameter(2000, '-', Bounds(100, 20000))
+    step_s: float = parameter(0.1, 's', POSITIVE)
+    velocity_window_s: float = parameter(1.0, 's', POSITIVE)
+    heading_window_s: float = parameter(0.25, 's', POSITIVE)
+    seed_position_std_m: float = parameter(0.1, 'm', NON_NEGATIVE)
+    seed_heading_std_rad: float = parameter(0.2, 'rad', NON_NEGATIVE)
+    seed_speed_std_fraction: float = parameter(0.2, '-', NON_NEGATIVE)
+    random_heading_fraction: float = parameter(0.02, '-', UNIT)
+    stop_fraction: float = parameter(0.02, '-', UNIT)
+    standing_speed_mps: float = parameter(0.15, 'm/s', NON_NEGATIVE)
+    walking_speed_mps: float = parameter(0.8, 'm/s', POSITIVE)
+    max_speed_mps: float = parameter(3.0, 'm/s', POSITIVE)
+    heading_diffusion_rad: float = parameter(0.1, 'rad/sqrt(s)', NON_NEGATIVE)
+    speed_diffusion_mps: float = parameter(0.05, 'm/s/sqrt(s)', NON_NEGATIVE)
+    speed_relaxation_s: float = parameter(2.0, 's', POSITIVE)
+    body_clearance_m: float = parameter(0.2, 'm', NON_NEGATIVE)
+    wall_comfort_m: float = parameter(0.5, 'm', POSITIVE, '> body_clearance_m')
+    opening_range_m: float = parameter(3.0, 'm', POSITIVE)
+    branch_probability: float = parameter(0.35, '-', UNIT)
+    opening_lookback_m: float = parameter(1.0, 'm', NON_NEGATIVE)
+    detection_probability: float = parameter(0.85, '-', UNIT)
+    fov_margin_rad: float = parameter(0.05, 'rad', NON_NEGATIVE)
+    occlusion_margin_m: float = parameter(0.1, 'm', NON_NEGATIVE)
+    unidentified_person_radius_m: float = parameter(0.6, 'm', NON_NEGATIVE)
+    min_range_m: float = parameter(0.5, 'm', NON_NEGATIVE)
+    max_range_m: float = parameter(7.0, 'm', POSITIVE, '> min_range_m')
+    resample_fraction: float = parameter(0.5, '-', UNIT)
+    forecast_particles: int = parameter(400, '-', Bounds(1))
+    forecast_horizon_s: float = parameter(8.0, 's', POSITIVE)
+    forecast_period_s: float = parameter(0.5, 's', POSITIVE)
+    forecast_step_s: float = parameter(0.25, 's', POSITIVE)
+    exhausted_evidence: float = parameter(0.02, '-', UNIT)
     # viewpoints
-    robot_speed_mps: float = 0.5            # travel time to a viewpoint
-    robot_turn_radps: float = 0.8
-    robot_clearance_m: float = 0.35         # routes to viewpoints keep this far from walls
-    viewpoint_clearance_m: float = 0.5      # a viewpoint keeps this far from walls (the planner must reach it)
-    graph_resolution_m: float = 0.2
-    candidate_spacing_m: float = 0.75
-    bin_cell_m: float = 0.5
-    max_travel_m: float = 20.0
-    camera_fov_rad: float = 1.047
-    viewpoint_overhead_s: float = 3.0       # score = mass / (travel + turn + this): a look costs time too
-    hysteresis: float = 1.3                 # a new viewpoint must score this much better than the current
-    release_distance_m: float = 0.5         # ... unless the robot is this close to it, looking its way
-    near_last_seen_radius_m: float = 1.0    # "still near the LOP" when the robot gets there
-    seed: int = 0
+    robot_speed_mps: float = parameter(0.5, 'm/s', POSITIVE)
+    robot_turn_radps: float = parameter(0.8, 'rad/s', POSITIVE)
+    robot_clearance_m: float = parameter(0.35, 'm', NON_NEGATIVE)
+    viewpoint_clearance_m: float = parameter(0.5, 'm', NON_NEGATIVE)
+    graph_resolution_m: float = parameter(0.2, 'm', POSITIVE)
+    candidate_spacing_m: float = parameter(0.75, 'm', POSITIVE)
+    bin_cell_m: float = parameter(0.5, 'm', POSITIVE)
+    max_travel_m: float = parameter(20.0, 'm', POSITIVE)
+    camera_fov_rad: float = parameter(1.047, 'rad', POSITIVE)
+    viewpoint_overhead_s: float = parameter(3.0, 's', POSITIVE)
+    hysteresis: float = parameter(1.3, '-', Bounds(1.0))
+    release_distance_m: float = parameter(0.5, 'm', POSITIVE)
+    near_last_seen_radius_m: float = parameter(1.0, 'm', POSITIVE)
+    seed: int = parameter(0, '-', Bounds(0))
 
     @classmethod
     def from_dict(cls, values):
-        values = dict(values or {})
-        known = {f.name: f for f in fields(cls)}
-        unknown = sorted(set(values) - set(known))
-        if unknown:
-            raise ValueError('unknown belief parameter(s): %s' % ', '.join(unknown))
-        kwargs = {}
-        for name, value in values.items():
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ValueError('belief parameter %s must be a number, got %r' % (name, value))
-            if known[name].type is int:
-                if int(value) != value:
-                    raise ValueError('belief parameter %s must be an integer, got %r' % (name, value))
-                value = int(value)
-            kwargs[name] = value
-        params = cls(**kwargs)
-        params.validate()
-        return params
+        """From a mapping of belief/'s keys (some or all), read as the node reads ~belief/: a key
+        not declared, of the wrong type or outside its range is a ParamError naming it."""
+        return read_config_strict(cls, dict(values or {}), '~belief/', required=False)
 
     def validate(self):
         def need(name, ok, what):

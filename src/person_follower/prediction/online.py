@@ -4,82 +4,121 @@ The ROS node and the simulator's lockstep runner both drive this class: feed it 
 target's position (or None when the target is not seen) at every people frame, give
 it the map, and ask it to predict; it says when the target has just been lost.
 """
+import dataclasses
 import math
+from dataclasses import dataclass
 
+from follower_nav.ros_params import Bounds, OneOf, ParamError, group, parameter, read_config_strict
+from person_follower.prediction import PREDICTORS
+from person_follower.prediction.belief import BeliefParams
 from person_follower.prediction.history import TargetHistory
 from person_follower.prediction.result import PredictionResult
 
-# The keys of config/trajectory_predictor.yaml: the online layer's, the predictors' and, under
-# map_aware/, the map-aware predictor's; under belief/, the belief's (belief.BeliefParams).
-ONLINE_KEYS = ('model', 'frame_id', 'history_size', 'min_sample_interval_s', 'max_gap_s', 'lost_timeout_s',
-               'predict_on_loss', 'depth_topic', 'camera_info_topic', 'base_frame', 'view_band_rows',
-               'view_column_step', 'tf_timeout_s', 'particles_rate_hz', 'belief_predict_rate_hz',
-               'frame_match_tolerance_s')
-STRING_KEYS = ('model', 'frame_id', 'depth_topic', 'camera_info_topic', 'base_frame')
-PREDICTOR_KEYS = ('num_predicted', 'hold_index', 'axis_constraint', 'min_points', 'goal_clearance_m',
-                  'check_whole_path', 'confidence_residual_scale_m', 'constant_velocity_window_s')
-MAP_AWARE_KEYS = ('graph_resolution_m', 'body_clearance_m', 'comfort_clearance_m', 'wall_cost_gain',
-                  'velocity_window_s', 'min_speed_mps', 'max_curvature_per_m', 'max_extra_turn_rad',
-                  'heading_lookahead_m', 'heading_concentration', 'max_hypotheses', 'frontier_band_m',
-                  'min_branch_length_m', 'max_start_offset_m')
-BOOLEAN_KEYS = ('axis_constraint', 'check_whole_path', 'predict_on_loss')
+NODE = 'trajectory_predictor'
+UNIT = Bounds(0.0, 1.0)
+POSITIVE = Bounds(0.0, low_open=True)
+
+
+@dataclass(frozen=True)
+class MapAwareParams:
+    """~map_aware/*: the map-aware predictor's arguments (prediction/map_aware.py)."""
+    graph_resolution_m: float = parameter(0.1, 'm', Bounds(0.05, 0.5))
+    body_clearance_m: float = parameter(0.15, 'm', Bounds(0.0, 1.0))
+    comfort_clearance_m: float = parameter(0.6, 'm', Bounds(0.0, 2.0))
+    wall_cost_gain: float = parameter(2.0, '-', Bounds(0.0, 10.0))
+    velocity_window_s: float = parameter(1.0, 's', POSITIVE)
+    min_speed_mps: float = parameter(0.1, 'm/s', UNIT)
+    max_curvature_per_m: float = parameter(1.0, '1/m', Bounds(0.0, 5.0))
+    max_extra_turn_rad: float = parameter(0.785, 'rad', Bounds(0.0, 3.14))
+    heading_lookahead_m: float = parameter(3.0, 'm', POSITIVE)
+    heading_concentration: float = parameter(4.0, '-', Bounds(0.0, 50.0))
+    max_hypotheses: int = parameter(4, '-', Bounds(1, 20))
+    frontier_band_m: float = parameter(0.3, 'm', POSITIVE)
+    min_branch_length_m: float = parameter(0.5, 'm', Bounds(0.0, 10.0))
+    max_start_offset_m: float = parameter(1.0, 'm', POSITIVE)
+
+
+@dataclass(frozen=True)
+class TrajectoryPredictorParams:
+    """Every parameter of nodes/trajectory_predictor, as config/trajectory_predictor.yaml documents
+    them: the online layer's, the predictors' (PREDICTOR_FIELDS), ~map_aware/* and ~belief/*."""
+    model: str = parameter('cv_map', '-', OneOf(PREDICTORS))
+    frame_id: str = parameter('map', '-')
+    history_size: int = parameter(50, 'samples', Bounds(3, 1000))
+    min_sample_interval_s: float = parameter(0.1, 's', UNIT)
+    max_gap_s: float = parameter(3.0, 's', POSITIVE)
+    min_points: int = parameter(10, 'samples', Bounds(3, 1000))
+    num_predicted: int = parameter(100, 'points', Bounds(1, 10000))
+    hold_index: int = parameter(5, '-', Bounds(0), doc_range='[0, num_predicted)')
+    axis_constraint: bool = parameter(True, '-')
+    goal_clearance_m: float = parameter(0.2, 'm', Bounds(0.0, 2.0))
+    check_whole_path: bool = parameter(False, '-')
+    confidence_residual_scale_m: float = parameter(0.1, 'm', POSITIVE)
+    constant_velocity_window_s: float = parameter(1.0, 's', POSITIVE)
+    lost_timeout_s: float = parameter(1.0, 's', POSITIVE)
+    predict_on_loss: bool = parameter(True, '-')
+    depth_topic: str = parameter('/camera/depth_registered/image_raw', '-')
+    camera_info_topic: str = parameter('/camera/depth_registered/camera_info', '-')
+    base_frame: str = parameter('base_link', '-')
+    view_band_rows: int = parameter(10, 'px', Bounds(0, 240))
+    view_column_step: int = parameter(4, 'px', Bounds(1, 64))
+    frame_match_tolerance_s: float = parameter(0.005, 's', Bounds(0.0, 0.1))
+    tf_timeout_s: float = parameter(0.05, 's', POSITIVE)
+    particles_rate_hz: float = parameter(2.0, 'Hz', POSITIVE)
+    belief_predict_rate_hz: float = parameter(2.5, 'Hz', POSITIVE)
+    map_aware: MapAwareParams = group(MapAwareParams)
+    belief: BeliefParams = group(BeliefParams)
+
+    def predictor_kwargs(self):
+        """make_predictor's keyword arguments: PREDICTOR_FIELDS, ~map_aware/* and the BeliefParams."""
+        kwargs = {name: getattr(self, name) for name in PREDICTOR_FIELDS}
+        kwargs.update(dataclasses.asdict(self.map_aware))
+        kwargs['belief'] = self.belief
+        return kwargs
+
+    def validate(self):
+        """What spans fields, and every predictor class's own checks, so that a bad value fails
+        whatever the model."""
+        from person_follower.prediction import make_predictor
+        if not self.hold_index < self.num_predicted:
+            raise ValueError('~hold_index = %r must be < ~num_predicted = %r' % (self.hold_index, self.num_predicted))
+        make_predictor('lr', **self.predictor_kwargs())
+        make_predictor('map_aware', **self.predictor_kwargs())
+
+
+# The top-level fields handed to the predictor classes; the others are the online layer's and the node's.
+PREDICTOR_FIELDS = ('num_predicted', 'hold_index', 'axis_constraint', 'min_points', 'goal_clearance_m',
+                    'check_whole_path', 'confidence_residual_scale_m', 'constant_velocity_window_s')
+
+
+def trajectory_predictor_params(config, model=None):
+    """TrajectoryPredictorParams from the mapping of config/trajectory_predictor.yaml, or the node's
+    whole ~ namespace (rospy.get_param('~')): the node and the lockstep runner read it here alike.
+
+    model overrides config['model']. Every key is required and an unknown one refused; a
+    ParamError names the node, the parameter and the rule.
+    """
+    config = dict(config or {})
+    if model is not None:
+        config['model'] = model
+    try:
+        return read_config_strict(TrajectoryPredictorParams, config, required=True)
+    except ParamError as exc:
+        raise ParamError('%s: %s (see config/trajectory_predictor.yaml)' % (NODE, exc))
+
+
+def online_predictor_from_params(params):
+    """OnlinePredictor from TrajectoryPredictorParams (the predictor its model names)."""
+    from person_follower.prediction import make_predictor
+    predictor = make_predictor(params.model, **params.predictor_kwargs())
+    history = TargetHistory(params.history_size, params.min_sample_interval_s, params.max_gap_s)
+    return OnlinePredictor(predictor, history, params.lost_timeout_s)
 
 
 def online_predictor_from_config(config, model=None):
-    """OnlinePredictor from the mapping of config/trajectory_predictor.yaml (or the node's ~params).
-
-    model overrides config['model']. ValueError naming the parameter when one is missing,
-    unknown, of the wrong kind or out of range.
-    """
-    from person_follower.prediction import make_predictor
-    config = dict(config)
-    from person_follower.prediction.belief import BeliefParams
-    map_aware = dict(config.pop('map_aware', None) or {})
-    belief = dict(config.pop('belief', None) or {})
-    belief_keys = [f for f in BeliefParams.__dataclass_fields__]
-    missing = [k for k in ONLINE_KEYS + PREDICTOR_KEYS if k not in config]
-    missing += ['map_aware/' + k for k in MAP_AWARE_KEYS if k not in map_aware]
-    missing += ['belief/' + k for k in belief_keys if k not in belief]
-    if missing:
-        raise ValueError('missing parameter(s): %s' % ', '.join(missing))
-    unknown = sorted(set(config) - set(ONLINE_KEYS + PREDICTOR_KEYS))
-    unknown += sorted('map_aware/' + k for k in set(map_aware) - set(MAP_AWARE_KEYS))
-    unknown += sorted('belief/' + k for k in set(belief) - set(belief_keys))
-    if unknown:
-        raise ValueError('unknown parameter(s): %s' % ', '.join(unknown))
-    for key in BOOLEAN_KEYS:
-        if not isinstance(config[key], bool):
-            raise ValueError('parameter %s must be true or false, got %r' % (key, config[key]))
-    not_numbers = BOOLEAN_KEYS + STRING_KEYS
-    for key in STRING_KEYS:
-        if not isinstance(config[key], str):
-            raise ValueError('parameter %s must be a string, got %r' % (key, config[key]))
-    numbers = [(k, config[k]) for k in ONLINE_KEYS + PREDICTOR_KEYS if k not in not_numbers]
-    numbers += [('map_aware/' + k, v) for k, v in map_aware.items()]
-    for key, value in numbers:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ValueError('parameter %s must be a number, got %r' % (key, value))
-    if int(config['history_size']) != config['history_size'] or config['history_size'] < 3:
-        raise ValueError('parameter history_size must be an integer >= 3, got %r' % config['history_size'])
-    for key in ('view_band_rows', 'view_column_step'):
-        if int(config[key]) != config[key] or config[key] < (0 if key == 'view_band_rows' else 1):
-            raise ValueError('parameter %s must be an integer >= %d, got %r'
-                             % (key, 0 if key == 'view_band_rows' else 1, config[key]))
-    for key in ('tf_timeout_s', 'particles_rate_hz', 'belief_predict_rate_hz'):
-        if not config[key] > 0:
-            raise ValueError('parameter %s must be > 0, got %r' % (key, config[key]))
-    if not 0 <= config['frame_match_tolerance_s'] <= 0.1:
-        raise ValueError('parameter frame_match_tolerance_s must be in [0, 0.1], got %r'
-                         % config['frame_match_tolerance_s'])
-    params = {key: config[key] for key in PREDICTOR_KEYS}
-    params.update(map_aware)
-    params['belief'] = BeliefParams.from_dict(belief)
-    # Every predictor class checks its parameters, so that a bad value fails whatever the model.
-    make_predictor('lr', **params)
-    make_predictor('map_aware', **params)
-    predictor = make_predictor(model or config['model'], **params)
-    history = TargetHistory(config['history_size'], config['min_sample_interval_s'], config['max_gap_s'])
-    return OnlinePredictor(predictor, history, config['lost_timeout_s'])
+    """OnlinePredictor from a mapping of config/trajectory_predictor.yaml; ParamError as
+    trajectory_predictor_params."""
+    return online_predictor_from_params(trajectory_predictor_params(config, model))
 
 
 class OnlinePredictor:
