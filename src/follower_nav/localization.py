@@ -24,7 +24,7 @@ import numpy as np
 from scipy import ndimage
 
 from follower_nav.geometry import wrap_angle
-from follower_nav.ros_params import Bounds, OneOf, check_fields, parameter, read_dataclass, read_value
+from follower_nav.ros_params import Bounds, OneOf, check_fields, parameter, read_dataclass
 
 
 def compose(a, b):
@@ -466,15 +466,23 @@ def kld_sample_count(k_bins, err, z_quantile):
     return np.where(k <= 1, 1, np.ceil(n)).astype(int)
 
 
+@dataclass(frozen=True)
+class LocalizerStartParams:
+    """What the localizer reads beside the filter's LocalizationParams and the runner reads too:
+    how far map -> odom is post-dated, and the spread of the start (initial_pose_* is the node's)."""
+    transform_tolerance: float = parameter(0.3, 's', Bounds(0.0))
+    initial_cov_xx: float = parameter(0.25, 'm^2', Bounds(0.0))
+    initial_cov_yy: float = parameter(0.25, 'm^2', Bounds(0.0))
+    initial_cov_aa: float = parameter((math.pi / 12) ** 2, 'rad^2', Bounds(0.0))
+
+    def covariance(self):
+        return np.diag([self.initial_cov_xx, self.initial_cov_yy, self.initial_cov_aa])
+
+
 def read_localizer_params(get):
     """(LocalizationParams, transform tolerance s, initial covariance 3 x 3) from a rospy.get_param-like
     ``get``: what nodes/localizer and the lockstep runner's ``pf`` localizer read of config/localizer.yaml
     for the filter, its stamps and its start. Raises ros_params.ParamError naming a bad one."""
-    def non_negative(value):
-        return value >= 0
     params = read_dataclass(LocalizationParams, get, '~')
-    tolerance_s = read_value(get, '~transform_tolerance', 0.3, non_negative, 'must be >= 0')
-    covariance = np.diag([read_value(get, '~initial_cov_xx', 0.25, non_negative, 'must be >= 0'),
-                          read_value(get, '~initial_cov_yy', 0.25, non_negative, 'must be >= 0'),
-                          read_value(get, '~initial_cov_aa', (math.pi / 12) ** 2, non_negative, 'must be >= 0')])
-    return params, tolerance_s, covariance
+    start = read_dataclass(LocalizerStartParams, get, '~')
+    return params, start.transform_tolerance, start.covariance()

@@ -22,11 +22,13 @@ import numpy as np
 from follower_nav.costmap import Costmap, CostmapParams
 from follower_nav.global_planner import CostmapPlanner, GlobalPlannerParams, PlanningError
 from follower_nav.local_planner import DWAPlanner, LocalPlannerParams, LocalStatus, OscillationDetector
-from follower_nav.ros_params import dict_getter, read_dataclass
+from follower_nav.ros_params import Bounds, dict_getter, parameter, read_dataclass
 from follower_nav.recovery import BackUpRecovery, ClearCostmapRecovery, RotateRecovery
 
 
 RECOVERY_BEHAVIORS = ('conservative_reset', 'clear_costmap', 'rotate', 'back_up')
+POSITIVE = Bounds(0.0, low_open=True)
+NON_NEGATIVE = Bounds(0.0)
 
 
 class NavState:
@@ -42,19 +44,23 @@ class NavState:
 
 @dataclass
 class NavigatorParams:
-    planner_frequency_hz: float = 1.0     # replanning rate while active (0: only when needed)
-    planner_patience_s: float = 5.0       # planning may fail this long before aborting
-    controller_patience_s: float = 3.0    # no safe command this long starts a recovery
-    oscillation_timeout_s: float = 3.0    # no progress this long starts a recovery (0: off)
-    oscillation_distance_m: float = 0.2   # progress that resets the oscillation timer
-    oscillation_angle_rad: float = 1.0    # a net turn this large is progress too (turning round)
-    recovery_behavior_enabled: bool = True
-    recovery_behaviors: tuple = ('clear_costmap', 'back_up', 'rotate')   # tried in this order
-    conservative_reset_dist_m: float = 3.0   # first clearing keeps obstacles this close
-    rotate_speed_radps: float = 1.0
-    back_up_distance_m: float = 0.3
-    back_up_speed_mps: float = 0.1
-    robot_radius_m: float = 0.25
+    """The navigator's own parameters (config/move_base.yaml's top level, beside the node's ROS
+    wiring in follower_nav.node_params.MoveBaseNodeParams)."""
+    controller_frequency_hz: float = parameter(10.0, 'Hz', Bounds(1.0, 100.0))   # step's rate (node and runner)
+    planner_frequency_hz: float = parameter(1.0, 'Hz', NON_NEGATIVE)    # replanning rate while active (0: when needed)
+    planner_patience_s: float = parameter(5.0, 's', NON_NEGATIVE)       # planning may fail this long before aborting
+    controller_patience_s: float = parameter(3.0, 's', NON_NEGATIVE)    # no safe command this long starts a recovery
+    oscillation_timeout_s: float = parameter(3.0, 's', NON_NEGATIVE)    # no progress this long: a recovery (0: off)
+    oscillation_distance_m: float = parameter(0.2, 'm', NON_NEGATIVE)   # progress that resets the oscillation timer
+    oscillation_angle_rad: float = parameter(1.0, 'rad', POSITIVE)      # a net turn this large is progress too
+    recovery_behavior_enabled: bool = parameter(True, '-')
+    recovery_behaviors: tuple = parameter(('clear_costmap', 'back_up', 'rotate'), '-',   # tried in this order
+                                          doc_range='list of {%s}' % ', '.join(RECOVERY_BEHAVIORS))
+    conservative_reset_dist_m: float = parameter(3.0, 'm', NON_NEGATIVE)   # first clearing keeps obstacles this close
+    rotate_speed_radps: float = parameter(1.0, 'rad/s', POSITIVE)
+    back_up_distance_m: float = parameter(0.3, 'm', NON_NEGATIVE)
+    back_up_speed_mps: float = parameter(0.1, 'm/s', POSITIVE)
+    robot_radius_m: float = parameter(0.25, 'm', POSITIVE)
 
     def validate(self):
         if not self.planner_frequency_hz >= 0:

@@ -86,11 +86,15 @@ def _is_number(x):
 
 @dataclasses.dataclass(frozen=True)
 class Each:
-    """A list of ``length`` numbers, each within ``bounds``: [near, far] metres in [0, 2]."""
+    """A list of ``length`` numbers, each within ``bounds``: [near, far] metres in [0, 2];
+    ``or_empty``: the empty list too (a value not set yet)."""
     bounds: Bounds
     length: int
+    or_empty: bool = False
 
     def contains(self, value):
+        if self.or_empty and isinstance(value, (list, tuple)) and not value:
+            return True
         return (isinstance(value, (list, tuple)) and len(value) == self.length
                 and all(_is_number(x) and self.bounds.contains(x) for x in value))
 
@@ -98,7 +102,7 @@ class Each:
         return str(self.bounds)
 
     def rule(self):
-        return '%d numbers, each %s' % (self.length, self.bounds.rule())
+        return '%s%d numbers, each %s' % ('[] or ' if self.or_empty else '', self.length, self.bounds.rule())
 
 
 def parameter(default, unit='-', rule=None, doc_range=None):
@@ -255,21 +259,6 @@ def read_config_strict(cls, config, prefix='~', required=True):
     def get(name, default=None):
         return inner(name[len(prefix):], default)
     return read_dataclass(cls, get, prefix, required=required)
-
-
-def read_value(get, name, default, check, meaning):
-    """One parameter checked by ``check``; ParamError(meaning) when it fails."""
-    value = get(name, default)
-    try:
-        value = _check_type(name, value, default)
-        ok = check(value)
-    except ParamError:
-        raise
-    except (TypeError, ValueError):
-        ok = False
-    if not ok:
-        raise ParamError('parameter %s = %r is invalid: %s' % (name, value, meaning))
-    return value
 
 
 def dict_getter(config):

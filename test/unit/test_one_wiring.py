@@ -18,6 +18,7 @@ from follower_nav.global_planner import GlobalPlannerParams
 from follower_nav.local_planner import LocalPlannerParams
 from follower_nav.localization import LocalizationParams, read_localizer_params
 from follower_nav.navigator import NavigatorParams, read_navigation_params
+from follower_nav.node_params import LocalizerNodeParams, MoveBaseNodeParams
 from follower_nav.ros_params import documented
 from person_follower.control.controller import ControllerConfig
 from person_follower.control.node_params import FollowerControllerNodeParams
@@ -83,7 +84,7 @@ ROUTES = {
          'costmap_publish_frequency_hz': 'nothing to publish', 'transform_tolerance_s': 'no tf',
          'odom_timeout_s': 'odometry comes every tick', 'scan_timeout_s': 'the scan comes every tick',
          'scan_tf_timeout_s': 'no tf'},
-        {'controller_frequency_hz'}),
+        set()),
     'localizer': (
         recorded_keys(read_localizer_params),
         ('read_localizer_params(', 'read_localizer_params('),
@@ -103,7 +104,8 @@ ROUTES = {
 }
 ROUTES['follower_controller'][2]['rate_hz'] = 'the runner controls on every camera frame (control_every_frames)'
 # Node-only keys a node reads as one dataclass of its own rather than by name.
-NODE_DATACLASSES = {'follower_controller': FollowerControllerNodeParams}
+NODE_DATACLASSES = {'follower_controller': FollowerControllerNodeParams, 'move_base': MoveBaseNodeParams,
+                    'localizer': LocalizerNodeParams}
 
 
 def test_every_key_has_one_route():
@@ -134,6 +136,7 @@ def test_node_only_and_both_keys_are_read_where_declared():
                 'nodes/%s does not read %s' % (node, cls.__name__)
             assert cls.__name__ not in closed_loop, '%s is read by closed_loop.py: not node-only' % cls.__name__
             by_dataclass = fields(cls)
+            assert by_dataclass == set(node_only), '%s: %s is not its node-only keys' % (node, cls.__name__)
         for key in (set(node_only) | both) - by_dataclass:
             assert "'~%s'" % key in text or "'%s'" % key in text, 'nodes/%s does not read %s' % (node, key)
         for key in both:

@@ -36,8 +36,8 @@ import yaml
 
 from follower_nav.localization import Localizer, compose, read_localizer_params
 from follower_nav.map_io import load_map
-from follower_nav.navigator import NavState, build_navigator
-from follower_nav.ros_params import dict_getter, read_config, read_value
+from follower_nav.navigator import NavState, build_navigator, read_navigation_params
+from follower_nav.ros_params import dict_getter, read_config
 from person_follower.control.controller import ControllerConfig, FollowerController
 from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFrame, RobotPose, Scan, State,
                                                 TargetObservation)
@@ -157,8 +157,7 @@ class StackConfig:
         self.predictor = trajectory_predictor_params(   # as nodes/trajectory_predictor, the episode's model
             merge_overlay(load_config('trajectory_predictor', cfg), profile.get('trajectory_predictor')), options.model)
         self.navigation = merge_overlay(load_config('move_base', cfg), profile.get('move_base'))
-        frequency_hz = read_value(dict_getter(self.navigation), '~controller_frequency_hz', 10.0,
-                                  lambda v: 1 <= v <= 100, 'must be in [1, 100]')       # as nodes/move_base
+        frequency_hz = read_navigation_params(dict_getter(self.navigation)).navigator.controller_frequency_hz
         self.nav_period_s = options.nav_period_s or 1.0 / frequency_hz
         if options.localizer not in LOCALIZERS:
             raise ValueError('localizer must be one of %s, got %r' % (', '.join(LOCALIZERS), options.localizer))
