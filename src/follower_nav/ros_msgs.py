@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 from geometry_msgs.msg import Pose, PoseStamped, Quaternion
-from nav_msgs.msg import MapMetaData, OccupancyGrid, Path
+from nav_msgs.msg import MapMetaData, OccupancyGrid, Odometry, Path
 
 from follower_nav.geometry import quaternion_from_yaw, yaw_from_quaternion
 from follower_nav.map_io import OccupancyMap
@@ -27,6 +27,18 @@ def pose_msg(x, y, yaw):
     pose.position.x, pose.position.y = float(x), float(y)
     pose.orientation = yaw_to_quaternion(0.0 if not math.isfinite(yaw) else yaw)
     return pose
+
+
+def odometry_msg(stamp, frame_id, child_frame_id, pose_xyyaw, velocity):
+    """nav_msgs/Odometry: the planar pose (x, y, yaw) in frame_id, the twist (forward v, turn rate w)
+    in child_frame_id; no covariance."""
+    msg = Odometry()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    msg.child_frame_id = child_frame_id
+    msg.pose.pose = pose_msg(*pose_xyyaw)
+    msg.twist.twist.linear.x, msg.twist.twist.angular.z = float(velocity[0]), float(velocity[1])
+    return msg
 
 
 def map_metadata(occupancy_map, stamp=None):

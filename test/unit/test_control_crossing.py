@@ -124,27 +124,9 @@ def test_the_follower_yields_to_a_walker_crossing_its_way():
     assert out.cmd_v_mps < 0.5 and ('slowing' in out.note or 'yielding' in out.note), out
 
 
-def test_navigation_is_paused_for_a_walker_in_the_way():
-    from person_follower.control import ControllerConfig, FollowerController, State, TargetObservation
-    controller = FollowerController(ControllerConfig(strategy='predictive'))
-    target = TargetObservation(320.0, 30000.0, (3.0, 0.0), 3.0)
-    t = 0.0
-    for _ in range(20):
-        t = round(t + 0.05, 6)
-        _drive(controller, t, ((1, 3.0, 0.0),), target)
-    for _ in range(10):                          # lost; a confident prediction: straight to LPP
-        t = round(t + 0.05, 6)
-        out = _drive(controller, t, ())
-    assert out.state == State.LPP and not out.publish_cmd
-    for k in range(8):                           # driving at 0.5 m/s, someone walks at it from 1.5 m
-        t = round(t + 0.05, 6)
-        out = _drive(controller, t, ((5, 1.5 - 0.05 * k, 0.0),), v=0.5)
-    assert out.publish_cmd and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0)
-    assert out.note.startswith('navigation paused')
-
-
-def test_a_navigation_pause_holds_while_the_robot_stands():
-    """The pause is judged at the speed navigation would take, not at the robot's measured 0."""
+def _in_lpp():
+    """The predictive strategy's controller after 1 s tracking the target 3 m ahead and 0.5 s without
+    it: a confident prediction took it straight to LPP (navigation drives). Returns it and the time."""
     from person_follower.control import ControllerConfig, FollowerController, State, TargetObservation
     controller = FollowerController(ControllerConfig(strategy='predictive'))
     target = TargetObservation(320.0, 30000.0, (3.0, 0.0), 3.0)
@@ -156,6 +138,21 @@ def test_a_navigation_pause_holds_while_the_robot_stands():
         t = round(t + 0.05, 6)
         out = _drive(controller, t, ())
     assert out.state == State.LPP and not out.publish_cmd
+    return controller, t
+
+
+def test_navigation_is_paused_for_a_walker_in_the_way():
+    controller, t = _in_lpp()
+    for k in range(8):                           # driving at 0.5 m/s, someone walks at it from 1.5 m
+        t = round(t + 0.05, 6)
+        out = _drive(controller, t, ((5, 1.5 - 0.05 * k, 0.0),), v=0.5)
+    assert out.publish_cmd and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0)
+    assert out.note.startswith('navigation paused')
+
+
+def test_a_navigation_pause_holds_while_the_robot_stands():
+    """The pause is judged at the speed navigation would take, not at the robot's measured 0."""
+    controller, t = _in_lpp()
     for k in range(13):                          # standing; a walker crosses 0.9 m ahead at 1 m/s, from 1 m right
         t = round(t + 0.05, 6)
         out = _drive(controller, t, ((6, 0.9, -1.0 + 0.05 * k),), v=0.0)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import rospy
 
-from follower_nav.ros_msgs import path_msg
+from follower_nav.ros_msgs import odometry_msg, path_msg
 
 
 def test_path_from_poses_and_from_nothing():
@@ -18,6 +18,17 @@ def test_path_from_poses_and_from_nothing():
     assert (q.z, q.w) == pytest.approx((math.sin(math.pi / 4), math.cos(math.pi / 4)))
     assert path.poses[1].pose.orientation.w == 1.0          # NaN yaw written as 0
     assert path_msg([[0.5, 0.5]], 'odom', stamp).poses[0].pose.position.x == 0.5
+
+
+def test_odometry_of_a_planar_pose_and_twist():
+    stamp = rospy.Time(3, 500)
+    msg = odometry_msg(stamp, 'odom', 'base_link', (1.0, -2.0, math.pi), (np.float64(0.4), -0.25))
+    assert (msg.header.stamp, msg.header.frame_id, msg.child_frame_id) == (stamp, 'odom', 'base_link')
+    p = msg.pose.pose
+    assert (p.position.x, p.position.y, p.position.z) == (1.0, -2.0, 0.0)
+    assert (p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w) == pytest.approx((0, 0, 1, 0))
+    assert (msg.twist.twist.linear.x, msg.twist.twist.angular.z) == (0.4, -0.25)
+    assert type(msg.twist.twist.linear.x) is float
 
 
 def test_malformed_scans_are_named():

@@ -28,12 +28,9 @@ from person_follower.perception.appearance import (AppearanceCandidate, Appearan
 from person_follower.perception.detector import Detection
 from person_follower.perception.identification_config import identification_from_config
 from person_follower.perception.pipeline import StaleFrame
-from person_follower.perception.position import CameraIntrinsics, optical_frame_in_map
-from person_follower.simulation.scenario import load_scenario
-from person_follower.simulation.world import SimulationConfig, SimulationWorld
 
+from rendered_frames import render, walking_target
 from test_perception_appearance import BROWN, FLOORS, NAVY, WHITE, hsv_pixels, person
-from test_truth_boundary import MAP
 
 DT_S = 1.0 / 15.0
 WALK_FROM_S = 1.5       # the target stands 1.5 m in front of the robot (INIT), then walks off at 1 m/s
@@ -44,24 +41,10 @@ FRAMES = 50
 def frames(tmp_path_factory):
     """(time, image, depth, detections, camera -> map, intrinsics) of the robot following a white-shirted
     target down the lab corridor at 1.5 m (its box cut by the image bottom), 15 Hz."""
-    path = tmp_path_factory.mktemp('walk') / 'walk.yaml'
-    path.write_text(
-        'name: walk\nmap: %s\nduration_s: 10.0\nrobot:\n  start: [-0.5, 0.0, 0.0]\ntarget: target\npeople:\n'
-        '  - id: target\n    path: [[1.0, 0.0], [5.7, 0.0]]\n    segment_speeds_mps: [1.0]\n'
-        '    start_delay_s: %.1f\n    shirt_rgb: [245, 245, 245]\n    trouser_rgb: [30, 35, 60]\n'
-        % (MAP, WALK_FROM_S))
-    world = SimulationWorld(load_scenario(str(path)), config=SimulationConfig())
-    cam = world.camera
-    intrinsics = CameraIntrinsics(cam.fx, cam.fy, cam.cx, cam.cy, width=cam.width, height=cam.height)
-    out = []
-    for k in range(FRAMES):
-        image, depth, truth = world.render_camera()
-        (x, y), yaw = world.camera_pose()
-        camera = optical_frame_in_map((x, y), cam.height_m, yaw)
-        detections = [Detection(b.u_min, b.v_min, b.u_max, b.v_max, 1.0, 1) for b in truth]
-        out.append((k * DT_S, image, depth, detections, camera, intrinsics))
-        world.step(DT_S, 1.0 if k * DT_S >= WALK_FROM_S else 0.0, 0.0)
-    return out
+    scenario = walking_target(tmp_path_factory.mktemp('walk'), 'walk', 5.7, WALK_FROM_S)
+    rendered = render(scenario, FRAMES, DT_S, robot_speed_mps=1.0, robot_from_s=WALK_FROM_S)
+    return [(t, image, depth, [Detection(b.u_min, b.v_min, b.u_max, b.v_max, 1.0, 1) for b in truth], camera,
+             intrinsics) for t, image, depth, truth, camera, intrinsics in rendered]
 
 
 def core(model='appearance'):

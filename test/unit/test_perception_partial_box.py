@@ -24,11 +24,8 @@ import pytest
 from person_follower.evaluation.closed_loop import load_config
 from person_follower.perception.detector import Detection
 from person_follower.perception.identification_config import identification_from_config
-from person_follower.perception.position import CameraIntrinsics, optical_frame_in_map
-from person_follower.simulation.scenario import load_scenario
-from person_follower.simulation.world import SimulationConfig, SimulationWorld
 
-from test_truth_boundary import MAP
+from rendered_frames import render, walking_target
 
 DT_S = 1.0 / 15.0
 FRAMES = 110
@@ -38,23 +35,9 @@ FRAMES = 110
 def frames(tmp_path_factory):
     """(time, image, depth, truth box, camera -> map, intrinsics): the target stands 1.5 m ahead of the
     standing robot for 1.5 s (INIT), walks 3.5 m on at 1 m/s and stands 4.5 m ahead."""
-    path = tmp_path_factory.mktemp('stand') / 'stand.yaml'
-    path.write_text(
-        'name: stand\nmap: %s\nduration_s: 10.0\nrobot:\n  start: [-0.5, 0.0, 0.0]\ntarget: target\npeople:\n'
-        '  - id: target\n    path: [[1.0, 0.0], [4.0, 0.0]]\n    segment_speeds_mps: [1.0]\n'
-        '    start_delay_s: 1.5\n    shirt_rgb: [245, 245, 245]\n    trouser_rgb: [30, 35, 60]\n' % MAP)
-    world = SimulationWorld(load_scenario(str(path)), config=SimulationConfig())
-    cam = world.camera
-    intrinsics = CameraIntrinsics(cam.fx, cam.fy, cam.cx, cam.cy, width=cam.width, height=cam.height)
-    out = []
-    for k in range(FRAMES):
-        image, depth, truth = world.render_camera()
-        (x, y), yaw = world.camera_pose()
-        camera = optical_frame_in_map((x, y), cam.height_m, yaw)
-        box = (truth[0].u_min, truth[0].v_min, truth[0].u_max, truth[0].v_max)
-        out.append((k * DT_S, image, depth, box, camera, intrinsics))
-        world.step(DT_S, 0.0, 0.0)
-    return out
+    scenario = walking_target(tmp_path_factory.mktemp('stand'), 'stand', 4.0, 1.5)
+    return [(t, image, depth, (truth[0].u_min, truth[0].v_min, truth[0].u_max, truth[0].v_max), camera, intrinsics)
+            for t, image, depth, truth, camera, intrinsics in render(scenario, FRAMES, DT_S)]
 
 
 def test_a_false_detection_on_the_targets_body_without_head_and_feet_is_not_the_target(frames):
