@@ -35,13 +35,13 @@ def test_malformed_map_file_exits_non_zero_naming_the_file(tmp_path, content, fi
     bad = tmp_path / 'bad_map.yaml'
     bad.write_text(content)
     result = run_node(str(bad))
-    assert result.returncode == 1
+    assert result.returncode == 2                 # bad configuration, as every node's
     assert str(bad) in result.stderr and field in result.stderr
 
 
 def test_missing_map_file_exits_non_zero(tmp_path):
     result = run_node(str(tmp_path / 'nowhere.yaml'))
-    assert result.returncode == 1 and 'nowhere.yaml' in result.stderr
+    assert result.returncode == 2 and 'nowhere.yaml' in result.stderr
 
 
 def test_occupancy_grid_round_trip(tmp_path):
