@@ -33,7 +33,9 @@ from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool, UInt32
 
+from follower_nav.map_io import load_map
 from person_follower.evaluation.judge import judge_episode, success_time, verdicts
+from person_follower.evaluation.report import write_episode_report
 from person_follower.evaluation.topic_recorder import TopicRecorder
 from person_follower.msg import FollowerState, PersonArray, TruthBoxArray, TruthPeople
 from person_follower.simulation.scenario import load_scenario, resolve_scenario_path
@@ -42,7 +44,7 @@ from person_follower.simulation.scenario import load_scenario, resolve_scenario_
 class FollowIntegrationTest(unittest.TestCase):
     def setUp(self):
         rospy.init_node('follow_integration_test')
-        package = rospkg.RosPack().get_path('person_follower')
+        self.package = package = rospkg.RosPack().get_path('person_follower')
         name = rospy.get_param('~scenario')
         self.scenario = load_scenario(resolve_scenario_path(name, [os.path.join(package, 'scenarios')]))
         self.recorder = rec = TopicRecorder(self.scenario)
@@ -86,6 +88,15 @@ class FollowIntegrationTest(unittest.TestCase):
                             for loss in metrics['recoveries']]
         print('judge: ' + json.dumps(judged, default=str), flush=True)
         rospy.loginfo('judge: %s', judged)
+        # Every run leaves its metrics, report and trajectory plot behind, so that a failure in
+        # CI (one run on a machine we do not see) can be read afterwards, not only re-run.
+        # rostest names the test node after its test-name (follow_two_corners_test): the folder is
+        # the .test file's name, where make rostest-repeat looks for a failed run's report.
+        test_name = rospy.get_name().lstrip('/')
+        test_name = test_name[:-len('_test')] if test_name.endswith('_test') else test_name
+        write_episode_report(record, metrics, load_map(self.scenario.map_path),
+                             os.path.join(self.package, 'results', 'tests', test_name),
+                             '%s: %s (ROS)' % (test_name, self.scenario.name))
         self.assertEqual(metrics['collisions'], 0, 'collisions: %d' % metrics['collisions'])
         wrong = [(round(v.time_s, 2), v.identity) for v in verdicts(record) if v.correct is False]
         if rospy.get_param('~forbid_wrong_target', False):
@@ -94,7 +105,8 @@ class FollowIntegrationTest(unittest.TestCase):
         if rospy.get_param('~forbid_false_recovery', False):
             self.assertEqual(metrics['false_recoveries'], 0, summary)
         if expect_success:
-            self.assertTrue(metrics['success'], 'the judge says no success (%s): %s' % (judged, summary))
+            self.assertTrue(metrics['success'], '%s: the judge says no success; transitions: %s; judge: %s'
+                            % (self.scenario.name, summary, judged))
         losses = metrics['recoveries']
         self.assertGreaterEqual(len(losses), rospy.get_param('~min_losses', 0), summary)
         recovered = [loss for loss in losses if loss['recovered']]
