@@ -4,7 +4,7 @@ odom_frame_id: odom           # -, frame name: odometry frame (the localizer pub
 base_frame_id: base_link      # -, frame name: robot base frame
 transform_tolerance: 0.3      # s, >= 0: map -> odom is post-dated this far past its scan, or past when it was filtered if later (> scan period + latency)
 tf_timeout_s: 0.3             # s, > 0: how long to wait for odom -> base_link at a scan's time (late under load)
-startup_backdate_s: 1.0       # s, >= 0: on a fresh start the first map -> odom is also stamped this long before its scan (images taken during start-up transform)
+startup_backdate_s: 10.0      # s, >= 0: on a fresh start the first map -> odom is also stamped this long before its scan (images and scans taken during start-up transform; 10 s is tf's buffer)
 tf_broadcast: true            # -, {true, false}: publish map -> odom
 initial_pose_x: -0.5          # m, any: initial pose x in map (the scenarios' robot start)
 initial_pose_y: 0.0           # m, any: initial pose y in map
