@@ -166,3 +166,29 @@ def test_a_navigation_pause_holds_while_the_robot_stands():
         t = round(t + 0.05, 6)
         out = _drive(controller, t, ((6, 0.9, 1.5 + 0.05 * k),), v=0.0)
     assert not out.publish_cmd, out
+
+
+def test_navigation_is_not_paused_for_someone_standing_beside_its_way():
+    """A person standing 1.2 m ahead and 0.4 m to the side (the corridor bystander of
+    paper_distractors, as a follow_distractors run met them in LPP) is in the way of the straight
+    line, not of navigation's plan round them: waiting for them to pass would never end."""
+    from person_follower.control import ControllerConfig, FollowerController, State, TargetObservation
+    controller = FollowerController(ControllerConfig(strategy='predictive'))
+    target = TargetObservation(320.0, 30000.0, (3.0, 0.0), 3.0)
+    t = 0.0
+    for _ in range(20):
+        t = round(t + 0.05, 6)
+        _drive(controller, t, ((1, 3.0, 0.0),), target)
+    for _ in range(10):
+        t = round(t + 0.05, 6)
+        out = _drive(controller, t, ())
+    assert out.state == State.LPP and not out.publish_cmd
+    for k in range(20):                          # standing still, 1 s of sightings
+        t = round(t + 0.05, 6)
+        out = _drive(controller, t, ((7, 1.2, -0.4),), v=0.0)
+        assert not out.publish_cmd, (k, out)
+    for k in range(12):                          # the same person walks at the robot: paused
+        t = round(t + 0.05, 6)
+        out = _drive(controller, t, ((7, 1.2 - 0.05 * k, -0.4),), v=0.0)
+    assert out.publish_cmd and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0), out
+    assert out.note.startswith('navigation paused'), out.note

@@ -31,6 +31,7 @@ import math
 from dataclasses import dataclass
 from typing import Callable, Optional, Tuple, Union
 
+import numpy as np
 import yaml
 
 from follower_nav.geometry import wrap_angle
@@ -40,7 +41,7 @@ from person_follower.control.control_laws import (LopGains, RandomSearch, Rotate
 from person_follower.control.interfaces import (ControlOutput, NavFeedback, NavGoal, NavStatus, PeopleFrame,
                                                 Point2D, Prediction, RobotPose, Scan, State,
                                                 TargetObservation)
-from person_follower.control.crossing import PersonTracks, ScanMovers, to_robot_frame, yield_scale
+from person_follower.control.crossing import WALKING_MPS, PersonTracks, ScanMovers, to_robot_frame, yield_scale
 from person_follower.control.safety import (CyclePeriod, SafetyLayer, SafetyLimits, Watchdog, clearances_m,
                                             line_blocked)
 from person_follower.control.state_machine import StateMachine
@@ -467,9 +468,17 @@ class FollowerController:
         navigation's command: it judges navigation speeding up from the measured speed to
         max_linear_mps (at max_linear_accel_mps2) on the measured turn. Judged at the measured
         speed alone, a pause would end as soon as the robot stood (a standing robot meets nobody)
-        and navigation would creep on into the person, pause after pause."""
+        and navigation would creep on into the person, pause after pause.
+
+        Only walkers (WALKING_MPS or faster) pause it: yielding lets a walker pass, but a person
+        standing will not, and a pause judged on the straight line ahead never ends while navigation
+        would steer round them as round any obstacle of the scan. (A corridor bystander 0.4 m to
+        the side of the straight line held the robot in LPP for 60 s in a follow_distractors run.)"""
         people = self._people_around(now_s, robot, scan)
         if people is None or not len(people):
+            return
+        people = people[np.hypot(people[:, 2], people[:, 3]) >= WALKING_MPS]
+        if not len(people):
             return
         lim = self.safety.limits
         v_mps = robot.v_mps if robot.v_mps < 0.0 else max(robot.v_mps, lim.max_linear_mps)
