@@ -54,6 +54,7 @@ import cv2
 import numpy as np
 
 from person_follower.geometry import iou
+from person_follower.perception.position import median
 
 HUE_BINS = 12
 SATURATION_EDGES = (0.05, 0.12, 0.25, 0.45, 0.7)   # saturation bands (S / 255); below the first: achromatic
@@ -276,7 +277,7 @@ class AppearanceModel:
             # One gain for the whole person (the light where they stand): the median shift of
             # log V over the parts' percentiles; what it does not explain is the brightness residual.
             shifts = np.concatenate(parts)
-            gain = float(np.median(shifts))
+            gain = float(median(shifts))
             out['gain'] = abs(gain)
             out['brightness'] = float(np.mean(np.abs(shifts - gain)))
         if self.height_m is not None and math.isfinite(descriptor.height_m):
@@ -334,7 +335,8 @@ class OnlineCombiner:
     Starts from the calibrated prior (``prior_weight`` for every cue, intercept
     ``prior_intercept``: all cues typical gives sigmoid(b)); each certain frame is one
     ``SGDClassifier.partial_fit`` step (log loss) with the target as the positive and the
-    others as negatives, each class weighted to half of the step. Weights are clipped to
+    others as negatives, each class weighted to half of the step, the rows in that order
+    (deterministic: the same frames, the same model). Weights are clipped to
     ``weight_bounds`` after each step.
     """
 
@@ -346,8 +348,10 @@ class OnlineCombiner:
         self.cues = tuple(cues)
         self.weight_bounds = (float(weight_bounds[0]), float(weight_bounds[1]))
         self.prior_intercept = float(prior_intercept)
+        # No shuffle: SGDClassifier shuffles each step's rows with numpy's global random state, unseeded
+        # here, so the same frames gave another model on every run (an evaluation was not reproducible).
         self._clf = SGDClassifier(loss='log_loss', learning_rate='constant', eta0=float(learning_rate),
-                                  alpha=float(l2))
+                                  alpha=float(l2), shuffle=False)
         n = len(self.cues)
         self._clf.partial_fit(np.zeros((2, n)), [0, 1], classes=[0, 1], sample_weight=[0.0, 0.0])
         # The features are -z: a larger distance can only lower the probability.
