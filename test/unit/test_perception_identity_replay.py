@@ -124,3 +124,28 @@ def test_the_identifier_is_not_what_bounds_the_tracking_rate_on_paper_two_corner
     assert (in_view, detected) == (922, 887)     # the recording itself: what no identifier can raise
     assert chosen >= 0.99 * detected              # 883
     assert runs_not_chosen(frames) < LOST_TIMEOUT_S
+
+
+def test_a_look_alike_handed_the_targets_track_id_during_an_ambiguity_is_not_followed():
+    """identity_lookalike_junction ep2 (session 6, main 68bc37f: 478 wrong-target frames, 2 false recoveries,
+    12.6 s following the look-alike; first 10 s recorded). The look-alike walks 0.75 m beside the target,
+    the same shirt, legs below the image (no legs cue yet), 3 cm shorter: to the model they are alike. At
+    3.16 s the tracker swapped their ids: the target (id 0) and the look-alike (id 1, the target's id until
+    then) were both probable (0.97, 0.96: ambiguous, nobody chosen; the look-alike 1.8 z from where the
+    target was expected, the target 0.3). At 3.32 s the detector missed the target and the look-alike,
+    alone, was the target's continuing track (P 0.95); from 4.00 s it was followed. Fixed: of two people
+    alike to the model, the one farther from where the target is expected is remembered as a person seen
+    with the target (later sightings better explained by it are not the target), and its id, if it was
+    the target's, is no longer the continuing track.
+
+    Then from 6 s the legs, first seen after INIT, became a cue, formed from their first 10 certain frames
+    (0.4 s: less than a gait cycle) and the walking target scored legs colour z 3.9 and brightness z 3.8
+    mid-stride (P 0.01-0.3, refused for 2.8 s): 167 of its 223 visible frames chosen. Fixed: a part that
+    joins late is formed over one gait cycle (``part_min_frames`` 32, 1.28 s): 222 of 223."""
+    frames = replay(load('lookalike_junction_ep2.json.gz'))
+    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong == []
+    visible = sum(1 for f in frames if any(f.is_target))
+    chosen = sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen])
+    assert visible == 223 and chosen >= 0.95 * visible
+    assert runs_not_chosen(frames) < LOST_TIMEOUT_S

@@ -151,13 +151,15 @@ class AppearanceModel:
     """The target's torso and legs colour and height: learned at INIT, then an exponential
     moving average over the certain frames (``learning_rate`` per frame)."""
 
-    def __init__(self, learning_rate=0.05, height_learning_rate=0.02, min_part_samples=10):
+    def __init__(self, learning_rate=0.05, height_learning_rate=0.02, min_part_samples=32):
         if not (0.0 < learning_rate <= 1.0 and 0.0 < height_learning_rate <= 1.0):
             raise ValueError('learning rates must be in (0, 1]')
         self.learning_rate = float(learning_rate)
         self.height_learning_rate = float(height_learning_rate)
         # A part first seen after INIT (legs below the image up close) is the mean of its first
-        # frames, and is no cue until it has this many: one frame is no model of a walking person.
+        # frames, and is no cue until it has this many: one gait cycle (32 frames, 1.28 s at 25 Hz).
+        # Formed from 10 (0.4 s) it missed half the stride and rejected the walking target mid-stride
+        # (legs colour and brightness residual z 3-4: identity_lookalike_junction ep 2 from 6 s).
         self.min_part_samples = int(min_part_samples)
         self.torso = None
         self.legs = None
@@ -555,6 +557,7 @@ class AppearanceSelector:
         if rivals and best.log_odds - rivals[0].log_odds < self.s.ambiguity_margin:
             self.ambiguous = True
             best.why = rivals[0].why = 'ambiguous'
+            self._remember_farther_as_other(best, rivals[0], time_s)
             return -1
         self._learn(best, candidates, time_s)
         self._remember(best, time_s)
@@ -612,6 +615,19 @@ class AppearanceSelector:
         c.log_odds = c.appearance_log_odds + (self.s.continuity_bonus if continuing else 0.0)
         c.probability = probability(c.log_odds)
         c.eligible = True
+
+    def _remember_farther_as_other(self, a, b, time_s):
+        """Two people alike to the model: the one farther from where the target is expected is remembered as
+        a person seen with the target (its later sightings are better explained by it), and its track id,
+        if it was the target's, is no longer the target's continuing track: the tracker hands ids over
+        between people walking side by side."""
+        if self.target_track is None or a.position_xy is None or b.position_xy is None:
+            return
+        expected = self.expected_position(time_s)
+        farther = max((a, b), key=lambda c: math.dist(c.position_xy, expected))
+        self._remember_other(farther, time_s)
+        if farther.track_id == self.target_id:
+            self.target_id = None
 
     def _continues(self, c, continuing_id):
         """The candidate is the target's continuing track: the tracker's id, and, without a map position

@@ -86,6 +86,7 @@ class TargetIdentifierParams:
     part_pixel_stride: int = parameter(2, 'px', Bounds(1, 8))
     model_learning_rate: float = parameter(0.05, '-', Bounds(0.0, 1.0, low_open=True))
     model_height_learning_rate: float = parameter(0.02, '-', Bounds(0.0, 1.0, low_open=True))
+    part_min_frames: int = parameter(32, '-', Bounds(1, 1000))
     cue_floor_colour: float = parameter(0.08, '-', Bounds(0.0, 1.0, low_open=True))
     cue_floor_brightness: float = parameter(0.06, '-', POSITIVE)
     cue_floor_gain: float = parameter(0.15, '-', POSITIVE)
@@ -180,7 +181,7 @@ def identification_from_params(p):
 def appearance_selector_from_params(p):
     """The appearance model's selector (model, cue statistics, combiner, decision settings)."""
     low, high = p.cue_weight_bounds
-    model = AppearanceModel(p.model_learning_rate, p.model_height_learning_rate)
+    model = AppearanceModel(p.model_learning_rate, p.model_height_learning_rate, p.part_min_frames)
     stats = CueStats({'torso_colour': p.cue_floor_colour, 'legs_colour': p.cue_floor_colour,
                       'brightness': p.cue_floor_brightness, 'gain': p.cue_floor_gain,
                       'height': p.cue_floor_height_m, 'feet': p.cue_floor_feet_m},
