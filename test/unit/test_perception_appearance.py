@@ -88,7 +88,9 @@ def test_one_gain_explains_a_darker_corridor_but_not_a_grey_shirt():
 
 
 def test_model_learns_parts_seen_later_and_moves_slowly():
-    model = AppearanceModel(learning_rate=0.1)
+    # 10 frames to form a part (the default is a gait cycle, 32): the mean of its first frames while 1 / n is
+    # above the learning rate, then the moving average.
+    model = AppearanceModel(learning_rate=0.1, min_part_samples=10)
     model.learn([person(legs=False)] * 3)             # INIT up close: legs below the image
     assert model.legs is None and model.height_m == pytest.approx(1.75)
     model.update(person())                             # first time the legs are seen ...
