@@ -31,7 +31,7 @@ class LocalizerNodeParams:
     odom_frame_id: str = parameter('odom', '-', FRAME, doc_range='frame name')
     base_frame_id: str = parameter('base_link', '-', FRAME, doc_range='frame name')
     tf_timeout_s: float = parameter(0.3, 's', POSITIVE)
-    startup_backdate_s: float = parameter(1.0, 's', NON_NEGATIVE)
+    startup_backdate_s: float = parameter(10.0, 's', NON_NEGATIVE)
     tf_broadcast: bool = parameter(True, '-')
     initial_pose_x: float = parameter(0.0, 'm')            # any finite number (a float field's type rule)
     initial_pose_y: float = parameter(0.0, 'm')
