@@ -13,7 +13,7 @@ find_package(catkin REQUIRED COMPONENTS
   dynamic_reconfigure
 )
 
-# Installs src/person_follower and src/follower_nav (see setup.py).
+# Installs src/person_follower (see setup.py); src/follower_nav is its own catkin package.
 catkin_python_setup()
 
 add_message_files(FILES

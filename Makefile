@@ -43,7 +43,7 @@ BENCH_TARGETS :=
 include $(sort $(wildcard mk/*.mk))
 
 help:
-	@echo "make setup   install Debian packages and build the catkin workspace ($(WS), sourced by .ws/devel/setup.bash)"
+	@echo "make setup   install Debian packages and build the catkin workspace ($(WS): person_follower and follower_nav, sourced by .ws/devel/setup.bash)"
 	@echo "make test    setup, then pytest units and rostests; ends with 'N passed, N failed'"
 	@echo "make lint    flake8 on the Python sources"
 	@echo "make map     regenerate maps/*.pgm from tools/generate_lab_map.py"
@@ -61,6 +61,8 @@ apt:
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y --no-install-recommends $(APT_PACKAGES); \
 	else echo "apt: all $(words $(APT_PACKAGES)) packages present"; fi
 
+# Two catkin packages: person_follower (the clone) and follower_nav (src/follower_nav, which catkin
+# and rospack would not find nested inside another package: it gets its own link in $(WS)/src).
 # A workspace of the old layout (catkin_make's own files in .ws/ inside the clone) is removed
 # first; CATKIN_IGNORE keeps catkin and rospack out of $(WS) when the clone itself sits in
 # another workspace's src/ (the workspace's own src/ is still crawled).
@@ -70,9 +72,15 @@ ws:
 	@if [ -e $(SHIM)/.catkin_workspace ]; then echo "removing the old in-package workspace $(SHIM)"; rm -rf $(SHIM); fi
 	@mkdir -p $(WS)/src && touch $(WS)/CATKIN_IGNORE
 	@ln -sfn $(CURDIR) $(WS)/src/person_follower
+	@ln -sfn $(CURDIR)/src/follower_nav $(WS)/src/follower_nav
 	@cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(PY) -DCATKIN_ENABLE_TESTING=ON \
 	    -DCMAKE_BUILD_TYPE=Release > $(WS)/build.log 2>&1 \
 	  || { tail -40 $(WS)/build.log; echo "catkin_make failed: see $(WS)/build.log"; exit 1; }
+	@# A devel relay whose node moved (to follower_nav) or went is removed: rosrun would run it and fail.
+	@for relay in $(WS)/devel/lib/*/*; do \
+	  target=$$(sed -n "s/^python_script = '\(.*\)'$$/\1/p" "$$relay" 2>/dev/null | head -1); \
+	  if [ -n "$$target" ] && [ ! -e "$$target" ]; then echo "removing stale relay $$relay"; rm -f "$$relay"; fi; \
+	done
 	@mkdir -p $(SHIM)/devel
 	@for f in setup.bash setup.sh setup.zsh; do \
 	  printf '# Written by make setup: this clone'"'"'s catkin workspace is %s (see the Makefile).\n. "%s/devel/%s" "$$@"\n' \
@@ -106,7 +114,7 @@ bench: setup
 	@ls -1 results/bench/*.json
 
 lint:
-	flake8 src nodes test tools bench
+	flake8 src nodes src/follower_nav/nodes test tools bench
 
 map:
 	$(PY) tools/generate_lab_map.py --out maps

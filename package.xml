@@ -6,8 +6,8 @@
     Person following with target recovery by online trajectory prediction
     (Algabri and Choi, Appl. Sci. 2021): SSD person detection, HSV target
     identification, depth positions in the map, constrained polynomial
-    trajectory prediction, a TRACKING/LOP/LPP/SEARCHING state machine, an
-    in-house navigation stack (follower_nav) and a stage-free kinematic simulator.
+    trajectory prediction, a TRACKING/LOP/LPP/SEARCHING state machine and a
+    stage-free kinematic simulator; navigation by the follower_nav package.
   </description>
   <maintainer email="person-follower@example.org">person_follower developers</maintainer>
   <license>BSD-3-Clause</license>
@@ -26,6 +26,7 @@
   <depend>actionlib_msgs</depend>
   <depend>move_base_msgs</depend>
   <depend>dynamic_reconfigure</depend>
+  <exec_depend>follower_nav</exec_depend>
 
   <exec_depend>rospy</exec_depend>
   <exec_depend>roslaunch</exec_depend>

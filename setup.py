@@ -1,4 +1,4 @@
-"""Installs the two Python packages of person_follower (used by catkin_python_setup)."""
+"""Installs the Python package person_follower (used by catkin_python_setup)."""
 from setuptools import setup
 from catkin_pkg.python_setup import generate_distutils_setup
 
@@ -10,7 +10,6 @@ setup(**generate_distutils_setup(
         'person_follower.control',
         'person_follower.simulation',
         'person_follower.evaluation',
-        'follower_nav',
     ],
     package_dir={'': 'src'},
 ))

@@ -21,6 +21,7 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
+sys.path.insert(0, os.path.join(ROOT, 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
 from person_follower.evaluation.experiment import EpisodeSpec, run_spec  # noqa: E402
 
 EPISODES = int(os.environ.get('BENCH_EVAL_EPISODES', '100'))

@@ -26,6 +26,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
+sys.path.insert(0, os.path.join(ROOT, 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
 from person_follower.evaluation.closed_loop import load_config  # noqa: E402
 from person_follower.perception.detector import GroundTruthDetector  # noqa: E402
 from person_follower.perception.identification_config import identification_from_config  # noqa: E402

@@ -29,7 +29,9 @@ import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
+sys.path.insert(0, os.path.join(ROOT, 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
 
+from follower_nav.config_files import config_path as nav_config_path  # noqa: E402
 from follower_nav.geometry import wrap_angle  # noqa: E402
 from follower_nav.localization import LocalizationParams, ParticleFilter, compose, map_to_odom  # noqa: E402
 from follower_nav.map_io import load_map  # noqa: E402
@@ -43,7 +45,7 @@ ACCURACY_SEEDS = (1, 2, 3, 4)
 
 
 def localizer_params(**overrides):
-    with open(os.path.join(ROOT, 'config', 'localizer.yaml')) as f:
+    with open(nav_config_path('localizer')) as f:
         values = yaml.safe_load(f)
     fields = LocalizationParams.__dataclass_fields__
     values = {k: v for k, v in values.items() if k in fields}
@@ -79,7 +81,7 @@ def bench_speed(count, updates=25, seed=0):
 def bench_accuracy(seed=1, odom_noise=0.05):
     scenario = load_scenario(os.path.join(ROOT, 'test', 'ros', 'scenarios', 'nav_corridor.yaml'))
     world = SimulationWorld(scenario, seed=seed, config=SimulationConfig(odom_noise=(odom_noise, odom_noise)))
-    with open(os.path.join(ROOT, 'config', 'move_base.yaml')) as f:
+    with open(nav_config_path('move_base')) as f:
         navigator = build_navigator(world.map, yaml.safe_load(f))
     pf = ParticleFilter(world.map, localizer_params(), rng=np.random.default_rng(seed))
     x0, y0, yaw0 = world.robot.pose

@@ -26,6 +26,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
+sys.path.insert(0, os.path.join(ROOT, 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
 from person_follower.perception.detector import make_detector  # noqa: E402
 from person_follower.perception.identifier import (ColourIdentifier, HsvRange, TargetSelector,  # noqa: E402
                                                    TorsoRoi)

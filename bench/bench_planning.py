@@ -27,7 +27,9 @@ import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
+sys.path.insert(0, os.path.join(ROOT, 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
 
+from follower_nav.config_files import config_path as nav_config_path  # noqa: E402
 from follower_nav.costmap import Costmap, CostmapParams  # noqa: E402
 from follower_nav.global_planner import CostmapPlanner, GlobalPlannerParams  # noqa: E402
 from follower_nav.local_planner import DWAPlanner, LocalPlannerParams  # noqa: E402
@@ -37,7 +39,7 @@ from person_follower.simulation.raycast import GridRayCaster, cast_circles  # no
 
 
 def config():
-    with open(os.path.join(ROOT, 'config', 'move_base.yaml')) as f:
+    with open(nav_config_path('move_base')) as f:
         return yaml.safe_load(f)
 
 

@@ -37,6 +37,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
+sys.path.insert(0, os.path.join(ROOT, 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
 
 from follower_nav.map_io import load_map  # noqa: E402
 from person_follower.prediction import PREDICTORS, make_predictor  # noqa: E402

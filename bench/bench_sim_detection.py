@@ -33,6 +33,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
+sys.path.insert(0, os.path.join(ROOT, 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
 from person_follower.geometry import match_detections  # noqa: E402
 from person_follower.perception.detector_config import build_ssd_from_config  # noqa: E402
 from person_follower.simulation.camera import STRIDE_PER_HEIGHT, PersonView, Renderer  # noqa: E402

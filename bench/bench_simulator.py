@@ -20,6 +20,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
+sys.path.insert(0, os.path.join(ROOT, 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
 from person_follower.simulation.lockstep import LockstepRunner  # noqa: E402
 from person_follower.simulation.policies import GroundTruthFollower  # noqa: E402
 from person_follower.simulation.scenario import load_scenario  # noqa: E402

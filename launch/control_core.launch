@@ -16,11 +16,11 @@
   <arg name="config" default="$(find person_follower)/config/follower_controller.yaml"/>
   <arg name="output" default="screen"/>
   <arg name="mux" default="true" doc="run cmd_vel_mux, the one publisher of cmd_vel_topic"/>
-  <arg name="mux_config" default="$(find person_follower)/config/cmd_vel_mux.yaml"/>
+  <arg name="mux_config" default="$(find follower_nav)/config/cmd_vel_mux.yaml"/>
   <arg name="respawn" default="false" doc="restart a node that dies (follow.launch and sim.launch set true)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
 
-  <node if="$(arg mux)" pkg="person_follower" type="cmd_vel_mux" name="cmd_vel_mux" output="$(arg output)"
+  <node if="$(arg mux)" pkg="follower_nav" type="cmd_vel_mux" name="cmd_vel_mux" output="$(arg output)"
         required="false" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(arg mux_config)" command="load"/>
     <param name="output_topic" value="$(arg cmd_vel_topic)"/>

@@ -1,5 +1,5 @@
 <!-- Health of the follower: diagnostic_aggregator (Debian's libdiagnostic-aggregator-tools) groups
-     every node's /diagnostics (diagnostic_updater, person_follower.ros_health) into /diagnostics_agg
+     every node's /diagnostics (diagnostic_updater, follower_nav.ros_health) into /diagnostics_agg
      (Perception, Prediction, Navigation, Control; Simulator with simulator:=true).
        roslaunch person_follower diagnostics.launch      (follow, sim and control launch it)
        rosrun person_follower rosdiagnostic              (Debian's rosdiagnostic: what is wrong)

@@ -56,7 +56,7 @@
     <remap from="scan" to="$(arg scan_topic)"/>
     <remap from="odom" to="$(arg odom_topic)"/>
     <remap from="cmd_vel" to="/cmd_vel_mux/navigation"/>
-    <include file="$(find person_follower)/launch/nav.launch">
+    <include file="$(find follower_nav)/launch/nav.launch">
       <arg name="respawn" value="$(arg respawn)"/>
       <arg name="respawn_delay" value="$(arg respawn_delay)"/>
       <arg name="map_file" value="$(arg map_file)"/>

@@ -73,7 +73,7 @@
     </include>
     <group>  <!-- move_base drives through the velocity mux (control_core.launch) -->
       <remap from="cmd_vel" to="/cmd_vel_mux/navigation"/>
-      <include file="$(find person_follower)/launch/nav.launch">
+      <include file="$(find follower_nav)/launch/nav.launch">
         <arg name="respawn" value="$(arg respawn)"/>
         <arg name="respawn_delay" value="$(arg respawn_delay)"/>
         <arg name="map_file" value="$(find person_follower)/maps/$(arg map).yaml"/>
@@ -90,8 +90,8 @@
     </include>
   </group>
   <group if="$(eval not arg('stack') and arg('map_server'))">
-    <node pkg="person_follower" type="map_server" name="map_server" output="screen">
-      <rosparam file="$(find person_follower)/config/map_server.yaml" command="load"/>
+    <node pkg="follower_nav" type="map_server" name="map_server" output="screen">
+      <rosparam file="$(find follower_nav)/config/map_server.yaml" command="load"/>
       <param name="map_file" value="$(find person_follower)/maps/$(arg map).yaml"/>
     </node>
   </group>

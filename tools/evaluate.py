@@ -34,6 +34,7 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
+sys.path.insert(0, os.path.join(ROOT, 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
 
 from follower_nav.map_io import MapFileError, load_map  # noqa: E402
 from person_follower.evaluation.experiment import (EpisodeSpec, recovery_time_ratios, run_spec,  # noqa: E402
@@ -335,7 +336,9 @@ def main():
                         help='frames through the detector per second, the newest each time (0: every frame)')
     parser.add_argument('--config-dir', default=None,
                         help='a folder of config/*.yaml to run the stack with instead of config/ (e.g. a copy '
-                             'with target_identifier.yaml\'s identity_model changed); every file must be there')
+                             'with target_identifier.yaml\'s identity_model changed); every person_follower file '
+                             'must be there, follower_nav\'s (move_base, localizer, ...) come from follower_nav '
+                             'when absent')
     parser.add_argument('--ros', action='store_true', help='also run the paper scenario through ROS and compare')
     args = parser.parse_args()
     if args.config_dir is not None:

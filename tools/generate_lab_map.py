@@ -13,7 +13,7 @@ import sys
 import numpy as np
 from scipy import ndimage
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'src'))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'src', 'follower_nav', 'src'))
 from follower_nav.map_io import FREE, OCCUPIED, UNKNOWN, OccupancyMap, save_map  # noqa: E402
 
 import yaml  # noqa: E402

@@ -25,6 +25,7 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, '..', 'src'))
+sys.path.insert(0, os.path.join(HERE, '..', 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
 
 from person_follower.evaluation.statistics import wilson_interval  # noqa: E402
 

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Run the pytest units and every rostest, then print one line `N passed, N failed`.
+"""Run the pytest units and every rostest of both packages (person_follower: test/; follower_nav:
+src/follower_nav/test/), then print one line `N passed, N failed`.
 
 CI reads only that closing line and the exit status, so both kinds of test are
 counted here from their JUnit XML files (catkin_test_results' summary is not used).
@@ -17,6 +18,8 @@ import xml.etree.ElementTree as ET
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RESULTS = os.path.join(ROOT, 'results', 'tests')
 ROSTEST_TIMEOUT_S = 600
+# The test/ folders of the two catkin packages: person_follower (the clone) and follower_nav.
+PACKAGE_TESTS = (os.path.join(ROOT, 'test'), os.path.join(ROOT, 'src', 'follower_nav', 'test'))
 
 
 def stop_group(proc, grace_s=15.0):
@@ -71,7 +74,8 @@ def failure_reason(case, limit=600):
 def run_units():
     xml = os.path.join(RESULTS, 'pytest.xml')
     cmd = [sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider',
-           '--junitxml=' + xml, os.path.join(ROOT, 'test', 'unit')]
+           '--junitxml=' + xml] + [os.path.join(tests, 'unit') for tests in PACKAGE_TESTS
+                                   if os.path.isdir(os.path.join(tests, 'unit'))]
     print('== pytest:', ' '.join(cmd), flush=True)
     rc = subprocess.call(cmd, cwd=ROOT)
     if rc == 5:  # no tests collected
@@ -150,7 +154,8 @@ def main():
     if not args.rostests_only and not args.rostests:
         add(run_units())
     if not args.units_only:
-        files = args.rostests or sorted(glob.glob(os.path.join(ROOT, 'test', 'ros', '*.test')))
+        files = args.rostests or [path for tests in PACKAGE_TESTS
+                                  for path in sorted(glob.glob(os.path.join(tests, 'ros', '*.test')))]
         for test_file in files:
             add(run_rostest(os.path.abspath(test_file)))
     for name in failures:

@@ -64,7 +64,7 @@
     </include>
     <group>
       <remap from="cmd_vel" to="/cmd_vel_mux/navigation"/>
-      <include file="$(find person_follower)/launch/nav.launch">
+      <include file="$(find follower_nav)/launch/nav.launch">
         <arg name="map_file" value="$(find person_follower)/maps/$(arg map).yaml"/>
         <arg name="use_localizer" value="$(arg localizer)"/>
         <arg name="initial_pose_x" value="$(arg start_x)"/>

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
-"""rostest: `rosrun person_follower <node>` starts every node, with stdin closed.
+"""rostest: `rosrun <package> <node>` starts every node of both packages, with stdin closed.
 
-For each executable in nodes/: rosrun runs with stdin from /dev/null (an interactive menu of
+For each executable in person_follower's nodes/ and in follower_nav's (rosrun follower_nav move_base):
+rosrun runs with stdin from /dev/null (an interactive menu of
 several candidates would read EOF and fail), the node must register with the master as
 /rosrun_<node> within STARTUP_LIMIT_S, and the registered process must be the one rosrun
 was started as (rosrun execs the devel relay, which runs the node in the same process).
@@ -20,21 +21,26 @@ import rospy
 import rostest
 
 STARTUP_LIMIT_S = 90.0           # python + OpenCV + scikit-learn imports on a loaded 2-core machine
-ARGS = {'map_server': ['$PKG/maps/lab_corridor.yaml']}
+ARGS = {'map_server': ['$PKG/maps/lab_corridor.yaml']}   # $PKG: person_follower's folder (its maps)
+PACKAGES = ('person_follower', 'follower_nav')
 
 
 class RosrunNodesTest(unittest.TestCase):
     def setUp(self):
         rospy.init_node('rosrun_nodes_test')
-        self.package = rospkg.RosPack().get_path('person_follower')
+        rospack = rospkg.RosPack()
+        self.package = rospack.get_path('person_follower')
         self.master = rosgraph.Master('/rosrun_nodes_test')
-        self.nodes = sorted(n for n in os.listdir(os.path.join(self.package, 'nodes'))
-                            if os.access(os.path.join(self.package, 'nodes', n), os.X_OK))
+        self.nodes = []             # (package, node)
+        for package in PACKAGES:
+            folder = os.path.join(rospack.get_path(package), 'nodes')
+            self.nodes += [(package, n) for n in sorted(os.listdir(folder))
+                           if os.access(os.path.join(folder, n), os.X_OK)]
 
-    def start(self, node, log):
+    def start(self, package, node, log):
         name = 'rosrun_' + node
         args = [a.replace('$PKG', self.package) for a in ARGS.get(node, [])]
-        proc = subprocess.Popen(['rosrun', 'person_follower', node, '__name:=' + name] + args,
+        proc = subprocess.Popen(['rosrun', package, node, '__name:=' + name] + args,
                                 stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
                                 start_new_session=True)
         deadline = time.monotonic() + STARTUP_LIMIT_S
@@ -66,10 +72,11 @@ class RosrunNodesTest(unittest.TestCase):
 
     def test_every_node_starts_with_rosrun(self):
         problems = []
-        for node in self.nodes:
+        self.assertIn(('follower_nav', 'move_base'), self.nodes)
+        for package, node in self.nodes:
             with tempfile.TemporaryFile(mode='w+') as log:
                 started = time.monotonic()
-                proc, uri = self.start(node, log)
+                proc, uri = self.start(package, node, log)
                 try:
                     if uri is None:
                         log.seek(0)
@@ -81,7 +88,8 @@ class RosrunNodesTest(unittest.TestCase):
                     if pid != proc.pid:
                         problems.append('%s: registered by pid %s, rosrun was %s' % (node, pid, proc.pid))
                     self.wait_until_set_up(uri)
-                    print('rosrun %s: registered and set up in %.1f s' % (node, time.monotonic() - started), flush=True)
+                    print('rosrun %s %s: registered and set up in %.1f s' % (package, node, time.monotonic() - started),
+                          flush=True)
                 finally:
                     if proc.poll() is None:
                         os.killpg(proc.pid, signal.SIGINT)
@@ -90,7 +98,8 @@ class RosrunNodesTest(unittest.TestCase):
                         except subprocess.TimeoutExpired:
                             os.killpg(proc.pid, signal.SIGKILL)
                             proc.wait()
-                print('rosrun %s: stopped %.1f s after the start' % (node, time.monotonic() - started), flush=True)
+                print('rosrun %s %s: stopped %.1f s after the start' % (package, node, time.monotonic() - started),
+                      flush=True)
                 log.seek(0)
                 text = log.read()
                 if 'non-unique' in text or 'pick one' in text:

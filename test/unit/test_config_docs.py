@@ -1,4 +1,4 @@
-"""Every parameter in config/ is documented with unit, range and meaning."""
+"""Every parameter in config/ (person_follower's and follower_nav's) is documented with unit, range and meaning."""
 import glob
 import os
 import sys
@@ -11,8 +11,11 @@ import check_config_docs  # noqa: E402
 
 
 def test_every_config_file_parses_and_is_documented():
-    files = sorted(glob.glob(os.path.join(ROOT, 'config', '*.yaml')))
-    assert files, 'no config files'
+    files = [path for path, _ in check_config_docs.config_files()]
+    for folder in (os.path.join(ROOT, 'config'), os.path.join(ROOT, 'src', 'follower_nav', 'config')):
+        assert glob.glob(os.path.join(folder, '*.yaml')), 'no config files in %s' % folder
+    assert set(files) == set(glob.glob(os.path.join(ROOT, 'config', '*.yaml'))
+                             + glob.glob(os.path.join(ROOT, 'src', 'follower_nav', 'config', '*.yaml')))
     for path in files:
         with open(path) as f:
             assert isinstance(yaml.safe_load(f), dict), path

@@ -1,10 +1,13 @@
-"""Every launch file parses with roslaunch and starts the nodes (and machines) it should."""
+"""Every launch file (person_follower's launch/ and follower_nav's) parses with roslaunch and starts
+the nodes (and machines) it should, each from its package."""
 import glob
 import os
 
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+LAUNCH_DIRS = (os.path.join(ROOT, 'launch'), os.path.join(ROOT, 'src', 'follower_nav', 'launch'))
+NAV_NODES = {'map_server', 'localizer', 'move_base', 'cmd_vel_mux'}      # follower_nav's nodes
 needs_workspace = pytest.mark.skipif('.ws' not in os.environ.get('ROS_PACKAGE_PATH', ''),
                                      reason='needs the sourced workspace (make unit / make test source it)')
 
@@ -32,15 +35,17 @@ DEFAULT_ARGS = {'replay': ['bag:=/tmp/run.bag']}
 def load(name, args=(), assign_machines=True):
     import roslaunch.config
     args = list(args) or DEFAULT_ARGS.get(name, [])
-    path = os.path.join(ROOT, 'launch', name + '.launch')
+    path = next(p for p in (os.path.join(d, name + '.launch') for d in LAUNCH_DIRS) if os.path.isfile(p))
     entry = (path, list(args)) if args else path
     return roslaunch.config.load_config_default([entry], None, verbose=False, assign_machines=assign_machines)
 
 
 @needs_workspace
 def test_every_launch_file_is_covered():
-    names = {os.path.splitext(os.path.basename(p))[0] for p in glob.glob(os.path.join(ROOT, 'launch', '*.launch'))}
-    assert names == set(EXPECTED)
+    paths = [p for d in LAUNCH_DIRS for p in glob.glob(os.path.join(d, '*.launch'))]
+    names = [os.path.splitext(os.path.basename(p))[0] for p in paths]
+    assert sorted(names) == sorted(EXPECTED)
+    assert [os.path.basename(p) for p in glob.glob(os.path.join(LAUNCH_DIRS[1], '*.launch'))] == ['nav.launch']
 
 
 @needs_workspace
@@ -49,6 +54,11 @@ def test_launch_file_starts_its_nodes(name):
     config = load(name)
     nodes = {'/' + (n.namespace.strip('/') + '/' if n.namespace.strip('/') else '') + n.name for n in config.nodes}
     assert nodes == EXPECTED[name]
+    for node in config.nodes:           # follower_nav's nodes from follower_nav, the others not
+        if node.type in NAV_NODES:
+            assert node.package == 'follower_nav', (node.name, node.package)
+        else:
+            assert node.package != 'follower_nav', (node.name, node.package)
 
 
 @needs_workspace
@@ -129,7 +139,7 @@ def test_stack_nodes_respawn(name):
     """Every node of the stack comes back after a delay when it dies (the simulator, the robot
     itself, is required instead); respawn:=false turns it off."""
     config = load(name, ['localizer:=true'] if name == 'sim' else [])
-    stack = [n for n in config.nodes if n.package == 'person_follower' and n.type != 'simulator']
+    stack = [n for n in config.nodes if n.package in ('person_follower', 'follower_nav') and n.type != 'simulator']
     assert stack and all(n.respawn and n.respawn_delay == 1.0 and not n.required for n in stack), \
         [(n.name, n.respawn, n.respawn_delay, n.required) for n in stack]
     if name != 'vision':
@@ -137,4 +147,4 @@ def test_stack_nodes_respawn(name):
     if name == 'sim':
         assert next(n for n in config.nodes if n.type == 'simulator').required
     quiet = load(name, ['respawn:=false'])
-    assert not any(n.respawn for n in quiet.nodes if n.package == 'person_follower')
+    assert not any(n.respawn for n in quiet.nodes if n.package in ('person_follower', 'follower_nav'))

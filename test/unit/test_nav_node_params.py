@@ -16,18 +16,19 @@ from follower_nav.ros_params import ParamError, defaults, dict_getter, documente
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 sys.path.insert(0, os.path.join(ROOT, 'tools'))
 import check_config_docs  # noqa: E402
+from package_files import config_path  # noqa: E402
 
 MOVE_BASE_TOP = (NavigatorParams, MoveBaseNodeParams)
 LOCALIZER = (LocalizationParams, LocalizerStartParams, LocalizerNodeParams)
 
 
 def load(name):
-    with open(os.path.join(ROOT, 'config', name + '.yaml')) as f:
+    with open(config_path(name)) as f:
         return yaml.safe_load(f)
 
 
 def documented_in_yaml(name):
-    entries, problems = check_config_docs.parse(os.path.join(ROOT, 'config', name + '.yaml'))
+    entries, problems = check_config_docs.parse(config_path(name))
     assert not problems
     return {key: (unit.strip(), rng) for key, _value, unit, rng, _meaning in entries}
 

@@ -26,6 +26,7 @@ from person_follower.simulation.node_params import SimulatorParams
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 sys.path.insert(0, os.path.join(ROOT, 'tools'))
 import check_config_docs  # noqa: E402
+from package_files import config_path, node_path  # noqa: E402
 
 # node: the dataclasses its YAML's keys are read into
 DECLARED = {'simulator': (SimulatorParams,), 'episode_recorder': (EpisodeRecorderParams,),
@@ -46,7 +47,7 @@ def normalised(range_text):
 
 @pytest.mark.parametrize('node', sorted(DECLARED))
 def test_yaml_documents_exactly_the_rules_the_node_checks(node):
-    entries, problems = check_config_docs.parse(os.path.join(ROOT, 'config', node + '.yaml'))
+    entries, problems = check_config_docs.parse(config_path(node))
     assert not problems
     in_yaml = {key: (unit.strip(), normalised(rng)) for key, _value, unit, rng, _meaning in entries
                if key not in BESIDE.get(node, {})}
@@ -56,7 +57,7 @@ def test_yaml_documents_exactly_the_rules_the_node_checks(node):
 
 @pytest.mark.parametrize('node', sorted(DECLARED))
 def test_yaml_values_are_the_defaults(node):
-    with open(os.path.join(ROOT, 'config', node + '.yaml')) as f:
+    with open(config_path(node)) as f:
         values = dict(flat(yaml.safe_load(f)))
     for key in BESIDE.get(node, {}):
         values.pop(key)
@@ -66,7 +67,7 @@ def test_yaml_values_are_the_defaults(node):
 
 @pytest.mark.parametrize('node', sorted(BESIDE))
 def test_keys_beside_the_dataclass_are_read_by_the_node(node):
-    with open(os.path.join(ROOT, 'nodes', node)) as f:
+    with open(node_path(node)) as f:
         text = f.read()
     for key in BESIDE[node]:
         assert "'~%s'" % key in text, 'nodes/%s does not read ~%s' % (node, key)
@@ -203,7 +204,7 @@ def test_the_controller_reads_every_key_required_and_checks_a_config_built_in_co
 
 
 def test_the_mux_yaml_documents_the_rules_of_each_input_and_lock():
-    entries, problems = check_config_docs.parse(os.path.join(ROOT, 'config', 'cmd_vel_mux.yaml'))
+    entries, problems = check_config_docs.parse(config_path('cmd_vel_mux'))
     assert not problems
     groups = {'inputs': MuxInputParams, 'locks': MuxLockParams}
     in_yaml, declared = {}, {}
@@ -227,14 +228,14 @@ MOVE_BASE_GROUPS = {'costmap': CostmapParams, 'global_planner': GlobalPlannerPar
 def test_move_base_yaml_documents_the_rules_of_its_costmap_and_planners():
     """The three groups' dataclasses (their code defaults are the libraries' and differ from the
     node's YAML in places, e.g. the padded costmap radius: only the rules are compared here)."""
-    entries, problems = check_config_docs.parse(os.path.join(ROOT, 'config', 'move_base.yaml'))
+    entries, problems = check_config_docs.parse(config_path('move_base'))
     assert not problems
     in_yaml = {key: (unit.strip(), rng) for key, _value, unit, rng, _meaning in entries
                if key.split('/')[0] in MOVE_BASE_GROUPS}
     declared = {group + '/' + key: doc
                 for group, cls in MOVE_BASE_GROUPS.items() for key, doc in documented(cls).items()}
     assert in_yaml == declared
-    with open(os.path.join(ROOT, 'config', 'move_base.yaml')) as f:
+    with open(config_path('move_base')) as f:
         config = yaml.safe_load(f)
     with pytest.raises(ParamError, match=r'~global_planner/smooth_iterations = -1 must be >= 0'):
         read_navigation_params(dict_getter(dict(config, global_planner=dict(config['global_planner'],
@@ -247,7 +248,7 @@ def test_move_base_yaml_documents_the_rules_of_its_costmap_and_planners():
 
 
 def test_localizer_yaml_documents_the_rules_of_the_filter():
-    entries, problems = check_config_docs.parse(os.path.join(ROOT, 'config', 'localizer.yaml'))
+    entries, problems = check_config_docs.parse(config_path('localizer'))
     assert not problems
     declared = documented(LocalizationParams)
     in_yaml = {key: (unit.strip(), normalised(rng)) for key, _value, unit, rng, _meaning in entries if key in declared}

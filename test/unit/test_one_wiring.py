@@ -24,6 +24,7 @@ from person_follower.control.controller import ControllerConfig
 from person_follower.control.node_params import FollowerControllerNodeParams
 from person_follower.perception import detector_config, identification_config
 from person_follower.prediction.online import TrajectoryPredictorParams
+from package_files import config_path, node_path
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CLOSED_LOOP = os.path.join(ROOT, 'src', 'person_follower', 'evaluation', 'closed_loop.py')
@@ -36,7 +37,7 @@ def source(path):
 
 def yaml_keys(name):
     """The keys of config/<name>.yaml, nested ones as 'group/key' (rosparam's names)."""
-    with open(os.path.join(ROOT, 'config', name + '.yaml')) as f:
+    with open(config_path(name)) as f:
         return set(flat_keys(yaml.safe_load(f) or {}))
 
 
@@ -121,14 +122,14 @@ def test_every_key_has_one_route():
 def test_both_paths_call_the_shared_builder():
     closed_loop = source(CLOSED_LOOP)
     for node, (_, (node_call, runner_call), _, _) in ROUTES.items():
-        assert node_call in source(os.path.join('nodes', node)), 'nodes/%s does not call %s' % (node, node_call)
+        assert node_call in source(node_path(node)), 'nodes/%s does not call %s' % (node, node_call)
         assert runner_call in closed_loop, 'closed_loop.py does not call %s (%s)' % (runner_call, node)
 
 
 def test_node_only_and_both_keys_are_read_where_declared():
     closed_loop = source(CLOSED_LOOP)
     for node, (_, _, node_only, both) in ROUTES.items():
-        text = source(os.path.join('nodes', node))
+        text = source(node_path(node))
         by_dataclass = set()
         if node in NODE_DATACLASSES:
             cls = NODE_DATACLASSES[node]
@@ -160,7 +161,7 @@ def test_the_navigation_builder_reads_its_dataclasses():
 
 def test_overlays_only_replace_keys_the_nodes_read():
     for overlay in ('sim_world', 'robot_natural'):
-        with open(os.path.join(ROOT, 'config', overlay + '.yaml')) as f:
+        with open(config_path(overlay)) as f:
             layers = yaml.safe_load(f)
         for node, values in layers.items():
             if node == 'simulator':

@@ -34,6 +34,7 @@ from typing import Optional
 import numpy as np
 import yaml
 
+from follower_nav import config_files as nav_config_files
 from follower_nav.localization import Localizer, compose, read_localizer_params
 from follower_nav.map_io import load_map
 from follower_nav.navigator import NavState, build_navigator, read_navigation_params
@@ -61,8 +62,20 @@ DETECTORS = ('ground_truth', 'ssd')                # the simulator's anonymous b
 BASE_PROFILE_KEYS = ('max_linear_mps', 'max_angular_radps', 'max_linear_accel_mps2', 'max_angular_accel_radps2')
 
 
+def config_path(name, config_dir=None):
+    """config/<name>.yaml of person_follower, or of follower_nav for its nodes (move_base, localizer,
+    ...); from config_dir when given, where follower_nav's files may be left out (the package's then)."""
+    if config_dir:
+        path = os.path.join(config_dir, name + '.yaml')
+        if name not in nav_config_files.NODES or os.path.isfile(path):
+            return path
+    if name in nav_config_files.NODES:
+        return nav_config_files.config_path(name)
+    return os.path.join(CONFIG_DIR, name + '.yaml')
+
+
 def load_config(name, config_dir=None):
-    with open(os.path.join(config_dir or CONFIG_DIR, name + '.yaml')) as f:
+    with open(config_path(name, config_dir)) as f:
         return yaml.safe_load(f)
 
 

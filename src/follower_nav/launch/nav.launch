@@ -1,10 +1,12 @@
-<!-- follower_nav: map server, localizer and move_base. Reusable include:
-       <include file="$(find person_follower)/launch/nav.launch">
+<!-- follower_nav: map server, localizer and move_base. On its own:
+       roslaunch follower_nav nav.launch map_file:=/path/to/map.yaml
+     or as an include (person_follower's follow.launch, sim.launch, control.launch):
+       <include file="$(find follower_nav)/launch/nav.launch">
          <arg name="map_file" value="$(find person_follower)/maps/lab_corridor.yaml"/>
        </include>
      With the simulator, run it with publish_map_to_odom:=false when use_localizer is true. -->
 <launch>
-  <arg name="map_file" default="$(find person_follower)/maps/lab_corridor.yaml" doc="map_server YAML file"/>
+  <arg name="map_file" default="" doc="map_server YAML file (required with use_map_server)"/>
   <arg name="use_map_server" default="true" doc="false when another node already publishes /map"/>
   <arg name="use_localizer" default="true" doc="run the particle-filter localizer (publishes map -> odom)"/>
   <arg name="initial_pose_x" default="-0.5" doc="localizer initial x in map, m"/>
@@ -13,22 +15,22 @@
   <arg name="respawn" default="false" doc="restart a node that dies (follow.launch and sim.launch set true)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
 
-  <node if="$(arg use_map_server)" pkg="person_follower" type="map_server" name="map_server" output="screen"
+  <node if="$(arg use_map_server)" pkg="follower_nav" type="map_server" name="map_server" output="screen"
         required="$(eval not arg('respawn'))" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
-    <rosparam file="$(find person_follower)/config/map_server.yaml" command="load"/>
+    <rosparam file="$(find follower_nav)/config/map_server.yaml" command="load"/>
     <param name="map_file" value="$(arg map_file)"/>
   </node>
 
-  <node if="$(arg use_localizer)" pkg="person_follower" type="localizer" name="localizer" output="screen"
+  <node if="$(arg use_localizer)" pkg="follower_nav" type="localizer" name="localizer" output="screen"
         respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
-    <rosparam file="$(find person_follower)/config/localizer.yaml" command="load"/>
+    <rosparam file="$(find follower_nav)/config/localizer.yaml" command="load"/>
     <param name="initial_pose_x" value="$(arg initial_pose_x)"/>
     <param name="initial_pose_y" value="$(arg initial_pose_y)"/>
     <param name="initial_pose_a" value="$(arg initial_pose_a)"/>
   </node>
 
-  <node pkg="person_follower" type="move_base" name="move_base" output="screen"
+  <node pkg="follower_nav" type="move_base" name="move_base" output="screen"
         respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
-    <rosparam file="$(find person_follower)/config/move_base.yaml" command="load"/>
+    <rosparam file="$(find follower_nav)/config/move_base.yaml" command="load"/>
   </node>
 </launch>

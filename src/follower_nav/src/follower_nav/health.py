@@ -2,7 +2,7 @@
 
 Each monitor is fed from a node's callbacks (`tick`, `note`, `mark`, `set`) with the node's
 clock and asked for a `Report` (a diagnostic_msgs/DiagnosticStatus level, a one-line message
-and key/value pairs) when /diagnostics is published; person_follower.ros_health turns the
+and key/value pairs) when /diagnostics is published; follower_nav.ros_health turns the
 reports into DiagnosticStatus messages with Debian's diagnostic_updater.
 
 - StreamMonitor: an input topic's rate and age ("no image on /camera/rgb/image_raw for 3.2 s").

@@ -7,13 +7,13 @@
 
 Every `period_s` the tasks run and one DiagnosticArray is published, each status named
 '<node>: <task>' (diagnostic_updater's convention), which launch/diagnostics.launch's
-diagnostic_aggregator groups into /diagnostics_agg. The monitors are person_follower.health's.
+diagnostic_aggregator groups into /diagnostics_agg. The monitors are follower_nav.health's.
 The timer restarts when the clock jumps backwards (rospy's default timer would die).
 """
 import rospy
 import diagnostic_updater
 
-from person_follower.health import StreamMonitor, report_of
+from follower_nav.health import StreamMonitor, report_of
 
 
 class NodeHealth:

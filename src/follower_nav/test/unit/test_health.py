@@ -1,8 +1,8 @@
-"""person_follower.health: the monitors behind /diagnostics, with hand-checkable times."""
+"""follower_nav.health: the monitors behind /diagnostics, with hand-checkable times."""
 import pytest
 
-from person_follower.health import (ERROR, OK, WARN, DurationMonitor, EventMonitor, QuietMonitor, Report,
-                                    StatusMonitor, StreamMonitor, report_of, worst)
+from follower_nav.health import (ERROR, OK, WARN, DurationMonitor, EventMonitor, QuietMonitor, Report,
+                                 StatusMonitor, StreamMonitor, report_of, worst)
 
 
 def test_stream_waits_then_errors_without_messages():
@@ -92,7 +92,7 @@ def test_bad_monitor_arguments_are_refused():
 
 
 def test_clock_watch_reports_a_jump_back_once():
-    from person_follower.clock import ClockWatch
+    from follower_nav.clock import ClockWatch
     watch = ClockWatch()
     assert [watch.jumped_back(t) for t in (1.0, 2.0, 1.99, 2.5)] == [0.0, 0.0, 0.0, 0.0]   # 10 ms: noise
     assert watch.jumped_back(0.5) == 2.0
