@@ -15,7 +15,7 @@ when one is chosen):
 The pipeline sees only the sensors (lockstep.Observation) and the robot's own setup
 (lockstep.RobotSetup). Localization is exact by default (the simulator's map -> odom);
 with ``localizer='pf'`` the pipeline runs follower_nav's particle-filter core
-(``Localizer``, config/localizer.yaml, as nodes/localizer) on the odometry and the
+(``Localizer``, follower_nav's config/localizer.yaml, as its nodes/localizer) on the odometry and the
 scans instead, started at the robot's start pose, and reports its pose estimate so that
 the judge measures the localization error against the truth. It reports what it decided (the
 identifier's choice per frame, transitions, goals, predictions) to a sink.
@@ -219,7 +219,7 @@ class FollowerPipeline(Policy):
         self.localizer = self.build_localizer(occupancy, setup) if o.localizer == 'pf' else None
 
     def build_localizer(self, occupancy, setup):
-        """The localizer node's core from config/localizer.yaml, started where the robot starts
+        """The localizer node's core from follower_nav's config/localizer.yaml, started where the robot starts
         (as the launch files give it the scenario's start) with the configured spread."""
         params, tolerance_s, covariance = read_localizer_params(dict_getter(self.config.localizer))
         localizer = Localizer(occupancy, params, tolerance_s, np.random.default_rng([self.options.seed, 0x10CA1]))
