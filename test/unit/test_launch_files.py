@@ -148,3 +148,21 @@ def test_stack_nodes_respawn(name):
         assert next(n for n in config.nodes if n.type == 'simulator').required
     quiet = load(name, ['respawn:=false'])
     assert not any(n.respawn for n in quiet.nodes if n.package in ('person_follower', 'follower_nav'))
+
+
+def test_every_include_of_nav_launch_names_its_map():
+    """follower_nav's nav.launch has no default map (the maps are person_follower's): an include
+    that runs its map_server without map_file would stop the launch (map_server is required)."""
+    import xml.etree.ElementTree as ET
+    files = [p for pattern in ('launch/*.launch', 'test/ros/*.launch', 'test/ros/*.test', 'test/ros_ssd/*.test',
+                               'test/ros_episodes/*.test')
+             for p in glob.glob(os.path.join(ROOT, pattern))]
+    includes = 0
+    for path in files:
+        for include in ET.parse(path).iter('include'):
+            if include.get('file', '').endswith('/launch/nav.launch'):
+                includes += 1
+                args = {a.get('name'): a.get('value') for a in include.iter('arg')}
+                assert 'map_file' in args or args.get('use_map_server') == 'false', \
+                    '%s includes nav.launch without map_file' % os.path.relpath(path, ROOT)
+    assert includes >= 7
