@@ -10,7 +10,8 @@ import numpy as np
 from person_follower.simulation.camera import (LIGHT_STEPS, NEAREST_BEYOND_RADIUS_M, SPRITE_INTERPOLATION,
                                                SPRITE_WIDTH_FACTOR, STRIDE_PER_HEIGHT, MOVING_MPS,
                                                WALL_LIGHT_INSET_M, WALL_X_FACE_BGR, WALL_Y_FACE_BGR, Renderer,
-                                               TruthBox, in_camera_frame, light_level, lighting_gain)
+                                               TruthBox, in_camera_frame, light_level, lighting_gain,
+                                               prescale_factor, prescaled, sprite_warp)
 from person_follower.simulation.sprites import OPAQUE, recolour
 
 
@@ -141,7 +142,8 @@ class ReferenceRenderer(Renderer):
         if u0 > u1 or v0 > v1 or wall_depth[u0:u1 + 1].max() < forward - r:   # off-image or behind walls
             return None
 
-        m = np.array([[scale_u, 0.0, u_of_su0 - u0], [0.0, scale, v_of_sv0 - v0]])
+        bgra = prescaled(bgra, prescale_factor(min(scale, scale_u)))    # session 7: near sprites enlarged first
+        m = sprite_warp(scale_u, scale, u_of_su0 - u0, v_of_sv0 - v0, frame.alpha.shape, bgra.shape)
         size = (u1 - u0 + 1, v1 - v0 + 1)
         warped = cv2.warpAffine(bgra, m, size, flags=SPRITE_INTERPOLATION, borderMode=cv2.BORDER_CONSTANT,
                                 borderValue=(0, 0, 0, 0))

@@ -48,7 +48,15 @@ TORSO = (0.47, 0.82, 1.00)
 HEAD = (0.83, 1.00, 0.45)
 TORSO_CENTRE_FRACTION = 0.5 * (TORSO[0] + TORSO[1])
 STRIDE_PER_HEIGHT = 0.7          # a gait cycle (two steps) covers this many body heights of walking
-SPRITE_INTERPOLATION = cv2.INTER_LINEAR
+SPRITE_INTERPOLATION = cv2.INTER_LINEAR  # the warp onto the image, after any pre-upscale (below)
+# A library sprite is 64-131 px tall, a person 1.4 m ahead 690 px: a bilinear warp at 5x blurs them
+# into a smooth blob the SSD does not take for a person (the demo's INIT frame scored 0.22, a real
+# camera sees a near person sharper, not blurrier). Sprites drawn at PRESCALE_FROM times their size
+# or more are first enlarged by Lanczos (cv2.resize, separable: 0.1-1 ms) by the largest power of
+# PRESCALE_STEP not above the scale, then warped bilinearly by the rest (1 to 1.41x).
+PRESCALE_FROM = 1.5
+PRESCALE_STEP = math.sqrt(2.0)
+PRESCALE_CACHE_BYTES = 64 << 20  # enlarged sprites kept per renderer (the newest first evicted last)
 SPRITE_WIDTH_FACTOR = 1.0        # sprites are drawn this much narrower than their height scale
 MOVING_MPS = 0.05                # slower people are drawn standing
 NEAREST_BEYOND_RADIUS_M = 0.05   # a person whose axis is nearer than radius + this in front is not drawn
@@ -56,6 +64,32 @@ NEAREST_BEYOND_RADIUS_M = 0.05   # a person whose axis is nearer than radius + t
 LIGHT_STEPS = 64                 # gains are quantised to 1/64
 LIGHT_GRID_PX = 4                # floor and ceiling gains are looked up every this many pixels
 WALL_LIGHT_INSET_M = 0.05        # a wall's gain is read this far in front of its face (inside the room)
+
+
+def prescale_factor(scale):
+    """The Lanczos pre-upscale of a sprite drawn at ``scale`` image px per sprite px (1.0: none)."""
+    if scale < PRESCALE_FROM:
+        return 1.0
+    return PRESCALE_STEP ** math.floor(math.log(scale) / math.log(PRESCALE_STEP) + 1e-9)
+
+
+def prescaled(picture, factor):
+    """``picture`` (a sprite's colour, alpha or both) enlarged ``factor`` times by Lanczos."""
+    if factor == 1.0:
+        return picture
+    h, w = picture.shape[:2]
+    size = (int(round(w * factor)), int(round(h * factor)))
+    return cv2.resize(picture, size, interpolation=cv2.INTER_LANCZOS4)
+
+
+def sprite_warp(scale_u, scale, u_of_su0, v_of_sv0, original_shape, enlarged_shape):
+    """The affine matrix that puts sprite pixel (su, sv) at (u_of_su0 + su scale_u, v_of_sv0 + sv scale)
+    when drawing the sprite enlarged (``prescaled``) from ``original_shape`` to ``enlarged_shape``:
+    cv2.resize maps enlarged pixel x to sprite pixel (x + 0.5) / f - 0.5, f = enlarged / original size."""
+    fv = enlarged_shape[0] / original_shape[0]
+    fu = enlarged_shape[1] / original_shape[1]
+    return np.array([[scale_u / fu, 0.0, u_of_su0 + 0.5 * scale_u * (1.0 / fu - 1.0)],
+                     [0.0, scale / fv, v_of_sv0 + 0.5 * scale * (1.0 / fv - 1.0)]])
 
 
 def in_camera_frame(xy, camera_xy, camera_yaw):
@@ -201,6 +235,8 @@ class Renderer:
                          'wall_colour': np.empty(shape + (3,), np.uint8), 'owner': np.empty(shape, np.int16),
                          'in_range': np.empty(shape, np.uint8)}
         self._lock = threading.Lock()
+        self._prescale_cache = {}                 # (id(dressed bgr), factor) -> (bgr, enlarged bgr, alpha)
+        self._prescale_bytes = 0
         # Camera-centred (forward, left) metres of the floor or ceiling point seen by a coarse
         # grid of pixels, for the lighting (rows at the horizon see neither: no point).
         grid_v = np.arange(LIGHT_GRID_PX // 2, camera.height, LIGHT_GRID_PX)
@@ -345,7 +381,8 @@ class Renderer:
         if u0 > u1 or v0 > v1 or wall_depth[u0:u1 + 1].max() < forward - r:   # off-image or behind walls
             return None
 
-        m = np.array([[scale_u, 0.0, u_of_su0 - u0], [0.0, scale, v_of_sv0 - v0]])
+        bgr, alpha_u8 = self._prescaled(bgr, alpha_u8, prescale_factor(min(scale, scale_u)))
+        m = sprite_warp(scale_u, scale, u_of_su0 - u0, v_of_sv0 - v0, frame.alpha.shape, alpha_u8.shape)
         size = (u1 - u0 + 1, v1 - v0 + 1)
         warped = cv2.warpAffine(bgr, m, size, flags=SPRITE_INTERPOLATION, borderMode=cv2.BORDER_CONSTANT,
                                 borderValue=(0, 0, 0))
@@ -364,6 +401,22 @@ class Renderer:
         np.copyto(sub_depth, np.broadcast_to(surface[None, :], opaque.shape), where=opaque)
         np.copyto(sub_owner, np.int16(index), where=opaque)
         return (u0, u1, v0, v1), total_pixels, math.hypot(forward, left)
+
+    def _prescaled(self, bgr, alpha_u8, factor):
+        """(bgr, alpha) of a dressed sprite enlarged ``factor`` times (``prescaled``), kept while the
+        cache holds at most PRESCALE_CACHE_BYTES (the dressed pictures live as long as the library)."""
+        if factor == 1.0:
+            return bgr, alpha_u8
+        key = (id(bgr), factor)
+        cached = self._prescale_cache.pop(key, None)
+        if cached is None:
+            cached = (bgr, prescaled(bgr, factor), prescaled(alpha_u8, factor))
+            self._prescale_bytes += cached[1].nbytes + cached[2].nbytes
+            while self._prescale_bytes > PRESCALE_CACHE_BYTES and self._prescale_cache:
+                _, old_bgr, old_alpha = self._prescale_cache.pop(next(iter(self._prescale_cache)))
+                self._prescale_bytes -= old_bgr.nbytes + old_alpha.nbytes
+        self._prescale_cache[key] = cached                 # the newest last
+        return cached[1], cached[2]
 
     def _draw_block_person(self, image, depth, wall_depth, owner, index, camera_xy, camera_yaw, person):
         """Z-buffer one person into image/depth/owner; return its extent, unclipped pixel count, distance."""
