@@ -53,6 +53,9 @@ part_pixel_stride: 2              # px, [1, 8]: every n-th pixel of a part, in u
 model_learning_rate: 0.05         # -, (0, 1]: weight of a certain frame in the colour model (moving average)
 model_height_learning_rate: 0.02  # -, (0, 1]: weight of a certain frame in the model's height
 part_min_frames: 32               # -, [1, 1000]: a part first seen after INIT (legs below the image up close) is a cue once learned from this many certain frames (32: one gait cycle, 1.28 s at 25 Hz)
+second_look_min_frames: 4         # -, [1, 1000]: a part's second look (the legs apart mid-stride, side-on at a turn) is a cue once learned from this many frames
+second_look_z: 2.0                # -, >= 0: the target's continuing track with one part this unusual (colour z) while every other cue is sure: perhaps that part's second look
+second_look_confirm_s: 1.3        # s, > 0: ... learned only if the same track shows the part's first look again, certain, within this (a gait cycle)
 cue_floor_colour: 0.08            # -, (0, 1]: smallest spread of the target's own colour (Hellinger) distance
 cue_floor_brightness: 0.06        # -, > 0: smallest spread of its brightness residual (log V)
 cue_floor_gain: 0.15              # -, > 0: smallest spread of its light gain (|log|)

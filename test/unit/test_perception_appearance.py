@@ -277,3 +277,45 @@ def test_a_cue_that_varies_with_the_gait_widens_its_spread_and_keeps_the_walking
     assert chosen[-40:] == [0] * 40
     # The wider legs spread does not take a stranger whose trousers differ entirely.
     assert s.select([cand(9, (8.1, 0.0), person(trousers=BROWN), (280, 60, 360, 479))], 6.1) == -1
+
+
+PALE = (200, 200, 225)           # the sprites' pale inner trouser leg, seen with the legs apart
+
+
+def legs_apart(pale_fraction=0.5):
+    """The white/navy target mid-stride or side-on: ``pale_fraction`` of its legs pale."""
+    n = int(round(200 * pale_fraction))
+    legs = np.concatenate([hsv_pixels(NAVY, n=200 - n), hsv_pixels(PALE, n=200)[:n]])
+    return Descriptor(describe_hsv(hsv_pixels(WHITE)), describe_hsv(legs), 1.75)
+
+
+def test_a_part_with_a_second_look_keeps_the_target_through_its_gait_and_turns():
+    # Legs together (navy) in 5 frames of 8, apart (half pale) in 3: the legs colour and the brightness
+    # residual both jump (one part, two cues). With one look per part the pale frames were refused at every
+    # step (paper_distractors: 6-8 losses a run at the turns); with a second look, learned from frames where
+    # every other cue is sure and confirmed by the same track's first look, they are kept.
+    s = started(selector())
+    box = (280, 60, 360, 479)
+    for k in range(1, 41):         # the legs mature (part_min_frames 32)
+        assert s.select([cand(1, (2.0 + 0.04 * k, 0.0), person(), box)], 0.04 * k) == 0
+    assert s.model.mature('legs')
+    gait = [person()] * 5 + [legs_apart()] * 3
+    chosen = [s.select([cand(1, (3.6 + 0.04 * k, 0.0), gait[k % 8], box)], 1.6 + 0.04 * k) for k in range(1, 121)]
+    assert chosen[-80:] == [0] * 80
+    assert s.model.second_samples['legs'] >= s.model.second_look_min_frames
+    # The second look does not take a stranger whose trousers differ from both looks.
+    assert s.select([cand(9, (8.5, 0.0), person(trousers=BROWN), box)], 6.5) == -1
+
+
+def test_a_look_alike_handed_the_targets_track_id_does_not_teach_its_trousers_as_a_second_look():
+    # The tracker hands the target's id to a person in the same shirt, of the same height, where the target is
+    # expected, in the pale trousers: every cue but the legs says it is the target. Its legs are pending as a
+    # second look, but the track never shows the target's first look again: never learned, never followed.
+    s = started(selector())
+    box = (280, 60, 360, 479)
+    for k in range(1, 41):
+        assert s.select([cand(1, (2.0 + 0.04 * k, 0.0), person(), box)], 0.04 * k) == 0
+    look_alike = person(trousers=PALE)
+    chosen = [s.select([cand(1, (3.6 + 0.04 * k, 0.0), look_alike, box)], 1.6 + 0.04 * k) for k in range(1, 101)]
+    assert chosen == [-1] * 100
+    assert s.model.second['legs'] is None

@@ -149,3 +149,33 @@ def test_a_look_alike_handed_the_targets_track_id_during_an_ambiguity_is_not_fol
     chosen = sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen])
     assert visible == 223 and chosen >= 0.95 * visible
     assert runs_not_chosen(frames) < LOST_TIMEOUT_S
+
+
+def longest_refusal_in_view(frames):
+    """Longest run (s, first to last frame) of consecutive frames where the true target is a candidate and is
+    not chosen (a frame without the target as a candidate ends the run: out of view, missed)."""
+    longest, since = 0.0, None
+    for f in frames:
+        if any(f.is_target) and not (f.chosen >= 0 and f.is_target[f.chosen]):
+            since = f.time_s if since is None else since
+            longest = max(longest, f.time_s - since)
+        else:
+            since = None
+    return longest
+
+
+def test_the_targets_legs_in_their_second_look_do_not_lose_it_at_the_turns():
+    """paper_distractors as written (the scenario follow_distractors runs; main 24a64cd, lockstep). The
+    target's trousers show a pale inner leg with the legs apart, mid-stride and side-on at the turns (median
+    V 170 against the model's 60): the legs colour (z 2-4) and the brightness residual (z 3-4.6) rose
+    together, one part moving two cues, and its continuing track fell to P 0.01-0.45 in runs of up to
+    0.40 s (longer than the controller's 0.3 s: a loss; 5 such runs, ROS follow_distractors had 6-8
+    losses). Chosen: 776 of the 879 frames where it is a candidate. Fixed: a part has a second look, learned
+    from the continuing track's frames where every other cue is sure, once the same track shows the first
+    look again within a gait cycle: 866 chosen, the longest refusal in view 0.16 s (the target leaving the
+    image at corner 2, its height off)."""
+    frames = replay(load('distractors_as_written.json.gz'))
+    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong == []
+    assert sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen]) >= 860
+    assert longest_refusal_in_view(frames) < LOST_TIMEOUT_S

@@ -142,6 +142,13 @@ def describe_hsv(pixels):
     return PartDescriptor(histogram, log_value, len(pixels))
 
 
+def blend(old, new, rate):
+    """PartDescriptor ``(1 - rate) old + rate new`` (histogram renormalised)."""
+    histogram = (1.0 - rate) * old.histogram + rate * new.histogram
+    return PartDescriptor(histogram / histogram.sum(), (1.0 - rate) * old.log_value + rate * new.log_value,
+                          new.pixels)
+
+
 def hellinger(p, q):
     """Hellinger distance of two normalised histograms, [0, 1]: 0 the same, 1 disjoint."""
     return float(math.sqrt(max(0.0, 1.0 - float(np.sum(np.sqrt(p * q))))))
@@ -151,7 +158,7 @@ class AppearanceModel:
     """The target's torso and legs colour and height: learned at INIT, then an exponential
     moving average over the certain frames (``learning_rate`` per frame)."""
 
-    def __init__(self, learning_rate=0.05, height_learning_rate=0.02, min_part_samples=32):
+    def __init__(self, learning_rate=0.05, height_learning_rate=0.02, min_part_samples=32, second_look_min_frames=4):
         if not (0.0 < learning_rate <= 1.0 and 0.0 < height_learning_rate <= 1.0):
             raise ValueError('learning rates must be in (0, 1]')
         self.learning_rate = float(learning_rate)
@@ -168,6 +175,13 @@ class AppearanceModel:
         # The frames (whole descriptors) a part not yet mature is being learned from: once it is, the
         # cue statistics learn from them how far the target strays in the cues the part joins.
         self.forming = {'torso': [], 'legs': []}
+        # A part's second look (the legs apart mid-stride or side-on at a turn, where they show other
+        # pixels than together: the sprites' trousers a pale inner leg, median V 170 against 60), learned
+        # from the target's frames where every other cue is sure (AppearanceSelector._note_second_look);
+        # a cue once it has ``second_look_min_frames``. The part is compared with the nearer of its looks.
+        self.second_look_min_frames = int(second_look_min_frames)
+        self.second = {'torso': None, 'legs': None}
+        self.second_samples = {'torso': 0, 'legs': 0}
 
     @property
     def ready(self):
@@ -207,16 +221,38 @@ class AppearanceModel:
             if old is None:
                 setattr(self, part, PartDescriptor(new.histogram.copy(), new.log_value.copy(), new.pixels))
                 continue
+            if self.look(part, new) is self.second[part]:
+                # Nearer the second look: that one learns it (the first would drift towards both).
+                self.samples[part] -= 1
+                self.learn_second_look(part, new)
+                continue
             rate = max(self.learning_rate, 1.0 / self.samples[part])    # the mean of the first frames
-            histogram = (1.0 - rate) * old.histogram + rate * new.histogram
-            setattr(self, part, PartDescriptor(histogram / histogram.sum(),
-                                               (1.0 - rate) * old.log_value + rate * new.log_value, new.pixels))
+            setattr(self, part, blend(old, new, rate))
         if math.isfinite(descriptor.height_m):
             if self.height_m is None:
                 self.height_m = float(descriptor.height_m)
             else:
                 self.height_m += self.height_learning_rate * (descriptor.height_m - self.height_m)
         return matured
+
+    def learn_second_look(self, part, new):
+        """One frame of ``part`` (PartDescriptor) in its second look: the mean of the first frames, then the
+        moving average."""
+        self.second_samples[part] += 1
+        old = self.second[part]
+        if old is None:
+            self.second[part] = PartDescriptor(new.histogram.copy(), new.log_value.copy(), new.pixels)
+            return
+        self.second[part] = blend(old, new, max(self.learning_rate, 1.0 / self.second_samples[part]))
+
+    def look(self, part, mine):
+        """The model's look of ``part`` nearest ``mine`` (Hellinger distance): the first, or the second once
+        it is a cue."""
+        first, second = getattr(self, part), self.second[part]
+        if second is None or self.second_samples[part] < self.second_look_min_frames or first is None:
+            return first
+        return second if hellinger(mine.histogram, second.histogram) < hellinger(mine.histogram, first.histogram) \
+            else first
 
     def formed_from(self, part):
         """The frames a part that just became mature was learned from (then forgotten)."""
@@ -264,6 +300,8 @@ class AppearanceModel:
             raise ValueError('height_m %r' % (height,))
         self.torso, self.samples['torso'] = parts['torso']
         self.legs, self.samples['legs'] = parts.get('legs', (None, 0))
+        self.second = {'torso': None, 'legs': None}
+        self.second_samples = {'torso': 0, 'legs': 0}
         self.height_m = float(height) if height > 0 else None
 
     def distances(self, descriptor):
@@ -273,6 +311,7 @@ class AppearanceModel:
         for part in ('torso', 'legs'):
             mine, model = getattr(descriptor, part), getattr(self, part)
             if mine is not None and model is not None and self.mature(part):
+                model = self.look(part, mine)
                 out[part + '_colour'] = hellinger(mine.histogram, model.histogram)
                 parts.append(mine.log_value - model.log_value)
         if parts:
@@ -466,6 +505,8 @@ class SelectorSettings:
     track_alpha: float = 0.5              # map-track alpha-beta gains
     track_beta: float = 0.1
     overlap_margin_px: int = 4            # boxes closer than this count as overlapping (no learning)
+    second_look_z: float = 2.0            # a part this unusual on a frame otherwise sure: perhaps its second look
+    second_look_confirm_s: float = 1.3    # ... learned once the same track shows the first look within this
 
 
 class AppearanceSelector:
@@ -498,6 +539,8 @@ class AppearanceSelector:
         self.last_chosen_s = None         # its last sighting, with or without one
         self.others = {}                  # tracker id -> MapTrack of people seen with the target
         self.ambiguous = False
+        # (track id, time, part, PartDescriptor): the continuing track's part in perhaps its second look
+        self.pending_looks = []
 
     # -- INIT ------------------------------------------------------------------------------
     def initialise(self, descriptors, target, others, time_s, box_descriptors=()):
@@ -544,6 +587,8 @@ class AppearanceSelector:
         continuing_id = self.target_id if unchosen_s <= self.s.track_keep_s else None
         for c in candidates:
             self._score(c, time_s, gates, own_gate, radius, continuing_id)
+        self.pending_looks = [p for p in self.pending_looks if time_s - p[1] <= self.s.second_look_confirm_s]
+        self._note_second_look(candidates, time_s)
         eligible = [i for i, c in enumerate(candidates) if c.eligible]
         if not eligible:
             return -1
@@ -556,6 +601,7 @@ class AppearanceSelector:
                   if candidates[i].probability >= min(self.s.keep_probability, self.s.reid_probability)]
         if rivals and best.log_odds - rivals[0].log_odds < self.s.ambiguity_margin:
             self.ambiguous = True
+            self.pending_looks = []
             best.why = rivals[0].why = 'ambiguous'
             self._remember_farther_as_other(best, rivals[0], time_s)
             return -1
@@ -655,11 +701,13 @@ class AppearanceSelector:
     # -- learning --------------------------------------------------------------------------
     def _certain(self, best, candidates, without=None):
         # The model alone (not the track's continuity) must be sure: a wrong track kept by its
-        # continuity must not teach the model its look. ``without``: sure on the other cues alone.
+        # continuity must not teach the model its look. ``without``: sure on the other cues alone
+        # (one cue, or a tuple of them).
         if without is None:
             appearance_log_odds = best.appearance_log_odds
         else:
-            appearance_log_odds = self.combiner.log_odds({k: v for k, v in best.z.items() if k != without})
+            left_out = (without,) if isinstance(without, str) else tuple(without)
+            appearance_log_odds = self.combiner.log_odds({k: v for k, v in best.z.items() if k not in left_out})
         if (probability(appearance_log_odds) < self.s.update_probability or best.box is None
                 or best.position_xy is None):
             return False
@@ -701,6 +749,8 @@ class AppearanceSelector:
         if negative_zs:
             self.combiner.update(best.z, negative_zs)
         self.stats.update(best.distances)
+        if best.descriptor.depth_placed:
+            self._confirm_second_look(best, time_s)
         self._update_model(self.model, self.stats, best.descriptor)
         if best.describe_by_box is not None:
             # The same frame described by box fractions, into the box model (used without depth).
@@ -709,6 +759,40 @@ class AppearanceSelector:
                 if self.box_model.ready:
                     self.box_stats.update(self.box_model.distances(by_box))
                 self._update_model(self.box_model, self.box_stats, by_box)
+
+    def _note_second_look(self, candidates, time_s):
+        """The target's continuing track showing one body part unusual (its colour at least
+        ``second_look_z``) while every other cue is sure and nobody is near: that part is perhaps in its other
+        look (the legs apart mid-stride, side-on at a turn: the sprites' pale inner leg moves the legs colour
+        z 3 and the brightness residual z 3.3 at once, so the target was refused once a step and at every
+        turn). Kept pending; learned as the part's second look only if the same track shows the first look
+        again, certain, within ``second_look_confirm_s`` (``_confirm_second_look``): a person who took the
+        target's track id (a look-alike in other trousers) never does."""
+        now = [c for c in candidates if c.continuing and c.eligible]
+        if not now:
+            return
+        c = now[0]
+        model = self.model_for(c.descriptor)[0]
+        if model is not self.model:
+            return
+        for part in ('legs',):
+            mine = getattr(c.descriptor, part)
+            if mine is None or not model.mature(part):
+                continue
+            near_second = model.second[part] is not None and model.look(part, mine) is model.second[part]
+            unusual = c.z.get(part + '_colour', 0.0) >= self.s.second_look_z
+            if not (near_second or unusual):
+                continue
+            if self._certain(c, candidates, without=(part + '_colour', 'brightness', 'gain')):
+                self.pending_looks.append((c.track_id, time_s, part, mine))
+
+    def _confirm_second_look(self, best, time_s):
+        """A certain frame of the target in its first look: the pending frames of the same track within
+        ``second_look_confirm_s`` go into their part's second look; the others are dropped."""
+        for track_id, seen_s, part, mine in self.pending_looks:
+            if track_id == best.track_id and time_s - seen_s <= self.s.second_look_confirm_s:
+                self.model.learn_second_look(part, mine)
+        self.pending_looks = []
 
     @staticmethod
     def _update_model(model, stats, descriptor):

@@ -87,6 +87,9 @@ class TargetIdentifierParams:
     model_learning_rate: float = parameter(0.05, '-', Bounds(0.0, 1.0, low_open=True))
     model_height_learning_rate: float = parameter(0.02, '-', Bounds(0.0, 1.0, low_open=True))
     part_min_frames: int = parameter(32, '-', Bounds(1, 1000))
+    second_look_min_frames: int = parameter(4, '-', Bounds(1, 1000))
+    second_look_z: float = parameter(2.0, '-', Bounds(0.0))
+    second_look_confirm_s: float = parameter(1.3, 's', POSITIVE)
     cue_floor_colour: float = parameter(0.08, '-', Bounds(0.0, 1.0, low_open=True))
     cue_floor_brightness: float = parameter(0.06, '-', POSITIVE)
     cue_floor_gain: float = parameter(0.15, '-', POSITIVE)
@@ -181,7 +184,8 @@ def identification_from_params(p):
 def appearance_selector_from_params(p):
     """The appearance model's selector (model, cue statistics, combiner, decision settings)."""
     low, high = p.cue_weight_bounds
-    model = AppearanceModel(p.model_learning_rate, p.model_height_learning_rate, p.part_min_frames)
+    model = AppearanceModel(p.model_learning_rate, p.model_height_learning_rate, p.part_min_frames,
+                            p.second_look_min_frames)
     stats = CueStats({'torso_colour': p.cue_floor_colour, 'legs_colour': p.cue_floor_colour,
                       'brightness': p.cue_floor_brightness, 'gain': p.cue_floor_gain,
                       'height': p.cue_floor_height_m, 'feet': p.cue_floor_feet_m},
@@ -198,7 +202,8 @@ def appearance_selector_from_params(p):
         max_target_speed_mps=p.max_target_speed_mps, max_gate_radius_m=p.max_gate_radius_m,
         gate_timeout_s=p.gate_timeout_s, height_tolerance_m=p.height_tolerance_m,
         track_keep_s=p.track_keep_s, prediction_horizon_s=p.prediction_horizon_s,
-        others_memory_s=p.others_memory_s, overlap_margin_px=p.overlap_margin_px)
+        others_memory_s=p.others_memory_s, overlap_margin_px=p.overlap_margin_px,
+        second_look_z=p.second_look_z, second_look_confirm_s=p.second_look_confirm_s)
     return AppearanceSelector(model, stats, combiner, settings)
 
 
