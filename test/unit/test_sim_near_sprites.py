@@ -26,13 +26,13 @@ def corners(box):
     return (box.u_min, box.v_min, box.u_max, box.v_max)
 
 
-def test_the_prescale_is_the_largest_power_of_root_two_not_above_the_scale():
+def test_the_prescale_is_the_largest_power_of_root_two_not_above_the_scale_from_4_5x():
     assert prescale_factor(1.0) == 1.0
-    assert prescale_factor(1.49) == 1.0
-    assert math.isclose(prescale_factor(1.5), math.sqrt(2.0))
-    assert math.isclose(prescale_factor(2.0), 2.0)
-    assert math.isclose(prescale_factor(5.2), 4.0)
+    assert prescale_factor(4.49) == 1.0
+    assert math.isclose(prescale_factor(4.5), 4.0)
+    assert math.isclose(prescale_factor(5.6), 4.0)
     assert math.isclose(prescale_factor(5.7), 4.0 * math.sqrt(2.0))
+    assert math.isclose(prescale_factor(8.0), 8.0)
 
 
 def test_the_warp_of_an_enlarged_sprite_puts_its_edges_where_the_direct_warp_does():

@@ -53,10 +53,12 @@ SPRITE_INTERPOLATION = cv2.INTER_LINEAR  # the warp onto the image, after any pr
 # into a smooth blob the SSD does not take for a person (the demo's INIT frame scored 0.22, a real
 # camera sees a near person sharper, not blurrier). Sprites drawn at PRESCALE_FROM times their size
 # or more are first enlarged by Lanczos (cv2.resize, separable: 0.1-1 ms) by the largest power of
-# PRESCALE_STEP not above the scale, then warped bilinearly by the rest (1 to 1.41x).
-PRESCALE_FROM = 1.5
+# PRESCALE_STEP not above the scale, then warped bilinearly by the rest (1 to 1.41x). Below 4.5x
+# the plain bilinear warp is found as often (300 random placements, seed 1: from 1.5x 92 of 134
+# well-visible people at 1-6 m, from 4.5x 96 as without; seed 2: 96 of 125 against 95 of 124).
+PRESCALE_FROM = 4.5
 PRESCALE_STEP = math.sqrt(2.0)
-PRESCALE_CACHE_BYTES = 64 << 20  # enlarged sprites kept per renderer (the newest first evicted last)
+PRESCALE_CACHE_BYTES = 64 << 20  # enlarged sprites kept per renderer (the oldest evicted first)
 SPRITE_WIDTH_FACTOR = 1.0        # sprites are drawn this much narrower than their height scale
 MOVING_MPS = 0.05                # slower people are drawn standing
 NEAREST_BEYOND_RADIUS_M = 0.05   # a person whose axis is nearer than radius + this in front is not drawn
