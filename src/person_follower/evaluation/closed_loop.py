@@ -15,7 +15,7 @@ when one is chosen):
 The pipeline sees only the sensors (lockstep.Observation) and the robot's own setup
 (lockstep.RobotSetup). Localization is exact by default (the simulator's map -> odom);
 with ``localizer='pf'`` the pipeline runs follower_nav's particle-filter core
-(``Localizer``, config/localizer.yaml, as nodes/localizer) on the odometry and the
+(``Localizer``, follower_nav's config/localizer.yaml, as its nodes/localizer) on the odometry and the
 scans instead, started at the robot's start pose, and reports its pose estimate so that
 the judge measures the localization error against the truth. It reports what it decided (the
 identifier's choice per frame, transitions, goals, predictions) to a sink.
@@ -34,6 +34,7 @@ from typing import Optional
 import numpy as np
 import yaml
 
+from follower_nav import config_files as nav_config_files
 from follower_nav.localization import Localizer, compose, read_localizer_params
 from follower_nav.map_io import load_map
 from follower_nav.navigator import NavState, build_navigator, read_navigation_params
@@ -61,8 +62,20 @@ DETECTORS = ('ground_truth', 'ssd')                # the simulator's anonymous b
 BASE_PROFILE_KEYS = ('max_linear_mps', 'max_angular_radps', 'max_linear_accel_mps2', 'max_angular_accel_radps2')
 
 
+def config_path(name, config_dir=None):
+    """config/<name>.yaml of person_follower, or of follower_nav for its nodes (move_base, localizer,
+    ...); from config_dir when given, where follower_nav's files may be left out (the package's then)."""
+    if config_dir:
+        path = os.path.join(config_dir, name + '.yaml')
+        if name not in nav_config_files.NODES or os.path.isfile(path):
+            return path
+    if name in nav_config_files.NODES:
+        return nav_config_files.config_path(name)
+    return os.path.join(CONFIG_DIR, name + '.yaml')
+
+
 def load_config(name, config_dir=None):
-    with open(os.path.join(config_dir or CONFIG_DIR, name + '.yaml')) as f:
+    with open(config_path(name, config_dir)) as f:
         return yaml.safe_load(f)
 
 
@@ -206,7 +219,7 @@ class FollowerPipeline(Policy):
         self.localizer = self.build_localizer(occupancy, setup) if o.localizer == 'pf' else None
 
     def build_localizer(self, occupancy, setup):
-        """The localizer node's core from config/localizer.yaml, started where the robot starts
+        """The localizer node's core from follower_nav's config/localizer.yaml, started where the robot starts
         (as the launch files give it the scenario's start) with the configured spread."""
         params, tolerance_s, covariance = read_localizer_params(dict_getter(self.config.localizer))
         localizer = Localizer(occupancy, params, tolerance_s, np.random.default_rng([self.options.seed, 0x10CA1]))
