@@ -79,6 +79,7 @@ track_keep_s: 0.5                 # s, > 0: the continuing-track bonus lasts thi
 prediction_horizon_s: 1.0         # s, >= 0: the target's map track is extrapolated at most this long
 others_memory_s: 3.0              # s, >= 0: people seen with the target are remembered this long unseen
 overlap_margin_px: 4              # px, [0, 100]: boxes this close overlap: the frame is not used for learning
+occlusion_iou: 0.5                # -, (0, 1]: the best box overlapping a look-alike's by this IoU: nobody chosen
 # Depth -> position.
 position_method: median           # -, {median, pcl}: per-axis median of the ROI points, or pcl voxel + outlier filter
 min_depth_m: 0.3                  # m, > 0: nearer depth pixels are ignored
@@ -86,6 +87,7 @@ max_depth_m: 8.0                  # m, > min_depth_m: farther depth pixels are i
 min_valid_pixels: 20              # -, >= 1: fewer valid depth pixels: the person has no position
 pixel_stride: 2                   # px, [1, 16]: use every n-th ROI pixel in u and v
 depth_band_m: 0.4                 # m, > 0: ROI depths farther than this from their median are not the person
+claim_behind_m: 0.25              # m, > 0: a nearer person's pixels reach this far behind their surface (body depth)
 voxel_size_m: 0.03                # m, >= 0: pcl: voxel grid leaf (0 = no voxel filter)
 outlier_mean_k: 10                # -, [1, 100]: pcl: neighbours of the statistical outlier filter
 outlier_std_mul: 1.0              # -, > 0: pcl: points beyond mean + this many std of neighbour distance are outliers

@@ -483,6 +483,7 @@ class AppearanceCandidate:
     eligible: bool = False
     continuing: bool = False              # the target's continuing track (the continuity bonus, the lower bar)
     why: str = ''
+    alike_probability: float = float('nan')   # the appearance alone (no position, no continuity); NaN: not seen
 
 
 @dataclass
@@ -507,6 +508,7 @@ class SelectorSettings:
     overlap_margin_px: int = 4            # boxes closer than this count as overlapping (no learning)
     second_look_z: float = 2.0            # a part this unusual on a frame otherwise sure: perhaps its second look
     second_look_confirm_s: float = 1.3    # ... learned once the same track shows the first look within this
+    occlusion_iou: float = 0.5            # the best box overlapping a look-alike's this much: nobody chosen
 
 
 class AppearanceSelector:
@@ -538,6 +540,7 @@ class AppearanceSelector:
         self.last_seen_s = None           # the target's last sighting with a map position
         self.last_chosen_s = None         # its last sighting, with or without one
         self.others = {}                  # tracker id -> MapTrack of people seen with the target
+        self.alike = {}                   # tracker id -> last time a person other than the target looked like it
         self.ambiguous = False
         # (track id, time, part, PartDescriptor): the continuing track's part in perhaps its second look
         self.pending_looks = []
@@ -587,6 +590,7 @@ class AppearanceSelector:
         continuing_id = self.target_id if unchosen_s <= self.s.track_keep_s else None
         for c in candidates:
             self._score(c, time_s, gates, own_gate, radius, continuing_id)
+            c.alike_probability = self._alike_probability(c)
         self.pending_looks = [p for p in self.pending_looks if time_s - p[1] <= self.s.second_look_confirm_s]
         self._note_second_look(candidates, time_s)
         eligible = [i for i, c in enumerate(candidates) if c.eligible]
@@ -594,8 +598,24 @@ class AppearanceSelector:
             return -1
         ranked = sorted(eligible, key=lambda i: -candidates[i].log_odds)
         best = candidates[ranked[0]]
+        self._note_alike(candidates, best, time_s)
         bar = self.s.keep_probability if best.continuing else self.s.reid_probability
         if best.probability < bar:
+            return -1
+        hidden_alike = [c for c in candidates if c is not best and self._overlapping_alike(best, c, time_s)]
+        if hidden_alike:
+            # Two people one behind the other, one of them a look-alike: the boxes, the depth and the
+            # tracker's ids cannot say which is which (identity_fresh_side_by_side: the look-alike
+            # stepped in front of the target, took its track id and its place in the map track).
+            # Nobody is chosen, nothing learned, the map track not moved, and the track id not trusted
+            # afterwards: once apart, the target is re-identified against where it was heading.
+            self.ambiguous = True
+            self.pending_looks = []
+            best.why = 'overlapping a look-alike'
+            for c in hidden_alike + [best]:
+                c.why = c.why or 'overlapping a look-alike'
+                self.alike[c.track_id] = time_s     # either may be the target, until apart
+            self.target_id = None
             return -1
         rivals = [candidates[i] for i in ranked[1:]
                   if candidates[i].probability >= min(self.s.keep_probability, self.s.reid_probability)]
@@ -661,6 +681,34 @@ class AppearanceSelector:
         c.log_odds = c.appearance_log_odds + (self.s.continuity_bonus if continuing else 0.0)
         c.probability = probability(c.log_odds)
         c.eligible = True
+
+    def _alike_probability(self, c):
+        """P(target) from the appearance alone (no position, no continuity), NaN without a torso to compare."""
+        model, stats = self.model_for(c.descriptor)
+        if not model.ready or c.descriptor is None or c.descriptor.torso is None:
+            return float('nan')
+        distances = c.distances or model.distances(c.descriptor)
+        z = {cue: stats.z(cue, d) for cue, d in distances.items() if cue != 'position'}
+        return probability(self.combiner.log_odds(z))
+
+    def _note_alike(self, candidates, best, time_s):
+        """Remember which of the others look like the target (for ``occlusion_iou``)."""
+        for track_id in [k for k, t in self.alike.items() if time_s - t > self.s.others_memory_s]:
+            del self.alike[track_id]
+        for c in candidates:
+            if c is not best and c.alike_probability >= self.s.keep_probability:
+                self.alike[c.track_id] = time_s
+
+    def _overlapping_alike(self, best, c, time_s):
+        """``c``'s box overlaps the best's by ``occlusion_iou`` and ``c`` may be the target: it looks like it,
+        or, too hidden to tell, it carries the target's track id or the id of someone who looked like it."""
+        if best.box is None or c.box is None or iou(best.box, c.box) < self.s.occlusion_iou:
+            return False
+        if c.alike_probability >= self.s.keep_probability:
+            return True
+        if math.isnan(c.alike_probability) or c.position_xy is None:
+            return c.track_id == self.target_id or c.track_id in self.alike
+        return False
 
     def _remember_farther_as_other(self, a, b, time_s):
         """Two people alike to the model: the one farther from where the target is expected is remembered as

@@ -113,12 +113,14 @@ class TargetIdentifierParams:
     prediction_horizon_s: float = parameter(1.0, 's', NON_NEGATIVE)
     others_memory_s: float = parameter(3.0, 's', NON_NEGATIVE)
     overlap_margin_px: int = parameter(4, 'px', Bounds(0, 100))
+    occlusion_iou: float = parameter(0.5, '-', Bounds(0.0, 1.0, low_open=True))
     position_method: str = parameter('median', '-', OneOf(('median', 'pcl')))
     min_depth_m: float = parameter(0.3, 'm', POSITIVE)
     max_depth_m: float = parameter(8.0, 'm', POSITIVE, doc_range='> min_depth_m')
     min_valid_pixels: int = parameter(20, '-', Bounds(1))
     pixel_stride: int = parameter(2, 'px', Bounds(1, 16))
     depth_band_m: float = parameter(0.4, 'm', POSITIVE)
+    claim_behind_m: float = parameter(0.25, 'm', POSITIVE)
     voxel_size_m: float = parameter(0.03, 'm', NON_NEGATIVE)
     outlier_mean_k: int = parameter(10, '-', Bounds(1, 100))
     outlier_std_mul: float = parameter(1.0, '-', POSITIVE)
@@ -166,7 +168,7 @@ def identification_from_params(p):
         return TargetIdentification(identifier, estimator, selector, None, init,
                                     max_feet_height_m=p.max_feet_height_m, identity_model='appearance',
                                     legs_roi=roi_from_params(p, 'legs_'), min_part_pixels=p.part_min_pixels,
-                                    pixel_stride=p.part_pixel_stride)
+                                    pixel_stride=p.part_pixel_stride, claim_behind_m=p.claim_behind_m)
     selector = TargetSelector(score_threshold=p.score_threshold, gate_radius_m=p.gate_radius_m,
                               max_target_speed_mps=p.max_target_speed_mps,
                               max_gate_radius_m=p.max_gate_radius_m, gate_timeout_s=p.gate_timeout_s,
@@ -178,7 +180,8 @@ def identification_from_params(p):
                                   hue_margin=p.learn_hue_margin,
                                   sv_margin=p.learn_sv_margin)
     return TargetIdentification(identifier, estimator, selector, learner, init,
-                                max_feet_height_m=p.max_feet_height_m, identity_model='hsv')
+                                max_feet_height_m=p.max_feet_height_m, identity_model='hsv',
+                                claim_behind_m=p.claim_behind_m)
 
 
 def appearance_selector_from_params(p):
@@ -203,6 +206,7 @@ def appearance_selector_from_params(p):
         gate_timeout_s=p.gate_timeout_s, height_tolerance_m=p.height_tolerance_m,
         track_keep_s=p.track_keep_s, prediction_horizon_s=p.prediction_horizon_s,
         others_memory_s=p.others_memory_s, overlap_margin_px=p.overlap_margin_px,
+        occlusion_iou=p.occlusion_iou,
         second_look_z=p.second_look_z, second_look_confirm_s=p.second_look_confirm_s)
     return AppearanceSelector(model, stats, combiner, settings)
 

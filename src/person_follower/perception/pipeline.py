@@ -92,17 +92,22 @@ class PixelOwnership:
     """Which depth pixels already belong to a nearer person of the frame.
 
     Boxes are processed nearest first; each located person *claims* the pixels of its
-    box whose depth is within ``depth_band_m`` of its own, where the box overlaps a box
+    box whose depth is from ``depth_band_m`` in front of its own surface depth to
+    ``claim_behind_m`` behind it (a body is no deeper than that), where the box overlaps a box
     still to come. A farther box then sees those pixels as having no depth
     (``free_depth``), and its colour mask leaves them out: an occluder's depth and shirt
-    cannot become the occluded person's. Nothing is copied until a first claim.
+    cannot become the occluded person's. A person standing right behind the occluder keeps
+    their own pixels: claimed over the whole band (0.4 m behind), the target 0.3 m behind a
+    look-alike lost them all and took the wall's depth behind both (identity_fresh_side_by_side,
+    test_perception_occlusion). Nothing is copied until a first claim.
     """
 
-    def __init__(self, depth_m, depth_band_m):
+    def __init__(self, depth_m, depth_band_m, claim_behind_m=None):
         self.depth_m = depth_m
         self.free_depth = depth_m
         self.claimed = None
         self.depth_band_m = float(depth_band_m)
+        self.claim_behind_m = self.depth_band_m if claim_behind_m is None else float(claim_behind_m)
 
     def rough_depths(self, estimator, detections, image_height_px, feet_margin_px):
         """Rough depths for ordering: only boxes cut by the image bottom need one (None for the rest)."""
@@ -131,6 +136,13 @@ class PixelOwnership:
             mask &= ~self.claimed[rows, cols]
         return mask
 
+    def covers(self, roi):
+        """A nearer person claimed pixels in ``roi``."""
+        if self.claimed is None:
+            return False
+        rows, cols = self._region(*roi)
+        return bool(self.claimed[rows, cols].any())
+
     def claim(self, box, surface_depth_m, later_boxes):
         """This person's pixels where their box overlaps any of ``later_boxes`` (farther people's)."""
         for other in later_boxes:
@@ -143,7 +155,8 @@ class PixelOwnership:
             rows, cols = self._region(*overlap)
             patch = self.free_depth[rows, cols]
             with np.errstate(invalid='ignore'):
-                mine = np.abs(patch - surface_depth_m) <= self.depth_band_m
+                offset = patch - surface_depth_m
+                mine = (offset >= -self.depth_band_m) & (offset <= self.claim_behind_m)
             self.claimed[rows, cols] |= mine
             patch[mine] = np.nan
 
@@ -159,6 +172,7 @@ class TargetIdentification:
     legs_roi: object = None          # appearance: identifier.TorsoRoi placed on the legs
     min_part_pixels: int = 40        # appearance: fewer own pixels in a part: the part is not seen
     pixel_stride: int = 2            # appearance: every n-th pixel of a part is described
+    claim_behind_m: float = None     # a nearer person claims pixels this far behind their surface (None: the band)
     # 'hsv' (TargetSelector) or 'appearance' (AppearanceSelector); no default here: the one default is
     # the identifier's parameter (identification_config.SPECS, config/target_identifier.yaml).
     identity_model: str = field(kw_only=True)
@@ -200,7 +214,8 @@ class TargetIdentification:
                              if time_s < self.newest_time_s else 'the newest frame processed again')
         self.newest_time_s = time_s
         observations = [None] * len(detections)
-        pixels = PixelOwnership(depth_m, self.estimator.depth_band_m) if depth_m is not None else None
+        pixels = (PixelOwnership(depth_m, self.estimator.depth_band_m, self.claim_behind_m)
+                  if depth_m is not None else None)
         height_px, margin_px = image_bgr.shape[0], self.estimator.feet_margin_px
         order = front_to_back(detections, height_px, margin_px,
                               pixels.rough_depths(self.estimator, detections, height_px, margin_px)
@@ -210,6 +225,12 @@ class TargetIdentification:
             box = (det.u_min, det.v_min, det.u_max, det.v_max)
             # Nearer people's pixels are theirs: this box's depth and colour come from what is left.
             estimate = self.estimator.estimate(pixels.free_depth, box, intrinsics) if pixels else None
+            occluded = estimate is not None and pixels.covers(estimate.roi)
+            if occluded and self.estimator.is_background(pixels.free_depth, box, estimate):
+                # A nearer person covers this box and what is left of it is the wall behind both
+                # (identity_fresh_side_by_side: the target behind a look-alike placed 1.7 m behind
+                # itself): no position rather than the wall's.
+                estimate = None
             surface = estimate.surface_depth_m if estimate is not None else None
             # The colour ROI is the depth-scaled torso ROI when depth is known (box fractions
             # otherwise), and only the person's own pixels in it count (not an occluder's).

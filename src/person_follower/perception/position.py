@@ -266,6 +266,28 @@ class DepthPositionEstimator:
                                 valid_pixels=len(samples[2]), roi=roi,
                                 surface_depth_m=float(median(samples[2])))
 
+    def is_background(self, depth_m, box, estimate, side_fraction=0.15):
+        """The estimate's depth is what lies behind the box, not a person: at the torso ROI's rows, the
+        pixels just left and right of the box (``side_fraction`` of its width, valid ones only; a side at
+        the image's border or without depth does not count) are at that depth too, on every side that
+        shows any. A person's depth ends at their outline; a wall seen past an occluder goes on. Used for
+        a box a nearer person covers: what is left of it may be the wall behind both."""
+        height, width = depth_m.shape[:2]
+        u_min, _, u_max, _ = box
+        _, v0, _, v1 = estimate.roi
+        margin = max(2, int(round(side_fraction * (u_max - u_min + 1))))
+        sides = 0
+        for u0, u1 in ((u_min - margin, u_min - 1), (u_max + 1, u_max + margin)):
+            if u1 < 0 or u0 > width - 1:
+                continue
+            samples = self._valid_depths(depth_m, u0, v0, u1, v1, self.pixel_stride)
+            if samples is None or len(samples[2]) < max(3, self.min_valid_pixels // 4):
+                continue
+            if abs(float(median(samples[2])) - estimate.surface_depth_m) > self.depth_band_m:
+                return False
+            sides += 1
+        return sides > 0
+
     def _robust_centre(self, points):
         if self.method == 'median':
             return median(points, axis=0)
