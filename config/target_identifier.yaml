@@ -75,6 +75,7 @@ ambiguity_margin: 2.0             # -, >= 0: log-odds; a second candidate this c
 continuity_bonus: 1.5             # -, >= 0: log-odds added to the target's continuing track
 unverified_cue_z: 2.0             # -, >= 0: re-identification: z-score of a cue the model has and the candidate cannot show (legs below the image)
 continuity_box_iou: 0.3           # -, [0, 1]: a continuing track seen without a map position must overlap the target's last box this much (IoU)
+continuity_radius_m: 0.3          # m, > 0: a continuing track seen with a map position must be this near the map track's prediction (+ max_target_speed_mps x time unseen)
 track_keep_s: 0.5                 # s, > 0: the continuing-track bonus lasts this long after the last sighting
 prediction_horizon_s: 1.0         # s, >= 0: the target's map track is extrapolated at most this long
 others_memory_s: 3.0              # s, >= 0: people seen with the target are remembered this long unseen

@@ -319,3 +319,84 @@ def test_a_look_alike_handed_the_targets_track_id_does_not_teach_its_trousers_as
     chosen = [s.select([cand(1, (3.6 + 0.04 * k, 0.0), look_alike, box)], 1.6 + 0.04 * k) for k in range(1, 101)]
     assert chosen == [-1] * 100
     assert s.model.second['legs'] is None
+
+
+def side_by_side_walk(s, wall_behind=False):
+    """identity_fresh_side_by_side ep 1, as candidates: a look-alike walks 0.7 m beside the target, passes
+    behind it, steps in front of it (the tracker hands it the target's id) and turns away (+y) while the
+    target walks on (+x). The covered person has no position (``wall_behind``: the wall's, 1.7 m behind, as
+    the depth gave before PixelOwnership.claim_behind_m and is_background). Returns the choices: 'target',
+    'lookalike' or None per frame."""
+    choices = []
+    target_box, beside_box = (200, 60, 300, 479), (340, 60, 440, 479)
+    for k in range(1, 61):
+        t = 0.04 * k
+        target_xy = (2.0 + 0.032 * k, 0.0)
+        covered = None
+        if k <= 20:          # side by side, apart in the image
+            lookalike_xy, lookalike_box, ids = (target_xy[0] - 0.1, -0.7), beside_box, (1, 2)
+        elif k <= 40:        # crossing: behind the target, then in front of it, the boxes nearly one
+            f = min(0.9, (k - 20) / 8.0)
+            lookalike_box = tuple(int(round(b + f * (a - b))) for a, b in zip(target_box, beside_box))
+            if k <= 30:
+                lookalike_xy, ids, covered = (target_xy[0] + 0.2, -0.7 + 0.6 * f), (1, 2), 'lookalike'
+            else:
+                lookalike_xy, ids, covered = (target_xy[0] + 0.05, -0.05), (2, 1), 'target'
+        else:                # apart again: the look-alike to the side (+y), the target on (+x)
+            lookalike_xy, lookalike_box, ids = (3.33, 0.03 * (k - 40)), (60, 60, 160, 479), (2, 1)
+
+        def seen(xy, who):
+            if covered != who:
+                return xy
+            return (xy[0] + 1.7, xy[1]) if wall_behind else None
+        frame = [cand(ids[0], seen(target_xy, 'target'), box=target_box),
+                 cand(ids[1], seen(lookalike_xy, 'lookalike'), box=lookalike_box)]
+        chosen = s.select(frame, t)
+        choices.append({-1: None, 0: 'target', 1: 'lookalike'}[chosen])
+    return choices
+
+
+def test_a_look_alike_stepping_in_front_of_the_target_is_not_followed():
+    """The boxes of two people one behind the other cannot say which is which, nor can the tracker's ids;
+    with a look-alike among them nobody is chosen until they are apart, and then the target is where it was
+    heading. Without the rule (occlusion_iou 1) the look-alike, holding the target's id, is followed."""
+    for wall_behind in (True, False):
+        before = side_by_side_walk(started(selector(occlusion_iou=1.0)), wall_behind)
+        assert before.count('lookalike') >= 5
+        choices = side_by_side_walk(started(selector()), wall_behind)
+        assert 'lookalike' not in choices
+        assert choices[:26] == ['target'] * 26
+        assert choices[44:] == ['target'] * 16
+
+
+def lookalike_handed_the_id(s):
+    """identity_fresh_side_by_side seed 2 ep 4, as candidates: the detector misses the target for a frame as
+    a look-alike steps into the image 0.6 m from it, and the tracker hands the look-alike the target's id;
+    then both are seen, the target under a new id. Returns the choices per frame."""
+    choices = []
+    for k in range(1, 41):
+        t = 0.04 * k
+        target = (2.0 + 0.03 * k, 0.0)
+        lookalike = (target[0] - 0.35, 0.5)
+        # The scenario's look-alike: the target's shirt, near-black trousers, 2 cm shorter.
+        alike = person(trousers=(30, 30, 36), height=1.73)
+        if k <= 20:
+            frame = [cand(1, target, box=(200, 60, 300, 479))]
+        elif k == 21:
+            frame = [cand(1, lookalike, alike, box=(60, 60, 160, 479))]
+        else:
+            frame = [cand(1, lookalike, alike, box=(60, 60, 160, 479)), cand(3, target, box=(200, 60, 300, 479))]
+        chosen = s.select(frame, t)
+        choices.append(None if chosen < 0 else ('lookalike' if frame[chosen].position_xy == lookalike else 'target'))
+    return choices
+
+
+def test_the_targets_id_on_a_look_alike_0_6_m_away_is_not_its_continuing_track():
+    """A person cannot move 0.6 m in 40 ms: the tracker's id there is not the target's continuation (no
+    bonus, no lower bar). Without that (continuity_radius_m 10) the look-alike is taken and the target lost."""
+    before = lookalike_handed_the_id(started(selector(continuity_radius_m=10.0)))
+    assert 'lookalike' in before[20:] and 'target' not in before[20:]
+    choices = lookalike_handed_the_id(started(selector()))
+    assert 'lookalike' not in choices
+    assert choices[:20] == ['target'] * 20
+    assert choices[-10:] == ['target'] * 10

@@ -145,3 +145,71 @@ def test_front_to_back_orders_by_feet_then_cut_boxes_by_depth():
     behind = Detection(380, 210, 420, 300, 0.9)      # lower body hidden: ends higher
     order = front_to_back([behind, feet_seen, far_cut, near_cut], 480, 10, [4.0, 5.0, 3.0, 1.5])
     assert order == [3, 2, 1, 0]
+
+
+# identity_fresh_side_by_side ep 1 (seed 1, 7.8-8.4 s), by hand: a look-alike 2.6 m away covers most of
+# the target 0.3 m behind it; the wall behind both is at 4.3 m. Boxes cut by the image bottom (no feet check).
+K = CameraIntrinsics(554.26, 554.26, 320.0, 240.0, width=640, height=480)
+WALL_M, OCCLUDER_M, TARGET_M = 4.3, 2.6, 2.9
+
+
+def covered_scene(target_cols):
+    """Depth: the wall; the target's visible side, ``target_cols`` (rows 190-479); the occluder in front,
+    its head and neck (columns 295-325, rows 200-259) then its body (262-345, 0.15 m deeper at its
+    outline, like a body's sides). Boxes as the detector gives them: the occluder's (260-380) is wider
+    than its torso, over the target's visible side; the target's (280-390)."""
+    depth = np.full((480, 640), WALL_M, np.float32)
+    depth[190:, target_cols[0]:target_cols[1] + 1] = TARGET_M
+    depth[200:260, 295:326] = OCCLUDER_M
+    cols = np.arange(262, 346)
+    depth[260:, 262:346] = OCCLUDER_M + 0.15 * ((cols - 303.5) / 41.5) ** 2
+    return depth, (260, 200, 380, 479), (280, 190, 390, 479)
+
+
+def occluded_estimate(depth, occluder, target, claim_behind_m):
+    from person_follower.perception.pipeline import PixelOwnership
+    estimator = hsv_core().estimator
+    pixels = PixelOwnership(depth, estimator.depth_band_m, claim_behind_m)
+    front = estimator.estimate(depth, occluder, K)
+    pixels.claim(occluder, front.surface_depth_m, [target])
+    return front, estimator.estimate(pixels.free_depth, target, K), estimator, pixels
+
+
+def test_a_person_right_behind_an_occluder_keeps_their_own_depth():
+    """Claimed over the whole depth band (0.4 m behind the occluder's surface) the target's own pixels,
+    0.3 m behind, were the occluder's and the wall past the target's side gave its depth; a body is no
+    deeper than claim_behind_m (0.25 m), and the target keeps its pixels."""
+    depth, occluder, target = covered_scene((346, 372))
+    front, before, _, _ = occluded_estimate(depth, occluder, target, None)
+    assert front.surface_depth_m == pytest.approx(OCCLUDER_M, abs=0.05)
+    assert before.surface_depth_m == pytest.approx(WALL_M)
+    _, after, _, _ = occluded_estimate(depth, occluder, target, 0.25)
+    assert after.surface_depth_m == pytest.approx(TARGET_M)
+
+
+def test_a_covered_box_that_shows_only_the_wall_gets_no_position():
+    """The target's visible sliver too narrow for its depth: what is left of its box is the wall, and the
+    wall goes on past the box's sides (is_background), so the box gets no position, not the wall's;
+    a person behind the occluder, at their own depth, keeps theirs (the wall past their sides is farther)."""
+    depth, occluder, target = covered_scene((346, 350))
+    _, estimate, estimator, pixels = occluded_estimate(depth, occluder, target, 0.25)
+    assert estimate.surface_depth_m == pytest.approx(WALL_M)
+    assert pixels.covers(estimate.roi)
+    assert estimator.is_background(pixels.free_depth, target, estimate)
+    depth, occluder, target = covered_scene((346, 390))
+    _, estimate, estimator, pixels = occluded_estimate(depth, occluder, target, 0.25)
+    assert estimate.surface_depth_m == pytest.approx(TARGET_M)
+    assert not estimator.is_background(pixels.free_depth, target, estimate)
+
+    core = hsv_core()
+    camera = optical_frame_in_map((0.0, 0.0), 1.47, 0.0)
+    image = np.zeros((480, 640, 3), np.uint8)
+    for cols, located in (((346, 350), False), ((346, 390), True)):
+        core.newest_time_s = None
+        depth, occluder, target = covered_scene(cols)
+        detections = [Detection(*target, 0.9, track_id=1), Detection(*occluder, 0.9, track_id=2)]
+        observations, _ = core.process(image, depth, detections, K, camera, 1.0)
+        assert observations[1].has_position
+        assert observations[0].has_position == located
+        if located:
+            assert observations[0].estimate.surface_depth_m == pytest.approx(TARGET_M)

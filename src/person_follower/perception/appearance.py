@@ -495,6 +495,7 @@ class SelectorSettings:
     continuity_bonus: float = 1.5         # log-odds added to the target's continuing track
     unverified_cue_z: float = 2.0         # re-identification: z of a cue the model has and the candidate lacks
     continuity_box_iou: float = 0.3       # a continuing track without a map position: IoU with the last box
+    continuity_radius_m: float = 0.3      # ... with one: this near the map track's prediction (+ walking since)
     gate_radius_m: float = 0.7            # expected-position radius round the target's map track ...
     max_target_speed_mps: float = 1.5     # ... growing this fast while the target is unseen
     max_gate_radius_m: float = 4.0        # own gate dropped beyond this radius
@@ -540,6 +541,7 @@ class AppearanceSelector:
         self.last_seen_s = None           # the target's last sighting with a map position
         self.last_chosen_s = None         # its last sighting, with or without one
         self.others = {}                  # tracker id -> MapTrack of people seen with the target
+        self._time_s = None               # the frame being scored
         self.alike = {}                   # tracker id -> last time a person other than the target looked like it
         self.ambiguous = False
         # (track id, time, part, PartDescriptor): the continuing track's part in perhaps its second look
@@ -588,6 +590,7 @@ class AppearanceSelector:
         # The track's continuity counts any sighting, with a position or without (depth unusable).
         unchosen_s = math.inf if self.last_chosen_s is None else time_s - self.last_chosen_s
         continuing_id = self.target_id if unchosen_s <= self.s.track_keep_s else None
+        self._time_s = time_s
         for c in candidates:
             self._score(c, time_s, gates, own_gate, radius, continuing_id)
             c.alike_probability = self._alike_probability(c)
@@ -724,12 +727,21 @@ class AppearanceSelector:
             self.target_id = None
 
     def _continues(self, c, continuing_id):
-        """The candidate is the target's continuing track: the tracker's id, and, without a map position
-        to gate it, a box that overlaps the target's last one (the tracker hands a missed target's id to
-        a box nearby: a person behind it, a false detection inside it)."""
+        """The candidate is the target's continuing track: the tracker's id, and where the target can be:
+        with a map position, within ``continuity_radius_m`` (plus walking since the last sighting) of the
+        map track's prediction; without one, a box that overlaps the target's last one. The tracker hands a
+        missed target's id to a box nearby: a person behind it, a false detection inside it, a look-alike
+        stepping into the image 0.6 m away (identity_fresh_side_by_side seed 2 ep 4: taken at P 0.76 with
+        the bonus, then followed for 105 s)."""
         if continuing_id is None or c.track_id != continuing_id:
             return False
-        if c.position_xy is not None or self.last_box is None or c.box is None:
+        if c.position_xy is not None:
+            if self.target_track is None or self.last_seen_s is None:
+                return True
+            time_s = self._time_s
+            reach = self.s.continuity_radius_m + self.s.max_target_speed_mps * max(0.0, time_s - self.last_seen_s)
+            return math.dist(c.position_xy, self.expected_position(time_s)) <= reach
+        if self.last_box is None or c.box is None:
             return True
         return iou(c.box, self.last_box) >= self.s.continuity_box_iou
 

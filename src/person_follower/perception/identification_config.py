@@ -109,6 +109,7 @@ class TargetIdentifierParams:
     continuity_bonus: float = parameter(1.5, '-', NON_NEGATIVE)
     unverified_cue_z: float = parameter(2.0, '-', NON_NEGATIVE)
     continuity_box_iou: float = parameter(0.3, '-', UNIT)
+    continuity_radius_m: float = parameter(0.3, 'm', POSITIVE)
     track_keep_s: float = parameter(0.5, 's', POSITIVE)
     prediction_horizon_s: float = parameter(1.0, 's', NON_NEGATIVE)
     others_memory_s: float = parameter(3.0, 's', NON_NEGATIVE)
@@ -200,7 +201,7 @@ def appearance_selector_from_params(p):
         reid_probability=p.reid_probability, keep_probability=p.keep_probability,
         update_probability=p.update_probability, ambiguity_margin=p.ambiguity_margin,
         continuity_bonus=p.continuity_bonus, unverified_cue_z=p.unverified_cue_z,
-        continuity_box_iou=p.continuity_box_iou,
+        continuity_box_iou=p.continuity_box_iou, continuity_radius_m=p.continuity_radius_m,
         gate_radius_m=p.gate_radius_m,
         max_target_speed_mps=p.max_target_speed_mps, max_gate_radius_m=p.max_gate_radius_m,
         gate_timeout_s=p.gate_timeout_s, height_tolerance_m=p.height_tolerance_m,
