@@ -27,3 +27,13 @@ tracker:
   beta: 0.2                       # -, [0, 1]: velocity gain of the constant-velocity filter
   size_smoothing: 0.5             # -, [0, 1): weight of the old box size in the smoothed size
   max_unseen_s: 1.0               # s, > 0: a track not matched for this long is dropped
+flow:
+  enabled: true                   # -, {true, false}: publish boxes of the newest frames, moved by the flow from the last detection
+  rate_hz: 15.0                   # Hz, >= 0: most frames a second the flow moves the boxes to and publishes (0 = every frame)
+  max_points: 40                  # -, [3, 500]: corners tracked per box
+  min_points: 5                   # -, [3, 500]: a box with fewer corners tracked both ways is dropped, not extrapolated
+  forward_backward_px: 3.0        # px, > 0: a corner must track back to within this of where it started
+  window_px: 21                   # px, [5, 101]: Lucas-Kanade window
+  pyramid_levels: 3               # -, [0, 8]: Lucas-Kanade pyramid levels above the image
+  inner_fraction: 0.7             # -, (0, 1]: corners from this central part of the box (the person, not the background)
+  max_carry_s: 0.5                # s, > 0: boxes detected longer ago than this are dropped (the detector stalled)

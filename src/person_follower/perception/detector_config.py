@@ -14,6 +14,7 @@ import yaml
 
 from follower_nav.ros_params import Bounds, NonEmpty, OneOf, group, parameter, read_config
 from person_follower.perception.detector import make_detector
+from person_follower.perception.detector_flow import BoxFlow
 from person_follower.perception.tracker import PersonTracker
 
 PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
@@ -34,6 +35,20 @@ class TrackerParams:
     beta: float = parameter(0.2, '-', UNIT)
     size_smoothing: float = parameter(0.5, '-', Bounds(0.0, 1.0, high_open=True))
     max_unseen_s: float = parameter(1.0, 's', POSITIVE)
+
+
+@dataclass
+class FlowParams:
+    """~flow/*: the detector's boxes carried to the newer frames by optical flow (perception/detector_flow.py)."""
+    enabled: bool = parameter(True, '-')
+    rate_hz: float = parameter(15.0, 'Hz', Bounds(0.0))
+    max_points: int = parameter(40, '-', Bounds(3, 500))
+    min_points: int = parameter(5, '-', Bounds(3, 500))
+    forward_backward_px: float = parameter(3.0, 'px', POSITIVE)
+    window_px: int = parameter(21, 'px', Bounds(5, 101))
+    pyramid_levels: int = parameter(3, '-', Bounds(0, 8))
+    inner_fraction: float = parameter(0.7, '-', Bounds(0.0, 1.0, low_open=True))
+    max_carry_s: float = parameter(0.5, 's', POSITIVE)
 
 
 @dataclass
@@ -62,6 +77,7 @@ class PersonDetectorParams:
     gt_max_age_s: float = parameter(0.5, 's', POSITIVE)
     seed: int = parameter(0, '-', Bounds(0))
     tracker: TrackerParams = group(TrackerParams)
+    flow: FlowParams = group(FlowParams)
 
 
 def package_path(path, package_root=PACKAGE_ROOT):
@@ -98,6 +114,17 @@ def detector_from_params(p, package_root=PACKAGE_ROOT):
 
 def tracker_from_params(p):
     return PersonTracker(**dataclasses.asdict(p.tracker))
+
+
+def box_flow_from_params(p):
+    """The optical-flow carrier of the detector's boxes; None when off or for the ground_truth backend
+    (the simulator's boxes are of every frame already)."""
+    if not p.flow.enabled or p.backend == 'ground_truth':
+        return None
+    options = dataclasses.asdict(p.flow)
+    for key in ('enabled', 'rate_hz'):
+        options.pop(key)
+    return BoxFlow(**options)
 
 
 def load_config(path=CONFIG_FILE):

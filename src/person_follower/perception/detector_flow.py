@@ -1,0 +1,127 @@
+"""The detector's boxes carried to newer frames by optical flow (detect on one frame, track to the next).
+
+The SSD takes most of a camera frame period several times over (about 80 ms on two shared
+cores); by the time its boxes for frame k are ready, frames k+1, k+2, ... have arrived, and a
+person published with frame k's boxes is already that old when the rest of the stack gets
+them. ``BoxFlow`` moves each box from the frame it was detected in to a newer frame by the
+image motion inside it: Shi-Tomasi corners inside the box (its inner part, where the person
+is, not the background round them), pyramidal Lucas-Kanade flow to the new frame, a
+forward-backward check that keeps only the points that track back to where they started,
+and the box moved with the points' median and scaled about it by the median change of their
+vertical spread; fresh corners in the moved box carry it on to the next frame. A box whose
+points do not track (too few survive: the person went behind a wall, the image blurred) is
+dropped, never extrapolated; boxes older than ``max_carry_s`` (the detector
+stalled) are dropped too. So the flow never keeps a person alive that the detector did not
+see within ``max_carry_s``; the next detection replaces every carried box.
+
+Images in are single-channel uint8 (grey); boxes are ``Detection`` (inclusive integer pixel
+corners), track ids and confidences are kept.
+"""
+from dataclasses import replace
+
+import cv2
+import numpy as np
+
+from person_follower.perception.detector import clip_box
+
+_LK_CRITERIA = (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, 20, 0.03)
+
+
+class BoxFlow:
+    """Boxes detected in a key frame, carried frame to frame by pyramidal Lucas-Kanade flow."""
+
+    def __init__(self, max_points=40, min_points=5, forward_backward_px=3.0, window_px=21, pyramid_levels=3,
+                 inner_fraction=0.7, max_carry_s=0.5):
+        if not (max_points >= min_points >= 3):
+            raise ValueError('need max_points >= min_points >= 3, got %r, %r' % (max_points, min_points))
+        if forward_backward_px <= 0 or window_px < 5 or pyramid_levels < 0:
+            raise ValueError('forward_backward_px > 0, window_px >= 5 and pyramid_levels >= 0 needed')
+        if not 0.0 < inner_fraction <= 1.0 or max_carry_s <= 0:
+            raise ValueError('inner_fraction in (0, 1] and max_carry_s > 0 needed')
+        self.max_points, self.min_points = int(max_points), int(min_points)
+        self.forward_backward_px = float(forward_backward_px)
+        self.window = (int(window_px), int(window_px))
+        self.pyramid_levels = int(pyramid_levels)
+        self.inner_fraction = float(inner_fraction)
+        self.max_carry_s = float(max_carry_s)
+        self.boxes = []            # [(Detection, points Nx1x2 float32)] in the previous frame
+        self.previous = None       # the grey frame the points are in
+        self.previous_s = None
+        self.key_s = None          # time of the frame the boxes were detected in
+
+    def start(self, grey, time_s, detections):
+        """New detections of the frame ``grey`` taken at ``time_s``: they replace every carried box."""
+        self.previous, self.previous_s, self.key_s = grey, float(time_s), float(time_s)
+        self.boxes = []
+        for det in detections:
+            points = self._corners(grey, det)
+            if points is not None:
+                self.boxes.append((det, points))
+
+    def carry(self, grey, time_s):
+        """The boxes moved into the newer frame ``grey`` taken at ``time_s`` (the ones that tracked)."""
+        if self.previous is None or time_s < self.previous_s:
+            return []
+        if time_s == self.previous_s:       # the key frame itself
+            return [det for det, _ in self.boxes]
+        if time_s - self.key_s > self.max_carry_s or grey.shape != self.previous.shape:
+            self.boxes = []
+        carried = []
+        if self.boxes:
+            starts = np.concatenate([points for _, points in self.boxes])
+            ends, ok, _ = cv2.calcOpticalFlowPyrLK(self.previous, grey, starts, None, winSize=self.window,
+                                                   maxLevel=self.pyramid_levels, criteria=_LK_CRITERIA)
+            back, ok_back, _ = cv2.calcOpticalFlowPyrLK(grey, self.previous, ends, None, winSize=self.window,
+                                                        maxLevel=self.pyramid_levels, criteria=_LK_CRITERIA)
+            error = np.linalg.norm((back - starts).reshape(-1, 2), axis=1)
+            good = (ok.ravel() == 1) & (ok_back.ravel() == 1) & (error < self.forward_backward_px)
+            first = 0
+            for det, points in self.boxes:
+                n = len(points)
+                keep = good[first:first + n]
+                moved = self._moved(det, points[keep].reshape(-1, 2),
+                                    ends[first:first + n][keep].reshape(-1, 2), grey.shape)
+                first += n
+                points = None if moved is None else self._corners(grey, moved)   # fresh ones in the new box
+                if points is not None:
+                    carried.append((moved, points))
+        self.boxes = carried
+        self.previous, self.previous_s = grey, float(time_s)
+        return [det for det, _ in carried]
+
+    def _corners(self, grey, det):
+        """Corners in the inner part of the box, in full-image pixels (None: too few to track)."""
+        margin_u = 0.5 * (1.0 - self.inner_fraction) * det.width_px
+        margin_v = 0.5 * (1.0 - self.inner_fraction) * det.height_px
+        u0, v0 = int(round(det.u_min + margin_u)), int(round(det.v_min + margin_v))
+        u1, v1 = int(round(det.u_max - margin_u)), int(round(det.v_max - margin_v))
+        if u1 - u0 < 4 or v1 - v0 < 4:
+            return None
+        crop = grey[v0:v1 + 1, u0:u1 + 1]
+        distance = max(2.0, 0.25 * np.sqrt(crop.size / self.max_points))
+        points = cv2.goodFeaturesToTrack(crop, self.max_points, 0.01, distance)
+        if points is None or len(points) < self.min_points:
+            return None
+        return (points.reshape(-1, 1, 2) + np.array([u0, v0], dtype=np.float32)).astype(np.float32)
+
+    def _moved(self, det, starts, ends, shape):
+        """The box moved by the points' median motion and scaled about them by the median change of their
+        vertical spread; None when too few points tracked or the box left the image."""
+        if len(starts) < self.min_points:
+            return None
+        # The scale from the points' vertical spread: a person's height in the image changes with the
+        # distance only, the width also with the gait (arms and legs swing).
+        spread_before = np.abs(starts[:, 1] - np.median(starts[:, 1]))
+        spread_after = np.abs(ends[:, 1] - np.median(ends[:, 1]))
+        usable = spread_before > 2.0
+        scale = float(np.median(spread_after[usable] / spread_before[usable])) if usable.sum() >= 3 else 1.0
+        scale = min(1.25, max(0.8, scale))     # a few frames apart a person does not grow or shrink more
+        # Scaled about the points (a box cut by the image edge is not centred on the person).
+        before = np.median(starts, axis=0)
+        after = before + np.median(ends - starts, axis=0)
+        corners = np.array([[det.u_min, det.v_min], [det.u_max, det.v_max]], dtype=float)
+        (u0, v0), (u1, v1) = after + scale * (corners - before)
+        box = clip_box(u0, v0, u1, v1, shape[1], shape[0])
+        if box is None:
+            return None
+        return replace(det, u_min=box[0], v_min=box[1], u_max=box[2], v_max=box[3])

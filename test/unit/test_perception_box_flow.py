@@ -1,0 +1,127 @@
+"""BoxFlow: the detector's boxes carried to newer frames by optical flow (perception/detector_flow.py).
+
+Rendered frames of a sprite person crossing the corridor in front of the standing robot (our own
+renderer, no image data stored): a box given in one frame, carried 1 to 4 frames (33 to 133 ms)
+on, must land on the person's truth box there, much closer than the box left where it was; a box
+on a person that vanishes (the region turns flat) or one older than max_carry_s is dropped.
+"""
+import numpy as np
+import pytest
+
+import cv2
+
+from person_follower.geometry import iou
+from person_follower.perception.detector import Detection
+from person_follower.perception.detector_flow import BoxFlow
+from person_follower.simulation.scenario import load_scenario
+
+from rendered_frames import render
+from test_truth_boundary import MAP
+
+DT_S = 1.0 / 30.0
+
+
+def crossing(folder):
+    """The target crosses 3 m ahead of the robot from left to right at 1.2 m/s."""
+    path = folder / 'crossing.yaml'
+    path.write_text(
+        'name: crossing\nmap: %s\nduration_s: 10.0\nrobot:\n  start: [-0.5, 0.0, 0.0]\ntarget: target\npeople:\n'
+        '  - id: target\n    path: [[2.5, 0.8], [2.5, -0.8]]\n    segment_speeds_mps: [1.2]\n'
+        '    start_delay_s: 0.0\n    shirt_rgb: [200, 40, 40]\n    trouser_rgb: [30, 35, 60]\n' % MAP)
+    return load_scenario(str(path))
+
+
+@pytest.fixture(scope='module')
+def frames(tmp_path_factory):
+    """[(time, grey image, truth box array)] of the crossing, 30 frames a second."""
+    out = []
+    for t, image, _depth, truth, _camera, _intrinsics in render(crossing(tmp_path_factory.mktemp('flow')), 30, DT_S):
+        box = truth[0]
+        out.append((t, cv2.cvtColor(image, cv2.COLOR_BGR2GRAY),
+                    np.array([box.u_min, box.v_min, box.u_max, box.v_max], dtype=float)))
+    return out
+
+
+def detection(box, track_id=3):
+    return Detection(int(box[0]), int(box[1]), int(box[2]), int(box[3]), 0.9, track_id)
+
+
+# The sprite's gait frames change the person's outline from one frame to the next (arms and legs
+# swing, the truth box's width jumps by up to 25 %): a carried box cannot follow that, only the
+# person's place. Measured on main 318a658's renderer: mean IoU carried / left behind 0.94 / 0.84 (gap 1),
+# 0.88 / 0.73 (2), 0.77 / 0.52 (4); centre error median 0.5, 2.5, 3.8 px.
+@pytest.mark.parametrize('gap, min_mean_iou', [(1, 0.9), (2, 0.85), (4, 0.72)])
+def test_carried_box_lands_on_the_person(frames, gap, min_mean_iou):
+    carried_iou, left_iou, centre_error, lost = [], [], [], 0
+    for start in range(2, 25):
+        t0, grey0, box0 = frames[start]
+        t1, grey1, box1 = frames[start + gap]
+        flow = BoxFlow()
+        flow.start(grey0, t0, [detection(box0)])
+        carried = flow.carry(grey1, t1)
+        if not carried:
+            lost += 1
+            continue
+        assert carried[0].track_id == 3 and carried[0].confidence == 0.9
+        moved = carried[0].as_array()
+        carried_iou.append(iou(moved, box1))
+        left_iou.append(iou(box0, box1))
+        centre_error.append(abs(0.5 * (moved[0] + moved[2]) - 0.5 * (box1[0] + box1[2])))
+    assert lost <= 1
+    assert np.mean(carried_iou) > min_mean_iou
+    assert np.mean(carried_iou) > np.mean(left_iou) + 0.08     # the person moved: a box left behind is off
+    assert np.median(centre_error) < 4.0
+
+
+def test_chained_frames_follow_the_person(frames):
+    """Carried on frame after frame for 267 ms (longer than the SSD takes for one frame)."""
+    flow = BoxFlow()
+    t0, grey0, box0 = frames[2]
+    flow.start(grey0, t0, [detection(box0)])
+    for t, grey, box in frames[3:11]:
+        carried = flow.carry(grey, t)
+        assert len(carried) == 1
+        assert iou(carried[0].as_array(), box) > 0.65, (t, carried[0], box)
+    assert iou(box0, frames[10][2]) < 0.55      # the person did move: a box left behind would be off
+
+
+def test_a_person_that_vanishes_is_dropped_not_extrapolated(frames):
+    flow = BoxFlow()
+    t0, grey0, box0 = frames[5]
+    t1, grey1, _ = frames[6]
+    flow.start(grey0, t0, [detection(box0)])
+    flat = grey1.copy()
+    u0, v0, u1, v1 = (int(x) for x in box0)
+    flat[max(0, v0 - 40):v1 + 40, max(0, u0 - 40):u1 + 40] = 128
+    assert flow.carry(flat, t1) == []
+
+
+def test_boxes_older_than_max_carry_are_dropped(frames):
+    flow = BoxFlow(max_carry_s=0.1)
+    t0, grey0, box0 = frames[5]
+    flow.start(grey0, t0, [detection(box0)])
+    assert len(flow.carry(frames[7][1], frames[7][0])) == 1        # 67 ms after the detection
+    assert flow.carry(frames[9][1], frames[9][0]) == []            # 133 ms: over max_carry_s
+
+
+def test_the_key_frame_itself_and_older_frames(frames):
+    flow = BoxFlow()
+    assert flow.carry(frames[0][1], frames[0][0]) == []            # nothing detected yet
+    t0, grey0, box0 = frames[5]
+    flow.start(grey0, t0, [detection(box0)])
+    assert flow.carry(grey0, t0) == [detection(box0)]
+    assert flow.carry(frames[4][1], frames[4][0]) == []            # older than the key frame
+
+
+def test_a_box_without_texture_is_not_tracked():
+    grey = np.full((120, 160), 90, np.uint8)
+    flow = BoxFlow()
+    flow.start(grey, 0.0, [Detection(40, 20, 80, 100, 0.8)])
+    assert flow.carry(grey, 0.033) == []
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError):
+        BoxFlow(max_points=4, min_points=6)
+    with pytest.raises(ValueError):
+        BoxFlow(max_carry_s=0.0)
