@@ -18,6 +18,7 @@ move_base:
     max_vel_x: 1.4                   # m/s, > 0: the local planner's top speed
     max_vel_theta: 2.0               # rad/s, > 0: the local planner's top turn rate
     acc_lim_x: 1.2                   # m/s^2, > 0: linear acceleration limit of the rollouts
+    lookahead_m: 2.3                 # m, >= max_vel_x * sim_time_s: local goal distance along the plan (1.0 capped navigation at 0.62 m/s)
 trajectory_predictor:
   belief:
     robot_speed_mps: 1.2             # m/s, > 0: the belief's estimate of the robot's travel speed to a viewpoint

@@ -62,7 +62,7 @@ local_planner:
   heading_bias: 0.3                  # 1/rad, >= 0: weight of the heading error to the local goal
   occdist_scale: 0.6                 # -, >= 0: weight of obstacle proximity (0..1 per rollout)
   safe_distance_m: 0.35              # m, > 0: clearance beyond the footprint under which proximity costs
-  lookahead_m: 1.0                   # m, > 0: local goal distance along the plan
+  lookahead_m: 1.0                   # m, >= max_vel_x * sim_time_s: local goal distance along the plan (the planner drives at most lookahead_m / sim_time_s)
   xy_goal_tolerance_m: 0.2           # m, > 0: goal position tolerance
   yaw_goal_tolerance_rad: 0.2        # rad, > 0: goal heading tolerance (>= pi: ignore the goal heading)
   latch_xy_goal_tolerance: true      # -, {true, false}: once within the xy tolerance, only rotate

@@ -61,7 +61,7 @@ class LocalPlannerParams:
     heading_bias: float = parameter(0.3, '1/rad', NON_NEGATIVE)          # per rad of heading error to the local goal
     occdist_scale: float = parameter(0.6, '-', NON_NEGATIVE)         # weight of obstacle proximity (0..1 per rollout)
     safe_distance_m: float = parameter(0.35, 'm', POSITIVE)      # clearance beyond the footprint below which cost grows
-    lookahead_m: float = parameter(1.0, 'm', POSITIVE)           # local goal distance along the plan
+    lookahead_m: float = parameter(1.0, 'm', POSITIVE, doc_range='>= max_vel_x * sim_time_s')  # local goal distance
     xy_goal_tolerance_m: float = parameter(0.2, 'm', POSITIVE)
     yaw_goal_tolerance_rad: float = parameter(0.2, 'rad', POSITIVE)   # >= pi: ignore the goal yaw
     latch_xy_goal_tolerance: bool = parameter(True, '-')  # once in xy tolerance, only rotate
@@ -76,6 +76,13 @@ class LocalPlannerParams:
         if not self.sim_dt_s <= self.sim_time_s:
             raise ValueError('~local_planner/sim_dt_s = %r must be <= sim_time_s = %r'
                              % (self.sim_dt_s, self.sim_time_s))
+        if not self.lookahead_m >= self.max_vel_x * self.sim_time_s:
+            # The best rollout ends at the local goal: one that would carry the robot past it in
+            # sim_time_s scores worse, so the planner never drives faster than lookahead_m / sim_time_s
+            # (with 1.0 m and 1.6 s: 0.62 m/s, whatever max_vel_x says).
+            raise ValueError('~local_planner/lookahead_m = %r must be >= max_vel_x * sim_time_s = %r * %r = %.2f'
+                             ' (else the planner cannot reach max_vel_x)'
+                             % (self.lookahead_m, self.max_vel_x, self.sim_time_s, self.max_vel_x * self.sim_time_s))
         footprint_radii(self.footprint, self.robot_radius_m)
 
 

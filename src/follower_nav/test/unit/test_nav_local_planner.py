@@ -109,6 +109,31 @@ def test_drives_straight_at_a_goal_ahead_and_accelerates_within_limits():
     assert abs(w) < 0.05
 
 
+def cruise_speed(planner, start_v, periods=40):
+    """The speed a planner settles at on a straight 30 m plan, driving its own commands."""
+    plan = straight_plan((0, 0), (30, 0))
+    x, v = 0.0, start_v
+    for _ in range(periods):
+        v, _, status = planner.compute_velocity((x, 0.0, 0.0), (v, 0.0), plan, [], DT)
+        assert status == LocalStatus.OK
+        x += v * DT
+    return v
+
+
+def test_a_fast_profile_reaches_its_top_speed_on_a_straight_plan():
+    # The natural-walker profile: 1.4 m/s top speed, 1.6 s rollouts, the local goal 2.3 m ahead.
+    fast = LocalPlannerParams(max_vel_x=1.4, acc_lim_x=1.2, lookahead_m=2.3)
+    assert cruise_speed(DWAPlanner(fast), 1.0) >= 1.3
+    # With the local goal 1.0 m ahead the best rollout ends there: 1.0 m / 1.6 s = 0.62 m/s is
+    # as fast as it drives, whatever max_vel_x says (what the natural profile did before); validate
+    # refuses that configuration.
+    capped = DWAPlanner(fast)
+    capped.params = LocalPlannerParams(max_vel_x=1.4, acc_lim_x=1.2, lookahead_m=1.0)   # past validate
+    assert cruise_speed(capped, 1.0) < 0.75
+    with pytest.raises(ValueError, match='lookahead_m'):
+        DWAPlanner(capped.params)
+
+
 def test_wall_ahead_is_avoided_using_the_costmap():
     data = np.zeros((40, 40), dtype=np.int8)
     data[:, 20] = 100                              # a wall at x = 1.0 m across the whole map
