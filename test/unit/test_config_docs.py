@@ -39,3 +39,17 @@ def test_readme_parameter_tables_are_up_to_date():
     assert not problems
     assert check_config_docs.readme_with_tables(readme, tables) == readme, \
         'README parameter tables are stale: run tools/check_config_docs.py --update-readme'
+
+
+def test_docs_parameter_tables_are_up_to_date():
+    """docs/perception.md's tables of the detector's and the identifier's parameters are generated too."""
+    marked = 0
+    for path in check_config_docs.doc_files():
+        with open(path) as f:
+            text = f.read()
+        marked += len(check_config_docs.DOC_BEGIN.findall(text))
+        assert check_config_docs.doc_with_tables(text) == text, \
+            '%s: parameter tables are stale: run tools/check_config_docs.py --update-readme' % path
+    assert marked >= 1
+    with open(os.path.join(ROOT, 'docs', 'perception.md')) as f:
+        assert '`~occlusion_iou`' in f.read()
