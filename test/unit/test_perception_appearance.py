@@ -400,3 +400,18 @@ def test_the_targets_id_on_a_look_alike_0_6_m_away_is_not_its_continuing_track()
     assert 'lookalike' not in choices
     assert choices[:20] == ['target'] * 20
     assert choices[-10:] == ['target'] * 10
+
+
+def test_a_look_alike_seen_beside_the_target_is_not_taken_the_frame_the_target_is_missed():
+    """identity_fresh_side_by_side seed 3 ep 9: a look-alike (P 0.78-0.83 on its own) walks 0.5 m beside the
+    chosen target; the one frame the detector misses the target it is the only candidate, in the gate and
+    alike: it is a person seen with the target, not the target."""
+    s = started(selector())
+    alike = person(trousers=(30, 30, 36), height=1.73)
+    for k in range(1, 31):
+        t = 0.04 * k
+        target = (2.0 + 0.03 * k, 0.0)
+        beside = cand(2, (target[0], 0.5), alike, box=(60, 60, 160, 479))
+        frame = [beside] if k == 21 else [beside, cand(1, target, box=(200, 60, 300, 479))]
+        chosen = s.select(frame, t)
+        assert chosen == (-1 if k == 21 else 1), k

@@ -629,6 +629,7 @@ class AppearanceSelector:
             self._remember_farther_as_other(best, rivals[0], time_s)
             return -1
         self._learn(best, candidates, time_s)
+        self._remember_alike_beside(best, candidates, time_s)
         self._remember(best, time_s)
         return ranked[0]
 
@@ -712,6 +713,21 @@ class AppearanceSelector:
         if math.isnan(c.alike_probability) or c.position_xy is None:
             return c.track_id == self.target_id or c.track_id in self.alike
         return False
+
+    def _remember_alike_beside(self, best, candidates, time_s):
+        """A look-alike seen apart from the chosen target (located, boxes not overlapping by
+        ``occlusion_iou``) is a person seen with it: a frame later, when the target is missed or the
+        tracker swapped their ids, its sighting is better explained by it (identity_fresh_side_by_side
+        seed 3 ep 9: the look-alike beside the target, P 0.78-0.83, taken at P 0.80 as a new track the one
+        frame the detector missed the target, 0.5 m from where the target was expected)."""
+        if best.position_xy is None or best.box is None:
+            return
+        for c in candidates:
+            if (c is best or c.position_xy is None or not c.reliable or c.box is None
+                    or not c.alike_probability >= self.s.keep_probability
+                    or iou(best.box, c.box) >= self.s.occlusion_iou):
+                continue
+            self._remember_other(c, time_s)
 
     def _remember_farther_as_other(self, a, b, time_s):
         """Two people alike to the model: the one farther from where the target is expected is remembered as
