@@ -12,7 +12,7 @@ import cv2
 
 from person_follower.geometry import iou
 from person_follower.perception.detector import Detection
-from person_follower.perception.detector_flow import BoxFlow
+from person_follower.perception.detector_flow import BoxFlow, FlowSchedule
 from person_follower.simulation.scenario import load_scenario
 
 from rendered_frames import render
@@ -125,3 +125,42 @@ def test_bad_arguments():
         BoxFlow(max_points=4, min_points=6)
     with pytest.raises(ValueError):
         BoxFlow(max_carry_s=0.0)
+
+
+def run_schedule(schedule, frames_s, detections):
+    """The frames published: a 30 Hz camera (frames_s), the detections {arrival time: time of their frame}."""
+    published, detected_s = [], None
+    for t in frames_s:
+        new = t in detections
+        if new:
+            detected_s = detections[t]
+        if schedule.wanted(t, new, detected_s):
+            schedule.published(t)
+            published.append(t)
+    return published
+
+
+def test_schedule_publishes_detections_at_once_and_the_frames_between_at_the_rate():
+    frames = [k / 30.0 for k in range(13)]
+    # The SSD takes 3 frames: frame 0's boxes arrive with frame 3, frame 3's with frame 6, ...
+    detections = {frames[3]: frames[0], frames[6]: frames[3], frames[9]: frames[6], frames[12]: frames[9]}
+    published = run_schedule(FlowSchedule(15.0), frames, detections)
+    assert [round(30 * t) for t in published] == [3, 5, 6, 8, 9, 11, 12]
+    # every frame at rate 0; nothing before the first detection
+    assert [round(30 * t) for t in run_schedule(FlowSchedule(0.0), frames, detections)] == list(range(3, 13))
+
+
+def test_schedule_never_goes_back_nor_repeats_a_stamp():
+    schedule = FlowSchedule(15.0)
+    assert not schedule.wanted(1.0, True, None)           # nothing detected yet
+    assert not schedule.wanted(1.0, True, 1.1)            # a frame older than its detection
+    assert schedule.wanted(1.0, True, 1.0)                 # the detected frame itself
+    schedule.published(1.0)
+    assert not schedule.wanted(1.0, True, 1.0)            # the same stamp again, even with a new detection
+    assert not schedule.wanted(1.033, False, 1.0)         # not due at 15 Hz
+    assert schedule.wanted(1.033, True, 1.0)               # a new detection is published at once
+    assert schedule.wanted(1.067, False, 1.0)
+    schedule.restart()                                     # the clock jumped back
+    assert schedule.wanted(0.5, False, 0.4)
+    with pytest.raises(ValueError):
+        FlowSchedule(-1.0)

@@ -125,3 +125,32 @@ class BoxFlow:
         if box is None:
             return None
         return replace(det, u_min=box[0], v_min=box[1], u_max=box[2], v_max=box[3])
+
+
+class FlowSchedule:
+    """Which frames the flow carries the boxes into and publishes: a new detection at once (carried
+    into the newest frame seen), the newest frames between detections at most ``rate_hz`` a second
+    (0: every frame); never a frame older than the detection, nor one not newer than the last
+    published (the stack downstream takes each stamp once, in order)."""
+
+    def __init__(self, rate_hz):
+        if rate_hz < 0:
+            raise ValueError('rate_hz must be >= 0, got %r' % rate_hz)
+        self.period_s = 1.0 / rate_hz if rate_hz > 0 else 0.0
+        self.last_s = None
+
+    def restart(self):
+        """The clock jumped back: a new order starts."""
+        self.last_s = None
+
+    def wanted(self, newest_s, new_detection, detected_s):
+        """Whether to publish the newest frame (taken at ``newest_s``) now; ``detected_s``: the time of
+        the frame of the boxes being carried (None: nothing detected yet)."""
+        if detected_s is None or newest_s < detected_s:
+            return False
+        if self.last_s is not None and newest_s <= self.last_s:
+            return False
+        return new_detection or self.last_s is None or newest_s >= self.last_s + self.period_s - 1e-3
+
+    def published(self, time_s):
+        self.last_s = float(time_s)
