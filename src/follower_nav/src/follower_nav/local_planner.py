@@ -20,6 +20,9 @@ from follower_nav.ros_params import Bounds, check_fields, parameter
 from follower_nav.geometry import wrap_angle
 
 
+ESCAPE_CLEARANCE_M = 0.10   # m: an escape from an obstacle (DWAPlanner._escape) ends this far outside the padding
+
+
 class LocalStatus:
     OK = 'ok'                                  # a safe command towards the plan
     GOAL_REACHED = 'goal_reached'              # within the xy and yaw tolerances
@@ -102,6 +105,7 @@ class DWAPlanner(LocalPlanner):
 
     def reset(self):
         self._xy_latched = False
+        self._escaping = False
         self._plan_key = None
         self._progress_index = 0
 
@@ -174,30 +178,43 @@ class DWAPlanner(LocalPlanner):
                  + p.heading_bias * heading_error + p.occdist_scale * proximity)
         score[~valid] = np.inf
         best = int(np.argmin(score))
-        escape = self._escape(x, y, yaw, w0, dt, tree, vv[best])
+        forward_blocked = not np.any(valid & (vv > 1e-9))
+        escape = self._escape(x, y, yaw, w0, dt, tree, vv[best], forward_blocked=forward_blocked)
         if escape == 'forward':
             forward = np.where(valid & (vv > 1e-9), score, np.inf)
             if np.isfinite(forward).any():
                 best = int(np.argmin(forward))
                 escape = None
             else:
-                escape = self._escape(x, y, yaw, w0, dt, tree, vv[best], turn_only=True)
+                escape = self._escape(x, y, yaw, w0, dt, tree, vv[best], turn_only=True,
+                                      forward_blocked=forward_blocked)
         if escape is not None:
             return escape
         self.last_trajectory = trajectories[best]
         return float(command_v[best]), float(ww[best]), LocalStatus.OK
 
-    def _escape(self, x, y, yaw, w0, dt, tree, best_v, turn_only=False):
+    def _escape(self, x, y, yaw, w0, dt, tree, best_v, turn_only=False, forward_blocked=False):
         """Inside the padded footprint of an obstacle (a door frame the robot was driven
         against), every forward arc may come closer to it, so the scoring above would turn
         on the spot towards the goal for ever (a local minimum; measured at the lab door).
         Then turn to face away from the nearest obstacle point instead, and once facing
         away ('forward') take the best valid forward arc, which moves away from it, until
-        the robot is out of the padding. None when not needed."""
-        if tree is None or best_v > 1e-9:
+        the robot is out of the padding. The same just outside the padding when no forward
+        arc is valid (``forward_blocked``): 9 mm outside it at a door's jamb, heading for a
+        goal beyond the jamb, the robot turned to face the goal and stood there for 6 s
+        (paper_two_corners, natural walkers, episode 23). None when not needed."""
+        if tree is None:
             return None
         distance, index = tree.query((x, y))
-        if distance >= self.inscribed_m + self.params.collision_padding_m or distance < 1e-6:
+        padded_m = self.inscribed_m + self.params.collision_padding_m
+        if distance >= padded_m + ESCAPE_CLEARANCE_M:
+            self._escaping = False
+        if best_v > 1e-9 or distance < 1e-6:
+            return None
+        # Latched until clear: turning away from a jamb frees a forward arc that scores worse than
+        # turning back to the goal, and without the latch the robot rocked on the spot between the two.
+        self._escaping = self._escaping or distance < padded_m or forward_blocked
+        if not self._escaping:
             return None
         p = self.params
         px, py = tree.data[index]

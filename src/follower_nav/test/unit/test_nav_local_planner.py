@@ -2,6 +2,7 @@
 import json
 import math
 import os
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -240,6 +241,32 @@ def test_from_rest_in_the_lab_door_it_drives_instead_of_standing():
     v, w, status = DWAPlanner(params).compute_velocity(case['pose'], case['velocity'], case['plan'], obstacles,
                                                        case['dt'])
     assert status == LocalStatus.OK and v == 0.0
+
+
+def test_just_outside_the_padding_at_a_jamb_it_turns_away_and_drives_round_it():
+    # Recorded (test/unit/data/dwa_door_jamb.json): at rest in a doorway, 0.309 m from the jamb's
+    # corner (9 mm outside 0.25 + 0.05), facing the goal beyond the jamb (33 deg left). Every
+    # forward arc comes closer to the jamb, and the robot, outside the padding, turned on the spot
+    # to face the goal and stood there for 6 s until move_base's recovery.
+    with open(os.path.join(ROOT, 'test', 'unit', 'data', 'dwa_door_jamb.json')) as f:
+        case = json.load(f)
+    # The natural-walker profile it ran with (move_base.yaml with its overlay).
+    params = replace(move_base_local_planner_params(), max_vel_x=1.4, max_vel_theta=2.0, acc_lim_x=1.2,
+                     lookahead_m=2.3)
+    planner = DWAPlanner(params)
+    obstacles = np.array(case['obstacles'])
+    plan = np.array(case['plan'])
+    pose, velocity = tuple(case['pose']), tuple(case['velocity'])
+    start_to_goal = math.dist(pose[:2], plan[-1, :2])
+    closest = np.inf
+    for _ in range(60):                                    # 6 s, the base doing what it is told
+        v, w, status = planner.compute_velocity(pose, velocity, plan, obstacles, case['dt'])
+        assert status == LocalStatus.OK
+        pose = tuple(rollout(pose, np.array([v]), np.array([w]), case['dt'], 1)[0, 0])
+        velocity = (v, w)
+        closest = min(closest, float(np.min(np.hypot(*(obstacles - np.array(pose[:2])).T))))
+    assert closest >= params.robot_radius_m                # never touched the jamb
+    assert math.dist(pose[:2], plan[-1, :2]) < start_to_goal - 1.0
 
 
 def test_accelerating_rollout_distance_and_its_constant_limit():
