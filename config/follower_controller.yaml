@@ -32,6 +32,8 @@ robot_half_width_m: 0.25         # m, > 0: robot radius (round base): half width
 clearance_margin_m: 0.05         # m, >= 0: no arc (v, w) may bring an obstacle closer than robot_half_width_m + this
 avoid_turn_radps: 0.5            # rad/s, >= 0: turn away from an obstacle ahead, scaled 0 at slow_distance_m to this at stop_distance_m (0 = off)
 person_clearance_m: 0.3          # m, >= 0: kept between the robot and every predicted person (0.2 m required + 0.1 m for prediction errors)
+unmapped_clearance_m: 0.25       # m, >= 0: no arc may bring a scan return the map does not explain (an unknown obstacle, maybe a person the camera does not see) closer than robot_half_width_m + this (0.2 m required + 0.05 m for the arc's 0.05 m steps)
+map_match_distance_m: 0.2        # m, >= 0: a scan return this close to an occupied cell of /map is the map's wall (> the localisation error); without a map every return is a wall
 person_radius_m: 0.25            # m, > 0: radius taken for a person (a camera track or a moving scan blob)
 crossing_horizon_s: 2.0          # s, >= 0: people predicted at constant velocity this far ahead; the speed falls until nobody comes closer (0 = off)
 scan_movers: true                # -, {true, false}: also predict person-sized moving blobs of the scan (the LiDAR sees all round, the camera 60 degrees)
@@ -41,6 +43,7 @@ scan_movers: true                # -, {true, false}: also predict person-sized m
 people_timeout_s: 0.3            # s, > 0: budget from the latest PersonArray's image stamp to a zero command at the base
 odom_timeout_s: 0.3              # s, > 0: budget from the latest odometry's stamp to a zero command at the base; "pose" in reasons
 scan_timeout_s: 0.3              # s, > 0: budget from the latest scan's stamp to a zero command at the base
+localization_timeout_s: 0.3      # s, > 0: budget from the latest arrival of map -> odom on /tf (the localizer at its scan rate, or the simulator) to a zero command at the base; not watched when map -> odom never came on /tf (static) nor in the lockstep runner
 input_slowdown_fraction: 0.65    # -, [0, 1]: an input aged (as above) past this fraction of its timeout lowers the speed and turn limits linearly to 0 at the timeout (1: no slowdown)
 cmd_latency_s: 0.02              # s, [0, timeouts): a command's way from the cycle's clock reading to the base (the cycle's work, cmd_vel_mux; one 0.02 s simulator clock step)
 

@@ -134,3 +134,32 @@ def test_a_restarted_controller_that_sees_the_target_tracks_at_once():
     restarted.resume_after_restart()
     out = update(restarted, 42.0)
     assert out.state == State.TRACKING and out.reason == 'target identified'
+
+
+def test_a_dead_localizer_stops_the_robot_by_its_own_liveness_not_the_post_dated_transform():
+    # map -> odom arrives with every scan (10 Hz) until 2.0 s, then the localizer dies. The pose
+    # itself stays good (its transform is post-dated 0.3 s; odometry goes on); the arrivals age as
+    # any input: the zero must be at the base within 0.3 s of the last one, i.e. at the first
+    # cycle where age + 0.05 s period + 0.02 s latency > 0.3 s: 2.25 s (0.25 + 0.07 = 0.32 s).
+    controller = FollowerController(ControllerConfig())
+    out = None
+    for i in range(1, 41):
+        t = round(0.05 * i, 6)
+        localized_s = math.floor(t * 10 + 1e-9) / 10
+        out = controller.update(t, RobotPose(t, 0.0, 0.0, 0.0, localized_s=localized_s), PeopleFrame(t, TARGET),
+                                None, NavFeedback(), Scan(t, FREE_SCAN, -math.pi, 2 * math.pi / 360))
+    assert out.state == State.TRACKING and out.cmd_v_mps > 0.5
+    states = {}
+    for i in range(1, 7):
+        t = round(2.0 + 0.05 * i, 6)
+        out = controller.update(t, RobotPose(t, 0.0, 0.0, 0.0, localized_s=2.0), PeopleFrame(t, TARGET),
+                                None, NavFeedback(), Scan(t, FREE_SCAN, -math.pi, 2 * math.pi / 360))
+        states[round(t - 2.0, 2)] = (out.cmd_v_mps, out.state)
+    assert states[0.1][1] == State.TRACKING and states[0.1][0] > 0.5          # 0.17 s: full speed
+    assert states[0.2][1] == State.TRACKING and 0.0 < states[0.2][0] < 0.2    # 0.27 s: braking
+    assert states[0.25] == (0.0, State.STOPPED)
+    assert out.reason == 'inputs failed: localization stale (0.25 + 0.07 s > 0.30 s)'
+    # A pose without the arrival (a static map -> odom, the lockstep runner) is not judged on it.
+    assert Watchdog({'localization': 0.3}, optional=('localization',)).stale(10.0, {}) == ''
+    assert Watchdog({'localization': 0.3}, optional=('localization',)).stale(10.0, {'localization': None}) \
+        == 'no localization'

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from person_follower.control.interfaces import Scan
-from person_follower.control.safety import (SafetyLayer, SafetyLimits, Watchdog, arc_blocked, arc_free_m,
+from follower_nav.map_io import OccupancyMap
+from person_follower.control.safety import (MapExplainer, SafetyLayer, SafetyLimits, Watchdog, arc_blocked, arc_free_m,
                                             clearances_m,
                                             line_blocked, nearest_ahead, obstacle_speed_limit_mps)
 
@@ -187,3 +188,96 @@ def test_blocked_going_forward_turns_away_whatever_the_law_asks():
     v, w, note = layer.filter(0.1, 0.6, -0.44, scan)
     assert v == 0.0 and w == pytest.approx(0.5)
     assert note.startswith('obstacle stop') and note.endswith('turning away')
+
+
+def scan_at(points):
+    """A scan whose returns are exactly `points` (robot frame), one beam each, in bearing order."""
+    points = np.asarray(points, dtype=float)
+    bearings = np.arctan2(points[:, 1], points[:, 0])
+    order = np.argsort(bearings)
+    beams = 3600
+    increment = 2 * math.pi / beams
+    ranges = [math.inf] * beams
+    for k in order:
+        ranges[int(round((bearings[k] + math.pi) / increment)) % beams] = float(np.hypot(*points[k]))
+    return Scan(0.0, ranges, -math.pi, increment, range_max_m=10.0)
+
+
+def test_the_map_explains_returns_near_its_walls_only():
+    # 10 x 10 cells of 0.1 m from (0, 0); the column ix = 5 (x in [0.5, 0.6)) is a wall.
+    data = np.zeros((10, 10), dtype=np.int8)
+    data[:, 5] = 100
+    explainer = MapExplainer(OccupancyMap(data, 0.1), match_distance_m=0.2)
+    # Robot at (0, 0.25) facing +x: (0.55, 0) is in the wall's cell (0 m from it); (0.35, 0) in
+    # cell ix 3, whose centre is 0.2 m from the wall's centres: explained (not farther than 0.2);
+    # (0.25, 0) in cell ix 2, 0.3 m: unknown; (-0.5, 0) is off the map: unknown.
+    unmapped = explainer.unmapped(np.array([[0.55, 0.0], [0.35, 0.0], [0.25, 0.0], [-0.5, 0.0]]), (0.0, 0.25, 0.0))
+    assert unmapped.tolist() == [False, False, True, True]
+    # Facing +y from (0.55, 0.1): the point 0.3 m ahead is (0.55, 0.4), in the wall.
+    assert explainer.unmapped(np.array([[0.3, 0.0]]), (0.55, 0.1, math.pi / 2)).tolist() == [False]
+    # A map without walls explains nothing.
+    assert MapExplainer(OccupancyMap(np.zeros((4, 4), dtype=np.int8), 0.1), 0.2).unmapped(
+        np.array([[0.1, 0.1]]), (0.0, 0.0, 0.0)).tolist() == [True]
+
+
+def test_an_unknown_obstacle_beside_the_path_is_kept_further_away_than_a_wall():
+    # A return 0.35 m left of the straight path (a person standing 60 degrees off the heading,
+    # unseen by the camera): outside the straight corridor (|y| > 0.25) and outside the wall
+    # circle (0.25 + 0.05 = 0.30 m), so as a wall it is passed at 0.35 - 0.25 = 0.10 m.
+    layer = settled_layer(v=0.35)
+    far = scan_at([[0.4, 0.35]])
+    v, _, note = layer.filter(0.1, 0.6, 0.0, far, unmapped=np.array([False]))
+    assert v == pytest.approx(0.35 + 0.8 * 0.1) and note == ''          # accelerating, as before
+    # Unknown, it must stay 0.25 + 0.25 = 0.50 m from the centre: the straight path reaches that
+    # at x > 0.4 - sqrt(0.5^2 - 0.35^2) = 0.0429 m. From 0.6 m/s the look-ahead is the braking
+    # distance 0.6^2 / (2 * 1.5) = 0.12 m in 0.04 m samples: 0.04 is free, 0.08 is not, so the
+    # speed is at most sqrt(2 * 1.5 * 0.04) = 0.346 m/s.
+    layer = settled_layer(v=0.35)
+    v, _, note = layer.filter(0.1, 0.6, 0.0, far, unmapped=np.array([True]))
+    assert v == pytest.approx(math.sqrt(2 * 1.5 * 0.04), abs=1e-6)
+    assert note.startswith('unknown obstacle slow-down on the arc')
+    # 0.1 m closer the first sample is already inside 0.50 m and nearing: stop, and turn away from
+    # it (right, at avoid_turn_radps 0.5 rad/s; the slide for an unknown obstacle in the 0.45 m
+    # corridor asked as much: 0.3 m ahead is inside the 0.45 m stop distance), ramped at
+    # 2.0 rad/s^2: -0.2 rad/s in the 0.1 s cycle.
+    v, w, note = settled_layer(v=0.35).filter(0.1, 0.6, 0.0, scan_at([[0.3, 0.35]]), unmapped=np.array([True]))
+    assert v == 0.0 and w == pytest.approx(-0.2)
+    assert note == 'unknown obstacle on the arc (v 0.60, w -0.50), turning away'
+    # Turning away from the unknown obstacle, not from a nearer wall return on the other side.
+    both = scan_at([[0.3, 0.35], [0.15, -0.4]])      # the wall return is the nearer (0.43 m, 0.46 m)
+    v, w, note = settled_layer(v=0.35).filter(0.1, 0.6, 0.0, both, unmapped=np.array([False, True]))
+    assert v == 0.0 and w < 0.0 and note.endswith('turning away')
+    # As a wall the return 0.35 m to the side is outside the 0.25 m corridor: no slide, no stop.
+    assert settled_layer(v=0.35).filter(0.1, 0.6, 0.0, scan_at([[0.3, 0.35]]), unmapped=np.array([False]))[:2] \
+        == (pytest.approx(0.43), 0.0)
+    # Driving away from it is allowed.
+    v, _, _ = settled_layer(v=0.3).filter(0.1, 0.3, 0.0, scan_at([[-0.1, 0.35]]), unmapped=np.array([True]))
+    assert v == pytest.approx(0.3)
+
+
+def test_a_door_of_mapped_frames_still_passes():
+    # A 0.8 m door: frames 0.4 m either side, 0.3 m ahead. As the map's walls (0.30 m circle) the
+    # centred robot passes at full speed; taken as unknown (0.50 m) the door would be shut.
+    door = scan_at([[0.3, 0.4], [0.3, -0.4]])
+    v, _, note = settled_layer(v=0.6).filter(0.1, 0.6, 0.0, door, unmapped=np.array([False, False]))
+    assert v == pytest.approx(0.6) and note == ''
+    v, _, note = settled_layer(v=0.6).filter(0.1, 0.6, 0.0, door, unmapped=np.array([True, True]))
+    assert v == 0.0 and 'unknown obstacle' in note
+
+
+def test_the_controller_leaves_the_returns_of_predicted_people_to_the_crossing_check():
+    from person_follower.control import ControllerConfig, FollowerController, RobotPose
+    # A 4 x 4 m free map with a wall along x = 3.9 m; the robot at (1, 2) facing +x.
+    data = np.zeros((40, 40), dtype=np.int8)
+    data[:, 39] = 100
+    controller = FollowerController(ControllerConfig())
+    scan = scan_at([[0.8, -0.1], [2.9, 0.3], [0.8, 1.0]])          # in bearing order
+    robot = RobotPose(0.0, 1.0, 2.0, 0.0)
+    assert controller._unmapped(robot, scan) is None                # no map: every return a wall
+    controller.set_map(OccupancyMap(data, 0.1))
+    # (2.9, 0.3) is at x = 3.9, in the wall; the other two are in free space: unknown.
+    assert controller._unmapped(robot, scan).tolist() == [True, False, True]
+    # A predicted person at (1.0, -0.1) (radius 0.25): the return 0.2 m off is theirs (within
+    # 0.25 + 0.15 m), kept person_clearance_m away by the crossing check; the other stays unknown.
+    people = np.array([[1.0, -0.1, 0.0, 0.0, 0.25]])
+    assert controller._unmapped(robot, scan, people).tolist() == [False, False, True]

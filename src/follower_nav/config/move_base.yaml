@@ -57,6 +57,8 @@ local_planner:
   robot_radius_m: 0.25               # m, > 0: circular footprint for collision checks (the simulator's robot)
   footprint: []                      # m, convex polygon: [[x, y], ...] in base_link; overrides robot_radius_m when set
   collision_padding_m: 0.05          # m, >= 0: margin around the footprint
+  unknown_padding_m: 0.25            # m, >= 0: margin around obstacle points the static map does not explain (maybe a person out of the camera's view); <= collision_padding_m: off
+  map_match_distance_m: 0.2          # m, >= 0: obstacle points this close to the static map's occupied cells are its walls (> the localisation error)
   path_distance_bias: 1.0            # 1/m, >= 0: weight of the rollout end's distance from the plan
   goal_distance_bias: 1.5            # 1/m, >= 0: weight of the rollout end's distance from the local goal
   heading_bias: 0.3                  # 1/rad, >= 0: weight of the heading error to the local goal

@@ -17,7 +17,8 @@ Who drives: the controller in TRACKING (eq. 9), LOP (eq. 10) and SEARCHING; navi
 then out.publish_cmd is false so the two never fight over /cmd_vel. Idle, it leaves the
 base to other sources too: nothing in INIT, zero velocity for `stop_hold_s` after entering
 STOPPED, then nothing (a velocity mux gives the base to rviz goals or teleoperation).
-Any stale or missing input (people, odometry/pose, scan) gives zero velocity at once
+Any stale or missing input (people, odometry/pose, scan; map -> odom's source when the pose
+carries its arrival, RobotPose.localized_s) gives zero velocity at once
 and STOPPED, with the reason (stale: older than its timeout by the time the next cycle's
 command reaches the base, so that the zero is at the base within the timeout of the input's
 last message; the inputs age by their stamps); the target re-identified with fresh inputs resumes TRACKING.
@@ -42,10 +43,12 @@ from person_follower.control.interfaces import (ControlOutput, NavFeedback, NavG
                                                 Point2D, Prediction, RobotPose, Scan, State,
                                                 TargetObservation)
 from person_follower.control.crossing import WALKING_MPS, PersonTracks, ScanMovers, to_robot_frame, yield_scale
-from person_follower.control.safety import (CyclePeriod, SafetyLayer, SafetyLimits, Watchdog, clearances_m,
-                                            line_blocked)
+from person_follower.control.safety import (CyclePeriod, MapExplainer, SafetyLayer, SafetyLimits, Watchdog,
+                                            clearances_m, line_blocked)
 from person_follower.control.state_machine import StateMachine
 from person_follower.control.strategies import (STRATEGIES, RecoveryContext, RecoveryStep, make_strategy)
+
+PERSON_POINTS_MARGIN_M = 0.15   # scan returns this far beyond a predicted person's radius are that person's
 
 PredictionSource = Union[None, Prediction, Callable[[float], Optional[Prediction]]]
 SEARCH_MODES = ('strategy', 'rotate', 'random')
@@ -93,6 +96,8 @@ class ControllerConfig:
     avoid_turn_radps: float = parameter(0.5, 'rad/s', NON_NEGATIVE)
     clearance_margin_m: float = parameter(0.05, 'm', NON_NEGATIVE)
     person_clearance_m: float = parameter(0.3, 'm', NON_NEGATIVE)
+    unmapped_clearance_m: float = parameter(0.25, 'm', NON_NEGATIVE)
+    map_match_distance_m: float = parameter(0.2, 'm', NON_NEGATIVE)
     person_radius_m: float = parameter(0.25, 'm', POSITIVE)
     crossing_horizon_s: float = parameter(2.0, 's', NON_NEGATIVE)
     scan_movers: bool = parameter(True, '-')
@@ -100,6 +105,7 @@ class ControllerConfig:
     people_timeout_s: float = parameter(0.3, 's', POSITIVE)
     odom_timeout_s: float = parameter(0.3, 's', POSITIVE)
     scan_timeout_s: float = parameter(0.3, 's', POSITIVE)
+    localization_timeout_s: float = parameter(0.3, 's', POSITIVE)
     input_slowdown_fraction: float = parameter(0.65, '-', UNIT)
     cmd_latency_s: float = parameter(0.02, 's', NON_NEGATIVE, doc_range='[0, timeouts)')
     # recovery
@@ -153,7 +159,8 @@ class ControllerConfig:
             if not ok:
                 raise ValueError('~%s = %r must be %s' % (name, getattr(self, name), what))
         need('stop_distance_m', self.stop_distance_m > self.robot_half_width_m, '> ~robot_half_width_m')
-        shortest_timeout_s = min(self.people_timeout_s, self.odom_timeout_s, self.scan_timeout_s)
+        shortest_timeout_s = min(self.people_timeout_s, self.odom_timeout_s, self.scan_timeout_s,
+                                 self.localization_timeout_s)
         need('cmd_latency_s', self.cmd_latency_s < shortest_timeout_s, '< the input timeouts')
         need('slow_distance_m', self.slow_distance_m > self.stop_distance_m, '> ~stop_distance_m')
         need('random_max_drive_s', self.random_max_drive_s >= self.random_min_drive_s,
@@ -174,7 +181,8 @@ class FollowerController:
         self.lop_gains = LopGains(config.k_lv, config.k_lw, config.lop_turn_in_place_rad)
         self.safety = SafetyLayer(self._safety_limits(config))
         self.watchdog = Watchdog({'people': config.people_timeout_s, 'pose': config.odom_timeout_s,
-                                  'scan': config.scan_timeout_s})
+                                  'scan': config.scan_timeout_s, 'localization': config.localization_timeout_s},
+                                 optional=('localization',))
         self.cycle_period = CyclePeriod()
         mode = self.strategy.search_mode if config.search_mode == 'strategy' else config.search_mode
         if mode == 'random':
@@ -206,6 +214,7 @@ class FollowerController:
         self.person_tracks = PersonTracks(radius_m=config.person_radius_m)
         self.scan_movers = ScanMovers(radius_m=config.person_radius_m) if config.scan_movers else None
         self.last_scan_stamp_s = -math.inf
+        self.map_explainer: Optional[MapExplainer] = None   # set_map(): which scan returns are walls
         self.interrupted: Optional[Tuple[State, Optional[Point2D]]] = None   # (state, goal) a watchdog stop cut
 
     @staticmethod
@@ -215,7 +224,7 @@ class FollowerController:
             config.max_linear_accel_mps2, config.max_linear_decel_mps2, config.max_angular_accel_radps2,
             config.stop_distance_m, config.slow_distance_m, config.robot_half_width_m,
             config.avoid_turn_radps, config.clearance_margin_m, config.person_clearance_m,
-            config.crossing_horizon_s)
+            config.crossing_horizon_s, unmapped_clearance_m=config.unmapped_clearance_m)
 
     def retune(self, config: ControllerConfig) -> None:
         """Take new gains and limits from the next update on, keeping the state, the recovery
@@ -233,6 +242,28 @@ class FollowerController:
         self.safety.limits = self._safety_limits(config)
         if isinstance(self.searcher, RandomSearch):
             self.searcher.min_clearance_m = config.slow_distance_m
+
+    def set_map(self, occupancy_map) -> None:
+        """The static map (follower_nav.map_io.OccupancyMap; None: none): scan returns it does not
+        explain are kept unmapped_clearance_m away, its walls clearance_margin_m. Without a map
+        every return is taken as a wall."""
+        self.map_explainer = (None if occupancy_map is None
+                              else MapExplainer(occupancy_map, self.config.map_match_distance_m))
+
+    def _unmapped(self, robot: Optional[RobotPose], scan: Optional[Scan],
+                  people: Optional[np.ndarray] = None) -> Optional[np.ndarray]:
+        """Mask over scan.points_xy() of the returns neither the map explains nor a predicted person
+        (`people`, robot frame: kept person_clearance_m away by the crossing check) within its
+        radius + PERSON_POINTS_MARGIN_M; None without a map or a pose."""
+        explainer = self.map_explainer        # one read: a node's /map callback may replace it
+        if explainer is None or robot is None or scan is None:
+            return None
+        points = scan.points_xy()
+        unmapped = explainer.unmapped(points, (robot.x_m, robot.y_m, robot.yaw_rad))
+        if people is not None and len(people) and unmapped.any():
+            distance = np.hypot(points[:, None, 0] - people[None, :, 0], points[:, None, 1] - people[None, :, 1])
+            unmapped &= ~np.any(distance <= people[None, :, 4] + PERSON_POINTS_MARGIN_M, axis=1)
+        return unmapped
 
     @property
     def state(self) -> State:
@@ -266,6 +297,8 @@ class FollowerController:
 
         stamps = {'people': people.stamp_s if people else None, 'pose': robot.stamp_s if robot else None,
                   'scan': scan.stamp_s if scan else None}
+        if robot is not None and robot.localized_s is not None:     # the localizer's own liveness
+            stamps['localization'] = robot.localized_s
         # Until the next cycle's command reaches the base, this one drives it: the watchdog judges
         # the inputs by the age they will have then (Watchdog).
         lead_s = self.cycle_period.tick(now_s) + self.config.cmd_latency_s
@@ -318,8 +351,10 @@ class FollowerController:
             out.publish_cmd = self._holds_stop(now_s)
         else:
             scale, oldest = self.watchdog.speed_scale(now_s, stamps, self.config.input_slowdown_fraction, lead_s)
+            people_around = self._people_around(now_s, robot, scan)
             out.cmd_v_mps, out.cmd_w_radps, out.note = self.safety.filter(
-                now_s, self._raw_v, self._raw_w, scan, scale, self._people_around(now_s, robot, scan))
+                now_s, self._raw_v, self._raw_w, scan, scale, people_around,
+                self._unmapped(robot, scan, people_around))
             if scale < 1.0:
                 out.note = '; '.join(n for n in (out.note, 'speed x%.2f: %s aging' % (scale, oldest)) if n)
         return self._finish(now_s)

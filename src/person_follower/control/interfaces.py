@@ -31,13 +31,17 @@ RECOVERY_STATES = (State.LOP, State.LPP, State.SEARCHING)
 @dataclass(frozen=True)
 class RobotPose:
     """Robot pose in the map; `stamp_s` is when odometry last produced it; its measured
-    velocity (odometry's twist), which matters while navigation drives."""
+    velocity (odometry's twist), which matters while navigation drives; `localized_s`, when
+    the source of map -> odom (the localizer, or the simulator) last published it, by arrival
+    (None: not watched). A localizer post-dates map -> odom (amcl's transform_tolerance), so
+    the transform's own stamp stays fresh for that long after the localizer died."""
     stamp_s: float
     x_m: float
     y_m: float
     yaw_rad: float
     v_mps: float = 0.0
     w_radps: float = 0.0
+    localized_s: Optional[float] = None
 
     @property
     def xy(self) -> Point2D:

@@ -4,6 +4,9 @@ Order in `SafetyLayer.filter` (the watchdog is applied before, by the controller
 obstacle slow-down/stop from the scan with a turn away from the nearest obstacle ahead,
 clamp to the robot's limits (scaled down while the inputs age, `Watchdog.speed_scale`),
 then acceleration smoothing.
+Scan points the static map does not explain (`MapExplainer`: an unknown obstacle, maybe a person
+standing outside the camera's view) are kept `unmapped_clearance_m` away on the arc, the map's
+walls and door frames only `clearance_margin_m`.
 Stops (watchdog, obstacle inside the stop distance) bypass the smoothing: a stop must
 not wait for a deceleration ramp. Turning in place is never blocked (the footprint is
 taken as round).
@@ -13,6 +16,7 @@ from dataclasses import dataclass
 from typing import Dict, Optional, Tuple
 
 import numpy as np
+from scipy import ndimage
 
 from person_follower.control.crossing import yield_scale
 from person_follower.control.interfaces import Scan
@@ -33,11 +37,50 @@ class SafetyLimits:
     clearance_margin_m: float = 0.05
     person_clearance_m: float = 0.3
     crossing_horizon_s: float = 2.0
+    unmapped_clearance_m: float = 0.25
+
+
+class MapExplainer:
+    """Which scan points the static map explains: a return within `match_distance_m` of an
+    occupied map cell is the map's wall (or door frame); any other one (free or unknown cell,
+    off the map) is an obstacle the map does not know, which may be a person.
+
+    `match_distance_m` must exceed the localisation error, or a wall seen from a pose that is
+    off by more would count as unknown and get the larger clearance (a door would narrow).
+    Plain numpy/scipy on any map with `occupied_mask()`, `resolution` and `world_to_cell()`
+    (follower_nav.map_io.OccupancyMap)."""
+
+    def __init__(self, occupancy_map, match_distance_m: float):
+        self.map = occupancy_map
+        self.match_distance_m = float(match_distance_m)
+        occupied = np.asarray(occupancy_map.occupied_mask(), dtype=bool)
+        # Distance (m) from each cell centre to the nearest occupied cell centre.
+        self.wall_distance_m = (ndimage.distance_transform_edt(~occupied) * occupancy_map.resolution
+                                if occupied.any() else np.full(occupied.shape, math.inf))
+
+    def unmapped(self, points_xy: np.ndarray, pose: Tuple[float, float, float]) -> np.ndarray:
+        """Boolean mask over `points_xy` (N x 2, robot frame) of the points the map does not
+        explain, for the robot at `pose` (x, y, yaw) in the map."""
+        points_xy = np.asarray(points_xy, dtype=float).reshape(-1, 2)
+        x, y, yaw = pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        world = np.column_stack((x + c * points_xy[:, 0] - s * points_xy[:, 1],
+                                 y + s * points_xy[:, 0] + c * points_xy[:, 1]))
+        cells = self.map.world_to_cell(world)
+        height, width = self.wall_distance_m.shape
+        inside = (cells[:, 0] >= 0) & (cells[:, 0] < width) & (cells[:, 1] >= 0) & (cells[:, 1] < height)
+        distance_m = np.full(len(points_xy), math.inf)
+        distance_m[inside] = self.wall_distance_m[cells[inside, 1], cells[inside, 0]]
+        return distance_m > self.match_distance_m
 
 
 def nearest_front_lateral_m(scan: Optional[Scan]) -> float:
     """Lateral offset y of the nearest scan point in front of the robot (x > 0); 0 if none."""
-    points = scan.points_xy() if scan is not None else np.zeros((0, 2))
+    return nearest_front_lateral_xy(scan.points_xy() if scan is not None else np.zeros((0, 2)))
+
+
+def nearest_front_lateral_xy(points: np.ndarray) -> float:
+    """nearest_front_lateral_m for robot-frame points (N x 2)."""
     front = points[points[:, 0] > 0.0]
     if not front.size:
         return 0.0
@@ -78,7 +121,11 @@ def nearest_ahead(scan: Optional[Scan], half_width_m: float) -> Tuple[float, flo
     """(distance ahead, lateral offset y) of the nearest return in the front corridor."""
     if scan is None:
         return math.inf, 0.0
-    points = scan.points_xy()
+    return nearest_ahead_xy(scan.points_xy(), half_width_m)
+
+
+def nearest_ahead_xy(points: np.ndarray, half_width_m: float) -> Tuple[float, float]:
+    """nearest_ahead for robot-frame points (N x 2)."""
     ahead = points[(np.abs(points[:, 1]) <= half_width_m) & (points[:, 0] > 0.0)]
     if not ahead.size:
         return math.inf, 0.0
@@ -161,13 +208,16 @@ class Watchdog:
     itself (age > timeout) the zero would come up to a period and a latency late."""
     FUTURE_TOLERANCE_S = 0.05
 
-    def __init__(self, timeouts_s: Dict[str, float]):
+    def __init__(self, timeouts_s: Dict[str, float], optional: Tuple[str, ...] = ()):
         self.timeouts_s = dict(timeouts_s)
+        self.optional = frozenset(optional)     # judged only when their stamp is given at all
 
     def stale(self, now_s: float, stamps_s: Dict[str, Optional[float]], lead_s: float = 0.0) -> str:
         """'' when every input is fresh, else e.g. 'people stale (0.23 + 0.08 s > 0.30 s)'."""
         problems = []
         for name, timeout_s in self.timeouts_s.items():
+            if name in self.optional and name not in stamps_s:
+                continue
             stamp_s = stamps_s.get(name)
             if stamp_s is None or not math.isfinite(stamp_s):
                 problems.append('no %s' % name)
@@ -217,11 +267,14 @@ class SafetyLayer:
 
     def filter(self, now_s: float, v_mps: float, w_radps: float,
                scan: Optional[Scan], speed_scale: float = 1.0,
-               people: Optional[np.ndarray] = None) -> Tuple[float, float, str]:
+               people: Optional[np.ndarray] = None,
+               unmapped: Optional[np.ndarray] = None) -> Tuple[float, float, str]:
         """Safe (v, w) for the raw command, and a note on what limited it ('' if nothing).
         `speed_scale` (0..1) scales the speed and turn-rate limits (aging inputs); `people`
         (N x [x, y, vx, vy, radius] in the robot frame, crossing.to_robot_frame) are kept
-        person_clearance_m away over crossing_horizon_s (crossing.yield_scale)."""
+        person_clearance_m away over crossing_horizon_s (crossing.yield_scale); `unmapped`
+        (a boolean mask over scan.points_xy(), MapExplainer.unmapped) marks the returns kept
+        unmapped_clearance_m away on the arc instead of clearance_margin_m (None: none)."""
         lim = self.limits
         if not (math.isfinite(v_mps) and math.isfinite(w_radps)):
             v, w = self.stop(now_s)
@@ -230,11 +283,20 @@ class SafetyLayer:
         v = clamp(v_mps, -lim.max_reverse_mps * speed_scale, lim.max_linear_mps * speed_scale)
         w = w_radps
         note = ''
+        points = scan.points_xy() if scan is not None else np.zeros((0, 2))
+        blocker = points     # the returns a forward stop turns away from
+        unknown = (np.asarray(unmapped, dtype=bool) if unmapped is not None and len(unmapped) == len(points)
+                   else np.zeros(len(points), dtype=bool))
         if v > 0.0 and lim.avoid_turn_radps > 0.0:
             # Eq. 9/10 steer at the target, not round the door frame it walked past: turn away
             # from the nearest obstacle in the swept corridor, harder the closer it is, so a
             # robot cutting a corner slides past it instead of stopping against it for good.
-            ahead_m, lateral_m = nearest_ahead(scan, lim.robot_half_width_m)
+            # An unknown obstacle counts in a corridor as much wider as its larger clearance.
+            ahead_m, lateral_m = nearest_ahead_xy(points[~unknown], lim.robot_half_width_m)
+            unknown_ahead_m, unknown_lateral_m = nearest_ahead_xy(
+                points[unknown], lim.robot_half_width_m + lim.unmapped_clearance_m - lim.clearance_margin_m)
+            if unknown_ahead_m < ahead_m:
+                ahead_m, lateral_m = unknown_ahead_m, unknown_lateral_m
             span_m = lim.slow_distance_m - lim.stop_distance_m
             closeness = clamp((lim.slow_distance_m - ahead_m) / span_m, 0.0, 1.0)
             if closeness > 0.0:
@@ -250,22 +312,17 @@ class SafetyLayer:
                 kind = 'stop' if allowed_mps == 0.0 else 'slow-down'
                 note = 'obstacle %s (%.2f m %s)' % (kind, clearance_m, 'ahead' if v_mps > 0 else 'behind')
         if v != 0.0 and scan is not None:
-            # The corridor check above is straight; an arc can still clip a door frame beside it.
-            # Blocked within the stop margin: stop. Blocked further on, but within what the base
-            # needs to brake from v: no faster than it can still stop before the margin (at
-            # 1.3 m/s it needs 0.56 m, more than the margin alone: the corner is seen too late).
-            margin_m = lim.stop_distance_m - lim.robot_half_width_m
-            brake_m = v * v / (2.0 * lim.max_linear_decel_mps2)
-            free_m = arc_free_m(scan.points_xy(), v, w, lim.robot_half_width_m + lim.clearance_margin_m,
-                                margin_m + brake_m)
-            if free_m < margin_m:
+            # The corridor check above is straight; an arc can still clip a door frame beside it
+            # (see _arc_speed).
+            allowed_mps, what, free_m = self._arc_speed(points, unknown, v, w)
+            if allowed_mps == 0.0:
+                note = '%s on the arc (v %.2f, w %.2f)' % (what, v_mps, w)
                 v = 0.0
-                note = 'obstacle on the arc (v %.2f, w %.2f)' % (v_mps, w)
-            elif free_m < margin_m + brake_m:
-                allowed_mps = math.sqrt(2.0 * lim.max_linear_decel_mps2 * (free_m - margin_m))
-                if allowed_mps < abs(v):
-                    v = math.copysign(allowed_mps, v)
-                    note = 'obstacle slow-down on the arc (%.2f m free, v %.2f, w %.2f)' % (free_m, v_mps, w)
+                if what == 'unknown obstacle':
+                    blocker = points[unknown]     # turn away from the unknown obstacle, not the nearest wall
+            elif allowed_mps < abs(v):
+                note = '%s slow-down on the arc (%.2f m free, v %.2f, w %.2f)' % (what, free_m, v_mps, w)
+                v = math.copysign(allowed_mps, v)
         if v != 0.0 and people is not None and len(people):
             scale, who = yield_scale(v, w, people, lim.robot_half_width_m, lim.person_clearance_m,
                                      lim.crossing_horizon_s, v0_mps=self.last_v_mps,
@@ -281,7 +338,7 @@ class SafetyLayer:
             # Blocked going forward: turn away from the nearest obstacle in front at no less
             # than avoid_turn_radps, whatever the law asks, or eq. 9 pulling towards a target
             # behind a corner and the avoidance pushing away would balance for ever.
-            lateral_m = nearest_front_lateral_m(scan)
+            lateral_m = nearest_front_lateral_xy(blocker)
             away = -1.0 if lateral_m > 0.0 else 1.0
             w = away * max(lim.avoid_turn_radps, abs(w) if w * away > 0.0 else 0.0)
             w = clamp(w, -lim.max_angular_radps, lim.max_angular_radps)
@@ -298,6 +355,32 @@ class SafetyLayer:
             w_out = clamp(w_out, -lim.max_angular_radps * speed_scale, lim.max_angular_radps * speed_scale)
         self.last_v_mps, self.last_w_radps, self.last_s = v_out, w_out, now_s
         return v_out, w_out, note
+
+    def _arc_speed(self, points: np.ndarray, unknown: np.ndarray, v: float, w: float) -> Tuple[float, str, float]:
+        """(largest |v| allowed on the arc (v, w), what limits it: 'obstacle', 'unknown obstacle'
+        or '', the free travel beyond the stop margin in m). A scan point the robot approaches
+        within robot_half_width_m + clearance_margin_m (a wall) inside the stop margin
+        (stop_distance_m - robot_half_width_m), or within robot_half_width_m +
+        unmapped_clearance_m (an unknown obstacle: that clearance is its margin) at once, stops
+        it; one further on, but within the distance the base needs to brake from v
+        (v^2 / 2 max_linear_decel_mps2), limits it to what can still stop before the margin:
+        sqrt(2 decel free) (at 1.3 m/s braking takes 0.56 m, more than the margin alone)."""
+        lim = self.limits
+        margin_m = lim.stop_distance_m - lim.robot_half_width_m
+        brake_m = v * v / (2.0 * lim.max_linear_decel_mps2)
+        wall_free_m = arc_free_m(points[~unknown], v, w, lim.robot_half_width_m + lim.clearance_margin_m,
+                                 margin_m + brake_m) - margin_m
+        unknown_free_m = arc_free_m(points[unknown], v, w, lim.robot_half_width_m + lim.unmapped_clearance_m,
+                                    brake_m)
+        free_m = min(wall_free_m, unknown_free_m)
+        what = 'unknown obstacle' if unknown_free_m < wall_free_m else 'obstacle'
+        if wall_free_m < 0.0 or unknown_free_m <= 0.0:
+            return 0.0, what, free_m
+        if free_m < brake_m:
+            allowed_mps = math.sqrt(2.0 * lim.max_linear_decel_mps2 * free_m)
+            if allowed_mps < abs(v):
+                return allowed_mps, what, free_m
+        return abs(v), '', free_m
 
     @staticmethod
     def _ramp(previous: float, target: float, accel: float, decel: float, dt_s: float) -> float:

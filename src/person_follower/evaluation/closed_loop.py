@@ -204,6 +204,7 @@ class FollowerPipeline(Policy):
         occupancy = load_map(setup.map_path)
         self.online.set_map(occupancy)
         self.controller = FollowerController(self.config.controller)
+        self.controller.set_map(occupancy)          # as the node takes /map
         self.navigator = build_navigator(occupancy, self.config.navigation)
         cam = setup.camera
         self.intrinsics = CameraIntrinsics(cam.fx, cam.fy, cam.cx, cam.cy, width=cam.width, height=cam.height)

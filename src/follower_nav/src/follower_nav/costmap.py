@@ -127,6 +127,15 @@ class Costmap:
         cost[inside] = self.cost[cells[..., 1][inside], cells[..., 0][inside]]
         return cost
 
+    def static_distance_at(self, xy):
+        """Distance (m) from world points ``(..., 2)`` to the nearest static lethal cell (the map's
+        walls); inf off the grid or without any."""
+        cells = self.world_to_cell(np.asarray(xy, dtype=float))
+        inside = self.in_bounds(cells)
+        distance = np.full(cells.shape[:-1], np.inf)
+        distance[inside] = self._static_distance_m[cells[..., 1][inside], cells[..., 0][inside]]
+        return distance
+
     def lethal_points_near(self, center_xy, radius_m):
         """World centres of lethal cells (static + obstacle layer) within a square window."""
         h, w = self.shape

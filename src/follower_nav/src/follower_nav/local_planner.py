@@ -7,6 +7,10 @@ and the lethal cells of the costmap near the robot), and scores the rest like
 base_local_planner does: distance of the end pose from the plan, from a local
 goal ``lookahead_m`` along the plan, heading towards that goal and proximity to
 obstacles. All rollouts are evaluated at once with numpy and a KD-tree.
+Obstacle points the static map does not explain (farther than ``map_match_distance_m``
+from its occupied cells: maybe a person the camera does not see) are kept
+``unknown_padding_m`` away instead of ``collision_padding_m`` (a rollout that approaches one
+closer is dropped), so that walls and door frames stay passable and people get room.
 """
 import abc
 import math
@@ -56,6 +60,8 @@ class LocalPlannerParams:
     robot_radius_m: float = parameter(0.25, 'm', POSITIVE)
     footprint: tuple = parameter([], 'm', doc_range='convex polygon')   # convex polygon; overrides the radius
     collision_padding_m: float = parameter(0.03, 'm', NON_NEGATIVE)  # extra margin around the footprint
+    unknown_padding_m: float = parameter(0.25, 'm', NON_NEGATIVE)   # margin round points the map does not explain
+    map_match_distance_m: float = parameter(0.2, 'm', NON_NEGATIVE)  # points this close to the map's walls are walls
     path_distance_bias: float = parameter(1.0, '1/m', NON_NEGATIVE)    # per m of end-pose distance from the plan
     goal_distance_bias: float = parameter(1.5, '1/m', NON_NEGATIVE)    # per m of end-pose distance from the local goal
     heading_bias: float = parameter(0.3, '1/rad', NON_NEGATIVE)          # per rad of heading error to the local goal
@@ -91,6 +97,7 @@ class DWAPlanner(LocalPlanner):
         self.polygon = np.asarray(self.params.footprint, dtype=float).reshape(-1, 2)
         self.last_trajectory = np.zeros((0, 3))   # best rollout (K, 3) for ~local_plan
         self.last_rollouts = 0                    # how many rollouts the last cycle scored
+        self.unknown_tree = None                  # KD-tree of the points the static map does not explain
         self.reset()
 
     def reset(self):
@@ -111,6 +118,8 @@ class DWAPlanner(LocalPlanner):
         goal_xy = plan[-1, :2]
         obstacles = self._obstacle_points((x, y), obstacles_xy)
         tree = cKDTree(obstacles) if len(obstacles) else None
+        unknown = self._unknown_points(obstacles)
+        self.unknown_tree = cKDTree(unknown) if len(unknown) else None
 
         goal_distance = math.hypot(goal_xy[0] - x, goal_xy[1] - y)
         if goal_distance <= p.xy_goal_tolerance_m:
@@ -267,8 +276,33 @@ class DWAPlanner(LocalPlanner):
         local = plan_xy[nearest:last + 1]
         return densify(local, 0.05), plan_xy[last]
 
+    def _unknown_points(self, obstacles):
+        """The obstacle points the costmap's static layer does not explain (none without a costmap)."""
+        if self.costmap is None or self.params.unknown_padding_m <= self.params.collision_padding_m \
+                or not len(obstacles):
+            return np.zeros((0, 2))
+        return obstacles[self.costmap.static_distance_at(obstacles) > self.params.map_match_distance_m]
+
+    def _unknown_hits(self, trajectories, start_pose):
+        """Per rollout: whether it brings the footprint (its circumscribed circle) within
+        unknown_padding_m of an unknown point it is approaching (its nearest one at each pose)."""
+        n, k, _ = trajectories.shape
+        tree = self.unknown_tree
+        if tree is None:
+            return np.zeros(n, dtype=bool)
+        poses = trajectories.reshape(-1, 3)
+        d, index = tree.query(poses[:, :2])
+        nearest = tree.data[index]
+        before = np.hypot(nearest[:, 0] - start_pose[0], nearest[:, 1] - start_pose[1])
+        hits = (d < self.circumscribed_m + self.params.unknown_padding_m) & (d < before - 1e-3)
+        return hits.reshape(n, k).any(axis=1)
+
     def _check(self, trajectories, tree, start_pose):
         """Per rollout: minimum clearance (centre to nearest point) and collision flag."""
+        clearance, collides = self._check_points(trajectories, tree, start_pose)
+        return clearance, collides | self._unknown_hits(trajectories, start_pose)
+
+    def _check_points(self, trajectories, tree, start_pose):
         n, k, _ = trajectories.shape
         if tree is None:
             return np.full(n, np.inf), np.zeros(n, dtype=bool)

@@ -7,12 +7,15 @@ priority holds it. Each *lock* is a stop switch with a priority: while engaged
 priority may drive and the output is zero. Unlike twist_mux, a lock or a source
 that goes silent is followed by zero commands at once, not by the base's own
 timeout, so that the robot never keeps the last command of a source that let go.
+A source known to be gone (the node shell sees every publisher of its topic disconnect:
+the process died) is released at once, without waiting for its timeout.
 
     mux = VelocityMux([MuxInput('teleop', 100, 0.5), MuxInput('follower', 50, 0.25)],
                       [MuxLock('safety_stop', 255, 0.0)])
     mux.command('follower', now_s, v, w)     # -> (v, w) to publish now, or None
     mux.set_lock('safety_stop', now_s, True)
     mux.tick(now_s)                          # -> (v, w) to publish now, or None
+    mux.release('follower', now_s)           # the source is gone: -> (v, w) to publish now, or None
     mux.owner(now_s)                         # name of the input or lock holding the base ('' = none)
 """
 import math
@@ -75,6 +78,19 @@ class VelocityMux:
         if math.isfinite(v_mps) and math.isfinite(w_radps):
             self._last[name] = (float(now_s), float(v_mps), float(w_radps))
         return self._decide(now_s, name)
+
+    def release(self, name: str, now_s: float) -> Optional[Tuple[float, float]]:
+        """Input ``name`` is gone (its publishers disconnected): its latest command no longer
+        holds the base, whatever its timeout; returns what to publish now (see ``tick``): zero
+        when it held the base and nobody takes over."""
+        if name not in self.inputs:
+            raise KeyError('unknown input %r' % name)
+        self._last.pop(name, None)
+        return self._decide(now_s)
+
+    def holds_command(self, name: str) -> bool:
+        """True while input ``name`` has a command that has not been released."""
+        return name in self._last
 
     def set_lock(self, name: str, now_s: float, engaged: bool) -> Optional[Tuple[float, float]]:
         """Engage or release lock ``name``; returns what to publish now (see ``tick``)."""

@@ -226,3 +226,32 @@ def test_accelerating_rollout_distance_and_its_constant_limit():
     # A target equal to the start speed is the constant arc.
     same = rollout_accelerating((1.0, 2.0, 0.3), 0.4, [0.4], 1.0, [0.8], 0.1, 0.1, 16)
     assert same == pytest.approx(rollout((1.0, 2.0, 0.3), [0.4], [0.8], 0.1, 16), abs=1e-9)
+
+
+def test_a_return_the_map_does_not_explain_is_kept_unknown_padding_away():
+    # 3 x 2 m at 0.05 m, walls along y = 0 and y = 2. The robot at (0.3, 1.0) at 0.5 m/s, its plan
+    # straight on to (2.5, 1.0); a scan return at (1.2, 1.35), 0.35 m beside the plan (a person
+    # standing out of the camera's view). As a wall it only needs 0.25 + 0.05 = 0.30 m: the robot
+    # drives straight past at 0.35 m; unknown, no rollout may bring the centre within 0.25 + 0.25 =
+    # 0.50 m of it while approaching it: the robot veers right.
+    data = np.zeros((40, 60), dtype=np.int8)
+    data[0, :] = data[39, :] = 100
+    plan = straight_plan((0.3, 1.0), (2.5, 1.0))
+    person = np.array([[1.2, 1.35]])
+
+    def closest_approach(data, unknown_padding_m):
+        costmap = Costmap(OccupancyMap(data, 0.05), CostmapParams(robot_radius_m=0.25))
+        params = LocalPlannerParams(robot_radius_m=0.25, collision_padding_m=0.05, unknown_padding_m=unknown_padding_m)
+        planner = DWAPlanner(params, costmap)
+        v, w, status = planner.compute_velocity((0.3, 1.0, 0.0), (0.5, 0.0), plan, person, DT)
+        assert status == LocalStatus.OK
+        arc = rollout((0.3, 1.0, 0.0), [v], [w], params.sim_dt_s, 16)[0]
+        return float(np.hypot(arc[:, 0] - 1.2, arc[:, 1] - 1.35).min()), w
+
+    approach, w = closest_approach(data, 0.25)
+    assert approach >= 0.50 - 1e-9 and w < 0.0
+    approach, w = closest_approach(data, 0.05)       # the old margin: straight past at wall distance
+    assert approach == pytest.approx(0.35, abs=0.01) and w == 0.0
+    walled = data.copy()
+    walled[26:, 24] = 100                            # a wall from (1.2, 1.3) up: the return is the map's
+    assert closest_approach(walled, 0.25)[0] < 0.50

@@ -103,3 +103,19 @@ def test_commands_from_before_the_clock_jumped_back_hold_nothing():
     assert m.command('navigation', 10.0, 0.1, 0.0) == (0.1, 0.0)
     m.command('follower', 12.0, 0.5, 0.0)
     assert m.owner(11.97) == 'follower'            # 30 ms ahead: clock noise between threads, still fresh
+
+
+def test_a_source_that_is_gone_is_released_at_once_not_at_its_timeout():
+    # The follower's node died 0.05 s after its last command (its publisher disconnected): the
+    # base stops then, not 0.25 s after the command; a lower input still fresh takes over.
+    m = mux()
+    m.command('follower', 0.0, 0.5, 0.0)
+    assert m.holds_command('follower')
+    assert m.release('follower', 0.05) == (0.0, 0.0) and m.owner(0.05) == ''
+    assert not m.holds_command('follower') and m.tick(0.1) is None
+    m.command('navigation', 0.1, 0.1, 0.0)
+    m.command('follower', 0.1, 0.5, 0.0)
+    assert m.release('follower', 0.15) == (0.1, 0.0) and m.owner(0.15) == 'navigation'
+    assert m.release('teleop', 0.15) is None                      # nothing held: nothing changes
+    with pytest.raises(KeyError):
+        m.release('joystick', 0.2)
