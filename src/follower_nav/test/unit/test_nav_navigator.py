@@ -27,7 +27,11 @@ def room_map():
 def make_navigator(**nav):
     costmap = Costmap(room_map(), CostmapParams(robot_radius_m=0.25))
     planner = CostmapPlanner(costmap, GlobalPlannerParams(goal_tolerance_m=0.3))
-    local = DWAPlanner(LocalPlannerParams(robot_radius_m=0.2, collision_padding_m=0.03), costmap)
+    # Every obstacle point here is a wall (unknown_padding_m off, as before it existed): these
+    # tests are about planning, recoveries and aborts, not the room kept round unknown obstacles
+    # (test_nav_local_planner), which would add escape turns to the rings below.
+    local = DWAPlanner(LocalPlannerParams(robot_radius_m=0.2, collision_padding_m=0.03, unknown_padding_m=0.03),
+                       costmap)
     params = NavigatorParams(**nav)
     return Navigator(costmap, planner, local, params)
 
