@@ -483,6 +483,7 @@ class AppearanceCandidate:
     eligible: bool = False
     continuing: bool = False              # the target's continuing track (the continuity bonus, the lower bar)
     why: str = ''
+    alike_probability: float = float('nan')   # the appearance alone (no position, no continuity); NaN: not seen
 
 
 @dataclass
@@ -494,6 +495,7 @@ class SelectorSettings:
     continuity_bonus: float = 1.5         # log-odds added to the target's continuing track
     unverified_cue_z: float = 2.0         # re-identification: z of a cue the model has and the candidate lacks
     continuity_box_iou: float = 0.3       # a continuing track without a map position: IoU with the last box
+    continuity_radius_m: float = 0.3      # ... with one: this near the map track's prediction (+ walking since)
     gate_radius_m: float = 0.7            # expected-position radius round the target's map track ...
     max_target_speed_mps: float = 1.5     # ... growing this fast while the target is unseen
     max_gate_radius_m: float = 4.0        # own gate dropped beyond this radius
@@ -507,6 +509,7 @@ class SelectorSettings:
     overlap_margin_px: int = 4            # boxes closer than this count as overlapping (no learning)
     second_look_z: float = 2.0            # a part this unusual on a frame otherwise sure: perhaps its second look
     second_look_confirm_s: float = 1.3    # ... learned once the same track shows the first look within this
+    occlusion_iou: float = 0.5            # the best box overlapping a look-alike's this much: nobody chosen
 
 
 class AppearanceSelector:
@@ -538,6 +541,8 @@ class AppearanceSelector:
         self.last_seen_s = None           # the target's last sighting with a map position
         self.last_chosen_s = None         # its last sighting, with or without one
         self.others = {}                  # tracker id -> MapTrack of people seen with the target
+        self._time_s = None               # the frame being scored
+        self.alike = {}                   # tracker id -> last time a person other than the target looked like it
         self.ambiguous = False
         # (track id, time, part, PartDescriptor): the continuing track's part in perhaps its second look
         self.pending_looks = []
@@ -585,8 +590,10 @@ class AppearanceSelector:
         # The track's continuity counts any sighting, with a position or without (depth unusable).
         unchosen_s = math.inf if self.last_chosen_s is None else time_s - self.last_chosen_s
         continuing_id = self.target_id if unchosen_s <= self.s.track_keep_s else None
+        self._time_s = time_s
         for c in candidates:
             self._score(c, time_s, gates, own_gate, radius, continuing_id)
+            c.alike_probability = self._alike_probability(c)
         self.pending_looks = [p for p in self.pending_looks if time_s - p[1] <= self.s.second_look_confirm_s]
         self._note_second_look(candidates, time_s)
         eligible = [i for i, c in enumerate(candidates) if c.eligible]
@@ -594,8 +601,24 @@ class AppearanceSelector:
             return -1
         ranked = sorted(eligible, key=lambda i: -candidates[i].log_odds)
         best = candidates[ranked[0]]
+        self._note_alike(candidates, best, time_s)
         bar = self.s.keep_probability if best.continuing else self.s.reid_probability
         if best.probability < bar:
+            return -1
+        hidden_alike = [c for c in candidates if c is not best and self._overlapping_alike(best, c, time_s)]
+        if hidden_alike:
+            # Two people one behind the other, one of them a look-alike: the boxes, the depth and the
+            # tracker's ids cannot say which is which (identity_fresh_side_by_side: the look-alike
+            # stepped in front of the target, took its track id and its place in the map track).
+            # Nobody is chosen, nothing learned, the map track not moved, and the track id not trusted
+            # afterwards: once apart, the target is re-identified against where it was heading.
+            self.ambiguous = True
+            self.pending_looks = []
+            best.why = 'overlapping a look-alike'
+            for c in hidden_alike + [best]:
+                c.why = c.why or 'overlapping a look-alike'
+                self.alike[c.track_id] = time_s     # either may be the target, until apart
+            self.target_id = None
             return -1
         rivals = [candidates[i] for i in ranked[1:]
                   if candidates[i].probability >= min(self.s.keep_probability, self.s.reid_probability)]
@@ -606,6 +629,7 @@ class AppearanceSelector:
             self._remember_farther_as_other(best, rivals[0], time_s)
             return -1
         self._learn(best, candidates, time_s)
+        self._remember_alike_beside(best, candidates, time_s)
         self._remember(best, time_s)
         return ranked[0]
 
@@ -662,6 +686,49 @@ class AppearanceSelector:
         c.probability = probability(c.log_odds)
         c.eligible = True
 
+    def _alike_probability(self, c):
+        """P(target) from the appearance alone (no position, no continuity), NaN without a torso to compare."""
+        model, stats = self.model_for(c.descriptor)
+        if not model.ready or c.descriptor is None or c.descriptor.torso is None:
+            return float('nan')
+        distances = c.distances or model.distances(c.descriptor)
+        z = {cue: stats.z(cue, d) for cue, d in distances.items() if cue != 'position'}
+        return probability(self.combiner.log_odds(z))
+
+    def _note_alike(self, candidates, best, time_s):
+        """Remember which of the others look like the target (for ``occlusion_iou``)."""
+        for track_id in [k for k, t in self.alike.items() if time_s - t > self.s.others_memory_s]:
+            del self.alike[track_id]
+        for c in candidates:
+            if c is not best and c.alike_probability >= self.s.keep_probability:
+                self.alike[c.track_id] = time_s
+
+    def _overlapping_alike(self, best, c, time_s):
+        """``c``'s box overlaps the best's by ``occlusion_iou`` and ``c`` may be the target: it looks like it,
+        or, too hidden to tell, it carries the target's track id or the id of someone who looked like it."""
+        if best.box is None or c.box is None or iou(best.box, c.box) < self.s.occlusion_iou:
+            return False
+        if c.alike_probability >= self.s.keep_probability:
+            return True
+        if math.isnan(c.alike_probability) or c.position_xy is None:
+            return c.track_id == self.target_id or c.track_id in self.alike
+        return False
+
+    def _remember_alike_beside(self, best, candidates, time_s):
+        """A look-alike seen apart from the chosen target (located, boxes not overlapping by
+        ``occlusion_iou``) is a person seen with it: a frame later, when the target is missed or the
+        tracker swapped their ids, its sighting is better explained by it (identity_fresh_side_by_side
+        seed 3 ep 9: the look-alike beside the target, P 0.78-0.83, taken at P 0.80 as a new track the one
+        frame the detector missed the target, 0.5 m from where the target was expected)."""
+        if best.position_xy is None or best.box is None:
+            return
+        for c in candidates:
+            if (c is best or c.position_xy is None or not c.reliable or c.box is None
+                    or not c.alike_probability >= self.s.keep_probability
+                    or iou(best.box, c.box) >= self.s.occlusion_iou):
+                continue
+            self._remember_other(c, time_s)
+
     def _remember_farther_as_other(self, a, b, time_s):
         """Two people alike to the model: the one farther from where the target is expected is remembered as
         a person seen with the target (its later sightings are better explained by it), and its track id,
@@ -676,12 +743,21 @@ class AppearanceSelector:
             self.target_id = None
 
     def _continues(self, c, continuing_id):
-        """The candidate is the target's continuing track: the tracker's id, and, without a map position
-        to gate it, a box that overlaps the target's last one (the tracker hands a missed target's id to
-        a box nearby: a person behind it, a false detection inside it)."""
+        """The candidate is the target's continuing track: the tracker's id, and where the target can be:
+        with a map position, within ``continuity_radius_m`` (plus walking since the last sighting) of the
+        map track's prediction; without one, a box that overlaps the target's last one. The tracker hands a
+        missed target's id to a box nearby: a person behind it, a false detection inside it, a look-alike
+        stepping into the image 0.6 m away (identity_fresh_side_by_side seed 2 ep 4: taken at P 0.76 with
+        the bonus, then followed for 105 s)."""
         if continuing_id is None or c.track_id != continuing_id:
             return False
-        if c.position_xy is not None or self.last_box is None or c.box is None:
+        if c.position_xy is not None:
+            if self.target_track is None or self.last_seen_s is None:
+                return True
+            time_s = self._time_s
+            reach = self.s.continuity_radius_m + self.s.max_target_speed_mps * max(0.0, time_s - self.last_seen_s)
+            return math.dist(c.position_xy, self.expected_position(time_s)) <= reach
+        if self.last_box is None or c.box is None:
             return True
         return iou(c.box, self.last_box) >= self.s.continuity_box_iou
 

@@ -109,16 +109,19 @@ class TargetIdentifierParams:
     continuity_bonus: float = parameter(1.5, '-', NON_NEGATIVE)
     unverified_cue_z: float = parameter(2.0, '-', NON_NEGATIVE)
     continuity_box_iou: float = parameter(0.3, '-', UNIT)
+    continuity_radius_m: float = parameter(0.3, 'm', POSITIVE)
     track_keep_s: float = parameter(0.5, 's', POSITIVE)
     prediction_horizon_s: float = parameter(1.0, 's', NON_NEGATIVE)
     others_memory_s: float = parameter(3.0, 's', NON_NEGATIVE)
     overlap_margin_px: int = parameter(4, 'px', Bounds(0, 100))
+    occlusion_iou: float = parameter(0.5, '-', Bounds(0.0, 1.0, low_open=True))
     position_method: str = parameter('median', '-', OneOf(('median', 'pcl')))
     min_depth_m: float = parameter(0.3, 'm', POSITIVE)
     max_depth_m: float = parameter(8.0, 'm', POSITIVE, doc_range='> min_depth_m')
     min_valid_pixels: int = parameter(20, '-', Bounds(1))
     pixel_stride: int = parameter(2, 'px', Bounds(1, 16))
     depth_band_m: float = parameter(0.4, 'm', POSITIVE)
+    claim_behind_m: float = parameter(0.25, 'm', POSITIVE)
     voxel_size_m: float = parameter(0.03, 'm', NON_NEGATIVE)
     outlier_mean_k: int = parameter(10, '-', Bounds(1, 100))
     outlier_std_mul: float = parameter(1.0, '-', POSITIVE)
@@ -166,7 +169,7 @@ def identification_from_params(p):
         return TargetIdentification(identifier, estimator, selector, None, init,
                                     max_feet_height_m=p.max_feet_height_m, identity_model='appearance',
                                     legs_roi=roi_from_params(p, 'legs_'), min_part_pixels=p.part_min_pixels,
-                                    pixel_stride=p.part_pixel_stride)
+                                    pixel_stride=p.part_pixel_stride, claim_behind_m=p.claim_behind_m)
     selector = TargetSelector(score_threshold=p.score_threshold, gate_radius_m=p.gate_radius_m,
                               max_target_speed_mps=p.max_target_speed_mps,
                               max_gate_radius_m=p.max_gate_radius_m, gate_timeout_s=p.gate_timeout_s,
@@ -178,7 +181,8 @@ def identification_from_params(p):
                                   hue_margin=p.learn_hue_margin,
                                   sv_margin=p.learn_sv_margin)
     return TargetIdentification(identifier, estimator, selector, learner, init,
-                                max_feet_height_m=p.max_feet_height_m, identity_model='hsv')
+                                max_feet_height_m=p.max_feet_height_m, identity_model='hsv',
+                                claim_behind_m=p.claim_behind_m)
 
 
 def appearance_selector_from_params(p):
@@ -197,12 +201,13 @@ def appearance_selector_from_params(p):
         reid_probability=p.reid_probability, keep_probability=p.keep_probability,
         update_probability=p.update_probability, ambiguity_margin=p.ambiguity_margin,
         continuity_bonus=p.continuity_bonus, unverified_cue_z=p.unverified_cue_z,
-        continuity_box_iou=p.continuity_box_iou,
+        continuity_box_iou=p.continuity_box_iou, continuity_radius_m=p.continuity_radius_m,
         gate_radius_m=p.gate_radius_m,
         max_target_speed_mps=p.max_target_speed_mps, max_gate_radius_m=p.max_gate_radius_m,
         gate_timeout_s=p.gate_timeout_s, height_tolerance_m=p.height_tolerance_m,
         track_keep_s=p.track_keep_s, prediction_horizon_s=p.prediction_horizon_s,
         others_memory_s=p.others_memory_s, overlap_margin_px=p.overlap_margin_px,
+        occlusion_iou=p.occlusion_iou,
         second_look_z=p.second_look_z, second_look_confirm_s=p.second_look_confirm_s)
     return AppearanceSelector(model, stats, combiner, settings)
 
