@@ -138,7 +138,7 @@ class DWAPlanner(LocalPlanner):
         if goal_distance <= p.xy_goal_tolerance_m or self._xy_latched:
             return self._at_goal(yaw, v0, w0, goal_yaw, dt, (x, y), tree)
 
-        local_path, local_goal = self._local_path(plan[:, :2], (x, y))
+        local_path, local_goal = self._local_path(plan[:, :2], (x, y), tree)
         v_samples, w_samples = self._window(v0, w0, dt)
         vv, ww = np.meshgrid(v_samples, w_samples, indexing='ij')
         vv, ww = vv.ravel(), ww.ravel()
@@ -276,9 +276,9 @@ class DWAPlanner(LocalPlanner):
             parts.append(self.costmap.lethal_points_near(center_xy, reach_m))
         return np.vstack(parts) if parts else np.zeros((0, 2))
 
-    def _local_path(self, plan_xy, robot_xy):
-        """Plan points from the one nearest the robot up to ``lookahead_m`` further, and
-        the last of them (the local goal)."""
+    def _local_path(self, plan_xy, robot_xy, tree=None):
+        """Plan points from the one nearest the robot up to ``lookahead_m`` further (up to the
+        farthest in sight, with the obstacles' ``tree``), and the last of them (the local goal)."""
         key = (plan_xy.shape[0], tuple(plan_xy[0]), tuple(plan_xy[-1]))
         if key != self._plan_key:
             self._plan_key = key
@@ -297,8 +297,30 @@ class DWAPlanner(LocalPlanner):
         self._progress_index = nearest
         ahead = np.nonzero(arc <= arc[nearest] + self.params.lookahead_m)[0]
         last = int(max(ahead.max(), nearest))
+        if tree is not None and last > nearest:
+            last = self._farthest_in_sight(plan_xy, robot_xy, nearest, last, tree)
         local = plan_xy[nearest:last + 1]
         return densify(local, 0.05), plan_xy[last]
+
+    def _farthest_in_sight(self, plan_xy, robot_xy, nearest, last, tree):
+        """The farthest plan point in nearest..last that the footprint can reach in a straight line
+        (every point of the segment as far from the obstacles as the padded footprint needs, or as
+        the robot is now when nearer): the local goal. Round a corner the plan's point lookahead_m
+        ahead lies behind the corner's edge; scored by the distance to it, the rollouts that turn
+        for it run into the edge, and the robot stood at a door jamb facing it (2.3 m lookahead,
+        paper_two_corners, natural walkers: lop_search/lr and paper/lr "LOP not reached" in 12 of 60
+        episodes). The last point in sight leads it through the door first."""
+        need_m = min(self.inscribed_m + self.params.collision_padding_m, float(tree.query(robot_xy)[0]))
+        candidates = np.arange(last, nearest, -1)
+        ends = plan_xy[candidates]
+        lengths = np.hypot(ends[:, 0] - robot_xy[0], ends[:, 1] - robot_xy[1])
+        samples = max(2, int(math.ceil(float(lengths.max()) / 0.05)) + 1)
+        fractions = np.linspace(0.0, 1.0, samples)
+        points = np.asarray(robot_xy)[None, None, :] + fractions[None, :, None] * \
+            (ends - np.asarray(robot_xy))[:, None, :]
+        clearance, _ = tree.query(points.reshape(-1, 2))
+        clear = np.all(clearance.reshape(len(candidates), samples) >= need_m - 1e-9, axis=1)
+        return int(candidates[np.argmax(clear)]) if clear.any() else nearest + 1
 
     def _unknown_points(self, obstacles):
         """The obstacle points the costmap's static layer does not explain (none without a costmap)."""

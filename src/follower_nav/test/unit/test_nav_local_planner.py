@@ -7,6 +7,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import yaml
+from scipy.spatial import cKDTree
 
 from follower_nav.costmap import Costmap, CostmapParams
 from follower_nav.local_planner import (DWAPlanner, LocalPlannerParams, LocalStatus, OscillationDetector,
@@ -267,6 +268,37 @@ def test_just_outside_the_padding_at_a_jamb_it_turns_away_and_drives_round_it():
         closest = min(closest, float(np.min(np.hypot(*(obstacles - np.array(pose[:2])).T))))
     assert closest >= params.robot_radius_m                # never touched the jamb
     assert math.dist(pose[:2], plan[-1, :2]) < start_to_goal - 1.0
+
+
+def test_round_a_jamb_the_local_goal_is_the_farthest_plan_point_in_sight():
+    # The same door (test/unit/data/dwa_door_jamb.json), the robot at rest 0.40 m from the jamb,
+    # facing its goal beyond it (30 deg left), with the natural profile's 2.3 m lookahead: the plan
+    # point 2.3 m ahead lies behind the jamb. Scored by the distance to that point, standing still
+    # beat every forward arc and the robot stood 6 s (paper_two_corners, lop_search/lr, episode 4).
+    with open(os.path.join(ROOT, 'test', 'unit', 'data', 'dwa_door_jamb.json')) as f:
+        case = json.load(f)
+    params = replace(move_base_local_planner_params(), max_vel_x=1.4, max_vel_theta=2.0, acc_lim_x=1.2,
+                     lookahead_m=2.3)
+    planner = DWAPlanner(params)
+    obstacles = np.array(case['obstacles'])
+    plan = np.array(case['plan'])
+    pose, velocity = (4.29, 0.22, math.radians(30.0)), (0.0, 0.0)
+    _, local_goal = planner._local_path(plan[:, :2], pose[:2], cKDTree(obstacles))
+    # The local goal is in sight: the footprint clears the jamb all along the way to it.
+    way = np.linspace(pose[:2], local_goal, 50)
+    assert np.min(cKDTree(obstacles).query(way)[0]) >= params.robot_radius_m + params.collision_padding_m
+    planner.reset()
+    closest = np.inf
+    for _ in range(80):                                    # 8 s, the base doing what it is told
+        v, w, status = planner.compute_velocity(pose, velocity, plan, obstacles, case['dt'])
+        if status == LocalStatus.GOAL_REACHED:
+            break
+        assert status == LocalStatus.OK
+        pose = tuple(rollout(pose, np.array([v]), np.array([w]), case['dt'], 1)[0, 0])
+        velocity = (v, w)
+        closest = min(closest, float(np.min(np.hypot(*(obstacles - np.array(pose[:2])).T))))
+    assert closest >= params.robot_radius_m
+    assert math.dist(pose[:2], plan[-1, :2]) <= params.xy_goal_tolerance_m + 0.05
 
 
 def test_accelerating_rollout_distance_and_its_constant_limit():
