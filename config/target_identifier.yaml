@@ -81,6 +81,7 @@ prediction_horizon_s: 1.0         # s, >= 0: the target's map track is extrapola
 others_memory_s: 3.0              # s, >= 0: people seen with the target are remembered this long unseen
 overlap_margin_px: 4              # px, [0, 100]: boxes this close overlap: the frame is not used for learning
 occlusion_iou: 0.5                # -, (0, 1]: the best box overlapping a look-alike's by this IoU: nobody chosen
+merge_cover_fraction: 0.7         # -, (0, 1]: the best box covering this share of the last box of a look-alike unseen since (within track_keep_s): nobody chosen
 # Depth -> position.
 position_method: median           # -, {median, pcl}: per-axis median of the ROI points, or pcl voxel + outlier filter
 min_depth_m: 0.3                  # m, > 0: nearer depth pixels are ignored

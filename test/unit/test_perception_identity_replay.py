@@ -179,3 +179,28 @@ def test_the_targets_legs_in_their_second_look_do_not_lose_it_at_the_turns():
     assert wrong == []
     assert sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen]) >= 860
     assert longest_refusal_in_view(frames) < LOST_TIMEOUT_S
+
+
+def test_the_targets_double_crossing_in_front_of_it_is_not_followed():
+    """identity_twins_crossing seed 1 ep 5 (main ee2a814: 2652 wrong-target frames from 5.76 s, followed the
+    double for 114 s; recorded to 6.6 s on that code). The double, same shirt, trousers and height, crosses
+    northbound right in front of the target: at 5.72 s their boxes touch, from 5.76 s one box is left (the
+    target covered, visible 0.43 -> 0.14, not detected), with the target's track id 0.08 m from where the target
+    was expected: its continuing track, taken; at 5.96 s the target comes out under the double's id and is
+    "another person seen with the target". Fixed: a look-alike seen beside another within ``track_keep_s``
+    and not in the frame, its last box covered by the best box (``merge_cover_fraction``), may be hidden in it:
+    nobody chosen and the id not trusted; for ``track_keep_s`` after, the best is taken only once every other
+    candidate who may be the hidden one is ``continuity_radius_m`` farther from where the target is expected.
+    The second file (the same episode recorded to 9 s with the merge rule alone) has the southbound twin
+    crossing too: the target missed and the twin, under the double's old id, taken at 6.68 s; then the target
+    located on the wall behind at 6.9 m and the twin taken. On the code before: 17 and 23 wrong frames."""
+    for name in ('twins_crossing_ep5.json.gz', 'twins_crossing_ep5_second.json.gz'):
+        frames = replay(load(name))
+        wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+        assert wrong == [], name
+        hidden = [round(f.time_s, 2) for f in frames if f.ambiguous and 5.75 <= f.time_s <= 5.93]
+        assert hidden == [5.76, 5.8, 5.88, 5.92], name        # 5.84: nobody detected
+        # Chosen again once apart: the double goes north, the target on east.
+        assert any(f.chosen >= 0 and f.is_target[f.chosen] for f in frames if 6.0 <= f.time_s <= 6.2), name
+    frames = replay(load('twins_crossing_ep5_second.json.gz'))
+    assert any(f.chosen >= 0 and f.is_target[f.chosen] for f in frames if 6.8 <= f.time_s <= 7.0)

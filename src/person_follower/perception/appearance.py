@@ -510,6 +510,7 @@ class SelectorSettings:
     second_look_z: float = 2.0            # a part this unusual on a frame otherwise sure: perhaps its second look
     second_look_confirm_s: float = 1.3    # ... learned once the same track shows the first look within this
     occlusion_iou: float = 0.5            # the best box overlapping a look-alike's this much: nobody chosen
+    merge_cover_fraction: float = 0.7     # the best box covering this share of a vanished look-alike's last box: nobody
 
 
 class AppearanceSelector:
@@ -543,7 +544,10 @@ class AppearanceSelector:
         self.others = {}                  # tracker id -> MapTrack of people seen with the target
         self._time_s = None               # the frame being scored
         self.alike = {}                   # tracker id -> last time a person other than the target looked like it
+        self.alike_boxes = {}             # tracker id -> (box, time) of that sighting (or a box they may hide in)
         self.ambiguous = False
+        self.merge_box = None             # the last box a look-alike may have been hidden in
+        self.merge_s = None               # and when
         # (track id, time, part, PartDescriptor): the continuing track's part in perhaps its second look
         self.pending_looks = []
 
@@ -595,6 +599,8 @@ class AppearanceSelector:
             self._score(c, time_s, gates, own_gate, radius, continuing_id)
             c.alike_probability = self._alike_probability(c)
         self.pending_looks = [p for p in self.pending_looks if time_s - p[1] <= self.s.second_look_confirm_s]
+        merged = self._merged_alike(candidates, time_s)
+        self._note_alike_boxes(candidates, time_s)
         self._note_second_look(candidates, time_s)
         eligible = [i for i, c in enumerate(candidates) if c.eligible]
         if not eligible:
@@ -619,6 +625,30 @@ class AppearanceSelector:
                 c.why = c.why or 'overlapping a look-alike'
                 self.alike[c.track_id] = time_s     # either may be the target, until apart
             self.target_id = None
+            return -1
+        merged = [track_id for track_id, box in merged.items()
+                  if best.box is not None and cover_fraction(best.box, box) >= self.s.merge_cover_fraction
+                  and self._may_be_at(track_id, best, time_s)]
+        if merged:
+            # A look-alike seen a moment ago is no longer seen, and the best box covers where it was, with a
+            # position it may have: one of the two is hidden behind the other in one box, and the tracker's id
+            # may be either's (identity_twins_crossing seed 1 ep 5: the target's double crossing in front of
+            # it, the target not detected, its id on the double's box 0.08 m from where the target was
+            # expected, then followed). Nobody chosen, nothing learned, the id not trusted; the vanished one is
+            # remembered in this box until it is seen again (or ``track_keep_s`` after its last sighting).
+            self.ambiguous = True
+            self.pending_looks = []
+            best.why = 'a look-alike may be hidden in its box'
+            self.alike[best.track_id] = time_s
+            for track_id in merged:
+                self.alike_boxes[track_id] = (best.box, self.alike_boxes[track_id][1])
+            self.target_id = None
+            self.merge_box, self.merge_s = best.box, time_s
+            return -1
+        if self._unresolved_after_merge(best, candidates, time_s):
+            self.ambiguous = True
+            self.pending_looks = []
+            best.why = 'just out of a look-alike\'s box, not yet told apart'
             return -1
         rivals = [candidates[i] for i in ranked[1:]
                   if candidates[i].probability >= min(self.s.keep_probability, self.s.reid_probability)]
@@ -703,6 +733,16 @@ class AppearanceSelector:
             if c is not best and c.alike_probability >= self.s.keep_probability:
                 self.alike[c.track_id] = time_s
 
+    def _note_alike_boxes(self, candidates, time_s):
+        """Remember the boxes of people alike to the model (the target too) whose box touches another's: where
+        one of them may be hidden in the other's box a frame later (for ``merge_cover_fraction``)."""
+        for track_id in [k for k, (_, t) in self.alike_boxes.items() if time_s - t > self.s.track_keep_s]:
+            del self.alike_boxes[track_id]
+        alike = [c for c in candidates if c.box is not None and c.alike_probability >= self.s.keep_probability]
+        for c in alike:
+            if any(boxes_touch(c.box, o.box, self.s.overlap_margin_px) for o in alike if o is not c):
+                self.alike_boxes[c.track_id] = (c.box, time_s)
+
     def _overlapping_alike(self, best, c, time_s):
         """``c``'s box overlaps the best's by ``occlusion_iou`` and ``c`` may be the target: it looks like it,
         or, too hidden to tell, it carries the target's track id or the id of someone who looked like it."""
@@ -712,6 +752,52 @@ class AppearanceSelector:
             return True
         if math.isnan(c.alike_probability) or c.position_xy is None:
             return c.track_id == self.target_id or c.track_id in self.alike
+        return False
+
+    def _merged_alike(self, candidates, time_s):
+        """Track id -> last box of the people alike to the model seen beside another within ``track_keep_s`` and
+        not in this frame: a person who may be hidden in a box that covers where they were."""
+        here = {c.track_id for c in candidates}
+        return {track_id: box for track_id, (box, seen_s) in self.alike_boxes.items()
+                if track_id not in here and time_s - seen_s <= self.s.track_keep_s}
+
+    def _may_be_at(self, track_id, c, time_s):
+        """``c``'s position is in the gate of ``track_id``'s map track (true without either)."""
+        other = self.others.get(track_id)
+        if c.position_xy is None or other is None:
+            return True
+        other_radius = self.s.gate_radius_m + self.s.max_target_speed_mps * max(0.0, time_s - other.time_s)
+        return math.dist(c.position_xy, other.predict(time_s, self.s.prediction_horizon_s)) <= other_radius
+
+    def _unresolved_after_merge(self, best, candidates, time_s):
+        """Within ``track_keep_s`` of a frame where a look-alike may have been hidden in the best box, the two
+        come out of it under ids that may be swapped, and the map tracks of people seen with the target are
+        no help (a track id reused on another person, a velocity not yet learned: identity_twins_crossing seed 1
+        ep 5, the target taken for the southbound twin and the twin chosen). The best is taken only when it is
+        located and every other candidate who may be the hidden one is located ``continuity_radius_m``
+        farther from where the target is expected; one who may be it: alike to the model, or too hidden to
+        tell (no position, no torso) with a box touching the box they were in."""
+        if self.merge_s is None or time_s - self.merge_s > self.s.track_keep_s:
+            return False
+        if best.position_xy is None or self.target_track is None:
+            return True
+        expected = self.expected_position(time_s)
+        reach = math.dist(best.position_xy, expected) + self.s.continuity_radius_m
+        radius = self.gate_radius(time_s)
+        for c in candidates:
+            if c is best:
+                continue
+            if (c.position_xy is None or not c.reliable or math.isnan(c.alike_probability)
+                    or math.dist(c.position_xy, expected) > radius):
+                # Too hidden to tell, or located where the target cannot be (a covered box's depth is the
+                # wall's behind it): whoever it is came out of that box, if it touches it.
+                if c.box is not None and boxes_touch(c.box, self.merge_box, self.s.overlap_margin_px):
+                    return True
+            elif c.alike_probability >= self.s.keep_probability and math.dist(c.position_xy, expected) < reach:
+                # The one farther from where the target is expected is followed as a person seen with it:
+                # if it is the one chosen next, it is that.
+                self._remember_farther_as_other(best, c, time_s)
+                return True
         return False
 
     def _remember_alike_beside(self, best, candidates, time_s):
@@ -900,11 +986,28 @@ class AppearanceSelector:
             del self.others[track_id]
 
     def _remember_other(self, c, time_s):
+        """``c``'s sighting into its map track; a track id seen farther from its track's prediction than
+        ``continuity_radius_m`` plus walking since is somebody else's now (the tracker reuses and swaps ids:
+        identity_twins_crossing seed 1 ep 5, the double's id on the twin 0.6 m away, its track then moving
+        with the twin at 1.5 m/s as the target does) and starts afresh."""
         track = self.others.get(c.track_id)
+        if track is not None:
+            reach = self.s.continuity_radius_m + self.s.max_target_speed_mps * max(0.0, time_s - track.time_s)
+            if math.dist(c.position_xy, track.predict(time_s, self.s.prediction_horizon_s)) > reach:
+                track = None
         if track is None or time_s - track.time_s > self.s.others_memory_s:
             self.others[c.track_id] = MapTrack(np.asarray(c.position_xy, float), np.zeros(2), time_s)
         else:
             track.correct(c.position_xy, time_s, self.s.track_alpha, self.s.track_beta, self.s.max_target_speed_mps)
+
+
+def cover_fraction(outer, inner):
+    """The share of inclusive pixel box ``inner``'s area inside box ``outer``."""
+    width = min(outer[2], inner[2]) - max(outer[0], inner[0]) + 1
+    height = min(outer[3], inner[3]) - max(outer[1], inner[1]) + 1
+    if width <= 0 or height <= 0:
+        return 0.0
+    return width * height / float((inner[2] - inner[0] + 1) * (inner[3] - inner[1] + 1))
 
 
 def boxes_touch(a, b, margin_px=0):
