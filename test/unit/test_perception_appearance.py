@@ -225,7 +225,8 @@ def test_the_continuing_target_is_kept_and_a_stranger_in_its_shirt_but_other_tro
 def test_an_off_white_shirt_is_not_the_white_target():
     s = started(selector())
     assert s.select([cand(7, (2.1, 0.0), person(shirt=OFF_WHITE))], 0.5) == -1
-    assert s.select([cand(8, (2.1, 0.0), person())], 0.6) == 0
+    # Unseen 0.6 s (> track_keep_s): the target's new track is taken on its reid_confirm_frames-th (3rd) frame.
+    assert [s.select([cand(8, (2.1, 0.0), person())], t) for t in (0.6, 0.64, 0.68)] == [-1, -1, 0]
 
 
 def test_a_person_seen_beside_the_target_is_not_taken_when_the_target_hides():
@@ -366,7 +367,8 @@ def test_a_look_alike_stepping_in_front_of_the_target_is_not_followed():
         choices = side_by_side_walk(started(selector()), wall_behind)
         assert 'lookalike' not in choices
         assert choices[:26] == ['target'] * 26
-        assert choices[44:] == ['target'] * 16
+        # Apart after 0.7 s unchosen (a loss): re-identified on its reid_confirm_frames-th (3rd) frame.
+        assert choices[44:] == [None, None] + ['target'] * 14
 
 
 def lookalike_handed_the_id(s):

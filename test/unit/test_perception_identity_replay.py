@@ -18,7 +18,7 @@ a part that becomes mature brings the spread of its cues over the frames it was 
 """
 import pytest
 
-from identity_replay import load, replay
+from identity_replay import load, replay, selector
 
 LOST_TIMEOUT_S = 0.3     # config/follower_controller.yaml lost_timeout_s: a longer miss is a loss
 
@@ -204,3 +204,22 @@ def test_the_targets_double_crossing_in_front_of_it_is_not_followed():
         assert any(f.chosen >= 0 and f.is_target[f.chosen] for f in frames if 6.0 <= f.time_s <= 6.2), name
     frames = replay(load('twins_crossing_ep5_second.json.gz'))
     assert any(f.chosen >= 0 and f.is_target[f.chosen] for f in frames if 6.8 <= f.time_s <= 7.0)
+
+
+def test_a_look_alike_stepping_into_the_image_after_a_loss_is_not_taken_on_one_frame():
+    """identity_fresh_side_by_side seed 2 ep 6 (main c5d5690 with the merge rule above: 2372 wrong-target frames,
+    a false recovery; recorded to 19.6 s). The target, lost at corner 1 at 7.7 s, comes back into the image
+    at 18.56 s 10 s later (no gate left: the own gate beyond max_gate_radius_m) at P 0.79, 0.74; at 18.72 s the
+    look-alike steps in beside it, a 31 px sliver at the image's border under the target's last track id, at
+    P 0.88 on its first frame: taken, and the target "another person seen with the target" from then on. A
+    frame later the two were ambiguous (P 0.92 and 0.62 without the continuity bonus). Fixed: after a loss
+    a new track is the target once it was the unambiguous choice on reid_confirm_frames (3) consecutive
+    frames: the target is taken at 19.04 s. With reid_confirm_frames 1 (as before) the look-alike is."""
+    recorded = load('fresh_side_by_side_seed2_ep6.json.gz')
+    before = replay(recorded, selector({'reid_confirm_frames': 1}))
+    assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]][:1] == [18.72]
+    frames = replay(recorded)
+    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong == []
+    back = [round(f.time_s, 2) for f in frames if f.time_s > 18.0 and f.chosen >= 0 and f.is_target[f.chosen]]
+    assert back[:1] == [19.04]

@@ -511,6 +511,7 @@ class SelectorSettings:
     second_look_confirm_s: float = 1.3    # ... learned once the same track shows the first look within this
     occlusion_iou: float = 0.5            # the best box overlapping a look-alike's this much: nobody chosen
     merge_cover_fraction: float = 0.7     # the best box covering this share of a vanished look-alike's last box: nobody
+    reid_confirm_frames: int = 3          # after a loss a new track is the target once the choice on this many frames
 
 
 class AppearanceSelector:
@@ -548,6 +549,7 @@ class AppearanceSelector:
         self.ambiguous = False
         self.merge_box = None             # the last box a look-alike may have been hidden in
         self.merge_s = None               # and when
+        self.reid_pending = None          # (track id, frames) of a re-identification after a loss not yet confirmed
         # (track id, time, part, PartDescriptor): the continuing track's part in perhaps its second look
         self.pending_looks = []
 
@@ -581,6 +583,7 @@ class AppearanceSelector:
     def select(self, candidates, time_s, extra_gates=()):
         """Index of the target among ``candidates`` (AppearanceCandidate), or -1; sets ``ambiguous``."""
         self.ambiguous = False
+        pending, self.reid_pending = self.reid_pending, None
         self._forget_others(time_s)
         unseen_s = math.inf if self.last_seen_s is None else time_s - self.last_seen_s
         radius = self.gate_radius(time_s)
@@ -658,6 +661,16 @@ class AppearanceSelector:
             best.why = rivals[0].why = 'ambiguous'
             self._remember_farther_as_other(best, rivals[0], time_s)
             return -1
+        if unchosen_s > self.s.track_keep_s:
+            # After a loss a guess is harder to make than while tracking: the same track must be the one chosen,
+            # unambiguous, on ``reid_confirm_frames`` consecutive frames (identity_fresh_side_by_side seed 2 ep 6:
+            # 10 s after the loss, the look-alike stepping into the image beside the target, a 31 px sliver at
+            # its border, taken at P 0.88 on its first frame; a frame later the two were ambiguous).
+            frames = pending[1] + 1 if pending is not None and pending[0] == best.track_id else 1
+            if frames < self.s.reid_confirm_frames:
+                self.reid_pending = (best.track_id, frames)
+                best.why = 'a re-identification not yet confirmed'
+                return -1
         self._learn(best, candidates, time_s)
         self._remember_alike_beside(best, candidates, time_s)
         self._remember(best, time_s)
