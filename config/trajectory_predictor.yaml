@@ -58,6 +58,7 @@ belief:                            # -, any: parameters of the belief predictor 
   wall_comfort_m: 0.5              # m, > body_clearance_m: closer than this to a wall, a heading turns along it
   opening_range_m: 3.0             # m, > 0: a side direction free this far is an opening (doorway, branch; farther than a wide corridor is wide)
   branch_probability: 0.35         # -, [0, 1]: chance that a particle turns into a side opening as it appears
+  dead_end_stop_probability: 0.8   # -, [0, 1]: a particle stuck against a wall with the free space going on nowhere within 90 deg of its heading (a corridor's end, a room's far corner) stops there with this chance (the walker reached where it went); else it turns round
   opening_lookback_m: 1.0          # m, >= 0: at the loss, an opening beside the target that was not beside it somewhere on its last this many metres is still appearing (it may turn in)
   detection_probability: 0.85      # -, [0, 1]: a target in the camera's view is found with this chance (the weight of what was seen drops by it)
   fov_margin_rad: 0.05             # rad, >= 0: a person this close to the image's edge is not counted as seen

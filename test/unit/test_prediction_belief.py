@@ -467,3 +467,49 @@ def test_the_frames_of_the_loss_itself_are_no_evidence_against_the_belief():
     belief.seed(times, positions)
     belief.advance(times[-1] + 6.0)
     assert 0.25 < np.mean(belief.xy[:, 0] > 12.2) < 0.5
+
+
+def dead_end_corridor():
+    """A 1.6 m wide corridor along x (y in [0.5, 2.1], x in [0.5, 8.5]) closed at its east end, with a
+    2.5 m branch up from x in [3.0, 4.6] (an L-shaped way out part-way)."""
+    data = np.full((140, 180), OCCUPIED, dtype=np.int8)
+    data[10:42, 10:170] = FREE        # the corridor: y 0.5 .. 2.1, x 0.5 .. 8.5 (0.05 m cells)
+    data[42:130, 60:92] = FREE        # the branch: x 3.0 .. 4.6, y 2.1 .. 6.5
+    return OccupancyMap(data, 0.05, (0.0, 0.0, 0.0))
+
+
+def test_a_walker_reaching_a_dead_end_stays_there():
+    # Walking east at 1 m/s towards the closed end (x = 8.5), last seen at x = 6.4: after 2 s the
+    # particles are at the end wall. A walker there has reached where it went: most stay at the
+    # end (turned round, they walked back west, into a robot's view coming after them).
+    occupancy_map = dead_end_corridor()
+    times, positions = straight_walk((5.4, 1.3), (1.0, 0.0), samples=11)
+    stayed = {}
+    for probability in (0.0, 0.8):
+        params = BeliefParams.from_dict(dict(QUIET, num_particles=1000, dead_end_stop_probability=probability))
+        space = WalkableSpace(occupancy_map, params.body_clearance_m, params.opening_range_m)
+        belief = TargetBelief(params, space, np.random.default_rng(0))
+        belief.seed(times, positions)
+        belief.advance(times[-1] + 8.0)
+        assert space.is_walkable(belief.xy).all()
+        stayed[probability] = np.mean(belief.xy[:, 0] > 7.3)
+    assert stayed[0.0] < 0.3
+    assert stayed[0.8] > 0.6                      # 0.8 of those that met the end wall stuck (most)
+    assert BeliefParams().dead_end_stop_probability == 0.8
+
+
+def test_a_walker_at_the_outer_corner_of_a_turn_does_not_stop():
+    # Walking south out of the branch at 1 m/s into the corridor's far (south) wall: stuck against
+    # it, the walker is at no dead end (the corridor goes on east and west), so nobody stops. The
+    # branch's closed north end and the corridor's east end are dead ends; the corridor's middle (free 3 m
+    # both ways) is not.
+    occupancy_map = dead_end_corridor()
+    params = BeliefParams.from_dict(dict(QUIET, num_particles=500))
+    space = WalkableSpace(occupancy_map, params.body_clearance_m, params.opening_range_m)
+    assert space.dead_end(np.array([[3.8, 6.2], [8.2, 1.3], [3.8, 0.8], [4.5, 1.3]])).tolist() == \
+        [True, True, False, False]
+    times, positions = straight_walk((3.8, 4.0), (0.0, -1.0), samples=11)
+    belief = TargetBelief(params, space, np.random.default_rng(0))
+    belief.seed(times, positions)
+    belief.advance(times[-1] + 3.0)
+    assert np.mean(belief.speed > 0.5) > 0.9           # slid along or turned: still walking

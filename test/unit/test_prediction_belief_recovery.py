@@ -195,3 +195,22 @@ def test_the_strategy_alone():
     step = strategy.after_goal(context)
     assert step.state == State.LPP and step.goal_xy == (4.0, 2.0)
     assert strategy.goal_index(5) == 0 and not strategy.close_loss_searches
+
+
+def test_a_viewpoint_looking_at_the_lop_goes_to_the_lop_by_eq_10_first():
+    # paper_two_corners episode 31 (seed 1, natural walker): lost at the first corner, the LOP
+    # (5.81, 1.73) up the new corridor; the viewpoint (5.12, 0.12), 1.75 m short of it, looking 65 deg,
+    # the LOP 67 deg from it: eq. 10 drives to the LOP looking that way (move_base crept to the viewpoint
+    # and looked up the corridor 4.4 s after the loss). Looking elsewhere, or farther than 3 m: the viewpoint.
+    strategy = BeliefStrategy()
+
+    def on_lost(xy, yaw_deg):
+        prediction = Prediction(0.0, True, goal_xy=xy, lpp_xy=(5.8, 4.0), confidence=0.5, hypotheses_xy=(xy,),
+                                goal_yaw_rad=math.radians(yaw_deg), near_last_seen_probability=0.0)
+        return strategy.on_lost(RecoveryContext(0.0, prediction, 0, 0.5, 6, lop_xy=(5.81, 1.73)))
+    step = on_lost((5.12, 0.12), 65.0)
+    assert step.state == State.LOP and 'looks at the LOP (2 deg off its look, 1.75 m)' in step.reason
+    assert on_lost((5.12, 0.12), 30.0).state == State.LPP         # the LOP 37 deg off its look
+    assert on_lost((5.12, 0.12), 160.0).state == State.LPP        # looking into a side room
+    assert on_lost((5.6, -1.4), 86.0).state == State.LPP          # 3.14 m short of the LOP
+    assert strategy.lop_look_distance_m == 3.0 and strategy.lop_look_angle_rad == 0.5

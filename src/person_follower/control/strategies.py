@@ -139,6 +139,13 @@ class BeliefStrategy(RecoveryStrategy):
     # down the target's way faster than a navigation goal (paper_single_corner: the LOP found
     # the target in 2.1 s, the viewpoint 0.6 m from it by move_base in 4.5 s).
     lop_viewpoint_radius_m = 1.5
+    # ... or a viewpoint up to this far from the LOP looking at it (the LOP within this angle of its look
+    # direction, less than the camera's half field of 30 deg): driving to the LOP by eq. 10 looks the same
+    # way, past it. The move_base drive to such a viewpoint 0.7 m from the robot and 1.75 m short of the
+    # LOP crept at 0.2 m/s, turned the camera away and looked up the corridor only 4.4 s after the loss,
+    # the target then 5 m past the LOP (paper_two_corners episodes 9 and 31: 6.2 s against the LOP's 3.2 s).
+    lop_look_distance_m = 3.0
+    lop_look_angle_rad = 0.5
     close_loss_searches = False
     fresh_prediction_each_step = True
     replans_viewpoint = True
@@ -155,10 +162,19 @@ class BeliefStrategy(RecoveryStrategy):
             return RecoveryStep(State.LOP, 'target lost, most likely still near the LOP (p=%.2f): going there'
                                 % near)
         goal = ctx.prediction.goal_xy
-        if ctx.lop_xy is not None and goal is not None and \
-                math.hypot(goal[0] - ctx.lop_xy[0], goal[1] - ctx.lop_xy[1]) <= self.lop_viewpoint_radius_m:
-            return RecoveryStep(State.LOP, 'target lost, the viewpoint (%.2f, %.2f) is at the LOP: going there'
-                                % (goal[0], goal[1]))
+        if ctx.lop_xy is not None and goal is not None:
+            distance_m = math.hypot(ctx.lop_xy[0] - goal[0], ctx.lop_xy[1] - goal[1])
+            if distance_m <= self.lop_viewpoint_radius_m:
+                return RecoveryStep(State.LOP, 'target lost, the viewpoint (%.2f, %.2f) is at the LOP: going there'
+                                    % (goal[0], goal[1]))
+            yaw = ctx.prediction.goal_yaw_rad
+            if yaw is not None and distance_m <= self.lop_look_distance_m:
+                bearing = math.atan2(ctx.lop_xy[1] - goal[1], ctx.lop_xy[0] - goal[0])
+                off = abs(math.remainder(bearing - yaw, 2.0 * math.pi))
+                if off <= self.lop_look_angle_rad:
+                    return RecoveryStep(State.LOP, 'target lost, the viewpoint (%.2f, %.2f) looks at the LOP '
+                                        '(%.0f deg off its look, %.2f m): going there'
+                                        % (goal[0], goal[1], math.degrees(off), distance_m))
         return self._viewpoint_step(ctx, 'target lost (p=%.2f near the LOP)' % near)
 
     def after_lop(self, ctx: RecoveryContext) -> RecoveryStep:

@@ -72,6 +72,7 @@ class BeliefParams:
     opening_range_m: float = parameter(3.0, 'm', POSITIVE)
     branch_probability: float = parameter(0.35, '-', UNIT)
     opening_lookback_m: float = parameter(1.0, 'm', NON_NEGATIVE)
+    dead_end_stop_probability: float = parameter(0.8, '-', UNIT)
     detection_probability: float = parameter(0.85, '-', UNIT)
     fov_margin_rad: float = parameter(0.05, 'rad', NON_NEGATIVE)
     occlusion_margin_m: float = parameter(0.1, 'm', NON_NEGATIVE)
@@ -128,7 +129,7 @@ class BeliefParams:
                      'seed'):
             need(name, getattr(self, name) >= 0, '>= 0')
         for name in ('random_heading_fraction', 'stop_fraction', 'branch_probability', 'detection_probability',
-                     'resample_fraction', 'exhausted_evidence'):
+                     'resample_fraction', 'exhausted_evidence', 'dead_end_stop_probability'):
             need(name, 0.0 <= getattr(self, name) <= 1.0, 'in [0, 1]')
         need('random_heading_fraction', self.random_heading_fraction + self.stop_fraction <= 1.0,
              'such that random_heading_fraction + stop_fraction <= 1')
@@ -234,6 +235,18 @@ class WalkableSpace:
         """Whether the free space extends opening_range_m from each point along its angle."""
         d = np.round(np.mod(angles_rad, TWO_PI) * (self.DIRECTIONS / TWO_PI)).astype(np.int64) % self.DIRECTIONS
         return self._open_flat[d, self.index(xy) if index is None else index]
+
+    def dead_end(self, xy, index=None):
+        """Whether each point (N, 2) is at a dead end: the directions in which the free space extends
+        opening_range_m all lie within 45 deg of one another's mean (only back the way it came: the end of
+        a corridor, a room's corner), or there are none. A corridor, a junction or the outer corner of a
+        turn has open directions farther apart."""
+        index = self.index(xy) if index is None else index
+        open_ = self._open_flat[:, index].T                       # (N, 16)
+        unit = np.exp(1j * self.direction_angles)
+        mean = np.angle(open_ @ unit)                              # circular mean of the open directions
+        apart = np.abs(np.angle(np.exp(1j * (self.direction_angles[None, :] - mean[:, None]))))
+        return ~np.any(open_ & (apart > 0.25 * math.pi + 1e-6), axis=1)
 
     def nearest_walkable(self, xy):
         """The centre of the walkable cell nearest to each point (the point itself when walkable)."""
@@ -519,9 +532,18 @@ class TargetBelief:
             still = ~space.is_walkable(slid)
             slid[still] = xy[blocked][still]
             target[blocked] = slid
-            # Stuck against a wall: turn round, roughly.
             stuck = np.nonzero(blocked)[0][still]
-            heading[stuck] += math.pi + rng.normal(0.0, 0.5, stuck.size)
+            if stuck.size:
+                # Stuck against a wall at a dead end (the only way on is back: the end of a corridor, a
+                # room's far corner): a walker there has most likely reached where it was going and
+                # stays. Turned round, it walked back into the robot's view and refuted the belief while
+                # the target stood at the corridor's end (paper_two_corners episode 9, docs/prediction.md).
+                # Elsewhere (the outer corner of a turn), or when it does not stop, it turns round, roughly.
+                stops = space.dead_end(xy[stuck]) & (rng.random(stuck.size) < p.dead_end_stop_probability)
+                speed[stuck[stops]] = 0.0
+                walk_speed[stuck[stops]] = 0.0
+                turns = stuck[~stops]
+                heading[turns] += math.pi + rng.normal(0.0, 0.5, turns.size)
         xy[:] = target
 
     # -- negative information -----------------------------------------------------
