@@ -1,0 +1,7 @@
+image: fresh9_t_left_stop.pgm
+resolution: 0.05
+origin: [-3.5, -10.5, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
+mode: trinary
