@@ -1,7 +1,8 @@
 # make evaluate [EPISODES=30] [SEED=1] [SCENARIOS=all|a,b,path.yaml] [METHODS=s/m,...] [PATIENCE=natural|waits|natural,waits]
 #               [PROFILE=auto|default|natural] [PLOTS=none|grid|all] [JOBS=n] [ROS=1]
 #               [LOCALIZER=pf] [ODOM_NOISE=0.05]   (each method also with the particle filter, side by side)
-#               [DETECTOR=ground_truth|ssd] [DETECTOR_RATE_HZ=0]   (ssd: the real detector on the sprites)
+#               [DETECTOR=ground_truth|ssd] [DETECTOR_RATE_HZ=10 for ssd, 0 for ground_truth]   (ssd: the real
+#               detector on the sprites, 1 / DETECTOR_RATE_HZ s a detection, the flow in between; 0: every frame)
 # Many randomised episodes on the lockstep runner, judged by evaluation/judge.py (tools/evaluate.py);
 # results/eval/{summary.json, episodes.json, report.md, km_*.png, grid_*.png}.
 # The full evaluation of docs/evaluation.md: make evaluate PATIENCE=natural,waits
@@ -17,7 +18,7 @@ EVAL_OUT ?= results/eval
 ODOM_NOISE ?= 0.0
 # DETECTOR is shared with make demo (default ssd there); here the default is ground_truth.
 evaluate: DETECTOR ?= ground_truth
-DETECTOR_RATE_HZ ?= 0
+DETECTOR_RATE_HZ ?= $(if $(filter ssd,$(DETECTOR)),10,0)
 # LOCALIZER is shared with make demo (true/false there): pf or true selects the particle filter here.
 EVAL_LOCALIZER = $(if $(filter pf true,$(LOCALIZER)),pf,exact)
 EVAL_ROS = $(if $(ROS),--ros,)

@@ -7,7 +7,9 @@ when one is chosen):
 
     camera frame -> detector (ground_truth: the anonymous boxes, degraded; ssd: the SSD on the
     rendered image, built from config/person_detector.yaml as nodes/person_detector builds it,
-    on the newest frame at ``detector_rate_hz``) -> tracker
+    composed as the node composes it (perception/detector_flow.NewestFrameDetection): the newest
+    frame whenever the detector is free, each detection taking 1 / ``detector_rate_hz`` of sim time,
+    its boxes carried by the optical flow into the newest frames in between) -> tracker
     -> HSV identification on the image + depth position in the map -> predictor history
     -> FollowerController (state machine, eq. 9/10, safety) -> Navigator (costmap,
     global planner, DWA) when the controller sends an LPP goal -> (v, w)
@@ -45,7 +47,9 @@ from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFr
 from person_follower.evaluation.judge import at_destination, judge_choice, judge_episode
 from person_follower.evaluation.metrics import Choice, EpisodeRecord, LabelledBox
 from person_follower.perception.detector import GroundTruthDetector
-from person_follower.perception.detector_config import detector_from_params, params_from_config, tracker_from_params
+from person_follower.perception.detector_config import (box_flow_from_params, detector_from_params, params_from_config,
+                                                        tracker_from_params)
+from person_follower.perception.detector_flow import NewestFrameDetection
 from person_follower.perception.identification_config import identification_from_config
 from person_follower.perception.identifier import controller_gates
 from person_follower.perception.position import CameraIntrinsics, optical_frame_in_map
@@ -124,7 +128,8 @@ class PipelineOptions:
     detector_jitter_px: float = 2.0
     detector_false_positive_rate: float = 0.0
     detector: str = 'ground_truth'      # DETECTORS
-    detector_rate_hz: float = 0.0       # frames through the detector per second, the newest each time (0: every frame)
+    detector_rate_hz: float = 0.0       # detections per second of sim time, each on the newest frame and ready
+    #                                     1 / rate later, the flow in between (0: every frame, no latency)
     control_every_frames: int = 1       # controller cycles per camera frame
     nav_period_s: Optional[float] = None   # navigator cycle, s (None: 1 / move_base's controller_frequency_hz)
     config_dir: Optional[str] = None
@@ -198,7 +203,10 @@ class FollowerPipeline(Policy):
         self.setup = setup
         self.detector = build_detector(o, self.config.detector)
         self.tracker = tracker_from_params(self.config.detector)
-        self.last_detection_s = -math.inf
+        rate = o.detector_rate_hz
+        self.detection = NewestFrameDetection(self.detector, self.tracker, box_flow_from_params(
+            replace(self.config.detector, backend=o.detector)),
+                                              self.config.detector.flow.rate_hz, 1.0 / rate if rate > 0 else 0.0)
         self.identifier_params, self.identification = identification_from_config(self.config.identifier)
         self.online = online_predictor_from_params(self.config.predictor)
         occupancy = load_map(setup.map_path)
@@ -257,21 +265,9 @@ class FollowerPipeline(Policy):
         return controller_gates(out.last_observed_xy, out.last_predicted_xy, out.time_lost_s,
                                 p.state_gate_radius_m, p.max_target_speed_mps)
 
-    def detection_due(self, now_s):
-        """Whether the detector takes this frame: every frame, or at detector_rate_hz (the node skips
-        the frames that arrive while it is busy and takes the newest)."""
-        rate = self.options.detector_rate_hz
-        if rate > 0 and now_s - self.last_detection_s < 1.0 / rate - 1e-6:
-            return False
-        self.last_detection_s = now_s
-        return True
-
-    def perceive(self, frame):
-        """One camera frame through detection, tracking and identification; returns the target or None."""
+    def perceive(self, frame, detections):
+        """One camera frame's tracked boxes through identification; returns the target or None."""
         t = frame.time_s
-        if isinstance(self.detector, GroundTruthDetector):
-            self.detector.set_ground_truth(frame.boxes)
-        detections = self.tracker.update(self.detector.detect(frame.image), t)
         people, target_index = self.identification.process(
             frame.image, frame.depth, detections, self.intrinsics, frame.camera_to_map, t, self.expected_gates())
         target = None
@@ -345,10 +341,14 @@ class FollowerPipeline(Policy):
             if self.navigator.state not in NavState.TERMINAL:
                 self.update_costmap(pose)
         new_frame = observation.image is not None
-        if new_frame and self.detection_due(t):
-            self.perceive(CameraFrame(t, observation.image, observation.depth, observation.boxes or [], pose,
-                                      self.camera_to_map(pose)))
-            self.frame_count += 1
+        if new_frame:
+            if isinstance(self.detector, GroundTruthDetector):
+                self.detector.set_ground_truth(observation.boxes or [])
+            frame = CameraFrame(t, observation.image, observation.depth, observation.boxes or [], pose,
+                                self.camera_to_map(pose))
+            for seen, detections in self.detection.step(frame, observation.image, t):
+                self.perceive(seen, detections)
+                self.frame_count += 1
 
         if new_frame and self.frame_count % self.options.control_every_frames == 0:
             robot = RobotPose(t, *pose, *observation.odom_velocity)

@@ -41,7 +41,7 @@ class EpisodeSpec:
     localizer: str = 'exact'         # closed_loop.LOCALIZERS: exact map -> odom, or the particle filter
     odom_noise: float = 0.0          # odometry noise, fraction of the motion (translation and rotation)
     detector: str = 'ground_truth'   # closed_loop.DETECTORS
-    detector_rate_hz: float = 0.0    # frames through the detector per second (0: every camera frame)
+    detector_rate_hz: float = 0.0    # detections per second, each ready 1 / rate later (0: every frame, at once)
     config_dir: Optional[str] = None  # the config/*.yaml to run with (None: the package's config/)
 
     @property

@@ -154,3 +154,58 @@ class FlowSchedule:
 
     def published(self, time_s):
         self.last_s = float(time_s)
+
+
+class NewestFrameDetection:
+    """nodes/person_detector's composition for a clock stepped frame by frame (the lockstep runner),
+    without threads: the detector takes the newest frame whenever it is free and is then busy for
+    ``detection_s`` of that clock (the frames arriving meanwhile are not detected); its boxes, tracked at
+    their frame's time, are ready at the first frame at least ``detection_s`` later. With a ``box_flow``
+    (BoxFlow) they are carried into that newest frame and published at once, and the newest frames
+    between detections get the carried boxes at most ``flow_rate_hz`` a second (FlowSchedule), as the
+    node's flow thread does; without one, a detection is passed on with the frame it was detected in.
+    ``detection_s`` 0: every frame is detected and its boxes are ready with it (no latency).
+
+    ``step(frame, image, time_s)`` takes one camera frame (``frame`` is the caller's record of it,
+    handed back with its boxes; ``image`` BGR uint8) and returns [(frame, detections)] to pass on now,
+    oldest first (at most two: a late detection without flow, then the newest frame's boxes)."""
+
+    def __init__(self, detector, tracker, box_flow=None, flow_rate_hz=15.0, detection_s=0.0):
+        if detection_s < 0:
+            raise ValueError('detection_s must be >= 0, got %r' % detection_s)
+        self.detector = detector
+        self.tracker = tracker
+        self.box_flow = box_flow
+        self.schedule = FlowSchedule(flow_rate_hz)
+        self.detection_s = float(detection_s)
+        self.pending = None         # (frame, grey or None, time_s, detections, ready_s) being detected
+        self.detected = 0           # frames through the detector
+
+    def step(self, frame, image, time_s):
+        out = []
+        new_detection = False
+        grey = None if self.box_flow is None else cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
+        if self.pending is not None and time_s >= self.pending[4] - 1e-9:
+            new_detection = self._ready(self.pending, out)
+            self.pending = None
+        if self.pending is None:
+            detections = self.tracker.update(self.detector.detect(image), time_s)
+            self.detected += 1
+            self.pending = (frame, grey, float(time_s), detections, time_s + self.detection_s)
+            if self.detection_s <= 0.0:
+                new_detection = self._ready(self.pending, out) or new_detection
+                self.pending = None
+        if self.box_flow is not None and self.schedule.wanted(time_s, new_detection, self.box_flow.previous_s):
+            carried = self.box_flow.carry(grey, time_s)
+            self.schedule.published(time_s)
+            out.append((frame, carried))
+        return out
+
+    def _ready(self, pending, out):
+        """A finished detection: to the flow (True), or passed on with its own frame (False)."""
+        frame, grey, detected_s, detections, _ = pending
+        if self.box_flow is None:
+            out.append((frame, detections))
+            return False
+        self.box_flow.start(grey, detected_s, detections)
+        return True
