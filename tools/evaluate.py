@@ -333,8 +333,8 @@ def main():
     parser.add_argument('--detector', choices=('ground_truth', 'ssd'), default='ground_truth',
                         help='ssd: the SSD on the rendered sprites, as the node runs it (slower)')
     parser.add_argument('--detector-rate-hz', type=float, default=0.0,
-                        help='detections per second of sim time, each on the newest frame and ready 1 / rate later, the '
-                             'optical flow carrying its boxes in between, as nodes/person_detector (0: every frame, '
+                        help='detections per second of sim time, each on the newest frame and ready 1 / rate later, '
+                             'the optical flow carrying its boxes in between, as nodes/person_detector (0: each frame, '
                              'no latency)')
     parser.add_argument('--config-dir', default=None,
                         help='a folder of config/*.yaml to run the stack with instead of config/ (e.g. a copy '
