@@ -17,7 +17,10 @@ average.
 The well-visible people at 1-6 m (the goal's set) are also counted by library person,
 view, shirt and trousers. Options: --own-clothes-control (the same placements in the
 video's own clothes: what the recolouring costs), --garment-sweep (the shirt's colour
-alone, everything else fixed), --per-person (each library person alone).
+alone, everything else fixed), --per-person (each library person alone), --video-ceiling (the
+same SSD on the sprites' own pedestrians in vtest.avi, in place and enlarged to the heights the
+simulator draws them at, and each sprite pasted back onto the video's background: what the
+rendering should reach).
 
 Goals (issue 10): recall >= 0.95 for visible fraction >= 0.7 within 1-6 m,
 precision >= 0.98, sprite rendering <= 8 ms per frame.
@@ -29,6 +32,7 @@ import os
 import sys
 import time
 
+import cv2
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -189,13 +193,23 @@ def placements(world, detector, frames, seed, tally, render_times, recolour=True
     renderer.recolour_clothes = True
 
 
-def attributes(library, camera_xy, people, truth_box):
-    """Library person, view, shirt and trousers of a true box's person, as the renderer chose them."""
+HEIGHT_BINS_PX = (0, 160, 240, 320, 480)
+
+
+def attributes(library, camera_xy, people, truth_box, width=640, height=480):
+    """Library person, view, shirt and trousers of a true box's person, as the renderer chose them; where
+    the image cuts the box (bottom: a person nearer than about 3.4 m, whose feet are below the image;
+    side; none) and its height in pixels (HEIGHT_BINS_PX)."""
     person = next(p for p in people if p.person_id == truth_box.person_id)
     sprite = library.people[person.appearance % len(library)]
     bearing = math.atan2(person.position[1] - camera_xy[1], person.position[0] - camera_xy[0])
+    cut = 'side' if truth_box.u_min <= 0 or truth_box.u_max >= width - 1 else (
+        'bottom' if truth_box.v_max >= height - 1 else 'none')
+    h = truth_box.v_max - truth_box.v_min + 1
+    k = max(i for i, lo in enumerate(HEIGHT_BINS_PX[:-1]) if h >= lo)
     return {'sprite': sprite.person_id, 'view': sprite.view_for(person.heading_rad - bearing),
-            'shirt': colour_name(person.shirt_bgr[::-1]), 'trousers': colour_name(person.trouser_bgr[::-1])}
+            'shirt': colour_name(person.shirt_bgr[::-1]), 'trousers': colour_name(person.trouser_bgr[::-1]),
+            'cut by the image': cut, 'height px': '%d-%d' % (HEIGHT_BINS_PX[k], HEIGHT_BINS_PX[k + 1])}
 
 
 PROBE_DISTANCES_M = (2.0, 3.0, 4.5, 6.0)
@@ -327,6 +341,84 @@ def render_ms(person_model, frames=120):
     return float(np.median(times)), float(np.percentile(times, 90))
 
 
+CEILING_HEIGHTS_PX = (None, 160, 240, 320)   # None: in place (64-131 px); the simulator's 6, 4 and 3 m
+
+
+def video_ceiling(detector, library):
+    """The same SSD on the library's own pedestrians in vtest.avi (each sprite frame's source frame,
+    where the sprite is found again by masked template matching): the share of sprite frames with a
+    detection (score threshold as configured, IoU >= 0.5 with the sprite's opaque box), per library
+    person, in place and with the frame enlarged (bilinear) so the body is CEILING_HEIGHTS_PX tall
+    (a 640x480 window round the person), both in the video ('video') and with the sprite's alpha
+    pasted onto the video's median background ('pasted': what the cut-out and its edge cost)."""
+    sys.path.insert(0, os.path.join(ROOT, 'tools'))
+    import build_sprites
+    with open(os.path.join(library.folder, 'manifest.json')) as f:
+        manifest = json.load(f)
+    source = {(p['id'], view, k): meta['source_frame'] for p in manifest['people']
+              for view, cycle in p['views'].items() for k, meta in enumerate(cycle['frames'])}
+    frames = list(build_sprites.read_frames(build_sprites.VIDEO))
+    background = build_sprites.median_background(build_sprites.VIDEO).astype(np.float32)
+    found = {}
+    for person in library.all_people:
+        for view, cycle in person.cycles.items():
+            for k, frame in enumerate(cycle):
+                video = frames[source[(person.person_id, view, k)]]
+                mask = (frame.alpha >= 0.5).astype(np.uint8) * 255
+                match_map = cv2.matchTemplate(video, frame.bgr, cv2.TM_SQDIFF, mask=cv2.merge([mask] * 3))
+                x0, y0 = cv2.minMaxLoc(match_map)[2]
+                rows, cols = np.nonzero(mask)
+                box = (x0 + cols.min(), y0 + rows.min(), x0 + cols.max(), y0 + rows.max())
+                h, w = frame.alpha.shape
+                alpha = np.zeros(video.shape[:2], np.float32)
+                alpha[y0:y0 + h, x0:x0 + w] = frame.alpha
+                person_bgr = background.copy()
+                person_bgr[y0:y0 + h, x0:x0 + w] = frame.bgr
+                pasted = (background * (1.0 - alpha[:, :, None]) + person_bgr * alpha[:, :, None]).astype(np.uint8)
+                for mode, image in (('video', video), ('pasted', pasted)):
+                    for height_px in CEILING_HEIGHTS_PX:
+                        window, window_box = ceiling_window(image, box, None if height_px is None
+                                                            else height_px / frame.body_height_px)
+                        hits, _ = match(detector.detect(window), [BoxCorners(*window_box)])
+                        key = (person.person_id in {p.person_id for p in library.people}, person.person_id, mode,
+                               'in place' if height_px is None else '%d px' % height_px)
+                        seen_found = found.setdefault(key, [0, 0])
+                        seen_found[0] += 1
+                        seen_found[1] += int(hits[0])
+    table = {}
+    for (drawn, pid, mode, size), (seen, hit) in sorted(found.items()):
+        table.setdefault(pid, {'drawn': drawn})['%s, %s' % (mode, size)] = round(hit / seen, 2)
+        total = table.setdefault('drawn people' if drawn else 'not drawn', {})
+        pair = total.setdefault('%s, %s' % (mode, size), [0, 0])
+        pair[0] += seen
+        pair[1] += hit
+    for name in ('drawn people', 'not drawn'):
+        table[name] = {key: {'seen': s, 'found': f, 'recall': round(f / s, 3)} for key, (s, f) in table[name].items()}
+    return table
+
+
+class BoxCorners:
+    """A box with the TruthBox corner names (for ``match``)."""
+
+    def __init__(self, u_min, v_min, u_max, v_max):
+        self.u_min, self.v_min, self.u_max, self.v_max = u_min, v_min, u_max, v_max
+
+
+def ceiling_window(image, box, scale, width=640, height=480):
+    """(image, box) enlarged ``scale`` times (None: as it is) and cut to a width x height window with
+    the person's head 120 px below its top, centred on them where the frame allows."""
+    if scale is None:
+        return image, box
+    big = cv2.resize(image, None, fx=scale, fy=scale, interpolation=cv2.INTER_LINEAR)
+    b = [int(round(v * scale)) for v in box]
+    u0 = min(max(0, (b[0] + b[2]) // 2 - width // 2), big.shape[1] - width)
+    v0 = min(max(0, b[1] - 120), max(0, big.shape[0] - height))
+    window = np.zeros((height, width, 3), np.uint8)
+    part = big[v0:v0 + height, u0:u0 + width]
+    window[:part.shape[0], :part.shape[1]] = part
+    return window, (b[0] - u0, b[1] - v0, min(b[2] - u0, width - 1), min(b[3] - v0, height - 1))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--placements', type=int, default=1500, help='random placement frames')
@@ -337,6 +429,8 @@ def main():
                         help='also the same placements in the video\'s own clothes (what the recolouring costs)')
     parser.add_argument('--garment-sweep', action='store_true',
                         help='also the recall by shirt colour, everything else fixed (garment_sweep)')
+    parser.add_argument('--video-ceiling', action='store_true',
+                        help='also the SSD on the sprites\' own pedestrians in vtest.avi (video_ceiling)')
     parser.add_argument('--no-render-time', action='store_true')
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'sim_detection.json'))
     args = parser.parse_args()
@@ -356,6 +450,8 @@ def main():
         result['per_person'] = per_person(world, detector)
     if args.garment_sweep:
         result['garment_sweep'] = garment_sweep(world, detector)
+    if args.video_ceiling:
+        result['video_ceiling'] = video_ceiling(detector, world.renderer.sprites)
     if not args.no_episodes:
         ep = Tally()
         episodes(detector, ep, SimulationConfig())

@@ -37,3 +37,46 @@ def test_without_attributes_nothing_is_split():
     tally = B.Tally()
     tally.add([truth('a', 0, 2.0, 1.0)], [])
     assert tally.summary()['recall_visible_0.7_1_6m_by'] == {}
+
+
+class _Library:
+    def __init__(self, sprite):
+        self.people = [sprite]
+
+    def __len__(self):
+        return 1
+
+
+class _Sprite:
+    person_id = 'p07'
+
+    def view_for(self, relative_heading_rad):
+        return 'back'
+
+
+def test_a_box_is_counted_by_where_the_image_cuts_it_and_its_height():
+    from person_follower.simulation.camera import PersonView
+    person = PersonView('a', (3.0, 0.0), 0.22, 1.75, (0, 0, 255), (0, 255, 0), (0, 0, 0))
+    library = _Library(_Sprite())
+
+    def box(u0, v0, u1, v1):
+        return TruthBox('a', u0, v0, u1, v1, 1.0, False, (3.0, 0.0), 3.0)
+    whole = B.attributes(library, (0.0, 0.0), [person], box(300, 120, 380, 400))
+    assert whole['cut by the image'] == 'none' and whole['height px'] == '240-320'    # 281 px
+    assert whole['shirt'] == 'rgb(255,0,0)' and whole['trousers'] == 'rgb(0,255,0)'
+    assert B.attributes(library, (0.0, 0.0), [person], box(300, 150, 380, 479))['cut by the image'] == 'bottom'
+    assert B.attributes(library, (0.0, 0.0), [person], box(0, 150, 80, 479))['cut by the image'] == 'side'
+    assert B.attributes(library, (0.0, 0.0), [person], box(300, 300, 340, 459))['height px'] == '160-240'
+
+
+def test_the_ceiling_window_enlarges_round_the_person():
+    import numpy as np
+    image = np.zeros((576, 768, 3), np.uint8)
+    image[200:300, 400:440] = 255                       # a 100 px tall "person"
+    window, box = B.ceiling_window(image, (400, 200, 439, 299), 2.4)
+    assert window.shape == (480, 640, 3)
+    assert box[3] - box[1] == 238 and box[1] == 120     # 2.4 x as tall, its top 120 px down
+    u0, v0, u1, v1 = box
+    assert window[v0 + 5:v1 - 5, u0 + 5:u1 - 5].min() == 255 and window[:v0 - 2].max() == 0
+    same, same_box = B.ceiling_window(image, (400, 200, 439, 299), None)
+    assert same is image and same_box == (400, 200, 439, 299)
