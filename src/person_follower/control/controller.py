@@ -97,6 +97,9 @@ class ControllerConfig:
     clearance_margin_m: float = parameter(0.05, 'm', NON_NEGATIVE)
     person_clearance_m: float = parameter(0.3, 'm', NON_NEGATIVE)
     unmapped_clearance_m: float = parameter(0.25, 'm', NON_NEGATIVE)
+    steer_max_radps: float = parameter(0.6, 'rad/s', NON_NEGATIVE)
+    steer_lookahead_s: float = parameter(1.0, 's', POSITIVE)
+    view_half_angle_rad: float = parameter(0.45, 'rad', Bounds(0.0, math.pi, low_open=True), doc_range='(0, pi]')
     map_match_distance_m: float = parameter(0.2, 'm', NON_NEGATIVE)
     person_radius_m: float = parameter(0.25, 'm', POSITIVE)
     crossing_horizon_s: float = parameter(2.0, 's', NON_NEGATIVE)
@@ -224,7 +227,9 @@ class FollowerController:
             config.max_linear_accel_mps2, config.max_linear_decel_mps2, config.max_angular_accel_radps2,
             config.stop_distance_m, config.slow_distance_m, config.robot_half_width_m,
             config.avoid_turn_radps, config.clearance_margin_m, config.person_clearance_m,
-            config.crossing_horizon_s, unmapped_clearance_m=config.unmapped_clearance_m)
+            config.crossing_horizon_s, unmapped_clearance_m=config.unmapped_clearance_m,
+            steer_max_radps=config.steer_max_radps, steer_lookahead_s=config.steer_lookahead_s,
+            view_half_angle_rad=config.view_half_angle_rad)
 
     def retune(self, config: ControllerConfig) -> None:
         """Take new gains and limits from the next update on, keeping the state, the recovery
@@ -354,10 +359,19 @@ class FollowerController:
             people_around = self._people_around(now_s, robot, scan)
             out.cmd_v_mps, out.cmd_w_radps, out.note = self.safety.filter(
                 now_s, self._raw_v, self._raw_w, scan, scale, people_around,
-                self._unmapped(robot, scan, people_around))
+                self._unmapped(robot, scan, people_around), self._target_in_robot_frame(robot))
             if scale < 1.0:
                 out.note = '; '.join(n for n in (out.note, 'speed x%.2f: %s aging' % (scale, oldest)) if n)
         return self._finish(now_s)
+
+    def _target_in_robot_frame(self, robot: Optional[RobotPose]) -> Optional[Tuple[float, float]]:
+        """While following, the target's last observed position in the robot frame (the safety
+        layer steers round what is in the way keeping it in view); None otherwise."""
+        if self.state != State.TRACKING or robot is None or self.last_observed_xy is None:
+            return None
+        dx, dy = self.last_observed_xy[0] - robot.x_m, self.last_observed_xy[1] - robot.y_m
+        c, s = math.cos(robot.yaw_rad), math.sin(robot.yaw_rad)
+        return c * dx + s * dy, -s * dx + c * dy
 
     def resume_after_restart(self):
         """This controller replaces one that had acquired the target (a respawned node): in INIT,

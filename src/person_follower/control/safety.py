@@ -7,6 +7,10 @@ then acceleration smoothing.
 Scan points the static map does not explain (`MapExplainer`: an unknown obstacle, maybe a person
 standing outside the camera's view) are kept `unmapped_clearance_m` away on the arc, the map's
 walls and door frames only `clearance_margin_m`.
+While following (a target position given), a forward arc that an unknown obstacle or a standing
+person limits is first steered round (`SafetyLayer.steer`): the turn within `steer_max_radps` of
+the law's that allows the most speed and keeps the target in the camera's view, instead of a
+stop and a turn away that loses a fast walker.
 Stops (watchdog, obstacle inside the stop distance) bypass the smoothing: a stop must
 not wait for a deceleration ramp. Turning in place is never blocked (the footprint is
 taken as round).
@@ -18,7 +22,7 @@ from typing import Dict, Optional, Tuple
 import numpy as np
 from scipy import ndimage
 
-from person_follower.control.crossing import yield_scale
+from person_follower.control.crossing import WALKING_MPS, yield_scale
 from person_follower.control.interfaces import Scan
 
 
@@ -38,6 +42,18 @@ class SafetyLimits:
     person_clearance_m: float = 0.3
     crossing_horizon_s: float = 2.0
     unmapped_clearance_m: float = 0.25
+    steer_max_radps: float = 0.6
+    steer_lookahead_s: float = 1.0
+    view_half_angle_rad: float = 0.45
+
+
+# SafetyLayer.steer's candidates are this far apart (rad/s); speeds that differ by less than a
+# step (m/s) count as equal.
+STEER_STEP_RADPS = 0.1
+STEER_SPEED_STEP_MPS = 0.05
+# A predicted person this much farther than their radius from the target's last observed
+# position is someone else (m): the target itself is never steered round.
+TARGET_MATCH_M = 0.3
 
 
 class MapExplainer:
@@ -143,6 +159,20 @@ def clearances_m(scan: Optional[Scan], half_width_m: float) -> Tuple[float, floa
     behind = -in_corridor[in_corridor[:, 0] < 0.0, 0]
     return (float(ahead.min()) if ahead.size else math.inf,
             float(behind.min()) if behind.size else math.inf)
+
+
+def target_in_view(target_xy: Tuple[float, float], v_mps: float, w_radps: float, lookahead_s: float,
+                   half_angle_rad: float) -> bool:
+    """True when the target at `target_xy` (robot frame, taken as standing) is within half_angle_rad
+    of the robot's heading after driving the arc (v, w) for lookahead_s."""
+    t = lookahead_s
+    if abs(w_radps * t) < 1e-9:
+        x, y, heading = v_mps * t, 0.0, 0.0
+    else:
+        r = v_mps / w_radps
+        x, y, heading = r * math.sin(w_radps * t), r * (1.0 - math.cos(w_radps * t)), w_radps * t
+    bearing = math.atan2(target_xy[1] - y, target_xy[0] - x) - heading
+    return abs(math.atan2(math.sin(bearing), math.cos(bearing))) <= half_angle_rad
 
 
 def clamp(value: float, low: float, high: float) -> float:
@@ -268,13 +298,16 @@ class SafetyLayer:
     def filter(self, now_s: float, v_mps: float, w_radps: float,
                scan: Optional[Scan], speed_scale: float = 1.0,
                people: Optional[np.ndarray] = None,
-               unmapped: Optional[np.ndarray] = None) -> Tuple[float, float, str]:
+               unmapped: Optional[np.ndarray] = None,
+               target_xy: Optional[Tuple[float, float]] = None) -> Tuple[float, float, str]:
         """Safe (v, w) for the raw command, and a note on what limited it ('' if nothing).
         `speed_scale` (0..1) scales the speed and turn-rate limits (aging inputs); `people`
         (N x [x, y, vx, vy, radius] in the robot frame, crossing.to_robot_frame) are kept
         person_clearance_m away over crossing_horizon_s (crossing.yield_scale); `unmapped`
         (a boolean mask over scan.points_xy(), MapExplainer.unmapped) marks the returns kept
-        unmapped_clearance_m away on the arc instead of clearance_margin_m (None: none)."""
+        unmapped_clearance_m away on the arc instead of clearance_margin_m (None: none);
+        `target_xy` (robot frame, while following; None: not following) lets `steer` turn round
+        what limits the arc keeping the target in view."""
         lim = self.limits
         if not (math.isfinite(v_mps) and math.isfinite(w_radps)):
             v, w = self.stop(now_s)
@@ -311,6 +344,11 @@ class SafetyLayer:
                 v = math.copysign(allowed_mps, v)
                 kind = 'stop' if allowed_mps == 0.0 else 'slow-down'
                 note = 'obstacle %s (%.2f m %s)' % (kind, clearance_m, 'ahead' if v_mps > 0 else 'behind')
+        if v > 0.0 and scan is not None and target_xy is not None and lim.steer_max_radps > 0.0:
+            steered_w = self.steer(points, unknown, v, w, people, target_xy, speed_scale)
+            if steered_w is not None:
+                note = '; '.join(n for n in (note, 'steering round (w %.2f -> %.2f)' % (w, steered_w)) if n)
+                w = steered_w
         if v != 0.0 and scan is not None:
             # The corridor check above is straight; an arc can still clip a door frame beside it
             # (see _arc_speed).
@@ -355,6 +393,80 @@ class SafetyLayer:
             w_out = clamp(w_out, -lim.max_angular_radps * speed_scale, lim.max_angular_radps * speed_scale)
         self.last_v_mps, self.last_w_radps, self.last_s = v_out, w_out, now_s
         return v_out, w_out, note
+
+    def steer(self, points: np.ndarray, unknown: np.ndarray, v: float, w: float, people: Optional[np.ndarray],
+              target_xy: Tuple[float, float], speed_scale: float = 1.0) -> Optional[float]:
+        """The turn rate to drive forward speed v at instead of w when an unknown obstacle or a
+        standing person is in the way of the arc (v, w); None to keep w.
+
+        In the way: an unknown obstacle within the arc's look-ahead (v x steer_lookahead_s, kept
+        robot_half_width_m + unmapped_clearance_m away), or a speed limit (_speed_on: the arc's,
+        then the crossing check's) that an unknown obstacle or a standing person (slower than
+        WALKING_MPS: waiting will not clear them) sets. Candidates are w + k STEER_STEP_RADPS
+        within steer_max_radps (and the turn-rate limit) that keep the target (`target_xy`, robot
+        frame) within view_half_angle_rad of the heading at the end of the look-ahead. The one
+        taken allows the most speed (in STEER_SPEED_STEP_MPS), then drives furthest along the
+        look-ahead before it comes too close to a wall or an unknown obstacle (in the arc's 0.05 m
+        steps), then deviates least from w; w itself wins a tie. Only when every candidate in view
+        must stop are those that lose the target tried. Points, unknown and people as in filter."""
+        lim = self.limits
+        travel_m = v * lim.steer_lookahead_s
+        speed0, steerable = self._speed_on(points, unknown, v, w, people, target_xy)
+        unknown_clear_m = arc_free_m(points[unknown], v, w, lim.robot_half_width_m + lim.unmapped_clearance_m,
+                                     travel_m)
+        if not ((speed0 < v and steerable) or unknown_clear_m < travel_m):
+            return None
+
+        def key(speed, w_c):
+            return (math.floor(speed / STEER_SPEED_STEP_MPS + 1e-9), self._clear_m(points, unknown, v, w_c, travel_m),
+                    -abs(w_c - w))
+
+        w_max = lim.max_angular_radps * speed_scale
+        n = int(round(lim.steer_max_radps / STEER_STEP_RADPS))
+        offsets = sorted((round(k * STEER_STEP_RADPS, 6) for k in range(-n, n + 1) if k), key=lambda d: (abs(d), -d))
+        best_key, best_w, best_speed = key(speed0, w), None, speed0
+        for keep_view in (True, False):
+            for offset in offsets:
+                w_c = clamp(w + offset, -w_max, w_max)
+                if w_c == w or (keep_view and not target_in_view(target_xy, v, w_c, lim.steer_lookahead_s,
+                                                                 lim.view_half_angle_rad)):
+                    continue
+                speed, _ = self._speed_on(points, unknown, v, w_c, people, target_xy)
+                candidate = key(speed, w_c)
+                if speed > 0.0 and candidate > best_key:
+                    best_key, best_w, best_speed = candidate, w_c, speed
+            if best_speed > 0.0:
+                break
+        return best_w
+
+    def _clear_m(self, points: np.ndarray, unknown: np.ndarray, v: float, w: float, travel_m: float) -> float:
+        """How far (m) the arc (v, w) runs, up to travel_m, before it brings a wall return within
+        robot_half_width_m + clearance_margin_m or an unknown one within robot_half_width_m +
+        unmapped_clearance_m."""
+        lim = self.limits
+        return min(arc_free_m(points[~unknown], v, w, lim.robot_half_width_m + lim.clearance_margin_m, travel_m),
+                   arc_free_m(points[unknown], v, w, lim.robot_half_width_m + lim.unmapped_clearance_m, travel_m))
+
+    def _speed_on(self, points: np.ndarray, unknown: np.ndarray, v: float, w: float,
+                  people: Optional[np.ndarray], target_xy: Optional[Tuple[float, float]] = None) -> Tuple[float, bool]:
+        """(the forward speed, <= v, the arc (v, w) allows after _arc_speed and the crossing check,
+        whether an unknown obstacle or a standing person limits it). The person at `target_xy`
+        (within their radius + TARGET_MATCH_M) is the target: followed, never steered round."""
+        lim = self.limits
+        allowed_mps, what, _ = self._arc_speed(points, unknown, v, w)
+        speed = min(v, allowed_mps)
+        steerable = speed < v and what == 'unknown obstacle'
+        if speed > 0.0 and people is not None and len(people):
+            scale, who = yield_scale(speed, w, people, lim.robot_half_width_m, lim.person_clearance_m,
+                                     lim.crossing_horizon_s, v0_mps=self.last_v_mps,
+                                     accel_mps2=lim.max_linear_accel_mps2, decel_mps2=lim.max_linear_decel_mps2)
+            if scale < 1.0:
+                standing = who >= 0 and math.hypot(people[who, 2], people[who, 3]) < WALKING_MPS
+                is_target = (who >= 0 and target_xy is not None and math.hypot(
+                    people[who, 0] - target_xy[0], people[who, 1] - target_xy[1]) <= people[who, 4] + TARGET_MATCH_M)
+                steerable = steerable or (standing and not is_target)
+                speed *= scale
+        return speed, steerable
 
     def _arc_speed(self, points: np.ndarray, unknown: np.ndarray, v: float, w: float) -> Tuple[float, str, float]:
         """(largest |v| allowed on the arc (v, w), what limits it: 'obstacle', 'unknown obstacle'
