@@ -17,7 +17,10 @@ without): the watchdog stops (STOPPED, 'inputs failed') counted; the goal is non
 The machine's load average is recorded with every phase: figures from a loaded machine are
 provisional. Times are the stack's clock (sim time at 1x).
 
-    bench/bench_safety.py [--trials 20] [--phases inputs,kills,localizer,load] [--load-minutes 5]
+    bench/bench_safety.py [--trials 20] [--phases inputs,kills,localizer,load] [--load-minutes 5] [--out FILE]
+
+A run of some phases replaces only their figures in --out (each phase records its trials per
+fault, wall time and when it finished); the other phases' stay as an earlier run left them.
 """
 import argparse
 import json
@@ -195,6 +198,42 @@ def run_phase(phase, args, log):
     return result
 
 
+def phase_faults(phase):
+    """The names of the faults a phase measures (the keys of safety.json's "faults")."""
+    if phase == 'inputs':
+        return ['%s 1.0 s' % name for name in INPUTS]
+    if phase == 'kills':
+        return ['kill -9 %s' % node.lstrip('/') for node, _ in KILLS]
+    if phase == 'localizer':
+        return ['kill -9 localizer']
+    return []
+
+
+def previous_results(path):
+    """safety.json as a run before left it (its other phases' figures are kept), or an empty one."""
+    try:
+        with open(path) as f:
+            out = json.load(f)
+    except (OSError, ValueError):
+        out = {}
+    if not isinstance(out.get('faults'), dict) or not isinstance(out.get('phases'), dict):
+        out = {'faults': {}, 'phases': {}}
+    out.pop('trials_per_fault', None)        # per phase now (and per fault: trials_detail)
+    out.pop('wall_minutes', None)
+    return out
+
+
+def merge_phase(out, phase, result, trials, wall_minutes):
+    """Replace the figures of one phase in `out` (safety.json) by a new run's, keeping the others."""
+    for name in phase_faults(phase):
+        out['faults'].pop(name, None)
+    out['faults'].update(result['faults'])
+    entry = dict(result['phase'])
+    entry.update({'trials_per_fault': trials, 'wall_minutes': round(wall_minutes, 1),
+                  'finished': time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())})
+    out['phases'][phase] = entry
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument('--trials', type=int, default=20)
@@ -213,23 +252,26 @@ def main():
             json.dump(run_phase(args.one_phase, args, log), f)
         return 0
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
-    out = {'goals': {'zero_cmd_within_s': CMD_GOAL_S, 'standing_within_s_from_0.6_mps': STANDING_GOAL_S,
-                     'watchdog_stops_with_two_busy_processes': 0},
-           'cpus': os.cpu_count(), 'trials_per_fault': args.trials, 'clock': 'sim time at speed 1.0',
-           'faults': {}, 'phases': {}}
+    out = previous_results(args.out)
+    out.update({'goals': {'zero_cmd_within_s': CMD_GOAL_S, 'standing_within_s_from_0.6_mps': STANDING_GOAL_S,
+                          'watchdog_stops_with_two_busy_processes': 0},
+                'cpus': os.cpu_count(), 'clock': 'sim time at speed 1.0'})
     for phase in args.phases.split(','):
         part = args.out + '.%s.part' % phase
+        phase_started = time.monotonic()
         code = subprocess.call([sys.executable, os.path.abspath(__file__), '--one-phase', phase, '--out', part,
                                 '--trials', str(args.trials), '--load-minutes', str(args.load_minutes)])
         if code != 0 or not os.path.exists(part):
-            out['phases'][phase] = {'error': 'phase exited with %s' % code}
+            # A failed phase leaves the figures of its last good run in place, and says so.
+            entry = dict(out['phases'].get(phase, {}))
+            entry['error'] = 'the run of %s exited with %s; figures (if any) from the run before' % (
+                time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()), code)
+            out['phases'][phase] = entry
         else:
             with open(part) as f:
                 result = json.load(f)
             os.remove(part)
-            out['faults'].update(result['faults'])
-            out['phases'][phase] = result['phase']
-        out['wall_minutes'] = round((time.monotonic() - started) / 60.0, 1)
+            merge_phase(out, phase, result, args.trials, (time.monotonic() - phase_started) / 60.0)
         with open(args.out, 'w') as f:
             json.dump(out, f, indent=1)
     log('wrote %s' % args.out)
