@@ -18,7 +18,7 @@ a part that becomes mature brings the spread of its cues over the frames it was 
 """
 import pytest
 
-from identity_replay import load, replay
+from identity_replay import load, replay, selector
 
 LOST_TIMEOUT_S = 0.3     # config/follower_controller.yaml lost_timeout_s: a longer miss is a loss
 
@@ -179,3 +179,47 @@ def test_the_targets_legs_in_their_second_look_do_not_lose_it_at_the_turns():
     assert wrong == []
     assert sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen]) >= 860
     assert longest_refusal_in_view(frames) < LOST_TIMEOUT_S
+
+
+def test_the_targets_double_crossing_in_front_of_it_is_not_followed():
+    """identity_twins_crossing seed 1 ep 5 (main ee2a814: 2652 wrong-target frames from 5.76 s, followed the
+    double for 114 s; recorded to 6.6 s on that code). The double, same shirt, trousers and height, crosses
+    northbound right in front of the target: at 5.72 s their boxes touch, from 5.76 s one box is left (the
+    target covered, visible 0.43 -> 0.14, not detected), with the target's track id 0.08 m from where the target
+    was expected: its continuing track, taken; at 5.96 s the target comes out under the double's id and is
+    "another person seen with the target". Fixed: a look-alike seen beside another within ``track_keep_s``
+    and not in the frame, its last box covered by the best box (``merge_cover_fraction``), may be hidden in it:
+    nobody chosen and the id not trusted; for ``track_keep_s`` after, the best is taken only once every other
+    candidate who may be the hidden one is ``continuity_radius_m`` farther from where the target is expected.
+    The second file (the same episode recorded to 9 s with the merge rule alone) has the southbound twin
+    crossing too: the target missed and the twin, under the double's old id, taken at 6.68 s; then the target
+    located on the wall behind at 6.9 m and the twin taken. On the code before: 17 and 23 wrong frames."""
+    for name in ('twins_crossing_ep5.json.gz', 'twins_crossing_ep5_second.json.gz'):
+        frames = replay(load(name))
+        wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+        assert wrong == [], name
+        hidden = [round(f.time_s, 2) for f in frames if f.ambiguous and 5.75 <= f.time_s <= 5.93]
+        assert hidden == [5.76, 5.8, 5.88, 5.92], name        # 5.84: nobody detected
+        # Chosen again once apart: the double goes north, the target on east.
+        assert any(f.chosen >= 0 and f.is_target[f.chosen] for f in frames if 6.0 <= f.time_s <= 6.2), name
+    frames = replay(load('twins_crossing_ep5_second.json.gz'))
+    assert any(f.chosen >= 0 and f.is_target[f.chosen] for f in frames if 6.8 <= f.time_s <= 7.0)
+
+
+def test_a_look_alike_stepping_into_the_image_after_a_loss_is_not_taken_on_one_frame():
+    """identity_fresh_side_by_side seed 2 ep 6 (main c5d5690 with the merge rule above: 2372 wrong-target frames,
+    a false recovery; recorded to 19.6 s). The target, lost at corner 1 at 7.7 s, comes back into the image
+    at 18.56 s 10 s later (no gate left: the own gate beyond max_gate_radius_m) at P 0.79, 0.74; at 18.72 s the
+    look-alike steps in beside it, a 31 px sliver at the image's border under the target's last track id, at
+    P 0.88 on its first frame: taken, and the target "another person seen with the target" from then on. A
+    frame later the two were ambiguous (P 0.92 and 0.62 without the continuity bonus). Fixed: after a loss
+    a new track is the target once it was the unambiguous choice on reid_confirm_frames (3) consecutive
+    frames: the target is taken at 19.04 s. With reid_confirm_frames 1 (as before) the look-alike is."""
+    recorded = load('fresh_side_by_side_seed2_ep6.json.gz')
+    before = replay(recorded, selector({'reid_confirm_frames': 1}))
+    assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]][:1] == [18.72]
+    frames = replay(recorded)
+    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong == []
+    back = [round(f.time_s, 2) for f in frames if f.time_s > 18.0 and f.chosen >= 0 and f.is_target[f.chosen]]
+    assert back[:1] == [19.04]
