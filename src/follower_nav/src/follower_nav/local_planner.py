@@ -216,17 +216,27 @@ class DWAPlanner(LocalPlanner):
             return None
         distance, index = tree.query((x, y))
         padded_m = self.inscribed_m + self.params.collision_padding_m
-        if distance >= padded_m + ESCAPE_CLEARANCE_M:
+        # Inside an unknown obstacle's padding (a person the robot was driven up to while
+        # following), forward arcs that pass the person come closer to some return on its far
+        # side, and the scoring turned to and fro on the spot beside it for 36 s
+        # (paper_distractors, natural walkers, belief episode 18): escape from it as from a jamb.
+        unknown_distance, unknown_index = (math.inf, None) if self.unknown_tree is None else \
+            self.unknown_tree.query((x, y))
+        unknown_m = self.circumscribed_m + self.params.unknown_padding_m
+        if distance >= padded_m + ESCAPE_CLEARANCE_M and unknown_distance >= unknown_m + ESCAPE_CLEARANCE_M:
             self._escaping = False
         if best_v > 1e-9 or distance < 1e-6:
             return None
         # Latched until clear: turning away from a jamb frees a forward arc that scores worse than
         # turning back to the goal, and without the latch the robot rocked on the spot between the two.
-        self._escaping = self._escaping or distance < padded_m or forward_blocked
+        self._escaping = self._escaping or distance < padded_m or forward_blocked or unknown_distance < unknown_m
         if not self._escaping:
             return None
         p = self.params
-        px, py = tree.data[index]
+        if distance >= padded_m and unknown_distance < unknown_m:
+            px, py = self.unknown_tree.data[unknown_index]
+        else:
+            px, py = tree.data[index]
         error = float(wrap_angle(math.atan2(y - py, x - px) - yaw))
         if abs(error) < 0.35 and not turn_only:     # facing away: drive out
             return 'forward'

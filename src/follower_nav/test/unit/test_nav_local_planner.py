@@ -339,3 +339,38 @@ def test_a_return_the_map_does_not_explain_is_kept_unknown_padding_away():
     walled = data.copy()
     walled[26:, 24] = 100                            # a wall from (1.2, 1.3) up: the return is the map's
     assert closest_approach(walled, 0.25)[0] < 0.50
+
+
+def test_inside_the_unknown_padding_it_may_slide_round_the_person_and_get_past():
+    # A 2.2 m corridor (walls x = 0 and x = 2.2, 0.05 m cells); a person standing against its east
+    # wall, centre (1.6, 2.0), 0.22 m radius: 16 scan returns on the near half of the circle, none in
+    # the map. The robot (radius 0.25) already stands 0.43 m from the nearest return (inside
+    # 0.25 + 0.25 = 0.50), at (1.05, 1.65) facing 110 deg, its plan straight north to (0.9, 5.0).
+    # To pass it must go round: at y = 2.0 its centre must be at x <= 1.6 - 0.22 - 0.50 = 0.88, with
+    # every step forward it nears some return on the person's north side while its nearest one
+    # recedes. Judged point by point (no return may come closer), every forward arc was refused and
+    # the robot turned to and fro on the spot (paper_distractors, natural walkers, belief episode
+    # 18: 36 s, then a failure). Judged by the nearest return, it slides round at no less than the
+    # 0.43 m it started at, and gets past.
+    data = np.zeros((120, 44), dtype=np.int8)
+    data[:, 0] = data[:, 43] = 100
+    costmap = Costmap(OccupancyMap(data, 0.05), CostmapParams(robot_radius_m=0.25))
+    params = replace(move_base_local_planner_params(), robot_radius_m=0.25, footprint=[],
+                     collision_padding_m=0.05, unknown_padding_m=0.25)
+    planner = DWAPlanner(params, costmap)
+    angles = np.linspace(math.pi / 2, 3 * math.pi / 2, 16)
+    person = np.c_[1.6 + 0.22 * np.cos(angles), 2.0 + 0.22 * np.sin(angles)]
+    plan = straight_plan((1.05, 1.65), (0.9, 5.0))
+    pose, velocity = (1.05, 1.65, math.radians(110.0)), (0.0, 0.0)
+    start = float(np.min(np.hypot(*(person - np.array(pose[:2])).T)))
+    assert start == pytest.approx(0.43, abs=0.01)
+    closest = start
+    for _ in range(100):                                   # 10 s, the base doing what it is told
+        v, w, status = planner.compute_velocity(pose, velocity, plan, person, DT)
+        if status == LocalStatus.GOAL_REACHED or pose[1] > 3.0:
+            break
+        pose = tuple(rollout(pose, np.array([v]), np.array([w]), DT, 1)[0, 0])
+        velocity = (v, w)
+        closest = min(closest, float(np.min(np.hypot(*(person - np.array(pose[:2])).T))))
+    assert pose[1] > 3.0, 'stuck beside the person at (%.2f, %.2f)' % pose[:2]
+    assert closest >= start - 0.01
