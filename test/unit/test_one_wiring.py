@@ -6,7 +6,9 @@ Every key of a node's YAML takes exactly one declared route:
              lockstep runner, with no master, has no use for; each listed here with the reason;
   both       read outside the builder, by the node and by closed_loop.py alike.
 A key added to a YAML, or to a builder, without a route fails here, as does a route that went
-stale (a node_only key the node no longer names, a builder neither path calls).
+stale (a node_only key the node no longer names, a builder neither path calls). A shared key whose
+YAML value the runner replaces with the episode's (the method, the seed, the evaluation's
+detector degradations) is declared in OVERRIDDEN, and the runner may replace no other.
 """
 import dataclasses
 import os
@@ -23,6 +25,7 @@ from follower_nav.ros_params import documented
 from person_follower.control.controller import ControllerConfig
 from person_follower.control.node_params import FollowerControllerNodeParams
 from person_follower.perception import detector_config, identification_config
+from person_follower.perception.detector import ModelFileMissing
 from person_follower.prediction.online import TrajectoryPredictorParams
 from package_files import config_path, node_path
 
@@ -64,12 +67,52 @@ def fields(cls, prefix=''):
     return {prefix + f.name for f in dataclasses.fields(cls)}
 
 
+def recording(params, asked, prefix=''):
+    """A copy of the parameters dataclass ``params`` that adds to ``asked`` the name ('group/key') of
+    every field read from it (its groups recorded the same way)."""
+    cls = type(params)
+    names = fields(cls)
+
+    def read(self, name):
+        if name in names:
+            asked.add(prefix + name)
+        return object.__getattribute__(self, name)
+    spy = type('Recording' + cls.__name__, (cls,), {'__getattribute__': read})
+    values = {}
+    for f in dataclasses.fields(cls):
+        value = getattr(params, f.name)
+        values[f.name] = recording(value, asked, prefix + f.name + '/') if dataclasses.is_dataclass(value) else value
+    return spy(**values)
+
+
+def attribute_keys(build, params, variants):
+    """The keys of a parameters dataclass that ``build(params)`` reads, over variants of its top-level
+    values ({field: value} each), groups' keys as 'group/key'; a build that fails (a model file not
+    there) counts what it read before."""
+    asked = set()
+    for variant in variants:
+        try:
+            build(recording(dataclasses.replace(params, **variant), asked))
+        except ModelFileMissing:
+            pass
+    return asked & set(documented(type(params)))
+
+
+DETECTOR_BACKENDS = [{'backend': b} for b in ('ground_truth', 'ssd', 'hog', 'caffe')] + [
+    {'backend': 'ssd', 'flow': dataclasses.replace(detector_config.FlowParams(), enabled=False)}]
+
+
 # node: (its YAML, the shared builder's keys, (the node's call, closed_loop's call) of that builder,
 #        node_only {key: why the runner needs none}, both: keys read beside the builder by both)
 ROUTES = {
     'person_detector': (
-        set(documented(detector_config.PersonDetectorParams)),
-        ('read_dataclass(PersonDetectorParams', 'params_from_config('), {}, set()),
+        attribute_keys(detector_config.detection_steps_from_params, detector_config.params_from_config(),
+                       DETECTOR_BACKENDS),
+        ('detection_steps_from_params(', 'detection_steps_from_params('),
+        {'image_topic': 'the runner hands each frame to the detection steps itself: no topics',
+         'ground_truth_topic': 'as image_topic: the ground_truth boxes come with their frame',
+         'gt_max_age_s': "the runner has each frame's true boxes with it: nothing to match by stamp"},
+        set()),
     'target_identifier': (
         set(documented(identification_config.TargetIdentifierParams)),
         ('read_dataclass(TargetIdentifierParams', 'identification_from_config('),
@@ -104,6 +147,19 @@ ROUTES = {
         set()),
 }
 ROUTES['follower_controller'][2]['rate_hz'] = 'the runner controls on every camera frame (control_every_frames)'
+# Besides the shared builder, both paths read the parameters the same way (the dataclass from the
+# parameter server, the same dataclass from the YAML).
+READERS = {'person_detector': ('read_dataclass(PersonDetectorParams', 'params_from_config(')}
+# Shared keys whose YAML value the runner replaces with the episode's: {key: the option it comes from}.
+OVERRIDDEN = {
+    'person_detector': {'backend': 'detector', 'gt_miss_rate': 'detector_miss_rate',
+                        'gt_jitter_px': 'detector_jitter_px', 'gt_false_positive_rate': 'detector_false_positive_rate',
+                        'seed': 'seed'},
+    'follower_controller': {'strategy': 'strategy', 'random_seed': 'seed'},
+    'trajectory_predictor': {'model': 'model'},
+}
+# Nodes whose node-only keys are fields of the shared dataclass, read as its attributes (p.image_topic).
+READ_AS_ATTRIBUTES = {'person_detector'}
 # Node-only keys a node reads as one dataclass of its own rather than by name.
 NODE_DATACLASSES = {'follower_controller': FollowerControllerNodeParams, 'move_base': MoveBaseNodeParams,
                     'localizer': LocalizerNodeParams}
@@ -121,9 +177,66 @@ def test_every_key_has_one_route():
 
 def test_both_paths_call_the_shared_builder():
     closed_loop = source(CLOSED_LOOP)
-    for node, (_, (node_call, runner_call), _, _) in ROUTES.items():
-        assert node_call in source(node_path(node)), 'nodes/%s does not call %s' % (node, node_call)
-        assert runner_call in closed_loop, 'closed_loop.py does not call %s (%s)' % (runner_call, node)
+    for node, (_, calls, _, _) in ROUTES.items():
+        for node_call, runner_call in (calls,) + ((READERS[node],) if node in READERS else ()):
+            assert node_call in source(node_path(node)), 'nodes/%s does not call %s' % (node, node_call)
+            assert runner_call in closed_loop, 'closed_loop.py does not call %s (%s)' % (runner_call, node)
+
+
+def test_the_detection_builder_reads_every_key_but_the_ros_wiring():
+    read = ROUTES['person_detector'][0]
+    assert {'flow/rate_hz', 'flow/max_carry_s', 'tracker/max_unseen_s', 'gt_min_visible_fraction',
+            'ssd_model', 'hog_win_stride_px', 'caffe_model'} <= read
+    assert not read & {'image_topic', 'ground_truth_topic', 'gt_max_age_s'}
+
+
+def episode_options():
+    """PipelineOptions with every option the runner lays over the YAML away from its default."""
+    from person_follower.evaluation.closed_loop import PipelineOptions
+    return PipelineOptions(strategy='belief', model='belief', detector='ground_truth', detector_miss_rate=0.25,
+                           detector_jitter_px=3.5, detector_false_positive_rate=0.125, seed=12345)
+
+
+def replaced_fields(configured, used, prefix=''):
+    """The fields (as 'group/key') whose value differs between two instances of a dataclass."""
+    out = set()
+    for f in dataclasses.fields(configured):
+        a, b = getattr(configured, f.name), getattr(used, f.name)
+        if dataclasses.is_dataclass(a):
+            out |= replaced_fields(a, b, prefix + f.name + '/')
+        elif a != b:
+            out.add(prefix + f.name)
+    return out
+
+
+def test_the_runner_replaces_only_the_declared_keys_with_the_episode_s():
+    from person_follower.evaluation.closed_loop import StackConfig, episode_detector_params
+    from person_follower.prediction.online import trajectory_predictor_params
+    from follower_nav.ros_params import read_config
+    options = episode_options()
+    config = StackConfig(options)
+    detector = episode_detector_params(options, config.detector)
+    assert replaced_fields(config.detector, detector) == set(OVERRIDDEN['person_detector'])
+    for key, option in OVERRIDDEN['person_detector'].items():
+        assert getattr(detector, key) == getattr(options, option), key
+    assert replaced_fields(config.detector, episode_detector_params(
+        type(options)(detector='ssd'), config.detector)) <= {'backend'}   # the SSD as configured
+    with open(config_path('follower_controller')) as f:
+        controller = read_config(ControllerConfig, merge_sim_world('follower_controller', yaml.safe_load(f)),
+                                 required=True)
+    assert replaced_fields(controller, config.controller) == set(OVERRIDDEN['follower_controller'])
+    with open(config_path('trajectory_predictor')) as f:
+        predictor = trajectory_predictor_params(merge_sim_world('trajectory_predictor', yaml.safe_load(f)))
+    assert replaced_fields(predictor, config.predictor) == set(OVERRIDDEN['trajectory_predictor'])
+    for node, keys in OVERRIDDEN.items():
+        assert set(keys) <= ROUTES[node][0], '%s: an overridden key must be a shared one' % node
+
+
+def merge_sim_world(node, values):
+    """A node's YAML with config/sim_world.yaml's layer for it, as sim.launch and the runner load it."""
+    from person_follower.evaluation.closed_loop import merge_overlay
+    with open(config_path('sim_world')) as f:
+        return merge_overlay(values, (yaml.safe_load(f) or {}).get(node))
 
 
 def test_node_only_and_both_keys_are_read_where_declared():
@@ -138,13 +251,16 @@ def test_node_only_and_both_keys_are_read_where_declared():
             assert cls.__name__ not in closed_loop, '%s is read by closed_loop.py: not node-only' % cls.__name__
             by_dataclass = fields(cls)
             assert by_dataclass == set(node_only), '%s: %s is not its node-only keys' % (node, cls.__name__)
+        attribute = '.%s' if node in READ_AS_ATTRIBUTES else "'%s'"
         for key in (set(node_only) | both) - by_dataclass:
-            assert "'~%s'" % key in text or "'%s'" % key in text, 'nodes/%s does not read %s' % (node, key)
+            assert "'~%s'" % key in text or "'%s'" % key in text or attribute % key in text, \
+                'nodes/%s does not read %s' % (node, key)
         for key in both:
             assert "'%s'" % key in closed_loop or "'~%s'" % key in closed_loop, \
                 'closed_loop.py does not read %s/%s' % (node, key)
         for key in node_only:
-            assert "'%s'" % key not in closed_loop and "'~%s'" % key not in closed_loop, \
+            assert "'%s'" % key not in closed_loop and "'~%s'" % key not in closed_loop \
+                and attribute % key not in closed_loop, \
                 '%s/%s is read by closed_loop.py: not node-only' % (node, key)
 
 

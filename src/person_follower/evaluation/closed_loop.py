@@ -6,10 +6,11 @@ config/sim_world.yaml laid over them, as sim.launch does, and the robot profile 
 when one is chosen):
 
     camera frame -> detector (ground_truth: the anonymous boxes, degraded; ssd: the SSD on the
-    rendered image, built from config/person_detector.yaml as nodes/person_detector builds it,
-    composed as the node composes it (perception/detector_flow.NewestFrameDetection): the newest
-    frame whenever the detector is free, each detection taking 1 / ``detector_rate_hz`` of sim time,
-    its boxes carried by the optical flow into the newest frames in between) -> tracker
+    rendered image) and tracker, the node's own steps built from config/person_detector.yaml by the
+    node's builder (detector_config.detection_steps_from_params -> detector_flow.DetectionSteps),
+    scheduled on the stepped clock as the node's threads schedule them (NewestFrameDetection): the
+    newest frame whenever the detector is free, each detection taking 1 / ``detector_rate_hz`` of sim
+    time, its boxes carried by the optical flow into the newest frames in between
     -> HSV identification on the image + depth position in the map -> predictor history
     -> FollowerController (state machine, eq. 9/10, safety) -> Navigator (costmap,
     global planner, DWA) when the controller sends an LPP goal -> (v, w)
@@ -47,8 +48,8 @@ from person_follower.control.interfaces import (NavFeedback, NavStatus, PeopleFr
 from person_follower.evaluation.judge import at_destination, judge_choice, judge_episode
 from person_follower.evaluation.metrics import Choice, EpisodeRecord, LabelledBox
 from person_follower.perception.detector import GroundTruthDetector
-from person_follower.perception.detector_config import (box_flow_from_params, detector_from_params, params_from_config,
-                                                        tracker_from_params)
+from person_follower.perception.detector_config import (detection_steps_from_params, detector_from_params,
+                                                        params_from_config)
 from person_follower.perception.detector_flow import NewestFrameDetection
 from person_follower.perception.identification_config import identification_from_config
 from person_follower.perception.identifier import controller_gates
@@ -150,13 +151,21 @@ class CameraFrame:
     camera_to_map: tuple                # (translation xyz, quaternion xyzw) of the optical frame
 
 
-def build_detector(options, detector_params):
-    """The detector backend of the lockstep pipeline (the one place it is chosen): the SSD as the
-    node builds it from its parameters, or the ground_truth backend with the options' degradations."""
+def episode_detector_params(options, detector_params):
+    """The detector node's parameters for an episode (the one place the backend is chosen): ``ssd`` as
+    configured, or ``ground_truth`` with the evaluation's degradations and the episode's seed in place
+    of the ``gt_*`` keys and ``seed`` (as sim.launch's gt_miss_rate / gt_jitter_px / seed args replace
+    them); the node's other keys (gt_min_visible_fraction, the tracker, the flow) as configured."""
     if options.detector == 'ssd':
-        return detector_from_params(replace(detector_params, backend='ssd'))
-    return GroundTruthDetector(options.detector_miss_rate, options.detector_jitter_px,
-                               options.detector_false_positive_rate, seed=options.seed)
+        return replace(detector_params, backend='ssd')
+    return replace(detector_params, backend='ground_truth', gt_miss_rate=options.detector_miss_rate,
+                   gt_jitter_px=options.detector_jitter_px,
+                   gt_false_positive_rate=options.detector_false_positive_rate, seed=options.seed)
+
+
+def build_detector(options, detector_params):
+    """The episode's detector backend alone, built as the node builds it (detector_from_params)."""
+    return detector_from_params(episode_detector_params(options, detector_params))
 
 
 class StackConfig:
@@ -201,12 +210,11 @@ class FollowerPipeline(Policy):
     def reset(self, setup):
         o = self.options
         self.setup = setup
-        self.detector = build_detector(o, self.config.detector)
-        self.tracker = tracker_from_params(self.config.detector)
         rate = o.detector_rate_hz
-        self.detection = NewestFrameDetection(self.detector, self.tracker, box_flow_from_params(
-            replace(self.config.detector, backend=o.detector)),
-                                              self.config.detector.flow.rate_hz, 1.0 / rate if rate > 0 else 0.0)
+        self.detection = NewestFrameDetection.of(   # the node's steps, on the stepped clock
+            detection_steps_from_params(episode_detector_params(o, self.config.detector)),
+            1.0 / rate if rate > 0 else 0.0)
+        self.detector, self.tracker = self.detection.detector, self.detection.tracker
         self.identifier_params, self.identification = identification_from_config(self.config.identifier)
         self.online = online_predictor_from_params(self.config.predictor)
         occupancy = load_map(setup.map_path)

@@ -2,8 +2,9 @@
 
 ``nodes/person_detector`` reads ``PersonDetectorParams`` with ``read_dataclass(.., rospy.get_param)``; the
 lockstep runner and the benchmarks read the same ``config/person_detector.yaml``
-(``detector_from_config``); both build with ``detector_from_params`` and
-``tracker_from_params``, so the SSD in the loop is the one the node runs.
+(``params_from_config``); the node and the runner both build the whole composition with
+``detection_steps_from_params`` (detector, tracker, box flow and its schedule: DetectionSteps), so the
+detector in the loop is the one the node runs, composed the same way.
 """
 import dataclasses
 import os
@@ -14,7 +15,7 @@ import yaml
 
 from follower_nav.ros_params import Bounds, NonEmpty, OneOf, group, parameter, read_config
 from person_follower.perception.detector import make_detector
-from person_follower.perception.detector_flow import BoxFlow
+from person_follower.perception.detector_flow import BoxFlow, DetectionSteps
 from person_follower.perception.tracker import PersonTracker
 
 PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
@@ -125,6 +126,14 @@ def box_flow_from_params(p):
     for key in ('enabled', 'rate_hz'):
         options.pop(key)
     return BoxFlow(**options)
+
+
+def detection_steps_from_params(p, package_root=PACKAGE_ROOT):
+    """nodes/person_detector's steps (DetectionSteps) from its parameters: the detector, the tracker, the
+    box flow (none for ground_truth or with ~flow/enabled false) and its schedule at ~flow/rate_hz. The node
+    and the lockstep runner (evaluation/closed_loop.py) both build with this."""
+    return DetectionSteps(detector_from_params(p, package_root), tracker_from_params(p), box_flow_from_params(p),
+                          p.flow.rate_hz, lambda: box_flow_from_params(p))
 
 
 def load_config(path=CONFIG_FILE):

@@ -156,56 +156,115 @@ class FlowSchedule:
         self.last_s = float(time_s)
 
 
+class DetectionSteps:
+    """What nodes/person_detector does with a camera frame, in one place for the node and the lockstep
+    runner: ``detect`` (the detector, then the tracker at the frame's time) and, with a ``box_flow``
+    (BoxFlow), ``start_flow`` at a finished detection, ``flow_due`` (the FlowSchedule: whether the
+    newest frame is to be published now) and ``carry`` (the boxes moved into that frame, which counts as
+    published). When the steps run is the caller's: the node calls them from its detector and flow
+    threads on the wall clock, NewestFrameDetection on a clock stepped frame by frame. Built from the
+    node's parameters by ``detector_config.detection_steps_from_params``; ``new_box_flow`` builds the
+    fresh BoxFlow ``restart`` needs (the clock jumped back)."""
+
+    def __init__(self, detector, tracker, box_flow=None, flow_rate_hz=15.0, new_box_flow=None):
+        self.detector = detector
+        self.tracker = tracker
+        self.box_flow = box_flow
+        self.schedule = FlowSchedule(flow_rate_hz)
+        self._new_box_flow = new_box_flow
+
+    @property
+    def flows(self):
+        """Whether the boxes are carried by the flow (else each detected frame is passed on as it is)."""
+        return self.box_flow is not None
+
+    def detect(self, image, time_s):
+        """The tracked boxes (track ids set) of the BGR frame taken at ``time_s``."""
+        return self.tracker.update(self.detector.detect(image), time_s)
+
+    def start_flow(self, grey, time_s, detections):
+        """A finished detection of the grey frame taken at ``time_s``: the flow carries these boxes now."""
+        self.box_flow.start(grey, time_s, detections)
+
+    def flow_due(self, newest_s, new_detection):
+        """Whether the newest frame (taken at ``newest_s``) is to be published now with the carried boxes."""
+        return self.schedule.wanted(newest_s, new_detection, self.box_flow.previous_s)
+
+    def carry(self, grey, time_s):
+        """The boxes carried into the grey frame taken at ``time_s``, which is then the last published."""
+        detections = self.box_flow.carry(grey, time_s)
+        self.schedule.published(time_s)
+        return detections
+
+    def restart(self):
+        """The clock jumped back: a fresh flow and a new order of frames."""
+        if self._new_box_flow is not None:
+            self.box_flow = self._new_box_flow()
+        self.schedule.restart()
+
+
 class NewestFrameDetection:
     """nodes/person_detector's composition for a clock stepped frame by frame (the lockstep runner),
-    without threads: the detector takes the newest frame whenever it is free and is then busy for
-    ``detection_s`` of that clock (the frames arriving meanwhile are not detected); its boxes, tracked at
-    their frame's time, are ready at the first frame at least ``detection_s`` later. With a ``box_flow``
-    (BoxFlow) they are carried into that newest frame and published at once, and the newest frames
-    between detections get the carried boxes at most ``flow_rate_hz`` a second (FlowSchedule), as the
-    node's flow thread does; without one, a detection is passed on with the frame it was detected in.
-    ``detection_s`` 0: every frame is detected and its boxes are ready with it (no latency).
+    without threads, over the node's own steps (DetectionSteps): the detector takes the newest frame
+    whenever it is free and is then busy for ``detection_s`` of that clock (the frames arriving meanwhile
+    are not detected); its boxes, tracked at their frame's time, are ready at the first frame at least
+    ``detection_s`` later. With a box flow they are carried into that newest frame and published at once,
+    and the newest frames between detections get the carried boxes at most ``flow_rate_hz`` a second
+    (FlowSchedule), as the node's flow thread does; without one, a detection is passed on with the frame
+    it was detected in. ``detection_s`` 0: every frame is detected and its boxes are ready with it (no
+    latency). ``NewestFrameDetection.of(steps, detection_s)`` runs given steps (the lockstep runner's, from
+    ``detection_steps_from_params`` as the node's); the constructor builds them from their parts.
 
     ``step(frame, image, time_s)`` takes one camera frame (``frame`` is the caller's record of it,
     handed back with its boxes; ``image`` BGR uint8) and returns [(frame, detections)] to pass on now,
     oldest first (at most two: a late detection without flow, then the newest frame's boxes)."""
 
     def __init__(self, detector, tracker, box_flow=None, flow_rate_hz=15.0, detection_s=0.0):
+        self._begin(DetectionSteps(detector, tracker, box_flow, flow_rate_hz), detection_s)
+
+    @classmethod
+    def of(cls, steps, detection_s=0.0):
+        stage = cls.__new__(cls)
+        stage._begin(steps, detection_s)
+        return stage
+
+    def _begin(self, steps, detection_s):
         if detection_s < 0:
             raise ValueError('detection_s must be >= 0, got %r' % detection_s)
-        self.detector = detector
-        self.tracker = tracker
-        self.box_flow = box_flow
-        self.schedule = FlowSchedule(flow_rate_hz)
+        self.steps = steps
         self.detection_s = float(detection_s)
         self.pending = None         # (frame, grey or None, time_s, detections, ready_s) being detected
         self.detected = 0           # frames through the detector
 
+    detector = property(lambda self: self.steps.detector)
+    tracker = property(lambda self: self.steps.tracker)
+    box_flow = property(lambda self: self.steps.box_flow)
+    schedule = property(lambda self: self.steps.schedule)
+
     def step(self, frame, image, time_s):
         out = []
         new_detection = False
-        grey = None if self.box_flow is None else cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
+        steps = self.steps
+        grey = cv2.cvtColor(image, cv2.COLOR_BGR2GRAY) if steps.flows else None
         if self.pending is not None and time_s >= self.pending[4] - 1e-9:
             new_detection = self._ready(self.pending, out)
             self.pending = None
         if self.pending is None:
-            detections = self.tracker.update(self.detector.detect(image), time_s)
+            detections = steps.detect(image, time_s)
             self.detected += 1
             self.pending = (frame, grey, float(time_s), detections, time_s + self.detection_s)
             if self.detection_s <= 0.0:
                 new_detection = self._ready(self.pending, out) or new_detection
                 self.pending = None
-        if self.box_flow is not None and self.schedule.wanted(time_s, new_detection, self.box_flow.previous_s):
-            carried = self.box_flow.carry(grey, time_s)
-            self.schedule.published(time_s)
-            out.append((frame, carried))
+        if steps.flows and steps.flow_due(time_s, new_detection):
+            out.append((frame, steps.carry(grey, time_s)))
         return out
 
     def _ready(self, pending, out):
         """A finished detection: to the flow (True), or passed on with its own frame (False)."""
         frame, grey, detected_s, detections, _ = pending
-        if self.box_flow is None:
+        if not self.steps.flows:
             out.append((frame, detections))
             return False
-        self.box_flow.start(grey, detected_s, detections)
+        self.steps.start_flow(grey, detected_s, detections)
         return True

@@ -1,0 +1,143 @@
+"""One composition of the detector (issue 15, item 1): nodes/person_detector and the lockstep runner
+(evaluation/closed_loop.py) run the same steps, perception/detector_flow.DetectionSteps, built by the
+same builder from the same parameters (detector_config.detection_steps_from_params); neither runs a
+step itself. The node decides when from its threads, the runner from its stepped clock
+(NewestFrameDetection); test_one_wiring.py checks the keys, test_lockstep_detector.py the schedule."""
+import ast
+import os
+
+import numpy as np
+
+from person_follower.evaluation.closed_loop import FollowerPipeline, PipelineOptions
+from person_follower.perception.detector import Detection, GroundTruthBoxInput
+from person_follower.perception.detector_config import detection_steps_from_params, params_from_config
+from person_follower.perception.detector_flow import DetectionSteps, NewestFrameDetection
+from person_follower.simulation.lockstep import LockstepRunner
+
+from package_files import node_path
+from test_perception_box_flow import crossing
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+CLOSED_LOOP = os.path.join(ROOT, 'src', 'person_follower', 'evaluation', 'closed_loop.py')
+# What only DetectionSteps (and its builder) may do: a call of one of these methods on anything but the
+# steps, or a use of one of these names, is a second composition.
+STEP_METHODS = {'detect', 'carry', 'wanted', 'published'}
+PART_METHODS = {'start', 'restart', 'update'}            # on a flow, schedule or tracker
+PARTS = ('flow', 'schedule', 'tracker')
+STEP_NAMES = {'FlowSchedule', 'BoxFlow', 'PersonTracker', 'tracker_from_params', 'box_flow_from_params'}
+
+
+def source(path):
+    with open(path) as f:
+        return f.read()
+
+
+def steps_done_here(text):
+    """The detection steps the code ``text`` runs itself (not through its ``steps``)."""
+    found = []
+    for node in ast.walk(ast.parse(text)):
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
+            receiver = ast.unparse(node.func.value)
+            if node.func.attr in STEP_METHODS and not receiver.endswith('steps'):
+                found.append('%s.%s()' % (receiver, node.func.attr))
+            value = node.func.value
+            name = value.attr if isinstance(value, ast.Attribute) else value.id if isinstance(value, ast.Name) else ''
+            if node.func.attr in PART_METHODS and any(part in name for part in PARTS):
+                found.append('%s.%s()' % (receiver, node.func.attr))
+        elif isinstance(node, ast.Name) and node.id in STEP_NAMES:
+            found.append(node.id)
+        elif isinstance(node, ast.alias) and node.name in STEP_NAMES:
+            found.append('import ' + node.name)
+    return found
+
+
+def test_neither_the_node_nor_the_runner_runs_a_detection_step_itself():
+    for path in (node_path('person_detector'), CLOSED_LOOP):
+        text = source(path)
+        assert 'detection_steps_from_params(' in text, path
+        assert not steps_done_here(text), '%s runs detection steps itself: %s' % (
+            os.path.basename(path), steps_done_here(text))
+
+
+A_COPY = """
+from person_follower.perception.detector_flow import FlowSchedule
+def work(self, image, t):
+    dets = self.tracker.update(self.detector.detect(image), t)
+    self.box_flow.start(image, t, dets)
+    self.steps.carry(image, t)
+"""
+
+
+def test_the_check_finds_a_copy_of_the_steps():
+    assert sorted(steps_done_here(A_COPY)) == sorted(['import FlowSchedule', 'self.tracker.update()',
+                                                      'self.detector.detect()', 'self.box_flow.start()'])
+
+
+def robot_setup(tmp_path):
+    return LockstepRunner(crossing(tmp_path), None).setup()
+
+
+def state(obj):
+    """An object's attributes, random generators by their state and nested objects by theirs."""
+    out = {}
+    for key, value in vars(obj).items():
+        if isinstance(value, np.random.Generator):
+            value = value.bit_generator.state
+        elif hasattr(value, '__dict__') and not callable(value):
+            value = (type(value).__name__, state(value))
+        elif callable(value):
+            value = type(value).__name__
+        out[key] = value
+    return out
+
+
+def test_the_runner_s_ground_truth_steps_are_the_node_s_under_sim_launch(tmp_path):
+    runner = FollowerPipeline(PipelineOptions())       # 2 px jitter, seed 0: sim.launch's gt_jitter_px, seed
+    runner.reset(robot_setup(tmp_path))
+    node = detection_steps_from_params(params_from_config(backend='ground_truth', gt_jitter_px=2.0))
+    steps = runner.detection.steps
+    assert steps.__class__ is DetectionSteps and runner.detection.__class__ is NewestFrameDetection
+    assert state(steps.detector) == state(node.detector) and state(steps.tracker) == state(node.tracker)
+    assert steps.box_flow is None and node.box_flow is None
+    # The same boxes in, the same tracked boxes out, frame after frame.
+    image = np.zeros((480, 640, 3), np.uint8)
+    for k in range(20):
+        truth = [GroundTruthBoxInput(100 + 3 * k, 120, 180 + 3 * k, 400, 1.0),
+                 GroundTruthBoxInput(400, 100, 470, 380, 0.9)]
+        for s in (steps, node):
+            s.detector.set_ground_truth(truth)
+        a, b = steps.detect(image, 0.04 * k), node.detect(image, 0.04 * k)
+        assert [vars(d) for d in a] == [vars(d) for d in b]
+
+
+def test_the_runner_s_ssd_steps_are_the_node_s(tmp_path):
+    runner = FollowerPipeline(PipelineOptions(detector='ssd', detector_rate_hz=10.0))
+    runner.reset(robot_setup(tmp_path))
+    node = detection_steps_from_params(params_from_config(backend='ssd'))
+    steps = runner.detection.steps
+    assert steps.detector.__class__ is node.detector.__class__
+    assert steps.detector.score_threshold == node.detector.score_threshold
+    assert state(steps.tracker) == state(node.tracker) and state(steps.box_flow) == state(node.box_flow)
+    assert steps.schedule.period_s == node.schedule.period_s
+    steps.restart()                                     # the clock jumped back: a fresh flow, as the node's
+    assert steps.box_flow is not node.box_flow and state(steps.box_flow) == state(node.box_flow)
+
+
+def test_the_steps_carry_a_detection_into_a_newer_frame_on_schedule():
+    class Fixed:
+        def detect(self, image):
+            return [Detection(300, 200, 340, 300, 0.9)]
+    from person_follower.perception.detector_flow import BoxFlow
+    from person_follower.perception.tracker import PersonTracker
+    steps = DetectionSteps(Fixed(), PersonTracker(), BoxFlow(), flow_rate_hz=10.0)
+    rng = np.random.default_rng(1)
+    grey = (rng.random((480, 640)) * 255).astype(np.uint8)
+    detections = steps.detect(np.dstack([grey] * 3), 0.0)
+    assert detections[0].track_id is not None
+    steps.start_flow(grey, 0.0, detections)
+    assert steps.flow_due(0.0, True)
+    carried = steps.carry(np.roll(grey, 4, axis=1), 0.0)
+    assert [(d.u_min, d.v_min) for d in carried] == [(300, 200)]        # the key frame itself
+    assert not steps.flow_due(0.05, False) and steps.flow_due(0.1, False)   # 10 a second
+    moved = steps.carry(np.roll(grey, 4, axis=1), 0.1)
+    assert len(moved) == 1 and abs(moved[0].u_min - 304) <= 1
