@@ -2,6 +2,7 @@
 config/*.yaml comment documents is the range the node enforces, and the YAML's values are
 the dataclass's defaults."""
 import os
+import re
 import sys
 
 import pytest
@@ -259,3 +260,58 @@ def test_localizer_yaml_documents_the_rules_of_the_filter():
         read_dataclass(LocalizationParams, dict_getter({'min_particles': 3000}))
     with pytest.raises(ParamError, match=r"~laser_model_type = 'beam' must be one of"):
         read_dataclass(LocalizationParams, dict_getter({'laser_model_type': 'beam'}))
+
+
+ALL_NODES = ('person_detector', 'target_identifier', 'trajectory_predictor', 'follower_controller', 'simulator',
+             'episode_recorder', 'map_server', 'localizer', 'move_base', 'cmd_vel_mux')
+# Nodes whose log line takes the node's name from the ParamError itself (the reader puts it there).
+NAMED_BY_THE_READER = {'trajectory_predictor': ('prediction/online.py', "ParamError('%s: %s (see config/")}
+
+
+def fatal_handlers(text):
+    """The except clauses of ``text`` that catch ParamError (or a base of it) and call rospy.logfatal:
+    [(names of the caught classes, logfatal's arguments as source, the sys.exit code or None)]."""
+    import ast
+    out = []
+    for node in ast.walk(ast.parse(text)):
+        if not isinstance(node, ast.ExceptHandler) or node.type is None:
+            continue
+        caught = {ast.unparse(t) for t in (node.type.elts if isinstance(node.type, ast.Tuple) else [node.type])}
+        if not caught & {'ParamError', 'ValueError', 'Exception'}:
+            continue
+        fatal, code = None, None
+        for inner in ast.walk(ast.Module(body=node.body, type_ignores=[])):
+            if isinstance(inner, ast.Call) and ast.unparse(inner.func) == 'rospy.logfatal':
+                fatal = [ast.unparse(a) for a in inner.args]
+            if isinstance(inner, ast.Call) and ast.unparse(inner.func) == 'sys.exit' and inner.args:
+                code = ast.unparse(inner.args[0])
+        if fatal is not None:
+            out.append((caught, fatal, code))
+    return out
+
+
+@pytest.mark.parametrize('node', ALL_NODES)
+def test_bad_configuration_stops_every_node_with_status_2_naming_it(node):
+    """One error class (ParamError, a ValueError) names the parameter and the rule; every node's handler
+    logs it after the node's name and exits with 2."""
+    with open(node_path(node)) as f:
+        text = f.read()
+    handlers = [h for h in fatal_handlers(text) if h[1] and h[2] == '2']
+    assert handlers, 'nodes/%s: no handler of ParamError that logs and exits with 2' % node
+    name_constants = dict(re.findall(r"^(\w+) = '(\w+)'$", text, re.M))
+    for caught, fatal, _ in handlers:
+        first = fatal[0]
+        named = first.strip('\'"').startswith(node + ':') or (
+            first.strip('\'"').startswith('%s:') and name_constants.get(fatal[1]) == node)
+        if not named and node in NAMED_BY_THE_READER:
+            module, text_of_the_reader = NAMED_BY_THE_READER[node]
+            with open(os.path.join(ROOT, 'src', 'person_follower', module)) as f:
+                named = text_of_the_reader in f.read()
+        assert named, 'nodes/%s: %s logged without the node name (%s)' % (node, sorted(caught), ', '.join(fatal))
+
+
+def test_the_error_names_the_parameter_and_the_rule():
+    with pytest.raises(ParamError) as error:
+        read_dataclass(PersonDetectorParams, dict_getter({'tracker': {'alpha': 0.0}}))
+    assert str(error.value) == 'parameter ~tracker/alpha = 0.0 must be in (0, 1]'
+    assert issubclass(ParamError, ValueError)

@@ -244,19 +244,22 @@ def test_from_rest_in_the_lab_door_it_drives_instead_of_standing():
     assert status == LocalStatus.OK and v == 0.0
 
 
+def door_jamb():
+    """The recorded doorway (test/unit/data/dwa_door_jamb.json) and a planner with the natural-walker
+    profile it ran with (move_base.yaml with its overlay): (case, params, planner, obstacles, plan)."""
+    with open(os.path.join(ROOT, 'test', 'unit', 'data', 'dwa_door_jamb.json')) as f:
+        case = json.load(f)
+    params = replace(move_base_local_planner_params(), max_vel_x=1.4, max_vel_theta=2.0, acc_lim_x=1.2,
+                     lookahead_m=2.3)
+    return case, params, DWAPlanner(params), np.array(case['obstacles']), np.array(case['plan'])
+
+
 def test_just_outside_the_padding_at_a_jamb_it_turns_away_and_drives_round_it():
     # Recorded (test/unit/data/dwa_door_jamb.json): at rest in a doorway, 0.309 m from the jamb's
     # corner (9 mm outside 0.25 + 0.05), facing the goal beyond the jamb (33 deg left). Every
     # forward arc comes closer to the jamb, and the robot, outside the padding, turned on the spot
     # to face the goal and stood there for 6 s until move_base's recovery.
-    with open(os.path.join(ROOT, 'test', 'unit', 'data', 'dwa_door_jamb.json')) as f:
-        case = json.load(f)
-    # The natural-walker profile it ran with (move_base.yaml with its overlay).
-    params = replace(move_base_local_planner_params(), max_vel_x=1.4, max_vel_theta=2.0, acc_lim_x=1.2,
-                     lookahead_m=2.3)
-    planner = DWAPlanner(params)
-    obstacles = np.array(case['obstacles'])
-    plan = np.array(case['plan'])
+    case, params, planner, obstacles, plan = door_jamb()
     pose, velocity = tuple(case['pose']), tuple(case['velocity'])
     start_to_goal = math.dist(pose[:2], plan[-1, :2])
     closest = np.inf
@@ -275,13 +278,7 @@ def test_round_a_jamb_the_local_goal_is_the_farthest_plan_point_in_sight():
     # facing its goal beyond it (30 deg left), with the natural profile's 2.3 m lookahead: the plan
     # point 2.3 m ahead lies behind the jamb. Scored by the distance to that point, standing still
     # beat every forward arc and the robot stood 6 s (paper_two_corners, lop_search/lr, episode 4).
-    with open(os.path.join(ROOT, 'test', 'unit', 'data', 'dwa_door_jamb.json')) as f:
-        case = json.load(f)
-    params = replace(move_base_local_planner_params(), max_vel_x=1.4, max_vel_theta=2.0, acc_lim_x=1.2,
-                     lookahead_m=2.3)
-    planner = DWAPlanner(params)
-    obstacles = np.array(case['obstacles'])
-    plan = np.array(case['plan'])
+    case, params, planner, obstacles, plan = door_jamb()
     pose, velocity = (4.29, 0.22, math.radians(30.0)), (0.0, 0.0)
     _, local_goal = planner._local_path(plan[:, :2], pose[:2], cKDTree(obstacles))
     # The local goal is in sight: the footprint clears the jamb all along the way to it.
