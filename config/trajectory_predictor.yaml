@@ -61,7 +61,9 @@ belief:                            # -, any: parameters of the belief predictor 
   dead_end_stop_probability: 0.8   # -, [0, 1]: a particle stuck against a wall with the free space going on nowhere within 90 deg of its heading (a corridor's end, a room's far corner) stops there with this chance (the walker reached where it went); else it turns round
   opening_lookback_m: 1.0          # m, >= 0: at the loss, an opening beside the target that was not beside it somewhere on its last this many metres is still appearing (it may turn in)
   detection_probability: 0.85      # -, [0, 1]: a target in the camera's view is found with this chance (the weight of what was seen drops by it)
-  fov_margin_rad: 0.05             # rad, >= 0: a person this close to the image's edge is not counted as seen
+  fov_margin_rad: 0.05             # rad, >= 0: a viewpoint's look covers the field of view less this at each edge
+  person_height_max_m: 1.95        # m, > 0: the tallest person looked for (adults up to about the 99th percentile): nearer than where such a head leaves the image (from the camera's fy, cy and height), a frame refutes nothing
+  person_half_width_m: 0.25        # m, >= 0: half a person's body width: a person not whole inside the image's columns is not counted as seen
   occlusion_margin_m: 0.1          # m, >= 0: a person must stand this far in front of the surface a column saw
   unidentified_person_radius_m: 0.6   # m, >= 0: round a person the frame showed but the identifier did not take for the target (perhaps the target, unrecognised), the frame refutes nothing
   min_range_m: 0.5                 # m, >= 0: the camera finds people from this depth
@@ -71,7 +73,12 @@ belief:                            # -, any: parameters of the belief predictor 
   forecast_horizon_s: 8.0          # s, > 0: how far ahead viewpoints look at the belief
   forecast_period_s: 0.5           # s, > 0: spacing of the forecast snapshots
   forecast_step_s: 0.25            # s, > 0: longest step of a forecast's walk
-  exhausted_evidence: 0.02         # -, [0, 1]: with less of the seeded belief left unrefuted, the belief gives no prediction
+  exhausted_evidence: 0.02         # -, [0, 1]: with less of the seeded belief left unrefuted, the belief is re-seeded (max_reseeds times, then it gives no prediction)
+  max_reseeds: 3                   # -, [0, 100]: re-seeds of an exhausted belief in one loss, from the last observed position with the spreads below
+  reseed_any_heading_fraction: 0.5 # -, [0, 1]: re-seed: particles with any heading
+  reseed_heading_std_rad: 0.8      # rad, >= 0: re-seed: spread of the others' heading round the track's
+  reseed_speed_std_fraction: 0.4   # -, >= 0: re-seed: spread of the speed round the track's (walking_speed_mps for a standing track)
+  reseed_stop_fraction: 0.5        # -, [0, 1]: re-seed: particles that stopped at a time drawn uniformly since the loss
   loss_settle_s: 0.3               # s, >= 0: frames this soon after the last sighting (the follower's lost_timeout_s) thin the seed but are not evidence against it (the target was lost because it went out of view)
   robot_speed_mps: 0.5             # m/s, > 0: the robot's travel speed, for a viewpoint's travel time
   robot_turn_radps: 0.8            # rad/s, > 0: the robot's turn rate, for the time to look the right way

@@ -9,8 +9,8 @@ import yaml
 from follower_nav.map_io import FREE, OCCUPIED, OccupancyMap, load_map
 from person_follower.prediction import make_predictor
 from person_follower.prediction.belief import (BeliefParams, BeliefPredictor, CameraView, TargetBelief,
-                                               WalkableSpace, seed_heading, track_velocity,
-                                               view_from_depth_image)
+                                               WalkableSpace, identification_near_m, seed_heading,
+                                               track_velocity, view_from_camera, view_from_depth_image)
 from person_follower.prediction.online import online_predictor_from_config
 from person_follower.prediction.viewpoints import ViewpointPlanner
 
@@ -38,7 +38,7 @@ def test_a_view_sees_inside_its_field_depth_range_and_in_front_of_what_it_hit():
     bearings = np.linspace(-0.5, 0.5, 11)
     depths = np.where(bearings > 0.2, 2.0, 5.0)
     view = CameraView(0.0, (0.0, 0.0), 0.0, bearings, depths)
-    params = BeliefParams()        # range 0.5 .. 7 m, 0.1 m in front of the surface, 0.05 rad from the edge
+    params = BeliefParams()        # range 0.5 .. 7 m, 0.1 m in front of the surface, the body (0.25 m) inside
     points = np.array([
         [3.0, 0.0],      # straight ahead, 3 m < 5 m - 0.1: seen
         [6.0, 0.0],      # behind the surface at 5 m: not seen
@@ -47,7 +47,7 @@ def test_a_view_sees_inside_its_field_depth_range_and_in_front_of_what_it_hit():
         [-1.0, 0.0],     # behind the camera
         [1.0, 1.0],      # bearing 0.79 rad, outside the 0.5 rad half field of view
         [0.3, 0.0],      # closer than the 0.5 m minimum
-        [1.0, -0.53],    # bearing -0.49 rad: inside the field but within 0.05 rad of its edge
+        [1.0, -0.53],    # bearing -0.49 rad: inside the field, but half the body (0.24 rad at 1 m) outside it
     ])
     assert view.seen(points, params).tolist() == [True, False, False, True, False, False, False, False]
 
@@ -251,8 +251,9 @@ def test_what_the_camera_saw_loses_weight_by_the_detection_probability():
 
 
 def test_frames_that_keep_seeing_nothing_refute_the_belief():
+    # Without re-seeds (max_reseeds 0) an exhausted belief is refuted: no prediction.
     times, positions = straight_walk((0.0, 0.0), (0.5, 0.0))
-    predictor = BeliefPredictor(num_predicted=20, belief=dict(num_particles=500, **QUIET))
+    predictor = BeliefPredictor(num_predicted=20, belief=dict(num_particles=500, max_reseeds=0, **QUIET))
     occupancy_map = OccupancyMap(np.full((200, 200), FREE, dtype=np.int8), 0.1, (-10.0, -10.0, 0.0))
     assert predictor.start(times, positions, occupancy_map)
     t = times[-1]
@@ -513,3 +514,111 @@ def test_a_walker_at_the_outer_corner_of_a_turn_does_not_stop():
     belief.seed(times, positions)
     belief.advance(times[-1] + 3.0)
     assert np.mean(belief.speed > 0.5) > 0.9           # slid along or turned: still walking
+
+
+# ---------------------------------------------------------------------------------- issue 12 (a): what the camera could not have seen
+# The simulator's camera (config/simulator.yaml): 640 x 480, 60 deg across, so fx = fy = 320 / tan(30 deg).
+FY_PX = 320.0 / math.tan(math.radians(30.0))
+CY_PX = 240.0
+CAMERA_HEIGHT_M = 1.47
+
+
+def test_the_near_limit_is_where_the_tallest_head_leaves_the_image():
+    # (1.95 - 1.47) m * 554.3 px / 240 px = 1.11 m; a 1.75 m person's head leaves it at 0.65 m.
+    assert identification_near_m(FY_PX, CY_PX, CAMERA_HEIGHT_M, 1.95) == pytest.approx(1.1085, abs=1e-3)
+    assert identification_near_m(FY_PX, CY_PX, CAMERA_HEIGHT_M, 1.75) == pytest.approx(0.6466, abs=1e-3)
+    assert identification_near_m(FY_PX, CY_PX, 2.2, 1.95) == 0.0                  # a camera above every head
+    assert identification_near_m(float('nan'), CY_PX, CAMERA_HEIGHT_M, 1.95) == 0.0   # unknown: no limit
+
+
+def test_a_person_too_near_for_the_whole_head_is_not_seen():
+    # stop_past_corner episode 4 (seed 1, session 9): the target stood 0.65-0.8 m in front of the camera,
+    # the identifier did not identify it, and the belief counted those frames as having seen the spot
+    # (min_range_m 0.5 m): its evidence fell from 0.49 to 0.14. The box is cut by the image's top there.
+    view = CameraView(0.0, (0.0, 0.0), 0.0, np.linspace(-0.5, 0.5, 41), np.full(41, np.inf),
+                      fy_px=FY_PX, cy_px=CY_PX, camera_height_m=CAMERA_HEIGHT_M)
+    params = BeliefParams()
+    assert view.near_m(params) == pytest.approx(1.1085, abs=1e-3)
+    seen = view.seen(np.array([[0.65, 0.0], [0.8, 0.0], [1.05, 0.0], [1.2, 0.0], [3.0, 0.0]]), params)
+    assert seen.tolist() == [False, False, False, True, True]
+
+
+def test_a_person_cut_by_the_image_side_is_not_seen():
+    # Bearing 0.40 rad at 1.5 m: the centre is inside the 0.5 rad half field, the body's far side
+    # (0.25 m, 0.165 rad) is not. At 6 m the body is 0.04 rad wide: seen.
+    view = CameraView(0.0, (0.0, 0.0), 0.0, np.linspace(-0.5, 0.5, 41), np.full(41, np.inf))
+    points = np.array([[1.5, 1.5 * math.tan(0.40)], [6.0, 6.0 * math.tan(0.40)]])
+    assert view.seen(points, BeliefParams()).tolist() == [False, True]
+
+
+def test_the_camera_height_comes_from_its_pose_in_the_map():
+    depth = np.full((480, 640), 3.0, dtype=np.float32)
+    # An optical frame looking along the map's +x (z forward, x right, y down), 1.47 m above the floor.
+    q = (-0.5, 0.5, -0.5, 0.5)
+    view = view_from_camera(0.0, depth, FY_PX, 320.0, CY_PX, (1.0, 2.0, CAMERA_HEIGHT_M), q, fy=FY_PX)
+    assert abs(view.yaw_rad) < 1e-6 and view.camera_height_m == pytest.approx(CAMERA_HEIGHT_M)
+    assert view.near_m(BeliefParams()) == pytest.approx(1.1085, abs=1e-3)
+
+
+def test_a_viewpoint_gets_no_credit_for_floor_nearer_than_the_near_limit(t_junction):
+    # The mass 0.8 m up the left branch from the junction: turning there to look at it would be cut
+    # off by the image's top (near limit 1.11 m); a viewpoint farther back gets the credit.
+    planner = ViewpointPlanner(BeliefParams(), t_junction)
+    snapshots_s = np.arange(0.0, 10.01, 0.5)
+    mass_xy = np.column_stack([np.full(100, 11.0), np.linspace(0.7, 0.9, 100)])
+    snapshots = np.repeat(mass_xy[None], len(snapshots_s), axis=0)
+    view = CameraView(0.0, (11.0, 0.0), 0.0, np.linspace(-0.5, 0.5, 41), np.full(41, np.inf))
+    near, _ = planner.choose(np.array([11.0, 0.0]), 0.0, 0.0, snapshots_s, snapshots, view, near_m=0.5)
+    assert near is not None and near.travel_s == 0.0          # without the limit: turn on the spot
+    best, ranked = planner.choose(np.array([11.0, 0.0]), 0.0, 0.0, snapshots_s, snapshots, view, near_m=1.11)
+    assert best is None or all(math.dist(v.xy, (11.0, 0.8)) >= 1.11 for v in ranked)
+
+
+# ---------------------------------------------------------------------------------- issue 12 (a): a collapsed belief
+def exhaust(predictor, t, frames=40):
+    for k in range(frames):    # a camera right behind the target, seeing all of it, frame after frame
+        t += 0.04
+        predictor.observe_unseen(CameraView(t, (predictor.belief.mean()[0] - 2.0, 0.0), 0.0,
+                                            np.linspace(-0.5, 0.5, 21), np.full(21, np.inf)))
+    return t
+
+
+def test_an_exhausted_belief_is_reseeded_round_the_last_track_not_refuted():
+    times, positions = straight_walk((0.0, 0.0), (0.5, 0.0))
+    predictor = BeliefPredictor(num_predicted=20, belief=dict(num_particles=500, **QUIET))
+    occupancy_map = OccupancyMap(np.full((200, 200), FREE, dtype=np.int8), 0.1, (-10.0, -10.0, 0.0))
+    assert predictor.start(times, positions, occupancy_map)
+    t = exhaust(predictor, times[-1])
+    assert predictor.belief.exhausted
+    result = predictor.online_result(t)
+    assert result.success and 're-seeded (1 of 3)' in result.reason
+    belief = predictor.belief
+    assert belief.reseeds == 1 and belief.evidence == 1.0
+    # Spread over where the target could have walked in the 1.6 s since: every direction, every distance.
+    d = np.hypot(*(belief.xy - belief.last_seen_xy).T)
+    assert np.quantile(d, 0.1) < 0.3 and np.quantile(d, 0.9) > 0.5 and d.max() < 3.0
+    behind = belief.xy[:, 0] < belief.last_seen_xy[0] - 0.2
+    assert 0.1 < np.mean(behind) < 0.5
+    # Exhausted again (here by fiat: the evidence set below exhausted_evidence), up to max_reseeds (3)
+    # times it is re-seeded, then refuted.
+    for k in range(2, 5):
+        belief.log_evidence = math.log(0.5 * belief.params.exhausted_evidence)
+        t += 0.5
+        result = predictor.online_result(t)
+        assert result.success == (k <= 3) and belief.reseeds == min(k, 3)
+    assert not result.success and 'refuted' in result.reason and 're-seeded 3 times' in result.reason
+
+
+def test_the_reseed_walks_the_map_not_through_walls(t_junction):
+    # Lost walking up the stem towards the junction; re-seeded 4 s later: inside walkable space only,
+    # up both branches and back down the stem, some stopped on the way.
+    times, positions = straight_walk((6.0, 0.0), (1.0, 0.0), samples=30)
+    belief = TargetBelief(BeliefParams(num_particles=1000), WalkableSpace(t_junction, 0.2, 3.0),
+                          np.random.default_rng(1))
+    belief.seed(times, positions)
+    belief.reseed(times[-1] + 4.0)
+    assert belief.time_s == pytest.approx(times[-1] + 4.0)
+    assert np.all(belief.space.is_walkable(belief.xy))
+    assert np.mean(belief.xy[:, 1] > 1.5) > 0.05 and np.mean(belief.xy[:, 1] < -1.5) > 0.05
+    assert np.mean(belief.xy[:, 0] < belief.last_seen_xy[0] - 0.5) > 0.05
+    assert np.mean(belief.walk_speed == 0.0) > 0.3

@@ -214,3 +214,19 @@ def test_a_viewpoint_looking_at_the_lop_goes_to_the_lop_by_eq_10_first():
     assert on_lost((5.12, 0.12), 160.0).state == State.LPP        # looking into a side room
     assert on_lost((5.6, -1.4), 86.0).state == State.LPP          # 3.14 m short of the LOP
     assert strategy.lop_look_distance_m == 3.0 and strategy.lop_look_angle_rad == 0.5
+
+
+def test_searching_after_the_belief_drives_on_not_spinning_in_place():
+    # Issue 12 (b): SEARCHING after a refuted belief turned in place until the search timed out
+    # (paper_distractors episode 18 on c5d5690): the belief strategy inherited the paper's `rotate`
+    # search, which never leaves the spot the camera has already seen all round. It searches as the
+    # previous work [7] does (`random`: turn, then drive a leg), which moves the camera to new places.
+    refuted = lambda now_s, k: viewpoint()(now_s, k) if k < 1 else Prediction.failure(  # noqa: E731
+        now_s, 'belief refuted: the camera saw 99 % of it without the target')
+    rig = Rig(refuted, viewpoint_period_s=0.4)
+    lost(rig)
+    out = rig.step(n=5)
+    assert out.state == State.SEARCHING and rig.controller.search_mode == 'random'
+    searching = [rig.step() for _ in range(100)]          # 10 s
+    assert all(o.state == State.SEARCHING for o in searching)
+    assert max(o.cmd_v_mps for o in searching) > 0.2      # it drives a leg

@@ -132,8 +132,11 @@ class BeliefStrategy(RecoveryStrategy):
     (what the camera saw on the way has thinned the belief), up to max_viewpoints, then
     searching. A failed prediction (no belief, or one the camera has refuted) falls back
     to the paper's LOP, then searching; refuted on the way to a viewpoint, the controller
-    drops the viewpoint and searches at once (a slow answer is no verdict)."""
+    drops the viewpoint and searches at once (a slow answer is no verdict). It searches as the
+    previous work [7] does (`random`: turn, then drive a leg): the paper's rotation in place, turning
+    where the camera has already looked all round, never ended (issue 12 (b))."""
     name = 'belief'
+    search_mode = 'random'
     # The belief's first viewpoint this close to the LOP: drive to the LOP by eq. 10 first. The
     # belief agrees the LOP is where to look from, and eq. 10 gets there and turns the camera
     # down the target's way faster than a navigation goal (paper_single_corner: the LOP found

@@ -75,6 +75,8 @@ class BeliefParams:
     dead_end_stop_probability: float = parameter(0.8, '-', UNIT)
     detection_probability: float = parameter(0.85, '-', UNIT)
     fov_margin_rad: float = parameter(0.05, 'rad', NON_NEGATIVE)
+    person_height_max_m: float = parameter(1.95, 'm', POSITIVE)
+    person_half_width_m: float = parameter(0.25, 'm', NON_NEGATIVE)
     occlusion_margin_m: float = parameter(0.1, 'm', NON_NEGATIVE)
     unidentified_person_radius_m: float = parameter(0.6, 'm', NON_NEGATIVE)
     min_range_m: float = parameter(0.5, 'm', NON_NEGATIVE)
@@ -85,6 +87,11 @@ class BeliefParams:
     forecast_period_s: float = parameter(0.5, 's', POSITIVE)
     forecast_step_s: float = parameter(0.25, 's', POSITIVE)
     exhausted_evidence: float = parameter(0.02, '-', UNIT)
+    max_reseeds: int = parameter(3, '-', Bounds(0, 100))
+    reseed_any_heading_fraction: float = parameter(0.5, '-', UNIT)
+    reseed_heading_std_rad: float = parameter(0.8, 'rad', NON_NEGATIVE)
+    reseed_speed_std_fraction: float = parameter(0.4, '-', NON_NEGATIVE)
+    reseed_stop_fraction: float = parameter(0.5, '-', UNIT)
     loss_settle_s: float = parameter(0.3, 's', NON_NEGATIVE)
     # viewpoints
     robot_speed_mps: float = parameter(0.5, 'm/s', POSITIVE)
@@ -120,16 +127,18 @@ class BeliefParams:
                      'forecast_step_s',
                      'robot_speed_mps', 'robot_turn_radps', 'graph_resolution_m', 'candidate_spacing_m',
                      'max_travel_m', 'bin_cell_m', 'camera_fov_rad', 'viewpoint_overhead_s',
-                     'near_last_seen_radius_m', 'walking_speed_mps', 'release_distance_m'):
+                     'near_last_seen_radius_m', 'walking_speed_mps', 'release_distance_m', 'person_height_max_m'):
             need(name, getattr(self, name) > 0, '> 0')
         for name in ('seed_position_std_m', 'seed_heading_std_rad', 'seed_speed_std_fraction',
                      'heading_diffusion_rad', 'speed_diffusion_mps', 'body_clearance_m', 'fov_margin_rad',
                      'occlusion_margin_m', 'min_range_m', 'robot_clearance_m', 'viewpoint_clearance_m',
                      'standing_speed_mps', 'opening_lookback_m', 'unidentified_person_radius_m', 'loss_settle_s',
-                     'seed'):
+                     'seed', 'person_half_width_m', 'max_reseeds', 'reseed_heading_std_rad',
+                     'reseed_speed_std_fraction'):
             need(name, getattr(self, name) >= 0, '>= 0')
         for name in ('random_heading_fraction', 'stop_fraction', 'branch_probability', 'detection_probability',
-                     'resample_fraction', 'exhausted_evidence', 'dead_end_stop_probability'):
+                     'resample_fraction', 'exhausted_evidence', 'dead_end_stop_probability',
+                     'reseed_any_heading_fraction', 'reseed_stop_fraction'):
             need(name, 0.0 <= getattr(self, name) <= 1.0, 'in [0, 1]')
         need('random_heading_fraction', self.random_heading_fraction + self.stop_fraction <= 1.0,
              'such that random_heading_fraction + stop_fraction <= 1')
@@ -272,6 +281,11 @@ class CameraView:
     where it saw nothing within the camera's range. ``people_xy`` (p, 2): where the frame
     showed people the identifier did not take for the target (bystanders, or the target
     not recognised in this frame): the frame proves nothing round them.
+    ``fy_px``, ``cy_px``, ``camera_height_m``: the camera's vertical focal length and
+    principal row and its optical centre's height above the floor (NaN: unknown), which
+    give the nearest depth at which a standing person's head is inside the image
+    (``identification_near_m``): nearer, the box is cut by the image's top and the frame
+    proves nothing there.
     """
     stamp_s: float
     origin_xy: tuple
@@ -279,6 +293,9 @@ class CameraView:
     bearings_rad: np.ndarray
     depths_m: np.ndarray
     people_xy: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    fy_px: float = float('nan')
+    cy_px: float = float('nan')
+    camera_height_m: float = float('nan')
 
     def __post_init__(self):
         self.bearings_rad = np.asarray(self.bearings_rad, dtype=float).reshape(-1)
@@ -296,19 +313,28 @@ class CameraView:
                 and math.isfinite(self.yaw_rad)):
             raise ValueError('camera view pose or stamp is not finite')
 
+    def near_m(self, params):
+        """Nearest forward depth (m) at which this frame would have shown a standing person whole enough to
+        identify: the depth camera's own minimum, or, farther, where the tallest person's head leaves the image."""
+        return max(params.min_range_m, identification_near_m(self.fy_px, self.cy_px, self.camera_height_m,
+                                                             params.person_height_max_m))
+
     def seen(self, xy, params):
-        """Boolean per point (N, 2): a person standing there would have been in this frame."""
+        """Boolean per point (N, 2): a person standing there would have been in this frame, whole: its body's
+        width (person_half_width_m each side) inside the image's columns, its head below the image's top
+        (near_m), within the depth range and in front of the surface its column saw."""
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
         c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
         rel = xy - np.asarray(self.origin_xy, dtype=float)
         forward = rel[:, 0] * c + rel[:, 1] * s
         left = -rel[:, 0] * s + rel[:, 1] * c
         bearing = np.arctan2(left, forward)
-        lo = self.bearings_rad[0] + params.fov_margin_rad
-        hi = self.bearings_rad[-1] - params.fov_margin_rad
-        in_view = (forward > 0) & (bearing >= lo) & (bearing <= hi)
+        # Half the body's angular width at its depth: a person whose box the image's side cuts is not
+        # there whole (the identifier sees a sliver, or nothing).
+        half = np.arctan2(params.person_half_width_m, np.maximum(forward, 1e-6))
+        in_view = (forward > 0) & (bearing - half >= self.bearings_rad[0]) & (bearing + half <= self.bearings_rad[-1])
         column = np.clip(np.searchsorted(self.bearings_rad, bearing), 0, self.bearings_rad.size - 1)
-        in_range = (forward >= params.min_range_m) & (forward <= params.max_range_m)
+        in_range = (forward >= self.near_m(params)) & (forward <= params.max_range_m)
         unoccluded = forward <= self.depths_m[column] - params.occlusion_margin_m
         seen = in_view & in_range & unoccluded
         if self.people_xy.size:
@@ -320,14 +346,28 @@ class CameraView:
         return seen
 
 
+def identification_near_m(fy_px, cy_px, camera_height_m, person_height_m):
+    """Nearest forward depth (m) at which the top of a person person_height_m tall, standing on the floor, is
+    inside the image of a horizontal camera camera_height_m above the floor (row cy_px - fy_px * (person
+    - camera) / depth >= 0); 0 when the camera is above the head or a value is unknown (NaN).
+
+    Nearer, the person's box is cut by the image's top: the detector and identifier see a torso without a
+    head (stop_past_corner episode 4: the target 0.65-0.8 m from the camera was not identified)."""
+    values = (fy_px, cy_px, camera_height_m, person_height_m)
+    if not all(math.isfinite(v) for v in values) or cy_px <= 0 or fy_px <= 0:
+        return 0.0
+    return max(0.0, person_height_m - camera_height_m) * fy_px / cy_px
+
+
 def view_from_depth_image(stamp_s, depth_m, fx, cx, cy, origin_xy, yaw_rad, band_rows=10, column_step=4,
-                          people_xy=()):
+                          people_xy=(), fy=None, camera_height_m=float('nan')):
     """A CameraView from a depth image (metres, NaN/0 invalid) and the camera's pose in the map.
 
     The horizon band (rows cy +- band_rows, where a standing person's chest and head
     are for a camera at head height) gives each column's first surface: the band's
     median of the valid depths; a column with no valid depth in the band saw nothing
-    within range (inf). ``yaw_rad`` is the optical axis's heading in the map.
+    within range (inf). ``yaw_rad`` is the optical axis's heading in the map; ``fy`` (fx when not
+    given) and ``camera_height_m`` give the view its near limit (CameraView.near_m).
     """
     depth = np.asarray(depth_m, dtype=np.float32)
     if depth.ndim != 2 or depth.size == 0:
@@ -344,7 +384,8 @@ def view_from_depth_image(stamp_s, depth_m, fx, cx, cy, origin_xy, yaw_rad, band
         depths[valid] = np.nanmedian(band[:, valid], axis=0)
     bearings = np.arctan2(cx - columns.astype(float), fx)
     return CameraView(stamp_s, (float(origin_xy[0]), float(origin_xy[1])), float(yaw_rad),
-                      bearings[::-1], depths[::-1], np.asarray(people_xy, dtype=float).reshape(-1, 2))
+                      bearings[::-1], depths[::-1], np.asarray(people_xy, dtype=float).reshape(-1, 2),
+                      float(fx if fy is None else fy), float(cy), float(camera_height_m))
 
 
 def optical_axis_yaw(quaternion_xyzw):
@@ -359,15 +400,16 @@ def optical_axis_yaw(quaternion_xyzw):
 
 
 def view_from_camera(stamp_s, depth_m, fx, cx, cy, translation, quaternion_xyzw, band_rows=10, column_step=4,
-                     people_xy=()):
+                     people_xy=(), fy=None, floor_z_m=0.0):
     """A CameraView from a depth image and the optical frame's pose in the map (translation xyz,
     quaternion xyzw), as the node and the lockstep pipeline both have them; None when the camera
-    does not look horizontally."""
+    does not look horizontally. The camera's height is the translation's z above floor_z_m."""
     yaw = optical_axis_yaw(quaternion_xyzw)
     if yaw is None:
         return None
+    height_m = float(translation[2]) - floor_z_m if len(translation) > 2 else float('nan')
     return view_from_depth_image(stamp_s, depth_m, fx, cx, cy, translation[:2], yaw, band_rows, column_step,
-                                 people_xy)
+                                 people_xy, fy=fy, camera_height_m=height_m)
 
 
 # ---------------------------------------------------------------------------------- the particles
@@ -382,6 +424,8 @@ class TargetBelief:
         self.last_seen_xy = None
         self.log_evidence = 0.0
         self.frames_seen = 0
+        self.reseeds = 0
+        self._track = None        # (heading, speed) of the last observed track, for a re-seed
         n = params.num_particles
         self.xy = np.zeros((n, 2))
         self.heading = np.zeros(n)
@@ -410,6 +454,8 @@ class TargetBelief:
         self.last_seen_xy = position.copy()
         self.log_evidence = 0.0
         self.frames_seen = 0
+        self.reseeds = 0
+        self._track = (heading0, speed0)
         self.xy = position + rng.normal(0.0, p.seed_position_std_m, (n, 2))
         if self.space is not None:
             self.xy = self.space.nearest_walkable(self.xy)
@@ -432,6 +478,51 @@ class TargetBelief:
         self.speed = np.clip(self.speed, 0.0, p.max_speed_mps)
         self.weights = np.full(n, 1.0 / n)
         self._reset_openings(p.opening_lookback_m)
+
+    def reseed(self, time_s):
+        """The camera has seen nearly all of the belief without the target (it is exhausted): start again
+        from the last observed position with wide spreads, walked on to time_s, rather than give up.
+
+        The seed's model of the walk was wrong (the target turned where few particles did, stopped
+        sooner, walked slower or faster): a fraction ``reseed_any_heading_fraction`` of the particles
+        takes any heading, the rest the track's heading with ``reseed_heading_std_rad``; speeds spread
+        by ``reseed_speed_std_fraction`` round the track's (a standing track's: walking_speed_mps); a
+        fraction ``reseed_stop_fraction`` stops at a time drawn uniformly since the loss, so the new
+        particles cover every place the target could have reached on foot, at every distance along the
+        way. Walked through the map as the seed is; the frames already seen are not replayed (the next
+        ones thin what they show again). The evidence starts again at 1.
+        """
+        p = self.params
+        n = p.num_particles
+        rng = self.rng
+        time_s = max(float(time_s), self.seed_time_s)
+        elapsed_s = time_s - self.seed_time_s
+        heading0, speed0 = self._track if self._track is not None else (0.0, 0.0)
+        xy = self.last_seen_xy + rng.normal(0.0, p.seed_position_std_m, (n, 2))
+        if self.space is not None:
+            xy = self.space.nearest_walkable(xy)
+        heading = heading0 + rng.normal(0.0, p.reseed_heading_std_rad, n)
+        any_heading = rng.random(n) < p.reseed_any_heading_fraction
+        heading[any_heading] = rng.uniform(-math.pi, math.pi, np.count_nonzero(any_heading))
+        base_mps = speed0 if speed0 >= p.standing_speed_mps else p.walking_speed_mps
+        walk_speed = np.clip(base_mps * (1.0 + rng.normal(0.0, p.reseed_speed_std_fraction, n)), 0.0,
+                             p.max_speed_mps)
+        stop_at = np.where(rng.random(n) < p.reseed_stop_fraction, rng.uniform(0.0, elapsed_s, n), np.inf)
+        self.xy, self.heading, self.walk_speed, self.speed = xy, heading, walk_speed, walk_speed.copy()
+        self._reset_openings(p.opening_lookback_m)
+        steps = int(math.ceil(elapsed_s / p.step_s - 1e-9))
+        t = 0.0
+        for _ in range(steps):
+            dt = elapsed_s / steps
+            self._step(dt)
+            t += dt
+            stopped = stop_at <= t
+            self.speed[stopped] = 0.0
+            self.walk_speed[stopped] = 0.0
+        self.time_s = time_s
+        self.weights = np.full(n, 1.0 / n)
+        self.log_evidence = 0.0
+        self.reseeds += 1
 
     def _reset_openings(self, lookback_m=0.0):
         """Which side openings each particle already walks beside (those do not make it turn).
@@ -830,16 +921,25 @@ class BeliefPredictor:
         if belief is None:
             return PredictionResult.failure('no belief: the target has not been lost', self.model_name)
         belief.advance(now_s)
+        p = self.params
+        reseeded = ''
+        if belief.exhausted and belief.reseeds < p.max_reseeds:
+            # Refuted, the belief would leave the robot with nothing to look for but a search in place
+            # (stop_past_corner episode 4: the target 0.65-0.8 m from the camera, unidentified, refuted it).
+            seen_pct = 100.0 * (1.0 - belief.evidence)
+            belief.reseed(belief.time_s)
+            reseeded = '; re-seeded (%d of %d) after the camera saw %.0f %% of it without the target' % (
+                belief.reseeds, p.max_reseeds, seen_pct)
         if belief.exhausted:
             return PredictionResult.failure(
-                'belief refuted: the camera saw %.0f %% of it without the target'
-                % (100.0 * (1.0 - belief.evidence)), self.model_name)
-        p = self.params
+                'belief refuted: the camera saw %.0f %% of it without the target (re-seeded %d times)'
+                % (100.0 * (1.0 - belief.evidence), belief.reseeds), self.model_name)
         times_ahead = belief.time_s + self.last_interval_s * np.arange(1, self.num_predicted + 1)
         viewpoint, ranked = None, []
         planner = self.planner(self.occupancy_map)
         why = 'belief of %d particles, %.2f s after the loss, %d frames without the target (%.0f %% left)' % (
             belief.xy.shape[0], belief.time_s - belief.seed_time_s, belief.frames_seen, 100.0 * belief.evidence)
+        why += reseeded
         near = 0.0
         horizon_s = max(p.forecast_horizon_s, times_ahead[-1] - belief.time_s)
         snapshots_s = belief.time_s + np.arange(0.0, horizon_s + p.forecast_period_s - 1e-9, p.forecast_period_s)
@@ -855,8 +955,9 @@ class BeliefPredictor:
             if current is not None and math.dist((x, y), current.xy) < p.release_distance_m \
                     and abs(float(wrap_angle(yaw - current.yaw_rad))) < 0.35:
                 current = None
+            near_m = self.last_view.near_m(p) if self.last_view is not None else None
             viewpoint, ranked = planner.choose(np.array([x, y]), yaw, belief.time_s, snapshots_s, snapshots,
-                                               view, current)
+                                               view, current, near_m)
             # Is the target most likely still near the LOP by the time the robot gets there?
             lop_travel_s = math.dist((x, y), belief.last_seen_xy) / p.robot_speed_mps
             k = int(np.clip(np.searchsorted(snapshots_s, belief.time_s + lop_travel_s), 0, len(snapshots_s) - 1))

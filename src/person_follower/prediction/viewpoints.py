@@ -125,6 +125,7 @@ class ViewpointPlanner:
         self.los_candidate = cat(entries_c, np.int64)
         self.los_bin = cat(entries_b, np.int64)
         self.los_bearing = cat(entries_bearing, float)
+        self.los_range = cat(entries_range, float)
         self.los_bearing_bin = (np.floor(np.mod(self.los_bearing, TWO_PI) / (TWO_PI / BEARING_BINS))
                                 .astype(np.int64) % BEARING_BINS)
 
@@ -161,14 +162,17 @@ class ViewpointPlanner:
         return view.seen(self.bins_xy, self.params)
 
     # -- the choice --------------------------------------------------------------------
-    def choose(self, robot_xy, robot_yaw, now_s, snapshots_s, snapshots, view=None, current=None):
+    def choose(self, robot_xy, robot_yaw, now_s, snapshots_s, snapshots, view=None, current=None, near_m=None):
         """(best Viewpoint or None, ranked [Viewpoint] best first, up to 8).
 
         snapshots (T, M, 2): the belief forecast to the times snapshots_s (ascending,
         the first one now). view: what the camera sees now (a belief.CameraView), whose
         mass a viewpoint does not get credit for. current: the viewpoint being driven to.
+        near_m: the camera's near limit of identification (belief.CameraView.near_m; min_range_m
+        when None): a viewpoint gets no credit for the floor nearer than that.
         """
         p = self.params
+        near_m = p.min_range_m if near_m is None else max(p.min_range_m, float(near_m))
         if not len(self.candidates_xy) or not len(self.los_candidate):
             return None, []
         start = self.graph.nearest_node(robot_xy, 2.0)
@@ -195,7 +199,8 @@ class ViewpointPlanner:
         masses = self.bin_masses(snapshots)
         masses[:, self.seen_now(view)] = 0.0
         arrival = np.clip(np.searchsorted(snapshots_s, now_s + travel_s), 0, len(snapshots_s) - 1)
-        entry_mass = masses[arrival[self.los_candidate], self.los_bin] * reachable[self.los_candidate]
+        entry_mass = masses[arrival[self.los_candidate], self.los_bin] * reachable[self.los_candidate] \
+            * (self.los_range >= near_m)
         histogram = np.bincount(self.los_candidate * BEARING_BINS + self.los_bearing_bin, weights=entry_mass,
                                 minlength=len(node) * BEARING_BINS).reshape(len(node), BEARING_BINS)
         width = max(1, int(round((p.camera_fov_rad - 2.0 * p.fov_margin_rad) / (TWO_PI / BEARING_BINS))))
@@ -218,7 +223,7 @@ class ViewpointPlanner:
         # while tracking): the wall's edge hides half of what it would see, and eq. 9 cannot drive on.
         here = None
         if self.clearance_at(robot_xy) >= p.viewpoint_clearance_m:
-            here = self._look_from_here(np.asarray(robot_xy, dtype=float), robot_yaw, masses[0])
+            here = self._look_from_here(np.asarray(robot_xy, dtype=float), robot_yaw, masses[0], near_m)
         if here is not None:
             ranked = sorted(ranked + [here], key=lambda v: v.score, reverse=True)[:8]
         if not ranked:
@@ -238,7 +243,7 @@ class ViewpointPlanner:
                 best = kept
         return best, ranked
 
-    def _look_from_here(self, origin_xy, robot_yaw, masses_now):
+    def _look_from_here(self, origin_xy, robot_yaw, masses_now, near_m):
         """The Viewpoint of turning where the robot stands (visibility ray cast in the map), or None."""
         p = self.params
         if self._caster is None:
@@ -251,7 +256,7 @@ class ViewpointPlanner:
         distance = np.hypot(rel[:, 0], rel[:, 1])
         bearing_bin = (np.floor(np.mod(np.arctan2(rel[:, 1], rel[:, 0]), TWO_PI) / (TWO_PI / BEARING_BINS))
                        .astype(np.int64) % BEARING_BINS)
-        visible = (distance >= p.min_range_m) & (distance <= np.minimum(ranges[bearing_bin], p.max_range_m))
+        visible = (distance >= near_m) & (distance <= np.minimum(ranges[bearing_bin], p.max_range_m))
         if not visible.any():
             return None
         histogram = np.bincount(bearing_bin[visible], weights=masses_now[visible], minlength=BEARING_BINS)
