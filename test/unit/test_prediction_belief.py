@@ -516,7 +516,7 @@ def test_a_walker_at_the_outer_corner_of_a_turn_does_not_stop():
     assert np.mean(belief.speed > 0.5) > 0.9           # slid along or turned: still walking
 
 
-# ---------------------------------------------------------------------------------- issue 12 (a): what the camera could not have seen
+# ---------------------------------------------------------------- issue 12 (a): what the camera could not have seen
 # The simulator's camera (config/simulator.yaml): 640 x 480, 60 deg across, so fx = fy = 320 / tan(30 deg).
 FY_PX = 320.0 / math.tan(math.radians(30.0))
 CY_PX = 240.0
@@ -574,7 +574,7 @@ def test_a_viewpoint_gets_no_credit_for_floor_nearer_than_the_near_limit(t_junct
     assert best is None or all(math.dist(v.xy, (11.0, 0.8)) >= 1.11 for v in ranked)
 
 
-# ---------------------------------------------------------------------------------- issue 12 (a): a collapsed belief
+# ---------------------------------------------------------------- issue 12 (a): a collapsed belief
 def exhaust(predictor, t, frames=40):
     for k in range(frames):    # a camera right behind the target, seeing all of it, frame after frame
         t += 0.04
