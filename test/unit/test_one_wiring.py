@@ -26,7 +26,8 @@ from person_follower.control.controller import ControllerConfig
 from person_follower.control.node_params import FollowerControllerNodeParams
 from person_follower.perception import detector_config, identification_config
 from person_follower.perception.detector import ModelFileMissing
-from person_follower.prediction.online import TrajectoryPredictorParams
+from person_follower.prediction.online import (PREDICTORS, TrajectoryPredictorParams, online_predictor_from_params,
+                                               trajectory_predictor_params)
 from package_files import config_path, node_path
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -36,6 +37,11 @@ CLOSED_LOOP = os.path.join(ROOT, 'src', 'person_follower', 'evaluation', 'closed
 def source(path):
     with open(os.path.join(ROOT, path)) as f:
         return f.read()
+
+
+def yaml_values(name):
+    with open(config_path(name)) as f:
+        return yaml.safe_load(f) or {}
 
 
 def yaml_keys(name):
@@ -95,7 +101,10 @@ def attribute_keys(build, params, variants):
             build(recording(dataclasses.replace(params, **variant), asked))
         except ModelFileMissing:
             pass
-    return asked & set(documented(type(params)))
+    keys = set(documented(type(params)))
+    for group in {key.split('/')[0] for key in keys if '/' in key} & asked:     # a group handed on whole
+        asked |= {key for key in keys if key.startswith(group + '/')}
+    return asked & keys
 
 
 DETECTOR_BACKENDS = [{'backend': b} for b in ('ground_truth', 'ssd', 'hog', 'caffe')] + [
@@ -119,8 +128,20 @@ ROUTES = {
         {'learned_target': 'written by the node on the parameter server for its own restart; a run starts empty'},
         set()),
     'trajectory_predictor': (
-        set(documented(TrajectoryPredictorParams)),
-        ('trajectory_predictor_params(', 'trajectory_predictor_params('), {}, set()),
+        attribute_keys(online_predictor_from_params, trajectory_predictor_params(yaml_values('trajectory_predictor')),
+                       [{'model': model} for model in PREDICTORS]),
+        ('online_predictor_from_params(', 'online_predictor_from_params('),
+        {'base_frame': 'no tf', 'frame_id': 'the frame of its messages', 'tf_timeout_s': 'no tf',
+         'depth_topic': 'the runner hands each depth frame to view_from_camera itself: no topics',
+         'camera_info_topic': 'as depth_topic: the intrinsics come with the frame',
+         'frame_match_tolerance_s': "pairs the identifier's verdict and the depth frame by stamp; the runner "
+                                    'has both of one frame together',
+         'particles_rate_hz': 'publishing rate of ~particles: nothing to publish',
+         'predict_on_loss': 'publishes a prediction unasked when the target is lost; in the runner the '
+                            'controller asks',
+         'belief_predict_rate_hz': "the node's CPU budget: ~predict answers with the belief's prediction up to "
+                                   '1 / rate + 0.1 s old; the runner predicts afresh at every call'},
+        {'view_band_rows', 'view_column_step'}),
     'move_base': (
         recorded_keys(read_navigation_params),
         ('read_navigation_params(', 'build_navigator('),
@@ -149,7 +170,8 @@ ROUTES = {
 ROUTES['follower_controller'][2]['rate_hz'] = 'the runner controls on every camera frame (control_every_frames)'
 # Besides the shared builder, both paths read the parameters the same way (the dataclass from the
 # parameter server, the same dataclass from the YAML).
-READERS = {'person_detector': ('read_dataclass(PersonDetectorParams', 'params_from_config(')}
+READERS = {'person_detector': ('read_dataclass(PersonDetectorParams', 'params_from_config('),
+           'trajectory_predictor': ('trajectory_predictor_params(', 'trajectory_predictor_params(')}
 # Shared keys whose YAML value the runner replaces with the episode's: {key: the option it comes from}.
 OVERRIDDEN = {
     'person_detector': {'backend': 'detector', 'gt_miss_rate': 'detector_miss_rate',
@@ -159,7 +181,7 @@ OVERRIDDEN = {
     'trajectory_predictor': {'model': 'model'},
 }
 # Nodes whose node-only keys are fields of the shared dataclass, read as its attributes (p.image_topic).
-READ_AS_ATTRIBUTES = {'person_detector'}
+READ_AS_ATTRIBUTES = {'person_detector', 'trajectory_predictor'}
 # Node-only keys a node reads as one dataclass of its own rather than by name.
 NODE_DATACLASSES = {'follower_controller': FollowerControllerNodeParams, 'move_base': MoveBaseNodeParams,
                     'localizer': LocalizerNodeParams}
@@ -256,7 +278,7 @@ def test_node_only_and_both_keys_are_read_where_declared():
             assert "'~%s'" % key in text or "'%s'" % key in text or attribute % key in text, \
                 'nodes/%s does not read %s' % (node, key)
         for key in both:
-            assert "'%s'" % key in closed_loop or "'~%s'" % key in closed_loop, \
+            assert "'%s'" % key in closed_loop or "'~%s'" % key in closed_loop or attribute % key in closed_loop, \
                 'closed_loop.py does not read %s/%s' % (node, key)
         for key in node_only:
             assert "'%s'" % key not in closed_loop and "'~%s'" % key not in closed_loop \

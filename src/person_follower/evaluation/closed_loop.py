@@ -296,7 +296,9 @@ class FollowerPipeline(Policy):
             i = self.intrinsics
             # The people the frame showed but did not identify: as the node passes them on (FrameVerdict).
             others = [p.position_map[:2] for p in people if p.position_map is not None]
-            view = view_from_camera(t, frame.depth, i.fx, i.cx, i.cy, *frame.camera_to_map, people_xy=others, fy=i.fy)
+            pred = self.config.predictor     # the depth band and column step as the node reads them
+            view = view_from_camera(t, frame.depth, i.fx, i.cx, i.cy, *frame.camera_to_map, pred.view_band_rows,
+                                    pred.view_column_step, people_xy=others, fy=i.fy)
         self.online.observe(t, t, xy if target is not None else None, view)
         self.last_choice = Choice(t, box, xy)
         self.sink.add_choice(t, box, xy)
