@@ -26,7 +26,7 @@ from person_follower.control.controller import ControllerConfig
 from person_follower.control.node_params import FollowerControllerNodeParams
 from person_follower.perception import detector_config, identification_config
 from person_follower.perception.detector import ModelFileMissing
-from person_follower.prediction.online import (PREDICTORS, TrajectoryPredictorParams, online_predictor_from_params,
+from person_follower.prediction.online import (PREDICTORS, online_predictor_from_params,
                                                trajectory_predictor_params)
 from package_files import config_path, node_path
 
