@@ -12,8 +12,9 @@ after cmd_vel_mux), to the zero command that followed it, and to the robot stand
 speed < 0.01 m/s and rad/s), p50/p95/max.
 Goals (issue 14): a zero command within 0.3 s of an input's last message, the robot standing
 within 0.6 s from 0.6 m/s.
-Then --load-minutes of following with two busy processes beside the stack (and as long
-without): the watchdog stops (STOPPED, 'inputs failed') counted; the goal is none.
+Then --load-minutes of following with two busy processes (`while True`, nice 0 as the stack)
+beside the stack (and as long without): the watchdog stops (STOPPED, 'inputs failed') counted;
+the goal is none.
 The machine's load average is recorded with every phase: figures from a loaded machine are
 provisional. Times are the stack's clock (sim time at 1x).
 
@@ -118,9 +119,17 @@ def run_faults(rig, plan, trials_per_fault, results, log):
         results[name]['trials_detail'] = [t.summary() for t in trials]
 
 
+def busy_priority():
+    """In a busy process (preexec_fn): nice 0, the stack's niceness, whatever the observer's."""
+    os.setpriority(os.PRIO_PROCESS, 0, 0)
+
+
 def watchdog_stops(rig, minutes, log, busy):
     """Follow for `minutes` of sim time with `busy` busy processes; count watchdog stops."""
-    hogs = [subprocess.Popen([sys.executable, '-c', 'while True: pass']) for _ in range(busy)]
+    # At nice 0, as the stack: spawned from this observer (nice -5, FaultRig) they would inherit its
+    # raised priority and take three times the stack's share of the cores.
+    hogs = [subprocess.Popen([sys.executable, '-c', 'while True: pass'], preexec_fn=busy_priority)
+            for _ in range(busy)]
     try:
         import rospy
         rig.wait_moving(min_speed_mps=0.3, limit_s=300.0)
@@ -136,7 +145,7 @@ def watchdog_stops(rig, minutes, log, busy):
                 stops.append(reason)
             previous = name
         moving = [v for _, (v, _) in rig.speed.between(start_s, end_s)]
-        entry = {'busy_processes': busy, 'sim_minutes': round((end_s - start_s) / 60.0, 2),
+        entry = {'busy_processes': busy, 'busy_nice': 0, 'sim_minutes': round((end_s - start_s) / 60.0, 2),
                  'wall_minutes': round((time.monotonic() - wall0) / 60.0, 2),
                  'watchdog_stops': len(stops), 'reasons': stops[:20],
                  'mean_speed_mps': round(float(np.mean(moving)), 3) if moving else None,

@@ -84,7 +84,8 @@ ROUTES = {
         {'global_frame': 'the runner works in the map frame', 'robot_base_frame': 'no tf',
          'costmap_publish_frequency_hz': 'nothing to publish', 'transform_tolerance_s': 'no tf',
          'odom_timeout_s': 'odometry comes every tick', 'scan_timeout_s': 'the scan comes every tick',
-         'scan_tf_timeout_s': 'no tf'},
+         'scan_tf_timeout_s': 'no tf',
+         'planner_process': 'the runner plans inline: lockstep, nothing to keep in time'},
         set()),
     'localizer': (
         recorded_keys(read_localizer_params),

@@ -7,6 +7,7 @@ transform_tolerance_s: 0.5           # s, > 0: an older map -> base_link stops t
 odom_timeout_s: 0.5                  # s, > 0: an older /odom twist is replaced by the last command
 scan_timeout_s: 1.0                  # s, > 0: a scan received longer ago stops the robot (zero /cmd_vel) while a goal is active (the follower stops it first)
 scan_tf_timeout_s: 0.3               # s, > 0: wait this long for map -> laser at a scan's time (odometry tf arriving late under load)
+planner_process: true                # -, {true, false}: global plans in a child process beside the control loop (false: inline, the loop waits for each search)
 planner_frequency_hz: 1.0            # Hz, >= 0: replanning rate (0: only on a new goal or when blocked)
 planner_patience_s: 5.0              # s, >= 0: planning may fail this long before the goal is aborted
 controller_patience_s: 3.0           # s, >= 0: no safe command this long starts a recovery behaviour

@@ -106,12 +106,18 @@ class Navigator:
         self.plan = np.zeros((0, 3))       # (N, 3): x, y, direction of travel; last yaw = goal yaw
         self.obstacles_xy = np.zeros((0, 2))
         self.goal_count = 0                # goals received (identifies the active goal)
+        self.plan_goal = 0                 # the goal_count self.plan was made for
+        # nodes/move_base sets a planner_worker.AsyncPlanner: plans then come from it, the control
+        # cycle never waits for a search (None, or once it died: planned inline, as the lockstep runner).
+        self.async_planner = None
 
     # -- inputs -----------------------------------------------------------------------
     def set_goal(self, goal_pose, now_s):
         """Make ``goal_pose`` (x, y[, yaw]) the goal, pre-empting any current goal
         without stopping. A NaN or missing yaw means any final heading."""
         goal = [float(v) for v in goal_pose] + [math.nan] * (3 - len(goal_pose))
+        if self.state in NavState.TERMINAL:
+            self.plan = np.zeros((0, 3))    # an old goal's plan is driven on only when pre-empted
         self.goal = tuple(goal[:3])
         self.goal_count += 1
         self.state = NavState.ACTIVE
@@ -177,15 +183,21 @@ class Navigator:
 
         p = self.params
         due = p.planner_frequency_hz > 0 and now_s - self._last_plan_s >= 1.0 / p.planner_frequency_hz
-        if self._need_plan or due or len(self.plan) == 0:
-            failure = self._replan(pose, now_s)
-            if failure is not None:
-                return failure
+        wanted = self._need_plan or due or len(self.plan) == 0 or self.plan_goal != self.goal_count
+        if self.async_planner is not None and self.async_planner.alive:
+            failure = self._plan_async(pose, now_s, wanted)
+        else:
+            failure = self._replan(pose, now_s) if wanted else None
+        if failure is not None:
+            return failure
         if len(self.plan) == 0:
             return NavCommand(0.0, 0.0, self.state, 'waiting for a plan')
 
         v, w, status = self.local_planner.compute_velocity(pose, velocity, self.plan, self.obstacles_xy, dt)
         if status == LocalStatus.GOAL_REACHED:
+            if self.plan_goal != self.goal_count:
+                # The end of the previous goal's plan, driven on while the new one is made.
+                return NavCommand(0.0, 0.0, self.state, 'waiting for a plan')
             return self._finish(NavState.SUCCEEDED, 'goal reached')
         if self._oscillation.update(pose, now_s):
             return self._start_recovery(pose, now_s, 'oscillation')
@@ -202,29 +214,56 @@ class Navigator:
             return self._start_recovery(pose, now_s, 'controller')
         return NavCommand(0.0, 0.0, self.state, 'no safe command')
 
+    def _plan_async(self, pose, now_s, wanted):
+        """Take the planner's newest plan for this goal (an older goal's is dropped) and ask for
+        the next when one is wanted; meanwhile the current plan is driven on (a new goal's first
+        plan comes one search later, as in move_base, without a stop between goals)."""
+        planner = self.async_planner
+        result = planner.take()
+        if result is not None and result.goal_id == self.goal_count:
+            if result.error is not None:
+                code, message, permanent = result.error
+                failure = self._plan_failed(pose, now_s, PlanningError(code, message, permanent))
+                if failure is not None:
+                    return failure
+            else:
+                self._plan_found(result.path, result.requested_s)
+            wanted = self._need_plan or self.plan_goal != self.goal_count
+        if wanted and not planner.pending(self.goal_count):
+            planner.request(self.goal_count, pose[:2], self.goal[:2], self.costmap.cost, now_s)
+        return None
+
     def _replan(self, pose, now_s):
         try:
             path = self.global_planner.make_plan(pose[:2], self.goal[:2])
         except PlanningError as exc:
-            if exc.permanent:
-                return self._finish(NavState.ABORTED, '%s: %s' % (exc.code, exc))
-            if self._first_plan_failure_s is None:
-                self._first_plan_failure_s = now_s
-            self._need_plan = True
-            self.plan = np.zeros((0, 3))
-            if now_s - self._first_plan_failure_s >= self.params.planner_patience_s:
-                # As move_base: recoveries first (clearing may free the way), then abort.
-                self._first_plan_failure_s = None
-                self._planning_failure = '%s: %s' % (exc.code, exc)
-                return self._start_recovery(pose, now_s, 'planner')
-            return NavCommand(0.0, 0.0, self.state, '%s: %s' % (exc.code, exc))
+            return self._plan_failed(pose, now_s, exc)
+        self._plan_found(path, now_s)
+        return None
+
+    def _plan_failed(self, pose, now_s, exc):
+        """No plan: abort at once when permanent, else retry for planner_patience_s, then recover."""
+        if exc.permanent:
+            return self._finish(NavState.ABORTED, '%s: %s' % (exc.code, exc))
+        if self._first_plan_failure_s is None:
+            self._first_plan_failure_s = now_s
+        self._need_plan = True
+        self.plan = np.zeros((0, 3))
+        if now_s - self._first_plan_failure_s >= self.params.planner_patience_s:
+            # As move_base: recoveries first (clearing may free the way), then abort.
+            self._first_plan_failure_s = None
+            self._planning_failure = '%s: %s' % (exc.code, exc)
+            return self._start_recovery(pose, now_s, 'planner')
+        return NavCommand(0.0, 0.0, self.state, '%s: %s' % (exc.code, exc))
+
+    def _plan_found(self, path, planned_s):
         self._first_plan_failure_s = None
         self._need_plan = False
-        self._last_plan_s = now_s
+        self._last_plan_s = planned_s
         if self._recovery_trigger == 'planner':
             self._recovery_index = 0
         self.plan = path_with_headings(path, self.goal[2])
-        return None
+        self.plan_goal = self.goal_count
 
     def _start_recovery(self, pose, now_s, trigger):
         self._recovery_trigger = trigger

@@ -22,6 +22,7 @@ class MoveBaseNodeParams:
     odom_timeout_s: float = parameter(0.5, 's', POSITIVE)
     scan_timeout_s: float = parameter(1.0, 's', POSITIVE)
     scan_tf_timeout_s: float = parameter(0.3, 's', POSITIVE)
+    planner_process: bool = parameter(True, '-')
 
 
 @dataclass(frozen=True)
