@@ -29,7 +29,7 @@ tracker:
   max_unseen_s: 1.0               # s, > 0: a track not matched for this long is dropped
 flow:
   enabled: true                   # -, {true, false}: publish boxes of the newest frames, moved by the flow from the last detection
-  rate_hz: 15.0                   # Hz, >= 0: between detections (each published at once), newest frames a second the boxes are carried to (0 = every frame)
+  rate_hz: 25.0                   # Hz, >= 0: frames a second published on average, detections (each at once) and the newest frames between with the boxes carried to them (a fixed grid; 0 or >= the camera rate = every frame)
   max_points: 40                  # -, [3, 500]: corners tracked per box
   min_points: 5                   # -, [3, 500]: a box with fewer corners tracked both ways is dropped, not extrapolated
   forward_backward_px: 3.0        # px, > 0: a corner must track back to within this of where it started

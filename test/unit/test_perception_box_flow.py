@@ -145,9 +145,49 @@ def test_schedule_publishes_detections_at_once_and_the_frames_between_at_the_rat
     # The SSD takes 3 frames: frame 0's boxes arrive with frame 3, frame 3's with frame 6, ...
     detections = {frames[3]: frames[0], frames[6]: frames[3], frames[9]: frames[6], frames[12]: frames[9]}
     published = run_schedule(FlowSchedule(15.0), frames, detections)
-    assert [round(30 * t) for t in published] == [3, 5, 6, 8, 9, 11, 12]
+    # 15 Hz grid from frame 3: points at frames 3, 5, 7, 9, 11; detections 6 and 12 take points 7 and 13
+    assert [round(30 * t) for t in published] == [3, 5, 6, 9, 11, 12]
     # every frame at rate 0; nothing before the first detection
     assert [round(30 * t) for t in run_schedule(FlowSchedule(0.0), frames, detections)] == list(range(3, 13))
+
+
+def published_per_second(rate_hz, camera_hz, seconds=10, detect_every=3, jitter_s=0.0, seed=0):
+    """Frames published in each whole second after the first: a camera at ``camera_hz`` (stamps jittered
+    by up to ``jitter_s``), the detector 2-4 frames a detection (``detect_every`` on average), each
+    ready ``detect_every`` frames after its frame."""
+    rng = np.random.default_rng(seed)
+    frames = sorted(k / camera_hz + rng.uniform(-jitter_s, jitter_s) for k in range(camera_hz * seconds + 1))
+    detections, k = {}, detect_every
+    while k < len(frames):
+        detections[frames[k]] = frames[k - detect_every]
+        k += int(rng.integers(detect_every - 1, detect_every + 2))
+    published = np.array(run_schedule(FlowSchedule(rate_hz), frames, detections))
+    return [int(np.sum((published >= s) & (published < s + 1))) for s in range(1, seconds)]
+
+
+def test_schedule_keeps_the_rate_on_average():
+    # Before session 10 the period was counted from the last published frame: 20 Hz from a 30 Hz
+    # camera published every second frame (15 a second), as did any rate from 15 to 29.
+    for rate_hz, camera_hz in ((20, 30), (15, 30), (30, 30), (25, 30), (20, 25), (25, 25), (12, 25)):
+        counts = published_per_second(rate_hz, camera_hz)
+        assert all(abs(n - rate_hz) <= 1 for n in counts), (rate_hz, camera_hz, counts)
+        counts = published_per_second(rate_hz, camera_hz, jitter_s=0.15 / camera_hz, seed=1)
+        assert abs(np.mean(counts) - rate_hz) <= 1, (rate_hz, camera_hz, counts)
+    # every frame at rate 0 or above the camera's rate
+    assert all(n == 30 for n in published_per_second(0.0, 30))
+    assert all(n == 30 for n in published_per_second(45.0, 30))
+
+
+def test_schedule_detections_faster_than_the_rate_do_not_silence_the_flow_after():
+    schedule = FlowSchedule(5.0)
+    for k in range(30):                     # 1 s of detections on every frame of a 30 Hz camera
+        t = k / 30.0
+        assert schedule.wanted(t, True, t)
+        schedule.published(t)
+    # the detector stops: the carried boxes are published again within two periods (0.4 s), not
+    # after the grid that the detections pushed on (6 s ahead)
+    later = [k / 30.0 for k in range(30, 45) if schedule.wanted(k / 30.0, False, 29 / 30.0)]
+    assert later and later[0] <= 29 / 30.0 + 0.4 + 1e-9
 
 
 def test_schedule_never_goes_back_nor_repeats_a_stamp():

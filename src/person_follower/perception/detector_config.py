@@ -41,7 +41,7 @@ class TrackerParams:
 class FlowParams:
     """~flow/*: the detector's boxes carried to the newer frames by optical flow (perception/detector_flow.py)."""
     enabled: bool = parameter(True, '-')
-    rate_hz: float = parameter(15.0, 'Hz', Bounds(0.0))
+    rate_hz: float = parameter(25.0, 'Hz', Bounds(0.0))
     max_points: int = parameter(40, '-', Bounds(3, 500))
     min_points: int = parameter(5, '-', Bounds(3, 500))
     forward_backward_px: float = parameter(3.0, 'px', POSITIVE)

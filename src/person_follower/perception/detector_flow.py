@@ -129,19 +129,32 @@ class BoxFlow:
 
 class FlowSchedule:
     """Which frames the flow carries the boxes into and publishes: a new detection at once (carried
-    into the newest frame seen), the newest frames between detections at most ``rate_hz`` a second
-    (0: every frame); never a frame older than the detection, nor one not newer than the last
-    published (the stack downstream takes each stamp once, in order)."""
+    into the newest frame seen), the newest frames between detections so that ``rate_hz`` frames a
+    second are published on average (0: every frame); never a frame older than the detection, nor one
+    not newer than the last published (the stack downstream takes each stamp once, in order).
+
+    The rate is kept on a fixed grid of stamps ``rate_hz`` apart: a frame is published when its stamp
+    reaches the next grid point (within ``GRID_SLACK`` of a period: camera stamps jitter), and the grid then moves on past it; a
+    detection published before its grid point takes that point, so detections and flow frames
+    together are ``rate_hz`` a second (while the detector is slower than that). Counting the period from the last
+    published frame instead (the schedule before session 10) rounds every rate below the camera's up
+    to a whole number of frames: with a 30 Hz camera 20 Hz became 15, with 25 Hz 20 became 12.5.
+    A stall does not make the grid catch up in a burst: the points it missed are skipped."""
+
+    GRID_SLACK = 0.4        # -: stamps up to this fraction of a period before a grid point count as on it
 
     def __init__(self, rate_hz):
         if rate_hz < 0:
             raise ValueError('rate_hz must be >= 0, got %r' % rate_hz)
         self.period_s = 1.0 / rate_hz if rate_hz > 0 else 0.0
         self.last_s = None
+        self.slack_s = max(1e-3, self.GRID_SLACK * self.period_s)
+        self.next_s = None      # the next grid point (None: nothing published since the (re)start)
 
     def restart(self):
         """The clock jumped back: a new order starts."""
         self.last_s = None
+        self.next_s = None
 
     def wanted(self, newest_s, new_detection, detected_s):
         """Whether to publish the newest frame (taken at ``newest_s``) now; ``detected_s``: the time of
@@ -150,10 +163,22 @@ class FlowSchedule:
             return False
         if self.last_s is not None and newest_s <= self.last_s:
             return False
-        return new_detection or self.last_s is None or newest_s >= self.last_s + self.period_s - 1e-3
+        return new_detection or self.next_s is None or newest_s >= self.next_s - self.slack_s
 
     def published(self, time_s):
-        self.last_s = float(time_s)
+        time_s = float(time_s)
+        self.last_s = time_s
+        if self.period_s <= 0.0:
+            return
+        if self.next_s is None:
+            self.next_s = time_s + self.period_s
+        elif time_s < self.next_s - self.slack_s:
+            # A detection ahead of its point takes that point; detections coming faster than the rate
+            # push the grid at most one period further (the flow frames resume soon after they slow).
+            self.next_s = min(self.next_s + self.period_s, time_s + 2.0 * self.period_s)
+        else:
+            while self.next_s <= time_s + self.slack_s:
+                self.next_s += self.period_s
 
 
 class NewestFrameDetection:
