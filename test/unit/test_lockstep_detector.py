@@ -93,9 +93,11 @@ def test_a_busy_detector_takes_the_newest_frame_when_free_and_passes_it_on_late_
 def test_with_the_flow_the_late_boxes_are_carried_into_the_newest_frames(frames):
     out, calls = run(frames, detection_s=0.1, box_flow=BoxFlow(), flow_rate_hz=15.0)
     assert calls == 7
-    # Each detection at once when ready (steps 3, 6, ...), the newest frames in between at most 15 a
-    # second (0.08 s apart at 25 Hz), always with the newest frame.
-    assert [k for k, _, _ in out] == [3, 5, 6, 8, 9, 11, 12, 14, 15, 17, 18]
+    # Each detection at once when ready (steps 3, 6, ...), the newest frames in between so that 15 a
+    # second are published, detections included (FlowSchedule's grid from step 3, a point every 1/15 s;
+    # a detection ahead of its point takes it), always with the newest frame: 10 from step 3 to 18
+    # (0.6 s). Before session 10 (the period counted from the last published frame): 11.
+    assert [k for k, _, _ in out] == [3, 5, 6, 8, 9, 11, 12, 15, 16, 18]
     assert all(seen == k for k, seen, _ in out)
     # The carried box is where the person is in the frame it is published with, not where the
     # detector saw them (the frame 3 * (k // 3) - 3: 3 to 5 frames before, 25-60 px at 1.2 m/s); the

@@ -141,7 +141,7 @@ class FlowSchedule:
     to a whole number of frames: with a 30 Hz camera 20 Hz became 15, with 25 Hz 20 became 12.5.
     A stall does not make the grid catch up in a burst: the points it missed are skipped."""
 
-    GRID_SLACK = 0.4        # -: stamps up to this fraction of a period before a grid point count as on it
+    GRID_SLACK = 0.3        # -: stamps up to this fraction of a period before a grid point count as on it
 
     def __init__(self, rate_hz):
         if rate_hz < 0:
