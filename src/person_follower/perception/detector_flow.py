@@ -133,13 +133,14 @@ class FlowSchedule:
     second are published on average (0: every frame); never a frame older than the detection, nor one
     not newer than the last published (the stack downstream takes each stamp once, in order).
 
-    The rate is kept on a fixed grid of stamps ``rate_hz`` apart: a frame is published when its stamp
-    reaches the next grid point (within ``GRID_SLACK`` of a period: camera stamps jitter), and the grid then moves on past it; a
-    detection published before its grid point takes that point, so detections and flow frames
-    together are ``rate_hz`` a second (while the detector is slower than that). Counting the period from the last
-    published frame instead (the schedule before session 10) rounds every rate below the camera's up
-    to a whole number of frames: with a 30 Hz camera 20 Hz became 15, with 25 Hz 20 became 12.5.
-    A stall does not make the grid catch up in a burst: the points it missed are skipped."""
+    The rate is kept on a fixed grid of stamps 1 / ``rate_hz`` apart: a frame is published when its
+    stamp reaches the next grid point (within ``GRID_SLACK`` of a period: camera stamps jitter), and
+    the grid then moves on past it; a detection published before its grid point takes that point, so
+    detections and flow frames together are ``rate_hz`` a second (while the detector is slower than
+    that). Counting the period from the last published frame instead (the schedule before session
+    10) rounded every rate below the camera's to a whole number of frames: with a 30 Hz camera 20 Hz
+    became 15, with the simulator's 25 Hz 20 became 12.5 (plus the detections). A stall does not make
+    the grid catch up in a burst: the points it missed are skipped."""
 
     GRID_SLACK = 0.3        # -: stamps up to this fraction of a period before a grid point count as on it
 
