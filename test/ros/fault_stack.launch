@@ -26,6 +26,11 @@
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="map" value="$(arg map)"/>
     <arg name="stack" value="false"/>
+    <!-- The stack below publishes /follower_controller/state: the target stands at its start
+         until INIT is done. Without it (stack:=false's default) the target walked off at 2 s
+         whether learned or not, and a stack started late on a loaded machine (the identifier up at
+         1.4-3 s) never learned it (INIT for ever: fault_kills and bench_safety runs lost). -->
+    <arg name="target_waits_for_init" value="true"/>
     <arg name="diagnostics" value="false"/>
     <arg name="localizer" value="$(arg localizer)"/>
   </include>
