@@ -42,6 +42,9 @@ from person_follower.msg import FollowerState, PersonArray
 STANDING_MPS = 0.01
 STANDING_RADPS = 0.01
 MOVING_CMD = 1e-6
+# A killed node's messages still in flight arrive within this (s); its respawn (respawn_delay 1 s,
+# then its start-up) comes later: a ~state arriving after it is the new process's.
+RESPAWN_MIN_S = 0.5
 # input name -> (topic the stack reads, mux node or None for the simulator's camera switch, topic it passes)
 INPUTS = {
     'camera': ('/camera/rgb/image_raw', None, None),
@@ -321,6 +324,15 @@ class FaultRig:
                 break
             time.sleep(0.2)
         end_s = rospy.get_time()
+        if node == '/follower_controller':
+            # The respawned controller is back at its first ~state (it publishes one every cycle, from
+            # INIT on, before any command); this observer may see it registered seconds later under
+            # load, and its commands in between are not the dead one's: counted, its first moving
+            # command became 'the last moving command' and the zero before it was missed
+            # (session 9's controller-kill trial without a zero command; 5.2 s in session 10).
+            back_states = [t for t, _ in self.states.between(start_s + RESPAWN_MIN_S, end_s)]
+            if back_states:
+                end_s = min(end_s, back_states[0] - 1e-6)
         series = None if input_name is None else self.people if input_name == 'people' else self.arrivals[input_name]
         last = series.last_before(start_s + 0.05) if series is not None else None
         if last is not None:
