@@ -351,10 +351,13 @@ class FaultRig:
             trial.last_input_s = None
         ref = trial.reference_s
         commands = self.cmd.between(ref, trial.end_s)
-        moving = [t for t, (v, w) in commands if abs(v) > MOVING_CMD or abs(w) > MOVING_CMD]
-        trial.last_moving_cmd_s = moving[-1] if moving else None
-        zeros = [t for t, (v, w) in commands if abs(v) <= MOVING_CMD and abs(w) <= MOVING_CMD
-                 and t > (trial.last_moving_cmd_s if moving else ref)]
+        moving = [i for i, (t, (v, w)) in enumerate(commands) if abs(v) > MOVING_CMD or abs(w) > MOVING_CMD]
+        trial.last_moving_cmd_s = commands[moving[-1]][0] if moving else None
+        # The zero after the last moving command in the order they arrived: on this node's clock
+        # (sim time, 0.02 s steps, late under load) the two often share one time, and 'later than'
+        # missed a zero that the mux sent in the same tick (the robot stood at 0.42 s, no zero).
+        after = moving[-1] + 1 if moving else 0
+        zeros = [t for t, (v, w) in commands[after:] if abs(v) <= MOVING_CMD and abs(w) <= MOVING_CMD]
         trial.zero_cmd_s = zeros[0] if zeros else None
         standing = [t for t, (v, w) in self.speed.between(ref, trial.end_s)
                     if abs(v) < STANDING_MPS and abs(w) < STANDING_RADPS]
