@@ -20,6 +20,7 @@ never queue up behind a slow plan. No rospy here: nodes/move_base wires it into 
 """
 import os
 import pickle
+import signal
 import struct
 import subprocess
 import sys
@@ -159,4 +160,7 @@ def serve(stdin, stdout):
 
 
 if __name__ == '__main__':
+    # roslaunch's SIGINT to move_base reaches its process group: the child ends when move_base
+    # closes the pipe (or dies: end of file), not with a KeyboardInterrupt traceback in the log.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     serve(sys.stdin.buffer, sys.stdout.buffer)

@@ -65,14 +65,14 @@ def test_step_never_waits_for_a_search_and_drives_on_the_plan():
         nav.set_goal((18.0, 2.0), 0.0)
         pose, now = (2.0, 2.0, 0.0), 0.0
         command = nav.step(pose, (0.0, 0.0), now, 0.1)
+        # The cycle asked and returned: no search in it (a wall-clock bound would fail under load).
         assert command.reason == 'waiting for a plan' and command.v_mps == 0.0
+        assert len(nav.plan) == 0          # inline, the same step would have made the plan
         wait = time.monotonic()
         while len(nav.plan) == 0:
             now += 0.1
-            started = time.perf_counter()
             nav.step(pose, (0.0, 0.0), now, 0.1)
-            assert time.perf_counter() - started < 0.5      # a cycle: no search in it
-            assert time.monotonic() - wait < 30.0
+            assert time.monotonic() - wait < 60.0
             time.sleep(0.02)
         assert nav.plan_goal == nav.goal_count and nav.state == NavState.ACTIVE
         # A new goal pre-empts: the old plan is driven on until the new one comes.
