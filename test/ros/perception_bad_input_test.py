@@ -230,13 +230,19 @@ class PerceptionBadInputTest(unittest.TestCase):
         self.assertTrue(ok, VTEST)
         image = self.bridge.cv2_to_imgmsg(cv2.resize(frame, (640, 480)), 'bgr8')
         image.header.frame_id = FRAME
-        deadline = time.time() + 20.0   # the node loads the model and warms up first
+        # One frame at a time, each waited for: a frame sent while the detector still works on the last one
+        # (its first, warm-up detection takes over 0.5 s on a loaded machine) is a 2 Hz stream whose newest
+        # frame the box flow fills with the last detection's boxes, too old to carry (max_carry_s), so the
+        # reply to it would be empty by design. Resent only when no reply came (the subscriber not yet up).
+        deadline = time.time() + 30.0   # the node loads the model and warms up first
         replies = []
         while time.time() < deadline and not replies:
             image.header.stamp = rospy.Time.now()
             self.ssd_image_pub.publish(image)
-            time.sleep(0.5)
-            replies = [m for m in self.ssd_detections if m.header.stamp == image.header.stamp]
+            wait_until = min(deadline, time.time() + 5.0)
+            while time.time() < wait_until and not replies:
+                time.sleep(0.05)
+                replies = [m for m in self.ssd_detections if m.header.stamp == image.header.stamp]
         self.assertTrue(replies, 'no detections from the ssd backend')
         people = replies[0].people
         self.assertGreaterEqual(len(people), 3)
