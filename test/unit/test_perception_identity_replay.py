@@ -223,3 +223,25 @@ def test_a_look_alike_stepping_into_the_image_after_a_loss_is_not_taken_on_one_f
     assert wrong == []
     back = [round(f.time_s, 2) for f in frames if f.time_s > 18.0 and f.chosen >= 0 and f.is_target[f.chosen]]
     assert back[:1] == [19.04]
+
+
+@pytest.mark.parametrize('name,back_s', [('twins_crossing_seed6_ep1.json.gz', 6.0),
+                                         ('twins_crossing_seed6_ep3.json.gz', 6.04)])
+def test_the_double_going_behind_the_target_is_remembered_in_the_box_it_vanishes_into(name, back_s):
+    """identity_twins_crossing seed 6 eps 1 and 3 (main 40bb0b9: 2645 and 2610 wrong-target frames, the double
+    followed from 5.9 s to the end; recorded to 12 s, kept to 7.2 s, where the target leaves the image). The
+    double, walking north, goes behind the target from 5.60 s: still detected, but its pixels are the target's
+    and its depth the wall's behind (6.90 m), so it no longer looks alike (P 0.00) and its box was last
+    remembered at 5.56 s; at 5.76 s it vanishes, and the target's box covers only 0.64 of that old box (below
+    ``merge_cover_fraction``): no merge, the target's id handed to the double coming out north, taken as the
+    continuing track. Fixed: a remembered look-alike too hidden to tell (no position, someone else's depth, or
+    located where the target cannot be) whose box touches a look-alike's keeps that box as its own (5.72 s:
+    covered 0.90). Then nobody is chosen at 5.76 s, the double (P 0.78) is not taken, and the target is
+    chosen again once out of the double's box."""
+    frames = replay(load(name))
+    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong == []
+    assert [round(f.time_s, 2) for f in frames if f.ambiguous and 5.74 <= f.time_s <= 5.78] == [5.76]
+    back = [round(f.time_s, 2) for f in frames if f.time_s > 5.8 and f.chosen >= 0 and f.is_target[f.chosen]]
+    assert back[:1] == [back_s]
+    assert len(back) >= 12

@@ -755,6 +755,29 @@ class AppearanceSelector:
         for c in alike:
             if any(boxes_touch(c.box, o.box, self.s.overlap_margin_px) for o in alike if o is not c):
                 self.alike_boxes[c.track_id] = (c.box, time_s)
+        # A look-alike already remembered beside another and now going behind them is still detected for a few
+        # frames, but its pixels are the other's and its depth the wall's behind: it no longer looks alike, and
+        # its box is the one it will vanish into (identity_twins_crossing seed 6 eps 1 and 3: the double's box
+        # last remembered 0.2 s before it vanished, 0.64 of it covered by the target's box, the double taken
+        # as the target's continuing track). Such a box keeps being its box; not the target's own track id's (a
+        # false detection on the target's body under its id, the target under a new one: nobody is behind).
+        for c in candidates:
+            if (c.box is not None and c.track_id in self.alike_boxes and c not in alike
+                    and c.track_id != self.target_id
+                    and self._too_hidden_to_tell(c, time_s)
+                    and any(boxes_touch(c.box, o.box, self.s.overlap_margin_px) for o in alike)):
+                self.alike_boxes[c.track_id] = (c.box, time_s)
+
+    def _too_hidden_to_tell(self, c, time_s):
+        """``c``'s sighting says nothing of who it is: no position, someone else's depth, no torso of its own, or
+        located where the target cannot be (beyond the gate round where it is expected: a covered box's depth is
+        the wall's behind it)."""
+        if c.position_xy is None or not c.reliable or math.isnan(c.alike_probability):
+            return True
+        if self.target_track is None:
+            return False
+        radius = self.gate_radius(time_s)
+        return radius is not None and math.dist(c.position_xy, self.expected_position(time_s)) > radius
 
     def _overlapping_alike(self, best, c, time_s):
         """``c``'s box overlaps the best's by ``occlusion_iou`` and ``c`` may be the target: it looks like it,
@@ -796,12 +819,10 @@ class AppearanceSelector:
             return True
         expected = self.expected_position(time_s)
         reach = math.dist(best.position_xy, expected) + self.s.continuity_radius_m
-        radius = self.gate_radius(time_s)
         for c in candidates:
             if c is best:
                 continue
-            if (c.position_xy is None or not c.reliable or math.isnan(c.alike_probability)
-                    or math.dist(c.position_xy, expected) > radius):
+            if self._too_hidden_to_tell(c, time_s):
                 # Too hidden to tell, or located where the target cannot be (a covered box's depth is the
                 # wall's behind it): whoever it is came out of that box, if it touches it.
                 if c.box is not None and boxes_touch(c.box, self.merge_box, self.s.overlap_margin_px):
