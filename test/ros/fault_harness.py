@@ -42,6 +42,9 @@ from person_follower.msg import FollowerState, PersonArray
 STANDING_MPS = 0.01
 STANDING_RADPS = 0.01
 MOVING_CMD = 1e-6
+# A killed node's messages still in flight arrive within this (s); its respawn (respawn_delay 1 s,
+# then its start-up) comes later: a ~state arriving after it is the new process's.
+RESPAWN_MIN_S = 0.5
 # input name -> (topic the stack reads, mux node or None for the simulator's camera switch, topic it passes)
 INPUTS = {
     'camera': ('/camera/rgb/image_raw', None, None),
@@ -321,6 +324,15 @@ class FaultRig:
                 break
             time.sleep(0.2)
         end_s = rospy.get_time()
+        if node == '/follower_controller':
+            # The respawned controller is back at its first ~state (it publishes one every cycle, from
+            # INIT on, before any command); this observer may see it registered seconds later under
+            # load, and its commands in between are not the dead one's: counted, its first moving
+            # command became 'the last moving command' and the zero before it was missed
+            # (session 9's controller-kill trial without a zero command; 5.2 s in session 10).
+            back_states = [t for t, _ in self.states.between(start_s + RESPAWN_MIN_S, end_s)]
+            if back_states:
+                end_s = min(end_s, back_states[0] - 1e-6)
         series = None if input_name is None else self.people if input_name == 'people' else self.arrivals[input_name]
         last = series.last_before(start_s + 0.05) if series is not None else None
         if last is not None:
@@ -339,10 +351,13 @@ class FaultRig:
             trial.last_input_s = None
         ref = trial.reference_s
         commands = self.cmd.between(ref, trial.end_s)
-        moving = [t for t, (v, w) in commands if abs(v) > MOVING_CMD or abs(w) > MOVING_CMD]
-        trial.last_moving_cmd_s = moving[-1] if moving else None
-        zeros = [t for t, (v, w) in commands if abs(v) <= MOVING_CMD and abs(w) <= MOVING_CMD
-                 and t > (trial.last_moving_cmd_s if moving else ref)]
+        moving = [i for i, (t, (v, w)) in enumerate(commands) if abs(v) > MOVING_CMD or abs(w) > MOVING_CMD]
+        trial.last_moving_cmd_s = commands[moving[-1]][0] if moving else None
+        # The zero after the last moving command in the order they arrived: on this node's clock
+        # (sim time, 0.02 s steps, late under load) the two often share one time, and 'later than'
+        # missed a zero that the mux sent in the same tick (the robot stood at 0.42 s, no zero).
+        after = moving[-1] + 1 if moving else 0
+        zeros = [t for t, (v, w) in commands[after:] if abs(v) <= MOVING_CMD and abs(w) <= MOVING_CMD]
         trial.zero_cmd_s = zeros[0] if zeros else None
         standing = [t for t, (v, w) in self.speed.between(ref, trial.end_s)
                     if abs(v) < STANDING_MPS and abs(w) < STANDING_RADPS]
