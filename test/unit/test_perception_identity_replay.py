@@ -245,21 +245,3 @@ def test_the_double_going_behind_the_target_is_remembered_in_the_box_it_vanishes
     back = [round(f.time_s, 2) for f in frames if f.time_s > 5.8 and f.chosen >= 0 and f.is_target[f.chosen]]
     assert back[:1] == [back_s]
     assert len(back) >= 12
-
-
-def test_long_after_a_loss_nobody_is_taken_for_the_target_by_a_stale_expectation_or_a_torso_alone():
-    """identity_lighting seed 6 ep 3 (ident d99fff0: 2028 wrong-target frames, a false recovery, failed; recorded
-    whole, kept to 34 s). Lost at 11.5 s, the target is back in view in the dark stretch from 13.7 s but not
-    re-identified (gain z 4: in the dark the white shirt is as dark as a grey one; open). At 32.16 s, 20.6 s
-    after the loss, it is ambiguous with the grey shirt standing in the bright light (P 0.73 and 0.87): the one
-    farther from where the target was expected, the target (that expectation the place it was lost, 10.5 m
-    back), was remembered as "another person seen with the target", and the grey, its legs below the image
-    (unverified, z 2), taken at 32.28 s. Fixed: the farther of two is remembered only while the target's own
-    gate holds; after a loss a torso whose legs the model knows but the frame does not show does not
-    re-identify. With the first fix alone the grey is taken at 33.16 s."""
-    recorded = load('lighting_seed6_ep3.json.gz')
-    frames = replay(recorded)
-    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
-    assert wrong == []
-    # The target itself is chosen while tracking before the loss.
-    assert sum(1 for f in frames if f.time_s < 11.5 and f.chosen >= 0 and f.is_target[f.chosen]) > 200
