@@ -10,7 +10,8 @@ Two sets of frames, both deterministic from the seed:
               a frame every 1/3 s, as the stack sees them.
 Each detection is matched to at most one true box (IoU >= 0.5, highest confidence
 first); a true box is found when a detection is matched to it; an unmatched
-detection is a false positive. Recall by distance (1-3, 3-6, 6-10 m) and visible
+detection is a false positive (near nobody when it overlaps no true box with IoU >= 0.1, else
+a misplaced box). Recall by distance (1-3, 3-6, 6-10 m) and visible
 fraction (< 0.3, 0.3-0.5, 0.5-0.7, >= 0.7), precision, and the render time per
 frame of both person models go to results/bench/sim_detection.json with the load
 average.
@@ -38,7 +39,7 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
 sys.path.insert(0, os.path.join(ROOT, 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
-from person_follower.geometry import match_detections  # noqa: E402
+from person_follower.geometry import iou, match_detections  # noqa: E402
 from person_follower.perception.detector_config import build_ssd_from_config  # noqa: E402
 from person_follower.simulation.camera import STRIDE_PER_HEIGHT, PersonView, Renderer  # noqa: E402
 from person_follower.simulation.lockstep import LockstepRunner  # noqa: E402
@@ -51,6 +52,7 @@ SCENARIOS = os.path.join(ROOT, 'scenarios')
 DISTANCE_BINS = ((1.0, 3.0), (3.0, 6.0), (6.0, 10.0))
 VISIBLE_BINS = ((0.0, 0.3), (0.3, 0.5), (0.5, 0.7), (0.7, 1.01))
 MATCH_IOU = 0.5
+NEAR_IOU = 0.1                    # a false positive overlapping a true box at least this much is a misplaced box
 
 
 def corners(box):
@@ -65,11 +67,13 @@ def match(detections, truth):
 class Tally:
     """True boxes found / seen per (distance bin, visible bin), and detections."""
 
-    def __init__(self):
+    def __init__(self, score_threshold=0.0):
+        self.score_threshold = score_threshold       # detections below it are not counted (placements)
         self.seen = np.zeros((len(DISTANCE_BINS) + 1, len(VISIBLE_BINS)), int)
         self.found = np.zeros_like(self.seen)
         self.detections = 0
         self.false_positives = 0
+        self.near_nobody = 0             # detections overlapping no true box with IoU >= NEAR_IOU (false positives all)
         self.frames = 0
         self.empty_frames = 0
         self.empty_frames_with_box = 0
@@ -83,6 +87,7 @@ class Tally:
         self.frames += 1
         self.detections += len(detections)
         self.false_positives += fp
+        self.near_nobody += sum(all(iou(corners(d), corners(t)) < NEAR_IOU for t in truth) for d in detections)
         if not truth:
             self.empty_frames += 1
             self.empty_frames_with_box += bool(detections)
@@ -122,6 +127,7 @@ class Tally:
             'true_boxes': int(self.seen.sum()),
             'detections': self.detections,
             'false_positives': self.false_positives,
+            'false_positives_near_nobody': self.near_nobody,
             'precision': round(matched / self.detections, 4) if self.detections else None,
             'recall_visible_0.7_1_6m': round(goal_recall, 4) if goal_recall is not None else None,
             'recall_visible_0.7_1_6m_counts': [found, seen],
@@ -153,11 +159,15 @@ def colour_name(rgb):
     return 'rgb(%d,%d,%d)' % tuple(rgb)
 
 
-def placements(world, detector, frames, seed, tally, render_times, recolour=True):
+def placements(world, detector, frames, seed, tally, render_times, recolour=True, by_threshold=None, max_people=3):
     """Random poses and people; people at 1-10 m in the camera's field of view, walls permitting.
     ``recolour`` False: the same frames with the sprites in the video's own clothes (the control
     that says what the recolouring costs). Each true box is counted by its library person, view,
-    shirt and trousers (the scenario colours it was given, whether drawn or not)."""
+    shirt and trousers (the scenario colours it was given, whether drawn or not).
+    ``by_threshold`` ({score threshold: Tally}): the same frames also counted with only the
+    detections at or above each threshold (the detector must keep the lowest of them; its
+    boxes do not depend on the threshold, which only filters the net's scored rows).
+    ``max_people`` 0: the same random poses with nobody in view (false positives alone)."""
     rng = np.random.default_rng(seed)
     cam = world.camera
     robot_points = free_points(world, 0.4)
@@ -175,7 +185,7 @@ def placements(world, detector, frames, seed, tally, render_times, recolour=True
         ok = (forward > 0.8) & (np.hypot(forward, left) < 10.0) & (np.abs(np.arctan2(left, forward)) < half_fov + 0.1)
         candidates = person_points[ok]
         people = []
-        for k in range(int(rng.integers(1, 4)) if len(candidates) else 0):
+        for k in range(int(rng.integers(1, max_people + 1)) if len(candidates) and max_people else 0):
             px, py = candidates[rng.integers(len(candidates))]
             if any(math.dist((px, py), p.position) < 0.5 for p in people):
                 continue
@@ -189,7 +199,11 @@ def placements(world, detector, frames, seed, tally, render_times, recolour=True
         start = time.perf_counter()
         image, _, truth = renderer.render(cam_xy, yaw, people)
         render_times.append(time.perf_counter() - start)
-        tally.add(truth, detector.detect(image), [attributes(renderer.sprites, cam_xy, people, t) for t in truth])
+        detections = detector.detect(image)
+        labels = [attributes(renderer.sprites, cam_xy, people, t) for t in truth]
+        tally.add(truth, [d for d in detections if d.confidence >= tally.score_threshold], labels)
+        for threshold, other in (by_threshold or {}).items():
+            other.add(truth, [d for d in detections if d.confidence >= threshold], labels)
     renderer.recolour_clothes = True
 
 
@@ -312,18 +326,21 @@ def median_colour(frame, labels, label):
     return tuple(int(c) for c in np.median(frame.bgr[region], axis=0)) if region.any() else (0, 0, 0)
 
 
-def episodes(detector, tally, config, every_s=1.0 / 3.0, names=None):
+def episodes(detector, tally, config, every_s=1.0 / 3.0, names=None, by_threshold=None):
     names = names or sorted(f[:-5] for f in os.listdir(SCENARIOS) if f.endswith('.yaml'))
     for name in names:
         def observe(world, observation, truth_boxes):
             if observation.image is not None:
-                tally.add(truth_boxes, detector.detect(observation.image))
+                detections = detector.detect(observation.image)
+                tally.add(truth_boxes, [d for d in detections if d.confidence >= tally.score_threshold])
+                for threshold, other in (by_threshold or {}).items():
+                    other.add(truth_boxes, [d for d in detections if d.confidence >= threshold])
         runner = LockstepRunner(load_scenario(os.path.join(SCENARIOS, name + '.yaml')), GroundTruthFollower(),
                                 seed=0, config=config, camera_rate_hz=1.0 / every_s, observer=observe)
         runner.run()
 
 
-def render_ms(person_model, frames=120):
+def render_ms(person_model, frames=120, sprite_dir=None):
     """Median and 90th percentile time (ms) of one 640x480 RGB-D frame of paper_distractors while the
     reference follower follows (every 5th physics step of 20 ms, i.e. at 10 Hz of sim time)."""
     times = []
@@ -335,7 +352,7 @@ def render_ms(person_model, frames=120):
             times.append(1e3 * (time.perf_counter() - start))
 
     runner = LockstepRunner(load_scenario(os.path.join(SCENARIOS, 'paper_distractors.yaml')),
-                            GroundTruthFollower(), seed=0, config=SimulationConfig(person_model=person_model),
+                            GroundTruthFollower(), seed=0, config=SimulationConfig(person_model=person_model, sprite_dir=sprite_dir),
                             render_camera=False, observer=observe)
     runner.run(stop_when=lambda world: len(times) >= frames)
     return float(np.median(times)), float(np.percentile(times, 90))
@@ -432,18 +449,50 @@ def main():
     parser.add_argument('--video-ceiling', action='store_true',
                         help='also the SSD on the sprites\' own pedestrians in vtest.avi (video_ceiling)')
     parser.add_argument('--no-render-time', action='store_true')
+    parser.add_argument('--empty-frames', type=int, default=0,
+                        help='also this many random poses with nobody in view: frames with a box (per --pr-table '
+                        'threshold too)')
+    parser.add_argument('--pr-table', help='also the placements\' recall and precision at these score thresholds '
+                        '(comma-separated, e.g. 0.3,0.4,0.5,0.6): the detector\'s operating point')
+    parser.add_argument('--sprites', help='the sprite library folder (default: data/sprites), e.g. a candidate library')
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'sim_detection.json'))
     args = parser.parse_args()
     detector = build_ssd_from_config()
     detector.warm_up()
     load_before = open('/proc/loadavg').read().split()[:3]
-    world = SimulationWorld(load_scenario(os.path.join(SCENARIOS, 'paper_two_corners.yaml')).with_people([]))
-    placed, render_times = Tally(), []
-    placements(world, detector, args.placements, args.seed, placed, render_times)
+    world = SimulationWorld(load_scenario(os.path.join(SCENARIOS, 'paper_two_corners.yaml')).with_people([]),
+                            config=SimulationConfig(sprite_dir=args.sprites))
+    placed, render_times = Tally(detector.score_threshold), []
+    thresholds = sorted(float(t) for t in args.pr_table.split(',')) if args.pr_table else []
+    by_threshold = {t: Tally(t) for t in thresholds}
+    configured = detector.score_threshold
+    detector.score_threshold = min([configured] + thresholds)
+    placements(world, detector, args.placements, args.seed, placed, render_times, by_threshold=by_threshold)
+    empty = {t: Tally(t) for t in sorted(set(thresholds) | {configured})}
+    if args.empty_frames:
+        placements(world, detector, args.empty_frames, args.seed, Tally(configured), [], by_threshold=empty,
+                   max_people=0)
+    episode_tallies = {t: Tally(t) for t in thresholds}
+    if not args.no_episodes:
+        ep = Tally(configured)
+        episodes(detector, ep, SimulationConfig(sprite_dir=args.sprites), by_threshold=episode_tallies)
+    detector.score_threshold = configured
+    library = world.renderer.sprites
     result = {'detector': 'ssd', 'score_threshold': detector.score_threshold, 'seed': args.seed,
+              'sprites': {'folder': library.folder, 'checksum': library.checksum,
+                          'drawn': [p.person_id for p in library.people]},
               'placements': placed.summary()}
+    pr_keys = ('recall_visible_0.7_1_6m', 'recall_visible_0.7_1_6m_counts', 'recall_visible_0.5_1_10m',
+               'recall_visible_0.5_1_10m_counts', 'precision', 'detections', 'false_positives',
+               'false_positives_near_nobody')
+    if thresholds:
+        result['pr_table'] = {'%g' % t: {key: tally.summary()[key] for key in pr_keys}
+                              for t, tally in by_threshold.items()}
+    if thresholds and not args.no_episodes:
+        result['pr_table_episodes'] = {'%g' % t: {key: tally.summary()[key] for key in pr_keys}
+                                       for t, tally in episode_tallies.items()}
     if args.own_clothes_control:
-        own = Tally()
+        own = Tally(detector.score_threshold)
         placements(world, detector, args.placements, args.seed, own, [], recolour=False)
         result['placements_own_clothes'] = own.summary()
     if args.per_person:
@@ -453,11 +502,12 @@ def main():
     if args.video_ceiling:
         result['video_ceiling'] = video_ceiling(detector, world.renderer.sprites)
     if not args.no_episodes:
-        ep = Tally()
-        episodes(detector, ep, SimulationConfig())
         result['episodes'] = ep.summary()
+    if args.empty_frames:
+        result['empty_frames'] = {'%g' % t: {'frames': e.frames, 'frames_with_a_box': e.empty_frames_with_box,
+                                             'boxes': e.detections} for t, e in empty.items()}
     if not args.no_render_time:
-        sprites_ms = render_ms('sprites')
+        sprites_ms = render_ms('sprites', sprite_dir=args.sprites)
         blocks_ms = render_ms('blocks')
         result['render_ms'] = {'sprites_median': round(sprites_ms[0], 2), 'sprites_p90': round(sprites_ms[1], 2),
                                'blocks_median': round(blocks_ms[0], 2), 'blocks_p90': round(blocks_ms[1], 2)}

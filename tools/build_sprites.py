@@ -26,8 +26,9 @@ samples) shows pedestrians crossing a courtyard. The steps, all deterministic:
    column, listed in manifest.json with each file's sha256 and the manifest's
    own checksum.
 
-Idempotent: nothing is done when the library in --out is complete and its
-checksums hold (``--force`` rebuilds). The simulator refuses a missing or corrupt
+Idempotent: nothing is done when the library in --out is complete, its
+checksums hold and it was built by this builder's version (``sprites.BUILDER_VERSION``,
+bumped with every change to what this script produces; ``--force`` rebuilds). The simulator refuses a missing or corrupt
 library (person_follower.simulation.sprites).
 """
 import argparse
@@ -509,6 +510,8 @@ def write_library(out_dir, video, chosen, frames_by_index):
         'builder': 'tools/build_sprites.py',
         'people': people,
     }
+    if sprites.BUILDER_VERSION != 1:          # version 1 manifests carry none (sprites.BUILDER_VERSION)
+        manifest['builder_version'] = sprites.BUILDER_VERSION
     manifest['checksum'] = sprites.manifest_checksum(manifest)
     with open(os.path.join(tmp, sprites.MANIFEST), 'w') as f:
         json.dump(manifest, f, indent=1, sort_keys=True)

@@ -78,11 +78,21 @@ def test_a_complete_library_loads(library_dir):
     assert int(frame.bgr[60, 10, 0]) == 70
 
 
-@pytest.mark.parametrize('damage', ['no manifest', 'edited manifest', 'corrupt png', 'missing png'])
+@pytest.mark.parametrize('damage', ['no manifest', 'edited manifest', 'corrupt png', 'missing png',
+                                    'older builder', 'newer builder'])
 def test_a_missing_or_corrupt_library_is_refused_naming_make_setup(library_dir, damage):
     manifest = os.path.join(library_dir, sprites.MANIFEST)
     if damage == 'no manifest':
         os.remove(manifest)
+    elif damage in ('older builder', 'newer builder'):
+        # Intact and self-consistent, but built by another tools/build_sprites.py: make setup must
+        # rebuild it, so it is refused as a corrupt one is (the builder's up-to-date check is this load).
+        data = json.load(open(manifest))
+        data['builder_version'] = sprites.BUILDER_VERSION + (-1 if damage == 'older builder' else 1)
+        if data['builder_version'] == 1:
+            del data['builder_version']                      # version 1 manifests carry no field
+        data['checksum'] = sprites.manifest_checksum(data)
+        json.dump(data, open(manifest, 'w'))
     elif damage == 'edited manifest':
         data = json.load(open(manifest))
         data['people'][0]['views']['back']['standing'] = 1          # checksum no longer matches

@@ -31,6 +31,13 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.a
 DEFAULT_DIR = os.path.join(ROOT, 'data', 'sprites')
 MANIFEST = 'manifest.json'
 FORMAT_VERSION = 1
+# The version of what tools/build_sprites.py produces (its steps and constants, not only the file
+# format). A library of another version is refused like a corrupt one, so `make setup` (which
+# rebuilds whenever `SpriteLibrary.load` refuses) rebuilds it and a changed builder never leaves an
+# existing data/sprites stale while its checksums still hold. Bump it with every change to the
+# builder's output. Version 1 manifests carry no 'builder_version' (they predate the field), so
+# the libraries built so far keep their manifest checksum (and `NOT_DRAWN` its key).
+BUILDER_VERSION = 1
 SETUP_HINT = 'run `make setup` to build it from vtest.avi (Debian package opencv-doc)'
 
 HIP_FROM_TOP = 0.52               # the hip (top of the trousers) as a fraction of the height from the head top
@@ -210,6 +217,9 @@ class SpriteLibrary:
             fail('%s is not format version %d' % (MANIFEST, FORMAT_VERSION))
         if manifest.get('checksum') != manifest_checksum(manifest):
             fail('%s does not match its checksum' % MANIFEST)
+        if manifest.get('builder_version', 1) != BUILDER_VERSION:
+            fail('built by tools/build_sprites.py version %r, this checkout builds version %d'
+                 % (manifest.get('builder_version', 1), BUILDER_VERSION))
         people = []
         try:
             for entry in manifest['people']:
