@@ -102,7 +102,8 @@ class ReferenceRenderer(Renderer):
         if cached is None:
             frames, _ = self.sprites.people[key[0]].cycle(view)
             frame = frames[k]
-            bgr = recolour(frame, person.shirt_bgr, person.trouser_bgr, self.texture_contrast)
+            bgr = recolour(frame, person.shirt_bgr, person.trouser_bgr, self.texture_contrast,
+                           texture=self.sprites.borrowed_texture(key[0], view, k))   # session 11: flat garments
             bgr = cv2.inpaint(bgr, (frame.alpha < OPAQUE).astype(np.uint8), 2, cv2.INPAINT_TELEA)
             alpha = np.clip(frame.alpha * 255.0 + 0.5, 0, 255).astype(np.uint8)
             cached = (frame, np.ascontiguousarray(np.dstack([bgr, alpha])))

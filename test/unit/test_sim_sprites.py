@@ -184,6 +184,42 @@ def test_recolouring_takes_the_scenario_colour_and_keeps_the_sprite_shading():
     assert abs(int(hsv[0]) - int(cv2.cvtColor(np.uint8([[shirt]]), cv2.COLOR_BGR2HSV)[0, 0, 0])) <= 1
 
 
+def black_coat_frame():
+    """make_frame's person in a coat clipped black in the video (L 0: no texture of its own)."""
+    frame = make_frame()
+    frame.bgr[15:52] = 0
+    return frame
+
+
+def test_a_garment_clipped_black_borrows_a_lighter_persons_texture(tmp_path):
+    folder = str(tmp_path / 'sprites')
+    # 'a' in a black coat seen from behind; 'b' in a grey shirt (L 42) with a fold, seen from the front.
+    write_library(folder, {'a': {'back': [black_coat_frame()]}, 'b': {'front': [make_frame()]}})
+    library = SpriteLibrary.load(folder)
+    white, navy = (245, 245, 245), (90, 40, 20)
+    texture = library.borrowed_texture(0, 'back', 0)
+    assert set(texture) == {SHIRT}                  # the legs (L 16) have their own texture; b's lends none to b
+    assert library.borrowed_texture(1, 'front', 0) == {}
+    _, coat, _ = library.dressed(0, 'back', 0, white, navy)
+    _, shirt, _ = library.dressed(1, 'front', 0, white, navy)
+    plain, fold = lab_of([coat[20, 10], coat[31, 10]])
+    own_plain, own_fold = lab_of([shirt[20, 10], shirt[31, 10]])
+    # The black coat, recoloured white, shows b's fold (from the front view: no back view has one),
+    # its lightness step as b's own white shirt shows it; before, it came out flat.
+    assert own_fold[0] - own_plain[0] < -10
+    assert fold[0] - plain[0] == pytest.approx(own_fold[0] - own_plain[0], abs=1.5)
+    flat = recolour(black_coat_frame(), white, navy)
+    assert abs(lab_of([flat[31, 10]])[0][0] - lab_of([flat[20, 10]])[0][0]) < 1.0
+    assert np.abs(lab_of([coat[20, 10]])[0] - lab_of([white])[0]).max() < 1.5    # the colour is the scenario's
+
+
+def test_nobody_borrows_a_texture_from_themself(tmp_path):
+    folder = str(tmp_path / 'sprites')
+    write_library(folder, {'a': {'back': [black_coat_frame(), make_frame()]}})   # a's second frame is grey
+    library = SpriteLibrary.load(folder)
+    assert library.borrowed_texture(0, 'back', 0) == {}
+
+
 def room(library):
     grid = np.zeros((400, 400), dtype=bool)
     grid[0, :] = grid[-1, :] = grid[:, 0] = grid[:, -1] = True              # walls 10 m from the centre

@@ -170,6 +170,7 @@ class SpriteLibrary:
         self.source = source or {}
         self._dressed = {}               # (person, view, frame, clothes, contrast) -> dressed()
         self._labels = {}                # id(SpriteFrame) -> garment_labels (frames live as long as the library)
+        self._texture_sources = None     # (garment, view) -> [TextureSource], built on first use
 
     def __len__(self):
         return len(self.people)
@@ -192,12 +193,47 @@ class SpriteLibrary:
             labels = self._labels.get(id(frame))
             if labels is None:
                 labels = self._labels[id(frame)] = garment_labels(frame)
-            bgr = frame.bgr if clothes is None else recolour(frame, shirt_bgr, trouser_bgr, texture_contrast,
-                                                             labels=labels)
+            bgr = frame.bgr if clothes is None else recolour(
+                frame, shirt_bgr, trouser_bgr, texture_contrast, labels=labels,
+                texture=self.borrowed_texture(index, view, k, labels))
             bgr = cv2.inpaint(bgr, (frame.alpha < OPAQUE).astype(np.uint8), 2, cv2.INPAINT_TELEA)
             alpha = np.clip(frame.alpha * 255.0 + 0.5, 0, 255).astype(np.uint8)
             cached = self._dressed[key] = (frame, np.ascontiguousarray(bgr), alpha)
         return cached
+
+    def borrowed_texture(self, index, view, k, labels=None):
+        """{garment: lightness deviation (CIELAB L, NaN where none)} for the garments of frame k of
+        person index's view that have no texture of their own: clipped black in the video (median
+        lightness below FLAT_GARMENT_L: a black coat at L 0 has none, its recolouring would be flat).
+        Each takes the lightness deviation from its median of the same garment of a lighter-dressed
+        library person (median at least TEXTURE_SOURCE_L: real cloth at a lightness where folds
+        and seams show; drawn or not, never the person themself), in the same view if any has one
+        (else the nearest: back and front for each other, a side for the other side), the k-th of
+        them in library order (modulo their number), its garment's box stretched onto this one's."""
+        person = self.people[index]
+        frames, _ = person.cycle(view)
+        frame = frames[k]
+        labels = garment_labels(frame) if labels is None else labels
+        lightness = _lightness(frame)
+        texture = {}
+        for garment in (SHIRT, TROUSERS):
+            region = labels == garment
+            if not region.any() or float(np.median(lightness[region])) >= FLAT_GARMENT_L:
+                continue
+            source = self._texture_source(garment, view, person.person_id, k)
+            if source is not None:
+                texture[garment] = source.stretched_onto(region)
+        return texture
+
+    def _texture_source(self, garment, view, person_id, k):
+        if self._texture_sources is None:
+            self._texture_sources = texture_sources(self.all_people)
+        for candidate_view in (view,) + NEAREST_VIEWS[view]:
+            candidates = [c for c in self._texture_sources.get((garment, candidate_view), ())
+                          if c.person_id != person_id]
+            if candidates:
+                return candidates[k % len(candidates)]
+        return None
 
     @classmethod
     def load(cls, folder=None):
@@ -295,7 +331,7 @@ def garment_labels(frame):
     return labels
 
 
-def recolour(frame, shirt_bgr, trouser_bgr, texture_contrast=1.0, labels=None):
+def recolour(frame, shirt_bgr, trouser_bgr, texture_contrast=1.0, labels=None, texture=None):
     """The frame's colours with its shirt and trousers (``garment_labels``) in the given colours.
 
     In CIELAB, each garment takes the chroma (a, b: hue and saturation) of the given
@@ -303,9 +339,12 @@ def recolour(frame, shirt_bgr, trouser_bgr, texture_contrast=1.0, labels=None):
     garment's median (times ``texture_contrast``), so folds, seams, shading and the
     arms' outlines stay as they were in the video whatever the new colour (a white
     shirt shows its folds darker, saturating where the video was brighter).
+    ``texture`` ({SHIRT or TROUSERS: deviation}, ``SpriteLibrary.borrowed_texture``) replaces
+    a garment's own deviation where it is not NaN (a garment clipped black in the video).
     Everything else keeps its own colour.
     """
     labels = garment_labels(frame) if labels is None else labels
+    texture = texture or {}
     lab = cv2.cvtColor(frame.bgr.astype(np.float32) / 255.0, cv2.COLOR_BGR2LAB)   # L [0, 100], a, b
     out = lab.copy()
     for label, colour in ((SHIRT, shirt_bgr), (TROUSERS, trouser_bgr)):
@@ -313,11 +352,76 @@ def recolour(frame, shirt_bgr, trouser_bgr, texture_contrast=1.0, labels=None):
         if not region.any():
             continue
         target = cv2.cvtColor(np.array([[colour]], dtype=np.float32) / 255.0, cv2.COLOR_BGR2LAB)[0, 0]
-        lightness = target[0] + texture_contrast * (lab[:, :, 0] - float(np.median(lab[:, :, 0][region])))
+        deviation = lab[:, :, 0] - float(np.median(lab[:, :, 0][region]))
+        if label in texture:
+            deviation = np.where(np.isnan(texture[label]), deviation, np.nan_to_num(texture[label]))
+        lightness = target[0] + texture_contrast * deviation
         out[:, :, 0] = np.where(region, np.clip(lightness, 0.0, 100.0), out[:, :, 0])
         out[:, :, 1] = np.where(region, target[1], out[:, :, 1])
         out[:, :, 2] = np.where(region, target[2], out[:, :, 2])
     return np.clip(cv2.cvtColor(out, cv2.COLOR_LAB2BGR) * 255.0 + 0.5, 0, 255).astype(np.uint8)
+
+
+FLAT_GARMENT_L = 3.0              # CIELAB L: a garment darker than this (median) in the video has no texture of its own
+TEXTURE_SOURCE_L = 30.0           # CIELAB L: a garment at least this light (median) in the video lends its texture
+TEXTURE_SOURCE_MIN_PX = 50        # ... when it has at least this many pixels
+# The views to borrow a texture from when none of the same view has one, nearest first.
+NEAREST_VIEWS = {'back': ('front', 'left', 'right'), 'front': ('back', 'left', 'right'),
+                 'left': ('right', 'front', 'back'), 'right': ('left', 'front', 'back')}
+
+
+def _lightness(frame):
+    return cv2.cvtColor(frame.bgr.astype(np.float32) / 255.0, cv2.COLOR_BGR2LAB)[:, :, 0]
+
+
+def _box(region):
+    rows, cols = np.nonzero(region)
+    return rows.min(), rows.max() + 1, cols.min(), cols.max() + 1
+
+
+@dataclass(frozen=True, eq=False)
+class TextureSource:
+    """One garment of one library frame lending its lightness texture (``SpriteLibrary.borrowed_texture``)."""
+    person_id: str
+    region: np.ndarray               # h x w bool: the garment's pixels
+    deviation: np.ndarray            # h x w float32: lightness minus the garment's median (CIELAB L)
+
+    def stretched_onto(self, region):
+        """The deviation with its garment's box stretched (bilinear) onto ``region``'s box: an array of
+        ``region``'s shape, NaN outside that box and where the stretched garment covers less than half."""
+        r0, r1, c0, c1 = _box(region)
+        s0, s1, t0, t1 = _box(self.region)
+        size = (int(c1 - c0), int(r1 - r0))
+        inside = self.region[s0:s1, t0:t1].astype(np.float32)
+        deviation = cv2.resize((self.deviation[s0:s1, t0:t1] * inside).astype(np.float32), size,
+                               interpolation=cv2.INTER_LINEAR)
+        cover = cv2.resize(inside, size, interpolation=cv2.INTER_LINEAR)
+        out = np.full(region.shape, np.nan, np.float32)
+        out[r0:r1, c0:c1] = np.where(cover > 0.5, deviation / np.maximum(cover, 1e-3), np.nan)
+        return out
+
+
+def texture_sources(people):
+    """{(garment, view): [TextureSource]} of every garment at least TEXTURE_SOURCE_L light, in the
+    order of the people and their frames (a side view includes the other side mirrored)."""
+    sources = {}
+    for person in people:
+        for view in VIEWS:
+            if view not in person.cycles and MIRRORED.get(view) not in person.cycles:
+                continue
+            frames, _ = person.cycle(view)
+            for frame in frames:
+                labels = garment_labels(frame)
+                lightness = _lightness(frame)
+                for garment in (SHIRT, TROUSERS):
+                    region = labels == garment
+                    if region.sum() < TEXTURE_SOURCE_MIN_PX:
+                        continue
+                    median = float(np.median(lightness[region]))
+                    if median >= TEXTURE_SOURCE_L:
+                        sources.setdefault((garment, view), []).append(
+                            TextureSource(person.person_id, region, (lightness - median).astype(np.float32)))
+    return sources
 
 
 _LOADED = {}
