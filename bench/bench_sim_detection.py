@@ -312,7 +312,7 @@ def median_colour(frame, labels, label):
     return tuple(int(c) for c in np.median(frame.bgr[region], axis=0)) if region.any() else (0, 0, 0)
 
 
-def episodes(detector, tally, config, every_s=1.0 / 3.0, names=None):
+def episodes(detector, tally, config, every_s=0.34, names=None):  # 17 physics ticks, about 3 frames a second
     names = names or sorted(f[:-5] for f in os.listdir(SCENARIOS) if f.endswith('.yaml'))
     for name in names:
         def observe(world, observation, truth_boxes):

@@ -2,7 +2,7 @@
 scenario: ''                      # -, path: scenario YAML file (required; sim.launch sets it)
 speed_factor: 1.0                 # -, > 0: simulated seconds per wall-clock second (1 = live)
 physics_rate_hz: 50.0             # Hz, [10, 1000]: integration rate of robot and people
-camera_rate_hz: 30.0              # Hz, [0, 60]: RGB-D frame rate (0 disables the camera)
+camera_rate_hz: 25.0              # Hz, [0, 60]: RGB-D frame rate, physics_rate_hz / n (0 disables the camera)
 scan_rate_hz: 10.0                # Hz, [0, 40]: LiDAR scan rate (0 disables the scan)
 odom_rate_hz: 50.0                # Hz, (0, 200]: /odom, odom -> base_link and ground-truth rate
 publish_map_to_odom: true         # -, {true, false}: publish map -> odom (set false when a localizer runs)

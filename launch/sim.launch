@@ -12,7 +12,7 @@
   <arg name="map" default="lab_corridor" doc="map name under maps/ (the scenario's map) for the map server"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/follow.rviz"/>
   <arg name="speed" default="1.0" doc="simulated seconds per wall-clock second"/>
-  <arg name="camera_rate" default="30.0" doc="simulated RGB-D frame rate, Hz"/>
+  <arg name="camera_rate" default="25.0" doc="simulated RGB-D frame rate, Hz: the physics rate (50 Hz) divided by a whole number"/>
   <arg name="stack" default="true" doc="run perception, prediction, navigation and control too"/>
   <arg name="strategy" default="paper" doc="recovery strategy: paper, lop_search, predictive, map_aware, belief"/>
   <arg name="model" default="cv_map" doc="predictor: cv_map (default), lr (the paper), lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware, belief"/>

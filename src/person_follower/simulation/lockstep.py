@@ -21,6 +21,7 @@ import numpy as np
 from person_follower.perception.detector import GroundTruthBoxInput
 from person_follower.simulation.camera import CameraModel
 from person_follower.simulation.scenario import RobotSpec
+from person_follower.simulation.sensor_schedule import period_ticks
 from person_follower.simulation.world import LidarModel, SimulationWorld
 
 BOX_ORDER_SEED_SALT = 0x5EED0B0C      # the box shuffle has its own random stream
@@ -97,13 +98,13 @@ class LockstepRunner:
     every tick before the policy acts, with the frame's labelled truth boxes (or None)."""
 
     def __init__(self, scenario, policy, seed=0, config=None, physics_dt_s=0.02,
-                 camera_rate_hz=30.0, scan_rate_hz=10.0, render_camera=True, observer=None):
+                 camera_rate_hz=25.0, scan_rate_hz=10.0, render_camera=True, observer=None):
+        self.camera_period_ticks = period_ticks(1.0 / physics_dt_s, camera_rate_hz, 'camera_rate_hz')
+        self.scan_period_ticks = period_ticks(1.0 / physics_dt_s, scan_rate_hz, 'scan_rate_hz')
         self.world = SimulationWorld(scenario, seed=seed, config=config)
         self.policy = policy
         self.seed = seed
         self.physics_dt_s = physics_dt_s
-        self.camera_period_ticks = max(1, int(round(1.0 / (camera_rate_hz * physics_dt_s))))
-        self.scan_period_ticks = max(1, int(round(1.0 / (scan_rate_hz * physics_dt_s))))
         self.render_camera = render_camera
         self.observer = observer
         self.box_rng = np.random.default_rng([seed, BOX_ORDER_SEED_SALT])
@@ -129,10 +130,10 @@ class LockstepRunner:
         for tick in range(ticks):
             observation = Observation(world.time_s, world.robot.odom_pose, world.robot.odom_velocity,
                                       world.map_to_odom())
-            if tick % self.scan_period_ticks == 0:
+            if self.scan_period_ticks and tick % self.scan_period_ticks == 0:
                 observation.scan = world.scan()
             truth_boxes = None
-            if self.render_camera and tick % self.camera_period_ticks == 0:
+            if self.render_camera and self.camera_period_ticks and tick % self.camera_period_ticks == 0:
                 observation.image, observation.depth, truth_boxes = world.render_camera()
                 observation.boxes = anonymous_boxes(truth_boxes, self.box_rng)
                 log.frames += 1

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 from follower_nav.ros_params import Bounds, OneOf, parameter
 from person_follower.simulation.people import PATIENCE_MODES
+from person_follower.simulation.sensor_schedule import period_ticks
 from person_follower.simulation.world import PERSON_MODELS
 
 POSITIVE = Bounds(0.0, low_open=True)
@@ -22,7 +23,7 @@ class SimulatorParams:
     scenario: str = parameter('', doc_range='path')
     speed_factor: float = parameter(1.0, '-', POSITIVE)
     physics_rate_hz: float = parameter(50.0, 'Hz', Bounds(10.0, 1000.0))
-    camera_rate_hz: float = parameter(30.0, 'Hz', Bounds(0.0, 60.0))
+    camera_rate_hz: float = parameter(25.0, 'Hz', Bounds(0.0, 60.0))
     scan_rate_hz: float = parameter(10.0, 'Hz', Bounds(0.0, 40.0))
     odom_rate_hz: float = parameter(50.0, 'Hz', Bounds(0.0, 200.0, low_open=True))
     publish_map_to_odom: bool = parameter(True)
@@ -53,6 +54,8 @@ class SimulatorParams:
         if not self.scan_range_max_m > self.scan_range_min_m:
             raise ValueError('scan_range_max_m = %g must exceed scan_range_min_m = %g'
                              % (self.scan_range_max_m, self.scan_range_min_m))
+        for name in ('camera_rate_hz', 'scan_rate_hz', 'odom_rate_hz'):
+            period_ticks(self.physics_rate_hz, getattr(self, name), name)
 
     def base_limits(self):
         """{limit: value} of the base's limits set here (> 0), to override the scenario's robot."""
