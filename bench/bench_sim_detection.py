@@ -326,7 +326,7 @@ def median_colour(frame, labels, label):
     return tuple(int(c) for c in np.median(frame.bgr[region], axis=0)) if region.any() else (0, 0, 0)
 
 
-def episodes(detector, tally, config, every_s=0.34, names=None, by_threshold=None):  # 17 physics ticks, about 3 a second
+def episodes(detector, tally, config, every_s=0.34, names=None, by_threshold=None):  # 17 physics ticks, ~3 a second
     names = names or sorted(f[:-5] for f in os.listdir(SCENARIOS) if f.endswith('.yaml'))
     for name in names:
         def observe(world, observation, truth_boxes):
@@ -352,7 +352,8 @@ def render_ms(person_model, frames=120, sprite_dir=None):
             times.append(1e3 * (time.perf_counter() - start))
 
     runner = LockstepRunner(load_scenario(os.path.join(SCENARIOS, 'paper_distractors.yaml')),
-                            GroundTruthFollower(), seed=0, config=SimulationConfig(person_model=person_model, sprite_dir=sprite_dir),
+                            GroundTruthFollower(), seed=0,
+                            config=SimulationConfig(person_model=person_model, sprite_dir=sprite_dir),
                             render_camera=False, observer=observe)
     runner.run(stop_when=lambda world: len(times) >= frames)
     return float(np.median(times)), float(np.percentile(times, 90))
