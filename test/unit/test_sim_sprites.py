@@ -208,6 +208,12 @@ def test_a_garment_clipped_black_borrows_a_lighter_persons_texture(tmp_path):
     # its lightness step as b's own white shirt shows it; before, it came out flat.
     assert own_fold[0] - own_plain[0] < -10
     assert fold[0] - plain[0] == pytest.approx(own_fold[0] - own_plain[0], abs=1.5)
+    # At the renderer's texture contrast (1.6, a garment's own deviation amplified) the borrowed
+    # deviation keeps its real amplitude (BORROWED_TEXTURE_GAIN 1): the fold as deep as b's in the video.
+    _, strong, _ = library.dressed(0, 'back', 0, white, navy, texture_contrast=1.6)
+    source_plain, source_fold = lab_of([make_frame().bgr[20, 10], make_frame().bgr[31, 10]])
+    strong_plain, strong_fold = lab_of([strong[20, 10], strong[31, 10]])
+    assert strong_fold[0] - strong_plain[0] == pytest.approx(source_fold[0] - source_plain[0], abs=1.5)
     flat = recolour(black_coat_frame(), white, navy)
     assert abs(lab_of([flat[31, 10]])[0][0] - lab_of([flat[20, 10]])[0][0]) < 1.0
     assert np.abs(lab_of([coat[20, 10]])[0] - lab_of([white])[0]).max() < 1.5    # the colour is the scenario's

@@ -220,19 +220,25 @@ class SpriteLibrary:
             region = labels == garment
             if not region.any() or float(np.median(lightness[region])) >= FLAT_GARMENT_L:
                 continue
-            source = self._texture_source(garment, view, person.person_id, k)
+            source = self._texture_source(garment, view, index, k, len(frames))
             if source is not None:
                 texture[garment] = source.stretched_onto(region)
         return texture
 
-    def _texture_source(self, garment, view, person_id, k):
+    def _texture_source(self, garment, view, index, k, frames):
+        """One lender per person and garment (the same in every frame and view that has one: the
+        index-th of the lenders in library order, modulo their number), its frame at the same gait
+        phase (frame k of ``frames``)."""
         if self._texture_sources is None:
             self._texture_sources = texture_sources(self.all_people)
+        person_id = self.people[index].person_id
         for candidate_view in (view,) + NEAREST_VIEWS[view]:
             candidates = [c for c in self._texture_sources.get((garment, candidate_view), ())
                           if c.person_id != person_id]
-            if candidates:
-                return candidates[k % len(candidates)]
+            lenders = sorted({c.person_id for c in candidates}, key=[p.person_id for p in self.all_people].index)
+            if lenders:
+                lent = [c for c in candidates if c.person_id == lenders[index % len(lenders)]]
+                return lent[k * len(lent) // frames]
         return None
 
     @classmethod
@@ -352,10 +358,11 @@ def recolour(frame, shirt_bgr, trouser_bgr, texture_contrast=1.0, labels=None, t
         if not region.any():
             continue
         target = cv2.cvtColor(np.array([[colour]], dtype=np.float32) / 255.0, cv2.COLOR_BGR2LAB)[0, 0]
-        deviation = lab[:, :, 0] - float(np.median(lab[:, :, 0][region]))
+        deviation = texture_contrast * (lab[:, :, 0] - float(np.median(lab[:, :, 0][region])))
         if label in texture:
-            deviation = np.where(np.isnan(texture[label]), deviation, np.nan_to_num(texture[label]))
-        lightness = target[0] + texture_contrast * deviation
+            gain = texture_contrast if BORROWED_TEXTURE_GAIN is None else BORROWED_TEXTURE_GAIN
+            deviation = np.where(np.isnan(texture[label]), deviation, gain * np.nan_to_num(texture[label]))
+        lightness = target[0] + deviation
         out[:, :, 0] = np.where(region, np.clip(lightness, 0.0, 100.0), out[:, :, 0])
         out[:, :, 1] = np.where(region, target[1], out[:, :, 1])
         out[:, :, 2] = np.where(region, target[2], out[:, :, 2])
@@ -365,6 +372,7 @@ def recolour(frame, shirt_bgr, trouser_bgr, texture_contrast=1.0, labels=None, t
 FLAT_GARMENT_L = 3.0              # CIELAB L: a garment darker than this (median) in the video has no texture of its own
 TEXTURE_SOURCE_L = 30.0           # CIELAB L: a garment at least this light (median) in the video lends its texture
 TEXTURE_SOURCE_MIN_PX = 50        # ... when it has at least this many pixels
+BORROWED_TEXTURE_GAIN = 1.0       # x the borrowed lightness deviation (real cloth at its own amplitude; None: texture_contrast)
 # The views to borrow a texture from when none of the same view has one, nearest first.
 NEAREST_VIEWS = {'back': ('front', 'left', 'right'), 'front': ('back', 'left', 'right'),
                  'left': ('right', 'front', 'back'), 'right': ('left', 'front', 'back')}
