@@ -346,7 +346,8 @@ def recolour(frame, shirt_bgr, trouser_bgr, texture_contrast=1.0, labels=None, t
     arms' outlines stay as they were in the video whatever the new colour (a white
     shirt shows its folds darker, saturating where the video was brighter).
     ``texture`` ({SHIRT or TROUSERS: deviation}, ``SpriteLibrary.borrowed_texture``) replaces
-    a garment's own deviation where it is not NaN (a garment clipped black in the video).
+    a garment's own deviation where it is not NaN (a garment clipped black in the video), times
+    BORROWED_TEXTURE_GAIN (real cloth: its amplitude is not raised as a black coat's noise is).
     Everything else keeps its own colour.
     """
     labels = garment_labels(frame) if labels is None else labels
@@ -360,8 +361,8 @@ def recolour(frame, shirt_bgr, trouser_bgr, texture_contrast=1.0, labels=None, t
         target = cv2.cvtColor(np.array([[colour]], dtype=np.float32) / 255.0, cv2.COLOR_BGR2LAB)[0, 0]
         deviation = texture_contrast * (lab[:, :, 0] - float(np.median(lab[:, :, 0][region])))
         if label in texture:
-            gain = texture_contrast if BORROWED_TEXTURE_GAIN is None else BORROWED_TEXTURE_GAIN
-            deviation = np.where(np.isnan(texture[label]), deviation, gain * np.nan_to_num(texture[label]))
+            deviation = np.where(np.isnan(texture[label]), deviation,
+                                 BORROWED_TEXTURE_GAIN * np.nan_to_num(texture[label]))
         lightness = target[0] + deviation
         out[:, :, 0] = np.where(region, np.clip(lightness, 0.0, 100.0), out[:, :, 0])
         out[:, :, 1] = np.where(region, target[1], out[:, :, 1])
@@ -372,7 +373,7 @@ def recolour(frame, shirt_bgr, trouser_bgr, texture_contrast=1.0, labels=None, t
 FLAT_GARMENT_L = 3.0              # CIELAB L: a garment darker than this (median) in the video has no texture of its own
 TEXTURE_SOURCE_L = 30.0           # CIELAB L: a garment at least this light (median) in the video lends its texture
 TEXTURE_SOURCE_MIN_PX = 50        # ... when it has at least this many pixels
-BORROWED_TEXTURE_GAIN = 1.0       # x the borrowed lightness deviation (real cloth at its own amplitude; None: texture_contrast)
+BORROWED_TEXTURE_GAIN = 1.0       # x the borrowed lightness deviation: real cloth at its own amplitude
 # The views to borrow a texture from when none of the same view has one, nearest first.
 NEAREST_VIEWS = {'back': ('front', 'left', 'right'), 'front': ('back', 'left', 'right'),
                  'left': ('right', 'front', 'back'), 'right': ('left', 'front', 'back')}
