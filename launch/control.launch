@@ -8,14 +8,15 @@
   <arg name="env_loader" default="$(find person_follower)/.ws/devel/env.sh"
        doc="script on the robot that sources its person_follower workspace"/>
   <arg name="map_file" default="$(find person_follower)/maps/lab_corridor.yaml"/>
-  <arg name="scan_topic" default="/scan"/>
-  <arg name="odom_topic" default="/odom"/>
-  <arg name="cmd_vel_topic" default="/cmd_vel"/>
-  <arg name="strategy" default="paper"/>
-  <arg name="model" default="cv_map"/>
-  <arg name="initial_pose_x" default="0.0"/>
-  <arg name="initial_pose_y" default="0.0"/>
-  <arg name="initial_pose_a" default="0.0"/>
+  <!-- An arg left '' keeps the nodes' config/*.yaml value; one given replaces it. -->
+  <arg name="scan_topic" default="" doc="'' = the configs', /scan"/>
+  <arg name="odom_topic" default="" doc="'' = the configs', /odom"/>
+  <arg name="cmd_vel_topic" default="" doc="'' = the configs', /cmd_vel"/>
+  <arg name="strategy" default="" doc="'' = the config's, paper"/>
+  <arg name="model" default="" doc="'' = the config's, cv_map"/>
+  <arg name="initial_pose_x" default="" doc="'' = config/localizer.yaml's"/>
+  <arg name="initial_pose_y" default=""/>
+  <arg name="initial_pose_a" default=""/>
   <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
   <arg name="diagnostics" default="true" doc="run diagnostic_aggregator: /diagnostics_agg, rosrun person_follower rosdiagnostic"/>
@@ -28,8 +29,8 @@
     <arg name="model" value="$(arg model)"/>
   </include>
   <group>  <!-- follower_nav subscribes scan and odom; move_base drives through the velocity mux -->
-    <remap from="scan" to="$(arg scan_topic)"/>
-    <remap from="odom" to="$(arg odom_topic)"/>
+    <remap if="$(eval arg('scan_topic') != '')" from="scan" to="$(arg scan_topic)"/>
+    <remap if="$(eval arg('odom_topic') != '')" from="odom" to="$(arg odom_topic)"/>
     <remap from="cmd_vel" to="/cmd_vel_mux/navigation"/>
     <include file="$(find follower_nav)/launch/nav.launch">
       <arg name="respawn" value="$(arg respawn)"/>

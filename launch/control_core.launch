@@ -5,14 +5,15 @@
      (/cmd_vel_mux/teleop) over the follower (/cmd_vel_mux/follower) over navigation
      (/cmd_vel_mux/navigation: remap move_base's cmd_vel there). -->
 <launch>
-  <arg name="strategy" default="paper"/>                           <!-- paper, lop_search, predictive, map_aware -->
-  <arg name="people_topic" default="/target_identifier/people"/>
-  <arg name="odom_topic" default="/odom"/>
-  <arg name="scan_topic" default="/scan"/>
-  <arg name="cmd_vel_topic" default="/cmd_vel"/>
-  <arg name="predict_service" default="/trajectory_predictor/predict"/>
-  <arg name="predict_goal_topic" default="/trajectory_predictor/goal"/>
-  <arg name="move_base_action" default="move_base"/>
+  <!-- An arg left '' keeps config/follower_controller.yaml's (cmd_vel_mux.yaml's) value; one given replaces it. -->
+  <arg name="strategy" default="" doc="paper, lop_search, predictive, map_aware, belief ('' = the config's, paper)"/>
+  <arg name="people_topic" default=""/>
+  <arg name="odom_topic" default=""/>
+  <arg name="scan_topic" default=""/>
+  <arg name="cmd_vel_topic" default="" doc="the base's command ('' = the configs', /cmd_vel)"/>
+  <arg name="predict_service" default=""/>
+  <arg name="predict_goal_topic" default=""/>
+  <arg name="move_base_action" default=""/>
   <arg name="config" default="$(find person_follower)/config/follower_controller.yaml"/>
   <arg name="output" default="screen"/>
   <arg name="mux" default="true" doc="run cmd_vel_mux, the one publisher of cmd_vel_topic"/>
@@ -23,21 +24,23 @@
   <node if="$(arg mux)" pkg="follower_nav" type="cmd_vel_mux" name="cmd_vel_mux" output="$(arg output)"
         required="false" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(arg mux_config)" command="load"/>
-    <param name="output_topic" value="$(arg cmd_vel_topic)"/>
+    <param if="$(eval arg('cmd_vel_topic') != '')" name="output_topic" value="$(arg cmd_vel_topic)"/>
   </node>
 
   <node pkg="person_follower" type="follower_controller" name="follower_controller" output="$(arg output)"
         required="false" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(arg config)" command="load"/>
-    <param name="strategy" value="$(arg strategy)"/>
-    <param name="people_topic" value="$(arg people_topic)"/>
-    <param name="odom_topic" value="$(arg odom_topic)"/>
-    <param name="scan_topic" value="$(arg scan_topic)"/>
-    <param name="cmd_vel_topic" value="$(eval '/cmd_vel_mux/follower' if arg('mux') else arg('cmd_vel_topic'))"/>
-    <param name="base_owner_topic" value="$(eval '/cmd_vel_mux/active' if arg('mux') else '')"/>
-    <param name="predict_service" value="$(arg predict_service)"/>
-    <param name="predict_goal_topic" value="$(arg predict_goal_topic)"/>
-    <param name="move_base_action" value="$(arg move_base_action)"/>
+    <param if="$(eval arg('strategy') != '')" name="strategy" value="$(arg strategy)"/>
+    <param if="$(eval arg('people_topic') != '')" name="people_topic" value="$(arg people_topic)"/>
+    <param if="$(eval arg('odom_topic') != '')" name="odom_topic" value="$(arg odom_topic)"/>
+    <param if="$(eval arg('scan_topic') != '')" name="scan_topic" value="$(arg scan_topic)"/>
+    <!-- Wiring, not a value: with the mux the controller feeds the mux's input and watches who owns the base. -->
+    <param if="$(arg mux)" name="cmd_vel_topic" value="/cmd_vel_mux/follower"/>
+    <param if="$(eval not arg('mux') and arg('cmd_vel_topic') != '')" name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
+    <param if="$(arg mux)" name="base_owner_topic" value="/cmd_vel_mux/active"/>
+    <param if="$(eval arg('predict_service') != '')" name="predict_service" value="$(arg predict_service)"/>
+    <param if="$(eval arg('predict_goal_topic') != '')" name="predict_goal_topic" value="$(arg predict_goal_topic)"/>
+    <param if="$(eval arg('move_base_action') != '')" name="move_base_action" value="$(arg move_base_action)"/>
     <!-- State, not configuration: set true by the node once it has the target, kept by a respawn
          (roslaunch sets parameters at launch only), so a restarted controller searches for it. -->
     <param name="target_acquired" value="false"/>

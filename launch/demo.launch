@@ -8,17 +8,19 @@
 <launch>
   <arg name="scenario" default="paper_two_corners" doc="scenario name under scenarios/ or a path"/>
   <arg name="map" default="lab_corridor" doc="the scenario's map, by name under maps/"/>
+  <!-- The demo's own choices, the paper's experiment with the real SSD: the stack runs them and the
+       episode recorder labels the report with them (test/unit/test_launch_params.py LAUNCH_CHOICES). -->
   <arg name="strategy" default="paper" doc="recovery strategy"/>
   <arg name="model" default="lr" doc="predictor model"/>
   <arg name="detector" default="ssd" doc="person detector: ssd (the real SSD on the rendered sprites) or ground_truth"/>
-  <arg name="speed" default="1.0" doc="simulated seconds per wall-clock second"/>
+  <arg name="speed" default="" doc="simulated seconds per wall-clock second ('' = config/simulator.yaml's, 1)"/>
   <arg name="localizer" default="false" doc="particle-filter localization instead of the exact map -> odom"/>
-  <arg name="odom_noise" default="0.0" doc="odometry noise, fraction of the motion (0.05: a robot's wheel odometry)"/>
+  <arg name="odom_noise" default="" doc="odometry noise, fraction of the motion (0.05: a robot's wheel odometry; '' = the config's, 0)"/>
   <arg name="output_dir" default="$(find person_follower)/results/demo" doc="where the report goes"/>
   <arg name="rviz" default="false"/>
-  <arg name="start_x" default="-0.5"/>
-  <arg name="start_y" default="0.0"/>
-  <arg name="start_yaw" default="0.0"/>
+  <arg name="start_x" default="" doc="the localizer's start, m ('' = config/localizer.yaml's, the scenarios' -0.5)"/>
+  <arg name="start_y" default=""/>
+  <arg name="start_yaw" default=""/>
   <arg name="record" default="true" doc="record the run into output_dir/run.bag"/>
   <arg name="camera_record_hz" default="2.0" doc="rate of the camera images in the bag, Hz"/>
 

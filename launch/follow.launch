@@ -8,21 +8,22 @@
      the robot's bringup already publishes robot_description and its tf. -->
 <launch>
   <arg name="map_file" default="$(find person_follower)/maps/lab_corridor.yaml" doc="map_server YAML of the building"/>
-  <arg name="rgb_topic" default="/camera/rgb/image_raw" doc="colour image (bgr8/rgb8)"/>
-  <arg name="depth_topic" default="/camera/depth_registered/image_raw" doc="registered depth (16UC1 mm or 32FC1 m)"/>
-  <arg name="camera_info_topic" default="/camera/rgb/camera_info" doc="colour camera intrinsics"/>
-  <arg name="scan_topic" default="/scan" doc="sensor_msgs/LaserScan"/>
-  <arg name="odom_topic" default="/odom" doc="nav_msgs/Odometry (the base also publishes odom -> base_link)"/>
-  <arg name="cmd_vel_topic" default="/cmd_vel" doc="geometry_msgs/Twist to the base"/>
-  <arg name="backend" default="ssd" doc="detector: ssd (make setup fetches the model), caffe, hog"/>
+  <!-- An arg left '' keeps the nodes' config/*.yaml value (topics: the openni2 / astra names); one given replaces it. -->
+  <arg name="rgb_topic" default="" doc="colour image, bgr8/rgb8 ('' = the configs', /camera/rgb/image_raw)"/>
+  <arg name="depth_topic" default="" doc="registered depth, 16UC1 mm or 32FC1 m ('' = the configs', /camera/depth_registered/image_raw)"/>
+  <arg name="camera_info_topic" default="" doc="colour camera intrinsics ('' = the configs')"/>
+  <arg name="scan_topic" default="" doc="sensor_msgs/LaserScan ('' = the configs', /scan)"/>
+  <arg name="odom_topic" default="" doc="nav_msgs/Odometry, the base also publishes odom -> base_link ('' = the configs', /odom)"/>
+  <arg name="cmd_vel_topic" default="" doc="geometry_msgs/Twist to the base ('' = the configs', /cmd_vel)"/>
+  <arg name="backend" default="" doc="detector: ssd (make setup fetches the model), caffe, hog ('' = the config's, ssd)"/>
   <arg name="caffe_prototxt" default="" doc="the paper's MobileNet-SSD prototxt (backend caffe)"/>
   <arg name="caffe_model" default="" doc="the paper's MobileNet-SSD caffemodel (backend caffe)"/>
   <arg name="learn_colour_at_start" default="true" doc="INIT: learn the target's HSV range from the person centred within 2 m"/>
-  <arg name="strategy" default="paper" doc="recovery: paper, lop_search, predictive, map_aware, belief"/>
-  <arg name="model" default="cv_map" doc="predictor: cv_map (default), lr (the paper), lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware, belief"/>
-  <arg name="initial_pose_x" default="0.0" doc="robot start in the map, m"/>
-  <arg name="initial_pose_y" default="0.0" doc="robot start in the map, m"/>
-  <arg name="initial_pose_a" default="0.0" doc="robot start yaw in the map, rad"/>
+  <arg name="strategy" default="" doc="recovery: paper, lop_search, predictive, map_aware, belief ('' = the config's, paper)"/>
+  <arg name="model" default="" doc="predictor: cv_map, lr (the paper), lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware, belief ('' = the config's, cv_map)"/>
+  <arg name="initial_pose_x" default="" doc="robot start in the map, m ('' = config/localizer.yaml's; or rviz's 2D Pose Estimate)"/>
+  <arg name="initial_pose_y" default="" doc="robot start in the map, m ('' = the config's)"/>
+  <arg name="initial_pose_a" default="" doc="robot start yaw in the map, rad ('' = the config's)"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/follow.rviz"/>
   <arg name="robot_description" default="" doc="the robot's URDF file ('' = the robot's bringup publishes it and its tf)"/>
   <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
@@ -53,8 +54,8 @@
     <arg name="camera_info_topic" value="$(arg camera_info_topic)"/>
   </include>
   <group>  <!-- follower_nav subscribes scan and odom; move_base drives through the velocity mux -->
-    <remap from="scan" to="$(arg scan_topic)"/>
-    <remap from="odom" to="$(arg odom_topic)"/>
+    <remap if="$(eval arg('scan_topic') != '')" from="scan" to="$(arg scan_topic)"/>
+    <remap if="$(eval arg('odom_topic') != '')" from="odom" to="$(arg odom_topic)"/>
     <remap from="cmd_vel" to="/cmd_vel_mux/navigation"/>
     <include file="$(find follower_nav)/launch/nav.launch">
       <arg name="respawn" value="$(arg respawn)"/>

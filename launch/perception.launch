@@ -1,24 +1,26 @@
 <!-- The paper's Node 1: person detection + tracking, target identification and map positions.
      roslaunch person_follower perception.launch backend:=ssd
-     Include it from sim.launch / vision.launch. sim.launch lays config/sim_world.yaml over its
-     parameters (surface_to_axis_m 0.2 for the simulator's people); a launch file including this one
-     after sim.launch passes surface_to_axis_m:=0.2 itself (its parameter comes later and wins). -->
+     Include it from sim.launch / vision.launch. Each node's parameters come from its config/<node>.yaml;
+     world:= lays an overlay over them (each top-level key a node's name: sim.launch passes
+     config/sim_world.yaml, the simulated world, as the lockstep runner lays it); an arg left '' keeps the
+     YAML's (or the overlay's) value, one given replaces it. No value is set here: the YAMLs are the one
+     source (test/unit/test_launch_params.py). -->
 <launch>
-  <arg name="backend" default="ssd" doc="detector backend: ssd, caffe, hog or ground_truth"/>
-  <arg name="image_topic" default="/camera/rgb/image_raw" doc="colour image"/>
-  <arg name="depth_topic" default="/camera/depth_registered/image_raw" doc="registered depth (32FC1 m or 16UC1 mm)"/>
-  <arg name="camera_info_topic" default="/camera/rgb/camera_info" doc="colour camera intrinsics"/>
-  <arg name="ground_truth_topic" default="/sim/ground_truth/boxes" doc="simulator boxes (backend ground_truth)"/>
-  <arg name="follower_state_topic" default="/follower_controller/state" doc="controller state for the gates"/>
-  <arg name="map_frame" default="map" doc="frame of the published positions"/>
-  <arg name="learn_colour_at_start" default="false" doc="INIT: learn the target HSV range at start"/>
-  <arg name="init_max_distance_m" default="" doc="INIT: learn the person centred nearer than this, m ('': the config's)"/>
-  <arg name="identity_model" default="" doc="appearance or hsv ('': the config's, appearance; hsv is the paper's)"/>
-  <arg name="surface_to_axis_m" default="0.15" doc="clothes surface to body axis, m (simulator people: 0.2)"/>
-  <arg name="caffe_prototxt" default="" doc="MobileNet-SSD prototxt (backend caffe)"/>
-  <arg name="caffe_model" default="" doc="MobileNet-SSD caffemodel (backend caffe)"/>
-  <arg name="gt_miss_rate" default="0.0" doc="ground_truth backend: probability of missing a person"/>
-  <arg name="gt_jitter_px" default="0.0" doc="ground_truth backend: box edge noise, px"/>
+  <arg name="world" default="" doc="overlay YAML over the nodes' configs, keyed by node name ('' none; sim.launch: config/sim_world.yaml)"/>
+  <arg name="backend" default="" doc="detector backend: ssd, caffe, hog or ground_truth ('' = the config's, ssd; the simulated world's ground_truth)"/>
+  <arg name="image_topic" default="" doc="colour image ('' = the configs')"/>
+  <arg name="depth_topic" default="" doc="registered depth, 32FC1 m or 16UC1 mm ('' = the config's)"/>
+  <arg name="camera_info_topic" default="" doc="colour camera intrinsics ('' = the config's)"/>
+  <arg name="ground_truth_topic" default="" doc="simulator boxes, backend ground_truth ('' = the config's)"/>
+  <arg name="follower_state_topic" default="" doc="controller state for the gates ('' = the config's)"/>
+  <arg name="map_frame" default="" doc="frame of the published positions ('' = the config's, map)"/>
+  <arg name="learn_colour_at_start" default="" doc="INIT: learn the target HSV range at start ('' = the config's, false)"/>
+  <arg name="init_max_distance_m" default="" doc="INIT: learn the person centred nearer than this, m ('' = the config's)"/>
+  <arg name="identity_model" default="" doc="appearance or hsv ('' = the config's, appearance; hsv is the paper's)"/>
+  <arg name="caffe_prototxt" default="" doc="MobileNet-SSD prototxt, backend caffe ('' = the config's)"/>
+  <arg name="caffe_model" default="" doc="MobileNet-SSD caffemodel, backend caffe ('' = the config's)"/>
+  <arg name="gt_miss_rate" default="" doc="ground_truth backend: probability of missing a person ('' = the config's)"/>
+  <arg name="gt_jitter_px" default="" doc="ground_truth backend: box edge noise, px ('' = the config's; the simulated world's 2)"/>
   <arg name="required" default="false" doc="stop the launch when a perception node dies (not with respawn)"/>
   <arg name="respawn" default="false" doc="restart a node that dies (follow.launch and sim.launch set true)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
@@ -26,28 +28,29 @@
   <node pkg="person_follower" type="person_detector" name="person_detector" output="screen" required="$(arg required)"
         respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(find person_follower)/config/person_detector.yaml" command="load"/>
-    <param name="backend" value="$(arg backend)"/>
-    <param name="image_topic" value="$(arg image_topic)"/>
-    <param name="ground_truth_topic" value="$(arg ground_truth_topic)"/>
-    <param name="caffe_prototxt" value="$(arg caffe_prototxt)"/>
-    <param name="caffe_model" value="$(arg caffe_model)"/>
-    <param name="gt_miss_rate" value="$(arg gt_miss_rate)"/>
-    <param name="gt_jitter_px" value="$(arg gt_jitter_px)"/>
   </node>
 
   <node pkg="person_follower" type="target_identifier" name="target_identifier" output="screen" required="$(arg required)"
         respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(find person_follower)/config/target_identifier.yaml" command="load"/>
-    <param name="detections_topic" value="person_detector/detections"/>
-    <param name="image_topic" value="$(arg image_topic)"/>
-    <param name="depth_topic" value="$(arg depth_topic)"/>
-    <param name="camera_info_topic" value="$(arg camera_info_topic)"/>
-    <param name="follower_state_topic" value="$(arg follower_state_topic)"/>
-    <param name="map_frame" value="$(arg map_frame)"/>
-    <param name="learn_colour_at_start" value="$(arg learn_colour_at_start)"/>
-    <param name="surface_to_axis_m" value="$(arg surface_to_axis_m)"/>
-    <param if="$(eval arg('identity_model') != '')" name="identity_model" value="$(arg identity_model)"/>
-    <param if="$(eval arg('init_max_distance_m') != '')" name="init_max_distance_m" type="double"
-           value="$(arg init_max_distance_m)"/>
   </node>
+
+  <!-- The layers in order: the nodes' YAMLs (above), the world's overlay, then what the caller gave. -->
+  <rosparam if="$(eval arg('world') != '')" command="load" file="$(arg world)"/>
+  <param if="$(eval arg('backend') != '')" name="person_detector/backend" value="$(arg backend)"/>
+  <param if="$(eval arg('image_topic') != '')" name="person_detector/image_topic" value="$(arg image_topic)"/>
+  <param if="$(eval arg('ground_truth_topic') != '')" name="person_detector/ground_truth_topic" value="$(arg ground_truth_topic)"/>
+  <param if="$(eval arg('caffe_prototxt') != '')" name="person_detector/caffe_prototxt" value="$(arg caffe_prototxt)"/>
+  <param if="$(eval arg('caffe_model') != '')" name="person_detector/caffe_model" value="$(arg caffe_model)"/>
+  <param if="$(eval arg('gt_miss_rate') != '')" name="person_detector/gt_miss_rate" type="double" value="$(arg gt_miss_rate)"/>
+  <param if="$(eval arg('gt_jitter_px') != '')" name="person_detector/gt_jitter_px" type="double" value="$(arg gt_jitter_px)"/>
+  <param if="$(eval arg('image_topic') != '')" name="target_identifier/image_topic" value="$(arg image_topic)"/>
+  <param if="$(eval arg('depth_topic') != '')" name="target_identifier/depth_topic" value="$(arg depth_topic)"/>
+  <param if="$(eval arg('camera_info_topic') != '')" name="target_identifier/camera_info_topic" value="$(arg camera_info_topic)"/>
+  <param if="$(eval arg('follower_state_topic') != '')" name="target_identifier/follower_state_topic" value="$(arg follower_state_topic)"/>
+  <param if="$(eval arg('map_frame') != '')" name="target_identifier/map_frame" value="$(arg map_frame)"/>
+  <param if="$(eval arg('learn_colour_at_start') != '')" name="target_identifier/learn_colour_at_start" type="bool" value="$(arg learn_colour_at_start)"/>
+  <param if="$(eval arg('identity_model') != '')" name="target_identifier/identity_model" value="$(arg identity_model)"/>
+  <param if="$(eval arg('init_max_distance_m') != '')" name="target_identifier/init_max_distance_m" type="double"
+         value="$(arg init_max_distance_m)"/>
 </launch>

@@ -11,25 +11,25 @@
   <arg name="scenario" default="paper_two_corners" doc="scenario name under scenarios/ or a path to a YAML file"/>
   <arg name="map" default="lab_corridor" doc="map name under maps/ (the scenario's map) for the map server"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/follow.rviz"/>
-  <arg name="speed" default="1.0" doc="simulated seconds per wall-clock second"/>
-  <arg name="camera_rate" default="30.0" doc="simulated RGB-D frame rate, Hz"/>
+  <arg name="speed" default="" doc="simulated seconds per wall-clock second ('' = config/simulator.yaml's, 1)"/>
+  <arg name="camera_rate" default="" doc="simulated RGB-D frame rate, Hz ('' = config/simulator.yaml's)"/>
   <arg name="stack" default="true" doc="run perception, prediction, navigation and control too"/>
-  <arg name="strategy" default="paper" doc="recovery strategy: paper, lop_search, predictive, map_aware, belief"/>
-  <arg name="model" default="cv_map" doc="predictor: cv_map (default), lr (the paper), lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware, belief"/>
+  <arg name="strategy" default="" doc="recovery strategy: paper, lop_search, predictive, map_aware, belief ('' = config/follower_controller.yaml's, paper)"/>
+  <arg name="model" default="" doc="predictor: cv_map, lr (the paper), lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware, belief ('' = config/trajectory_predictor.yaml's, cv_map)"/>
   <arg name="localizer" default="false" doc="run the particle-filter localizer instead of the simulator's exact map -> odom"/>
-  <arg name="publish_map_to_odom" default="$(eval not arg('localizer'))" doc="the simulator publishes the exact map -> odom"/>
+  <arg name="publish_map_to_odom" default="$(eval 'false' if arg('localizer') else '')" doc="the simulator publishes the exact map -> odom ('' = config/simulator.yaml's, true; false with localizer:=true, whose map -> odom it is)"/>
   <arg name="map_server" default="false" doc="with stack:=false: start a map server for rviz"/>
-  <arg name="odom_noise" default="0.0" doc="odometry noise, fraction of the motion (translation and rotation)"/>
-  <arg name="start_x" default="-0.5" doc="robot start x in map for the localizer, m"/>
-  <arg name="start_y" default="0.0" doc="robot start y in map for the localizer, m"/>
-  <arg name="start_yaw" default="0.0" doc="robot start yaw in map for the localizer, rad"/>
-  <arg name="detector" default="ground_truth" doc="person detector: ssd (the SSD on the rendered sprites) or ground_truth (the simulator's boxes)"/>
-  <arg name="person_model" default="sprites" doc="people drawn as sprites (photo-real, the SSD sees them) or blocks"/>
-  <arg name="gt_miss_rate" default="0.0" doc="ground_truth detector: probability of missing a visible person"/>
-  <arg name="gt_jitter_px" default="2.0" doc="ground_truth detector: box edge noise, px"/>
-  <arg name="patience" default="waits" doc="walkers: waits (for a robot left behind, as in the paper's experiments) or natural (never; target at 1.0-1.3 m/s)"/>
-  <arg name="walker_speed" default="0.0" doc="natural target's speed, m/s; 0 = drawn from 1.0-1.3 m/s with the seed"/>
-  <arg name="seed" default="0" doc="simulator random seed (noise, natural walker's speed)"/>
+  <arg name="odom_noise" default="" doc="odometry noise, fraction of the motion, translation and rotation ('' = config/simulator.yaml's, 0)"/>
+  <arg name="start_x" default="" doc="robot start x in map for the localizer, m ('' = config/localizer.yaml's, the scenarios' -0.5)"/>
+  <arg name="start_y" default="" doc="robot start y in map for the localizer, m ('' = the config's)"/>
+  <arg name="start_yaw" default="" doc="robot start yaw in map for the localizer, rad ('' = the config's)"/>
+  <arg name="detector" default="" doc="person detector: ssd (the SSD on the rendered sprites) or ground_truth (the simulator's boxes; '' = config/sim_world.yaml's, ground_truth)"/>
+  <arg name="person_model" default="" doc="people drawn as sprites (photo-real, the SSD sees them) or blocks ('' = config/simulator.yaml's, sprites)"/>
+  <arg name="gt_miss_rate" default="" doc="ground_truth detector: probability of missing a visible person ('' = the config's, 0)"/>
+  <arg name="gt_jitter_px" default="" doc="ground_truth detector: box edge noise, px ('' = config/sim_world.yaml's, 2)"/>
+  <arg name="patience" default="" doc="walkers: waits (for a robot left behind, as in the paper's experiments) or natural (never; target at 1.0-1.3 m/s); '' = config/simulator.yaml's, waits"/>
+  <arg name="walker_speed" default="" doc="natural target's speed, m/s; 0 = drawn from 1.0-1.3 m/s with the seed ('' = the config's, 0)"/>
+  <arg name="seed" default="" doc="simulator random seed: noise, natural walker's speed ('' = the config's, 0)"/>
   <arg name="profile" default="$(eval 'natural' if arg('patience') == 'natural' else 'default')" doc="robot profile: default, or natural (config/robot_natural.yaml laid over the defaults: base and planners up to 1.4 m/s)"/>
   <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
@@ -46,20 +46,21 @@
   <node pkg="person_follower" type="simulator" name="simulator" output="screen" required="true">
     <rosparam file="$(find person_follower)/config/simulator.yaml" command="load"/>
     <param name="scenario" value="$(arg scenario)"/>
-    <param name="speed_factor" value="$(arg speed)"/>
-    <param name="camera_rate_hz" value="$(arg camera_rate)"/>
-    <param name="publish_map_to_odom" value="$(arg publish_map_to_odom)"/>
-    <param name="odom_noise_translation" value="$(arg odom_noise)"/>
-    <param name="odom_noise_rotation" value="$(arg odom_noise)"/>
-    <param name="patience" value="$(arg patience)"/>
-    <param name="walker_speed_mps" value="$(arg walker_speed)"/>
-    <param name="seed" value="$(arg seed)"/>
-    <param name="person_model" value="$(arg person_model)"/>
+    <param if="$(eval arg('speed') != '')" name="speed_factor" type="double" value="$(arg speed)"/>
+    <param if="$(eval arg('camera_rate') != '')" name="camera_rate_hz" type="double" value="$(arg camera_rate)"/>
+    <param if="$(eval arg('publish_map_to_odom') != '')" name="publish_map_to_odom" type="bool" value="$(arg publish_map_to_odom)"/>
+    <param if="$(eval arg('odom_noise') != '')" name="odom_noise_translation" type="double" value="$(arg odom_noise)"/>
+    <param if="$(eval arg('odom_noise') != '')" name="odom_noise_rotation" type="double" value="$(arg odom_noise)"/>
+    <param if="$(eval arg('patience') != '')" name="patience" value="$(arg patience)"/>
+    <param if="$(eval arg('walker_speed') != '')" name="walker_speed_mps" type="double" value="$(arg walker_speed)"/>
+    <param if="$(eval arg('seed') != '')" name="seed" type="int" value="$(arg seed)"/>
+    <param if="$(eval arg('person_model') != '')" name="person_model" value="$(arg person_model)"/>
     <param name="follower_state_topic" value="$(eval '/follower_controller/state' if arg('target_waits_for_init') else '')"/>
   </node>
 
   <group if="$(arg stack)">
     <include file="$(find person_follower)/launch/perception.launch">
+      <arg name="world" value="$(find person_follower)/config/sim_world.yaml"/>
       <arg name="respawn" value="$(arg respawn)"/>
       <arg name="respawn_delay" value="$(arg respawn_delay)"/>
       <arg name="backend" value="$(arg detector)"/>
@@ -96,9 +97,9 @@
     </node>
   </group>
 
-  <!-- What the stack is told about the simulated world (target_identifier/surface_to_axis_m), the
-       same overlay the lockstep runner lays over the defaults: config/sim_world.yaml. -->
-  <rosparam command="load" file="$(find person_follower)/config/sim_world.yaml"/>
+  <!-- What the stack is told about the simulated world, config/sim_world.yaml (the lockstep runner lays the
+       same overlay over the same defaults), perception.launch lays over its nodes' configs (world:=) and
+       under the args given. -->
   <!-- The robot profile: its keys (simulator/..., follower_controller/..., move_base/...) replace
        the nodes' defaults loaded above. -->
   <rosparam if="$(eval arg('profile') != 'default')" command="load"

@@ -8,10 +8,11 @@
   <arg name="vision_user" default="" doc="ssh user on it ('' = current user)"/>
   <arg name="env_loader" default="$(find person_follower)/.ws/devel/env.sh"
        doc="script on the workstation that sources its person_follower workspace"/>
-  <arg name="backend" default="ssd" doc="detector: ssd, caffe, hog"/>
-  <arg name="rgb_topic" default="/camera/rgb/image_raw"/>
-  <arg name="depth_topic" default="/camera/depth_registered/image_raw"/>
-  <arg name="camera_info_topic" default="/camera/rgb/camera_info"/>
+  <!-- An arg left '' keeps the nodes' config/*.yaml value; one given replaces it. -->
+  <arg name="backend" default="" doc="detector: ssd, caffe, hog ('' = the config's, ssd)"/>
+  <arg name="rgb_topic" default="" doc="'' = the configs', /camera/rgb/image_raw"/>
+  <arg name="depth_topic" default="" doc="'' = the configs', /camera/depth_registered/image_raw"/>
+  <arg name="camera_info_topic" default="" doc="'' = the configs', /camera/rgb/camera_info"/>
   <arg name="learn_colour_at_start" default="true"/>
   <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>

@@ -57,9 +57,7 @@
     <remap if="$(arg shift)" from="/clock" to="/faulty/clock"/>
     <!-- The stack as sim.launch starts it. -->
     <include file="$(find person_follower)/launch/perception.launch">
-      <arg name="backend" value="ground_truth"/>
-      <arg name="surface_to_axis_m" value="0.2"/>
-      <arg name="gt_jitter_px" value="2.0"/>
+      <arg name="world" value="$(find person_follower)/config/sim_world.yaml"/>
       <arg name="respawn" value="$(arg respawn)"/>
       <arg name="identity_model" value="$(arg identity_model)"/>
       <arg name="init_max_distance_m" value="$(arg init_max_distance_m)"/>

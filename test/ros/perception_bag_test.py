@@ -132,7 +132,8 @@ class PerceptionBagTest(unittest.TestCase):
                          lambda m: people.__setitem__(m.header.stamp, m), queue_size=200)
         # INIT learns the target where it stands ahead (the bag starts when the recorder is up: it may
         # have walked off).
-        perception = launch(self.run_id, 'perception.launch', ['backend:=ground_truth', 'surface_to_axis_m:=0.2',
+        # The simulated world's overlay (the ground_truth backend, its people's depth), as sim.launch lays it.
+        perception = launch(self.run_id, 'perception.launch', ['world:=%s' % os.path.join(PACKAGE, 'config', 'sim_world.yaml'),
                                                                'init_max_distance_m:=6.0'])
         try:
             wait_until(lambda: subscribed('/target_identifier', '/camera/rgb/image_raw')

@@ -238,8 +238,12 @@ def test_the_runner_replaces_only_the_declared_keys_with_the_episode_s():
     from follower_nav.ros_params import read_config
     options = episode_options()
     config = StackConfig(options)
-    detector = episode_detector_params(options, config.detector)
-    assert replaced_fields(config.detector, detector) == set(OVERRIDDEN['person_detector'])
+    # The simulated world configures the ground_truth backend (config/sim_world.yaml): from another one
+    # configured, every declared key's replacement shows.
+    configured = dataclasses.replace(config.detector, backend='hog')
+    assert config.detector.backend == 'ground_truth'
+    detector = episode_detector_params(options, configured)
+    assert replaced_fields(configured, detector) == set(OVERRIDDEN['person_detector'])
     for key, option in OVERRIDDEN['person_detector'].items():
         assert getattr(detector, key) == getattr(options, option), key
     assert replaced_fields(config.detector, episode_detector_params(

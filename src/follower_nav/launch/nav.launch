@@ -9,9 +9,9 @@
   <arg name="map_file" default="" doc="map_server YAML file (required with use_map_server)"/>
   <arg name="use_map_server" default="true" doc="false when another node already publishes /map"/>
   <arg name="use_localizer" default="true" doc="run the particle-filter localizer (publishes map -> odom)"/>
-  <arg name="initial_pose_x" default="-0.5" doc="localizer initial x in map, m"/>
-  <arg name="initial_pose_y" default="0.0" doc="localizer initial y in map, m"/>
-  <arg name="initial_pose_a" default="0.0" doc="localizer initial yaw in map, rad"/>
+  <arg name="initial_pose_x" default="" doc="localizer initial x in map, m ('' = config/localizer.yaml's)"/>
+  <arg name="initial_pose_y" default="" doc="localizer initial y in map, m ('' = the config's)"/>
+  <arg name="initial_pose_a" default="" doc="localizer initial yaw in map, rad ('' = the config's)"/>
   <arg name="respawn" default="false" doc="restart a node that dies (follow.launch and sim.launch set true)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
 
@@ -24,9 +24,9 @@
   <node if="$(arg use_localizer)" pkg="follower_nav" type="localizer" name="localizer" output="screen"
         respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(find follower_nav)/config/localizer.yaml" command="load"/>
-    <param name="initial_pose_x" value="$(arg initial_pose_x)"/>
-    <param name="initial_pose_y" value="$(arg initial_pose_y)"/>
-    <param name="initial_pose_a" value="$(arg initial_pose_a)"/>
+    <param if="$(eval arg('initial_pose_x') != '')" name="initial_pose_x" type="double" value="$(arg initial_pose_x)"/>
+    <param if="$(eval arg('initial_pose_y') != '')" name="initial_pose_y" type="double" value="$(arg initial_pose_y)"/>
+    <param if="$(eval arg('initial_pose_a') != '')" name="initial_pose_a" type="double" value="$(arg initial_pose_a)"/>
   </node>
 
   <node pkg="follower_nav" type="move_base" name="move_base" output="screen"
