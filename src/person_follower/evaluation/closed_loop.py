@@ -312,13 +312,13 @@ class FollowerPipeline(Policy):
         return prediction
 
     def update_costmap(self, pose):
-        """The latest scan into the navigator's costmap, as nodes/move_base feeds it (returns marked,
-        beams that returned nothing cleared up to raytrace_range_m), from the laser's pose in the map."""
+        """Every scan into the navigator's costmap through ``Navigator.on_scan``, as nodes/move_base feeds
+        each scan, with a goal or without, from the laser's pose in the map."""
         scan = self.scan
         x, y, yaw = pose
         laser_pose = (x + scan.origin_x_m * math.cos(yaw), y + scan.origin_x_m * math.sin(yaw), yaw)
-        self.navigator.update_from_scan(laser_pose, scan.ranges_m, scan.angle_min_rad, scan.angle_increment_rad,
-                                        scan.range_min_m, scan.range_max_m)
+        self.navigator.on_scan(laser_pose, scan.ranges_m, scan.angle_min_rad, scan.angle_increment_rad,
+                               scan.range_min_m, scan.range_max_m)
 
     def nav_feedback(self):
         state = self.navigator.state
@@ -348,8 +348,7 @@ class FollowerPipeline(Policy):
             lidar = self.setup.lidar
             self.scan = Scan(t, observation.scan, float(lidar.angles()[0]), 2.0 * math.pi / lidar.beams,
                              lidar.range_min_m, lidar.range_max_m, lidar.x_offset_m)
-            if self.navigator.state not in NavState.TERMINAL:
-                self.update_costmap(pose)
+            self.update_costmap(pose)
         new_frame = observation.image is not None
         if new_frame:
             if isinstance(self.detector, GroundTruthDetector):
@@ -371,12 +370,6 @@ class FollowerPipeline(Policy):
             if out.cancel_nav:
                 self.navigator.cancel()
             if out.nav_goal is not None:
-                # The obstacle layer is kept only while navigating (it is most of the runner's
-                # cost): a new goal starts from the latest scan, as after move_base's clear_costmaps.
-                if self.navigator.state in NavState.TERMINAL:
-                    self.navigator.costmap.clear_obstacle_layer()
-                    if self.scan is not None:
-                        self.update_costmap(pose)
                 goal = out.nav_goal
                 self.navigator.set_goal((goal.x_m, goal.y_m, goal.yaw_rad), t)
                 self.nav_goal_id = goal.goal_id

@@ -23,6 +23,7 @@ from follower_nav.costmap import Costmap, CostmapParams
 from follower_nav.global_planner import CostmapPlanner, GlobalPlannerParams, PlanningError
 from follower_nav.local_planner import DWAPlanner, LocalPlannerParams, LocalStatus, OscillationDetector
 from follower_nav.ros_params import Bounds, dict_getter, parameter, read_dataclass
+from follower_nav.scan_check import scan_problem
 from follower_nav.recovery import BackUpRecovery, ClearCostmapRecovery, RotateRecovery
 
 
@@ -151,8 +152,20 @@ class Navigator:
             self.state = NavState.CANCELLED
             self.reason = 'cancelled'
 
+    def on_scan(self, sensor_pose, ranges, angle_min_rad, angle_increment_rad, range_min_m, range_max_m):
+        """A laser scan arrived, from the laser's pose in the map: '' once it is in the costmap, else why
+        it was skipped (``scan_check.scan_problem``). The one entry of scans: nodes/move_base calls it for
+        every scan it can place in the map, the lockstep runner for every scan of the simulated LiDAR,
+        with a goal or without (the costmap is never cleared on a new goal, only by the recoveries and
+        ~clear_costmaps), so that both navigate on the same costmap."""
+        problem = scan_problem(angle_min_rad, angle_increment_rad, range_min_m, range_max_m, len(ranges))
+        if problem:
+            return problem
+        self.update_from_scan(sensor_pose, ranges, angle_min_rad, angle_increment_rad, range_min_m, range_max_m)
+        return ''
+
     def update_from_scan(self, sensor_pose, ranges, angle_min_rad, angle_increment_rad, range_min_m, range_max_m):
-        """One laser scan into the costmap, as nodes/move_base and the lockstep runner feed it:
+        """One laser scan into the costmap (``on_scan`` once the scan is checked):
         ``scan_in_map`` with the costmap's ``raytrace_range_m``, then ``update_obstacles``."""
         points, free_points = scan_in_map(sensor_pose, ranges, angle_min_rad, angle_increment_rad, range_min_m,
                                           range_max_m, self.costmap.params.raytrace_range_m)
