@@ -62,7 +62,11 @@ def box_of(detection):
 
 def test_the_ssd_is_built_from_the_node_configuration():
     config = StackConfig(PipelineOptions(detector='ssd'))
-    assert config.detector == params_from_config()
+    # As sim.launch configures the node: its YAML with the simulated world's overlay (config/sim_world.yaml).
+    assert config.detector == params_from_config(backend='ground_truth', gt_jitter_px=2.0)
+    from person_follower.evaluation.closed_loop import episode_detector_params
+    assert episode_detector_params(PipelineOptions(detector='ssd'), config.detector) == params_from_config(
+        backend='ssd', gt_jitter_px=2.0)                 # sim.launch detector:=ssd
     from person_follower.evaluation.closed_loop import build_detector
     detector = build_detector(PipelineOptions(detector='ssd'), config.detector)
     assert isinstance(detector, SsdDetector)

@@ -138,10 +138,9 @@ ROUTES = {
                                     'has both of one frame together',
          'particles_rate_hz': 'publishing rate of ~particles: nothing to publish',
          'predict_on_loss': 'publishes a prediction unasked when the target is lost; in the runner the '
-                            'controller asks',
-         'belief_predict_rate_hz': "the node's CPU budget: ~predict answers with the belief's prediction up to "
-                                   '1 / rate + 0.1 s old; the runner predicts afresh at every call'},
-        {'view_band_rows', 'view_column_step'}),
+                            'controller asks'},
+        # belief_predict_rate_hz: both keep the belief's prediction by prediction/belief_cache.py's policy
+        {'view_band_rows', 'view_column_step', 'belief_predict_rate_hz'}),
     'move_base': (
         recorded_keys(read_navigation_params),
         ('read_navigation_params(', 'build_navigator('),

@@ -55,6 +55,7 @@ from person_follower.perception.identification_config import identification_from
 from person_follower.perception.identifier import controller_gates
 from person_follower.perception.position import CameraIntrinsics, optical_frame_in_map
 from person_follower.prediction.belief import view_from_camera
+from person_follower.prediction.belief_cache import BeliefPredictionCache
 from person_follower.prediction.online import (online_predictor_from_params, to_control_prediction,
                                                trajectory_predictor_params)
 from person_follower.simulation.lockstep import LockstepRunner, Policy
@@ -217,6 +218,10 @@ class FollowerPipeline(Policy):
         self.detector, self.tracker = self.detection.detector, self.detection.tracker
         self.identifier_params, self.identification = identification_from_config(self.config.identifier)
         self.online = online_predictor_from_params(self.config.predictor)
+        # The node's policy for the belief's prediction: refreshed on its period while lost and unseen,
+        # a request answered with the latest when fresh enough (prediction/belief_cache.py).
+        self.belief_cache = BeliefPredictionCache(self.config.predictor.belief_predict_rate_hz)
+        self.target_seen = False
         occupancy = load_map(setup.map_path)
         self.online.set_map(occupancy)
         self.controller = FollowerController(self.config.controller)
@@ -299,13 +304,34 @@ class FollowerPipeline(Policy):
             pred = self.config.predictor     # the depth band and column step as the node reads them
             view = view_from_camera(t, frame.depth, i.fx, i.cx, i.cy, *frame.camera_to_map, pred.view_band_rows,
                                     pred.view_column_step, people_xy=others, fy=i.fy)
+        self.target_seen = target is not None
+        if self.target_seen:
+            self.belief_cache.target_seen()
         self.online.observe(t, t, xy if target is not None else None, view)
         self.last_choice = Choice(t, box, xy)
         self.sink.add_choice(t, box, xy)
         return target
 
-    def predict(self, now_s):
+    def belief_prediction(self, now_s):
+        """The online predictor's prediction, kept by the belief cache as nodes/trajectory_predictor keeps it."""
         result = self.online.predict(now_s)
+        if self.online.keeps_belief:
+            self.belief_cache.store(result, now_s, self.online.predictor.active)
+        return result
+
+    def refresh_belief(self, now_s):
+        """The node's belief timer on the stepped clock: recompute while the belief is active and the target unseen."""
+        if self.online.keeps_belief and self.belief_cache.refresh_due(now_s) and self.online.predictor.active \
+                and not self.target_seen:
+            self.belief_prediction(now_s)
+
+    def predict(self, now_s):
+        """The controller's request, answered as the node's ~predict answers it."""
+        result = None
+        if self.online.keeps_belief:
+            result = self.belief_cache.answer(now_s, self.online.predictor.active)
+        if result is None:
+            result = self.belief_prediction(now_s)
         prediction = to_control_prediction(result, now_s)
         if prediction.success:
             self.sink.predictions.append((now_s, list(prediction.path_xy), prediction.goal_xy))
@@ -359,6 +385,7 @@ class FollowerPipeline(Policy):
                 self.perceive(seen, detections)
                 self.frame_count += 1
 
+        self.refresh_belief(t)
         if new_frame and self.frame_count % self.options.control_every_frames == 0:
             robot = RobotPose(t, *pose, *observation.odom_velocity)
             out = self.controller.update(t, robot, self.people_frame, self.predict, self.nav_feedback(), self.scan)
