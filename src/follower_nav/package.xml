@@ -37,5 +37,6 @@
   <exec_depend>python3-skimage</exec_depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>   <!-- test/ros/kinematic_base.py publishes /clock -->
   <test_depend>python3-pytest</test_depend>
 </package>
