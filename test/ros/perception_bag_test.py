@@ -133,8 +133,8 @@ class PerceptionBagTest(unittest.TestCase):
         # INIT learns the target where it stands ahead (the bag starts when the recorder is up: it may
         # have walked off).
         # The simulated world's overlay (the ground_truth backend, its people's depth), as sim.launch lays it.
-        perception = launch(self.run_id, 'perception.launch', ['world:=%s' % os.path.join(PACKAGE, 'config', 'sim_world.yaml'),
-                                                               'init_max_distance_m:=6.0'])
+        world = os.path.join(PACKAGE, 'config', 'sim_world.yaml')
+        perception = launch(self.run_id, 'perception.launch', ['world:=%s' % world, 'init_max_distance_m:=6.0'])
         try:
             wait_until(lambda: subscribed('/target_identifier', '/camera/rgb/image_raw')
                        and subscribed('/person_detector', '/sim/ground_truth/boxes'), 30.0, 'perception')

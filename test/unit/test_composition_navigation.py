@@ -12,7 +12,6 @@ from follower_nav.navigator import NavState, Navigator
 from person_follower.evaluation.closed_loop import FollowerPipeline, PipelineOptions
 from person_follower.simulation.lockstep import LockstepRunner
 
-from package_files import node_path
 from test_perception_box_flow import crossing
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))

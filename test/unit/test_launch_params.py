@@ -30,7 +30,7 @@ LAUNCH_FILES = sorted(glob.glob(os.path.join(ROOT, 'launch', '*.launch'))
                       + glob.glob(os.path.join(ROOT, 'src', 'follower_nav', 'launch', '*.launch')))
 TEST_FILES = sorted(glob.glob(os.path.join(ROOT, 'test', 'ros*', '*.test'))
                     + glob.glob(os.path.join(ROOT, 'test', 'ros', '*.launch'))
-                    + glob.glob(os.path.join(ROOT, 'src', 'follower_nav', 'test', '*.test')))
+                    + glob.glob(os.path.join(ROOT, 'src', 'follower_nav', 'test', 'ros', '*.test')))
 DEFAULT_ARGS = {'replay.launch': ['bag:=/tmp/run.bag']}
 needs_workspace = pytest.mark.skipif('.ws' not in os.environ.get('ROS_PACKAGE_PATH', ''),
                                      reason='needs the sourced workspace (make unit / make test source it)')
@@ -48,14 +48,16 @@ LAUNCH_CHOICES = {
     ('demo.launch', '/episode_recorder/strategy'): 'labels the report with the strategy the demo runs (same arg)',
     ('demo.launch', '/episode_recorder/model'): 'labels the report with the model the demo runs (same arg)',
     ('demo.launch', '/episode_recorder/detector'): 'labels the report with the detector the demo runs (same arg)',
-    ('demo.launch', '/episode_recorder/output_dir'): "an absolute path in the package ($(find)); the node runs in ~/.ros",
+    ('demo.launch', '/episode_recorder/output_dir'):
+        "an absolute path in the package ($(find)); the node runs in ~/.ros",
     ('follow.launch', '/target_identifier/learn_colour_at_start'):
         "on a robot the target's colours are learned at INIT (hsv model); the simulator's are configured",
     ('vision.launch', '/target_identifier/learn_colour_at_start'): 'as follow.launch: the vision half of a robot',
 }
 # (test file, key): a value equal to the YAML's that the test depends on, pinned against a change of the default.
 PINNED = {
-    ('perception_bad_input.test', '/target_identifier/identity_model'): "the test's INIT steps are the appearance model's",
+    ('perception_bad_input.test', '/target_identifier/identity_model'):
+        "the test's INIT steps are the appearance model's",
     ('perception_bad_input.test', '/detector_without_model/backend'): 'the test is an SSD without its model file',
     ('nav_rviz_goal.test', '/localizer/initial_pose_x'): "the localizer starts at the scenario's robot start",
     ('fault_kills.test', '/localizer/initial_pose_a'):
@@ -182,8 +184,8 @@ def test_sim_launch_gives_the_stack_the_runner_s_values_and_args_win_over_them()
     runner = StackConfig(PipelineOptions())
     assert sim['/target_identifier/surface_to_axis_m'] == runner.identifier['surface_to_axis_m'] == 0.2
     defaults = PipelineOptions()        # the runner's episode options default to the world's detector
-    assert (defaults.detector, defaults.detector_jitter_px) == (sim['/person_detector/backend'],
-                                                              sim['/person_detector/gt_jitter_px'])
+    assert defaults.detector == sim['/person_detector/backend']
+    assert defaults.detector_jitter_px == sim['/person_detector/gt_jitter_px']
     assert defaults.detector_miss_rate == sim['/person_detector/gt_miss_rate'] == params_from_config().gt_miss_rate
     given = params(load(os.path.join(ROOT, 'launch', 'sim.launch'),
                         ['detector:=ssd', 'gt_jitter_px:=0.5', 'strategy:=belief', 'model:=belief', 'seed:=7',
