@@ -12,7 +12,7 @@
   <arg name="map" default="lab_corridor" doc="map name under maps/ (the scenario's map) for the map server"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/follow.rviz"/>
   <arg name="speed" default="" doc="simulated seconds per wall-clock second ('' = config/simulator.yaml's, 1)"/>
-  <arg name="camera_rate" default="" doc="simulated RGB-D frame rate, Hz ('' = config/simulator.yaml's)"/>
+  <arg name="camera_rate" default="" doc="simulated RGB-D frame rate, Hz: the physics rate (50 Hz) divided by a whole number ('' = config/simulator.yaml's, 25)"/>
   <arg name="stack" default="true" doc="run perception, prediction, navigation and control too"/>
   <arg name="strategy" default="" doc="recovery strategy: paper, lop_search, predictive, map_aware, belief ('' = config/follower_controller.yaml's, paper)"/>
   <arg name="model" default="" doc="predictor: cv_map, lr (the paper), lasso_cv, huber, vblr, constant_velocity, lr_map, map_aware, belief ('' = config/trajectory_predictor.yaml's, cv_map)"/>
