@@ -122,14 +122,16 @@ class PixelOwnership:
         height, width = self.depth_m.shape[:2]
         return slice(max(0, v0), min(height, v1 + 1)), slice(max(0, u0), min(width, u1 + 1))
 
-    def own_mask(self, roi, surface_depth_m=None, stride=1):
+    def own_mask(self, roi, surface_depth_m=None, stride=1, keep_no_depth=True):
         """Bool mask of a person's pixels in ``roi`` (every ``stride``-th in u and v): not claimed by a
-        nearer person and, with ``surface_depth_m``, within the depth band of it (no depth: kept)."""
+        nearer person and, with ``surface_depth_m``, within the depth band of it (a pixel without depth:
+        kept with ``keep_no_depth``, else not the person's)."""
         rows, cols = self._region(*roi)
         rows, cols = slice(rows.start, rows.stop, stride), slice(cols.start, cols.stop, stride)
         if surface_depth_m is not None:
             with np.errstate(invalid='ignore'):
-                mask = ~(np.abs(self.depth_m[rows, cols] - surface_depth_m) > self.depth_band_m)
+                offset = np.abs(self.depth_m[rows, cols] - surface_depth_m)
+                mask = ~(offset > self.depth_band_m) if keep_no_depth else offset <= self.depth_band_m
         else:
             mask = np.ones(self.depth_m[rows, cols].shape, dtype=bool)
         if self.claimed is not None:
@@ -310,8 +312,14 @@ class TargetIdentification:
         stride = self.pixel_stride
         # Rows below the box top scale with the depth of the person's front (the head top is on it).
         parts = [torso_roi, self.legs_roi.of_box(*box, depth_m=surface, fy_px=intrinsics.fy)]
+        # Placed at a depth, a pixel without one is not the person's: it is what lies beyond the depth
+        # camera's range behind them (identity_fresh_side_by_side seed 3 ep 4: the target walking up a 14 m
+        # corridor, the grey-brown far end beside its shoulders in its torso ROI, 6-12 % of it; the model had
+        # learned the pure white of the shirt in front of near walls, and the look-alike beside the near wall
+        # matched it to 0.00 while the target scored torso z 1.5-3: the look-alike was taken).
         torso, legs = (None if roi is None else
-                       describe_part(image_bgr, roi, pixels.own_mask(roi, surface, stride) if pixels else None,
+                       describe_part(image_bgr, roi,
+                                     pixels.own_mask(roi, surface, stride, keep_no_depth=False) if pixels else None,
                                      self.min_part_pixels, stride, mask_strided=True)
                        for roi in parts)
         return Descriptor(torso, legs, height_m, hidden=self._hidden(image_bgr, box, parts, (torso, legs)),
