@@ -73,5 +73,5 @@ def test_a_pixel_without_depth_beside_the_targets_shoulders_is_not_its_torso(rec
             torso = obs.descriptor.torso
             assert torso is not None and obs.descriptor.depth_placed, (key, box)
             # Before: the target 0.204 (15.40 s) and 0.244 (15.48 s), the look-alike 0.000.
-            assert hellinger(torso.histogram, model_torso) < 0.05, (key, 'target' if is_target else 'look-alike',
-                                                                  torso.histogram[:3])
+            who = 'target' if is_target else 'look-alike'
+            assert hellinger(torso.histogram, model_torso) < 0.05, (key, who, torso.histogram[:3])
