@@ -28,6 +28,7 @@ import glob
 import json
 import multiprocessing
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -37,8 +38,8 @@ sys.path.insert(0, os.path.join(ROOT, 'src'))
 sys.path.insert(0, os.path.join(ROOT, 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
 
 from follower_nav.map_io import MapFileError, load_map  # noqa: E402
-from person_follower.evaluation.experiment import (EpisodeSpec, recovery_time_ratios, run_spec,  # noqa: E402
-                                                   summarise, worst_episode)
+from person_follower.evaluation.experiment import (EpisodeSpec, against_best_other, recovery_time_ratios,  # noqa: E402
+                                                   run_spec, summarise, worst_episode)
 from person_follower.evaluation.report import (PAPER_TABLE_2, episode_trace, plot_episode_grid,  # noqa: E402
                                                plot_survival, plot_trajectory, record_from_trace)
 from person_follower.evaluation.statistics import episode_losses, kaplan_meier  # noqa: E402
@@ -182,6 +183,30 @@ def goal_table(episodes):
     return lines
 
 
+def best_other_lines(comparison, patience):
+    """Issue 12's goals: the belief against the best other method, per scenario and over the suite."""
+    if not comparison:
+        return []
+    method = comparison['method']
+    lines = ['## %s walkers: %s against the best other method' % (patience.capitalize(), method), '',
+             'Per scenario: success against the best other method\'s, and time lost per episode (every loss, '
+             'a censored one to the end of its episode) against the least of the others. Over the suite: the '
+             'mean recovery time (time lost over losses, censored losses kept); the goal is at most 0.8 times '
+             'the best other method\'s.', '',
+             '| scenario | %s success | best other success | at least as often | %s time lost (s) '
+             '| least other time lost (s) |' % (method, method), '| --- | --- | --- | --- | --- | --- |']
+    for scenario, row in comparison['scenarios'].items():
+        lines.append('| %s | %.0f %% | %.0f %% (%s) | %s | %.1f | %.1f (%s) |' % (
+            scenario, 100 * row['success_rate'], 100 * row['best_other_success_rate'], row['best_other_success'],
+            'yes' if row['at_least_as_often'] else '**no**', row['time_lost_s_mean'],
+            row['least_other_time_lost_s_mean'], row['least_other_time_lost']))
+    means = ', '.join('%s %s s' % (k, fmt(v, '{:.2f}')) for k, v in comparison['mean_recovery_time_s'].items())
+    lines += ['', 'Mean recovery time over the %d scenarios: %s; %s / %s = %s (goal <= 0.8).' % (
+        len(comparison['scenarios']), means, method, comparison['best_other'],
+        fmt(comparison['mean_recovery_time_ratio'], '{:.2f}')), '']
+    return lines
+
+
 def localization_text(summary):
     if summary.get('localizer', 'exact') == 'exact':
         return 'localization exact'
@@ -204,6 +229,9 @@ def report(summary, figures, command):
              'recovered counting as censored at the end of its episode ("not reached": the curve never '
              'falls that low); intervals are bootstraps over episodes. A recovery counts only onto the true '
              'target; re-entering TRACKING onto someone else is a false recovery.', '']
+    if summary.get('pooled_from'):
+        lines[4:4] = ['Pooled from %d runs:' % len(summary['pooled_from']), ''] + [
+            '- `%s` (%s)' % (run['command'], run['folder']) for run in summary['pooled_from']] + ['']
     for patience, part in summary['by_patience'].items():
         table2 = part['table2']
         lines += ['## Table 2, %s walkers: %s against %s' % (patience, table2['numerator'], table2['denominator']),
@@ -249,6 +277,7 @@ def report(summary, figures, command):
                 if (patience, scenario, key) in figures:
                     lines.append('![%s %s](%s)' % (key, scenario, figures[(patience, scenario, key)]))
             lines.append('')
+        lines += best_other_lines(part.get('against_best_other'), patience)
         lines += ['## %s walkers: the goals driven to (all scenarios)' % patience.capitalize(), '',
                   'Per loss, each goal the controller sent in LPP, scored by the distance from the goal to the '
                   "target's true position when the robot got within 0.5 m of it (or gave it up).", '']
@@ -342,7 +371,13 @@ def main():
                              'must be there, follower_nav\'s (move_base, localizer, ...) come from follower_nav '
                              'when absent')
     parser.add_argument('--ros', action='store_true', help='also run the paper scenario through ROS and compare')
+    parser.add_argument('--pool', default='',
+                        help='run nothing: pool the episodes of earlier runs (their --out folders, comma '
+                             'separated; the same seed, detector and localization, disjoint episodes or '
+                             'scenarios) into one summary.json and report.md in --out')
     args = parser.parse_args()
+    if args.pool:
+        return pool_runs([d for d in args.pool.split(',') if d], args.out)
     if args.config_dir is not None:
         args.config_dir = os.path.abspath(args.config_dir)
         if not os.path.isdir(args.config_dir):
@@ -394,11 +429,8 @@ def main():
     wall_s = time.time() - start
 
     summary = {'episodes': args.episodes, 'seed': args.seed, 'patience': patiences[0], 'methods':
-               ['%s/%s' % m for m in methods], 'scenarios': sorted(scenario_paths), 'by_patience': {}}
-    for patience in patiences:
-        part = {(k, s): v for (p, k, s), v in results.items() if p == patience}
-        cells = summarise(part, args.episodes, args.seed, patience)
-        summary['by_patience'][patience] = {'results': cells['results'], 'table2': recovery_time_ratios(part)}
+               ['%s/%s' % m for m in methods], 'scenarios': sorted(scenario_paths),
+               'by_patience': summarise_patiences(results, patiences, args.episodes, args.seed)}
     summary['results'] = summary['by_patience'][patiences[0]]['results']
     summary['table2'] = summary['by_patience'][patiences[0]]['table2']
     summary.update(localizer=args.localizer, odom_noise=args.odom_noise, detector=args.detector,
@@ -409,27 +441,119 @@ def main():
                    load_average_start=load_start, load_average_end=load_average(),
                    command=' '.join(['tools/evaluate.py'] + sys.argv[1:]))
 
-    figures = draw_figures(results, traces, scenario_paths, args)
+    figures = draw_figures(results, traces, scenario_paths, args.plots, args.out)
     if args.ros:
         lockstep = run_spec(EpisodeSpec(os.path.join(SCENARIO_DIR, 'paper_two_corners.yaml'), 'paper', 'lr', 0,
                                         args.seed, randomise=False, patience='waits'))
         summary['ros_comparison'] = {'lockstep': lockstep, 'ros': run_ros_episode(args.out)}
-    with open(os.path.join(args.out, 'summary.json'), 'w') as f:
-        json.dump(summary, f, indent=1)
-    with open(os.path.join(args.out, 'episodes.json'), 'w') as f:
-        json.dump({'%s|%s|%s' % key: value for key, value in results.items()}, f, indent=1)
-    text_summary = dict(summary, by_patience={
-        p: dict(part, episodes={k: v for k, v in results.items() if k[0] == p})
-        for p, part in summary['by_patience'].items()})
-    with open(os.path.join(args.out, 'report.md'), 'w') as f:
-        f.write(report(text_summary, figures, summary['command']))
+    write_results(summary, results, figures, args.out)
     print('%d episodes in %.0f s (%.1f per minute); results in %s' % (len(specs), wall_s,
                                                                       summary['episodes_per_minute'], args.out))
     return 0
 
 
-def draw_figures(results, traces, scenario_paths, args):
-    """Survival curves and grids per patience and scenario; per-episode figures with --plots all."""
+def summarise_patiences(results, patiences, episodes, seed):
+    """summary.json's per-patience part: {patience: {results, table2, against_best_other}}."""
+    by_patience = {}
+    for patience in patiences:
+        part = {(k, s): v for (p, k, s), v in results.items() if p == patience}
+        cells = summarise(part, episodes, seed, patience)
+        by_patience[patience] = {'results': cells['results'], 'table2': recovery_time_ratios(part),
+                                 'against_best_other': against_best_other(cells['results'])}
+    return by_patience
+
+
+def write_results(summary, results, figures, out):
+    """summary.json, episodes.json and report.md into ``out``."""
+    with open(os.path.join(out, 'summary.json'), 'w') as f:
+        json.dump(summary, f, indent=1)
+    with open(os.path.join(out, 'episodes.json'), 'w') as f:
+        json.dump({'%s|%s|%s' % key: value for key, value in results.items()}, f, indent=1)
+    text_summary = dict(summary, by_patience={
+        p: dict(part, episodes={k: v for k, v in results.items() if k[0] == p})
+        for p, part in summary['by_patience'].items()})
+    with open(os.path.join(out, 'report.md'), 'w') as f:
+        f.write(report(text_summary, figures, summary['command']))
+
+
+# What must agree between runs that are pooled.
+POOL_KEYS = ('seed', 'localizer', 'odom_noise', 'detector', 'detector_rate_hz', 'config_dir')
+
+
+def pool_runs(folders, out):
+    """--pool: one summary and report from the episodes of several runs (their --out folders).
+
+    Episodes are seeded by seed, scenario and index only, so runs with the same seed and disjoint
+    episode ranges or scenarios add up to one run of all of them. Refuses runs that disagree on
+    POOL_KEYS or hold the same episode of a cell twice. The survival curves are redrawn; a
+    scenario's grid and worst-episode figures are copied when one run holds all its cells."""
+    runs = []
+    for folder in folders:
+        try:
+            with open(os.path.join(folder, 'summary.json')) as f:
+                summary = json.load(f)
+            with open(os.path.join(folder, 'episodes.json')) as f:
+                episodes = json.load(f)
+        except (OSError, ValueError) as exc:
+            print('evaluate: --pool: %s: %s' % (folder, exc), file=sys.stderr)
+            return 2
+        runs.append((folder, summary, episodes))
+    if not runs:
+        print('evaluate: --pool names no folder', file=sys.stderr)
+        return 2
+    first = runs[0][1]
+    results, source = {}, {}
+    for folder, summary, episodes in runs:
+        differing = [k for k in POOL_KEYS if summary.get(k) != first.get(k)]
+        if differing:
+            print('evaluate: --pool: %s differs from %s in %s' % (folder, runs[0][0], ', '.join(differing)),
+                  file=sys.stderr)
+            return 2
+        for name, metrics_list in episodes.items():
+            key = tuple(name.split('|'))
+            have = {m['episode'] for m in results.get(key, [])}
+            twice = sorted(have & {m['episode'] for m in metrics_list})
+            if twice:
+                print('evaluate: --pool: %s holds episodes %s of %s again' % (folder, twice, name), file=sys.stderr)
+                return 2
+            results.setdefault(key, []).extend(metrics_list)
+            source.setdefault((key[0], key[2]), set()).add(folder)
+    patiences = [p for p in dict.fromkeys(p for _, s, _ in runs for p in s['by_patience'])]
+    methods = list(dict.fromkeys(m for _, s, _ in runs for m in s['methods']))
+    episodes = max(len(v) for v in results.values())
+    wall_s = sum(s['wall_time_s'] for _, s, _ in runs)
+    total = sum(s['total_episodes'] for _, s, _ in runs)
+    by_patience = summarise_patiences(results, patiences, episodes, first['seed'])
+    summary = {'episodes': episodes, 'seed': first['seed'], 'patience': patiences[0], 'methods': methods,
+               'scenarios': sorted({k[2] for k in results}), 'by_patience': by_patience,
+               'results': by_patience[patiences[0]]['results'], 'table2': by_patience[patiences[0]]['table2']}
+    summary.update({k: first.get(k) for k in POOL_KEYS}, total_episodes=total, wall_time_s=round(wall_s, 1),
+                   episodes_per_minute=round(60.0 * total / wall_s, 2) if wall_s else 0.0,
+                   jobs=first.get('jobs'), load_average_start=first.get('load_average_start'),
+                   load_average_end=runs[-1][1].get('load_average_end'),
+                   command='tools/evaluate.py --pool %s --out %s' % (','.join(folders), out),
+                   pooled_from=[{'folder': f, 'command': s.get('command')} for f, s, _ in runs])
+    os.makedirs(out, exist_ok=True)
+    figures = draw_figures(results, None, {s: None for s in summary['scenarios']}, 'none', out)
+    for (patience, scenario), folders_of in source.items():
+        if len(folders_of) != 1:
+            continue
+        (folder,) = folders_of
+        names = [('grid', 'grid_%s_%s.png' % (patience, scenario))] + [
+            (('worst', method), 'worst_%s_%s_%s.png' % (patience, scenario, method.replace('/', '_')))
+            for method in methods]
+        for key, name in names:
+            if os.path.exists(os.path.join(folder, name)):
+                shutil.copyfile(os.path.join(folder, name), os.path.join(out, name))
+                figures[(patience, scenario) + (key if isinstance(key, tuple) else (key,))] = name
+    write_results(summary, results, figures, out)
+    print('pooled %d episodes of %d runs; results in %s' % (total, len(runs), out))
+    return 0
+
+
+def draw_figures(results, traces, scenario_paths, plots, out):
+    """Survival curves and grids per patience and scenario; per-episode figures with --plots all
+    (plots: none, grid or all; none needs no traces and no scenario paths)."""
     figures = {}
     for patience in sorted({k[0] for k in results}):
         for scenario, path in sorted(scenario_paths.items()):
@@ -444,9 +568,9 @@ def draw_figures(results, traces, scenario_paths, args):
                 curves[method] = (kaplan_meier([d for d, _ in losses], [r for _, r in losses]), horizon)
             name = 'km_%s_%s.png' % (patience, scenario)
             title = '%s (%s walkers): recovery time' % (scenario, patience)
-            plot_survival(curves, os.path.join(args.out, name), title)
+            plot_survival(curves, os.path.join(out, name), title)
             figures[(patience, scenario, 'km')] = name
-            if args.plots == 'none':
+            if plots == 'none':
                 continue
             occupancy = load_map(load_scenario(path, check_paths=False).map_path)
             by_method = {}
@@ -457,15 +581,15 @@ def draw_figures(results, traces, scenario_paths, args):
                     by_method.setdefault(method, []).append((record, m))
                     if m['episode'] == worst['episode']:
                         name = 'worst_%s_%s_%s.png' % (patience, scenario, method.replace('/', '_'))
-                        plot_trajectory(record, m, occupancy, os.path.join(args.out, name))
+                        plot_trajectory(record, m, occupancy, os.path.join(out, name))
                         figures[(patience, scenario, 'worst', method)] = name
-                    if args.plots == 'all':
-                        folder = os.path.join(args.out, 'episodes', patience, scenario)
+                    if plots == 'all':
+                        folder = os.path.join(out, 'episodes', patience, scenario)
                         os.makedirs(folder, exist_ok=True)
                         plot_trajectory(record, m, occupancy, os.path.join(
                             folder, '%s_%03d.png' % (method.replace('/', '_'), m['episode'])))
             name = 'grid_%s_%s.png' % (patience, scenario)
-            plot_episode_grid(by_method, occupancy, os.path.join(args.out, name),
+            plot_episode_grid(by_method, occupancy, os.path.join(out, name),
                               '%s, %s walkers: every episode (red title: not a success)' % (scenario, patience))
             figures[(patience, scenario, 'grid')] = name
     return figures

@@ -314,3 +314,48 @@ def recovery_time_ratios(results, numerator='lop_search/lr', denominator='paper/
     if scenarios:
         table['all'] = ratio_row(pooled_num, pooled_den)
     return {'numerator': numerator, 'denominator': denominator, 'paper_ratio': 15.6 / 4.13, 'scenarios': table}
+
+
+def against_best_other(cells, method='belief/belief'):
+    """Issue 12's goals for ``method`` against the best of the other methods, per scenario and over
+    the suite. ``cells``: {strategy/model: {scenario: summarise_cell(...)}} (summary.json's results).
+
+    Per scenario: ``method``'s success rate against the best other success rate, and its time lost
+    per episode (every loss, a censored one to its censoring time) against the least of the others.
+    Over the scenarios every method ran: the mean recovery time of each method (time lost over
+    losses, censored losses kept, so failing a hard loss cannot make a method look faster) and
+    ``method``'s ratio to the best other one (the goal: at most 0.8). None when there is nothing
+    to compare."""
+    others = sorted(k for k in cells if k != method)
+    if method not in cells or not others:
+        return None
+    scenarios = sorted(set(cells[method]).intersection(*(set(cells[k]) for k in others)))
+    if not scenarios:
+        return None
+    rows = {}
+    for scenario in scenarios:
+        mine = cells[method][scenario]
+        best_success = max(others, key=lambda k: cells[k][scenario]['success_rate'])
+        least_lost = min(others, key=lambda k: cells[k][scenario]['time_lost_s_mean'])
+        rows[scenario] = {
+            'success_rate': mine['success_rate'],
+            'best_other_success': best_success,
+            'best_other_success_rate': cells[best_success][scenario]['success_rate'],
+            'at_least_as_often': mine['success_rate'] >= cells[best_success][scenario]['success_rate'],
+            'time_lost_s_mean': mine['time_lost_s_mean'],
+            'least_other_time_lost': least_lost,
+            'least_other_time_lost_s_mean': cells[least_lost][scenario]['time_lost_s_mean'],
+        }
+
+    def mean_recovery_time(key):
+        lost = sum(cells[key][s]['time_lost_s_mean'] * cells[key][s]['episodes'] for s in scenarios)
+        losses = sum(cells[key][s]['losses'] for s in scenarios)
+        return lost / losses if losses else None
+    means = {key: mean_recovery_time(key) for key in [method] + others}
+    known = [k for k in others if means[k] is not None]
+    best = min(known, key=lambda k: means[k]) if known else None
+    ratio = (means[method] / means[best] if best is not None and means[method] is not None and means[best] > 0
+             else None)
+    return {'method': method, 'scenarios': rows, 'mean_recovery_time_s': means, 'best_other': best,
+            'mean_recovery_time_ratio': ratio,
+            'recovers_at_least_as_often_everywhere': all(r['at_least_as_often'] for r in rows.values())}
