@@ -13,7 +13,9 @@ never falls back to something else silently.
 
 ``recolour`` gives a frame the scenario's shirt and trouser colours: hue and
 saturation from the scenario, value from the scenario's colour modulated by the
-sprite's own luminance around its mean (texture and shading kept).
+sprite's own luminance around its mean (texture and shading kept); a garment
+clipped black in the video borrows a lighter person's cloth texture
+(``SpriteLibrary.borrowed_texture``).
 """
 import hashlib
 import json
@@ -208,8 +210,9 @@ class SpriteLibrary:
         Each takes the lightness deviation from its median of the same garment of a lighter-dressed
         library person (median at least TEXTURE_SOURCE_L: real cloth at a lightness where folds
         and seams show; drawn or not, never the person themself), in the same view if any has one
-        (else the nearest: back and front for each other, a side for the other side), the k-th of
-        them in library order (modulo their number), its garment's box stretched onto this one's."""
+        (else the nearest: back and front for each other, a side for the other side): one lender
+        per person and garment (``_texture_source``), its frame at the same gait phase, its
+        garment's box stretched onto this one's."""
         person = self.people[index]
         frames, _ = person.cycle(view)
         frame = frames[k]
