@@ -23,6 +23,8 @@ INSCRIBED_INFLATED_OBSTACLE = 253
 LETHAL_OBSTACLE = 254
 NO_INFORMATION = 255
 MAX_NON_OBSTACLE = 252
+# Changed obstacle cells are grouped by tiles of this many cells for the incremental update.
+CLUSTER_TILE_CELLS = 32
 
 
 def footprint_radii(footprint=None, robot_radius_m=None):
@@ -85,7 +87,9 @@ class Costmap:
 
     ``cost[iy, ix]`` (uint8) is the master grid; ``distance_m[iy, ix]`` the distance
     from each cell centre to the nearest lethal cell (static or obstacle layer), which
-    planners can use directly.
+    planners can use directly; obstacle-layer cells count only within the inflation
+    radius + 1 cell (``_reach_m``; farther, the cost is 0 whatever the distance).
+    Each scan recomputes only near the obstacle cells it changed (``_update_master``).
     """
 
     def __init__(self, occupancy_map, params=None):
@@ -101,9 +105,12 @@ class Costmap:
         self.obstacles = np.zeros_like(self.static_lethal)   # obstacle layer: marked cells
         self._static_distance_m = self._distance_to(self.static_lethal)
         self._inflation_cells = int(math.ceil(self.params.inflation_radius_m / self.resolution)) + 1
+        # Obstacle-layer distances matter (cost > 0) only this close; farther ones are inf.
+        self._reach_cells = self._inflation_cells + 1
+        self._reach_m = self._reach_cells * self.resolution
         # The static layer alone, inflated: tells a blocked goal from a temporarily blocked one.
         self.static_cost = self._compose(self._static_distance_m, self.static_lethal)
-        self._update_master()
+        self._recompute_all()
 
     # -- geometry ---------------------------------------------------------------------
     @property
@@ -171,7 +178,7 @@ class Costmap:
                 (distance >= self.params.min_obstacle_distance_m)
             cells = self.world_to_cell(points[keep])
             cells = cells[self.in_bounds(cells)]
-            self.obstacles[cells[:, 1], cells[:, 0]] = True
+            self._set_obstacles(cells, True)
         self._update_master()
 
     def clear_points(self, free_end_points_xy, sensor_xy, update=True):
@@ -191,16 +198,28 @@ class Costmap:
         around the centre are kept, as the conservative reset does.
         """
         if keep_within_m is None or center_xy is None:
-            self.obstacles[:] = False
+            forget = self.obstacles.copy()
         else:
-            keep = np.zeros_like(self.obstacles)
+            forget = self.obstacles.copy()
             c = self.world_to_cell(np.asarray(center_xy, dtype=float))
             r = int(math.ceil(keep_within_m / self.resolution))
             ys = slice(max(c[1] - r, 0), max(c[1] + r + 1, 0))
             xs = slice(max(c[0] - r, 0), max(c[0] + r + 1, 0))
-            keep[ys, xs] = self.obstacles[ys, xs]
-            self.obstacles = keep
+            forget[ys, xs] = False
+        iy, ix = np.nonzero(forget)
+        self._set_obstacles(np.stack([ix, iy], axis=-1), False)
         self._update_master()
+
+    def _set_obstacles(self, cells, value):
+        """Set the obstacle layer at in-bounds cells ``(N, 2)`` (ix, iy); the cells that change
+        are remembered for the next ``_update_master``."""
+        if len(cells) == 0:
+            return
+        ix, iy = cells[:, 0], cells[:, 1]
+        changing = self.obstacles[iy, ix] != value
+        if changing.any():
+            self.obstacles[iy[changing], ix[changing]] = value
+            self._changed.append((iy[changing], ix[changing]))
 
     def _raytrace_clear(self, points, sensor, include_end=False):
         offsets = points - sensor
@@ -209,24 +228,77 @@ class Costmap:
         ends = sensor + offsets * scale[:, None]
         clear_lengths = lengths * scale
         # Sample every ray at a third of a cell: no cell crossed by a ray is skipped
-        # except at corners it barely touches.
+        # except at corners it barely touches. Each ray is sampled only up to its own
+        # length: samples k * step for k = 0, 1, ... while k * step <= its length.
         step = self.resolution / 3.0
-        n = int(math.ceil(clear_lengths.max() / step)) + 1 if len(points) else 0
-        if n <= 0:
+        if not len(points):
             return
-        t = np.arange(n) * step                                      # (n,)
+        counts = np.floor(clear_lengths / step).astype(int) + 2      # candidates; the exact test below
         unit = offsets / np.maximum(lengths, 1e-9)[:, None]
-        samples = sensor + unit[:, None, :] * t[None, :, None]       # (rays, n, 2)
+        ray, k = self._samples_near_marked_cells(sensor, unit, clear_lengths, counts, step)
+        if not ray.size:
+            return
+        t = k * step
+        samples = sensor + unit[ray] * t[:, None]                    # (samples, 2)
         cells = self.world_to_cell(samples)
-        end_cells = self.world_to_cell(ends)
-        valid = t[None, :] <= clear_lengths[:, None]
+        valid = t <= clear_lengths[ray]
         if not include_end:
             # A cell containing the end point is not cleared (it is about to be marked).
-            hit_end = np.all(cells == end_cells[:, None, :], axis=-1)
-            valid &= ~hit_end
+            end_cells = self.world_to_cell(ends)[ray]
+            valid &= ~((cells[:, 0] == end_cells[:, 0]) & (cells[:, 1] == end_cells[:, 1]))
         valid &= self.in_bounds(cells)
-        sel = cells[valid]
-        self.obstacles[sel[:, 1], sel[:, 0]] = False
+        self._set_obstacles(cells[valid], False)
+
+    def _samples_near_marked_cells(self, sensor, unit, clear_lengths, counts, step):
+        """(ray index, sample index k) of the ray samples that can fall in a marked cell; only
+        those can clear anything. A superset of them, never fewer: a sample at ``k * step`` along
+        a ray lies in a cell only if that cell's circumscribed circle (radius ``hr``, with a margin)
+        meets the ray within the cell's angular half-width ``asin(hr / rho)`` and ``|t - proj| <= hr``
+        (``proj``: the cell centre's projection on the ray). The samples are then computed exactly
+        as if every sample of every ray were (the same ``k``, the same arithmetic)."""
+        h, w = self.shape
+        none = np.zeros(0, dtype=int)
+        c = self.world_to_cell(sensor)
+        r = int(math.ceil(float(clear_lengths.max()) / self.resolution)) + 2
+        y0, y1 = max(c[1] - r, 0), min(c[1] + r + 1, h)
+        x0, x1 = max(c[0] - r, 0), min(c[0] + r + 1, w)
+        if x0 >= x1 or y0 >= y1:
+            return none, none
+        iy, ix = np.nonzero(self.obstacles[y0:y1, x0:x1])
+        if not iy.size:
+            return none, none
+        rel = self.cell_to_world(np.stack([ix + x0, iy + y0], axis=-1)) - sensor
+        rho = np.hypot(rel[:, 0], rel[:, 1])
+        hr = self.resolution * 0.7072 + 1e-6                        # > res / sqrt(2), with a margin
+        near = rho <= 1.5 * hr
+        alpha = np.where(near, math.pi, np.arcsin(np.minimum(1.0, hr / np.maximum(rho, hr))) + 1e-6)
+        phi = np.arctan2(rel[:, 1], rel[:, 0])
+        theta = np.arctan2(unit[:, 1], unit[:, 0])
+        order = np.argsort(theta)
+        sorted_theta = theta[order]
+        pair_ray, pair_cell = [], []
+        cell_index = np.arange(len(rho))
+        for shift in (-2.0 * math.pi, 0.0, 2.0 * math.pi):
+            lo = np.searchsorted(sorted_theta, phi - alpha + shift, 'left')
+            hi = np.searchsorted(sorted_theta, phi + alpha + shift, 'right')
+            n = np.maximum(hi - lo, 0)
+            if not n.sum():
+                continue
+            cell = np.repeat(cell_index, n)
+            first = np.cumsum(n) - n
+            pair_ray.append(order[np.repeat(lo, n) + np.arange(cell.size) - np.repeat(first, n)])
+            pair_cell.append(cell)
+        if not pair_ray:
+            return none, none
+        pr, pc = np.concatenate(pair_ray), np.concatenate(pair_cell)
+        proj = rel[pc, 0] * unit[pr, 0] + rel[pc, 1] * unit[pr, 1]
+        k_lo = np.maximum(np.ceil((proj - hr) / step), 0).astype(int)
+        k_hi = np.minimum(np.floor((proj + hr) / step).astype(int), counts[pr] - 1)
+        n = np.maximum(k_hi - k_lo + 1, 0)
+        first = np.cumsum(n) - n
+        ray = np.repeat(pr, n)
+        k = np.repeat(k_lo, n) + np.arange(ray.size) - np.repeat(first, n)
+        return ray, k
 
     # -- inflation --------------------------------------------------------------------
     def _distance_to(self, lethal):
@@ -234,29 +306,79 @@ class Costmap:
             return np.full(lethal.shape, np.inf)
         return ndimage.distance_transform_edt(~lethal) * self.resolution
 
-    def _update_master(self):
-        """Combine the layers and inflate. Obstacle inflation is only recomputed in the
-        bounding box of the marked cells grown by the inflation radius."""
-        self.lethal = self.static_lethal | self.obstacles
-        distance = self._static_distance_m.copy()
-        marked = np.nonzero(self.obstacles)
-        if marked[0].size:
-            pad = self._inflation_cells + 1
-            h, w = self.shape
-            y0, y1 = max(marked[0].min() - pad, 0), min(marked[0].max() + pad + 1, h)
-            x0, x1 = max(marked[1].min() - pad, 0), min(marked[1].max() + pad + 1, w)
-            window = self.obstacles[y0:y1, x0:x1]
-            local = ndimage.distance_transform_edt(~window) * self.resolution
-            # Distances beyond the window's padding are not needed (cost 0 there anyway).
-            np.minimum(distance[y0:y1, x0:x1], local, out=distance[y0:y1, x0:x1])
-        self.distance_m = distance
-        self.cost = self._compose(distance, self.lethal)
+    def _obstacle_distance(self, obstacles):
+        """Distance (m) to the nearest marked cell of ``obstacles``, inf beyond
+        ``_reach_cells`` cells (no cost there): the same values in any window that holds
+        every marked cell within reach of the cells that are read."""
+        distance = self._distance_to(obstacles)
+        distance[distance > self._reach_m] = np.inf
+        return distance
 
-    def _compose(self, distance, lethal):
+    def _recompute_all(self):
+        """The master grid from scratch: lethal, distance_m (to the nearest lethal cell,
+        obstacle-layer distances only within ``_reach_m``) and cost."""
+        self._changed = []
+        self.lethal = self.static_lethal | self.obstacles
+        self.distance_m = np.minimum(self._static_distance_m, self._obstacle_distance(self.obstacles))
+        self.cost = self._compose(self.distance_m, self.lethal)
+
+    def _update_master(self):
+        """Combine the layers and inflate, only where the obstacle cells changed since the last
+        update can have an effect: for each cluster of changed cells, the cells within reach
+        (inflation radius + 1 cell) of them are recomputed from the marked cells within reach of
+        those. Equal, bit for bit, to ``_recompute_all`` (test_nav_costmap_incremental).
+        ``cost`` and ``lethal`` are new arrays when anything changed (the planner may hold the
+        old ones); ``distance_m`` is updated in place."""
+        changed, self._changed = self._changed, []
+        if not changed:
+            return
+        iy = np.concatenate([c[0] for c in changed])
+        ix = np.concatenate([c[1] for c in changed])
+        boxes = self._clusters(iy, ix)
+        h, w = self.shape
+        reach = self._reach_cells
+        if sum((y1 - y0 + 4 * reach) * (x1 - x0 + 4 * reach) for y0, y1, x0, x1 in boxes) >= h * w:
+            self._recompute_all()       # e.g. clear_costmaps after a long run: one pass is cheaper
+            return
+        lethal = self.lethal.copy()
+        lethal[iy, ix] = self.static_lethal[iy, ix] | self.obstacles[iy, ix]
+        cost = self.cost.copy()
+        for y0, y1, x0, x1 in boxes:
+            # Cells whose distance can change, and the marked cells that can be their nearest.
+            ay0, ay1, ax0, ax1 = max(y0 - reach, 0), min(y1 + reach, h), max(x0 - reach, 0), min(x1 + reach, w)
+            ey0, ey1, ex0, ex1 = max(ay0 - reach, 0), min(ay1 + reach, h), max(ax0 - reach, 0), min(ax1 + reach, w)
+            local = self._obstacle_distance(self.obstacles[ey0:ey1, ex0:ex1])
+            inner = (slice(ay0, ay1), slice(ax0, ax1))
+            distance = np.minimum(self._static_distance_m[inner], local[ay0 - ey0:ay1 - ey0, ax0 - ex0:ax1 - ex0])
+            self.distance_m[inner] = distance
+            cost[inner] = self._compose(distance, lethal[inner], self.unknown[inner])
+        self.lethal = lethal
+        self.cost = cost
+
+    def _clusters(self, iy, ix):
+        """Bounding boxes (y0, y1, x0, x1), end exclusive, of groups of changed cells: cells in
+        tiles that touch (8-connected) share a box, so far-apart changes are not one big box."""
+        tile = CLUSTER_TILE_CELLS
+        ty, tx = iy // tile, ix // tile
+        h, w = self.shape
+        grid = np.zeros(((h + tile - 1) // tile, (w + tile - 1) // tile), dtype=bool)
+        grid[ty, tx] = True
+        labels, count = ndimage.label(grid, structure=np.ones((3, 3), dtype=bool))
+        if count == 1:
+            return [(int(iy.min()), int(iy.max()) + 1, int(ix.min()), int(ix.max()) + 1)]
+        label = labels[ty, tx]
+        boxes = []
+        for k in range(1, count + 1):
+            mine = label == k
+            boxes.append((int(iy[mine].min()), int(iy[mine].max()) + 1,
+                          int(ix[mine].min()), int(ix[mine].max()) + 1))
+        return boxes
+
+    def _compose(self, distance, lethal, unknown=None):
         p = self.params
         cost = inflation_cost(distance, self.inscribed_radius_m, p.inflation_radius_m,
                               p.cost_scaling_factor)
-        unknown = self.unknown & ~lethal
+        unknown = (self.unknown if unknown is None else unknown) & ~lethal
         if unknown.any():
             # costmap_2d: an unknown cell only takes an inflated cost that is at least
             # inscribed (or any positive one with inflate_unknown).
