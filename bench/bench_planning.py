@@ -13,6 +13,11 @@ the costmap is built once, outside the timing):
 local: median wall (and CPU) time of one DWAPlanner.compute_velocity (9 x 21 + 2 x 21 rollouts of 1.6 s)
 in the corridor of lab_corridor with a 360-beam scan (a person 1.5 m ahead) and the
 costmap's lethal cells, with the config/move_base.yaml parameters.
+costmap_update: wall (and CPU) time of one scan into the costmap (scan_in_map, clear_points of the
+no-return beams, update_obstacles: ray clearing, marking, re-inflation), median and p90 over a
+sequence of 360-beam, 8 m scans in lab_corridor with the config's costmap parameters: the robot
+drives 10 m up the corridor with a person 1.5 m ahead weaving side to side (the per-scan work of
+move_base and of the lockstep runner).
 """
 import argparse
 import json
@@ -34,7 +39,7 @@ from follower_nav.costmap import Costmap, CostmapParams  # noqa: E402
 from follower_nav.global_planner import CostmapPlanner, GlobalPlannerParams  # noqa: E402
 from follower_nav.local_planner import DWAPlanner, LocalPlannerParams  # noqa: E402
 from follower_nav.map_io import OccupancyMap, load_map  # noqa: E402
-from follower_nav.navigator import path_with_headings  # noqa: E402
+from follower_nav.navigator import path_with_headings, scan_in_map  # noqa: E402
 from person_follower.simulation.raycast import GridRayCaster, cast_circles  # noqa: E402
 
 
@@ -126,14 +131,59 @@ def bench_local(cfg, repeats):
                 obstacle_points=int(len(points)))
 
 
+def corridor_scans(lab, count):
+    """``count`` (pose, ranges) of a 360-beam, 8 m LiDAR driven up lab_corridor's corridor."""
+    caster = GridRayCaster(lab.occupied_mask(), lab.resolution, (lab.origin_x, lab.origin_y))
+    scans = []
+    for k in range(count):
+        y = -5.0 + 10.0 * k / count
+        pose = (5.7, y, math.pi / 2)
+        angles = pose[2] - math.pi + np.arange(360) * (2 * math.pi / 360)
+        walls, _ = caster.cast(pose[:2], angles, 8.0)
+        person, _ = cast_circles(pose[:2], angles, [(5.6 + 0.3 * math.sin(k / 10.0), y + 1.5)], [0.22])
+        scans.append((pose, np.minimum(walls, person)))
+    return scans
+
+
+def bench_costmap_update(cfg, scans_count):
+    lab = load_map(os.path.join(ROOT, 'maps', 'lab_corridor.yaml'))
+    costmap = Costmap(lab, CostmapParams(**cfg['costmap']))
+    scans = corridor_scans(lab, scans_count)
+    wall, cpu = [], []
+    for pose, ranges in scans:
+        t0, c0 = time.perf_counter(), time.process_time()
+        points, free = scan_in_map(pose, ranges, -math.pi, 2 * math.pi / 360, 0.05, 8.0,
+                                   costmap.params.raytrace_range_m)
+        if len(free):
+            costmap.clear_points(free, pose[:2], update=False)
+        costmap.update_obstacles(points, pose[:2])
+        wall.append((time.perf_counter() - t0) * 1000.0)
+        cpu.append((time.process_time() - c0) * 1000.0)
+
+    def p90(values):
+        return float(np.percentile(values, 90))
+    return {'median_ms': statistics.median(wall), 'p90_ms': p90(wall), 'median_cpu_ms': statistics.median(cpu),
+            'p90_cpu_ms': p90(cpu), 'scans': len(wall), 'cells': lab.data.size,
+            'marked_cells_at_end': int(costmap.obstacles.sum())}
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'planning.json'))
     parser.add_argument('--repeats', type=int, default=10)
+    parser.add_argument('--scans', type=int, default=300, help='scans of the costmap_update benchmark')
+    parser.add_argument('--only', choices=('global', 'local', 'costmap_update'), action='append',
+                        help='run only these parts (repeatable; default: all)')
     args = parser.parse_args()
     cfg = config()
-    results = {'global': bench_global(cfg, args.repeats), 'local': bench_local(cfg, args.repeats)}
+    parts = {'global': lambda: bench_global(cfg, args.repeats), 'local': lambda: bench_local(cfg, args.repeats),
+             'costmap_update': lambda: bench_costmap_update(cfg, args.scans)}
+    results = {}
+    for name, run in parts.items():
+        if not args.only or name in args.only:
+            results['load_average_1min_before_%s' % name] = os.getloadavg()[0]
+            results[name] = run()
     results['goals'] = {'global_grid_2000_ms': 200.0, 'local_ms': 20.0}
     results['load_average_1min'] = os.getloadavg()[0]      # other processes on the 2 cores
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
