@@ -138,10 +138,9 @@ ROUTES = {
                                     'has both of one frame together',
          'particles_rate_hz': 'publishing rate of ~particles: nothing to publish',
          'predict_on_loss': 'publishes a prediction unasked when the target is lost; in the runner the '
-                            'controller asks',
-         'belief_predict_rate_hz': "the node's CPU budget: ~predict answers with the belief's prediction up to "
-                                   '1 / rate + 0.1 s old; the runner predicts afresh at every call'},
-        {'view_band_rows', 'view_column_step'}),
+                            'controller asks'},
+        # belief_predict_rate_hz: both keep the belief's prediction by prediction/belief_cache.py's policy
+        {'view_band_rows', 'view_column_step', 'belief_predict_rate_hz'}),
     'move_base': (
         recorded_keys(read_navigation_params),
         ('read_navigation_params(', 'build_navigator('),
@@ -238,8 +237,12 @@ def test_the_runner_replaces_only_the_declared_keys_with_the_episode_s():
     from follower_nav.ros_params import read_config
     options = episode_options()
     config = StackConfig(options)
-    detector = episode_detector_params(options, config.detector)
-    assert replaced_fields(config.detector, detector) == set(OVERRIDDEN['person_detector'])
+    # The simulated world configures the ground_truth backend (config/sim_world.yaml): from another one
+    # configured, every declared key's replacement shows.
+    configured = dataclasses.replace(config.detector, backend='hog')
+    assert config.detector.backend == 'ground_truth'
+    detector = episode_detector_params(options, configured)
+    assert replaced_fields(configured, detector) == set(OVERRIDDEN['person_detector'])
     for key, option in OVERRIDDEN['person_detector'].items():
         assert getattr(detector, key) == getattr(options, option), key
     assert replaced_fields(config.detector, episode_detector_params(

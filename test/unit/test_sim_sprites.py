@@ -78,11 +78,21 @@ def test_a_complete_library_loads(library_dir):
     assert int(frame.bgr[60, 10, 0]) == 70
 
 
-@pytest.mark.parametrize('damage', ['no manifest', 'edited manifest', 'corrupt png', 'missing png'])
+@pytest.mark.parametrize('damage', ['no manifest', 'edited manifest', 'corrupt png', 'missing png',
+                                    'older builder', 'newer builder'])
 def test_a_missing_or_corrupt_library_is_refused_naming_make_setup(library_dir, damage):
     manifest = os.path.join(library_dir, sprites.MANIFEST)
     if damage == 'no manifest':
         os.remove(manifest)
+    elif damage in ('older builder', 'newer builder'):
+        # Intact and self-consistent, but built by another tools/build_sprites.py: make setup must
+        # rebuild it, so it is refused as a corrupt one is (the builder's up-to-date check is this load).
+        data = json.load(open(manifest))
+        data['builder_version'] = sprites.BUILDER_VERSION + (-1 if damage == 'older builder' else 1)
+        if data['builder_version'] == 1:
+            del data['builder_version']                      # version 1 manifests carry no field
+        data['checksum'] = sprites.manifest_checksum(data)
+        json.dump(data, open(manifest, 'w'))
     elif damage == 'edited manifest':
         data = json.load(open(manifest))
         data['people'][0]['views']['back']['standing'] = 1          # checksum no longer matches
@@ -172,6 +182,48 @@ def test_recolouring_takes_the_scenario_colour_and_keeps_the_sprite_shading():
     assert np.array_equal(out[5, 10], frame.bgr[5, 10])                      # the head is untouched
     hsv = cv2.cvtColor(out[20:21, 10:11], cv2.COLOR_BGR2HSV)[0, 0]
     assert abs(int(hsv[0]) - int(cv2.cvtColor(np.uint8([[shirt]]), cv2.COLOR_BGR2HSV)[0, 0, 0])) <= 1
+
+
+def black_coat_frame():
+    """make_frame's person in a coat clipped black in the video (L 0: no texture of its own)."""
+    frame = make_frame()
+    frame.bgr[15:52] = 0
+    return frame
+
+
+def test_a_garment_clipped_black_borrows_a_lighter_persons_texture(tmp_path):
+    folder = str(tmp_path / 'sprites')
+    # 'a' in a black coat seen from behind; 'b' in a grey shirt (L 42) with a fold, seen from the front.
+    write_library(folder, {'a': {'back': [black_coat_frame()]}, 'b': {'front': [make_frame()]}})
+    library = SpriteLibrary.load(folder)
+    white, navy = (245, 245, 245), (90, 40, 20)
+    texture = library.borrowed_texture(0, 'back', 0)
+    assert set(texture) == {SHIRT}                  # the legs (L 16) have their own texture; b's lends none to b
+    assert library.borrowed_texture(1, 'front', 0) == {}
+    _, coat, _ = library.dressed(0, 'back', 0, white, navy)
+    _, shirt, _ = library.dressed(1, 'front', 0, white, navy)
+    plain, fold = lab_of([coat[20, 10], coat[31, 10]])
+    own_plain, own_fold = lab_of([shirt[20, 10], shirt[31, 10]])
+    # The black coat, recoloured white, shows b's fold (from the front view: no back view has one),
+    # its lightness step as b's own white shirt shows it; before, it came out flat.
+    assert own_fold[0] - own_plain[0] < -10
+    assert fold[0] - plain[0] == pytest.approx(own_fold[0] - own_plain[0], abs=1.5)
+    # At the renderer's texture contrast (1.6, a garment's own deviation amplified) the borrowed
+    # deviation keeps its real amplitude (BORROWED_TEXTURE_GAIN 1): the fold as deep as b's in the video.
+    _, strong, _ = library.dressed(0, 'back', 0, white, navy, texture_contrast=1.6)
+    source_plain, source_fold = lab_of([make_frame().bgr[20, 10], make_frame().bgr[31, 10]])
+    strong_plain, strong_fold = lab_of([strong[20, 10], strong[31, 10]])
+    assert strong_fold[0] - strong_plain[0] == pytest.approx(source_fold[0] - source_plain[0], abs=1.5)
+    flat = recolour(black_coat_frame(), white, navy)
+    assert abs(lab_of([flat[31, 10]])[0][0] - lab_of([flat[20, 10]])[0][0]) < 1.0
+    assert np.abs(lab_of([coat[20, 10]])[0] - lab_of([white])[0]).max() < 1.5    # the colour is the scenario's
+
+
+def test_nobody_borrows_a_texture_from_themself(tmp_path):
+    folder = str(tmp_path / 'sprites')
+    write_library(folder, {'a': {'back': [black_coat_frame(), make_frame()]}})   # a's second frame is grey
+    library = SpriteLibrary.load(folder)
+    assert library.borrowed_texture(0, 'back', 0) == {}
 
 
 def room(library):
