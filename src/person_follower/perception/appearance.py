@@ -718,12 +718,6 @@ class AppearanceSelector:
                         # re-identify (a grey shirt in bright light is as white as the target's).
                         c.why = 'legs in view but not seen: nothing to check them against'
                         return
-                    if cue == 'legs_colour' and self._after_loss(time_s):
-                        # After a loss neither does a torso whose legs are below the image (identity_lighting
-                        # seed 6 ep 3: the grey shirt standing in the bright light, the robot 1.5 m from it, P
-                        # 0.86-0.88 with the legs unverified, taken 21.7 s after the loss).
-                        c.why = 'legs not seen: after a loss the torso alone does not re-identify'
-                        return
                     z[cue] = self.s.unverified_cue_z
         if own_gate and c.position_xy is not None:
             # The gate is 3 sigma of the expected position.
@@ -734,10 +728,6 @@ class AppearanceSelector:
         c.log_odds = c.appearance_log_odds + (self.s.continuity_bonus if continuing else 0.0)
         c.probability = probability(c.log_odds)
         c.eligible = True
-
-    def _after_loss(self, time_s):
-        """The target unchosen longer than ``track_keep_s`` (or never chosen): a re-identification, not tracking."""
-        return self.last_chosen_s is None or time_s - self.last_chosen_s > self.s.track_keep_s
 
     def _alike_probability(self, c):
         """P(target) from the appearance alone (no position, no continuity), NaN without a torso to compare."""
@@ -863,16 +853,8 @@ class AppearanceSelector:
         """Two people alike to the model: the one farther from where the target is expected is remembered as
         a person seen with the target (its later sightings are better explained by it), and its track id,
         if it was the target's, is no longer the target's continuing track: the tracker hands ids over
-        between people walking side by side. Only while where the target is expected means something (its own
-        gate holds): long after a loss the map track's prediction is where it was last seen, and the target
-        coming back far from there would be taken for the other (identity_lighting seed 6 ep 3: 20.6 s after
-        the loss, the target ambiguous with the grey shirt in the bright light, remembered as "another person
-        seen with the target", and the grey taken two frames later)."""
+        between people walking side by side."""
         if self.target_track is None or a.position_xy is None or b.position_xy is None:
-            return
-        radius = self.gate_radius(time_s)
-        if (radius is None or radius > self.s.max_gate_radius_m
-                or time_s - self.last_seen_s > self.s.gate_timeout_s):
             return
         expected = self.expected_position(time_s)
         farther = max((a, b), key=lambda c: math.dist(c.position_xy, expected))
