@@ -39,6 +39,50 @@ def test_clock_jumping_back_stops_then_resumes_on_fresh_frames():
     assert out.last_observed_xy == (3.0, 0.0)
 
 
+def test_after_a_clock_jump_a_target_not_re_identified_is_searched_for():
+    # fault_time_jump: after the jump the target stood close in front of the stopped robot and the
+    # identifier did not re-identify it; the controller waited in STOPPED for ever. Now, once the inputs
+    # are fresh, a target not in view for restart_search_after_s is searched for.
+    controller = FollowerController(ControllerConfig(restart_search_after_s=1.0))
+    for i in range(1, 21):                                         # tracking, 100.05 .. 101.0 s
+        out = update(controller, 100.0 + 0.05 * i)
+    assert out.state == State.TRACKING
+    out = update(controller, 2.0, stamp=101.0)
+    assert out.state == State.STOPPED and out.reason == 'clock jumped back by 99.00 s'
+    out = update(controller, 2.05, stamp=101.0)                    # inputs from the future: no clock yet
+    assert out.state == State.STOPPED
+    t = 2.1
+    for i in range(20):                                            # fresh inputs, the target not identified
+        t = round(2.1 + 0.05 * i, 6)
+        out = update(controller, t, target=None)
+        assert out.state == State.STOPPED and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0)
+    out = update(controller, round(t + 0.05, 6), target=None)     # 1.0 s of fresh inputs
+    assert out.state == State.SEARCHING
+    assert out.reason == 'clock jumped back 1.1 s ago; target not in view for 1.0 s: searching'
+    assert out.cmd_w_radps != 0.0 and out.publish_cmd
+    out = update(controller, round(t + 0.1, 6))                    # the target in view again
+    assert out.state == State.TRACKING and out.reason == 'target re-identified in SEARCHING'
+
+
+def test_a_clock_jump_before_the_target_was_acquired_or_after_giving_up_searches_for_nobody():
+    # INIT waits for the operator's target as before; a follower that had given up (searched in vain)
+    # stays stopped: only a jump that interrupted following or a recovery starts a search.
+    waiting = FollowerController(ControllerConfig())
+    given_up = FollowerController(ControllerConfig(search_timeout_s=0.5, close_loss_distance_m=5.0))
+    for i in range(1, 11):
+        update(waiting, 10.0 + 0.05 * i, target=None)
+        out = update(given_up, 10.0 + 0.05 * i)
+    t = 10.5
+    while out.state != State.STOPPED:
+        t = round(t + 0.05, 6)
+        out = update(given_up, t, target=None)
+    for controller, state in ((waiting, State.INIT), (given_up, State.STOPPED)):
+        out = update(controller, 2.0, stamp=t)
+        for i in range(1, 60):                                     # 3 s of fresh inputs, nobody in view
+            out = update(controller, round(2.0 + 0.05 * i, 6), target=None)
+            assert out.state == state
+
+
 def test_clock_noise_is_not_a_jump():
     controller = FollowerController(ControllerConfig())
     for t in (1.0, 1.05, 1.1):

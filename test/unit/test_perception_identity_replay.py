@@ -16,9 +16,11 @@ nothing could learn otherwise (the controller went LOP, LPP, searched 20 s and s
 a part that becomes mature brings the spread of its cues over the frames it was learned from
 (``CueStats.widen``, never narrower).
 """
+import dataclasses
+
 import pytest
 
-from identity_replay import load, replay, selector
+from identity_replay import candidate, load, replay, selector
 
 LOST_TIMEOUT_S = 0.3     # config/follower_controller.yaml lost_timeout_s: a longer miss is a loss
 
@@ -245,3 +247,44 @@ def test_the_double_going_behind_the_target_is_remembered_in_the_box_it_vanishes
     back = [round(f.time_s, 2) for f in frames if f.time_s > 5.8 and f.chosen >= 0 and f.is_target[f.chosen]]
     assert back[:1] == [back_s]
     assert len(back) >= 12
+
+
+def test_long_after_a_loss_a_torso_alone_is_judged_by_what_its_track_last_showed_of_the_legs():
+    """identity_lighting seed 6 ep 3 (ident d99fff0: 2028 wrong-target frames, a false recovery, failed; recorded
+    whole, kept to 34 s). Lost at 11.5 s, the target is back in view in the dark stretch from 13.7 s but not
+    re-identified (gain z 4: in the dark the white shirt is as dark as a grey one; open). From 32.04 s the grey
+    shirt (id 3) stands in the bright light 1.5 m from the robot, its box on the image's bottom edge: on some
+    frames its legs are in view (legs z 5-6, P 0.02-0.06), on the others below the image, unverified (z 2,
+    P 0.87, as white as the target). It was ambiguous with the target until 33.1 s and then taken (32.28 s
+    with the farther-of-two rule, 33.16 s without). Fixed: a part a frame lacks counts as what the same track
+    showed of it the last time it showed it, if that is worse than unverified (``part_evidence``): the grey
+    stays at P 0.0x, and the target is re-identified at 32.28 s. bf4015d's fix (no re-identification from a
+    torso alone after a loss) did the same here but could never re-identify a target standing close in front
+    of the robot after a clock jump (the next test)."""
+    recorded = load('lighting_seed6_ep3.json.gz')
+    frames = replay(recorded)
+    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong == []
+    # The target itself is chosen while tracking before the loss, and again from 32.28 s.
+    assert sum(1 for f in frames if f.time_s < 11.5 and f.chosen >= 0 and f.is_target[f.chosen]) > 200
+    back = [round(f.time_s, 2) for f in frames if f.time_s > 20.0 and f.chosen >= 0 and f.is_target[f.chosen]]
+    assert back[:1] == [32.28]
+
+
+def test_after_a_clock_jump_the_target_standing_close_with_its_legs_below_the_image_is_re_identified():
+    """fault_time_jump (rostest): after the clock jumps back the identifier forgets the target's sightings
+    (``reset_tracks``), and the target stands close in front of the stopped robot, its legs below the image.
+    It is re-identified from its torso (legs unverified) on ``reid_confirm_frames`` frames: nothing its new
+    track showed contradicts the model. (Under bf4015d it was never eligible again.)"""
+    recorded = load('lighting_seed6_ep3.json.gz')
+    sel = selector()
+    replay({'init': recorded['init'], 'frames': [f for f in recorded['frames'] if f['time_s'] < 11.0]}, sel)
+    sel.reset_tracks()                                   # the clock jumped back
+    frame = next(f for f in recorded['frames'] if f['time_s'] >= 10.0)
+    target = next(c for c in frame['candidates'] if c['is_target'])
+    chosen = []
+    for k in range(5):
+        c = candidate(dict(target, track_id=99))
+        c.descriptor = dataclasses.replace(c.descriptor, legs=None)      # below the image
+        chosen.append(sel.select([c], 1.0 + 0.04 * k))
+    assert chosen == [-1, -1, 0, 0, 0]

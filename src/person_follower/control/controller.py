@@ -25,7 +25,9 @@ last message; the inputs age by their stamps); the target re-identified with fre
 When the inputs are fresh again the interrupted state resumes (TRACKING, or the recovery
 with its LOP or goal), so a node that died and came back, or a load spike, costs a pause,
 not the run. A clock that jumps back (a bag played again) stops the robot too and forgets
-what was seen before the jump: inputs stamped ahead of the clock count as stale.
+what was seen before the jump: inputs stamped ahead of the clock count as stale. A follower
+stopped so tracks the target re-identified, or, once the inputs are fresh and it is not in view
+for `restart_search_after_s`, searches for it (as a respawned controller does).
 """
 import dataclasses
 import math
@@ -219,6 +221,8 @@ class FollowerController:
         self.last_scan_stamp_s = -math.inf
         self.map_explainer: Optional[MapExplainer] = None   # set_map(): which scan returns are walls
         self.interrupted: Optional[Tuple[State, Optional[Point2D]]] = None   # (state, goal) a watchdog stop cut
+        # After a clock jump that stopped an active follower: (jump time, first cycle with fresh inputs or None)
+        self.after_jump: Optional[Tuple[float, Optional[float]]] = None
 
     @staticmethod
     def _safety_limits(config: ControllerConfig) -> SafetyLimits:
@@ -328,6 +332,8 @@ class FollowerController:
             self._go(State.TRACKING, now_s, 'target identified' if self.state == State.INIT
                      else 'target re-identified in %s' % self.state.name)
             self._reset_recovery()
+        if self.after_jump is not None:
+            self._look_after_jump(now_s, robot)
 
         if self.state == State.INIT and self.target_acquired_before and not seen_now:
             # A restarted controller (a respawn): the identifier knows the target, but it may be out
@@ -554,9 +560,13 @@ class FollowerController:
             self.lop_via_navigation = False
 
     def _clock_jumped_back(self, now_s):
-        """Stop, and forget the timeline before the jump: its sightings, LOP and prediction."""
+        """Stop, and forget the timeline before the jump: its sightings, LOP and prediction. A follower that
+        was following or recovering (or stopped by the watchdog) then looks for the target as a respawned
+        one does (_look_after_jump): a bag played again must not leave the robot waiting for ever."""
         why = 'clock jumped back by %.2f s' % (self.latest_now_s - now_s)
         self.machine.entered_s = min(self.machine.entered_s, now_s)
+        active = self.state not in (State.INIT, State.STOPPED) or self.interrupted is not None
+        self.after_jump = (now_s, None) if active else self.after_jump
         if self.state not in (State.INIT, State.STOPPED):
             self._cancel_goal()
             self._go(State.STOPPED, now_s, why)
@@ -569,6 +579,24 @@ class FollowerController:
         self._reset_recovery()
         self.interrupted = None
         self._out.note = why
+
+    def _look_after_jump(self, now_s, robot):
+        """Stopped by a clock jump, with fresh inputs again: the target re-identified tracks (update()); not
+        in view for `restart_search_after_s` of fresh inputs, it is searched for, as by a respawned
+        controller (the sightings, the LOP and the prediction belong to the old timeline: there is nothing
+        to resume). Before, the robot waited for a re-identification for ever (fault_time_jump under a
+        stricter identifier: the target stood close in front of it, legs below the image)."""
+        jumped_s, fresh_s = self.after_jump
+        if self.state != State.STOPPED or self.interrupted is not None:
+            self.after_jump = None          # re-identified, or a later stop of its own
+            return
+        fresh_s = now_s if fresh_s is None else fresh_s
+        self.after_jump = (jumped_s, fresh_s)
+        if now_s - fresh_s >= self.config.restart_search_after_s - CLOCK_EPSILON_S:
+            self.after_jump = None
+            self._enter(now_s, robot, RecoveryStep(
+                State.SEARCHING, 'clock jumped back %.1f s ago; target not in view for %.1f s: searching'
+                % (now_s - jumped_s, now_s - fresh_s)))
 
     # ------------------------------------------------------------------ helpers
     def _enter(self, now_s, robot, step: RecoveryStep):

@@ -73,6 +73,7 @@ SATURATION_LOWER_U8 = np.where(SATURATION_BAND_U8 >= 0, np.floor(_POSITION), -1)
 SATURATION_UPPER_WEIGHT_U8 = np.where(SATURATION_BAND_U8 >= 0, _POSITION - np.floor(_POSITION), 0.0)
 PERCENTILES = (10, 50, 90)
 CUES = ('torso_colour', 'legs_colour', 'brightness', 'gain', 'height', 'feet', 'position')
+PART_EVIDENCE_CUES = ('legs_colour', 'height')   # cues a frame may lack (legs below the image, no depth)
 MIN_VALUE = 8.0                                     # V floor before the log
 
 
@@ -552,6 +553,9 @@ class AppearanceSelector:
         self.reid_pending = None          # (track id, frames) of a re-identification after a loss not yet confirmed
         # (track id, time, part, PartDescriptor): the continuing track's part in perhaps its second look
         self.pending_looks = []
+        # tracker id -> ({cue: z of its last measurement}, last time the track was a candidate): what a part
+        # showed the last time this track showed it (a part missing from a frame is not forgotten)
+        self.part_evidence = {}
 
     # -- INIT ------------------------------------------------------------------------------
     def initialise(self, descriptors, target, others, time_s, box_descriptors=()):
@@ -601,6 +605,7 @@ class AppearanceSelector:
         for c in candidates:
             self._score(c, time_s, gates, own_gate, radius, continuing_id)
             c.alike_probability = self._alike_probability(c)
+        self._note_part_evidence(candidates, time_s)
         self.pending_looks = [p for p in self.pending_looks if time_s - p[1] <= self.s.second_look_confirm_s]
         merged = self._merged_alike(candidates, time_s)
         self._note_alike_boxes(candidates, time_s)
@@ -718,7 +723,12 @@ class AppearanceSelector:
                         # re-identify (a grey shirt in bright light is as white as the target's).
                         c.why = 'legs in view but not seen: nothing to check them against'
                         return
-                    z[cue] = self.s.unverified_cue_z
+                    # Not seen on this frame (legs below the image, no depth): mildly unusual, or what the
+                    # same track showed the last time it showed it, if worse (identity_lighting seed 6 ep 3:
+                    # the grey shirt standing in the bright light, its box on the image's bottom edge, its
+                    # legs in view on one frame (z 5-6) and below the image on the next (unverified, z 2):
+                    # P 0.02 and 0.87, taken on the latter 21.7 s after the loss).
+                    z[cue] = max(self.s.unverified_cue_z, self._last_evidence(c.track_id, cue))
         if own_gate and c.position_xy is not None:
             # The gate is 3 sigma of the expected position.
             z['position'] = min(self.stats.z_max,
@@ -728,6 +738,25 @@ class AppearanceSelector:
         c.log_odds = c.appearance_log_odds + (self.s.continuity_bonus if continuing else 0.0)
         c.probability = probability(c.log_odds)
         c.eligible = True
+
+    def _last_evidence(self, track_id, cue):
+        return self.part_evidence.get(track_id, ({}, None))[0].get(cue, -math.inf)
+
+    def _note_part_evidence(self, candidates, time_s):
+        """Each candidate's measured part cues into ``part_evidence`` (a track unseen for ``others_memory_s``
+        is forgotten: its id may be reused)."""
+        for c in candidates:
+            evidence = self.part_evidence.setdefault(c.track_id, ({}, time_s))[0]
+            self.part_evidence[c.track_id] = (evidence, time_s)
+            if not c.reliable or not c.distances:
+                continue
+            _, stats = self.model_for(c.descriptor)
+            for cue in PART_EVIDENCE_CUES:
+                if cue in c.distances:
+                    evidence[cue] = stats.z(cue, c.distances[cue])
+        for track_id in [k for k, (_, seen_s) in self.part_evidence.items()
+                         if time_s - seen_s > self.s.others_memory_s]:
+            del self.part_evidence[track_id]
 
     def _alike_probability(self, c):
         """P(target) from the appearance alone (no position, no continuity), NaN without a torso to compare."""
