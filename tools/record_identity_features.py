@@ -2,9 +2,9 @@
 """Record what the appearance selector was given in one evaluation episode, for a unit test.
 
     tools/record_identity_features.py SCENARIO EPISODE OUT.json.gz [--until S] [--seed 1]
-        [--config-dir DIR] [--patience waits] [--no-randomise]
+        [--config-dir DIR] [--patience waits] [--no-randomise] [--detector ground_truth]
 
-Runs the episode as tools/evaluate.py does (paper/lr, ground_truth boxes, the same
+Runs the episode as tools/evaluate.py does (paper/lr, ground_truth boxes or --detector ssd, the same
 perturbation from seed, scenario and episode) with ``identity_model: appearance`` and writes,
 up to ``--until`` seconds, INIT's descriptors and every frame's candidates (descriptor,
 box-fraction descriptor, map position, box, reliability), the controller's gates, which
@@ -63,6 +63,7 @@ def main(argv=None):
     ap.add_argument('--patience', default='waits')
     ap.add_argument('--no-randomise', action='store_true', help='the scenario as written (as the ROS demo runs it)')
     ap.add_argument('--config-dir', default=os.path.join(ROOT, 'config'))
+    ap.add_argument('--detector', choices=('ground_truth', 'ssd'), default='ground_truth')
     args = ap.parse_args(argv)
     work = tempfile.mkdtemp(prefix='identity_features_')
     try:
@@ -96,7 +97,7 @@ def main(argv=None):
         if not os.path.exists(scenario):
             scenario = os.path.join(ROOT, 'scenarios', scenario + '.yaml')
         spec = EpisodeSpec(scenario, 'paper', 'lr', args.episode, args.seed, randomise=not args.no_randomise,
-                           patience=args.patience, config_dir=config_dir)
+                           patience=args.patience, config_dir=config_dir, detector=args.detector)
         metrics, record = run_spec(spec, keep_record=True)
     finally:
         shutil.rmtree(work, ignore_errors=True)
@@ -104,6 +105,7 @@ def main(argv=None):
         truth = record.truth_frames.get(time_key(frame['time_s']), [])
         target_boxes = [b.box for b in truth if b.is_target]
         frame['target_in_view'] = bool(target_boxes)     # the judge's truth: the target is in the image
+        frame['truth'] = [[b.person_id, [int(v) for v in b.box], bool(b.is_target)] for b in truth]
         for c in frame['candidates']:
             c['is_target'] = bool(c['box'] is not None and target_boxes
                                   and iou(tuple(c['box']), target_boxes[0]) >= IOU_MATCH)

@@ -218,7 +218,8 @@ def test_a_look_alike_stepping_into_the_image_after_a_loss_is_not_taken_on_one_f
     a new track is the target once it was the unambiguous choice on reid_confirm_frames (3) consecutive
     frames: the target is taken at 19.04 s. With reid_confirm_frames 1 (as before) the look-alike is."""
     recorded = load('fresh_side_by_side_seed2_ep6.json.gz')
-    before = replay(recorded, selector({'reid_confirm_frames': 1}))
+    # (Session 12: 'before' also without the look-alike memory, which alone refuses the look-alike there too.)
+    before = replay(recorded, selector({'reid_confirm_frames': 1, 'lookalike_memory_s': 0.0}))
     assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]][:1] == [18.72]
     frames = replay(recorded)
     wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
@@ -288,3 +289,26 @@ def test_after_a_clock_jump_the_target_standing_close_with_its_legs_below_the_im
         c.descriptor = dataclasses.replace(c.descriptor, legs=None)      # below the image
         chosen.append(sel.select([c], 1.0 + 0.04 * k))
     assert chosen == [-1, -1, 0, 0, 0]
+
+
+def test_with_nothing_but_the_look_to_tell_a_person_as_alike_to_a_look_alike_seen_before_is_not_taken():
+    """identity_fresh_side_by_side with the SSD (seed 1 ep 0, paper/lr, natural; main 14c8181, 133 wrong-target
+    frames in the first 30 s, 132 over the whole episode before). The look-alike beside the target at INIT is
+    learned as a look-alike on certain frames (0.7-1.4 s, apart from the target). The target is lost at 9.4 s and,
+    walking on up the corridor, too far for the SSD (boxes under 30 px wide): never detected again. At 19.4 s the
+    look-alike, standing in the corridor, steps into the image: the same shirt, 2 cm shorter, its trousers not a cue
+    (the target's legs never matured under the SSD's poor tracking, tracking rate 0.21): P 0.88-0.97, taken at
+    19.48 s and followed (131 frames). The only gate near it is the controller's LOP gate, 17 m wide. Fixed: a
+    new track that nothing but its look can tell (in no gate narrower than max_gate_radius_m) is not taken while
+    a remembered look-alike's model explains it within ambiguity_margin of the target's ('as alike to a person
+    seen apart from the target'). Still open (asserted as it is): the SSD's one box over the target and the
+    look-alike walking side by side at 7.68 and 7.80 s (IoU 0.56 and 0.49 with the target's truth box)."""
+    recorded = load('ssd_side_by_side_ep0.json.gz')
+    frames = replay(recorded)
+    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong == [7.68, 7.8]
+    refused = [round(f.time_s, 2) for f in frames
+               if any(c.why == 'as alike to a person seen apart from the target' for c in f.candidates)]
+    assert refused and refused[0] == 19.4
+    # The target itself is followed as before until the loss.
+    assert sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen]) == 161

@@ -513,6 +513,7 @@ class SelectorSettings:
     occlusion_iou: float = 0.5            # the best box overlapping a look-alike's this much: nobody chosen
     merge_cover_fraction: float = 0.7     # the best box covering this share of a vanished look-alike's last box: nobody
     reid_confirm_frames: int = 3          # after a loss a new track is the target once the choice on this many frames
+    lookalike_memory_s: float = 60.0      # the look of a person seen alike to the target, apart from it: kept this long
 
 
 class AppearanceSelector:
@@ -556,6 +557,9 @@ class AppearanceSelector:
         # tracker id -> ({cue: z of its last measurement}, last time the track was a candidate): what a part
         # showed the last time this track showed it (a part missing from a frame is not forgotten)
         self.part_evidence = {}
+        # tracker id -> (AppearanceModel, last time learned) of people alike to the target seen apart from it on a
+        # certain frame: with nothing but the look to tell (no gate), a candidate as alike to one is ambiguous
+        self.lookalikes = {}
 
     # -- INIT ------------------------------------------------------------------------------
     def initialise(self, descriptors, target, others, time_s, box_descriptors=()):
@@ -572,6 +576,10 @@ class AppearanceSelector:
         self._remember(target, time_s)
         for other in others:
             self._remember_other(other, time_s)
+            other.alike_probability = self._alike_probability(other)
+            if other.box is None or not any(boxes_touch(other.box, b.box, self.s.overlap_margin_px)
+                                            for b in [target] + list(others) if b is not other and b.box):
+                self._learn_lookalike(other, time_s)
 
     # -- the choice ------------------------------------------------------------------------
     def gate_radius(self, time_s):
@@ -666,6 +674,17 @@ class AppearanceSelector:
             best.why = rivals[0].why = 'ambiguous'
             self._remember_farther_as_other(best, rivals[0], time_s)
             return -1
+        if (unchosen_s > self.s.track_keep_s and not best.continuing
+                and not self._in_a_narrow_gate(best, gates) and self._as_alike_to_a_lookalike(best, time_s)):
+            # Nothing but the look tells (not in a gate narrower than max_gate_radius_m), and a person seen apart from
+            # the target on a certain frame looks as much like the candidate (identity_fresh_side_by_side, SSD,
+            # seed 1 ep 0: the target lost at 9.4 s and too far for the detector; at 19.5 s the look-alike standing
+            # in the corridor, the same shirt, 2 cm shorter, its trousers not yet a cue, taken at P 0.97 and
+            # followed for 5 s).
+            self.ambiguous = True
+            self.pending_looks = []
+            best.why = 'as alike to a person seen apart from the target'
+            return -1
         if unchosen_s > self.s.track_keep_s:
             # After a loss a guess is harder to make than while tracking: the same track must be the one chosen,
             # unambiguous, on ``reid_confirm_frames`` consecutive frames (identity_fresh_side_by_side seed 2 ep 6:
@@ -738,6 +757,48 @@ class AppearanceSelector:
         c.log_odds = c.appearance_log_odds + (self.s.continuity_bonus if continuing else 0.0)
         c.probability = probability(c.log_odds)
         c.eligible = True
+
+    def _in_a_narrow_gate(self, c, gates):
+        """``c`` is located inside a gate of radius at most ``max_gate_radius_m``: where it is says something."""
+        return c.position_xy is not None and any(r <= self.s.max_gate_radius_m and math.dist(c.position_xy, g) <= r
+                                                 for g, r in gates)
+
+    def _learn_lookalike(self, c, time_s):
+        """``c``, a located person other than the target (a certain frame's), into its look-alike model if it looks
+        like the target (``alike_probability`` at least ``keep_probability``)."""
+        if (self.s.lookalike_memory_s <= 0.0 or c.position_xy is None or not c.reliable or c.descriptor is None
+                or not c.descriptor.depth_placed or c.descriptor.torso is None
+                or not c.alike_probability >= self.s.keep_probability):
+            return
+        entry = self.lookalikes.get(c.track_id)
+        if entry is None:
+            model = AppearanceModel(self.model.learning_rate, self.model.height_learning_rate, min_part_samples=1)
+            model.learn([c.descriptor])
+        else:
+            model = entry[0]
+            model.update(c.descriptor)
+        self.lookalikes[c.track_id] = (model, time_s)
+
+    def _as_alike_to_a_lookalike(self, c, time_s):
+        """A remembered look-alike's model explains ``c`` within ``ambiguity_margin`` of the target's (the same cue
+        statistics and combiner; a part it knows and ``c`` cannot show counts as unverified)."""
+        for track_id in [k for k, (_, t) in self.lookalikes.items() if time_s - t > self.s.lookalike_memory_s]:
+            del self.lookalikes[track_id]
+        if not c.descriptor.depth_placed or math.isinf(c.appearance_log_odds):
+            return False
+        for model, _ in self.lookalikes.values():
+            if self.model.legs is not None and self.model.mature('legs') and model.legs is None:
+                # Its legs never seen: what the target's legs say of ``c`` it cannot weigh (identity_fresh_
+                # lookalike_ahead ep 0: a look-alike seen once past a corner with its legs below the image held
+                # the target, legs z 0, ambiguous for 4.7 s).
+                continue
+            z = {cue: self.stats.z(cue, d) for cue, d in model.distances(c.descriptor).items()}
+            for part in ('legs', 'torso'):
+                if getattr(model, part) is not None and part + '_colour' not in z:
+                    z[part + '_colour'] = self.s.unverified_cue_z
+            if self.combiner.log_odds(z) > c.appearance_log_odds - self.s.ambiguity_margin:
+                return True
+        return False
 
     def _last_evidence(self, track_id, cue):
         return self.part_evidence.get(track_id, ({}, None))[0].get(cue, -math.inf)
@@ -971,6 +1032,9 @@ class AppearanceSelector:
             negative_zs.append(z)
             if c.position_xy is not None and c.reliable:
                 self._remember_other(c, time_s)
+                if not any(boxes_touch(c.box, o.box, self.s.overlap_margin_px)
+                           for o in candidates if o is not c and o.box is not None):
+                    self._learn_lookalike(c, time_s)
         if negative_zs:
             self.combiner.update(best.z, negative_zs)
         self.stats.update(best.distances)

@@ -117,6 +117,7 @@ class TargetIdentifierParams:
     occlusion_iou: float = parameter(0.5, '-', Bounds(0.0, 1.0, low_open=True))
     merge_cover_fraction: float = parameter(0.7, '-', Bounds(0.0, 1.0, low_open=True))
     reid_confirm_frames: int = parameter(3, '-', Bounds(1, 25))
+    lookalike_memory_s: float = parameter(60.0, 's', NON_NEGATIVE)
     position_method: str = parameter('median', '-', OneOf(('median', 'pcl')))
     min_depth_m: float = parameter(0.3, 'm', POSITIVE)
     max_depth_m: float = parameter(8.0, 'm', POSITIVE, doc_range='> min_depth_m')
@@ -210,7 +211,7 @@ def appearance_selector_from_params(p):
         track_keep_s=p.track_keep_s, prediction_horizon_s=p.prediction_horizon_s,
         others_memory_s=p.others_memory_s, overlap_margin_px=p.overlap_margin_px,
         occlusion_iou=p.occlusion_iou, merge_cover_fraction=p.merge_cover_fraction,
-        reid_confirm_frames=p.reid_confirm_frames,
+        reid_confirm_frames=p.reid_confirm_frames, lookalike_memory_s=p.lookalike_memory_s,
         second_look_z=p.second_look_z, second_look_confirm_s=p.second_look_confirm_s)
     return AppearanceSelector(model, stats, combiner, settings)
 
