@@ -301,8 +301,11 @@ def test_with_nothing_but_the_look_to_tell_a_person_as_alike_to_a_look_alike_see
     19.48 s and followed (131 frames). The only gate near it is the controller's LOP gate, 17 m wide. Fixed: a
     new track that nothing but its look can tell (in no gate narrower than max_gate_radius_m) is not taken while
     a remembered look-alike's model explains it within ambiguity_margin of the target's ('as alike to a person
-    seen apart from the target'). Still open (asserted as it is): the SSD's one box over the target and the
-    look-alike walking side by side at 7.68 and 7.80 s (IoU 0.56 and 0.49 with the target's truth box)."""
+    seen apart from the target'), while the target's model is its torso alone (legs no cue; with both parts
+    learned, the target's exact double of identity_twins_crossing is left to position as before: seed 1 ep 0's
+    recovery at 30.24 s, refused without that condition, is kept). Still open (asserted as it is): the SSD's one
+    box over the target and the look-alike walking side by side at 7.68 and 7.80 s (IoU 0.56 and 0.49 with the
+    target's truth box)."""
     recorded = load('ssd_side_by_side_ep0.json.gz')
     frames = replay(recorded)
     wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]

@@ -786,12 +786,14 @@ class AppearanceSelector:
             del self.lookalikes[track_id]
         if not c.descriptor.depth_placed or math.isinf(c.appearance_log_odds):
             return False
+        if self.model.legs is not None and self.model.mature('legs'):
+            # Only while the target's model is its torso alone (legs never a cue: below the image up close, or too
+            # few certain frames). With both parts learned, the look tells what it can: a look-alike whose legs
+            # were never seen could not weigh them (identity_fresh_lookalike_ahead ep 0: the target, legs z 0,
+            # held ambiguous for 4.7 s), and the target's exact double (identity_twins_crossing seed 1 ep 0: the
+            # target refused at 30.24 s, never recovered) is left to position, as before.
+            return False
         for model, _ in self.lookalikes.values():
-            if self.model.legs is not None and self.model.mature('legs') and model.legs is None:
-                # Its legs never seen: what the target's legs say of ``c`` it cannot weigh (identity_fresh_
-                # lookalike_ahead ep 0: a look-alike seen once past a corner with its legs below the image held
-                # the target, legs z 0, ambiguous for 4.7 s).
-                continue
             z = {cue: self.stats.z(cue, d) for cue, d in model.distances(c.descriptor).items()}
             for part in ('legs', 'torso'):
                 if getattr(model, part) is not None and part + '_colour' not in z:
