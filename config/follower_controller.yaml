@@ -40,6 +40,7 @@ map_match_distance_m: 0.2        # m, >= 0: a scan return this close to an occup
 person_radius_m: 0.25            # m, > 0: radius taken for a person (a camera track or a moving scan blob)
 crossing_horizon_s: 2.0          # s, >= 0: people predicted at constant velocity this far ahead; the speed falls until nobody comes closer (0 = off)
 scan_movers: true                # -, {true, false}: also predict person-sized moving blobs of the scan (the LiDAR sees all round, the camera 60 degrees)
+approach_limit: true             # -, {true, false}: drive no faster than lets the robot stand (reacting within the watchdog's lead, braking at max_linear_decel_mps2) before a walker ahead, not walking away, who turns and walks straight at it reaches person_clearance_m (speed and separation monitoring)
 
 # --- watchdog: zero velocity and STOPPED when an input would be older than its timeout by the time
 #     the next cycle's command reaches the base (age + measured control period + cmd_latency_s)

@@ -189,3 +189,70 @@ def test_navigation_is_not_paused_for_someone_standing_beside_its_way():
         out = _drive(controller, t, ((7, 1.2 - 0.05 * k, -0.4),), v=0.0)
     assert out.publish_cmd and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0), out
     assert out.note.startswith('navigation paused'), out.note
+
+
+def _gap_when_standing(v, distance, walker_mps, decel, reaction_s, cos_b=1.0, dt=1e-3):
+    """The gap (m, beyond both radii) left when a robot driving v (cos_b of it towards the walker),
+    braking at decel after reaction_s, stands, the walker walking straight at it all along."""
+    t, gap = 0.0, distance - 2 * R
+    while v > 0.0:
+        gap -= (walker_mps + cos_b * v) * dt
+        t += dt
+        if t >= reaction_s:
+            v = max(0.0, v - decel * dt)
+    return gap
+
+
+def test_the_approach_limit_lets_the_robot_stand_before_a_walker_who_turns_at_it():
+    from person_follower.control.crossing import approach_speed_limit
+    # A walker 2 m ahead walking at 1.2 m/s across the robot's line (90 degrees off it): constant
+    # velocity says they pass, but they may turn at the robot at once. At the limit, braking at
+    # 1.5 m/s^2 after 0.1 s, the robot stands just as the gap has closed to the clearance.
+    limit, who = approach_speed_limit(person(2.0, 0.0, 0.0, 1.2), R, CLEAR, 1.5, 0.1)
+    assert who == 0 and 0.5 < limit < 1.2
+    assert abs(_gap_when_standing(limit, 2.0, 1.2, 1.5, 0.1) - CLEAR) < 0.01
+    assert _gap_when_standing(limit + 0.1, 2.0, 1.2, 1.5, 0.1) < CLEAR
+    # half the heading towards them (60 degrees off the line): only that part of the robot's travel counts
+    x, y = 2.0 * 0.5, 2.0 * math.sqrt(0.75)
+    oblique, _ = approach_speed_limit(person(x, y, -1.2, 0.0), R, CLEAR, 1.5, 0.1)
+    assert oblique > limit and abs(_gap_when_standing(oblique, 2.0, 1.2, 1.5, 0.1, cos_b=0.5) - CLEAR) < 0.01
+    # closer than the walker covers in the reaction time: stand
+    assert approach_speed_limit(person(0.8, 0.0, 0.0, 1.2), R, CLEAR, 1.5, 0.1) == (0.0, 0)
+
+
+def test_the_approach_limit_ignores_who_stands_walks_away_or_is_behind():
+    from person_follower.control.crossing import approach_speed_limit
+    far = (math.inf, -1)
+    assert approach_speed_limit(person(1.5, 0.0), R, CLEAR, 1.5, 0.1) == far                  # standing
+    assert approach_speed_limit(person(1.5, 0.0, 1.2, 0.0), R, CLEAR, 1.5, 0.1) == far        # the target ahead
+    assert approach_speed_limit(person(1.5, 0.0, 1.0, 1.0), R, CLEAR, 1.5, 0.1) == far        # 45 degrees off away
+    assert approach_speed_limit(person(-1.5, 0.0, 1.2, 0.0), R, CLEAR, 1.5, 0.1) == far       # behind, closing
+    assert approach_speed_limit(person(1.5, 0.0, 0.5, 1.0), R, CLEAR, 1.5, 0.1)[1] == 0       # 63 degrees off: counts
+
+
+def test_navigation_is_paused_for_a_walker_who_may_turn_at_the_robot():
+    """corner_occluder episode 14 (seed 1, all three methods): in LOP handed to navigation, the
+    robot drove 0.69 m/s with the branch walker 1.34 m away at (1.16, -0.68) m, walking (-0.61,
+    -0.83) m/s: past the robot's right at constant velocity, so nothing paused it; 0.1 s later the
+    walker turned along the corridor at the robot, which braked too late and touched them
+    (closest approach -0.003 m). Standing before such a turn allows about 0.45 m/s there."""
+    controller, t = _in_lpp()
+    for k in range(21):                          # 1 s of sightings of the walker's straight line
+        t = round(t + 0.05, 6)
+        back = 0.05 * (20 - k)
+        out = _drive(controller, t, ((8, 1.16 + 0.61 * back, -0.68 + 0.83 * back),), v=0.69)
+    assert out.publish_cmd and (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0), out
+    assert out.note.startswith('navigation paused: a walker approaching'), out.note
+
+
+def test_the_follower_slows_for_a_walker_who_may_turn_at_it_but_not_for_its_target():
+    from person_follower.control.safety import SafetyLayer, SafetyLimits
+    walker = person(1.16, -0.68, -0.61, -0.83)
+    layer = SafetyLayer(SafetyLimits(max_linear_mps=1.4))
+    layer.last_v_mps, layer.last_s = 0.69, -0.04
+    v, _, note = layer.filter(0.0, 0.69, 0.0, None, people=walker, reaction_s=0.06)
+    assert abs(v - (0.69 - 1.5 * 0.04)) < 1e-9 and 'slowing to 0.54 m/s for a walker approaching' in note, (v, note)
+    layer = SafetyLayer(SafetyLimits(max_linear_mps=1.4))
+    layer.last_v_mps, layer.last_s = 0.69, -0.04
+    v, _, note = layer.filter(0.0, 0.69, 0.0, None, people=walker, target_xy=(1.16, -0.68), reaction_s=0.06)
+    assert v == 0.69 and note == '', (v, note)

@@ -42,7 +42,8 @@ from person_follower.control.control_laws import (LopGains, RandomSearch, Rotate
 from person_follower.control.interfaces import (ControlOutput, NavFeedback, NavGoal, NavStatus, PeopleFrame,
                                                 Point2D, Prediction, RobotPose, Scan, State,
                                                 TargetObservation)
-from person_follower.control.crossing import WALKING_MPS, PersonTracks, ScanMovers, to_robot_frame, yield_scale
+from person_follower.control.crossing import (WALKING_MPS, PersonTracks, ScanMovers, approach_speed_limit,
+                                              to_robot_frame, yield_scale)
 from person_follower.control.safety import (CyclePeriod, MapExplainer, SafetyLayer, SafetyLimits, Watchdog,
                                             clearances_m, line_blocked)
 from person_follower.control.state_machine import StateMachine
@@ -104,6 +105,7 @@ class ControllerConfig:
     person_radius_m: float = parameter(0.25, 'm', POSITIVE)
     crossing_horizon_s: float = parameter(2.0, 's', NON_NEGATIVE)
     scan_movers: bool = parameter(True, '-')
+    approach_limit: bool = parameter(True, '-')
     # watchdog
     people_timeout_s: float = parameter(0.3, 's', POSITIVE)
     odom_timeout_s: float = parameter(0.3, 's', POSITIVE)
@@ -219,6 +221,7 @@ class FollowerController:
         self.last_scan_stamp_s = -math.inf
         self.map_explainer: Optional[MapExplainer] = None   # set_map(): which scan returns are walls
         self.interrupted: Optional[Tuple[State, Optional[Point2D]]] = None   # (state, goal) a watchdog stop cut
+        self._lead_s = 0.0          # this cycle's watchdog lead: the robot's reaction time in the approach limit
 
     @staticmethod
     def _safety_limits(config: ControllerConfig) -> SafetyLimits:
@@ -229,7 +232,7 @@ class FollowerController:
             config.avoid_turn_radps, config.clearance_margin_m, config.person_clearance_m,
             config.crossing_horizon_s, unmapped_clearance_m=config.unmapped_clearance_m,
             steer_max_radps=config.steer_max_radps, steer_lookahead_s=config.steer_lookahead_s,
-            view_half_angle_rad=config.view_half_angle_rad)
+            view_half_angle_rad=config.view_half_angle_rad, approach_limit=config.approach_limit)
 
     def retune(self, config: ControllerConfig) -> None:
         """Take new gains and limits from the next update on, keeping the state, the recovery
@@ -307,6 +310,7 @@ class FollowerController:
         # Until the next cycle's command reaches the base, this one drives it: the watchdog judges
         # the inputs by the age they will have then (Watchdog).
         lead_s = self.cycle_period.tick(now_s) + self.config.cmd_latency_s
+        self._lead_s = lead_s
         stale = self.watchdog.stale(now_s, stamps, lead_s)
         if stale:
             if self.state not in (State.INIT, State.STOPPED):
@@ -359,7 +363,7 @@ class FollowerController:
             people_around = self._people_around(now_s, robot, scan)
             out.cmd_v_mps, out.cmd_w_radps, out.note = self.safety.filter(
                 now_s, self._raw_v, self._raw_w, scan, scale, people_around,
-                self._unmapped(robot, scan, people_around), self._target_in_robot_frame(robot))
+                self._unmapped(robot, scan, people_around), self._target_in_robot_frame(robot), lead_s)
             if scale < 1.0:
                 out.note = '; '.join(n for n in (out.note, 'speed x%.2f: %s aging' % (scale, oldest)) if n)
         return self._finish(now_s)
@@ -539,6 +543,18 @@ class FollowerController:
             self._out.cmd_v_mps, self._out.cmd_w_radps = self.safety.stop(now_s)
             self._out.note = 'navigation paused: yielding for a person at (%.1f, %.1f) m' % (
                 people[who, 0], people[who, 1])
+            return
+        if lim.approach_limit and robot.v_mps >= 0.0:
+            # The approach limit (crossing.approach_speed_limit) on the speed navigation may have by
+            # the time the next command reaches the base: over it, pause (navigation's speed is not
+            # the controller's to scale; it speeds up again from standing, pause after pause).
+            limit_mps, who = approach_speed_limit(people, lim.robot_half_width_m, lim.person_clearance_m,
+                                                  lim.max_linear_decel_mps2, self._lead_s)
+            if robot.v_mps + lim.max_linear_accel_mps2 * self._lead_s > limit_mps:
+                self._out.publish_cmd = True
+                self._out.cmd_v_mps, self._out.cmd_w_radps = self.safety.stop(now_s)
+                self._out.note = 'navigation paused: a walker approaching at (%.1f, %.1f) m allows %.2f m/s' % (
+                    people[who, 0], people[who, 1], limit_mps)
 
     def _resume(self, now_s, robot):
         """Back to the state a watchdog stop interrupted, its inputs being fresh again."""

@@ -12,7 +12,12 @@ its path from the side is in front only when it is too late. Here the people are
   (constant velocity over `horizon_s`) farther than the robot's radius + the person's radius +
   the clearance; 0 (stand, braking at the base's limit) when no speed keeps them clear and
   standing is no worse (the robot lets them pass), or the speed that puts the first conflict
-  off longest (driving away from someone overtaking it from behind).
+  off longest (driving away from someone overtaking it from behind);
+- approach_speed_limit: speed and separation monitoring (ISO/TS 15066's rule) for the walkers
+  ahead who are not walking away: whatever way they turn, the robot can stand before one who
+  walks straight at it closes the gap. Constant velocity alone misses a walker who turns at a
+  junction into the robot (corner_occluder episode 14: predicted to cross ahead, they turned
+  towards the robot 1.3 m away while it drove 0.8 m/s, and it touched them braking).
 Plain numpy, no ROS: the controller node and the lockstep runner feed the same objects.
 """
 import math
@@ -222,3 +227,41 @@ def yield_scale(v_mps: float, w_radps: float, people_robot: np.ndarray, robot_ra
         if step >= best[0]:
             best = (step, scale, who)
     return best[1], best[2]
+
+
+# A walker whose heading is within this of straight away from the robot walks away (rad): not
+# counted by approach_speed_limit. corner_occluder episode 14: the walker who turned at the robot
+# was heading 84 degrees off it, 1 m away, a stride before.
+WALKING_AWAY_RAD = math.radians(60.0)
+
+
+def approach_speed_limit(people_robot: np.ndarray, robot_radius_m: float, clearance_m: float,
+                         decel_mps2: float, reaction_s: float) -> Tuple[float, int]:
+    """(largest forward speed, m/s, index of the person that sets it or -1): speed and separation
+    monitoring for walkers, the rule of ISO/TS 15066 with the person's worst turn.
+
+    A person counts who walks (WALKING_MPS or faster), is ahead (x > 0: driving forward closes on
+    them) and does not walk away from the robot (a heading within WALKING_AWAY_RAD of straight
+    away; a crossing walker counts: one step turns them at the robot). Such a
+    person may turn at any moment and walk straight at the robot at their speed s (a walker at a
+    junction, a passer-by stepping in); the robot, driving at v with its heading's part cos(b)
+    towards them, reacts within reaction_s and brakes at decel. It must stand before the gap
+    S = distance - robot radius - their radius - clearance is closed:
+        s (reaction + v / decel) + cos(b) (v reaction + v^2 / (2 decel)) <= S.
+    The largest such v over the people counted (inf when nobody counts; 0 when S <= s reaction)."""
+    best, who = math.inf, -1
+    if not len(people_robot) or not decel_mps2 > 0.0:
+        return best, who
+    for i, (x, y, vx, vy, r) in enumerate(np.asarray(people_robot, dtype=float)):
+        speed = math.hypot(vx, vy)
+        distance = math.hypot(x, y)
+        if speed < WALKING_MPS or x <= 0.0 or distance < 1e-6 or \
+                x * vx + y * vy >= math.cos(WALKING_AWAY_RAD) * speed * distance:
+            continue
+        gap = distance - robot_radius_m - r - clearance_m
+        cos_b = x / distance
+        a, b, c = cos_b / (2.0 * decel_mps2), speed / decel_mps2 + cos_b * reaction_s, speed * reaction_s - gap
+        v = 0.0 if c >= 0.0 else (-b + math.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
+        if v < best:
+            best, who = v, i
+    return best, who

@@ -2,6 +2,8 @@
 
 Order in `SafetyLayer.filter` (the watchdog is applied before, by the controller):
 obstacle slow-down/stop from the scan with a turn away from the nearest obstacle ahead,
+the people predicted round the robot (crossing.yield_scale, then the approach limit for walkers
+who may turn at it, crossing.approach_speed_limit),
 clamp to the robot's limits (scaled down while the inputs age, `Watchdog.speed_scale`),
 then acceleration smoothing.
 Scan points the static map does not explain (`MapExplainer`: an unknown obstacle, maybe a person
@@ -22,7 +24,7 @@ from typing import Dict, Optional, Tuple
 import numpy as np
 from scipy import ndimage
 
-from person_follower.control.crossing import WALKING_MPS, yield_scale
+from person_follower.control.crossing import WALKING_MPS, approach_speed_limit, yield_scale
 from person_follower.control.interfaces import Scan
 
 
@@ -45,6 +47,7 @@ class SafetyLimits:
     steer_max_radps: float = 0.6
     steer_lookahead_s: float = 1.0
     view_half_angle_rad: float = 0.45
+    approach_limit: bool = True
 
 
 # SafetyLayer.steer's candidates are this far apart (rad/s); speeds that differ by less than a
@@ -299,7 +302,8 @@ class SafetyLayer:
                scan: Optional[Scan], speed_scale: float = 1.0,
                people: Optional[np.ndarray] = None,
                unmapped: Optional[np.ndarray] = None,
-               target_xy: Optional[Tuple[float, float]] = None) -> Tuple[float, float, str]:
+               target_xy: Optional[Tuple[float, float]] = None,
+               reaction_s: float = 0.0) -> Tuple[float, float, str]:
         """Safe (v, w) for the raw command, and a note on what limited it ('' if nothing).
         `speed_scale` (0..1) scales the speed and turn-rate limits (aging inputs); `people`
         (N x [x, y, vx, vy, radius] in the robot frame, crossing.to_robot_frame) are kept
@@ -307,7 +311,9 @@ class SafetyLayer:
         (a boolean mask over scan.points_xy(), MapExplainer.unmapped) marks the returns kept
         unmapped_clearance_m away on the arc instead of clearance_margin_m (None: none);
         `target_xy` (robot frame, while following; None: not following) lets `steer` turn round
-        what limits the arc keeping the target in view."""
+        what limits the arc keeping the target in view; `reaction_s` (the time until the next
+        command reaches the base, the watchdog's lead) is the robot's reaction time in the
+        approach limit (crossing.approach_speed_limit, when limits.approach_limit)."""
         lim = self.limits
         if not (math.isfinite(v_mps) and math.isfinite(w_radps)):
             v, w = self.stop(now_s)
@@ -372,6 +378,22 @@ class SafetyLayer:
                     'yielding' if scale == 0.0 else 'slowing x%.1f' % scale, x, y)) if n)
                 if scale == 0.0:
                     v_mps = 0.0         # standing for someone is not a turn away from an obstacle
+        if v > 0.0 and people is not None and len(people) and lim.approach_limit:
+            # Constant velocity cannot tell that a walker will turn at the robot: drive no faster
+            # than lets the robot stand before one that does (crossing.approach_speed_limit).
+            others = np.ones(len(people), dtype=bool)     # the target followed is not one: eq. 9 keeps its distance
+            if target_xy is not None:
+                others = (np.hypot(people[:, 0] - target_xy[0], people[:, 1] - target_xy[1])
+                          > people[:, 4] + TARGET_MATCH_M)
+            limit_mps, who = approach_speed_limit(people[others], lim.robot_half_width_m, lim.person_clearance_m,
+                                                  lim.max_linear_decel_mps2, reaction_s)
+            who = int(np.flatnonzero(others)[who]) if who >= 0 else who
+            if limit_mps < v:
+                v = limit_mps
+                note = '; '.join(n for n in (note, '%s for a walker approaching at (%.1f, %.1f) m' % (
+                    'standing' if v == 0.0 else 'slowing to %.2f m/s' % v, people[who, 0], people[who, 1])) if n)
+                if v == 0.0:
+                    v_mps = 0.0
         if v_mps > 0.0 and v == 0.0 and note and lim.avoid_turn_radps > 0.0:
             # Blocked going forward: turn away from the nearest obstacle in front at no less
             # than avoid_turn_radps, whatever the law asks, or eq. 9 pulling towards a target
