@@ -319,9 +319,51 @@ def test_a_person_walking_into_a_standing_robot_is_counted_apart():
     scenario = load_scenario(os.path.join(os.path.dirname(__file__), '..', '..', 'scenarios',
                                           'paper_single_corner.yaml'))
     walker = replace(scenario.people[0], path=((1.5, 0.0), (-2.0, 0.0)), start_delay_s=0.0, wait_for_robot_m=0.0,
-                     segment_speeds_mps=(), speed_mps=1.0)
+                     segment_speeds_mps=(), speed_mps=1.0, avoids_standing_robot=False)
     world = SimulationWorld(replace(scenario, people=(walker,)), seed=1)
     for _ in range(100):                             # the robot stands at (-0.5, 0); they walk through it
         world.step(0.02, 0.0, 0.0)
     assert len(world.collisions) == 1 and not world.collisions[0].robot_moving
     assert world.min_person_clearance_moving_m == float('inf')
+
+
+def _head_on(end_x=-2.0):
+    """paper_single_corner with one person walking from 1.5 m ahead of the robot at (-0.5, 0) through it at 1 m/s."""
+    import os
+    from dataclasses import replace
+    from person_follower.simulation.scenario import load_scenario
+    from person_follower.simulation.world import SimulationWorld
+    scenario = load_scenario(os.path.join(os.path.dirname(__file__), '..', '..', 'scenarios',
+                                          'paper_single_corner.yaml'))
+    walker = replace(scenario.people[0], path=((1.5, 0.0), (end_x, 0.0)), start_delay_s=0.0, wait_for_robot_m=0.0,
+                     segment_speeds_mps=(), speed_mps=1.0)
+    return SimulationWorld(replace(scenario, people=(walker,)), seed=1)
+
+
+def test_a_person_steps_round_a_standing_robot_in_their_way():
+    """People do not walk into a robot that stands still in their way (as into no wall): they step
+    aside and pass it AVOID_MARGIN_M clear, then go back onto their way."""
+    from person_follower.simulation.people import Walker
+    world = _head_on(end_x=-4.0)
+    closest = float('inf')
+    for _ in range(200):
+        world.step(0.02, 0.0, 0.0)
+        p = world.people[0]
+        closest = min(closest, math.dist(p.position, world.robot.pose[:2]) - p.radius_m - world.robot.radius_m)
+        assert math.hypot(*p.velocity) <= math.hypot(1.0, Walker.SIDESTEP_MPS) + 1e-6
+    assert world.collisions == []
+    assert closest > Walker.AVOID_MARGIN_M - 0.02, closest
+    assert abs(world.people[0].position[1]) < 1e-9 and world.people[0].position[0] < -2.0    # back on the way
+
+
+def test_a_person_does_not_step_round_a_moving_robot():
+    """The robot moving towards them must yield itself: the walker keeps their way."""
+    world = _head_on()
+    world.step(0.02, 0.3, 0.0)                       # standing at the first step: a first step aside
+    aside = world.people[0].position[1]
+    for _ in range(80):                              # 1.6 s driving (ramping up to 0.3 m/s) towards them
+        world.step(0.02, 0.3, 0.0)
+        if world.collisions:
+            break                                    # bumped, the base stalls: standing now
+        assert world.people[0].position[1] == aside  # held, no further
+    assert [c.what for c in world.collisions] == ['target'] and world.collisions[0].robot_moving

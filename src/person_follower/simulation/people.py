@@ -47,8 +47,19 @@ class Walker:
     > 0 the person steps into the robot's way, once: when the moving robot comes that
     close, they walk (at ``speed_mps``) across its path through the point
     ``step_in_ahead_m`` ahead of it on its heading, 2 m on past it, and stand there.
+
+    A robot standing still (the runner says so) is an obstacle like a wall: with
+    ``avoids_standing_robot`` (the default) a person whose way it stands in, up to
+    AVOID_LOOKAHEAD_M ahead, steps aside (at up to SIDESTEP_MPS, to pass AVOID_MARGIN_M clear,
+    away from the robot's side unless a wall is there), and never steps closer to it once within
+    touching distance: they wait instead. A moving robot is not avoided (the robot must yield):
+    the step aside is held while it moves, and given up once it is behind them or far.
     """
     STEP_IN_BEYOND_M = 2.0
+    AVOID_LOOKAHEAD_M = 2.5     # a standing robot this far ahead on their way is stepped round (m)
+    AVOID_MARGIN_M = 0.2        # ... passed this far clear (m)
+    SIDESTEP_MPS = 0.6          # how fast a person steps aside, or back onto their way (m/s)
+    TOUCH_MARGIN_M = 0.02       # within radii + this of a standing robot, no step closer (m)
 
     def __init__(self, spec):
         self.spec = spec
@@ -66,6 +77,7 @@ class Walker:
         self._robot_xy = None              # the robot's last position (its heading, for step_in)
         self.stepped_in_s = None
         self._clock_s = 0.0
+        self._aside = np.zeros(2)          # the step aside from the path, map frame (m)
 
     @property
     def finished(self):
@@ -110,12 +122,53 @@ class Walker:
         """True until the person has taken a step from the first waypoint."""
         return self._segment == 0 and self._along_m == 0.0
 
-    def step(self, dt_s, robot_xy=None, may_leave=True):
+    def _heading(self):
+        """Unit direction of the segment walked (None when standing or finished)."""
+        if self.finished:
+            return None
+        d = self._path[self._segment + 1] - self._path[self._segment]
+        n = float(np.linalg.norm(d))
+        return d / n if n > 0 else None
+
+    def _new_aside(self, point, dt_s, robot_xy, robot_standing, robot_radius_m, wall_clearance):
+        """The step aside at path point ``point`` after dt (see the class docstring)."""
+        aside, step = self._aside, self.SIDESTEP_MPS * dt_s
+        heading = self._heading()
+        if robot_xy is None or heading is None:
+            return aside
+        need = self.radius_m + robot_radius_m + self.AVOID_MARGIN_M
+        normal = np.array([-heading[1], heading[0]])
+        rel = np.asarray(robot_xy, dtype=float) - (point + aside)
+        along, lateral = float(rel @ heading), float(rel @ normal)
+        in_way = -need < along < self.AVOID_LOOKAHEAD_M and abs(lateral) < need
+        if in_way and robot_standing:
+            first = -1.0 if lateral > 0 else 1.0 if lateral < 0 else 1.0
+            for side, shift in ((first, need - abs(lateral)), (-first, need + abs(lateral))):
+                candidate = aside + side * min(shift, step) * normal
+                if wall_clearance is None or wall_clearance(tuple(point + candidate)) >= self.radius_m:
+                    return candidate
+            return aside
+        if in_way or (not robot_standing and float(np.linalg.norm(rel)) < need + 1.0):
+            return aside                   # held while the robot is in the way or moves close by
+        size = float(np.linalg.norm(aside))
+        if size == 0:
+            return aside
+        back = aside * (max(0.0, size - step) / size)
+        rel_back = np.asarray(robot_xy, dtype=float) - (point + back)
+        if -need < float(rel_back @ heading) < self.AVOID_LOOKAHEAD_M and abs(float(rel_back @ normal)) < need:
+            return aside                   # back onto the way only once past the robot
+        return back
+
+    def step(self, dt_s, robot_xy=None, may_leave=True, robot_standing=False, robot_radius_m=0.25,
+             wall_clearance=None):
         """Advance by dt; returns the new position. ``may_leave`` False keeps a person still at
-        their start once their start delay is over (the delay itself runs on)."""
+        their start once their start delay is over (the delay itself runs on). ``robot_standing``
+        (the robot at ``robot_xy``, radius ``robot_radius_m``, stands still) and
+        ``wall_clearance`` (xy -> m from the nearest wall) let them step round a standing robot."""
         self._clock_s += dt_s
         self._step_in(robot_xy)
         before = np.asarray(self.position)
+        progress = (self._segment, self._along_m, self._dwell_left_s)
         budget_s = dt_s
         if self._delay_left_s > 0:
             used = min(self._delay_left_s, budget_s)
@@ -145,14 +198,35 @@ class Walker:
             else:
                 self._along_m += speed * budget_s
                 budget_s = 0.0
-        if self.finished:
-            point = self._path[-1]
-        else:
-            start, end = self._path[self._segment], self._path[self._segment + 1]
-            length = float(np.linalg.norm(end - start))
-            point = start + (end - start) * (self._along_m / length if length > 0 else 0.0)
+        point = self._path_point()
+        avoiding = self.spec.avoids_standing_robot and robot_xy is not None
+        if avoiding:
+            aside = self._new_aside(point, dt_s, robot_xy, robot_standing, robot_radius_m, wall_clearance)
+            point = point + aside
+            if robot_standing and self._closer_to_touch(point, before, robot_xy, robot_radius_m):
+                # Not into a standing robot: stay on the spot, stepping aside only if that is clear.
+                self._segment, self._along_m, self._dwell_left_s = progress
+                point = self._path_point() + aside
+                if self._closer_to_touch(point, before, robot_xy, robot_radius_m):
+                    point, aside = before, self._aside
+            self._aside = aside
         self.position = (float(point[0]), float(point[1]))
         moved = np.asarray(self.position) - before
         self.walked_m += float(np.linalg.norm(moved))
         self.velocity = tuple(moved / dt_s) if dt_s > 0 else (0.0, 0.0)
         return self.position
+
+    def _path_point(self):
+        """The point on the path walked so far (before any step aside)."""
+        if self.finished:
+            return np.array(self._path[-1], dtype=float)
+        start, end = self._path[self._segment], self._path[self._segment + 1]
+        length = float(np.linalg.norm(end - start))
+        return start + (end - start) * (self._along_m / length if length > 0 else 0.0)
+
+    def _closer_to_touch(self, point, before, robot_xy, robot_radius_m):
+        """True when ``point`` is within touching distance (+ TOUCH_MARGIN_M) of the robot and closer
+        than ``before``."""
+        touch = self.radius_m + robot_radius_m + self.TOUCH_MARGIN_M
+        d_new = math.dist(point, robot_xy)
+        return d_new < touch and d_new < math.dist(before, robot_xy) - 1e-9

@@ -30,6 +30,7 @@ class PersonSpec:
     wait_for_robot_m: float = 0.0                  # > 0: pause while the robot is farther than this
     step_in_m: float = 0.0                         # > 0: once the robot is this close, cross its path
     step_in_ahead_m: float = 1.5                   # ... through the point this far ahead of the robot
+    avoids_standing_robot: bool = True             # steps round a robot standing in the way (Walker)
     shirt_rgb: Tuple[int, int, int] = (240, 240, 240)
     trouser_rgb: Tuple[int, int, int] = (40, 40, 60)
     skin_rgb: Tuple[int, int, int] = (200, 160, 130)
@@ -118,6 +119,14 @@ class _Reader:
             self.fail(where + key, 'must be >= %g, got %r' % (minimum, value))
         return float(value)
 
+    def flag(self, mapping, key, where, default):
+        if key not in mapping:
+            return default
+        value = mapping[key]
+        if not isinstance(value, bool):
+            self.fail(where + key, 'must be true or false, got %r' % (value,))
+        return value
+
     def point(self, value, where, size=2):
         if (not isinstance(value, (list, tuple)) or len(value) != size
                 or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
@@ -169,6 +178,7 @@ def _read_person(reader, entry, index):
         wait_for_robot_m=reader.number(entry, 'wait_for_robot_m', where, default=0.0, minimum=0.0),
         step_in_m=reader.number(entry, 'step_in_m', where, default=0.0, minimum=0.0),
         step_in_ahead_m=reader.number(entry, 'step_in_ahead_m', where, default=1.5, minimum=0.0),
+        avoids_standing_robot=reader.flag(entry, 'avoids_standing_robot', where, True),
         shirt_rgb=reader.colour(entry, 'shirt_rgb', where, PersonSpec.shirt_rgb),
         trouser_rgb=reader.colour(entry, 'trouser_rgb', where, PersonSpec.trouser_rgb),
         skin_rgb=reader.colour(entry, 'skin_rgb', where, PersonSpec.skin_rgb),

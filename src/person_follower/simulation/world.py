@@ -139,8 +139,11 @@ class SimulationWorld:
         if not (math.isfinite(v_cmd) and math.isfinite(w_cmd)):
             v_cmd = w_cmd = 0.0
         robot_xy = self.robot.pose[:2]
+        standing = abs(self.robot.velocity[0]) <= MOVING_MPS
         for person in self.people:
-            person.step(dt_s, robot_xy, may_leave=not (person.is_target and self.hold_target))
+            person.step(dt_s, robot_xy, may_leave=not (person.is_target and self.hold_target),
+                        robot_standing=standing, robot_radius_m=self.robot.radius_m,
+                        wall_clearance=self._wall_clearance)
         pose, velocity = self.robot.propose(v_cmd, w_cmd, dt_s)
         self._moving = abs(velocity[0]) > MOVING_MPS
         blocked_by = self._blocking(pose)
