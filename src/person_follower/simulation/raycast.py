@@ -107,8 +107,10 @@ class GridRayCaster:
         t = np.zeros(dx.shape)
         h, w = self._padded.shape
         for _ in range(self.skip_steps):
-            px = np.clip(np.floor(gx + t * dx).astype(np.int64) + self._pad, 0, w - 1)
-            py = np.clip(np.floor(gy + t * dy).astype(np.int64) + self._pad, 0, h - 1)
+            # np.minimum/np.maximum, not np.clip: the same integers, without np.clip's per-call
+            # overhead (a tenth of a lockstep episode's ray casting, called ~20 000 times).
+            px = np.minimum(np.maximum(np.floor(gx + t * dx).astype(np.int64) + self._pad, 0), w - 1)
+            py = np.minimum(np.maximum(np.floor(gy + t * dy).astype(np.int64) + self._pad, 0), h - 1)
             t = np.minimum(t + self._free_flat.take(py * self._row + px), max_t)
         return t
 

@@ -236,7 +236,7 @@ class SimulationWorld:
         xy, yaw = self.camera_pose()
         image, depth, boxes = self.renderer.render(xy, yaw, self.person_views())
         if self.config.depth_noise_std_m > 0:
-            depth = depth + self._depth_noise(depth.shape)
+            np.add(depth, self._depth_noise(depth.shape), out=depth)   # the renderer's own new array
         return image, depth, boxes
 
     def _depth_noise(self, shape):
