@@ -315,3 +315,16 @@ def test_with_nothing_but_the_look_to_tell_a_person_as_alike_to_a_look_alike_see
     assert refused and refused[0] == 19.4
     # The target itself is followed as before until the loss.
     assert sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen]) == 161
+
+
+def test_the_look_alike_beside_the_target_at_init_is_remembered_though_their_boxes_touch():
+    """identity_fresh_side_by_side with the SSD, seed 1 ep 1 (8ae4a0c: 150 wrong-target frames, a false recovery
+    onto the look-alike at 16.8 s). As in ep 0 the target, lost at 7.6 s, was too far for the SSD, and the
+    look-alike standing in the corridor was taken at 16.96 s (P 0.88, no narrow gate holding it). The look-alike
+    memory was empty: the look-alike had been seen only beside the target, its box touching the target's (INIT
+    too), never apart. Fixed: INIT's others are learned though their boxes touch (at INIT each person's pixels
+    are their own, nearest first). Replay: 126 wrong frames -> 0."""
+    frames = replay(load('ssd_side_by_side_ep1.json.gz'))
+    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong == []
+    assert sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen]) == 127

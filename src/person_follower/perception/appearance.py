@@ -577,9 +577,9 @@ class AppearanceSelector:
         for other in others:
             self._remember_other(other, time_s)
             other.alike_probability = self._alike_probability(other)
-            if other.box is None or not any(boxes_touch(other.box, b.box, self.s.overlap_margin_px)
-                                            for b in [target] + list(others) if b is not other and b.box):
-                self._learn_lookalike(other, time_s)
+            # Touching boxes too: at INIT each person's pixels are their own (nearest first), and the look-alike
+            # beside the target may never be seen apart from it again (identity_fresh_side_by_side, SSD, ep 1).
+            self._learn_lookalike(other, time_s)
 
     # -- the choice ------------------------------------------------------------------------
     def gate_radius(self, time_s):
