@@ -291,6 +291,28 @@ def test_a_viewpoint_gets_no_credit_for_what_the_camera_already_sees(t_junction)
     assert best is None or best.mass < 0.05
 
 
+def test_the_view_the_camera_has_now_is_not_the_next_viewpoint(t_junction):
+    # corner_occluder episode 8: at a viewpoint, the mass round a person the camera did not take for
+    # the target stays (the frame proves nothing there), and the lattice place the robot stands on,
+    # looking the way it looks, got the credit for it: chosen again, "reached" at once, six times.
+    params = BeliefParams()
+    planner = ViewpointPlanner(params, t_junction)
+    here = planner.candidates_xy[int(np.argmin(np.hypot(*(planner.candidates_xy - (11.0, 0.0)).T)))]
+    snapshots_s = np.arange(0.0, 10.01, 0.5)
+    mass_xy = np.column_stack([np.full(100, here[0]), np.linspace(4.0, 5.0, 100)])   # round the person
+    snapshots = np.repeat(mass_xy[None], len(snapshots_s), axis=0)
+    for yaw in (math.radians(65.0), math.radians(75.0)):     # the lattice looks in 10 deg steps
+        view = CameraView(0.0, tuple(here), yaw, np.linspace(-0.5, 0.5, 41), np.full(41, np.inf),
+                          people_xy=[(here[0], 4.5)])
+        assert not view.seen(mass_xy, params).any()
+        best, ranked = planner.choose(here + (0.1, 0.0), yaw, 0.0, snapshots_s, snapshots, view)
+        assert best is not None         # still a viewpoint: a step aside shows what the person hides
+        for v in ranked:
+            same = math.dist(v.xy, here + (0.1, 0.0)) < params.release_distance_m and \
+                abs(math.remainder(v.yaw_rad - yaw, 2 * math.pi)) < 0.35
+            assert not same, (v.xy, math.degrees(v.yaw_rad))
+
+
 def test_turning_where_the_robot_stands_is_a_viewpoint(t_junction):
     # At the junction looking along the stem's +x: the mass up the left branch is seen by
     # turning left on the spot, which costs no travel.

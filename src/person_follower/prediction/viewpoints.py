@@ -212,7 +212,15 @@ class ViewpointPlanner:
         yaw = wrap_angle((best_window + 0.5 * width) * (TWO_PI / BEARING_BINS))
         turn_s = np.abs(wrap_angle(yaw - approach)) / p.robot_turn_radps
         total_s = travel_s + turn_s + p.viewpoint_overhead_s
-        score = np.where(reachable, p.detection_probability * gain / total_s, -1.0)
+        # The view the camera has now is no viewpoint: a place within release_distance_m of the robot,
+        # looking within MIN_TURN_RAD of its heading, shows nothing the camera does not show already. The
+        # mass this frame could not clear (round a person it did not take for the target, at the image's
+        # sides, nearer than the head fits) would bring the robot back to where it stands, "reached" at once,
+        # again and again (corner_occluder episode 8: six viewpoints used up on three places in 0.1 s each,
+        # then searching and STOPPED with the target 7.7 m ahead). As _look_from_here's rule.
+        offset_m = np.hypot(self.candidates_xy[:, 0] - robot_xy[0], self.candidates_xy[:, 1] - robot_xy[1])
+        same_view = (offset_m < p.release_distance_m) & (np.abs(wrap_angle(yaw - robot_yaw)) < MIN_TURN_RAD)
+        score = np.where(reachable & ~same_view, p.detection_probability * gain / total_s, -1.0)
         order = np.argsort(score)[::-1][:8]
         ranked = [Viewpoint(self.candidates_xy[i].copy(), float(yaw[i]), float(score[i]),
                             float(p.detection_probability * gain[i]), float(travel_s[i]))
