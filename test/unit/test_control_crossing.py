@@ -256,3 +256,46 @@ def test_the_follower_slows_for_a_walker_who_may_turn_at_it_but_not_for_its_targ
     layer.last_v_mps, layer.last_s = 0.69, -0.04
     v, _, note = layer.filter(0.0, 0.69, 0.0, None, people=walker, target_xy=(1.16, -0.68), reaction_s=0.06)
     assert v == 0.69 and note == '', (v, note)
+
+
+def _wall_and_walker_scan(t, walker_x):
+    """A 360-beam scan from the robot at (1, 1) facing +x: a wall along y = 3 and a walker
+    (radius 0.22) 0.25 m off it, at (walker_x, 2.75), all in the robot frame."""
+    from person_follower.control import Scan
+    beams = 360
+    increment = 2 * math.pi / beams
+    ranges = []
+    centre = np.array([walker_x - 1.0, 1.75])
+    for k in range(beams):
+        b = -math.pi + k * increment
+        d = np.array([math.cos(b), math.sin(b)])
+        r = 2.0 / d[1] if d[1] > 1e-9 else math.inf                    # the wall at y = 2 (robot frame)
+        along = float(centre @ d)
+        miss = float(centre @ centre) - along * along
+        if along > 0 and miss <= 0.22 ** 2:
+            r = min(r, along - math.sqrt(0.22 ** 2 - miss))
+        ranges.append(r if r <= 10.0 else math.inf)
+    return Scan(t, ranges, -math.pi, increment, range_max_m=10.0)
+
+
+def test_a_walker_along_a_wall_is_a_scan_mover_once_the_map_explains_the_wall():
+    """corner_occluder episode 28: the branch walker, 0.25 m off the corridor's wall, made one blob
+    with the wall, too wide for a person: unseen by the scan (the camera looked elsewhere) until
+    0.1 m from the robot. With the map's walls taken out first, they are a mover."""
+    from follower_nav.map_io import OccupancyMap
+    from person_follower.control import ControllerConfig, FollowerController, RobotPose
+    data = np.zeros((60, 60), dtype=np.int8)          # 6 x 6 m of 0.1 m cells; the wall: row 30 (y 3.0-3.1)
+    data[30, :] = 100
+    found = {}
+    for with_map in (False, True):
+        controller = FollowerController(ControllerConfig())
+        if with_map:
+            controller.set_map(OccupancyMap(data, 0.1))
+        people = None
+        for k in range(6):
+            t = 0.1 * k
+            people = controller._people_around(t, RobotPose(t, 1.0, 1.0, 0.0), _wall_and_walker_scan(t, 4.0 - 0.1 * k))
+        found[with_map] = people
+    assert len(found[False]) == 0
+    (x, y, vx, vy, _), = found[True]
+    assert abs(x - (3.5 - 1.0)) < 0.15 and abs(y - 1.75) < 0.15 and abs(vx + 1.0) < 0.2 and abs(vy) < 0.2

@@ -511,7 +511,13 @@ class FollowerController:
         pose = (robot.x_m, robot.y_m, robot.yaw_rad)
         if self.scan_movers is not None and scan is not None and scan.stamp_s > self.last_scan_stamp_s:
             self.last_scan_stamp_s = scan.stamp_s
-            self.scan_movers.update(scan.stamp_s, pose, scan.points_xy())
+            points = scan.points_xy()
+            explainer = self.map_explainer    # one read: a node's /map callback may replace it
+            if explainer is not None:
+                # Not the map's walls: a walker 0.25 m off a wall is one blob with it otherwise, too
+                # wide for a person (corner_occluder episode 28: unseen until 0.1 m away).
+                points = points[explainer.unmapped(points, pose)]
+            self.scan_movers.update(scan.stamp_s, pose, points)
         movers = self.person_tracks.current(now_s) + (self.scan_movers.current() if self.scan_movers else [])
         return to_robot_frame(movers, pose)
 
