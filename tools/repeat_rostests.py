@@ -99,6 +99,9 @@ def main(argv=None):
         return 2
     files = [os.path.abspath(p) for p in args.rostests] or \
         sorted(glob.glob(os.path.join(run_tests.ROOT, 'test', 'ros', '*.test')))
+    # run_tests.run_rostest writes its console log into results/tests/, which a fresh clone lacks
+    # (run_tests.main creates it; this is another way in).
+    os.makedirs(run_tests.RESULTS, exist_ok=True)
     os.makedirs(args.out, exist_ok=True)
     busy = start_busy(args.busy)
     runs_by_test = {}

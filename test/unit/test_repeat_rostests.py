@@ -1,4 +1,5 @@
 """tools/repeat_rostests.py: the summary of repeated rostest runs (make rostest-repeat)."""
+import json
 import os
 import sys
 import time
@@ -57,3 +58,23 @@ def test_busy_processes_run_until_stopped():
             process.kill()
             process.wait()
     assert all(process.returncode is not None for process in busy)
+
+
+def test_a_fresh_clone_without_a_results_folder_runs(tmp_path, monkeypatch):
+    # Session 13: the first repeat in a fresh clone died on results/tests/ missing (FileNotFoundError
+    # for rostest-<test>.log) before any test ran.
+    results = tmp_path / 'results' / 'tests'
+    test_file = tmp_path / 'x.test'
+    test_file.write_text('<launch/>')
+    monkeypatch.setattr(repeat_rostests.run_tests, 'RESULTS', str(results))
+    monkeypatch.setattr(repeat_rostests.run_tests, 'workspace_is_this_clone', lambda: True)
+
+    def fake_rostest(path):
+        with open(os.path.join(repeat_rostests.run_tests.RESULTS, 'rostest-x.log'), 'w') as out:
+            out.write('ran %s\n' % path)
+        return 1, 0, 0, []
+    monkeypatch.setattr(repeat_rostests.run_tests, 'run_rostest', fake_rostest)
+    out = tmp_path / 'repeat'
+    assert repeat_rostests.main(['--times', '2', '--out', str(out), str(test_file)]) == 0
+    summary = json.loads((out / 'repeat.json').read_text())
+    assert summary['runs'] == 2 and summary['all_passed']
