@@ -63,6 +63,7 @@ belief:                            # -, any: parameters of the belief predictor 
   detection_probability: 0.85      # -, [0, 1]: a target in the camera's view is found with this chance (the weight of what was seen drops by it)
   fov_margin_rad: 0.05             # rad, >= 0: a viewpoint's look covers the field of view less this at each edge
   person_height_max_m: 1.95        # m, > 0: the tallest person looked for (adults up to about the 99th percentile): nearer than where such a head leaves the image (from the camera's fy, cy and height), a frame refutes nothing
+  reidentify_legs_height_m: 0.7    # m, >= 0: a new track is re-identified only with its legs in the image down to this height above the floor (the identifier's legs region begins 1.05 m under the head top: 0.70 m for a 1.75 m person); a viewpoint gets no credit for floor nearer than where the image's bottom row reaches it (0: no such limit)
   person_half_width_m: 0.25        # m, >= 0: half a person's body width: a person not whole inside the image's columns is not counted as seen
   occlusion_margin_m: 0.1          # m, >= 0: a person must stand this far in front of the surface a column saw
   unidentified_person_radius_m: 0.6   # m, >= 0: round a person the frame showed but the identifier did not take for the target (perhaps the target, unrecognised), the frame refutes nothing

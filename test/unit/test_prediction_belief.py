@@ -9,7 +9,7 @@ import yaml
 from follower_nav.map_io import FREE, OCCUPIED, OccupancyMap, load_map
 from person_follower.prediction import make_predictor
 from person_follower.prediction.belief import (BeliefParams, BeliefPredictor, CameraView, TargetBelief,
-                                               WalkableSpace, identification_near_m, seed_heading,
+                                               WalkableSpace, identification_near_m, legs_near_m, seed_heading,
                                                track_velocity, view_from_camera, view_from_depth_image)
 from person_follower.prediction.online import online_predictor_from_config
 from person_follower.prediction.viewpoints import ViewpointPlanner
@@ -644,3 +644,58 @@ def test_the_reseed_walks_the_map_not_through_walls(t_junction):
     assert np.mean(belief.xy[:, 1] > 1.5) > 0.05 and np.mean(belief.xy[:, 1] < -1.5) > 0.05
     assert np.mean(belief.xy[:, 0] < belief.last_seen_xy[0] - 0.5) > 0.05
     assert np.mean(belief.walk_speed == 0.0) > 0.3
+
+
+# ---------------------------------------------------------------- session 13: near enough to see, too near to re-identify
+IMAGE_HEIGHT_PX = 480
+
+
+def test_the_reidentification_limit_is_where_the_legs_leave_the_image():
+    # The image's bottom row is 239 px under cy: it reaches 0.70 m above the floor from
+    # (1.47 - 0.70) m * 554.3 px / 239 px = 1.79 m (a 1.75 m person's legs region begins there).
+    assert legs_near_m(FY_PX, CY_PX, IMAGE_HEIGHT_PX, CAMERA_HEIGHT_M, 0.7) == pytest.approx(1.7858, abs=1e-3)
+    assert legs_near_m(FY_PX, CY_PX, IMAGE_HEIGHT_PX, CAMERA_HEIGHT_M, 0.0) == 0.0          # no such limit
+    assert legs_near_m(FY_PX, CY_PX, float('nan'), CAMERA_HEIGHT_M, 0.7) == 0.0             # unknown image
+    assert legs_near_m(FY_PX, CY_PX, IMAGE_HEIGHT_PX, 0.5, 0.7) == 0.0                      # a camera that low
+    depth = np.full((IMAGE_HEIGHT_PX, 640), 3.0, dtype=np.float32)
+    view = view_from_camera(0.0, depth, FY_PX, 320.0, CY_PX, (1.0, 2.0, CAMERA_HEIGHT_M), (-0.5, 0.5, -0.5, 0.5),
+                            fy=FY_PX)
+    params = BeliefParams()
+    assert view.image_height_px == IMAGE_HEIGHT_PX
+    assert view.near_m(params) == pytest.approx(1.1085, abs=1e-3)            # what a frame proves: as before
+    assert view.reidentify_near_m(params) == pytest.approx(1.7858, abs=1e-3)
+    assert BeliefParams(reidentify_legs_height_m=0.0).validate() is None
+
+
+def test_no_viewpoint_nearer_than_the_target_can_be_re_identified(t_junction):
+    # fresh10_t_right_stop_by_wall episode 4 (seed 1, session 12): the target stood against the bar's far
+    # wall at (11.7, -1.8); the camera at (11.02, -0.47) looked at it from 1.3-1.4 m, located it, and the
+    # identifier scored it P 0.68-0.74 (its legs below the image, unverified) against the 0.8 it needs. The
+    # belief kept 82 % of its mass there (the frame proves nothing round a person it showed), and the
+    # viewpoints credited that mass from 1.11 m: once the robot had turned towards a place 2.1 m from the
+    # target (yaw -120 deg), turning back on the spot to look at it from 1.5 m won; there, the place 2.1 m away
+    # won again: swapped every second for 20 s, the robot never left the spot.
+    target = np.array([11.7, -1.8])
+    predictor = BeliefPredictor(num_predicted=20, belief=dict(num_particles=500, **QUIET))
+    predictor.prepare(t_junction)
+    times, positions = straight_walk((11.7, -0.8), (0.0, -0.8), samples=15)
+    assert predictor.start(times, positions, t_junction)
+    belief = predictor.belief
+    rng = np.random.default_rng(3)
+    belief.xy = target + rng.normal(0.0, 0.08, belief.xy.shape)        # standing against the wall
+    belief.speed[:] = 0.0
+    belief.walk_speed[:] = 0.0
+    t = times[-1] + 1.0
+    yaw = math.radians(-120.0)
+    depth = np.full((IMAGE_HEIGHT_PX, 640), 2.0, dtype=np.float32)
+    view = view_from_depth_image(t, depth, FY_PX, 320.0, CY_PX, (11.02, -0.47), yaw, people_xy=[tuple(target)],
+                                 fy=FY_PX, camera_height_m=CAMERA_HEIGHT_M)
+    predictor.observe_unseen(view)
+    assert predictor.belief.mass_near(target, 0.5) > 0.8           # the frame proves nothing round the person
+    result = predictor.online_result(t)
+    assert result.success and result.goal is not None
+    limit = view.reidentify_near_m(predictor.params)
+    assert limit == pytest.approx(1.7858, abs=1e-3)
+    assert math.dist(result.goal, target) >= limit - 0.1, (result.goal, result.reason)
+    for h in result.hypotheses:                        # (the lattice's patches are 0.5 m: 0.1 m of slack)
+        assert math.dist(h.goal, target) >= limit - 0.1, (h.goal, result.reason)

@@ -76,6 +76,7 @@ class BeliefParams:
     detection_probability: float = parameter(0.85, '-', UNIT)
     fov_margin_rad: float = parameter(0.05, 'rad', NON_NEGATIVE)
     person_height_max_m: float = parameter(1.95, 'm', POSITIVE)
+    reidentify_legs_height_m: float = parameter(0.7, 'm', NON_NEGATIVE)
     person_half_width_m: float = parameter(0.25, 'm', NON_NEGATIVE)
     occlusion_margin_m: float = parameter(0.1, 'm', NON_NEGATIVE)
     unidentified_person_radius_m: float = parameter(0.6, 'm', NON_NEGATIVE)
@@ -133,7 +134,7 @@ class BeliefParams:
                      'heading_diffusion_rad', 'speed_diffusion_mps', 'body_clearance_m', 'fov_margin_rad',
                      'occlusion_margin_m', 'min_range_m', 'robot_clearance_m', 'viewpoint_clearance_m',
                      'standing_speed_mps', 'opening_lookback_m', 'unidentified_person_radius_m', 'loss_settle_s',
-                     'seed', 'person_half_width_m', 'max_reseeds', 'reseed_heading_std_rad',
+                     'seed', 'person_half_width_m', 'max_reseeds', 'reidentify_legs_height_m', 'reseed_heading_std_rad',
                      'reseed_speed_std_fraction'):
             need(name, getattr(self, name) >= 0, '>= 0')
         for name in ('random_heading_fraction', 'stop_fraction', 'branch_probability', 'detection_probability',
@@ -285,7 +286,9 @@ class CameraView:
     principal row and its optical centre's height above the floor (NaN: unknown), which
     give the nearest depth at which a standing person's head is inside the image
     (``identification_near_m``): nearer, the box is cut by the image's top and the frame
-    proves nothing there.
+    proves nothing there. ``image_height_px`` (NaN: unknown) gives, with them, the nearest depth at
+    which a standing person's legs are in the image (``legs_near_m``): nearer, the target is seen
+    but not re-identified, so a viewpoint gets no credit for it (``reidentify_near_m``).
     """
     stamp_s: float
     origin_xy: tuple
@@ -296,6 +299,7 @@ class CameraView:
     fy_px: float = float('nan')
     cy_px: float = float('nan')
     camera_height_m: float = float('nan')
+    image_height_px: float = float('nan')
 
     def __post_init__(self):
         self.bearings_rad = np.asarray(self.bearings_rad, dtype=float).reshape(-1)
@@ -318,6 +322,18 @@ class CameraView:
         identify: the depth camera's own minimum, or, farther, where the tallest person's head leaves the image."""
         return max(params.min_range_m, identification_near_m(self.fy_px, self.cy_px, self.camera_height_m,
                                                              params.person_height_max_m))
+
+    def reidentify_near_m(self, params):
+        """Nearest forward depth (m) from which this camera would re-identify a standing target, not only see
+        it: near_m, or, farther, where the image's bottom row reaches down to reidentify_legs_height_m above the
+        floor (legs_near_m). A new track must show the legs the identifier's model knows (its legs region begins
+        1.05 m under the head top: 0.70 m above the floor for a 1.75 m person); nearer, they are below the image,
+        an unverified cue, and the target scores under the re-identification bar (fresh10_t_right_stop_by_wall
+        episode 4: the target 1.2-1.4 m ahead, in view and located, P 0.68-0.74 against 0.8, never identified).
+        Viewpoints are credited from this depth (negative information from near_m: a person nearer is still
+        detected and located, so the frame proves nothing round them, unidentified_person_radius_m)."""
+        return max(self.near_m(params), legs_near_m(self.fy_px, self.cy_px, self.image_height_px,
+                                                    self.camera_height_m, params.reidentify_legs_height_m))
 
     def seen(self, xy, params):
         """Boolean per point (N, 2): a person standing there would have been in this frame, whole: its body's
@@ -359,6 +375,20 @@ def identification_near_m(fy_px, cy_px, camera_height_m, person_height_m):
     return max(0.0, person_height_m - camera_height_m) * fy_px / cy_px
 
 
+def legs_near_m(fy_px, cy_px, image_height_px, camera_height_m, legs_height_m):
+    """Nearest forward depth (m) at which a point legs_height_m above the floor is inside the image of a
+    horizontal camera camera_height_m above the floor: on or above the bottom row, cy_px + fy_px * (camera -
+    legs) / depth <= image_height_px - 1. 0 when the camera is at or below that height, legs_height_m is 0, or a
+    value is unknown (NaN)."""
+    values = (fy_px, cy_px, image_height_px, camera_height_m, legs_height_m)
+    if not all(math.isfinite(v) for v in values) or fy_px <= 0 or legs_height_m <= 0:
+        return 0.0
+    below_px = image_height_px - 1.0 - cy_px
+    if below_px <= 0:
+        return 0.0
+    return max(0.0, camera_height_m - legs_height_m) * fy_px / below_px
+
+
 def view_from_depth_image(stamp_s, depth_m, fx, cx, cy, origin_xy, yaw_rad, band_rows=10, column_step=4,
                           people_xy=(), fy=None, camera_height_m=float('nan')):
     """A CameraView from a depth image (metres, NaN/0 invalid) and the camera's pose in the map.
@@ -385,7 +415,7 @@ def view_from_depth_image(stamp_s, depth_m, fx, cx, cy, origin_xy, yaw_rad, band
     bearings = np.arctan2(cx - columns.astype(float), fx)
     return CameraView(stamp_s, (float(origin_xy[0]), float(origin_xy[1])), float(yaw_rad),
                       bearings[::-1], depths[::-1], np.asarray(people_xy, dtype=float).reshape(-1, 2),
-                      float(fx if fy is None else fy), float(cy), float(camera_height_m))
+                      float(fx if fy is None else fy), float(cy), float(camera_height_m), float(height))
 
 
 def optical_axis_yaw(quaternion_xyzw):
@@ -955,7 +985,7 @@ class BeliefPredictor:
             if current is not None and math.dist((x, y), current.xy) < p.release_distance_m \
                     and abs(float(wrap_angle(yaw - current.yaw_rad))) < 0.35:
                 current = None
-            near_m = self.last_view.near_m(p) if self.last_view is not None else None
+            near_m = self.last_view.reidentify_near_m(p) if self.last_view is not None else None
             viewpoint, ranked = planner.choose(np.array([x, y]), yaw, belief.time_s, snapshots_s, snapshots,
                                                view, current, near_m)
             # Is the target most likely still near the LOP by the time the robot gets there?

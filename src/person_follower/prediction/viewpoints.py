@@ -168,7 +168,7 @@ class ViewpointPlanner:
         snapshots (T, M, 2): the belief forecast to the times snapshots_s (ascending,
         the first one now). view: what the camera sees now (a belief.CameraView), whose
         mass a viewpoint does not get credit for. current: the viewpoint being driven to.
-        near_m: the camera's near limit of identification (belief.CameraView.near_m; min_range_m
+        near_m: the camera's near limit of re-identification (belief.CameraView.reidentify_near_m; min_range_m
         when None): a viewpoint gets no credit for the floor nearer than that.
         """
         p = self.params
