@@ -663,7 +663,8 @@ def test_the_reidentification_limit_is_where_the_legs_leave_the_image():
     params = BeliefParams()
     assert view.image_height_px == IMAGE_HEIGHT_PX
     assert view.near_m(params) == pytest.approx(1.1085, abs=1e-3)            # what a frame proves: as before
-    assert view.reidentify_near_m(params) == pytest.approx(1.7858, abs=1e-3)
+    # The default, 0.5 m (the middle of those legs' region): (1.47 - 0.5) m * 554.3 px / 239 px = 2.25 m.
+    assert view.reidentify_near_m(params) == pytest.approx(2.2495, abs=1e-3)
     assert BeliefParams(reidentify_legs_height_m=0.0).validate() is None
 
 
@@ -695,7 +696,30 @@ def test_no_viewpoint_nearer_than_the_target_can_be_re_identified(t_junction):
     result = predictor.online_result(t)
     assert result.success and result.goal is not None
     limit = view.reidentify_near_m(predictor.params)
-    assert limit == pytest.approx(1.7858, abs=1e-3)
+    assert limit == pytest.approx(2.2495, abs=1e-3)
     assert math.dist(result.goal, target) >= limit - 0.1, (result.goal, result.reason)
     for h in result.hypotheses:                        # (the lattice's patches are 0.5 m: 0.1 m of slack)
         assert math.dist(h.goal, target) >= limit - 0.1, (h.goal, result.reason)
+
+
+def test_no_lop_first_from_nearer_than_a_target_there_is_re_identified(t_junction):
+    # fresh10_t_right_stop_by_wall episode 4: lost 1.9 m from the target standing against the wall, the belief
+    # said p 0.80 near the LOP and the robot drove to it: to 0.7 m of the target, who was never re-identified,
+    # for the LOP's whole 15 s. From 3.5 m the LOP is still worth driving to first.
+    times = np.arange(15) * 0.1
+    positions = np.tile([11.7, -1.8], (15, 1))                 # standing
+    depth = np.full((IMAGE_HEIGHT_PX, 640), 2.0, dtype=np.float32)
+    nears = {}
+    for distance in (1.9, 3.5):
+        predictor = BeliefPredictor(num_predicted=20, belief=dict(num_particles=500))
+        predictor.prepare(t_junction)
+        assert predictor.start(times, positions, t_junction)
+        camera = (11.7 - 0.3, -1.8 + math.sqrt(distance ** 2 - 0.09))       # up the bar, looking away
+        t = times[-1] + 0.4
+        predictor.observe_unseen(view_from_depth_image(t, depth, FY_PX, 320.0, CY_PX, camera, math.pi / 2,
+                                                       fy=FY_PX, camera_height_m=CAMERA_HEIGHT_M))
+        result = predictor.online_result(t)
+        assert result.success
+        nears[distance] = (result.near_last_seen_probability, result.reason)
+    assert nears[1.9][0] == 0.0 and 'no LOP first' in nears[1.9][1]
+    assert nears[3.5][0] >= 0.5 and 'no LOP first' not in nears[3.5][1]

@@ -230,3 +230,17 @@ def test_searching_after_the_belief_drives_on_not_spinning_in_place():
     searching = [rig.step() for _ in range(100)]          # 10 s
     assert all(o.state == State.SEARCHING for o in searching)
     assert max(o.cmd_v_mps for o in searching) > 0.2      # it drives a leg
+
+
+def test_no_lop_first_when_the_robot_is_nearer_the_lop_than_the_viewpoint():
+    # fresh10_t_right_stop_by_wall episode 4: lost 1.9 m from the target standing at the LOP, the viewpoint
+    # 2.1 m from the LOP looking at it: the drive to the LOP (eq. 10) would go the other way, to 0.7 m of a
+    # target too near to re-identify. Farther from the LOP than the viewpoint, the LOP is still on the way.
+    strategy = BeliefStrategy()
+    looking = viewpoint(xy=(1.0, 0.0), yaw=0.0)(0.0, 0)          # 2 m short of the LOP (3, 0), looking at it
+    behind = RecoveryContext(0.0, looking, 0, 0.5, 3, lop_xy=(3.0, 0.0), robot_xy=(-1.0, 0.0))
+    assert strategy.on_lost(behind).state == State.LOP
+    nearer = RecoveryContext(0.0, looking, 0, 0.5, 3, lop_xy=(3.0, 0.0), robot_xy=(1.5, 0.5))
+    step = strategy.on_lost(nearer)
+    assert step.state == State.LPP and step.goal_xy == (1.0, 0.0) and 'nearer it than the viewpoint' in step.reason
+    assert strategy.on_lost(RecoveryContext(0.0, looking, 0, 0.5, 3, lop_xy=(3.0, 0.0))).state == State.LOP

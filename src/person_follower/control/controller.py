@@ -412,7 +412,7 @@ class FollowerController:
                 State.SEARCHING, 'last observed distance %.2f m < %.2f m: searching at once'
                 % (self.last_observed_distance_m, self.config.close_loss_distance_m)))
             return
-        step = self.strategy.on_lost(self._context(now_s))
+        step = self.strategy.on_lost(self._context(now_s, robot))
         self._enter(now_s, robot, dataclasses.replace(step, reason='%s; %s' % (lost_for, step.reason)))
 
     def _lop(self, now_s, robot, prediction_source, nav: NavFeedback, scan):
@@ -717,9 +717,10 @@ class FollowerController:
         self.goal = None
         self.goals_tried = self.goal_index = 0
 
-    def _context(self, now_s) -> RecoveryContext:
+    def _context(self, now_s, robot=None) -> RecoveryContext:
         return RecoveryContext(now_s, self.prediction, self.goals_tried, self.config.confidence_threshold,
-                               self.config.max_viewpoints, self.last_observed_xy)
+                               self.config.max_viewpoints, self.last_observed_xy,
+                               None if robot is None else (robot.x_m, robot.y_m))
 
     def _finish(self, now_s) -> ControlOutput:
         out = self._out

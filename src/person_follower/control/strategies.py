@@ -35,6 +35,7 @@ class RecoveryContext:
     confidence_threshold: float
     max_viewpoints: int = 0            # belief: viewpoints visited before searching
     lop_xy: Optional[Point2D] = None   # the last observed position (eq. 10's goal), None if unknown
+    robot_xy: Optional[Point2D] = None  # where the robot is (on a loss), None if not given
 
 
 def _prediction_problem(ctx: RecoveryContext) -> str:
@@ -167,6 +168,14 @@ class BeliefStrategy(RecoveryStrategy):
         goal = ctx.prediction.goal_xy
         if ctx.lop_xy is not None and goal is not None:
             distance_m = math.hypot(ctx.lop_xy[0] - goal[0], ctx.lop_xy[1] - goal[1])
+            if ctx.robot_xy is not None and math.hypot(ctx.lop_xy[0] - ctx.robot_xy[0],
+                                                       ctx.lop_xy[1] - ctx.robot_xy[1]) <= distance_m:
+                # The robot is nearer the LOP than the viewpoint is: the viewpoint is a step back, and the drive
+                # to the LOP goes the other way (fresh10_t_right_stop_by_wall episode 4: lost 1.9 m from the
+                # target standing at the LOP, the viewpoint 2.1 m from it looking at it; eq. 10 took the robot to
+                # 0.7 m of the target, too near to re-identify it, for the LOP's 15 s).
+                return self._viewpoint_step(ctx, 'target lost (p=%.2f near the LOP; the robot nearer it than the '
+                                            'viewpoint)' % near)
             if distance_m <= self.lop_viewpoint_radius_m:
                 return RecoveryStep(State.LOP, 'target lost, the viewpoint (%.2f, %.2f) is at the LOP: going there'
                                     % (goal[0], goal[1]))

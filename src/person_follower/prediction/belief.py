@@ -76,7 +76,7 @@ class BeliefParams:
     detection_probability: float = parameter(0.85, '-', UNIT)
     fov_margin_rad: float = parameter(0.05, 'rad', NON_NEGATIVE)
     person_height_max_m: float = parameter(1.95, 'm', POSITIVE)
-    reidentify_legs_height_m: float = parameter(0.7, 'm', NON_NEGATIVE)
+    reidentify_legs_height_m: float = parameter(0.5, 'm', NON_NEGATIVE)
     person_half_width_m: float = parameter(0.25, 'm', NON_NEGATIVE)
     occlusion_margin_m: float = parameter(0.1, 'm', NON_NEGATIVE)
     unidentified_person_radius_m: float = parameter(0.6, 'm', NON_NEGATIVE)
@@ -326,10 +326,11 @@ class CameraView:
     def reidentify_near_m(self, params):
         """Nearest forward depth (m) from which this camera would re-identify a standing target, not only see
         it: near_m, or, farther, where the image's bottom row reaches down to reidentify_legs_height_m above the
-        floor (legs_near_m). A new track must show the legs the identifier's model knows (its legs region begins
-        1.05 m under the head top: 0.70 m above the floor for a 1.75 m person); nearer, they are below the image,
-        an unverified cue, and the target scores under the re-identification bar (fresh10_t_right_stop_by_wall
-        episode 4: the target 1.2-1.4 m ahead, in view and located, P 0.68-0.74 against 0.8, never identified).
+        floor (legs_near_m). A new track must show the legs the identifier's model knows (its legs region lies
+        1.05-1.35 m under the head top: 0.40-0.70 m above the floor for a 1.75 m person); nearer, they are below the
+        image, an unverified cue, and the target scores under the re-identification bar (fresh10_t_right_stop_by_wall
+        episode 4: the target 1.2-1.9 m ahead, in view and located, P 0.65-0.74 against 0.8, never identified; its
+        legs were described from 2.16 m and farther, never from 2.14 m or nearer; 0.5 m gives 2.25 m).
         Viewpoints are credited from this depth (negative information from near_m: a person nearer is still
         detected and located, so the frame proves nothing round them, unidentified_person_radius_m)."""
         return max(self.near_m(params), legs_near_m(self.fy_px, self.cy_px, self.image_height_px,
@@ -989,9 +990,18 @@ class BeliefPredictor:
             viewpoint, ranked = planner.choose(np.array([x, y]), yaw, belief.time_s, snapshots_s, snapshots,
                                                view, current, near_m)
             # Is the target most likely still near the LOP by the time the robot gets there?
-            lop_travel_s = math.dist((x, y), belief.last_seen_xy) / p.robot_speed_mps
+            lop_m = math.dist((x, y), belief.last_seen_xy)
+            lop_travel_s = lop_m / p.robot_speed_mps
             k = int(np.clip(np.searchsorted(snapshots_s, belief.time_s + lop_travel_s), 0, len(snapshots_s) - 1))
             near = belief.mass_near(belief.last_seen_xy, p.near_last_seen_radius_m, snapshots[k])
+            if near_m is not None and lop_m < near_m and near > 0.0:
+                # The camera is already nearer the LOP than a target standing there can be re-identified from:
+                # the drive there only brings it nearer (fresh10_t_right_stop_by_wall episode 4: lost 1.9 m from
+                # the standing target, p 0.80 near the LOP, the robot drove to 0.7 m of it and waited out the
+                # LOP's 15 s). The viewpoints, credited from near_m, look at it from farther back.
+                why += '; the LOP is %.2f m away, nearer than a target there is re-identified from (%.2f m, ' \
+                       'p %.2f near it): no LOP first' % (lop_m, near_m, near)
+                near = 0.0
             self.viewpoint, self.ranked = viewpoint, ranked
             if viewpoint is not None:
                 why += '; viewpoint (%.2f, %.2f) looking %.0f deg reveals %.2f in %.1f s' % (
