@@ -646,7 +646,7 @@ def test_the_reseed_walks_the_map_not_through_walls(t_junction):
     assert np.mean(belief.walk_speed == 0.0) > 0.3
 
 
-# ---------------------------------------------------------------- session 13: near enough to see, too near to re-identify
+# ---------------------------------------------------------- session 13: near enough to see, too near to re-identify
 IMAGE_HEIGHT_PX = 480
 
 
