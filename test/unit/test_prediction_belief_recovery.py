@@ -244,3 +244,6 @@ def test_no_lop_first_when_the_robot_is_nearer_the_lop_than_the_viewpoint():
     step = strategy.on_lost(nearer)
     assert step.state == State.LPP and step.goal_xy == (1.0, 0.0) and 'nearer it than the viewpoint' in step.reason
     assert strategy.on_lost(RecoveryContext(0.0, looking, 0, 0.5, 3, lop_xy=(3.0, 0.0))).state == State.LOP
+    # A look from where the robot stands (as far from the LOP as the robot): the LOP by eq. 10 looks past it.
+    here = RecoveryContext(0.0, looking, 0, 0.5, 3, lop_xy=(3.0, 0.0), robot_xy=(1.0, 0.0))
+    assert strategy.on_lost(here).state == State.LOP

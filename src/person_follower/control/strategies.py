@@ -169,11 +169,13 @@ class BeliefStrategy(RecoveryStrategy):
         if ctx.lop_xy is not None and goal is not None:
             distance_m = math.hypot(ctx.lop_xy[0] - goal[0], ctx.lop_xy[1] - goal[1])
             if ctx.robot_xy is not None and math.hypot(ctx.lop_xy[0] - ctx.robot_xy[0],
-                                                       ctx.lop_xy[1] - ctx.robot_xy[1]) <= distance_m:
+                                                       ctx.lop_xy[1] - ctx.robot_xy[1]) < distance_m - 0.3:
                 # The robot is nearer the LOP than the viewpoint is: the viewpoint is a step back, and the drive
                 # to the LOP goes the other way (fresh10_t_right_stop_by_wall episode 4: lost 1.9 m from the
                 # target standing at the LOP, the viewpoint 2.1 m from it looking at it; eq. 10 took the robot to
-                # 0.7 m of the target, too near to re-identify it, for the LOP's 15 s).
+                # 0.7 m of the target, too near to re-identify it, for the LOP's 15 s). Not a look from where the
+                # robot stands (as far from the LOP as the robot, within 0.3 m: fresh13_office_stop_inside_door
+                # episode 1 turned on the spot 3 m short of a LOP it looked at; eq. 10 there looks past it).
                 return self._viewpoint_step(ctx, 'target lost (p=%.2f near the LOP; the robot nearer it than the '
                                             'viewpoint)' % near)
             if distance_m <= self.lop_viewpoint_radius_m:
