@@ -50,7 +50,8 @@ def candidate(c):
     by_box = c.describe_by_box() if c.describe_by_box is not None else None
     return {'track_id': int(c.track_id), 'descriptor': descriptor(c.descriptor), 'by_box': descriptor(by_box),
             'xy': None if c.position_xy is None else [float(v) for v in c.position_xy],
-            'reliable': bool(c.reliable), 'box': None if c.box is None else [int(v) for v in c.box]}
+            'reliable': bool(c.reliable), 'box': None if c.box is None else [int(v) for v in c.box],
+            'width_m': None if c.width_m != c.width_m else round(float(c.width_m), 4)}
 
 
 def main(argv=None):

@@ -44,7 +44,8 @@ def candidate(c):
     return AppearanceCandidate(c['track_id'], descriptor(c['descriptor']),
                                None if c['xy'] is None else tuple(c['xy']), reliable=c['reliable'],
                                box=None if c['box'] is None else tuple(c['box']),
-                               describe_by_box=(lambda: by_box) if by_box is not None else None)
+                               describe_by_box=(lambda: by_box) if by_box is not None else None,
+                               width_m=float('nan') if c.get('width_m') is None else float(c['width_m']))
 
 
 def selector(overrides=None):

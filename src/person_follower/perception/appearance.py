@@ -475,6 +475,7 @@ class AppearanceCandidate:
     # () -> the box-fraction Descriptor of the same person, for the box model to learn alongside
     # (called only for a certain frame's target; None: not available).
     describe_by_box: Optional[Callable[[], Descriptor]] = None
+    width_m: float = float('nan')         # the box's width at the person's surface depth (NaN without depth)
     # Filled by the selector:
     distances: dict = field(default_factory=dict)
     z: dict = field(default_factory=dict)

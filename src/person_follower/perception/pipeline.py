@@ -256,7 +256,7 @@ class TargetIdentification:
             observations[index] = obs
 
         if self.appearance:
-            return self._choose_by_appearance(observations, image_bgr, time_s, extra_gates)
+            return self._choose_by_appearance(observations, image_bgr, time_s, extra_gates, intrinsics)
         if self.learning:
             self._learn(image_bgr, observations, image_bgr.shape[1])
             return observations, -1
@@ -325,7 +325,7 @@ class TargetIdentification:
         return Descriptor(torso, legs, height_m, hidden=self._hidden(image_bgr, box, parts, (torso, legs)),
                           feet_height_m=feet_height_m)
 
-    def _candidate(self, obs, image_bgr):
+    def _candidate(self, obs, image_bgr, intrinsics=None):
         det = obs.detection
         xy = None if obs.position_map is None else (float(obs.position_map[0]), float(obs.position_map[1]))
         box = (det.u_min, det.v_min, det.u_max, det.v_max)
@@ -334,12 +334,15 @@ class TargetIdentification:
             # For learning (a certain frame: nobody overlaps, so every box pixel is the person's).
             def by_box():
                 return self._describe_by_box(image_bgr, None, box)
+        width_m = float('nan')
+        if obs.estimate is not None and intrinsics is not None:
+            width_m = (det.u_max - det.u_min + 1) * obs.estimate.surface_depth_m / intrinsics.fx
         return AppearanceCandidate(det.track_id, obs.descriptor, xy, reliable=not obs.depth_mismatch,
-                                   box=box, describe_by_box=by_box)
+                                   box=box, describe_by_box=by_box, width_m=width_m)
 
-    def _choose_by_appearance(self, observations, image_bgr, time_s, extra_gates):
+    def _choose_by_appearance(self, observations, image_bgr, time_s, extra_gates, intrinsics=None):
         width_px = image_bgr.shape[1]
-        candidates = [self._candidate(o, image_bgr) for o in observations]
+        candidates = [self._candidate(o, image_bgr, intrinsics) for o in observations]
         if self.learning:
             self._learn_appearance(observations, candidates, width_px, time_s)
             return observations, -1
