@@ -218,8 +218,10 @@ def test_a_look_alike_stepping_into_the_image_after_a_loss_is_not_taken_on_one_f
     a new track is the target once it was the unambiguous choice on reid_confirm_frames (3) consecutive
     frames: the target is taken at 19.04 s. With reid_confirm_frames 1 (as before) the look-alike is."""
     recorded = load('fresh_side_by_side_seed2_ep6.json.gz')
-    # (Session 12: 'before' also without the look-alike memory, which alone refuses the look-alike there too.)
-    before = replay(recorded, selector({'reid_confirm_frames': 1, 'lookalike_memory_s': 0.0}))
+    # (Session 12: 'before' also without the look-alike memory, which alone refuses the look-alike there too;
+    # session 13: and without following the others after a loss, with which the target is taken at 18.64 s.)
+    before = replay(recorded, selector({'reid_confirm_frames': 1, 'lookalike_memory_s': 0.0,
+                                        'follow_others_after_loss': False}))
     assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]][:1] == [18.72]
     frames = replay(recorded)
     wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
@@ -328,3 +330,29 @@ def test_the_look_alike_beside_the_target_at_init_is_remembered_though_their_box
     wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
     assert wrong == []
     assert sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen]) == 127
+
+
+def test_a_person_seen_beside_the_target_is_remembered_while_still_in_view_after_the_loss():
+    """identity_lighting seed 1 ep 1 (natural walkers, main 8157b1e: 1990 wrong-target frames, a false recovery,
+    failed; session 12 on a1b1dfb: 363; recorded whole, kept to 30 s). The grey shirt (185) stands in the bright
+    stretch at (6.23, 9.49) from the start, in view beside the target and remembered as a person seen with it
+    (``others``) until 17.40 s, the target's last chosen frame: the target then walks into the dark stretch and is
+    not re-identified there (open). The grey shirt stayed in view, under the same tracker id, at the same spot;
+    but the others' map tracks moved only on frames the target was chosen, so 3 s later (``others_memory_s``) it
+    was a stranger again, as white as the target in the bright light (torso z 0.0, gain 0.0, legs below the image):
+    held off by the look-alike memory on every other frame, taken at 22.24 s on the three frames between, and
+    followed for the rest of the episode. Fixed: after a loss the others' map tracks follow their sightings
+    (``_follow_others``), also across a new tracker id for the same person (24.88 s, 6 -> 11; 28.20 s, 11 -> 12:
+    false detections on them took theirs). Without it (``follow_others_after_loss: false``) the replay takes the
+    grey shirt at 22.24 s."""
+    recorded = load('lighting_seed1_ep1_natural.json.gz')
+    before = replay(recorded, selector({'follow_others_after_loss': False}))
+    assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]][:1] == [22.24]
+    frames = replay(recorded)
+    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong == []
+    # Until the loss the target is chosen as before (the rule acts only after a loss).
+    assert ([f.chosen for f in frames if f.time_s <= 17.44] == [f.chosen for f in before if f.time_s <= 17.44])
+    refused = [round(f.time_s, 2) for f in frames if f.time_s > 22.0
+               and any(c.why == 'another person seen with the target' for c in f.candidates)]
+    assert 22.24 in refused and 25.0 in refused and 28.24 in refused

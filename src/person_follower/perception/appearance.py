@@ -442,6 +442,7 @@ class MapTrack:
     xy: np.ndarray
     velocity: np.ndarray
     time_s: float
+    followed: bool = False    # a person other than the target: kept up to date on every frame they are seen
 
     def predict(self, time_s, horizon_s):
         """Where they should be at ``time_s``: constant velocity for at most ``horizon_s``."""
@@ -506,6 +507,7 @@ class SelectorSettings:
     track_keep_s: float = 0.5             # the continuing-track bonus lasts this long after the last sighting
     prediction_horizon_s: float = 1.0     # the map track is extrapolated at most this long
     others_memory_s: float = 3.0          # other people's map tracks are remembered this long unseen
+    follow_others_after_loss: bool = True  # ... and, after a loss, kept up to date while seen (``_follow_others``)
     track_alpha: float = 0.5              # map-track alpha-beta gains
     track_beta: float = 0.1
     overlap_margin_px: int = 4            # boxes closer than this count as overlapping (no learning)
@@ -561,6 +563,9 @@ class AppearanceSelector:
         # tracker id -> (AppearanceModel, last time learned) of people alike to the target seen apart from it on a
         # certain frame: with nothing but the look to tell (no gate), a candidate as alike to one is ambiguous
         self.lookalikes = {}
+        # tracker id -> (first, last) time it was a candidate in its current stint (forgotten ``others_memory_s``
+        # after the last)
+        self.track_times = {}
 
     # -- INIT ------------------------------------------------------------------------------
     def initialise(self, descriptors, target, others, time_s, box_descriptors=()):
@@ -597,6 +602,7 @@ class AppearanceSelector:
         """Index of the target among ``candidates`` (AppearanceCandidate), or -1; sets ``ambiguous``."""
         self.ambiguous = False
         pending, self.reid_pending = self.reid_pending, None
+        self._follow_others(candidates, time_s)
         self._forget_others(time_s)
         unseen_s = math.inf if self.last_seen_s is None else time_s - self.last_seen_s
         radius = self.gate_radius(time_s)
@@ -951,7 +957,8 @@ class AppearanceSelector:
             return
         expected = self.expected_position(time_s)
         farther = max((a, b), key=lambda c: math.dist(c.position_xy, expected))
-        self._remember_other(farther, time_s)
+        # A guess (either may be the target): not followed once the target is no longer chosen.
+        self._remember_other(farther, time_s, followed=False)
         if farther.track_id == self.target_id:
             self.target_id = None
 
@@ -1111,11 +1118,66 @@ class AppearanceSelector:
                                           s.max_target_speed_mps)
             self.last_seen_s = time_s
 
+    def _follow_others(self, candidates, time_s):
+        """People seen with the target stay remembered while they are seen after the target is lost: a located
+        sighting of a remembered track id where its map track can be (``continuity_radius_m`` plus walking since)
+        and apart from everyone else's box (IoU below ``occlusion_iou``) moves its track (while the target is chosen,
+        within ``track_keep_s``, its frames do). Without this they were forgotten ``others_memory_s`` after the last
+        frame the target was chosen on, though still in view
+        (identity_lighting seed 1 ep 1: the grey shirt standing at the same spot in the bright light, remembered
+        beside the target until 17.40 s, then the target lost in the dark stretch; from 20.4 s a stranger again,
+        taken for the target at 22.24 s and followed for the rest of the episode, 1990 wrong frames). Not the one
+        of two look-alikes remembered as the other by a guess (``_remember_farther_as_other``): it may be the target."""
+        for track_id in [k for k, (_, last_s) in self.track_times.items() if time_s - last_s > self.s.others_memory_s]:
+            del self.track_times[track_id]
+        for c in candidates:
+            first_s, last_s = self.track_times.get(c.track_id, (time_s, time_s))
+            # A stint starts afresh after ``track_keep_s`` unseen.
+            self.track_times[c.track_id] = (first_s if time_s - last_s <= self.s.track_keep_s else time_s, time_s)
+        if not self.s.follow_others_after_loss or (
+                self.last_chosen_s is not None and time_s - self.last_chosen_s <= self.s.track_keep_s):
+            return     # while the target is chosen, its frames keep them (``_remember_other``)
+
+        def apart(c):
+            # One box over another: whose position it is cannot be told.
+            return c.position_xy is not None and c.reliable and not (
+                c.box is not None and any(o is not c and o.box is not None and iou(c.box, o.box) >= self.s.occlusion_iou
+                                          for o in candidates))
+
+        def within_reach(c, track):
+            reach = self.s.continuity_radius_m + self.s.max_target_speed_mps * max(0.0, time_s - track.time_s)
+            return math.dist(c.position_xy, track.predict(time_s, self.s.prediction_horizon_s)) <= reach
+
+        moved = set()
+        for c in candidates:
+            track = self.others.get(c.track_id)
+            # Somebody else under that id now (swapped or reused) is not this person.
+            if track is None or not track.followed or not apart(c) or not within_reach(c, track):
+                continue
+            track.correct(c.position_xy, time_s, self.s.track_alpha, self.s.track_beta, self.s.max_target_speed_mps)
+            moved.add(c.track_id)
+        # The tracker gives a person a new id now and then (a false detection on them took theirs: the grey shirt,
+        # id 6 -> 11 at 24.88 s, standing where it stood): a new id (seen for ``track_keep_s`` at most), the only person
+        # located where a followed person unseen under their own id for less than that can be, continues their track.
+        ids = {c.track_id for c in candidates}
+        for track_id, track in list(self.others.items()):
+            if (not track.followed or track_id in moved or track_id in ids
+                    or time_s - track.time_s > self.s.track_keep_s):
+                continue
+            there = [c for c in candidates if c.position_xy is not None and within_reach(c, track)]
+            if (len(there) == 1 and there[0].track_id not in self.others and there[0].track_id != self.target_id
+                    and time_s - self.track_times[there[0].track_id][0] <= self.s.track_keep_s
+                    and apart(there[0])):
+                track.correct(there[0].position_xy, time_s, self.s.track_alpha, self.s.track_beta,
+                              self.s.max_target_speed_mps)
+                del self.others[track_id]
+                self.others[there[0].track_id] = track
+
     def _forget_others(self, time_s):
         for track_id in [k for k, o in self.others.items() if time_s - o.time_s > self.s.others_memory_s]:
             del self.others[track_id]
 
-    def _remember_other(self, c, time_s):
+    def _remember_other(self, c, time_s, followed=True):
         """``c``'s sighting into its map track; a track id seen farther from its track's prediction than
         ``continuity_radius_m`` plus walking since is somebody else's now (the tracker reuses and swaps ids:
         identity_twins_crossing seed 1 ep 5, the double's id on the twin 0.6 m away, its track then moving
@@ -1126,9 +1188,10 @@ class AppearanceSelector:
             if math.dist(c.position_xy, track.predict(time_s, self.s.prediction_horizon_s)) > reach:
                 track = None
         if track is None or time_s - track.time_s > self.s.others_memory_s:
-            self.others[c.track_id] = MapTrack(np.asarray(c.position_xy, float), np.zeros(2), time_s)
+            self.others[c.track_id] = MapTrack(np.asarray(c.position_xy, float), np.zeros(2), time_s, followed)
         else:
             track.correct(c.position_xy, time_s, self.s.track_alpha, self.s.track_beta, self.s.max_target_speed_mps)
+            track.followed = followed
 
 
 def cover_fraction(outer, inner):

@@ -113,6 +113,7 @@ class TargetIdentifierParams:
     track_keep_s: float = parameter(0.5, 's', POSITIVE)
     prediction_horizon_s: float = parameter(1.0, 's', NON_NEGATIVE)
     others_memory_s: float = parameter(3.0, 's', NON_NEGATIVE)
+    follow_others_after_loss: bool = parameter(True, '-')
     overlap_margin_px: int = parameter(4, 'px', Bounds(0, 100))
     occlusion_iou: float = parameter(0.5, '-', Bounds(0.0, 1.0, low_open=True))
     merge_cover_fraction: float = parameter(0.7, '-', Bounds(0.0, 1.0, low_open=True))
@@ -209,7 +210,8 @@ def appearance_selector_from_params(p):
         max_target_speed_mps=p.max_target_speed_mps, max_gate_radius_m=p.max_gate_radius_m,
         gate_timeout_s=p.gate_timeout_s, height_tolerance_m=p.height_tolerance_m,
         track_keep_s=p.track_keep_s, prediction_horizon_s=p.prediction_horizon_s,
-        others_memory_s=p.others_memory_s, overlap_margin_px=p.overlap_margin_px,
+        others_memory_s=p.others_memory_s, follow_others_after_loss=p.follow_others_after_loss,
+        overlap_margin_px=p.overlap_margin_px,
         occlusion_iou=p.occlusion_iou, merge_cover_fraction=p.merge_cover_fraction,
         reid_confirm_frames=p.reid_confirm_frames, lookalike_memory_s=p.lookalike_memory_s,
         second_look_z=p.second_look_z, second_look_confirm_s=p.second_look_confirm_s)
