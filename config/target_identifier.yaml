@@ -85,6 +85,7 @@ occlusion_iou: 0.5                # -, (0, 1]: the best box overlapping a look-a
 merge_cover_fraction: 0.7         # -, (0, 1]: the best box covering this share of the last box of a look-alike unseen since (within track_keep_s): nobody chosen
 reid_confirm_frames: 3            # -, [1, 25]: after a loss (unseen > track_keep_s) a new track is the target once it was the unambiguous choice on this many consecutive frames
 lookalike_memory_s: 60.0          # s, >= 0: after a loss, while the target's legs are no cue, a new track that only its look can tell (not inside a gate of radius <= max_gate_radius_m) is not the target while a person seen alike to it and apart from it on a certain frame within this long looks as much like it (within ambiguity_margin); 0: off
+max_person_width_m: 0.8           # m, > 0: a box wider than this at the person's surface depth may hold two people (the SSD merges people side by side): not the target, nothing learned (the widest sprite: 0.73 m)
 # Depth -> position.
 position_method: median           # -, {median, pcl}: per-axis median of the ROI points, or pcl voxel + outlier filter
 min_depth_m: 0.3                  # m, > 0: nearer depth pixels are ignored

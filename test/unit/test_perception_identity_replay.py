@@ -356,3 +356,23 @@ def test_a_person_seen_beside_the_target_is_remembered_while_still_in_view_after
     refused = [round(f.time_s, 2) for f in frames if f.time_s > 22.0
                and any(c.why == 'another person seen with the target' for c in f.candidates)]
     assert 22.24 in refused and 25.0 in refused and 28.24 in refused
+
+
+def test_a_box_wide_enough_for_two_people_is_not_the_target():
+    """identity_fresh_side_by_side with the SSD, seed 1 ep 0 (natural, main 8157b1e: 2 wrong-target frames, the
+    episode failed; recorded with each box's width at the person's depth, kept to 10 s). The look-alike walks
+    beside the target, a step behind; at 7.68 and 7.80 s the SSD gives one box over both (IoU 0.49-0.56 with the
+    target's truth box), the target's track id on it, its depth the target's: taken as the target's continuing
+    track (P 0.98-0.99). That box is 0.86 and 0.87 m wide at the target's depth; the SSD's boxes of one person
+    in this recording are 0.47 m wide (median), 0.63 m at most, and the widest sprite's truth box is 0.73 m
+    (0.41 of a 1.8 m height). Fixed: a box wider than ``max_person_width_m`` (0.8 m) is not the target, and
+    nothing is learned from it; the frame is ambiguous when the box looks like the target."""
+    recorded = load('ssd_side_by_side_ep0_widths.json.gz')
+    before = replay(recorded, selector({'max_person_width_m': 100.0}))
+    assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]] == [7.68, 7.8]
+    frames = replay(recorded)
+    assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]] == []
+    assert [round(f.time_s, 2) for f in frames if f.ambiguous and 7.6 <= f.time_s <= 7.9] == [7.68, 7.8]
+    # The target's own frames are kept: 161 before and after (the 7.76 s box, 0.78 m wide, is the target's).
+    chosen = sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen])
+    assert chosen == sum(1 for f in before if f.chosen >= 0 and f.is_target[f.chosen]) == 161

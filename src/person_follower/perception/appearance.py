@@ -517,6 +517,7 @@ class SelectorSettings:
     merge_cover_fraction: float = 0.7     # the best box covering this share of a vanished look-alike's last box: nobody
     reid_confirm_frames: int = 3          # after a loss a new track is the target once the choice on this many frames
     lookalike_memory_s: float = 60.0      # the look of a person seen alike to the target, apart from it: kept this long
+    max_person_width_m: float = 0.8       # a box wider than this (m) at the person's depth: perhaps two, not the target
 
 
 class AppearanceSelector:
@@ -626,6 +627,10 @@ class AppearanceSelector:
         self._note_alike_boxes(candidates, time_s)
         self._note_second_look(candidates, time_s)
         eligible = [i for i, c in enumerate(candidates) if c.eligible]
+        if any(c.why == 'wide enough for two people' and c.alike_probability >= self.s.keep_probability
+               for c in candidates):
+            # The target may be in the wide box with someone alike to it: whoever else is chosen, the frame says less.
+            self.ambiguous = not eligible
         if not eligible:
             return -1
         ranked = sorted(eligible, key=lambda i: -candidates[i].log_odds)
@@ -714,6 +719,12 @@ class AppearanceSelector:
         c.distances = model.distances(c.descriptor) if model.ready else {}
         if not c.reliable:
             c.why = 'depth of someone else'
+            return
+        if c.width_m > self.s.max_person_width_m:
+            # Two people side by side in one box (the SSD's, identity_fresh_side_by_side seed 1 ep 0 at 7.68 and 7.80 s:
+            # 0.86 and 0.87 m wide at the target's depth, the target's own box 0.42-0.63 m, the widest sprite 0.73 m):
+            # its colours and its depth are of both, or of the gap between them. Not the target, nothing learned.
+            c.why = 'wide enough for two people'
             return
         continuing = c.continuing = self._continues(c, continuing_id)
         if gates:

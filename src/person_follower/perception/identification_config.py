@@ -119,6 +119,7 @@ class TargetIdentifierParams:
     merge_cover_fraction: float = parameter(0.7, '-', Bounds(0.0, 1.0, low_open=True))
     reid_confirm_frames: int = parameter(3, '-', Bounds(1, 25))
     lookalike_memory_s: float = parameter(60.0, 's', NON_NEGATIVE)
+    max_person_width_m: float = parameter(0.8, 'm', POSITIVE)
     position_method: str = parameter('median', '-', OneOf(('median', 'pcl')))
     min_depth_m: float = parameter(0.3, 'm', POSITIVE)
     max_depth_m: float = parameter(8.0, 'm', POSITIVE, doc_range='> min_depth_m')
@@ -214,6 +215,7 @@ def appearance_selector_from_params(p):
         overlap_margin_px=p.overlap_margin_px,
         occlusion_iou=p.occlusion_iou, merge_cover_fraction=p.merge_cover_fraction,
         reid_confirm_frames=p.reid_confirm_frames, lookalike_memory_s=p.lookalike_memory_s,
+        max_person_width_m=p.max_person_width_m,
         second_look_z=p.second_look_z, second_look_confirm_s=p.second_look_confirm_s)
     return AppearanceSelector(model, stats, combiner, settings)
 
