@@ -79,11 +79,13 @@ continuity_radius_m: 0.3          # m, > 0: a continuing track seen with a map p
 track_keep_s: 0.5                 # s, > 0: the continuing-track bonus lasts this long after the last sighting
 prediction_horizon_s: 1.0         # s, >= 0: the target's map track is extrapolated at most this long
 others_memory_s: 3.0              # s, >= 0: people seen with the target are remembered this long unseen
+follow_others_after_loss: true    # -, {true, false}: after a loss (target unchosen > track_keep_s) people seen with the target stay remembered while seen (their map tracks follow their sightings, across a new tracker id); false: only the target's frames keep them (before session 13)
 overlap_margin_px: 4              # px, [0, 100]: boxes this close overlap: the frame is not used for learning
 occlusion_iou: 0.5                # -, (0, 1]: the best box overlapping a look-alike's by this IoU: nobody chosen
 merge_cover_fraction: 0.7         # -, (0, 1]: the best box covering this share of the last box of a look-alike unseen since (within track_keep_s): nobody chosen
 reid_confirm_frames: 3            # -, [1, 25]: after a loss (unseen > track_keep_s) a new track is the target once it was the unambiguous choice on this many consecutive frames
 lookalike_memory_s: 60.0          # s, >= 0: after a loss, while the target's legs are no cue, a new track that only its look can tell (not inside a gate of radius <= max_gate_radius_m) is not the target while a person seen alike to it and apart from it on a certain frame within this long looks as much like it (within ambiguity_margin); 0: off
+max_person_width_m: 0.8           # m, > 0: a box wider than this at the person's surface depth may hold two people (the SSD merges people side by side): not the target, nothing learned (the widest sprite: 0.73 m)
 # Depth -> position.
 position_method: median           # -, {median, pcl}: per-axis median of the ROI points, or pcl voxel + outlier filter
 min_depth_m: 0.3                  # m, > 0: nearer depth pixels are ignored
