@@ -1,9 +1,10 @@
 #!/usr/bin/python3
-"""Identification benchmark: the target identifier's core per frame, 5 people in view.
+"""Identification benchmark: the target identifier's core per frame, 1, 3 and 5 people in view.
 
 The frames are the simulator's (lab_corridor, the robot at the start looking along
-the lab, five people walking 1.5-5 m in front of it, two of them in the target's white
-shirt); the detections are the simulator's boxes through the ground_truth backend
+the lab, up to five people walking 1.5-5 m in front of it, two of them in the target's white
+shirt; ``--people 1,3,5``: the target alone, then with the white twin and the red shirt, then
+all five, each its own rendered frames); the detections are the simulator's boxes through the ground_truth backend
 (2 px jitter) and the tracker. Timed: ``TargetIdentification.process`` — everyone's
 depth position and height, the pixel ownership, the appearance descriptors and the
 choice (what nodes/target_identifier runs per frame) — for the appearance model (after
@@ -11,7 +12,8 @@ its INIT) and for the paper's HSV model. Rendering, detection and tracking are n
 timed. Each model is timed over ``--repeats`` passes; the least disturbed pass (lowest
 median) is reported with every pass's median, the CPU time per frame and the load
 average before and after (/proc/loadavg: the machine is shared).
-Writes results/bench/identification.json. Goal (issue 13): <= 5 ms per frame.
+Writes results/bench/identification.json (``by_people``: each count's figures; ``models``: the
+largest count's, as before). Goal (issue 13): <= 5 ms per frame for 5 people.
 """
 import argparse
 import json
@@ -42,30 +44,31 @@ robot:
   start: [-0.5, 0.0, 0.0]
 target: target
 people:
-  - id: target
+%s'''
+PEOPLE = ['''  - id: target
     path: [[1.2, 0.0], [4.2, 0.0]]
     speed_mps: 0.4
     start_delay_s: 1.0
     shirt_rgb: [245, 245, 245]
     trouser_rgb: [30, 35, 60]
-  - id: white_twin
+''', '''  - id: white_twin
     path: [[3.0, -1.2], [3.0, 1.2], [3.0, -1.2]]
     speed_mps: 0.5
     shirt_rgb: [245, 245, 245]
     trouser_rgb: [120, 100, 70]
     height_m: 1.68
-  - id: red
+''', '''  - id: red
     path: [[2.4, 1.0], [4.2, 1.0]]
     speed_mps: 0.3
     shirt_rgb: [200, 40, 40]
-  - id: blue
+''', '''  - id: blue
     path: [[4.2, -1.0]]
     shirt_rgb: [40, 90, 200]
-  - id: green
+''', '''  - id: green
     path: [[4.2, 0.9], [3.6, -0.8]]
     speed_mps: 0.3
     shirt_rgb: [40, 160, 60]
-'''
+''']
 
 
 def loadavg():
@@ -73,12 +76,13 @@ def loadavg():
         return f.read().split()[:3]
 
 
-def render_frames(count, rng):
-    """(time, image, depth, detections, camera_to_map) of ``count`` frames at 25 Hz."""
+def render_frames(count, rng, people=len(PEOPLE)):
+    """(time, image, depth, detections, camera_to_map) of ``count`` frames at 25 Hz, the first ``people``
+    of PEOPLE in the scene."""
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, 'scene.yaml')
         with open(path, 'w') as f:
-            f.write(SCENE % os.path.join(ROOT, 'maps', 'lab_corridor.yaml'))
+            f.write(SCENE % (os.path.join(ROOT, 'maps', 'lab_corridor.yaml'), ''.join(PEOPLE[:people])))
         world = SimulationWorld(load_scenario(path))
     detector = GroundTruthDetector(jitter_px=2.0, seed=int(rng.integers(1 << 30)))
     tracker = PersonTracker()
@@ -142,23 +146,31 @@ def main():
     parser.add_argument('--frames', type=int, default=200)
     parser.add_argument('--repeats', type=int, default=3)
     parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--people', default='1,3,5', help='people counts in the scene, comma-separated (1-%d)'
+                        % len(PEOPLE))
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'identification.json'))
     args = parser.parse_args()
-    frames, intrinsics = render_frames(args.frames, np.random.default_rng(args.seed))
+    counts = sorted({int(n) for n in args.people.split(',')})
+    if not counts or counts[0] < 1 or counts[-1] > len(PEOPLE):
+        parser.error('--people: counts from 1 to %d' % len(PEOPLE))
     result = {'machine': platform.node(), 'python': platform.python_version(), 'frames': args.frames,
-              'loadavg_before': loadavg(), 'models': {}}
-    for model in ('appearance', 'hsv'):
-        result['models'][model] = time_model(model, frames, intrinsics, args.repeats)
+              'loadavg_before': loadavg(), 'by_people': {}}
+    for count in counts:
+        frames, intrinsics = render_frames(args.frames, np.random.default_rng(args.seed), count)
+        result['by_people'][str(count)] = {model: time_model(model, frames, intrinsics, args.repeats)
+                                           for model in ('appearance', 'hsv')}
+    result['models'] = result['by_people'][str(counts[-1])]
     result['loadavg_after'] = loadavg()
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
     with open(args.out, 'w') as f:
         json.dump(result, f, indent=2)
-    for model, r in result['models'].items():
-        print('%-10s median %.2f ms, p90 %.2f, max %.2f, cpu %.2f ms (positions %.2f ms, the rest %.2f / p90 %.2f); '
-              '%d frames, %.0f people (max %d); passes %s'
-              % (model, r['median_ms'], r['p90_ms'], r['max_ms'], r['cpu_ms_median'], r['positions_median_ms'],
-                 r['without_positions_median_ms'], r['without_positions_p90_ms'], r['frames'],
-                 r['people_median'], r['people_max'], ['%.2f' % m for m in r['pass_medians_ms']]))
+    for count in counts:
+        for model, r in result['by_people'][str(count)].items():
+            print('%d people, %-10s median %.2f ms, p90 %.2f, max %.2f, cpu %.2f ms (positions %.2f ms, the rest '
+                  '%.2f / p90 %.2f); %d frames, %.0f detected (max %d); passes %s'
+                  % (count, model, r['median_ms'], r['p90_ms'], r['max_ms'], r['cpu_ms_median'],
+                     r['positions_median_ms'], r['without_positions_median_ms'], r['without_positions_p90_ms'],
+                     r['frames'], r['people_median'], r['people_max'], ['%.2f' % m for m in r['pass_medians_ms']]))
     print('load average before %s, after %s -> %s' % (' '.join(result['loadavg_before']),
                                                       ' '.join(result['loadavg_after']), args.out))
 

@@ -13,3 +13,10 @@ models:
 bench-perception: models
 	@mkdir -p results/bench
 	@$(PY) bench/bench_perception.py --out results/bench/perception.json
+
+# Identification (issue 13): the identifier's core per frame for 1, 3 and 5 people (goal <= 5 ms for 5).
+BENCH_TARGETS += bench-identification
+.PHONY: bench-identification
+bench-identification:
+	@mkdir -p results/bench
+	@$(ROS_ENV) && $(PY) bench/bench_identification.py --out results/bench/identification.json
