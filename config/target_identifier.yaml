@@ -100,3 +100,4 @@ outlier_std_mul: 1.0              # -, > 0: pcl: points beyond mean + this many 
 surface_to_axis_m: 0.15           # m, [0, 0.5]: from the clothes' surface to the body axis (simulator people: 0.2)
 max_feet_height_m: 0.3            # m, > 0: box bottom farther from the floor at the measured depth: the depth is an occluder's
 feet_margin_px: 10                # px, [0, 100]: a box ending closer than this to the image bottom is cut there (no feet check)
+cut_slack_px: 30                  # px, [0, 200]: ... and one ending this close to it is cut there too when, at the person's depth, the image's bottom row is above the floor (the feet below the image: the SSD's boxes of a person cut by the image bottom end up to 52 px short of it, 99 % within 31)

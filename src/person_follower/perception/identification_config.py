@@ -133,6 +133,7 @@ class TargetIdentifierParams:
     surface_to_axis_m: float = parameter(0.15, 'm', Bounds(0.0, 0.5))
     max_feet_height_m: float = parameter(0.3, 'm', POSITIVE)
     feet_margin_px: int = parameter(10, 'px', Bounds(0, 100))
+    cut_slack_px: int = parameter(30, 'px', Bounds(0, 200))
 
     def validate(self):
         check_roi(self, '')
@@ -172,7 +173,8 @@ def identification_from_params(p):
     if p.identity_model == 'appearance':
         selector = appearance_selector_from_params(p)
         return TargetIdentification(identifier, estimator, selector, None, init,
-                                    max_feet_height_m=p.max_feet_height_m, identity_model='appearance',
+                                    max_feet_height_m=p.max_feet_height_m, cut_slack_px=p.cut_slack_px,
+                                    identity_model='appearance',
                                     legs_roi=roi_from_params(p, 'legs_'), min_part_pixels=p.part_min_pixels,
                                     pixel_stride=p.part_pixel_stride, claim_behind_m=p.claim_behind_m)
     selector = TargetSelector(score_threshold=p.score_threshold, gate_radius_m=p.gate_radius_m,
@@ -186,7 +188,8 @@ def identification_from_params(p):
                                   hue_margin=p.learn_hue_margin,
                                   sv_margin=p.learn_sv_margin)
     return TargetIdentification(identifier, estimator, selector, learner, init,
-                                max_feet_height_m=p.max_feet_height_m, identity_model='hsv',
+                                max_feet_height_m=p.max_feet_height_m, cut_slack_px=p.cut_slack_px,
+                                identity_model='hsv',
                                 claim_behind_m=p.claim_behind_m)
 
 

@@ -171,6 +171,9 @@ class TargetIdentification:
     learner: HsvRangeLearner = None  # hsv: set to learn the range at start (INIT)
     init: InitSettings = field(default_factory=InitSettings)
     max_feet_height_m: float = 0.3   # |height of the box bottom| above this: depth and box disagree
+    # A box ending this close to the image bottom is cut there when, at the person's depth, the floor lies below the
+    # image (the feet cannot be in it): a detector's box of a person cut by the image's edge may end short of it.
+    cut_slack_px: int = 30
     legs_roi: object = None          # appearance: identifier.TorsoRoi placed on the legs
     min_part_pixels: int = 40        # appearance: fewer own pixels in a part: the part is not seen
     pixel_stride: int = 2            # appearance: every n-th pixel of a part is described
@@ -246,7 +249,7 @@ class TargetIdentification:
                 colour = self.identifier.match(image_bgr, box, roi, person_mask)
             obs = PersonObservation(det, colour, estimate)
             if obs.estimate is not None and camera_to_map is not None:
-                self._locate(obs, camera_to_map)
+                self._locate(obs, camera_to_map, intrinsics, height_px)
             if self.appearance:
                 obs.descriptor = self._describe(image_bgr, pixels, box, roi, estimate, surface,
                                                 intrinsics, obs.height_m, obs.feet_height_m)
@@ -379,17 +382,29 @@ class TargetIdentification:
             self.selector.initialise(self._init_descriptors, candidates[index], others, time_s,
                                      self._init_box_descriptors)
 
-    def _locate(self, obs, camera_to_map):
+    def _locate(self, obs, camera_to_map, intrinsics=None, image_height_px=None):
         """Map position and height; flag a box whose depth is someone else's.
 
         With its bottom in the image, a person's box ends at the feet: at the depth
         measured in the torso ROI they must be on the floor. When they are not, the ROI
         saw a nearer person in front (or a farther one behind) through this box: its
-        depth, and its colour, are not this person's.
+        depth, and its colour, are not this person's. Unless the box is cut: it ends within
+        ``cut_slack_px`` of the image bottom and, at that depth, the image's bottom row is above
+        the floor (the feet are below the image; make demo with the SSD: the target walking
+        2.0-2.9 m ahead, its feet below the image, the SSD's box ending 11-25 px above the image
+        bottom, its bottom row 0.4-0.6 m above the floor: no position, the target not seen for
+        up to 0.5 s, two of the run's losses in the first corridor).
         """
         estimate = obs.estimate
         points = [estimate.point]
-        for extra in (estimate.top_point, estimate.bottom_point):
+        bottom_row = None
+        if estimate.bottom_point is not None and intrinsics is not None and image_height_px:
+            if obs.detection.v_max >= image_height_px - 1 - self.cut_slack_px:
+                # The image's bottom row at the body's depth: above the floor, the feet cannot be in view.
+                axis = estimate.point
+                bottom_row = np.array([axis[0], (image_height_px - 1 - intrinsics.cy) * axis[2] / intrinsics.fy,
+                                       axis[2]])
+        for extra in (estimate.top_point, estimate.bottom_point, bottom_row):
             if extra is not None:
                 points.append(extra)
         in_map = transform_points(np.array(points), *camera_to_map)
@@ -397,6 +412,10 @@ class TargetIdentification:
         if estimate.top_point is not None:
             obs.height_m = float(in_map[index][2])
             index += 1
+        if bottom_row is not None and in_map[index + 1][2] > 0.0:
+            # Cut by the image's bottom: the box's bottom row is not the feet (no feet check, no feet cue).
+            obs.position_map = in_map[0]
+            return
         if estimate.bottom_point is not None:
             obs.feet_height_m = float(in_map[index][2])
         if estimate.bottom_point is not None and abs(in_map[index][2]) > self.max_feet_height_m:
