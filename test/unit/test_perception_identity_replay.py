@@ -376,3 +376,26 @@ def test_a_box_wide_enough_for_two_people_is_not_the_target():
     # The target's own frames are kept: 161 before and after (the 7.76 s box, 0.78 m wide, is the target's).
     chosen = sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen])
     assert chosen == sum(1 for f in before if f.chosen >= 0 and f.is_target[f.chosen]) == 161
+
+
+def test_a_look_alike_back_in_view_after_the_search_is_compared_on_the_targets_own_cues():
+    """identity_lighting seed 1 ep 1 again (natural walkers, main 7e9dba1, with the fix above: 1942 wrong-target frames,
+    a false recovery at 35.44 s in SEARCHING, failed; recorded to 42 s, kept to 36 s). The target, lost in the dark
+    stretch at 17.4 s, is not re-identified (open). The grey shirt, learned as a look-alike at 17.08 s (a certain frame,
+    apart from the target) and followed as a person seen with it until out of view at 20.6 s, comes back into view
+    after the search's turn at 35.32 s under a new tracker id (18), 2 m from the last observed position: no narrow gate
+    holds it, and the look-alike memory must. The target's model has no legs cue (never mature: below the image up
+    close), so its score of the grey shirt has the torso alone (log-odds 2.3-3.1); the look-alike's model, learned from
+    one frame, was compared with the legs too, scored with the target's statistics of a part that is no cue for it
+    (legs colour z 2.4-4.8, and the legs in the brightness residual, z 1.5-2.7): log-odds -3.9 to -0.6, the grey
+    shirt unlike itself, taken at 35.44 s (P 0.96) and followed. Fixed: the look-alike is compared on the target's own
+    evidence (torso, height, feet; not the legs). Every other replay file keeps its choices frame for frame."""
+    frames = replay(load('lighting_seed1_ep1_natural_36s.json.gz'))
+    wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong == []
+    back = [f for f in frames if 35.3 <= f.time_s <= 36.0 and f.candidates]
+    assert len(back) >= 15
+    assert all(f.chosen == -1 for f in back)
+    assert [c.why for c in back[3].candidates] == ['as alike to a person seen apart from the target']
+    # Until the loss the choices are those of the 30 s recording's test above (the rule acts after a loss only).
+    assert sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen]) == 289

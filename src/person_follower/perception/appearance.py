@@ -47,7 +47,7 @@ statistics and the combiner learn only from *certain* frames: the target chosen 
 high probability, no second candidate near it, its box overlapping nobody else's.
 """
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable, Optional
 
 import cv2
@@ -811,11 +811,17 @@ class AppearanceSelector:
             # held ambiguous for 4.7 s), and the target's exact double (identity_twins_crossing seed 1 ep 0: the
             # target refused at 30.24 s, never recovered) is left to position, as before.
             return False
+        # On the evidence the target's own score had: the torso (and height, feet), not the legs. A look-alike's legs,
+        # learned from a frame or two and scored with the target's statistics of a part that is no cue for it, made the
+        # person unlike itself (identity_lighting seed 1 ep 1: the grey shirt, learned at 17.08 s as a look-alike and
+        # back in view under a new tracker id at 35.32 s after the search's turn, legs colour z 2.4-4.8 against its own
+        # model, its legs in the brightness residual too: log-odds -3.9 to -0.6 against the target's 2.3-3.1 with the
+        # torso alone; taken at 35.44 s, P 0.96, and followed).
+        seen = replace(c.descriptor, legs=None)
         for model, _ in self.lookalikes.values():
-            z = {cue: self.stats.z(cue, d) for cue, d in model.distances(c.descriptor).items()}
-            for part in ('legs', 'torso'):
-                if getattr(model, part) is not None and part + '_colour' not in z:
-                    z[part + '_colour'] = self.s.unverified_cue_z
+            z = {cue: self.stats.z(cue, d) for cue, d in model.distances(seen).items()}
+            if model.torso is not None and 'torso_colour' not in z:
+                z['torso_colour'] = self.s.unverified_cue_z
             if self.combiner.log_odds(z) > c.appearance_log_odds - self.s.ambiguity_margin:
                 return True
         return False
