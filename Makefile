@@ -25,7 +25,7 @@ APT_PACKAGES := \
   python3-actionlib python3-actionlib-msgs ros-actionlib-msgs \
   ros-move-base-msgs python3-move-base-msgs python3-cv-bridge \
   python3-opencv opencv-doc python3-numpy python3-scipy python3-sklearn \
-  python3-skimage python3-pcl python3-yaml python3-matplotlib python3-pytest \
+  python3-skimage python3-pcl python3-yaml python3-matplotlib python3-pytest python3-pytest-xdist \
   libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libactionlib-msgs-dev \
   libsensor-msgs-dev libvisualization-msgs-dev libmove-base-msgs-dev \
   python3-pip rosbash rviz xvfb xauth imagemagick flake8 python3-std-srvs \

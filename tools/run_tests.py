@@ -71,11 +71,24 @@ def failure_reason(case, limit=600):
     return ''
 
 
-def run_units():
+def unit_workers(requested):
+    """pytest-xdist workers for the units: `requested`, or one per core up to 2. The units are
+    CPU-bound and independent of each other; the rostests stay serial: they measure rates and
+    latencies, which a second test beside them would change."""
+    try:
+        import xdist  # noqa: F401  (Debian's python3-pytest-xdist, in make setup's apt list)
+    except ImportError:
+        print('run_tests: pytest-xdist missing (make setup installs it): the units run serially', flush=True)
+        return 1
+    return requested if requested else min(2, os.cpu_count() or 1)
+
+
+def run_units(workers=0):
     xml = os.path.join(RESULTS, 'pytest.xml')
-    cmd = [sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider',
-           '--junitxml=' + xml] + [os.path.join(tests, 'unit') for tests in PACKAGE_TESTS
-                                   if os.path.isdir(os.path.join(tests, 'unit'))]
+    workers = unit_workers(workers)
+    folders = [os.path.join(tests, 'unit') for tests in PACKAGE_TESTS if os.path.isdir(os.path.join(tests, 'unit'))]
+    cmd = [sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider', '--junitxml=' + xml] + \
+        (['-n', str(workers)] if workers > 1 else []) + folders
     print('== pytest:', ' '.join(cmd), flush=True)
     rc = subprocess.call(cmd, cwd=ROOT)
     if rc == 5:  # no tests collected
@@ -136,6 +149,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument('--units-only', action='store_true')
     parser.add_argument('--rostests-only', action='store_true')
+    parser.add_argument('--unit-workers', type=int, default=0,
+                        help='pytest-xdist workers for the units (default: one per core, at most 2; 1: serial)')
     parser.add_argument('rostests', nargs='*', help='only these .test files')
     args = parser.parse_args()
     os.makedirs(RESULTS, exist_ok=True)
@@ -152,7 +167,7 @@ def main():
         failures.extend(result[3])
 
     if not args.rostests_only and not args.rostests:
-        add(run_units())
+        add(run_units(args.unit_workers))
     if not args.units_only:
         files = args.rostests or [path for tests in PACKAGE_TESTS
                                   for path in sorted(glob.glob(os.path.join(tests, 'ros', '*.test')))]
