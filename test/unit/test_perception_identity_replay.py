@@ -343,11 +343,17 @@ def test_a_person_seen_beside_the_target_is_remembered_while_still_in_view_after
     held off by the look-alike memory on every other frame, taken at 22.24 s on the three frames between, and
     followed for the rest of the episode. Fixed: after a loss the others' map tracks follow their sightings
     (``_follow_others``), also across a new tracker id for the same person (24.88 s, 6 -> 11; 28.20 s, 11 -> 12:
-    false detections on them took theirs). Without it (``follow_others_after_loss: false``) the replay takes the
-    grey shirt at 22.24 s."""
+    false detections on them took theirs). Without it (``follow_others_after_loss: false``) the replay took the
+    grey shirt at 22.24 s; since the look-alike is compared on the target's own cues (session 14, the next test's fix)
+    the look-alike memory alone holds it off too, so the rule is shown with that memory off: without either, the grey
+    shirt is taken from 20.68 s; with this rule alone, never."""
     recorded = load('lighting_seed1_ep1_natural.json.gz')
-    before = replay(recorded, selector({'follow_others_after_loss': False}))
-    assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]][:1] == [22.24]
+    before = replay(recorded, selector({'follow_others_after_loss': False, 'lookalike_memory_s': 0.0}))
+    assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]][:1] == [20.68]
+    alone = replay(recorded, selector({'lookalike_memory_s': 0.0}))
+    assert [round(f.time_s, 2) for f in alone if f.chosen >= 0 and not f.is_target[f.chosen]] == []
+    memory_alone = replay(recorded, selector({'follow_others_after_loss': False}))
+    assert [round(f.time_s, 2) for f in memory_alone if f.chosen >= 0 and not f.is_target[f.chosen]] == []
     frames = replay(recorded)
     wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
     assert wrong == []
