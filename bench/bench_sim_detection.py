@@ -479,7 +479,8 @@ def main():
         episodes(detector, ep, SimulationConfig(sprite_dir=args.sprites), by_threshold=episode_tallies)
     detector.score_threshold = configured
     library = world.renderer.sprites
-    result = {'detector': 'ssd', 'score_threshold': detector.score_threshold, 'seed': args.seed,
+    result = {'detector': 'ssd', 'score_threshold': detector.score_threshold,
+              'nms_threshold': detector.nms_threshold, 'seed': args.seed,
               'sprites': {'folder': library.folder, 'checksum': library.checksum,
                           'drawn': [p.person_id for p in library.people]},
               'placements': placed.summary()}

@@ -16,9 +16,11 @@ from sensor_msgs.msg import CameraInfo, Image
 from visualization_msgs.msg import Marker, MarkerArray
 
 from person_follower.msg import Person, PersonArray
+from person_follower.perception.detector_config import params_from_config
 
 FRAME = 'camera_rgb_optical_frame'
 VTEST = '/usr/share/doc/opencv-doc/examples/data/vtest.avi'
+SSD_SCORE_THRESHOLD = params_from_config().ssd_score_threshold   # the node's, from config/person_detector.yaml
 FX = 320.0 / math.tan(math.radians(30.0))
 TARGET_BOX = (280, 60, 359, 479)     # white shirt, 1.8 m away, centred
 OTHER_BOX = (460, 120, 509, 479)     # red shirt, 3 m away
@@ -247,7 +249,8 @@ class PerceptionBadInputTest(unittest.TestCase):
         people = replies[0].people
         self.assertGreaterEqual(len(people), 3)
         self.assertEqual(len({p.track_id for p in people}), len(people))
-        self.assertTrue(all(p.confidence >= 0.5 and p.v_max - p.v_min > p.u_max - p.u_min for p in people))
+        self.assertTrue(all(p.confidence >= SSD_SCORE_THRESHOLD and p.v_max - p.v_min > p.u_max - p.u_min
+                            for p in people))
 
 
 if __name__ == '__main__':

@@ -70,7 +70,7 @@ def test_the_ssd_is_built_from_the_node_configuration():
     from person_follower.evaluation.closed_loop import build_detector
     detector = build_detector(PipelineOptions(detector='ssd'), config.detector)
     assert isinstance(detector, SsdDetector)
-    assert detector.score_threshold == params_from_config().score_threshold
+    assert detector.score_threshold == params_from_config().ssd_score_threshold
     assert isinstance(build_detector(PipelineOptions(), config.detector), GroundTruthDetector)
 
 

@@ -145,3 +145,75 @@ def test_normalising_the_input_twice_finds_nobody():
     net.setInput(cv2.dnn.blobFromImage(frame, 1.0, (300, 300), swapRB=True))
     rows = net.forward().reshape(-1, 7)
     assert int((rows[:, 2] >= 0.5).sum()) >= 1
+
+
+class _FixedNet:
+    """A stand-in for the dnn net: forward() gives fixed rows [batch, class, score, x1, y1, x2, y2]."""
+
+    def __init__(self, rows):
+        self.rows = np.asarray(rows, dtype=np.float32)
+
+    def setPreferableBackend(self, backend):
+        pass
+
+    def setPreferableTarget(self, target):
+        pass
+
+    def setInput(self, blob):
+        pass
+
+    def forward(self):
+        return self.rows.reshape(1, 1, -1, 7)
+
+
+def _ssd_with_rows(rows, **options):
+    from person_follower.perception.detector import _DnnSsdDetector
+    options.setdefault('score_threshold', 0.4)
+    return _DnnSsdDetector(_FixedNet(rows), 1, input_size_px=300, scale=1.0, mean=(0, 0, 0), swap_rb=True,
+                           num_threads=0, **options)
+
+
+# Two boxes the net's own NMS (IoU 0.6) leaves on one person (IoU 0.54; 0.53 seen on a rendered frame of
+# bench_sim_detection's placements, seed 1, scores 0.91 and 0.84), and a neighbour overlapping the
+# first at IoU 0.19.
+ONE_PERSON_TWICE = [[0, 1, 0.91, 0.60, 0.40, 0.75, 0.98], [0, 1, 0.84, 0.555, 0.32, 0.795, 0.99],
+                    [0, 1, 0.70, 0.70, 0.42, 0.85, 0.97]]
+
+
+def test_the_ssd_keeps_one_box_of_a_person_the_net_boxed_twice():
+    from person_follower.perception.detector import box_iou
+    a, b, c = (row[3:] for row in ONE_PERSON_TWICE)
+    assert 0.5 <= box_iou(a, b) < 0.6 and 0.1 < box_iou(a, c) < 0.5 and box_iou(b, c) < 0.5
+    found = _ssd_with_rows(ONE_PERSON_TWICE, nms_threshold=0.5).detect(np.zeros((480, 640, 3), np.uint8))
+    assert [round(d.confidence, 2) for d in found] == [0.91, 0.70]
+    assert (found[0].u_min, found[0].v_min, found[0].u_max, found[0].v_max) == (384, 192, 480, 470)
+    # 1.0: the net's rows as they are (the caffe backend's default).
+    assert len(_ssd_with_rows(ONE_PERSON_TWICE, nms_threshold=1.0).detect(np.zeros((480, 640, 3), np.uint8))) == 3
+
+
+def test_the_suppression_is_by_score_not_by_row_order_and_after_the_score_threshold():
+    from person_follower.perception.detector import suppress_overlaps
+    rows = np.array(ONE_PERSON_TWICE[::-1], dtype=np.float32)
+    kept = suppress_overlaps(rows, 0.5)
+    assert sorted(kept[:, 2].tolist()) == pytest.approx([0.70, 0.91])
+    assert suppress_overlaps(rows[:0], 0.5).shape == (0, 7)
+    # A box below the score threshold suppresses nothing: the 0.84 box stays when the 0.91 one is
+    # below the threshold.
+    low = [[0, 1, 0.30] + ONE_PERSON_TWICE[0][3:], ONE_PERSON_TWICE[1]]
+    assert [round(d.confidence, 2) for d in _ssd_with_rows(low, nms_threshold=0.5).detect(
+        np.zeros((480, 640, 3), np.uint8))] == [0.84]
+
+
+def test_an_nms_threshold_outside_0_1_is_refused():
+    for bad in (0.0, -0.1, 1.5):
+        with pytest.raises(ValueError):
+            _ssd_with_rows(ONE_PERSON_TWICE, nms_threshold=bad)
+
+
+def test_the_configured_ssd_has_its_own_threshold_and_suppression():
+    from person_follower.perception.detector_config import build_ssd_from_config, params_from_config
+    require_model()
+    p = params_from_config()
+    detector = build_ssd_from_config()
+    assert detector.score_threshold == p.ssd_score_threshold and detector.nms_threshold == p.ssd_nms_threshold
+    assert p.ssd_nms_threshold < 0.6          # below the net's own, else it removes nothing

@@ -52,7 +52,7 @@ def test_the_warp_of_an_enlarged_sprite_puts_its_edges_where_the_direct_warp_doe
 
 def test_the_demo_target_standing_near_in_a_white_shirt_is_found_by_the_ssd():
     # The first frame of `make demo`: the target 1.4 m ahead, cut by the image bottom (visible 0.64),
-    # white shirt: the SSD of config/person_detector.yaml (score_threshold 0.5) must find it.
+    # white shirt: the SSD of config/person_detector.yaml (ssd_score_threshold) must find it.
     world = SimulationWorld(load_scenario(SCENARIO))
     image, _, truth = world.render_camera()
     target = [box for box in truth if box.is_target]

@@ -93,14 +93,41 @@ class DetectorBackend(abc.ABC):
         self.detect(np.zeros((height, width, 3), np.uint8))
 
 
+def box_iou(a, b):
+    """IoU of two (x1, y1, x2, y2) boxes of continuous corners (unchanged by scaling either axis)."""
+    w = min(a[2], b[2]) - max(a[0], b[0])
+    h = min(a[3], b[3]) - max(a[1], b[1])
+    if w <= 0.0 or h <= 0.0:
+        return 0.0
+    inter = w * h
+    union = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter
+    return inter / union if union > 0.0 else 0.0
+
+
+def suppress_overlaps(rows, nms_threshold):
+    """The rows [batch, class, score, x1, y1, x2, y2] left by a greedy NMS: highest score first, a row whose
+    box overlaps a kept one with IoU >= ``nms_threshold`` is dropped (1.0: every row kept). The net's own NMS
+    (the model's IoU 0.6) leaves pairs of boxes on one person at IoU 0.5-0.6; one person, one box."""
+    if nms_threshold >= 1.0 or len(rows) < 2:
+        return rows
+    kept = []
+    for row in rows[np.argsort(-rows[:, 2], kind='stable')]:
+        if all(box_iou(row[3:7], other[3:7]) < nms_threshold for other in kept):
+            kept.append(row)
+    return np.array(kept).reshape(-1, rows.shape[1])
+
+
 class _DnnSsdDetector(DetectorBackend):
     """Common part of the two SSD nets: blob in, rows [batch, class, score, x1, y1, x2, y2] out."""
 
     def __init__(self, net, person_class_id, score_threshold, input_size_px, scale, mean, swap_rb,
-                 num_threads):
+                 num_threads, nms_threshold=1.0):
         if not 0.0 <= score_threshold <= 1.0:
             raise ValueError('score_threshold must be in [0, 1], got %r' % score_threshold)
+        if not 0.0 < nms_threshold <= 1.0:
+            raise ValueError('nms_threshold must be in (0, 1], got %r' % nms_threshold)
         self._net = net
+        self.nms_threshold = float(nms_threshold)
         self._person_class_id = person_class_id
         self.score_threshold = float(score_threshold)
         self._input_size = (int(input_size_px), int(input_size_px))
@@ -125,7 +152,7 @@ class _DnnSsdDetector(DetectorBackend):
         rows = self.forward(image_bgr)
         keep = (rows[:, 1] == self._person_class_id) & (rows[:, 2] >= self.score_threshold)
         detections = []
-        for _, _, score, x1, y1, x2, y2 in rows[keep]:
+        for _, _, score, x1, y1, x2, y2 in suppress_overlaps(rows[keep], self.nms_threshold):
             # Normalised corners scaled to the full image (blobFromImage stretched it).
             box = clip_box(x1 * width, y1 * height, x2 * width, y2 * height, width, height)
             if box is not None:
@@ -139,13 +166,15 @@ class SsdDetector(_DnnSsdDetector):
     name = 'ssd'
     PERSON_CLASS_ID = 1
 
-    def __init__(self, model_path, graph_path, score_threshold=0.5, input_size_px=300, num_threads=2):
+    def __init__(self, model_path, graph_path, score_threshold=0.5, input_size_px=300, num_threads=2,
+                 nms_threshold=1.0):
         _require_file(model_path, 'SSD model file', FETCH_HINT)
         _require_file(graph_path, 'SSD text graph', FETCH_HINT)
         net = cv2.dnn.readNetFromTensorflow(model_path, graph_path)
         # The graph normalises by itself (x * 2/255 - 1): feed raw 0..255 RGB.
         super().__init__(net, self.PERSON_CLASS_ID, score_threshold, input_size_px,
-                         scale=1.0, mean=(0, 0, 0), swap_rb=True, num_threads=num_threads)
+                         scale=1.0, mean=(0, 0, 0), swap_rb=True, num_threads=num_threads,
+                         nms_threshold=nms_threshold)
 
 
 class CaffeSsdDetector(_DnnSsdDetector):

@@ -59,6 +59,8 @@ class PersonDetectorParams:
     image_topic: str = parameter('/camera/rgb/image_raw', '-', NonEmpty())
     ground_truth_topic: str = parameter('/sim/ground_truth/boxes', '-', NonEmpty())
     score_threshold: float = parameter(0.5, '-', UNIT)
+    ssd_score_threshold: float = parameter(0.4, '-', UNIT)
+    ssd_nms_threshold: float = parameter(0.5, '-', Bounds(0.0, 1.0, low_open=True))
     num_threads: int = parameter(2, '-', Bounds(0, 64))
     ssd_model: str = parameter('models/ssdlite_person/frozen_inference_graph.pb', '-', NonEmpty(),
                                doc_range='non-empty path')
@@ -93,8 +95,8 @@ def detector_from_params(p, package_root=PACKAGE_ROOT):
     if backend == 'ssd':
         return make_detector('ssd', model_path=package_path(p.ssd_model, package_root),
                              graph_path=package_path(p.ssd_graph, package_root),
-                             score_threshold=p.score_threshold, input_size_px=p.ssd_input_size_px,
-                             num_threads=p.num_threads)
+                             score_threshold=p.ssd_score_threshold, input_size_px=p.ssd_input_size_px,
+                             num_threads=p.num_threads, nms_threshold=p.ssd_nms_threshold)
     if backend == 'caffe':
         return make_detector('caffe',
                              prototxt_path=p.caffe_prototxt and package_path(p.caffe_prototxt, package_root),
