@@ -180,28 +180,43 @@ ONE_PERSON_TWICE = [[0, 1, 0.91, 0.60, 0.40, 0.75, 0.98], [0, 1, 0.84, 0.555, 0.
                     [0, 1, 0.70, 0.70, 0.42, 0.85, 0.97]]
 
 
+def _corners(detection):
+    return (detection.u_min, detection.v_min, detection.u_max, detection.v_max)
+
+
+BLANK = np.zeros((480, 640, 3), np.uint8)
+
+
 def test_the_ssd_keeps_one_box_of_a_person_the_net_boxed_twice():
-    from person_follower.perception.detector import box_iou
-    a, b, c = (row[3:] for row in ONE_PERSON_TWICE)
-    assert 0.5 <= box_iou(a, b) < 0.6 and 0.1 < box_iou(a, c) < 0.5 and box_iou(b, c) < 0.5
-    found = _ssd_with_rows(ONE_PERSON_TWICE, nms_threshold=0.5).detect(np.zeros((480, 640, 3), np.uint8))
+    from person_follower.geometry import iou
+    everything = _ssd_with_rows(ONE_PERSON_TWICE, nms_threshold=1.0).detect(BLANK)   # the net's rows as they are
+    assert len(everything) == 3
+    a, b, c = (_corners(d) for d in everything)
+    assert 0.5 <= iou(a, b) < 0.6 and 0.1 < iou(a, c) < 0.5 and iou(b, c) < 0.5
+    found = _ssd_with_rows(ONE_PERSON_TWICE, nms_threshold=0.5).detect(BLANK)
     assert [round(d.confidence, 2) for d in found] == [0.91, 0.70]
-    assert (found[0].u_min, found[0].v_min, found[0].u_max, found[0].v_max) == (384, 192, 480, 470)
-    # 1.0: the net's rows as they are (the caffe backend's default).
-    assert len(_ssd_with_rows(ONE_PERSON_TWICE, nms_threshold=1.0).detect(np.zeros((480, 640, 3), np.uint8))) == 3
+    assert _corners(found[0]) == (384, 192, 480, 470)
 
 
-def test_the_suppression_is_by_score_not_by_row_order_and_after_the_score_threshold():
+def test_the_suppression_compares_the_boxes_as_reported_clipped_to_the_image():
+    """Two boxes on a person at the image's right edge: IoU 0.36 as the net gives them, beyond the image,
+    0.89 as clipped to it (what the detector reports): one box."""
+    from person_follower.geometry import iou
+    rows = [[0, 1, 0.90, 0.80, 0.40, 1.00, 0.98], [0, 1, 0.60, 0.82, 0.40, 1.30, 0.98]]
+    everything = _ssd_with_rows(rows, nms_threshold=1.0).detect(BLANK)
+    assert iou(*(_corners(d) for d in everything)) > 0.5
+    assert [round(d.confidence, 2) for d in _ssd_with_rows(rows, nms_threshold=0.5).detect(BLANK)] == [0.90]
+
+
+def test_the_suppression_is_by_confidence_not_by_order_and_after_the_score_threshold():
     from person_follower.perception.detector import suppress_overlaps
-    rows = np.array(ONE_PERSON_TWICE[::-1], dtype=np.float32)
-    kept = suppress_overlaps(rows, 0.5)
-    assert sorted(kept[:, 2].tolist()) == pytest.approx([0.70, 0.91])
-    assert suppress_overlaps(rows[:0], 0.5).shape == (0, 7)
+    everything = _ssd_with_rows(ONE_PERSON_TWICE[::-1], nms_threshold=1.0).detect(BLANK)
+    assert [round(d.confidence, 2) for d in suppress_overlaps(everything, 0.5)] == [0.91, 0.70]
+    assert suppress_overlaps([], 0.5) == []
     # A box below the score threshold suppresses nothing: the 0.84 box stays when the 0.91 one is
     # below the threshold.
     low = [[0, 1, 0.30] + ONE_PERSON_TWICE[0][3:], ONE_PERSON_TWICE[1]]
-    assert [round(d.confidence, 2) for d in _ssd_with_rows(low, nms_threshold=0.5).detect(
-        np.zeros((480, 640, 3), np.uint8))] == [0.84]
+    assert [round(d.confidence, 2) for d in _ssd_with_rows(low, nms_threshold=0.5).detect(BLANK)] == [0.84]
 
 
 def test_an_nms_threshold_outside_0_1_is_refused():

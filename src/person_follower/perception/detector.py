@@ -20,6 +20,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from person_follower.geometry import iou
+
 FETCH_HINT = 'run `make setup` (or `make models`) to fetch it'
 
 
@@ -93,28 +95,19 @@ class DetectorBackend(abc.ABC):
         self.detect(np.zeros((height, width, 3), np.uint8))
 
 
-def box_iou(a, b):
-    """IoU of two (x1, y1, x2, y2) boxes of continuous corners (unchanged by scaling either axis)."""
-    w = min(a[2], b[2]) - max(a[0], b[0])
-    h = min(a[3], b[3]) - max(a[1], b[1])
-    if w <= 0.0 or h <= 0.0:
-        return 0.0
-    inter = w * h
-    union = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter
-    return inter / union if union > 0.0 else 0.0
-
-
-def suppress_overlaps(rows, nms_threshold):
-    """The rows [batch, class, score, x1, y1, x2, y2] left by a greedy NMS: highest score first, a row whose
-    box overlaps a kept one with IoU >= ``nms_threshold`` is dropped (1.0: every row kept). The net's own NMS
-    (the model's IoU 0.6) leaves pairs of boxes on one person at IoU 0.5-0.6; one person, one box."""
-    if nms_threshold >= 1.0 or len(rows) < 2:
-        return rows
+def suppress_overlaps(detections, nms_threshold):
+    """The Detections left by a greedy NMS on their (clipped, pixel) boxes: highest confidence first, a box
+    overlapping a kept one with IoU >= ``nms_threshold`` is dropped (1.0: all kept, in their order). The
+    net's own NMS (the model's IoU 0.6, on its unclipped boxes) leaves pairs of boxes on one person at IoU
+    0.5-0.6: one person, one box."""
+    if nms_threshold >= 1.0 or len(detections) < 2:
+        return list(detections)
     kept = []
-    for row in rows[np.argsort(-rows[:, 2], kind='stable')]:
-        if all(box_iou(row[3:7], other[3:7]) < nms_threshold for other in kept):
-            kept.append(row)
-    return np.array(kept).reshape(-1, rows.shape[1])
+    for d in sorted(detections, key=lambda d: -d.confidence):
+        box = (d.u_min, d.v_min, d.u_max, d.v_max)
+        if all(iou(box, (k.u_min, k.v_min, k.u_max, k.v_max)) < nms_threshold for k in kept):
+            kept.append(d)
+    return kept
 
 
 class _DnnSsdDetector(DetectorBackend):
@@ -152,12 +145,12 @@ class _DnnSsdDetector(DetectorBackend):
         rows = self.forward(image_bgr)
         keep = (rows[:, 1] == self._person_class_id) & (rows[:, 2] >= self.score_threshold)
         detections = []
-        for _, _, score, x1, y1, x2, y2 in suppress_overlaps(rows[keep], self.nms_threshold):
+        for _, _, score, x1, y1, x2, y2 in rows[keep]:
             # Normalised corners scaled to the full image (blobFromImage stretched it).
             box = clip_box(x1 * width, y1 * height, x2 * width, y2 * height, width, height)
             if box is not None:
                 detections.append(Detection(*box, confidence=float(score)))
-        return detections
+        return suppress_overlaps(detections, self.nms_threshold)
 
 
 class SsdDetector(_DnnSsdDetector):
