@@ -43,7 +43,9 @@ scan_movers: true                # -, {true, false}: also predict person-sized m
 approach_limit: true             # -, {true, false}: drive no faster than lets the robot stand (reacting within the watchdog's lead, braking at max_linear_decel_mps2) before a walker ahead, not walking away, who turns and walks straight at it reaches person_clearance_m (speed and separation monitoring)
 
 # --- watchdog: zero velocity and STOPPED when an input would be older than its timeout by the time
-#     the next cycle's command reaches the base (age + measured control period + cmd_latency_s)
+#     the next zero command could reach the base: age + the period of the node's watch between the
+#     cycles (watch_rate_hz; without it, the control period) + cmd_latency_s. The budgets count from
+#     the data's stamps, the vision pipeline's latency included (docs/control.md, Session 14).
 people_timeout_s: 0.3            # s, > 0: budget from the latest PersonArray's image stamp to a zero command at the base
 odom_timeout_s: 0.3              # s, > 0: budget from the latest odometry's stamp to a zero command at the base; "pose" in reasons
 scan_timeout_s: 0.3              # s, > 0: budget from the latest scan's stamp to a zero command at the base
@@ -76,6 +78,7 @@ stop_hold_s: 1.0                 # s, >= 0: STOPPED publishes zero velocity this
 
 # --- node only (nodes/follower_controller)
 rate_hz: 20.0                    # Hz, > 0: control and /cmd_vel publishing rate
+watch_rate_hz: 50.0              # Hz, >= 0: the watchdog between the control cycles: a zero command as soon as an input's budget runs out, so that the cycle need not stop the robot a control period early (0 = none: the cycle judges with its own period)
 people_topic: /target_identifier/people   # -, non-empty: PersonArray in map with the target flagged
 people_age_from_stamp: true      # -, {true, false}: age people by their image stamp (false: by arrival, for unsynchronised clocks)
 sensors_age_from_stamp: true     # -, {true, false}: age odometry and scans by their stamps (false: by arrival, for a driver that stamps on another clock)

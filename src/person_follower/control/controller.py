@@ -187,10 +187,9 @@ class FollowerController:
         self.tracking_gains = TrackingGains(config.k_tv, config.k_tw, config.area_fraction)
         self.lop_gains = LopGains(config.k_lv, config.k_lw, config.lop_turn_in_place_rad)
         self.safety = SafetyLayer(self._safety_limits(config))
-        self.watchdog = Watchdog({'people': config.people_timeout_s, 'pose': config.odom_timeout_s,
-                                  'scan': config.scan_timeout_s, 'localization': config.localization_timeout_s},
-                                 optional=('localization',))
+        self.watchdog = self._make_watchdog(config)
         self.cycle_period = CyclePeriod()
+        self.watch_period = CyclePeriod()    # the node's watch between cycles (watch_inputs); unused: 0
         mode = self.strategy.search_mode if config.search_mode == 'strategy' else config.search_mode
         if mode == 'random':
             self.searcher = RandomSearch(config.search_angular_speed_radps, config.search_linear_speed_mps,
@@ -277,9 +276,39 @@ class FollowerController:
             unmapped &= ~np.any(distance <= people[None, :, 4] + PERSON_POINTS_MARGIN_M, axis=1)
         return unmapped
 
+    @staticmethod
+    def _make_watchdog(config: 'ControllerConfig') -> Watchdog:
+        """The inputs and their budgets to the zero command at the base (see update)."""
+        return Watchdog({'people': config.people_timeout_s, 'pose': config.odom_timeout_s,
+                         'scan': config.scan_timeout_s, 'localization': config.localization_timeout_s},
+                        optional=('localization',))
+
     @property
     def state(self) -> State:
         return self.machine.state
+
+    @staticmethod
+    def input_stamps(people: Optional[PeopleFrame], pose_s: Optional[float], scan_s: Optional[float],
+                     localized_s: Optional[float] = None) -> dict:
+        """The watchdog's {input: the time it counts from}: the people's image stamp (the older of
+        colour and depth), the odometry's and the scan's stamps, the arrival of map -> odom."""
+        stamps = {'people': people.stamp_s if people else None, 'pose': pose_s, 'scan': scan_s}
+        if localized_s is not None:     # the localizer's own liveness
+            stamps['localization'] = localized_s
+        return stamps
+
+    def watch_inputs(self, now_s: float, people: Optional[PeopleFrame], pose_s: Optional[float],
+                     scan_s: Optional[float], localized_s: Optional[float] = None) -> str:
+        """Between the control cycles (the node's faster watch timer): the stale inputs ('' when
+        all are fresh, or when the robot is not driven: INIT, STOPPED) judged by the age they will
+        have when the watch's next zero would reach the base. The caller sends a zero command when
+        this is not ''; the next update() stops (its lead is no longer than the watch's). Only the
+        watch's period is remembered here (thread-safe against update() for that)."""
+        period_s = self.watch_period.tick(now_s)
+        if self.state in (State.INIT, State.STOPPED) or period_s <= 0.0:
+            return ''
+        stamps = self.input_stamps(people, pose_s, scan_s, localized_s)
+        return self.watchdog.stale(now_s, stamps, period_s + self.config.cmd_latency_s)
 
     # ------------------------------------------------------------------ update
     def update(self, now_s: float, robot: Optional[RobotPose], people: Optional[PeopleFrame],
@@ -307,14 +336,19 @@ class FollowerController:
             if target is not None:
                 self._remember_target(people.stamp_s, target, robot)
 
-        stamps = {'people': people.stamp_s if people else None, 'pose': robot.stamp_s if robot else None,
-                  'scan': scan.stamp_s if scan else None}
-        if robot is not None and robot.localized_s is not None:     # the localizer's own liveness
-            stamps['localization'] = robot.localized_s
+        stamps = self.input_stamps(people, robot.stamp_s if robot else None, scan.stamp_s if scan else None,
+                                   robot.localized_s if robot is not None else None)
         # Until the next cycle's command reaches the base, this one drives it: the watchdog judges
-        # the inputs by the age they will have then (Watchdog).
-        lead_s = self.cycle_period.tick(now_s) + self.config.cmd_latency_s
-        self._lead_s = lead_s
+        # the inputs by the age they will have then (Watchdog). With a watch between the cycles
+        # (watch_inputs), the next zero can come from the watch's next tick instead.
+        period_s = self.cycle_period.tick(now_s)
+        self._lead_s = period_s + self.config.cmd_latency_s     # the reaction time to anything else
+        watch_s, watch_last_s = self.watch_period.period_s, self.watch_period.last_s
+        if watch_s > 0.0 and watch_last_s is not None and now_s - watch_last_s <= max(period_s, 2.0 * watch_s):
+            # The watch runs (it ticked within the last cycle): judged as the watch judges, so that
+            # the two never disagree (a watch starved below the cycle's rate is conservative).
+            period_s = watch_s
+        lead_s = period_s + self.config.cmd_latency_s
         stale = self.watchdog.stale(now_s, stamps, lead_s)
         if stale:
             if self.state not in (State.INIT, State.STOPPED):
@@ -594,6 +628,7 @@ class FollowerController:
             self._go(State.STOPPED, now_s, why)
         self.safety.stop(now_s)
         self.cycle_period.reset()
+        self.watch_period.reset()
         self.last_people_stamp_s = -math.inf
         self.last_seen_s = None
         self.last_observed_xy = None

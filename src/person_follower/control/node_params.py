@@ -11,6 +11,7 @@ POSITIVE = Bounds(0.0, low_open=True)
 @dataclass(frozen=True)
 class FollowerControllerNodeParams:
     rate_hz: float = parameter(20.0, 'Hz', POSITIVE)
+    watch_rate_hz: float = parameter(50.0, 'Hz', Bounds(0.0))                 # 0 = no watch between cycles
     people_topic: str = parameter('/target_identifier/people', '-', NonEmpty())
     people_age_from_stamp: bool = parameter(True)
     sensors_age_from_stamp: bool = parameter(True)
