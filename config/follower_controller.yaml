@@ -33,6 +33,7 @@ clearance_margin_m: 0.05         # m, >= 0: no arc (v, w) may bring an obstacle 
 avoid_turn_radps: 0.5            # rad/s, >= 0: turn away from an obstacle ahead, scaled 0 at slow_distance_m to this at stop_distance_m (0 = off)
 person_clearance_m: 0.3          # m, >= 0: kept between the robot and every predicted person (0.2 m required + 0.1 m for prediction errors)
 unmapped_clearance_m: 0.25       # m, >= 0: no arc may bring a scan return the map does not explain (an unknown obstacle, maybe a person the camera does not see) closer than robot_half_width_m + this (0.2 m required + 0.05 m for the arc's 0.05 m steps)
+arm_length_m: 0.2                # m, >= 0: someone this close to the footprint on any side (a return the map does not explain, a predicted person) stops any translation, away from them too: the robot stands while they pass, turning in place only (a round base sweeps nobody); the issue's 0.2 m while moving (0 = off)
 steer_max_radps: 0.6             # rad/s, >= 0: while following, an arc an unknown obstacle or a standing person limits may be steered up to this far from the law's turn, keeping the target in view (0 = off: stop and turn away)
 steer_lookahead_s: 1.0           # s, > 0: the target must be in view from the pose this long along a steered arc
 view_half_angle_rad: 0.45        # rad, (0, pi]: a steered arc keeps the target within this of the heading (the camera's 30 degrees less a margin)

@@ -250,8 +250,9 @@ def test_an_unknown_obstacle_beside_the_path_is_kept_further_away_than_a_wall():
     # As a wall the return 0.35 m to the side is outside the 0.25 m corridor: no slide, no stop.
     assert settled_layer(v=0.35).filter(0.1, 0.6, 0.0, scan_at([[0.3, 0.35]]), unmapped=np.array([False]))[:2] \
         == (pytest.approx(0.43), 0.0)
-    # Driving away from it is allowed.
-    v, _, _ = settled_layer(v=0.3).filter(0.1, 0.3, 0.0, scan_at([[-0.1, 0.35]]), unmapped=np.array([True]))
+    # Driving away from it is allowed, once it is beyond arm's length (arm_length_m, 0.2 m; within
+    # it, no translation at all: test_someone_at_arm_length_behind_or_beside_stops_any_translation).
+    v, _, _ = settled_layer(v=0.3).filter(0.1, 0.3, 0.0, scan_at([[-0.1, 0.5]]), unmapped=np.array([True]))
     assert v == pytest.approx(0.3)
 
 
@@ -281,3 +282,36 @@ def test_the_controller_leaves_the_returns_of_predicted_people_to_the_crossing_c
     # 0.25 + 0.15 m), kept person_clearance_m away by the crossing check; the other stays unknown.
     people = np.array([[1.0, -0.1, 0.0, 0.0, 0.25]])
     assert controller._unmapped(robot, scan, people).tolist() == [False, False, True]
+
+
+def test_someone_at_arm_length_behind_or_beside_stops_any_translation():
+    # corner_occluder episode 29 (paper/lr, seed 1): the robot stood after its goal, a walker
+    # waited 0.03 m behind it, and the controller drove off, heading away, at 0.03-0.15 m/s while
+    # turning: moving with a person within 0.2 m. Unknown returns (not the map's walls: maybe a
+    # person) at arm's length all round stop the translation; the turn stays (a round base).
+    behind = scan_with_wall(0.25 + 0.05, bearing_rad=math.pi)          # 0.05 m behind the footprint
+    unknown = np.ones(len(behind.points_xy()), dtype=bool)
+    layer = settled_layer()
+    v, w, note = layer.filter(0.1, 0.15, 0.6, behind, unmapped=unknown)
+    assert v == 0.0 and w == pytest.approx(0.2) and note.startswith('standing: someone 0.05 m away')
+    # A wall there (the map explains it) does not: the robot drives away from it.
+    v, _, _ = settled_layer().filter(0.1, 0.15, 0.6, behind, unmapped=~unknown)
+    assert v > 0.0
+    # Nor someone 0.3 m away (beyond arm_length_m, 0.2 m).
+    far = scan_with_wall(0.25 + 0.3, bearing_rad=math.pi)
+    v, _, _ = settled_layer().filter(0.1, 0.15, 0.6, far, unmapped=np.ones(len(far.points_xy()), dtype=bool))
+    assert v > 0.0
+    # Reversing away from someone in front, too.
+    ahead = scan_with_wall(0.25 + 0.1, bearing_rad=0.0)
+    v, _, _ = settled_layer(-0.1).filter(0.1, -0.2, 0.0, ahead, unmapped=np.ones(len(ahead.points_xy()), dtype=bool))
+    assert v == 0.0
+
+
+def test_a_predicted_person_at_arm_length_beside_the_robot_stops_any_translation():
+    # A tracked person (x, y, vx, vy, radius) 0.1 m off the footprint on the left, standing: the
+    # robot does not drive past them; 0.4 m off, it does.
+    free = scan_with_wall(8.0)
+    for gap_m, moves in ((0.1, False), (0.4, True)):
+        people = np.array([[0.0, 0.25 + 0.25 + gap_m, 0.0, 0.0, 0.25]])
+        v, _, _ = settled_layer(0.3).filter(0.1, 0.3, 0.0, free, people=people)
+        assert (v > 0.0) == moves, gap_m

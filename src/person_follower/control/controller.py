@@ -100,6 +100,7 @@ class ControllerConfig:
     clearance_margin_m: float = parameter(0.05, 'm', NON_NEGATIVE)
     person_clearance_m: float = parameter(0.3, 'm', NON_NEGATIVE)
     unmapped_clearance_m: float = parameter(0.25, 'm', NON_NEGATIVE)
+    arm_length_m: float = parameter(0.2, 'm', NON_NEGATIVE)
     steer_max_radps: float = parameter(0.6, 'rad/s', NON_NEGATIVE)
     steer_lookahead_s: float = parameter(1.0, 's', POSITIVE)
     view_half_angle_rad: float = parameter(0.45, 'rad', Bounds(0.0, math.pi, low_open=True), doc_range='(0, pi]')
@@ -235,7 +236,8 @@ class FollowerController:
             config.avoid_turn_radps, config.clearance_margin_m, config.person_clearance_m,
             config.crossing_horizon_s, unmapped_clearance_m=config.unmapped_clearance_m,
             steer_max_radps=config.steer_max_radps, steer_lookahead_s=config.steer_lookahead_s,
-            view_half_angle_rad=config.view_half_angle_rad, approach_limit=config.approach_limit)
+            view_half_angle_rad=config.view_half_angle_rad, approach_limit=config.approach_limit,
+            arm_length_m=config.arm_length_m)
 
     def retune(self, config: ControllerConfig) -> None:
         """Take new gains and limits from the next update on, keeping the state, the recovery

@@ -13,9 +13,12 @@ While following (a target position given), a forward arc that an unknown obstacl
 person limits is first steered round (`SafetyLayer.steer`): the turn within `steer_max_radps` of
 the law's that allows the most speed and keeps the target in the camera's view, instead of a
 stop and a turn away that loses a fast walker.
+Someone at arm's length all round (an unknown scan return within arm_length_m of the
+footprint, or a predicted person within it, beside or behind as much as ahead) stops any
+translation, away from them too (`arm_length_clearance`): the robot stands while they pass.
 Stops (watchdog, obstacle inside the stop distance) bypass the smoothing: a stop must
-not wait for a deceleration ramp. Turning in place is never blocked (the footprint is
-taken as round).
+not wait for a deceleration ramp. Turning in place is never blocked: the footprint is round
+(robot_half_width_m, as the simulator's base), so a turn on the spot sweeps nothing new.
 """
 import math
 from dataclasses import dataclass
@@ -48,6 +51,7 @@ class SafetyLimits:
     steer_lookahead_s: float = 1.0
     view_half_angle_rad: float = 0.45
     approach_limit: bool = True
+    arm_length_m: float = 0.2
 
 
 # SafetyLayer.steer's candidates are this far apart (rad/s); speeds that differ by less than a
@@ -162,6 +166,27 @@ def clearances_m(scan: Optional[Scan], half_width_m: float) -> Tuple[float, floa
     behind = -in_corridor[in_corridor[:, 0] < 0.0, 0]
     return (float(ahead.min()) if ahead.size else math.inf,
             float(behind.min()) if behind.size else math.inf)
+
+
+def arm_length_clearance(points_xy: np.ndarray, unknown: np.ndarray, people: Optional[np.ndarray],
+                         radius_m: float) -> Tuple[float, float, float]:
+    """(clearance m, x, y) of the nearest possible person all round the round robot (radius_m):
+    an unknown scan return (`unknown`, a mask over points_xy: what the map does not explain, a
+    person maybe, standing or outside the camera's view) at its distance - radius_m, or a
+    predicted person (`people`, rows x, y, vx, vy, radius as in SafetyLayer.filter) at the
+    distance between the two circles; (inf, 0, 0) when there is none."""
+    best = (math.inf, 0.0, 0.0)
+    if len(points_xy) and np.any(unknown):
+        near = points_xy[unknown]
+        d = np.hypot(near[:, 0], near[:, 1]) - radius_m
+        i = int(np.argmin(d))
+        best = (float(d[i]), float(near[i, 0]), float(near[i, 1]))
+    if people is not None and len(people):
+        d = np.hypot(people[:, 0], people[:, 1]) - people[:, 4] - radius_m
+        i = int(np.argmin(d))
+        if d[i] < best[0]:
+            best = (float(d[i]), float(people[i, 0]), float(people[i, 1]))
+    return best
 
 
 def target_in_view(target_xy: Tuple[float, float], v_mps: float, w_radps: float, lookahead_s: float,
@@ -326,6 +351,14 @@ class SafetyLayer:
         blocker = points     # the returns a forward stop turns away from
         unknown = (np.asarray(unmapped, dtype=bool) if unmapped is not None and len(unmapped) == len(points)
                    else np.zeros(len(points), dtype=bool))
+        if v != 0.0:
+            # Someone at arm's length, beside or behind as much as ahead: no translation at all,
+            # away from them neither (corner_occluder episode 29: the robot, standing, drove off at
+            # 0.03-0.15 m/s as a walker passed 0.03 m behind it). Turning in place sweeps nothing.
+            close_m, x, y = arm_length_clearance(points, unknown, people, lim.robot_half_width_m)
+            if close_m < lim.arm_length_m:
+                v = v_mps = 0.0
+                note = 'standing: someone %.2f m away at (%.1f, %.1f) m' % (max(close_m, 0.0), x, y)
         if v > 0.0 and lim.avoid_turn_radps > 0.0:
             # Eq. 9/10 steer at the target, not round the door frame it walked past: turn away
             # from the nearest obstacle in the swept corridor, harder the closer it is, so a
