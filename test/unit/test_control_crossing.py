@@ -191,6 +191,22 @@ def test_navigation_is_not_paused_for_someone_standing_beside_its_way():
     assert out.note.startswith('navigation paused'), out.note
 
 
+def test_navigation_is_paused_while_someone_stands_at_arm_length_behind_the_robot():
+    """corner_occluder episode 29 (paper/lr, seed 1): in LPP the robot stood with the branch walker
+    waiting 0.03 m behind it; the pause held only for walkers, so navigation drove off at
+    0.03-0.15 m/s as they set off past it (0.024 m while moving). Anyone at arm's length
+    (arm_length_m, 0.2 m), standing too, pauses navigation; 0.3 m away they do not."""
+    for gap_m, paused in ((0.05, True), (0.3, False)):
+        controller, t = _in_lpp()
+        for k in range(6):
+            t = round(t + 0.05, 6)
+            out = _drive(controller, t, ((8, -(0.25 + 0.25 + gap_m), 0.0),), v=0.0)
+        assert out.publish_cmd == paused, (gap_m, out)
+        if paused:
+            assert (out.cmd_v_mps, out.cmd_w_radps) == (0.0, 0.0)
+            assert out.note.startswith('navigation paused: someone 0.05 m away'), out.note
+
+
 def _gap_when_standing(v, distance, walker_mps, decel, reaction_s, cos_b=1.0, dt=1e-3):
     """The gap (m, beyond both radii) left when a robot driving v (cos_b of it towards the walker),
     braking at decel after reaction_s, stands, the walker walking straight at it all along."""

@@ -47,7 +47,7 @@ from person_follower.control.interfaces import (ControlOutput, NavFeedback, NavG
 from person_follower.control.crossing import (WALKING_MPS, PersonTracks, ScanMovers, approach_speed_limit,
                                               to_robot_frame, yield_scale)
 from person_follower.control.safety import (CyclePeriod, MapExplainer, SafetyLayer, SafetyLimits, Watchdog,
-                                            clearances_m, line_blocked)
+                                            arm_length_clearance, clearances_m, line_blocked)
 from person_follower.control.state_machine import StateMachine
 from person_follower.control.strategies import (STRATEGIES, RecoveryContext, RecoveryStep, make_strategy)
 
@@ -574,14 +574,28 @@ class FollowerController:
         Only walkers (WALKING_MPS or faster) pause it: yielding lets a walker pass, but a person
         standing will not, and a pause judged on the straight line ahead never ends while navigation
         would steer round them as round any obstacle of the scan. (A corridor bystander 0.4 m to
-        the side of the straight line held the robot in LPP for 60 s in a follow_distractors run.)"""
+        the side of the straight line held the robot in LPP for 60 s in a follow_distractors run.)
+        Except at arm's length: anyone, standing too (a scan return the map does not explain or a
+        predicted person within arm_length_m of the footprint, on any side), pauses it as the safety
+        layer stops the controller's own commands (corner_occluder episode 29: navigation drove off
+        at 0.03-0.15 m/s from a walker waiting 0.03 m behind the robot, as they set off past it)."""
         people = self._people_around(now_s, robot, scan)
+        lim = self.safety.limits
+        if scan is not None and lim.arm_length_m > 0.0:
+            points = scan.points_xy()
+            unknown = self._unmapped(robot, scan, people)
+            unknown = unknown if unknown is not None else np.zeros(len(points), dtype=bool)
+            close_m, x, y = arm_length_clearance(points, unknown, people, lim.robot_half_width_m)
+            if close_m < lim.arm_length_m:
+                self._out.publish_cmd = True
+                self._out.cmd_v_mps, self._out.cmd_w_radps = self.safety.stop(now_s)
+                self._out.note = 'navigation paused: someone %.2f m away at (%.1f, %.1f) m' % (max(close_m, 0.0), x, y)
+                return
         if people is None or not len(people):
             return
         people = people[np.hypot(people[:, 2], people[:, 3]) >= WALKING_MPS]
         if not len(people):
             return
-        lim = self.safety.limits
         v_mps = robot.v_mps if robot.v_mps < 0.0 else max(robot.v_mps, lim.max_linear_mps)
         scale, who = yield_scale(v_mps, robot.w_radps, people, lim.robot_half_width_m,
                                  lim.person_clearance_m, lim.crossing_horizon_s, v0_mps=robot.v_mps,
