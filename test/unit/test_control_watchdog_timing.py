@@ -172,3 +172,13 @@ def test_without_the_watch_ticking_the_cycle_judges_by_its_own_period():
     out = controller.update(0.9, RobotPose(0.9, 0.0, 0.0, 0.0), PeopleFrame(0.6, TARGET), None, NavFeedback(),
                             Scan(0.9, FREE, -math.pi, 2 * math.pi / 360))
     assert out.note == 'watchdog: people stale (0.30 + 0.02 s > 0.30 s)'    # no cycle period yet: 0 + 0.02
+
+
+def test_with_the_watch_braking_still_begins_as_early_for_the_standing_goal():
+    # The robot stands within 0.6 s of an input's last message from 0.6 m/s only if braking (1.5
+    # m/s^2: 0.4 s) begins early; the watch moves the stop later (its lead 0.04 s against 0.08 s)
+    # but not the start of the slowdown (input_slowdown_fraction x 0.3 s less the cycle's lead).
+    def first_slow_age(watch):
+        ticks, last_s = run(4.0, stop='camera', stop_at_s=3.0, watch=watch)
+        return next(round(t - last_s, 2) for t, v, _, _ in ticks if t > last_s and v < 0.59)
+    assert first_slow_age(True) == first_slow_age(False) <= 0.16

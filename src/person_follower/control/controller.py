@@ -401,7 +401,8 @@ class FollowerController:
             out.cmd_v_mps, out.cmd_w_radps = self.safety.stop(now_s)
             out.publish_cmd = self._holds_stop(now_s)
         else:
-            scale, oldest = self.watchdog.speed_scale(now_s, stamps, self.config.input_slowdown_fraction, lead_s)
+            scale, oldest = self.watchdog.speed_scale(now_s, stamps, self.config.input_slowdown_fraction, lead_s,
+                                                      start_lead_s=max(lead_s, self._lead_s))
             people_around = self._people_around(now_s, robot, scan)
             out.cmd_v_mps, out.cmd_w_radps, out.note = self.safety.filter(
                 now_s, self._raw_v, self._raw_w, scan, scale, people_around,

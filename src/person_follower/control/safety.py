@@ -289,18 +289,25 @@ class Watchdog:
         return ', '.join(problems)
 
     def speed_scale(self, now_s: float, stamps_s: Dict[str, Optional[float]],
-                    slowdown_fraction: float, lead_s: float = 0.0) -> Tuple[float, str]:
-        """(scale in [0, 1], the oldest input's name): 1 while every input, aged by lead_s more
-        (as in `stale`), is younger than slowdown_fraction x its timeout, falling linearly to 0
-        at the timeout, so that the robot brakes while an input may be stopping and a late
-        message costs speed, not a stop."""
+                    slowdown_fraction: float, lead_s: float = 0.0,
+                    start_lead_s: Optional[float] = None) -> Tuple[float, str]:
+        """(scale in [0, 1], the oldest input's name): 1 while every input, aged by start_lead_s
+        more (default lead_s), is younger than slowdown_fraction x its timeout, falling linearly
+        to 0 where, aged by lead_s more (as in `stale`), it reaches the timeout, so that the robot
+        brakes while an input may be stopping and a late message costs speed, not a stop. With
+        the node's watch the stop comes at the watch's lead (lead_s) but braking still begins at
+        the control cycle's (start_lead_s): as early as without the watch, for the standing goal."""
         scale, oldest = 1.0, ''
+        start_lead_s = lead_s if start_lead_s is None else start_lead_s
         for name, timeout_s in self.timeouts_s.items():
             stamp_s = stamps_s.get(name)
             if stamp_s is None or not math.isfinite(stamp_s) or slowdown_fraction >= 1.0:
                 continue
-            start_s = slowdown_fraction * timeout_s
-            own = clamp((timeout_s - (now_s - stamp_s + lead_s)) / (timeout_s - start_s), 0.0, 1.0)
+            start_age_s = slowdown_fraction * timeout_s - start_lead_s     # actual ages, s
+            end_age_s = timeout_s - lead_s
+            if end_age_s <= start_age_s:
+                continue
+            own = clamp((end_age_s - (now_s - stamp_s)) / (end_age_s - start_age_s), 0.0, 1.0)
             if own < scale:
                 scale, oldest = own, name
         return scale, oldest
