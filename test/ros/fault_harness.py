@@ -312,7 +312,13 @@ class FaultRig:
         `pids` (from node_pids(), taken before the robot got to speed) saves looking the nodes up
         between the wait and the kill: under load that takes long enough for the robot to slow.
         """
-        uri, pid = (pids if pids is not None else self.node_pids())[node]
+        if pids is None or node not in pids:
+            # Not in the lookup made before the wait (it missed that one lookup under load, its
+            # XML-RPC server busy, as restarted() allows for): look it up now.
+            pids = self.node_pids()
+        if node not in pids:
+            raise RuntimeError('%s is not running (not registered with the master)' % node)
+        uri, pid = pids[node]
         start_s = rospy.get_time()
         os.kill(pid, signal.SIGKILL)
         deadline = time.monotonic() + back_limit_s
