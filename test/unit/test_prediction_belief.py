@@ -723,3 +723,31 @@ def test_no_lop_first_from_nearer_than_a_target_there_is_re_identified(t_junctio
         nears[distance] = (result.near_last_seen_probability, result.reason)
     assert nears[1.9][0] == 0.0 and 'no LOP first' in nears[1.9][1]
     assert nears[3.5][0] >= 0.5 and 'no LOP first' not in nears[3.5][1]
+
+
+def test_the_same_belief_asked_again_gives_the_same_viewpoints(t_junction):
+    # fresh13_office_stop_inside_door episode 1 (seed 1, session 14): the viewpoint was re-chosen every
+    # 0.4-4 s without being reached (21 goals in one 30 s LPP state), also with the robot standing still.
+    # Each ask drew its own forecast (400 of the 2000 particles, their own walk noise): asked ten times on
+    # one belief there, the best place flipped between two candidates and its score ranged 0.023-0.032.
+    # A forecast of the same belief is now the same forecast: nothing but the belief and the robot's pose
+    # changes the choice.
+    predictor = BeliefPredictor(num_predicted=20, belief=dict(num_particles=2000))
+    predictor.prepare(t_junction)
+    times, positions = straight_walk((6.0, 0.0), (0.8, 0.0), samples=40)     # up the stem to the T
+    assert predictor.start(times, positions, t_junction)
+    t = times[-1] + 1.5
+    predictor.set_robot_pose(7.0, 0.0, 0.0)
+    asks = []
+    for _ in range(6):
+        result = predictor.online_result(t)
+        assert result.success and result.goal is not None
+        asks.append((tuple(np.round(result.goal, 6)), round(result.goal_yaw_rad, 6),
+                     tuple(round(h.probability, 9) for h in result.hypotheses),
+                     round(result.near_last_seen_probability, 9)))
+    assert all(ask == asks[0] for ask in asks), asks
+    # ... and the forecast does not draw from the belief's own random stream (a forecast more or less, as
+    # the controller asks more or less often, must not change how the belief walks on).
+    state = predictor.belief.rng.bit_generator.state
+    predictor.belief.forecast(np.arange(0.0, 4.0, 0.5) + t)
+    assert predictor.belief.rng.bit_generator.state == state

@@ -457,6 +457,7 @@ class TargetBelief:
         self.frames_seen = 0
         self.reseeds = 0
         self._track = None        # (heading, speed) of the last observed track, for a re-seed
+        self._forecast_seed = None  # the forecasts' own random draws, the same for every ask (see forecast)
         n = params.num_particles
         self.xy = np.zeros((n, 2))
         self.heading = np.zeros(n)
@@ -487,6 +488,7 @@ class TargetBelief:
         self.frames_seen = 0
         self.reseeds = 0
         self._track = (heading0, speed0)
+        self._forecast_seed = int(rng.integers(2 ** 63))
         self.xy = position + rng.normal(0.0, p.seed_position_std_m, (n, 2))
         if self.space is not None:
             self.xy = self.space.nearest_walkable(self.xy)
@@ -733,11 +735,18 @@ class TargetBelief:
     def forecast(self, times_s, count=None):
         """Positions (T, M, 2) of M particles (drawn by weight) walked on to each of times_s (ascending).
 
-        The belief itself is not changed; M = forecast_particles by default.
+        The belief itself is not changed (nor its random stream); M = forecast_particles by default. The
+        draws are common random numbers: every forecast of one seeded belief starts its own generator from
+        the same seed, so two asks of the same belief give the same forecast, and of a belief one frame
+        apart nearly the same one. With fresh draws each ask (400 particles, their own walk noise), ten
+        asks of one belief gave its best viewpoint scores 0.023-0.032 and flipped it between two places
+        (fresh13_office_stop_inside_door episode 1, the robot standing; 21 goals in one 30 s LPP state):
+        the choice changed with the draws, not with what the camera saw.
         """
         times_s = np.asarray(times_s, dtype=float)
         count = count or self.params.forecast_particles
-        index = systematic_resample(self.weights, count, self.rng)
+        rng = self.rng if self._forecast_seed is None else np.random.default_rng(self._forecast_seed)
+        index = systematic_resample(self.weights, count, rng)
         xy = self.xy[index].copy()
         heading = self.heading[index].copy()
         speed = self.speed[index].copy()
@@ -751,7 +760,7 @@ class TargetBelief:
                 steps = max(1, int(math.ceil(total / self.params.forecast_step_s - 1e-9)))
                 dt = total / steps
                 for _ in range(steps):
-                    self._walk(xy, heading, speed, walk_speed, left, right, dt, self.rng)
+                    self._walk(xy, heading, speed, walk_speed, left, right, dt, rng)
                 t = target_s
             out[i] = xy
         return out
