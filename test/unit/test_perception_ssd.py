@@ -145,3 +145,90 @@ def test_normalising_the_input_twice_finds_nobody():
     net.setInput(cv2.dnn.blobFromImage(frame, 1.0, (300, 300), swapRB=True))
     rows = net.forward().reshape(-1, 7)
     assert int((rows[:, 2] >= 0.5).sum()) >= 1
+
+
+class _FixedNet:
+    """A stand-in for the dnn net: forward() gives fixed rows [batch, class, score, x1, y1, x2, y2]."""
+
+    def __init__(self, rows):
+        self.rows = np.asarray(rows, dtype=np.float32)
+
+    def setPreferableBackend(self, backend):
+        pass
+
+    def setPreferableTarget(self, target):
+        pass
+
+    def setInput(self, blob):
+        pass
+
+    def forward(self):
+        return self.rows.reshape(1, 1, -1, 7)
+
+
+def _ssd_with_rows(rows, **options):
+    from person_follower.perception.detector import _DnnSsdDetector
+    options.setdefault('score_threshold', 0.4)
+    return _DnnSsdDetector(_FixedNet(rows), 1, input_size_px=300, scale=1.0, mean=(0, 0, 0), swap_rb=True,
+                           num_threads=0, **options)
+
+
+# Two boxes the net's own NMS (IoU 0.6) leaves on one person (IoU 0.54; 0.53 seen on a rendered frame of
+# bench_sim_detection's placements, seed 1, scores 0.91 and 0.84), and a neighbour overlapping the
+# first at IoU 0.19.
+ONE_PERSON_TWICE = [[0, 1, 0.91, 0.60, 0.40, 0.75, 0.98], [0, 1, 0.84, 0.555, 0.32, 0.795, 0.99],
+                    [0, 1, 0.70, 0.70, 0.42, 0.85, 0.97]]
+
+
+def _corners(detection):
+    return (detection.u_min, detection.v_min, detection.u_max, detection.v_max)
+
+
+BLANK = np.zeros((480, 640, 3), np.uint8)
+
+
+def test_the_ssd_keeps_one_box_of_a_person_the_net_boxed_twice():
+    from person_follower.geometry import iou
+    everything = _ssd_with_rows(ONE_PERSON_TWICE, nms_threshold=1.0).detect(BLANK)   # the net's rows as they are
+    assert len(everything) == 3
+    a, b, c = (_corners(d) for d in everything)
+    assert 0.5 <= iou(a, b) < 0.6 and 0.1 < iou(a, c) < 0.5 and iou(b, c) < 0.5
+    found = _ssd_with_rows(ONE_PERSON_TWICE, nms_threshold=0.5).detect(BLANK)
+    assert [round(d.confidence, 2) for d in found] == [0.91, 0.70]
+    assert _corners(found[0]) == (384, 192, 480, 470)
+
+
+def test_the_suppression_compares_the_boxes_as_reported_clipped_to_the_image():
+    """Two boxes on a person at the image's right edge: IoU 0.36 as the net gives them, beyond the image,
+    0.89 as clipped to it (what the detector reports): one box."""
+    from person_follower.geometry import iou
+    rows = [[0, 1, 0.90, 0.80, 0.40, 1.00, 0.98], [0, 1, 0.60, 0.82, 0.40, 1.30, 0.98]]
+    everything = _ssd_with_rows(rows, nms_threshold=1.0).detect(BLANK)
+    assert iou(*(_corners(d) for d in everything)) > 0.5
+    assert [round(d.confidence, 2) for d in _ssd_with_rows(rows, nms_threshold=0.5).detect(BLANK)] == [0.90]
+
+
+def test_the_suppression_is_by_confidence_not_by_order_and_after_the_score_threshold():
+    from person_follower.perception.detector import suppress_overlaps
+    everything = _ssd_with_rows(ONE_PERSON_TWICE[::-1], nms_threshold=1.0).detect(BLANK)
+    assert [round(d.confidence, 2) for d in suppress_overlaps(everything, 0.5)] == [0.91, 0.70]
+    assert suppress_overlaps([], 0.5) == []
+    # A box below the score threshold suppresses nothing: the 0.84 box stays when the 0.91 one is
+    # below the threshold.
+    low = [[0, 1, 0.30] + ONE_PERSON_TWICE[0][3:], ONE_PERSON_TWICE[1]]
+    assert [round(d.confidence, 2) for d in _ssd_with_rows(low, nms_threshold=0.5).detect(BLANK)] == [0.84]
+
+
+def test_an_nms_threshold_outside_0_1_is_refused():
+    for bad in (0.0, -0.1, 1.5):
+        with pytest.raises(ValueError):
+            _ssd_with_rows(ONE_PERSON_TWICE, nms_threshold=bad)
+
+
+def test_the_configured_ssd_has_its_own_threshold_and_suppression():
+    from person_follower.perception.detector_config import build_ssd_from_config, params_from_config
+    require_model()
+    p = params_from_config()
+    detector = build_ssd_from_config()
+    assert detector.score_threshold == p.ssd_score_threshold and detector.nms_threshold == p.ssd_nms_threshold
+    assert p.ssd_nms_threshold < 0.6          # below the net's own, else it removes nothing

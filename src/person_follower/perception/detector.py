@@ -20,6 +20,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from person_follower.geometry import iou
+
 FETCH_HINT = 'run `make setup` (or `make models`) to fetch it'
 
 
@@ -93,14 +95,32 @@ class DetectorBackend(abc.ABC):
         self.detect(np.zeros((height, width, 3), np.uint8))
 
 
+def suppress_overlaps(detections, nms_threshold):
+    """The Detections left by a greedy NMS on their (clipped, pixel) boxes: highest confidence first, a box
+    overlapping a kept one with IoU >= ``nms_threshold`` is dropped (1.0: all kept, in their order). The
+    net's own NMS (the model's IoU 0.6, on its unclipped boxes) leaves pairs of boxes on one person at IoU
+    0.5-0.6: one person, one box."""
+    if nms_threshold >= 1.0 or len(detections) < 2:
+        return list(detections)
+    kept = []
+    for d in sorted(detections, key=lambda d: -d.confidence):
+        box = (d.u_min, d.v_min, d.u_max, d.v_max)
+        if all(iou(box, (k.u_min, k.v_min, k.u_max, k.v_max)) < nms_threshold for k in kept):
+            kept.append(d)
+    return kept
+
+
 class _DnnSsdDetector(DetectorBackend):
     """Common part of the two SSD nets: blob in, rows [batch, class, score, x1, y1, x2, y2] out."""
 
     def __init__(self, net, person_class_id, score_threshold, input_size_px, scale, mean, swap_rb,
-                 num_threads):
+                 num_threads, nms_threshold=1.0):
         if not 0.0 <= score_threshold <= 1.0:
             raise ValueError('score_threshold must be in [0, 1], got %r' % score_threshold)
+        if not 0.0 < nms_threshold <= 1.0:
+            raise ValueError('nms_threshold must be in (0, 1], got %r' % nms_threshold)
         self._net = net
+        self.nms_threshold = float(nms_threshold)
         self._person_class_id = person_class_id
         self.score_threshold = float(score_threshold)
         self._input_size = (int(input_size_px), int(input_size_px))
@@ -130,7 +150,7 @@ class _DnnSsdDetector(DetectorBackend):
             box = clip_box(x1 * width, y1 * height, x2 * width, y2 * height, width, height)
             if box is not None:
                 detections.append(Detection(*box, confidence=float(score)))
-        return detections
+        return suppress_overlaps(detections, self.nms_threshold)
 
 
 class SsdDetector(_DnnSsdDetector):
@@ -139,13 +159,15 @@ class SsdDetector(_DnnSsdDetector):
     name = 'ssd'
     PERSON_CLASS_ID = 1
 
-    def __init__(self, model_path, graph_path, score_threshold=0.5, input_size_px=300, num_threads=2):
+    def __init__(self, model_path, graph_path, score_threshold=0.5, input_size_px=300, num_threads=2,
+                 nms_threshold=1.0):
         _require_file(model_path, 'SSD model file', FETCH_HINT)
         _require_file(graph_path, 'SSD text graph', FETCH_HINT)
         net = cv2.dnn.readNetFromTensorflow(model_path, graph_path)
         # The graph normalises by itself (x * 2/255 - 1): feed raw 0..255 RGB.
         super().__init__(net, self.PERSON_CLASS_ID, score_threshold, input_size_px,
-                         scale=1.0, mean=(0, 0, 0), swap_rb=True, num_threads=num_threads)
+                         scale=1.0, mean=(0, 0, 0), swap_rb=True, num_threads=num_threads,
+                         nms_threshold=nms_threshold)
 
 
 class CaffeSsdDetector(_DnnSsdDetector):
