@@ -33,6 +33,7 @@ clearance_margin_m: 0.05         # m, >= 0: no arc (v, w) may bring an obstacle 
 avoid_turn_radps: 0.5            # rad/s, >= 0: turn away from an obstacle ahead, scaled 0 at slow_distance_m to this at stop_distance_m (0 = off)
 person_clearance_m: 0.3          # m, >= 0: kept between the robot and every predicted person (0.2 m required + 0.1 m for prediction errors)
 unmapped_clearance_m: 0.25       # m, >= 0: no arc may bring a scan return the map does not explain (an unknown obstacle, maybe a person the camera does not see) closer than robot_half_width_m + this (0.2 m required + 0.05 m for the arc's 0.05 m steps)
+arm_length_m: 0.2                # m, >= 0: someone this close to the footprint on any side (a return the map does not explain, a predicted person) stops any translation, away from them too: the robot stands while they pass, turning in place only (a round base sweeps nobody); the issue's 0.2 m while moving (0 = off)
 steer_max_radps: 0.6             # rad/s, >= 0: while following, an arc an unknown obstacle or a standing person limits may be steered up to this far from the law's turn, keeping the target in view (0 = off: stop and turn away)
 steer_lookahead_s: 1.0           # s, > 0: the target must be in view from the pose this long along a steered arc
 view_half_angle_rad: 0.45        # rad, (0, pi]: a steered arc keeps the target within this of the heading (the camera's 30 degrees less a margin)
@@ -43,7 +44,9 @@ scan_movers: true                # -, {true, false}: also predict person-sized m
 approach_limit: true             # -, {true, false}: drive no faster than lets the robot stand (reacting within the watchdog's lead, braking at max_linear_decel_mps2) before a walker ahead, not walking away, who turns and walks straight at it reaches person_clearance_m (speed and separation monitoring)
 
 # --- watchdog: zero velocity and STOPPED when an input would be older than its timeout by the time
-#     the next cycle's command reaches the base (age + measured control period + cmd_latency_s)
+#     the next zero command could reach the base: age + the period of the node's watch between the
+#     cycles (watch_rate_hz; without it, the control period) + cmd_latency_s. The budgets count from
+#     the data's stamps, the vision pipeline's latency included (docs/control.md, Session 14).
 people_timeout_s: 0.3            # s, > 0: budget from the latest PersonArray's image stamp to a zero command at the base
 odom_timeout_s: 0.3              # s, > 0: budget from the latest odometry's stamp to a zero command at the base; "pose" in reasons
 scan_timeout_s: 0.3              # s, > 0: budget from the latest scan's stamp to a zero command at the base
@@ -76,6 +79,7 @@ stop_hold_s: 1.0                 # s, >= 0: STOPPED publishes zero velocity this
 
 # --- node only (nodes/follower_controller)
 rate_hz: 20.0                    # Hz, > 0: control and /cmd_vel publishing rate
+watch_rate_hz: 50.0              # Hz, >= 0: the watchdog between the control cycles: a zero command as soon as an input's budget runs out, so that the cycle need not stop the robot a control period early (0 = none: the cycle judges with its own period)
 people_topic: /target_identifier/people   # -, non-empty: PersonArray in map with the target flagged
 people_age_from_stamp: true      # -, {true, false}: age people by their image stamp (false: by arrival, for unsynchronised clocks)
 sensors_age_from_stamp: true     # -, {true, false}: age odometry and scans by their stamps (false: by arrival, for a driver that stamps on another clock)

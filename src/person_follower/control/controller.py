@@ -47,7 +47,7 @@ from person_follower.control.interfaces import (ControlOutput, NavFeedback, NavG
 from person_follower.control.crossing import (WALKING_MPS, PersonTracks, ScanMovers, approach_speed_limit,
                                               to_robot_frame, yield_scale)
 from person_follower.control.safety import (CyclePeriod, MapExplainer, SafetyLayer, SafetyLimits, Watchdog,
-                                            clearances_m, line_blocked)
+                                            arm_length_clearance, clearances_m, line_blocked)
 from person_follower.control.state_machine import StateMachine
 from person_follower.control.strategies import (STRATEGIES, RecoveryContext, RecoveryStep, make_strategy)
 
@@ -100,6 +100,7 @@ class ControllerConfig:
     clearance_margin_m: float = parameter(0.05, 'm', NON_NEGATIVE)
     person_clearance_m: float = parameter(0.3, 'm', NON_NEGATIVE)
     unmapped_clearance_m: float = parameter(0.25, 'm', NON_NEGATIVE)
+    arm_length_m: float = parameter(0.2, 'm', NON_NEGATIVE)
     steer_max_radps: float = parameter(0.6, 'rad/s', NON_NEGATIVE)
     steer_lookahead_s: float = parameter(1.0, 's', POSITIVE)
     view_half_angle_rad: float = parameter(0.45, 'rad', Bounds(0.0, math.pi, low_open=True), doc_range='(0, pi]')
@@ -187,10 +188,9 @@ class FollowerController:
         self.tracking_gains = TrackingGains(config.k_tv, config.k_tw, config.area_fraction)
         self.lop_gains = LopGains(config.k_lv, config.k_lw, config.lop_turn_in_place_rad)
         self.safety = SafetyLayer(self._safety_limits(config))
-        self.watchdog = Watchdog({'people': config.people_timeout_s, 'pose': config.odom_timeout_s,
-                                  'scan': config.scan_timeout_s, 'localization': config.localization_timeout_s},
-                                 optional=('localization',))
+        self.watchdog = self._make_watchdog(config)
         self.cycle_period = CyclePeriod()
+        self.watch_period = CyclePeriod()    # the node's watch between cycles (watch_inputs); unused: 0
         mode = self.strategy.search_mode if config.search_mode == 'strategy' else config.search_mode
         if mode == 'random':
             self.searcher = RandomSearch(config.search_angular_speed_radps, config.search_linear_speed_mps,
@@ -236,7 +236,8 @@ class FollowerController:
             config.avoid_turn_radps, config.clearance_margin_m, config.person_clearance_m,
             config.crossing_horizon_s, unmapped_clearance_m=config.unmapped_clearance_m,
             steer_max_radps=config.steer_max_radps, steer_lookahead_s=config.steer_lookahead_s,
-            view_half_angle_rad=config.view_half_angle_rad, approach_limit=config.approach_limit)
+            view_half_angle_rad=config.view_half_angle_rad, approach_limit=config.approach_limit,
+            arm_length_m=config.arm_length_m)
 
     def retune(self, config: ControllerConfig) -> None:
         """Take new gains and limits from the next update on, keeping the state, the recovery
@@ -277,9 +278,39 @@ class FollowerController:
             unmapped &= ~np.any(distance <= people[None, :, 4] + PERSON_POINTS_MARGIN_M, axis=1)
         return unmapped
 
+    @staticmethod
+    def _make_watchdog(config: 'ControllerConfig') -> Watchdog:
+        """The inputs and their budgets to the zero command at the base (see update)."""
+        return Watchdog({'people': config.people_timeout_s, 'pose': config.odom_timeout_s,
+                         'scan': config.scan_timeout_s, 'localization': config.localization_timeout_s},
+                        optional=('localization',))
+
     @property
     def state(self) -> State:
         return self.machine.state
+
+    @staticmethod
+    def input_stamps(people: Optional[PeopleFrame], pose_s: Optional[float], scan_s: Optional[float],
+                     localized_s: Optional[float] = None) -> dict:
+        """The watchdog's {input: the time it counts from}: the people's image stamp (the older of
+        colour and depth), the odometry's and the scan's stamps, the arrival of map -> odom."""
+        stamps = {'people': people.stamp_s if people else None, 'pose': pose_s, 'scan': scan_s}
+        if localized_s is not None:     # the localizer's own liveness
+            stamps['localization'] = localized_s
+        return stamps
+
+    def watch_inputs(self, now_s: float, people: Optional[PeopleFrame], pose_s: Optional[float],
+                     scan_s: Optional[float], localized_s: Optional[float] = None) -> str:
+        """Between the control cycles (the node's faster watch timer): the stale inputs ('' when
+        all are fresh, or when the robot is not driven: INIT, STOPPED) judged by the age they will
+        have when the watch's next zero would reach the base. The caller sends a zero command when
+        this is not ''; the next update() stops (its lead is no longer than the watch's). Only the
+        watch's period is remembered here (thread-safe against update() for that)."""
+        period_s = self.watch_period.tick(now_s)
+        if self.state in (State.INIT, State.STOPPED) or period_s <= 0.0:
+            return ''
+        stamps = self.input_stamps(people, pose_s, scan_s, localized_s)
+        return self.watchdog.stale(now_s, stamps, period_s + self.config.cmd_latency_s)
 
     # ------------------------------------------------------------------ update
     def update(self, now_s: float, robot: Optional[RobotPose], people: Optional[PeopleFrame],
@@ -307,14 +338,19 @@ class FollowerController:
             if target is not None:
                 self._remember_target(people.stamp_s, target, robot)
 
-        stamps = {'people': people.stamp_s if people else None, 'pose': robot.stamp_s if robot else None,
-                  'scan': scan.stamp_s if scan else None}
-        if robot is not None and robot.localized_s is not None:     # the localizer's own liveness
-            stamps['localization'] = robot.localized_s
+        stamps = self.input_stamps(people, robot.stamp_s if robot else None, scan.stamp_s if scan else None,
+                                   robot.localized_s if robot is not None else None)
         # Until the next cycle's command reaches the base, this one drives it: the watchdog judges
-        # the inputs by the age they will have then (Watchdog).
-        lead_s = self.cycle_period.tick(now_s) + self.config.cmd_latency_s
-        self._lead_s = lead_s
+        # the inputs by the age they will have then (Watchdog). With a watch between the cycles
+        # (watch_inputs), the next zero can come from the watch's next tick instead.
+        period_s = self.cycle_period.tick(now_s)
+        self._lead_s = period_s + self.config.cmd_latency_s     # the reaction time to anything else
+        watch_s, watch_last_s = self.watch_period.period_s, self.watch_period.last_s
+        if watch_s > 0.0 and watch_last_s is not None and now_s - watch_last_s <= max(period_s, 2.0 * watch_s):
+            # The watch runs (it ticked within the last cycle): judged as the watch judges, so that
+            # the two never disagree (a watch starved below the cycle's rate is conservative).
+            period_s = watch_s
+        lead_s = period_s + self.config.cmd_latency_s
         stale = self.watchdog.stale(now_s, stamps, lead_s)
         if stale:
             if self.state not in (State.INIT, State.STOPPED):
@@ -365,7 +401,8 @@ class FollowerController:
             out.cmd_v_mps, out.cmd_w_radps = self.safety.stop(now_s)
             out.publish_cmd = self._holds_stop(now_s)
         else:
-            scale, oldest = self.watchdog.speed_scale(now_s, stamps, self.config.input_slowdown_fraction, lead_s)
+            scale, oldest = self.watchdog.speed_scale(now_s, stamps, self.config.input_slowdown_fraction, lead_s,
+                                                      start_lead_s=max(lead_s, self._lead_s))
             people_around = self._people_around(now_s, robot, scan)
             out.cmd_v_mps, out.cmd_w_radps, out.note = self.safety.filter(
                 now_s, self._raw_v, self._raw_w, scan, scale, people_around,
@@ -538,14 +575,28 @@ class FollowerController:
         Only walkers (WALKING_MPS or faster) pause it: yielding lets a walker pass, but a person
         standing will not, and a pause judged on the straight line ahead never ends while navigation
         would steer round them as round any obstacle of the scan. (A corridor bystander 0.4 m to
-        the side of the straight line held the robot in LPP for 60 s in a follow_distractors run.)"""
+        the side of the straight line held the robot in LPP for 60 s in a follow_distractors run.)
+        Except at arm's length: anyone, standing too (a scan return the map does not explain or a
+        predicted person within arm_length_m of the footprint, on any side), pauses it as the safety
+        layer stops the controller's own commands (corner_occluder episode 29: navigation drove off
+        at 0.03-0.15 m/s from a walker waiting 0.03 m behind the robot, as they set off past it)."""
         people = self._people_around(now_s, robot, scan)
+        lim = self.safety.limits
+        if scan is not None and lim.arm_length_m > 0.0:
+            points = scan.points_xy()
+            unknown = self._unmapped(robot, scan, people)
+            unknown = unknown if unknown is not None else np.zeros(len(points), dtype=bool)
+            close_m, x, y = arm_length_clearance(points, unknown, people, lim.robot_half_width_m)
+            if close_m < lim.arm_length_m:
+                self._out.publish_cmd = True
+                self._out.cmd_v_mps, self._out.cmd_w_radps = self.safety.stop(now_s)
+                self._out.note = 'navigation paused: someone %.2f m away at (%.1f, %.1f) m' % (max(close_m, 0.0), x, y)
+                return
         if people is None or not len(people):
             return
         people = people[np.hypot(people[:, 2], people[:, 3]) >= WALKING_MPS]
         if not len(people):
             return
-        lim = self.safety.limits
         v_mps = robot.v_mps if robot.v_mps < 0.0 else max(robot.v_mps, lim.max_linear_mps)
         scale, who = yield_scale(v_mps, robot.w_radps, people, lim.robot_half_width_m,
                                  lim.person_clearance_m, lim.crossing_horizon_s, v0_mps=robot.v_mps,
@@ -594,6 +645,7 @@ class FollowerController:
             self._go(State.STOPPED, now_s, why)
         self.safety.stop(now_s)
         self.cycle_period.reset()
+        self.watch_period.reset()
         self.last_people_stamp_s = -math.inf
         self.last_seen_s = None
         self.last_observed_xy = None
