@@ -47,12 +47,28 @@ class PerceptionSsdSimTest(unittest.TestCase):
 
         frames = seen = found = unmatched = boxes = 0
         misses = []
+        # Frames published with no box while someone countable was in view: the SSD missing everyone, or the
+        # flow publishing a frame with nothing to carry (before the first detection, or a detection older than
+        # flow/max_carry_s); their longest run in sim time, and the recall over the other frames.
+        empty_with_people = 0
+        longest_empty_s = 0.0
+        empty_seen = 0
+        run_start = None
         for stamp, msg in sorted(detections.items()):
             gt = truth.get(stamp)
             if gt is None:
                 continue
             frames += 1
             boxes += len(msg.people)
+            countable = sum(box.visible_fraction >= MIN_VISIBLE and MIN_DISTANCE_M <= box.distance_m <= MAX_DISTANCE_M
+                            for box in gt.boxes)
+            if countable and not msg.people:
+                empty_with_people += 1
+                empty_seen += countable
+                run_start = stamp.to_sec() if run_start is None else run_start
+                longest_empty_s = max(longest_empty_s, stamp.to_sec() - run_start)
+            elif countable:
+                run_start = None
             flags, extra = match(msg.people, gt.boxes)
             unmatched += extra
             for box, hit in zip(gt.boxes, flags):
@@ -62,10 +78,12 @@ class PerceptionSsdSimTest(unittest.TestCase):
                     if not hit:
                         misses.append('%s@%.1fm/%.2f' % (box.person_id, box.distance_m, box.visible_fraction))
         recall = found / seen if seen else float('nan')
+        rest = found / (seen - empty_seen) if seen > empty_seen else float('nan')
         summary = ('%d processed frames with truth, %d true boxes (visible >= %.1f, %g-%g m), %d found: recall '
-                   '%.3f; %d detections, %d matching nobody; misses (person@distance/visible) %s'
+                   '%.3f; %d detections, %d matching nobody; %d frames with no box while %d such people were in '
+                   'view (longest run %.1f s), recall over the other frames %.3f; misses (person@distance/visible) %s'
                    % (frames, seen, MIN_VISIBLE, MIN_DISTANCE_M, MAX_DISTANCE_M, found, recall, boxes, unmatched,
-                      ' '.join(misses[:30])))
+                      empty_with_people, empty_seen, longest_empty_s, rest, ' '.join(misses[:30])))
         rospy.loginfo('perception_ssd_sim_test: %s', summary)
         print('perception_ssd_sim_test: ' + summary, flush=True)
         if mode == 'empty':
