@@ -38,4 +38,4 @@ flow:
   window_px: 21                   # px, [5, 101]: Lucas-Kanade window
   pyramid_levels: 3               # -, [0, 8]: Lucas-Kanade pyramid levels above the image
   inner_fraction: 0.7             # -, (0, 1]: corners from this central part of the box (the person, not the background)
-  max_carry_s: 0.5                # s, > 0: boxes detected longer ago than this are dropped (the detector stalled)
+  max_carry_s: 0.5                # s, > 0: a frame taken longer than this after the last detected one is not published (the detector stalled: no empty frame, the people input ages)

@@ -141,3 +141,25 @@ def test_the_steps_carry_a_detection_into_a_newer_frame_on_schedule():
     assert not steps.flow_due(0.05, False) and steps.flow_due(0.1, False)   # 10 a second
     moved = steps.carry(np.roll(grey, 4, axis=1), 0.1)
     assert len(moved) == 1 and abs(moved[0].u_min - 304) <= 1
+
+
+def test_a_stalled_detector_publishes_nothing_rather_than_frames_without_anyone():
+    """The SSD starved of CPU: frames newer than the flow's max_carry_s after its last detection are
+    not published (they would carry no box, read downstream as "nobody in view"); the next detection
+    publishes again."""
+    class Fixed:
+        def detect(self, image):
+            return [Detection(300, 200, 340, 300, 0.9)]
+    from person_follower.perception.detector_flow import BoxFlow
+    from person_follower.perception.tracker import PersonTracker
+    steps = DetectionSteps(Fixed(), PersonTracker(), BoxFlow(max_carry_s=0.5), flow_rate_hz=10.0)
+    grey = (np.random.default_rng(2).random((480, 640)) * 255).astype(np.uint8)
+    steps.start_flow(grey, 0.0, steps.detect(np.dstack([grey] * 3), 0.0))
+    assert steps.flow_due(0.0, True)
+    steps.carry(grey, 0.0)
+    assert steps.flow_due(0.5, False)                   # within max_carry_s: carried on
+    assert len(steps.carry(grey, 0.5)) == 1
+    assert not steps.flow_due(0.6, False)               # stalled: nothing, not an empty frame
+    assert not steps.flow_due(1.5, False)
+    steps.start_flow(grey, 1.4, steps.detect(np.dstack([grey] * 3), 1.4))    # the detector is back
+    assert steps.flow_due(1.5, True) and len(steps.carry(grey, 1.5)) == 1

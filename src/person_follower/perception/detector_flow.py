@@ -13,6 +13,8 @@ points do not track (too few survive: the person went behind a wall, the image b
 dropped, never extrapolated; boxes older than ``max_carry_s`` (the detector
 stalled) are dropped too. So the flow never keeps a person alive that the detector did not
 see within ``max_carry_s``; the next detection replaces every carried box.
+``DetectionSteps`` publishes no frame in such a stall at all (an empty frame would say "nobody
+in view"), so the people input ages instead.
 
 Images in are single-channel uint8 (grey); boxes are ``Detection`` (inclusive integer pixel
 corners), track ids and confidences are kept.
@@ -213,8 +215,17 @@ class DetectionSteps:
         self.box_flow.start(grey, time_s, detections)
 
     def flow_due(self, newest_s, new_detection):
-        """Whether the newest frame (taken at ``newest_s``) is to be published now with the carried boxes."""
-        return self.schedule.wanted(newest_s, new_detection, self.box_flow.previous_s)
+        """Whether the newest frame (taken at ``newest_s``) is to be published now with the carried boxes.
+
+        Never while the detector has stalled (its last detection is of a frame more than the flow's
+        ``max_carry_s`` older): the flow would drop every box for its age and publish the frame empty,
+        which the identifier, the controller and the belief read as a frame in which nobody was seen.
+        Nothing is published instead: the people input ages, and the controller's watchdog stops the
+        robot, as for a detector that died."""
+        flow = self.box_flow
+        if flow.key_s is not None and newest_s - flow.key_s > flow.max_carry_s:
+            return False
+        return self.schedule.wanted(newest_s, new_detection, flow.previous_s)
 
     def carry(self, grey, time_s):
         """The boxes carried into the grey frame taken at ``time_s``, which is then the last published."""
