@@ -15,10 +15,15 @@ within 0.6 s from 0.6 m/s.
 Then --load-minutes of following with two busy processes (`while True`, nice 0 as the stack)
 beside the stack (and as long without): the watchdog stops (STOPPED, 'inputs failed') counted;
 the goal is none.
+With --detector ssd the stack detects with the SSD on the rendered frames instead of the simulated
+world's ground-truth boxes (the default): the load phase then measures the vision pipeline that
+`make demo` runs; each phase's entry names its detector, and the people's arrival gaps (p50/p95/max)
+are recorded with the load phase's stops.
 The machine's load average is recorded with every phase: figures from a loaded machine are
 provisional. Times are the stack's clock (sim time at 1x).
 
-    bench/bench_safety.py [--trials 20] [--phases inputs,kills,localizer,load] [--load-minutes 5] [--out FILE]
+    bench/bench_safety.py [--trials 20] [--phases inputs,kills,localizer,load] [--load-minutes 5]
+                          [--detector ssd] [--out FILE]
 
 A run of some phases replaces only their figures in --out (each phase records its trials per
 fault, wall time and when it finished); the other phases' stay as an earlier run left them.
@@ -145,10 +150,17 @@ def watchdog_stops(rig, minutes, log, busy):
                 stops.append(reason)
             previous = name
         moving = [v for _, (v, _) in rig.speed.between(start_s, end_s)]
+        # The people's arrivals at the observer (stamp + how late it came), in the minutes followed.
+        arrivals = sorted(t + late for t, late in rig.latency['people'].between(start_s, end_s))
+        gaps = np.diff(arrivals) if len(arrivals) > 1 else np.zeros(0)
         entry = {'busy_processes': busy, 'busy_nice': 0, 'sim_minutes': round((end_s - start_s) / 60.0, 2),
                  'wall_minutes': round((time.monotonic() - wall0) / 60.0, 2),
                  'watchdog_stops': len(stops), 'reasons': stops[:20],
                  'mean_speed_mps': round(float(np.mean(moving)), 3) if moving else None,
+                 'people_gaps_s': {'n': int(len(gaps)), 'p50': round(float(np.percentile(gaps, 50)), 3),
+                                   'p95': round(float(np.percentile(gaps, 95)), 3),
+                                   'max': round(float(gaps.max()), 3),
+                                   'over_0.3_s': int((gaps > 0.3).sum())} if len(gaps) else None,
                  'loadavg_before': load_before, 'loadavg_after': loadavg()}
         log('load %d busy: %s' % (busy, json.dumps(entry)))
         return entry
@@ -177,7 +189,8 @@ def run_phase(phase, args, log):
     """One phase on its own stack and master (rospy allows one node per process): its figures."""
     import rospy
     from fault_harness import FaultRig
-    stack = Stack(['localizer:=true'] if phase == 'localizer' else [])
+    stack = Stack((['localizer:=true'] if phase == 'localizer' else []) +
+                  (['detector:=%s' % args.detector] if args.detector else []))
     result = {'faults': {}, 'phase': {}}
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))     # take the stack down with us
     try:
@@ -185,6 +198,7 @@ def run_phase(phase, args, log):
         rospy.init_node('bench_safety', disable_signals=True)
         rig = FaultRig()
         result['phase']['loadavg_before'] = loadavg()
+        result['phase']['detector'] = args.detector or 'ground_truth'
         if phase == 'inputs':
             plan = [('%s 1.0 s' % name, lambda pids, n=name: rig.dropout(n, 1.0)) for name in INPUTS]
             run_faults(rig, plan, args.trials, result['faults'], log)
@@ -248,6 +262,8 @@ def main():
     parser.add_argument('--trials', type=int, default=20)
     parser.add_argument('--phases', default='inputs,kills,localizer,load')
     parser.add_argument('--load-minutes', type=float, default=5.0)
+    parser.add_argument('--detector', default='', choices=['', 'ground_truth', 'ssd'],
+                        help="the stack's detector ('': the simulated world's, ground_truth)")
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'safety.json'))
     parser.add_argument('--one-phase', help=argparse.SUPPRESS)     # internal: run one phase, write --out
     args = parser.parse_args()
@@ -269,7 +285,8 @@ def main():
         part = args.out + '.%s.part' % phase
         phase_started = time.monotonic()
         code = subprocess.call([sys.executable, os.path.abspath(__file__), '--one-phase', phase, '--out', part,
-                                '--trials', str(args.trials), '--load-minutes', str(args.load_minutes)])
+                                '--trials', str(args.trials), '--load-minutes', str(args.load_minutes),
+                                '--detector', args.detector])
         if code != 0 or not os.path.exists(part):
             # A failed phase leaves the figures of its last good run in place, and says so.
             entry = dict(out['phases'].get(phase, {}))

@@ -42,6 +42,9 @@ from person_follower.msg import FollowerState, PersonArray
 STANDING_MPS = 0.01
 STANDING_RADPS = 0.01
 MOVING_CMD = 1e-6
+# The true speed (/sim/ground_truth/robot) comes every physics step or so; a held stretch must have a
+# sample this close to its start (s).
+SPEED_SAMPLE_GAP_S = 0.1
 # A killed node's messages still in flight arrive within this (s); its respawn (respawn_delay 1 s,
 # then its start-up) comes later: a ~state arriving after it is the new process's.
 RESPAWN_MIN_S = 0.5
@@ -84,6 +87,16 @@ class Series:
             return (self.t[i - 1], self.v[i - 1]) if i else None
 
 
+class Command(tuple):
+    """A command to the base as the observer got it: (v, w), with .mono its arrival on the wall clock
+    (time.monotonic), which orders it against a kill made in the same tick of the observer's clock."""
+
+    def __new__(cls, v, w, mono):
+        command = super().__new__(cls, (v, w))
+        command.mono = mono
+        return command
+
+
 @dataclass
 class Trial:
     """One fault and what followed it (times on the stack's clock, s)."""
@@ -98,6 +111,7 @@ class Trial:
     braking_from_mps: float = 0.0               # its highest true speed from the reference to standing
     states: List[str] = field(default_factory=list)
     extra: Dict[str, object] = field(default_factory=dict)
+    start_mono: Optional[float] = None          # the fault on the wall clock (time.monotonic), for a kill
 
     @property
     def reference_s(self):
@@ -167,7 +181,7 @@ class FaultRig:
         raise RuntimeError('the simulator subscribes no geometry_msgs/Twist topic')
 
     def on_cmd(self, msg):
-        self.cmd.add(rospy.get_time(), (msg.linear.x, msg.angular.z))
+        self.cmd.add(rospy.get_time(), Command(msg.linear.x, msg.angular.z, time.monotonic()))
 
     def on_robot(self, msg):
         self.speed.add(msg.header.stamp.to_sec(), (msg.twist.twist.linear.x, msg.twist.twist.angular.z))
@@ -217,19 +231,30 @@ class FaultRig:
         """Sleep on the stack's clock (sim time), also when the clock is slower than the wall."""
         rospy.sleep(sim_s)
 
-    def wait_moving(self, min_speed_mps=0.45, hold_s=0.5, limit_s=300.0):
-        """Until the follower tracks and the robot has driven at min_speed_mps or more for hold_s."""
+    def moving_held(self, min_speed_mps=0.45, hold_s=0.5, after_s=None, now=None):
+        """Whether the follower has tracked (every ~state TRACKING) with the robot at min_speed_mps or
+        more (every true-speed sample) for the last hold_s up to `now`, that stretch starting no
+        earlier than after_s (e.g. the end of a fault: the robot at speed again after it)."""
+        now = rospy.get_time() if now is None else now
+        start = now - hold_s
+        if after_s is not None and start < after_s:
+            return False
+        speeds = self.speed.between(start, now)
+        if not speeds or speeds[0][0] > start + SPEED_SAMPLE_GAP_S or \
+                any(v < min_speed_mps for _, (v, _) in speeds):
+            return False
+        before = self.states.last_before(start)
+        return before is not None and before[1][0] == 'TRACKING' and \
+            all(name == 'TRACKING' for _, (name, _) in self.states.between(start, now))
+
+    def wait_moving(self, min_speed_mps=0.45, hold_s=0.5, limit_s=300.0, after_s=None):
+        """Until the follower tracks and the robot has driven at min_speed_mps or more for hold_s
+        (moving_held). The stretch may have begun before the call (after_s: not before that time):
+        a robot already at speed for hold_s is not made to hold it again (0.5 s saved per wait)."""
         deadline = time.monotonic() + limit_s
-        since = None
         while time.monotonic() < deadline and not rospy.is_shutdown():
-            v, _ = self.robot_speed()
-            now = rospy.get_time()
-            if self.state() == 'TRACKING' and v >= min_speed_mps:
-                since = now if since is None else since
-                if now - since >= hold_s:
-                    return v
-            else:
-                since = None
+            if self.moving_held(min_speed_mps, hold_s, after_s):
+                return self.robot_speed()[0]
             time.sleep(0.02)
         raise AssertionError('the robot never tracked at %.2f m/s within %.0f s (state %s, speed %.2f)'
                              % (min_speed_mps, limit_s, self.state(), self.robot_speed()[0]))
@@ -319,7 +344,7 @@ class FaultRig:
         if node not in pids:
             raise RuntimeError('%s is not running (not registered with the master)' % node)
         uri, pid = pids[node]
-        start_s = rospy.get_time()
+        start_s, start_mono = rospy.get_time(), time.monotonic()
         os.kill(pid, signal.SIGKILL)
         deadline = time.monotonic() + back_limit_s
         back = None
@@ -349,7 +374,7 @@ class FaultRig:
             end_s = min(end_s, max(gaps)[1] - 1e-6) if gaps else end_s
         trial = Trial('kill -9 %s' % node.lstrip('/'), start_s, end_s, self.robot_speed(start_s)[0],
                       last[0] if last else None,
-                      extra={'respawned': back is not None})
+                      extra={'respawned': back is not None}, start_mono=start_mono)
         return self.analyse(trial, reference_is_fault=input_name is None)
 
     def analyse(self, trial, reference_is_fault=False):
@@ -357,6 +382,14 @@ class FaultRig:
             trial.last_input_s = None
         ref = trial.reference_s
         commands = self.cmd.between(ref, trial.end_s)
+        if reference_is_fault and trial.start_mono is not None:
+            # A command recorded at the kill's own time on this node's clock (sim time in 0.02 s
+            # steps, its /clock late under load: the killed controller's last command and the mux's
+            # zero a few ms after the kill often share it) came after the kill if it arrived after it
+            # on the wall clock. 'Strictly after the kill's time' missed the mux's zero (2 of 5
+            # controller kills with it, session 14; the robot standing at 0.40-0.46 s).
+            commands = [(t, c) for t, c in self.cmd.between(ref - 1e-6, ref)
+                        if getattr(c, 'mono', -math.inf) >= trial.start_mono] + commands
         moving = [i for i, (t, (v, w)) in enumerate(commands) if abs(v) > MOVING_CMD or abs(w) > MOVING_CMD]
         trial.last_moving_cmd_s = commands[moving[-1]][0] if moving else None
         # The zero after the last moving command in the order they arrived: on this node's clock
@@ -443,9 +476,17 @@ class Burster:
 
     def pub(self, topic, kind):
         if topic not in self.pubs:
-            self.pubs[topic] = rospy.Publisher(topic, kind, queue_size=50)
-            time.sleep(1.0)                     # let the stack's subscribers connect
+            self.prepare([(topic, kind)])
         return self.pubs[topic]
+
+    def prepare(self, topics):
+        """Publishers for [(topic, kind)], made together: then 1 s for the stack's subscribers to
+        connect to them all (one wait, not one per topic)."""
+        new = [(t, k) for t, k in dict(topics).items() if t not in self.pubs]
+        for topic, kind in new:
+            self.pubs[topic] = rospy.Publisher(topic, kind, queue_size=50)
+        if new:
+            time.sleep(1.0)                     # let the stack's subscribers connect
 
     def burst(self, topic, kind, messages, count=25, period_s=0.04, stamp=True):
         """`count` messages, one every period_s (wall), stamped now on the stack's clock."""

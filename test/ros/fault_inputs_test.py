@@ -66,7 +66,7 @@ class FaultInputsTest(unittest.TestCase):
                             trial.standing_latency_s > trial.cmd_latency_s + braking_s + 2 * PHYSICS_STEP_S:
                         failures.append('%s: standing %s s after the last message, moving command at %.2f s'
                                         % (trial.fault, trial.standing_latency_s, trial.cmd_latency_s))
-                rig.wait_moving()
+                rig.wait_moving(after_s=trial.end_s)     # at speed again after the cut, by itself
                 died = rig.restarted(before)
                 if died:
                     failures.append('%s: restarted %s' % (trial.fault, died))
@@ -86,8 +86,7 @@ class FaultInputsTest(unittest.TestCase):
             for order in ('duplicated', 'reversed'):
                 bursts.append(('%s %s' % (order, name),
                                lambda n=name, o=order: recorders[n].replay(burster, outputs[n], o)))
-        for kind, (topic, typ, _) in malformed_messages().items():
-            burster.pub(topic, typ)
+        burster.prepare([(topic, typ) for topic, typ, _ in malformed_messages().values()])
         failures = []
         rig.wait_moving()
         for kind, burst in bursts:

@@ -52,7 +52,7 @@ class FaultKillsTest(unittest.TestCase):
             rig.wait_moving()
             trial = rig.kill(node, input_name=input_name, pids=before)
             try:
-                rig.wait_moving(limit_s=180.0)
+                rig.wait_moving(limit_s=180.0, after_s=trial.end_s)
                 resumed = True
             except AssertionError as exc:
                 resumed = False

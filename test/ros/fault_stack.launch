@@ -14,9 +14,13 @@
   <arg name="localizer" default="false"/>
   <arg name="respawn" default="true"/>
   <arg name="shift" default="false"/>
+  <!-- shift:=true: the stack's clock starts this far ahead of the simulator's (s; the relay's
+       ~start_ahead_s), so that a test can jump it back at once -->
+  <arg name="shift_start_ahead_s" default="0.0"/>
   <arg name="start_x" default="15.0"/>
   <arg name="start_y" default="-4.5"/>
   <arg name="start_yaw" default="0.0"/>
+  <arg name="detector" default=""/>   <!-- '' the simulated world's (ground_truth), or ssd -->
   <arg name="identity_model" default=""/>   <!-- '' the config's (appearance), or hsv -->
   <!-- The appearance model learns the target at INIT from the person centred nearer than this
        ('' the config's, 2 m); the loop's target walks off at 2 s and waits 2.5 m ahead. -->
@@ -43,7 +47,9 @@
     <node pkg="topic_tools" type="mux" name="mux_tf" args="/faulty/tf /tf mux:=mux_tf"/>
   </group>
   <group if="$(arg shift)">
-    <node pkg="person_follower" type="fault_time_shift.py" name="time_shift"/>
+    <node pkg="person_follower" type="fault_time_shift.py" name="time_shift">
+      <param name="start_ahead_s" value="$(arg shift_start_ahead_s)"/>
+    </node>
   </group>
 
   <group>
@@ -59,6 +65,7 @@
     <include file="$(find person_follower)/launch/perception.launch">
       <arg name="world" value="$(find person_follower)/config/sim_world.yaml"/>
       <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="backend" value="$(arg detector)"/>
       <arg name="identity_model" value="$(arg identity_model)"/>
       <arg name="init_max_distance_m" value="$(arg init_max_distance_m)"/>
     </include>

@@ -27,7 +27,9 @@ class FaultTimeJumpTest(unittest.TestCase):
         rig = FaultRig()
         offset_pub = rospy.Publisher('/fault/time_offset', Float64, queue_size=1, latch=True)
         failures = []
-        offset = 0.0
+        # The relay's offset at start: the stack's clock ahead of the simulator's by
+        # both jumps and a margin (fault_time_jump.test), so the jumps come without waiting.
+        offset = -float(rospy.get_param('/time_shift/start_ahead_s', 0.0))
         for _ in range(2):
             rig.wait_moving()
             while rospy.get_time() < offset + JUMP_S + 5.0:     # the shifted clock stays positive
@@ -41,7 +43,7 @@ class FaultTimeJumpTest(unittest.TestCase):
             rig.sleep(3.0)
             trial = rig.analyse(Trial('clock back %.0f s' % JUMP_S, start_s, rospy.get_time(), speed, start_s))
             try:
-                rig.wait_moving(limit_s=180.0)
+                rig.wait_moving(limit_s=180.0, after_s=trial.end_s)
                 resumed = True
             except AssertionError as exc:
                 resumed = False

@@ -1,9 +1,11 @@
 #!/usr/bin/python3
 """Time-shift relay for test/ros/fault_stack.launch (shift:=true): the simulator's clock, camera,
 depth, camera_info, boxes, scan, odometry and /tf republished on /faulty/... with every stamp
-moved back by the offset last received on /fault/time_offset (std_msgs/Float64, s; 0 at start).
+moved back by the offset last received on /fault/time_offset (std_msgs/Float64, s; at start
+-~start_ahead_s, 0 by default: the stack's clock then runs that far ahead of the simulator's).
 A new offset makes the stack's clock and all its inputs jump back together, as when a bag is
-played again, while the simulated robot and people go on.
+played again, while the simulated robot and people go on. Starting ahead, a test can jump back at
+once instead of waiting for the simulator's clock to pass the jump (the shifted clock stays positive).
 """
 import rospy
 from nav_msgs.msg import Odometry
@@ -21,7 +23,7 @@ TOPICS = [('/camera/rgb/image_raw', Image), ('/camera/rgb/camera_info', CameraIn
 
 class TimeShift:
     def __init__(self):
-        self.offset = rospy.Duration(0)
+        self.offset = rospy.Duration.from_sec(-float(rospy.get_param('~start_ahead_s', 0.0)))
         self.clock_pub = rospy.Publisher('/faulty/clock', Clock, queue_size=10)
         self.tf_pub = rospy.Publisher('/faulty/tf', TFMessage, queue_size=50)
         self.pubs = {}
