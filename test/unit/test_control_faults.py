@@ -207,3 +207,35 @@ def test_a_dead_localizer_stops_the_robot_by_its_own_liveness_not_the_post_dated
     assert Watchdog({'localization': 0.3}, optional=('localization',)).stale(10.0, {}) == ''
     assert Watchdog({'localization': 0.3}, optional=('localization',)).stale(10.0, {'localization': None}) \
         == 'no localization'
+
+
+def _walker_scan(t, walker_x, walker_y=0.0, radius=0.22, beams=360):
+    """A free 360-beam scan but for one walker (radius 0.22 m) at (walker_x, walker_y), robot frame."""
+    increment = 2 * math.pi / beams
+    ranges = []
+    for k in range(beams):
+        b = -math.pi + k * increment
+        along = walker_x * math.cos(b) + walker_y * math.sin(b)
+        miss = walker_x ** 2 + walker_y ** 2 - along * along
+        ranges.append(along - math.sqrt(radius ** 2 - miss) if along > 0 and miss <= radius ** 2 else 8.0)
+    return Scan(t, ranges, -math.pi, increment)
+
+
+def test_after_a_clock_jump_the_people_seen_before_it_are_forgotten():
+    # fault_time_jump: a walker the scan saw before a 20 s jump back still stood 'at arm's length'
+    # after it (the scan movers were not updated again until the clock passed the jump's start): the
+    # robot stood 18 s, 'standing: someone 0.16 m away at (0.7, 0.0) m'.
+    controller = FollowerController(ControllerConfig())
+    for k in range(8):                      # a walker coming at the robot, 1.4 -> 0.7 m ahead, at 1 m/s
+        t = 100.0 + 0.1 * k
+        people = controller._people_around(t, RobotPose(t, 0.0, 0.0, 0.0), _walker_scan(t, 1.4 - 0.1 * k))
+    assert len(people) == 1 and 0.3 < people[0, 0] < 0.8 and people[0, 2] < -0.5   # the blob's near side
+    update(controller, 100.7, stamp=100.7)                         # (its scan is the one above: not newer)
+    out = update(controller, 80.8, stamp=100.7)                    # the clock back by 20 s
+    assert out.state == State.STOPPED and out.reason.startswith('clock jumped back')
+    # The new timeline's scans: nobody there any more.
+    for k in range(3):
+        t = 80.85 + 0.1 * k
+        free = Scan(t, FREE_SCAN, -math.pi, 2 * math.pi / 360)
+        people = controller._people_around(t, RobotPose(t, 0.0, 0.0, 0.0), free)
+    assert len(people) == 0

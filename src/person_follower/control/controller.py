@@ -633,7 +633,8 @@ class FollowerController:
             self.lop_via_navigation = False
 
     def _clock_jumped_back(self, now_s):
-        """Stop, and forget the timeline before the jump: its sightings, LOP and prediction. A follower that
+        """Stop, and forget the timeline before the jump: its sightings, LOP, prediction and the people
+        tracked round the robot (camera tracks, scan movers). A follower that
         was following or recovering (or stopped by the watchdog) then looks for the target as a respawned
         one does (_look_after_jump): a bag played again must not leave the robot waiting for ever."""
         why = 'clock jumped back by %.2f s' % (self.latest_now_s - now_s)
@@ -647,6 +648,13 @@ class FollowerController:
         self.cycle_period.reset()
         self.watch_period.reset()
         self.last_people_stamp_s = -math.inf
+        # The people round the robot belong to the old timeline too: with the scan's stamp latched,
+        # the scan movers were not updated again until the clock passed the jump, and a walker seen
+        # before it stood "at arm's length" for that long (fault_time_jump: 18 s standing, someone
+        # 0.16 m away at (0.7, 0.0) m, after a 20 s jump).
+        self.last_scan_stamp_s = -math.inf
+        self.person_tracks = PersonTracks(radius_m=self.config.person_radius_m)
+        self.scan_movers = ScanMovers(radius_m=self.config.person_radius_m) if self.config.scan_movers else None
         self.last_seen_s = None
         self.last_observed_xy = None
         self.last_observed_distance_m = math.inf
