@@ -38,72 +38,94 @@ class RosrunNodesTest(unittest.TestCase):
                            if os.access(os.path.join(folder, n), os.X_OK)]
 
     def start(self, package, node, log):
-        name = 'rosrun_' + node
+        """Start `rosrun package node` with stdin closed; return the process."""
         args = [a.replace('$PKG', self.package) for a in ARGS.get(node, [])]
-        proc = subprocess.Popen(['rosrun', package, node, '__name:=' + name] + args,
+        return subprocess.Popen(['rosrun', package, node, '__name:=rosrun_' + node] + args,
                                 stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
                                 start_new_session=True)
-        deadline = time.monotonic() + STARTUP_LIMIT_S
-        uri = None
-        while time.monotonic() < deadline and proc.poll() is None and uri is None:
+
+    def wait_registered(self, node, proc, deadline):
+        """The node's URI once it is registered as /rosrun_<node>, or None when it exits or the deadline passes."""
+        while time.monotonic() < deadline and proc.poll() is None:
             try:
-                uri = self.master.lookupNode('/' + name)
+                return self.master.lookupNode('/rosrun_' + node)
             except rosgraph.MasterError:
                 time.sleep(0.2)
-        return proc, uri
+        return None
 
     @staticmethod
-    def wait_until_set_up(uri, quiet_s=1.5, limit_s=30.0):
-        """Wait until the node's publications stop changing: its constructor has run. (A SIGINT
-        that lands while rospy is inside a call to the master deadlocks rospy's shutdown.)"""
-        node = ServerProxy(uri)
-        last, stable_since = None, time.monotonic()
+    def stop_all(procs, limit_s=20.0):
+        """SIGINT every process group at once, then SIGKILL what is still running after limit_s."""
+        for proc in procs:
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGINT)
         deadline = time.monotonic() + limit_s
-        while time.monotonic() < deadline:
+        for proc in procs:
             try:
-                topics = sorted(t for t, _ in node.getPublications('/rosrun_nodes_test')[2])
-            except OSError:
-                return
-            if topics != last:
-                last, stable_since = topics, time.monotonic()
-            elif time.monotonic() - stable_since >= quiet_s:
+                proc.wait(max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
+
+    @staticmethod
+    def wait_until_set_up(uris, quiet_s=1.5, limit_s=30.0):
+        """Wait until no node's publications have changed for quiet_s: their constructors have run. (A SIGINT
+        that lands while rospy is inside a call to the master deadlocks rospy's shutdown.)"""
+        nodes = {uri: ServerProxy(uri) for uri in uris}
+        last = {}
+        stable_since = time.monotonic()
+        deadline = time.monotonic() + limit_s
+        while nodes and time.monotonic() < deadline:
+            for uri, node in list(nodes.items()):
+                try:
+                    topics = sorted(t for t, _ in node.getPublications('/rosrun_nodes_test')[2])
+                except OSError:         # the node has gone: nothing left to wait for
+                    del nodes[uri]
+                    continue
+                if topics != last.get(uri):
+                    last[uri], stable_since = topics, time.monotonic()
+            if time.monotonic() - stable_since >= quiet_s:
                 return
             time.sleep(0.1)
 
     def test_every_node_starts_with_rosrun(self):
+        # All nodes start at once (each one's check is independent of the others; one at a time took 31 s of
+        # CI for ten 3 s start-ups). The deadline is common: STARTUP_LIMIT_S covers the imports of all of them.
         problems = []
         self.assertIn(('follower_nav', 'move_base'), self.nodes)
-        for package, node in self.nodes:
-            with tempfile.TemporaryFile(mode='w+') as log:
-                started = time.monotonic()
-                proc, uri = self.start(package, node, log)
-                try:
-                    if uri is None:
-                        log.seek(0)
-                        problems.append('%s: not registered (%s): %s' % (
-                            node, 'exited %s' % proc.returncode if proc.poll() is not None else 'timeout',
-                            log.read()[-600:]))
-                        continue
-                    pid = ServerProxy(uri).getPid('/rosrun_nodes_test')[2]
-                    if pid != proc.pid:
-                        problems.append('%s: registered by pid %s, rosrun was %s' % (node, pid, proc.pid))
-                    self.wait_until_set_up(uri)
-                    print('rosrun %s %s: registered and set up in %.1f s' % (package, node, time.monotonic() - started),
-                          flush=True)
-                finally:
-                    if proc.poll() is None:
-                        os.killpg(proc.pid, signal.SIGINT)
-                        try:
-                            proc.wait(20.0)
-                        except subprocess.TimeoutExpired:
-                            os.killpg(proc.pid, signal.SIGKILL)
-                            proc.wait()
-                print('rosrun %s %s: stopped %.1f s after the start' % (package, node, time.monotonic() - started),
+        started = time.monotonic()
+        running = []                # (package, node, process, log)
+        try:
+            for package, node in self.nodes:
+                log = tempfile.TemporaryFile(mode='w+')
+                running.append((package, node, self.start(package, node, log), log))
+            deadline = started + STARTUP_LIMIT_S
+            uris = []
+            for package, node, proc, log in running:
+                uri = self.wait_registered(node, proc, deadline)
+                if uri is None:
+                    log.seek(0)
+                    problems.append('%s: not registered (%s): %s' % (
+                        node, 'exited %s' % proc.returncode if proc.poll() is not None else 'timeout',
+                        log.read()[-600:]))
+                    continue
+                pid = ServerProxy(uri).getPid('/rosrun_nodes_test')[2]
+                if pid != proc.pid:
+                    problems.append('%s: registered by pid %s, rosrun was %s' % (node, pid, proc.pid))
+                print('rosrun %s %s: registered %.1f s after the start' % (package, node, time.monotonic() - started),
                       flush=True)
+                uris.append(uri)
+            self.wait_until_set_up(uris)
+            print('all set up %.1f s after the start' % (time.monotonic() - started), flush=True)
+        finally:
+            self.stop_all([proc for _, _, proc, _ in running])
+            for package, node, proc, log in running:
                 log.seek(0)
                 text = log.read()
+                log.close()
                 if 'non-unique' in text or 'pick one' in text:
                     problems.append('%s: rosrun offered a menu: %s' % (node, text[:400]))
+            print('all stopped %.1f s after the start' % (time.monotonic() - started), flush=True)
         self.assertEqual(problems, [], '\n'.join(problems))
 
 
