@@ -127,18 +127,27 @@ def fmt_ratio(value, interval):
 def cell_row(method, c):
     recovered = '-' if c['recovery_success_rate'] is None else '%.0f %%' % (100 * c['recovery_success_rate'])
     goals = '-' if c['goal_hit_rate_2m'] is None else '%.0f %% of %d' % (100 * c['goal_hit_rate_2m'], c['goals'])
-    return '| %s | %.0f %% (%s) | %.0f %% | %.0f %% | %d | %s | %s (%s) | %s (%s) | %d | %.1f %% | %d | %s | %d |' % (
+    row = '| %s | %.0f %% (%s) | %.0f %% | %.0f %% | %d | %s | %s (%s) | %s (%s) | %d | %.1f %% | %s | %d | %s | %d |'
+    return row % (
         method, 100 * c['success_rate'], fmt_ci([100 * v for v in c['success_ci95']], '{:.0f}'),
         100 * c['strict_success_rate'], 100 * c['reached_destination_rate'], c['losses'], recovered,
         fmt_time(c['recovery_time_s_median'], c['losses']), fmt_ci(c['recovery_time_s_ci95']),
         fmt_time(c['recovery_time_s_p90'], c['losses']), fmt_ci(c['recovery_time_s_p90_ci95']), c['false_recoveries'],
-        100 * c['wrong_target_time_fraction'], c['identity_switches'], goals, c['collisions'])
+        100 * c['wrong_target_time_fraction'], unmatched_text(c), c['identity_switches'], goals, c['collisions'])
+
+
+def unmatched_text(c):
+    """Frames whose choice overlapped nobody (a false detection followed), and their share of the time."""
+    frames = c.get('unmatched_choice_frames')
+    if frames is None:
+        return '-'
+    return '%d (%.1f %%)' % (frames, 100 * c.get('unmatched_choice_time_fraction', 0.0))
 
 
 CELL_HEADER = ['| method | success (95 % CI) | strict | reached | losses | recovered | recovery median s (95 % CI) '
-               '| p90 s (95 % CI) | false recoveries | wrong-target time | identity switches | goals hit ≤ 2 m '
-               '| collisions |',
-               '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |']
+               '| p90 s (95 % CI) | false recoveries | wrong-target time | unmatched choices | identity switches '
+               '| goals hit ≤ 2 m | collisions |',
+               '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |']
 
 
 def worst_lines(results, scenario, patience, figures):

@@ -70,6 +70,7 @@ def summarise(runs):
         'losses_recovered': sum(r.get('losses_recovered') or 0 for r in runs),
         'collisions': sum(r.get('collisions') or 0 for r in runs),
         'wrong_target_frames': sum(r.get('wrong_target_frames') or 0 for r in runs),
+        'unmatched_choice_frames': sum(r.get('unmatched_choice_frames') or 0 for r in runs),
         'runs_without_metrics': [r['run'] for r in runs if not r['has_metrics']],
         'extrapolation_warnings': sum(len(r['extrapolation_warnings']) for r in runs),
         'localization_error_p95_m_max': max(loc_p95) if loc_p95 else None,
@@ -83,8 +84,8 @@ def run_record(index, metrics, exit_status, log_text, wall_s):
               'has_metrics': metrics is not None, 'success': bool(metrics and metrics.get('success')),
               'extrapolation_warnings': extrapolation_lines(log_text)}
     if metrics:
-        for key in ('tracking_rate', 'collisions', 'wrong_target_frames', 'travel_time_s', 'fps', 'detector',
-                    'false_recoveries', 'longest_out_of_view_s'):
+        for key in ('tracking_rate', 'collisions', 'wrong_target_frames', 'unmatched_choice_frames', 'travel_time_s',
+                    'fps', 'detector', 'false_recoveries', 'longest_out_of_view_s'):
             record[key] = metrics.get(key)
         losses = metrics.get('recoveries') or []
         record['losses'] = len(losses)

@@ -1,4 +1,5 @@
-"""Image-box geometry: the one box overlap (IoU) and the greedy matching of detections to true boxes.
+"""Image-box geometry: the one box overlap (IoU, from the area and intersection) and the greedy
+matching of detections to true boxes.
 
 Boxes are (u_min, v_min, u_max, v_max) pixel boxes, both ends inclusive (a box (0, 0, 9, 9) is
 10 x 10 pixels). Planar angles and yaw quaternions are follower_nav.geometry's (follower_nav may
@@ -6,16 +7,24 @@ import no person_follower module).
 """
 
 
-def iou(box_a, box_b):
-    """Intersection over union of two inclusive (u_min, v_min, u_max, v_max) pixel boxes."""
+def box_area_px(box):
+    """Pixels of an inclusive (u_min, v_min, u_max, v_max) box."""
+    return (box[2] - box[0] + 1) * (box[3] - box[1] + 1)
+
+
+def intersection_px(box_a, box_b):
+    """Pixels the two inclusive boxes share."""
     iw = min(box_a[2], box_b[2]) - max(box_a[0], box_b[0]) + 1
     ih = min(box_a[3], box_b[3]) - max(box_a[1], box_b[1]) + 1
-    if iw <= 0 or ih <= 0:
+    return iw * ih if iw > 0 and ih > 0 else 0
+
+
+def iou(box_a, box_b):
+    """Intersection over union of two inclusive (u_min, v_min, u_max, v_max) pixel boxes."""
+    inter = intersection_px(box_a, box_b)
+    if inter == 0:
         return 0.0
-    inter = iw * ih
-    area_a = (box_a[2] - box_a[0] + 1) * (box_a[3] - box_a[1] + 1)
-    area_b = (box_b[2] - box_b[0] + 1) * (box_b[3] - box_b[1] + 1)
-    return float(inter) / float(area_a + area_b - inter)
+    return float(inter) / float(box_area_px(box_a) + box_area_px(box_b) - inter)
 
 
 def match_detections(detections, truths, min_iou):

@@ -16,7 +16,8 @@ Parameters (~name, all optional):
                                 or the secondary goal that replaced it)
   expect_direct_search (bool)   a loss within 1 m goes from LOP to SEARCHING at once
   forbid_wrong_target (bool)    strict: no frame in which the identifier's choice is not the true
-                                target (judged by IoU >= 0.5 with the true target's box)
+                                target: neither another person (the true box it overlaps best)
+                                nor a false detection (a box overlapping nobody); both are listed
   forbid_false_recovery (bool)  no re-entry into TRACKING onto someone else
   camera_cut_after_s (float)    > 0: switch the camera off this long after the first TRACKING;
                                 /cmd_vel must be zero within 0.5 s, and the robot standing still
@@ -34,7 +35,7 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool, UInt32
 
 from follower_nav.map_io import load_map
-from person_follower.evaluation.judge import judge_episode, success_time, verdicts
+from person_follower.evaluation.judge import NOBODY, judge_episode, success_time, verdicts
 from person_follower.evaluation.report import write_episode_report
 from person_follower.evaluation.topic_recorder import TopicRecorder
 from person_follower.msg import FollowerState, PersonArray, TruthBoxArray, TruthPeople
@@ -82,8 +83,8 @@ class FollowIntegrationTest(unittest.TestCase):
                             for c in metrics['transitions'])
         judged = {k: metrics[k] for k in ('success', 'reached_destination', 'strict_success', 'collisions',
                                           'travel_time_s', 'tracking_rate', 'wrong_target_frames',
-                                          'unjudged_frames', 'identity_switches', 'false_recoveries',
-                                          'longest_wrong_follow_s', 'goals', 'goal_hits_2m')}
+                                          'unmatched_choice_frames', 'unjudged_frames', 'identity_switches',
+                                          'false_recoveries', 'longest_wrong_follow_s', 'goals', 'goal_hits_2m')}
         judged['losses'] = [{k: loss[k] for k in ('lost_at_s', 'recovered_at_s', 'censored_time_s', 'states')}
                             for loss in metrics['recoveries']]
         print('judge: ' + json.dumps(judged, default=str), flush=True)
@@ -98,10 +99,12 @@ class FollowIntegrationTest(unittest.TestCase):
                              os.path.join(self.package, 'results', 'tests', test_name),
                              '%s: %s (ROS)' % (test_name, self.scenario.name))
         self.assertEqual(metrics['collisions'], 0, 'collisions: %d' % metrics['collisions'])
-        wrong = [(round(v.time_s, 2), v.identity) for v in verdicts(record) if v.correct is False]
+        not_target = [(round(v.time_s, 2), v.identity) for v in verdicts(record) if v.correct is False]
         if rospy.get_param('~forbid_wrong_target', False):
-            self.assertEqual(wrong, [], 'the identifier chose someone else than the target in %d frames: %s'
-                             % (len(wrong), wrong[:10]))
+            others = [f for f in not_target if f[1] != NOBODY]
+            self.assertEqual(not_target, [], 'the identifier chose someone else than the target in %d frames (%s) '
+                             'and a box overlapping nobody in %d frames: %s'
+                             % (len(others), others[:10], len(not_target) - len(others), not_target[:10]))
         if rospy.get_param('~forbid_false_recovery', False):
             self.assertEqual(metrics['false_recoveries'], 0, summary)
         if expect_success:

@@ -6,19 +6,22 @@ import pytest
 
 from person_follower.evaluation.experiment import (EpisodeSpec, episode_seed, run_spec, summarise,
                                                    wilson_interval, worst_episode)
-from person_follower.evaluation.judge import Verdict, judge_choice, judge_episode, success_time, verdicts
+from person_follower.evaluation.judge import (MATCH_MIN_OVERLAP, NOBODY, Verdict, judge_choice, judge_episode,
+                                              success_time, unmatched, verdicts)
 from person_follower.evaluation.metrics import Choice, EpisodeRecord, LabelledBox
+from person_follower.geometry import iou
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 TARGET_BOX = (100, 100, 199, 399)
 BYSTANDER_BOX = (400, 100, 449, 399)
+WALL_BOX = (520, 40, 580, 200)                           # overlaps nobody
 
 
-def hand_built_record(wrong_frames=(3,), reentry_onto_bystander=False):
+def hand_built_record(wrong_frames=(3,), reentry_onto_bystander=False, wrong_box=BYSTANDER_BOX):
     """Robot along x at 0.5 m/s for 20 s, the target 1 m ahead, a bystander always in view.
 
     Frames at 5 Hz; the target is out of view in [6, 10) s; the identifier reports the
-    target's box, except in ``wrong_frames`` (the bystander's box) and when it is out of
+    target's box, except in ``wrong_frames`` (``wrong_box``: the bystander's) and when it is out of
     view (nobody). Lost at 6 s, LOP, LPP at 7 s, TRACKING again at 10 s.
     """
     record = EpisodeRecord('hand', 'paper', 'lr', success_center=(10.0, 0.0), success_radius_m=0.6)
@@ -35,7 +38,7 @@ def hand_built_record(wrong_frames=(3,), reentry_onto_bystander=False):
         if not visible:
             record.add_choice(t)
         elif i in wrong_frames or (reentry_onto_bystander and i == 50):
-            record.add_choice(t, BYSTANDER_BOX)
+            record.add_choice(t, wrong_box)
         else:
             record.add_choice(t, TARGET_BOX)
     record.add_transition(0.2, 'INIT', 'TRACKING', 'target identified')
@@ -47,17 +50,73 @@ def hand_built_record(wrong_frames=(3,), reentry_onto_bystander=False):
 
 def test_a_choice_is_judged_by_box_then_by_position():
     truth = [LabelledBox('t', True, (0, 0, 99, 99)), LabelledBox('b', False, (200, 0, 299, 99))]
-    # IoU of (0, 0, 99, 149) with the target's box: 100*100 / (100*150) = 0.667 >= 0.5.
+    # IoU of (0, 0, 99, 149) with the target's box: 100*100 / (100*150) = 0.667.
     assert judge_choice(Choice(1.0, (0, 0, 99, 149)), truth, None) == Verdict(1.0, True, True, 't', 'box')
-    # IoU 100*100 / (100*250) = 0.4 < 0.5: not the target, and nobody's box either.
-    assert judge_choice(Choice(1.0, (0, 0, 99, 249)), truth, None) == Verdict(1.0, True, False, '(nobody)', 'box')
-    assert judge_choice(Choice(1.0, (205, 0, 299, 99)), truth, None).identity == 'b'
+    # IoU 100*100 / (100*250) = 0.4 with the target, 0 with the bystander: the target, loosely boxed.
+    assert judge_choice(Choice(1.0, (0, 0, 99, 249)), truth, None) == Verdict(1.0, True, True, 't', 'box')
+    assert judge_choice(Choice(1.0, (205, 0, 299, 99)), truth, None) == Verdict(1.0, True, False, 'b', 'box')
     # No truth for the frame: by position, 0.5 m.
     assert judge_choice(Choice(1.0, (0, 0, 9, 9), (1.4, 0.0)), None, (1.0, 0.3)).correct is True
     assert judge_choice(Choice(1.0, (0, 0, 9, 9), (1.4, 0.0)), None, (1.0, 0.4)).correct is False
     unjudged = judge_choice(Choice(1.0, (0, 0, 9, 9)), None, (1.0, 0.0))
     assert unjudged.identified and unjudged.correct is None
     assert judge_choice(Choice(1.0), truth, (1.0, 0.0)) == Verdict(1.0, False, None)
+
+
+def test_the_targets_own_loose_ssd_boxes_count_as_the_target():
+    """Boxes the SSD gave the target in make demo's (session 14) and follow_same_colour_ssd's (session 15)
+    bags, with the frame's truth: IoU 0.07-0.49 with its visible box, nobody else in the image. At
+    IoU 0.5 they were wrong-target frames; a one-person scenario has nobody else to follow."""
+    recorded = [((300, 152, 482, 479), (230, 111, 558, 474)),   # 3.56 s, twice as wide (IoU 0.49)
+                ((216, 185, 296, 479), (169, 184, 270, 475)),   # 9.12 s, shifted left (IoU 0.42)
+                ((439, 157, 615, 479), (435, 149, 511, 433)),   # 4.44 s, the left half (IoU 0.34)
+                ((443, 210, 471, 466), (427, 178, 511, 479)),   # 33.64 s, carried past a corner (IoU 0.29)
+                ((331, 106, 607, 479), (443, 103, 519, 199))]   # 3.20 s, its head at 1.1 m (IoU 0.07)
+    for truth_box, chosen in recorded:
+        assert iou(chosen, truth_box) < 0.5
+        verdict = judge_choice(Choice(1.0, chosen), [LabelledBox('target', True, truth_box, 0.5)], None)
+        assert verdict == Verdict(1.0, True, True, 'target', 'box')
+
+
+def test_a_lookalikes_box_beside_the_target_still_counts_wrong():
+    """A look-alike walking beside the target, their boxes overlapping: a box on the look-alike is
+    wrong even though it overlaps the target too (IoU 0.22), and so is a box the judge cannot tell
+    apart (equal overlaps)."""
+    target, lookalike = (100, 100, 199, 399), (170, 100, 269, 399)
+    truth = [LabelledBox('target', True, target), LabelledBox('twin', False, lookalike)]
+    loose_on_twin = (165, 90, 285, 410)
+    assert iou(loose_on_twin, target) > MATCH_MIN_OVERLAP and iou(loose_on_twin, lookalike) < 0.9
+    assert judge_choice(Choice(1.0, loose_on_twin), truth, None) == Verdict(1.0, True, False, 'twin', 'box')
+    between = (135, 100, 234, 399)                       # centred between the two: equal IoU
+    assert iou(between, target) == pytest.approx(iou(between, lookalike))
+    assert judge_choice(Choice(1.0, between), truth, None) == Verdict(1.0, True, False, 'twin', 'box')
+    m = judge_episode(hand_built_record(wrong_frames=(3,)))
+    assert m['wrong_target_frames'] == 1 and m['unmatched_choice_frames'] == 0
+
+
+def test_a_box_on_empty_wall_counts_unmatched():
+    truth = [LabelledBox('target', True, TARGET_BOX), LabelledBox('bystander', False, BYSTANDER_BOX)]
+    verdict = judge_choice(Choice(1.0, WALL_BOX), truth, None)
+    assert verdict == Verdict(1.0, True, False, NOBODY, 'box') and unmatched(verdict)
+    # Overlapping the target by less than MATCH_MIN_OVERLAP is not the target either.
+    sliver = (195, 100, 294, 399)                        # 5 of its 100 columns on the target: 0.05 of the box
+    assert judge_choice(Choice(1.0, sliver), truth, None).identity == NOBODY
+
+
+def test_following_a_false_detection_is_counted_apart_and_fails():
+    record = hand_built_record(wrong_frames=(3, 4, 5), wrong_box=WALL_BOX)   # 0.6 s on a wall box
+    m = judge_episode(record)
+    assert m['unmatched_choice_frames'] == 3 and m['wrong_target_frames'] == 0
+    assert m['unmatched_choice_time_fraction'] == pytest.approx(0.6 / 18.8)
+    assert m['wrong_target_time_fraction'] == 0.0
+    assert m['tracked_frames'] == 95 - 20 - 3
+    assert m['identity_switches'] == 0                   # target, (nobody), target: the same person
+    assert m['longest_wrong_follow_s'] == pytest.approx(0.6)
+    assert m['reached_destination'] is True and m['success'] is False
+    m = judge_episode(hand_built_record(wrong_frames=(), reentry_onto_bystander=True, wrong_box=WALL_BOX))
+    [loss] = m['recoveries']
+    assert loss['false_recoveries'] == 1 and loss['false_recovery_onto'] == [NOBODY]
+    assert m['unmatched_choice_frames'] == 1
 
 
 def test_judge_of_a_hand_built_episode():

@@ -76,8 +76,16 @@ def test_a_cell_keeps_the_failures_in_its_recovery_times():
     for key in ('false_recoveries', 'strict_success_rate', 'recovery_time_s_ci95', 'identity_switches',
                 'wrong_target_time_fraction', 'goal_hit_rate_2m', 'patience', 'success_rate', 'success_ci95',
                 'losses', 'recovery_success_rate', 'recovery_time_s_std', 'tracking_rate_mean', 'collisions',
-                'wrong_target_frames', 'recovery_times_s', 'travel_time_s_mean'):
+                'wrong_target_frames', 'recovery_times_s', 'travel_time_s_mean', 'unmatched_choice_frames',
+                'unmatched_choice_time_fraction'):
         assert key in cell
+
+
+def test_a_cell_counts_unmatched_choices_apart_from_wrong_targets():
+    followed_a_false_detection = dict(metrics(1, []), unmatched_choice_frames=3, unmatched_choice_time_fraction=0.03)
+    cell = summarise_cell([metrics(0, []), followed_a_false_detection], 'natural')
+    assert cell['unmatched_choice_frames'] == 3 and cell['wrong_target_frames'] == 0
+    assert cell['unmatched_choice_time_fraction'] == pytest.approx(0.015)
 
 
 def test_recovery_time_ratio_pairs_episodes():

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from follower_nav.geometry import quaternion_from_yaw, wrap_angle, yaw_from_quaternion
-from person_follower.geometry import iou, match_detections
+from person_follower.geometry import box_area_px, intersection_px, iou, match_detections
 
 
 def test_wrap_angle_numbers():
@@ -59,6 +59,13 @@ def test_iou_by_hand():
     assert iou((0, 0, 9, 9), (10, 0, 19, 9)) == 0.0                          # touching, no shared pixel
     assert iou((0, 0, 9, 9), (9, 9, 18, 18)) == pytest.approx(1.0 / 199.0)   # one shared pixel
     assert iou((0, 0, 9, 9), (2, 2, 3, 3)) == pytest.approx(4.0 / 100.0)     # inside
+
+
+def test_box_area_and_intersection_by_hand():
+    assert box_area_px((0, 0, 9, 9)) == 100 and box_area_px((3, 4, 3, 4)) == 1
+    assert intersection_px((0, 0, 9, 9), (5, 5, 14, 14)) == 25
+    assert intersection_px((0, 0, 9, 9), (10, 0, 19, 9)) == 0 and intersection_px((0, 0, 9, 9), (20, 20, 29, 29)) == 0
+    assert intersection_px((0, 0, 9, 9), (2, 2, 3, 3)) == 4
 
 
 def test_match_detections_highest_confidence_first():

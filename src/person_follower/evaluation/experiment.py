@@ -256,6 +256,9 @@ def summarise_cell(metrics_list, patience=''):
         'collisions_standing': _sum_known(m.get('collisions_standing') for m in metrics_list),
         'min_person_clearance_moving_m': _min_known(m.get('min_person_clearance_moving_m') for m in metrics_list),
         'wrong_target_frames': int(sum(m['wrong_target_frames'] for m in metrics_list)),
+        'unmatched_choice_frames': int(sum(m.get('unmatched_choice_frames', 0) for m in metrics_list)),
+        'unmatched_choice_time_fraction': float(np.mean([m.get('unmatched_choice_time_fraction', 0.0)
+                                                         for m in metrics_list])) if n else 0.0,
         'false_recoveries': int(sum(m['false_recoveries'] for m in metrics_list)),
         'identity_switches': int(sum(m['identity_switches'] for m in metrics_list)),
         'wrong_target_time_fraction': float(np.mean([m['wrong_target_time_fraction'] for m in metrics_list]))

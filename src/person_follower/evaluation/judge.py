@@ -5,21 +5,36 @@ The lockstep evaluation, nodes/episode_recorder and the rostests all fill an
 decides whether the robot followed the right person. The rules:
 
 - **A frame's choice** (the person the identifier reported as the target) is
-  correct when its box overlaps the true target's box in that frame with an IoU of
-  at least ``IOU_MATCH`` (0.5); when there is no box to compare (no truth for that
-  frame, or a choice without a box), when its map position is within
-  ``POSITION_MATCH_M`` (0.5 m) of the target's true position. A choice that can be
-  judged neither way is *unjudged* (counted apart, never as correct). The chosen
-  person's identity is the truth box it overlaps best (IoU >= 0.5), ``NOBODY``
-  otherwise (a false detection); ``identity_switches`` counts the changes of that
-  identity between consecutive frames with a choice.
+  judged by its box, when the frame has truth: the chosen person is the true
+  person whose visible box it overlaps most, by ``overlap`` = the larger of the
+  IoU and the fraction of the chosen box inside the person's box (ties by IoU),
+  if that is at least ``MATCH_MIN_OVERLAP`` (0.1). The choice is correct when
+  that person is the target (only when strictly ahead: a tie with someone else
+  counts against the method), a *wrong-target* frame when it is someone else, and
+  an *unmatched* frame when its box overlaps nobody that much (the stack followed a
+  false detection: ``NOBODY``). Why not IoU >= 0.5 with the target (the rule
+  before session 15): the SSD boxes the target loosely (twice as wide, shifted, its
+  left half, its head, or carried by the flow past a corner as it disappears: IoU
+  0.07-0.49 with its visible box in make demo's and follow_same_colour_ssd's bags,
+  nobody else in the image), and that made the target's own box a wrong-target
+  frame. Without a box to compare (no truth for that frame, or a choice without a
+  box), the choice is correct when its map position is within
+  ``POSITION_MATCH_M`` (0.5 m) of the target's true position, else wrong
+  (``ELSEWHERE``). A choice that can be judged neither way is *unjudged* (counted
+  apart, never as correct). Wrong-target and unmatched frames are both "not the
+  target" for losses, false recoveries and following a wrong person (below); they
+  are counted apart (``wrong_target_frames``, ``unmatched_choice_frames``).
+  ``identity_switches`` counts the changes of the chosen true person between
+  consecutive frames that chose one (unmatched frames neither switch nor break the
+  chain).
 - **A loss** starts when the controller leaves TRACKING for a recovery state (LOP,
   LPP, SEARCHING) or STOPPED, and lasts until the robot is TRACKING with a correct
   choice: re-entering TRACKING onto someone else is a ``false_recovery`` and the loss
   goes on. A loss never recovered is censored at the episode's horizon (its
   ``censored_time_s``), so that the time statistics keep it.
-- **Following a wrong person**: a run of frames whose choice is not the target,
-  ended by a correct choice or by ``WRONG_RUN_GAP_S`` without any wrong choice.
+- **Following a wrong person**: a run of frames whose choice is not the target
+  (another person or a false detection), ended by a correct choice or by
+  ``WRONG_RUN_GAP_S`` without any such choice.
 - **Reaching the destination** (the paper's success): the robot in the scenario's
   success region, the target within its radius + ``DESTINATION_TARGET_MARGIN_M``,
   the controller TRACKING and the latest choice correct.
@@ -43,9 +58,10 @@ from typing import Optional
 
 from person_follower.evaluation.metrics import (LOSS_STATE_NAMES, distance_travelled_until, path_length,
                                                 sample_at, time_key)
-from person_follower.geometry import iou
+from person_follower.geometry import box_area_px, intersection_px, iou
 
-IOU_MATCH = 0.5                       # -, a choice's box is the target's at this IoU or more
+IOU_MATCH = 0.5                       # -, a detection found a true box at this IoU or more (recall, features)
+MATCH_MIN_OVERLAP = 0.1               # -, a choice's box is the person it overlaps most, at this overlap or more
 POSITION_MATCH_M = 0.5                # m, without a box: a choice this close to the true target is it
 WRONG_FOLLOW_LIMIT_S = 0.5            # s, following a wrong person this long fails the episode
 WRONG_RUN_GAP_S = 0.5                 # s, this long without a wrong choice ends a wrong-following run
@@ -73,15 +89,36 @@ def judge_choice(choice, truth_boxes, target_xy):
     if not choice.identified:
         return Verdict(choice.time_s, False, None)
     if choice.box is not None and truth_boxes is not None:
-        overlaps = [(iou(choice.box, truth.box), truth) for truth in truth_boxes]
-        best_iou, best = max(overlaps, key=lambda o: o[0], default=(0.0, None))
-        identity = best.person_id if best is not None and best_iou >= IOU_MATCH else NOBODY
-        target_iou = max((overlap for overlap, truth in overlaps if truth.is_target), default=0.0)
-        return Verdict(choice.time_s, True, target_iou >= IOU_MATCH, identity, 'box')
+        best = best_match(choice.box, truth_boxes)
+        if best is None:
+            return Verdict(choice.time_s, True, False, NOBODY, 'box')
+        return Verdict(choice.time_s, True, best.is_target, best.person_id, 'box')
     if choice.position_xy is not None and target_xy is not None:
         correct = math.dist(choice.position_xy, target_xy) <= POSITION_MATCH_M
         return Verdict(choice.time_s, True, correct, 'target' if correct else ELSEWHERE, 'position')
     return Verdict(choice.time_s, True, None)
+
+
+def overlap(box, person_box):
+    """The larger of the IoU and the fraction of ``box`` inside ``person_box`` (a box on part of a person)."""
+    return max(iou(box, person_box), intersection_px(box, person_box) / box_area_px(box))
+
+
+def best_match(box, truth_boxes):
+    """The labelled box that ``box`` overlaps most (``overlap`` >= MATCH_MIN_OVERLAP, ties by IoU), None if
+    none does. Among equal overlaps a non-target wins: a box the judge cannot tell apart never counts
+    for the method."""
+    scores = [(overlap(box, truth.box), iou(box, truth.box), not truth.is_target, index)
+              for index, truth in enumerate(truth_boxes)]
+    best = max(scores, default=None)
+    if best is None or best[0] < MATCH_MIN_OVERLAP:
+        return None
+    return truth_boxes[best[3]]
+
+
+def unmatched(verdict):
+    """The choice overlapped no true person (a false detection was followed)."""
+    return verdict.identified and verdict.correct is False and verdict.identity == NOBODY
 
 
 def verdicts(record):
@@ -250,7 +287,8 @@ def _top_speed(samples, window_s=0.5):
 
 
 def _identity_switches(judged):
-    identities = [v.identity for v in judged if v.identified and v.identity is not None]
+    """Changes of the chosen true person between consecutive frames that chose one."""
+    identities = [v.identity for v in judged if v.identified and v.identity is not None and v.identity != NOBODY]
     return sum(1 for a, b in zip(identities, identities[1:]) if a != b)
 
 
@@ -283,9 +321,12 @@ def judge_episode(record):
 
     durations = _frame_durations([v.time_s for v in judged_until_end])
     correct = [v for v in judged_until_end if v.correct is True]
-    wrong = [v for v in judged_until_end if v.correct is False]
+    not_target = [v for v in judged_until_end if v.correct is False]
+    wrong = [v for v in not_target if not unmatched(v)]
+    false_detections = [v for v in not_target if unmatched(v)]
     unjudged = [v for v in judged_until_end if v.identified and v.correct is None]
-    wrong_time_s = sum(d for v, d in zip(judged_until_end, durations) if v.correct is False)
+    wrong_time_s = sum(d for v, d in zip(judged_until_end, durations) if v.correct is False and not unmatched(v))
+    unmatched_time_s = sum(d for v, d in zip(judged_until_end, durations) if unmatched(v))
     runs = _wrong_runs(judged_until_end)
     longest_wrong_s = max(runs, default=0.0)
     out_of_view_s = _longest_out_of_view(record, end_s)
@@ -333,12 +374,14 @@ def judge_episode(record):
         'top_speed_mps': _top_speed(samples),
         'frames': frames,
         'tracked_frames': len(correct),
-        'wrong_target_frames': len(wrong),
+        'wrong_target_frames': len(wrong),             # the choice was another true person
+        'unmatched_choice_frames': len(false_detections),   # the choice overlapped nobody (a false detection)
         'unjudged_frames': len(unjudged),
         'tracking_rate': len(correct) / frames if frames else 0.0,
         'fps': frames / travel_time_s if travel_time_s > 0 else 0.0,
         'identity_switches': _identity_switches(judged_until_end),
         'wrong_target_time_fraction': wrong_time_s / travel_time_s if travel_time_s > 0 else 0.0,
+        'unmatched_choice_time_fraction': unmatched_time_s / travel_time_s if travel_time_s > 0 else 0.0,
         'longest_wrong_follow_s': longest_wrong_s,
         'longest_out_of_view_s': out_of_view_s,
         'false_recoveries': int(sum(loss['false_recoveries'] for loss in losses)),

@@ -37,6 +37,9 @@ OVERALL_ROWS = [
     ('tracking_rate', 'Successful tracking rate', '{:.2f}', 'tracking_rate'),
     ('fps', 'FPS', '{:.1f}', 'fps'),
     ('collisions', 'Collisions', '{}', None),
+    ('wrong_target_frames', 'Wrong-target frames (another person chosen)', '{}', None),
+    ('unmatched_choice_frames', 'Unmatched choices (a box overlapping nobody)', '{}', None),
+    ('identity_switches', 'Identity switches', '{}', None),
 ]
 CORNER_ROWS = [
     ('lost_at_s', 'Time when lost (s)', '{:.2f}'),
