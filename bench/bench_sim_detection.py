@@ -16,7 +16,7 @@ fraction (< 0.3, 0.3-0.5, 0.5-0.7, >= 0.7), precision, and the render time per
 frame of both person models go to results/bench/sim_detection.json with the load
 average.
 The well-visible people at 1-6 m (the goal's set) are also counted by library person,
-view, shirt and trousers. Options: --own-clothes-control (the same placements in the
+view, sprite frame, shirt and trousers. Options: --own-clothes-control (the same placements in the
 video's own clothes: what the recolouring costs), --garment-sweep (the shirt's colour
 alone, everything else fixed), --per-person (each library person alone), --video-ceiling (the
 same SSD on the sprites' own pedestrians in vtest.avi, in place and enlarged to the heights the
@@ -41,7 +41,7 @@ sys.path.insert(0, os.path.join(ROOT, 'src'))
 sys.path.insert(0, os.path.join(ROOT, 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
 from person_follower.geometry import iou, match_detections  # noqa: E402
 from person_follower.perception.detector_config import build_ssd_from_config  # noqa: E402
-from person_follower.simulation.camera import STRIDE_PER_HEIGHT, PersonView, Renderer  # noqa: E402
+from person_follower.simulation.camera import MOVING_MPS, STRIDE_PER_HEIGHT, PersonView, Renderer  # noqa: E402
 from person_follower.simulation.lockstep import LockstepRunner  # noqa: E402
 from person_follower.simulation.policies import GroundTruthFollower  # noqa: E402
 from person_follower.simulation.scenario import load_scenario  # noqa: E402
@@ -211,17 +211,22 @@ HEIGHT_BINS_PX = (0, 160, 240, 320, 480)
 
 
 def attributes(library, camera_xy, people, truth_box, width=640, height=480):
-    """Library person, view, shirt and trousers of a true box's person, as the renderer chose them; where
+    """Library person, view, shirt and trousers of a true box's person, as the renderer chose them, and
+    the sprite frame drawn (person/view/frame index, ``standing`` marks the standing frame); where
     the image cuts the box (bottom: a person nearer than about 3.4 m, whose feet are below the image;
     side; none) and its height in pixels (HEIGHT_BINS_PX)."""
     person = next(p for p in people if p.person_id == truth_box.person_id)
     sprite = library.people[person.appearance % len(library)]
     bearing = math.atan2(person.position[1] - camera_xy[1], person.position[0] - camera_xy[0])
+    view = sprite.view_for(person.heading_rad - bearing)
+    moving = person.speed_mps > MOVING_MPS
+    frame = sprite.frame_index(view, person.walked_m, moving, STRIDE_PER_HEIGHT * person.height_m)
     cut = 'side' if truth_box.u_min <= 0 or truth_box.u_max >= width - 1 else (
         'bottom' if truth_box.v_max >= height - 1 else 'none')
     h = truth_box.v_max - truth_box.v_min + 1
     k = max(i for i, lo in enumerate(HEIGHT_BINS_PX[:-1]) if h >= lo)
-    return {'sprite': sprite.person_id, 'view': sprite.view_for(person.heading_rad - bearing),
+    return {'sprite': sprite.person_id, 'view': view,
+            'sprite frame': '%s/%s/%d%s' % (sprite.person_id, view, frame, '' if moving else ' standing'),
             'shirt': colour_name(person.shirt_bgr[::-1]), 'trousers': colour_name(person.trouser_bgr[::-1]),
             'cut by the image': cut, 'height px': '%d-%d' % (HEIGHT_BINS_PX[k], HEIGHT_BINS_PX[k + 1])}
 

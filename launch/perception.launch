@@ -24,13 +24,14 @@
   <arg name="required" default="false" doc="stop the launch when a perception node dies (not with respawn)"/>
   <arg name="respawn" default="false" doc="restart a node that dies (follow.launch and sim.launch set true)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
+  <arg name="identifier" default="true" doc="also start target_identifier (false: the detector alone, as the SSD's perception tests need)"/>
 
   <node pkg="person_follower" type="person_detector" name="person_detector" output="screen" required="$(arg required)"
         respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(find person_follower)/config/person_detector.yaml" command="load"/>
   </node>
 
-  <node pkg="person_follower" type="target_identifier" name="target_identifier" output="screen" required="$(arg required)"
+  <node if="$(arg identifier)" pkg="person_follower" type="target_identifier" name="target_identifier" output="screen" required="$(arg required)"
         respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <rosparam file="$(find person_follower)/config/target_identifier.yaml" command="load"/>
   </node>

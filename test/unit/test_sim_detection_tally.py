@@ -53,6 +53,9 @@ class _Sprite:
     def view_for(self, relative_heading_rad):
         return 'back'
 
+    def frame_index(self, view, walked_m, moving, stride_m):
+        return 4 if moving else 6
+
 
 def test_a_box_is_counted_by_where_the_image_cuts_it_and_its_height():
     from person_follower.simulation.camera import PersonView
@@ -67,6 +70,9 @@ def test_a_box_is_counted_by_where_the_image_cuts_it_and_its_height():
     assert B.attributes(library, (0.0, 0.0), [person], box(300, 150, 380, 479))['cut by the image'] == 'bottom'
     assert B.attributes(library, (0.0, 0.0), [person], box(0, 150, 80, 479))['cut by the image'] == 'side'
     assert B.attributes(library, (0.0, 0.0), [person], box(300, 300, 340, 459))['height px'] == '160-240'
+    assert whole['sprite frame'] == 'p07/back/6 standing'
+    walking = PersonView('a', (3.0, 0.0), 0.22, 1.75, (0, 0, 255), (0, 255, 0), (0, 0, 0), speed_mps=0.8)
+    assert B.attributes(library, (0.0, 0.0), [walking], box(300, 120, 380, 400))['sprite frame'] == 'p07/back/4'
 
 
 def test_the_ceiling_window_enlarges_round_the_person():
