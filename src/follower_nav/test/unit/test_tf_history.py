@@ -45,3 +45,21 @@ def test_a_missing_transform_or_an_empty_buffer_is_not():
     b = tf2_py.BufferCore(rospy.Duration(10.0))
     b.set_transform_static(transform('base_link', 'camera', 0.0), 'static')
     assert not before_history(b.all_frames_as_yaml(), 'camera', 'map', 0.1)
+
+
+def test_tf_errors_cover_a_message_with_an_empty_or_malformed_frame_id():
+    # A LaserScan with header.frame_id '' made move_base's scan callback raise tf2's
+    # InvalidArgumentException (not a Lookup/Connectivity/Extrapolation error) out of the callback on
+    # every malformed scan of fault_inputs; every node's lookups catch TF_ERRORS (tf2_ros.Buffer's
+    # lookups are BufferCore's, which raise the same errors).
+    from follower_nav.ros_tf import TF_ERRORS
+
+    buffer = tf2_py.BufferCore(rospy.Duration(10.0))
+    buffer.set_transform(transform('map', 'laser', 1.0), 'test')
+    caught = []
+    for frame in ('', '/laser', 'nowhere'):
+        try:
+            buffer.lookup_transform_core('map', frame, rospy.Time.from_sec(1.0))
+        except TF_ERRORS as exc:
+            caught.append(type(exc).__name__)
+    assert caught == ['InvalidArgumentException', 'InvalidArgumentException', 'LookupException']
