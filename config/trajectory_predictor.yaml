@@ -48,6 +48,8 @@ belief:                            # -, any: parameters of the belief predictor 
   seed_speed_std_fraction: 0.2     # -, >= 0: spread of the seed's speed, as a fraction of the track's
   random_heading_fraction: 0.02    # -, [0, 1]: particles seeded with any heading (the target turned back)
   stop_fraction: 0.02              # -, [0, 1]: particles that stop walking (the target waits)
+  stop_rate_per_s: 0.0067          # 1/s, >= 0: a walking particle stops at this rate (real pedestrians, ETH/UCY train splits in test/data/eth_ucy: 11 stops of >= 0.8 s in 1644 s of walking; belief_rates.py)
+  dwell_mean_s: 2.7                # s, > 0: ... and stands an exponentially distributed time of this mean, then walks on (the same stops: 27.2 s standing, 10 seen to end, 1 still standing at the track's end)
   standing_speed_mps: 0.15         # m/s, >= 0: a slower track is a standing target: headings anywhere
   walking_speed_mps: 0.8           # m/s, > 0: mean speed at which a standing target may start walking
   max_speed_mps: 3.0               # m/s, > 0: no particle walks faster

@@ -18,6 +18,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 MAPS = os.path.join(ROOT, 'maps')
 TUNING_MAPS = os.path.join(ROOT, 'test', 'data', 'recovery', 'maps')
 QUIET = dict(heading_diffusion_rad=0.0, speed_diffusion_mps=0.0, random_heading_fraction=0.0, stop_fraction=0.0,
+             stop_rate_per_s=0.0,
              seed_position_std_m=0.0, seed_heading_std_rad=0.0, seed_speed_std_fraction=0.0)
 
 
@@ -751,3 +752,55 @@ def test_the_same_belief_asked_again_gives_the_same_viewpoints(t_junction):
     state = predictor.belief.rng.bit_generator.state
     predictor.belief.forecast(np.arange(0.0, 4.0, 0.5) + t)
     assert predictor.belief.rng.bit_generator.state == state
+
+
+# ---------------------------------------------------------------- issue 12 item 4: walkers stop and stand a while
+def long_corridor():
+    """A 1.6 m wide corridor along x (y in [0.5, 2.1], x in [0.5, 20.5]), closed at both ends."""
+    data = np.full((100, 420), OCCUPIED, dtype=np.int8)
+    data[10:42, 10:410] = FREE
+    return OccupancyMap(data, 0.05, (0.0, 0.0, 0.0))
+
+
+def test_a_walker_that_stops_stands_out_its_dwell_then_walks_on():
+    # No walls, no noise: at stop_rate_per_s 0.5, after 1 s about 1 - exp(-0.5) = 39 % have stopped; all of
+    # those stand still (speed 0) and, with dwell_mean_s 0.5, nearly all walk on within 3 s at their own speed.
+    params = BeliefParams.from_dict(dict(QUIET, num_particles=4000, stop_rate_per_s=0.5, dwell_mean_s=0.5))
+    belief = TargetBelief(params, None, np.random.default_rng(0))
+    belief.seed(*straight_walk((0.0, 0.0), (1.0, 0.0), samples=11))
+    belief.advance(belief.time_s + 1.0)
+    standing = belief.dwell_left > 0
+    assert 0.05 < np.mean(standing) < 0.39                   # some stopped and already walk on again
+    assert np.all(belief.speed[standing] == 0.0) and np.all(belief.walk_speed[standing] == 0.0)
+    params = BeliefParams.from_dict(dict(QUIET, num_particles=4000, stop_rate_per_s=0.0, dwell_mean_s=0.5))
+    belief = TargetBelief(params, None, np.random.default_rng(0))
+    belief.seed(*straight_walk((0.0, 0.0), (1.0, 0.0), samples=11))
+    belief.dwell_left[:1000], belief.walk_speed[:1000], belief.speed[:1000] = 0.5, 0.0, 0.0
+    belief.resume_speed[:1000] = 1.0
+    belief.advance(belief.time_s + 4.0)
+    assert np.mean(belief.dwell_left[:1000] > 0) < 0.01
+    assert np.mean(belief.walk_speed[:1000] == 1.0) > 0.99
+    assert BeliefParams().stop_rate_per_s == 0.0067 and BeliefParams().dwell_mean_s == 2.7   # belief_rates.py
+
+
+def test_a_stopped_target_keeps_mass_where_it_stopped():
+    # Lost walking east at 1 m/s at x = 4 in a long corridor; it stops at x = 9. The camera looks back west
+    # along the corridor from x = 17.5 and sees x 10.5 .. 17 empty, frame after frame, for 12 s: the way on.
+    # Walkers that stop now and then (the default rates, from ETH/UCY) keep more of the belief where the target
+    # stands than walkers that never stop between the seed and a wall (before: 0.24 within 1 m of it).
+    occupancy_map = long_corridor()
+    times, positions = straight_walk((3.0, 1.3), (1.0, 0.0), samples=11)
+    near = {}
+    for rate in (0.0, BeliefParams().stop_rate_per_s):
+        params = BeliefParams.from_dict(dict(stop_rate_per_s=rate))
+        space = WalkableSpace(occupancy_map, params.body_clearance_m, params.opening_range_m)
+        belief = TargetBelief(params, space, np.random.default_rng(0))
+        belief.seed(times, positions)
+        t = times[-1]
+        for _ in range(120):
+            t += 0.1
+            belief.observe_unseen(CameraView(t, (17.5, 1.3), math.pi, np.linspace(-0.5, 0.5, 21), np.full(21, np.inf)))
+        near[rate] = float(np.sum(belief.weights[np.abs(belief.xy[:, 0] - 9.0) < 1.0]))
+        assert not belief.exhausted
+    assert near[0.0] < 0.27
+    assert near[BeliefParams().stop_rate_per_s] > 0.3

@@ -13,8 +13,10 @@ does not show it says where it is not (negative information).
    removed (people walk along corridors and round corners; head-on it slides either
    way, so a T-junction splits), and a step into a wall slides along it or stays. As
    a side opening (a doorway, a branch) appears beside it, a particle turns into it
-   with probability ``branch_probability``. Without a map (an open scene) this is a
-   constant-velocity walk with a diffusing heading.
+   with probability ``branch_probability``. A walking particle stops at the rate
+   ``stop_rate_per_s`` and stands an exponentially distributed time of mean ``dwell_mean_s``
+   before it walks on (how often and how long the ETH/UCY walkers stand: belief_rates.py).
+   Without a map (an open scene) this is a constant-velocity walk with a diffusing heading.
 3. **Negative information** (``TargetBelief.observe_unseen``): a CameraView is what
    one frame saw: for each image column the depth of the first surface (from the
    depth image: walls and other people both occlude). A particle inside the field of
@@ -61,6 +63,8 @@ class BeliefParams:
     seed_speed_std_fraction: float = parameter(0.2, '-', NON_NEGATIVE)
     random_heading_fraction: float = parameter(0.02, '-', UNIT)
     stop_fraction: float = parameter(0.02, '-', UNIT)
+    stop_rate_per_s: float = parameter(0.0067, '1/s', NON_NEGATIVE)
+    dwell_mean_s: float = parameter(2.7, 's', POSITIVE)
     standing_speed_mps: float = parameter(0.15, 'm/s', NON_NEGATIVE)
     walking_speed_mps: float = parameter(0.8, 'm/s', POSITIVE)
     max_speed_mps: float = parameter(3.0, 'm/s', POSITIVE)
@@ -128,12 +132,14 @@ class BeliefParams:
                      'forecast_step_s',
                      'robot_speed_mps', 'robot_turn_radps', 'graph_resolution_m', 'candidate_spacing_m',
                      'max_travel_m', 'bin_cell_m', 'camera_fov_rad', 'viewpoint_overhead_s',
-                     'near_last_seen_radius_m', 'walking_speed_mps', 'release_distance_m', 'person_height_max_m'):
+                     'near_last_seen_radius_m', 'walking_speed_mps', 'dwell_mean_s', 'release_distance_m',
+                     'person_height_max_m'):
             need(name, getattr(self, name) > 0, '> 0')
         for name in ('seed_position_std_m', 'seed_heading_std_rad', 'seed_speed_std_fraction',
                      'heading_diffusion_rad', 'speed_diffusion_mps', 'body_clearance_m', 'fov_margin_rad',
                      'occlusion_margin_m', 'min_range_m', 'robot_clearance_m', 'viewpoint_clearance_m',
-                     'standing_speed_mps', 'opening_lookback_m', 'unidentified_person_radius_m', 'loss_settle_s',
+                     'standing_speed_mps', 'stop_rate_per_s', 'opening_lookback_m', 'unidentified_person_radius_m',
+                     'loss_settle_s',
                      'seed', 'person_half_width_m', 'max_reseeds', 'reidentify_legs_height_m', 'reseed_heading_std_rad',
                      'reseed_speed_std_fraction'):
             need(name, getattr(self, name) >= 0, '>= 0')
@@ -463,6 +469,8 @@ class TargetBelief:
         self.heading = np.zeros(n)
         self.speed = np.zeros(n)
         self.walk_speed = np.zeros(n)
+        self.dwell_left = np.zeros(n)       # s: > 0 while a particle stands out a dwell (then walks on)
+        self.resume_speed = np.zeros(n)     # m/s: the walking speed it walks on at after the dwell
         self.weights = np.full(n, 1.0 / n)
         self.left_open = np.zeros(n, dtype=bool)
         self.right_open = np.zeros(n, dtype=bool)
@@ -509,6 +517,7 @@ class TargetBelief:
         self.walk_speed[stopping] = 0.0
         self.walk_speed = np.clip(self.walk_speed, 0.0, p.max_speed_mps)
         self.speed = np.clip(self.speed, 0.0, p.max_speed_mps)
+        self.dwell_left, self.resume_speed = np.zeros(n), np.zeros(n)
         self.weights = np.full(n, 1.0 / n)
         self._reset_openings(p.opening_lookback_m)
 
@@ -542,6 +551,7 @@ class TargetBelief:
                              p.max_speed_mps)
         stop_at = np.where(rng.random(n) < p.reseed_stop_fraction, rng.uniform(0.0, elapsed_s, n), np.inf)
         self.xy, self.heading, self.walk_speed, self.speed = xy, heading, walk_speed, walk_speed.copy()
+        self.dwell_left, self.resume_speed = np.zeros(n), np.zeros(n)
         self._reset_openings(p.opening_lookback_m)
         steps = int(math.ceil(elapsed_s / p.step_s - 1e-9))
         t = 0.0
@@ -552,6 +562,7 @@ class TargetBelief:
             stopped = stop_at <= t
             self.speed[stopped] = 0.0
             self.walk_speed[stopped] = 0.0
+            self.dwell_left[stopped] = 0.0      # these stay (the re-seed's own stops)
         self.time_s = time_s
         self.weights = np.full(n, 1.0 / n)
         self.log_evidence = 0.0
@@ -596,13 +607,14 @@ class TargetBelief:
 
     def _step(self, dt):
         self._walk(self.xy, self.heading, self.speed, self.walk_speed, self.left_open, self.right_open, dt,
-                   self.rng)
+                   self.rng, self.dwell_left, self.resume_speed)
 
-    def _walk(self, xy, heading, speed, walk_speed, left_open, right_open, dt, rng):
+    def _walk(self, xy, heading, speed, walk_speed, left_open, right_open, dt, rng, dwell_left, resume_speed):
         """One step of the walk on the given state arrays, in place."""
         p = self.params
         n = xy.shape[0]
         sqrt_dt = math.sqrt(dt)
+        self._stop_and_dwell(speed, walk_speed, dwell_left, resume_speed, dt, rng)
         heading += rng.normal(0.0, p.heading_diffusion_rad * sqrt_dt, n)
         speed += (walk_speed - speed) * min(1.0, dt / p.speed_relaxation_s) \
             + rng.normal(0.0, p.speed_diffusion_mps * sqrt_dt, n) * (walk_speed > 0)
@@ -670,6 +682,31 @@ class TargetBelief:
                 heading[turns] += math.pi + rng.normal(0.0, 0.5, turns.size)
         xy[:] = target
 
+    def _stop_and_dwell(self, speed, walk_speed, dwell_left, resume_speed, dt, rng):
+        """Walkers stop at stop_rate_per_s and stand a drawn dwell (exponential, mean dwell_mean_s), then walk
+        on at their own walking speed. Stops for good (a dead end, the seed's stop_fraction) have no dwell.
+
+        Pedestrians stand now and then (ETH/UCY: 11 stops in 1644 s of walking, 0.0067 per s; exponential
+        mean standing time 2.7 s, 10 of them seen to end; belief_rates.py). Without it only the seed's 2 %
+        stopped, at the last position: a target that stopped a few metres on, out of view, kept almost no
+        mass where it stood once the camera had seen the way on empty (fresh14_hall_behind_pillar episode 4)."""
+        p = self.params
+        standing = dwell_left > 0
+        if np.any(standing):
+            dwell_left[standing] -= dt
+            resumed = standing & (dwell_left <= 0)
+            walk_speed[resumed] = resume_speed[resumed]
+            dwell_left[resumed] = 0.0
+        if p.stop_rate_per_s <= 0:
+            return
+        stops = (dwell_left <= 0) & (walk_speed > 0) & (rng.random(speed.size) < -math.expm1(-p.stop_rate_per_s * dt))
+        count = int(np.count_nonzero(stops))
+        if count:
+            resume_speed[stops] = walk_speed[stops]
+            walk_speed[stops] = 0.0
+            speed[stops] = 0.0
+            dwell_left[stops] = rng.exponential(p.dwell_mean_s, count)
+
     # -- negative information -----------------------------------------------------
     def observe_unseen(self, view: CameraView):
         """A frame at view.stamp_s without the target: walk on to it, then thin what it saw.
@@ -724,6 +761,8 @@ class TargetBelief:
         self.heading = self.heading[index] + self.rng.normal(0.0, 0.05, n)
         self.speed = self.speed[index]
         self.walk_speed = self.walk_speed[index]
+        self.dwell_left = self.dwell_left[index]
+        self.resume_speed = self.resume_speed[index]
         self.left_open = self.left_open[index]
         self.right_open = self.right_open[index]
         self.weights = np.full(n, 1.0 / n)
@@ -751,6 +790,7 @@ class TargetBelief:
         heading = self.heading[index].copy()
         speed = self.speed[index].copy()
         walk_speed = self.walk_speed[index].copy()
+        dwell_left, resume_speed = self.dwell_left[index].copy(), self.resume_speed[index].copy()
         left, right = self.left_open[index].copy(), self.right_open[index].copy()
         out = np.zeros((times_s.size, count, 2))
         t = self.time_s
@@ -760,7 +800,7 @@ class TargetBelief:
                 steps = max(1, int(math.ceil(total / self.params.forecast_step_s - 1e-9)))
                 dt = total / steps
                 for _ in range(steps):
-                    self._walk(xy, heading, speed, walk_speed, left, right, dt, rng)
+                    self._walk(xy, heading, speed, walk_speed, left, right, dt, rng, dwell_left, resume_speed)
                 t = target_s
             out[i] = xy
         return out
