@@ -87,8 +87,6 @@ belief:                            # -, any: parameters of the belief predictor 
   robot_turn_radps: 0.8            # rad/s, > 0: the robot's turn rate, for the time to look the right way
   robot_clearance_m: 0.35          # m, >= 0: routes to the viewpoints keep this far from walls
   viewpoint_clearance_m: 0.5       # m, >= 0: a viewpoint keeps this far from walls (where the planner can take the robot)
-  viewpoint_person_clearance_m: 0.8   # m, >= 0: ... and this far from a person the latest frames showed and did not take for the target (the robot's 0.35 m, a person's 0.25 m and the 0.2 m arm's length at which the safety layer stops translation: nearer, it is never reached; 0: no such limit)
-  people_memory_s: 2.0             # s, >= 0: ... those frames: the last this many seconds
   graph_resolution_m: 0.2          # m, > 0: cell of the free-space graph the routes are found on
   candidate_spacing_m: 0.75        # m, > 0: spacing of the lattice of candidate viewpoints
   bin_cell_m: 0.5                  # m, > 0: the particles are counted by patches of floor this size for the viewpoints

@@ -804,28 +804,3 @@ def test_a_stopped_target_keeps_mass_where_it_stopped():
         assert not belief.exhausted
     assert near[0.0] < 0.27
     assert near[BeliefParams().stop_rate_per_s] > 0.3
-
-
-def test_no_viewpoint_where_a_person_stands(t_junction):
-    # fresh14_hall_behind_pillar episode 3: the robot was sent five times in 14 s to a viewpoint 0.46 m from the
-    # standing target, which it did not recognise that near; the safety layer stops it at arm's length of a
-    # person, so it never got there. A viewpoint within viewpoint_person_clearance_m of a person the frames showed
-    # is no viewpoint; the next best is taken.
-    params = BeliefParams()
-    planner = ViewpointPlanner(params, t_junction)
-    rng = np.random.default_rng(0)
-    snapshots_s = np.arange(0.0, 10.01, 0.5)
-    mass_xy = np.column_stack([rng.uniform(10.4, 11.6, 400), rng.uniform(4.0, 8.0, 400)])    # up the left branch
-    snapshots = np.repeat(mass_xy[None], len(snapshots_s), axis=0)
-    free, _ = planner.choose(np.array([6.0, 0.0]), 0.0, 0.0, snapshots_s, snapshots)
-    person = free.xy + np.array([0.3, 0.3])
-    best, ranked = planner.choose(np.array([6.0, 0.0]), 0.0, 0.0, snapshots_s, snapshots, people_xy=person[None])
-    assert best is not None and math.dist(best.xy, free.xy) > 0.5
-    assert all(math.dist(v.xy, person) >= params.viewpoint_person_clearance_m for v in ranked if v.travel_s > 0)
-    assert best.mass > 0.5                                      # still looking up the branch, from beside them
-    # The predictor remembers the people of the last people_memory_s of frames, not older.
-    predictor = BeliefPredictor(belief=dict(num_particles=200))
-    for stamp, xy in ((0.0, [[1.0, 2.0]]), (1.5, [[3.0, 4.0]]), (2.5, ())):
-        predictor.observe_unseen(CameraView(stamp, (0.0, 0.0), 0.0, np.linspace(-0.5, 0.5, 5), np.full(5, np.inf),
-                                            people_xy=np.asarray(xy, dtype=float).reshape(-1, 2)))
-    assert predictor.people_seen(2.5).tolist() == [[3.0, 4.0]]

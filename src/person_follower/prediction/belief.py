@@ -103,8 +103,6 @@ class BeliefParams:
     robot_turn_radps: float = parameter(0.8, 'rad/s', POSITIVE)
     robot_clearance_m: float = parameter(0.35, 'm', NON_NEGATIVE)
     viewpoint_clearance_m: float = parameter(0.5, 'm', NON_NEGATIVE)
-    viewpoint_person_clearance_m: float = parameter(0.8, 'm', NON_NEGATIVE)
-    people_memory_s: float = parameter(2.0, 's', NON_NEGATIVE)
     graph_resolution_m: float = parameter(0.2, 'm', POSITIVE)
     candidate_spacing_m: float = parameter(0.75, 'm', POSITIVE)
     bin_cell_m: float = parameter(0.5, 'm', POSITIVE)
@@ -140,8 +138,7 @@ class BeliefParams:
         for name in ('seed_position_std_m', 'seed_heading_std_rad', 'seed_speed_std_fraction',
                      'heading_diffusion_rad', 'speed_diffusion_mps', 'body_clearance_m', 'fov_margin_rad',
                      'occlusion_margin_m', 'min_range_m', 'robot_clearance_m', 'viewpoint_clearance_m',
-                     'standing_speed_mps', 'stop_rate_per_s', 'opening_lookback_m', 'viewpoint_person_clearance_m',
-                     'people_memory_s', 'unidentified_person_radius_m',
+                     'standing_speed_mps', 'stop_rate_per_s', 'opening_lookback_m', 'unidentified_person_radius_m',
                      'loss_settle_s',
                      'seed', 'person_half_width_m', 'max_reseeds', 'reidentify_legs_height_m', 'reseed_heading_std_rad',
                      'reseed_speed_std_fraction'):
@@ -881,7 +878,6 @@ class BeliefPredictor:
         self.ranked: List[Viewpoint] = []
         self.last_interval_s = 0.1
         self.occupancy_map = None
-        self._people_seen = []           # [(stamp_s, (p, 2) people the frame showed, not taken for the target)]
 
     # -- caches ----------------------------------------------------------------------
     def space(self, occupancy_map):
@@ -992,21 +988,9 @@ class BeliefPredictor:
         """One camera frame without the target; returns the mass it saw (0 with no belief)."""
         self.robot_pose = (float(view.origin_xy[0]), float(view.origin_xy[1]), float(view.yaw_rad))
         self.last_view = view
-        self._remember_people(view)
         if self.belief is None or view.stamp_s < self.belief.time_s:
             return 0.0
         return self.belief.observe_unseen(view)
-
-    def _remember_people(self, view):
-        keep_s = self.params.people_memory_s
-        self._people_seen = [(t, xy) for t, xy in self._people_seen if view.stamp_s - keep_s <= t <= view.stamp_s]
-        if view.people_xy.size:
-            self._people_seen.append((float(view.stamp_s), view.people_xy.copy()))
-
-    def people_seen(self, now_s):
-        """(p, 2) where the frames of the last people_memory_s showed people not taken for the target."""
-        recent = [xy for t, xy in self._people_seen if t >= now_s - self.params.people_memory_s]
-        return np.vstack(recent) if recent else np.zeros((0, 2))
 
     def set_robot_pose(self, x_m, y_m, yaw_rad):
         self.robot_pose = (float(x_m), float(y_m), float(yaw_rad))
@@ -1053,7 +1037,7 @@ class BeliefPredictor:
                 current = None
             near_m = self.last_view.reidentify_near_m(p) if self.last_view is not None else None
             viewpoint, ranked = planner.choose(np.array([x, y]), yaw, belief.time_s, snapshots_s, snapshots,
-                                               view, current, near_m, people_xy=self.people_seen(belief.time_s))
+                                               view, current, near_m)
             # Is the target most likely still near the LOP by the time the robot gets there?
             lop_m = math.dist((x, y), belief.last_seen_xy)
             lop_travel_s = lop_m / p.robot_speed_mps

@@ -162,8 +162,7 @@ class ViewpointPlanner:
         return view.seen(self.bins_xy, self.params)
 
     # -- the choice --------------------------------------------------------------------
-    def choose(self, robot_xy, robot_yaw, now_s, snapshots_s, snapshots, view=None, current=None, near_m=None,
-               people_xy=None):
+    def choose(self, robot_xy, robot_yaw, now_s, snapshots_s, snapshots, view=None, current=None, near_m=None):
         """(best Viewpoint or None, ranked [Viewpoint] best first, up to 8).
 
         snapshots (T, M, 2): the belief forecast to the times snapshots_s (ascending,
@@ -171,12 +170,6 @@ class ViewpointPlanner:
         mass a viewpoint does not get credit for. current: the viewpoint being driven to.
         near_m: the camera's near limit of re-identification (belief.CameraView.reidentify_near_m; min_range_m
         when None): a viewpoint gets no credit for the floor nearer than that.
-        people_xy (p, 2): where the latest frames showed people not taken for the target (bystanders, or the
-        target unrecognised): no viewpoint within viewpoint_person_clearance_m of one. The routes are the
-        empty map's; a place where someone stands is not (the robot stops at arm's length of a person,
-        and move_base does not get there: fresh14_hall_behind_pillar episode 3 sent the robot five times in
-        14 s to a viewpoint 0.46 m from the standing, unrecognised target; fresh13_office_stop_inside_door
-        episode 1 to one 0.53 m from a bystander, where move_base stopped).
         """
         p = self.params
         near_m = p.min_range_m if near_m is None else max(p.min_range_m, float(near_m))
@@ -192,11 +185,6 @@ class ViewpointPlanner:
         travel_m = np.full(len(node), np.inf)
         travel_m[reachable] = distances[node[reachable]]
         reachable &= np.isfinite(travel_m)
-        people_xy = np.zeros((0, 2)) if people_xy is None else np.asarray(people_xy, dtype=float).reshape(-1, 2)
-        if people_xy.size and p.viewpoint_person_clearance_m > 0:
-            gap = np.hypot(self.candidates_xy[:, None, 0] - people_xy[None, :, 0],
-                           self.candidates_xy[:, None, 1] - people_xy[None, :, 1])
-            reachable &= ~np.any(gap < p.viewpoint_person_clearance_m, axis=1)
         if not reachable.any():
             return None, []
         travel_s = travel_m / p.robot_speed_mps
