@@ -16,6 +16,7 @@ lost_timeout_s: 1.0                # s, > 0: no people message for this long whi
 predict_on_loss: true              # -, {true, false}: predict and publish automatically when the target is lost
 depth_topic: /camera/depth_registered/image_raw    # -, any: belief model: depth image (16UC1 mm or 32FC1 m) whose frames without the target thin the belief ('' = none)
 camera_info_topic: /camera/depth_registered/camera_info   # -, any: belief model: intrinsics of the depth image
+scan_topic: /scan                                  # -, any: belief model: sensor_msgs/LaserScan whose beams, going on past a place while the target is lost, thin the belief there ('' = none)
 base_frame: base_link              # -, any: belief model: robot frame, for the viewpoints when no depth frame gave the camera's pose
 view_band_rows: 10                 # px, [0, 240]: belief model: the depth image's rows cy +- this give each column's first surface
 view_column_step: 4                # px, [1, 64]: belief model: every this many depth image columns are used
@@ -69,6 +70,11 @@ belief:                            # -, any: parameters of the belief predictor 
   person_half_width_m: 0.25        # m, >= 0: half a person's body width: a person not whole inside the image's columns is not counted as seen
   occlusion_margin_m: 0.1          # m, >= 0: a person must stand this far in front of the surface a column saw
   unidentified_person_radius_m: 0.6   # m, >= 0: round a person the frame showed but the identifier did not take for the target (perhaps the target, unrecognised), the frame refutes nothing
+  scan_detection_probability: 0.9  # -, [0, 1]: a person where the laser's beams went on past would have returned them with this chance (the weight there drops by it each scan; 0: the scan is not used)
+  scan_person_radius_m: 0.2        # m, > 0: radius of a person's body at the laser's height: the beams across it must all have gone on past its near side
+  scan_margin_m: 0.1               # m, >= 0: ... by at least this much (range noise, a body not round)
+  scan_range_m: 6.0                # m, > 0: the scan thins the belief only this near the laser (and within the laser's own range)
+  scan_wait_s: 0.3                 # s, >= 0: a scan waits up to this long for the camera frames of its time before it thins the belief (the belief walks forward only)
   min_range_m: 0.5                 # m, >= 0: the camera finds people from this depth
   max_range_m: 7.0                 # m, > min_range_m: ... up to this depth
   resample_fraction: 0.5           # -, [0, 1]: resample when the effective sample size falls below this fraction

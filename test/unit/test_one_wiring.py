@@ -134,6 +134,7 @@ ROUTES = {
         {'base_frame': 'no tf', 'frame_id': 'the frame of its messages', 'tf_timeout_s': 'no tf',
          'depth_topic': 'the runner hands each depth frame to view_from_camera itself: no topics',
          'camera_info_topic': 'as depth_topic: the intrinsics come with the frame',
+         'scan_topic': 'the runner hands each scan to scan_view itself, with the pose it steps the controller on',
          'frame_match_tolerance_s': "pairs the identifier's verdict and the depth frame by stamp; the runner "
                                     'has both of one frame together',
          'particles_rate_hz': 'publishing rate of ~particles: nothing to publish',

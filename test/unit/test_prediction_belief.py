@@ -8,7 +8,7 @@ import yaml
 
 from follower_nav.map_io import FREE, OCCUPIED, OccupancyMap, load_map
 from person_follower.prediction import make_predictor
-from person_follower.prediction.belief import (BeliefParams, BeliefPredictor, CameraView, TargetBelief,
+from person_follower.prediction.belief import (BeliefParams, BeliefPredictor, CameraView, ScanView, TargetBelief,
                                                WalkableSpace, identification_near_m, legs_near_m, seed_heading,
                                                track_velocity, view_from_camera, view_from_depth_image)
 from person_follower.prediction.online import online_predictor_from_config
@@ -804,3 +804,83 @@ def test_a_stopped_target_keeps_mass_where_it_stopped():
         assert not belief.exhausted
     assert near[0.0] < 0.27
     assert near[BeliefParams().stop_rate_per_s] > 0.3
+
+
+# ---------------------------------------------------------------------------------- the laser
+def laser_scan(occupancy_map, origin_xy, yaw_rad, people=(), beams=360, range_max_m=8.0, stamp_s=0.0):
+    """A ScanView as the simulator's laser returns it: the map's walls and people as circles of 0.25 m."""
+    from person_follower.simulation.raycast import GridRayCaster, cast_circles
+    angles = -math.pi + np.arange(beams) * (2.0 * math.pi / beams)
+    caster = GridRayCaster(~occupancy_map.free_mask(), occupancy_map.resolution,
+                           (occupancy_map.origin_x, occupancy_map.origin_y), range_max_m + 1.0)
+    ranges, _ = caster.cast(np.asarray(origin_xy, dtype=float), yaw_rad + angles, range_max_m)
+    if people:
+        bodies, _ = cast_circles(origin_xy, yaw_rad + angles, [np.asarray(p, dtype=float) for p in people],
+                                 [0.25] * len(people))
+        ranges = np.minimum(ranges, bodies)
+    return ScanView(stamp_s, tuple(origin_xy), yaw_rad, float(angles[0]), 2.0 * math.pi / beams, ranges, 0.15,
+                    range_max_m)
+
+
+def test_the_scan_clears_where_its_beams_went_on_past():
+    # The laser at the origin; nothing within 8 m but a person (radius 0.25 m) 2 m ahead: its near side returns
+    # the beams within +-7 deg at 1.75 m.
+    angles = -math.pi + np.arange(360) * (2.0 * math.pi / 360)
+    from person_follower.simulation.raycast import cast_circles
+    ranges, _ = cast_circles((0.0, 0.0), angles, [np.array([2.0, 0.0])], [0.25])
+    scan = ScanView(0.0, (0.0, 0.0), 0.0, float(angles[0]), 2.0 * math.pi / 360, ranges, 0.15, 8.0)
+    params = BeliefParams()          # body 0.2 m, margin 0.1 m, up to 6 m
+    points = np.array([
+        [1.0, 0.0],      # in front of the person: a person there would have returned those beams
+        [2.0, 0.0],      # where the person stands
+        [2.6, 0.0],      # behind them
+        [2.0, 0.3],      # beside them: some of the beams across a body there stopped at the person
+        [0.0, 3.0],      # in the open
+        [-4.0, -4.0],    # 5.7 m behind the laser, open
+        [0.2, 0.0],      # in the robot (0.35 m + the body 0.2 m round the laser): nobody stands there
+        [6.5, 3.0],      # beyond scan_range_m
+    ])
+    assert scan.clears(points, params).tolist() == [True, False, False, False, True, True, True, False]
+    # Behind a wall nothing is cleared; just in front of it, yes (a person there would have hidden the wall).
+    walls = ScanView(0.0, (0.0, 0.0), 0.0, float(angles[0]), 2.0 * math.pi / 360, np.full(360, 3.0), 0.15, 8.0)
+    assert walls.clears(np.array([[0.0, 3.3], [0.0, 2.7]]), params).tolist() == [False, True]
+    with pytest.raises(ValueError):
+        ScanView(0.0, (0.0, float('nan')), 0.0, -math.pi, 0.1, np.ones(10))
+
+
+def test_a_target_standing_too_near_for_the_camera_is_looked_at_from_where_it_is_identified():
+    # fresh14_hall_behind_pillar episode 3 (seed 1, session 15): the target stopped at (16.3, 0.3), just east of
+    # the pillar; the robot stood 0.5-1.2 m from it, too near for the camera (its head out of the image: not
+    # among the frame's people), and was sent five times in 14 s to the viewpoint (16.62, 0.62), 0.46 m from the
+    # target, for the mass the frames could not clear. The laser sees the target there and the hall round it
+    # empty: the belief gathers on it, and the viewpoint looks at it from where it can be re-identified.
+    hall = load_map(os.path.join(MAPS, 'fresh14_pillar_hall.yaml'))
+    target = np.array([16.3, 0.3])
+    robot, yaw = np.array([16.3, 1.5]), -0.6
+    times, positions = straight_walk((14.5, 1.6), (1.0, 0.0), samples=15)    # lost walking east past the pillar
+    limit = None
+    near = {}
+    for use_scan in (False, True):
+        predictor = BeliefPredictor(num_predicted=20, belief=dict(seed=2))
+        predictor.prepare(hall)
+        assert predictor.start(times, positions, hall)
+        t = times[-1]
+        for k in range(30):            # 3 s: the camera at 10 Hz, the laser at 10 Hz
+            t += 0.1
+            if use_scan:
+                predictor.observe_scan(laser_scan(hall, robot, yaw, people=[target], stamp_s=t))
+            bearings = np.linspace(-0.5, 0.5, 41)
+            depths = np.where(np.abs(bearings - math.atan2(*(target - robot)[::-1]) + yaw) < 0.2, 1.0, np.inf)
+            view = CameraView(t, tuple(robot), yaw, bearings, depths, fy_px=FY_PX, cy_px=CY_PX,
+                              camera_height_m=CAMERA_HEIGHT_M, image_height_px=IMAGE_HEIGHT_PX)
+            predictor.observe_unseen(view)
+            limit = view.reidentify_near_m(predictor.params)
+        predictor.set_robot_pose(robot[0], robot[1], yaw)
+        result = predictor.online_result(t)
+        near[use_scan] = predictor.belief.mass_near(target, 0.6)
+        assert result.success and result.goal is not None, result.reason
+        if use_scan:
+            assert math.dist(result.goal, target) >= limit - 0.1, (result.goal, result.reason)
+            look = math.atan2(target[1] - result.goal[1], target[0] - result.goal[0])
+            assert abs(math.remainder(look - result.goal_yaw_rad, 2.0 * math.pi)) < 0.5, result.reason
+    assert near[True] > 0.5 and near[True] > 2.0 * near[False], near

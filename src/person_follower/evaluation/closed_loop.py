@@ -54,7 +54,7 @@ from person_follower.perception.detector_flow import NewestFrameDetection
 from person_follower.perception.identification_config import identification_from_config
 from person_follower.perception.identifier import controller_gates
 from person_follower.perception.position import CameraIntrinsics, optical_frame_in_map
-from person_follower.prediction.belief import view_from_camera
+from person_follower.prediction.belief import scan_view, view_from_camera
 from person_follower.prediction.belief_cache import BeliefPredictionCache
 from person_follower.prediction.online import (online_predictor_from_params, to_control_prediction,
                                                trajectory_predictor_params)
@@ -375,6 +375,12 @@ class FollowerPipeline(Policy):
             self.scan = Scan(t, observation.scan, float(lidar.angles()[0]), 2.0 * math.pi / lidar.beams,
                              lidar.range_min_m, lidar.range_max_m, lidar.x_offset_m)
             self.update_costmap(pose)
+            if self.online.keeps_belief:     # as nodes/trajectory_predictor's on_scan: the laser's pose in the map
+                x, y, yaw = pose[:3]
+                s = self.scan
+                self.online.observe_scan(scan_view(
+                    t, s.ranges_m, s.angle_min_rad, s.angle_increment_rad, s.range_min_m, s.range_max_m,
+                    (x + s.origin_x_m * math.cos(yaw), y + s.origin_x_m * math.sin(yaw), yaw)))
         new_frame = observation.image is not None
         if new_frame:
             if isinstance(self.detector, GroundTruthDetector):

@@ -84,6 +84,11 @@ class BeliefParams:
     person_half_width_m: float = parameter(0.25, 'm', NON_NEGATIVE)
     occlusion_margin_m: float = parameter(0.1, 'm', NON_NEGATIVE)
     unidentified_person_radius_m: float = parameter(0.6, 'm', NON_NEGATIVE)
+    scan_detection_probability: float = parameter(0.9, '-', UNIT)
+    scan_person_radius_m: float = parameter(0.2, 'm', POSITIVE)
+    scan_margin_m: float = parameter(0.1, 'm', NON_NEGATIVE)
+    scan_range_m: float = parameter(6.0, 'm', POSITIVE)
+    scan_wait_s: float = parameter(0.3, 's', NON_NEGATIVE)
     min_range_m: float = parameter(0.5, 'm', NON_NEGATIVE)
     max_range_m: float = parameter(7.0, 'm', POSITIVE, '> min_range_m')
     resample_fraction: float = parameter(0.5, '-', UNIT)
@@ -133,7 +138,7 @@ class BeliefParams:
                      'robot_speed_mps', 'robot_turn_radps', 'graph_resolution_m', 'candidate_spacing_m',
                      'max_travel_m', 'bin_cell_m', 'camera_fov_rad', 'viewpoint_overhead_s',
                      'near_last_seen_radius_m', 'walking_speed_mps', 'dwell_mean_s', 'release_distance_m',
-                     'person_height_max_m'):
+                     'person_height_max_m', 'scan_person_radius_m', 'scan_range_m'):
             need(name, getattr(self, name) > 0, '> 0')
         for name in ('seed_position_std_m', 'seed_heading_std_rad', 'seed_speed_std_fraction',
                      'heading_diffusion_rad', 'speed_diffusion_mps', 'body_clearance_m', 'fov_margin_rad',
@@ -141,11 +146,11 @@ class BeliefParams:
                      'standing_speed_mps', 'stop_rate_per_s', 'opening_lookback_m', 'unidentified_person_radius_m',
                      'loss_settle_s',
                      'seed', 'person_half_width_m', 'max_reseeds', 'reidentify_legs_height_m', 'reseed_heading_std_rad',
-                     'reseed_speed_std_fraction'):
+                     'reseed_speed_std_fraction', 'scan_margin_m', 'scan_wait_s'):
             need(name, getattr(self, name) >= 0, '>= 0')
         for name in ('random_heading_fraction', 'stop_fraction', 'branch_probability', 'detection_probability',
                      'resample_fraction', 'exhausted_evidence', 'dead_end_stop_probability',
-                     'reseed_any_heading_fraction', 'reseed_stop_fraction'):
+                     'reseed_any_heading_fraction', 'reseed_stop_fraction', 'scan_detection_probability'):
             need(name, 0.0 <= getattr(self, name) <= 1.0, 'in [0, 1]')
         need('random_heading_fraction', self.random_heading_fraction + self.stop_fraction <= 1.0,
              'such that random_heading_fraction + stop_fraction <= 1')
@@ -449,6 +454,80 @@ def view_from_camera(stamp_s, depth_m, fx, cx, cy, translation, quaternion_xyzw,
                                  people_xy, fy=fy, camera_height_m=height_m)
 
 
+@dataclass
+class ScanView:
+    """One planar laser scan in the map frame: beam k leaves ``origin_xy`` at heading ``yaw_rad`` +
+    ``angle_min_rad`` + k ``angle_increment_rad`` and returned at ``ranges_m[k]`` (inf or NaN: nothing between
+    ``range_min_m`` and ``range_max_m``).
+
+    The laser sees people the camera does not: all round, and nearer than a standing person fits in the image
+    (fresh14_hall_behind_pillar episode 4 of session 15: the target stood 0.5-1.2 m from the camera, never in the
+    frame's people, and the robot was sent five times in 14 s to a viewpoint 0.46 m from it). Where its beams
+    went on past a place, nobody stood there: a person there would have returned them (``clears``).
+    """
+    stamp_s: float
+    origin_xy: tuple
+    yaw_rad: float
+    angle_min_rad: float
+    angle_increment_rad: float
+    ranges_m: np.ndarray
+    range_min_m: float = 0.0
+    range_max_m: float = float('inf')
+
+    def __post_init__(self):
+        self.ranges_m = np.asarray(self.ranges_m, dtype=float).reshape(-1)
+        values = (self.stamp_s, self.origin_xy[0], self.origin_xy[1], self.yaw_rad, self.angle_min_rad,
+                  self.angle_increment_rad)
+        if self.ranges_m.size < 2 or not all(math.isfinite(float(v)) for v in values) \
+                or self.angle_increment_rad <= 0 or not self.range_max_m > self.range_min_m >= 0:
+            raise ValueError('a scan needs >= 2 beams, a finite pose, stamp and angles, a positive increment and '
+                             '0 <= range_min < range_max')
+        bad = ~np.isfinite(self.ranges_m) | (self.ranges_m < self.range_min_m) | (self.ranges_m > self.range_max_m)
+        self.ranges_m = np.where(bad, np.inf, self.ranges_m)
+
+    def clears(self, xy, params):
+        """Boolean per point (N, 2): a person (radius scan_person_radius_m) standing there would have returned
+        this scan's beams, and every beam across that body went on farther than its near side (less
+        scan_margin_m): nobody stood there. Only within scan_range_m and the laser's own range (its near side
+        beyond range_min_m), inside the beams' span; and nearer the laser than robot_clearance_m +
+        scan_person_radius_m, where the robot itself is."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        n = self.ranges_m.size
+        radius = params.scan_person_radius_m
+        rel = xy - np.asarray(self.origin_xy, dtype=float)
+        distance = np.hypot(rel[:, 0], rel[:, 1])
+        bearing = np.mod(np.arctan2(rel[:, 1], rel[:, 0]) - self.yaw_rad - self.angle_min_rad, TWO_PI)
+        full_circle = n * self.angle_increment_rad >= TWO_PI - 1e-6
+        centre = np.round(bearing / self.angle_increment_rad).astype(np.int64)
+        span = full_circle | (centre <= n - 1)
+        near_side = distance - radius
+        ok = span & (near_side >= self.range_min_m) & (distance <= min(params.scan_range_m, self.range_max_m))
+        # Nobody stands where the robot is (the laser on it; its body robot_clearance_m round it): nearer than
+        # the laser's minimum its beams say nothing, and the mass there would stay on the robot.
+        out = distance < params.robot_clearance_m + radius
+        ok &= ~out
+        if not ok.any():
+            return out
+        half = np.arcsin(np.clip(radius / np.maximum(distance[ok], radius), 0.0, 1.0))
+        width = np.floor(half / self.angle_increment_rad).astype(np.int64)
+        need = near_side[ok] + params.scan_margin_m
+        passed = np.ones(width.size, dtype=bool)
+        for k in range(-int(width.max()), int(width.max()) + 1):
+            beam = centre[ok] + k
+            beam = np.mod(beam, n) if full_circle else np.clip(beam, 0, n - 1)
+            passed &= (np.abs(k) > width) | (self.ranges_m[beam] >= need)
+        out[np.nonzero(ok)[0]] = passed
+        return out
+
+
+def scan_view(stamp_s, ranges_m, angle_min_rad, angle_increment_rad, range_min_m, range_max_m, laser_pose):
+    """A ScanView from a LaserScan's fields and the laser's pose (x, y, yaw) in the map."""
+    x, y, yaw = laser_pose
+    return ScanView(float(stamp_s), (float(x), float(y)), float(yaw), float(angle_min_rad),
+                    float(angle_increment_rad), np.asarray(ranges_m, dtype=float), float(range_min_m),
+                    float(range_max_m))
+
+
 # ---------------------------------------------------------------------------------- the particles
 class TargetBelief:
     """Particles of where the lost target is (no rospy; numpy in, numpy out)."""
@@ -737,6 +816,29 @@ class TargetBelief:
         self._maybe_resample()
         return mass
 
+    def observe_scan(self, scan: ScanView):
+        """A laser scan while the target is lost: walk on to it, then thin where its beams show nobody stood
+        (ScanView.clears). The scan does not identify anyone: the mass on whatever it returned from (a wall the
+        map has, a bystander, the target) stays. Returns the mass (before the update) it cleared."""
+        if self.params.scan_detection_probability <= 0:
+            return 0.0
+        self.advance(scan.stamp_s)
+        cleared = scan.clears(self.xy, self.params)
+        mass = float(np.sum(self.weights[cleared]))
+        if mass <= 0:
+            return 0.0
+        # Not counted as evidence against the belief (the camera's frames are): all round and ten times a second,
+        # the laser would use the re-seeds up in a second wherever the target stands somewhere the belief gave
+        # little mass, and each re-seed spreads again the mass the scans had gathered on it.
+        self.weights[cleared] *= 1.0 - self.params.scan_detection_probability
+        total = float(np.sum(self.weights))
+        if total <= 0 or not math.isfinite(total):
+            self.weights[:] = 1.0 / self.weights.size
+        else:
+            self.weights /= total
+        self._maybe_resample()
+        return mass
+
     @property
     def evidence(self):
         """How much of the seeded belief (conditioned on the frames of the loss, the first loss_settle_s
@@ -878,6 +980,7 @@ class BeliefPredictor:
         self.ranked: List[Viewpoint] = []
         self.last_interval_s = 0.1
         self.occupancy_map = None
+        self._scans: List[ScanView] = []     # scans waiting for the camera frames of their time
 
     # -- caches ----------------------------------------------------------------------
     def space(self, occupancy_map):
@@ -967,6 +1070,7 @@ class BeliefPredictor:
         """The target was just lost: seed a belief from its history (False when it is too short)."""
         times_s, positions_m, reason = validate_history(times_s, positions_m, self.min_points)
         self.viewpoint, self.ranked = None, []
+        self._scans = []
         if reason:
             self.belief = None
             return False
@@ -979,6 +1083,7 @@ class BeliefPredictor:
     def stop(self):
         self.belief = None
         self.viewpoint, self.ranked = None, []
+        self._scans = []
 
     @property
     def active(self):
@@ -988,9 +1093,31 @@ class BeliefPredictor:
         """One camera frame without the target; returns the mass it saw (0 with no belief)."""
         self.robot_pose = (float(view.origin_xy[0]), float(view.origin_xy[1]), float(view.yaw_rad))
         self.last_view = view
-        if self.belief is None or view.stamp_s < self.belief.time_s:
+        if self.belief is None:
+            return 0.0
+        self._apply_scans(view.stamp_s)
+        if view.stamp_s < self.belief.time_s:
             return 0.0
         return self.belief.observe_unseen(view)
+
+    def observe_scan(self, scan: ScanView):
+        """A laser scan while the target is lost. It waits (up to scan_wait_s) for the camera frames of its
+        time: the belief walks forward only, and a frame older than the belief is skipped (in the node the
+        identifier's verdict on a frame comes later than the scan of its time)."""
+        if self.belief is None or scan.stamp_s < self.belief.time_s:
+            return
+        self._scans.append(scan)
+        del self._scans[:-50]
+
+    def _apply_scans(self, until_s):
+        """The waiting scans stamped up to until_s, in order (those older than the belief are dropped)."""
+        if not self._scans:
+            return
+        due = sorted((s for s in self._scans if s.stamp_s <= until_s), key=lambda s: s.stamp_s)
+        self._scans = [s for s in self._scans if s.stamp_s > until_s]
+        for scan in due:
+            if scan.stamp_s >= self.belief.time_s:
+                self.belief.observe_scan(scan)
 
     def set_robot_pose(self, x_m, y_m, yaw_rad):
         self.robot_pose = (float(x_m), float(y_m), float(yaw_rad))
@@ -1000,6 +1127,7 @@ class BeliefPredictor:
         belief = self.belief
         if belief is None:
             return PredictionResult.failure('no belief: the target has not been lost', self.model_name)
+        self._apply_scans(now_s - self.params.scan_wait_s)
         belief.advance(now_s)
         p = self.params
         reseeded = ''

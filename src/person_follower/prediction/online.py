@@ -59,6 +59,7 @@ class TrajectoryPredictorParams:
     predict_on_loss: bool = parameter(True, '-')
     depth_topic: str = parameter('/camera/depth_registered/image_raw', '-')
     camera_info_topic: str = parameter('/camera/depth_registered/camera_info', '-')
+    scan_topic: str = parameter('/scan', '-')
     base_frame: str = parameter('base_link', '-')
     view_band_rows: int = parameter(10, 'px', Bounds(0, 240))
     view_column_step: int = parameter(4, 'px', Bounds(1, 64))
@@ -182,6 +183,12 @@ class OnlinePredictor:
         if not self.keeps_belief or self.tracking or not self.predictor.active:
             return 0.0
         return self.predictor.observe_unseen(view)
+
+    def observe_scan(self, scan):
+        """A laser scan (belief.ScanView) while the target is not being seen: a belief predictor thins its
+        belief where the beams went on past (nobody stood there)."""
+        if self.keeps_belief and not self.tracking and self.predictor.active:
+            self.predictor.observe_scan(scan)
 
     def check_timeout(self, now_s):
         """True once when no people frame came for lost_timeout_s while tracking."""
