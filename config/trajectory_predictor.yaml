@@ -75,6 +75,8 @@ belief:                            # -, any: parameters of the belief predictor 
   scan_margin_m: 0.1               # m, >= 0: ... by at least this much (range noise, a body not round)
   scan_range_m: 6.0                # m, > 0: the scan thins the belief only this near the laser (and within the laser's own range)
   scan_wait_s: 0.3                 # s, >= 0: a scan waits up to this long for the camera frames of its time before it thins the belief (the belief walks forward only)
+  scan_map_match_m: 0.2            # m, >= 0: a scan return this close to a wall or unknown cell of /map is the map's (as the follower's map_match_distance_m); farther, something the map does not have (a person, maybe the target)
+  scan_blocked_radius_m: 0.8       # m, >= 0: no viewpoint this close to such a return of the latest scan (the robot's 0.35 m, a person's 0.25 m, 0.2 m arm's length): the robot cannot stand there
   min_range_m: 0.5                 # m, >= 0: the camera finds people from this depth
   max_range_m: 7.0                 # m, > min_range_m: ... up to this depth
   resample_fraction: 0.5           # -, [0, 1]: resample when the effective sample size falls below this fraction

@@ -89,6 +89,8 @@ class BeliefParams:
     scan_margin_m: float = parameter(0.1, 'm', NON_NEGATIVE)
     scan_range_m: float = parameter(6.0, 'm', POSITIVE)
     scan_wait_s: float = parameter(0.3, 's', NON_NEGATIVE)
+    scan_map_match_m: float = parameter(0.2, 'm', NON_NEGATIVE)
+    scan_blocked_radius_m: float = parameter(0.8, 'm', NON_NEGATIVE)
     min_range_m: float = parameter(0.5, 'm', NON_NEGATIVE)
     max_range_m: float = parameter(7.0, 'm', POSITIVE, '> min_range_m')
     resample_fraction: float = parameter(0.5, '-', UNIT)
@@ -146,7 +148,8 @@ class BeliefParams:
                      'standing_speed_mps', 'stop_rate_per_s', 'opening_lookback_m', 'unidentified_person_radius_m',
                      'loss_settle_s',
                      'seed', 'person_half_width_m', 'max_reseeds', 'reidentify_legs_height_m', 'reseed_heading_std_rad',
-                     'reseed_speed_std_fraction', 'scan_margin_m', 'scan_wait_s'):
+                     'reseed_speed_std_fraction', 'scan_margin_m', 'scan_wait_s', 'scan_map_match_m',
+                     'scan_blocked_radius_m'):
             need(name, getattr(self, name) >= 0, '>= 0')
         for name in ('random_heading_fraction', 'stop_fraction', 'branch_probability', 'detection_probability',
                      'resample_fraction', 'exhausted_evidence', 'dead_end_stop_probability',
@@ -518,6 +521,14 @@ class ScanView:
             passed &= (np.abs(k) > width) | (self.ranges_m[beam] >= need)
         out[np.nonzero(ok)[0]] = passed
         return out
+
+
+    def points_xy(self):
+        """(N, 2) map positions of the beams' returns (those within range)."""
+        k = np.nonzero(np.isfinite(self.ranges_m))[0]
+        angle = self.yaw_rad + self.angle_min_rad + k * self.angle_increment_rad
+        r = self.ranges_m[k]
+        return np.column_stack([self.origin_xy[0] + r * np.cos(angle), self.origin_xy[1] + r * np.sin(angle)])
 
 
 def scan_view(stamp_s, ranges_m, angle_min_rad, angle_increment_rad, range_min_m, range_max_m, laser_pose):
@@ -981,6 +992,7 @@ class BeliefPredictor:
         self.last_interval_s = 0.1
         self.occupancy_map = None
         self._scans: List[ScanView] = []     # scans waiting for the camera frames of their time
+        self.last_scan: Optional[ScanView] = None
 
     # -- caches ----------------------------------------------------------------------
     def space(self, occupancy_map):
@@ -1106,6 +1118,7 @@ class BeliefPredictor:
         identifier's verdict on a frame comes later than the scan of its time)."""
         if self.belief is None or scan.stamp_s < self.belief.time_s:
             return
+        self.last_scan = scan
         self._scans.append(scan)
         del self._scans[:-50]
 
@@ -1164,8 +1177,16 @@ class BeliefPredictor:
                     and abs(float(wrap_angle(yaw - current.yaw_rad))) < 0.35:
                 current = None
             near_m = self.last_view.reidentify_near_m(p) if self.last_view is not None else None
+            blocked = None
+            scan = self.last_scan
+            if scan is not None and abs(scan.stamp_s - belief.time_s) <= 1.0:
+                # What the laser returned from that the map does not explain (a person, maybe the target, standing
+                # too near the camera to be seen whole): no viewpoint there, the robot cannot stand on it.
+                blocked = planner.unmapped(scan.points_xy(), p.scan_map_match_m)
             viewpoint, ranked = planner.choose(np.array([x, y]), yaw, belief.time_s, snapshots_s, snapshots,
-                                               view, current, near_m)
+                                               view, current, near_m, blocked)
+            if blocked is not None and len(blocked):
+                why += '; %d scan returns the map does not explain' % len(blocked)
             # Is the target most likely still near the LOP by the time the robot gets there?
             lop_m = math.dist((x, y), belief.last_seen_xy)
             lop_travel_s = lop_m / p.robot_speed_mps

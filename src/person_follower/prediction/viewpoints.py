@@ -138,6 +138,17 @@ class ViewpointPlanner:
         flat = np.where(inside, cells[:, 1] * cols + cells[:, 0], rows * cols)
         return self._bin_of_cell[flat]
 
+    def unmapped(self, points_xy, match_m):
+        """The points (N, 2) farther than match_m from every wall and unknown cell of the map (on the map)."""
+        points = np.asarray(points_xy, dtype=float).reshape(-1, 2)
+        if not len(points):
+            return points
+        cells = self.map.world_to_cell(points)
+        inside = self.map.in_bounds(cells)
+        clearance = np.zeros(len(points))
+        clearance[inside] = self._clearance_m[cells[inside, 1], cells[inside, 0]]
+        return points[clearance > match_m]
+
     def clearance_at(self, xy):
         """Distance (m) from the point to the nearest wall or unknown cell (0 off the map)."""
         cell = self.map.world_to_cell(np.asarray(xy, dtype=float).reshape(1, 2))
@@ -162,14 +173,16 @@ class ViewpointPlanner:
         return view.seen(self.bins_xy, self.params)
 
     # -- the choice --------------------------------------------------------------------
-    def choose(self, robot_xy, robot_yaw, now_s, snapshots_s, snapshots, view=None, current=None, near_m=None):
+    def choose(self, robot_xy, robot_yaw, now_s, snapshots_s, snapshots, view=None, current=None, near_m=None,
+               blocked_xy=None):
         """(best Viewpoint or None, ranked [Viewpoint] best first, up to 8).
 
         snapshots (T, M, 2): the belief forecast to the times snapshots_s (ascending,
         the first one now). view: what the camera sees now (a belief.CameraView), whose
         mass a viewpoint does not get credit for. current: the viewpoint being driven to.
         near_m: the camera's near limit of re-identification (belief.CameraView.reidentify_near_m; min_range_m
-        when None): a viewpoint gets no credit for the floor nearer than that.
+        when None): a viewpoint gets no credit for the floor nearer than that. blocked_xy (N, 2): scan returns the
+        map does not explain; no viewpoint within scan_blocked_radius_m of one (the robot cannot stand there).
         """
         p = self.params
         near_m = p.min_range_m if near_m is None else max(p.min_range_m, float(near_m))
@@ -185,6 +198,12 @@ class ViewpointPlanner:
         travel_m = np.full(len(node), np.inf)
         travel_m[reachable] = distances[node[reachable]]
         reachable &= np.isfinite(travel_m)
+        if blocked_xy is not None and len(blocked_xy):
+            # fresh14_hall_behind_pillar episode 3 (session 15): sent five times in 14 s to a viewpoint 0.46 m from
+            # the standing target, which the camera, that near, could not see whole; move_base never got there.
+            from scipy.spatial import cKDTree
+            gap, _ = cKDTree(np.asarray(blocked_xy, dtype=float)).query(self.candidates_xy)
+            reachable &= gap > p.scan_blocked_radius_m
         if not reachable.any():
             return None, []
         travel_s = travel_m / p.robot_speed_mps
