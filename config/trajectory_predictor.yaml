@@ -70,13 +70,14 @@ belief:                            # -, any: parameters of the belief predictor 
   person_half_width_m: 0.25        # m, >= 0: half a person's body width: a person not whole inside the image's columns is not counted as seen
   occlusion_margin_m: 0.1          # m, >= 0: a person must stand this far in front of the surface a column saw
   unidentified_person_radius_m: 0.6   # m, >= 0: round a person the frame showed but the identifier did not take for the target (perhaps the target, unrecognised), the frame refutes nothing
-  scan_detection_probability: 0.9  # -, [0, 1]: a person where the laser's beams went on past would have returned them with this chance (the weight there drops by it each scan; 0: the scan is not used)
+  scan_detection_probability: 0.0  # -, [0, 1]: a person where the laser's beams went on past would have returned them with this chance (the weight there drops by it each scan; 0, as shipped: the scan does not thin the belief, measured worse on fresh15_alcove_wait and fresh13_office at 0.9, docs/prediction.md session 16)
   scan_person_radius_m: 0.2        # m, > 0: radius of a person's body at the laser's height: the beams across it must all have gone on past its near side
   scan_margin_m: 0.1               # m, >= 0: ... by at least this much (range noise, a body not round)
   scan_range_m: 6.0                # m, > 0: the scan thins the belief only this near the laser (and within the laser's own range)
   scan_wait_s: 0.3                 # s, >= 0: a scan waits up to this long for the camera frames of its time before it thins the belief (the belief walks forward only)
   scan_map_match_m: 0.2            # m, >= 0: a scan return this close to a wall or unknown cell of /map is the map's (as the follower's map_match_distance_m); farther, something the map does not have (a person, maybe the target)
-  scan_blocked_radius_m: 0.8       # m, >= 0: no viewpoint this close to such a return of the latest scan (the robot's 0.35 m, a person's 0.25 m, 0.2 m arm's length): the robot cannot stand there
+  scan_blocked_radius_m: 0.8       # m, >= 0: no viewpoint this close to such a return of the latest scan that stands (the robot's 0.35 m, a person's 0.25 m, 0.2 m arm's length): the robot cannot stand there
+  scan_standing_s: 1.0             # s, >= 0: ... stands: a scan this much older or more returned from there too (within scan_person_radius_m); someone walking is not in the way for long
   min_range_m: 0.5                 # m, >= 0: the camera finds people from this depth
   max_range_m: 7.0                 # m, > min_range_m: ... up to this depth
   resample_fraction: 0.5           # -, [0, 1]: resample when the effective sample size falls below this fraction

@@ -848,39 +848,72 @@ def test_the_scan_clears_where_its_beams_went_on_past():
         ScanView(0.0, (0.0, float('nan')), 0.0, -math.pi, 0.1, np.ones(10))
 
 
-def test_a_target_standing_too_near_for_the_camera_is_looked_at_from_where_it_is_identified():
-    # fresh14_hall_behind_pillar episode 3 (seed 1, session 15): the target stopped at (16.3, 0.3), just east of
-    # the pillar; the robot stood 0.5-1.2 m from it, too near for the camera (its head out of the image: not
-    # among the frame's people), and was sent five times in 14 s to the viewpoint (16.62, 0.62), 0.46 m from the
-    # target, for the mass the frames could not clear. The laser sees the target there and the hall round it
-    # empty: the belief gathers on it, and the viewpoint looks at it from where it can be re-identified.
+def test_no_viewpoint_where_the_scan_shows_someone_standing():
+    # fresh14_hall_behind_pillar episode 3 (seed 1, session 15): the target stood at (16.3, 0.3), too near the
+    # camera to be seen whole (not among the frame's people), and the robot was sent five times in 14 s to the
+    # viewpoint (16.62, 0.62), 0.46 m from it, for mass it would see from there; move_base never got there. The
+    # laser returns from the target's body where the map has no wall: no viewpoint within 0.8 m of that.
     hall = load_map(os.path.join(MAPS, 'fresh14_pillar_hall.yaml'))
-    target = np.array([16.3, 0.3])
-    robot, yaw = np.array([16.3, 1.5]), -0.6
-    times, positions = straight_walk((14.5, 1.6), (1.0, 0.0), samples=15)    # lost walking east past the pillar
-    limit = None
-    near = {}
-    for use_scan in (False, True):
-        predictor = BeliefPredictor(num_predicted=20, belief=dict(seed=2))
+    params = BeliefParams()
+    planner = ViewpointPlanner(params, hall)
+    rng = np.random.default_rng(0)
+    mass = np.array([17.3, -1.8]) + rng.normal(0.0, 0.3, (400, 2))      # south-east of the pillar
+    snapshots_s = np.arange(0.0, 8.5, 0.5)
+    snapshots = np.repeat(mass[None], len(snapshots_s), axis=0)
+    robot, yaw = np.array([15.9, 2.6]), -1.2
+    free, _ = planner.choose(robot, yaw, 0.0, snapshots_s, snapshots)
+    person = free.xy + np.array([0.3, 0.3])
+    scan = laser_scan(hall, robot, yaw, people=[person])
+    blocked = planner.unmapped(scan.points_xy(), params.scan_map_match_m)
+    assert len(blocked) > 0 and np.all(np.hypot(*(blocked - person).T) < 0.35)   # only the person's body
+    best, ranked = planner.choose(robot, yaw, 0.0, snapshots_s, snapshots, blocked_xy=blocked)
+    assert best is not None and math.dist(best.xy, free.xy) > 0.1
+    for v in [best] + ranked:
+        assert np.min(np.hypot(*(blocked - v.xy).T)) > params.scan_blocked_radius_m, v.xy
+
+
+def test_the_scans_gather_the_belief_on_what_the_map_does_not_explain():
+    # Half the belief on a target standing 1.4 m from the laser, half spread over the open hall round it: after
+    # a second of scans (the camera looking away) the hall's mass is gone, the target's kept (and its shadow's).
+    hall = load_map(os.path.join(MAPS, 'fresh14_pillar_hall.yaml'))
+    target, robot = np.array([16.3, 0.3]), np.array([15.9, 1.6])
+    times, positions = straight_walk((13.0, 1.6), (1.0, 0.0), samples=15)
+    predictor = BeliefPredictor(num_predicted=20, belief=dict(seed=2, scan_detection_probability=0.9, **QUIET))
+    predictor.prepare(hall)
+    assert predictor.start(times, positions, hall)
+    belief = predictor.belief
+    n = belief.xy.shape[0]
+    rng = np.random.default_rng(1)
+    belief.xy[:n // 2] = target + rng.normal(0.0, 0.08, (n // 2, 2))
+    belief.xy[n // 2:] = np.column_stack([rng.uniform(16.5, 21.5, n - n // 2), rng.uniform(1.0, 4.5, n - n // 2)])
+    belief.speed[:], belief.walk_speed[:] = 0.0, 0.0
+    t = times[-1]
+    for _ in range(10):
+        t += 0.1
+        predictor.observe_scan(laser_scan(hall, robot, math.pi, people=[target], stamp_s=t))
+    predictor.online_result(t + 0.5)
+    assert predictor.belief.mass_near(target, 0.5) > 0.95
+    assert predictor.belief.evidence == 1.0          # the scans are no evidence against the belief (re-seeds)
+
+
+def test_only_someone_standing_blocks_the_viewpoints():
+    # Someone walking past is out of the way a second later (fresh15_alcove_wait episode 1: the viewpoint beside
+    # the walking target dropped, the robot was sent back the other way); someone standing is not.
+    hall = load_map(os.path.join(MAPS, 'fresh14_pillar_hall.yaml'))
+    times, positions = straight_walk((13.0, 1.6), (1.0, 0.0), samples=15)
+    robot = np.array([15.9, 1.6])
+    for walking in (True, False):
+        predictor = BeliefPredictor(num_predicted=20)
         predictor.prepare(hall)
         assert predictor.start(times, positions, hall)
         t = times[-1]
-        for k in range(30):            # 3 s: the camera at 10 Hz, the laser at 10 Hz
+        for k in range(15):
             t += 0.1
-            if use_scan:
-                predictor.observe_scan(laser_scan(hall, robot, yaw, people=[target], stamp_s=t))
-            bearings = np.linspace(-0.5, 0.5, 41)
-            depths = np.where(np.abs(bearings - math.atan2(*(target - robot)[::-1]) + yaw) < 0.2, 1.0, np.inf)
-            view = CameraView(t, tuple(robot), yaw, bearings, depths, fy_px=FY_PX, cy_px=CY_PX,
-                              camera_height_m=CAMERA_HEIGHT_M, image_height_px=IMAGE_HEIGHT_PX)
-            predictor.observe_unseen(view)
-            limit = view.reidentify_near_m(predictor.params)
-        predictor.set_robot_pose(robot[0], robot[1], yaw)
-        result = predictor.online_result(t)
-        near[use_scan] = predictor.belief.mass_near(target, 0.6)
-        assert result.success and result.goal is not None, result.reason
-        if use_scan:
-            assert math.dist(result.goal, target) >= limit - 0.1, (result.goal, result.reason)
-            look = math.atan2(target[1] - result.goal[1], target[0] - result.goal[0])
-            assert abs(math.remainder(look - result.goal_yaw_rad, 2.0 * math.pi)) < 0.5, result.reason
-    assert near[True] > 0.5 and near[True] > 2.0 * near[False], near
+            person = np.array([17.0 + (0.12 * k if walking else 0.0), -1.0])
+            predictor.observe_scan(laser_scan(hall, robot, 0.0, people=[person], stamp_s=t))
+        blocked = predictor.standing_unmapped(t)
+        if walking:
+            assert blocked is None or len(blocked) == 0
+        else:
+            assert len(blocked) > 0 and np.all(np.hypot(*(blocked - person).T) < 0.35)
+    assert BeliefParams().scan_detection_probability == 0.0      # as shipped (docs/prediction.md, session 16)

@@ -84,13 +84,14 @@ class BeliefParams:
     person_half_width_m: float = parameter(0.25, 'm', NON_NEGATIVE)
     occlusion_margin_m: float = parameter(0.1, 'm', NON_NEGATIVE)
     unidentified_person_radius_m: float = parameter(0.6, 'm', NON_NEGATIVE)
-    scan_detection_probability: float = parameter(0.9, '-', UNIT)
+    scan_detection_probability: float = parameter(0.0, '-', UNIT)
     scan_person_radius_m: float = parameter(0.2, 'm', POSITIVE)
     scan_margin_m: float = parameter(0.1, 'm', NON_NEGATIVE)
     scan_range_m: float = parameter(6.0, 'm', POSITIVE)
     scan_wait_s: float = parameter(0.3, 's', NON_NEGATIVE)
     scan_map_match_m: float = parameter(0.2, 'm', NON_NEGATIVE)
     scan_blocked_radius_m: float = parameter(0.8, 'm', NON_NEGATIVE)
+    scan_standing_s: float = parameter(1.0, 's', NON_NEGATIVE)
     min_range_m: float = parameter(0.5, 'm', NON_NEGATIVE)
     max_range_m: float = parameter(7.0, 'm', POSITIVE, '> min_range_m')
     resample_fraction: float = parameter(0.5, '-', UNIT)
@@ -149,7 +150,7 @@ class BeliefParams:
                      'loss_settle_s',
                      'seed', 'person_half_width_m', 'max_reseeds', 'reidentify_legs_height_m', 'reseed_heading_std_rad',
                      'reseed_speed_std_fraction', 'scan_margin_m', 'scan_wait_s', 'scan_map_match_m',
-                     'scan_blocked_radius_m'):
+                     'scan_blocked_radius_m', 'scan_standing_s'):
             need(name, getattr(self, name) >= 0, '>= 0')
         for name in ('random_heading_fraction', 'stop_fraction', 'branch_probability', 'detection_probability',
                      'resample_fraction', 'exhausted_evidence', 'dead_end_stop_probability',
@@ -521,7 +522,6 @@ class ScanView:
             passed &= (np.abs(k) > width) | (self.ranges_m[beam] >= need)
         out[np.nonzero(ok)[0]] = passed
         return out
-
 
     def points_xy(self):
         """(N, 2) map positions of the beams' returns (those within range)."""
@@ -992,7 +992,7 @@ class BeliefPredictor:
         self.last_interval_s = 0.1
         self.occupancy_map = None
         self._scans: List[ScanView] = []     # scans waiting for the camera frames of their time
-        self.last_scan: Optional[ScanView] = None
+        self._recent_unmapped = []           # (stamp, scan returns the map does not explain) of the last scans
 
     # -- caches ----------------------------------------------------------------------
     def space(self, occupancy_map):
@@ -1082,7 +1082,7 @@ class BeliefPredictor:
         """The target was just lost: seed a belief from its history (False when it is too short)."""
         times_s, positions_m, reason = validate_history(times_s, positions_m, self.min_points)
         self.viewpoint, self.ranked = None, []
-        self._scans = []
+        self._scans, self._recent_unmapped = [], []
         if reason:
             self.belief = None
             return False
@@ -1095,7 +1095,7 @@ class BeliefPredictor:
     def stop(self):
         self.belief = None
         self.viewpoint, self.ranked = None, []
-        self._scans = []
+        self._scans, self._recent_unmapped = [], []
 
     @property
     def active(self):
@@ -1118,9 +1118,30 @@ class BeliefPredictor:
         identifier's verdict on a frame comes later than the scan of its time)."""
         if self.belief is None or scan.stamp_s < self.belief.time_s:
             return
-        self.last_scan = scan
+        planner = self.planner(self.occupancy_map)
+        if planner is not None:
+            p = self.params
+            self._recent_unmapped.append((scan.stamp_s, planner.unmapped(scan.points_xy(), p.scan_map_match_m)))
+            keep_s = scan.stamp_s - p.scan_standing_s - 1.0
+            self._recent_unmapped = [(t, xy) for t, xy in self._recent_unmapped if t >= keep_s]
         self._scans.append(scan)
         del self._scans[:-50]
+
+    def standing_unmapped(self, now_s):
+        """The newest scan's returns the map does not explain that a scan scan_standing_s or more older had too
+        (within scan_person_radius_m), or None without such scans (or when the newest is over 1 s old)."""
+        if not self._recent_unmapped:
+            return None
+        p = self.params
+        newest_s, newest = self._recent_unmapped[-1]
+        if abs(newest_s - now_s) > 1.0 or not len(newest):
+            return None
+        older = [xy for t, xy in self._recent_unmapped if t <= newest_s - p.scan_standing_s]
+        if not older or not len(older[-1]):
+            return None
+        from scipy.spatial import cKDTree
+        gap, _ = cKDTree(older[-1]).query(newest)
+        return newest[gap <= p.scan_person_radius_m]
 
     def _apply_scans(self, until_s):
         """The waiting scans stamped up to until_s, in order (those older than the belief are dropped)."""
@@ -1177,12 +1198,11 @@ class BeliefPredictor:
                     and abs(float(wrap_angle(yaw - current.yaw_rad))) < 0.35:
                 current = None
             near_m = self.last_view.reidentify_near_m(p) if self.last_view is not None else None
-            blocked = None
-            scan = self.last_scan
-            if scan is not None and abs(scan.stamp_s - belief.time_s) <= 1.0:
-                # What the laser returned from that the map does not explain (a person, maybe the target, standing
-                # too near the camera to be seen whole): no viewpoint there, the robot cannot stand on it.
-                blocked = planner.unmapped(scan.points_xy(), p.scan_map_match_m)
+            # Where the laser has returned, for scan_standing_s, from something the map does not explain (a person
+            # standing, maybe the target, too near the camera to be seen whole): no viewpoint there, the robot
+            # cannot stand on it. Not where someone walks (fresh15_alcove_wait episode 1: the viewpoint beside the
+            # walking target dropped, the robot sent back the other way).
+            blocked = self.standing_unmapped(belief.time_s)
             viewpoint, ranked = planner.choose(np.array([x, y]), yaw, belief.time_s, snapshots_s, snapshots,
                                                view, current, near_m, blocked)
             if blocked is not None and len(blocked):
