@@ -90,7 +90,7 @@ class BeliefParams:
     scan_range_m: float = parameter(6.0, 'm', POSITIVE)
     scan_wait_s: float = parameter(0.3, 's', NON_NEGATIVE)
     scan_map_match_m: float = parameter(0.2, 'm', NON_NEGATIVE)
-    scan_blocked_radius_m: float = parameter(0.8, 'm', NON_NEGATIVE)
+    scan_blocked_radius_m: float = parameter(0.6, 'm', NON_NEGATIVE)
     scan_standing_s: float = parameter(1.0, 's', NON_NEGATIVE)
     min_range_m: float = parameter(0.5, 'm', NON_NEGATIVE)
     max_range_m: float = parameter(7.0, 'm', POSITIVE, '> min_range_m')
