@@ -25,3 +25,29 @@ class ClockWatch:
         elif self.latest_s is None or now_s > self.latest_s:
             self.latest_s = now_s
         return jump
+
+
+class NewestStamp:
+    """The newest stamp of one input stream: whether a message is newer than it, cheaply, before
+    the message's work is done. A duplicated or out-of-order message (a burst, a driver resending)
+    is not: its costmap update, tf lookup or prediction step would redo work for data already used
+    (or older), at the CPU cost of every other node. After the clock jumped back (the newest stamp
+    ahead of the clock) a new order starts. A zero stamp (unstamped data) is always taken."""
+
+    def __init__(self, jump_s: float = JUMP_S):
+        self.jump_s = jump_s
+        self.newest_s = None
+        self.skipped = 0        # messages not newer, for the node's throttled word and its health
+
+    def newer(self, stamp_s: float, now_s: float) -> bool:
+        """Whether a message stamped stamp_s is newer than the newest one taken (and take it)."""
+        if stamp_s <= 0.0:
+            return True
+        if self.newest_s is not None and stamp_s <= self.newest_s and self.newest_s <= now_s + self.jump_s:
+            self.skipped += 1
+            return False
+        self.newest_s = stamp_s
+        return True
+
+    def forget(self):
+        self.newest_s = None

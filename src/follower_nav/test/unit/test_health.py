@@ -97,3 +97,16 @@ def test_clock_watch_reports_a_jump_back_once():
     assert [watch.jumped_back(t) for t in (1.0, 2.0, 1.99, 2.5)] == [0.0, 0.0, 0.0, 0.0]   # 10 ms: noise
     assert watch.jumped_back(0.5) == 2.0
     assert watch.jumped_back(0.6) == 0.0
+
+
+def test_newest_stamp_drops_duplicates_and_older_messages_then_restarts_after_a_jump_back():
+    from follower_nav.clock import NewestStamp
+    newest = NewestStamp()
+    assert [newest.newer(s, now_s=10.0) for s in (9.0, 9.1, 9.1, 9.05, 9.2)] == [True, True, False, False, True]
+    assert newest.skipped == 2
+    assert newest.newer(0.0, now_s=10.0)            # unstamped: always taken
+    # The clock jumped back to 3 s (a bag played again): the newest (9.2 s) is ahead of it.
+    assert newest.newer(2.9, now_s=3.0)
+    assert not newest.newer(2.9, now_s=3.0)
+    newest.forget()
+    assert newest.newer(1.0, now_s=3.0)
