@@ -11,11 +11,12 @@ it finds an input stale.
 """
 import math
 
+import numpy as np
 import pytest
 
 from person_follower.control import (ControllerConfig, FollowerController, NavFeedback, PeopleFrame, RobotPose,
                                      Scan, State, TargetObservation)
-from person_follower.control.safety import CyclePeriod, Watchdog
+from person_follower.control.safety import CyclePeriod, Watchdog, percentile_75
 
 STEP_S = 0.02
 TARGET = TargetObservation(center_u_px=320.0, box_area_px=60000.0, position_xy=(3.0, 0.0), distance_m=3.0)
@@ -79,6 +80,14 @@ def test_the_cycle_period_is_the_timer_as_it_runs():
         p = period.tick(0.60 + 0.1 * k)
     assert p == pytest.approx(0.1)
     assert period.tick(10.0) == pytest.approx(0.1)         # a pause of 7.5 s is not an interval
+
+
+def test_the_cycle_period_percentile_is_numpys_bit_for_bit():
+    rng = np.random.default_rng(16)
+    for n in range(1, 41):
+        for _ in range(25):
+            values = list(rng.choice([0.02, 0.04, 0.06, 0.08], n) + rng.normal(0.0, 1e-3, n) * rng.integers(0, 2))
+            assert percentile_75(values) == float(np.percentile(values, 75))
 
 
 def test_the_watchdog_judges_the_age_at_the_next_command():

@@ -231,6 +231,19 @@ def line_blocked(scan: Optional[Scan], goal_xy: Tuple[float, float], radius_m: f
     return bool(np.any((along > 0.0) & (along < length_m) & (across < radius_m)))
 
 
+def percentile_75(values) -> float:
+    """np.percentile(values, 75) (its default, linear method), bit for bit, in plain Python: the
+    controller takes it at every cycle and every watch of a 20-value window, where numpy's call
+    cost more than the rest of the watchdog's arithmetic (12 % of the node's CPU, session 16)."""
+    ordered = sorted(values)
+    index = 0.75 * (len(ordered) - 1)
+    below = math.floor(index)
+    t = index - below
+    a, b = ordered[below], ordered[min(below + 1, len(ordered) - 1)]
+    diff = b - a
+    return float(b - diff * (1.0 - t) if t >= 0.5 else a + diff * t)   # numpy's _lerp
+
+
 class CyclePeriod:
     """The control loop's period as it runs: the 75th percentile of the last `window` intervals
     between cycles (a timer on sim time alternates 0.04 and 0.06 s for 20 Hz on a 0.02 s clock;
@@ -250,7 +263,7 @@ class CyclePeriod:
         """Note a cycle at now_s; the period (s, 0 until a first interval)."""
         if self.last_s is not None and 0.0 < now_s - self.last_s < self.max_interval_s:
             self.intervals = (self.intervals + [now_s - self.last_s])[-self.window:]
-            self.period_s = float(np.percentile(self.intervals, 75))
+            self.period_s = percentile_75(self.intervals)
         self.last_s = now_s
         return self.period_s
 
