@@ -32,21 +32,36 @@ class NewestStamp:
     the message's work is done. A duplicated or out-of-order message (a burst, a driver resending)
     is not: its costmap update, tf lookup or prediction step would redo work for data already used
     (or older), at the CPU cost of every other node. After the clock jumped back (the newest stamp
-    ahead of the clock) a new order starts. A zero stamp (unstamped data) is always taken."""
+    ahead of the clock) a new order starts. A zero stamp (unstamped data) is always taken.
+
+    Only a message that was used should be taken (`take`): a malformed one stamped ahead of the
+    real ones (a NaN scan stamped now, the real scan of 20 ms ago still on its way) must not hide
+    them."""
 
     def __init__(self, jump_s: float = JUMP_S):
         self.jump_s = jump_s
         self.newest_s = None
-        self.skipped = 0        # messages not newer, for the node's throttled word and its health
+        self.skipped = 0        # messages not newer, for the node's throttled word
 
-    def newer(self, stamp_s: float, now_s: float) -> bool:
-        """Whether a message stamped stamp_s is newer than the newest one taken (and take it)."""
-        if stamp_s <= 0.0:
+    def fresh(self, stamp_s: float, now_s: float) -> bool:
+        """Whether a message stamped stamp_s is newer than the newest one taken (counts a skip)."""
+        if stamp_s <= 0.0 or self.newest_s is None or self.newest_s > now_s + self.jump_s:
             return True
-        if self.newest_s is not None and stamp_s <= self.newest_s and self.newest_s <= now_s + self.jump_s:
+        if stamp_s <= self.newest_s:
             self.skipped += 1
             return False
-        self.newest_s = stamp_s
+        return True
+
+    def take(self, stamp_s: float) -> None:
+        """The message stamped stamp_s was used: later ones must be newer."""
+        if stamp_s > 0.0:
+            self.newest_s = stamp_s
+
+    def newer(self, stamp_s: float, now_s: float) -> bool:
+        """fresh(), and take it if so."""
+        if not self.fresh(stamp_s, now_s):
+            return False
+        self.take(stamp_s)
         return True
 
     def forget(self):

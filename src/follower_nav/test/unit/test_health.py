@@ -110,3 +110,13 @@ def test_newest_stamp_drops_duplicates_and_older_messages_then_restarts_after_a_
     assert not newest.newer(2.9, now_s=3.0)
     newest.forget()
     assert newest.newer(1.0, now_s=3.0)
+
+
+def test_newest_stamp_is_moved_only_by_a_message_taken():
+    from follower_nav.clock import NewestStamp
+    newest = NewestStamp()
+    newest.take(5.00)
+    assert newest.fresh(5.04, now_s=5.04)        # a malformed scan stamped now: fresh, but not used
+    assert newest.fresh(5.02, now_s=5.04)        # so the real one of 20 ms ago still counts
+    newest.take(5.02)
+    assert not newest.fresh(5.02, now_s=5.06) and newest.skipped == 1
