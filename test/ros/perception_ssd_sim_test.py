@@ -42,6 +42,7 @@ class PerceptionSsdSimTest(unittest.TestCase):
         cmd.angular.z = rospy.get_param('~cmd_w_radps', 0.0)
         truth = record_by_stamp('/sim/ground_truth/labelled_boxes', TruthBoxArray)
         detections = record_by_stamp('/person_detector/detections', PersonArray)
+        detected = record_by_stamp('/person_detector/detected', PersonArray)   # on their own frames (with flow)
         drive = drive_for(duration_s, 10, cmd, done=lambda: mode == 'empty' and len(detections) >= wanted_frames)
         drive.publish(Twist())
 
@@ -78,12 +79,27 @@ class PerceptionSsdSimTest(unittest.TestCase):
                     if not hit:
                         misses.append('%s@%.1fm/%.2f' % (box.person_id, box.distance_m, box.visible_fraction))
         recall = found / seen if seen else float('nan')
+        # The SSD's own recall, on the frames it detected (before the flow carries their boxes to newer frames):
+        # what the published recall would be with a flow that loses nothing, weighted by detected frames.
+        own_seen = own_found = 0
+        for stamp, msg in sorted(detected.items()):
+            gt = truth.get(stamp)
+            if gt is None:
+                continue
+            flags, _ = match(msg.people, gt.boxes)
+            for box, hit in zip(gt.boxes, flags):
+                if box.visible_fraction >= MIN_VISIBLE and MIN_DISTANCE_M <= box.distance_m <= MAX_DISTANCE_M:
+                    own_seen += 1
+                    own_found += hit
+        own = own_found / own_seen if own_seen else float('nan')
         rest = found / (seen - empty_seen) if seen > empty_seen else float('nan')
         summary = ('%d processed frames with truth, %d true boxes (visible >= %.1f, %g-%g m), %d found: recall '
                    '%.3f; %d detections, %d matching nobody; %d frames with no box while %d such people were in '
-                   'view (longest run %.1f s), recall over the other frames %.3f; misses (person@distance/visible) %s'
+                   'view (longest run %.1f s), recall over the other frames %.3f; the SSD on the %d frames it detected '
+                   '(before the flow): %d of %d, recall %.3f; misses (person@distance/visible) %s'
                    % (frames, seen, MIN_VISIBLE, MIN_DISTANCE_M, MAX_DISTANCE_M, found, recall, boxes, unmatched,
-                      empty_with_people, empty_seen, longest_empty_s, rest, ' '.join(misses[:30])))
+                      empty_with_people, empty_seen, longest_empty_s, rest, len(detected), own_found, own_seen, own,
+                      ' '.join(misses[:30])))
         rospy.loginfo('perception_ssd_sim_test: %s', summary)
         print('perception_ssd_sim_test: ' + summary, flush=True)
         if mode == 'empty':
