@@ -405,3 +405,31 @@ def test_a_look_alike_back_in_view_after_the_search_is_compared_on_the_targets_o
     assert [c.why for c in back[3].candidates] == ['as alike to a person seen apart from the target']
     # Until the loss the choices are those of the 30 s recording's test above (the rule acts after a loss only).
     assert sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen]) == 289
+
+
+def test_a_new_id_first_explained_by_a_person_seen_with_the_target_stays_them_while_tracked():
+    """identity_lookalike_junction seed 15 ep 1 (natural walkers, paper/lr, main 0f9a062: 1331 wrong-target frames, 2
+    false recoveries, failed; recorded whole, kept to 24 s). The look-alike (id 0, the target's shirt, near-black
+    trousers, 3 cm shorter) walked beside the target and was remembered as a person seen with it. The target was lost
+    at 15.48 s turning north at the first corner; the look-alike, still walking east, went out of view at 16.60 s and
+    came back round the corner under a new tracker id (13) at 18.68 s, 0.76 m from where its map track predicted it
+    (gate units 0.2) and 1.9 m from where the target's did (0.34): "another person seen with the target". But that
+    was decided anew on every frame, both gates growing with the time unseen, and the look-alike walked north as the
+    target had: from 19.32 s it was nearer the target's gate, a stranger, inside the LOP gate (7.3 m: no narrow gate)
+    at P 0.81, re-identified at 19.40 s and followed. Fixed: after a loss, a new id first seen better explained by a
+    followed person seen with the target takes over that person's map track (``keep_explained_tracks``); while the
+    tracker keeps the id it is that person. Here the target is re-identified when it comes into view at 21.80 s
+    (id 14, 8.8 m up the corridor). Every other replay file keeps its choices frame for frame."""
+    recorded = load('lookalike_junction_seed15_ep1_natural.json.gz')
+    before = replay(recorded, selector({'keep_explained_tracks': False}))
+    wrong_before = [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong_before[:1] == [19.4] and len(wrong_before) > 100
+    frames = replay(recorded)
+    assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]] == []
+    alone = [f for f in frames if 18.6 <= f.time_s <= 21.5 and len(f.candidates) == 1]
+    assert len(alone) > 50 and all(f.chosen == -1 and f.candidates[0].why == 'another person seen with the target'
+                                   for f in alone)
+    back = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and f.is_target[f.chosen] and f.time_s > 19.0]
+    assert back[:1] == [21.8]
+    # Until the loss the target is chosen as before (the rule acts only after a loss).
+    assert [f.chosen for f in frames if f.time_s <= 18.6] == [f.chosen for f in before if f.time_s <= 18.6]

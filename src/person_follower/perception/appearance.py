@@ -487,6 +487,7 @@ class AppearanceCandidate:
     continuing: bool = False              # the target's continuing track (the continuity bonus, the lower bar)
     why: str = ''
     alike_probability: float = float('nan')   # the appearance alone (no position, no continuity); NaN: not seen
+    explained_by: Optional[int] = None    # the tracker id of a person seen with the target who explains it better
 
 
 @dataclass
@@ -508,6 +509,7 @@ class SelectorSettings:
     prediction_horizon_s: float = 1.0     # the map track is extrapolated at most this long
     others_memory_s: float = 3.0          # other people's map tracks are remembered this long unseen
     follow_others_after_loss: bool = True  # ... and, after a loss, kept up to date while seen (``_follow_others``)
+    keep_explained_tracks: bool = True    # ... and a new id first better explained by one is them (``_bind_explained``)
     track_alpha: float = 0.5              # map-track alpha-beta gains
     track_beta: float = 0.1
     overlap_margin_px: int = 4            # boxes closer than this count as overlapping (no learning)
@@ -621,6 +623,8 @@ class AppearanceSelector:
         for c in candidates:
             self._score(c, time_s, gates, own_gate, radius, continuing_id)
             c.alike_probability = self._alike_probability(c)
+        if unchosen_s > self.s.track_keep_s:
+            self._bind_explained(candidates, time_s)
         self._note_part_evidence(candidates, time_s)
         self.pending_looks = [p for p in self.pending_looks if time_s - p[1] <= self.s.second_look_confirm_s]
         merged = self._merged_alike(candidates, time_s)
@@ -713,7 +717,7 @@ class AppearanceSelector:
         return ranked[0]
 
     def _score(self, c, time_s, gates, own_gate, radius, continuing_id):
-        c.z, c.eligible, c.why, c.continuing = {}, False, '', False
+        c.z, c.eligible, c.why, c.continuing, c.explained_by = {}, False, '', False, None
         c.log_odds, c.appearance_log_odds, c.probability = -math.inf, -math.inf, 0.0
         model, stats = self.model_for(c.descriptor)
         c.distances = model.distances(c.descriptor) if model.ready else {}
@@ -735,9 +739,11 @@ class AppearanceSelector:
             elif not any(math.dist(c.position_xy, g) <= r for g, r in gates):
                 c.why = 'outside the expected position'
                 return
-        if c.position_xy is not None and self._better_explained_by_other(c, time_s):
-            c.why = 'another person seen with the target'
-            return
+        if c.position_xy is not None:
+            c.explained_by = self._better_explained_by_other(c, time_s)
+            if c.explained_by is not None:
+                c.why = 'another person seen with the target'
+                return
         distances = c.distances
         if 'height' in distances and distances['height'] > self.s.height_tolerance_m:
             c.why = 'height'
@@ -999,17 +1005,49 @@ class AppearanceSelector:
         return iou(c.box, self.last_box) >= self.s.continuity_box_iou
 
     def _better_explained_by_other(self, c, time_s):
-        """The candidate is nearer (in gate units) to a person seen with the target than to the target."""
+        """The tracker id of a person seen with the target to whom the candidate is nearer (in gate units) than to
+        the target, or None."""
         if self.target_track is None:
-            return False
+            return None
         radius = self.gate_radius(time_s)
         to_target = math.dist(c.position_xy, self.expected_position(time_s)) / radius
         for track_id, other in self.others.items():
             other_radius = self.s.gate_radius_m + self.s.max_target_speed_mps * max(0.0, time_s - other.time_s)
             to_other = math.dist(c.position_xy, other.predict(time_s, self.s.prediction_horizon_s)) / other_radius
             if to_other < 1.0 and to_other < to_target:
-                return True
-        return False
+                return track_id
+        return None
+
+    def _bind_explained(self, candidates, time_s):
+        """After a loss, a new tracker id first seen better explained by a followed person seen with the target
+        (``_better_explained_by_other``) takes over that person's map track: while the tracker keeps the id it is
+        that person, and their track follows its sightings (``_follow_others``). Decided on each frame anew, the
+        comparison of the two gates flips as both grow with the time unseen and the person walks on where the
+        target may be (identity_lookalike_junction seed 15 ep 1: the look-alike, id 0, out of view round the first
+        corner from 16.6 s, back under id 13 at 18.68 s, 0.76 m from where its track predicted it, 1.9 m from the
+        target's; "another person seen with the target" until 19.16 s, then, walking north as the target had, nearer
+        the target's growing gate: re-identified at 19.40 s and followed for 53 s). The first sighting is where the
+        evidence is best: the gap since either was seen is shortest. Only a located, reliable candidate alone in the
+        frame explained by that person, who is not in the frame under their own id."""
+        if not self.s.keep_explained_tracks:
+            return
+        by_other = {}
+        for c in candidates:
+            if c.explained_by is not None:
+                by_other.setdefault(c.explained_by, []).append(c)
+        ids = {c.track_id for c in candidates}
+        for other_id, explained in by_other.items():
+            track = self.others.get(other_id)
+            if len(explained) != 1 or other_id in ids or track is None or not track.followed:
+                continue
+            c = explained[0]
+            if (c.track_id in self.others or c.track_id == self.target_id or not c.reliable or c.box is None
+                    or any(o is not c and o.box is not None and iou(c.box, o.box) >= self.s.occlusion_iou
+                           for o in candidates)):
+                continue
+            # Started afresh where the new id is (no velocity from the gap), as the target's track is after a loss.
+            del self.others[other_id]
+            self.others[c.track_id] = MapTrack(np.asarray(c.position_xy, float), np.zeros(2), time_s, followed=True)
 
     # -- learning --------------------------------------------------------------------------
     def _certain(self, best, candidates, without=None):

@@ -114,6 +114,7 @@ class TargetIdentifierParams:
     prediction_horizon_s: float = parameter(1.0, 's', NON_NEGATIVE)
     others_memory_s: float = parameter(3.0, 's', NON_NEGATIVE)
     follow_others_after_loss: bool = parameter(True, '-')
+    keep_explained_tracks: bool = parameter(True, '-')
     overlap_margin_px: int = parameter(4, 'px', Bounds(0, 100))
     occlusion_iou: float = parameter(0.5, '-', Bounds(0.0, 1.0, low_open=True))
     merge_cover_fraction: float = parameter(0.7, '-', Bounds(0.0, 1.0, low_open=True))
@@ -215,6 +216,7 @@ def appearance_selector_from_params(p):
         gate_timeout_s=p.gate_timeout_s, height_tolerance_m=p.height_tolerance_m,
         track_keep_s=p.track_keep_s, prediction_horizon_s=p.prediction_horizon_s,
         others_memory_s=p.others_memory_s, follow_others_after_loss=p.follow_others_after_loss,
+        keep_explained_tracks=p.keep_explained_tracks,
         overlap_margin_px=p.overlap_margin_px,
         occlusion_iou=p.occlusion_iou, merge_cover_fraction=p.merge_cover_fraction,
         reid_confirm_frames=p.reid_confirm_frames, lookalike_memory_s=p.lookalike_memory_s,
