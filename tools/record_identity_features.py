@@ -2,9 +2,9 @@
 """Record what the appearance selector was given in one evaluation episode, for a unit test.
 
     tools/record_identity_features.py SCENARIO EPISODE OUT.json.gz [--until S] [--seed 1]
-        [--config-dir DIR] [--patience waits] [--no-randomise] [--detector ground_truth]
+        [--config-dir DIR] [--patience waits] [--no-randomise] [--detector ground_truth] [--model lr]
 
-Runs the episode as tools/evaluate.py does (paper/lr, ground_truth boxes or --detector ssd, the same
+Runs the episode as tools/evaluate.py does (paper/lr or paper/--model, ground_truth boxes or --detector ssd, the same
 perturbation from seed, scenario and episode) with ``identity_model: appearance`` and writes,
 up to ``--until`` seconds, INIT's descriptors and every frame's candidates (descriptor,
 box-fraction descriptor, map position, box, reliability), the controller's gates, which
@@ -65,6 +65,7 @@ def main(argv=None):
     ap.add_argument('--no-randomise', action='store_true', help='the scenario as written (as the ROS demo runs it)')
     ap.add_argument('--config-dir', default=os.path.join(ROOT, 'config'))
     ap.add_argument('--detector', choices=('ground_truth', 'ssd'), default='ground_truth')
+    ap.add_argument('--model', default='lr', help='the paper strategy\'s predictor (cv_map: the default method)')
     args = ap.parse_args(argv)
     work = tempfile.mkdtemp(prefix='identity_features_')
     try:
@@ -97,7 +98,7 @@ def main(argv=None):
         scenario = args.scenario
         if not os.path.exists(scenario):
             scenario = os.path.join(ROOT, 'scenarios', scenario + '.yaml')
-        spec = EpisodeSpec(scenario, 'paper', 'lr', args.episode, args.seed, randomise=not args.no_randomise,
+        spec = EpisodeSpec(scenario, 'paper', args.model, args.episode, args.seed, randomise=not args.no_randomise,
                            patience=args.patience, config_dir=config_dir, detector=args.detector)
         metrics, record = run_spec(spec, keep_record=True)
     finally:

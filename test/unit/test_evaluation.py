@@ -94,6 +94,21 @@ def test_a_lookalikes_box_beside_the_target_still_counts_wrong():
     assert m['wrong_target_frames'] == 1 and m['unmatched_choice_frames'] == 0
 
 
+def test_a_box_on_the_target_in_front_of_a_twin_counts_the_target():
+    """identity_twins_crossing seed 15 ep 13 at 6.68 s (session 15: its one wrong-target frame and its false
+    recovery): the target in front of the southbound twin, whose visible box holds the target's; the box chosen is
+    the target's (IoU 0.94; 0.33 with the twin) and wholly inside the twin's. The highest IoU at IOU_MATCH or more
+    decides."""
+    target, twin, bystander = (259, 199, 335, 479), (256, 157, 465, 479), (0, 179, 103, 479)
+    truth = [LabelledBox('target', True, target), LabelledBox('twin_southbound', False, twin),
+             LabelledBox('random_bystander', False, bystander)]
+    chosen = (260, 199, 339, 479)
+    assert iou(chosen, target) > 0.9 and iou(chosen, twin) < 0.5
+    assert judge_choice(Choice(6.68, chosen), truth, None) == Verdict(6.68, True, True, 'target', 'box')
+    # A box on the twin itself (its IoU highest) is still the twin.
+    assert judge_choice(Choice(6.68, (258, 160, 460, 479)), truth, None).identity == 'twin_southbound'
+
+
 def test_a_box_on_empty_wall_counts_unmatched():
     truth = [LabelledBox('target', True, TARGET_BOX), LabelledBox('bystander', False, BYSTANDER_BOX)]
     verdict = judge_choice(Choice(1.0, WALL_BOX), truth, None)

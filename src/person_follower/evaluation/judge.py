@@ -8,7 +8,10 @@ decides whether the robot followed the right person. The rules:
   judged by its box, when the frame has truth: the chosen person is the true
   person whose visible box it overlaps most, by ``overlap`` = the larger of the
   IoU and the fraction of the chosen box inside the person's box (ties by IoU),
-  if that is at least ``MATCH_MIN_OVERLAP`` (0.1). The choice is correct when
+  if that is at least ``MATCH_MIN_OVERLAP`` (0.1); but a box at IoU >= ``IOU_MATCH``
+  (0.5) with someone is the person of the highest IoU (a person standing in front of
+  another has a visible box inside the other's: the box on them is wholly inside
+  both, and only the IoU tells whose it is). The choice is correct when
   that person is the target (only when strictly ahead: a tie with someone else
   counts against the method), a *wrong-target* frame when it is someone else, and
   an *unmatched* frame when its box overlaps nobody that much (the stack followed a
@@ -106,10 +109,19 @@ def overlap(box, person_box):
 
 def best_match(box, truth_boxes):
     """The labelled box that ``box`` overlaps most (``overlap`` >= MATCH_MIN_OVERLAP, ties by IoU), None if
-    none does. Among equal overlaps a non-target wins: a box the judge cannot tell apart never counts
-    for the method."""
+    none does; the one of the highest IoU when that is at least IOU_MATCH. Among equal overlaps a non-target
+    wins: a box the judge cannot tell apart never counts for the method.
+
+    Why IoU first: the target standing in front of a twin it half hides (identity_twins_crossing seed 15 ep 13,
+    6.68 s): the target's visible box (259, 199, 335, 479) lies inside the twin's (256, 157, 465, 479), and the
+    box chosen on the target (260, 199, 339, 479, IoU 0.94 with it, 0.33 with the twin) is wholly inside the
+    twin's box: by ``overlap`` alone 1.0 for the twin against 0.95: a wrong-target frame and a false
+    recovery of a choice that was the target's."""
     scores = [(overlap(box, truth.box), iou(box, truth.box), not truth.is_target, index)
               for index, truth in enumerate(truth_boxes)]
+    by_iou = max(((s[1], s[2], s[3]) for s in scores), default=None)
+    if by_iou is not None and by_iou[0] >= IOU_MATCH:
+        return truth_boxes[by_iou[2]]
     best = max(scores, default=None)
     if best is None or best[0] < MATCH_MIN_OVERLAP:
         return None
