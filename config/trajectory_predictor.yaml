@@ -16,7 +16,7 @@ lost_timeout_s: 1.0                # s, > 0: no people message for this long whi
 predict_on_loss: true              # -, {true, false}: predict and publish automatically when the target is lost
 depth_topic: /camera/depth_registered/image_raw    # -, any: belief model: depth image (16UC1 mm or 32FC1 m) whose frames without the target thin the belief ('' = none)
 camera_info_topic: /camera/depth_registered/camera_info   # -, any: belief model: intrinsics of the depth image
-scan_topic: /scan                                  # -, any: belief model: sensor_msgs/LaserScan whose beams, going on past a place while the target is lost, thin the belief there ('' = none)
+scan_topic: /scan                                  # -, any: belief model: sensor_msgs/LaserScan: while the target is lost, no viewpoint where it shows someone standing that the map does not explain (and, with belief/scan_detection_probability > 0, its beams thin the belief) ('' = none)
 base_frame: base_link              # -, any: belief model: robot frame, for the viewpoints when no depth frame gave the camera's pose
 view_band_rows: 10                 # px, [0, 240]: belief model: the depth image's rows cy +- this give each column's first surface
 view_column_step: 4                # px, [1, 64]: belief model: every this many depth image columns are used
