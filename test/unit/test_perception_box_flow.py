@@ -12,7 +12,7 @@ import cv2
 
 from person_follower.geometry import iou
 from person_follower.perception.detector import Detection
-from person_follower.perception.detector_flow import BoxFlow, DetectionSteps, FlowSchedule
+from person_follower.perception.detector_flow import BoxFlow, FlowSchedule
 from person_follower.simulation.scenario import load_scenario
 
 from rendered_frames import render
@@ -94,42 +94,6 @@ def test_a_person_that_vanishes_is_dropped_not_extrapolated(frames):
     u0, v0, u1, v1 = (int(x) for x in box0)
     flat[max(0, v0 - 40):v1 + 40, max(0, u0 - 40):u1 + 40] = 128
     assert flow.carry(flat, t1) == []
-
-
-def test_a_box_lost_in_one_frame_is_tried_again_from_its_detection(frames):
-    """A frame in which the box's corners do not track (here the person's region flat) loses the box
-    for that frame only: the next frame tries its detection's own corners again."""
-    flow = BoxFlow()
-    t0, grey0, box0 = frames[5]
-    flow.start(grey0, t0, [detection(box0)])
-    flat = frames[6][1].copy()
-    u0, v0, u1, v1 = (int(x) for x in box0)
-    flat[max(0, v0 - 40):v1 + 40, max(0, u0 - 40):u1 + 40] = 128
-    assert flow.carry(flat, frames[6][0]) == []
-    t2, grey2, box2 = frames[8]
-    carried = flow.carry(grey2, t2)
-    assert len(carried) == 1 and carried[0].track_id == 3
-    assert iou(carried[0].as_array(), box2) > 0.75
-    assert iou(box0, box2) < iou(carried[0].as_array(), box2) - 0.1     # moved with the person
-
-
-def test_a_late_detection_is_carried_through_the_frames_that_came_meanwhile(frames):
-    """DetectionSteps.note_frame keeps the frames; start_flow carries a detection of an older frame
-    through them one by one, up to the one before the newest (carry takes the newest)."""
-    steps = DetectionSteps(None, None, BoxFlow(), flow_rate_hz=0.0)
-    for t, grey, _ in frames[5:12]:
-        steps.note_frame(grey, t)
-    t0, grey0, box0 = frames[5]
-    steps.start_flow(grey0, t0, [detection(box0)])
-    assert steps.box_flow.previous_s == frames[10][0]
-    t1, grey1, box1 = frames[11]
-    assert steps.flow_due(t1, True)
-    carried = steps.carry(grey1, t1)
-    assert len(carried) == 1
-    assert iou(carried[0].as_array(), box1) > 0.65
-    assert iou(box0, box1) < 0.55
-    steps.restart()
-    assert not steps.recent
 
 
 def test_boxes_older_than_max_carry_are_dropped(frames):

@@ -9,20 +9,16 @@ is, not the background round them), pyramidal Lucas-Kanade flow to the new frame
 forward-backward check that keeps only the points that track back to where they started,
 and the box moved with the points' median and scaled about it by the median change of their
 vertical spread; fresh corners in the moved box carry it on to the next frame. A box whose
-points do not track (too few survive: the person went behind a wall, the image blurred, the
-sprite's gait frame changed) is dropped from that frame, never extrapolated, and tried again in the
-next frames from its detection's own frame and corners; boxes older than ``max_carry_s`` (the
-detector stalled) are dropped for good. A detection that finishes late is carried through every
-frame that came while the detector ran (``DetectionSteps.note_frame``), not in one jump. So
-the flow never keeps a person alive that the detector did not see within ``max_carry_s``; the
-next detection replaces every carried box.
+points do not track (too few survive: the person went behind a wall, the image blurred) is
+dropped, never extrapolated; boxes older than ``max_carry_s`` (the detector
+stalled) are dropped too. So the flow never keeps a person alive that the detector did not
+see within ``max_carry_s``; the next detection replaces every carried box.
 ``DetectionSteps`` publishes no frame in such a stall at all (an empty frame would say "nobody
 in view"), so the people input ages instead.
 
 Images in are single-channel uint8 (grey); boxes are ``Detection`` (inclusive integer pixel
 corners), track ids and confidences are kept.
 """
-import collections
 from dataclasses import replace
 
 import cv2
@@ -50,68 +46,50 @@ class BoxFlow:
         self.pyramid_levels = int(pyramid_levels)
         self.inner_fraction = float(inner_fraction)
         self.max_carry_s = float(max_carry_s)
-        self.boxes = []            # [(Detection, points Nx1x2 float32, index into key_boxes)] in the previous frame
+        self.boxes = []            # [(Detection, points Nx1x2 float32)] in the previous frame
         self.previous = None       # the grey frame the points are in
         self.previous_s = None
         self.key_s = None          # time of the frame the boxes were detected in
-        self.key = None            # that frame (grey)
-        self.key_boxes = []        # [(Detection, points)] as detected, in the key frame
 
     def start(self, grey, time_s, detections):
         """New detections of the frame ``grey`` taken at ``time_s``: they replace every carried box."""
         self.previous, self.previous_s, self.key_s = grey, float(time_s), float(time_s)
-        self.key = grey
-        self.key_boxes = []
+        self.boxes = []
         for det in detections:
             points = self._corners(grey, det)
             if points is not None:
-                self.key_boxes.append((det, points))
-        self.boxes = [(det, points, k) for k, (det, points) in enumerate(self.key_boxes)]
+                self.boxes.append((det, points))
 
     def carry(self, grey, time_s):
         """The boxes moved into the newer frame ``grey`` taken at ``time_s`` (the ones that tracked)."""
         if self.previous is None or time_s < self.previous_s:
             return []
         if time_s == self.previous_s:       # the key frame itself
-            return [det for det, _, _ in self.boxes]
+            return [det for det, _ in self.boxes]
         if time_s - self.key_s > self.max_carry_s or grey.shape != self.previous.shape:
             self.boxes = []
-            self.key_boxes = []
-        carried = self._track(self.previous, grey, self.boxes)
-        # A box lost from the previous frame (its corners did not track: the sprite's gait frame changed, a
-        # limb swung over them) is tried once more from the frame it was detected in, with its own corners.
-        lost = sorted(set(range(len(self.key_boxes))) - {k for _, _, k in carried})
-        if lost and self.previous is not self.key:
-            carried += self._track(self.key, grey, [self.key_boxes[k] + (k,) for k in lost])
-            carried.sort(key=lambda box: box[2])
+        carried = []
+        if self.boxes:
+            starts = np.concatenate([points for _, points in self.boxes])
+            ends, ok, _ = cv2.calcOpticalFlowPyrLK(self.previous, grey, starts, None, winSize=self.window,
+                                                   maxLevel=self.pyramid_levels, criteria=_LK_CRITERIA)
+            back, ok_back, _ = cv2.calcOpticalFlowPyrLK(grey, self.previous, ends, None, winSize=self.window,
+                                                        maxLevel=self.pyramid_levels, criteria=_LK_CRITERIA)
+            error = np.linalg.norm((back - starts).reshape(-1, 2), axis=1)
+            good = (ok.ravel() == 1) & (ok_back.ravel() == 1) & (error < self.forward_backward_px)
+            first = 0
+            for det, points in self.boxes:
+                n = len(points)
+                keep = good[first:first + n]
+                moved = self._moved(det, points[keep].reshape(-1, 2),
+                                    ends[first:first + n][keep].reshape(-1, 2), grey.shape)
+                first += n
+                points = None if moved is None else self._corners(grey, moved)   # fresh ones in the new box
+                if points is not None:
+                    carried.append((moved, points))
         self.boxes = carried
         self.previous, self.previous_s = grey, float(time_s)
-        return [det for det, _, _ in carried]
-
-    def _track(self, before, grey, boxes):
-        """[(moved Detection, fresh corners, index)] of the boxes [(Detection, points, index)] in ``before``
-        that track into ``grey`` (the others are left out)."""
-        carried = []
-        if not boxes:
-            return carried
-        starts = np.concatenate([points for _, points, _ in boxes])
-        ends, ok, _ = cv2.calcOpticalFlowPyrLK(before, grey, starts, None, winSize=self.window,
-                                               maxLevel=self.pyramid_levels, criteria=_LK_CRITERIA)
-        back, ok_back, _ = cv2.calcOpticalFlowPyrLK(grey, before, ends, None, winSize=self.window,
-                                                    maxLevel=self.pyramid_levels, criteria=_LK_CRITERIA)
-        error = np.linalg.norm((back - starts).reshape(-1, 2), axis=1)
-        good = (ok.ravel() == 1) & (ok_back.ravel() == 1) & (error < self.forward_backward_px)
-        first = 0
-        for det, points, k in boxes:
-            n = len(points)
-            keep = good[first:first + n]
-            moved = self._moved(det, points[keep].reshape(-1, 2),
-                                ends[first:first + n][keep].reshape(-1, 2), grey.shape)
-            first += n
-            points = None if moved is None else self._corners(grey, moved)   # fresh ones in the new box
-            if points is not None:
-                carried.append((moved, points, k))
-        return carried
+        return [det for det, _ in carried]
 
     def _corners(self, grey, det):
         """Corners in the inner part of the box, in full-image pixels (None: too few to track)."""
@@ -222,7 +200,6 @@ class DetectionSteps:
         self.box_flow = box_flow
         self.schedule = FlowSchedule(flow_rate_hz)
         self._new_box_flow = new_box_flow
-        self.recent = collections.deque()   # (time s, grey) of the frames of the last max_carry_s (note_frame)
 
     @property
     def flows(self):
@@ -233,29 +210,9 @@ class DetectionSteps:
         """The tracked boxes (track ids set) of the BGR frame taken at ``time_s``."""
         return self.tracker.update(self.detector.detect(image), time_s)
 
-    def note_frame(self, grey, time_s):
-        """A camera frame (grey, taken at ``time_s``) as it arrives, kept for the flow's ``max_carry_s``: a
-        detection finishing later is carried through the frames that came while it ran (``start_flow``)."""
-        if self.box_flow is None:
-            return
-        if self.recent and time_s <= self.recent[-1][0]:
-            if time_s < self.recent[-1][0]:
-                self.recent.clear()          # the clock jumped back
-            else:
-                return
-        self.recent.append((float(time_s), grey))
-        while self.recent[0][0] < time_s - self.box_flow.max_carry_s:
-            self.recent.popleft()
-
     def start_flow(self, grey, time_s, detections):
-        """A finished detection of the grey frame taken at ``time_s``: the flow carries these boxes now,
-        through the frames noted since (``note_frame``) frame by frame up to the one before the newest
-        (``carry`` takes the newest when it is due). One jump over everything that came while the detector
-        ran (0.1-0.5 s on the shared cores) loses a walking person's box; small steps keep it."""
+        """A finished detection of the grey frame taken at ``time_s``: the flow carries these boxes now."""
         self.box_flow.start(grey, time_s, detections)
-        between = [(t, g) for t, g in self.recent if t > time_s]
-        for t, g in between[:-1]:
-            self.box_flow.carry(g, t)
 
     def flow_due(self, newest_s, new_detection):
         """Whether the newest frame (taken at ``newest_s``) is to be published now with the carried boxes.
@@ -280,7 +237,6 @@ class DetectionSteps:
         """The clock jumped back: a fresh flow and a new order of frames."""
         if self._new_box_flow is not None:
             self.box_flow = self._new_box_flow()
-        self.recent.clear()
         self.schedule.restart()
 
 
@@ -327,8 +283,6 @@ class NewestFrameDetection:
         new_detection = False
         steps = self.steps
         grey = cv2.cvtColor(image, cv2.COLOR_BGR2GRAY) if steps.flows else None
-        if steps.flows:
-            steps.note_frame(grey, time_s)
         if self.pending is not None and time_s >= self.pending[4] - 1e-9:
             new_detection = self._ready(self.pending, out)
             self.pending = None
