@@ -8,7 +8,7 @@ import yaml
 
 from follower_nav.map_io import FREE, OCCUPIED, OccupancyMap, load_map
 from person_follower.prediction import make_predictor
-from person_follower.prediction.belief import (BeliefParams, BeliefPredictor, CameraView, TargetBelief,
+from person_follower.prediction.belief import (BeliefParams, BeliefPredictor, CameraView, ScanView, TargetBelief,
                                                WalkableSpace, identification_near_m, legs_near_m, seed_heading,
                                                track_velocity, view_from_camera, view_from_depth_image)
 from person_follower.prediction.online import online_predictor_from_config
@@ -804,3 +804,116 @@ def test_a_stopped_target_keeps_mass_where_it_stopped():
         assert not belief.exhausted
     assert near[0.0] < 0.27
     assert near[BeliefParams().stop_rate_per_s] > 0.3
+
+
+# ---------------------------------------------------------------------------------- the laser
+def laser_scan(occupancy_map, origin_xy, yaw_rad, people=(), beams=360, range_max_m=8.0, stamp_s=0.0):
+    """A ScanView as the simulator's laser returns it: the map's walls and people as circles of 0.25 m."""
+    from person_follower.simulation.raycast import GridRayCaster, cast_circles
+    angles = -math.pi + np.arange(beams) * (2.0 * math.pi / beams)
+    caster = GridRayCaster(~occupancy_map.free_mask(), occupancy_map.resolution,
+                           (occupancy_map.origin_x, occupancy_map.origin_y), range_max_m + 1.0)
+    ranges, _ = caster.cast(np.asarray(origin_xy, dtype=float), yaw_rad + angles, range_max_m)
+    if people:
+        bodies, _ = cast_circles(origin_xy, yaw_rad + angles, [np.asarray(p, dtype=float) for p in people],
+                                 [0.25] * len(people))
+        ranges = np.minimum(ranges, bodies)
+    return ScanView(stamp_s, tuple(origin_xy), yaw_rad, float(angles[0]), 2.0 * math.pi / beams, ranges, 0.15,
+                    range_max_m)
+
+
+def test_the_scan_clears_where_its_beams_went_on_past():
+    # The laser at the origin; nothing within 8 m but a person (radius 0.25 m) 2 m ahead: its near side returns
+    # the beams within +-7 deg at 1.75 m.
+    angles = -math.pi + np.arange(360) * (2.0 * math.pi / 360)
+    from person_follower.simulation.raycast import cast_circles
+    ranges, _ = cast_circles((0.0, 0.0), angles, [np.array([2.0, 0.0])], [0.25])
+    scan = ScanView(0.0, (0.0, 0.0), 0.0, float(angles[0]), 2.0 * math.pi / 360, ranges, 0.15, 8.0)
+    params = BeliefParams()          # body 0.2 m, margin 0.1 m, up to 6 m
+    points = np.array([
+        [1.0, 0.0],      # in front of the person: a person there would have returned those beams
+        [2.0, 0.0],      # where the person stands
+        [2.6, 0.0],      # behind them
+        [2.0, 0.3],      # beside them: some of the beams across a body there stopped at the person
+        [0.0, 3.0],      # in the open
+        [-4.0, -4.0],    # 5.7 m behind the laser, open
+        [0.2, 0.0],      # in the robot (0.35 m + the body 0.2 m round the laser): nobody stands there
+        [6.5, 3.0],      # beyond scan_range_m
+    ])
+    assert scan.clears(points, params).tolist() == [True, False, False, False, True, True, True, False]
+    # Behind a wall nothing is cleared; just in front of it, yes (a person there would have hidden the wall).
+    walls = ScanView(0.0, (0.0, 0.0), 0.0, float(angles[0]), 2.0 * math.pi / 360, np.full(360, 3.0), 0.15, 8.0)
+    assert walls.clears(np.array([[0.0, 3.3], [0.0, 2.7]]), params).tolist() == [False, True]
+    with pytest.raises(ValueError):
+        ScanView(0.0, (0.0, float('nan')), 0.0, -math.pi, 0.1, np.ones(10))
+
+
+def test_no_viewpoint_where_the_scan_shows_someone_standing():
+    # fresh14_hall_behind_pillar episode 3 (seed 1, session 15): the target stood at (16.3, 0.3), too near the
+    # camera to be seen whole (not among the frame's people), and the robot was sent five times in 14 s to the
+    # viewpoint (16.62, 0.62), 0.46 m from it, for mass it would see from there; move_base never got there. The
+    # laser returns from the target's body where the map has no wall: no viewpoint within 0.8 m of that.
+    hall = load_map(os.path.join(MAPS, 'fresh14_pillar_hall.yaml'))
+    params = BeliefParams()
+    planner = ViewpointPlanner(params, hall)
+    rng = np.random.default_rng(0)
+    mass = np.array([17.3, -1.8]) + rng.normal(0.0, 0.3, (400, 2))      # south-east of the pillar
+    snapshots_s = np.arange(0.0, 8.5, 0.5)
+    snapshots = np.repeat(mass[None], len(snapshots_s), axis=0)
+    robot, yaw = np.array([15.9, 2.6]), -1.2
+    free, _ = planner.choose(robot, yaw, 0.0, snapshots_s, snapshots)
+    person = free.xy + np.array([0.3, 0.3])
+    scan = laser_scan(hall, robot, yaw, people=[person])
+    blocked = planner.unmapped(scan.points_xy(), params.scan_map_match_m)
+    assert len(blocked) > 0 and np.all(np.hypot(*(blocked - person).T) < 0.35)   # only the person's body
+    best, ranked = planner.choose(robot, yaw, 0.0, snapshots_s, snapshots, blocked_xy=blocked)
+    assert best is not None and math.dist(best.xy, free.xy) > 0.1
+    for v in [best] + ranked:
+        assert np.min(np.hypot(*(blocked - v.xy).T)) > params.scan_blocked_radius_m, v.xy
+
+
+def test_the_scans_gather_the_belief_on_what_the_map_does_not_explain():
+    # Half the belief on a target standing 1.4 m from the laser, half spread over the open hall round it: after
+    # a second of scans (the camera looking away) the hall's mass is gone, the target's kept (and its shadow's).
+    hall = load_map(os.path.join(MAPS, 'fresh14_pillar_hall.yaml'))
+    target, robot = np.array([16.3, 0.3]), np.array([15.9, 1.6])
+    times, positions = straight_walk((13.0, 1.6), (1.0, 0.0), samples=15)
+    predictor = BeliefPredictor(num_predicted=20, belief=dict(seed=2, scan_detection_probability=0.9, **QUIET))
+    predictor.prepare(hall)
+    assert predictor.start(times, positions, hall)
+    belief = predictor.belief
+    n = belief.xy.shape[0]
+    rng = np.random.default_rng(1)
+    belief.xy[:n // 2] = target + rng.normal(0.0, 0.08, (n // 2, 2))
+    belief.xy[n // 2:] = np.column_stack([rng.uniform(16.5, 21.5, n - n // 2), rng.uniform(1.0, 4.5, n - n // 2)])
+    belief.speed[:], belief.walk_speed[:] = 0.0, 0.0
+    t = times[-1]
+    for _ in range(10):
+        t += 0.1
+        predictor.observe_scan(laser_scan(hall, robot, math.pi, people=[target], stamp_s=t))
+    predictor.online_result(t + 0.5)
+    assert predictor.belief.mass_near(target, 0.5) > 0.95
+    assert predictor.belief.evidence == 1.0          # the scans are no evidence against the belief (re-seeds)
+
+
+def test_only_someone_standing_blocks_the_viewpoints():
+    # Someone walking past is out of the way a second later (fresh15_alcove_wait episode 1: the viewpoint beside
+    # the walking target dropped, the robot was sent back the other way); someone standing is not.
+    hall = load_map(os.path.join(MAPS, 'fresh14_pillar_hall.yaml'))
+    times, positions = straight_walk((13.0, 1.6), (1.0, 0.0), samples=15)
+    robot = np.array([15.9, 1.6])
+    for walking in (True, False):
+        predictor = BeliefPredictor(num_predicted=20)
+        predictor.prepare(hall)
+        assert predictor.start(times, positions, hall)
+        t = times[-1]
+        for k in range(15):
+            t += 0.1
+            person = np.array([17.0 + (0.12 * k if walking else 0.0), -1.0])
+            predictor.observe_scan(laser_scan(hall, robot, 0.0, people=[person], stamp_s=t))
+        blocked = predictor.standing_unmapped(t)
+        if walking:
+            assert blocked is None or len(blocked) == 0
+        else:
+            assert len(blocked) > 0 and np.all(np.hypot(*(blocked - person).T) < 0.35)
+    assert BeliefParams().scan_detection_probability == 0.0      # as shipped (docs/prediction.md, session 16)
