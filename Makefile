@@ -114,7 +114,7 @@ bench: setup
 	@ls -1 results/bench/*.json
 
 lint:
-	flake8 src nodes src/follower_nav/nodes test tools bench
+	flake8 src test tools bench $(wildcard nodes/*) $(wildcard src/follower_nav/nodes/*)
 
 map:
 	$(PY) tools/generate_lab_map.py --out maps
