@@ -213,6 +213,18 @@ def test_success_needs_the_latest_choice_to_be_the_target():
     assert success_time(record) is None
 
 
+def test_success_is_not_judged_before_the_robot_is_ever_at_the_destination(monkeypatch):
+    import person_follower.evaluation.judge as judge
+    record = hand_built_record()
+    success_s = success_time(record)
+    assert success_s is not None
+    calls = []
+    monkeypatch.setattr(judge, 'verdicts', lambda r: calls.append(r) or verdicts(r))
+    record.samples = [s for s in record.samples if s.time_s < success_s]
+    assert success_time(record) is None and calls == []      # never there: no choice judged
+    assert success_time(hand_built_record()) == success_s and len(calls) == 1
+
+
 def test_goals_are_scored_against_the_true_target_when_reached():
     record = hand_built_record()
     record.add_goal(7.0, (5.0, 0.0), 'LPP', 'not found at the LOP: LPP (5.00, 0.00)')

@@ -143,12 +143,17 @@ def verdicts(record):
     return result
 
 
-def at_destination(record, robot_xy, target_xy, state, latest):
-    """The paper's success condition at one instant (``latest``: the latest verdict with a choice)."""
+def in_destination(record, robot_xy, target_xy):
+    """Where the paper's success condition holds: the robot, and the target, inside the destination."""
     if record.success_center is None or target_xy is None:
         return False
     return (math.dist(robot_xy, record.success_center) <= record.success_radius_m
-            and math.dist(target_xy, record.success_center) <= record.success_radius_m + DESTINATION_TARGET_MARGIN_M
+            and math.dist(target_xy, record.success_center) <= record.success_radius_m + DESTINATION_TARGET_MARGIN_M)
+
+
+def at_destination(record, robot_xy, target_xy, state, latest):
+    """The paper's success condition at one instant (``latest``: the latest verdict with a choice)."""
+    return (in_destination(record, robot_xy, target_xy)
             and state == 'TRACKING' and latest is not None and latest.correct is True)
 
 
@@ -163,7 +168,10 @@ def _events(record, judged):
 
 def success_time(record, judged=None):
     """First time the robot reached the destination following the true target; None if never."""
-    if record.success_center is None:
+    if not any(in_destination(record, s.robot_xy, s.target_xy) for s in record.samples):
+        # Never there, so never a success, whatever the choices: an episode_recorder or a rostest asks
+        # this several times a second while the run goes on, and judging every choice so far each time
+        # made that cost grow with the run (about a tenth of make demo's CPU).
         return None
     judged = verdicts(record) if judged is None else judged
     state, latest = 'INIT', None
