@@ -43,7 +43,10 @@ class PerceptionSsdSimTest(unittest.TestCase):
         truth = record_by_stamp('/sim/ground_truth/labelled_boxes', TruthBoxArray)
         detections = record_by_stamp('/person_detector/detections', PersonArray)
         detected = record_by_stamp('/person_detector/detected', PersonArray)   # on their own frames (with flow)
-        drive = drive_for(duration_s, 10, cmd, done=lambda: mode == 'empty' and len(detections) >= wanted_frames)
+        # 'empty' ends once wanted_frames processed frames have their truth: the frames counted below (a detection
+        # whose truth never arrived, e.g. one before the truth subscription connected, is not one of them).
+        drive = drive_for(duration_s, 10, cmd,
+                          done=lambda: mode == 'empty' and len(detections.keys() & truth.keys()) >= wanted_frames)
         drive.publish(Twist())
 
         frames = seen = found = unmatched = boxes = 0
