@@ -163,3 +163,52 @@ def test_a_stalled_detector_publishes_nothing_rather_than_frames_without_anyone(
     assert not steps.flow_due(1.5, False)
     steps.start_flow(grey, 1.4, steps.detect(np.dstack([grey] * 3), 1.4))    # the detector is back
     assert steps.flow_due(1.5, True) and len(steps.carry(grey, 1.5)) == 1
+
+
+BLANK_FRAME = np.zeros((480, 640, 3), np.uint8)
+
+
+class _Scored:
+    """A detector with a threshold (0.4) and rows under it, scripted frame by frame."""
+
+    score_threshold = 0.4
+
+    def __init__(self, frames):
+        self.frames = list(frames)
+
+    def detect(self, image):
+        return self.detect_down_to(image, self.score_threshold)
+
+    def detect_down_to(self, image, min_score):
+        return [Detection(*box, confidence=score) for box, score in self.frames.pop(0) if score >= min_score]
+
+
+def test_a_tracked_person_whose_score_dips_keeps_their_box_and_an_untracked_low_box_is_not_kept():
+    from person_follower.perception.tracker import PersonTracker
+    person, elsewhere = (300, 200, 340, 300), (100, 150, 140, 250)
+    frames = [[(person, 0.9)], [((302, 201, 342, 301), 0.3), (elsewhere, 0.3)], [((304, 202, 344, 302), 0.1)]]
+    steps = DetectionSteps(_Scored(frames), PersonTracker(), track_score_threshold=0.2)
+    first = steps.detect(BLANK_FRAME, 0.0)
+    second = steps.detect(BLANK_FRAME, 0.1)
+    assert [(d.u_min, d.track_id) for d in second] == [(302, first[0].track_id)]    # vouched for by the track
+    assert steps.detect(BLANK_FRAME, 0.2) == []                                     # under 0.2: never
+    off = DetectionSteps(_Scored(frames[:2]), PersonTracker(), track_score_threshold=None)
+    off.detect(BLANK_FRAME, 0.0)
+    assert off.detect(BLANK_FRAME, 0.1) == []                                       # off: the threshold alone
+
+
+def test_no_low_box_without_a_track_nor_beside_a_confident_box_of_the_tracked_person():
+    from person_follower.perception.tracker import PersonTracker
+    person = (300, 200, 340, 300)
+    frames = [[(person, 0.3)], [(person, 0.9)], [((301, 200, 341, 300), 0.8), ((300, 190, 345, 300), 0.35)]]
+    steps = DetectionSteps(_Scored(frames), PersonTracker(), track_score_threshold=0.2)
+    assert steps.detect(BLANK_FRAME, 0.0) == []                 # nobody tracked: an empty corridor stays empty
+    steps.detect(BLANK_FRAME, 0.1)
+    third = steps.detect(BLANK_FRAME, 0.2)
+    assert [d.confidence for d in third] == [0.8]               # one person, one box
+
+
+def test_the_node_and_the_runner_vouch_for_low_boxes_with_the_ssd_only():
+    assert detection_steps_from_params(params_from_config(backend='ground_truth')).track_score_threshold is None
+    ssd = params_from_config(backend='ssd')
+    assert 0.0 < ssd.ssd_track_score_threshold < ssd.ssd_score_threshold

@@ -232,3 +232,12 @@ def test_the_configured_ssd_has_its_own_threshold_and_suppression():
     detector = build_ssd_from_config()
     assert detector.score_threshold == p.ssd_score_threshold and detector.nms_threshold == p.ssd_nms_threshold
     assert p.ssd_nms_threshold < 0.6          # below the net's own, else it removes nothing
+
+
+def test_the_ssd_gives_its_rows_under_its_threshold_only_when_asked():
+    rows = [[0, 1, 0.91, 0.10, 0.10, 0.30, 0.90], [0, 1, 0.30, 0.60, 0.20, 0.80, 0.95],
+            [0, 1, 0.15, 0.40, 0.20, 0.50, 0.95]]
+    ssd = _ssd_with_rows(rows, nms_threshold=0.5)
+    assert [round(d.confidence, 2) for d in ssd.detect(BLANK)] == [0.91]
+    assert [round(d.confidence, 2) for d in ssd.detect_down_to(BLANK, 0.2)] == [0.91, 0.30]
+    assert ssd.score_threshold == 0.4                      # asking does not move the threshold

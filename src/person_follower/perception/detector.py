@@ -90,6 +90,11 @@ class DetectorBackend(abc.ABC):
     def detect(self, image_bgr):
         """Return the list of Detection (track_id -1) found in a HxWx3 uint8 BGR image."""
 
+    def detect_down_to(self, image_bgr, min_score):
+        """The detections scored at least ``min_score`` (below the backend's own threshold too, where it has
+        scored rows under it: the SSDs); other backends return ``detect``'s."""
+        return self.detect(image_bgr)
+
     def warm_up(self, width=640, height=480):
         """Run once on a blank image: the first dnn forward pass allocates and is slow."""
         self.detect(np.zeros((height, width, 3), np.uint8))
@@ -140,10 +145,14 @@ class _DnnSsdDetector(DetectorBackend):
         return self._net.forward().reshape(-1, 7)
 
     def detect(self, image_bgr):
+        return self.detect_down_to(image_bgr, self.score_threshold)
+
+    def detect_down_to(self, image_bgr, min_score):
+        """The rows scored at least ``min_score``, one person one box (``suppress_overlaps``)."""
         _check_image(image_bgr)
         height, width = image_bgr.shape[:2]
         rows = self.forward(image_bgr)
-        keep = (rows[:, 1] == self._person_class_id) & (rows[:, 2] >= self.score_threshold)
+        keep = (rows[:, 1] == self._person_class_id) & (rows[:, 2] >= min_score)
         detections = []
         for _, _, score, x1, y1, x2, y2 in rows[keep]:
             # Normalised corners scaled to the full image (blobFromImage stretched it).

@@ -26,6 +26,7 @@ import numpy as np
 
 from person_follower.perception.detector import clip_box
 
+TRACK_SUPPORT_IOU = 0.5     # -: a low-scored box is kept when it overlaps a live track's predicted box this much
 _LK_CRITERIA = (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, 20, 0.03)
 
 
@@ -194,9 +195,13 @@ class DetectionSteps:
     node's parameters by ``detector_config.detection_steps_from_params``; ``new_box_flow`` builds the
     fresh BoxFlow ``restart`` needs (the clock jumped back)."""
 
-    def __init__(self, detector, tracker, box_flow=None, flow_rate_hz=15.0, new_box_flow=None):
+    def __init__(self, detector, tracker, box_flow=None, flow_rate_hz=15.0, new_box_flow=None,
+                 track_score_threshold=None):
         self.detector = detector
         self.tracker = tracker
+        # Rows scored from this up to the detector's own threshold are kept where a live track vouches for
+        # them (PersonTracker.supported); None (or not under the detector's threshold): off.
+        self.track_score_threshold = track_score_threshold
         self.box_flow = box_flow
         self.schedule = FlowSchedule(flow_rate_hz)
         self._new_box_flow = new_box_flow
@@ -207,8 +212,18 @@ class DetectionSteps:
         return self.box_flow is not None
 
     def detect(self, image, time_s):
-        """The tracked boxes (track ids set) of the BGR frame taken at ``time_s``."""
-        return self.tracker.update(self.detector.detect(image), time_s)
+        """The tracked boxes (track ids set) of the BGR frame taken at ``time_s``: the detector's, and with a
+        ``track_score_threshold`` also its rows scored from there up to its own threshold that overlap a
+        live track's predicted box (``TRACK_SUPPORT_IOU``)."""
+        low = self.track_score_threshold
+        threshold = getattr(self.detector, 'score_threshold', None)
+        if low is None or threshold is None or low >= threshold:
+            return self.tracker.update(self.detector.detect(image), time_s)
+        scored = self.detector.detect_down_to(image, low)
+        confident = [d for d in scored if d.confidence >= threshold]
+        vouched = self.tracker.supported([d for d in scored if d.confidence < threshold], confident, time_s,
+                                         TRACK_SUPPORT_IOU)
+        return self.tracker.update(confident + vouched, time_s)
 
     def start_flow(self, grey, time_s, detections):
         """A finished detection of the grey frame taken at ``time_s``: the flow carries these boxes now."""

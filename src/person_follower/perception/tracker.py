@@ -73,6 +73,30 @@ class PersonTracker:
         normalised_distance = min(1.0, distance / self.max_center_distance_heights)
         return self.iou_weight * (1.0 - overlap) + (1.0 - self.iou_weight) * normalised_distance
 
+    def supported(self, candidates, detections, time_s, min_iou=0.5):
+        """The ``candidates`` (low-scored detections) that a live track vouches for: each overlapping the
+        predicted box of a track seen within ``max_unseen_s`` with IoU >= ``min_iou``, a track that no
+        detection of ``detections`` (the confident ones of the same frame) overlaps so, at most one
+        candidate per track (highest confidence first). A person the tracker follows whose score dips
+        under the threshold for a frame keeps their box; where nobody was tracked nothing changes (the
+        second threshold of ByteTrack, Zhang et al. 2022, as a gate). Does not update the tracks."""
+        if time_s is None or not candidates:
+            return []
+        predicted = [t.predicted_box(time_s) for t in self.tracks if 0.0 <= time_s - t.last_time_s <= self.max_unseen_s]
+        confident = [(d.u_min, d.v_min, d.u_max, d.v_max) for d in detections]
+        free = [box for box in predicted if all(iou(box, c) < min_iou for c in confident)]
+        kept = []
+        for candidate in sorted(candidates, key=lambda d: -d.confidence):
+            if not free:
+                break
+            box = (candidate.u_min, candidate.v_min, candidate.u_max, candidate.v_max)
+            overlaps = [iou(track_box, box) for track_box in free]
+            best = int(np.argmax(overlaps))
+            if overlaps[best] >= min_iou:
+                kept.append(candidate)
+                free.pop(best)
+        return kept
+
     def update(self, detections, time_s):
         """Set ``track_id`` on every detection (in place) and return them.
 
