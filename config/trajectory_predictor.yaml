@@ -64,10 +64,9 @@ belief:                            # -, any: parameters of the belief predictor 
   dead_end_stop_probability: 0.8   # -, [0, 1]: a particle stuck against a wall with the free space going on nowhere within 90 deg of its heading (a corridor's end, a room's far corner) stops there with this chance (the walker reached where it went); else it turns round
   opening_lookback_m: 1.0          # m, >= 0: at the loss, an opening beside the target that was not beside it somewhere on its last this many metres is still appearing (it may turn in)
   detection_probability: 0.85      # -, [0, 1]: a target in the camera's view is found with this chance (the weight of what was seen drops by it)
-  fov_margin_rad: 0.05             # rad, >= 0: a viewpoint's look covers the field of view less this at each edge
   person_height_max_m: 1.95        # m, > 0: the tallest person looked for (adults up to about the 99th percentile): nearer than where such a head leaves the image (from the camera's fy, cy and height), a frame refutes nothing
   reidentify_legs_height_m: 0.5    # m, >= 0: a new track is re-identified only with its legs in the image down to this height above the floor (the identifier's legs region lies 1.05-1.35 m under the head top: 0.40-0.70 m for a 1.75 m person; measured: legs described from 2.16 m, not from 2.14 m); a viewpoint gets no credit for floor nearer than where the image's bottom row reaches it, nor is the LOP driven to first from nearer (0: no such limit)
-  person_half_width_m: 0.25        # m, >= 0: half a person's body width: a person not whole inside the image's columns is not counted as seen
+  person_half_width_m: 0.25        # m, >= 0: half a person's body width: a person not whole inside the image's columns is not counted as seen by a frame, nor credited to a viewpoint's look
   occlusion_margin_m: 0.1          # m, >= 0: a person must stand this far in front of the surface a column saw
   unidentified_person_radius_m: 0.6   # m, >= 0: round a person the frame showed but the identifier did not take for the target (perhaps the target, unrecognised), the frame refutes nothing
   scan_detection_probability: 0.0  # -, [0, 1]: a person where the laser's beams went on past would have returned them with this chance (the weight there drops by it each scan; 0, as shipped: the scan does not thin the belief, measured worse on fresh15_alcove_wait and fresh13_office at 0.9, docs/prediction.md session 16)
@@ -100,7 +99,7 @@ belief:                            # -, any: parameters of the belief predictor 
   candidate_spacing_m: 0.75        # m, > 0: spacing of the lattice of candidate viewpoints
   bin_cell_m: 0.5                  # m, > 0: the particles are counted by patches of floor this size for the viewpoints
   max_travel_m: 20.0               # m, > 0: farthest viewpoint considered (along the route)
-  camera_fov_rad: 1.047            # rad, > 0: the camera's horizontal field of view (60 deg)
+  camera_fov_rad: 1.047            # rad, > 0: the camera's horizontal field of view before its first frame (then the frame's own columns)
   viewpoint_overhead_s: 3.0        # s, > 0: a viewpoint's score is mass / (travel + turn time + this): a look costs time too
   hysteresis: 1.3                  # -, >= 1: a new viewpoint must score this much better than the current one
   release_distance_m: 0.5          # m, > 0: ... unless the robot is this close to it, looking its way (reached)

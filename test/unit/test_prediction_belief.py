@@ -10,9 +10,10 @@ from follower_nav.map_io import FREE, OCCUPIED, OccupancyMap, load_map
 from person_follower.prediction import make_predictor
 from person_follower.prediction.belief import (BeliefParams, BeliefPredictor, CameraView, ScanView, TargetBelief,
                                                WalkableSpace, identification_near_m, legs_near_m, seed_heading,
-                                               track_velocity, view_from_camera, view_from_depth_image)
+                                               track_velocity, view_from_camera, view_from_depth_image,
+                                               whole_body_offsets)
 from person_follower.prediction.online import online_predictor_from_config
-from person_follower.prediction.viewpoints import ViewpointPlanner
+from person_follower.prediction.viewpoints import YAW_BINS, ViewpointPlanner
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MAPS = os.path.join(ROOT, 'maps')
@@ -279,6 +280,85 @@ def test_the_viewpoint_looks_into_the_branch_where_the_mass_is(t_junction):
     assert best.xy[0] > 9.0 and abs(best.xy[1]) < 2.0          # at the junction, not up the branch
     assert abs(math.remainder(best.yaw_rad - math.pi / 2, 2 * math.pi)) < math.radians(35)
     assert best.mass > 0.5
+
+
+def camera_columns(hfov_deg, width=640):
+    """Bearings (rad, ascending) of every 4th column of a pinhole camera's image, as view_from_depth_image."""
+    fx = 0.5 * width / math.tan(math.radians(hfov_deg) / 2.0)
+    columns = np.arange(2, width, 4)
+    return np.arctan2(0.5 * width - columns, fx)[::-1]
+
+
+def test_the_looks_a_person_is_whole_in_are_those_a_frame_counts_as_seen():
+    # whole_body_offsets is CameraView.seen turned round: for a point at a range, the bearings off the axis at
+    # which a frame would count a person there as seen (body inside the columns, forward depth >= near).
+    params = BeliefParams(max_range_m=12.0)
+    bearings = camera_columns(60.0)
+    view = CameraView(0.0, (0.0, 0.0), 0.0, bearings, np.full(bearings.size, np.inf))
+    rng = np.random.default_rng(3)
+    distance = rng.uniform(0.2, 8.0, 4000)
+    offset = rng.uniform(-0.7, 0.7, 4000)
+    points = np.column_stack([distance * np.cos(offset), distance * np.sin(offset)])
+    lo, hi = whole_body_offsets(distance, view.left_rad, view.right_rad, params.person_half_width_m,
+                                view.near_m(params))
+    inside = (offset >= lo) & (offset <= hi)
+    seen = view.seen(points, params)
+    clear = (np.minimum(np.abs(offset - lo), np.abs(offset - hi)) > 1e-3)      # off the edge itself
+    assert np.array_equal(inside[clear], seen[clear])
+    assert not np.any(inside & ~seen)                                          # never credit the unseen
+    assert seen.sum() > 1000
+    # The simulator's truth (60 deg camera, 0.22 m-radius people): at 2 m, 24 deg off the axis, the box is cut
+    # by the image's side (visible fraction 0.77 against 0.82 straight ahead); at 4 m it is whole at 24 deg
+    # (1.00), cut at 28 deg (0.93).
+    lo2, hi2 = whole_body_offsets(np.array([2.0, 4.0]), view.left_rad, view.right_rad, 0.25, 0.5)
+    assert hi2[0] < math.radians(24.0) < hi2[1] < math.radians(28.0)
+    assert lo2 == pytest.approx(-hi2, abs=0.01)
+    # Nearer than the near limit, no look shows the person.
+    lo3, hi3 = whole_body_offsets(np.array([0.4]), view.left_rad, view.right_rad, 0.25, 0.5)
+    assert lo3[0] > hi3[0]
+
+
+@pytest.mark.parametrize('hfov_deg', [60.0, 40.0])
+def test_a_viewpoint_is_credited_exactly_the_mass_its_frame_would_take_away(hfov_deg):
+    # One visibility model (session 17): the viewpoints were credited a 50 deg window of patch centres whatever
+    # the camera, and whatever a patch's distance, against the camera's 60 deg with the whole body needed. Now,
+    # on an open floor, every ranked look is credited the mass (by patch) that a frame of this camera, taken
+    # from there looking that way, counts as seen; the camera's field of view is its frame's, not a constant.
+    params = BeliefParams(max_range_m=12.0)
+    occupancy_map = OccupancyMap(np.full((80, 80), FREE, dtype=np.int8), 0.1, (0.0, 0.0, 0.0))
+    planner = ViewpointPlanner(params, occupancy_map)
+    bearings = camera_columns(hfov_deg)
+    rng = np.random.default_rng(int(hfov_deg))
+    patches = planner.bins_xy[rng.choice(len(planner.bins_xy), 12, replace=False)]
+    cloud = np.repeat(patches, rng.integers(5, 40, len(patches)), axis=0)       # particles on patch centres
+    snapshots_s = np.arange(0.0, 10.01, 0.5)
+    snapshots = np.repeat(cloud[None], len(snapshots_s), axis=0)
+    frame = CameraView(0.0, (0.4, 0.4), -2.5, bearings, np.full(bearings.size, 0.3))    # sees nothing
+    best, ranked = planner.choose(np.array([0.4, 0.4]), -2.5, 0.0, snapshots_s, snapshots, frame)
+    assert best is not None and len(ranked) >= 4
+    mass_per_patch = planner.bin_masses(snapshots[:1])[0]
+    for look in ranked:
+        view = CameraView(0.0, tuple(look.xy), look.yaw_rad, bearings, np.full(bearings.size, np.inf))
+        removed = params.detection_probability * mass_per_patch[view.seen(planner.bins_xy, params)].sum()
+        assert look.mass == pytest.approx(removed, abs=1e-9), (look.xy, math.degrees(look.yaw_rad))
+
+
+def test_the_looks_are_scored_with_the_cameras_own_field_of_view():
+    # A person 4 m away, 24 deg off a look: whole in a 60 deg camera's image, cut by a 40 deg camera's side.
+    planner = ViewpointPlanner(BeliefParams(), OccupancyMap(np.full((40, 40), FREE, dtype=np.int8), 0.1,
+                                                            (0.0, 0.0, 0.0)))
+    step = 2.0 * math.pi / YAW_BINS
+    yaw = 0.5 * step                                       # the first look's heading
+    bearing = np.array([yaw + math.radians(24.0)])
+    for hfov_deg, whole in ((60.0, True), (40.0, False)):
+        bearings = camera_columns(hfov_deg)
+        view = CameraView(0.0, (0.0, 0.0), yaw, bearings, np.full(bearings.size, np.inf))
+        first, count = planner.look_intervals(np.array([4.0]), bearing, *planner.camera_edges(view), 0.5)
+        looks = (first[0] + np.arange(count[0])) % YAW_BINS
+        assert (0 in looks) == whole
+        assert view.seen(4.0 * np.column_stack([np.cos(bearing), np.sin(bearing)]), BeliefParams())[0] == whole
+    # Before the first frame: camera_fov_rad about the axis.
+    assert planner.camera_edges(None) == pytest.approx((0.5235, -0.5235))
 
 
 def test_a_viewpoint_gets_no_credit_for_what_the_camera_already_sees(t_junction):

@@ -78,7 +78,6 @@ class BeliefParams:
     opening_lookback_m: float = parameter(1.0, 'm', NON_NEGATIVE)
     dead_end_stop_probability: float = parameter(0.8, '-', UNIT)
     detection_probability: float = parameter(0.85, '-', UNIT)
-    fov_margin_rad: float = parameter(0.05, 'rad', NON_NEGATIVE)
     person_height_max_m: float = parameter(1.95, 'm', POSITIVE)
     reidentify_legs_height_m: float = parameter(0.5, 'm', NON_NEGATIVE)
     person_half_width_m: float = parameter(0.25, 'm', NON_NEGATIVE)
@@ -144,7 +143,7 @@ class BeliefParams:
                      'person_height_max_m', 'scan_person_radius_m', 'scan_range_m'):
             need(name, getattr(self, name) > 0, '> 0')
         for name in ('seed_position_std_m', 'seed_heading_std_rad', 'seed_speed_std_fraction',
-                     'heading_diffusion_rad', 'speed_diffusion_mps', 'body_clearance_m', 'fov_margin_rad',
+                     'heading_diffusion_rad', 'speed_diffusion_mps', 'body_clearance_m',
                      'occlusion_margin_m', 'min_range_m', 'robot_clearance_m', 'viewpoint_clearance_m',
                      'standing_speed_mps', 'stop_rate_per_s', 'opening_lookback_m', 'unidentified_person_radius_m',
                      'loss_settle_s',
@@ -332,6 +331,16 @@ class CameraView:
                 and math.isfinite(self.yaw_rad)):
             raise ValueError('camera view pose or stamp is not finite')
 
+    @property
+    def left_rad(self):
+        """Bearing (rad, left positive) of the image's leftmost column: the field of view from camera_info."""
+        return float(self.bearings_rad[-1])
+
+    @property
+    def right_rad(self):
+        """Bearing (rad, negative) of the image's rightmost column."""
+        return float(self.bearings_rad[0])
+
     def near_m(self, params):
         """Nearest forward depth (m) at which this frame would have shown a standing person whole enough to
         identify: the depth camera's own minimum, or, farther, where the tallest person's head leaves the image."""
@@ -376,6 +385,31 @@ class CameraView:
             gap = np.hypot(xy[:, None, 0] - self.people_xy[None, :, 0], xy[:, None, 1] - self.people_xy[None, :, 1])
             seen &= ~np.any(gap <= params.unidentified_person_radius_m, axis=1)
         return seen
+
+
+def whole_body_offsets(range_m, left_rad, right_rad, half_width_m, near_m):
+    """(lo, hi) arrays: the bearings of a point from the optical axis (rad, left positive) between which a
+    person standing range_m away (horizontally) is inside the image whole, as CameraView.seen counts it: its
+    body (half_width_m each side, at its forward depth range cos(offset)) between the image's outermost columns
+    (left_rad > right_rad, their bearings) and its forward depth at least near_m. lo > hi where no look shows
+    the person whole (nearer than near_m, or wider than the image). The inverse of seen for one look: the
+    viewpoints credit a patch for the looks in which a frame would take its mass away, no other.
+
+    The edge solves o + atan(half_width / (range cos o)) = limit by fixed-point steps from the flat-ground
+    value; an odd number of them lands below the root (never credit what the camera does not see whole)."""
+    r = np.maximum(np.asarray(range_m, dtype=float), 1e-9)
+    near_limit = np.arccos(np.clip(float(near_m) / r, 0.0, 1.0))     # forward depth >= near_m
+
+    def edge(limit):
+        o = limit - np.arctan2(half_width_m, r)
+        for _ in range(3):
+            o = limit - np.arctan2(half_width_m, r * np.cos(np.clip(o, -1.5, 1.5)))
+        return o
+
+    hi = np.minimum(edge(float(left_rad)), near_limit)
+    lo = np.maximum(-edge(-float(right_rad)), -near_limit)
+    empty = r < float(near_m)
+    return np.where(empty, 1.0, lo), np.where(empty, -1.0, hi)
 
 
 def identification_near_m(fy_px, cy_px, camera_height_m, person_height_m):
@@ -1204,7 +1238,7 @@ class BeliefPredictor:
             # walking target dropped, the robot sent back the other way).
             blocked = self.standing_unmapped(belief.time_s)
             viewpoint, ranked = planner.choose(np.array([x, y]), yaw, belief.time_s, snapshots_s, snapshots,
-                                               view, current, near_m, blocked)
+                                               view, current, near_m, blocked, camera=self.last_view)
             if blocked is not None and len(blocked):
                 why += '; %d scan returns the map does not explain' % len(blocked)
             # Is the target most likely still near the LOP by the time the robot gets there?

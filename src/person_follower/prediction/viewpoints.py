@@ -12,11 +12,19 @@ turn to look:
 (the overhead, a look's own cost in time, keeps the robot from trading a far place
 where most of the belief is for crumbs next to it.)
 
-Visibility is the same model as the negative information of belief.CameraView: the
-camera's field of view, its depth range, and occlusion, here by the map's walls (a
-line-of-sight table from every lattice place to every patch of walkable floor within
-range, computed once per map). The particles are counted by patch (``bin_cell_m``).
-The current viewpoint is kept until another scores ``hysteresis`` times better.
+Visibility is the same model as the negative information of belief.CameraView.seen: a
+patch is credited to a look only when a person standing on its centre would be in the image
+whole (belief.whole_body_offsets: the body's width at its depth between the image's outermost
+columns, the camera's own from its last frame, camera_fov_rad only before the first; its
+forward depth between the near limit and the depth range), and in the line of sight past the
+map's walls (a table from every lattice place to every patch of walkable floor within range,
+computed once per map). The looks are YAW_BINS headings. The particles are counted by patch
+(``bin_cell_m``). The current viewpoint is kept until another scores ``hysteresis`` times better.
+
+Session 17: the window was 50 deg of patch centres against the camera's 60 deg, whatever the
+patch's distance; a person 2 m away at 24 deg is cut by the image's side (the simulator's
+truth boxes: visible fraction 0.77 against 0.82 straight ahead; whole at 4 m up to 26 deg), so
+a viewpoint was credited for mass its frames never take away.
 """
 import math
 from dataclasses import dataclass
@@ -29,7 +37,8 @@ from scipy.sparse.csgraph import dijkstra
 from follower_nav.geometry import wrap_angle
 
 TWO_PI = 2.0 * math.pi
-BEARING_BINS = 36          # 10 degrees
+BEARING_BINS = 36          # 10 degrees: the ray casts of a look from where the robot stands
+YAW_BINS = 72              # 5 degrees: the headings a look is scored for
 MIN_TURN_RAD = 0.35        # a look from where the robot stands must turn it at least this much
 
 
@@ -126,8 +135,6 @@ class ViewpointPlanner:
         self.los_bin = cat(entries_b, np.int64)
         self.los_bearing = cat(entries_bearing, float)
         self.los_range = cat(entries_range, float)
-        self.los_bearing_bin = (np.floor(np.mod(self.los_bearing, TWO_PI) / (TWO_PI / BEARING_BINS))
-                                .astype(np.int64) % BEARING_BINS)
 
     # -- helpers -----------------------------------------------------------------------
     def bin_index(self, xy):
@@ -166,6 +173,48 @@ class ViewpointPlanner:
             out[k] = np.bincount(index[ok], minlength=count) / positions.shape[0]
         return out
 
+    def camera_edges(self, camera=None):
+        """(left, right) bearings (rad) of the image's outermost columns: the camera's own, from a frame
+        (belief.CameraView), or camera_fov_rad about the axis before the first."""
+        if camera is not None:
+            return camera.left_rad, camera.right_rad
+        half = 0.5 * self.params.camera_fov_rad
+        return half, -half
+
+    def look_intervals(self, range_m, bearing_rad, left_rad, right_rad, near_m):
+        """(first, count) per point seen at range_m, bearing_rad (map frame) from a place: the looks, of the
+        YAW_BINS headings (k + 0.5) 2 pi / YAW_BINS, that show a person standing there whole
+        (belief.whole_body_offsets); count 0 where none does."""
+        from person_follower.prediction.belief import whole_body_offsets
+        lo, hi = whole_body_offsets(range_m, left_rad, right_rad, self.params.person_half_width_m, near_m)
+        step = TWO_PI / YAW_BINS
+        bearing = np.asarray(bearing_rad, dtype=float)
+        first = np.ceil((bearing - hi) / step - 0.5).astype(np.int64)      # yaw = bearing - offset
+        last = np.floor((bearing - lo) / step - 0.5).astype(np.int64)
+        count = np.clip(last - first + 1, 0, YAW_BINS)
+        return np.mod(first, YAW_BINS), count
+
+    def _los_intervals(self, left_rad, right_rad, near_m):
+        """look_intervals of the line-of-sight table, kept while the camera's geometry does not change."""
+        key = (round(left_rad, 4), round(right_rad, 4), round(near_m, 3))
+        if getattr(self, '_intervals_key', None) != key:
+            self._intervals = self.look_intervals(self.los_range, self.los_bearing, left_rad, right_rad, near_m)
+            self._intervals_key = key
+        return self._intervals
+
+    @staticmethod
+    def yaw_histogram(rows, first, count, weights, row_count):
+        """(row_count, YAW_BINS) sum of weights over the looks each entry is seen whole in (first, count),
+        by a difference array along each row (a look's headings wrap round)."""
+        width = 2 * YAW_BINS + 1
+        keep = count > 0
+        rows, first, count, weights = rows[keep], first[keep], count[keep], weights[keep]
+        index = np.concatenate([rows * width + first, rows * width + first + count])
+        diff = np.bincount(index, weights=np.concatenate([weights, -weights]),
+                           minlength=row_count * width).reshape(row_count, width)
+        cumulative = np.cumsum(diff, axis=1)
+        return cumulative[:, :YAW_BINS] + cumulative[:, YAW_BINS:2 * YAW_BINS]
+
     def seen_now(self, view, caster_free=None):
         """Boolean per patch: inside what the camera sees from its present pose (belief.CameraView)."""
         if view is None or not len(self.bins_xy):
@@ -174,7 +223,7 @@ class ViewpointPlanner:
 
     # -- the choice --------------------------------------------------------------------
     def choose(self, robot_xy, robot_yaw, now_s, snapshots_s, snapshots, view=None, current=None, near_m=None,
-               blocked_xy=None):
+               blocked_xy=None, camera=None):
         """(best Viewpoint or None, ranked [Viewpoint] best first, up to 8).
 
         snapshots (T, M, 2): the belief forecast to the times snapshots_s (ascending,
@@ -183,9 +232,12 @@ class ViewpointPlanner:
         near_m: the camera's near limit of re-identification (belief.CameraView.reidentify_near_m; min_range_m
         when None): a viewpoint gets no credit for the floor nearer than that. blocked_xy (N, 2): scan returns the
         map does not explain; no viewpoint within scan_blocked_radius_m of one (the robot cannot stand there).
+        camera: a frame (belief.CameraView, however old) whose image columns give the field of view (view's
+        when None; camera_fov_rad before any frame).
         """
         p = self.params
         near_m = p.min_range_m if near_m is None else max(p.min_range_m, float(near_m))
+        left_rad, right_rad = self.camera_edges(camera if camera is not None else view)
         if not len(self.candidates_xy) or not len(self.los_candidate):
             return None, []
         start = self.graph.nearest_node(robot_xy, 2.0)
@@ -218,17 +270,12 @@ class ViewpointPlanner:
         masses = self.bin_masses(snapshots)
         masses[:, self.seen_now(view)] = 0.0
         arrival = np.clip(np.searchsorted(snapshots_s, now_s + travel_s), 0, len(snapshots_s) - 1)
-        entry_mass = masses[arrival[self.los_candidate], self.los_bin] * reachable[self.los_candidate] \
-            * (self.los_range >= near_m)
-        histogram = np.bincount(self.los_candidate * BEARING_BINS + self.los_bearing_bin, weights=entry_mass,
-                                minlength=len(node) * BEARING_BINS).reshape(len(node), BEARING_BINS)
-        width = max(1, int(round((p.camera_fov_rad - 2.0 * p.fov_margin_rad) / (TWO_PI / BEARING_BINS))))
-        circular = np.concatenate([histogram, histogram[:, :width - 1]], axis=1)
-        cumulative = np.concatenate([np.zeros((len(node), 1)), np.cumsum(circular, axis=1)], axis=1)
-        windows = cumulative[:, width:width + BEARING_BINS] - cumulative[:, :BEARING_BINS]
+        entry_mass = masses[arrival[self.los_candidate], self.los_bin] * reachable[self.los_candidate]
+        first, count = self._los_intervals(left_rad, right_rad, near_m)
+        windows = self.yaw_histogram(self.los_candidate, first, count, entry_mass, len(node))
         best_window = np.argmax(windows, axis=1)
-        gain = windows[np.arange(len(node)), best_window]
-        yaw = wrap_angle((best_window + 0.5 * width) * (TWO_PI / BEARING_BINS))
+        gain = np.maximum(windows[np.arange(len(node)), best_window], 0.0)
+        yaw = wrap_angle((best_window + 0.5) * (TWO_PI / YAW_BINS))
         turn_s = np.abs(wrap_angle(yaw - approach)) / p.robot_turn_radps
         total_s = travel_s + turn_s + p.viewpoint_overhead_s
         # The view the camera has now is no viewpoint: a place within release_distance_m of the robot,
@@ -250,7 +297,8 @@ class ViewpointPlanner:
         # while tracking): the wall's edge hides half of what it would see, and eq. 9 cannot drive on.
         here = None
         if self.clearance_at(robot_xy) >= p.viewpoint_clearance_m:
-            here = self._look_from_here(np.asarray(robot_xy, dtype=float), robot_yaw, masses[0], near_m)
+            here = self._look_from_here(np.asarray(robot_xy, dtype=float), robot_yaw, masses[0], near_m,
+                                        (left_rad, right_rad))
         if here is not None:
             ranked = sorted(ranked + [here], key=lambda v: v.score, reverse=True)[:8]
         if not ranked:
@@ -270,7 +318,7 @@ class ViewpointPlanner:
                 best = kept
         return best, ranked
 
-    def _look_from_here(self, origin_xy, robot_yaw, masses_now, near_m):
+    def _look_from_here(self, origin_xy, robot_yaw, masses_now, near_m, edges=None):
         """The Viewpoint of turning where the robot stands (visibility ray cast in the map), or None."""
         p = self.params
         if self._caster is None:
@@ -281,19 +329,20 @@ class ViewpointPlanner:
         ranges, _ = self._caster.cast(origin_xy, ray_angles, p.max_range_m)
         rel = self.bins_xy - origin_xy
         distance = np.hypot(rel[:, 0], rel[:, 1])
-        bearing_bin = (np.floor(np.mod(np.arctan2(rel[:, 1], rel[:, 0]), TWO_PI) / (TWO_PI / BEARING_BINS))
-                       .astype(np.int64) % BEARING_BINS)
-        visible = (distance >= near_m) & (distance <= np.minimum(ranges[bearing_bin], p.max_range_m))
+        bearing = np.arctan2(rel[:, 1], rel[:, 0])
+        bearing_bin = (np.floor(np.mod(bearing, TWO_PI) / (TWO_PI / BEARING_BINS)).astype(np.int64) % BEARING_BINS)
+        visible = (distance >= near_m) & (distance <= np.minimum(ranges[bearing_bin], p.max_range_m)) \
+            & (masses_now > 0)
         if not visible.any():
             return None
-        histogram = np.bincount(bearing_bin[visible], weights=masses_now[visible], minlength=BEARING_BINS)
-        width = max(1, int(round((p.camera_fov_rad - 2.0 * p.fov_margin_rad) / (TWO_PI / BEARING_BINS))))
-        cumulative = np.concatenate([[0.0], np.cumsum(np.concatenate([histogram, histogram[:width - 1]]))])
-        windows = cumulative[width:width + BEARING_BINS] - cumulative[:BEARING_BINS]
+        left_rad, right_rad = edges if edges is not None else self.camera_edges()
+        first, count = self.look_intervals(distance[visible], bearing[visible], left_rad, right_rad, near_m)
+        windows = self.yaw_histogram(np.zeros(int(visible.sum()), dtype=np.int64), first, count,
+                                     masses_now[visible], 1)[0]
         best = int(np.argmax(windows))
-        if windows[best] <= 0:
+        if windows[best] <= 1e-12:
             return None
-        yaw = float(wrap_angle((best + 0.5 * width) * (TWO_PI / BEARING_BINS)))
+        yaw = float(wrap_angle((best + 0.5) * (TWO_PI / YAW_BINS)))
         if abs(float(wrap_angle(yaw - robot_yaw))) < MIN_TURN_RAD:
             return None          # that is the view the camera has now: nothing to turn for
         turn_s = abs(float(wrap_angle(yaw - robot_yaw))) / p.robot_turn_radps
