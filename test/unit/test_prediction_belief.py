@@ -322,24 +322,24 @@ def test_the_looks_a_person_is_whole_in_are_those_a_frame_counts_as_seen():
 def test_a_viewpoint_is_credited_exactly_the_mass_its_frame_would_take_away(hfov_deg):
     # One visibility model (session 17): the viewpoints were credited a 50 deg window of patch centres whatever
     # the camera, and whatever a patch's distance, against the camera's 60 deg with the whole body needed. Now,
-    # on an open floor, every ranked look is credited the mass (by patch) that a frame of this camera, taken
-    # from there looking that way, counts as seen; the camera's field of view is its frame's, not a constant.
+    # on an open floor, every ranked look is credited the mass (particle by particle) that a frame of this
+    # camera, taken from there looking that way, counts as seen; the field of view is its frame's.
     params = BeliefParams(max_range_m=12.0)
     occupancy_map = OccupancyMap(np.full((80, 80), FREE, dtype=np.int8), 0.1, (0.0, 0.0, 0.0))
     planner = ViewpointPlanner(params, occupancy_map)
     bearings = camera_columns(hfov_deg)
     rng = np.random.default_rng(int(hfov_deg))
-    patches = planner.bins_xy[rng.choice(len(planner.bins_xy), 12, replace=False)]
-    cloud = np.repeat(patches, rng.integers(5, 40, len(patches)), axis=0)       # particles on patch centres
+    centres = rng.uniform(1.0, 7.0, (12, 2))
+    cloud = np.concatenate([c + rng.normal(0.0, 0.3, (rng.integers(5, 40), 2)) for c in centres])
+    cloud = cloud[np.all((cloud > 0.3) & (cloud < 7.7), axis=1)]          # on the walkable floor
     snapshots_s = np.arange(0.0, 10.01, 0.5)
     snapshots = np.repeat(cloud[None], len(snapshots_s), axis=0)
     frame = CameraView(0.0, (0.4, 0.4), -2.5, bearings, np.full(bearings.size, 0.3))    # sees nothing
     best, ranked = planner.choose(np.array([0.4, 0.4]), -2.5, 0.0, snapshots_s, snapshots, frame)
     assert best is not None and len(ranked) >= 4
-    mass_per_patch = planner.bin_masses(snapshots[:1])[0]
     for look in ranked:
         view = CameraView(0.0, tuple(look.xy), look.yaw_rad, bearings, np.full(bearings.size, np.inf))
-        removed = params.detection_probability * mass_per_patch[view.seen(planner.bins_xy, params)].sum()
+        removed = params.detection_probability * view.seen(cloud, params).sum() / len(cloud)
         assert look.mass == pytest.approx(removed, abs=1e-9), (look.xy, math.degrees(look.yaw_rad))
 
 

@@ -18,8 +18,10 @@ whole (belief.whole_body_offsets: the body's width at its depth between the imag
 columns, the camera's own from its last frame, camera_fov_rad only before the first; its
 forward depth between the near limit and the depth range), and in the line of sight past the
 map's walls (a table from every lattice place to every patch of walkable floor within range,
-computed once per map). The looks are YAW_BINS headings. The particles are counted by patch
-(``bin_cell_m``). The current viewpoint is kept until another scores ``hysteresis`` times better.
+computed once per map, by patch of ``bin_cell_m``). Each forecast particle is credited by its own
+range and bearing (not its patch's centre: 0.5 m patches are 6 deg wide at 2.5 m), to the looks,
+of YAW_BINS headings, in which it is whole. The current viewpoint is kept until another scores
+``hysteresis`` times better.
 
 Session 17: the window was 50 deg of patch centres against the camera's 60 deg, whatever the
 patch's distance; a person 2 m away at 24 deg is cut by the image's side (the simulator's
@@ -194,13 +196,55 @@ class ViewpointPlanner:
         count = np.clip(last - first + 1, 0, YAW_BINS)
         return np.mod(first, YAW_BINS), count
 
-    def _los_intervals(self, left_rad, right_rad, near_m):
-        """look_intervals of the line-of-sight table, kept while the camera's geometry does not change."""
-        key = (round(left_rad, 4), round(right_rad, 4), round(near_m, 3))
-        if getattr(self, '_intervals_key', None) != key:
-            self._intervals = self.look_intervals(self.los_range, self.los_bearing, left_rad, right_rad, near_m)
-            self._intervals_key = key
-        return self._intervals
+    def _unseen(self, snapshots, view):
+        """(T, M) bool: the forecast particles on the walkable floor that the camera's present frame does not
+        show (belief.CameraView.seen, particle by particle): a look gets credit only for those."""
+        ok = np.stack([self.bin_index(positions) >= 0 for positions in snapshots])
+        if view is not None:
+            for k, positions in enumerate(snapshots):
+                ok[k] &= ~view.seen(positions, self.params)
+        return ok
+
+    def _particle_windows(self, snapshots, unseen, arrival, reachable, left_rad, right_rad, near_m):
+        """(candidates, YAW_BINS) forecast mass each look would show whole: every particle, at the candidate's
+        arrival time, on a patch in the candidate's line of sight, credited to the looks its own range and
+        bearing put it whole in (look_intervals), as a frame would count it (CameraView.seen)."""
+        p = self.params
+        count_c = len(self.candidates_xy)
+        windows = np.zeros((count_c, YAW_BINS))
+        if not len(self.los_candidate):
+            return windows
+        entry_arrival = arrival[self.los_candidate]
+        live = reachable[self.los_candidate]
+        bins = len(self.bins_xy)
+        for k in np.unique(entry_arrival[live]):
+            positions = snapshots[k]
+            weight = 1.0 / positions.shape[0]
+            patch = self.bin_index(positions)
+            mine = np.flatnonzero(unseen[k])
+            if not mine.size:
+                continue
+            order = mine[np.argsort(patch[mine], kind='stable')]
+            per_patch = np.bincount(patch[mine], minlength=bins)
+            starts = np.concatenate([[0], np.cumsum(per_patch)[:-1]])
+            entries = np.flatnonzero(live & (entry_arrival == k))
+            n = per_patch[self.los_bin[entries]]
+            entries, n = entries[n > 0], n[n > 0]
+            if not entries.size:
+                continue
+            total = int(n.sum())
+            offset = np.arange(total) - np.repeat(np.cumsum(n) - n, n)
+            particle = order[np.repeat(starts[self.los_bin[entries]], n) + offset]
+            entry = np.repeat(entries, n)
+            candidate = self.los_candidate[entry]
+            rel = positions[particle] - self.candidates_xy[candidate]
+            distance = np.hypot(rel[:, 0], rel[:, 1])
+            near_enough = distance <= p.max_range_m
+            first, count = self.look_intervals(distance, np.arctan2(rel[:, 1], rel[:, 0]), left_rad, right_rad,
+                                               near_m)
+            count = np.where(near_enough, count, 0)
+            windows += self.yaw_histogram(candidate, first, count, np.full(total, weight), count_c)
+        return windows
 
     @staticmethod
     def yaw_histogram(rows, first, count, weights, row_count):
@@ -267,12 +311,9 @@ class ViewpointPlanner:
             last_step = self.graph.positions_m[node[moved]] - self.graph.positions_m[before[moved]]
             approach[moved] = np.arctan2(last_step[:, 1], last_step[:, 0])
         # The belief at each candidate's arrival time, less what the camera already sees.
-        masses = self.bin_masses(snapshots)
-        masses[:, self.seen_now(view)] = 0.0
         arrival = np.clip(np.searchsorted(snapshots_s, now_s + travel_s), 0, len(snapshots_s) - 1)
-        entry_mass = masses[arrival[self.los_candidate], self.los_bin] * reachable[self.los_candidate]
-        first, count = self._los_intervals(left_rad, right_rad, near_m)
-        windows = self.yaw_histogram(self.los_candidate, first, count, entry_mass, len(node))
+        unseen = self._unseen(snapshots, view)
+        windows = self._particle_windows(snapshots, unseen, arrival, reachable, left_rad, right_rad, near_m)
         best_window = np.argmax(windows, axis=1)
         gain = np.maximum(windows[np.arange(len(node)), best_window], 0.0)
         yaw = wrap_angle((best_window + 0.5) * (TWO_PI / YAW_BINS))
@@ -297,7 +338,7 @@ class ViewpointPlanner:
         # while tracking): the wall's edge hides half of what it would see, and eq. 9 cannot drive on.
         here = None
         if self.clearance_at(robot_xy) >= p.viewpoint_clearance_m:
-            here = self._look_from_here(np.asarray(robot_xy, dtype=float), robot_yaw, masses[0], near_m,
+            here = self._look_from_here(np.asarray(robot_xy, dtype=float), robot_yaw, snapshots[0], unseen[0], near_m,
                                         (left_rad, right_rad))
         if here is not None:
             ranked = sorted(ranked + [here], key=lambda v: v.score, reverse=True)[:8]
@@ -318,8 +359,9 @@ class ViewpointPlanner:
                 best = kept
         return best, ranked
 
-    def _look_from_here(self, origin_xy, robot_yaw, masses_now, near_m, edges=None):
-        """The Viewpoint of turning where the robot stands (visibility ray cast in the map), or None."""
+    def _look_from_here(self, origin_xy, robot_yaw, positions, unseen, near_m, edges=None):
+        """The Viewpoint of turning where the robot stands (visibility ray cast in the map), or None.
+        positions (M, 2): the belief's particles now; unseen (M,): those the present frame does not show."""
         p = self.params
         if self._caster is None:
             from person_follower.simulation.raycast import GridRayCaster
@@ -327,18 +369,17 @@ class ViewpointPlanner:
             self._caster = GridRayCaster(~self._free, m.resolution, (m.origin_x, m.origin_y), p.max_range_m + 1.0)
         ray_angles = (np.arange(BEARING_BINS) + 0.5) * (TWO_PI / BEARING_BINS)
         ranges, _ = self._caster.cast(origin_xy, ray_angles, p.max_range_m)
-        rel = self.bins_xy - origin_xy
+        rel = positions - origin_xy
         distance = np.hypot(rel[:, 0], rel[:, 1])
         bearing = np.arctan2(rel[:, 1], rel[:, 0])
         bearing_bin = (np.floor(np.mod(bearing, TWO_PI) / (TWO_PI / BEARING_BINS)).astype(np.int64) % BEARING_BINS)
-        visible = (distance >= near_m) & (distance <= np.minimum(ranges[bearing_bin], p.max_range_m)) \
-            & (masses_now > 0)
+        visible = unseen & (distance >= near_m) & (distance <= np.minimum(ranges[bearing_bin], p.max_range_m))
         if not visible.any():
             return None
         left_rad, right_rad = edges if edges is not None else self.camera_edges()
         first, count = self.look_intervals(distance[visible], bearing[visible], left_rad, right_rad, near_m)
         windows = self.yaw_histogram(np.zeros(int(visible.sum()), dtype=np.int64), first, count,
-                                     masses_now[visible], 1)[0]
+                                     np.full(int(visible.sum()), 1.0 / positions.shape[0]), 1)[0]
         best = int(np.argmax(windows))
         if windows[best] <= 1e-12:
             return None
