@@ -239,3 +239,80 @@ def test_after_a_clock_jump_the_people_seen_before_it_are_forgotten():
         free = Scan(t, FREE_SCAN, -math.pi, 2 * math.pi / 360)
         people = controller._people_around(t, RobotPose(t, 0.0, 0.0, 0.0), free)
     assert len(people) == 0
+
+
+def _stop_chain(latency_s, lost_before_s, lop_mode='navigation', **config):
+    """The stop chain of fault_inputs' depth drop-out in lockstep: the controller at 20 Hz -> cmd_vel_mux
+    (config/cmd_vel_mux.yaml's follower and navigation inputs) -> a base following its latest command at
+    1.5 m/s^2 in 0.01 s steps, each command 0.02 s on its way. The people frames reach the controller
+    latency_s after their image; their stamp is the older of colour and depth; the depth stops at T0 = 2.0 s
+    and the target is unseen in the frames stamped lost_before_s and less before it (they keep coming).
+    Navigation commands 0.5 m/s at 10 Hz once it has a goal. Returns (the last moving command at the base,
+    the robot standing, the base's speed at T0, the controller's outputs), times from T0."""
+    from follower_nav.velocity_mux import MuxInput, VelocityMux
+    t0, step = 2.0, 0.01
+    controller = FollowerController(ControllerConfig(lop_mode=lop_mode, **config))
+    mux = VelocityMux([MuxInput('follower', 50, 0.25), MuxInput('navigation', 10, 0.5)])
+    base_cmd, v, v_t0, goal_s = (0.0, 0.0), 0.0, None, None
+    pending, outputs, last_moving_s, standing_s = [], [], None, None
+    for k in range(1, 400):
+        t = round(k * step, 6)
+        if k % 5 == 0:
+            colour_s = round(t - latency_s, 6)
+            frame = PeopleFrame(min(colour_s, t0), TARGET if colour_s <= t0 - lost_before_s else None)
+            out = controller.update(t, RobotPose(t, 0.0, 0.0, 0.0), frame, None, NavFeedback(),
+                                    Scan(t, FREE_SCAN, -math.pi, 2 * math.pi / 360))
+            outputs.append((round(t - t0, 3), out))
+            goal_s = t if out.nav_goal is not None else None if out.cancel_nav else goal_s
+            if out.publish_cmd:
+                pending.append((t + 0.02, mux.command('follower', t, out.cmd_v_mps, out.cmd_w_radps)))
+        if goal_s is not None and k % 10 == 0 and t >= goal_s + 0.1:
+            pending.append((t + 0.02, mux.command('navigation', t, 0.5, 0.0)))
+        pending.append((t + 0.02, mux.tick(t)))
+        for arrival_s, command in [p for p in pending if p[0] <= t + 1e-9]:
+            pending.remove((arrival_s, command))
+            if command is not None:
+                base_cmd = command
+                last_moving_s = t - t0 if t > t0 and abs(command[0]) > 1e-6 else last_moving_s
+        v += max(-1.5 * step, min(1.5 * step, base_cmd[0] - v))
+        v_t0 = v if v_t0 is None and t >= t0 else v_t0
+        if t > t0 and standing_s is None and abs(v) < 0.01 and controller.state == State.STOPPED:
+            standing_s = t - t0
+    return last_moving_s, standing_s, v_t0, outputs
+
+
+def test_a_depth_drop_out_as_navigation_takes_over_still_stands_in_time():
+    # fault_inputs, two busy processes: 'depth 5.0 s: standing 0.68 s after the last message, moving command
+    # at 0.08 s'. The target was lost as the depth stopped; LOP went to navigation and the controller fell
+    # silent, but the mux kept its last (full-speed) command on the base for 0.25 s and navigation's off it:
+    # nothing braked the robot before the watchdog's zero. Here 0.65 s before the fix (last moving at 0.06 s),
+    # now as when the controller drives the LOP itself.
+    assert _stop_chain(0.06, 0.2, handover_hold_s=0.0)[1] > 0.6   # 0: silent at once, as before the fix
+    direct_last_s, direct_standing_s, _, _ = _stop_chain(0.06, 0.2, lop_mode='direct')
+    last_s, standing_s, v_t0, outputs = _stop_chain(0.06, 0.2)
+    assert v_t0 > 0.5
+    states = [out.state for _, out in outputs]
+    assert State.LOP in states and State.STOPPED in states
+    handed = [(age, out) for age, out in outputs if out.state == State.LOP and out.nav_goal is None]
+    assert handed and all(out.publish_cmd and 'handing over to navigation' in out.note for _, out in handed)
+    assert standing_s <= last_s + v_t0 / 1.5 + 0.04      # fault_inputs' own check: braking from the last command
+    assert standing_s <= 0.6                              # issue 14: standing within 0.6 s from 0.6 m/s
+    assert abs(standing_s - direct_standing_s) <= 0.02
+
+
+def test_navigation_keeps_the_base_when_the_inputs_are_fresh_or_the_hand_over_is_past():
+    # Fresh inputs: the controller falls silent at the hand-over as before (navigation drives); inputs
+    # that age once the base is navigation's (past handover_hold_s) leave it to navigation (until stale).
+    controller = FollowerController(ControllerConfig(lop_mode='navigation'))
+    for i in range(1, 21):
+        out = update(controller, 0.05 * i)
+    assert out.state == State.TRACKING and out.cmd_v_mps > 0.5
+    for i in range(21, 28):                           # fresh frames without the target: lost, LOP by navigation
+        out = update(controller, round(0.05 * i, 6), target=None)
+    assert out.state == State.LOP and out.publish_cmd is False
+    t = round(0.05 * 27, 6)
+    for i in range(1, 8):                             # 0.35 s later the people frames age: navigation keeps driving
+        out = controller.update(t + 0.05 * i, RobotPose(t + 0.05 * i, 0.0, 0.0, 0.0), PeopleFrame(t + 0.05 * 5, None),
+                                None, NavFeedback(), Scan(t + 0.05 * i, FREE_SCAN, -math.pi, 2 * math.pi / 360))
+        if out.state == State.LOP:
+            assert out.publish_cmd is False

@@ -137,6 +137,7 @@ class ControllerConfig:
     restart_search_after_s: float = parameter(1.0, 's', POSITIVE)
     # who drives the base
     stop_hold_s: float = parameter(1.0, 's', NON_NEGATIVE)
+    handover_hold_s: float = parameter(0.25, 's', NON_NEGATIVE)
 
     @classmethod
     def from_dict(cls, values: dict, require_all: bool = False) -> 'ControllerConfig':
@@ -226,6 +227,7 @@ class FollowerController:
         # After a clock jump that stopped an active follower: (jump time, first cycle with fresh inputs or None)
         self.after_jump: Optional[Tuple[float, Optional[float]]] = None
         self._lead_s = 0.0          # this cycle's watchdog lead: the robot's reaction time in the approach limit
+        self._base_cmd: Optional[Tuple[float, float, float]] = None   # (time, v, w) last published
 
     @staticmethod
     def _safety_limits(config: ControllerConfig) -> SafetyLimits:
@@ -394,8 +396,11 @@ class FollowerController:
             self._search(now_s, scan)
 
         if self._navigation_drives():
-            out.publish_cmd = False          # navigation drives; the controller stays quiet
-            self.safety.stop(now_s)
+            scale, oldest = self.watchdog.speed_scale(now_s, stamps, self.config.input_slowdown_fraction, lead_s,
+                                                      start_lead_s=max(lead_s, self._lead_s))
+            if not self._brake_handed_over(now_s, scan, scale, oldest, lead_s):
+                out.publish_cmd = False      # navigation drives; the controller stays quiet
+                self.safety.stop(now_s)
             self._pause_navigation_for_people(now_s, robot, scan)
         elif self.state in (State.INIT, State.STOPPED):
             out.cmd_v_mps, out.cmd_w_radps = self.safety.stop(now_s)
@@ -483,6 +488,29 @@ class FollowerController:
         goal_in_robot = (c * dx + s * dy, -s * dx + c * dy)   # base_link, as Scan.points_xy
         radius_m = self.config.robot_half_width_m + self.config.clearance_margin_m
         return line_blocked(scan, goal_in_robot, radius_m)
+
+    def _brake_handed_over(self, now_s, scan, scale, oldest, lead_s) -> bool:
+        """Navigation has just been given the base, but the base keeps the controller's last command
+        for up to `handover_hold_s` after it (cmd_vel_mux holds the follower's input that long after
+        its last command, and navigation's commands are kept off meanwhile). While an input ages
+        (speed scale < 1) that command is braked as the controller's own commands are, over
+        navigation, until it is zero, the inputs are fresh again or the watchdog stops the robot.
+        Quiet at once, the robot kept the full-speed command until the watchdog's zero (fault_inputs,
+        two busy processes: a depth drop-out as the target was lost, LOP handed to navigation: the
+        robot standing 0.68 s after the last depth image instead of about 0.55 s).
+        True when it published (the command is in self._out)."""
+        held = self._base_cmd
+        if scale >= 1.0 or held is None or (held[1] == 0.0 and held[2] == 0.0) or \
+                not 0.0 <= now_s - held[0] <= self.config.handover_hold_s + CLOCK_EPSILON_S:
+            return False
+        out = self._out
+        self.safety.last_v_mps, self.safety.last_w_radps = held[1], held[2]
+        out.cmd_v_mps, out.cmd_w_radps, note = self.safety.filter(now_s, held[1], held[2], scan, scale,
+                                                                  reaction_s=lead_s)
+        out.publish_cmd = True
+        out.note = '; '.join(n for n in (note, 'handing over to navigation: speed x%.2f: %s aging'
+                                         % (scale, oldest)) if n)
+        return True
 
     def _holds_stop(self, now_s) -> bool:
         """Idle, the controller leaves the base to other sources (rviz goals, teleoperation
@@ -784,6 +812,8 @@ class FollowerController:
 
     def _finish(self, now_s) -> ControlOutput:
         out = self._out
+        if out.publish_cmd:
+            self._base_cmd = (now_s, out.cmd_v_mps, out.cmd_w_radps)
         out.state, out.previous_state, out.reason = self.state, self.machine.previous, self.machine.reason
         out.target_visible = (self.state == State.TRACKING and self.last_seen_s is not None
                               and now_s - self.last_seen_s <= self.config.lost_timeout_s + CLOCK_EPSILON_S)

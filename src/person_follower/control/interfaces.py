@@ -183,7 +183,9 @@ class ControlOutput:
     - `cmd_v_mps`, `cmd_w_radps`: the safe velocity command; publish it when
       `publish_cmd` is true. It is false while navigation drives the robot (LPP, or LOP
       handed to navigation: move_base publishes /cmd_vel then) and while the follower is
-      idle (INIT; STOPPED after `stop_hold_s` of zero velocity), leaving the base to others.
+      idle (INIT; STOPPED after `stop_hold_s` of zero velocity), leaving the base to others;
+      except that an input aging within `handover_hold_s` of a hand-over to navigation brakes
+      the controller's last command, which the base still keeps, over navigation.
     - `cancel_nav`: cancel the current navigation goal now (before sending `nav_goal`).
     - `nav_goal`: a new goal to send to navigation now (None: keep the current one);
       it pre-empts the previous goal.
