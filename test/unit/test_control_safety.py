@@ -315,3 +315,28 @@ def test_a_predicted_person_at_arm_length_beside_the_robot_stops_any_translation
         people = np.array([[0.0, 0.25 + 0.25 + gap_m, 0.0, 0.0, 0.25]])
         v, _, _ = settled_layer(0.3).filter(0.1, 0.3, 0.0, free, people=people)
         assert (v > 0.0) == moves, gap_m
+
+
+def test_scan_points_are_computed_once_and_read_only():
+    scan = Scan(1.0, [1.0, float('nan'), 2.0, 50.0, 0.01, 3.0], -math.pi, math.pi / 3, origin_x_m=0.1)
+    points = scan.points_xy()
+    assert points is scan.points_xy()                 # one computation per scan (several uses per cycle)
+    assert not points.flags.writeable
+    ranges, angles = np.array([1.0, 2.0, 3.0]), -math.pi + math.pi / 3 * np.array([0, 2, 5])
+    assert np.array_equal(points, np.column_stack((ranges * np.cos(angles) + 0.1, ranges * np.sin(angles))))
+    used = Scan(1.0, [1.0, 2.0], 0.0, 0.1)
+    used.points_xy()
+    assert used == Scan(1.0, [1.0, 2.0], 0.0, 0.1) and 'points' not in repr(used)   # the cache is no field
+
+
+def test_speed_profile_is_np_clip_bit_for_bit():
+    from person_follower.control.crossing import speed_profile
+    rng = np.random.default_rng(3)
+    t = 0.1 * np.arange(1, 21)
+    for _ in range(1000):
+        v0, target = rng.uniform(-1.0, 1.5, 2)
+        accel, decel = rng.uniform(0.1, 3.0, 2)
+        rising = abs(target) > abs(v0) and v0 * target >= 0.0
+        rate = accel if rising else decel
+        expected = v0 + np.clip(target - v0, -rate * t, rate * t)
+        assert np.array_equal(speed_profile(v0, target, t, accel, decel), expected)

@@ -174,7 +174,8 @@ def speed_profile(v0_mps: float, target_mps: float, t_s: np.ndarray, accel_mps2:
     rate = accel_mps2 if rising else decel_mps2
     if not math.isfinite(rate):
         return np.full_like(t_s, target_mps)
-    return v0_mps + np.clip(target_mps - v0_mps, -rate * t_s, rate * t_s)
+    # np.clip's own definition, without its dispatch for a scalar (a tenth of a control cycle)
+    return v0_mps + np.minimum(np.maximum(target_mps - v0_mps, -rate * t_s), rate * t_s)
 
 
 def robot_path(v0_mps: float, target_mps: float, w_radps: float, dt_s: float, steps: int,

@@ -154,14 +154,21 @@ class Scan:
     range_min_m: float = 0.05
     range_max_m: float = 30.0
     origin_x_m: float = 0.0
+    _points: Optional[np.ndarray] = field(default=None, init=False, repr=False, compare=False)
 
     def points_xy(self) -> np.ndarray:
-        """Valid returns as an (N, 2) array in base_link (x forward, y left)."""
-        ranges = np.asarray(self.ranges_m, dtype=float)
-        angles = self.angle_min_rad + self.angle_increment_rad * np.arange(ranges.size)
-        valid = np.isfinite(ranges) & (ranges >= self.range_min_m) & (ranges <= self.range_max_m)
-        r, a = ranges[valid], angles[valid]
-        return np.column_stack((r * np.cos(a) + self.origin_x_m, r * np.sin(a)))
+        """Valid returns as an (N, 2) array in base_link (x forward, y left); read-only, computed at
+        the first call (a control cycle asks for them several times: the safety layer, the map's
+        explanation, navigation's pause), so the ranges must not change after it."""
+        if self._points is None:
+            ranges = np.asarray(self.ranges_m, dtype=float)
+            angles = self.angle_min_rad + self.angle_increment_rad * np.arange(ranges.size)
+            valid = np.isfinite(ranges) & (ranges >= self.range_min_m) & (ranges <= self.range_max_m)
+            r, a = ranges[valid], angles[valid]
+            points = np.column_stack((r * np.cos(a) + self.origin_x_m, r * np.sin(a)))
+            points.setflags(write=False)
+            object.__setattr__(self, '_points', points)
+        return self._points
 
 
 @dataclass(frozen=True)
