@@ -154,14 +154,21 @@ class Scan:
     range_min_m: float = 0.05
     range_max_m: float = 30.0
     origin_x_m: float = 0.0
+    _points: Optional[np.ndarray] = field(default=None, init=False, repr=False, compare=False)
 
     def points_xy(self) -> np.ndarray:
-        """Valid returns as an (N, 2) array in base_link (x forward, y left)."""
-        ranges = np.asarray(self.ranges_m, dtype=float)
-        angles = self.angle_min_rad + self.angle_increment_rad * np.arange(ranges.size)
-        valid = np.isfinite(ranges) & (ranges >= self.range_min_m) & (ranges <= self.range_max_m)
-        r, a = ranges[valid], angles[valid]
-        return np.column_stack((r * np.cos(a) + self.origin_x_m, r * np.sin(a)))
+        """Valid returns as an (N, 2) array in base_link (x forward, y left); read-only, computed at
+        the first call (a control cycle asks for them several times: the safety layer, the map's
+        explanation, navigation's pause), so the ranges must not change after it."""
+        if self._points is None:
+            ranges = np.asarray(self.ranges_m, dtype=float)
+            angles = self.angle_min_rad + self.angle_increment_rad * np.arange(ranges.size)
+            valid = np.isfinite(ranges) & (ranges >= self.range_min_m) & (ranges <= self.range_max_m)
+            r, a = ranges[valid], angles[valid]
+            points = np.column_stack((r * np.cos(a) + self.origin_x_m, r * np.sin(a)))
+            points.setflags(write=False)
+            object.__setattr__(self, '_points', points)
+        return self._points
 
 
 @dataclass(frozen=True)
@@ -183,7 +190,9 @@ class ControlOutput:
     - `cmd_v_mps`, `cmd_w_radps`: the safe velocity command; publish it when
       `publish_cmd` is true. It is false while navigation drives the robot (LPP, or LOP
       handed to navigation: move_base publishes /cmd_vel then) and while the follower is
-      idle (INIT; STOPPED after `stop_hold_s` of zero velocity), leaving the base to others.
+      idle (INIT; STOPPED after `stop_hold_s` of zero velocity), leaving the base to others;
+      except that an input aging within `handover_hold_s` of a hand-over to navigation brakes
+      the controller's last command, which the base still keeps, over navigation.
     - `cancel_nav`: cancel the current navigation goal now (before sending `nav_goal`).
     - `nav_goal`: a new goal to send to navigation now (None: keep the current one);
       it pre-empts the previous goal.
