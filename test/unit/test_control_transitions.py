@@ -448,3 +448,32 @@ def test_stopped_holds_zero_velocity_for_stop_hold_s_then_leaves_the_base():
     assert all((o.cmd_v_mps, o.cmd_w_radps) == (0.0, 0.0) for o in held)
     # The target back with fresh inputs: the controller drives again.
     assert rig.step(seen()).publish_cmd is True
+
+
+def test_lop_keeps_eq10_when_only_the_target_itself_stands_on_the_line():
+    # same_colour_distractor with the SSD (CI, session 16): the target stood 1.2 m ahead, the
+    # detector missed it, and the line to the LOP was "blocked" by the target's own legs: move_base
+    # planned round them and turned the camera 34 degrees off the person. A return the map does
+    # not explain within a person's radius (+ 0.15 m) of the LOP is the target: eq. 10 faces it.
+    import numpy as np
+    from follower_nav.map_io import OccupancyMap
+    free = np.zeros((100, 100), dtype=np.int8)          # 10 x 10 m, no walls
+
+    def lop_with_return_at(x, y, occupancy):
+        rig = tracking_rig()
+        rig.pose = (2.0, 5.0, 0.0)                          # the LOP will be 3 m ahead, at (5, 5)
+        rig.controller.set_map(OccupancyMap(occupancy, 0.1))
+        rig.step(seen(x=5.0, y=5.0), n=3)
+        beam = int(round((math.atan2(y, x) + math.pi) / (2 * math.pi / 360)))
+        rig.ranges = list(rig.ranges)
+        rig.ranges[beam] = math.hypot(x, y)
+        return lose_target(rig)
+
+    out = lop_with_return_at(2.8, 0.1, free)             # 0.22 m short of the LOP: the target's legs
+    assert out.state == State.LOP and out.nav_goal is None and out.publish_cmd is True
+    out = lop_with_return_at(1.5, 0.2, free)             # half way: someone else in the way
+    assert out.nav_goal is not None and out.note == 'LOP by navigation: the straight line is blocked'
+    walled = free.copy()
+    walled[49:52, 47:50] = 100                           # a pillar at (4.7-5.0, 4.9-5.2): the map's
+    out = lop_with_return_at(2.8, 0.1, walled)           # the same return, explained by the map
+    assert out.nav_goal is not None and out.note == 'LOP by navigation: the straight line is blocked'

@@ -478,11 +478,26 @@ class FollowerController:
         self._raw_v, self._raw_w = lop_command(robot, self.last_observed_xy, self.lop_gains)
 
     def _lop_line_blocked(self, robot, scan) -> bool:
+        """Whether eq. 10's straight line to the LOP is blocked in the scan, the target itself not
+        counted: a return the map does not explain within a person's radius (+ the margin that
+        gives a person's returns to that person) of the LOP is most likely the target standing
+        where it was last seen (a detector miss, not an occlusion). Planning round it would turn
+        the camera off the person the robot looks for (same_colour_distractor with the SSD: the
+        target standing 1.2 m ahead, lost, and move_base's path round it turned the robot 34
+        degrees away until the target walked off); eq. 10 faces it and the safety layer stops
+        short of it."""
         dx, dy = self.last_observed_xy[0] - robot.x_m, self.last_observed_xy[1] - robot.y_m
         c, s = math.cos(robot.yaw_rad), math.sin(robot.yaw_rad)
         goal_in_robot = (c * dx + s * dy, -s * dx + c * dy)   # base_link, as Scan.points_xy
         radius_m = self.config.robot_half_width_m + self.config.clearance_margin_m
-        return line_blocked(scan, goal_in_robot, radius_m)
+        at_lop = None
+        unmapped = self._unmapped(robot, scan)
+        if unmapped is not None:
+            points = scan.points_xy()
+            near_lop = np.hypot(points[:, 0] - goal_in_robot[0], points[:, 1] - goal_in_robot[1]) \
+                <= self.config.person_radius_m + PERSON_POINTS_MARGIN_M
+            at_lop = unmapped & near_lop
+        return line_blocked(scan, goal_in_robot, radius_m, ignored=at_lop)
 
     def _holds_stop(self, now_s) -> bool:
         """Idle, the controller leaves the base to other sources (rviz goals, teleoperation

@@ -218,9 +218,11 @@ def obstacle_speed_limit_mps(clearance_m: float, limits: SafetyLimits) -> float:
     return limits.max_linear_mps * (clearance_m - limits.stop_distance_m) / span_m
 
 
-def line_blocked(scan: Optional[Scan], goal_xy: Tuple[float, float], radius_m: float) -> bool:
+def line_blocked(scan: Optional[Scan], goal_xy: Tuple[float, float], radius_m: float,
+                 ignored: Optional[np.ndarray] = None) -> bool:
     """True when a scan point lies in the straight corridor (half width radius_m) from the
-    robot to `goal_xy` (robot frame): eq. 10's straight drive there would touch it."""
+    robot to `goal_xy` (robot frame): eq. 10's straight drive there would touch it. `ignored`
+    (a boolean mask over scan.points_xy(); None: none) marks returns that do not count."""
     length_m = math.hypot(goal_xy[0], goal_xy[1])
     if scan is None or length_m < 1e-6:
         return False
@@ -228,7 +230,10 @@ def line_blocked(scan: Optional[Scan], goal_xy: Tuple[float, float], radius_m: f
     points = scan.points_xy()
     along = points[:, 0] * ux + points[:, 1] * uy
     across = np.abs(points[:, 0] * uy - points[:, 1] * ux)
-    return bool(np.any((along > 0.0) & (along < length_m) & (across < radius_m)))
+    on_line = (along > 0.0) & (along < length_m) & (across < radius_m)
+    if ignored is not None and len(ignored) == len(points):
+        on_line &= ~np.asarray(ignored, dtype=bool)
+    return bool(np.any(on_line))
 
 
 def percentile_75(values) -> float:
