@@ -15,7 +15,7 @@ area_fraction: 0.5               # -, (0, 1): box area kept, as a fraction of th
 k_lv: 1.0                        # 1/s, > 0: forward gain on the distance to the LOP
 k_lw: 1.0                        # 1/s, > 0: turning gain on the heading error to the LOP
 lop_turn_in_place_rad: 0.6       # rad, > 0: heading error above which the robot turns in place before moving
-lop_mode: auto                   # -, {auto, direct, navigation}: LOP by eq. 10 (direct), by move_base, or eq. 10 until its straight line is blocked in the scan (auto)
+lop_mode: auto                   # -, {auto, direct, navigation}: LOP by eq. 10 (direct), by move_base, or eq. 10 until its straight line is blocked in the scan (auto; an unmapped return at the LOP is the target, not a block)
 
 # --- robot limits and smoothing
 max_linear_mps: 0.6              # m/s, > 0: largest forward speed
