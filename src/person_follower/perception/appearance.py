@@ -1005,16 +1005,22 @@ class AppearanceSelector:
         return iou(c.box, self.last_box) >= self.s.continuity_box_iou
 
     def _better_explained_by_other(self, c, time_s):
-        """The tracker id of a person seen with the target to whom the candidate is nearer (in gate units) than to
-        the target, or None."""
+        """The tracker id of a person seen with the target, inside whose gate the candidate is, nearer (in metres) to
+        where they are expected than to where the target is, or None.
+
+        In metres, not in gate units: a person unseen for a while has a gate grown round where they were, and in its
+        units everything near looks close to them (identity_lookalike_junction seed 15 eps 2 and 20: the look-alike
+        standing beside the target at INIT and not seen since, its gate 4.7 m at 3.08 s; the target starting to walk,
+        0.08 m from where it was expected and 0.51 m from the look-alike, was 0.108 of the look-alike's gate against
+        0.10 of its own and refused from 3.08 s, lost; ep 2 then re-identified the look-alike at 4.32 s and followed
+        it for 98 s)."""
         if self.target_track is None:
             return None
-        radius = self.gate_radius(time_s)
-        to_target = math.dist(c.position_xy, self.expected_position(time_s)) / radius
+        to_target = math.dist(c.position_xy, self.expected_position(time_s))
         for track_id, other in self.others.items():
             other_radius = self.s.gate_radius_m + self.s.max_target_speed_mps * max(0.0, time_s - other.time_s)
-            to_other = math.dist(c.position_xy, other.predict(time_s, self.s.prediction_horizon_s)) / other_radius
-            if to_other < 1.0 and to_other < to_target:
+            to_other = math.dist(c.position_xy, other.predict(time_s, self.s.prediction_horizon_s))
+            if to_other < other_radius and to_other < to_target:
                 return track_id
         return None
 
