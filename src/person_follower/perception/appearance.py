@@ -552,6 +552,7 @@ class AppearanceSelector:
         self.last_chosen_s = None         # its last sighting, with or without one
         self.others = {}                  # tracker id -> MapTrack of people seen with the target
         self._time_s = None               # the frame being scored
+        self._frame = ()                  # its candidates
         self.alike = {}                   # tracker id -> last time a person other than the target looked like it
         self.alike_boxes = {}             # tracker id -> (box, time) of that sighting (or a box they may hide in)
         self.ambiguous = False
@@ -619,7 +620,7 @@ class AppearanceSelector:
         # The track's continuity counts any sighting, with a position or without (depth unusable).
         unchosen_s = math.inf if self.last_chosen_s is None else time_s - self.last_chosen_s
         continuing_id = self.target_id if unchosen_s <= self.s.track_keep_s else None
-        self._time_s = time_s
+        self._time_s, self._frame = time_s, candidates
         for c in candidates:
             self._score(c, time_s, gates, own_gate, radius, continuing_id)
             c.alike_probability = self._alike_probability(c)
@@ -1006,22 +1007,30 @@ class AppearanceSelector:
 
     def _better_explained_by_other(self, c, time_s):
         """The tracker id of a person seen with the target, inside whose gate the candidate is, nearer (in metres) to
-        where they are expected than to where the target is, or None.
+        where they are expected than to where the target is, and the frame's located candidate nearest to where they
+        are expected; or None.
 
         In metres, not in gate units: a person unseen for a while has a gate grown round where they were, and in its
         units everything near looks close to them (identity_lookalike_junction seed 15 eps 2 and 20: the look-alike
         standing beside the target at INIT and not seen since, its gate 4.7 m at 3.08 s; the target starting to walk,
         0.08 m from where it was expected and 0.51 m from the look-alike, was 0.108 of the look-alike's gate against
         0.10 of its own and refused from 3.08 s, lost; ep 2 then re-identified the look-alike at 4.32 s and followed
-        it for 98 s)."""
+        it for 98 s). One person is one candidate: a person seen with the target explains only the candidate nearest
+        to them (identity_fresh_side_by_side seed 2 ep 6 at 19.04 s: the target back in view 11.4 s after the loss,
+        5.1 m from its own stale prediction and 0.62 m from the look-alike's, who was in the frame 0.09 m from it)."""
         if self.target_track is None:
             return None
         to_target = math.dist(c.position_xy, self.expected_position(time_s))
         for track_id, other in self.others.items():
             other_radius = self.s.gate_radius_m + self.s.max_target_speed_mps * max(0.0, time_s - other.time_s)
-            to_other = math.dist(c.position_xy, other.predict(time_s, self.s.prediction_horizon_s))
-            if to_other < other_radius and to_other < to_target:
-                return track_id
+            expected = other.predict(time_s, self.s.prediction_horizon_s)
+            to_other = math.dist(c.position_xy, expected)
+            if not (to_other < other_radius and to_other < to_target):
+                continue
+            if any(o is not c and o.position_xy is not None and math.dist(o.position_xy, expected) < to_other
+                   for o in self._frame):
+                continue
+            return track_id
         return None
 
     def _bind_explained(self, candidates, time_s):
