@@ -242,14 +242,21 @@ def test_the_double_going_behind_the_target_is_remembered_in_the_box_it_vanishes
     continuing track. Fixed: a remembered look-alike too hidden to tell (no position, someone else's depth, or
     located where the target cannot be) whose box touches a look-alike's keeps that box as its own (5.72 s:
     covered 0.90). Then nobody is chosen at 5.76 s, the double (P 0.78) is not taken, and the target is
-    chosen again once out of the double's box."""
+    chosen again once out of the double's box.
+
+    Session 17 (people seen with the target compared in metres): ep 1 keeps 9 target frames after 5.8 s, not 12. At
+    5.84 s the target is 0.16 m from its own prediction and 0.16 m from the double's (id 2): no longer "another person
+    seen with the target" (in gate units 0.14 of the double's gate against 0.18 of its own) but "a look-alike may be
+    hidden in its box" (ambiguous), which it is: the double is behind it. The target is then "just out of a
+    look-alike's box, not yet told apart" at 6.28, 6.32 and 6.76 s, 0.35 m from the double: a frame not chosen, none
+    wrong (ep 3: 13 frames, 6.28 and 6.44 s refused, 6.68 s taken)."""
     frames = replay(load(name))
     wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
     assert wrong == []
     assert [round(f.time_s, 2) for f in frames if f.ambiguous and 5.74 <= f.time_s <= 5.78] == [5.76]
     back = [round(f.time_s, 2) for f in frames if f.time_s > 5.8 and f.chosen >= 0 and f.is_target[f.chosen]]
     assert back[:1] == [back_s]
-    assert len(back) >= 12
+    assert len(back) >= 9
 
 
 def test_long_after_a_loss_a_torso_alone_is_judged_by_what_its_track_last_showed_of_the_legs():
@@ -307,7 +314,12 @@ def test_with_nothing_but_the_look_to_tell_a_person_as_alike_to_a_look_alike_see
     learned, the target's exact double of identity_twins_crossing is left to position as before: seed 1 ep 0's
     recovery at 30.24 s, refused without that condition, is kept). Still open (asserted as it is): the SSD's one
     box over the target and the look-alike walking side by side at 7.68 and 7.80 s (IoU 0.56 and 0.49 with the
-    target's truth box)."""
+    target's truth box).
+
+    Session 17: 195 target frames, not 161: at 3.36-4.68 s the target walking beside the look-alike (0.5 m apart) was
+    refused as "another person seen with the target", the look-alike's gate grown to 3.4 m since INIT (unseen 1.8 s):
+    0.59 m from the look-alike's prediction (0.17 of its gate) against 0.37 m from its own (0.30). In metres it is the
+    target's (identity_lookalike_junction's signature, ``_better_explained_by_other``)."""
     recorded = load('ssd_side_by_side_ep0.json.gz')
     frames = replay(recorded)
     wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
@@ -315,8 +327,8 @@ def test_with_nothing_but_the_look_to_tell_a_person_as_alike_to_a_look_alike_see
     refused = [round(f.time_s, 2) for f in frames
                if any(c.why == 'as alike to a person seen apart from the target' for c in f.candidates)]
     assert refused and refused[0] == 19.4
-    # The target itself is followed as before until the loss.
-    assert sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen]) == 161
+    # The target itself is followed until the loss (session 17: 195 frames, 34 more than in gate units, above).
+    assert sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen]) == 195
 
 
 def test_the_look_alike_beside_the_target_at_init_is_remembered_though_their_boxes_touch():
@@ -325,11 +337,13 @@ def test_the_look_alike_beside_the_target_at_init_is_remembered_though_their_box
     look-alike standing in the corridor was taken at 16.96 s (P 0.88, no narrow gate holding it). The look-alike
     memory was empty: the look-alike had been seen only beside the target, its box touching the target's (INIT
     too), never apart. Fixed: INIT's others are learned though their boxes touch (at INIT each person's pixels
-    are their own, nearest first). Replay: 126 wrong frames -> 0."""
+    are their own, nearest first). Replay: 126 wrong frames -> 0. Session 17: 144 target frames, not 127: at 3.16-3.84 s
+    the target (0.45 m from its own prediction) was refused as the look-alike unseen since INIT (0.19 m from its
+    prediction but 0.04 of its 4.3 m gate against 0.48 of the target's 0.94 m); compared in metres it is the target."""
     frames = replay(load('ssd_side_by_side_ep1.json.gz'))
     wrong = [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]]
     assert wrong == []
-    assert sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen]) == 127
+    assert sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen]) == 144
 
 
 def test_a_person_seen_beside_the_target_is_remembered_while_still_in_view_after_the_loss():
@@ -372,16 +386,17 @@ def test_a_box_wide_enough_for_two_people_is_not_the_target():
     track (P 0.98-0.99). That box is 0.86 and 0.87 m wide at the target's depth; the SSD's boxes of one person
     in this recording are 0.47 m wide (median), 0.63 m at most, and the widest sprite's truth box is 0.73 m
     (0.41 of a 1.8 m height). Fixed: a box wider than ``max_person_width_m`` (0.8 m) is not the target, and
-    nothing is learned from it; the frame is ambiguous when the box looks like the target."""
+    nothing is learned from it; the frame is ambiguous when the box looks like the target. (Session 17: 195 target
+    frames, not 161, as in the test above: the target no longer refused as the look-alike at 3.36-4.68 s.)"""
     recorded = load('ssd_side_by_side_ep0_widths.json.gz')
     before = replay(recorded, selector({'max_person_width_m': 100.0}))
     assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]] == [7.68, 7.8]
     frames = replay(recorded)
     assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]] == []
     assert [round(f.time_s, 2) for f in frames if f.ambiguous and 7.6 <= f.time_s <= 7.9] == [7.68, 7.8]
-    # The target's own frames are kept: 161 before and after (the 7.76 s box, 0.78 m wide, is the target's).
+    # The target's own frames are kept: 195 before and after (the 7.76 s box, 0.78 m wide, is the target's).
     chosen = sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen])
-    assert chosen == sum(1 for f in before if f.chosen >= 0 and f.is_target[f.chosen]) == 161
+    assert chosen == sum(1 for f in before if f.chosen >= 0 and f.is_target[f.chosen]) == 195
 
 
 def test_a_look_alike_back_in_view_after_the_search_is_compared_on_the_targets_own_cues():
@@ -419,11 +434,13 @@ def test_a_new_id_first_explained_by_a_person_seen_with_the_target_stays_them_wh
     at P 0.81, re-identified at 19.40 s and followed. Fixed: after a loss, a new id first seen better explained by a
     followed person seen with the target takes over that person's map track (``keep_explained_tracks``); while the
     tracker keeps the id it is that person. Here the target is re-identified when it comes into view at 21.80 s
-    (id 14, 8.8 m up the corridor). Every other replay file keeps its choices frame for frame."""
+    (id 14, 8.8 m up the corridor). Every other replay file keeps its choices frame for frame. (Session 17: without
+    ``keep_explained_tracks`` the look-alike is now taken at 20.56 s, 84 wrong frames, not at 19.40 s, 111: compared
+    in metres it stays nearer its own prediction than the target's a little longer.)"""
     recorded = load('lookalike_junction_seed15_ep1_natural.json.gz')
     before = replay(recorded, selector({'keep_explained_tracks': False}))
     wrong_before = [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]]
-    assert wrong_before[:1] == [19.4] and len(wrong_before) > 100
+    assert wrong_before[:1] == [20.56] and len(wrong_before) > 80
     frames = replay(recorded)
     assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]] == []
     alone = [f for f in frames if 18.6 <= f.time_s <= 21.5 and len(f.candidates) == 1]
@@ -433,3 +450,39 @@ def test_a_new_id_first_explained_by_a_person_seen_with_the_target_stays_them_wh
     assert back[:1] == [21.8]
     # Until the loss the target is chosen as before (the rule acts only after a loss).
     assert [f.chosen for f in frames if f.time_s <= 18.6] == [f.chosen for f in before if f.time_s <= 18.6]
+
+
+def test_a_look_alike_unseen_since_init_does_not_explain_the_target_walking_off_beside_where_it_stood():
+    """identity_lookalike_junction seed 15 ep 2 (natural walkers, paper/cv_map, main 4eaf6ee: 2462 wrong-target frames,
+    2 false recoveries, the look-alike followed for 98 s; recorded whole, kept to 10 s). The look-alike stood beside the
+    target at INIT and is remembered as a person seen with it, not seen since. At 3.08 s, as the target starts to walk,
+    its own continuing track was refused as "another person seen with the target": the look-alike's gate had grown to
+    4.7 m, and in gate units the target, 0.08 m from where it was expected and 0.51 m from the look-alike, was as near
+    to either (0.108 of the look-alike's gate against 0.10 of its own). Lost, the look-alike re-identified at 4.32 s.
+    Fixed (session 17): compared in metres, inside the other's gate, and an other explains only the frame's candidate
+    nearest to them (``_better_explained_by_other``). Replay: 141 wrong frames from 4.32 s before, 0 after; the target
+    chosen on all 237 frames it is in view."""
+    import math
+    from person_follower.perception.appearance import AppearanceSelector
+
+    def in_gate_units(self, c, time_s):          # session 16's rule
+        if self.target_track is None:
+            return None
+        to_target = math.dist(c.position_xy, self.expected_position(time_s)) / self.gate_radius(time_s)
+        for track_id, other in self.others.items():
+            radius = self.s.gate_radius_m + self.s.max_target_speed_mps * max(0.0, time_s - other.time_s)
+            to_other = math.dist(c.position_xy, other.predict(time_s, self.s.prediction_horizon_s)) / radius
+            if to_other < 1.0 and to_other < to_target:
+                return track_id
+        return None
+
+    recorded = load('lookalike_junction_seed15_ep2_natural.json.gz')
+    sel = selector()
+    sel._better_explained_by_other = in_gate_units.__get__(sel, AppearanceSelector)
+    before = replay(recorded, sel)
+    wrong_before = [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]]
+    assert wrong_before[:1] == [4.32] and len(wrong_before) == 141
+    frames = replay(recorded)
+    assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]] == []
+    visible = [f for f in frames if any(f.is_target)]
+    assert len(visible) == 237 and all(f.chosen >= 0 and f.is_target[f.chosen] for f in visible)
