@@ -80,7 +80,7 @@ track_keep_s: 0.5                 # s, > 0: the continuing-track bonus lasts thi
 prediction_horizon_s: 1.0         # s, >= 0: the target's map track is extrapolated at most this long
 others_memory_s: 3.0              # s, >= 0: people seen with the target are remembered this long unseen
 follow_others_after_loss: true    # -, {true, false}: after a loss (target unchosen > track_keep_s) people seen with the target stay remembered while seen (their map tracks follow their sightings, across a new tracker id); false: only the target's frames keep them (before session 13)
-keep_explained_tracks: true       # -, {true, false}: after a loss, a new tracker id first seen nearer (in gate units) a followed person seen with the target than the target takes over that person's map track: it is them while tracked; false: decided anew on every frame (before session 16)
+keep_explained_tracks: true       # -, {true, false}: after a loss, a new tracker id first seen nearer (in metres, inside their gate, the nearest candidate to them) a followed person seen with the target than the target takes over that person's map track: it is them while tracked; false: decided anew on every frame (before session 16)
 overlap_margin_px: 4              # px, [0, 100]: boxes this close overlap: the frame is not used for learning
 occlusion_iou: 0.5                # -, (0, 1]: the best box overlapping a look-alike's by this IoU: nobody chosen
 merge_cover_fraction: 0.7         # -, (0, 1]: the best box covering this share of the last box of a look-alike unseen since (within track_keep_s): nobody chosen
