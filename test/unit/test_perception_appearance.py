@@ -367,8 +367,11 @@ def test_a_look_alike_stepping_in_front_of_the_target_is_not_followed():
         choices = side_by_side_walk(started(selector()), wall_behind)
         assert 'lookalike' not in choices
         assert choices[:26] == ['target'] * 26
-        # Apart after 0.7 s unchosen (a loss): re-identified on its reid_confirm_frames-th (3rd) frame.
-        assert choices[44:] == [None, None] + ['target'] * 14
+        # Apart after 0.7 s unchosen (a loss): re-identified on its reid_confirm_frames-th (3rd) frame. (Session 17:
+        # a frame earlier, at 1.84 s, than in gate units: at 1.68 s the look-alike, 0.03 m from its own prediction and
+        # 0.06 m from the target's, is "another person seen with the target" in metres; in gate units it was 0.04 of
+        # its gate against 0.036 of the target's, the two ambiguous.)
+        assert choices[44:] == [None] + ['target'] * 15
 
 
 def lookalike_handed_the_id(s):
