@@ -77,6 +77,8 @@ unverified_cue_z: 2.0             # -, >= 0: re-identification: z-score of a cue
 continuity_box_iou: 0.3           # -, [0, 1]: a continuing track seen without a map position must overlap the target's last box this much (IoU)
 continuity_radius_m: 0.3          # m, > 0: a continuing track seen with a map position must be this near the map track's prediction (+ max_target_speed_mps x time unseen)
 track_keep_s: 0.5                 # s, > 0: the continuing-track bonus lasts this long after the last sighting
+reacquired_gap_s: 0.2             # s, > 0: the continuing track back after more than this unseen (the tracker's guess) must show the parts the model knows, as a new track must (a part it cannot show: unverified_cue_z)
+drop_id_out_of_reach: true        # -, {true, false}: a sighting under the target's tracker id where the target cannot be (outside the continuity reach) ends that id as the target's continuing track; false: before session 17
 prediction_horizon_s: 1.0         # s, >= 0: the target's map track is extrapolated at most this long
 others_memory_s: 3.0              # s, >= 0: people seen with the target are remembered this long unseen
 follow_others_after_loss: true    # -, {true, false}: after a loss (target unchosen > track_keep_s) people seen with the target stay remembered while seen (their map tracks follow their sightings, across a new tracker id); false: only the target's frames keep them (before session 13)

@@ -486,3 +486,40 @@ def test_a_look_alike_unseen_since_init_does_not_explain_the_target_walking_off_
     assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]] == []
     visible = [f for f in frames if any(f.is_target)]
     assert len(visible) == 237 and all(f.chosen >= 0 and f.is_target[f.chosen] for f in visible)
+
+
+def test_the_targets_id_back_after_a_gap_or_out_of_reach_does_not_vouch_for_the_look_alike_at_the_lop():
+    """identity_lookalike_at_lop seed 15 (natural walkers, paper/cv_map; session 15's 30 episodes: 9 wrong-target frames
+    in eps 14, 19, 24, 25; recorded on session 16's main, kept to 18.0 / 18.2 s). The target walks past the look-alike
+    standing at the LOP on the same line of sight, and the look-alike, never detected apart from the target before,
+    comes out of the overlap carrying the target's tracker id.
+    - Ep 19: the target hidden at the corner 16.80-17.12 s (no box at all); at 17.16 s its id is on the look-alike,
+      0.67 m from the prediction, inside the continuity reach; its legs not seen (no cue for a continuing track):
+      P 0.84-0.95, taken on 5 frames until its brown legs showed (z 8). Fixed: the continuing id back after more than
+      ``reacquired_gap_s`` unseen is the tracker's guess and must show the parts the model knows, as a new track must.
+    - Ep 25: at 17.44 s the id jumps 0.8 m onto the look-alike, out of reach (not continuing), and at 17.60 s, the reach
+      grown, it was the continuing track again: taken at P 0.84 and 0.80 (17.60 s is the target's by this file's IoU
+      label, the judge's wrong frame with 17.64 s). Fixed: the target's id seen out of reach is no longer the target's
+      (``drop_id_out_of_reach``).
+    Every other replay file keeps its choices (session 16's ep 24, not stored: its one frame, 18.08 s, the box over
+    both at the look-alike's spot at P 0.53, is not chosen either)."""
+    before = replay(load('lookalike_at_lop_seed15_ep19_natural.json.gz'),
+                    selector({'reacquired_gap_s': 1e9, 'drop_id_out_of_reach': False}))
+    assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]] == [
+        17.16, 17.2, 17.24, 17.28, 17.32]
+    gap_only = replay(load('lookalike_at_lop_seed15_ep19_natural.json.gz'), selector({'drop_id_out_of_reach': False}))
+    assert [f.time_s for f in gap_only if f.chosen >= 0 and not f.is_target[f.chosen]] == []
+    frames = replay(load('lookalike_at_lop_seed15_ep19_natural.json.gz'))
+    assert [f.time_s for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]] == []
+    # The target's own frames are all kept: only those 5 change.
+    assert [f.chosen for f in frames if not 17.1 < f.time_s < 17.4] == [
+        f.chosen for f in before if not 17.1 < f.time_s < 17.4]
+    assert sum(1 for f in frames if f.chosen >= 0) == sum(1 for f in before if f.chosen >= 0) - 5 == 355
+
+    recorded = load('lookalike_at_lop_seed15_ep25_natural.json.gz')
+    before = replay(recorded, selector({'reacquired_gap_s': 1e9, 'drop_id_out_of_reach': False}))
+    assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and f.time_s > 17.5] == [17.6, 17.64]
+    assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]] == [17.64]
+    frames = replay(recorded)
+    assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and f.time_s > 17.42] == []
+    assert sum(1 for f in frames if f.chosen >= 0) == sum(1 for f in before if f.chosen >= 0) - 2

@@ -506,6 +506,8 @@ class SelectorSettings:
     gate_timeout_s: float = 20.0          # no position gating once unseen this long
     height_tolerance_m: float = 0.15      # hard limit on the height difference (once known)
     track_keep_s: float = 0.5             # the continuing-track bonus lasts this long after the last sighting
+    reacquired_gap_s: float = 0.2         # the continuing id back after this long unseen must show the known parts
+    drop_id_out_of_reach: bool = True     # the target's id seen where the target cannot be is no longer its
     prediction_horizon_s: float = 1.0     # the map track is extrapolated at most this long
     others_memory_s: float = 3.0          # other people's map tracks are remembered this long unseen
     follow_others_after_loss: bool = True  # ... and, after a loss, kept up to date while seen (``_follow_others``)
@@ -552,6 +554,7 @@ class AppearanceSelector:
         self.last_chosen_s = None         # its last sighting, with or without one
         self.others = {}                  # tracker id -> MapTrack of people seen with the target
         self._time_s = None               # the frame being scored
+        self._last_candidate_s = {}       # tracker id -> the last frame before this one it was a candidate on
         self._frame = ()                  # its candidates
         self.alike = {}                   # tracker id -> last time a person other than the target looked like it
         self.alike_boxes = {}             # tracker id -> (box, time) of that sighting (or a box they may hide in)
@@ -606,6 +609,7 @@ class AppearanceSelector:
         """Index of the target among ``candidates`` (AppearanceCandidate), or -1; sets ``ambiguous``."""
         self.ambiguous = False
         pending, self.reid_pending = self.reid_pending, None
+        self._last_candidate_s = {k: last_s for k, (_, last_s) in self.track_times.items()}
         self._follow_others(candidates, time_s)
         self._forget_others(time_s)
         unseen_s = math.inf if self.last_seen_s is None else time_s - self.last_seen_s
@@ -732,6 +736,13 @@ class AppearanceSelector:
             c.why = 'wide enough for two people'
             return
         continuing = c.continuing = self._continues(c, continuing_id)
+        if (self.s.drop_id_out_of_reach and not continuing and continuing_id is not None
+                and c.track_id == continuing_id):
+            # The target's id where the target cannot be: the tracker handed it to someone else, and the id says
+            # nothing more about who it is on later frames (identity_lookalike_at_lop seed 15 ep 25: at 17.44 s the
+            # target's id jumps 0.8 m onto the look-alike standing at the LOP, out of reach; at 17.60 s, the reach
+            # grown, it was the continuing track again, taken at P 0.80 on 17.64 s).
+            self.target_id = continuing_id = None
         if gates:
             if c.position_xy is None:
                 if not continuing:
@@ -756,9 +767,18 @@ class AppearanceSelector:
             c.why = 'no depth, and no model of the box-fraction descriptor'
             return
         z = {cue: stats.z(cue, d) for cue, d in distances.items()}
-        if not continuing:
+        last_s = self._last_candidate_s.get(c.track_id, -math.inf)
+        if continuing and self.last_chosen_s is not None:
+            last_s = max(last_s, self.last_chosen_s)       # INIT's sighting too
+        reacquired = time_s - last_s > self.s.reacquired_gap_s
+        if not continuing or reacquired:
             # A new track must show what the model knows: a part it cannot show (legs below the
             # image, the head cut off, no depth for the height) counts as mildly unusual, not as a match.
+            # So must the continuing track back after a gap: the tracker matched the id across frames it did not
+            # see, by where it guessed the box would be, and cannot vouch for it (identity_lookalike_at_lop seed 15
+            # ep 19: the target hidden at the corner for 0.4 s, its id then on the look-alike standing behind it at
+            # the LOP, 0.67 m from the prediction, inside the reach; its legs not seen, no cue: P 0.84-0.95, taken
+            # on 5 frames until its brown legs showed, z 8).
             for cue, known in (('legs_colour', model.legs is not None and model.mature('legs')),
                                ('height', self.model.height_m is not None)):
                 if known and cue not in z:

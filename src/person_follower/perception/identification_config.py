@@ -111,6 +111,8 @@ class TargetIdentifierParams:
     continuity_box_iou: float = parameter(0.3, '-', UNIT)
     continuity_radius_m: float = parameter(0.3, 'm', POSITIVE)
     track_keep_s: float = parameter(0.5, 's', POSITIVE)
+    reacquired_gap_s: float = parameter(0.2, 's', POSITIVE)
+    drop_id_out_of_reach: bool = parameter(True, '-')
     prediction_horizon_s: float = parameter(1.0, 's', NON_NEGATIVE)
     others_memory_s: float = parameter(3.0, 's', NON_NEGATIVE)
     follow_others_after_loss: bool = parameter(True, '-')
@@ -214,7 +216,8 @@ def appearance_selector_from_params(p):
         gate_radius_m=p.gate_radius_m,
         max_target_speed_mps=p.max_target_speed_mps, max_gate_radius_m=p.max_gate_radius_m,
         gate_timeout_s=p.gate_timeout_s, height_tolerance_m=p.height_tolerance_m,
-        track_keep_s=p.track_keep_s, prediction_horizon_s=p.prediction_horizon_s,
+        track_keep_s=p.track_keep_s, reacquired_gap_s=p.reacquired_gap_s,
+        drop_id_out_of_reach=p.drop_id_out_of_reach, prediction_horizon_s=p.prediction_horizon_s,
         others_memory_s=p.others_memory_s, follow_others_after_loss=p.follow_others_after_loss,
         keep_explained_tracks=p.keep_explained_tracks,
         overlap_margin_px=p.overlap_margin_px,
