@@ -15,7 +15,7 @@ area_fraction: 0.5               # -, (0, 1): box area kept, as a fraction of th
 k_lv: 1.0                        # 1/s, > 0: forward gain on the distance to the LOP
 k_lw: 1.0                        # 1/s, > 0: turning gain on the heading error to the LOP
 lop_turn_in_place_rad: 0.6       # rad, > 0: heading error above which the robot turns in place before moving
-lop_mode: auto                   # -, {auto, direct, navigation}: LOP by eq. 10 (direct), by move_base, or eq. 10 until its straight line is blocked in the scan (auto)
+lop_mode: auto                   # -, {auto, direct, navigation}: LOP by eq. 10 (direct), by move_base, or eq. 10 until its straight line is blocked in the scan (auto; an unmapped return at the LOP is the target, not a block)
 
 # --- robot limits and smoothing
 max_linear_mps: 0.6              # m/s, > 0: largest forward speed
@@ -76,6 +76,7 @@ restart_search_after_s: 1.0      # s, > 0: a restarted controller (respawn) whos
 
 # --- who drives the base
 stop_hold_s: 1.0                 # s, >= 0: STOPPED publishes zero velocity this long, then leaves /cmd_vel to other sources (INIT never publishes)
+handover_hold_s: 0.25            # s, >= 0: the base keeps the controller's last command this long after navigation is given it (cmd_vel_mux.yaml's follower timeout_s); while an input ages in that time the controller brakes that command over navigation (0: never)
 
 # --- node only (nodes/follower_controller)
 rate_hz: 20.0                    # Hz, > 0: control and /cmd_vel publishing rate
