@@ -523,3 +523,47 @@ def test_the_targets_id_back_after_a_gap_or_out_of_reach_does_not_vouch_for_the_
     frames = replay(recorded)
     assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and f.time_s > 17.42] == []
     assert sum(1 for f in frames if f.chosen >= 0) == sum(1 for f in before if f.chosen >= 0) - 2
+
+
+def judged_wrong(recorded, frames):
+    """Times of the chosen frames whose box the judge gives to someone else than the target (judge.best_match on the
+    file's truth boxes; the files' ``is_target`` is IoU >= 0.5 with the target, which a box over both can also pass)."""
+    from types import SimpleNamespace
+    from person_follower.evaluation.judge import best_match
+    wrong = []
+    for f, stored in zip(frames, recorded['frames']):
+        box = stored['candidates'][f.chosen]['box'] if f.chosen >= 0 else None
+        if box is None:
+            continue
+        truth = [SimpleNamespace(person_id=p, box=tuple(b), is_target=t) for p, b, t in stored['truth']]
+        match = best_match(tuple(box), truth)
+        if match is not None and not match.is_target:
+            wrong.append(round(f.time_s, 2))
+    return wrong
+
+
+def test_a_refused_sighting_of_the_targets_id_does_not_restart_its_continuity():
+    """identity_lookalike_at_lop seed 16 (not tuned on in session 17; natural walkers, paper/cv_map; recorded on main
+    1a1f90d, kept to 18.0 s): the lead's 30 episodes after ``reacquired_gap_s`` left 6 wrong-target frames, eps 1 and
+    27, both the look-alike standing at the LOP (14.65, 2.11) carrying the target's tracker id, its legs below the image
+    (no legs cue for a continuing track).
+    - Ep 27: the target hidden from 16.92 s; at 17.24 s its id is on the look-alike, back after the gap, so it had to
+      show its legs' last evidence (z 4.2): P 0.05, refused. At 17.28 s it was 0.04 s after that sighting, no longer
+      "back after a gap": P 0.80-0.96, taken 17.28-17.40 s (4 frames) until its brown legs showed (z 8).
+    - Ep 1: the id last chosen at 17.08 s, seen at 17.20 s on the box over both at P 0.01 (refused), none at 17.24-17.32
+      s, on the look-alike at 17.36 s (0.16 s after the refused sighting, 0.55 m from it): P 0.75 / 0.90, 2 frames (the
+      file's IoU label calls them the target's: IoU 0.67 with its box, 0.95 with the look-alike's).
+    Fixed: the gap is counted from the id's last frame as the target (chosen), not its last sighting: a sighting that
+    was not chosen did not vouch for who wears the id. Both episodes then have no wrong frame; ep 1 keeps all its
+    target frames, ep 27 all but 0.04 s at 25.88 s (P 0.48, the model having learned otherwise since; outside this file).
+    Every other replay file keeps its choices."""
+    recorded = load('lookalike_at_lop_seed16_ep1_natural.json.gz')
+    frames = replay(recorded)
+    assert judged_wrong(recorded, frames) == []          # main: [17.36, 17.4]
+    assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and 17.1 < f.time_s < 17.9] == []
+    assert sum(1 for f in frames if f.chosen >= 0) == 387             # main: 389, those 2 more
+    recorded = load('lookalike_at_lop_seed16_ep27_natural.json.gz')
+    frames = replay(recorded)
+    assert judged_wrong(recorded, frames) == []          # main: [17.28, 17.32, 17.36, 17.4]
+    assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and 16.9 < f.time_s < 18.0] == []
+    assert sum(1 for f in frames if f.chosen >= 0) == 398             # main: 402, those 4 more

@@ -767,9 +767,16 @@ class AppearanceSelector:
             c.why = 'no depth, and no model of the box-fraction descriptor'
             return
         z = {cue: stats.z(cue, d) for cue, d in distances.items()}
-        last_s = self._last_candidate_s.get(c.track_id, -math.inf)
-        if continuing and self.last_chosen_s is not None:
-            last_s = max(last_s, self.last_chosen_s)       # INIT's sighting too
+        if continuing:
+            # Counted from the id's last frame as the target (INIT's sighting too), not its last sighting: a sighting
+            # that was not chosen did not vouch for who wears the id (identity_lookalike_at_lop seed 16 ep 27: the
+            # target hidden from 16.92 s, its id on the look-alike at the LOP at 17.24 s, back after the gap and
+            # refused (its brown legs, P 0.05); at 17.28 s, its legs below the image and 0.04 s after that refused
+            # sighting, no longer "back after a gap": P 0.80, taken on 4 frames. Ep 1: the id last chosen at 17.08 s,
+            # seen at 17.20 s at P 0.01, on the look-alike at 17.36 s 0.16 s later: taken on 2 frames.)
+            last_s = self.last_chosen_s
+        else:
+            last_s = self._last_candidate_s.get(c.track_id, -math.inf)
         reacquired = time_s - last_s > self.s.reacquired_gap_s
         if not continuing or reacquired:
             # A new track must show what the model knows: a part it cannot show (legs below the
