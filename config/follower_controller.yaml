@@ -76,7 +76,7 @@ restart_search_after_s: 1.0      # s, > 0: a restarted controller (respawn) whos
 
 # --- who drives the base
 stop_hold_s: 1.0                 # s, >= 0: STOPPED publishes zero velocity this long, then leaves /cmd_vel to other sources (INIT never publishes)
-handover_hold_s: 0.25            # s, >= 0: the base keeps the controller's last command this long after navigation is given it (cmd_vel_mux.yaml's follower timeout_s); while an input ages in that time the controller brakes that command over navigation (0: never)
+handover_hold_s: 0.25            # s, >= 0: the base keeps the controller's last command this long after navigation is given it (cmd_vel_mux.yaml's follower timeout_s); an input aging in that time makes the controller brake that command over navigation, later navigation's own motion (odometry) (0: odometry's only)
 
 # --- node only (nodes/follower_controller)
 rate_hz: 20.0                    # Hz, > 0: control and /cmd_vel publishing rate

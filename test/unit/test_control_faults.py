@@ -287,14 +287,15 @@ def test_a_depth_drop_out_as_navigation_takes_over_still_stands_in_time():
     # silent, but the mux kept its last (full-speed) command on the base for 0.25 s and navigation's off it:
     # nothing braked the robot before the watchdog's zero. Here 0.65 s before the fix (last moving at 0.06 s),
     # now as when the controller drives the LOP itself.
-    assert _stop_chain(0.06, 0.2, handover_hold_s=0.0)[1] > 0.6   # 0: silent at once, as before the fix
+    # 0 (and this chain's odometry reporting no motion): silent at once, as before the fix
+    assert _stop_chain(0.06, 0.2, handover_hold_s=0.0)[1] > 0.6
     direct_last_s, direct_standing_s, _, _ = _stop_chain(0.06, 0.2, lop_mode='direct')
     last_s, standing_s, v_t0, outputs = _stop_chain(0.06, 0.2)
     assert v_t0 > 0.5
     states = [out.state for _, out in outputs]
     assert State.LOP in states and State.STOPPED in states
     handed = [(age, out) for age, out in outputs if out.state == State.LOP and out.nav_goal is None]
-    assert handed and all(out.publish_cmd and 'handing over to navigation' in out.note for _, out in handed)
+    assert handed and all(out.publish_cmd and 'braking navigation' in out.note for _, out in handed)
     assert standing_s <= last_s + v_t0 / 1.5 + 0.04      # fault_inputs' own check: braking from the last command
     assert standing_s <= 0.6                              # issue 14: standing within 0.6 s from 0.6 m/s
     assert abs(standing_s - direct_standing_s) <= 0.02
@@ -302,7 +303,8 @@ def test_a_depth_drop_out_as_navigation_takes_over_still_stands_in_time():
 
 def test_navigation_keeps_the_base_when_the_inputs_are_fresh_or_the_hand_over_is_past():
     # Fresh inputs: the controller falls silent at the hand-over as before (navigation drives); inputs
-    # that age once the base is navigation's (past handover_hold_s) leave it to navigation (until stale).
+    # that age once the base is navigation's (past handover_hold_s) with the robot standing (odometry 0)
+    # leave it to navigation (until stale): nothing to brake.
     controller = FollowerController(ControllerConfig(lop_mode='navigation'))
     for i in range(1, 21):
         out = update(controller, 0.05 * i)
@@ -316,3 +318,100 @@ def test_navigation_keeps_the_base_when_the_inputs_are_fresh_or_the_hand_over_is
                                 None, NavFeedback(), Scan(t + 0.05 * i, FREE_SCAN, -math.pi, 2 * math.pi / 360))
         if out.state == State.LOP:
             assert out.publish_cmd is False
+
+
+def _navigation_stop_chain(latency_s, nav_mps=0.6, **config):
+    """A drop-out while navigation holds the base, in lockstep: the target is lost at 1.0 s (fresh frames
+    without it), LOP is handed to navigation, which drives at nav_mps from 1.1 s (10 Hz); at T0 = 2.5 s,
+    long past handover_hold_s, the depth stops (the people frames' stamp stays at T0; they reach the
+    controller latency_s after their image). Controller at 20 Hz -> cmd_vel_mux (follower 50 / 0.25 s,
+    navigation 10 / 0.5 s) -> a base following its latest command at 1.5 m/s^2 in 0.01 s steps, each
+    command 0.02 s on its way; odometry reports the base's speed. Returns (last moving command at the base,
+    the robot standing, the base's speed at T0, the controller's outputs), times from T0."""
+    from follower_nav.velocity_mux import MuxInput, VelocityMux
+    t0, step = 2.5, 0.01
+    controller = FollowerController(ControllerConfig(lop_mode='navigation', **config))
+    mux = VelocityMux([MuxInput('follower', 50, 0.25), MuxInput('navigation', 10, 0.5)])
+    base_cmd, v, v_t0, goal_s = (0.0, 0.0), 0.0, None, None
+    pending, outputs, last_moving_s, standing_s = [], [], None, None
+    for k in range(1, 500):
+        t = round(k * step, 6)
+        if k % 5 == 0:
+            colour_s = round(t - latency_s, 6)
+            frame = PeopleFrame(min(colour_s, t0), TARGET if colour_s < 1.0 else None)
+            out = controller.update(t, RobotPose(t, 0.0, 0.0, 0.0, v, 0.0), frame, None, NavFeedback(),
+                                    Scan(t, FREE_SCAN, -math.pi, 2 * math.pi / 360))
+            outputs.append((round(t - t0, 3), out))
+            goal_s = t if out.nav_goal is not None else None if out.cancel_nav else goal_s
+            if out.publish_cmd:
+                pending.append((t + 0.02, mux.command('follower', t, out.cmd_v_mps, out.cmd_w_radps)))
+        if goal_s is not None and k % 10 == 0 and t >= goal_s + 0.1:
+            pending.append((t + 0.02, mux.command('navigation', t, nav_mps, 0.0)))
+        pending.append((t + 0.02, mux.tick(t)))
+        for arrival_s, command in [p for p in pending if p[0] <= t + 1e-9]:
+            pending.remove((arrival_s, command))
+            if command is not None:
+                base_cmd = command
+                last_moving_s = t - t0 if t > t0 and abs(command[0]) > 1e-6 else last_moving_s
+        v += max(-1.5 * step, min(1.5 * step, base_cmd[0] - v))
+        v_t0 = v if v_t0 is None and t >= t0 else v_t0
+        if t > t0 and standing_s is None and abs(v) < 0.01 and controller.state == State.STOPPED:
+            standing_s = t - t0
+    return last_moving_s, standing_s, v_t0, outputs
+
+
+def test_a_drop_out_while_navigation_drives_stands_in_time():
+    # Navigation has held the base for 1.4 s at 0.6 m/s when the depth stops: the aging inputs brake
+    # navigation's motion (odometry's speed) as they brake the controller's own commands (issue 14: the
+    # robot stops whenever an input it needs is stale, whoever drives; standing within 0.6 s from 0.6 m/s).
+    # Silent, the controller left navigation's 0.6 m/s on the base until the watchdog's zero: standing
+    # 0.66 s after the last depth image for every latency here; now 0.56 s, as when it drives itself.
+    for latency_s in (0.0, 0.06, 0.1):
+        last_s, standing_s, v_t0, outputs = _navigation_stop_chain(latency_s)
+        assert v_t0 > 0.59
+        before = [out for age, out in outputs if -1.0 < age < 0.0]
+        assert before and all(out.state == State.LOP and not out.publish_cmd for out in before)   # navigation's
+        braking = [out for age, out in outputs if out.state == State.LOP and out.publish_cmd]
+        assert braking and all('braking navigation' in out.note for out in braking)
+        assert all(b.cmd_v_mps <= a.cmd_v_mps + 1e-9 for a, b in zip(braking, braking[1:]))    # never faster
+        assert standing_s <= 0.6
+        assert standing_s <= last_s + v_t0 / 1.5 + 0.04
+
+
+def test_late_inputs_brake_navigation_once_and_a_drop_out_after_them_again():
+    # Frames 0.13-0.18 s old on arrival (load) age past the slowdown's start all the time: the controller
+    # brakes navigation once, for the slowdown's span, then leaves it the base (before: it kept
+    # re-publishing its last command over navigation for as long as they were late); the drop-out ages them
+    # further, and it brakes again: standing within 0.6 s of the last frame's arrival.
+    for latency_s in (0.13, 0.18):
+        last_s, standing_s, v_t0, outputs = _navigation_stop_chain(latency_s)
+        assert v_t0 > 0.59
+        braking = [age for age, out in outputs if out.state == State.LOP and out.publish_cmd]
+        assert braking and braking[0] < -1.0 and max(b for b in braking if b < 0.0) - braking[0] <= 0.25
+        assert any(age > 0.0 for age in braking)
+        assert standing_s - latency_s <= 0.6
+
+
+def test_navigation_is_not_braked_when_standing_nor_once_the_inputs_are_fresh_again():
+    # A robot standing has nothing to brake: navigation keeps the base (the watchdog stops it if the input
+    # goes stale). A late frame that arrives in time ends the braking: navigation drives again.
+    outputs = _navigation_stop_chain(0.06, nav_mps=0.0)[3]
+    assert outputs[-1][1].state == State.STOPPED
+    assert not any(out.publish_cmd for age, out in outputs if out.state == State.LOP and age > -1.0)
+    controller = FollowerController(ControllerConfig(lop_mode='navigation'))
+    for i in range(1, 21):
+        out = update(controller, 0.05 * i)
+    for i in range(21, 40):                           # lost: LOP by navigation, which drives at 0.6 m/s
+        t = round(0.05 * i, 6)
+        out = controller.update(t, RobotPose(t, 0.0, 0.0, 0.0, 0.6, 0.0), PeopleFrame(t, None), None,
+                                NavFeedback(), Scan(t, FREE_SCAN, -math.pi, 2 * math.pi / 360))
+    assert out.state == State.LOP and not out.publish_cmd
+    t = round(0.05 * 39, 6)
+    for i in range(1, 4):                             # the frames age (0.20 s at the third cycle): braking
+        out = controller.update(t + 0.05 * i, RobotPose(t + 0.05 * i, 0.0, 0.0, 0.0, 0.6, 0.0), PeopleFrame(t, None),
+                                None, NavFeedback(), Scan(t + 0.05 * i, FREE_SCAN, -math.pi, 2 * math.pi / 360))
+    assert out.state == State.LOP and out.publish_cmd and 'braking navigation' in out.note and out.cmd_v_mps < 0.6
+    t2 = round(t + 0.2, 6)                            # a fresh frame: navigation drives again
+    out = controller.update(t2, RobotPose(t2, 0.0, 0.0, 0.0, 0.5, 0.0), PeopleFrame(t2, None), None,
+                            NavFeedback(), Scan(t2, FREE_SCAN, -math.pi, 2 * math.pi / 360))
+    assert out.state == State.LOP and not out.publish_cmd

@@ -57,6 +57,9 @@ PredictionSource = Union[None, Prediction, Callable[[float], Optional[Prediction
 SEARCH_MODES = ('strategy', 'rotate', 'random')
 LOP_MODES = ('auto', 'direct', 'navigation')
 CLOCK_EPSILON_S = 1e-6   # ages within this of a timeout count as on time (float clock noise)
+STANDING_MPS = 0.01       # m/s: odometry slower than this (and STANDING_RADPS) is a robot standing
+STANDING_RADPS = 0.02    # rad/s
+LATE_SCALE_MARGIN = 0.05  # -: navigation driving on late inputs is braked again at a scale this far below its lowest
 CLOCK_JUMP_S = 0.05      # the clock going back by more than this is a jump (a bag restarting), not noise
 POSITIVE = Bounds(0.0, low_open=True)
 NON_NEGATIVE = Bounds(0.0)
@@ -227,7 +230,10 @@ class FollowerController:
         # After a clock jump that stopped an active follower: (jump time, first cycle with fresh inputs or None)
         self.after_jump: Optional[Tuple[float, Optional[float]]] = None
         self._lead_s = 0.0          # this cycle's watchdog lead: the robot's reaction time in the approach limit
-        self._base_cmd: Optional[Tuple[float, float, float]] = None   # (time, v, w) last published
+        self._base_cmd: Optional[Tuple[float, float, float]] = None   # (time, v, w) last published driving
+        # While navigation drives and an input ages: (start time, v, w) the braking started from (None: not braking)
+        self._nav_brake: Optional[Tuple[float, float, float]] = None
+        self._nav_late_scale: Optional[float] = None   # the lowest scale since a braking span passed (late inputs)
 
     @staticmethod
     def _safety_limits(config: ControllerConfig) -> SafetyLimits:
@@ -398,7 +404,7 @@ class FollowerController:
         if self._navigation_drives():
             scale, oldest = self.watchdog.speed_scale(now_s, stamps, self.config.input_slowdown_fraction, lead_s,
                                                       start_lead_s=max(lead_s, self._lead_s))
-            if not self._brake_handed_over(now_s, scan, scale, oldest, lead_s):
+            if not self._brake_navigation(now_s, robot, scan, scale, oldest, lead_s):
                 out.publish_cmd = False      # navigation drives; the controller stays quiet
                 self.safety.stop(now_s)
             self._pause_navigation_for_people(now_s, robot, scan)
@@ -504,27 +510,51 @@ class FollowerController:
             at_lop = unmapped & near_lop
         return line_blocked(scan, goal_in_robot, radius_m, ignored=at_lop)
 
-    def _brake_handed_over(self, now_s, scan, scale, oldest, lead_s) -> bool:
-        """Navigation has just been given the base, but the base keeps the controller's last command
-        for up to `handover_hold_s` after it (cmd_vel_mux holds the follower's input that long after
-        its last command, and navigation's commands are kept off meanwhile). While an input ages
-        (speed scale < 1) that command is braked as the controller's own commands are, over
-        navigation, until it is zero, the inputs are fresh again or the watchdog stops the robot.
-        Quiet at once, the robot kept the full-speed command until the watchdog's zero (fault_inputs,
-        two busy processes: a depth drop-out as the target was lost, LOP handed to navigation: the
-        robot standing 0.68 s after the last depth image instead of about 0.55 s).
+    def _brake_navigation(self, now_s, robot, scan, scale, oldest, lead_s) -> bool:
+        """Navigation drives (LPP, or LOP handed to it), but an input ages (speed scale < 1): the
+        robot must stop whoever drives, so the controller takes the base (cmd_vel_mux gives the
+        follower priority over navigation) and brakes as it brakes its own commands, until the
+        command is zero, the inputs are fresh again or the watchdog stops the robot. It brakes
+        from the command the base still keeps within `handover_hold_s` of the hand-over (the mux
+        holds the follower's last command that long and keeps navigation off it: fault_inputs, two
+        busy processes, a depth drop-out as LOP was handed over stood 0.68 s after the last depth
+        image), later from the base's own motion (odometry): silent, the controller left
+        navigation's 0.6 m/s on the base until the watchdog's zero (standing 0.66 s after the last
+        depth image in a lockstep chain). A robot standing has nothing to brake (the watchdog's
+        stop holds it). An input that stops is stale within the slowdown's span of the braking's
+        start; one that is only late (aging, never stale) gets the base back to navigation after
+        that span, instead of the controller overriding navigation's path with the command it braked
+        from, until the inputs are fresh again or age more than they did while late (LATE_SCALE_MARGIN
+        below the lowest scale since): an input that stops then is braked for again.
         True when it published (the command is in self._out)."""
-        held = self._base_cmd
-        if scale >= 1.0 or held is None or (held[1] == 0.0 and held[2] == 0.0) or \
-                not 0.0 <= now_s - held[0] <= self.config.handover_hold_s + CLOCK_EPSILON_S:
+        if scale >= 1.0:
+            self._nav_brake = self._nav_late_scale = None
+            return False
+        if self._nav_late_scale is not None and scale < self._nav_late_scale - LATE_SCALE_MARGIN:
+            self._nav_brake = None                          # older than ever while late: stopping after all
+        if self._nav_brake is None:
+            held = self._base_cmd
+            if held is not None and (held[1] != 0.0 or held[2] != 0.0) and \
+                    0.0 <= now_s - held[0] <= self.config.handover_hold_s + CLOCK_EPSILON_S:
+                start = (held[1], held[2])                  # the base keeps the controller's last command
+            elif robot is not None and math.isfinite(robot.v_mps + robot.w_radps):
+                start = (robot.v_mps, robot.w_radps)        # navigation's motion, as odometry measures it
+            else:
+                return False
+            if abs(start[0]) < STANDING_MPS and abs(start[1]) < STANDING_RADPS:
+                return False
+            self._nav_brake = (now_s, start[0], start[1])
+            self.safety.last_v_mps, self.safety.last_w_radps = start
+        start_s, v, w = self._nav_brake
+        span_s = (1.0 - self.config.input_slowdown_fraction) * max(self.watchdog.timeouts_s.values()) \
+            + max(lead_s, self._lead_s) + lead_s
+        if now_s - start_s > span_s + CLOCK_EPSILON_S:      # late, not stopped: navigation drives again
+            self._nav_late_scale = scale if self._nav_late_scale is None else min(self._nav_late_scale, scale)
             return False
         out = self._out
-        self.safety.last_v_mps, self.safety.last_w_radps = held[1], held[2]
-        out.cmd_v_mps, out.cmd_w_radps, note = self.safety.filter(now_s, held[1], held[2], scan, scale,
-                                                                  reaction_s=lead_s)
+        out.cmd_v_mps, out.cmd_w_radps, note = self.safety.filter(now_s, v, w, scan, scale, reaction_s=lead_s)
         out.publish_cmd = True
-        out.note = '; '.join(n for n in (note, 'handing over to navigation: speed x%.2f: %s aging'
-                                         % (scale, oldest)) if n)
+        out.note = '; '.join(n for n in (note, 'braking navigation: speed x%.2f: %s aging' % (scale, oldest)) if n)
         return True
 
     def _holds_stop(self, now_s) -> bool:
@@ -827,8 +857,10 @@ class FollowerController:
 
     def _finish(self, now_s) -> ControlOutput:
         out = self._out
-        if out.publish_cmd:
-            self._base_cmd = (now_s, out.cmd_v_mps, out.cmd_w_radps)
+        if not self._navigation_drives():
+            self._nav_brake = self._nav_late_scale = None
+            if out.publish_cmd:      # the controller's own command (braking navigation's is not a hand-over)
+                self._base_cmd = (now_s, out.cmd_v_mps, out.cmd_w_radps)
         out.state, out.previous_state, out.reason = self.state, self.machine.previous, self.machine.reason
         out.target_visible = (self.state == State.TRACKING and self.last_seen_s is not None
                               and now_s - self.last_seen_s <= self.config.lost_timeout_s + CLOCK_EPSILON_S)

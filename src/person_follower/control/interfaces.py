@@ -191,8 +191,9 @@ class ControlOutput:
       `publish_cmd` is true. It is false while navigation drives the robot (LPP, or LOP
       handed to navigation: move_base publishes /cmd_vel then) and while the follower is
       idle (INIT; STOPPED after `stop_hold_s` of zero velocity), leaving the base to others;
-      except that an input aging within `handover_hold_s` of a hand-over to navigation brakes
-      the controller's last command, which the base still keeps, over navigation.
+      except that an input aging while navigation drives makes the controller brake over
+      navigation (its own last command, which the base keeps within `handover_hold_s` of the
+      hand-over, or navigation's motion as odometry measures it).
     - `cancel_nav`: cancel the current navigation goal now (before sending `nav_goal`).
     - `nav_goal`: a new goal to send to navigation now (None: keep the current one);
       it pre-empts the previous goal.
