@@ -555,7 +555,7 @@ def test_a_refused_sighting_of_the_targets_id_does_not_restart_its_continuity():
       file's IoU label calls them the target's: IoU 0.67 with its box, 0.95 with the look-alike's).
     Fixed: the gap is counted from the id's last frame as the target (chosen), not its last sighting: a sighting that
     was not chosen did not vouch for who wears the id. Both episodes then have no wrong frame; ep 1 keeps all its
-    target frames, ep 27 all but 0.04 s at 25.88 s (P 0.48, the model having learned otherwise since; outside this file).
+    target frames, ep 27 all but 0.04 s at 25.88 s (P 0.48: the model learned otherwise since; not in this file).
     Every other replay file keeps its choices."""
     recorded = load('lookalike_at_lop_seed16_ep1_natural.json.gz')
     frames = replay(recorded)
