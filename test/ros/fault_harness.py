@@ -156,12 +156,14 @@ class FaultRig:
         self.states = Series()
         self.people = Series()
         self.arrivals = {name: Series() for name in INPUTS}
-        self.latency = {name: Series() for name in list(INPUTS) + ['people']}   # arrival - stamp (s), by stamp
+        # arrival - stamp (s), by stamp; 'detections': the detector's output, 'people': the identifier's
+        self.latency = {name: Series() for name in list(INPUTS) + ['detections', 'people']}
         self.base_topic = self.wait_base_topic()
         rospy.Subscriber(self.base_topic, Twist, self.on_cmd, queue_size=100)
         rospy.Subscriber('/sim/ground_truth/robot', Odometry, self.on_robot, queue_size=100)
         rospy.Subscriber('/follower_controller/state', FollowerState, self.on_state, queue_size=100)
         rospy.Subscriber('/target_identifier/people', PersonArray, self.on_people, queue_size=100)
+        rospy.Subscriber('/person_detector/detections', PersonArray, self.on_detections, queue_size=100)
         for input_name, (topic, _, _) in INPUTS.items():
             rospy.Subscriber(topic, rospy.AnyMsg, self.on_input, callback_args=input_name, queue_size=100)
         self.camera_pub = rospy.Publisher('/sim/camera_enabled', Bool, queue_size=1, latch=True)
@@ -194,6 +196,22 @@ class FaultRig:
         stamp_s = msg.header.stamp.to_sec() or now
         self.people.add(stamp_s, msg.target_index >= 0)
         self.latency['people'].add(stamp_s, now - stamp_s)
+
+    def on_detections(self, msg):
+        now = rospy.get_time()
+        stamp_s = msg.header.stamp.to_sec() or now
+        self.latency['detections'].add(stamp_s, now - stamp_s)
+
+    def people_trace(self, start_s, end_s):
+        """The vision pipeline between start_s and end_s (stamps), for a failure's report: each people
+        frame as [stamp from start_s, with the target (1/0), its latency here], and each detection
+        frame as [stamp from start_s, its latency] (s): which stage fell behind, or lost the target."""
+        latency = dict(self.latency['people'].between(start_s, end_s))
+        people = [[round(t - start_s, 3), int(bool(seen)), round(latency.get(t, math.nan), 3)]
+                  for t, seen in self.people.between(start_s, end_s)]
+        detections = [[round(t - start_s, 3), round(v, 3)]
+                      for t, v in self.latency['detections'].between(start_s, end_s)]
+        return {'people': people, 'detections': detections}
 
     def on_input(self, msg, name):
         """Timed by the message's own stamp, read from its bytes (images are not deserialized)."""

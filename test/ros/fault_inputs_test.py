@@ -101,6 +101,7 @@ class FaultInputsTest(unittest.TestCase):
             lost = [s for s in states if s.split(' ')[0] in ('LOP', 'LPP', 'SEARCHING')]
             if lost:
                 failures.append('%s: the target was lost: %s' % (kind, lost))
+                self.report({'burst': kind, 'trace': rig.people_trace(start_s - 1.0, rospy.get_time())})
             # The real scans and odometry keep coming beside a burst of them: the controller ages
             # them by their stamps, newest first, so their input must not go stale. (A people stop
             # during a burst is reported, not failed: on a loaded machine the vision pipeline can
