@@ -311,7 +311,12 @@ class FaultRig:
         self.sleep(duration_s)
         self.cut(name, False)
         end_s = rospy.get_time()
-        self.sleep(0.5)
+        # Until the input's first message after the cut (at most 0.5 s: the fixed wait this was; the
+        # analysis ends there) and one step of the clock more: the commands of that tick are in.
+        while rospy.get_time() < end_s + 0.5 and not rospy.is_shutdown() and \
+                not self.arrivals[name].between(end_s, math.inf):
+            time.sleep(0.01)
+        self.sleep(0.05)
         # The input's last message: the one before the longest gap in its arrivals (the cut takes
         # effect when the mux's service call returns, a little after start_s). The fault is over
         # at the first message after the gap: from then on the stack may drive again, and it can

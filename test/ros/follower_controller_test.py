@@ -164,17 +164,27 @@ class FollowerControllerTest(unittest.TestCase):
     def cmds_since(self, start_s):
         return [m for t, m in self.cmds if t >= start_s]
 
+    def recent(self, window_s=0.3):
+        return self.cmds_since(rospy.get_time() - window_s)
+
+    def settle(self, condition, limit_s):
+        """Until condition() holds, for at most limit_s (the fixed wait this replaces): the check after it
+        is the same, asked as soon as it can pass instead of at the end of the wait."""
+        end = rospy.get_time() + limit_s
+        while rospy.get_time() < end and not rospy.is_shutdown() and not condition():
+            rospy.sleep(0.05)
+
     def test_1_tracking_turns_towards_the_target(self):
         type(self).mode = 'left'
         state = self.wait_for_state('TRACKING', 15.0, since_s=0.0)
         self.assertEqual(state.reason, 'target identified')
-        rospy.sleep(1.0)
+        self.settle(lambda: self.recent() and all(m.angular.z > 0.0 and m.linear.x > 0.0 for m in self.recent()), 1.0)
         recent = self.cmds_since(rospy.get_time() - 0.3)
         self.assertTrue(recent)
         # c_u = 150 < 320: target on the image's left, turn left (REP 103: w > 0); a < 0.5 A: forward.
         self.assertTrue(all(m.angular.z > 0.0 and m.linear.x > 0.0 for m in recent), recent[-1])
         type(self).mode = 'right'
-        rospy.sleep(1.0)
+        self.settle(lambda: self.recent() and all(m.angular.z < 0.0 for m in self.recent()), 1.0)
         recent = self.cmds_since(rospy.get_time() - 0.3)
         self.assertTrue(all(m.angular.z < 0.0 for m in recent), recent[-1])
         self.assertTrue(all(m.linear.x <= 0.6 + 1e-9 and abs(m.angular.z) <= 1.0 + 1e-9
@@ -185,22 +195,26 @@ class FollowerControllerTest(unittest.TestCase):
     def test_1b_reconfigure_changes_the_turn_gain_live(self):
         client = dynamic_reconfigure.client.Client('/follower_controller', timeout=10.0)
         type(self).mode = 'left'
-        rospy.sleep(1.0)
 
         def recent_w():
             recent = self.cmds_since(rospy.get_time() - 0.3)
             self.assertTrue(recent)
             return sum(m.angular.z for m in recent) / len(recent)
+
+        def settled_at(w):
+            recent = self.recent()
+            return bool(recent) and abs(sum(m.angular.z for m in recent) / len(recent) - w) < 0.02
         # eq. 9 with c_u = 150: w = k_tw * 170^2 = 0.748 rad/s (k_tw = 258.8e-7).
+        self.settle(lambda: settled_at(258.8e-7 * 170 ** 2), 1.0)
         self.assertAlmostEqual(recent_w(), 258.8e-7 * 170 ** 2, delta=0.02)
         self.assertAlmostEqual(client.update_configuration({'k_tw': 1.0e-5})['k_tw'], 1.0e-5)
-        rospy.sleep(1.0)
+        self.settle(lambda: settled_at(1.0e-5 * 170 ** 2), 1.0)
         self.assertAlmostEqual(recent_w(), 1.0e-5 * 170 ** 2, delta=0.02)      # 0.289 rad/s
         # A change the start-up checks refuse (slow_distance_m must stay > stop_distance_m) is not taken.
         self.assertEqual(client.update_configuration({'slow_distance_m': 0.4})['slow_distance_m'], 1.0)
         self.assertEqual(self.wait_for_state('TRACKING', 1.0).state_name, 'TRACKING')
         client.update_configuration({'k_tw': 258.8e-7})
-        rospy.sleep(1.0)
+        self.settle(lambda: settled_at(258.8e-7 * 170 ** 2), 1.0)
         self.assertAlmostEqual(recent_w(), 258.8e-7 * 170 ** 2, delta=0.02)
         type(self).mode = 'centre'
         rospy.sleep(0.5)
@@ -212,7 +226,7 @@ class FollowerControllerTest(unittest.TestCase):
         self.assertLess(rospy.get_time() - start_s, 1.0)
         self.assertIn('target not seen', state.reason)
         self.assertTrue(state.has_last_observed)
-        rospy.sleep(0.5)
+        self.settle(lambda: self.recent(0.2) and self.recent(0.2)[-1].linear.x > 0.0, 0.5)
         self.assertTrue(self.cmds_since(rospy.get_time() - 0.2)[-1].linear.x > 0.0)
 
     def test_3_lop_reached_then_lpp_through_move_base_then_searching(self):
@@ -230,7 +244,7 @@ class FollowerControllerTest(unittest.TestCase):
         self.assertEqual(self.cmds_since(rospy.get_time() - 0.3), [])
         state = self.wait_for_state('SEARCHING', 5.0, since_s=start_s)
         self.assertTrue(state.reason.startswith('goal reached'), state.reason)
-        rospy.sleep(1.0)
+        self.settle(lambda: self.recent() and all(m.linear.x == 0.0 and m.angular.z != 0.0 for m in self.recent()), 1.0)
         self.assertTrue(all(m.linear.x == 0.0 and m.angular.z != 0.0
                             for m in self.cmds_since(rospy.get_time() - 0.3)))
 
@@ -241,7 +255,7 @@ class FollowerControllerTest(unittest.TestCase):
         self.assertEqual(state.reason, 'target re-identified in SEARCHING')
 
     def test_5_stops_within_half_a_second_when_people_stop(self):
-        rospy.sleep(1.0)
+        self.settle(lambda: self.recent(0.2) and self.recent(0.2)[-1].linear.x > 0.0, 1.0)
         self.assertGreater(self.cmds_since(rospy.get_time() - 0.2)[-1].linear.x, 0.0)
         type(self).mode = 'silent'
         silent_s = rospy.get_time()
