@@ -13,7 +13,7 @@ recorded with every run. A failed run's console log is kept as
 ``--out``/<test>_<run>.log; ``--out``/repeat.json gathers, per test: runs, passes, the
 longest streak of passes, the failures with their reasons and the wall times; a failed run's
 report folder (results/tests/<test>/, written by tests such as follow_belief_door) is kept as
-``--out``/<test>_<run>/.
+``--out``/<test>_<run>/, and its JUnit files (what the test printed) as ``--out``/<test>_<run>_junit/.
 
 Exit status 0 only when every run of every test passed.
 """
@@ -68,7 +68,7 @@ def summarise(runs_by_test, times, busy):
         tests[name] = dict(
             runs=len(runs), passed=sum(flags), longest_pass_streak=longest_streak(flags),
             wall_s=[r['wall_s'] for r in runs],
-            failures=[{k: r[k] for k in ('run', 'reasons', 'loadavg', 'log', 'report') if k in r} for r in runs
+            failures=[{k: r[k] for k in ('run', 'reasons', 'loadavg', 'log', 'report', 'junit') if k in r} for r in runs
                       if not r['passed']])
     total_runs = sum(t['runs'] for t in tests.values())
     total_passed = sum(t['passed'] for t in tests.values())
@@ -126,6 +126,14 @@ def main(argv=None):
                         shutil.rmtree(kept_report, ignore_errors=True)
                         shutil.copytree(report, kept_report)
                         record['report'] = os.path.relpath(kept_report, run_tests.ROOT)
+                    # Its JUnit files (results/tests/rostest/<test>/): what the test printed, such as
+                    # fault_inputs' figures and a lost burst's trace, which the console log lacks.
+                    junit = os.path.join(run_tests.RESULTS, 'rostest', name)
+                    if os.path.isdir(junit):
+                        kept_junit = os.path.join(args.out, '%s_%d_junit' % (name, k))
+                        shutil.rmtree(kept_junit, ignore_errors=True)
+                        shutil.copytree(junit, kept_junit)
+                        record['junit'] = os.path.relpath(kept_junit, run_tests.ROOT)
                 runs.append(record)
                 verdict = 'passed' if record['passed'] else 'FAILED'
                 print('repeat: %s run %d/%d %s (load %s)' % (name, k, args.times, verdict,

@@ -288,9 +288,9 @@ def test_a_depth_drop_out_as_navigation_takes_over_still_stands_in_time():
     # nothing braked the robot before the watchdog's zero. Here 0.65 s before the fix (last moving at 0.06 s),
     # now as when the controller drives the LOP itself.
     # 0 (and this chain's odometry reporting no motion): silent at once, as before the fix
-    assert _stop_chain(0.06, 0.2, handover_hold_s=0.0)[1] > 0.6
-    direct_last_s, direct_standing_s, _, _ = _stop_chain(0.06, 0.2, lop_mode='direct')
-    last_s, standing_s, v_t0, outputs = _stop_chain(0.06, 0.2)
+    assert _stop_chain(0.06, 0.3, handover_hold_s=0.0)[1] > 0.6
+    direct_last_s, direct_standing_s, _, _ = _stop_chain(0.06, 0.3, lop_mode='direct')
+    last_s, standing_s, v_t0, outputs = _stop_chain(0.06, 0.3)
     assert v_t0 > 0.5
     states = [out.state for _, out in outputs]
     assert State.LOP in states and State.STOPPED in states
@@ -387,7 +387,7 @@ def test_late_inputs_brake_navigation_once_and_a_drop_out_after_them_again():
         last_s, standing_s, v_t0, outputs = _navigation_stop_chain(latency_s)
         assert v_t0 > 0.59
         braking = [age for age, out in outputs if out.state == State.LOP and out.publish_cmd]
-        assert braking and braking[0] < -1.0 and max(b for b in braking if b < 0.0) - braking[0] <= 0.25
+        assert braking and braking[0] < -0.5 and max(b for b in braking if b < 0.0) - braking[0] <= 0.25
         assert any(age > 0.0 for age in braking)
         assert standing_s - latency_s <= 0.6
 
@@ -415,3 +415,32 @@ def test_navigation_is_not_braked_when_standing_nor_once_the_inputs_are_fresh_ag
     out = controller.update(t2, RobotPose(t2, 0.0, 0.0, 0.0, 0.5, 0.0), PeopleFrame(t2, None), None,
                             NavFeedback(), Scan(t2, FREE_SCAN, -math.pi, 2 * math.pi / 360))
     assert out.state == State.LOP and not out.publish_cmd
+
+
+def _lost_after_missing_frames(latency_s, missing):
+    """People frames at 15 Hz (image stamps) reaching the controller (20 Hz) latency_s after their image;
+    the target missing in `missing` frames in a row from 0.5 s on. The state it ends in."""
+    controller = FollowerController(ControllerConfig(lop_mode='direct'))
+    frames = [round(k / 15.0, 4) for k in range(1, 25)]
+    without = [f for f in frames if f >= 0.5][:missing]
+    state = None
+    for k in range(1, 30):
+        t = round(0.05 * k, 4)
+        arrived = [f for f in frames if f + latency_s <= t + 1e-9]
+        if arrived:
+            f = arrived[-1]
+            state = controller.update(t, RobotPose(t, 0.0, 0.0, 0.0), PeopleFrame(f, None if f in without else TARGET),
+                                      None, NavFeedback(), Scan(t, FREE_SCAN, -math.pi, 2 * math.pi / 360)).state
+            if state not in (State.INIT, State.TRACKING):
+                return state
+    return state
+
+
+def test_frames_that_arrive_late_do_not_count_their_latency_as_time_unseen():
+    # fault_inputs' bursts, two busy processes: 'target not seen for 0.32 s', re-identified 0.06 s later. The
+    # time unseen was the clock's since the last frame with the target, so a pipeline 0.15 s behind lost the
+    # target after 2 frames without it (0.13 s of images), 0.1 s behind after 3; now it takes the frames of
+    # lost_timeout_s (0.3 s: 5 frames at 15 Hz) whatever their latency.
+    for latency_s in (0.0, 0.1, 0.15):
+        assert _lost_after_missing_frames(latency_s, 4) == State.TRACKING
+        assert _lost_after_missing_frames(latency_s, 5) == State.LOP

@@ -78,3 +78,30 @@ def test_a_fresh_clone_without_a_results_folder_runs(tmp_path, monkeypatch):
     assert repeat_rostests.main(['--times', '2', '--out', str(out), str(test_file)]) == 0
     summary = json.loads((out / 'repeat.json').read_text())
     assert summary['runs'] == 2 and summary['all_passed']
+
+
+def test_a_failed_run_keeps_its_junit_files(tmp_path, monkeypatch):
+    # Session 18: fault_inputs' failed burst printed its trace into the JUnit file, which the next run
+    # overwrote: only the console log was kept.
+    results = tmp_path / 'results' / 'tests'
+    test_file = tmp_path / 'x.test'
+    test_file.write_text('<launch/>')
+    monkeypatch.setattr(repeat_rostests.run_tests, 'RESULTS', str(results))
+    monkeypatch.setattr(repeat_rostests.run_tests, 'workspace_is_this_clone', lambda: True)
+    runs = []
+
+    def fake_rostest(path):
+        runs.append(path)
+        junit = results / 'rostest' / 'x' / 'person_follower'
+        junit.mkdir(parents=True, exist_ok=True)
+        (junit / 'rosunit-x.xml').write_text('run %d' % len(runs))
+        (results / 'rostest-x.log').write_text('ran\n')
+        return (1, 0, 0, []) if len(runs) == 2 else (0, 1, 0, ['x: failed'])
+    monkeypatch.setattr(repeat_rostests.run_tests, 'run_rostest', fake_rostest)
+    out = tmp_path / 'repeat'
+    assert repeat_rostests.main(['--times', '3', '--out', str(out), str(test_file)]) == 1
+    assert (out / 'x_1_junit' / 'person_follower' / 'rosunit-x.xml').read_text() == 'run 1'
+    assert (out / 'x_3_junit' / 'person_follower' / 'rosunit-x.xml').read_text() == 'run 3'
+    assert not (out / 'x_2_junit').exists()
+    summary = json.loads((out / 'repeat.json').read_text())
+    assert summary['tests']['x']['failures'][0]['junit'].endswith('x_1_junit')

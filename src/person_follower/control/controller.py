@@ -441,9 +441,15 @@ class FollowerController:
     # ------------------------------------------------------------------ states
     def _track(self, now_s, robot, prediction_source):
         # Lost only when fresh frames keep arriving without the target: frames that stop
-        # coming are the watchdog's business (STOPPED), not a reason to drive to the LOP.
+        # coming are the watchdog's business (STOPPED), not a reason to drive to the LOP. The
+        # time unseen is the frames' own (their image stamps: from the last frame with the target
+        # to the newest without it), not the clock's: frames that reach the controller late (the
+        # vision pipeline behind under load) would otherwise count their latency as time unseen,
+        # and one or two frames without the target lose it (fault_inputs' bursts, two busy
+        # processes: 'target not seen for 0.32 s', re-identified 0.06 s later). In lockstep each
+        # cycle has a frame stamped now: the same.
         frames_without_target = self.last_people_stamp_s > self.last_seen_s
-        unseen_s = now_s - self.last_seen_s
+        unseen_s = self.last_people_stamp_s - self.last_seen_s
         if not frames_without_target or unseen_s <= self.config.lost_timeout_s + CLOCK_EPSILON_S:
             # Keep the last command through short detection gaps (eq. 9 on the last box).
             width, height = self.last_image_size
