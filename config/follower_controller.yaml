@@ -55,7 +55,7 @@ input_slowdown_fraction: 0.65    # -, [0, 1]: an input aged (as above) past this
 cmd_latency_s: 0.02              # s, [0, timeouts): a command's way from the cycle's clock reading to the base (the cycle's work, cmd_vel_mux; one 0.02 s simulator clock step)
 
 # --- recovery
-lost_timeout_s: 0.3              # s, > 0: target unseen this long (in fresh frames) is lost
+lost_timeout_s: 0.3              # s, > 0: target unseen this long (in fresh frames, by their image stamps: from the last with it to the newest without it) is lost
 close_loss_distance_m: 1.0       # m, >= 0: lost closer than this goes LOP -> SEARCHING at once (the paper's 1 m)
 lop_tolerance_m: 0.4             # m, > 0: LOP reached within this distance
 lop_timeout_s: 15.0              # s, > 0: give up the LOP after this long
