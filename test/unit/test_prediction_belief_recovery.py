@@ -247,3 +247,38 @@ def test_no_lop_first_when_the_robot_is_nearer_the_lop_than_the_viewpoint():
     # A look from where the robot stands (as far from the LOP as the robot): the LOP by eq. 10 looks past it.
     here = RecoveryContext(0.0, looking, 0, 0.5, 3, lop_xy=(3.0, 0.0), robot_xy=(1.0, 0.0))
     assert strategy.on_lost(here).state == State.LOP
+
+
+def test_the_lop_last_stretch_turns_to_the_belief_look_and_the_look_ends_the_lop():
+    # identity_lookalike_junction seed 15 episode 4: lost as the target turned a corner north; eq. 10 drove
+    # to the LOP facing east, the target walking up the north corridor 86 deg to the side when the LOP was
+    # reached. Within lop_turn_distance_m (1 m) of the LOP the belief's look, from a viewpoint within 1 m of
+    # the robot, turns the camera; reaching the look ends the LOP (the next viewpoint). The paper's strategy,
+    # the look farther than 1 m, or a look the camera has already (within view_half_angle_rad): eq. 10.
+    def run(strategy, robot_x, look_deg, yaw_after=None):
+        # (the paper's 1 m rule, lost 0.7 m away, would search at once)
+        controller = FollowerController(ControllerConfig(strategy=strategy, close_loss_distance_m=0.5))
+        look = lambda now_s: Prediction(now_s, True, goal_xy=(robot_x + 0.2, 0.2), lpp_xy=(3.0, 4.0),  # noqa: E731
+                                        confidence=0.5, goal_yaw_rad=math.radians(look_deg),
+                                        near_last_seen_probability=0.0)
+        t, outs, yaw = 0.0, [], 0.0
+        nav, scan = NavFeedback(), lambda t: Scan(t, [8.0] * 360, -math.pi, 2 * math.pi / 360)
+        for k in range(25):
+            t = round(t + DT_S, 6)
+            if yaw_after is not None and controller.lop_looking:
+                yaw = yaw_after
+            target = TargetObservation(320.0, 100000.0, (3.0, 0.0), 3.0 - robot_x) if k < 5 else None
+            outs.append(controller.update(t, RobotPose(t, robot_x, 0.0, yaw), PeopleFrame(t, target), look, nav,
+                                          scan(t)))
+        return outs, controller
+    outs, controller = run('belief', 2.3, 80.0)
+    turning = [o for o in outs if o.state == State.LOP]
+    assert controller.lop_looking and turning[-1].cmd_w_radps > 0.5      # 1 rad/s^2 of the 2 the limit allows
+    assert BeliefStrategy.lop_turn_distance_m == 1.0
+    done, _ = run('belief', 2.3, 80.0, yaw_after=math.radians(75.0))
+    assert done[-1].state == State.LPP and 'looked 80 deg 0.70 m from the LOP' in done[-1].reason
+    for strategy, robot_x, look_deg in (('paper', 2.3, 80.0), ('belief', 1.9, 80.0), ('belief', 2.3, 20.0)):
+        outs, controller = run(strategy, robot_x, look_deg)
+        lop = [o for o in outs if o.state == State.LOP]
+        assert lop and not controller.lop_looking and all(abs(o.cmd_w_radps) < 1e-6 for o in lop), \
+            (strategy, robot_x, look_deg)

@@ -58,6 +58,7 @@ SEARCH_MODES = ('strategy', 'rotate', 'random')
 LOP_MODES = ('auto', 'direct', 'navigation')
 CLOCK_EPSILON_S = 1e-6   # ages within this of a timeout count as on time (float clock noise)
 CLOCK_JUMP_S = 0.05      # the clock going back by more than this is a jump (a bag restarting), not noise
+LOOKED_RAD = 0.15        # the LOP's look (a strategy's lop_turn_distance_m) is done within this of its heading
 POSITIVE = Bounds(0.0, low_open=True)
 NON_NEGATIVE = Bounds(0.0)
 UNIT = Bounds(0.0, 1.0)
@@ -216,6 +217,7 @@ class FollowerController:
         self.next_goal_id = 0
         self.last_predicted_xy: Optional[Point2D] = None
         self.lop_via_navigation = False     # LOP handed to navigation (eq. 10's straight line blocked)
+        self.lop_looking = False            # eq. 10's last stretch turned to the prediction's look (_lop_look)
         self._out: Optional[ControlOutput] = None
         self._raw_v = self._raw_w = 0.0
         self.latest_now_s: Optional[float] = None
@@ -473,6 +475,20 @@ class FollowerController:
                 self.goal = None
                 return self._leave_lop(now_s, robot, prediction_source, why)
             return
+        look = self._lop_look(now_s, robot, prediction_source, distance_m)
+        if look is not None:
+            error_rad = wrap_angle(look - robot.yaw_rad)
+            if abs(error_rad) <= LOOKED_RAD:
+                return self._leave_lop(now_s, robot, prediction_source, 'looked %.0f deg %.2f m from the LOP'
+                                       % (math.degrees(look), distance_m))
+            self.lop_looking = True
+            v, _ = lop_command(robot, self.last_observed_xy, self.lop_gains)
+            to_lop = wrap_angle(math.atan2(self.last_observed_xy[1] - robot.y_m, self.last_observed_xy[0] - robot.x_m)
+                                - robot.yaw_rad)
+            self._raw_v = v * max(0.0, math.cos(to_lop))
+            self._raw_w = self.lop_gains.k_lw * error_rad
+            self._out.note = 'LOP: turning to look %.0f deg' % math.degrees(look)
+            return
         mode = self.config.lop_mode
         if mode == 'navigation' or (mode == 'auto' and self._lop_line_blocked(robot, scan)):
             # Eq. 10 drives straight; round a door frame the planner has to take over.
@@ -481,6 +497,28 @@ class FollowerController:
             self._out.note = 'LOP by navigation: the straight line is blocked'
             return
         self._raw_v, self._raw_w = lop_command(robot, self.last_observed_xy, self.lop_gains)
+
+    def _lop_look(self, now_s, robot, prediction_source, distance_m) -> Optional[float]:
+        """The heading eq. 10's last stretch turns to instead of the LOP's, or None (eq. 10 as the paper's).
+
+        For a strategy with lop_turn_distance_m (belief): within it of the LOP, driving by eq. 10, the look of
+        a viewpoint the prediction chose within it of the robot, re-asked every viewpoint_period_s, once it is
+        off the camera's axis by more than view_half_angle_rad (then until it is reached or the viewpoint moves
+        away). Round a corner eq. 10 faces the corner, while the target walks off to the side: the look turns
+        the camera to them as soon as the corner lets it see there, instead of after the LOP and a move_base
+        goal (identity_lookalike_junction seed 15 episode 4: the target 4.8 m away, 86 deg to the side, when
+        the LOP was reached; seen 2.4 s later)."""
+        reach_m = self.strategy.lop_turn_distance_m
+        if reach_m <= 0.0 or distance_m > reach_m or self.lop_via_navigation:
+            return None
+        self._refresh_prediction(now_s, prediction_source, force=False)
+        p = self.prediction
+        if p is None or not p.success or p.goal_yaw_rad is None or p.goal_xy is None \
+                or math.hypot(p.goal_xy[0] - robot.x_m, p.goal_xy[1] - robot.y_m) > reach_m:
+            return None
+        if not self.lop_looking and abs(wrap_angle(p.goal_yaw_rad - robot.yaw_rad)) <= self.config.view_half_angle_rad:
+            return None           # the camera looks that way already: eq. 10 on to the LOP
+        return p.goal_yaw_rad
 
     def _lop_line_blocked(self, robot, scan) -> bool:
         """Whether eq. 10's straight line to the LOP is blocked in the scan, the target itself not
@@ -727,7 +765,7 @@ class FollowerController:
     def _enter(self, now_s, robot, step: RecoveryStep):
         """Take the recovery step chosen by the strategy (or by the 1 m rule)."""
         self._go(step.state, now_s, step.reason)
-        self.lop_via_navigation = False
+        self.lop_via_navigation = self.lop_looking = False
         if step.state == State.LPP:
             self.goal_index = self.strategy.goal_index(self.goals_tried)
             self._send_goal(robot, step.goal_xy)
@@ -814,7 +852,7 @@ class FollowerController:
                                                            self.last_observed_xy[1] - robot.y_m)
 
     def _reset_recovery(self):
-        self.lop_via_navigation = False
+        self.lop_via_navigation = self.lop_looking = False
         self.prediction = None
         self.prediction_asked_s = -math.inf
         self.goal = None

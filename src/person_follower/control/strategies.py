@@ -65,6 +65,7 @@ class RecoveryStrategy:
     close_loss_searches = True   # the paper's rule: lost closer than 1 m, search at once
     fresh_prediction_each_step = False   # re-ask the predictor before after_lop / after_goal
     replans_viewpoint = False    # re-ask every viewpoint_period_s (not repredict_period_s) in LPP
+    lop_turn_distance_m = 0.0    # > 0: within this of the LOP, turn to the prediction's look (goal_yaw_rad) first
 
     def goal_index(self, goals_tried: int) -> int:
         """Which of the prediction's ranked goals an LPP step drives to."""
@@ -150,6 +151,13 @@ class BeliefStrategy(RecoveryStrategy):
     # the target then 5 m past the LOP (paper_two_corners episodes 9 and 31: 6.2 s against the LOP's 3.2 s).
     lop_look_distance_m = 3.0
     lop_look_angle_rad = 0.5
+    # Within this of the LOP, eq. 10's last stretch turns the camera to the look of a viewpoint the belief
+    # chose within this of the robot (the controller, RecoveryStrategy.lop_turn_distance_m), and the look
+    # ends the LOP: round a corner the LOP faces the corner while the target walks off 60-90 deg to the side
+    # (identity_lookalike_junction seed 15 episode 4: arrived at 18.4 s facing east, the target 4.8 m up the
+    # north corridor at 86 deg; move_base then turned to the viewpoint's look and the camera saw the target
+    # at 20.8 s).
+    lop_turn_distance_m = 1.0
     close_loss_searches = False
     fresh_prediction_each_step = True
     replans_viewpoint = True
