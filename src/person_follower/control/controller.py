@@ -217,7 +217,7 @@ class FollowerController:
         self.next_goal_id = 0
         self.last_predicted_xy: Optional[Point2D] = None
         self.lop_via_navigation = False     # LOP handed to navigation (eq. 10's straight line blocked)
-        self.lop_looking = False            # eq. 10's last stretch turned to the prediction's look (_lop_look)
+        self.lop_looking: Optional[float] = None   # the look eq. 10's last stretch turns to (_lop_look), or None
         self._out: Optional[ControlOutput] = None
         self._raw_v = self._raw_w = 0.0
         self.latest_now_s: Optional[float] = None
@@ -481,12 +481,14 @@ class FollowerController:
             if abs(error_rad) <= LOOKED_RAD:
                 return self._leave_lop(now_s, robot, prediction_source, 'looked %.0f deg %.2f m from the LOP'
                                        % (math.degrees(look), distance_m))
-            self.lop_looking = True
+            self.lop_looking = look
             v, _ = lop_command(robot, self.last_observed_xy, self.lop_gains)
             to_lop = wrap_angle(math.atan2(self.last_observed_xy[1] - robot.y_m, self.last_observed_xy[0] - robot.x_m)
                                 - robot.yaw_rad)
             self._raw_v = v * max(0.0, math.cos(to_lop))
-            self._raw_w = self.lop_gains.k_lw * error_rad
+            # At the turn rate limit to the last LOOKED_RAD: eq. 10's w = error took 1.6 s to turn 56 deg.
+            w_max = self.config.max_angular_radps
+            self._raw_w = max(-w_max, min(w_max, error_rad * w_max / LOOKED_RAD))
             self._out.note = 'LOP: turning to look %.0f deg' % math.degrees(look)
             return
         mode = self.config.lop_mode
@@ -503,20 +505,24 @@ class FollowerController:
 
         For a strategy with lop_turn_distance_m (belief): within it of the LOP, driving by eq. 10, the look of
         a viewpoint the prediction chose within it of the robot, re-asked every viewpoint_period_s, once it is
-        off the camera's axis by more than view_half_angle_rad (then until it is reached or the viewpoint moves
-        away). Round a corner eq. 10 faces the corner, while the target walks off to the side: the look turns
+        off the camera's axis by more than view_half_angle_rad; then that look (at the turn rate limit) until it
+        is reached. Round a corner eq. 10 faces the corner, while the target walks off to the side: the look turns
         the camera to them as soon as the corner lets it see there, instead of after the LOP and a move_base
         goal (identity_lookalike_junction seed 15 episode 4: the target 4.8 m away, 86 deg to the side, when
         the LOP was reached; seen 2.4 s later)."""
         reach_m = self.strategy.lop_turn_distance_m
-        if reach_m <= 0.0 or distance_m > reach_m or self.lop_via_navigation:
+        if reach_m <= 0.0 or self.lop_via_navigation:
+            return None
+        if self.lop_looking is not None:
+            return self.lop_looking    # turning to it: kept (a camera turning thins the belief, and its look moves on)
+        if distance_m > reach_m:
             return None
         self._refresh_prediction(now_s, prediction_source, force=False)
         p = self.prediction
         if p is None or not p.success or p.goal_yaw_rad is None or p.goal_xy is None \
                 or math.hypot(p.goal_xy[0] - robot.x_m, p.goal_xy[1] - robot.y_m) > reach_m:
             return None
-        if not self.lop_looking and abs(wrap_angle(p.goal_yaw_rad - robot.yaw_rad)) <= self.config.view_half_angle_rad:
+        if abs(wrap_angle(p.goal_yaw_rad - robot.yaw_rad)) <= self.config.view_half_angle_rad:
             return None           # the camera looks that way already: eq. 10 on to the LOP
         return p.goal_yaw_rad
 
@@ -765,7 +771,7 @@ class FollowerController:
     def _enter(self, now_s, robot, step: RecoveryStep):
         """Take the recovery step chosen by the strategy (or by the 1 m rule)."""
         self._go(step.state, now_s, step.reason)
-        self.lop_via_navigation = self.lop_looking = False
+        self.lop_via_navigation, self.lop_looking = False, None
         if step.state == State.LPP:
             self.goal_index = self.strategy.goal_index(self.goals_tried)
             self._send_goal(robot, step.goal_xy)
@@ -852,7 +858,7 @@ class FollowerController:
                                                            self.last_observed_xy[1] - robot.y_m)
 
     def _reset_recovery(self):
-        self.lop_via_navigation = self.lop_looking = False
+        self.lop_via_navigation, self.lop_looking = False, None
         self.prediction = None
         self.prediction_asked_s = -math.inf
         self.goal = None
