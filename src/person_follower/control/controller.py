@@ -61,6 +61,7 @@ STANDING_MPS = 0.01       # m/s: odometry slower than this (and STANDING_RADPS) 
 STANDING_RADPS = 0.02    # rad/s
 LATE_SCALE_MARGIN = 0.05  # -: navigation driving on late inputs is braked again at a scale this far below its lowest
 CLOCK_JUMP_S = 0.05      # the clock going back by more than this is a jump (a bag restarting), not noise
+LOOKED_RAD = 0.15        # the LOP's look (a strategy's lop_turn_distance_m) is done within this of its heading
 POSITIVE = Bounds(0.0, low_open=True)
 NON_NEGATIVE = Bounds(0.0)
 UNIT = Bounds(0.0, 1.0)
@@ -219,6 +220,7 @@ class FollowerController:
         self.next_goal_id = 0
         self.last_predicted_xy: Optional[Point2D] = None
         self.lop_via_navigation = False     # LOP handed to navigation (eq. 10's straight line blocked)
+        self.lop_looking: Optional[float] = None   # the look eq. 10's last stretch turns to (_lop_look), or None
         self._out: Optional[ControlOutput] = None
         self._raw_v = self._raw_w = 0.0
         self.latest_now_s: Optional[float] = None
@@ -441,9 +443,15 @@ class FollowerController:
     # ------------------------------------------------------------------ states
     def _track(self, now_s, robot, prediction_source):
         # Lost only when fresh frames keep arriving without the target: frames that stop
-        # coming are the watchdog's business (STOPPED), not a reason to drive to the LOP.
+        # coming are the watchdog's business (STOPPED), not a reason to drive to the LOP. The
+        # time unseen is the frames' own (their image stamps: from the last frame with the target
+        # to the newest without it), not the clock's: frames that reach the controller late (the
+        # vision pipeline behind under load) would otherwise count their latency as time unseen,
+        # and one or two frames without the target lose it (fault_inputs' bursts, two busy
+        # processes: 'target not seen for 0.32 s', re-identified 0.06 s later). In lockstep each
+        # cycle has a frame stamped now: the same.
         frames_without_target = self.last_people_stamp_s > self.last_seen_s
-        unseen_s = now_s - self.last_seen_s
+        unseen_s = self.last_people_stamp_s - self.last_seen_s
         if not frames_without_target or unseen_s <= self.config.lost_timeout_s + CLOCK_EPSILON_S:
             # Keep the last command through short detection gaps (eq. 9 on the last box).
             width, height = self.last_image_size
@@ -479,6 +487,22 @@ class FollowerController:
                 self.goal = None
                 return self._leave_lop(now_s, robot, prediction_source, why)
             return
+        look = self._lop_look(now_s, robot, prediction_source, distance_m)
+        if look is not None:
+            error_rad = wrap_angle(look - robot.yaw_rad)
+            if abs(error_rad) <= LOOKED_RAD:
+                return self._leave_lop(now_s, robot, prediction_source, 'looked %.0f deg %.2f m from the LOP'
+                                       % (math.degrees(look), distance_m))
+            self.lop_looking = look
+            v, _ = lop_command(robot, self.last_observed_xy, self.lop_gains)
+            to_lop = wrap_angle(math.atan2(self.last_observed_xy[1] - robot.y_m, self.last_observed_xy[0] - robot.x_m)
+                                - robot.yaw_rad)
+            self._raw_v = v * max(0.0, math.cos(to_lop))
+            # At the turn rate limit to the last LOOKED_RAD: eq. 10's w = error took 1.6 s to turn 56 deg.
+            w_max = self.config.max_angular_radps
+            self._raw_w = max(-w_max, min(w_max, error_rad * w_max / LOOKED_RAD))
+            self._out.note = 'LOP: turning to look %.0f deg' % math.degrees(look)
+            return
         mode = self.config.lop_mode
         if mode == 'navigation' or (mode == 'auto' and self._lop_line_blocked(robot, scan)):
             # Eq. 10 drives straight; round a door frame the planner has to take over.
@@ -487,6 +511,32 @@ class FollowerController:
             self._out.note = 'LOP by navigation: the straight line is blocked'
             return
         self._raw_v, self._raw_w = lop_command(robot, self.last_observed_xy, self.lop_gains)
+
+    def _lop_look(self, now_s, robot, prediction_source, distance_m) -> Optional[float]:
+        """The heading eq. 10's last stretch turns to instead of the LOP's, or None (eq. 10 as the paper's).
+
+        For a strategy with lop_turn_distance_m (belief): within it of the LOP, driving by eq. 10, the look of
+        a viewpoint the prediction chose within it of the robot, re-asked every viewpoint_period_s, once it is
+        off the camera's axis by more than view_half_angle_rad; then that look (at the turn rate limit) until it
+        is reached. Round a corner eq. 10 faces the corner, while the target walks off to the side: the look turns
+        the camera to them as soon as the corner lets it see there, instead of after the LOP and a move_base
+        goal (identity_lookalike_junction seed 15 episode 4: the target 4.8 m away, 86 deg to the side, when
+        the LOP was reached; seen 2.4 s later)."""
+        reach_m = self.strategy.lop_turn_distance_m
+        if reach_m <= 0.0 or self.lop_via_navigation:
+            return None
+        if self.lop_looking is not None:
+            return self.lop_looking    # turning to it: kept (a camera turning thins the belief, and its look moves on)
+        if distance_m > reach_m:
+            return None
+        self._refresh_prediction(now_s, prediction_source, force=False)
+        p = self.prediction
+        if p is None or not p.success or p.goal_yaw_rad is None or p.goal_xy is None \
+                or math.hypot(p.goal_xy[0] - robot.x_m, p.goal_xy[1] - robot.y_m) > reach_m:
+            return None
+        if abs(wrap_angle(p.goal_yaw_rad - robot.yaw_rad)) <= self.config.view_half_angle_rad:
+            return None           # the camera looks that way already: eq. 10 on to the LOP
+        return p.goal_yaw_rad
 
     def _lop_line_blocked(self, robot, scan) -> bool:
         """Whether eq. 10's straight line to the LOP is blocked in the scan, the target itself not
@@ -757,7 +807,7 @@ class FollowerController:
     def _enter(self, now_s, robot, step: RecoveryStep):
         """Take the recovery step chosen by the strategy (or by the 1 m rule)."""
         self._go(step.state, now_s, step.reason)
-        self.lop_via_navigation = False
+        self.lop_via_navigation, self.lop_looking = False, None
         if step.state == State.LPP:
             self.goal_index = self.strategy.goal_index(self.goals_tried)
             self._send_goal(robot, step.goal_xy)
@@ -844,7 +894,7 @@ class FollowerController:
                                                            self.last_observed_xy[1] - robot.y_m)
 
     def _reset_recovery(self):
-        self.lop_via_navigation = False
+        self.lop_via_navigation, self.lop_looking = False, None
         self.prediction = None
         self.prediction_asked_s = -math.inf
         self.goal = None
