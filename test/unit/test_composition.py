@@ -212,3 +212,73 @@ def test_the_node_and_the_runner_vouch_for_low_boxes_with_the_ssd_only():
     assert detection_steps_from_params(params_from_config(backend='ground_truth')).track_score_threshold is None
     ssd = params_from_config(backend='ssd')
     assert 0.0 < ssd.ssd_track_score_threshold < ssd.ssd_score_threshold
+
+
+class _Padded(_Scored):
+    """_Scored with the SSD's padded pass: rows of a padded frame come from ``padded_frames``."""
+
+    nms_threshold = 0.5
+
+    def __init__(self, frames, padded_frames):
+        super().__init__(frames)
+        self.padded_frames = list(padded_frames)
+        self.pads = []
+
+    def detect_down_to(self, image, min_score, pad_px=0):
+        self.pads.append(pad_px)
+        rows = self.padded_frames.pop(0) if pad_px else self.frames.pop(0)
+        return [Detection(*box, confidence=score) for box, score in rows if score >= min_score]
+
+
+def test_a_tracked_near_person_takes_the_padded_pass_as_well_and_a_far_one_does_not():
+    from person_follower.perception.tracker import PersonTracker
+    near, far = (250, 100, 420, 479), (500, 200, 540, 300)      # 380 px tall (>= 0.7 x 480), 101 px
+    frames = [[(near, 0.9)], [((252, 100, 422, 479), 0.1)], [(far, 0.9)], [(far, 0.9)]]
+    padded = [[((251, 110, 421, 479), 0.8), ((100, 100, 120, 140), 0.9)]]     # the second: not a near box
+    steps = DetectionSteps(_Padded(frames, padded), PersonTracker(), track_score_threshold=0.2,
+                           near_pad_px=80, near_height_fraction=0.7)
+    assert not steps.near(480, 0.0)                               # nobody tracked yet: one pass
+    first = steps.detect(BLANK_FRAME, 0.0)
+    assert steps.near(480, 0.1)
+    second = steps.detect(BLANK_FRAME, 0.1)                       # the plain pass scored them 0.1, the padded 0.8
+    assert [(d.u_min, d.confidence, d.track_id) for d in second] == [(251, 0.8, first[0].track_id)]
+    assert steps.detector.pads == [0, 0, 80]                     # a short box of the padded pass is not kept
+    steps.tracker.reset()
+    steps.detect(BLANK_FRAME, 0.2)
+    steps.detect(BLANK_FRAME, 0.3)
+    assert steps.detector.pads == [0, 0, 80, 0, 0]               # a far person: no padded pass
+
+
+def test_the_padded_pass_maps_its_boxes_back_onto_the_frame():
+    from person_follower.perception.detector import PAD_GREY, SsdDetector, padded
+
+    class Net:
+        def setPreferableBackend(self, backend):
+            pass
+
+        def setPreferableTarget(self, target):
+            pass
+
+        def setInput(self, blob):
+            self.shape = blob.shape
+
+        def forward(self):          # normalised to the padded 640 x 640 frame: rows 80-560 are the image
+            return np.array([[0, 1, 0.9, 0.25, 0.25, 0.5, 1.0], [0, 1, 0.8, 0.1, 0.0, 0.2, 0.1]], np.float32)
+
+    detector = SsdDetector.__new__(SsdDetector)
+    super(SsdDetector, detector).__init__(Net(), 1, 0.4, 300, 1.0, (0, 0, 0), True, 0)
+    frame = np.zeros((480, 640, 3), np.uint8)
+    assert padded(frame, 0) is frame
+    big = padded(frame, 80)
+    assert big.shape == (640, 640, 3) and (big[:80] == PAD_GREY).all() and (big[80:560] == 0).all()
+    boxes = detector.detect_down_to(frame, 0.4, pad_px=80)
+    assert [(d.u_min, d.v_min, d.u_max, d.v_max) for d in boxes] == [(160, 80, 320, 479)]   # the other: in the pad
+    assert detector._net.shape == (1, 3, 300, 300)
+    assert [(d.v_min, d.v_max) for d in detector.detect_down_to(frame, 0.4)] == [(120, 479), (0, 48)]
+
+
+def test_the_node_and_the_runner_take_the_padded_pass_with_the_ssd_only():
+    assert detection_steps_from_params(params_from_config(backend='ground_truth')).near_pad_px == 0
+    assert detection_steps_from_params(params_from_config(backend='ground_truth')).near(480, 0.0) is False
+    ssd = params_from_config(backend='ssd')
+    assert ssd.ssd_near_pad_px > 0 and 0.0 < ssd.ssd_near_height_fraction <= 1.0

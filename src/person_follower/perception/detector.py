@@ -100,6 +100,23 @@ class DetectorBackend(abc.ABC):
         self.detect(np.zeros((height, width, 3), np.uint8))
 
 
+PAD_GREY = 127                    # the value of the rows ``padded`` adds (mid grey: black ones cost a white shirt)
+
+
+def padded(image_bgr, pad_px):
+    """The image with ``pad_px`` rows of PAD_GREY above and below (0: the image itself).
+
+    The SSD squashes a 640x480 frame into its 300x300 input; a person within about 1.5 m is taller than
+    the frame, their legs cut by its bottom edge, and scores low (a rendered person at 1.0 m: median 0.16
+    in a white shirt). The same frame padded to 640x640 (80 rows each side) shows them 0.75 times as
+    tall, and they are found again (0.95; docs/simulation.md, "Session 18"), while a person 7 m away,
+    shrunk alike, is lost: so ``DetectionSteps`` runs the padded pass only in addition, and only while
+    a tracked person is that near."""
+    if pad_px <= 0:
+        return image_bgr
+    return cv2.copyMakeBorder(image_bgr, pad_px, pad_px, 0, 0, cv2.BORDER_CONSTANT, value=(PAD_GREY,) * 3)
+
+
 def suppress_overlaps(detections, nms_threshold):
     """The Detections left by a greedy NMS on their (clipped, pixel) boxes: highest confidence first, a box
     overlapping a kept one with IoU >= ``nms_threshold`` is dropped (1.0: all kept, in their order). The
@@ -137,9 +154,10 @@ class _DnnSsdDetector(DetectorBackend):
         self._net.setPreferableBackend(cv2.dnn.DNN_BACKEND_OPENCV)
         self._net.setPreferableTarget(cv2.dnn.DNN_TARGET_CPU)
 
-    def forward(self, image_bgr):
-        """The raw detection rows (N x 7) of the net for one image."""
-        blob = cv2.dnn.blobFromImage(image_bgr, self._scale, self._input_size, self._mean,
+    def forward(self, image_bgr, pad_px=0):
+        """The raw detection rows (N x 7) of the net for one image, its corners normalised to the image
+        with ``pad_px`` rows of PAD_GREY added above and below (``padded``)."""
+        blob = cv2.dnn.blobFromImage(padded(image_bgr, pad_px), self._scale, self._input_size, self._mean,
                                      swapRB=self._swap_rb, crop=False)
         self._net.setInput(blob)
         return self._net.forward().reshape(-1, 7)
@@ -147,16 +165,19 @@ class _DnnSsdDetector(DetectorBackend):
     def detect(self, image_bgr):
         return self.detect_down_to(image_bgr, self.score_threshold)
 
-    def detect_down_to(self, image_bgr, min_score):
-        """The rows scored at least ``min_score``, one person one box (``suppress_overlaps``)."""
+    def detect_down_to(self, image_bgr, min_score, pad_px=0):
+        """The rows scored at least ``min_score``, one person one box (``suppress_overlaps``); with
+        ``pad_px`` of the image padded above and below (``padded``: near people drawn smaller), the boxes
+        in the image's own pixels."""
         _check_image(image_bgr)
         height, width = image_bgr.shape[:2]
-        rows = self.forward(image_bgr)
+        rows = self.forward(image_bgr, pad_px)
         keep = (rows[:, 1] == self._person_class_id) & (rows[:, 2] >= min_score)
         detections = []
+        full = height + 2 * pad_px
         for _, _, score, x1, y1, x2, y2 in rows[keep]:
-            # Normalised corners scaled to the full image (blobFromImage stretched it).
-            box = clip_box(x1 * width, y1 * height, x2 * width, y2 * height, width, height)
+            # Normalised corners scaled to the full (padded) image (blobFromImage stretched it).
+            box = clip_box(x1 * width, y1 * full - pad_px, x2 * width, y2 * full - pad_px, width, height)
             if box is not None:
                 detections.append(Detection(*box, confidence=float(score)))
         return suppress_overlaps(detections, self.nms_threshold)

@@ -62,6 +62,8 @@ class PersonDetectorParams:
     ssd_score_threshold: float = parameter(0.4, '-', UNIT)
     ssd_nms_threshold: float = parameter(0.5, '-', Bounds(0.0, 1.0, low_open=True))
     ssd_track_score_threshold: float = parameter(0.2, '-', UNIT)
+    ssd_near_pad_px: int = parameter(80, 'px', Bounds(0, 1024))
+    ssd_near_height_fraction: float = parameter(0.7, '-', Bounds(0.0, 1.0, low_open=True))
     num_threads: int = parameter(2, '-', Bounds(0, 64))
     ssd_model: str = parameter('models/ssdlite_person/frozen_inference_graph.pb', '-', NonEmpty(),
                                doc_range='non-empty path')
@@ -134,11 +136,14 @@ def box_flow_from_params(p):
 def detection_steps_from_params(p, package_root=PACKAGE_ROOT):
     """nodes/person_detector's steps (DetectionSteps) from its parameters: the detector, the tracker, the
     box flow (none for ground_truth or with ~flow/enabled false) and its schedule at ~flow/rate_hz, and for
-    the ssd the tracker-vouched rows down to ~ssd_track_score_threshold. The node
+    the ssd the tracker-vouched rows down to ~ssd_track_score_threshold and the padded pass for near
+    people (~ssd_near_pad_px, ~ssd_near_height_fraction). The node
     and the lockstep runner (evaluation/closed_loop.py) both build with this."""
     return DetectionSteps(detector_from_params(p, package_root), tracker_from_params(p), box_flow_from_params(p),
                           p.flow.rate_hz, lambda: box_flow_from_params(p),
-                          track_score_threshold=p.ssd_track_score_threshold if p.backend == 'ssd' else None)
+                          track_score_threshold=p.ssd_track_score_threshold if p.backend == 'ssd' else None,
+                          near_pad_px=p.ssd_near_pad_px if p.backend == 'ssd' else 0,
+                          near_height_fraction=p.ssd_near_height_fraction)
 
 
 def load_config(path=CONFIG_FILE):

@@ -24,7 +24,7 @@ from dataclasses import replace
 import cv2
 import numpy as np
 
-from person_follower.perception.detector import clip_box
+from person_follower.perception.detector import clip_box, suppress_overlaps
 
 TRACK_SUPPORT_IOU = 0.5     # -: a low-scored box is kept when it overlaps a live track's predicted box this much
 _LK_CRITERIA = (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, 20, 0.03)
@@ -196,12 +196,17 @@ class DetectionSteps:
     fresh BoxFlow ``restart`` needs (the clock jumped back)."""
 
     def __init__(self, detector, tracker, box_flow=None, flow_rate_hz=15.0, new_box_flow=None,
-                 track_score_threshold=None):
+                 track_score_threshold=None, near_pad_px=0, near_height_fraction=0.7):
         self.detector = detector
         self.tracker = tracker
         # Rows scored from this up to the detector's own threshold are kept where a live track vouches for
         # them (PersonTracker.supported); None (or not under the detector's threshold): off.
         self.track_score_threshold = track_score_threshold
+        # While a live track's predicted box is at least near_height_fraction of the image tall, the
+        # detector also runs on the frame padded by near_pad_px above and below (``near``), and its boxes
+        # at least that tall join the plain pass's (one person, one box: the higher score); 0: never.
+        self.near_pad_px = int(near_pad_px)
+        self.near_height_fraction = float(near_height_fraction)
         self.box_flow = box_flow
         self.schedule = FlowSchedule(flow_rate_hz)
         self._new_box_flow = new_box_flow
@@ -217,13 +222,29 @@ class DetectionSteps:
         live track's predicted box (``TRACK_SUPPORT_IOU``)."""
         low = self.track_score_threshold
         threshold = getattr(self.detector, 'score_threshold', None)
-        if low is None or threshold is None or low >= threshold:
+        near = self.near(image.shape[0], time_s)
+        if (low is None or threshold is None or low >= threshold) and not near:
             return self.tracker.update(self.detector.detect(image), time_s)
+        if low is None or threshold is None or low >= threshold:
+            low = threshold
         scored = self.detector.detect_down_to(image, low)
+        if near:     # the near people's boxes of the padded pass (the others: the plain pass's)
+            tall = self.near_height_fraction * image.shape[0]
+            scored = suppress_overlaps(scored + [d for d in self.detector.detect_down_to(image, low, self.near_pad_px)
+                                                 if d.height_px >= tall], self.detector.nms_threshold)
         confident = [d for d in scored if d.confidence >= threshold]
         vouched = self.tracker.supported([d for d in scored if d.confidence < threshold], confident, time_s,
                                          TRACK_SUPPORT_IOU)
         return self.tracker.update(confident + vouched, time_s)
+
+    def near(self, image_height_px, time_s):
+        """Whether this frame takes the padded pass as well (``detector.padded``; an SSD backend): it is on
+        (``near_pad_px``) and a live track's predicted box is at least ``near_height_fraction`` of the
+        image tall (a person within about 1.5 m: their legs cut by the image's bottom edge)."""
+        if self.near_pad_px <= 0:
+            return False
+        tall = self.near_height_fraction * image_height_px
+        return any(box[3] - box[1] + 1 >= tall for box in self.tracker.live_boxes(time_s))
 
     def start_flow(self, grey, time_s, detections):
         """A finished detection of the grey frame taken at ``time_s``: the flow carries these boxes now."""

@@ -73,6 +73,13 @@ class PersonTracker:
         normalised_distance = min(1.0, distance / self.max_center_distance_heights)
         return self.iou_weight * (1.0 - overlap) + (1.0 - self.iou_weight) * normalised_distance
 
+    def live_boxes(self, time_s):
+        """The predicted boxes (u_min, v_min, u_max, v_max) at ``time_s`` of the tracks seen within
+        ``max_unseen_s`` before it. Does not update the tracks."""
+        if time_s is None:
+            return []
+        return [t.predicted_box(time_s) for t in self.tracks if 0.0 <= time_s - t.last_time_s <= self.max_unseen_s]
+
     def supported(self, candidates, detections, time_s, min_iou=0.5):
         """The ``candidates`` (low-scored detections) that a live track vouches for: each overlapping the
         predicted box of a track seen within ``max_unseen_s`` with IoU >= ``min_iou``, a track that no
@@ -82,7 +89,7 @@ class PersonTracker:
         second threshold of ByteTrack, Zhang et al. 2022, as a gate). Does not update the tracks."""
         if time_s is None or not candidates:
             return []
-        predicted = [t.predicted_box(time_s) for t in self.tracks if 0.0 <= time_s - t.last_time_s <= self.max_unseen_s]
+        predicted = self.live_boxes(time_s)
         confident = [(d.u_min, d.v_min, d.u_max, d.v_max) for d in detections]
         free = [box for box in predicted if all(iou(box, c) < min_iou for c in confident)]
         kept = []
