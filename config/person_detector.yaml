@@ -6,7 +6,7 @@ score_threshold: 0.5              # -, [0, 1]: caffe and hog: minimum detector s
 ssd_score_threshold: 0.4          # -, [0, 1]: ssd: minimum score kept (docs/simulation.md, "Session 14")
 ssd_nms_threshold: 0.5            # -, (0, 1]: ssd: a box overlapping a higher-scored one by this IoU is dropped (the net's own NMS: 0.6; 1: none)
 ssd_track_score_threshold: 0.2    # -, [0, 1]: ssd: rows scored from this up to ssd_score_threshold are kept where they overlap (IoU >= 0.5) the predicted box of a person tracked in the last tracker/max_unseen_s (>= ssd_score_threshold: off; docs/simulation.md, "Session 17")
-ssd_near_pad_px: 80               # px, [0, 1024]: ssd: while a tracked person's box is ssd_near_height_fraction of the image tall, the SSD also runs on the frame with this many grey rows above and below (near people drawn smaller; 0: off; docs/simulation.md, "Session 18")
+ssd_near_pad_px: 0                # px, [0, 1024]: ssd: while a tracked person's box is ssd_near_height_fraction of the image tall, the SSD also runs on the frame with this many grey rows above and below (near people drawn smaller); 0: off (80 measured: docs/simulation.md, "Session 18"; off until a closed-loop run at low load)
 ssd_near_height_fraction: 0.7     # -, (0, 1]: ssd: ... this fraction of the image height (a person within about 1.5 m)
 num_threads: 2                    # -, [0, 64]: OpenCV threads for dnn and HOG (0 = OpenCV's default)
 ssd_model: models/ssdlite_person/frozen_inference_graph.pb   # -, non-empty path: frozen TF graph (relative: to the package); `make models` fetches it

@@ -277,8 +277,10 @@ def test_the_padded_pass_maps_its_boxes_back_onto_the_frame():
     assert [(d.v_min, d.v_max) for d in detector.detect_down_to(frame, 0.4)] == [(120, 479), (0, 48)]
 
 
-def test_the_node_and_the_runner_take_the_padded_pass_with_the_ssd_only():
-    assert detection_steps_from_params(params_from_config(backend='ground_truth')).near_pad_px == 0
-    assert detection_steps_from_params(params_from_config(backend='ground_truth')).near(480, 0.0) is False
+def test_the_node_and_the_runner_take_the_padded_pass_with_the_ssd_only(monkeypatch):
+    from person_follower.perception import detector_config
+    assert detection_steps_from_params(params_from_config(backend='ground_truth', ssd_near_pad_px=80)).near_pad_px == 0
     ssd = params_from_config(backend='ssd')
-    assert ssd.ssd_near_pad_px > 0 and 0.0 < ssd.ssd_near_height_fraction <= 1.0
+    assert ssd.ssd_near_pad_px == 0 and 0.0 < ssd.ssd_near_height_fraction <= 1.0     # off as shipped
+    monkeypatch.setattr(detector_config, 'detector_from_params', lambda p, root=None: _Scored([]))   # no model load
+    assert detection_steps_from_params(params_from_config(backend='ssd', ssd_near_pad_px=80)).near_pad_px == 80

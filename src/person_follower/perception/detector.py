@@ -111,7 +111,7 @@ def padded(image_bgr, pad_px):
     in a white shirt). The same frame padded to 640x640 (80 rows each side) shows them 0.75 times as
     tall, and they are found again (0.95; docs/simulation.md, "Session 18"), while a person 7 m away,
     shrunk alike, is lost: so ``DetectionSteps`` runs the padded pass only in addition, and only while
-    a tracked person is that near."""
+    a tracked person is that near (``ssd_near_pad_px``; off as shipped: it doubles the SSD's time then)."""
     if pad_px <= 0:
         return image_bgr
     return cv2.copyMakeBorder(image_bgr, pad_px, pad_px, 0, 0, cv2.BORDER_CONSTANT, value=(PAD_GREY,) * 3)
