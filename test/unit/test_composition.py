@@ -281,6 +281,7 @@ def test_the_node_and_the_runner_take_the_padded_pass_with_the_ssd_only(monkeypa
     from person_follower.perception import detector_config
     assert detection_steps_from_params(params_from_config(backend='ground_truth', ssd_near_pad_px=80)).near_pad_px == 0
     ssd = params_from_config(backend='ssd')
-    assert ssd.ssd_near_pad_px == 0 and 0.0 < ssd.ssd_near_height_fraction <= 1.0     # off as shipped
+    assert ssd.ssd_near_pad_px == 80 and 0.0 < ssd.ssd_near_height_fraction <= 1.0    # on as shipped
     monkeypatch.setattr(detector_config, 'detector_from_params', lambda p, root=None: _Scored([]))   # no model load
-    assert detection_steps_from_params(params_from_config(backend='ssd', ssd_near_pad_px=80)).near_pad_px == 80
+    assert detection_steps_from_params(ssd).near_pad_px == 80
+    assert detection_steps_from_params(params_from_config(backend='ssd', ssd_near_pad_px=0)).near_pad_px == 0

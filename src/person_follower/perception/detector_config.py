@@ -62,7 +62,7 @@ class PersonDetectorParams:
     ssd_score_threshold: float = parameter(0.4, '-', UNIT)
     ssd_nms_threshold: float = parameter(0.5, '-', Bounds(0.0, 1.0, low_open=True))
     ssd_track_score_threshold: float = parameter(0.2, '-', UNIT)
-    ssd_near_pad_px: int = parameter(0, 'px', Bounds(0, 1024))
+    ssd_near_pad_px: int = parameter(80, 'px', Bounds(0, 1024))
     ssd_near_height_fraction: float = parameter(0.7, '-', Bounds(0.0, 1.0, low_open=True))
     num_threads: int = parameter(2, '-', Bounds(0, 64))
     ssd_model: str = parameter('models/ssdlite_person/frozen_inference_graph.pb', '-', NonEmpty(),
