@@ -241,33 +241,34 @@ def test_after_a_clock_jump_the_people_seen_before_it_are_forgotten():
     assert len(people) == 0
 
 
-def _stop_chain(latency_s, lost_before_s, lop_mode='navigation', **config):
-    """The stop chain of fault_inputs' depth drop-out in lockstep: the controller at 20 Hz -> cmd_vel_mux
-    (config/cmd_vel_mux.yaml's follower and navigation inputs) -> a base following its latest command at
-    1.5 m/s^2 in 0.01 s steps, each command 0.02 s on its way. The people frames reach the controller
-    latency_s after their image; their stamp is the older of colour and depth; the depth stops at T0 = 2.0 s
-    and the target is unseen in the frames stamped lost_before_s and less before it (they keep coming).
-    Navigation commands 0.5 m/s at 10 Hz once it has a goal. Returns (the last moving command at the base,
-    the robot standing, the base's speed at T0, the controller's outputs), times from T0."""
+def _run_stop_chain(controller, t0, steps, latency_s, target_seen, nav_mps, odometry_speed):
+    """The stop chain in lockstep, shared by the two cases below: the controller at 20 Hz -> cmd_vel_mux
+    (config/cmd_vel_mux.yaml's follower 50 / 0.25 s and navigation 10 / 0.5 s inputs) -> a base following
+    its latest command at 1.5 m/s^2 in 0.01 s steps, each command 0.02 s on its way. The people frames
+    reach the controller latency_s after their image; their stamp is the older of colour and depth (the
+    depth stops at t0); target_seen(colour stamp) says whether the target is in a frame. Navigation
+    commands nav_mps at 10 Hz from 0.1 s after it has a goal. Odometry reports the base's speed when
+    odometry_speed, else none. Returns (the last moving command at the base, the robot standing, the
+    base's speed at t0, the controller's outputs), times from t0."""
     from follower_nav.velocity_mux import MuxInput, VelocityMux
-    t0, step = 2.0, 0.01
-    controller = FollowerController(ControllerConfig(lop_mode=lop_mode, **config))
+    step = 0.01
     mux = VelocityMux([MuxInput('follower', 50, 0.25), MuxInput('navigation', 10, 0.5)])
     base_cmd, v, v_t0, goal_s = (0.0, 0.0), 0.0, None, None
     pending, outputs, last_moving_s, standing_s = [], [], None, None
-    for k in range(1, 400):
+    for k in range(1, steps):
         t = round(k * step, 6)
         if k % 5 == 0:
             colour_s = round(t - latency_s, 6)
-            frame = PeopleFrame(min(colour_s, t0), TARGET if colour_s <= t0 - lost_before_s else None)
-            out = controller.update(t, RobotPose(t, 0.0, 0.0, 0.0), frame, None, NavFeedback(),
-                                    Scan(t, FREE_SCAN, -math.pi, 2 * math.pi / 360))
+            frame = PeopleFrame(min(colour_s, t0), TARGET if target_seen(colour_s) else None)
+            robot = RobotPose(t, 0.0, 0.0, 0.0, v, 0.0) if odometry_speed else RobotPose(t, 0.0, 0.0, 0.0)
+            scan = Scan(t, FREE_SCAN, -math.pi, 2 * math.pi / 360)
+            out = controller.update(t, robot, frame, None, NavFeedback(), scan)
             outputs.append((round(t - t0, 3), out))
             goal_s = t if out.nav_goal is not None else None if out.cancel_nav else goal_s
             if out.publish_cmd:
                 pending.append((t + 0.02, mux.command('follower', t, out.cmd_v_mps, out.cmd_w_radps)))
         if goal_s is not None and k % 10 == 0 and t >= goal_s + 0.1:
-            pending.append((t + 0.02, mux.command('navigation', t, 0.5, 0.0)))
+            pending.append((t + 0.02, mux.command('navigation', t, nav_mps, 0.0)))
         pending.append((t + 0.02, mux.tick(t)))
         for arrival_s, command in [p for p in pending if p[0] <= t + 1e-9]:
             pending.remove((arrival_s, command))
@@ -279,6 +280,16 @@ def _stop_chain(latency_s, lost_before_s, lop_mode='navigation', **config):
         if t > t0 and standing_s is None and abs(v) < 0.01 and controller.state == State.STOPPED:
             standing_s = t - t0
     return last_moving_s, standing_s, v_t0, outputs
+
+
+def _stop_chain(latency_s, lost_before_s, lop_mode='navigation', **config):
+    """fault_inputs' depth drop-out: the depth stops at T0 = 2.0 s and the target is unseen in the frames
+    stamped lost_before_s and less before it (they keep coming); navigation drives at 0.5 m/s once it has a
+    goal; odometry reports no motion. See _run_stop_chain."""
+    t0 = 2.0
+    controller = FollowerController(ControllerConfig(lop_mode=lop_mode, **config))
+    return _run_stop_chain(controller, t0, 400, latency_s, lambda colour_s: colour_s <= t0 - lost_before_s,
+                           nav_mps=0.5, odometry_speed=False)
 
 
 def test_a_depth_drop_out_as_navigation_takes_over_still_stands_in_time():
@@ -321,43 +332,12 @@ def test_navigation_keeps_the_base_when_the_inputs_are_fresh_or_the_hand_over_is
 
 
 def _navigation_stop_chain(latency_s, nav_mps=0.6, **config):
-    """A drop-out while navigation holds the base, in lockstep: the target is lost at 1.0 s (fresh frames
-    without it), LOP is handed to navigation, which drives at nav_mps from 1.1 s (10 Hz); at T0 = 2.5 s,
-    long past handover_hold_s, the depth stops (the people frames' stamp stays at T0; they reach the
-    controller latency_s after their image). Controller at 20 Hz -> cmd_vel_mux (follower 50 / 0.25 s,
-    navigation 10 / 0.5 s) -> a base following its latest command at 1.5 m/s^2 in 0.01 s steps, each
-    command 0.02 s on its way; odometry reports the base's speed. Returns (last moving command at the base,
-    the robot standing, the base's speed at T0, the controller's outputs), times from T0."""
-    from follower_nav.velocity_mux import MuxInput, VelocityMux
-    t0, step = 2.5, 0.01
+    """A drop-out while navigation holds the base: the target is lost at 1.0 s (fresh frames without it),
+    LOP is handed to navigation, which drives at nav_mps from 1.1 s; at T0 = 2.5 s, long past
+    handover_hold_s, the depth stops; odometry reports the base's speed. See _run_stop_chain."""
     controller = FollowerController(ControllerConfig(lop_mode='navigation', **config))
-    mux = VelocityMux([MuxInput('follower', 50, 0.25), MuxInput('navigation', 10, 0.5)])
-    base_cmd, v, v_t0, goal_s = (0.0, 0.0), 0.0, None, None
-    pending, outputs, last_moving_s, standing_s = [], [], None, None
-    for k in range(1, 500):
-        t = round(k * step, 6)
-        if k % 5 == 0:
-            colour_s = round(t - latency_s, 6)
-            frame = PeopleFrame(min(colour_s, t0), TARGET if colour_s < 1.0 else None)
-            out = controller.update(t, RobotPose(t, 0.0, 0.0, 0.0, v, 0.0), frame, None, NavFeedback(),
-                                    Scan(t, FREE_SCAN, -math.pi, 2 * math.pi / 360))
-            outputs.append((round(t - t0, 3), out))
-            goal_s = t if out.nav_goal is not None else None if out.cancel_nav else goal_s
-            if out.publish_cmd:
-                pending.append((t + 0.02, mux.command('follower', t, out.cmd_v_mps, out.cmd_w_radps)))
-        if goal_s is not None and k % 10 == 0 and t >= goal_s + 0.1:
-            pending.append((t + 0.02, mux.command('navigation', t, nav_mps, 0.0)))
-        pending.append((t + 0.02, mux.tick(t)))
-        for arrival_s, command in [p for p in pending if p[0] <= t + 1e-9]:
-            pending.remove((arrival_s, command))
-            if command is not None:
-                base_cmd = command
-                last_moving_s = t - t0 if t > t0 and abs(command[0]) > 1e-6 else last_moving_s
-        v += max(-1.5 * step, min(1.5 * step, base_cmd[0] - v))
-        v_t0 = v if v_t0 is None and t >= t0 else v_t0
-        if t > t0 and standing_s is None and abs(v) < 0.01 and controller.state == State.STOPPED:
-            standing_s = t - t0
-    return last_moving_s, standing_s, v_t0, outputs
+    return _run_stop_chain(controller, 2.5, 500, latency_s, lambda colour_s: colour_s < 1.0,
+                           nav_mps=nav_mps, odometry_speed=True)
 
 
 def test_a_drop_out_while_navigation_drives_stands_in_time():
