@@ -282,3 +282,48 @@ def test_the_lop_last_stretch_turns_to_the_belief_look_and_the_look_ends_the_lop
         lop = [o for o in outs if o.state == State.LOP]
         assert lop and not controller.lop_looking and all(abs(o.cmd_w_radps) < 1e-6 for o in lop), \
             (strategy, robot_x, look_deg)
+
+
+def test_on_a_navigation_leg_the_look_takes_the_base_once_the_line_to_the_lop_is_clear():
+    # paper_single_corner seed 11 episode 0: lost at the lab's door, eq. 10's line to the LOP round the door's
+    # frame blocked, so move_base drove the leg, turning the camera only as its path turned (re-identified 3.8 s
+    # after the loss). Once the robot is round the frame (the line clear), the belief's look from a viewpoint
+    # within 1 m of the robot takes the base from navigation, 3 m from the LOP (farther than the eq. 10 leg's
+    # 1 m), from the motion navigation left (odometry's 0.5 m/s, not a stop). While the line is blocked (inside
+    # the door: the frame hides what the viewpoint shows), for the paper's strategy, or a viewpoint 1.5 m away:
+    # navigation drives on.
+    def run(strategy, blocked_until_s, viewpoint_dx_m=0.5):
+        controller = FollowerController(ControllerConfig(strategy=strategy, close_loss_distance_m=0.5))
+        # At the loss the viewpoint is at the LOP (3, 0) (the belief strategy goes there first); from 1 s on, as if
+        # the robot had come through the door, it is viewpoint_dx_m from the robot.
+        look = lambda now_s: Prediction(  # noqa: E731
+            now_s, True, goal_xy=(2.8 if now_s < 1.0 else viewpoint_dx_m, 0.3), lpp_xy=(3.0, 4.0), confidence=0.5,
+            goal_yaw_rad=math.radians(80.0), near_last_seen_probability=0.0)
+        t, outs = 0.0, []
+        for k in range(30):
+            t = round(t + DT_S, 6)
+            ranges = [8.0] * 360
+            if t <= blocked_until_s:
+                ranges[180] = 1.5          # straight ahead (angle_min -pi): a return on the line to the LOP
+            target = TargetObservation(320.0, 100000.0, (3.0, 0.0), 3.0) if k < 5 else None
+            nav = NavFeedback(NavStatus.ACTIVE, controller.goal.goal_id) if controller.goal is not None \
+                else NavFeedback()
+            outs.append(controller.update(t, RobotPose(t, 0.0, 0.0, 0.0, 0.5, 0.0), PeopleFrame(t, target), look,
+                                          nav, Scan(t, ranges, -math.pi, 2 * math.pi / 360)))
+        return outs, controller
+    outs, controller = run('belief', blocked_until_s=2.0)
+    lop = [(round(o.time_in_state_s, 2), o) for o in outs if o.state == State.LOP]
+    assert lop and lop[0][1].nav_goal is not None                     # handed to navigation: the line is blocked
+    by_navigation = [o for o in outs if o.state == State.LOP and not o.publish_cmd]
+    assert by_navigation and all(not o.cancel_nav for o in by_navigation)
+    taken = [o for o in outs if o.cancel_nav]
+    assert len(taken) == 1 and taken[0].publish_cmd and taken[0].state == State.LOP
+    assert taken[0].cmd_w_radps > 0.0 and taken[0].cmd_v_mps > 0.4    # from odometry's 0.5 m/s, not from 0
+    assert controller.lop_looking == math.radians(80.0) and not controller.lop_via_navigation
+    for strategy, viewpoint_dx_m in (('paper', 0.5), ('belief', 1.5)):
+        outs, controller = run(strategy, blocked_until_s=2.0, viewpoint_dx_m=viewpoint_dx_m)
+        lop = [o for o in outs if o.state == State.LOP]
+        assert lop and all(not o.cancel_nav and not o.publish_cmd for o in lop[1:]), (strategy, viewpoint_dx_m)
+        assert controller.lop_looking is None and controller.lop_via_navigation
+    outs, controller = run('belief', blocked_until_s=10.0)              # blocked all along
+    assert not any(o.cancel_nav for o in outs) and controller.lop_via_navigation

@@ -486,8 +486,22 @@ class FollowerController:
                        else 'navigation to the LOP failed: %s' % (nav.reason or 'no reason given'))
                 self.goal = None
                 return self._leave_lop(now_s, robot, prediction_source, why)
-            return
-        look = self._lop_look(now_s, robot, prediction_source, distance_m)
+            # Only once the robot is round what blocked eq. 10's line: from inside the door the frame hides what
+            # the viewpoint would show (paper_two_corners seed 11 episode 9: turned in place to 72 deg 0.3 m short
+            # of the door, saw the frame, ended the LOP, and move_base turned round once to the viewpoint: 5.5 s).
+            look = None
+            if self.strategy.lop_look_on_navigation and not self._lop_line_blocked(robot, scan):
+                look = self._lop_look(now_s, robot, prediction_source, distance_m)
+            if look is None:
+                return                     # navigation drives on
+            # The look takes the base from navigation, from the motion navigation left it (odometry), as
+            # _brake_navigation does: from zero the turn rate ramped up over 0.4 s while v braked to a stop.
+            self._cancel_goal()
+            self.lop_via_navigation = False
+            if math.isfinite(robot.v_mps + robot.w_radps):
+                self.safety.last_v_mps, self.safety.last_w_radps = robot.v_mps, robot.w_radps
+        else:
+            look = self._lop_look(now_s, robot, prediction_source, distance_m)
         if look is not None:
             error_rad = wrap_angle(look - robot.yaw_rad)
             if abs(error_rad) <= LOOKED_RAD:
@@ -497,7 +511,10 @@ class FollowerController:
             v, _ = lop_command(robot, self.last_observed_xy, self.lop_gains)
             to_lop = wrap_angle(math.atan2(self.last_observed_xy[1] - robot.y_m, self.last_observed_xy[0] - robot.x_m)
                                 - robot.yaw_rad)
-            self._raw_v = v * max(0.0, math.cos(to_lop))
+            # Eq. 10's v on towards the LOP, never into a straight line the scan shows blocked (the door frame a
+            # navigation leg was going round): there the turn is in place.
+            blocked = self.config.lop_mode != 'direct' and self._lop_line_blocked(robot, scan)
+            self._raw_v = 0.0 if blocked else v * max(0.0, math.cos(to_lop))
             # At the turn rate limit to the last LOOKED_RAD: eq. 10's w = error took 1.6 s to turn 56 deg.
             w_max = self.config.max_angular_radps
             self._raw_w = max(-w_max, min(w_max, error_rad * w_max / LOOKED_RAD))
@@ -521,13 +538,21 @@ class FollowerController:
         is reached. Round a corner eq. 10 faces the corner, while the target walks off to the side: the look turns
         the camera to them as soon as the corner lets it see there, instead of after the LOP and a move_base
         goal (identity_lookalike_junction seed 15 episode 4: the target 4.8 m away, 86 deg to the side, when
-        the LOP was reached; seen 2.4 s later)."""
+        the LOP was reached; seen 2.4 s later).
+
+        On a navigation leg to the LOP (eq. 10's line blocked: lop_via_navigation) the same look, whatever the
+        distance to the LOP, for a strategy with lop_look_on_navigation, once the caller has found the line clear
+        again (the robot round the door's frame): the caller then takes the base from navigation. Round a door's
+        frame the LOP lies round the corner, and its distance says nothing of what the camera can see; move_base
+        turns the camera only as its path turns (paper_single_corner seed 11 episode 0: the robot through the door
+        at 10.5 s, facing east, the target 4 m down the south corridor; seen at 12.3 s, move_base's path turning
+        it)."""
         reach_m = self.strategy.lop_turn_distance_m
-        if reach_m <= 0.0 or self.lop_via_navigation:
+        if reach_m <= 0.0 or (self.lop_via_navigation and not self.strategy.lop_look_on_navigation):
             return None
         if self.lop_looking is not None:
             return self.lop_looking    # turning to it: kept (a camera turning thins the belief, and its look moves on)
-        if distance_m > reach_m:
+        if distance_m > reach_m and not self.lop_via_navigation:
             return None
         self._refresh_prediction(now_s, prediction_source, force=False)
         p = self.prediction

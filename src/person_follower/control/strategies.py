@@ -66,6 +66,7 @@ class RecoveryStrategy:
     fresh_prediction_each_step = False   # re-ask the predictor before after_lop / after_goal
     replans_viewpoint = False    # re-ask every viewpoint_period_s (not repredict_period_s) in LPP
     lop_turn_distance_m = 0.0    # > 0: within this of the LOP, turn to the prediction's look (goal_yaw_rad) first
+    lop_look_on_navigation = False   # ... and on a navigation leg to the LOP, a look within that of the robot
 
     def goal_index(self, goals_tried: int) -> int:
         """Which of the prediction's ranked goals an LPP step drives to."""
@@ -158,6 +159,13 @@ class BeliefStrategy(RecoveryStrategy):
     # north corridor at 86 deg; move_base then turned to the viewpoint's look and the camera saw the target
     # at 20.8 s).
     lop_turn_distance_m = 1.0
+    # The same look on a navigation leg to the LOP (eq. 10's line blocked: a door's frame), once the robot is round
+    # what blocked the line, whatever the LOP's distance, from a viewpoint within lop_turn_distance_m of the robot
+    # (inside the door, the frame hides what the viewpoint shows): the look takes the base from move_base,
+    # which turns the camera only as its path turns (paper_single_corner seed 11 episode 0: through the door at
+    # 10.5 s facing east, the target 4 m down the corridor to the south; move_base's path turned the camera to
+    # it at 12.3 s, 3.8 s after the loss).
+    lop_look_on_navigation = True
     close_loss_searches = False
     fresh_prediction_each_step = True
     replans_viewpoint = True
