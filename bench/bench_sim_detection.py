@@ -11,7 +11,9 @@ Two sets of frames, both deterministic from the seed:
 Each detection is matched to at most one true box (IoU >= 0.5, highest confidence
 first); a true box is found when a detection is matched to it; an unmatched
 detection is a false positive (near nobody when it overlaps no true box with IoU >= 0.1, else
-a misplaced box). Recall by distance (1-3, 3-6, 6-10 m) and visible
+a misplaced box); each missed well-visible person at 1-6 m is put down to a cause (``miss_cause``: a
+row on them scored under the threshold, a kept box overlapping them only partly, or nothing). Recall by
+distance (1-3, 3-6, 6-10 m) and visible
 fraction (< 0.3, 0.3-0.5, 0.5-0.7, >= 0.7), precision, and the render time per
 frame of both person models go to results/bench/sim_detection.json with the load
 average.
@@ -53,6 +55,24 @@ DISTANCE_BINS = ((1.0, 3.0), (3.0, 6.0), (6.0, 10.0))
 VISIBLE_BINS = ((0.0, 0.3), (0.3, 0.5), (0.5, 0.7), (0.7, 1.01))
 MATCH_IOU = 0.5
 NEAR_IOU = 0.1                    # a false positive overlapping a true box at least this much is a misplaced box
+PROBE_SCORE = 0.05                # the placements' rows are scored down to this, to say why a person was missed
+SUPPORTED_SCORE = 0.2             # the floor of the rows a track vouches for (ssd_track_score_threshold)
+
+
+def miss_cause(truth_box, kept, scored, threshold):
+    """Why a true box was not found: its best row (scored down to PROBE_SCORE) lies on it (IoU >= MATCH_IOU)
+    but under the threshold ('on the person, scored 0.2-threshold': a track would vouch for it; 'on the person,
+    scored 0.05-0.2'), or a kept box overlaps it only partly ('a kept box at IoU 0.1-0.5': the box, or the
+    truth box from the alpha coverage, is the wrong shape or place), or no row is near ('nothing there')."""
+    box = corners(truth_box)
+    if any(NEAR_IOU <= iou(corners(d), box) < MATCH_IOU for d in kept):
+        return 'a kept box at IoU 0.1-0.5'
+    placed = [d.confidence for d in scored if iou(corners(d), box) >= MATCH_IOU and d.confidence < threshold]
+    if placed and max(placed) >= SUPPORTED_SCORE:
+        return 'on the person, scored %g-%g' % (SUPPORTED_SCORE, threshold)
+    if placed:
+        return 'on the person, scored %g-%g' % (PROBE_SCORE, SUPPORTED_SCORE)
+    return 'nothing there'
 
 
 def corners(box):
@@ -78,11 +98,13 @@ class Tally:
         self.empty_frames = 0
         self.empty_frames_with_box = 0
         self.misses = []                 # (distance, visible fraction) of missed well-visible people
+        self.miss_causes = {}            # miss_cause -> number of missed well-visible people at 1-6 m
         self.goal_by = {}                # attribute -> value -> [seen, found] of well-visible people at 1-6 m
 
-    def add(self, truth, detections, attributes=None):
+    def add(self, truth, detections, attributes=None, scored=None):
         """Count one frame; ``attributes`` (one dict per true box, e.g. {'sprite': 'p02'}) splits
-        the well-visible people at 1-6 m (the goal's set) by each attribute's value."""
+        the well-visible people at 1-6 m (the goal's set) by each attribute's value; ``scored`` (the
+        frame's rows down to PROBE_SCORE) says why each of them was missed (``miss_cause``)."""
         found, fp = match(detections, truth)
         self.frames += 1
         self.detections += len(detections)
@@ -99,6 +121,9 @@ class Tally:
             in_goal = t.visible_fraction >= 0.7 and 1.0 <= t.distance_m < 6.0
             if not hit and in_goal:
                 self.misses.append((round(t.distance_m, 2), round(t.visible_fraction, 2)))
+                if scored is not None:
+                    cause = miss_cause(t, detections, scored, self.score_threshold)
+                    self.miss_causes[cause] = self.miss_causes.get(cause, 0) + 1
             if attributes is not None and in_goal:
                 for key, value in attributes[i].items():
                     seen_found = self.goal_by.setdefault(key, {}).setdefault(str(value), [0, 0])
@@ -135,6 +160,7 @@ class Tally:
             'recall_visible_0.5_1_10m_counts': [hfound, hseen],
             'by_distance_and_visibility': table,
             'missed_visible_0.7_within_6m': self.misses[:40],
+            'missed_visible_0.7_1_6m_causes': dict(sorted(self.miss_causes.items())),
             'recall_visible_0.7_1_6m_by': {key: {value: {'seen': s, 'found': f, 'recall': round(f / s, 3)}
                                                  for value, (s, f) in sorted(values.items())}
                                            for key, values in sorted(self.goal_by.items())},
@@ -199,11 +225,14 @@ def placements(world, detector, frames, seed, tally, render_times, recolour=True
         start = time.perf_counter()
         image, _, truth = renderer.render(cam_xy, yaw, people)
         render_times.append(time.perf_counter() - start)
-        detections = detector.detect(image)
+        # Scored down to PROBE_SCORE: greedy NMS keeps a row only against higher-scored ones, so the rows at
+        # or above a threshold are the ones the detector run at that threshold keeps.
+        scored = detector.detect_down_to(image, min(PROBE_SCORE, detector.score_threshold))
+        detections = [d for d in scored if d.confidence >= detector.score_threshold]
         labels = [attributes(renderer.sprites, cam_xy, people, t) for t in truth]
-        tally.add(truth, [d for d in detections if d.confidence >= tally.score_threshold], labels)
+        tally.add(truth, [d for d in detections if d.confidence >= tally.score_threshold], labels, scored)
         for threshold, other in (by_threshold or {}).items():
-            other.add(truth, [d for d in detections if d.confidence >= threshold], labels)
+            other.add(truth, [d for d in detections if d.confidence >= threshold], labels, scored)
     renderer.recolour_clothes = True
 
 

@@ -426,13 +426,14 @@ def main():
              for episode in range(args.first_episode, args.first_episode + args.episodes)]
     os.makedirs(args.out, exist_ok=True)
     start, load_start = time.time(), load_average()
-    results, traces = {}, {}
+    results, traces, timings = {}, {}, []
     progress(0, len(specs), start)
     with multiprocessing.get_context('fork').Pool(max(1, args.jobs)) as pool:
-        for done, (spec, metrics, trace) in enumerate(pool.imap_unordered(_run, specs), 1):
+        for done, (spec, metrics, trace, timing) in enumerate(pool.imap_unordered(_run, specs), 1):
             key = (spec.patience, spec.key, metrics['scenario'])
             results.setdefault(key, []).append(metrics)
             traces.setdefault(key, {})[spec.episode] = trace
+            timings.append(timing)
             progress(done, len(specs), start)
     sys.stderr.write('\n')
     wall_s = time.time() - start
@@ -456,6 +457,8 @@ def main():
                                         args.seed, randomise=False, patience='waits'))
         summary['ros_comparison'] = {'lockstep': lockstep, 'ros': run_ros_episode(args.out)}
     write_results(summary, results, figures, args.out)
+    with open(os.path.join(args.out, 'timing.json'), 'w') as f:
+        json.dump(timings, f, indent=1)
     print('%d episodes in %.0f s (%.1f per minute); results in %s' % (len(specs), wall_s,
                                                                       summary['episodes_per_minute'], args.out))
     return 0
@@ -605,8 +608,15 @@ def draw_figures(results, traces, scenario_paths, plots, out):
 
 
 def _run(spec):
+    """One episode in a pool worker: its measures, its trace, and its wall time with the 1-minute load at its
+    start (timing.json: the lockstep results do not depend on the load, the wall time does)."""
+    load_start, start = load_average(), time.time()
     metrics, record = run_spec(spec, keep_record=True)
-    return spec, metrics, episode_trace(record)
+    timing = {'patience': spec.patience, 'method': spec.key, 'scenario': metrics['scenario'], 'episode': spec.episode,
+              'wall_time_s': round(time.time() - start, 1), 'cpu_time_s': round(metrics['cpu_time_s'], 1),
+              'frames': metrics['frames'],
+              'load_average_start': load_start}
+    return spec, metrics, episode_trace(record), timing
 
 
 if __name__ == '__main__':

@@ -33,6 +33,22 @@ def test_the_goal_set_is_split_by_each_attribute():
     assert summary['missed_visible_0.7_within_6m'] == [(4.0, 0.8)]
 
 
+def test_each_missed_person_is_put_down_to_a_cause():
+    tally = B.Tally(score_threshold=0.4)
+    boxes = [truth('low', 0, 2.0, 1.0),            # a row on them at 0.3: a track would vouch for it
+             truth('lower', 100, 3.0, 1.0),        # a row on them at 0.1 only
+             truth('shifted', 200, 4.0, 1.0),      # a kept box 20 px to the right: IoU 30/70 = 0.43
+             truth('nobody', 400, 5.0, 1.0),       # no row near them
+             truth('found', 500, 2.5, 1.0)]
+    scored = [Detection(0, 100, 49, 299, 0.3), Detection(100, 100, 149, 299, 0.1),
+              Detection(220, 100, 269, 299, 0.8), Detection(500, 100, 549, 299, 0.9)]
+    kept = [d for d in scored if d.confidence >= 0.4]
+    tally.add(boxes, kept, scored=scored)
+    assert tally.summary()['missed_visible_0.7_1_6m_causes'] == {
+        'a kept box at IoU 0.1-0.5': 1, 'nothing there': 1, 'on the person, scored 0.05-0.2': 1,
+        'on the person, scored 0.2-0.4': 1}
+
+
 def test_without_attributes_nothing_is_split():
     tally = B.Tally()
     tally.add([truth('a', 0, 2.0, 1.0)], [])
