@@ -13,6 +13,7 @@ scenarios/ or paths, ``all`` for every scenarios/*.yaml; every scenario is check
 
   summary.json    one cell per patience, method and scenario (docs/evaluation.md lists the keys)
   episodes.json   every episode's measures
+  timing.json     every episode's wall and CPU time, frames and the 1-minute load at its start
   report.md       Table 2 (Kaplan-Meier recovery times with bootstrap intervals, the
                   lop_search/paper ratio), per-scenario tables, goal distances
   km_<patience>_<scenario>.png    recovery-time survival curves per method
