@@ -113,7 +113,10 @@ def test_the_seed_heading_is_the_newest_stretch_of_a_turning_track():
     positions = np.column_stack([-np.clip(times - 2.0, 0.0, None), np.minimum(times, 2.0)])
     turning = TargetBelief(BeliefParams(**dict(QUIET, num_particles=10)), None)
     turning.seed(times, positions)
-    assert turning.heading == pytest.approx(np.full(10, math.pi))
+    # 180 deg is also -180 deg: the fitted north speed's sign (about 1e-17 either way, by the
+    # numpy/BLAS build) picks which; compare the angle's difference, wrapped to (-pi, pi].
+    off_west = np.angle(np.exp(1j * (turning.heading - math.pi)))
+    assert off_west == pytest.approx(np.zeros(10), abs=1e-6)
     averaged = TargetBelief(BeliefParams(**dict(QUIET, num_particles=10, heading_window_s=1.0)), None)
     averaged.seed(times, positions)
     assert math.radians(90) < averaged.heading[0] < math.radians(135)
