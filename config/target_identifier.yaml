@@ -89,6 +89,8 @@ merge_cover_fraction: 0.7         # -, (0, 1]: the best box covering this share 
 reid_confirm_frames: 3            # -, [1, 25]: after a loss (unseen > track_keep_s) a new track is the target once it was the unambiguous choice on this many consecutive frames
 lookalike_memory_s: 60.0          # s, >= 0: after a loss, while the target's legs are no cue, a new track that only its look can tell (not inside a gate of radius <= max_gate_radius_m) is not the target while a person seen alike to it and apart from it on a certain frame within this long looks as much like it (within ambiguity_margin); 0: off
 max_person_width_m: 0.8           # m, > 0: a box wider than this at the person's surface depth may hold two people (the SSD merges people side by side): not the target, nothing learned (the widest sprite: 0.73 m)
+view_change_hold_s: 1.0           # s, [0, 5]: the target's continuing track, too unlike its model to keep (a turn shows another side), stays the target this long after its look last chose it while nobody else can be (seen on every frame since, within the continuity reach, apart from everyone, the only eligible person); nothing is learned from it; 0: off (before session 19)
+view_change_max_z: 2.0            # -, >= 0: ... and while the cues a turn does not change stay this typical (z of the shirt's colour, the height, the feet's height above the floor)
 # Depth -> position.
 position_method: median           # -, {median, pcl}: per-axis median of the ROI points, or pcl voxel + outlier filter
 min_depth_m: 0.3                  # m, > 0: nearer depth pixels are ignored

@@ -504,25 +504,29 @@ def test_the_targets_id_back_after_a_gap_or_out_of_reach_does_not_vouch_for_the_
     Every other replay file keeps its choices (session 16's ep 24, not stored: its one frame, 18.08 s, the box over
     both at the look-alike's spot at P 0.53, is not chosen either)."""
     before = replay(load('lookalike_at_lop_seed15_ep19_natural.json.gz'),
-                    selector({'reacquired_gap_s': 1e9, 'drop_id_out_of_reach': False}))
+                    selector({'reacquired_gap_s': 1e9, 'drop_id_out_of_reach': False, 'view_change_hold_s': 0.0}))
     assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]] == [
         17.16, 17.2, 17.24, 17.28, 17.32]
     gap_only = replay(load('lookalike_at_lop_seed15_ep19_natural.json.gz'), selector({'drop_id_out_of_reach': False}))
     assert [f.time_s for f in gap_only if f.chosen >= 0 and not f.is_target[f.chosen]] == []
     frames = replay(load('lookalike_at_lop_seed15_ep19_natural.json.gz'))
     assert [f.time_s for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]] == []
-    # The target's own frames are all kept: only those 5 change.
-    assert [f.chosen for f in frames if not 17.1 < f.time_s < 17.4] == [
-        f.chosen for f in before if not 17.1 < f.time_s < 17.4]
-    assert sum(1 for f in frames if f.chosen >= 0) == sum(1 for f in before if f.chosen >= 0) - 5 == 355
+    # The target's own frames are all kept: only those 5 change, and the view-change hold (not in ``before``) adds
+    # only the target's own.
+    assert all(f.chosen == b.chosen or (b.chosen < 0 and f.is_target[f.chosen])
+               for f, b in zip(frames, before) if not 17.1 < f.time_s < 17.4)
+    # 355 before session 19's view-change hold; with it 10 more, every one the target's (no wrong frame above).
+    assert sum(1 for f in frames if f.chosen >= 0) == 365
 
     recorded = load('lookalike_at_lop_seed15_ep25_natural.json.gz')
-    before = replay(recorded, selector({'reacquired_gap_s': 1e9, 'drop_id_out_of_reach': False}))
+    before = replay(recorded, selector({'reacquired_gap_s': 1e9, 'drop_id_out_of_reach': False, 'view_change_hold_s': 0.0}))
     assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and f.time_s > 17.5] == [17.6, 17.64]
     assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]] == [17.64]
     frames = replay(recorded)
     assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and f.time_s > 17.42] == []
-    assert sum(1 for f in frames if f.chosen >= 0) == sum(1 for f in before if f.chosen >= 0) - 2
+    # Those 2 fewer than ``before`` (392), and 9 more of the target's own with the view-change hold (session 19).
+    assert [f.time_s for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]] == []
+    assert sum(1 for f in frames if f.chosen >= 0) == sum(1 for f in before if f.chosen >= 0) - 2 + 9 == 399
 
 
 def judged_wrong(recorded, frames):
@@ -560,10 +564,35 @@ def test_a_refused_sighting_of_the_targets_id_does_not_restart_its_continuity():
     recorded = load('lookalike_at_lop_seed16_ep1_natural.json.gz')
     frames = replay(recorded)
     assert judged_wrong(recorded, frames) == []          # main: [17.36, 17.4]
-    assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and 17.1 < f.time_s < 17.9] == []
-    assert sum(1 for f in frames if f.chosen >= 0) == 387             # main: 389, those 2 more
+    # 17.12 and 17.16 s: the target itself turning at the corner, kept by the view-change hold (session 19); the
+    # look-alike, back under its id after the gap, is not.
+    assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and 17.1 < f.time_s < 17.9] == [17.12, 17.16]
+    assert all(frames[i].is_target[frames[i].chosen] for i, f in enumerate(frames) if 17.1 < f.time_s < 17.9
+               and f.chosen >= 0)
+    # main 1a1f90d: 389, those 2 more; session 18: 387; with the view-change hold 396, the 9 more the target's own.
+    assert sum(1 for f in frames if f.chosen >= 0) == 396
     recorded = load('lookalike_at_lop_seed16_ep27_natural.json.gz')
     frames = replay(recorded)
     assert judged_wrong(recorded, frames) == []          # main: [17.28, 17.32, 17.36, 17.4]
     assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and 16.9 < f.time_s < 18.0] == []
-    assert sum(1 for f in frames if f.chosen >= 0) == 398             # main: 402, those 4 more
+    # main 1a1f90d: 402, those 4 more; session 18: 398; with the view-change hold 411, the 13 more the target's own.
+    assert sum(1 for f in frames if f.chosen >= 0) == 411
+
+
+def test_the_turning_targets_own_new_view_is_kept_while_nobody_else_can_be_the_target():
+    """identity_lookalike_junction seed 15 ep 0 (natural walkers, paper/cv_map; recorded on main eceefbf, kept to 16.0 s;
+    the default method never recovered 13 of its 30 episodes there). The target turns north at the first corner 4 m
+    ahead; at 14.56 s the renderer switches it from its back view to its side view. From 14.72 s it is whole in the
+    image and refused by its look: brightness z 1.4-4.6 and legs colour z 0.3-3.0 at once, position z 0.8-1.9 (the
+    turn leaves the straight-on prediction), P 0.01-0.37, until the wall hides it at 15.32 s. Nobody competes: the
+    look-alike, 2.5 m behind at the image's edge, is outside the expected position. Main chose it on none of the 15
+    frames 14.72-15.28 s. Fixed: the view-change hold (``view_change_hold_s``): its continuing track, seen on every frame,
+    alone where the target can be, the shirt, height and feet still typical, stays the target; nothing is learned."""
+    recorded = load('lookalike_junction_seed15_ep0_natural.json.gz')
+    for overrides, expected in (({'view_change_hold_s': 0.0}, 0), ({}, 15)):
+        frames = replay(recorded, selector(overrides))
+        assert judged_wrong(recorded, frames) == []
+        turning = [f for f in frames if 14.7 < f.time_s < 15.3]
+        assert len(turning) == 15 and all(any(f.is_target) for f in turning)
+        assert sum(1 for f in turning if f.chosen >= 0 and f.is_target[f.chosen]) == expected
+    assert runs_not_chosen([f for f in frames if f.time_s < 15.3]) < LOST_TIMEOUT_S

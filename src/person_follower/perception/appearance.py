@@ -73,7 +73,10 @@ SATURATION_LOWER_U8 = np.where(SATURATION_BAND_U8 >= 0, np.floor(_POSITION), -1)
 SATURATION_UPPER_WEIGHT_U8 = np.where(SATURATION_BAND_U8 >= 0, _POSITION - np.floor(_POSITION), 0.0)
 PERCENTILES = (10, 50, 90)
 CUES = ('torso_colour', 'legs_colour', 'brightness', 'gain', 'height', 'feet', 'position')
-PART_EVIDENCE_CUES = ('legs_colour', 'height')   # cues a frame may lack (legs below the image, no depth)
+PART_EVIDENCE_CUES = ('legs_colour', 'height')
+# Cues a person's turn does not change (another side of the same shirt, the same height, feet on the floor), unlike
+# the legs' colour and the brightness percentiles, which a side view shows otherwise (the legs apart, other pixels).
+VIEW_INDEPENDENT_CUES = ('torso_colour', 'height', 'feet')   # cues a frame may lack (legs below the image, no depth)
 MIN_VALUE = 8.0                                     # V floor before the log
 
 
@@ -522,6 +525,8 @@ class SelectorSettings:
     reid_confirm_frames: int = 3          # after a loss a new track is the target once the choice on this many frames
     lookalike_memory_s: float = 60.0      # the look of a person seen alike to the target, apart from it: kept this long
     max_person_width_m: float = 0.8       # a box wider than this (m) at the person's depth: perhaps two, not the target
+    view_change_hold_s: float = 1.0       # the continuing track, alone where the target can be, is kept this long after
+    view_change_max_z: float = 2.0        # ... its look last matched, while the cues a turn does not change stay this typical
 
 
 class AppearanceSelector:
@@ -552,6 +557,11 @@ class AppearanceSelector:
         self.last_box = None              # and its box
         self.last_seen_s = None           # the target's last sighting with a map position
         self.last_chosen_s = None         # its last sighting, with or without one
+        self.last_matched_s = None        # the last frame its look chose it (not only its track: ``_holds_view_change``)
+        self.target_apart = False         # on the last frame it was chosen, its box touched nobody else's
+        # Its tracker id in every frame since it was last chosen, never refused by its look there (eligible, not chosen)
+        self.target_unbroken = False
+        self.held = False                 # this frame's choice is a view-change hold (nothing learned)
         self.others = {}                  # tracker id -> MapTrack of people seen with the target
         self._time_s = None               # the frame being scored
         self._last_candidate_s = {}       # tracker id -> the last frame before this one it was a candidate on
@@ -607,7 +617,18 @@ class AppearanceSelector:
 
     def select(self, candidates, time_s, extra_gates=()):
         """Index of the target among ``candidates`` (AppearanceCandidate), or -1; sets ``ambiguous``."""
+        if self.target_id not in {c.track_id for c in candidates}:
+            self.target_unbroken = False
+        chosen = self._select(candidates, time_s, extra_gates)
+        if chosen >= 0:
+            self.target_unbroken = True
+        elif any(c.continuing and c.eligible for c in candidates):
+            self.target_unbroken = False      # its look refused it: the track alone no longer vouches for the id
+        return chosen
+
+    def _select(self, candidates, time_s, extra_gates):
         self.ambiguous = False
+        self.held = False
         pending, self.reid_pending = self.reid_pending, None
         self._last_candidate_s = {k: last_s for k, (_, last_s) in self.track_times.items()}
         self._follow_others(candidates, time_s)
@@ -647,7 +668,10 @@ class AppearanceSelector:
         self._note_alike(candidates, best, time_s)
         bar = self.s.keep_probability if best.continuing else self.s.reid_probability
         if best.probability < bar:
-            return -1
+            if not self._holds_view_change(best, candidates, eligible, merged, time_s):
+                return -1
+            self.held = True
+            best.why = 'its look changing, alone where the target is'
         hidden_alike = [c for c in candidates if c is not best and self._overlapping_alike(best, c, time_s)]
         if hidden_alike:
             # Two people one behind the other, one of them a look-alike: the boxes, the depth and the
@@ -716,10 +740,55 @@ class AppearanceSelector:
                 self.reid_pending = (best.track_id, frames)
                 best.why = 'a re-identification not yet confirmed'
                 return -1
-        self._learn(best, candidates, time_s)
+        if not self.held:
+            # A hold is vouched for by the track alone: the model must not learn the look it did not recognise.
+            self._learn(best, candidates, time_s)
+            self.last_matched_s = time_s
         self._remember_alike_beside(best, candidates, time_s)
         self._remember(best, time_s)
+        self.target_apart = best.box is not None and not any(
+            c is not best and c.box is not None and boxes_touch(best.box, c.box, self.s.overlap_margin_px)
+            for c in candidates)
         return ranked[0]
+
+    def _holds_view_change(self, best, candidates, eligible, merged, time_s):
+        """The target's continuing track, too unlike its model to keep, is kept anyway while its look is changing
+        and nobody else can be the target: within ``view_change_hold_s`` of the last frame its look chose it, its
+        tracker id on every frame since it was last chosen and never refused there by its look (no gap), located within the continuity reach of its
+        map track's prediction, what a turn does not change still typical (``VIEW_INDEPENDENT_CUES``: the shirt's colour,
+        the height, the feet on the floor, z at most ``view_change_max_z``) and no cue at its cap (as unlike as is
+        measured: another person's trousers, not another side of the target's), apart from
+        everyone (its box touching nobody's, now and when last chosen), the only eligible candidate, every other one
+        located and refused by where it is or its height, and no look-alike just vanished into a box.
+
+        A person turning shows another side, and the model knows one: identity_lookalike_junction seed 15 ep 0, the
+        target turning north at the first corner 4 m ahead, the renderer switching it from its back view to its side
+        view at 14.56 s; from 14.72 s brightness z 1.4-4.6 and legs colour z 0.3-3.0 at once, position z 0.8-1.9 (the
+        turn leaves the straight-on prediction), P 0.01-0.37 while whole in the image for 0.6 s, the look-alike 2.5 m
+        behind outside the gate: refused to the wall's corner, and 13 of the 30 episodes never recovered. The gap
+        rule stays: a track id back after a gap (the tracker's guess) is never held (identity_lookalike_at_lop seed 16
+        eps 1 and 27: the target hidden, its id then on the look-alike at the LOP). So does the feet cue: a false
+        detection on part of the target's body under its id (identity_fresh_lookalike_ahead ep 0 at 56.32 s, feet z 5.4,
+        height z 3.2) is no view of the target."""
+        s = self.s
+        if (s.view_change_hold_s <= 0.0 or not best.continuing or self.last_matched_s is None
+                or time_s - self.last_matched_s > s.view_change_hold_s or not self.target_unbroken
+                or best.position_xy is None or best.box is None or not self.target_apart
+                or any(best.z.get(cue, 0.0) > s.view_change_max_z for cue in VIEW_INDEPENDENT_CUES)
+                or 'torso_colour' not in best.z
+                or any(z >= self.stats.z_max for z in best.z.values())
+                or len(eligible) != 1 or merged
+                or (self.merge_s is not None and time_s - self.merge_s <= s.track_keep_s)):
+            return False
+        for c in candidates:
+            if c is best:
+                continue
+            if c.box is not None and boxes_touch(best.box, c.box, s.overlap_margin_px):
+                return False
+            if c.position_xy is None or c.why not in ('outside the expected position', 'height',
+                                                      'another person seen with the target'):
+                return False
+        return True
 
     def _score(self, c, time_s, gates, own_gate, radius, continuing_id):
         c.z, c.eligible, c.why, c.continuing, c.explained_by = {}, False, '', False, None
@@ -774,7 +843,8 @@ class AppearanceSelector:
             # refused (its brown legs, P 0.05); at 17.28 s, its legs below the image and 0.04 s after that refused
             # sighting, no longer "back after a gap": P 0.80, taken on 4 frames. Ep 1: the id last chosen at 17.08 s,
             # seen at 17.20 s at P 0.01, on the look-alike at 17.36 s 0.16 s later: taken on 2 frames.)
-            last_s = self.last_chosen_s
+            # A view-change hold does not count: the track alone vouched for it.
+            last_s = self.last_chosen_s if self.last_matched_s is None else self.last_matched_s
         else:
             last_s = self._last_candidate_s.get(c.track_id, -math.inf)
         reacquired = time_s - last_s > self.s.reacquired_gap_s
