@@ -17,6 +17,7 @@ walking target three times where the HSV range did not ("target not seen for 0.3
   as tf2 ignores old and repeated data: the map track, the gates and the controller are about now.
 """
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -150,11 +151,38 @@ def test_selector_compares_a_box_fraction_descriptor_with_the_box_model_by_hand(
     blind = AppearanceCandidate(1, by_box, None, box=box)
     assert s.select([blind], 0.2) == -1 and blind.why.startswith('no depth')
     s.box_model = learned
-    # A new track without depth has no position to check against the gate round the target's
-    # track (radius 0.7 + 1.5 x 0.8 s = 1.9 m): refused.
-    stranger = AppearanceCandidate(2, by_box, None, box=box)
-    assert s.select([stranger], 0.8) == -1
-    assert stranger.why == 'no position to check against the gates'
+    # A new track without depth has no position to check against the gate round the target's track (radius 0.7 +
+    # 1.5 x 0.8 s = 1.9 m). Nobody but the target was seen looking like it: no position is no evidence against it,
+    # and it is judged by its look as a new track is (confirmed on reid_confirm_frames consecutive frames).
+    strangers = [AppearanceCandidate(2, by_box, None, box=box) for _ in range(3)]
+    assert [s.select([c], 0.8 + 0.04 * k) for k, c in enumerate(strangers)] == [-1, -1, 0]
+    assert strangers[0].why == 'a re-identification not yet confirmed'
+
+
+@pytest.mark.parametrize('look_alike_seen', [False, True])
+def test_a_person_without_a_position_passes_the_gates_only_while_nobody_alike_was_seen(look_alike_seen):
+    """Issue 13 (session 19): identity_lookalike_junction seed 15 ep 4, the target whole in the image at 10.4-11.6 m,
+    beyond the depth's range, refused for "no position to check against the gates". Where a person is cannot be told
+    without depth, but that is no evidence against who it is, unless someone else who looks like the target was seen:
+    then where they are is the only tell, and the unlocated person stays refused."""
+    s = AppearanceSelector(AppearanceModel(), CueStats(FLOORS), OnlineCombiner(), SelectorSettings())
+    box, beside = (280, 60, 360, 479), (420, 60, 500, 479)
+    others = [AppearanceCandidate(5, person(trousers=BROWN), (2.0, 0.8), box=beside)] if look_alike_seen else []
+    by_box = Descriptor(person().torso, person().legs, float('nan'), depth_placed=False)
+    s.initialise([person()] * 10, AppearanceCandidate(1, person(), (2.0, 0.0), box=box), others, 0.0,
+                 box_descriptors=[by_box] * 10)
+    assert bool(s.lookalikes) == look_alike_seen
+    gate = [SimpleNamespace(xy=(2.0, 0.0), radius_m=3.0)]       # the controller's LOP gate
+    far = [AppearanceCandidate(7, by_box, None, box=(300, 200, 330, 300)) for _ in range(3)]
+    chosen = [s.select([c], 2.0 + 0.04 * k, gate) for k, c in enumerate(far)]
+    if look_alike_seen:
+        assert chosen == [-1, -1, -1] and far[2].why == 'no position to check against the gates'
+    else:
+        assert chosen == [-1, -1, 0]
+    # Switched off (before session 19): refused by the gates whoever was seen.
+    s.s.unlocated_when_nobody_alike = False
+    late = AppearanceCandidate(8, by_box, None, box=(300, 200, 330, 300))
+    assert s.select([late], 2.4, gate) == -1 and late.why == 'no position to check against the gates'
 
 
 def test_the_track_continues_through_sightings_without_a_position():

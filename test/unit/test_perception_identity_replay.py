@@ -519,7 +519,8 @@ def test_the_targets_id_back_after_a_gap_or_out_of_reach_does_not_vouch_for_the_
     assert sum(1 for f in frames if f.chosen >= 0) == 365
 
     recorded = load('lookalike_at_lop_seed15_ep25_natural.json.gz')
-    before = replay(recorded, selector({'reacquired_gap_s': 1e9, 'drop_id_out_of_reach': False, 'view_change_hold_s': 0.0}))
+    before = replay(recorded, selector({'reacquired_gap_s': 1e9, 'drop_id_out_of_reach': False,
+                                        'view_change_hold_s': 0.0}))
     assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and f.time_s > 17.5] == [17.6, 17.64]
     assert [round(f.time_s, 2) for f in before if f.chosen >= 0 and not f.is_target[f.chosen]] == [17.64]
     frames = replay(recorded)
@@ -580,14 +581,15 @@ def test_a_refused_sighting_of_the_targets_id_does_not_restart_its_continuity():
 
 
 def test_the_turning_targets_own_new_view_is_kept_while_nobody_else_can_be_the_target():
-    """identity_lookalike_junction seed 15 ep 0 (natural walkers, paper/cv_map; recorded on main eceefbf, kept to 16.0 s;
-    the default method never recovered 13 of its 30 episodes there). The target turns north at the first corner 4 m
-    ahead; at 14.56 s the renderer switches it from its back view to its side view. From 14.72 s it is whole in the
-    image and refused by its look: brightness z 1.4-4.6 and legs colour z 0.3-3.0 at once, position z 0.8-1.9 (the
-    turn leaves the straight-on prediction), P 0.01-0.37, until the wall hides it at 15.32 s. Nobody competes: the
-    look-alike, 2.5 m behind at the image's edge, is outside the expected position. Main chose it on none of the 15
-    frames 14.72-15.28 s. Fixed: the view-change hold (``view_change_hold_s``): its continuing track, seen on every frame,
-    alone where the target can be, the shirt, height and feet still typical, stays the target; nothing is learned."""
+    """identity_lookalike_junction seed 15 ep 0 (natural walkers, paper/cv_map; recorded on main eceefbf, kept to
+    16.0 s; the default method never recovered 13 of its 30 episodes there). The target turns north at the first
+    corner 4 m ahead; at 14.56 s the renderer switches it from its back view to its side view. From 14.72 s it is
+    whole in the image and refused by its look: brightness z 1.4-4.6 and legs colour z 0.3-3.0 at once, position z
+    0.8-1.9 (the turn leaves the straight-on prediction), P 0.01-0.37, until the wall hides it at 15.32 s. Nobody
+    competes: the look-alike, 2.5 m behind at the image's edge, is outside the expected position. Main chose it on
+    none of the 15 frames 14.72-15.28 s. Fixed: the view-change hold (``view_change_hold_s``): its continuing track,
+    seen on every frame, alone where the target can be, the shirt, height and feet still typical, stays the target;
+    nothing is learned from it."""
     recorded = load('lookalike_junction_seed15_ep0_natural.json.gz')
     for overrides, expected in (({'view_change_hold_s': 0.0}, 0), ({}, 15)):
         frames = replay(recorded, selector(overrides))

@@ -73,10 +73,11 @@ SATURATION_LOWER_U8 = np.where(SATURATION_BAND_U8 >= 0, np.floor(_POSITION), -1)
 SATURATION_UPPER_WEIGHT_U8 = np.where(SATURATION_BAND_U8 >= 0, _POSITION - np.floor(_POSITION), 0.0)
 PERCENTILES = (10, 50, 90)
 CUES = ('torso_colour', 'legs_colour', 'brightness', 'gain', 'height', 'feet', 'position')
-PART_EVIDENCE_CUES = ('legs_colour', 'height')
+PART_EVIDENCE_CUES = ('legs_colour', 'height')   # cues a frame may lack (legs below the image, no depth)
 # Cues a person's turn does not change (another side of the same shirt, the same height, feet on the floor), unlike
 # the legs' colour and the brightness percentiles, which a side view shows otherwise (the legs apart, other pixels).
-VIEW_INDEPENDENT_CUES = ('torso_colour', 'height', 'feet')   # cues a frame may lack (legs below the image, no depth)
+VIEW_INDEPENDENT_CUES = ('torso_colour', 'height', 'feet')
+NO_POSITION_FOR_THE_GATES = 'no position to check against the gates'
 MIN_VALUE = 8.0                                     # V floor before the log
 
 
@@ -525,8 +526,10 @@ class SelectorSettings:
     reid_confirm_frames: int = 3          # after a loss a new track is the target once the choice on this many frames
     lookalike_memory_s: float = 60.0      # the look of a person seen alike to the target, apart from it: kept this long
     max_person_width_m: float = 0.8       # a box wider than this (m) at the person's depth: perhaps two, not the target
+    unlocated_when_nobody_alike: bool = True  # a person without a position passes the gates while nobody alike was seen
     view_change_hold_s: float = 1.0       # the continuing track, alone where the target can be, is kept this long after
-    view_change_max_z: float = 2.0        # ... its look last matched, while the cues a turn does not change stay this typical
+    view_change_max_z: float = 2.0        # ... its look last matched, while what a turn does not change stays
+    #                                       this typical (z; ``_holds_view_change``)
 
 
 class AppearanceSelector:
@@ -557,7 +560,7 @@ class AppearanceSelector:
         self.last_box = None              # and its box
         self.last_seen_s = None           # the target's last sighting with a map position
         self.last_chosen_s = None         # its last sighting, with or without one
-        self.last_matched_s = None        # the last frame its look chose it (not only its track: ``_holds_view_change``)
+        self.last_matched_s = None        # the last frame its look chose it (not only its track: a hold)
         self.target_apart = False         # on the last frame it was chosen, its box touched nobody else's
         # Its tracker id in every frame since it was last chosen, never refused by its look there (eligible, not chosen)
         self.target_unbroken = False
@@ -649,6 +652,15 @@ class AppearanceSelector:
         for c in candidates:
             self._score(c, time_s, gates, own_gate, radius, continuing_id)
             c.alike_probability = self._alike_probability(c)
+        unlocated = [c for c in candidates if c.why == NO_POSITION_FOR_THE_GATES]
+        if unlocated and self.s.unlocated_when_nobody_alike and self._nobody_alike_seen(candidates):
+            # No position is no evidence against identity when nobody who looks like the target was seen: the person
+            # beyond the depth's range (identity_lookalike_junction seed 15 ep 4: the target whole in the image at
+            # 10.4-11.6 m) is judged by its look, as a new track must be (reid_probability, unverified height,
+            # reid_confirm_frames). With a look-alike about, where they are is the only tell: still refused.
+            for c in unlocated:
+                self._score(c, time_s, (), own_gate, radius, continuing_id)
+                c.alike_probability = self._alike_probability(c)
         if unchosen_s > self.s.track_keep_s:
             self._bind_explained(candidates, time_s)
         self._note_part_evidence(candidates, time_s)
@@ -751,31 +763,38 @@ class AppearanceSelector:
             for c in candidates)
         return ranked[0]
 
+    def _nobody_alike_seen(self, candidates):
+        """No person but the target looked like it: none remembered (``alike`` within others_memory_s, ``lookalikes``
+        within lookalike_memory_s) and none in this frame (alike_probability at least keep_probability)."""
+        return not self.alike and not self.lookalikes and not any(
+            c.alike_probability >= self.s.keep_probability for c in candidates if c.why != NO_POSITION_FOR_THE_GATES)
+
     def _holds_view_change(self, best, candidates, eligible, merged, time_s):
-        """The target's continuing track, too unlike its model to keep, is kept anyway while its look is changing
-        and nobody else can be the target: within ``view_change_hold_s`` of the last frame its look chose it, its
-        tracker id on every frame since it was last chosen and never refused there by its look (no gap), located within the continuity reach of its
-        map track's prediction, what a turn does not change still typical (``VIEW_INDEPENDENT_CUES``: the shirt's colour,
-        the height, the feet on the floor, z at most ``view_change_max_z``) and no cue at its cap (as unlike as is
-        measured: another person's trousers, not another side of the target's), apart from
-        everyone (its box touching nobody's, now and when last chosen), the only eligible candidate, every other one
-        located and refused by where it is or its height, and no look-alike just vanished into a box.
+        """The target's continuing track, too unlike its model to keep, stays the target while its look changes and
+        nobody else can be it. All of:
+        - its look chose it within ``view_change_hold_s``, and since then its tracker id was on every frame and never
+          refused there by its look (no gap: a track id back after one is the tracker's guess, never held);
+        - located within the continuity reach of its map track's prediction (``continuing``);
+        - what a turn does not change still typical (``VIEW_INDEPENDENT_CUES``: the shirt's colour, the height, the
+          feet on the floor; z at most ``view_change_max_z``), and no cue at its cap (as unlike as is measured:
+          another person's trousers, not another side of the target's);
+        - apart from everyone (its box touching nobody's, now and when last chosen), the only eligible candidate,
+          every other one located and refused by where it is or its height, no look-alike just vanished into a box.
 
         A person turning shows another side, and the model knows one: identity_lookalike_junction seed 15 ep 0, the
         target turning north at the first corner 4 m ahead, the renderer switching it from its back view to its side
         view at 14.56 s; from 14.72 s brightness z 1.4-4.6 and legs colour z 0.3-3.0 at once, position z 0.8-1.9 (the
         turn leaves the straight-on prediction), P 0.01-0.37 while whole in the image for 0.6 s, the look-alike 2.5 m
-        behind outside the gate: refused to the wall's corner, and 13 of the 30 episodes never recovered. The gap
-        rule stays: a track id back after a gap (the tracker's guess) is never held (identity_lookalike_at_lop seed 16
-        eps 1 and 27: the target hidden, its id then on the look-alike at the LOP). So does the feet cue: a false
-        detection on part of the target's body under its id (identity_fresh_lookalike_ahead ep 0 at 56.32 s, feet z 5.4,
-        height z 3.2) is no view of the target."""
+        behind outside the gate: refused until the wall hid it, and 13 of the 30 episodes never recovered. Not held:
+        identity_lookalike_at_lop seed 16 eps 1 and 27 (the target hidden, its id back on the look-alike at the LOP:
+        a gap); a false detection on part of the target's body under its id (identity_fresh_lookalike_ahead ep 0 at
+        56.32 s: feet z 5.4, height z 3.2)."""
         s = self.s
         if (s.view_change_hold_s <= 0.0 or not best.continuing or self.last_matched_s is None
                 or time_s - self.last_matched_s > s.view_change_hold_s or not self.target_unbroken
                 or best.position_xy is None or best.box is None or not self.target_apart
-                or any(best.z.get(cue, 0.0) > s.view_change_max_z for cue in VIEW_INDEPENDENT_CUES)
                 or 'torso_colour' not in best.z
+                or any(best.z.get(cue, 0.0) > s.view_change_max_z for cue in VIEW_INDEPENDENT_CUES)
                 or any(z >= self.stats.z_max for z in best.z.values())
                 or len(eligible) != 1 or merged
                 or (self.merge_s is not None and time_s - self.merge_s <= s.track_keep_s)):
@@ -815,7 +834,7 @@ class AppearanceSelector:
         if gates:
             if c.position_xy is None:
                 if not continuing:
-                    c.why = 'no position to check against the gates'
+                    c.why = NO_POSITION_FOR_THE_GATES
                     return
             elif not any(math.dist(c.position_xy, g) <= r for g, r in gates):
                 c.why = 'outside the expected position'

@@ -123,6 +123,7 @@ class TargetIdentifierParams:
     reid_confirm_frames: int = parameter(3, '-', Bounds(1, 25))
     lookalike_memory_s: float = parameter(60.0, 's', NON_NEGATIVE)
     max_person_width_m: float = parameter(0.8, 'm', POSITIVE)
+    unlocated_when_nobody_alike: bool = parameter(True, '-')
     view_change_hold_s: float = parameter(1.0, 's', Bounds(0.0, 5.0))
     view_change_max_z: float = parameter(2.0, '-', NON_NEGATIVE)
     position_method: str = parameter('median', '-', OneOf(('median', 'pcl')))
@@ -226,6 +227,7 @@ def appearance_selector_from_params(p):
         occlusion_iou=p.occlusion_iou, merge_cover_fraction=p.merge_cover_fraction,
         reid_confirm_frames=p.reid_confirm_frames, lookalike_memory_s=p.lookalike_memory_s,
         max_person_width_m=p.max_person_width_m,
+        unlocated_when_nobody_alike=p.unlocated_when_nobody_alike,
         view_change_hold_s=p.view_change_hold_s, view_change_max_z=p.view_change_max_z,
         second_look_z=p.second_look_z, second_look_confirm_s=p.second_look_confirm_s)
     return AppearanceSelector(model, stats, combiner, settings)
