@@ -598,3 +598,19 @@ def test_the_turning_targets_own_new_view_is_kept_while_nobody_else_can_be_the_t
         assert len(turning) == 15 and all(any(f.is_target) for f in turning)
         assert sum(1 for f in turning if f.chosen >= 0 and f.is_target[f.chosen]) == expected
     assert runs_not_chosen([f for f in frames if f.time_s < 15.3]) < LOST_TIMEOUT_S
+
+
+def test_a_stale_map_track_does_not_outweigh_the_narrow_gate_the_target_is_in():
+    """identity_lookalike_junction seed 15 ep 15 (natural walkers, paper/cv_map; recorded on session 19's tree with the
+    view-change hold, eae766e, kept to 23.0 s: 1637 wrong-target frames, 2 false recoveries in the closed loop). The
+    target lost at corner 1 (14.8 s), at 21.24 s it is 9.3 m up the north corridor, 0.6 m from the LPP (gate 1.5 m),
+    and the look-alike walks north 1.5 m ahead of the robot in the LOP's 11 m gate: ambiguous (P 0.89 and 0.83). The
+    one farther from where the target is expected was remembered as the other person, and "where the target is
+    expected" was its map track's prediction, 6.4 s unseen: (13.6, 2.2), 1.0 m from the look-alike. The target was
+    then "another person seen with the target" and the look-alike re-identified at 21.36 s. Fixed: a narrow gate
+    holding one of the two says where the target is expected before a stale map track does."""
+    recorded = load('lookalike_junction_seed15_ep15_natural.json.gz')
+    frames = replay(recorded)
+    assert judged_wrong(recorded, frames) == []                       # eae766e: from 21.36 s on
+    assert [round(f.time_s, 2) for f in frames if f.time_s > 21.0 and f.chosen >= 0][:1] == [21.56]
+    assert all(f.is_target[f.chosen] for f in frames if f.chosen >= 0)

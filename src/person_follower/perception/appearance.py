@@ -569,6 +569,7 @@ class AppearanceSelector:
         self._time_s = None               # the frame being scored
         self._last_candidate_s = {}       # tracker id -> the last frame before this one it was a candidate on
         self._frame = ()                  # its candidates
+        self._gates = []                  # and its position gates, (centre, radius)
         self.alike = {}                   # tracker id -> last time a person other than the target looked like it
         self.alike_boxes = {}             # tracker id -> (box, time) of that sighting (or a box they may hide in)
         self.ambiguous = False
@@ -648,7 +649,7 @@ class AppearanceSelector:
         # The track's continuity counts any sighting, with a position or without (depth unusable).
         unchosen_s = math.inf if self.last_chosen_s is None else time_s - self.last_chosen_s
         continuing_id = self.target_id if unchosen_s <= self.s.track_keep_s else None
-        self._time_s, self._frame = time_s, candidates
+        self._time_s, self._frame, self._gates = time_s, candidates, gates
         for c in candidates:
             self._score(c, time_s, gates, own_gate, radius, continuing_id)
             c.alike_probability = self._alike_probability(c)
@@ -1092,11 +1093,23 @@ class AppearanceSelector:
         """Two people alike to the model: the one farther from where the target is expected is remembered as
         a person seen with the target (its later sightings are better explained by it), and its track id,
         if it was the target's, is no longer the target's continuing track: the tracker hands ids over
-        between people walking side by side."""
+        between people walking side by side.
+
+        Where the target is expected: inside a narrow gate (radius at most ``max_gate_radius_m``: the own gate round
+        its map track, the controller's LPP) when only one of the two is, else near the map track's prediction. The
+        gate first: a map track unseen for long is where the target was, not where it is (identity_lookalike_junction
+        seed 15 ep 15, session 19: the target 6.4 s unseen, its track's prediction (13.6, 2.2) 1.0 m from the
+        look-alike walking north behind it and 7.2 m from the target at (13.7, 9.3), which was 0.6 m from the LPP;
+        the target remembered as the other, refused as "another person seen with the target", and the look-alike
+        re-identified at 21.36 s and followed for 65 s)."""
         if self.target_track is None or a.position_xy is None or b.position_xy is None:
             return
-        expected = self.expected_position(time_s)
-        farther = max((a, b), key=lambda c: math.dist(c.position_xy, expected))
+        in_narrow = [c for c in (a, b) if self._in_a_narrow_gate(c, self._gates)]
+        if len(in_narrow) == 1:
+            farther = b if in_narrow[0] is a else a
+        else:
+            expected = self.expected_position(time_s)
+            farther = max((a, b), key=lambda c: math.dist(c.position_xy, expected))
         # A guess (either may be the target): not followed once the target is no longer chosen.
         self._remember_other(farther, time_s, followed=False)
         if farther.track_id == self.target_id:
