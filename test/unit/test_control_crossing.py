@@ -98,6 +98,48 @@ def test_scan_movers_find_a_walking_blob_and_not_the_wall():
     assert abs(m.x_m - 1.5) < 1e-6
 
 
+def _body(y_from, width=0.3, x=1.5, n=4):
+    """A body's scan returns 1.5 m ahead (robot at the origin facing +x): n points along y, in beam order."""
+    return np.column_stack((np.full(n, x), np.linspace(y_from, y_from + width, n)))
+
+
+def test_a_walker_merging_with_someone_standing_coasts_then_is_forgotten():
+    # fresh15_alcove_wait (belief/belief, seed 16, episode 0): the target walking out of the alcove
+    # passed a bystander standing 0.3 m from the robot; within gap_m of them it made one blob with
+    # them, too wide for a person, and vanished from the prediction (navigation's pause ended).
+    # Here a walker (0.3 m wide) walks +y at 1 m/s (10 Hz scans) towards someone standing at
+    # y = 0 .. 0.45.
+    movers = ScanMovers(coast_s=0.5)
+    standing = _body(0.0, width=0.45, n=6)
+    for k in range(6):                     # walker at y = -1.0 .. -0.5 (0.2 m or more from them)
+        movers.update(0.1 * k, (0.0, 0.0, 0.0), np.vstack((_body(-1.0 + 0.1 * k), standing)))
+    (walker,) = movers.current()
+    assert abs(walker.vy_mps - 1.0) < 1e-6 and abs(walker.y_m + 0.35) < 1e-6
+    # At 0.6 s the walker's returns end 0.1 m from theirs: one blob 0.85 m wide, no candidate.
+    merged = np.vstack((_body(-0.4), standing))
+    assert movers.candidates(merged, np.ones(len(merged), dtype=bool)) == []
+    movers.update(0.6, (0.0, 0.0, 0.0), merged)
+    # The walker is carried on at its velocity for coast_s after its last sighting (0.5 s) ...
+    (walker,) = movers.current()
+    assert abs(walker.y_m + 0.25) < 1e-6 and abs(walker.vy_mps - 1.0) < 1e-6
+    movers.update(1.0, (0.0, 0.0, 0.0), standing)      # 0.5 s unseen: still carried on
+    (walker,) = movers.current()
+    assert abs(walker.y_m - 0.15) < 1e-6
+    # ... and forgotten once unseen longer (the robot does not yield to a ghost).
+    movers.update(1.1, (0.0, 0.0, 0.0), standing)
+    assert movers.current() == []
+
+
+def test_a_coasting_walker_found_again_is_the_same_mover():
+    movers = ScanMovers(coast_s=0.5)
+    for k in range(5):                                           # walking +y at 1 m/s
+        movers.update(0.1 * k, (0.0, 0.0, 0.0), _body(-1.0 + 0.1 * k, x=2.0))
+    movers.update(0.5, (0.0, 0.0, 0.0), np.zeros((0, 2)))        # one scan without it (hidden)
+    movers.update(0.6, (0.0, 0.0, 0.0), _body(-0.4, x=2.0))      # where it walked to
+    (walker,) = movers.current()                                 # a mover at once, not 3 scans anew
+    assert abs(walker.y_m + 0.25) < 1e-6 and abs(walker.vy_mps - 1.0) < 1e-6
+
+
 def _drive(controller, t, people=(), target=None, v=0.0):
     """One update at t: the robot at the origin facing +x (measured speed v), people by track."""
     from person_follower.control import NavFeedback, PeopleFrame, Prediction, RobotPose, Scan
@@ -302,7 +344,7 @@ def test_a_walker_along_a_wall_is_a_scan_mover_once_the_map_explains_the_wall():
     from person_follower.control import ControllerConfig, FollowerController, RobotPose
     data = np.zeros((60, 60), dtype=np.int8)          # 6 x 6 m of 0.1 m cells; the wall: row 30 (y 3.0-3.1)
     data[30, :] = 100
-    found = {}
+    found, last_seen_s = {}, {}
     for with_map in (False, True):
         controller = FollowerController(ControllerConfig())
         if with_map:
@@ -312,6 +354,11 @@ def test_a_walker_along_a_wall_is_a_scan_mover_once_the_map_explains_the_wall():
             t = 0.1 * k
             people = controller._people_around(t, RobotPose(t, 1.0, 1.0, 0.0), _wall_and_walker_scan(t, 4.0 - 0.1 * k))
         found[with_map] = people
-    assert len(found[False]) == 0
+        last_seen_s[with_map] = [b['seen_s'] for b in controller.scan_movers.blobs]
+    # Without the map, this last scan (0.5 s) has the walker and the wall in one blob: the walker is
+    # not in it, and what is reported is the mover of the scans before (apart from the wall there),
+    # carried on since 0.4 s (ScanMovers.coast_s); where they stay one blob, it would be lost.
+    assert len(found[False]) == 1 and last_seen_s[False] == [0.4]
+    assert last_seen_s[True] == [0.5]
     (x, y, vx, vy, _), = found[True]
     assert abs(x - (3.5 - 1.0)) < 0.15 and abs(y - 1.75) < 0.15 and abs(vx + 1.0) < 0.2 and abs(vy) < 0.2

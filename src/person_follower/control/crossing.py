@@ -83,14 +83,25 @@ class ScanMovers:
     `min_points` to ... returns no wider than `max_width_m` is a candidate; it is matched to the
     nearest candidate of the previous scan within `max_step_m`, and its velocity smoothed; one
     that moved at `min_speed_mps` or more over `min_updates` scans is reported.
+
+    A reported mover whose blob is not found in a scan coasts: it is kept, moved on at its
+    velocity, for up to `coast_s` (s) after its last sighting, and a blob found near where it
+    coasted to continues it. A walker passing within `gap_m` of someone standing (or of a
+    pillar the map lacks) makes one blob with them, too wide for a person; without coasting the
+    walker vanished from the prediction at that very moment (fresh15_alcove_wait, belief/belief
+    seed 16 episode 0: a target walking out of the alcove past a bystander 0.3 m from the robot
+    merged with them for 0.4 s, navigation's pause for it ended, and the robot crept on at
+    0.135 m/s while the target passed 0.199 m away). PersonTracks keeps a camera track as long
+    (its max_age_s, 0.6 s).
     """
 
     def __init__(self, gap_m=0.15, min_points=3, max_width_m=0.8, max_step_m=0.35, min_speed_mps=0.3,
-                 min_updates=3, smoothing=0.5, radius_m=0.25, max_range_m=5.0):
+                 min_updates=3, smoothing=0.5, radius_m=0.25, max_range_m=5.0, coast_s=0.5):
         self.gap_m, self.min_points, self.max_width_m = gap_m, min_points, max_width_m
         self.max_step_m, self.min_speed_mps, self.min_updates = max_step_m, min_speed_mps, min_updates
         self.smoothing, self.radius_m, self.max_range_m = smoothing, radius_m, max_range_m
-        self.blobs: List[dict] = []          # {xy, v, updates, stamp}
+        self.coast_s = coast_s
+        self.blobs: List[dict] = []          # {xy, v, updates, seen_s: the stamp of its last sighting}
         self.last_stamp_s: Optional[float] = None
 
     def candidates(self, points_map: np.ndarray, ranges_ok: np.ndarray) -> List[np.ndarray]:
@@ -133,20 +144,28 @@ class ScanMovers:
                 if i not in taken and d <= best_d:
                     best, best_d = i, d
             if best is None or not dt or dt <= 0:
-                blobs.append({'xy': centre, 'v': np.zeros(2), 'updates': 0})
+                blobs.append({'xy': centre, 'v': np.zeros(2), 'updates': 0, 'seen_s': stamp_s})
                 continue
             taken.add(best)
             old = self.blobs[best]
             v = (centre - old['xy']) / dt
             v = self.smoothing * old['v'] + (1.0 - self.smoothing) * v if old['updates'] else v
-            blobs.append({'xy': centre, 'v': v, 'updates': old['updates'] + 1})
+            blobs.append({'xy': centre, 'v': v, 'updates': old['updates'] + 1, 'seen_s': stamp_s})
+        if dt and dt > 0:
+            for i, old in enumerate(self.blobs):
+                if i not in taken and self._reported(old) and stamp_s - old['seen_s'] <= self.coast_s:
+                    blobs.append({'xy': old['xy'] + old['v'] * dt, 'v': old['v'], 'updates': old['updates'],
+                                  'seen_s': old['seen_s']})
         self.blobs, self.last_stamp_s = blobs, stamp_s
+
+    def _reported(self, blob: dict) -> bool:
+        """A mover: tracked over min_updates scans, moving at min_speed_mps or more."""
+        return blob['updates'] >= self.min_updates and float(np.linalg.norm(blob['v'])) >= self.min_speed_mps
 
     def current(self) -> List[MovingPerson]:
         return [MovingPerson(float(b['xy'][0]), float(b['xy'][1]), float(b['v'][0]), float(b['v'][1]),
                              self.radius_m, 'scan')
-                for b in self.blobs
-                if b['updates'] >= self.min_updates and float(np.linalg.norm(b['v'])) >= self.min_speed_mps]
+                for b in self.blobs if self._reported(b)]
 
 
 def to_robot_frame(people: Sequence[MovingPerson], pose_xy_yaw: Tuple[float, float, float]) -> np.ndarray:
