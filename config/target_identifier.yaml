@@ -91,7 +91,7 @@ lookalike_memory_s: 60.0          # s, >= 0: after a loss, while the target's le
 max_person_width_m: 0.8           # m, > 0: a box wider than this at the person's surface depth may hold two people (the SSD merges people side by side): not the target, nothing learned (the widest sprite: 0.73 m)
 unlocated_when_nobody_alike: true # -, {true, false}: after a loss, a person without a map position (beyond the depth's range, no valid depth) is judged by its look though gates are active, while nobody but the target looked like it (none remembered, none in the frame); false: refused by the gates (before session 19)
 view_change_hold_s: 1.0           # s, [0, 5]: the target's continuing track, too unlike its model to keep (a turn shows another side), stays the target this long after its look last chose it while nobody else can be (seen on every frame since, within the continuity reach, apart from everyone, the only eligible person); nothing is learned from it; 0: off (before session 19)
-view_change_max_z: 2.0            # -, >= 0: ... and while the cues a turn does not change stay this typical (z of the shirt's colour, the height, the feet's height above the floor)
+view_change_max_z: 2.0            # -, >= 0: the view-change hold lasts only while the cues a turn does not change stay within this many standard deviations of the model (z of the shirt's colour, the height, the feet's height above the floor)
 # Depth -> position.
 position_method: median           # -, {median, pcl}: per-axis median of the ROI points, or pcl voxel + outlier filter
 min_depth_m: 0.3                  # m, > 0: nearer depth pixels are ignored
