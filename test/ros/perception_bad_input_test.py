@@ -190,10 +190,12 @@ class PerceptionBadInputTest(unittest.TestCase):
         empty = Image(encoding='bgr8', height=0, width=0, step=0, data=b'')
         self.assertIsNone(self.output_for(self.send(image=empty)), 'empty image not skipped')
 
-        no_depth = self.output_for(self.send(depth=np.full((480, 640), np.nan, np.float32)))
-        self.assertIsNotNone(no_depth, 'a frame without valid depth must still list the people')
-        self.assertEqual(len(no_depth.people), 2)
-        self.assertFalse(any(p.has_position for p in no_depth.people))
+        # A depth image with no pixel in range (all NaN here) is malformed like the frames above: it is
+        # refused on arrival and never paired, so its colour frame makes no people frame (since session
+        # 19; before, such a frame listed the people without positions, and a burst of them made frames
+        # without the target, which issue 14 item 6 forbids).
+        self.assertIsNone(self.output_for(self.send(depth=np.full((480, 640), np.nan, np.float32))),
+                          'a depth image without one valid pixel not skipped')
 
         millimetres = self.output_for(self.send(depth_encoding='16UC1'))
         self.assertIsNotNone(millimetres, 'no output for 16UC1 depth')
