@@ -96,6 +96,57 @@ def test_a_person_that_vanishes_is_dropped_not_extrapolated(frames):
     assert flow.carry(flat, t1) == []
 
 
+def late_detection(frames, key, arrives):
+    """The boxes of a detection of frame ``key`` that finishes as frame ``arrives`` comes in, while the flow
+    had been carrying an earlier detection (here: of nobody) into every frame between; carried into
+    ``arrives``."""
+    flow = BoxFlow()
+    flow.start(frames[key - 1][1], frames[key - 1][0], [])
+    for t, grey, _ in frames[key:arrives]:
+        flow.carry(grey, t)
+    t0, grey0, box0 = frames[key]
+    flow.start(grey0, t0, [detection(box0)])
+    t1, grey1, _ = frames[arrives]
+    return flow.carry(grey1, t1)
+
+
+def test_a_late_detection_catches_up_through_the_frames_since_its_own(frames):
+    """A detection 0.3 s (9 frames) late lands on the person, carried frame by frame through the frames
+    since its own. Carried in one step over the whole latency (before session 20), 4 of these 5 were lost
+    and the fifth came out at IoU 0.64; now IoU 0.65-0.92, mean 0.76 (a box left behind: 0.11-0.18)."""
+    ious = []
+    for key in (2, 5, 8, 11, 14):
+        carried = late_detection(frames, key, key + 9)
+        assert len(carried) == 1, key
+        ious.append(iou(carried[0].as_array(), frames[key + 9][2]))
+    assert min(ious) > 0.6 and np.mean(ious) > 0.7, ious
+
+
+def test_a_carried_box_keeps_the_detection_size(frames):
+    """The person crosses at a constant distance: carried over 12 frames (0.4 s) the box keeps the detected
+    height (up to the image edge's clipping) and stays on them. Scaled by its points' vertical spread
+    (before session 20) it shrank to 239 of 284 px and fell to IoU 0.68."""
+    flow = BoxFlow()
+    t0, grey0, box0 = frames[2]
+    flow.start(grey0, t0, [detection(box0)])
+    detected = detection(box0)
+    for t, grey, box in frames[3:15]:
+        carried = flow.carry(grey, t)
+        assert len(carried) == 1
+        assert abs(carried[0].height_px - detected.height_px) <= 2, (t, carried[0], detected)
+        assert carried[0].width_px == detected.width_px
+        assert iou(carried[0].as_array(), box) > 0.75, (t, carried[0], box)
+
+
+def test_catch_up_keeps_only_the_frames_a_detection_could_still_use(frames):
+    flow = BoxFlow(max_carry_s=0.1)
+    flow.start(frames[0][1], frames[0][0], [])
+    for t, grey, _ in frames[1:10]:
+        flow.carry(grey, t)
+    kept_s = [t for t, _ in flow.recent]
+    assert kept_s == [t for t, _, _ in frames[1:10] if t >= frames[9][0] - 0.1]
+
+
 def test_boxes_older_than_max_carry_are_dropped(frames):
     flow = BoxFlow(max_carry_s=0.1)
     t0, grey0, box0 = frames[5]

@@ -7,8 +7,9 @@ them. ``BoxFlow`` moves each box from the frame it was detected in to a newer fr
 image motion inside it: Shi-Tomasi corners inside the box (its inner part, where the person
 is, not the background round them), pyramidal Lucas-Kanade flow to the new frame, a
 forward-backward check that keeps only the points that track back to where they started,
-and the box moved with the points' median and scaled about it by the median change of their
-vertical spread; fresh corners in the moved box carry it on to the next frame. A box whose
+and the box moved with the points' median, its size the detection's; fresh corners in the moved
+box carry it on to the next frame. A detection that arrives late is carried frame by frame
+through the frames since its own (catch-up), not in one step over its latency. A box whose
 points do not track (too few survive: the person went behind a wall, the image blurred) is
 dropped, never extrapolated; boxes older than ``max_carry_s`` (the detector
 stalled) are dropped too. So the flow never keeps a person alive that the detector did not
@@ -19,6 +20,7 @@ in view"), so the people input ages instead.
 Images in are single-channel uint8 (grey); boxes are ``Detection`` (inclusive integer pixel
 corners), track ids and confidences are kept.
 """
+import collections
 from dataclasses import replace
 
 import cv2
@@ -51,27 +53,52 @@ class BoxFlow:
         self.previous = None       # the grey frame the points are in
         self.previous_s = None
         self.key_s = None          # time of the frame the boxes were detected in
+        self.recent = collections.deque()   # [(time_s, grey)] carried into, the last max_carry_s: for catch-up
 
     def start(self, grey, time_s, detections):
-        """New detections of the frame ``grey`` taken at ``time_s``: they replace every carried box."""
+        """New detections of the frame ``grey`` taken at ``time_s``: they replace every carried box, and are
+        carried at once through the frames the flow was carried into since ``time_s`` (catch-up).
+
+        The detector's boxes arrive a detection's latency after their frame (0.1-0.45 s, more under load)
+        while the flow went on carrying the previous detection into newer frames. Carried from their frame
+        to the newest in one step, Lucas-Kanade had that whole latency's motion to find at once (a walker
+        4 m ahead crosses 30-60 px in 0.3 s while the gait changes the outline): the boxes came out lagging
+        or were lost (docs/simulation.md, "Session 20"). Frame by frame, each step is one frame period's
+        motion, as between detections."""
         self.previous, self.previous_s, self.key_s = grey, float(time_s), float(time_s)
         self.boxes = []
         for det in detections:
             points = self._corners(grey, det)
             if points is not None:
                 self.boxes.append((det, points))
+        for seen_s, seen in list(self.recent):
+            if seen_s > self.previous_s:
+                self._step(seen, seen_s)
 
     def carry(self, grey, time_s):
         """The boxes moved into the newer frame ``grey`` taken at ``time_s`` (the ones that tracked)."""
         if self.previous is None or time_s < self.previous_s:
             return []
-        if time_s == self.previous_s:       # the key frame itself
-            return [det for det, _ in self.boxes]
-        if time_s - self.key_s > self.max_carry_s or grey.shape != self.previous.shape:
-            self.boxes = []
+        if time_s > self.previous_s:        # (time_s == previous_s: the key frame, or caught up to it)
+            self._step(grey, time_s)
+            self._remember(grey, time_s)
+        return [det for det, _ in self.boxes]
+
+    def _remember(self, grey, time_s):
+        """Keep the frame for a later detection's catch-up, as long as one could still use it: a detection
+        of a frame older than ``max_carry_s`` is never published (DetectionSteps.flow_due)."""
+        self.recent.append((float(time_s), grey))
+        while self.recent and self.recent[0][0] < time_s - self.max_carry_s:
+            self.recent.popleft()
+
+    def _step(self, grey, time_s):
+        """The boxes moved from the previous frame into ``grey`` (taken at ``time_s``, newer); all dropped when
+        their detection is more than ``max_carry_s`` older (the detector stalled)."""
+        stale = time_s - self.key_s > self.max_carry_s or grey.shape != self.previous.shape
+        boxes = [] if stale else self.boxes
         carried = []
-        if self.boxes:
-            starts = np.concatenate([points for _, points in self.boxes])
+        if boxes:
+            starts = np.concatenate([points for _, points in boxes])
             ends, ok, _ = cv2.calcOpticalFlowPyrLK(self.previous, grey, starts, None, winSize=self.window,
                                                    maxLevel=self.pyramid_levels, criteria=_LK_CRITERIA)
             back, ok_back, _ = cv2.calcOpticalFlowPyrLK(grey, self.previous, ends, None, winSize=self.window,
@@ -79,7 +106,7 @@ class BoxFlow:
             error = np.linalg.norm((back - starts).reshape(-1, 2), axis=1)
             good = (ok.ravel() == 1) & (ok_back.ravel() == 1) & (error < self.forward_backward_px)
             first = 0
-            for det, points in self.boxes:
+            for det, points in boxes:
                 n = len(points)
                 keep = good[first:first + n]
                 moved = self._moved(det, points[keep].reshape(-1, 2),
@@ -90,7 +117,6 @@ class BoxFlow:
                     carried.append((moved, points))
         self.boxes = carried
         self.previous, self.previous_s = grey, float(time_s)
-        return [det for det, _ in carried]
 
     def _corners(self, grey, det):
         """Corners in the inner part of the box, in full-image pixels (None: too few to track)."""
@@ -108,23 +134,19 @@ class BoxFlow:
         return (points.reshape(-1, 1, 2) + np.array([u0, v0], dtype=np.float32)).astype(np.float32)
 
     def _moved(self, det, starts, ends, shape):
-        """The box moved by the points' median motion and scaled about them by the median change of their
-        vertical spread; None when too few points tracked or the box left the image."""
+        """The box moved by the points' median motion, its size the detection's; None when too few points
+        tracked or the box left the image.
+
+        The size is not re-estimated from the points: their spread changed with the gait and with which
+        points survived the forward-backward check, not with the distance. On ssd_walkers (session 19,
+        lockstep, 0.3 s latency) the carried boxes of people whose true height changed by at most 4 % had
+        grown 1.2-1.34 times or shrunk to 0.53; a person's image height changes by 1-4 % over 0.3 s for
+        a walker 3-6 m away, and the next detection sets the size again."""
         if len(starts) < self.min_points:
             return None
-        # The scale from the points' vertical spread: a person's height in the image changes with the
-        # distance only, the width also with the gait (arms and legs swing).
-        spread_before = np.abs(starts[:, 1] - np.median(starts[:, 1]))
-        spread_after = np.abs(ends[:, 1] - np.median(ends[:, 1]))
-        usable = spread_before > 2.0
-        scale = float(np.median(spread_after[usable] / spread_before[usable])) if usable.sum() >= 3 else 1.0
-        scale = min(1.25, max(0.8, scale))     # a few frames apart a person does not grow or shrink more
-        # Scaled about the points (a box cut by the image edge is not centred on the person).
-        before = np.median(starts, axis=0)
-        after = before + np.median(ends - starts, axis=0)
-        corners = np.array([[det.u_min, det.v_min], [det.u_max, det.v_max]], dtype=float)
-        (u0, v0), (u1, v1) = after + scale * (corners - before)
-        box = clip_box(u0, v0, u1, v1, shape[1], shape[0])
+        shift_u, shift_v = np.median(ends - starts, axis=0)
+        box = clip_box(det.u_min + shift_u, det.v_min + shift_v, det.u_max + shift_u, det.v_max + shift_v,
+                       shape[1], shape[0])
         if box is None:
             return None
         return replace(det, u_min=box[0], v_min=box[1], u_max=box[2], v_max=box[3])
