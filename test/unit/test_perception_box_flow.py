@@ -138,6 +138,23 @@ def test_a_carried_box_keeps_the_detection_size(frames):
         assert iou(carried[0].as_array(), box) > 0.75, (t, carried[0], box)
 
 
+def test_a_late_detection_catches_up_through_frames_that_were_not_published(frames):
+    """While the detector lags by more than max_carry_s nothing is carried between detections (the flow
+    publishes nothing in a stall): the frames that came in are remembered all the same, and the next
+    detection is carried through them, not in one jump (13 frames here, 0.43 s)."""
+    flow = BoxFlow()
+    t0, grey0, box0 = frames[3]
+    for t, grey, _ in frames[4:16]:
+        flow.remember(grey, t)
+    flow.start(grey0, t0, [detection(box0)])
+    carried = flow.carry(frames[16][1], frames[16][0])
+    assert len(carried) == 1
+    assert iou(carried[0].as_array(), frames[16][2]) > 0.6
+    assert iou(box0, frames[16][2]) < 0.2        # the person did move: a box left behind would be off
+    flow.remember(frames[10][1], frames[10][0])  # not newer than the newest kept: ignored
+    assert [t for t, _ in flow.recent][-1] == frames[16][0]
+
+
 def test_catch_up_keeps_only_the_frames_a_detection_could_still_use(frames):
     flow = BoxFlow(max_carry_s=0.1)
     flow.start(frames[0][1], frames[0][0], [])

@@ -53,11 +53,11 @@ class BoxFlow:
         self.previous = None       # the grey frame the points are in
         self.previous_s = None
         self.key_s = None          # time of the frame the boxes were detected in
-        self.recent = collections.deque()   # [(time_s, grey)] carried into, the last max_carry_s: for catch-up
+        self.recent = collections.deque()   # [(time_s, grey)] of the last max_carry_s, oldest first: for catch-up
 
     def start(self, grey, time_s, detections):
         """New detections of the frame ``grey`` taken at ``time_s``: they replace every carried box, and are
-        carried at once through the frames the flow was carried into since ``time_s`` (catch-up).
+        carried at once through the frames that came in since ``time_s`` (``remember``, ``carry``: catch-up).
 
         The detector's boxes arrive a detection's latency after their frame (0.1-0.45 s, more under load)
         while the flow went on carrying the previous detection into newer frames. Carried from their frame
@@ -81,12 +81,16 @@ class BoxFlow:
             return []
         if time_s > self.previous_s:        # (time_s == previous_s: the key frame, or caught up to it)
             self._step(grey, time_s)
-            self._remember(grey, time_s)
+            self.remember(grey, time_s)
         return [det for det, _ in self.boxes]
 
-    def _remember(self, grey, time_s):
-        """Keep the frame for a later detection's catch-up, as long as one could still use it: a detection
-        of a frame older than ``max_carry_s`` is never published (DetectionSteps.flow_due)."""
+    def remember(self, grey, time_s):
+        """A frame that came in (carried into or not: while the detector lags more than ``max_carry_s``
+        nothing is carried between detections, and the next one still needs the frames), kept for a later
+        detection's catch-up as long as one could use it: a detection of a frame older than ``max_carry_s``
+        is never published (DetectionSteps.flow_due). A frame not newer than the newest kept is ignored."""
+        if self.recent and time_s <= self.recent[-1][0]:
+            return
         self.recent.append((float(time_s), grey))
         while self.recent and self.recent[0][0] < time_s - self.max_carry_s:
             self.recent.popleft()
@@ -268,6 +272,10 @@ class DetectionSteps:
         tall = self.near_height_fraction * image_height_px
         return any(box[3] - box[1] + 1 >= tall for box in self.tracker.live_boxes(time_s))
 
+    def remember(self, grey, time_s):
+        """Every grey frame that comes in, published or not: a late detection is carried through them."""
+        self.box_flow.remember(grey, time_s)
+
     def start_flow(self, grey, time_s, detections):
         """A finished detection of the grey frame taken at ``time_s``: the flow carries these boxes now."""
         self.box_flow.start(grey, time_s, detections)
@@ -341,6 +349,8 @@ class NewestFrameDetection:
         new_detection = False
         steps = self.steps
         grey = cv2.cvtColor(image, cv2.COLOR_BGR2GRAY) if steps.flows else None
+        if steps.flows:
+            steps.remember(grey, time_s)
         if self.pending is not None and time_s >= self.pending[4] - 1e-9:
             new_detection = self._ready(self.pending, out)
             self.pending = None
