@@ -2,10 +2,10 @@
 # flow was tuned on test/ros/scenarios/ssd_walkers.yaml and before its first episode: a standing robot
 # in the lab, people walking diagonally, across at about 3.4 and 5.6 m, away from it and back, faster than
 # ssd_walkers' and in other clothes. Measured in lockstep at fixed detector latencies (docs/simulation.md,
-# "Session 20"); not a follow scenario (no target).
+# "Session 20"); not a follow scenario (no target), so kept beside ssd_walkers, not in scenarios/.
 name: fresh20_sim_walkers
 description: Walkers at 1-6 m in front of a standing robot, for the published boxes' recall under detector latency
-map: ../maps/lab_corridor.yaml
+map: ../../../maps/lab_corridor.yaml
 duration_s: 60.0
 robot:
   start: [-2.2, 0.6, 0.0]
