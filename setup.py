@@ -10,6 +10,7 @@ setup(**generate_distutils_setup(
         'person_follower.control',
         'person_follower.simulation',
         'person_follower.evaluation',
+        'person_follower.diagnostics',
     ],
     package_dir={'': 'src'},
 ))

@@ -19,11 +19,15 @@ With --detector ssd the stack detects with the SSD on the rendered frames instea
 world's ground-truth boxes (the default): the load phase then measures the vision pipeline that
 `make demo` runs; each phase's entry names its detector, and the people's arrival gaps (p50/p95/max)
 are recorded with the load phase's stops.
+With --stall-sampler FILE the detector runs the stall sampler (src/person_follower/diagnostics/
+stall_sampler.py) and appends its records to FILE; each load entry then also gives the detector's
+published stamp gaps, the sampler's stalls by cause and, for each gap over 0.3 s, what every
+thread of the detector did in it (a measurement of what stalls; the sampler's own cost is in it).
 The machine's load average is recorded with every phase: figures from a loaded machine are
 provisional. Times are the stack's clock (sim time at 1x).
 
     bench/bench_safety.py [--trials 20] [--phases inputs,kills,localizer,load] [--load-minutes 5]
-                          [--detector ssd] [--out FILE]
+                          [--detector ssd] [--stall-sampler FILE] [--out FILE]
 
 A run of some phases replaces only their figures in --out (each phase records its trials per
 fault, wall time and when it finished); the other phases' stay as an earlier run left them.
@@ -129,7 +133,28 @@ def busy_priority():
     os.setpriority(os.PRIO_PROCESS, 0, 0)
 
 
-def watchdog_stops(rig, minutes, log, busy):
+def stamp_gaps(stamps):
+    """p50 / p95 / max and the count over 0.3 s of the gaps between consecutive stamps (s)."""
+    gaps = np.diff(sorted(stamps)) if len(stamps) > 1 else np.zeros(0)
+    if not len(gaps):
+        return None
+    return {'n': int(len(gaps)), 'p50': round(float(np.percentile(gaps, 50)), 3),
+            'p95': round(float(np.percentile(gaps, 95)), 3), 'max': round(float(gaps.max()), 3),
+            'over_0.3_s': int((gaps > 0.3).sum())}
+
+
+def sampler_findings(path, entry, detection_stamps):
+    """The stall sampler's records in the entry's sim-time window: stalls by cause, and what the
+    detector's threads did in each of its (at most 20) longest published stamp gaps over 0.3 s."""
+    from person_follower.diagnostics.stall_sampler import explain_gaps, read_records, stall_summary
+    records = read_records(path)
+    stamps = sorted(detection_stamps)
+    gaps = sorted(((a, b) for a, b in zip(stamps, stamps[1:]) if b - a > 0.3), key=lambda g: g[0] - g[1])[:20]
+    return {'summary': stall_summary(records, entry['start_s'], entry['end_s']),
+            'detection_gaps_over_0.3_s': explain_gaps(records, sorted(gaps))}
+
+
+def watchdog_stops(rig, minutes, log, busy, sampler_path=''):
     """Follow for `minutes` of sim time with `busy` busy processes; count watchdog stops."""
     # At nice 0, as the stack: spawned from this observer (nice -5, FaultRig) they would inherit its
     # raised priority and take three times the stack's share of the cores.
@@ -153,7 +178,9 @@ def watchdog_stops(rig, minutes, log, busy):
         # The people's arrivals at the observer (stamp + how late it came), in the minutes followed.
         arrivals = sorted(t + late for t, late in rig.latency['people'].between(start_s, end_s))
         gaps = np.diff(arrivals) if len(arrivals) > 1 else np.zeros(0)
+        detection_stamps = [t for t, _late in rig.latency['detections'].between(start_s, end_s)]
         entry = {'busy_processes': busy, 'busy_nice': 0, 'sim_minutes': round((end_s - start_s) / 60.0, 2),
+                 'start_s': round(start_s, 3), 'end_s': round(end_s, 3),
                  'wall_minutes': round((time.monotonic() - wall0) / 60.0, 2),
                  'watchdog_stops': len(stops), 'reasons': stops[:20],
                  'mean_speed_mps': round(float(np.mean(moving)), 3) if moving else None,
@@ -161,7 +188,11 @@ def watchdog_stops(rig, minutes, log, busy):
                                    'p95': round(float(np.percentile(gaps, 95)), 3),
                                    'max': round(float(gaps.max()), 3),
                                    'over_0.3_s': int((gaps > 0.3).sum())} if len(gaps) else None,
+                 'detection_stamp_gaps_s': stamp_gaps(detection_stamps),
                  'loadavg_before': load_before, 'loadavg_after': loadavg()}
+        if sampler_path:
+            time.sleep(1.5)         # the sampler flushes its file once a second
+            entry['stall_sampler'] = sampler_findings(sampler_path, entry, detection_stamps)
         log('load %d busy: %s' % (busy, json.dumps(entry)))
         return entry
     finally:
@@ -190,7 +221,8 @@ def run_phase(phase, args, log):
     import rospy
     from fault_harness import FaultRig
     stack = Stack((['localizer:=true'] if phase == 'localizer' else []) +
-                  (['detector:=%s' % args.detector] if args.detector else []))
+                  (['detector:=%s' % args.detector] if args.detector else []) +
+                  (['stall_sampler:=%s' % os.path.abspath(args.stall_sampler)] if args.stall_sampler else []))
     result = {'faults': {}, 'phase': {}}
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))     # take the stack down with us
     try:
@@ -211,7 +243,8 @@ def run_phase(phase, args, log):
             plan = [('kill -9 localizer', lambda pids: rig.kill('/localizer', input_name=None, pids=pids))]
             run_faults(rig, plan, args.trials, result['faults'], log)
         elif phase == 'load':
-            result['phase']['followed'] = [watchdog_stops(rig, args.load_minutes, log, busy) for busy in (0, 2)]
+            result['phase']['followed'] = [watchdog_stops(rig, args.load_minutes, log, busy, args.stall_sampler)
+                                           for busy in (0, 2)]
         else:
             raise ValueError('unknown phase %r' % phase)
         result['phase']['loadavg_after'] = loadavg()
@@ -264,6 +297,8 @@ def main():
     parser.add_argument('--load-minutes', type=float, default=5.0)
     parser.add_argument('--detector', default='', choices=['', 'ground_truth', 'ssd'],
                         help="the stack's detector ('': the simulated world's, ground_truth)")
+    parser.add_argument('--stall-sampler', default='',
+                        help="the detector runs the stall sampler, appending its records to this file")
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'safety.json'))
     parser.add_argument('--one-phase', help=argparse.SUPPRESS)     # internal: run one phase, write --out
     args = parser.parse_args()
@@ -286,7 +321,7 @@ def main():
         phase_started = time.monotonic()
         code = subprocess.call([sys.executable, os.path.abspath(__file__), '--one-phase', phase, '--out', part,
                                 '--trials', str(args.trials), '--load-minutes', str(args.load_minutes),
-                                '--detector', args.detector])
+                                '--detector', args.detector, '--stall-sampler', args.stall_sampler])
         if code != 0 or not os.path.exists(part):
             # A failed phase leaves the figures of its last good run in place, and says so.
             entry = dict(out['phases'].get(phase, {}))

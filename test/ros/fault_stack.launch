@@ -25,6 +25,9 @@
   <!-- The appearance model learns the target at INIT from the person centred nearer than this
        ('' the config's, 2 m); the loop's target walks off at 2 s and waits 2.5 m ahead. -->
   <arg name="init_max_distance_m" default=""/>
+  <!-- A file: person_detector runs the stall sampler (config/stall_sampler.yaml) and appends its
+       records there ('' = no sampler; bench_safety.py's option stall-sampler). -->
+  <arg name="stall_sampler" default=""/>
 
   <include file="$(find person_follower)/launch/sim.launch">
     <arg name="scenario" value="$(arg scenario)"/>
@@ -69,6 +72,11 @@
       <arg name="identity_model" value="$(arg identity_model)"/>
       <arg name="init_max_distance_m" value="$(arg init_max_distance_m)"/>
     </include>
+    <group if="$(eval arg('stall_sampler') != '')">
+      <rosparam file="$(find person_follower)/config/stall_sampler.yaml" command="load" ns="person_detector"/>
+      <param name="person_detector/stall_sampler/enabled" value="true"/>
+      <param name="person_detector/stall_sampler/output_path" value="$(arg stall_sampler)"/>
+    </group>
     <include file="$(find person_follower)/launch/prediction.launch">
       <arg name="respawn" value="$(arg respawn)"/>
     </include>

@@ -19,6 +19,7 @@ from follower_nav.ros_params import (Bounds, Each, NonEmpty, OneOf, ParamError, 
 from follower_nav.velocity_mux import CmdVelMuxParams, MuxInputParams, MuxLockParams, mux_from_config
 from person_follower.control.controller import ControllerConfig
 from person_follower.control.node_params import FollowerControllerNodeParams
+from person_follower.diagnostics.stall_sampler import StallSamplerNamespace
 from person_follower.evaluation.recorder_params import EpisodeRecorderParams
 from person_follower.perception.detector_config import PersonDetectorParams, params_from_config
 from person_follower.perception.identification_config import TargetIdentifierParams, identification_from_config
@@ -33,7 +34,8 @@ from package_files import config_path, node_path  # noqa: E402
 DECLARED = {'simulator': (SimulatorParams,), 'episode_recorder': (EpisodeRecorderParams,),
             'map_server': (MapServerParams,), 'person_detector': (PersonDetectorParams,),
             'target_identifier': (TargetIdentifierParams,),
-            'follower_controller': (ControllerConfig, FollowerControllerNodeParams)}
+            'follower_controller': (ControllerConfig, FollowerControllerNodeParams),
+            'stall_sampler': (StallSamplerNamespace,)}    # not a node: loaded into a node's namespace
 # Keys a node reads beside its dataclass, and why (each must still be read by the node).
 BESIDE = {'target_identifier': {'learned_target': 'written by the node for its own restart'}}
 
