@@ -154,6 +154,26 @@ def sampler_findings(path, entry, detection_stamps):
             'detection_gaps_over_0.3_s': explain_gaps(records, sorted(gaps))}
 
 
+def late_people(rig, stop_s):
+    """Which stage made the people late at a watchdog stop (sim time stop_s): the first people frame
+    that reached the observer after the stop, its stamp and how long after it the frame arrived here,
+    and the same frame's detections and depth image (by stamp): the detector's lateness, the depth
+    image's, and what the identifier added beyond the later of the two."""
+    after = [(t, late) for t, late in rig.latency['people'].between(stop_s - 2.0, stop_s + 5.0) if t + late > stop_s]
+    if not after:
+        return None
+    stamp_s, people_late = min(after, key=lambda x: x[0] + x[1])
+
+    def at(name):
+        near = rig.latency[name].between(stamp_s - 1e-3, stamp_s + 1e-3)
+        return round(near[0][1], 3) if near else None
+    detections, depth = at('detections'), at('depth')
+    known = [v for v in (detections, depth) if v is not None]
+    return {'stop_s': round(stop_s, 3), 'people_stamp_s': round(stamp_s, 3), 'people_late_s': round(people_late, 3),
+            'detections_late_s': detections, 'depth_late_s': depth,
+            'identifier_added_s': round(people_late - max(known), 3) if known else None}
+
+
 def watchdog_stops(rig, minutes, log, busy, sampler_path=''):
     """Follow for `minutes` of sim time with `busy` busy processes; count watchdog stops."""
     # At nice 0, as the stack: spawned from this observer (nice -5, FaultRig) they would inherit its
@@ -168,11 +188,12 @@ def watchdog_stops(rig, minutes, log, busy, sampler_path=''):
         while rospy.get_time() < start_s + 60.0 * minutes and not rospy.is_shutdown():
             time.sleep(0.5)
         end_s = rospy.get_time()
-        changes = [s for _, s in rig.states.between(start_s, end_s)]
-        stops, previous = [], None
-        for name, reason in changes:
+        changes = rig.states.between(start_s, end_s)
+        stops, stop_times, previous = [], [], None
+        for when_s, (name, reason) in changes:
             if name == 'STOPPED' and previous != 'STOPPED' and reason.startswith('inputs failed'):
                 stops.append(reason)
+                stop_times.append(when_s)
             previous = name
         moving = [v for _, (v, _) in rig.speed.between(start_s, end_s)]
         # The people's arrivals at the observer (stamp + how late it came), in the minutes followed.
@@ -189,6 +210,8 @@ def watchdog_stops(rig, minutes, log, busy, sampler_path=''):
                                    'max': round(float(gaps.max()), 3),
                                    'over_0.3_s': int((gaps > 0.3).sum())} if len(gaps) else None,
                  'detection_stamp_gaps_s': stamp_gaps(detection_stamps),
+                 'input_latency_s': rig.latency_summary(start_s, end_s),
+                 'late_people_at_stops': [late_people(rig, t) for t in stop_times[:20]],
                  'loadavg_before': load_before, 'loadavg_after': loadavg()}
         if sampler_path:
             time.sleep(1.5)         # the sampler flushes its file once a second

@@ -224,12 +224,13 @@ class FaultRig:
         self.arrivals[name].add(stamp_s)
         self.latency[name].add(stamp_s, rospy.get_time() - stamp_s)
 
-    def latency_summary(self):
-        """{input: {p50, p95, max}} of arrival here minus stamp (s) so far: how far behind its
-        data each input reaches the stack (for people, the vision pipeline's latency)."""
+    def latency_summary(self, start_s=-math.inf, end_s=math.inf):
+        """{input: {p50, p95, max}} of arrival here minus stamp (s), of the data stamped in (start_s,
+        end_s] (default: so far): how far behind its data each input reaches the stack (for people,
+        the vision pipeline's latency)."""
         out = {}
         for name, series in self.latency.items():
-            values = sorted(v for _, v in series.between(-math.inf, math.inf))
+            values = sorted(v for _, v in series.between(start_s, end_s))
             if values:
                 out[name] = {'n': len(values), 'p50': round(values[len(values) // 2], 3),
                              'p95': round(values[int(0.95 * (len(values) - 1))], 3), 'max': round(values[-1], 3)}

@@ -163,19 +163,23 @@ def test_the_hook_starts_a_sampler_that_writes_json_lines(tmp_path):
 
 def test_a_gap_is_explained_by_the_rows_and_stalls_inside_it():
     records = [
-        {'kind': 'timeline', 'stamp_s': 10.0, 'wall_s': 500.0, 'threads_ms': {'detector': [5.0, 1.0]}},
+        {'kind': 'timeline', 'stamp_s': 10.0, 'span_ms': 100.0, 'threads_ms': {'detector': [5.0, 1.0]}},
         {'kind': 'stall', 'stamp_s': 10.25, 'late_s': 0.2, 'cause': 'cpu', 'sampler_run_queue_s': 0.15},
-        {'kind': 'timeline', 'stamp_s': 10.1, 'wall_s': 500.1, 'threads_ms': {'detector': [10.0, 80.0]}},
-        {'kind': 'timeline', 'stamp_s': 10.25, 'wall_s': 500.25,
+        {'kind': 'timeline', 'stamp_s': 10.1, 'span_ms': 100.0, 'threads_ms': {'detector': [10.0, 80.0]}},
+        {'kind': 'timeline', 'stamp_s': 10.25, 'span_ms': 150.0,
          'threads_ms': {'detector': [20.0, 100.0], 'flow': [1.0, 0.0]}},
-        {'kind': 'timeline', 'stamp_s': 10.5, 'wall_s': 500.5, 'threads_ms': {'detector': [50.0, 0.0]}},
+        {'kind': 'timeline', 'stamp_s': 10.5, 'span_ms': 250.0, 'threads_ms': {'detector': [50.0, 0.0]}},
+        {'kind': 'timeline', 'stamp_s': 10.6, 'span_ms': 100.0, 'threads_ms': {'detector': [99.0, 0.0]}},
     ]
     (gap,) = explain_gaps(records, [(10.0, 10.2)])
-    # rows stamped in (10.0, 10.3]: 10.1 and 10.25, wall 500.1 -> 500.25 plus one row period: 250 ms
-    assert gap['gap_s'] == 0.2 and gap['rows_wall_ms'] == 250.0
+    # rows after 10.0 up to the first after 10.2: 10.1 and 10.25, 250 ms between them
+    assert gap['gap_s'] == 0.2 and gap['rows_span_ms'] == 250.0
     assert gap['threads_ms']['detector'] == {'cpu': 30.0, 'run_queue': 180.0, 'other': 40.0}
     assert gap['threads_ms']['flow'] == {'cpu': 1.0, 'run_queue': 0.0, 'other': 249.0}
     assert gap['stalls'] == [{'stamp_s': 10.25, 'late_s': 0.2, 'cause': 'cpu'}]
+    # a gap closed by a row stamped late (the starved process's clock lagging): that row is taken
+    (late,) = explain_gaps(records, [(10.26, 10.45)])
+    assert late['rows_span_ms'] == 250.0 and late['threads_ms']['detector']['cpu'] == 50.0 and late['stalls'] == []
     summary = stall_summary(records, 10.0, 11.0)
     assert summary == {'stalls': 1, 'by_cause': {'cpu': 1}, 'late_s_p50': 0.2, 'late_s_max': 0.2,
                        'run_queue_share_of_late': 0.75}

@@ -208,6 +208,7 @@ class StallSampler:
         self._own_last = None                      # the sampler's schedstat
         self._pressure_last = None                 # the system's CPU pressure
         self._timeline_before: Dict[str, Tuple[int, int]] = {}
+        self._timeline_at = 0.0                    # when the last row was taken (the clock's time)
 
     def stamp(self) -> Optional[float]:
         try:
@@ -284,8 +285,10 @@ class StallSampler:
         times = thread_times(thread_names())
         if self._timeline_due is not None:
             self.sink({'kind': 'timeline', 'stamp_s': self.stamp(), 'wall_s': round(time.time(), 3),
+                       'span_ms': round(1e3 * (now - self._timeline_at), 1),
                        'threads_ms': time_deltas_ms(times, self._timeline_before)})
         self._timeline_before = times
+        self._timeline_at = now
         self._timeline_due = now + self.p.timeline_period_s
 
     def summary(self) -> Dict:
@@ -361,28 +364,37 @@ def read_records(path: str) -> List[Dict]:
     return out
 
 
-def explain_gaps(records: List[Dict], gaps: List[Tuple[float, float]], row_period_s: float = 0.1) -> List[Dict]:
+def explain_gaps(records: List[Dict], gaps: List[Tuple[float, float]]) -> List[Dict]:
     """For each gap (start stamp, end stamp; s, the node's clock) in a node's output: the stalls
-    recorded in it and what each thread did over it, summed from the timeline rows stamped in
-    (start, end + row_period_s]: ms on a core, ms waiting on a run queue, and the rest of the
-    rows' wall span (sleeping: waiting for input, a lock or the GIL)."""
+    recorded in it and what each thread did over it, summed from the timeline rows from the first
+    one stamped after its start up to the first one stamped after its end (a row covers the
+    `span_ms` before it; a starved process's clock can lag, so the row that closes the gap is taken
+    whatever its stamp): ms on a core, ms waiting on a run queue, and the rest of the rows' span
+    (sleeping: waiting for input, a lock or the GIL)."""
     stalls = [r for r in records if r.get('kind') == 'stall' and r.get('stamp_s') is not None]
-    rows = [r for r in records if r.get('kind') == 'timeline' and r.get('stamp_s') is not None]
+    rows = sorted((r for r in records if r.get('kind') == 'timeline' and r.get('stamp_s') is not None),
+                  key=lambda r: r['stamp_s'])
     out = []
     for start_s, end_s in gaps:
-        inside = [r for r in rows if start_s < r['stamp_s'] <= end_s + row_period_s]
+        inside = []
+        for row in rows:
+            if row['stamp_s'] > start_s:
+                inside.append(row)
+                if row['stamp_s'] > end_s:
+                    break
+        closed_s = inside[-1]['stamp_s'] if inside else end_s
         threads: Dict[str, List[float]] = {}
         for row in inside:
             for name, (cpu_ms, wait_ms) in row['threads_ms'].items():
                 total = threads.setdefault(name, [0.0, 0.0])
                 total[0] += cpu_ms
                 total[1] += wait_ms
-        span_ms = 1e3 * (inside[-1]['wall_s'] - inside[0]['wall_s']) + 1e3 * row_period_s if inside else 0.0
+        span_ms = sum(row['span_ms'] for row in inside)
         out.append({
-            'start_s': start_s, 'gap_s': round(end_s - start_s, 3),
+            'start_s': round(start_s, 3), 'gap_s': round(end_s - start_s, 3),
             'stalls': [{'stamp_s': s['stamp_s'], 'late_s': s['late_s'], 'cause': s['cause']}
-                       for s in stalls if start_s < s['stamp_s'] <= end_s + row_period_s],
-            'rows_wall_ms': round(span_ms, 1),
+                       for s in stalls if start_s < s['stamp_s'] <= closed_s],
+            'rows_span_ms': round(span_ms, 1),
             'threads_ms': {name: {'cpu': round(cpu, 1), 'run_queue': round(wait, 1),
                                   'other': round(max(0.0, span_ms - cpu - wait), 1)}
                            for name, (cpu, wait) in sorted(threads.items())},
