@@ -154,7 +154,17 @@ def sampler_findings(path, entry, detection_stamps):
             'detection_gaps_over_0.3_s': explain_gaps(records, sorted(gaps))}
 
 
-def late_people(rig, stop_s):
+def processes_per_second(timeline, start_s, end_s):
+    """Each process's ms on a core and on a run queue per second of wall time over the window."""
+    window = timeline.between(start_s, end_s)
+    if window is None or window['span_ms'] <= 0.0:
+        return None
+    per_s = 1e3 / window['span_ms']
+    return {name: {'cpu': round(t['cpu'] * per_s, 1), 'run_queue': round(t['run_queue'] * per_s, 1)}
+            for name, t in sorted(window['processes'].items())}
+
+
+def late_people(rig, stop_s, timeline=None):
     """Which stage made the people late at a watchdog stop (sim time stop_s): the first people frame
     that reached the observer after the stop, its stamp and how long after it the frame arrived here,
     and the same frame's detections and depth image (by stamp): the detector's lateness, the depth
@@ -171,18 +181,39 @@ def late_people(rig, stop_s):
     known = [v for v in (detections, depth) if v is not None]
     return {'stop_s': round(stop_s, 3), 'people_stamp_s': round(stamp_s, 3), 'people_late_s': round(people_late, 3),
             'detections_late_s': detections, 'depth_late_s': depth,
-            'identifier_added_s': round(people_late - max(known), 3) if known else None}
+            'identifier_added_s': round(people_late - max(known), 3) if known else None,
+            # what each process did from the watchdog's budget before the stop until the late frame came
+            'processes_ms': (timeline.between(stop_s - CMD_GOAL_S, max(stop_s, stamp_s + people_late))
+                             if timeline else None)}
+
+
+def pipeline_pids(rig):
+    """{node: pid} of the stack's nodes and the simulator (the vision pipeline's first stage)."""
+    from xmlrpc.client import ServerProxy
+    import rosgraph
+    import rospy
+    pids = {node.lstrip('/'): pid for node, (_uri, pid) in rig.node_pids().items()}
+    try:
+        pids['simulator'] = ServerProxy(rig.master.lookupNode('/simulator')).getPid(rospy.get_name())[2]
+    except (rosgraph.MasterError, OSError):
+        pass
+    return pids
 
 
 def watchdog_stops(rig, minutes, log, busy, sampler_path=''):
-    """Follow for `minutes` of sim time with `busy` busy processes; count watchdog stops."""
+    """Follow for `minutes` of sim time with `busy` busy processes; count watchdog stops; with each
+    stop, which stage made the people late and what each process did while they were late."""
     # At nice 0, as the stack: spawned from this observer (nice -5, FaultRig) they would inherit its
     # raised priority and take three times the stack's share of the cores.
     hogs = [subprocess.Popen([sys.executable, '-c', 'while True: pass'], preexec_fn=busy_priority)
             for _ in range(busy)]
+    timeline = None
     try:
         import rospy
+        from person_follower.diagnostics.stall_sampler import ProcessTimeline
         rig.wait_moving(min_speed_mps=0.3, limit_s=300.0)
+        timeline = ProcessTimeline(pipeline_pids(rig), rospy.get_time)
+        timeline.start()
         load_before = loadavg()
         start_s, wall0 = rospy.get_time(), time.monotonic()
         while rospy.get_time() < start_s + 60.0 * minutes and not rospy.is_shutdown():
@@ -211,7 +242,8 @@ def watchdog_stops(rig, minutes, log, busy, sampler_path=''):
                                    'over_0.3_s': int((gaps > 0.3).sum())} if len(gaps) else None,
                  'detection_stamp_gaps_s': stamp_gaps(detection_stamps),
                  'input_latency_s': rig.latency_summary(start_s, end_s),
-                 'late_people_at_stops': [late_people(rig, t) for t in stop_times[:20]],
+                 'late_people_at_stops': [late_people(rig, t, timeline) for t in stop_times[:20]],
+                 'processes_ms_per_s': processes_per_second(timeline, start_s, end_s),
                  'loadavg_before': load_before, 'loadavg_after': loadavg()}
         if sampler_path:
             time.sleep(1.5)         # the sampler flushes its file once a second
@@ -219,6 +251,8 @@ def watchdog_stops(rig, minutes, log, busy, sampler_path=''):
         log('load %d busy: %s' % (busy, json.dumps(entry)))
         return entry
     finally:
+        if timeline is not None:
+            timeline.stop()
         for hog in hogs:
             hog.kill()
             hog.wait()

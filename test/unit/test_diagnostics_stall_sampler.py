@@ -1,5 +1,6 @@
 """The stall sampler (person_follower.diagnostics.stall_sampler): hand-checked records and causes."""
 import json
+import os
 import threading
 import time
 
@@ -189,3 +190,22 @@ def test_a_gap_is_explained_by_the_rows_and_stalls_inside_it():
 def test_thread_deltas_count_a_new_thread_from_zero():
     assert ss.time_deltas_ms({'a': (3_000_000, 1_000_000), 'b': (500_000, 0)}, {'a': (1_000_000, 1_000_000)}) == \
         {'a': [2.0, 0.0], 'b': [0.5, 0.0]}
+
+
+def test_process_times_sum_this_process_threads():
+    cpu_ns, wait_ns = ss.process_times(os.getpid())
+    assert cpu_ns > 0 and wait_ns >= 0
+    assert ss.process_times(2 ** 22 + 12345) is None          # above pid_max's usual limit: no such process
+
+
+def test_a_process_timeline_window_takes_the_samples_round_it():
+    stamp = [0.0]
+    fake = {'identifier': iter([(0, 0), (50_000_000, 10_000_000), (60_000_000, 200_000_000)])}
+    timeline = ss.ProcessTimeline({'identifier': 1}, lambda: stamp[0], times=lambda pid: next(fake['identifier']))
+    for t in (1.0, 1.1, 1.4):
+        stamp[0] = t
+        timeline.sample()
+    timeline.samples = [(s, mono, times) for (s, _m, times), mono in zip(timeline.samples, (10.0, 10.1, 10.4))]
+    window = timeline.between(1.05, 1.3)       # from the 1.0 sample to the 1.4 one: 400 ms
+    assert window == {'span_ms': 400.0, 'processes': {'identifier': {'cpu': 60.0, 'run_queue': 200.0, 'other': 140.0}}}
+    assert timeline.between(0.5, 1.3) is None

@@ -415,3 +415,74 @@ def stall_summary(records: List[Dict], start_s: float, end_s: float) -> Dict:
     return {'stalls': len(stalls), 'by_cause': by_cause,
             'late_s_p50': late[len(late) // 2] if late else None, 'late_s_max': late[-1] if late else None,
             'run_queue_share_of_late': round(queued / sum(late), 3) if late else None}
+
+
+def process_times(pid: int) -> Optional[Tuple[int, int]]:
+    """(time on a core, time waiting on a run queue) in ns of all the threads of process `pid`
+    (those alive now); None when the process is gone."""
+    try:
+        tasks = os.listdir('/proc/%d/task' % pid)
+    except OSError:
+        return None
+    cpu_ns = wait_ns = 0
+    for tid in tasks:
+        times = read_schedstat('/proc/%d/task/%s/schedstat' % (pid, tid))
+        if times is not None:
+            cpu_ns += times[0]
+            wait_ns += times[1]
+    return cpu_ns, wait_ns
+
+
+class ProcessTimeline:
+    """Other processes seen from outside (no hook in them): every `period_s`, each one's CPU and
+    run-queue time with the stamp of `stamp_clock` (e.g. an observer's ROS time), so that a late
+    message can be put against what each process of the pipeline did meanwhile. A thread that ends
+    takes its times with it, so a window's figures are a lower bound for a process whose threads come
+    and go (rospy's connection threads live as long as their connections)."""
+
+    def __init__(self, pids: Dict[str, int], stamp_clock: Callable[[], float], period_s: float = 0.1,
+                 times: Callable[[int], Optional[Tuple[int, int]]] = process_times):
+        self.pids = dict(pids)
+        self.stamp_clock = stamp_clock
+        self.period_s = period_s
+        self.times = times
+        self.samples: List[Tuple[float, float, Dict[str, Tuple[int, int]]]] = []   # (stamp, monotonic, times)
+        self._stop = threading.Event()
+        self._thread: Optional[threading.Thread] = None
+
+    def sample(self) -> None:
+        now = {name: t for name, t in ((name, self.times(pid)) for name, pid in self.pids.items()) if t is not None}
+        self.samples.append((self.stamp_clock(), time.monotonic(), now))
+
+    def start(self) -> None:
+        def run():
+            while not self._stop.is_set():
+                self.sample()
+                self._stop.wait(self.period_s)
+        self._thread = threading.Thread(target=run, name='process_timeline', daemon=True)
+        self._thread.start()
+
+    def stop(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(1.0)
+
+    def between(self, start_s: float, end_s: float) -> Optional[Dict]:
+        """{process: {'cpu', 'run_queue', 'other'} ms} from the last sample stamped at or before
+        start_s to the first at or after end_s ('other': the rest of the wall time between them, summed
+        over no thread: a process that sleeps has 'other' near the span, one on a core near 0), and the
+        span in ms; None without samples round the window."""
+        before = [s for s in self.samples if s[0] <= start_s]
+        after = [s for s in self.samples if s[0] >= end_s]
+        if not before or not after:
+            return None
+        (_, mono0, times0), (_, mono1, times1) = before[-1], after[0]
+        span_ms = 1e3 * (mono1 - mono0)
+        out = {}
+        for name, (cpu1, wait1) in times1.items():
+            if name not in times0:
+                continue
+            cpu_ms, wait_ms = (cpu1 - times0[name][0]) / 1e6, (wait1 - times0[name][1]) / 1e6
+            out[name] = {'cpu': round(cpu_ms, 1), 'run_queue': round(wait_ms, 1),
+                         'other': round(max(0.0, span_ms - cpu_ms - wait_ms), 1)}
+        return {'span_ms': round(span_ms, 1), 'processes': out}
