@@ -219,6 +219,7 @@ def watchdog_stops(rig, minutes, log, busy, sampler_path=''):
         while rospy.get_time() < start_s + 60.0 * minutes and not rospy.is_shutdown():
             time.sleep(0.5)
         end_s = rospy.get_time()
+        time.sleep(0.5)         # the process timeline's next samples close the window
         changes = rig.states.between(start_s, end_s)
         stops, stop_times, previous = [], [], None
         for when_s, (name, reason) in changes:
