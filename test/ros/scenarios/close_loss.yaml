@@ -11,6 +11,6 @@ people:
   - id: target
     path: [[1.2, 0.0], [1.2, 1.9], [-2.0, 1.9]]
     speed_mps: 2.0
-    start_delay_s: 5.0
+    start_delay_s: 7.0    # 5.0 until session 20: under load (INIT at 2.8 s, a people-stale stop) the robot had closed in only 0.28 m and lost her at over 1 m
     shirt_rgb: [245, 245, 245]
     trouser_rgb: [30, 35, 60]
