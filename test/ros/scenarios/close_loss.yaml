@@ -3,7 +3,7 @@
 # last observed distance is under 1 m, so the controller must go LOP -> SEARCHING at once.
 name: close_loss
 map: ../../../maps/lab_corridor.yaml
-duration_s: 40.0
+duration_s: 25.0    # 40.0 until session 20: her walk ends at 9.6 s; at load 15-21 the 40 s run and its report passed the rostest's 60 s limit
 robot:
   start: [0.0, 0.0, 0.0]
 target: target
