@@ -86,6 +86,7 @@ keep_explained_tracks: true       # -, {true, false}: after a loss, a new tracke
 overlap_margin_px: 4              # px, [0, 100]: boxes this close overlap: the frame is not used for learning
 occlusion_iou: 0.5                # -, (0, 1]: the best box overlapping a look-alike's by this IoU: nobody chosen
 merge_cover_fraction: 0.7         # -, (0, 1]: the best box covering this share of the last box of a look-alike unseen since (within track_keep_s): nobody chosen
+behind_cover_fraction: 0.7        # -, [0, 1]: the best box with this share of it inside the box of a look-alike nearer the camera (passing behind it): nobody chosen; 0: off
 reid_confirm_frames: 3            # -, [1, 25]: after a loss (unseen > track_keep_s) a new track is the target once it was the unambiguous choice on this many consecutive frames
 lookalike_memory_s: 60.0          # s, >= 0: after a loss, while the target's legs are no cue, a new track that only its look can tell (not inside a gate of radius <= max_gate_radius_m) is not the target while a person seen alike to it and apart from it on a certain frame within this long looks as much like it (within ambiguity_margin); 0: off
 max_person_width_m: 0.8           # m, > 0: a box wider than this at the person's surface depth may hold two people (the SSD merges people side by side): not the target, nothing learned (the widest sprite: 0.73 m)

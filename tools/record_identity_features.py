@@ -3,6 +3,7 @@
 
     tools/record_identity_features.py SCENARIO EPISODE OUT.json.gz [--until S] [--seed 1]
         [--config-dir DIR] [--patience waits] [--no-randomise] [--detector ground_truth] [--model lr]
+        [--detector-rate-hz 0]
 
 Runs the episode as tools/evaluate.py does (paper/lr or paper/--model, ground_truth boxes or --detector ssd, the same
 perturbation from seed, scenario and episode) with ``identity_model: appearance`` and writes,
@@ -65,6 +66,8 @@ def main(argv=None):
     ap.add_argument('--no-randomise', action='store_true', help='the scenario as written (as the ROS demo runs it)')
     ap.add_argument('--config-dir', default=os.path.join(ROOT, 'config'))
     ap.add_argument('--detector', choices=('ground_truth', 'ssd'), default='ground_truth')
+    ap.add_argument('--detector-rate-hz', type=float, default=0.0,
+                    help='as tools/evaluate.py: detections per second of sim time (0: every frame, no latency)')
     ap.add_argument('--model', default='lr', help='the paper strategy\'s predictor (cv_map: the default method)')
     args = ap.parse_args(argv)
     work = tempfile.mkdtemp(prefix='identity_features_')
@@ -99,7 +102,8 @@ def main(argv=None):
         if not os.path.exists(scenario):
             scenario = os.path.join(ROOT, 'scenarios', scenario + '.yaml')
         spec = EpisodeSpec(scenario, 'paper', args.model, args.episode, args.seed, randomise=not args.no_randomise,
-                           patience=args.patience, config_dir=config_dir, detector=args.detector)
+                           patience=args.patience, config_dir=config_dir, detector=args.detector,
+                       detector_rate_hz=args.detector_rate_hz)
         metrics, record = run_spec(spec, keep_record=True)
     finally:
         shutil.rmtree(work, ignore_errors=True)

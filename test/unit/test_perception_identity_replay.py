@@ -614,3 +614,23 @@ def test_a_stale_map_track_does_not_outweigh_the_narrow_gate_the_target_is_in():
     assert judged_wrong(recorded, frames) == []                       # eae766e: from 21.36 s on
     assert [round(f.time_s, 2) for f in frames if f.time_s > 21.0 and f.chosen >= 0][:1] == [21.56]
     assert all(f.is_target[f.chosen] for f in frames if f.chosen >= 0)
+
+
+def test_a_box_mostly_inside_a_nearer_look_alikes_box_is_not_chosen():
+    """identity_twins_crossing seed 20 ep 3 with the SSD at 10 Hz (natural walkers, paper/cv_map; recorded on main
+    812af8d, kept to 12.0 s: 2 wrong-target frames in the lead's 10 SSD episodes). At 5.64-5.72 s the target, 4.4 m
+    away, goes behind its double walking north 3.3 m away. The target's box, carried between detections under its id,
+    stays 135 px wide while the target's visible part shrinks to 66 px: 0.75 and 0.91 of it inside the double's box,
+    IoU only 0.43 and 0.50 (the double's box is the larger, ``occlusion_iou`` misses it), its own torso pixels 305 and
+    98 (1000-1300 before). Chosen at P 0.99 on 5.68 and 5.72 s; the judge gives the box to the double. Fixed
+    (``behind_cover_fraction``): a box mostly inside a nearer look-alike's box is ambiguous. Open loop over the
+    stored replays the rule costs 11 target frames of 9109, all with ground-truth boxes where the far target's box
+    lay wholly inside a near look-alike's (identity_lookalike_junction seed 15 ep 1, 23.48-23.96 s: 10)."""
+    recorded = load('twins_crossing_seed20_ep3_ssd.json.gz')
+    before = replay(recorded, selector({'behind_cover_fraction': 0.0}))
+    assert judged_wrong(recorded, before) == [5.68, 5.72]
+    frames = replay(recorded)
+    assert judged_wrong(recorded, frames) == []
+    assert [f.ambiguous for f in frames if 5.66 < f.time_s < 5.74] == [True, True]
+    # Every other frame keeps its choice: 115 chosen, all the target's.
+    assert sum(1 for f in frames if f.chosen >= 0) == sum(1 for f in before if f.chosen >= 0) - 2 == 115

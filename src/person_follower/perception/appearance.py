@@ -522,6 +522,7 @@ class SelectorSettings:
     second_look_z: float = 2.0            # a part this unusual on a frame otherwise sure: perhaps its second look
     second_look_confirm_s: float = 1.3    # ... learned once the same track shows the first look within this
     occlusion_iou: float = 0.5            # the best box overlapping a look-alike's this much: nobody chosen
+    behind_cover_fraction: float = 0.7    # ... or this share of it inside a nearer look-alike's box (0: off)
     merge_cover_fraction: float = 0.7     # the best box covering this share of a vanished look-alike's last box: nobody
     reid_confirm_frames: int = 3          # after a loss a new track is the target once the choice on this many frames
     lookalike_memory_s: float = 60.0      # the look of a person seen alike to the target, apart from it: kept this long
@@ -685,7 +686,8 @@ class AppearanceSelector:
                 return -1
             self.held = True
             best.why = 'its look changing, alone where the target is'
-        hidden_alike = [c for c in candidates if c is not best and self._overlapping_alike(best, c, time_s)]
+        hidden_alike = [c for c in candidates if c is not best and (self._overlapping_alike(best, c, time_s)
+                                                                    or self._behind_nearer_alike(best, c))]
         if hidden_alike:
             # Two people one behind the other, one of them a look-alike: the boxes, the depth and the
             # tracker's ids cannot say which is which (identity_fresh_side_by_side: the look-alike
@@ -1029,6 +1031,22 @@ class AppearanceSelector:
         if math.isnan(c.alike_probability) or c.position_xy is None:
             return c.track_id == self.target_id or c.track_id in self.alike
         return False
+
+    def _behind_nearer_alike(self, best, c):
+        """The best box lies ``behind_cover_fraction`` inside the box of ``c``, a look-alike nearer the camera: the best
+        is passing behind it (or its box is drifting onto it), and what the box shows is mostly ``c``.
+
+        The IoU of ``occlusion_iou`` misses this when the nearer person's box is much the larger
+        (identity_twins_crossing seed 20 ep 3, SSD at 10 Hz, 5.68-5.72 s: the target 4.4 m away going behind its double
+        at 3.3 m; the target's box, carried by the tracker, 0.75-0.91 inside the double's box at IoU 0.43-0.50, its
+        own torso pixels down from 1200 to 305 and 98: chosen at P 0.99, and by the box the judge's double).
+        Nearer: fewer metres per pixel (``width_m`` over the box's width, proportional to the depth: the camera's
+        focal length cancels); a person in front of a farther look-alike whose box holds theirs is not refused."""
+        if (self.s.behind_cover_fraction <= 0.0 or best.box is None or c.box is None
+                or not c.alike_probability >= self.s.keep_probability
+                or cover_fraction(c.box, best.box) < self.s.behind_cover_fraction):
+            return False
+        return metres_per_pixel(c) < metres_per_pixel(best)
 
     def _merged_alike(self, candidates, time_s):
         """Track id -> last box of the people alike to the model seen beside another within ``track_keep_s`` and
@@ -1400,6 +1418,14 @@ def cover_fraction(outer, inner):
     if width <= 0 or height <= 0:
         return 0.0
     return width * height / float((inner[2] - inner[0] + 1) * (inner[3] - inner[1] + 1))
+
+
+def metres_per_pixel(c):
+    """``c``'s box width at its depth over its width in pixels: its depth over the focal length (NaN without depth,
+    and every comparison with NaN is false)."""
+    if c.box is None:
+        return float('nan')
+    return c.width_m / float(c.box[2] - c.box[0] + 1)
 
 
 def boxes_touch(a, b, margin_px=0):

@@ -120,6 +120,7 @@ class TargetIdentifierParams:
     overlap_margin_px: int = parameter(4, 'px', Bounds(0, 100))
     occlusion_iou: float = parameter(0.5, '-', Bounds(0.0, 1.0, low_open=True))
     merge_cover_fraction: float = parameter(0.7, '-', Bounds(0.0, 1.0, low_open=True))
+    behind_cover_fraction: float = parameter(0.7, '-', Bounds(0.0, 1.0))
     reid_confirm_frames: int = parameter(3, '-', Bounds(1, 25))
     lookalike_memory_s: float = parameter(60.0, 's', NON_NEGATIVE)
     max_person_width_m: float = parameter(0.8, 'm', POSITIVE)
@@ -225,6 +226,7 @@ def appearance_selector_from_params(p):
         keep_explained_tracks=p.keep_explained_tracks,
         overlap_margin_px=p.overlap_margin_px,
         occlusion_iou=p.occlusion_iou, merge_cover_fraction=p.merge_cover_fraction,
+        behind_cover_fraction=p.behind_cover_fraction,
         reid_confirm_frames=p.reid_confirm_frames, lookalike_memory_s=p.lookalike_memory_s,
         max_person_width_m=p.max_person_width_m,
         unlocated_when_nobody_alike=p.unlocated_when_nobody_alike,
