@@ -103,7 +103,7 @@ def main(argv=None):
             scenario = os.path.join(ROOT, 'scenarios', scenario + '.yaml')
         spec = EpisodeSpec(scenario, 'paper', args.model, args.episode, args.seed, randomise=not args.no_randomise,
                            patience=args.patience, config_dir=config_dir, detector=args.detector,
-                       detector_rate_hz=args.detector_rate_hz)
+                           detector_rate_hz=args.detector_rate_hz)
         metrics, record = run_spec(spec, keep_record=True)
     finally:
         shutil.rmtree(work, ignore_errors=True)

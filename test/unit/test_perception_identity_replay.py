@@ -394,7 +394,13 @@ def test_a_box_wide_enough_for_two_people_is_not_the_target():
     frames = replay(recorded)
     assert [round(f.time_s, 2) for f in frames if f.chosen >= 0 and not f.is_target[f.chosen]] == []
     assert [round(f.time_s, 2) for f in frames if f.ambiguous and 7.6 <= f.time_s <= 7.9] == [7.68, 7.8]
-    # The target's own frames are kept: 195 before and after (the 7.76 s box, 0.78 m wide, is the target's).
+    # The target's own frames are kept by this rule: 195 before and after (the 7.76 s box, 0.78 m wide, is the
+    # target's), with ``behind_cover_fraction`` off in both. With it (session 20) 194: at 8.04 s the look-alike, a step
+    # nearer, has an SSD box loose over the target's side, 0.75 of the target's own box inside it: ambiguous.
+    chosen = sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen])
+    assert chosen == 194
+    frames = replay(recorded, selector({'behind_cover_fraction': 0.0}))
+    before = replay(recorded, selector({'max_person_width_m': 100.0, 'behind_cover_fraction': 0.0}))
     chosen = sum(1 for f in frames if f.chosen >= 0 and f.is_target[f.chosen])
     assert chosen == sum(1 for f in before if f.chosen >= 0 and f.is_target[f.chosen]) == 195
 
@@ -624,8 +630,9 @@ def test_a_box_mostly_inside_a_nearer_look_alikes_box_is_not_chosen():
     IoU only 0.43 and 0.50 (the double's box is the larger, ``occlusion_iou`` misses it), its own torso pixels 305 and
     98 (1000-1300 before). Chosen at P 0.99 on 5.68 and 5.72 s; the judge gives the box to the double. Fixed
     (``behind_cover_fraction``): a box mostly inside a nearer look-alike's box is ambiguous. Open loop over the
-    stored replays the rule costs 11 target frames of 9109, all with ground-truth boxes where the far target's box
-    lay wholly inside a near look-alike's (identity_lookalike_junction seed 15 ep 1, 23.48-23.96 s: 10)."""
+    stored replays the rule costs 11 target frames of 9109 and adds no wrong one: 10 with ground-truth boxes, the far
+    target's box wholly inside a near look-alike's (identity_lookalike_junction seed 15 ep 1, 23.48-23.96 s), and 1
+    with the SSD, a nearer look-alike's loose box over the target's (ssd_side_by_side_ep0_widths, 8.04 s)."""
     recorded = load('twins_crossing_seed20_ep3_ssd.json.gz')
     before = replay(recorded, selector({'behind_cover_fraction': 0.0}))
     assert judged_wrong(recorded, before) == [5.68, 5.72]
