@@ -4,6 +4,7 @@ import math
 from person_follower.control import (ControllerConfig, FollowerController, NavFeedback, NavStatus, PeopleFrame,
                                      Prediction, RobotPose, Scan, State, TargetObservation)
 from person_follower.control.strategies import BeliefStrategy, RecoveryContext
+from follower_nav.geometry import wrap_angle
 
 DT_S = 0.1
 
@@ -327,3 +328,47 @@ def test_on_a_navigation_leg_the_look_takes_the_base_once_the_line_to_the_lop_is
         assert controller.lop_looking is None and controller.lop_via_navigation
     outs, controller = run('belief', blocked_until_s=10.0)              # blocked all along
     assert not any(o.cancel_nav for o in outs) and controller.lop_via_navigation
+
+
+def test_stopped_by_a_wall_ahead_the_look_turns_in_place_instead_of_being_turned_away():
+    # fresh18_t_split seed 20 episode 4: at the T-junction's corner the LOP look (72 deg) asked eq. 10's v on; the
+    # safety layer stopped it for the wall's corner ahead and turned the robot away from it, against the look, each
+    # cycle the look asked for v again: 50 deg in 3.4 s, the target walked out of the depth range (28.9 s lost).
+    # Once the safety layer has stopped the look's forward v, the look turns in place and is reached; with
+    # nothing ahead it drives on towards the LOP while turning, as before.
+    wall = [(2.45, 0.35 + 0.02 * k) for k in range(60)]      # a wall's end up and to the left (map frame)
+
+    def scan(t, x, y, yaw, points):
+        ranges = [8.0] * 360
+        for px, py in points:
+            bearing = wrap_angle(math.atan2(py - y, px - x) - yaw)
+            beam = int((bearing + math.pi) / (2 * math.pi / 360)) % 360
+            ranges[beam] = min(ranges[beam], math.hypot(px - x, py - y))
+        return Scan(t, ranges, -math.pi, 2 * math.pi / 360)
+
+    def run(points):
+        controller = FollowerController(ControllerConfig(strategy='belief', close_loss_distance_m=0.5))
+        look = lambda now_s: Prediction(now_s, True, goal_xy=(2.5, 0.2), lpp_xy=(3.0, 4.0),  # noqa: E731
+                                        confidence=0.5, goal_yaw_rad=math.radians(80.0),
+                                        near_last_seen_probability=0.0)
+        t, x, y, yaw, outs = 0.0, 2.1, 0.0, 0.0, []      # 0.9 m short of the LOP (3, 0)
+        for k in range(35):
+            t = round(t + DT_S, 6)
+            target = TargetObservation(320.0, 100000.0, (3.0, 0.0), 3.0 - x) if k < 5 else None
+            out = controller.update(t, RobotPose(t, x, y, yaw), PeopleFrame(t, target), look, NavFeedback(),
+                                    scan(t, x, y, yaw, points))
+            outs.append(out)
+            if out.publish_cmd and target is None:       # standing while it tracks
+                x += out.cmd_v_mps * math.cos(yaw) * DT_S
+                y += out.cmd_v_mps * math.sin(yaw) * DT_S
+                yaw += out.cmd_w_radps * DT_S
+        return outs, controller
+    outs, controller = run(wall)
+    lop = [o for o in outs if o.state == State.LOP]
+    assert controller.lop_look_in_place
+    assert all(o.cmd_w_radps >= 0.0 for o in lop), [round(o.cmd_w_radps, 2) for o in lop]   # never turned away
+    looked = [o for o in outs if 'looked 80 deg' in o.reason]
+    assert looked and looked[0].state == State.LPP
+    outs, controller = run([])
+    assert not controller.lop_look_in_place
+    assert max(o.cmd_v_mps for o in outs if o.state == State.LOP) > 0.1            # eq. 10's v on, turning

@@ -221,6 +221,8 @@ class FollowerController:
         self.last_predicted_xy: Optional[Point2D] = None
         self.lop_via_navigation = False     # LOP handed to navigation (eq. 10's straight line blocked)
         self.lop_looking: Optional[float] = None   # the look eq. 10's last stretch turns to (_lop_look), or None
+        self.lop_look_in_place = False      # the look turns in place: the safety layer stopped its forward v
+        self._lop_look_asked_v_mps = 0.0    # the forward v the look asked the safety layer for last cycle
         self._out: Optional[ControlOutput] = None
         self._raw_v = self._raw_w = 0.0
         self.latest_now_s: Optional[float] = None
@@ -507,14 +509,23 @@ class FollowerController:
             if abs(error_rad) <= LOOKED_RAD:
                 return self._leave_lop(now_s, robot, prediction_source, 'looked %.0f deg %.2f m from the LOP'
                                        % (math.degrees(look), distance_m))
+            if self.lop_looking is None:
+                self.lop_look_in_place, self._lop_look_asked_v_mps = False, 0.0
             self.lop_looking = look
+            # A forward v the safety layer stops (something ahead: the wall's corner the robot turns round) makes it
+            # turn the robot away from the obstacle, against the look, every cycle the look asks for v again
+            # (fresh18_t_split seed 20 episode 4: at the junction's corner the look turned 50 deg in 3.4 s, turned
+            # back each time, and the target walked out of the depth range). Once stopped, the look turns in place.
+            if self._lop_look_asked_v_mps > 0.0 and self.safety.last_v_mps == 0.0:
+                self.lop_look_in_place = True
             v, _ = lop_command(robot, self.last_observed_xy, self.lop_gains)
             to_lop = wrap_angle(math.atan2(self.last_observed_xy[1] - robot.y_m, self.last_observed_xy[0] - robot.x_m)
                                 - robot.yaw_rad)
             # Eq. 10's v on towards the LOP, never into a straight line the scan shows blocked (the door frame a
             # navigation leg was going round): there the turn is in place.
             blocked = self.config.lop_mode != 'direct' and self._lop_line_blocked(robot, scan)
-            self._raw_v = 0.0 if blocked else v * max(0.0, math.cos(to_lop))
+            self._raw_v = 0.0 if (blocked or self.lop_look_in_place) else v * max(0.0, math.cos(to_lop))
+            self._lop_look_asked_v_mps = self._raw_v
             # At the turn rate limit to the last LOOKED_RAD: eq. 10's w = error took 1.6 s to turn 56 deg.
             w_max = self.config.max_angular_radps
             self._raw_w = max(-w_max, min(w_max, error_rad * w_max / LOOKED_RAD))
