@@ -1000,3 +1000,50 @@ def test_only_someone_standing_blocks_the_viewpoints():
         else:
             assert len(blocked) > 0 and np.all(np.hypot(*(blocked - person).T) < 0.35)
     assert BeliefParams().scan_detection_probability == 0.0      # as shipped (docs/prediction.md, session 16)
+
+
+def corner_map():
+    """fresh18_t_split's junction: a 2.4 m corridor east (y in [-1.2, 1.2]) up to x 11, a 2 m corridor north
+    and south (x in [11, 13]); walls everywhere else."""
+    resolution, origin = 0.05, (8.0, -2.0)
+    x = origin[0] + (np.arange(120) + 0.5) * resolution
+    y = origin[1] + (np.arange(240) + 0.5) * resolution
+    gx, gy = np.meshgrid(x, y)
+    free = ((gx < 11.0) & (np.abs(gy) < 1.2)) | ((gx > 11.0) & (gx < 13.0) & (gy > -1.9) & (gy < 9.9))
+    return OccupancyMap(np.where(free, FREE, OCCUPIED).astype(np.int8), resolution, (origin[0], origin[1], 0.0))
+
+
+def depth_camera_view(stamp_s, occupancy_map, origin_xy, yaw_rad, min_depth_m=0.35):
+    """What the simulator's depth camera gives for this map: 160 columns over 60 deg, each the forward depth
+    of the first wall, NaN (no depth) nearer than min_depth_m."""
+    from person_follower.simulation.raycast import GridRayCaster
+    bearings = np.linspace(-0.5236, 0.5236, 160)
+    caster = GridRayCaster(~occupancy_map.free_mask(), occupancy_map.resolution,
+                           (occupancy_map.origin_x, occupancy_map.origin_y), 10.0)
+    ranges, _ = caster.cast(origin_xy, yaw_rad + bearings, 10.0)
+    depths = ranges * np.cos(bearings)
+    depths[depths < min_depth_m] = np.nan
+    return CameraView(stamp_s, origin_xy, yaw_rad, bearings, depths)
+
+
+def test_a_column_without_depth_does_not_see_through_the_maps_walls():
+    # fresh18_t_split seed 20 episode 4: the target lost walking north up the side corridor; the camera 0.32 m
+    # from the corner's wall turns north-east: its left columns hit that wall nearer than the depth camera's
+    # 0.35 m and give no depth. Read as "nothing within range", they saw the corridor behind the wall and
+    # refuted the whole belief in three frames (evidence 0.31 -> 0.001) while the target walked up it.
+    occupancy_map = corner_map()
+    times, positions = straight_walk((11.7, -1.0), (0.0, 1.2), samples=20)
+    predictor = BeliefPredictor(num_predicted=20, belief=dict(num_particles=1000, **QUIET))
+    assert predictor.start(times, positions, occupancy_map)
+    t = times[-1] + 2.6                  # the particles now about 3 m up the corridor
+    camera_xy, yaw = (10.87, 0.88), math.radians(60.0)
+    raw = depth_camera_view(t, occupancy_map, camera_xy, yaw)
+    assert np.count_nonzero(np.isinf(raw.depths_m)) > 40      # the columns on the wall: no depth
+    behind_the_wall = np.array([[11.7, 4.7], [12.0, 5.5]])     # bearings 18 and 13 deg left of the axis
+    assert raw.seen(behind_the_wall, predictor.params).all()  # the frame as measured: "seen"
+    for k in range(3):
+        predictor.observe_unseen(depth_camera_view(t + 0.04 * k, occupancy_map, camera_xy, yaw))
+    assert not predictor.last_view.seen(behind_the_wall, predictor.params).any()
+    assert predictor.belief.evidence > 0.9
+    # What the camera does see stays seen: the far side of the side corridor, 2.6 m ahead.
+    assert predictor.last_view.seen(np.array([[12.4, 3.0]]), predictor.params).all()

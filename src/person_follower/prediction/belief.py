@@ -21,8 +21,10 @@ does not show it says where it is not (negative information).
    one frame saw: for each image column the depth of the first surface (from the
    depth image: walls and other people both occlude). A particle inside the field of
    view, within the depth range and in front of its column's surface would have been
-   seen: its weight is multiplied by 1 - ``detection_probability``. Nothing of the
-   simulator's truth is used, only the depth the robot measured.
+   seen: its weight is multiplied by 1 - ``detection_probability``. No column sees past
+   the map's walls (``bounded_by_walls``: a wall nearer than the depth camera's minimum
+   gives no depth at all). Nothing of the simulator's truth is used, only the depth the
+   robot measured and the map it was given.
 4. **Viewpoints** (viewpoints.ViewpointPlanner): robot positions scored, with the
    same visibility model (field of view, depth range, occlusion by the map's walls),
    by the mass they would reveal beyond what the camera sees now, per second of travel
@@ -32,7 +34,7 @@ The numbers (speeds, noise, probabilities) are in ``BeliefParams`` and
 config/trajectory_predictor.yaml (``belief/``).
 """
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import List, Optional
 
 import numpy as np
@@ -293,7 +295,8 @@ class CameraView:
     ``bearings_rad`` (k,), ascending: the horizontal angle of each sampled image column
     from the optical axis, left positive. ``depths_m`` (k,): forward depth (along the
     axis) of the first surface that column saw at the height of a person's body; inf
-    where it saw nothing within the camera's range. ``people_xy`` (p, 2): where the frame
+    where it measured nothing (the belief then bounds it by the map's walls,
+    ``bounded_by_walls``). ``people_xy`` (p, 2): where the frame
     showed people the identifier did not take for the target (bystanders, or the target
     not recognised in this frame): the frame proves nothing round them.
     ``fy_px``, ``cy_px``, ``camera_height_m``: the camera's vertical focal length and
@@ -477,6 +480,28 @@ def optical_axis_yaw(quaternion_xyzw):
     if math.hypot(zx, zy) < 0.3:
         return None
     return math.atan2(zy, zx)
+
+
+def bounded_by_walls(view: CameraView, wall_caster, max_range_m: float) -> CameraView:
+    """The view with each column that measured no depth (inf) ending at the first wall of the map along it
+    (its forward depth: the ray's range times the cosine of the column's bearing; inf where there is none
+    within max_range_m). The columns that measured a depth keep it: no surface is seen behind a wall.
+
+    A column without a valid depth is inf (``view_from_depth_image``), and the depth camera gives none for a
+    surface nearer than its minimum (the simulator's 0.35 m) as for one beyond its maximum: a camera turning
+    0.3 m from a wall's corner counted the corridor behind the wall as seen and refuted all the belief there
+    (fresh18_t_split seed 20 episode 4 at 15.7-16.0 s: 60-82 of 160 columns without depth, the whole belief
+    "seen" in three frames, re-seeded, the target found 6.4 s later 4.4 m up that corridor). The map's walls
+    are known: the camera sees through none of them. wall_caster: a GridRayCaster of the map's walls
+    (ViewpointPlanner.wall_caster)."""
+    unmeasured = np.isinf(view.depths_m)
+    if not unmeasured.any():
+        return view
+    bearings = view.bearings_rad[unmeasured]
+    ranges, _ = wall_caster.cast(view.origin_xy, view.yaw_rad + bearings, max_range_m)
+    depths = view.depths_m.copy()
+    depths[unmeasured] = ranges * np.cos(bearings)
+    return replace(view, depths_m=depths)
 
 
 def view_from_camera(stamp_s, depth_m, fx, cx, cy, translation, quaternion_xyzw, band_rows=10, column_step=4,
@@ -1136,11 +1161,16 @@ class BeliefPredictor:
         return self.belief is not None
 
     def observe_unseen(self, view: CameraView):
-        """One camera frame without the target; returns the mass it saw (0 with no belief)."""
+        """One camera frame without the target; returns the mass it saw (0 with no belief). With a map, the
+        frame sees through none of its walls (bounded_by_walls), for the belief and for the viewpoints
+        (last_view: what the camera sees now is no viewpoint's gain)."""
         self.robot_pose = (float(view.origin_xy[0]), float(view.origin_xy[1]), float(view.yaw_rad))
         self.last_view = view
         if self.belief is None:
             return 0.0
+        planner = self.planner(self.occupancy_map)
+        if planner is not None:
+            view = self.last_view = bounded_by_walls(view, planner.wall_caster(), self.params.max_range_m + 1.0)
         self._apply_scans(view.stamp_s)
         if view.stamp_s < self.belief.time_s:
             return 0.0

@@ -359,16 +359,22 @@ class ViewpointPlanner:
                 best = kept
         return best, ranked
 
+    def wall_caster(self):
+        """The map's walls (occupied and unknown cells) as a GridRayCaster reaching past the camera's range,
+        built on first use."""
+        if self._caster is None:
+            from person_follower.simulation.raycast import GridRayCaster
+            m = self.map
+            self._caster = GridRayCaster(~self._free, m.resolution, (m.origin_x, m.origin_y),
+                                         self.params.max_range_m + 1.0)
+        return self._caster
+
     def _look_from_here(self, origin_xy, robot_yaw, positions, unseen, near_m, edges=None):
         """The Viewpoint of turning where the robot stands (visibility ray cast in the map), or None.
         positions (M, 2): the belief's particles now; unseen (M,): those the present frame does not show."""
         p = self.params
-        if self._caster is None:
-            from person_follower.simulation.raycast import GridRayCaster
-            m = self.map
-            self._caster = GridRayCaster(~self._free, m.resolution, (m.origin_x, m.origin_y), p.max_range_m + 1.0)
         ray_angles = (np.arange(BEARING_BINS) + 0.5) * (TWO_PI / BEARING_BINS)
-        ranges, _ = self._caster.cast(origin_xy, ray_angles, p.max_range_m)
+        ranges, _ = self.wall_caster().cast(origin_xy, ray_angles, p.max_range_m)
         rel = positions - origin_xy
         distance = np.hypot(rel[:, 0], rel[:, 1])
         bearing = np.arctan2(rel[:, 1], rel[:, 0])
