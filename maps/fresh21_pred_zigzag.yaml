@@ -1,0 +1,7 @@
+image: fresh21_pred_zigzag.pgm
+resolution: 0.05
+origin: [-4.0, -3.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
+mode: trinary
