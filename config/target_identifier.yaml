@@ -83,6 +83,9 @@ prediction_horizon_s: 1.0         # s, >= 0: the target's map track is extrapola
 others_memory_s: 3.0              # s, >= 0: people seen with the target are remembered this long unseen
 follow_others_after_loss: true    # -, {true, false}: after a loss (target unchosen > track_keep_s) people seen with the target stay remembered while seen (their map tracks follow their sightings, across a new tracker id); false: only the target's frames keep them (before session 13)
 keep_explained_tracks: true       # -, {true, false}: after a loss, a new tracker id first seen nearer (in metres, inside their gate, the nearest candidate to them) a followed person seen with the target than the target takes over that person's map track: it is them while tracked; false: decided anew on every frame (before session 16)
+follow_others_by_motion: true     # -, {true, false}: on the frames up to track_keep_s after the target's last choice, a followed person seen with the target keeps moving with the sightings of their tracker id that move as they do, not as the target did (motion_margin_mps); false: their track waits for the target's next certain frame (before session 21)
+motion_window_s: 0.3              # s, > 0: a tracker id's velocity is fitted over its located sightings this long back (since its last gap longer than reacquired_gap_s; at least 3)
+motion_margin_mps: 0.3            # m/s, >= 0: a sighting moves as a person seen with the target when its velocity is this much nearer theirs than the target's
 overlap_margin_px: 4              # px, [0, 100]: boxes this close overlap: the frame is not used for learning
 occlusion_iou: 0.5                # -, (0, 1]: the best box overlapping a look-alike's by this IoU: nobody chosen
 merge_cover_fraction: 0.7         # -, (0, 1]: the best box covering this share of the last box of a look-alike unseen since (within track_keep_s): nobody chosen

@@ -79,6 +79,7 @@ PART_EVIDENCE_CUES = ('legs_colour', 'height')   # cues a frame may lack (legs b
 VIEW_INDEPENDENT_CUES = ('torso_colour', 'height', 'feet')
 NO_POSITION_FOR_THE_GATES = 'no position to check against the gates'
 MIN_VALUE = 8.0                                     # V floor before the log
+MIN_MOTION_SIGHTINGS = 3                            # a velocity from fewer sightings is the boxes' jitter
 
 
 @dataclass
@@ -516,6 +517,10 @@ class SelectorSettings:
     others_memory_s: float = 3.0          # other people's map tracks are remembered this long unseen
     follow_others_after_loss: bool = True  # ... and, after a loss, kept up to date while seen (``_follow_others``)
     keep_explained_tracks: bool = True    # ... and a new id first better explained by one is them (``_bind_explained``)
+    follow_others_by_motion: bool = True  # ... and, within track_keep_s of the target's last choice, while seen moving
+    #                                       as they do rather than as the target did (``_moves_like_other``)
+    motion_window_s: float = 0.3          # a tracker id's velocity is fitted over its sightings this long back
+    motion_margin_mps: float = 0.3        # ... and is theirs when this much nearer their velocity than the target's
     track_alpha: float = 0.5              # map-track alpha-beta gains
     track_beta: float = 0.1
     overlap_margin_px: int = 4            # boxes closer than this count as overlapping (no learning)
@@ -588,6 +593,9 @@ class AppearanceSelector:
         # tracker id -> (first, last) time it was a candidate in its current stint (forgotten ``others_memory_s``
         # after the last)
         self.track_times = {}
+        # tracker id -> [(time, map xy)] of its located, reliable sightings within ``motion_window_s``, since its last
+        # gap longer than ``reacquired_gap_s`` (a track id back after a gap may be someone else's): how it moves
+        self.sightings = {}
 
     # -- INIT ------------------------------------------------------------------------------
     def initialise(self, descriptors, target, others, time_s, box_descriptors=()):
@@ -1351,9 +1359,15 @@ class AppearanceSelector:
             first_s, last_s = self.track_times.get(c.track_id, (time_s, time_s))
             # A stint starts afresh after ``track_keep_s`` unseen.
             self.track_times[c.track_id] = (first_s if time_s - last_s <= self.s.track_keep_s else time_s, time_s)
-        if not self.s.follow_others_after_loss or (
-                self.last_chosen_s is not None and time_s - self.last_chosen_s <= self.s.track_keep_s):
-            return     # while the target is chosen, its frames keep them (``_remember_other``)
+        self._note_sightings(candidates, time_s)
+        if not self.s.follow_others_after_loss:
+            return
+        if self.last_chosen_s is not None and time_s - self.last_chosen_s <= self.s.track_keep_s:
+            # While the target is chosen, its frames keep them (``_remember_other``); in the moments after its last one,
+            # only a sighting that moves as they do does (``_moves_like_other``).
+            if self.last_chosen_s != self._time_s:
+                self._follow_others_by_motion(candidates, time_s)
+            return
 
         def apart(c):
             # One box over another: whose position it is cannot be told.
@@ -1390,6 +1404,64 @@ class AppearanceSelector:
                 del self.others[track_id]
                 self.others[there[0].track_id] = track
 
+    def _note_sightings(self, candidates, time_s):
+        """Each located, reliable candidate's position into its tracker id's ``sightings`` (restarted after a gap longer
+        than ``reacquired_gap_s``, kept ``motion_window_s``); the ids not in this frame are forgotten after the gap."""
+        here = set()
+        for c in candidates:
+            if c.position_xy is None or not c.reliable:
+                continue
+            here.add(c.track_id)
+            seen = self.sightings.get(c.track_id, [])
+            if seen and time_s - seen[-1][0] > self.s.reacquired_gap_s:
+                seen = []
+            seen.append((time_s, np.asarray(c.position_xy, float)))
+            self.sightings[c.track_id] = [(t, xy) for t, xy in seen if time_s - t <= self.s.motion_window_s]
+        for track_id in [k for k, seen in self.sightings.items()
+                         if k not in here and time_s - seen[-1][0] > self.s.reacquired_gap_s]:
+            del self.sightings[track_id]
+
+    def _moves_like_other(self, c, other):
+        """``c``'s tracker id has moved, over its sightings since its last gap (at least ``MIN_MOTION_SIGHTINGS`` within
+        ``motion_window_s``), as ``other`` (the MapTrack of a person seen with the target) moves: its velocity a
+        walker's and ``motion_margin_mps`` nearer theirs than the target's. Two people alike come out of one box under
+        tracker ids that may be swapped, and how each moves since says who is who. identity_fresh_oncoming_twin seed 20
+        ep 21: the twin's id back at 7.52 s after vanishing behind the target, moving south at 0.6-0.8 m/s (the twin's
+        track 0.7-1.2 m/s south, the target's 1.1 m/s east): it is the twin. identity_twins_crossing seed 1 ep 5: the
+        target out of the double's box at 6.04 s under the double's id, moving east as the target did (the double
+        north): not the double."""
+        seen = self.sightings.get(c.track_id, [])
+        if self.target_track is None or len(seen) < MIN_MOTION_SIGHTINGS:
+            return False
+        velocity = fitted_velocity([t for t, _ in seen], [xy for _, xy in seen])
+        if np.linalg.norm(velocity) > self.s.max_target_speed_mps:
+            return False    # nobody walks this fast: the tracker moved the id onto someone else without a gap
+        return (np.linalg.norm(velocity - self.target_track.velocity)
+                >= np.linalg.norm(velocity - other.velocity) + self.s.motion_margin_mps)
+
+    def _follow_others_by_motion(self, candidates, time_s):
+        """In the moments after the target's last choice (``track_keep_s``), a followed person seen with the target
+        keeps moving with the sightings of their tracker id that move as they do (``_moves_like_other``), where their
+        track can be and apart from everyone's box. Without it their track stood where the target's last frame left it,
+        and the target's, extrapolated straight on past the corner the target turned, came nearer them than their own:
+        identity_fresh_oncoming_twin seed 20 ep 21, the twin's track left at (6.29, 0.36) at 7.20 s, the target's last
+        choice at 7.32 s; at 7.76 s the twin at (6.29, -0.24), 0.22 m from its stale track's prediction and 0.21 m from
+        the target's (east at 1.1 m/s), no longer "another person seen with the target": taken on that one frame at P
+        0.94 (the target, turned north, P 0.02) and followed for the rest of the episode (2756 wrong-target frames; ep 0
+        the same at 7.64 s)."""
+        if not self.s.follow_others_by_motion:
+            return
+        for c in candidates:
+            track = self.others.get(c.track_id)
+            if (track is None or not track.followed or track.time_s >= time_s or c.position_xy is None or not c.reliable
+                    or any(o is not c and o.box is not None and c.box is not None
+                           and iou(c.box, o.box) >= self.s.occlusion_iou for o in candidates)):
+                continue
+            reach = self.s.continuity_radius_m + self.s.max_target_speed_mps * max(0.0, time_s - track.time_s)
+            if (math.dist(c.position_xy, track.predict(time_s, self.s.prediction_horizon_s)) <= reach
+                    and self._moves_like_other(c, track)):
+                track.correct(c.position_xy, time_s, self.s.track_alpha, self.s.track_beta, self.s.max_target_speed_mps)
+
     def _forget_others(self, time_s):
         for track_id in [k for k, o in self.others.items() if time_s - o.time_s > self.s.others_memory_s]:
             del self.others[track_id]
@@ -1409,6 +1481,14 @@ class AppearanceSelector:
         else:
             track.correct(c.position_xy, time_s, self.s.track_alpha, self.s.track_beta, self.s.max_target_speed_mps)
             track.followed = followed
+
+
+def fitted_velocity(times_s, xys):
+    """The least-squares velocity (m/s, 2-vector) of positions ``xys`` at ``times_s`` (at least two distinct times)."""
+    t = np.asarray(times_s, float)
+    xy = np.asarray(xys, float)
+    dt = t - t.mean()
+    return (dt[:, None] * (xy - xy.mean(axis=0))).sum(axis=0) / float((dt * dt).sum())
 
 
 def cover_fraction(outer, inner):

@@ -117,6 +117,9 @@ class TargetIdentifierParams:
     others_memory_s: float = parameter(3.0, 's', NON_NEGATIVE)
     follow_others_after_loss: bool = parameter(True, '-')
     keep_explained_tracks: bool = parameter(True, '-')
+    follow_others_by_motion: bool = parameter(True, '-')
+    motion_window_s: float = parameter(0.3, 's', POSITIVE)
+    motion_margin_mps: float = parameter(0.3, 'm/s', NON_NEGATIVE)
     overlap_margin_px: int = parameter(4, 'px', Bounds(0, 100))
     occlusion_iou: float = parameter(0.5, '-', Bounds(0.0, 1.0, low_open=True))
     merge_cover_fraction: float = parameter(0.7, '-', Bounds(0.0, 1.0, low_open=True))
@@ -223,7 +226,8 @@ def appearance_selector_from_params(p):
         track_keep_s=p.track_keep_s, reacquired_gap_s=p.reacquired_gap_s,
         drop_id_out_of_reach=p.drop_id_out_of_reach, prediction_horizon_s=p.prediction_horizon_s,
         others_memory_s=p.others_memory_s, follow_others_after_loss=p.follow_others_after_loss,
-        keep_explained_tracks=p.keep_explained_tracks,
+        keep_explained_tracks=p.keep_explained_tracks, follow_others_by_motion=p.follow_others_by_motion,
+        motion_window_s=p.motion_window_s, motion_margin_mps=p.motion_margin_mps,
         overlap_margin_px=p.overlap_margin_px,
         occlusion_iou=p.occlusion_iou, merge_cover_fraction=p.merge_cover_fraction,
         behind_cover_fraction=p.behind_cover_fraction,
