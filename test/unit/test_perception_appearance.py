@@ -9,7 +9,7 @@ import pytest
 from person_follower.perception.appearance import (HISTOGRAM_BINS, AppearanceCandidate, AppearanceModel,
                                                    AppearanceSelector, CueStats, Descriptor, OnlineCombiner,
                                                    SelectorSettings, boxes_touch, describe_hsv, describe_part,
-                                                   hellinger, probability)
+                                                   fitted_velocity, hellinger, probability)
 
 WHITE = (245, 245, 245)          # RGB
 OFF_WHITE = (235, 230, 215)      # the off-white bystander
@@ -420,3 +420,11 @@ def test_a_look_alike_seen_beside_the_target_is_not_taken_the_frame_the_target_i
         frame = [beside] if k == 21 else [beside, cand(1, target, box=(200, 60, 300, 479))]
         chosen = s.select(frame, t)
         assert chosen == (-1 if k == 21 else 1), k
+
+
+def test_fitted_velocity_is_the_least_squares_slope_of_the_positions():
+    # 1 m/s south, swaying 2 cm out and back in x: the walk is kept, the sway (symmetric in time) fits to 0.
+    times = [0.0, 0.04, 0.08, 0.12]
+    xys = [(6.30, 0.00), (6.32, -0.04), (6.32, -0.08), (6.30, -0.12)]
+    assert np.allclose(fitted_velocity(times, xys), [0.0, -1.0])
+    assert np.allclose(fitted_velocity([1.0, 1.5], [(0.0, 0.0), (0.5, 0.25)]), [1.0, 0.5])

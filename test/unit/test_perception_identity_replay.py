@@ -641,3 +641,28 @@ def test_a_box_mostly_inside_a_nearer_look_alikes_box_is_not_chosen():
     assert [f.ambiguous for f in frames if 5.66 < f.time_s < 5.74] == [True, True]
     # Every other frame keeps its choice: 115 chosen, all the target's.
     assert sum(1 for f in frames if f.chosen >= 0) == sum(1 for f in before if f.chosen >= 0) - 2 == 115
+
+
+def test_a_person_seen_with_the_target_moving_as_they_do_stays_them_just_after_its_last_choice():
+    """identity_fresh_oncoming_twin seed 20 ep 21 (ground truth, natural walkers, paper/cv_map; recorded on main
+    20b3701, kept to 8.4 s: 2756 wrong-target frames in the closed loop, the twin followed from 7.76 s to the end; ep 0
+    the same at 7.64 s). The twin, in the target's shirt and near-identical trousers, walks south down the corridor the
+    target turns north into. Its map track (a person seen with the target) was last moved at 7.20 s, at (6.29, 0.36);
+    the target was last chosen at 7.32 s, then the twin vanished behind it (7.36-7.48 s) and came out under its own id
+    at 7.52 s, refused as "another person seen with the target" while its stale track was nearer than the target's. But
+    the target's track, extrapolated east at 1.1 m/s past the corner where the target turned north, crept towards the
+    twin: at 7.76 s the twin at (6.29, -0.24) was 0.21 m from where the target was expected and 0.22 m from its own
+    stale prediction, and 0.44 s after the target's last choice (within ``track_keep_s``: no confirmation frames) it was
+    taken at P 0.94. Fixed (``follow_others_by_motion``): its id's sightings since 7.52 s move south as its track does,
+    not east as the target's: they keep moving its track, and it stays the person it is."""
+    recorded = load('oncoming_twin_seed20_ep21.json.gz')
+    before = replay(recorded, selector({'follow_others_by_motion': False}))
+    assert judged_wrong(recorded, before)[:3] == [7.76, 7.88, 7.92]
+    assert len(judged_wrong(recorded, before)) == 15       # the twin at 7.76 s and on every frame from 7.88 s
+    frames = replay(recorded)
+    assert judged_wrong(recorded, frames) == []
+    at = {round(f.time_s, 2): f for f in frames}
+    twin = [c for c in at[7.76].candidates if c.track_id == 1]
+    assert [c.why for c in twin] == ['another person seen with the target']
+    # Up to the twin's first wrong frame every choice is the same: the rule only moves the twin's track after 7.52 s.
+    assert ([f.chosen for f in frames if f.time_s < 7.75] == [f.chosen for f in before if f.time_s < 7.75])
