@@ -37,7 +37,7 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool
 from topic_tools.srv import MuxSelect
 
-from person_follower.msg import FollowerState, PersonArray
+from person_follower.msg import FollowerState, PersonArray, TruthPeople
 
 STANDING_MPS = 0.01
 STANDING_RADPS = 0.01
@@ -155,6 +155,8 @@ class FaultRig:
         self.speed = Series()
         self.states = Series()
         self.people = Series()
+        self.truth = Series()           # (robot x, y, yaw, target x, y) by stamp, for a failure's diagnosis
+        self.robot_pose = None
         self.arrivals = {name: Series() for name in INPUTS}
         # arrival - stamp (s), by stamp; 'detections': the detector's output, 'people': the identifier's
         self.latency = {name: Series() for name in list(INPUTS) + ['detections', 'people']}
@@ -162,6 +164,7 @@ class FaultRig:
         rospy.Subscriber(self.base_topic, Twist, self.on_cmd, queue_size=100)
         rospy.Subscriber('/sim/ground_truth/robot', Odometry, self.on_robot, queue_size=100)
         rospy.Subscriber('/follower_controller/state', FollowerState, self.on_state, queue_size=100)
+        rospy.Subscriber('/sim/ground_truth/people', TruthPeople, self.on_truth_people, queue_size=10)
         rospy.Subscriber('/target_identifier/people', PersonArray, self.on_people, queue_size=100)
         rospy.Subscriber('/person_detector/detections', PersonArray, self.on_detections, queue_size=100)
         for input_name, (topic, _, _) in INPUTS.items():
@@ -187,6 +190,39 @@ class FaultRig:
 
     def on_robot(self, msg):
         self.speed.add(msg.header.stamp.to_sec(), (msg.twist.twist.linear.x, msg.twist.twist.angular.z))
+        q = msg.pose.pose.orientation
+        yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+        self.robot_pose = (msg.pose.pose.position.x, msg.pose.pose.position.y, yaw)
+
+    def on_truth_people(self, msg):
+        robot = self.robot_pose
+        if robot is None or not 0 <= msg.target_index < len(msg.people):
+            return
+        target = msg.people[msg.target_index].position
+        self.truth.add(msg.header.stamp.to_sec(), robot + (target.x, target.y))
+
+    def diagnosis(self):
+        """Why the follower is not tracking, in one line for a failure's message (CI prints only its
+        start): the last state changes with their reasons, when the identifier last flagged
+        the target, and where the true target is from the robot (distance, bearing)."""
+        now = rospy.get_time()
+        samples = self.states.between(-math.inf, now)
+        # The last changes, however long ago (a state held for the whole wait says why it was entered).
+        changes = ['%.1f s: %s (%s)' % (t, name, reason) for i, (t, (name, reason)) in enumerate(samples)
+                   if i == 0 or samples[i - 1][1][0] != name][-4:]
+        flagged = [t for t, seen in self.people.between(-math.inf, now) if seen]
+        frames = self.people.between(now - 5.0, now)
+        parts = ['now %.1f s, the last state changes: %s' % (now, changes),
+                 'target last flagged %s' % ('%.1f s ago' % (now - flagged[-1]) if flagged else 'never'),
+                 '%d people frames in the last 5 s' % len(frames)]
+        last = self.truth.last_before(math.inf)
+        if last is not None:
+            rx, ry, yaw, tx, ty = last[1]
+            bearing = math.degrees(math.atan2(math.sin(math.atan2(ty - ry, tx - rx) - yaw),
+                                              math.cos(math.atan2(ty - ry, tx - rx) - yaw)))
+            parts.append('robot at (%.1f, %.1f), true target %.2f m away at bearing %+.0f deg'
+                         % (rx, ry, math.hypot(tx - rx, ty - ry), bearing))
+        return '; '.join(parts)
 
     def on_state(self, msg):
         self.states.add(rospy.get_time(), (msg.state_name, msg.reason))
@@ -275,8 +311,9 @@ class FaultRig:
             if self.moving_held(min_speed_mps, hold_s, after_s):
                 return self.robot_speed()[0]
             time.sleep(0.02)
-        raise AssertionError('the robot never tracked at %.2f m/s within %.0f s (state %s, speed %.2f)'
-                             % (min_speed_mps, limit_s, self.state(), self.robot_speed()[0]))
+        raise AssertionError('the robot never tracked at %.2f m/s within %.0f s (state %s, speed %.2f; %s)'
+                             % (min_speed_mps, limit_s, self.state(), self.robot_speed()[0],
+                                self.diagnosis()))
 
     def wait_state(self, names, limit_s=120.0):
         deadline = time.monotonic() + limit_s

@@ -6,8 +6,11 @@ stack:=false: simulator + robot_state_publisher, person_model blocks, paper_dist
 robot standing): camera, depth, camera_info, tf, tf_static, scan, odom and the
 simulator's boxes. The simulator is then shut down, so nothing but the bag is left.
 Phase 2 starts perception.launch (person_detector with the ground_truth backend +
-target_identifier) and plays the bag's perception inputs with `rosbag play --clock
---wait-for-subscribers` (so the first frames are not published before the nodes connect). Out must come one
+target_identifier) and plays the bag's perception inputs with `rosbag play --clock --pause`,
+unpaused (its pause_playback service) only once every perception node is connected to every
+played topic it reads, and the identifier to the detector's output. (`--wait-for-subscribers`
+waits for one subscriber per topic: the colour image has two, and on a slow CI machine the
+identifier's connection came 0.8 s after the detector's, its first 8 frames lost.) Out must come one
 PersonArray per played image (stamped with that image's stamp), the target located
 within 0.15 m of its true position in >= 95 % of the frames where it is visible and
 unoccluded (INIT's frames, the appearance model learned, not counted; INIT must end within
@@ -22,6 +25,7 @@ import subprocess
 import tempfile
 import time
 import unittest
+from xmlrpc.client import ServerProxy
 
 import rosbag
 import rosgraph
@@ -30,6 +34,7 @@ import roslaunch.rlutil
 import rospkg
 import rospy
 import rostest
+from std_srvs.srv import SetBool
 
 from perception_sim_test import corners, iou
 from person_follower.msg import PersonArray
@@ -45,6 +50,7 @@ PLAYED = ['/tf', '/tf_static', '/camera/rgb/image_raw', '/camera/rgb/camera_info
           '/sim/ground_truth/boxes']
 MIN_VISIBLE, MAX_ERROR_M, MIN_GOOD_FRACTION = 0.6, 0.15, 0.95
 MIN_FRAMES = 40
+PERCEPTION_NODES = ('/person_detector', '/target_identifier')
 
 
 def launch(run_id, name, args, params=()):
@@ -76,6 +82,33 @@ def recorder_subscribed_to_all():
     _pubs, subs, _srvs = rosgraph.Master('/perception_bag_test').getSystemState()
     subs = dict(subs)
     return all(any(node.startswith('/record') for node in subs.get(topic, [])) for topic in TOPICS)
+
+
+def inbound_topics(node):
+    """The topics `node` has a connected inbound (subscriber) connection on, from its own bus info."""
+    uri = rosgraph.Master('/perception_bag_test').lookupNode(node)
+    _code, _msg, bus = ServerProxy(uri).getBusInfo('/perception_bag_test')
+    return {c[4] for c in bus if c[2] == 'i' and (len(c) <= 5 or c[5])}
+
+
+def perception_connected():
+    """Every perception node connected to each played topic it subscribes and to the other's outputs
+    it subscribes (the player being the only publisher of the played ones)."""
+    pubs, subs, _srvs = rosgraph.Master('/perception_bag_test').getSystemState()
+    pubs, subs = dict(pubs), dict(subs)
+    for node in PERCEPTION_NODES:
+        others = set(PERCEPTION_NODES) - {node}
+        needed = {topic for topic, nodes in subs.items() if node in nodes
+                  and (topic in PLAYED or others & set(pubs.get(topic, [])))}
+        if not needed <= inbound_topics(node):
+            return False
+    return True
+
+
+def pause_service():
+    """The paused rosbag player's pause_playback service ('' until it is up)."""
+    _pubs, _subs, srvs = rosgraph.Master('/perception_bag_test').getSystemState()
+    return next((name for name, _ in srvs if name.startswith('/play_') and name.endswith('/pause_playback')), '')
 
 
 def published(topic):
@@ -138,11 +171,20 @@ class PerceptionBagTest(unittest.TestCase):
         try:
             wait_until(lambda: subscribed('/target_identifier', '/camera/rgb/image_raw')
                        and subscribed('/person_detector', '/sim/ground_truth/boxes'), 30.0, 'perception')
-            # The perception inputs only, each played once its subscribers are connected.
-            player = subprocess.run(['rosbag', 'play', '--quiet', '--clock', '--wait-for-subscribers',
-                                     self.bag_path, '--topics'] + PLAYED,
-                                    stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=60)
-            self.assertEqual(player.returncode, 0, player.stderr[-500:])
+            # The perception inputs only, played once every perception node is connected to them.
+            player = subprocess.Popen(['rosbag', 'play', '--quiet', '--clock', '--pause', self.bag_path,
+                                       '--topics'] + PLAYED, stdin=subprocess.DEVNULL,
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+            try:
+                wait_until(pause_service, 30.0, 'rosbag play')
+                wait_until(perception_connected, 30.0, 'the perception nodes to connect to the bag')
+                rospy.ServiceProxy(pause_service(), SetBool)(False)
+                _out, err = player.communicate(timeout=60)
+            finally:
+                if player.poll() is None:
+                    player.kill()
+                    player.wait()
+            self.assertEqual(player.returncode, 0, err[-500:])
             time.sleep(1.0)           # the last frames through the pipeline
         finally:
             perception.shutdown()
