@@ -214,7 +214,8 @@ class FaultRig:
         frames = self.people.between(now - 5.0, now)
         parts = ['now %.1f s, the last state changes: %s' % (now, changes),
                  'target last flagged %s' % ('%.1f s ago' % (now - flagged[-1]) if flagged else 'never'),
-                 '%d people frames in the last 5 s' % len(frames)]
+                 '%d people frames, %d detector frames (stamps) in the last 5 s'
+                 % (len(frames), len(self.latency['detections'].between(now - 5.0, now)))]
         last = self.truth.last_before(math.inf)
         if last is not None:
             rx, ry, yaw, tx, ty = last[1]
