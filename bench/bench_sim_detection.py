@@ -34,6 +34,7 @@ import math
 import os
 import sys
 import time
+from dataclasses import replace
 
 import cv2
 import numpy as np
@@ -43,6 +44,7 @@ sys.path.insert(0, os.path.join(ROOT, 'src'))
 sys.path.insert(0, os.path.join(ROOT, 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
 from person_follower.geometry import iou, match_detections  # noqa: E402
 from person_follower.perception.detector_config import build_ssd_from_config  # noqa: E402
+from person_follower.perception.detector_config import detection_steps_from_params, params_from_config  # noqa: E402
 from person_follower.simulation.camera import MOVING_MPS, STRIDE_PER_HEIGHT, PersonView, Renderer  # noqa: E402
 from person_follower.simulation.lockstep import LockstepRunner  # noqa: E402
 from person_follower.simulation.policies import GroundTruthFollower  # noqa: E402
@@ -185,7 +187,8 @@ def colour_name(rgb):
     return 'rgb(%d,%d,%d)' % tuple(rgb)
 
 
-def placements(world, detector, frames, seed, tally, render_times, recolour=True, by_threshold=None, max_people=3):
+def placements(world, detector, frames, seed, tally, render_times, recolour=True, by_threshold=None, max_people=3,
+               tracked=None):
     """Random poses and people; people at 1-10 m in the camera's field of view, walls permitting.
     ``recolour`` False: the same frames with the sprites in the video's own clothes (the control
     that says what the recolouring costs). Each true box is counted by its library person, view,
@@ -193,7 +196,11 @@ def placements(world, detector, frames, seed, tally, render_times, recolour=True
     ``by_threshold`` ({score threshold: Tally}): the same frames also counted with only the
     detections at or above each threshold (the detector must keep the lowest of them; its
     boxes do not depend on the threshold, which only filters the net's scored rows).
-    ``max_people`` 0: the same random poses with nobody in view (false positives alone)."""
+    ``max_people`` 0: the same random poses with nobody in view (false positives alone).
+    ``tracked`` (a Tracked): the same frames, each counted with the boxes of the node's steps
+    (DetectionSteps.detect: tracker-vouched rows, the near pass, the second look) after a fresh tracker
+    has seen the same people ``tracked.history`` frames before, ``tracked.period_s`` apart, walking
+    towards where they are (the robot standing): what a sequence adds to one frame."""
     rng = np.random.default_rng(seed)
     cam = world.camera
     robot_points = free_points(world, 0.4)
@@ -222,18 +229,66 @@ def placements(world, detector, frames, seed, tally, render_times, recolour=True
                                      heading_rad=float(rng.uniform(-math.pi, math.pi)),
                                      walked_m=float(rng.uniform(0, 10)), speed_mps=0.6 if moving else 0.0,
                                      appearance=int(rng.integers(0, 64))))
+        if tracked is not None:
+            tracked.run_history(renderer, cam_xy, yaw, people)
         start = time.perf_counter()
         image, _, truth = renderer.render(cam_xy, yaw, people)
         render_times.append(time.perf_counter() - start)
+        labels = [attributes(renderer.sprites, cam_xy, people, t) for t in truth]
+        if tracked is not None:
+            tally.add(truth, tracked.detect(image, 0.0), labels)
+            continue
         # Scored down to PROBE_SCORE: greedy NMS keeps a row only against higher-scored ones, so the rows at
         # or above a threshold are the ones the detector run at that threshold keeps.
         scored = detector.detect_down_to(image, min(PROBE_SCORE, detector.score_threshold))
         detections = [d for d in scored if d.confidence >= detector.score_threshold]
-        labels = [attributes(renderer.sprites, cam_xy, people, t) for t in truth]
         tally.add(truth, [d for d in detections if d.confidence >= tally.score_threshold], labels, scored)
         for threshold, other in (by_threshold or {}).items():
             other.add(truth, [d for d in detections if d.confidence >= threshold], labels, scored)
     renderer.recolour_clothes = True
+
+
+class Tracked:
+    """The node's detection steps (DetectionSteps, built from config/person_detector.yaml with
+    ``overrides`` as the node builds them) over a short history of each placement: a fresh tracker, the
+    same people ``history`` frames of ``period_s`` earlier (moved back along their heading by their speed,
+    their gait phase with them), then the counted frame. Counts the detector passes and their time."""
+
+    def __init__(self, detector, history, period_s=0.1, **overrides):
+        self.detector = detector
+        self.params = params_from_config(backend='ssd', **overrides)
+        self.history, self.period_s = int(history), float(period_s)
+        self.steps = None
+        self.frames = 0
+        self.crop_passes = 0
+        self.detect_s = []           # wall time of each DetectionSteps.detect
+
+    def run_history(self, renderer, camera_xy, yaw, people):
+        self.steps = detection_steps_from_params(self.params, detector=self.detector)
+        for k in range(self.history, 0, -1):
+            back_m = [p.speed_mps * k * self.period_s for p in people]
+            earlier = [replace(p, position=(p.position[0] - b * math.cos(p.heading_rad),
+                                            p.position[1] - b * math.sin(p.heading_rad)),
+                               walked_m=p.walked_m - b) for p, b in zip(people, back_m)]
+            image, _, _ = renderer.render(camera_xy, yaw, earlier)
+            self.detect(image, -k * self.period_s)
+
+    def detect(self, image, time_s):
+        start = time.perf_counter()
+        detections = self.steps.detect(image, time_s)
+        self.detect_s.append(time.perf_counter() - start)
+        self.frames += 1
+        self.crop_passes += self.steps.crop_passes
+        self.steps.crop_passes = 0
+        return detections
+
+    def summary(self):
+        return {'history_frames': self.history, 'period_s': self.period_s,
+                'ssd_crop_passes_max': self.params.ssd_crop_passes_max,
+                'frames_detected': self.frames, 'crop_passes': self.crop_passes,
+                'crop_passes_per_frame': round(self.crop_passes / max(1, self.frames), 3),
+                'detect_ms_median': round(1e3 * float(np.median(self.detect_s)), 1),
+                'detect_ms_mean': round(1e3 * float(np.mean(self.detect_s)), 1)}
 
 
 HEIGHT_BINS_PX = (0, 160, 240, 320, 480)
@@ -489,6 +544,11 @@ def main():
                         'threshold too)')
     parser.add_argument('--pr-table', help='also the placements\' recall and precision at these score thresholds '
                         '(comma-separated, e.g. 0.3,0.4,0.5,0.6): the detector\'s operating point')
+    parser.add_argument('--tracked-history', type=int, default=0,
+                        help='also the placements counted with the node\'s detection steps after this many earlier '
+                        'frames of the same people (a fresh tracker each; 0: not run)')
+    parser.add_argument('--crop-passes', type=int,
+                        help='ssd_crop_passes_max for --tracked-history (default: config/person_detector.yaml\'s)')
     parser.add_argument('--sprites', help='the sprite library folder (default: data/sprites), e.g. a candidate library')
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'sim_detection.json'))
     args = parser.parse_args()
@@ -527,6 +587,12 @@ def main():
     if thresholds and not args.no_episodes:
         result['pr_table_episodes'] = {'%g' % t: {key: tally.summary()[key] for key in pr_keys}
                                        for t, tally in episode_tallies.items()}
+    if args.tracked_history > 0:
+        overrides = {} if args.crop_passes is None else {'ssd_crop_passes_max': args.crop_passes}
+        tracked = Tracked(detector, args.tracked_history, **overrides)
+        tracked_tally = Tally(detector.score_threshold)
+        placements(world, detector, args.placements, args.seed, tracked_tally, [], tracked=tracked)
+        result['placements_tracked'] = dict(tracked_tally.summary(), **tracked.summary())
     if args.own_clothes_control:
         own = Tally(detector.score_threshold)
         placements(world, detector, args.placements, args.seed, own, [], recolour=False)

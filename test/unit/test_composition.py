@@ -285,3 +285,97 @@ def test_the_node_and_the_runner_take_the_padded_pass_with_the_ssd_only(monkeypa
     monkeypatch.setattr(detector_config, 'detector_from_params', lambda p, root=None: _Scored([]))   # no model load
     assert detection_steps_from_params(ssd).near_pad_px == 80
     assert detection_steps_from_params(params_from_config(backend='ssd', ssd_near_pad_px=0)).near_pad_px == 0
+
+
+class _Windowed(_Padded):
+    """_Padded with the SSD's second look: the rows of each window come from ``window_rows``, and every
+    window asked for is recorded."""
+
+    def __init__(self, frames, window_rows):
+        super().__init__(frames, [])
+        self.window_rows = list(window_rows)
+        self.windows = []
+
+    def detect_in_window(self, image, window, min_score):
+        self.windows.append(tuple(round(v, 1) for v in window))
+        return [Detection(*box, confidence=score) for box, score in self.window_rows.pop(0) if score >= min_score]
+
+
+def test_a_tracked_person_the_whole_frame_pass_missed_is_looked_at_again_in_a_window_round_them():
+    from person_follower.perception.tracker import PersonTracker
+    person = (300, 200, 340, 300)                                # 41 x 101 px
+    frames = [[(person, 0.9)], [((300, 200, 340, 300), 0.1)], [(person, 0.9)]]
+    windows = [[((301, 201, 341, 301), 0.7),                     # on the person: taken
+                ((262, 175, 290, 260), 0.95),                    # beside the track's box: not theirs
+                ((299, 199, 339, 299), 0.3)]]                    # under the detector's own 0.4: not taken
+    steps = DetectionSteps(_Windowed(frames, windows), PersonTracker(), track_score_threshold=0.2,
+                           crop_passes_max=2, crop_window_heights=1.6, crop_window_aspect=0.75)
+    first = steps.detect(BLANK_FRAME, 0.0)
+    assert steps.detector.windows == []                          # found by the whole frame: no second look
+    second = steps.detect(BLANK_FRAME, 0.1)
+    # 1.6 x 101 = 161.6 px tall, 0.75 x that = 121.2 px wide, on the box's centre (320, 250).
+    assert steps.detector.windows == [(259.4, 169.2, 380.6, 330.8)]
+    assert [(d.u_min, d.confidence, d.track_id) for d in second] == [(301, 0.7, first[0].track_id)]
+    steps.detect(BLANK_FRAME, 0.2)
+    assert len(steps.detector.windows) == 1 and steps.crop_passes == 1
+    off = DetectionSteps(_Windowed(frames[:2], windows), PersonTracker(), track_score_threshold=0.2)
+    off.detect(BLANK_FRAME, 0.0)
+    assert off.detect(BLANK_FRAME, 0.1) == [] and off.detector.windows == []     # 0 passes: as before
+
+
+def test_the_second_look_takes_the_tallest_just_lost_tracks_first_and_no_more_than_allowed():
+    from person_follower.perception.tracker import PersonTracker
+    near, far, seen = (100, 100, 180, 400), (400, 200, 430, 280), (500, 150, 560, 330)
+    frames = [[(near, 0.9), (far, 0.9), (seen, 0.9)], [(seen, 0.9)], [(seen, 0.9)], [(seen, 0.9)], [], []]
+    steps = DetectionSteps(_Windowed(frames, [[]]), PersonTracker(), crop_passes_max=1)
+    steps.detect(BLANK_FRAME, 0.0)
+    assert [d.u_min for d in steps.detect(BLANK_FRAME, 0.1)] == [500]            # nothing in the window
+    # The near one's alone: its track 81 x 301 px, the window 1.6 x 301 = 481.6 tall, 361.2 wide, on (140, 250).
+    assert steps.detector.windows == [(-40.6, 9.2, 320.6, 490.8)]
+    # Both missed again: neither had a box in the detection before (the far one was not looked at), no look.
+    assert [d.u_min for d in steps.detect(BLANK_FRAME, 0.2)] == [500] and len(steps.detector.windows) == 1
+    steps.restart()                                               # the clock jumped back: no detection before
+    assert [d.u_min for d in steps.detect(BLANK_FRAME, 0.05)] == [500] and len(steps.detector.windows) == 1
+    steps.tracker.reset()
+    assert steps.detect(BLANK_FRAME, 0.1) == [] and steps.detect(BLANK_FRAME, 0.2) == []
+    assert len(steps.detector.windows) == 1                       # nobody tracked: no look
+
+
+def test_the_window_pass_maps_its_boxes_back_onto_the_frame_and_pads_outside_it_grey():
+    from person_follower.perception.detector import PAD_GREY, SsdDetector, cut_window, window_around
+
+    class Net:
+        def setPreferableBackend(self, backend):
+            pass
+
+        def setPreferableTarget(self, target):
+            pass
+
+        def setInput(self, blob):
+            self.blob = blob
+
+        def forward(self):          # normalised to the window
+            return np.array([[0, 1, 0.9, 0.25, 0.1, 0.75, 0.9], [0, 1, 0.3, 0.0, 0.0, 0.5, 0.5]], np.float32)
+
+    detector = SsdDetector.__new__(SsdDetector)
+    super(SsdDetector, detector).__init__(Net(), 1, 0.4, 300, 1.0, (0, 0, 0), False, 0)
+    frame = np.full((480, 640, 3), 10, np.uint8)
+    assert window_around((0, 100, 80, 400), 1.0, 2.0 / 3.0) == (-60.0, 100.0, 140.0, 400.0)
+    cut, corner = cut_window(frame, (-60.0, 100.0, 140.0, 400.0))
+    assert corner == (-60, 100) and cut.shape == (300, 200, 3)
+    assert (cut[:, :60] == PAD_GREY).all() and (cut[:, 60:] == 10).all()
+    boxes = detector.detect_in_window(frame, (-60.0, 100.0, 140.0, 400.0), 0.4)
+    # u -60 + 0.25 x 200 = -10 (clipped to 0) to -60 + 150 = 90; v 100 + 30 = 130 to 100 + 270 = 370.
+    assert [(d.u_min, d.v_min, d.u_max, d.v_max, round(d.confidence, 3)) for d in boxes] == [(0, 130, 90, 370, 0.9)]
+    assert detector._net.blob.shape == (1, 3, 300, 300)
+    assert (detector._net.blob[0, :, :, :80] == PAD_GREY).all()   # the grey 60 of 200 columns, stretched
+
+
+def test_the_node_and_the_runner_take_the_second_look_with_the_ssd_only(monkeypatch):
+    from person_follower.perception import detector_config
+    gt = params_from_config(backend='ground_truth', ssd_crop_passes_max=2)
+    assert detection_steps_from_params(gt).crop_passes_max == 0
+    monkeypatch.setattr(detector_config, 'detector_from_params', lambda p, root=None: _Scored([]))   # no model load
+    ssd = params_from_config(backend='ssd', ssd_crop_passes_max=2, ssd_crop_window_heights=2.0)
+    steps = detection_steps_from_params(ssd)
+    assert (steps.crop_passes_max, steps.crop_window_heights, steps.crop_window_aspect) == (2, 2.0, 0.75)

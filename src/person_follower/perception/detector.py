@@ -117,6 +117,30 @@ def padded(image_bgr, pad_px):
     return cv2.copyMakeBorder(image_bgr, pad_px, pad_px, 0, 0, cv2.BORDER_CONSTANT, value=(PAD_GREY,) * 3)
 
 
+def window_around(box, height_factor, aspect):
+    """The window (u_min, v_min, u_max, v_max), float pixels, centred on ``box`` and ``height_factor`` times
+    its height (``v_max - v_min``: a tracker's predicted box, edge to edge) tall, ``aspect`` times that wide;
+    it may reach past the image (``cut_window``)."""
+    u_min, v_min, u_max, v_max = (float(v) for v in box)
+    height = height_factor * (v_max - v_min)
+    width = aspect * height
+    cu, cv = 0.5 * (u_min + u_max), 0.5 * (v_min + v_max)
+    return cu - 0.5 * width, cv - 0.5 * height, cu + 0.5 * width, cv + 0.5 * height
+
+
+def cut_window(image_bgr, window):
+    """The pixels of ``window`` (``window_around``; rounded to whole pixels), PAD_GREY where it lies outside
+    the image, and the window's rounded top-left corner (u, v) in image pixels."""
+    u0, v0 = int(round(window[0])), int(round(window[1]))
+    u1, v1 = max(u0 + 1, int(round(window[2]))), max(v0 + 1, int(round(window[3])))
+    height, width = image_bgr.shape[:2]
+    cut = np.full((v1 - v0, u1 - u0, 3), PAD_GREY, np.uint8)
+    iu0, iv0, iu1, iv1 = max(0, u0), max(0, v0), min(width, u1), min(height, v1)
+    if iu1 > iu0 and iv1 > iv0:
+        cut[iv0 - v0:iv1 - v0, iu0 - u0:iu1 - u0] = image_bgr[iv0:iv1, iu0:iu1]
+    return cut, (u0, v0)
+
+
 def suppress_overlaps(detections, nms_threshold):
     """The Detections left by a greedy NMS on their (clipped, pixel) boxes: highest confidence first, a box
     overlapping a kept one with IoU >= ``nms_threshold`` is dropped (1.0: all kept, in their order). The
@@ -178,6 +202,24 @@ class _DnnSsdDetector(DetectorBackend):
         for _, _, score, x1, y1, x2, y2 in rows[keep]:
             # Normalised corners scaled to the full (padded) image (blobFromImage stretched it).
             box = clip_box(x1 * width, y1 * full - pad_px, x2 * width, y2 * full - pad_px, width, height)
+            if box is not None:
+                detections.append(Detection(*box, confidence=float(score)))
+        return suppress_overlaps(detections, self.nms_threshold)
+
+    def detect_in_window(self, image_bgr, window, min_score):
+        """The rows scored at least ``min_score`` of the net run on one window of the image alone
+        (``window_around``: e.g. round a tracked person the whole-frame pass missed), its boxes in the image's
+        own pixels, clipped to it. The window fills the net's input: a person 200 px tall in a 640x480 frame
+        is 125 rows of the 300x300 input there, 190 in a window 1.6 times their height."""
+        _check_image(image_bgr)
+        height, width = image_bgr.shape[:2]
+        cut, (u0, v0) = cut_window(image_bgr, window)
+        rows = self.forward(cut)
+        keep = (rows[:, 1] == self._person_class_id) & (rows[:, 2] >= min_score)
+        cut_h, cut_w = cut.shape[:2]
+        detections = []
+        for _, _, score, x1, y1, x2, y2 in rows[keep]:
+            box = clip_box(u0 + x1 * cut_w, v0 + y1 * cut_h, u0 + x2 * cut_w, v0 + y2 * cut_h, width, height)
             if box is not None:
                 detections.append(Detection(*box, confidence=float(score)))
         return suppress_overlaps(detections, self.nms_threshold)

@@ -64,6 +64,9 @@ class PersonDetectorParams:
     ssd_track_score_threshold: float = parameter(0.2, '-', UNIT)
     ssd_near_pad_px: int = parameter(80, 'px', Bounds(0, 1024))
     ssd_near_height_fraction: float = parameter(0.7, '-', Bounds(0.0, 1.0, low_open=True))
+    ssd_crop_passes_max: int = parameter(0, '-', Bounds(0, 8))
+    ssd_crop_window_heights: float = parameter(1.6, '-', Bounds(1.0, 4.0))
+    ssd_crop_window_aspect: float = parameter(0.75, '-', Bounds(0.25, 2.0))
     num_threads: int = parameter(2, '-', Bounds(0, 64))
     ssd_model: str = parameter('models/ssdlite_person/frozen_inference_graph.pb', '-', NonEmpty(),
                                doc_range='non-empty path')
@@ -133,17 +136,22 @@ def box_flow_from_params(p):
     return BoxFlow(**options)
 
 
-def detection_steps_from_params(p, package_root=PACKAGE_ROOT):
+def detection_steps_from_params(p, package_root=PACKAGE_ROOT, detector=None):
     """nodes/person_detector's steps (DetectionSteps) from its parameters: the detector, the tracker, the
     box flow (none for ground_truth or with ~flow/enabled false) and its schedule at ~flow/rate_hz, and for
     the ssd the tracker-vouched rows down to ~ssd_track_score_threshold and the padded pass for near
-    people (~ssd_near_pad_px, ~ssd_near_height_fraction). The node
-    and the lockstep runner (evaluation/closed_loop.py) both build with this."""
-    return DetectionSteps(detector_from_params(p, package_root), tracker_from_params(p), box_flow_from_params(p),
+    people (~ssd_near_pad_px, ~ssd_near_height_fraction) and the second look round the tracked people the
+    whole-frame pass missed (~ssd_crop_passes_max, ~ssd_crop_window_heights, ~ssd_crop_window_aspect). The node
+    and the lockstep runner (evaluation/closed_loop.py) both build with this; ``detector``: one already built
+    from ``p`` (the benchmark's, so that the net is not loaded again for each fresh tracker)."""
+    detector = detector_from_params(p, package_root) if detector is None else detector
+    return DetectionSteps(detector, tracker_from_params(p), box_flow_from_params(p),
                           p.flow.rate_hz, lambda: box_flow_from_params(p),
                           track_score_threshold=p.ssd_track_score_threshold if p.backend == 'ssd' else None,
                           near_pad_px=p.ssd_near_pad_px if p.backend == 'ssd' else 0,
-                          near_height_fraction=p.ssd_near_height_fraction)
+                          near_height_fraction=p.ssd_near_height_fraction,
+                          crop_passes_max=p.ssd_crop_passes_max if p.backend == 'ssd' else 0,
+                          crop_window_heights=p.ssd_crop_window_heights, crop_window_aspect=p.ssd_crop_window_aspect)
 
 
 def load_config(path=CONFIG_FILE):

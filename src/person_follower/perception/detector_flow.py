@@ -26,7 +26,8 @@ from dataclasses import replace
 import cv2
 import numpy as np
 
-from person_follower.perception.detector import clip_box, suppress_overlaps
+from person_follower.geometry import iou
+from person_follower.perception.detector import clip_box, suppress_overlaps, window_around
 
 TRACK_SUPPORT_IOU = 0.5     # -: a low-scored box is kept when it overlaps a live track's predicted box this much
 _LK_CRITERIA = (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, 20, 0.03)
@@ -222,7 +223,8 @@ class DetectionSteps:
     fresh BoxFlow ``restart`` needs (the clock jumped back)."""
 
     def __init__(self, detector, tracker, box_flow=None, flow_rate_hz=15.0, new_box_flow=None,
-                 track_score_threshold=None, near_pad_px=0, near_height_fraction=0.7):
+                 track_score_threshold=None, near_pad_px=0, near_height_fraction=0.7, crop_passes_max=0,
+                 crop_window_heights=1.6, crop_window_aspect=0.75):
         self.detector = detector
         self.tracker = tracker
         # Rows scored from this up to the detector's own threshold are kept where a live track vouches for
@@ -233,6 +235,17 @@ class DetectionSteps:
         # at least that tall join the plain pass's (one person, one box: the higher score); 0: never.
         self.near_pad_px = int(near_pad_px)
         self.near_height_fraction = float(near_height_fraction)
+        # Up to crop_passes_max live tracks that the whole-frame pass left without a box (none confident, none
+        # vouched for) get a second look: the detector on a window round the track's predicted box,
+        # crop_window_heights of its height tall and crop_window_aspect of that wide (``look_again``); 0: never.
+        if crop_passes_max < 0 or crop_window_heights < 1.0 or crop_window_aspect <= 0.0:
+            raise ValueError('need crop_passes_max >= 0, crop_window_heights >= 1 and crop_window_aspect > 0, '
+                             'got %r, %r, %r' % (crop_passes_max, crop_window_heights, crop_window_aspect))
+        self.crop_passes_max = int(crop_passes_max)
+        self.crop_window_heights = float(crop_window_heights)
+        self.crop_window_aspect = float(crop_window_aspect)
+        self.crop_passes = 0          # windows looked at again so far (the cost: one detector pass each)
+        self._previous_detect_s = None    # the frame time of the detection before this one
         self.box_flow = box_flow
         self.schedule = FlowSchedule(flow_rate_hz)
         self._new_box_flow = new_box_flow
@@ -249,7 +262,7 @@ class DetectionSteps:
         low = self.track_score_threshold
         threshold = getattr(self.detector, 'score_threshold', None)
         near = self.near(image.shape[0], time_s)
-        if (low is None or threshold is None or low >= threshold) and not near:
+        if (low is None or threshold is None or low >= threshold) and not near and self.crop_passes_max <= 0:
             return self.tracker.update(self.detector.detect(image), time_s)
         if low is None or threshold is None or low >= threshold:
             low = threshold
@@ -261,7 +274,50 @@ class DetectionSteps:
         confident = [d for d in scored if d.confidence >= threshold]
         vouched = self.tracker.supported([d for d in scored if d.confidence < threshold], confident, time_s,
                                          TRACK_SUPPORT_IOU)
-        return self.tracker.update(confident + vouched, time_s)
+        kept = confident + vouched
+        found = self.look_again(image, kept, threshold, time_s)
+        self._previous_detect_s = time_s
+        return self.tracker.update(kept + found, time_s)
+
+    def look_again(self, image, kept, threshold, time_s):
+        """The boxes a second look finds round the live tracks the whole-frame pass left without one.
+
+        The SSD squashes the whole 640x480 frame into its 300x300 input, so a person 200 px tall is 125
+        input rows, 0.75 as wide as tall as in the frame, and some people the net scores under
+        ``threshold`` there (docs/simulation.md, "Session 21": p05's flat dark coat, p10's red jacket). The
+        same person in a window round them, ``crop_window_heights`` of their height tall, fills more of
+        the input. A track is looked at again when it had a box in the detection before this one and no box
+        of ``kept`` (this frame's confident and vouched boxes) overlaps its predicted box with IoU >=
+        TRACK_SUPPORT_IOU: a person the net has just lost, not one gone behind a wall or out of view for a
+        while (in lockstep no second look at a track unseen for two or three detections found anyone:
+        docs/simulation.md, "Session 21"); the tallest such boxes first (the nearest people), at most
+        ``crop_passes_max`` of them (each costs one more pass of the detector).
+        From each window at most one box is taken: the best scored at least ``threshold`` (the detector's
+        own bar, not the vouched rows' lower one) that overlaps the track's predicted box with IoU >=
+        TRACK_SUPPORT_IOU and no box kept so far with IoU >= the detector's NMS threshold. Where nobody
+        is tracked, nothing is looked at again: a person the tracker never saw is not found this way."""
+        if self.crop_passes_max <= 0 or threshold is None or not hasattr(self.detector, 'detect_in_window'):
+            return []
+        if self._previous_detect_s is None or time_s <= self._previous_detect_s:
+            return []
+        kept_boxes = [(d.u_min, d.v_min, d.u_max, d.v_max) for d in kept]
+        just_lost = [tuple(track.predicted_box(time_s)) for track in self.tracker.tracks
+                     if track.last_time_s >= self._previous_detect_s]
+        missed = [box for box in just_lost if all(iou(box, k) < TRACK_SUPPORT_IOU for k in kept_boxes)]
+        missed.sort(key=lambda box: box[1] - box[3])          # the tallest first
+        found = []
+        for box in missed[:self.crop_passes_max]:
+            window = window_around(box, self.crop_window_heights, self.crop_window_aspect)
+            self.crop_passes += 1
+            candidates = [d for d in self.detector.detect_in_window(image, window, threshold)
+                          if iou(box, (d.u_min, d.v_min, d.u_max, d.v_max)) >= TRACK_SUPPORT_IOU
+                          and all(iou(k, (d.u_min, d.v_min, d.u_max, d.v_max)) < self.detector.nms_threshold
+                                  for k in kept_boxes)]
+            if candidates:
+                best = max(candidates, key=lambda d: d.confidence)
+                found.append(best)
+                kept_boxes.append((best.u_min, best.v_min, best.u_max, best.v_max))
+        return found
 
     def near(self, image_height_px, time_s):
         """Whether this frame takes the padded pass as well (``detector.padded``; an SSD backend): it is on
@@ -304,6 +360,7 @@ class DetectionSteps:
         if self._new_box_flow is not None:
             self.box_flow = self._new_box_flow()
         self.schedule.restart()
+        self._previous_detect_s = None
 
 
 class NewestFrameDetection:
