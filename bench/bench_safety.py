@@ -12,9 +12,9 @@ after cmd_vel_mux), to the zero command that followed it, and to the robot stand
 speed < 0.01 m/s and rad/s), p50/p95/max.
 Goals (issue 14): a zero command within 0.3 s of an input's last message, the robot standing
 within 0.6 s from 0.6 m/s.
-Then --load-minutes of following with two busy processes (`while True`, nice 0 as the stack)
-beside the stack (and as long without): the watchdog stops (STOPPED, 'inputs failed') counted;
-the goal is none.
+Then --load-minutes of following with two busy processes (`while True`, nice 0: ordinary background
+work; the stack and the simulator at --stack-nice, sim.launch's -5 by default) beside the stack
+(and as long without): the watchdog stops (STOPPED, 'inputs failed') counted; the goal is none.
 With --detector ssd the stack detects with the SSD on the rendered frames instead of the simulated
 world's ground-truth boxes (the default): the load phase then measures the vision pipeline that
 `make demo` runs; each phase's entry names its detector, and the people's arrival gaps (p50/p95/max)
@@ -27,7 +27,7 @@ The machine's load average is recorded with every phase: figures from a loaded m
 provisional. Times are the stack's clock (sim time at 1x).
 
     bench/bench_safety.py [--trials 20] [--phases inputs,kills,localizer,load] [--load-minutes 5]
-                          [--detector ssd] [--stall-sampler FILE] [--out FILE]
+                          [--detector ssd] [--stall-sampler FILE] [--stack-nice -5] [--out FILE]
 
 A run of some phases replaces only their figures in --out (each phase records its trials per
 fault, wall time and when it finished); the other phases' stay as an earlier run left them.
@@ -129,7 +129,7 @@ def run_faults(rig, plan, trials_per_fault, results, log):
 
 
 def busy_priority():
-    """In a busy process (preexec_fn): nice 0, the stack's niceness, whatever the observer's."""
+    """In a busy process (preexec_fn): nice 0, ordinary background work, whatever the observer's."""
     os.setpriority(os.PRIO_PROCESS, 0, 0)
 
 
@@ -203,8 +203,8 @@ def pipeline_pids(rig):
 def watchdog_stops(rig, minutes, log, busy, sampler_path=''):
     """Follow for `minutes` of sim time with `busy` busy processes; count watchdog stops; with each
     stop, which stage made the people late and what each process did while they were late."""
-    # At nice 0, as the stack: spawned from this observer (nice -5, FaultRig) they would inherit its
-    # raised priority and take three times the stack's share of the cores.
+    # At nice 0, ordinary background work: spawned from this observer (nice -5, FaultRig) they would
+    # inherit its raised priority.
     hogs = [subprocess.Popen([sys.executable, '-c', 'while True: pass'], preexec_fn=busy_priority)
             for _ in range(busy)]
     timeline = None
@@ -280,7 +280,8 @@ def run_phase(phase, args, log):
     from fault_harness import FaultRig
     stack = Stack((['localizer:=true'] if phase == 'localizer' else []) +
                   (['detector:=%s' % args.detector] if args.detector else []) +
-                  (['stall_sampler:=%s' % os.path.abspath(args.stall_sampler)] if args.stall_sampler else []))
+                  (['stall_sampler:=%s' % os.path.abspath(args.stall_sampler)] if args.stall_sampler else []) +
+                  ['nice:=%d' % args.stack_nice])
     result = {'faults': {}, 'phase': {}}
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))     # take the stack down with us
     try:
@@ -289,6 +290,7 @@ def run_phase(phase, args, log):
         rig = FaultRig()
         result['phase']['loadavg_before'] = loadavg()
         result['phase']['detector'] = args.detector or 'ground_truth'
+        result['phase']['stack_nice'] = args.stack_nice
         if phase == 'inputs':
             plan = [('%s 1.0 s' % name, lambda pids, n=name: rig.dropout(n, 1.0)) for name in INPUTS]
             run_faults(rig, plan, args.trials, result['faults'], log)
@@ -357,6 +359,9 @@ def main():
                         help="the stack's detector ('': the simulated world's, ground_truth)")
     parser.add_argument('--stall-sampler', default='',
                         help="the detector runs the stall sampler, appending its records to this file")
+    parser.add_argument('--stack-nice', type=int, default=-5,
+                        help="niceness of the stack's nodes and the simulator, [-20, 19] (sim.launch's nice; "
+                             "the busy processes run at 0)")
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'safety.json'))
     parser.add_argument('--one-phase', help=argparse.SUPPRESS)     # internal: run one phase, write --out
     args = parser.parse_args()
@@ -379,7 +384,8 @@ def main():
         phase_started = time.monotonic()
         code = subprocess.call([sys.executable, os.path.abspath(__file__), '--one-phase', phase, '--out', part,
                                 '--trials', str(args.trials), '--load-minutes', str(args.load_minutes),
-                                '--detector', args.detector, '--stall-sampler', args.stall_sampler])
+                                '--detector', args.detector, '--stall-sampler', args.stall_sampler,
+                                '--stack-nice', str(args.stack_nice)])
         if code != 0 or not os.path.exists(part):
             # A failed phase leaves the figures of its last good run in place, and says so.
             entry = dict(out['phases'].get(phase, {}))

@@ -19,6 +19,7 @@
   <arg name="initial_pose_a" default=""/>
   <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
+  <arg name="nice" default="-5" doc="niceness of the stack's nodes, [-20, 19]: below 0 they get the cores before ordinary background work (spurious watchdog stops on a loaded machine); below 0 needs root or a limits.conf &quot;nice&quot; entry, else nice warns and they run at 0"/>
   <arg name="diagnostics" default="true" doc="run diagnostic_aggregator: /diagnostics_agg, rosrun person_follower rosdiagnostic"/>
 
   <machine name="robot" address="$(arg robot_host)" user="$(arg robot_user)" env-loader="$(arg env_loader)"
@@ -26,6 +27,7 @@
   <include file="$(find person_follower)/launch/prediction.launch">
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+    <arg name="nice" value="$(arg nice)"/>
     <arg name="model" value="$(arg model)"/>
   </include>
   <group>  <!-- follower_nav subscribes scan and odom; move_base drives through the velocity mux -->
@@ -35,6 +37,7 @@
     <include file="$(find follower_nav)/launch/nav.launch">
       <arg name="respawn" value="$(arg respawn)"/>
       <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+      <arg name="nice" value="$(arg nice)"/>
       <arg name="map_file" value="$(arg map_file)"/>
       <arg name="initial_pose_x" value="$(arg initial_pose_x)"/>
       <arg name="initial_pose_y" value="$(arg initial_pose_y)"/>
@@ -44,6 +47,7 @@
   <include file="$(find person_follower)/launch/control_core.launch">
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+    <arg name="nice" value="$(arg nice)"/>
     <arg name="strategy" value="$(arg strategy)"/>
     <arg name="odom_topic" value="$(arg odom_topic)"/>
     <arg name="scan_topic" value="$(arg scan_topic)"/>

@@ -20,15 +20,16 @@
   <arg name="mux_config" default="$(find follower_nav)/config/cmd_vel_mux.yaml"/>
   <arg name="respawn" default="false" doc="restart a node that dies (follow.launch and sim.launch set true)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
+  <arg name="nice" default="0" doc="niceness of these nodes, [-20, 19] (follow.launch and sim.launch set -5: the cores before ordinary background work)"/>
 
   <node if="$(arg mux)" pkg="follower_nav" type="cmd_vel_mux" name="cmd_vel_mux" output="$(arg output)"
-        required="false" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
+        required="false" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" launch-prefix="nice -n $(arg nice)">
     <rosparam file="$(arg mux_config)" command="load"/>
     <param if="$(eval arg('cmd_vel_topic') != '')" name="output_topic" value="$(arg cmd_vel_topic)"/>
   </node>
 
   <node pkg="person_follower" type="follower_controller" name="follower_controller" output="$(arg output)"
-        required="false" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
+        required="false" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" launch-prefix="nice -n $(arg nice)">
     <rosparam file="$(arg config)" command="load"/>
     <param if="$(eval arg('strategy') != '')" name="strategy" value="$(arg strategy)"/>
     <param if="$(eval arg('people_topic') != '')" name="people_topic" value="$(arg people_topic)"/>

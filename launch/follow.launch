@@ -28,6 +28,7 @@
   <arg name="robot_description" default="" doc="the robot's URDF file ('' = the robot's bringup publishes it and its tf)"/>
   <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
+  <arg name="nice" default="-5" doc="niceness of the stack's nodes, [-20, 19]: below 0 they get the cores before ordinary background work (spurious watchdog stops on a loaded machine); below 0 needs root or a limits.conf &quot;nice&quot; entry, else nice warns and they run at 0"/>
   <arg name="diagnostics" default="true" doc="run diagnostic_aggregator: /diagnostics_agg, rosrun person_follower rosdiagnostic"/>
 
   <group unless="$(eval robot_description == '')">
@@ -38,6 +39,7 @@
   <include file="$(find person_follower)/launch/perception.launch">
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+    <arg name="nice" value="$(arg nice)"/>
     <arg name="backend" value="$(arg backend)"/>
     <arg name="image_topic" value="$(arg rgb_topic)"/>
     <arg name="depth_topic" value="$(arg depth_topic)"/>
@@ -49,6 +51,7 @@
   <include file="$(find person_follower)/launch/prediction.launch">
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+    <arg name="nice" value="$(arg nice)"/>
     <arg name="model" value="$(arg model)"/>
     <arg name="depth_topic" value="$(arg depth_topic)"/>
     <arg name="camera_info_topic" value="$(arg camera_info_topic)"/>
@@ -60,6 +63,7 @@
     <include file="$(find follower_nav)/launch/nav.launch">
       <arg name="respawn" value="$(arg respawn)"/>
       <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+      <arg name="nice" value="$(arg nice)"/>
       <arg name="map_file" value="$(arg map_file)"/>
       <arg name="initial_pose_x" value="$(arg initial_pose_x)"/>
       <arg name="initial_pose_y" value="$(arg initial_pose_y)"/>
@@ -69,6 +73,7 @@
   <include file="$(find person_follower)/launch/control_core.launch">
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+    <arg name="nice" value="$(arg nice)"/>
     <arg name="strategy" value="$(arg strategy)"/>
     <arg name="odom_topic" value="$(arg odom_topic)"/>
     <arg name="scan_topic" value="$(arg scan_topic)"/>

@@ -24,15 +24,16 @@
   <arg name="required" default="false" doc="stop the launch when a perception node dies (not with respawn)"/>
   <arg name="respawn" default="false" doc="restart a node that dies (follow.launch and sim.launch set true)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
+  <arg name="nice" default="0" doc="niceness of these nodes, [-20, 19] (follow.launch and sim.launch set -5: the cores before ordinary background work)"/>
   <arg name="identifier" default="true" doc="also start target_identifier (false: the detector alone, as the SSD's perception tests need)"/>
 
   <node pkg="person_follower" type="person_detector" name="person_detector" output="screen" required="$(arg required)"
-        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" launch-prefix="nice -n $(arg nice)">
     <rosparam file="$(find person_follower)/config/person_detector.yaml" command="load"/>
   </node>
 
   <node if="$(arg identifier)" pkg="person_follower" type="target_identifier" name="target_identifier" output="screen" required="$(arg required)"
-        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" launch-prefix="nice -n $(arg nice)">
     <rosparam file="$(find person_follower)/config/target_identifier.yaml" command="load"/>
   </node>
 

@@ -13,9 +13,10 @@
   <arg name="output" default="screen" doc="node output: screen or log"/>
   <arg name="respawn" default="false" doc="restart a node that dies (follow.launch and sim.launch set true)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
+  <arg name="nice" default="0" doc="niceness of these nodes, [-20, 19] (follow.launch and sim.launch set -5: the cores before ordinary background work)"/>
 
   <node pkg="person_follower" type="trajectory_predictor" name="trajectory_predictor" output="$(arg output)"
-        required="false" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
+        required="false" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" launch-prefix="nice -n $(arg nice)">
     <rosparam file="$(arg config)" command="load"/>
     <param if="$(eval arg('model') != '')" name="model" value="$(arg model)"/>
     <param if="$(eval arg('depth_topic') != '')" name="depth_topic" value="$(arg depth_topic)"/>

@@ -33,6 +33,7 @@
   <arg name="profile" default="$(eval 'natural' if arg('patience') == 'natural' else 'default')" doc="robot profile: default, or natural (config/robot_natural.yaml laid over the defaults: base and planners up to 1.4 m/s)"/>
   <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
+  <arg name="nice" default="-5" doc="niceness of the stack's nodes and the simulator (the robot's sensors), [-20, 19]: below 0 they get the cores before ordinary background work (spurious watchdog stops on a loaded machine); below 0 needs root or a limits.conf &quot;nice&quot; entry, else nice warns and they run at 0"/>
   <arg name="diagnostics" default="true" doc="run diagnostic_aggregator: /diagnostics_agg, rosrun person_follower rosdiagnostic"/>
   <arg name="target_waits_for_init" default="$(arg stack)" doc="the target stays at its start (past its start delay) while /follower_controller/state says INIT (or nothing yet), as the paper's target stood until learned; only with a follower that publishes it (default: with stack)"/>
 
@@ -43,7 +44,8 @@
   <param name="robot_description" textfile="$(find person_follower)/urdf/sim_robot.urdf"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
 
-  <node pkg="person_follower" type="simulator" name="simulator" output="screen" required="true">
+  <node pkg="person_follower" type="simulator" name="simulator" output="screen" required="true"
+        launch-prefix="nice -n $(arg nice)">
     <rosparam file="$(find person_follower)/config/simulator.yaml" command="load"/>
     <param name="scenario" value="$(arg scenario)"/>
     <param if="$(eval arg('speed') != '')" name="speed_factor" type="double" value="$(arg speed)"/>
@@ -63,6 +65,7 @@
       <arg name="world" value="$(find person_follower)/config/sim_world.yaml"/>
       <arg name="respawn" value="$(arg respawn)"/>
       <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+      <arg name="nice" value="$(arg nice)"/>
       <arg name="backend" value="$(arg detector)"/>
       <arg name="gt_miss_rate" value="$(arg gt_miss_rate)"/>
       <arg name="gt_jitter_px" value="$(arg gt_jitter_px)"/>
@@ -70,6 +73,7 @@
     <include file="$(find person_follower)/launch/prediction.launch">
       <arg name="respawn" value="$(arg respawn)"/>
       <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+      <arg name="nice" value="$(arg nice)"/>
       <arg name="model" value="$(arg model)"/>
     </include>
     <group>  <!-- move_base drives through the velocity mux (control_core.launch) -->
@@ -77,6 +81,7 @@
       <include file="$(find follower_nav)/launch/nav.launch">
         <arg name="respawn" value="$(arg respawn)"/>
         <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+        <arg name="nice" value="$(arg nice)"/>
         <arg name="map_file" value="$(find person_follower)/maps/$(arg map).yaml"/>
         <arg name="use_localizer" value="$(arg localizer)"/>
         <arg name="initial_pose_x" value="$(arg start_x)"/>
@@ -87,6 +92,7 @@
     <include file="$(find person_follower)/launch/control_core.launch">
       <arg name="respawn" value="$(arg respawn)"/>
       <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+      <arg name="nice" value="$(arg nice)"/>
       <arg name="strategy" value="$(arg strategy)"/>
     </include>
   </group>

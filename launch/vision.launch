@@ -16,12 +16,14 @@
   <arg name="learn_colour_at_start" default="true"/>
   <arg name="respawn" default="true" doc="restart a stack node that dies, after respawn_delay (the follower resumes by itself)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
+  <arg name="nice" default="-5" doc="niceness of the stack's nodes, [-20, 19]: below 0 they get the cores before ordinary background work (spurious watchdog stops on a loaded machine); below 0 needs root or a limits.conf &quot;nice&quot; entry, else nice warns and they run at 0"/>
 
   <machine name="vision" address="$(arg vision_host)" user="$(arg vision_user)" env-loader="$(arg env_loader)"
            default="true"/>
   <include file="$(find person_follower)/launch/perception.launch">
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+    <arg name="nice" value="$(arg nice)"/>
     <arg name="backend" value="$(arg backend)"/>
     <arg name="image_topic" value="$(arg rgb_topic)"/>
     <arg name="depth_topic" value="$(arg depth_topic)"/>

@@ -218,11 +218,9 @@ class FaultRig:
                  % (len(frames), len(self.latency['detections'].between(now - 5.0, now)))]
         last = self.truth.last_before(math.inf)
         if last is not None:
-            rx, ry, yaw, tx, ty = last[1]
-            bearing = math.degrees(math.atan2(math.sin(math.atan2(ty - ry, tx - rx) - yaw),
-                                              math.cos(math.atan2(ty - ry, tx - rx) - yaw)))
+            rx, ry, _tx, _ty, distance, bearing = self._relative(last[1])
             parts.append('robot at (%.1f, %.1f), true target %.2f m away at bearing %+.0f deg'
-                         % (rx, ry, math.hypot(tx - rx, ty - ry), bearing))
+                         % (rx, ry, distance, bearing))
         return '; '.join(parts)
 
     def on_state(self, msg):
@@ -248,7 +246,19 @@ class FaultRig:
                   for t, seen in self.people.between(start_s, end_s)]
         detections = [[round(t - start_s, 3), round(v, 3)]
                       for t, v in self.latency['detections'].between(start_s, end_s)]
-        return {'people': people, 'detections': detections}
+        # Where the robot and the true target were (x, y, and the target's distance and bearing from
+        # the robot): a loss at a corner of the loop (the target leaving the image) is told from one
+        # the fault made.
+        where = [[round(t - start_s, 2)] + self._relative(v) for t, v in self.truth.between(start_s, end_s)][::10]
+        return {'people': people, 'detections': detections, 'robot_target': where}
+
+    @staticmethod
+    def _relative(sample):
+        """[robot x, y, target x, y, distance m, bearing deg] of a truth sample."""
+        rx, ry, yaw, tx, ty = sample
+        heading = math.atan2(ty - ry, tx - rx) - yaw
+        return [round(rx, 2), round(ry, 2), round(tx, 2), round(ty, 2), round(math.hypot(tx - rx, ty - ry), 2),
+                round(math.degrees(math.atan2(math.sin(heading), math.cos(heading))))]
 
     def on_input(self, msg, name):
         """Timed by the message's own stamp, read from its bytes (images are not deserialized)."""

@@ -13,6 +13,8 @@
   <arg name="map" default="atrium"/>
   <arg name="localizer" default="false"/>
   <arg name="respawn" default="true"/>
+  <!-- The stack's and the simulator's niceness, as sim.launch's (bench_safety.py's option stack-nice) -->
+  <arg name="nice" default="-5"/>
   <arg name="shift" default="false"/>
   <!-- shift:=true: the stack's clock starts this far ahead of the simulator's (s; the relay's
        ~start_ahead_s), so that a test can jump it back at once -->
@@ -40,6 +42,7 @@
     <arg name="target_waits_for_init" value="true"/>
     <arg name="diagnostics" value="false"/>
     <arg name="localizer" value="$(arg localizer)"/>
+    <arg name="nice" value="$(arg nice)"/>
   </include>
 
   <group unless="$(arg shift)">
@@ -68,6 +71,7 @@
     <include file="$(find person_follower)/launch/perception.launch">
       <arg name="world" value="$(find person_follower)/config/sim_world.yaml"/>
       <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="nice" value="$(arg nice)"/>
       <arg name="backend" value="$(arg detector)"/>
       <arg name="identity_model" value="$(arg identity_model)"/>
       <arg name="init_max_distance_m" value="$(arg init_max_distance_m)"/>
@@ -79,6 +83,7 @@
     </group>
     <include file="$(find person_follower)/launch/prediction.launch">
       <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="nice" value="$(arg nice)"/>
     </include>
     <group>
       <remap from="cmd_vel" to="/cmd_vel_mux/navigation"/>
@@ -89,10 +94,12 @@
         <arg name="initial_pose_y" value="$(arg start_y)"/>
         <arg name="initial_pose_a" value="$(arg start_yaw)"/>
         <arg name="respawn" value="$(arg respawn)"/>
+        <arg name="nice" value="$(arg nice)"/>
       </include>
     </group>
     <include file="$(find person_follower)/launch/control_core.launch">
       <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="nice" value="$(arg nice)"/>
     </include>
     <include file="$(find person_follower)/launch/diagnostics.launch">
       <arg name="simulator" value="true"/>

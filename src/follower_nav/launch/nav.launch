@@ -14,15 +14,16 @@
   <arg name="initial_pose_a" default="" doc="localizer initial yaw in map, rad ('' = the config's)"/>
   <arg name="respawn" default="false" doc="restart a node that dies (follow.launch and sim.launch set true)"/>
   <arg name="respawn_delay" default="1.0" doc="wait this long before restarting a dead node, s"/>
+  <arg name="nice" default="0" doc="niceness of these nodes, [-20, 19] (follow.launch and sim.launch set -5: the cores before ordinary background work)"/>
 
   <node if="$(arg use_map_server)" pkg="follower_nav" type="map_server" name="map_server" output="screen"
-        required="$(eval not arg('respawn'))" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
+        required="$(eval not arg('respawn'))" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" launch-prefix="nice -n $(arg nice)">
     <rosparam file="$(find follower_nav)/config/map_server.yaml" command="load"/>
     <param name="map_file" value="$(arg map_file)"/>
   </node>
 
   <node if="$(arg use_localizer)" pkg="follower_nav" type="localizer" name="localizer" output="screen"
-        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" launch-prefix="nice -n $(arg nice)">
     <rosparam file="$(find follower_nav)/config/localizer.yaml" command="load"/>
     <param if="$(eval arg('initial_pose_x') != '')" name="initial_pose_x" type="double" value="$(arg initial_pose_x)"/>
     <param if="$(eval arg('initial_pose_y') != '')" name="initial_pose_y" type="double" value="$(arg initial_pose_y)"/>
@@ -30,7 +31,7 @@
   </node>
 
   <node pkg="follower_nav" type="move_base" name="move_base" output="screen"
-        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" launch-prefix="nice -n $(arg nice)">
     <rosparam file="$(find follower_nav)/config/move_base.yaml" command="load"/>
   </node>
 </launch>
