@@ -22,3 +22,14 @@ def config_path(node):
 def node_path(node):
     """nodes/<node> of the node's package."""
     return os.path.join(package_root(node), 'nodes', node)
+
+
+def load_node_module(node, module_name=None):
+    """Import nodes/<node> (a script without .py) as a module, for units of its node class."""
+    import importlib.machinery
+    import importlib.util
+    loader = importlib.machinery.SourceFileLoader(module_name or node + '_node', node_path(node))
+    spec = importlib.util.spec_from_loader(loader.name, loader)
+    module = importlib.util.module_from_spec(spec)
+    loader.exec_module(module)
+    return module

@@ -5,29 +5,18 @@ subscriptions alive, and publishes nothing again; the watchdog then stops the ro
 with no hint why. The threads log it (with its traceback, throttled), count the frame as
 skipped and go on with the next frame.
 """
-import importlib.machinery
-import importlib.util
-import os
 import threading
 
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from package_files import load_node_module
+
 rospy = pytest.importorskip('rospy')
-
-
-def load_node():
-    path = os.path.join(ROOT, 'nodes', 'person_detector')
-    loader = importlib.machinery.SourceFileLoader('person_detector_node', path)
-    spec = importlib.util.spec_from_loader(loader.name, loader)
-    module = importlib.util.module_from_spec(spec)
-    loader.exec_module(module)
-    return module
 
 
 @pytest.fixture
 def node(monkeypatch):
-    module = load_node()
+    module = load_node_module('person_detector')
     from follower_nav.health import EventMonitor
     logged = []
     monkeypatch.setattr(rospy, 'get_time', lambda: 1.0)

@@ -2,8 +2,6 @@
 ranges config/trajectory_predictor.yaml documents are the ones enforced, in the node and in
 the lockstep runner alike, and a bad value stops start-up with a message naming it."""
 import dataclasses
-import importlib.machinery
-import importlib.util
 import os
 import shutil
 import sys
@@ -21,6 +19,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 YAML = os.path.join(ROOT, 'config', 'trajectory_predictor.yaml')
 sys.path.insert(0, os.path.join(ROOT, 'tools'))
 import check_config_docs  # noqa: E402
+from package_files import load_node_module  # noqa: E402
 
 GROUPS = ('map_aware', 'belief')      # their header lines carry a comment too; they hold no value
 
@@ -142,12 +141,7 @@ def test_the_lockstep_runner_reads_the_same_parameters_as_the_node(tmp_path):
 def load_node():
     pytest.importorskip('rospy')
     pytest.importorskip('person_follower.msg')
-    path = os.path.join(ROOT, 'nodes', 'trajectory_predictor')
-    loader = importlib.machinery.SourceFileLoader('trajectory_predictor_node', path)
-    spec = importlib.util.spec_from_loader(loader.name, loader)
-    module = importlib.util.module_from_spec(spec)
-    loader.exec_module(module)
-    return module
+    return load_node_module('trajectory_predictor')
 
 
 def test_the_node_refuses_to_start_on_an_out_of_range_value(monkeypatch):
