@@ -249,31 +249,47 @@ def test_a_tracked_near_person_takes_the_padded_pass_as_well_and_a_far_one_does_
     assert steps.detector.pads == [0, 0, 80, 0, 0]               # a far person: no padded pass
 
 
-def test_the_padded_pass_maps_its_boxes_back_onto_the_frame():
-    from person_follower.perception.detector import PAD_GREY, SsdDetector, padded
+class _FakeNet:
+    """cv2.dnn's Net as SsdDetector uses it: keeps the input blob, returns fixed rows
+    [image, class, score, x1, y1, x2, y2] (normalised)."""
 
-    class Net:
-        def setPreferableBackend(self, backend):
-            pass
+    def __init__(self, rows):
+        self.rows = np.array(rows, np.float32)
+        self.blob = None
 
-        def setPreferableTarget(self, target):
-            pass
+    def setPreferableBackend(self, backend):
+        pass
 
-        def setInput(self, blob):
-            self.shape = blob.shape
+    def setPreferableTarget(self, target):
+        pass
 
-        def forward(self):          # normalised to the padded 640 x 640 frame: rows 80-560 are the image
-            return np.array([[0, 1, 0.9, 0.25, 0.25, 0.5, 1.0], [0, 1, 0.8, 0.1, 0.0, 0.2, 0.1]], np.float32)
+    def setInput(self, blob):
+        self.blob = blob
 
+    def forward(self):
+        return self.rows
+
+
+def _ssd_with_net(net, swap_rb):
+    """An SsdDetector on `net` (no model file read)."""
+    from person_follower.perception.detector import SsdDetector
     detector = SsdDetector.__new__(SsdDetector)
-    super(SsdDetector, detector).__init__(Net(), 1, 0.4, 300, 1.0, (0, 0, 0), True, 0)
+    super(SsdDetector, detector).__init__(net, 1, 0.4, 300, 1.0, (0, 0, 0), swap_rb, 0)
+    return detector
+
+
+def test_the_padded_pass_maps_its_boxes_back_onto_the_frame():
+    from person_follower.perception.detector import PAD_GREY, padded
+
+    # normalised to the padded 640 x 640 frame: rows 80-560 are the image
+    detector = _ssd_with_net(_FakeNet([[0, 1, 0.9, 0.25, 0.25, 0.5, 1.0], [0, 1, 0.8, 0.1, 0.0, 0.2, 0.1]]), True)
     frame = np.zeros((480, 640, 3), np.uint8)
     assert padded(frame, 0) is frame
     big = padded(frame, 80)
     assert big.shape == (640, 640, 3) and (big[:80] == PAD_GREY).all() and (big[80:560] == 0).all()
     boxes = detector.detect_down_to(frame, 0.4, pad_px=80)
     assert [(d.u_min, d.v_min, d.u_max, d.v_max) for d in boxes] == [(160, 80, 320, 479)]   # the other: in the pad
-    assert detector._net.shape == (1, 3, 300, 300)
+    assert detector._net.blob.shape == (1, 3, 300, 300)
     assert [(d.v_min, d.v_max) for d in detector.detect_down_to(frame, 0.4)] == [(120, 479), (0, 48)]
 
 
@@ -342,23 +358,10 @@ def test_the_second_look_takes_the_tallest_just_lost_tracks_first_and_no_more_th
 
 
 def test_the_window_pass_maps_its_boxes_back_onto_the_frame_and_pads_outside_it_grey():
-    from person_follower.perception.detector import PAD_GREY, SsdDetector, cut_window, window_around
+    from person_follower.perception.detector import PAD_GREY, cut_window, window_around
 
-    class Net:
-        def setPreferableBackend(self, backend):
-            pass
-
-        def setPreferableTarget(self, target):
-            pass
-
-        def setInput(self, blob):
-            self.blob = blob
-
-        def forward(self):          # normalised to the window
-            return np.array([[0, 1, 0.9, 0.25, 0.1, 0.75, 0.9], [0, 1, 0.3, 0.0, 0.0, 0.5, 0.5]], np.float32)
-
-    detector = SsdDetector.__new__(SsdDetector)
-    super(SsdDetector, detector).__init__(Net(), 1, 0.4, 300, 1.0, (0, 0, 0), False, 0)
+    # normalised to the window
+    detector = _ssd_with_net(_FakeNet([[0, 1, 0.9, 0.25, 0.1, 0.75, 0.9], [0, 1, 0.3, 0.0, 0.0, 0.5, 0.5]]), False)
     frame = np.full((480, 640, 3), 10, np.uint8)
     assert window_around((0, 100, 80, 400), 1.0, 2.0 / 3.0) == (-60.0, 100.0, 140.0, 400.0)
     cut, corner = cut_window(frame, (-60.0, 100.0, 140.0, 400.0))
