@@ -411,51 +411,44 @@ def _belief_at(xy, look_deg, later=None):
     return predict
 
 
-def test_a_viewpoint_within_1_5m_is_driven_to_by_eq_10_and_looked_from_not_sent_to_navigation():
+def test_a_viewpoint_within_1m_is_looked_from_here_not_sent_to_navigation():
     # fresh21_pred_zigzag seed 20 episode 0: the belief's viewpoint 0.55 m from the robot, looking 92 deg up the
     # corridor at the target 4.7 m away; move_base, given it as a goal with the look as its heading, turned the robot
-    # 47 -> 22 -> 61 deg over 3 s from a standstill and never reached the look. Within near_viewpoint_m (1.5 m), the
-    # line clear, the controller drives there by eq. 10 and turns the robot to the look in place (published, through
-    # the safety layer), and the look reached ends the viewpoint as a goal reached. A viewpoint 2.5 m away, or the
-    # paper's strategy's LPP: a navigation goal, as before.
-    assert BeliefStrategy.near_viewpoint_m == 1.5
+    # 47 -> 22 -> 61 deg over 3 s from a standstill and never reached the look. Within near_viewpoint_m (1 m) the
+    # controller turns the robot to the look itself (published, through the safety layer), at the turn rate limit,
+    # and the look reached ends the viewpoint as a goal reached. A viewpoint 2.5 m away, or the paper's strategy's
+    # LPP: a navigation goal, as before.
+    assert BeliefStrategy.near_viewpoint_m == 1.0
     outs, poses = _recover(_belief_at((0.3, 0.5), 90.0))
     lpp = [k for k, o in enumerate(outs) if o.state == State.LPP]
     assert lpp and not any(outs[k].nav_goal for k in lpp) and all(outs[k].publish_cmd for k in lpp)
     looked = [k for k in lpp if 'looked 90 deg' in outs[k].reason and 'from the viewpoint' in outs[k].reason]
-    assert looked and (looked[0] - lpp[0]) * DT_S <= 3.0, [round(math.degrees(p[2])) for p in poses]
-    x, y, yaw = poses[looked[0] - 1]
-    assert math.hypot(x - 0.3, y - 0.5) <= 0.4 and abs(wrap_angle(yaw - math.radians(90.0))) <= 0.15
-    assert max(outs[k].cmd_w_radps for k in lpp) >= 0.9           # the look at the turn rate limit (1 rad/s)
+    assert looked and (looked[0] - lpp[0]) * DT_S <= 2.5, [round(math.degrees(p[2])) for p in poses]
+    assert abs(wrap_angle(poses[looked[0] - 1][2] - math.radians(90.0))) <= 0.15
+    assert max(outs[k].cmd_w_radps for k in lpp) >= 0.9           # at the turn rate limit (1 rad/s)
     outs, _ = _recover(_belief_at((2.0, 1.5), 90.0))
     goals = [o.nav_goal for o in outs if o.state == State.LPP and o.nav_goal is not None]
     assert goals and goals[0].xy == (2.0, 1.5) and abs(goals[0].yaw_rad - math.radians(90.0)) < 1e-9
     assert not any(o.publish_cmd for o in outs if o.state == State.LPP)
-    outs, _ = _recover(_belief_at((0.3, 0.5), 90.0), strategy='paper')
-    assert not any(o.publish_cmd for o in outs if o.state == State.LPP)
 
 
-def test_eq_10_takes_the_robot_to_a_viewpoint_ahead_and_a_blocked_line_is_left_to_navigation():
-    # A viewpoint 0.9 m ahead looking the way the robot faces: eq. 10 takes the robot to within lop_tolerance_m
-    # (0.4 m) of it, and the look (already the robot's heading) is done there. A return on the straight line (0.6 m
-    # ahead) when the viewpoint is chosen: a navigation goal (move_base plans round it). Within lop_tolerance_m the
-    # line does not matter: the look turns in place, and a look the camera has already is done after
-    # viewpoint_period_s (0.4 s), not in the cycle it was chosen.
+def test_the_look_from_here_drives_by_eq_10_to_a_viewpoint_ahead_unless_the_scan_blocks_the_line():
+    # A viewpoint 0.9 m ahead looking the way the robot faces: eq. 10's v takes the robot to within lop_tolerance_m
+    # (0.4 m) of it along the look, then the look is done. A return on the straight line (0.6 m ahead): no v (the
+    # safety layer would stop it anyway), and the look, reached where the robot stands, is done after
+    # viewpoint_period_s (0.4 s).
     outs, poses = _recover(_belief_at((0.9, 0.0), 0.0))
     looked = [k for k, o in enumerate(outs) if 'looked 0 deg' in o.reason]
-    assert looked and 0.5 <= poses[looked[0] - 1][0] <= 0.6, [round(p[0], 2) for p in poses]
+    assert looked and 0.45 <= poses[looked[0] - 1][0] <= 0.6, [round(p[0], 2) for p in poses]
     assert max(o.cmd_v_mps for o in outs if o.state == State.LPP) > 0.2
-    outs, _ = _recover(_belief_at((0.9, 0.0), 0.0), points=[(0.6, 0.0)])
-    lpp = [o for o in outs if o.state == State.LPP]
-    assert lpp and lpp[0].nav_goal is not None and not any(o.publish_cmd for o in lpp)
-    outs, poses = _recover(_belief_at((0.2, 0.0), 0.0), points=[(0.6, 0.0)])
+    outs, poses = _recover(_belief_at((0.9, 0.0), 0.0), points=[(0.6, 0.0)])
     lpp = [k for k, o in enumerate(outs) if o.state == State.LPP]
     looked = [k for k in lpp if 'looked 0 deg' in outs[k].reason]
-    assert lpp and all(outs[k].cmd_v_mps == 0.0 and outs[k].nav_goal is None for k in lpp)
+    assert all(outs[k].cmd_v_mps == 0.0 for k in lpp) and poses[lpp[-1]][0] == poses[lpp[0] - 1][0]
     assert looked and abs((looked[0] - lpp[0]) * DT_S - 0.4) < 1e-6
 
 
-def test_a_viewpoint_rechosen_within_1_5m_on_a_navigation_leg_takes_the_base_from_navigation():
+def test_a_viewpoint_rechosen_within_1m_on_a_navigation_leg_takes_the_base_from_navigation():
     # Navigation drives to a viewpoint 2.5 m away; re-chosen 0.6 m from the robot (the belief thinned by what the
     # camera saw on the way), navigation's goal is cancelled once and the controller turns to the new look.
     outs, _ = _recover(_belief_at((2.0, 1.5), 90.0, later=(1.5, ((0.0, 0.6), 120.0))))

@@ -228,7 +228,6 @@ class FollowerController:
         self.look_in_place = False          # a look (LOP or viewpoint) turns in place: the safety layer stopped its v
         self._look_asked_v_mps = 0.0        # the forward v the look asked the safety layer for last cycle
         self._out: Optional[ControlOutput] = None
-        self._scan: Optional[Scan] = None
         self._raw_v = self._raw_w = 0.0
         self.latest_now_s: Optional[float] = None
         self.person_tracks = PersonTracks(radius_m=config.person_radius_m)
@@ -337,7 +336,6 @@ class FollowerController:
         out = ControlOutput(0.0, 0.0, True, self.state, self.machine.previous, self.machine.reason,
                             strategy=self.strategy.name)
         self._out = out
-        self._scan = scan              # this cycle's (_is_near_viewpoint)
         self._raw_v = self._raw_w = 0.0
         if self.latest_now_s is not None and now_s < self.latest_now_s - CLOCK_JUMP_S:
             self._clock_jumped_back(now_s)
@@ -724,40 +722,34 @@ class FollowerController:
         self._raw_v = self._raw_w = 0.0
 
     def _look_from_here(self, now_s, robot, prediction_source, scan):
-        """LPP at a viewpoint within the strategy's near_viewpoint_m of the robot, the straight line to it clear when
-        it was chosen (_is_near_viewpoint): the controller drives there by eq. 10 (the paper's LOP law, towards the
-        viewpoint) and then turns the robot in place to the viewpoint's look at the turn rate limit (_turn_to_look),
-        through the safety layer, instead of a move_base goal. From a standstill near a wall move_base first turns the
-        robot to its path's opening heading, then creeps: it did not reach such a look in 2.4-6.7 s (fresh21_pred_zigzag
-        seed 20 episode 0: a viewpoint 0.55 m away looking 92 deg up the corridor, the target 4.7 m up it; move_base
-        turned the robot 47 -> 22 -> 61 deg over 3 s), and took 6.3 s for 1.26 m (episode 1, turning from 59 to 15 deg
-        first). Eq. 10 ends within lop_tolerance_m of the viewpoint, or where the scan shows the line blocked or the
-        safety layer stopped its v (the turn is then from where the robot stands). The look is kept while it turns
-        (as the LOP's); it is done, as a goal reached, once the camera is within LOOKED_RAD of it, and not before
-        viewpoint_period_s after it was taken: a viewpoint the camera already looks from would otherwise be done in
-        the cycle it was chosen, before a frame could thin the belief there, and the same viewpoint, chosen again,
-        would use up max_viewpoints in as many cycles. A belief refuted meanwhile drops the viewpoint, as on a
-        navigation leg."""
+        """LPP at a viewpoint within the strategy's near_viewpoint_m of the robot: the controller turns the robot to
+        the viewpoint's look itself (_turn_to_look: at the turn rate limit, eq. 10's v towards the viewpoint while
+        the robot faces it and the scan shows the straight line clear), through the safety layer, instead of a
+        move_base goal. From a standstill near a wall move_base first turns the robot to its path's opening heading,
+        then creeps, and did not reach the look in 2.4-6.7 s (fresh21_pred_zigzag seed 20 episode 0: a viewpoint
+        0.55 m away looking 92 deg up the corridor, the target 4.7 m up it; move_base turned the robot 47 -> 22 ->
+        61 deg over 3 s). The look is kept while it turns (as the LOP's); it is done, as a goal reached, once the
+        camera is within LOOKED_RAD of it and the viewpoint is no farther ahead along it than lop_tolerance_m
+        (or the line is blocked, or the safety layer stopped the look's v: nothing nearer to drive to), and not
+        before viewpoint_period_s after it was taken: a viewpoint the camera already looks from would otherwise be
+        done in the cycle it was chosen, before a frame could thin the belief there, and the same viewpoint,
+        chosen again, would use up max_viewpoints in as many cycles. A belief refuted meanwhile drops the
+        viewpoint, as on a navigation leg."""
         if self._refresh_prediction(now_s, prediction_source, force=False) and not self.prediction.success \
                 and not self.prediction.unanswered:
             return self._leave_goal(now_s, robot, 'viewpoint dropped', cancel=True)
         look, goal_xy = self.viewpoint_look, self.goal.xy
-        distance_m = math.hypot(goal_xy[0] - robot.x_m, goal_xy[1] - robot.y_m)
-        if self._look_asked_v_mps > 0.0 and self.safety.last_v_mps == 0.0:
-            self.look_in_place = True          # eq. 10's v stopped by the safety layer: no nearer
-        if distance_m > self.config.lop_tolerance_m and not self.look_in_place \
-                and not self._line_blocked_to(robot, scan, goal_xy):
-            self._raw_v, self._raw_w = lop_command(robot, goal_xy, self.lop_gains)
-            self._look_asked_v_mps = self._raw_v
-            self._out.note = 'viewpoint %.2f m away: eq. 10 there' % distance_m
-            return
-        if abs(wrap_angle(look - robot.yaw_rad)) <= LOOKED_RAD and \
+        dx, dy = goal_xy[0] - robot.x_m, goal_xy[1] - robot.y_m
+        ahead_m = dx * math.cos(robot.yaw_rad) + dy * math.sin(robot.yaw_rad)
+        # Nothing nearer to drive to: the viewpoint no farther ahead than lop_tolerance_m, or the line blocked.
+        stay = ahead_m <= self.config.lop_tolerance_m or self._line_blocked_to(robot, scan, goal_xy)
+        if abs(wrap_angle(look - robot.yaw_rad)) <= LOOKED_RAD and (stay or self.look_in_place) and \
                 now_s - self.viewpoint_look_since_s >= self.config.viewpoint_period_s - CLOCK_EPSILON_S:
             return self._leave_goal(now_s, robot, 'looked %.0f deg %.2f m from the viewpoint'
-                                    % (math.degrees(look), distance_m), cancel=False,
+                                    % (math.degrees(look), math.hypot(dx, dy)), cancel=False,
                                     prediction_source=prediction_source)
-        self._turn_to_look(robot, look, goal_xy, blocked=True)
-        self._out.note = 'viewpoint %.2f m away: turning to look %.0f deg' % (distance_m, math.degrees(look))
+        self._turn_to_look(robot, look, goal_xy, stay)
+        self._out.note = 'viewpoint %.2f m away: turning to look %.0f deg' % (math.hypot(dx, dy), math.degrees(look))
 
     def _leave_goal(self, now_s, robot, why, cancel, prediction_source=None):
         if cancel:
@@ -948,15 +940,11 @@ class FollowerController:
 
     def _is_near_viewpoint(self, robot, goal_xy) -> bool:
         """Whether `goal_xy` is the prediction's viewpoint (one with a look) within the strategy's near_viewpoint_m
-        of the robot and either within lop_tolerance_m or on a straight line this cycle's scan shows clear (eq. 10
-        drives straight; round an obstacle navigation plans)."""
+        of the robot."""
         p = self.prediction
-        if self.strategy.near_viewpoint_m <= 0.0 or p is None or not p.success or p.goal_yaw_rad is None \
-                or p.goal_xy is None or math.dist(p.goal_xy, goal_xy) > 1e-6:
-            return False
-        distance_m = math.hypot(goal_xy[0] - robot.x_m, goal_xy[1] - robot.y_m)
-        return distance_m <= self.config.lop_tolerance_m or (
-            distance_m <= self.strategy.near_viewpoint_m and not self._line_blocked_to(robot, self._scan, goal_xy))
+        return (self.strategy.near_viewpoint_m > 0.0 and p is not None and p.success and p.goal_yaw_rad is not None
+                and p.goal_xy is not None and math.dist(p.goal_xy, goal_xy) < 1e-6
+                and math.hypot(goal_xy[0] - robot.x_m, goal_xy[1] - robot.y_m) <= self.strategy.near_viewpoint_m)
 
     def _goal_heading(self, robot, goal_xy) -> float:
         """Arrive looking where the target is walking: along the end of the predicted path
