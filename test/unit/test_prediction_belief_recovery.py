@@ -416,8 +416,7 @@ def test_a_viewpoint_within_1m_is_looked_from_here_not_sent_to_navigation():
     # corridor at the target 4.7 m away; move_base, given it as a goal with the look as its heading, turned the robot
     # 47 -> 22 -> 61 deg over 3 s from a standstill and never reached the look. Within near_viewpoint_m (1 m) the
     # controller turns the robot to the look itself (published, through the safety layer), at the turn rate limit,
-    # and the look reached ends the viewpoint as a goal reached. A viewpoint 2.5 m away, or the paper's strategy's
-    # LPP: a navigation goal, as before.
+    # and the look reached ends the viewpoint as a goal reached. A viewpoint 2.5 m away: a navigation goal, as before.
     assert BeliefStrategy.near_viewpoint_m == 1.0
     outs, poses = _recover(_belief_at((0.3, 0.5), 90.0))
     lpp = [k for k, o in enumerate(outs) if o.state == State.LPP]
@@ -430,6 +429,14 @@ def test_a_viewpoint_within_1m_is_looked_from_here_not_sent_to_navigation():
     goals = [o.nav_goal for o in outs if o.state == State.LPP and o.nav_goal is not None]
     assert goals and goals[0].xy == (2.0, 1.5) and abs(goals[0].yaw_rad - math.radians(90.0)) < 1e-9
     assert not any(o.publish_cmd for o in outs if o.state == State.LPP)
+    # paper_two_corners seed 20 episode 2: a viewpoint 0.8 m behind the robot (a step back), looked at from where
+    # the robot stood, showed nothing new and the episode failed. Behind along the look, or off to the side of the
+    # line the look draws through the robot by more than lop_tolerance_m: navigation drives there, as before.
+    for xy, look_deg in (((-0.2, -0.7), 33.0), ((0.7, 0.3), 90.0)):
+        outs, _ = _recover(_belief_at(xy, look_deg))
+        lpp = [o for o in outs if o.state == State.LPP]
+        assert lpp and lpp[0].nav_goal is not None and lpp[0].nav_goal.xy == xy, xy
+        assert not any(o.publish_cmd for o in lpp), xy
 
 
 def test_the_look_from_here_drives_by_eq_10_to_a_viewpoint_ahead_unless_the_scan_blocks_the_line():

@@ -939,12 +939,23 @@ class FollowerController:
         self._out.nav_goal = self.goal
 
     def _is_near_viewpoint(self, robot, goal_xy) -> bool:
-        """Whether `goal_xy` is the prediction's viewpoint (one with a look) within the strategy's near_viewpoint_m
-        of the robot."""
+        """Whether `goal_xy` is the prediction's viewpoint (one with a look) that turning to the look and driving along
+        it reaches (_look_from_here): within lop_tolerance_m of the robot, or within the strategy's near_viewpoint_m,
+        not behind the robot along the look and within lop_tolerance_m of the line the look draws through the robot.
+        A viewpoint behind or off to the side goes to navigation: looked at from here it is never reached, and a
+        step back can be what shows the target (paper_two_corners seed 20 episode 2: lost with the viewpoint 0.8 m
+        behind the robot; looked from where the robot stood, the camera saw nothing new, the target got away and
+        the episode failed, where main's move_base drive back to it found her in 4.2 s)."""
         p = self.prediction
-        return (self.strategy.near_viewpoint_m > 0.0 and p is not None and p.success and p.goal_yaw_rad is not None
-                and p.goal_xy is not None and math.dist(p.goal_xy, goal_xy) < 1e-6
-                and math.hypot(goal_xy[0] - robot.x_m, goal_xy[1] - robot.y_m) <= self.strategy.near_viewpoint_m)
+        if self.strategy.near_viewpoint_m <= 0.0 or p is None or not p.success or p.goal_yaw_rad is None \
+                or p.goal_xy is None or math.dist(p.goal_xy, goal_xy) > 1e-6:
+            return False
+        dx, dy = goal_xy[0] - robot.x_m, goal_xy[1] - robot.y_m
+        along_m = dx * math.cos(p.goal_yaw_rad) + dy * math.sin(p.goal_yaw_rad)
+        across_m = abs(dy * math.cos(p.goal_yaw_rad) - dx * math.sin(p.goal_yaw_rad))
+        tolerance_m = self.config.lop_tolerance_m
+        return math.hypot(dx, dy) <= tolerance_m or (math.hypot(dx, dy) <= self.strategy.near_viewpoint_m
+                                                     and along_m >= 0.0 and across_m <= tolerance_m)
 
     def _goal_heading(self, robot, goal_xy) -> float:
         """Arrive looking where the target is walking: along the end of the predicted path
