@@ -1,0 +1,7 @@
+image: fresh22_pred_corner_door.pgm
+resolution: 0.05
+origin: [-4.0, -10.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
+mode: trinary
