@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 from typing import Dict, List, Optional
 from xmlrpc.client import ServerProxy
 
+import numpy as np
 import rosgraph
 import rospy
 from geometry_msgs.msg import Twist
@@ -40,6 +41,11 @@ from topic_tools.srv import MuxSelect
 from person_follower.msg import FollowerState, PersonArray, TruthPeople
 
 STANDING_MPS = 0.01
+# A failure's diagnosis: the recovery states, and what counts as the target in front of the camera
+# (config/simulator.yaml camera_hfov_deg 60, and a range within which the identifier can tell them).
+RECOVERY_STATES = ('LOP', 'LPP', 'SEARCHING')
+CAMERA_HALF_FOV_DEG = 30.0
+CAMERA_RANGE_M = 6.0
 STANDING_RADPS = 0.01
 MOVING_CMD = 1e-6
 # The true speed (/sim/ground_truth/robot) comes every physics step or so; a held stretch must have a
@@ -155,6 +161,7 @@ class FaultRig:
         self.speed = Series()
         self.states = Series()
         self.people = Series()
+        self.people_seen = Series()     # (people in the frame, best identity score, ambiguous) by stamp
         self.truth = Series()           # (robot x, y, yaw, target x, y) by stamp, for a failure's diagnosis
         self.robot_pose = None
         self.arrivals = {name: Series() for name in INPUTS}
@@ -221,7 +228,30 @@ class FaultRig:
             rx, ry, _tx, _ty, distance, bearing = self._relative(last[1])
             parts.append('robot at (%.1f, %.1f), true target %.2f m away at bearing %+.0f deg'
                          % (rx, ry, distance, bearing))
+        recovery = [t for i, (t, (name, _)) in enumerate(samples) if name in RECOVERY_STATES
+                    and (i == 0 or samples[i - 1][1][0] not in RECOVERY_STATES)]
+        if recovery:
+            parts.append(self.recovery_diagnosis(recovery[-1], now))
         return '; '.join(parts)
+
+    def recovery_diagnosis(self, start_s, end_s):
+        """What the last recovery (LOP, LPP, SEARCHING from start_s on) saw: how far the robot turned,
+        how long the true target was in front of the camera (within CAMERA_HALF_FOV_DEG and
+        CAMERA_RANGE_M), and the identifier's frames with anyone, their best identity score and the
+        ambiguous ones: a search that never faced the target is told from a refused re-identification."""
+        truth = self.truth.between(start_s, end_s)
+        yaws = np.unwrap([v[2] for _, v in truth]) if truth else np.zeros(1)
+        in_view = [t for t, v in truth if abs(self._relative(v)[5]) <= CAMERA_HALF_FOV_DEG
+                   and self._relative(v)[4] <= CAMERA_RANGE_M]
+        view_s = sum(b - a for a, b in zip(in_view, in_view[1:]) if b - a < 0.5)
+        seen = self.people_seen.between(start_s, end_s)
+        with_people = [v for _, v in seen if v[0]]
+        scores = [v[1] for v in with_people if math.isfinite(v[1])]
+        return ('since %.1f s (the last recovery): the robot turned %.0f deg (yaw %.0f..%.0f), the true target in '
+                'front of the camera for %.1f s; %d of %d people frames with anyone, best identity score %s, %d ambiguous'
+                % (start_s, math.degrees(np.ptp(yaws)), math.degrees(yaws.min()), math.degrees(yaws.max()),
+                   view_s, len(with_people), len(seen), '%.2f' % max(scores) if scores else 'none',
+                   sum(1 for _, v in seen if v[2])))
 
     def on_state(self, msg):
         self.states.add(rospy.get_time(), (msg.state_name, msg.reason))
@@ -230,6 +260,8 @@ class FaultRig:
         now = rospy.get_time()
         stamp_s = msg.header.stamp.to_sec() or now
         self.people.add(stamp_s, msg.target_index >= 0)
+        scores = [p.identity_score for p in msg.people if math.isfinite(p.identity_score)]
+        self.people_seen.add(stamp_s, (len(msg.people), max(scores) if scores else math.nan, msg.target_ambiguous))
         self.latency['people'].add(stamp_s, now - stamp_s)
 
     def on_detections(self, msg):
