@@ -248,7 +248,8 @@ class FaultRig:
         with_people = [v for _, v in seen if v[0]]
         scores = [v[1] for v in with_people if math.isfinite(v[1])]
         return ('since %.1f s (the last recovery): the robot turned %.0f deg (yaw %.0f..%.0f), the true target in '
-                'front of the camera for %.1f s; %d of %d people frames with anyone, best identity score %s, %d ambiguous'
+                'front of the camera for %.1f s; %d of %d people frames with anyone, best identity score %s, '
+                '%d ambiguous'
                 % (start_s, math.degrees(np.ptp(yaws)), math.degrees(yaws.min()), math.degrees(yaws.max()),
                    view_s, len(with_people), len(seen), '%.2f' % max(scores) if scores else 'none',
                    sum(1 for _, v in seen if v[2])))
