@@ -277,8 +277,7 @@ def test_the_lop_last_stretch_turns_to_the_belief_look_and_the_look_ends_the_lop
     assert controller.lop_looking and turning[-1].cmd_w_radps > 0.5      # 1 rad/s^2 of the 2 the limit allows
     assert BeliefStrategy.lop_turn_distance_m == 1.0
     done, _ = run('belief', 2.3, 80.0, yaw_after=math.radians(75.0))
-    after_lop = [o for o in done if o.state != State.TRACKING and o.state != State.LOP]
-    assert after_lop[0].state == State.LPP and 'looked 80 deg 0.70 m from the LOP' in after_lop[0].reason
+    assert done[-1].state == State.LPP and 'looked 80 deg 0.70 m from the LOP' in done[-1].reason
     for strategy, robot_x, look_deg in (('paper', 2.3, 80.0), ('belief', 1.9, 80.0), ('belief', 2.3, 20.0)):
         outs, controller = run(strategy, robot_x, look_deg)
         lop = [o for o in outs if o.state == State.LOP]
@@ -352,114 +351,24 @@ def test_stopped_by_a_wall_ahead_the_look_turns_in_place_instead_of_being_turned
         look = lambda now_s: Prediction(now_s, True, goal_xy=(2.5, 0.2), lpp_xy=(3.0, 4.0),  # noqa: E731
                                         confidence=0.5, goal_yaw_rad=math.radians(80.0),
                                         near_last_seen_probability=0.0)
-        t, x, y, yaw, outs, in_place = 0.0, 2.1, 0.0, 0.0, [], False      # 0.9 m short of the LOP (3, 0)
+        t, x, y, yaw, outs = 0.0, 2.1, 0.0, 0.0, []      # 0.9 m short of the LOP (3, 0)
         for k in range(35):
             t = round(t + DT_S, 6)
             target = TargetObservation(320.0, 100000.0, (3.0, 0.0), 3.0 - x) if k < 5 else None
             out = controller.update(t, RobotPose(t, x, y, yaw), PeopleFrame(t, target), look, NavFeedback(),
                                     scan(t, x, y, yaw, points))
             outs.append(out)
-            in_place |= out.state == State.LOP and controller.look_in_place
             if out.publish_cmd and target is None:       # standing while it tracks
                 x += out.cmd_v_mps * math.cos(yaw) * DT_S
                 y += out.cmd_v_mps * math.sin(yaw) * DT_S
                 yaw += out.cmd_w_radps * DT_S
-        return outs, in_place
-    outs, in_place = run(wall)
+        return outs, controller
+    outs, controller = run(wall)
     lop = [o for o in outs if o.state == State.LOP]
-    assert in_place
+    assert controller.lop_look_in_place
     assert all(o.cmd_w_radps >= 0.0 for o in lop), [round(o.cmd_w_radps, 2) for o in lop]   # never turned away
     looked = [o for o in outs if 'looked 80 deg' in o.reason]
     assert looked and looked[0].state == State.LPP
-    outs, in_place = run([])
-    assert not in_place
+    outs, controller = run([])
+    assert not controller.lop_look_in_place
     assert max(o.cmd_v_mps for o in outs if o.state == State.LOP) > 0.1            # eq. 10's v on, turning
-
-
-def _recover(prediction, points=(), steps=40, strategy='belief'):
-    """A lost target's recovery with the robot moved by the published commands (navigation does not move it): the
-    target seen 3 m ahead at (-3, 0) (an LOP the viewpoints below do not look at), `prediction(now_s)` the belief's
-    answer, `points` scan returns (map frame). The outputs and the robot's poses."""
-    controller = FollowerController(ControllerConfig(strategy=strategy, close_loss_distance_m=0.5))
-    t, x, y, yaw, outs, poses = 0.0, 0.0, 0.0, 0.0, [], []
-    for k in range(steps):
-        t = round(t + DT_S, 6)
-        ranges = [8.0] * 360
-        for px, py in points:
-            beam = int((wrap_angle(math.atan2(py - y, px - x) - yaw) + math.pi) / (2 * math.pi / 360)) % 360
-            ranges[beam] = min(ranges[beam], math.hypot(px - x, py - y))
-        target = TargetObservation(320.0, 100000.0, (-3.0, 0.0), 3.0) if k < 5 else None
-        nav = NavFeedback(NavStatus.ACTIVE, controller.goal.goal_id) if controller.goal is not None else NavFeedback()
-        out = controller.update(t, RobotPose(t, x, y, yaw, outs[-1].cmd_v_mps if outs and outs[-1].publish_cmd
-                                             else 0.0, 0.0), PeopleFrame(t, target), prediction, nav,
-                                Scan(t, ranges, -math.pi, 2 * math.pi / 360))
-        outs.append(out)
-        if out.publish_cmd and target is None:
-            x += out.cmd_v_mps * math.cos(yaw) * DT_S
-            y += out.cmd_v_mps * math.sin(yaw) * DT_S
-            yaw += out.cmd_w_radps * DT_S
-        poses.append((x, y, yaw))
-    return outs, poses
-
-
-def _belief_at(xy, look_deg, later=None):
-    """The belief's viewpoint `xy` looking `look_deg`; from time later[0] on, later[1] (xy, look_deg)."""
-    def predict(now_s):
-        where, deg = (xy, look_deg) if later is None or now_s < later[0] else later[1]
-        return Prediction(now_s, True, goal_xy=where, lpp_xy=(5.0, 5.0), confidence=0.5,
-                          goal_yaw_rad=math.radians(deg), near_last_seen_probability=0.0)
-    return predict
-
-
-def test_a_viewpoint_within_1m_is_looked_from_here_not_sent_to_navigation():
-    # fresh21_pred_zigzag seed 20 episode 0: the belief's viewpoint 0.55 m from the robot, looking 92 deg up the
-    # corridor at the target 4.7 m away; move_base, given it as a goal with the look as its heading, turned the robot
-    # 47 -> 22 -> 61 deg over 3 s from a standstill and never reached the look. Within near_viewpoint_m (1 m) the
-    # controller turns the robot to the look itself (published, through the safety layer), at the turn rate limit,
-    # and the look reached ends the viewpoint as a goal reached. A viewpoint 2.5 m away: a navigation goal, as before.
-    assert BeliefStrategy.near_viewpoint_m == 1.0
-    outs, poses = _recover(_belief_at((0.3, 0.5), 90.0))
-    lpp = [k for k, o in enumerate(outs) if o.state == State.LPP]
-    assert lpp and not any(outs[k].nav_goal for k in lpp) and all(outs[k].publish_cmd for k in lpp)
-    looked = [k for k in lpp if 'looked 90 deg' in outs[k].reason and 'from the viewpoint' in outs[k].reason]
-    assert looked and (looked[0] - lpp[0]) * DT_S <= 2.5, [round(math.degrees(p[2])) for p in poses]
-    assert abs(wrap_angle(poses[looked[0] - 1][2] - math.radians(90.0))) <= 0.15
-    assert max(outs[k].cmd_w_radps for k in lpp) >= 0.9           # at the turn rate limit (1 rad/s)
-    outs, _ = _recover(_belief_at((2.0, 1.5), 90.0))
-    goals = [o.nav_goal for o in outs if o.state == State.LPP and o.nav_goal is not None]
-    assert goals and goals[0].xy == (2.0, 1.5) and abs(goals[0].yaw_rad - math.radians(90.0)) < 1e-9
-    assert not any(o.publish_cmd for o in outs if o.state == State.LPP)
-    # paper_two_corners seed 20 episode 2: a viewpoint 0.8 m behind the robot (a step back), looked at from where
-    # the robot stood, showed nothing new and the episode failed. Behind along the look, or off to the side of the
-    # line the look draws through the robot by more than lop_tolerance_m: navigation drives there, as before.
-    for xy, look_deg in (((-0.2, -0.7), 33.0), ((0.7, 0.3), 90.0)):
-        outs, _ = _recover(_belief_at(xy, look_deg))
-        lpp = [o for o in outs if o.state == State.LPP]
-        assert lpp and lpp[0].nav_goal is not None and lpp[0].nav_goal.xy == xy, xy
-        assert not any(o.publish_cmd for o in lpp), xy
-
-
-def test_the_look_from_here_drives_by_eq_10_to_a_viewpoint_ahead_unless_the_scan_blocks_the_line():
-    # A viewpoint 0.9 m ahead looking the way the robot faces: eq. 10's v takes the robot to within lop_tolerance_m
-    # (0.4 m) of it along the look, then the look is done. A return on the straight line (0.6 m ahead): no v (the
-    # safety layer would stop it anyway), and the look, reached where the robot stands, is done after
-    # viewpoint_period_s (0.4 s).
-    outs, poses = _recover(_belief_at((0.9, 0.0), 0.0))
-    looked = [k for k, o in enumerate(outs) if 'looked 0 deg' in o.reason]
-    assert looked and 0.45 <= poses[looked[0] - 1][0] <= 0.6, [round(p[0], 2) for p in poses]
-    assert max(o.cmd_v_mps for o in outs if o.state == State.LPP) > 0.2
-    outs, poses = _recover(_belief_at((0.9, 0.0), 0.0), points=[(0.6, 0.0)])
-    lpp = [k for k, o in enumerate(outs) if o.state == State.LPP]
-    looked = [k for k in lpp if 'looked 0 deg' in outs[k].reason]
-    assert all(outs[k].cmd_v_mps == 0.0 for k in lpp) and poses[lpp[-1]][0] == poses[lpp[0] - 1][0]
-    assert looked and abs((looked[0] - lpp[0]) * DT_S - 0.4) < 1e-6
-
-
-def test_a_viewpoint_rechosen_within_1m_on_a_navigation_leg_takes_the_base_from_navigation():
-    # Navigation drives to a viewpoint 2.5 m away; re-chosen 0.6 m from the robot (the belief thinned by what the
-    # camera saw on the way), navigation's goal is cancelled once and the controller turns to the new look.
-    outs, _ = _recover(_belief_at((2.0, 1.5), 90.0, later=(1.5, ((0.0, 0.6), 120.0))))
-    assert [o.state for o in outs if o.cancel_nav] == [State.LPP]
-    taken = next(k for k, o in enumerate(outs) if o.cancel_nav)
-    assert not outs[taken - 1].publish_cmd and all(o.publish_cmd for o in outs[taken:] if o.state == State.LPP)
-    assert outs[taken].cmd_w_radps > 0.0 and outs[taken].nav_goal is None

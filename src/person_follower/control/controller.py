@@ -221,12 +221,8 @@ class FollowerController:
         self.last_predicted_xy: Optional[Point2D] = None
         self.lop_via_navigation = False     # LOP handed to navigation (eq. 10's straight line blocked)
         self.lop_looking: Optional[float] = None   # the look eq. 10's last stretch turns to (_lop_look), or None
-        # LPP at a viewpoint within the strategy's near_viewpoint_m: the look the controller turns the robot to itself
-        # (_look_from_here; no navigation goal is sent), or None (navigation drives to the viewpoint)
-        self.viewpoint_look: Optional[float] = None
-        self.viewpoint_look_since_s = -math.inf     # when the current viewpoint's look was taken
-        self.look_in_place = False          # a look (LOP or viewpoint) turns in place: the safety layer stopped its v
-        self._look_asked_v_mps = 0.0        # the forward v the look asked the safety layer for last cycle
+        self.lop_look_in_place = False      # the look turns in place: the safety layer stopped its forward v
+        self._lop_look_asked_v_mps = 0.0    # the forward v the look asked the safety layer for last cycle
         self._out: Optional[ControlOutput] = None
         self._raw_v = self._raw_w = 0.0
         self.latest_now_s: Optional[float] = None
@@ -405,7 +401,7 @@ class FollowerController:
         if self.state == State.LOP:
             self._lop(now_s, robot, prediction, nav, scan)
         if self.state == State.LPP:
-            self._lpp(now_s, robot, prediction, nav, scan)
+            self._lpp(now_s, robot, prediction, nav)
         if self.state == State.SEARCHING:
             self._search(now_s, scan)
 
@@ -514,12 +510,25 @@ class FollowerController:
                 return self._leave_lop(now_s, robot, prediction_source, 'looked %.0f deg %.2f m from the LOP'
                                        % (math.degrees(look), distance_m))
             if self.lop_looking is None:
-                self.look_in_place, self._look_asked_v_mps = False, 0.0
+                self.lop_look_in_place, self._lop_look_asked_v_mps = False, 0.0
             self.lop_looking = look
+            # A forward v the safety layer stops (something ahead: the wall's corner the robot turns round) makes it
+            # turn the robot away from the obstacle, against the look, every cycle the look asks for v again
+            # (fresh18_t_split seed 20 episode 4: at the junction's corner the look turned 50 deg in 3.4 s, turned
+            # back each time, and the target walked out of the depth range). Once stopped, the look turns in place.
+            if self._lop_look_asked_v_mps > 0.0 and self.safety.last_v_mps == 0.0:
+                self.lop_look_in_place = True
+            v, _ = lop_command(robot, self.last_observed_xy, self.lop_gains)
+            to_lop = wrap_angle(math.atan2(self.last_observed_xy[1] - robot.y_m, self.last_observed_xy[0] - robot.x_m)
+                                - robot.yaw_rad)
             # Eq. 10's v on towards the LOP, never into a straight line the scan shows blocked (the door frame a
             # navigation leg was going round): there the turn is in place.
             blocked = self.config.lop_mode != 'direct' and self._lop_line_blocked(robot, scan)
-            self._turn_to_look(robot, look, self.last_observed_xy, blocked)
+            self._raw_v = 0.0 if (blocked or self.lop_look_in_place) else v * max(0.0, math.cos(to_lop))
+            self._lop_look_asked_v_mps = self._raw_v
+            # At the turn rate limit to the last LOOKED_RAD: eq. 10's w = error took 1.6 s to turn 56 deg.
+            w_max = self.config.max_angular_radps
+            self._raw_w = max(-w_max, min(w_max, error_rad * w_max / LOOKED_RAD))
             self._out.note = 'LOP: turning to look %.0f deg' % math.degrees(look)
             return
         mode = self.config.lop_mode
@@ -565,26 +574,6 @@ class FollowerController:
             return None           # the camera looks that way already: eq. 10 on to the LOP
         return p.goal_yaw_rad
 
-    def _turn_to_look(self, robot, look_rad, toward_xy, blocked) -> None:
-        """The raw command of a look the controller turns the robot to itself (the LOP's last stretch, a viewpoint
-        within near_viewpoint_m): w at the turn rate limit to the look, eq. 10's v towards `toward_xy` while the
-        robot faces it (cos of the bearing, none beyond 90 deg), none when the scan shows the straight line
-        `blocked` or once the safety layer has stopped the look's v (the look turns in place from then on). The
-        command goes through the safety layer as every command of the controller's own (update)."""
-        # A forward v the safety layer stops (something ahead: the wall's corner the robot turns round) makes it
-        # turn the robot away from the obstacle, against the look, every cycle the look asks for v again
-        # (fresh18_t_split seed 20 episode 4: at the junction's corner the look turned 50 deg in 3.4 s, turned
-        # back each time, and the target walked out of the depth range). Once stopped, the look turns in place.
-        if self._look_asked_v_mps > 0.0 and self.safety.last_v_mps == 0.0:
-            self.look_in_place = True
-        v, _ = lop_command(robot, toward_xy, self.lop_gains)
-        bearing_rad = wrap_angle(math.atan2(toward_xy[1] - robot.y_m, toward_xy[0] - robot.x_m) - robot.yaw_rad)
-        self._raw_v = 0.0 if (blocked or self.look_in_place) else v * max(0.0, math.cos(bearing_rad))
-        self._look_asked_v_mps = self._raw_v
-        # At the turn rate limit to the last LOOKED_RAD: eq. 10's w = error took 1.6 s to turn 56 deg.
-        w_max = self.config.max_angular_radps
-        self._raw_w = max(-w_max, min(w_max, wrap_angle(look_rad - robot.yaw_rad) * w_max / LOOKED_RAD))
-
     def _lop_line_blocked(self, robot, scan) -> bool:
         """Whether eq. 10's straight line to the LOP is blocked in the scan, the target itself not
         counted: a return the map does not explain within a person's radius (+ the margin that
@@ -594,7 +583,9 @@ class FollowerController:
         target standing 1.2 m ahead, lost, and move_base's path round it turned the robot 34
         degrees away until the target walked off); eq. 10 faces it and the safety layer stops
         short of it."""
-        goal_in_robot = self._in_robot_frame(robot, self.last_observed_xy)
+        dx, dy = self.last_observed_xy[0] - robot.x_m, self.last_observed_xy[1] - robot.y_m
+        c, s = math.cos(robot.yaw_rad), math.sin(robot.yaw_rad)
+        goal_in_robot = (c * dx + s * dy, -s * dx + c * dy)   # base_link, as Scan.points_xy
         radius_m = self.config.robot_half_width_m + self.config.clearance_margin_m
         at_lop = None
         unmapped = self._unmapped(robot, scan)
@@ -604,19 +595,6 @@ class FollowerController:
                 <= self.config.person_radius_m + PERSON_POINTS_MARGIN_M
             at_lop = unmapped & near_lop
         return line_blocked(scan, goal_in_robot, radius_m, ignored=at_lop)
-
-    def _line_blocked_to(self, robot, scan, xy) -> bool:
-        """Whether the straight line from the robot to `xy` (map frame) is blocked in the scan, every return
-        counted (eq. 10's drive to a viewpoint: nobody is expected to stand there)."""
-        return line_blocked(scan, self._in_robot_frame(robot, xy),
-                            self.config.robot_half_width_m + self.config.clearance_margin_m)
-
-    @staticmethod
-    def _in_robot_frame(robot, xy) -> Tuple[float, float]:
-        """A map point in base_link, as Scan.points_xy."""
-        dx, dy = xy[0] - robot.x_m, xy[1] - robot.y_m
-        c, s = math.cos(robot.yaw_rad), math.sin(robot.yaw_rad)
-        return c * dx + s * dy, -s * dx + c * dy
 
     def _brake_navigation(self, now_s, robot, scan, scale, oldest, lead_s) -> bool:
         """Navigation drives (LPP, or LOP handed to it), but an input ages (speed scale < 1): the
@@ -673,8 +651,7 @@ class FollowerController:
             self.machine.time_in_state_s(now_s) <= self.config.stop_hold_s + CLOCK_EPSILON_S
 
     def _navigation_drives(self) -> bool:
-        return (self.state == State.LPP and self.viewpoint_look is None) or \
-            (self.state == State.LOP and self.lop_via_navigation)
+        return self.state == State.LPP or (self.state == State.LOP and self.lop_via_navigation)
 
     def _leave_lop(self, now_s, robot, prediction_source, why):
         if self.lop_via_navigation:
@@ -685,17 +662,14 @@ class FollowerController:
         step = self.strategy.after_lop(self._context(now_s))
         self._enter(now_s, robot, dataclasses.replace(step, reason='%s; %s' % (why, step.reason)))
 
-    def _lpp(self, now_s, robot, prediction_source, nav: NavFeedback, scan=None):
-        if self.viewpoint_look is None and nav.goal_id == self.goal.goal_id \
-                and nav.status in (NavStatus.SUCCEEDED, NavStatus.FAILED):
+    def _lpp(self, now_s, robot, prediction_source, nav: NavFeedback):
+        if nav.goal_id == self.goal.goal_id and nav.status in (NavStatus.SUCCEEDED, NavStatus.FAILED):
             why = ('goal reached' if nav.status == NavStatus.SUCCEEDED
                    else 'navigation failed: %s' % (nav.reason or 'no reason given'))
             return self._leave_goal(now_s, robot, why, cancel=False, prediction_source=prediction_source)
         if self.machine.time_in_state_s(now_s) > self.config.lpp_timeout_s:
             return self._leave_goal(now_s, robot, 'goal not reached in %.1f s' % self.config.lpp_timeout_s,
                                     cancel=True, prediction_source=prediction_source)
-        if self.viewpoint_look is not None:
-            return self._look_from_here(now_s, robot, prediction_source, scan)
         # Re-ask the predictor as the prediction may change, and re-send a goal that moved.
         if self._refresh_prediction(now_s, prediction_source, force=False):
             if self.strategy.replans_viewpoint and not self.prediction.success and not self.prediction.unanswered:
@@ -712,44 +686,7 @@ class FollowerController:
                 if turned or math.hypot(goal_xy[0] - self.goal.x_m, goal_xy[1] - self.goal.y_m) \
                         > self.config.goal_update_distance_m:
                     self._send_goal(robot, goal_xy)
-                    if self.viewpoint_look is not None:
-                        # Re-chosen within near_viewpoint_m: the look takes the base from navigation, from the
-                        # motion navigation left it (odometry), as the LOP's look on a navigation leg does.
-                        self._out.cancel_nav = True
-                        if math.isfinite(robot.v_mps + robot.w_radps):
-                            self.safety.last_v_mps, self.safety.last_w_radps = robot.v_mps, robot.w_radps
-                        return self._look_from_here(now_s, robot, prediction_source, scan)
         self._raw_v = self._raw_w = 0.0
-
-    def _look_from_here(self, now_s, robot, prediction_source, scan):
-        """LPP at a viewpoint within the strategy's near_viewpoint_m of the robot: the controller turns the robot to
-        the viewpoint's look itself (_turn_to_look: at the turn rate limit, eq. 10's v towards the viewpoint while
-        the robot faces it and the scan shows the straight line clear), through the safety layer, instead of a
-        move_base goal. From a standstill near a wall move_base first turns the robot to its path's opening heading,
-        then creeps, and did not reach the look in 2.4-6.7 s (fresh21_pred_zigzag seed 20 episode 0: a viewpoint
-        0.55 m away looking 92 deg up the corridor, the target 4.7 m up it; move_base turned the robot 47 -> 22 ->
-        61 deg over 3 s). The look is kept while it turns (as the LOP's); it is done, as a goal reached, once the
-        camera is within LOOKED_RAD of it and the viewpoint is no farther ahead along it than lop_tolerance_m
-        (or the line is blocked, or the safety layer stopped the look's v: nothing nearer to drive to), and not
-        before viewpoint_period_s after it was taken: a viewpoint the camera already looks from would otherwise be
-        done in the cycle it was chosen, before a frame could thin the belief there, and the same viewpoint,
-        chosen again, would use up max_viewpoints in as many cycles. A belief refuted meanwhile drops the
-        viewpoint, as on a navigation leg."""
-        if self._refresh_prediction(now_s, prediction_source, force=False) and not self.prediction.success \
-                and not self.prediction.unanswered:
-            return self._leave_goal(now_s, robot, 'viewpoint dropped', cancel=True)
-        look, goal_xy = self.viewpoint_look, self.goal.xy
-        dx, dy = goal_xy[0] - robot.x_m, goal_xy[1] - robot.y_m
-        ahead_m = dx * math.cos(robot.yaw_rad) + dy * math.sin(robot.yaw_rad)
-        # Nothing nearer to drive to: the viewpoint no farther ahead than lop_tolerance_m, or the line blocked.
-        stay = ahead_m <= self.config.lop_tolerance_m or self._line_blocked_to(robot, scan, goal_xy)
-        if abs(wrap_angle(look - robot.yaw_rad)) <= LOOKED_RAD and (stay or self.look_in_place) and \
-                now_s - self.viewpoint_look_since_s >= self.config.viewpoint_period_s - CLOCK_EPSILON_S:
-            return self._leave_goal(now_s, robot, 'looked %.0f deg %.2f m from the viewpoint'
-                                    % (math.degrees(look), math.hypot(dx, dy)), cancel=False,
-                                    prediction_source=prediction_source)
-        self._turn_to_look(robot, look, goal_xy, stay)
-        self._out.note = 'viewpoint %.2f m away: turning to look %.0f deg' % (math.hypot(dx, dy), math.degrees(look))
 
     def _leave_goal(self, now_s, robot, why, cancel, prediction_source=None):
         if cancel:
@@ -906,7 +843,7 @@ class FollowerController:
     def _enter(self, now_s, robot, step: RecoveryStep):
         """Take the recovery step chosen by the strategy (or by the 1 m rule)."""
         self._go(step.state, now_s, step.reason)
-        self.lop_via_navigation, self.lop_looking, self.viewpoint_look = False, None, None
+        self.lop_via_navigation, self.lop_looking = False, None
         if step.state == State.LPP:
             self.goal_index = self.strategy.goal_index(self.goals_tried)
             self._send_goal(robot, step.goal_xy)
@@ -920,42 +857,13 @@ class FollowerController:
         self._out.transitions.append(self.machine.go(state, now_s, reason))
 
     def _send_goal(self, robot, goal_xy, predicted=True):
-        """A goal to navigation, or in LPP, for a viewpoint within the strategy's near_viewpoint_m of the robot, its
-        look for the controller to turn to (_look_from_here): then self.goal holds the viewpoint (a watchdog stop
-        resumes it) but navigation is sent nothing."""
         yaw = self._goal_heading(robot, goal_xy) if predicted else \
             math.atan2(goal_xy[1] - robot.y_m, goal_xy[0] - robot.x_m)
         self.goal = NavGoal(self.next_goal_id, float(goal_xy[0]), float(goal_xy[1]), yaw)
         self.next_goal_id += 1
         if predicted:
             self.last_predicted_xy = (float(goal_xy[0]), float(goal_xy[1]))
-        if predicted and self.state == State.LPP and self._is_near_viewpoint(robot, goal_xy):
-            if self.viewpoint_look is None:
-                self.look_in_place, self._look_asked_v_mps = False, 0.0
-            self.viewpoint_look, self.viewpoint_look_since_s = yaw, self.latest_now_s
-            self._out.nav_goal = None
-            return
-        self.viewpoint_look = None
         self._out.nav_goal = self.goal
-
-    def _is_near_viewpoint(self, robot, goal_xy) -> bool:
-        """Whether `goal_xy` is the prediction's viewpoint (one with a look) that turning to the look and driving along
-        it reaches (_look_from_here): within lop_tolerance_m of the robot, or within the strategy's near_viewpoint_m,
-        not behind the robot along the look and within lop_tolerance_m of the line the look draws through the robot.
-        A viewpoint behind or off to the side goes to navigation: looked at from here it is never reached, and a
-        step back can be what shows the target (paper_two_corners seed 20 episode 2: lost with the viewpoint 0.8 m
-        behind the robot; looked from where the robot stood, the camera saw nothing new, the target got away and
-        the episode failed, where main's move_base drive back to it found her in 4.2 s)."""
-        p = self.prediction
-        if self.strategy.near_viewpoint_m <= 0.0 or p is None or not p.success or p.goal_yaw_rad is None \
-                or p.goal_xy is None or math.dist(p.goal_xy, goal_xy) > 1e-6:
-            return False
-        dx, dy = goal_xy[0] - robot.x_m, goal_xy[1] - robot.y_m
-        along_m = dx * math.cos(p.goal_yaw_rad) + dy * math.sin(p.goal_yaw_rad)
-        across_m = abs(dy * math.cos(p.goal_yaw_rad) - dx * math.sin(p.goal_yaw_rad))
-        tolerance_m = self.config.lop_tolerance_m
-        return math.hypot(dx, dy) <= tolerance_m or (math.hypot(dx, dy) <= self.strategy.near_viewpoint_m
-                                                     and along_m >= 0.0 and across_m <= tolerance_m)
 
     def _goal_heading(self, robot, goal_xy) -> float:
         """Arrive looking where the target is walking: along the end of the predicted path
@@ -976,11 +884,10 @@ class FollowerController:
         return math.atan2(goal_xy[1] - robot.y_m, goal_xy[0] - robot.x_m)
 
     def _cancel_goal(self):
-        if self.goal is not None and self.viewpoint_look is None:    # a viewpoint looked from here was never sent
+        if self.goal is not None:
             self._out.cancel_nav = True
             self._out.nav_goal = None
-        self.goal = None
-        self.viewpoint_look = None
+            self.goal = None
 
     def _refresh_prediction(self, now_s, source: PredictionSource, force: bool) -> bool:
         """Update self.prediction from `source`; True when a new one was taken."""
@@ -1023,7 +930,7 @@ class FollowerController:
                                                            self.last_observed_xy[1] - robot.y_m)
 
     def _reset_recovery(self):
-        self.lop_via_navigation, self.lop_looking, self.viewpoint_look = False, None, None
+        self.lop_via_navigation, self.lop_looking = False, None
         self.prediction = None
         self.prediction_asked_s = -math.inf
         self.goal = None

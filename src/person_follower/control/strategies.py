@@ -67,7 +67,6 @@ class RecoveryStrategy:
     replans_viewpoint = False    # re-ask every viewpoint_period_s (not repredict_period_s) in LPP
     lop_turn_distance_m = 0.0    # > 0: within this of the LOP, turn to the prediction's look (goal_yaw_rad) first
     lop_look_on_navigation = False   # ... and on a navigation leg to the LOP, a look within that of the robot
-    near_viewpoint_m = 0.0       # > 0: a viewpoint (with a look) within this of the robot is looked from here
 
     def goal_index(self, goals_tried: int) -> int:
         """Which of the prediction's ranked goals an LPP step drives to."""
@@ -167,13 +166,6 @@ class BeliefStrategy(RecoveryStrategy):
     # 10.5 s facing east, the target 4 m down the corridor to the south; move_base's path turned the camera to
     # it at 12.3 s, 3.8 s after the loss).
     lop_look_on_navigation = True
-    # A viewpoint within this of the robot: the controller turns the robot to its look itself, at the turn rate limit,
-    # with eq. 10's v towards it while it faces it and the scan shows the line clear (FollowerController.
-    # _look_from_here), instead of a move_base goal. From a standstill near a wall move_base turned the robot to its
-    # path's opening heading first, then crept, and never reached such a look in 2.4-6.7 s (fresh21_pred_zigzag seed
-    # 20 episode 0: 0.55 m away, looking 92 deg up the corridor; fresh18_t_split episode 4: 0.6 m in 6.7 s). The
-    # same reach as the LOP's look (lop_turn_distance_m).
-    near_viewpoint_m = 1.0
     close_loss_searches = False
     fresh_prediction_each_step = True
     replans_viewpoint = True
