@@ -666,3 +666,25 @@ def test_a_person_seen_with_the_target_moving_as_they_do_stays_them_just_after_i
     assert [c.why for c in twin] == ['another person seen with the target']
     # Up to the twin's first wrong frame every choice is the same: the rule only moves the twin's track after 7.52 s.
     assert ([f.chosen for f in frames if f.time_s < 7.75] == [f.chosen for f in before if f.time_s < 7.75])
+
+
+def test_after_a_loss_a_look_alike_walking_against_the_targets_heading_is_not_taken():
+    """fresh21_ident_oncoming_late seed 20 ep 0 (ground truth, natural walkers, paper/cv_map; recorded on e4944ca, whose
+    identification is main 982dc1a's, kept to 14 s: 2539 wrong-target frames in the closed loop). The target, walking
+    north at 0.9 m/s up the corridor past corner 1, is last chosen at 8.28 s and leaves the view. At 11.84 s a
+    look-alike (an off-white shirt, near-navy trousers, 3 cm taller) steps into the image alone, walking south at 0.5
+    m/s towards the robot, inside only the LOP's 6.9 m gate: torso z 0, height z 0.2, its legs below the image
+    (unverified, z 2), P 0.85 on three frames: re-identified at 11.96 s and followed to the end. Fixed
+    (``oncoming_refusal_s``): within 10 s of the target's last sighting, a new track in no narrow gate whose id walks
+    against the target's last heading is not taken."""
+    recorded = load('oncoming_late_seed20_ep0.json.gz')
+    before = replay(recorded, selector({'oncoming_refusal_s': 0.0}))
+    wrong_before = judged_wrong(recorded, before)
+    assert wrong_before[:3] == [11.96, 12.0, 12.04] and len(wrong_before) == 51    # the look-alike to the file's end
+    frames = replay(recorded)
+    assert judged_wrong(recorded, frames) == []
+    at = {round(f.time_s, 2): f for f in frames}
+    # Refused from its third sighting (the first with a fitted velocity): south at 0.5 m/s, the target's heading north.
+    assert [c.why for c in at[11.92].candidates] == ["walking against the target's last heading"]
+    # Every choice of the target is kept: the rule changes only the look-alike's frames.
+    assert [f.chosen for f in frames if f.time_s < 11.9] == [f.chosen for f in before if f.time_s < 11.9]

@@ -536,6 +536,9 @@ class SelectorSettings:
     view_change_hold_s: float = 1.0       # the continuing track, alone where the target can be, is kept this long after
     view_change_max_z: float = 2.0        # ... its look last matched, while what a turn does not change stays
     #                                       this typical (z; ``_holds_view_change``)
+    oncoming_refusal_s: float = 10.0      # after a loss, for this long after the target's last sighting, a new track
+    oncoming_speed_mps: float = 0.3       # ... walking at least this fast against its last heading, in no narrow
+    #                                       gate, is not the target (``_walks_against_the_target``; 0 s: off)
 
 
 class AppearanceSelector:
@@ -688,6 +691,12 @@ class AppearanceSelector:
         ranked = sorted(eligible, key=lambda i: -candidates[i].log_odds)
         best = candidates[ranked[0]]
         self._note_alike(candidates, best, time_s)
+        if not best.continuing and self._walks_against_the_target(best, time_s, self._gates):
+            # Not taken, but still a rival: it may be the target turned round (and another candidate as alike to it
+            # stays ambiguous: identity_lighting seed 1 ep 1, the off-white shirt walking towards the robot at 13.0 s
+            # kept the grey shirt standing in the bright light from being taken).
+            best.why = 'walking against the target\'s last heading'
+            return -1
         bar = self.s.keep_probability if best.continuing else self.s.reid_probability
         if best.probability < bar:
             if not self._holds_view_change(best, candidates, eligible, merged, time_s):
@@ -909,6 +918,32 @@ class AppearanceSelector:
         c.log_odds = c.appearance_log_odds + (self.s.continuity_bonus if continuing else 0.0)
         c.probability = probability(c.log_odds)
         c.eligible = True
+
+    def _walks_against_the_target(self, c, time_s, gates):
+        """After a loss (unchosen longer than ``track_keep_s``) and within ``oncoming_refusal_s`` of the target's last
+        sighting, ``c``'s tracker id moves against the target's last heading (its velocity fitted over its sightings,
+        ``fitted_velocity``, at least ``oncoming_speed_mps`` against the unit vector of the target's track velocity,
+        itself at least that fast), and ``c`` is in no gate narrow enough to say where the target is
+        (``_in_a_narrow_gate``). To be the target it would have turned round unseen and come back: possible (the u_turn
+        scenarios), but in the first seconds far less likely than the person coming the other way.
+        fresh21_ident_oncoming_late seed 20 ep 0: the target, walking north at 0.9 m/s, out of view at 8.3 s; at 11.84 s
+        a look-alike (its shirt and trousers, 3 cm taller) steps into the image alone walking south at 0.5 m/s, inside
+        only the LOP's 6.9 m gate; torso z 0, height z 0.2, legs below the image (unverified): P 0.85 on three frames,
+        re-identified at 11.96 s and followed for the rest of the episode (2539 wrong-target frames)."""
+        s = self.s
+        if (s.oncoming_refusal_s <= 0.0 or self.target_track is None or self.last_seen_s is None
+                or self.last_chosen_s is None or time_s - self.last_chosen_s <= s.track_keep_s
+                or time_s - self.last_seen_s > s.oncoming_refusal_s or self._in_a_narrow_gate(c, gates)):
+            return False
+        heading = self.target_track.velocity
+        speed = float(np.linalg.norm(heading))
+        seen = self.sightings.get(c.track_id, [])
+        if speed < s.oncoming_speed_mps or len(seen) < MIN_MOTION_SIGHTINGS:
+            return False
+        velocity = fitted_velocity([t for t, _ in seen], [xy for _, xy in seen])
+        if np.linalg.norm(velocity) > s.max_target_speed_mps:
+            return False    # nobody walks this fast: the tracker moved the id onto someone else without a gap
+        return float(velocity @ heading) / speed <= -s.oncoming_speed_mps
 
     def _in_a_narrow_gate(self, c, gates):
         """``c`` is located inside a gate of radius at most ``max_gate_radius_m``: where it is says something."""
