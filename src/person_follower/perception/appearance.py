@@ -536,6 +536,7 @@ class SelectorSettings:
     view_change_hold_s: float = 1.0       # the continuing track, alone where the target can be, is kept this long after
     view_change_max_z: float = 2.0        # ... its look last matched, while what a turn does not change stays
     #                                       this typical (z; ``_holds_view_change``)
+    narrow_gate_rivals: bool = True       # after a loss, the best in no narrow gate is not taken while another is in one
     oncoming_refusal_s: float = 10.0      # after a loss, for this long after the target's last sighting, a new track
     oncoming_speed_mps: float = 0.3       # ... walking at least this fast against its last heading, in no narrow
     #                                       gate, is not the target (``_walks_against_the_target``; 0 s: off)
@@ -750,6 +751,18 @@ class AppearanceSelector:
             self.pending_looks = []
             best.why = rivals[0].why = 'ambiguous'
             self._remember_farther_as_other(best, rivals[0], time_s)
+            return -1
+        if (unchosen_s > self.s.track_keep_s and not best.continuing and self.s.narrow_gate_rivals
+                and not self._in_a_narrow_gate(best, gates)
+                and any(c is not best and c.eligible and self._in_a_narrow_gate(c, gates) for c in candidates)):
+            # A wide gate alone does not make a unique match: another person who may be the target (eligible: inside a
+            # gate, its height and torso the target's) is where the target is expected, closer than the best is
+            # (identity_fresh_lookalike_ahead seed 20 ep 3: in LPP at 21.60 s the look-alike walking towards the
+            # T-junction, inside only the LOP's 9 m gate, P 0.83-0.93; the target, a sliver at the image's left edge,
+            # P 0.09-0.65, inside the LPP's 1.5 m gate; the look-alike taken at 21.68 s and followed).
+            self.ambiguous = True
+            self.pending_looks = []
+            best.why = 'in a wide gate only, another candidate in a narrow one'
             return -1
         if (unchosen_s > self.s.track_keep_s and not best.continuing
                 and not self._in_a_narrow_gate(best, gates) and self._as_alike_to_a_lookalike(best, time_s)):

@@ -130,6 +130,7 @@ class TargetIdentifierParams:
     unlocated_when_nobody_alike: bool = parameter(True, '-')
     view_change_hold_s: float = parameter(1.0, 's', Bounds(0.0, 5.0))
     view_change_max_z: float = parameter(2.0, '-', NON_NEGATIVE)
+    narrow_gate_rivals: bool = parameter(True, '-')
     oncoming_refusal_s: float = parameter(10.0, 's', NON_NEGATIVE)
     oncoming_speed_mps: float = parameter(0.3, 'm/s', POSITIVE)
     position_method: str = parameter('median', '-', OneOf(('median', 'pcl')))
@@ -237,7 +238,7 @@ def appearance_selector_from_params(p):
         max_person_width_m=p.max_person_width_m,
         unlocated_when_nobody_alike=p.unlocated_when_nobody_alike,
         view_change_hold_s=p.view_change_hold_s, view_change_max_z=p.view_change_max_z,
-        oncoming_refusal_s=p.oncoming_refusal_s, oncoming_speed_mps=p.oncoming_speed_mps,
+        narrow_gate_rivals=p.narrow_gate_rivals, oncoming_refusal_s=p.oncoming_refusal_s, oncoming_speed_mps=p.oncoming_speed_mps,
         second_look_z=p.second_look_z, second_look_confirm_s=p.second_look_confirm_s)
     return AppearanceSelector(model, stats, combiner, settings)
 
