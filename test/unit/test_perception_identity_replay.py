@@ -688,3 +688,44 @@ def test_after_a_loss_a_look_alike_walking_against_the_targets_heading_is_not_ta
     assert [c.why for c in at[11.92].candidates] == ["walking against the target's last heading"]
     # Every choice of the target is kept: the rule changes only the look-alike's frames.
     assert [f.chosen for f in frames if f.time_s < 11.9] == [f.chosen for f in before if f.time_s < 11.9]
+
+
+def test_after_a_loss_a_look_alike_taking_the_targets_id_head_on_is_not_taken_in_its_gate():
+    """fresh21_ident_oncoming_late seed 20 ep 4 (recorded on 9705bd7, kept to 12 s: 2683 wrong-target frames in the
+    closed loop, as on main). The look-alike, walking south, meets the target head-on in view at 9.8 s; the tracker
+    hands the target's id to it at 9.88 s; the target goes out of view at 10.04 s, and the look-alike, walking on south
+    at 0.8 m/s through the target's own 2.6 m gate, is re-identified at 10.44 s (P 0.93). In a gate too: the target's
+    own gate is where it was heading, and the person coming the other way walks through it (``oncoming_refusal_s``
+    applies in every gate)."""
+    recorded = load('oncoming_late_seed20_ep4.json.gz')
+    before = replay(recorded, selector({'oncoming_refusal_s': 0.0}))
+    wrong_before = judged_wrong(recorded, before)
+    assert wrong_before[0] == 10.44 and len(wrong_before) == 39                # the look-alike to the file's end
+    frames = replay(recorded)
+    assert judged_wrong(recorded, frames) == []
+    at = {round(f.time_s, 2): f for f in frames}
+    assert [c.why for c in at[10.44].candidates] == ["walking against the target's last heading"]
+    assert [f.chosen for f in frames if f.time_s < 10.4] == [f.chosen for f in before if f.time_s < 10.4]
+
+
+def test_a_look_alike_in_a_wide_gate_or_farther_inside_a_narrow_one_is_not_taken_for_the_target():
+    """identity_fresh_lookalike_ahead seed 20 ep 3 (recorded on 9705bd7, kept to 22.6 s: 1956 wrong-target frames in the
+    closed loop, main 1942). Lost at corner 1; in LPP the look-alike walks north towards the T-junction (14, 6) a metre
+    ahead of the target. At 21.60-21.68 s it is inside only the LOP's 9 m gate (P 0.83-0.93), the target, a sliver at
+    the image's left edge (P 0.09-0.37), inside the LPP's 1.5 m gate: main took the look-alike at 21.68 s. With that
+    refused at 21.60-21.64 s (``narrow_gate_rivals``), both are inside the LPP's gate at 21.88 s and ambiguous; the one
+    remembered as "the other" was the farther from the target's map track, 9.5 s stale at the LOP 5-6 m south: the
+    target, so the look-alike was taken at 22.00 s. Now the one farther inside the narrow gate (as a fraction of its
+    radius: 0.99 against the target's 0.71) is the other, and the target is re-identified at 22.00 s."""
+    recorded = load('lookalike_ahead_seed20_ep3.json.gz')
+    before = replay(recorded, selector({'narrow_gate_rivals': False}))
+    assert judged_wrong(recorded, before)[:2] == [21.68, 21.72]
+    frames = replay(recorded)
+    assert judged_wrong(recorded, frames) == []
+    at = {round(f.time_s, 2): f for f in frames}
+    for t in (21.6, 21.64):
+        why = {c.track_id: c.why for c in at[t].candidates}
+        assert why[9] == 'in a wide gate only, another candidate in a narrow one'
+    assert {c.track_id: c.why for c in at[21.92].candidates}[9] == 'another person seen with the target'
+    assert at[22.0].chosen >= 0 and at[22.0].is_target[at[22.0].chosen]
+    assert [f.chosen for f in frames if f.time_s < 21.6] == [f.chosen for f in before if f.time_s < 21.6]

@@ -536,10 +536,11 @@ class SelectorSettings:
     view_change_hold_s: float = 1.0       # the continuing track, alone where the target can be, is kept this long after
     view_change_max_z: float = 2.0        # ... its look last matched, while what a turn does not change stays
     #                                       this typical (z; ``_holds_view_change``)
-    narrow_gate_rivals: bool = True       # after a loss, the best in no narrow gate is not taken while another is in one
+    narrow_gate_rivals: bool = True       # after a loss, the best in no narrow gate is not taken while another is in
+    #                                       one, of two ambiguous in narrow gates the one farther inside is the other
     oncoming_refusal_s: float = 10.0      # after a loss, for this long after the target's last sighting, a new track
-    oncoming_speed_mps: float = 0.3       # ... walking at least this fast against its last heading, in no narrow
-    #                                       gate, is not the target (``_walks_against_the_target``; 0 s: off)
+    oncoming_speed_mps: float = 0.3       # ... walking at least this fast against its last heading is not taken
+    #                                       (``_walks_against_the_target``; 0 s: off)
 
 
 class AppearanceSelector:
@@ -692,7 +693,7 @@ class AppearanceSelector:
         ranked = sorted(eligible, key=lambda i: -candidates[i].log_odds)
         best = candidates[ranked[0]]
         self._note_alike(candidates, best, time_s)
-        if not best.continuing and self._walks_against_the_target(best, time_s, self._gates):
+        if not best.continuing and self._walks_against_the_target(best, time_s):
             # Not taken, but still a rival: it may be the target turned round (and another candidate as alike to it
             # stays ambiguous: identity_lighting seed 1 ep 1, the off-white shirt walking towards the robot at 13.0 s
             # kept the grey shirt standing in the bright light from being taken).
@@ -932,21 +933,23 @@ class AppearanceSelector:
         c.probability = probability(c.log_odds)
         c.eligible = True
 
-    def _walks_against_the_target(self, c, time_s, gates):
+    def _walks_against_the_target(self, c, time_s):
         """After a loss (unchosen longer than ``track_keep_s``) and within ``oncoming_refusal_s`` of the target's last
-        sighting, ``c``'s tracker id moves against the target's last heading (its velocity fitted over its sightings,
-        ``fitted_velocity``, at least ``oncoming_speed_mps`` against the unit vector of the target's track velocity,
-        itself at least that fast), and ``c`` is in no gate narrow enough to say where the target is
-        (``_in_a_narrow_gate``). To be the target it would have turned round unseen and come back: possible (the u_turn
-        scenarios), but in the first seconds far less likely than the person coming the other way.
-        fresh21_ident_oncoming_late seed 20 ep 0: the target, walking north at 0.9 m/s, out of view at 8.3 s; at 11.84 s
-        a look-alike (its shirt and trousers, 3 cm taller) steps into the image alone walking south at 0.5 m/s, inside
-        only the LOP's 6.9 m gate; torso z 0, height z 0.2, legs below the image (unverified): P 0.85 on three frames,
-        re-identified at 11.96 s and followed for the rest of the episode (2539 wrong-target frames)."""
+        sighting, ``c``'s tracker id moves against the target's last heading: its velocity fitted over its sightings
+        (``fitted_velocity``) at least ``oncoming_speed_mps`` against the unit vector of the target's track velocity,
+        itself at least that fast. To be the target it would have turned round unseen and come back: possible (the
+        u_turn scenarios), but in the first seconds far less likely than a person coming the other way, and a gate,
+        however narrow, cannot tell them apart: the target's own gate is where it was heading, which the other person
+        walks through. fresh21_ident_oncoming_late seed 20: ep 0, the target walking north at 0.9 m/s out of view at
+        8.3 s; at 11.84 s a look-alike (its shirt and trousers, 3 cm taller) steps into the image alone, walking south
+        at 0.5 m/s, inside only the LOP's 6.9 m gate; torso z 0, height z 0.2, legs unseen (unverified): P 0.85 on
+        three frames, re-identified at 11.96 s and followed to the end (2539 wrong-target frames). Ep 4, the two meet
+        head-on in view at 9.8 s, the target's tracker id passes to the look-alike, which walks on south at 0.8 m/s
+        through the target's own 2.6 m gate: re-identified at 10.44 s (2683 wrong-target frames)."""
         s = self.s
         if (s.oncoming_refusal_s <= 0.0 or self.target_track is None or self.last_seen_s is None
                 or self.last_chosen_s is None or time_s - self.last_chosen_s <= s.track_keep_s
-                or time_s - self.last_seen_s > s.oncoming_refusal_s or self._in_a_narrow_gate(c, gates)):
+                or time_s - self.last_seen_s > s.oncoming_refusal_s):
             return False
         heading = self.target_track.velocity
         speed = float(np.linalg.norm(heading))
@@ -957,6 +960,14 @@ class AppearanceSelector:
         if np.linalg.norm(velocity) > s.max_target_speed_mps:
             return False    # nobody walks this fast: the tracker moved the id onto someone else without a gap
         return float(velocity @ heading) / speed <= -s.oncoming_speed_mps
+
+    def _depth_in_narrow_gates(self, c):
+        """``c``'s least distance from the centre of a narrow gate it is in (radius at most ``max_gate_radius_m``), as a
+        fraction of that gate's radius ([0, 1]; inf: in none, or not located)."""
+        if c.position_xy is None:
+            return math.inf
+        return min((math.dist(c.position_xy, g) / r for g, r in self._gates
+                    if r <= self.s.max_gate_radius_m and math.dist(c.position_xy, g) <= r), default=math.inf)
 
     def _in_a_narrow_gate(self, c, gates):
         """``c`` is located inside a gate of radius at most ``max_gate_radius_m``: where it is says something."""
@@ -1181,6 +1192,12 @@ class AppearanceSelector:
         in_narrow = [c for c in (a, b) if self._in_a_narrow_gate(c, self._gates)]
         if len(in_narrow) == 1:
             farther = b if in_narrow[0] is a else a
+        elif in_narrow and self.s.narrow_gate_rivals:
+            # Both inside a narrow gate: the one farther inside it, as a fraction of its radius, is the other
+            # (identity_fresh_lookalike_ahead seed 20 ep 3: in LPP at 21.88 s the target at 0.71 of the LPP's 1.5 m
+            # gate, the look-alike at 0.99 of it; by the map track's prediction, 9.5 s stale at the LOP 5-6 m south,
+            # the target was the farther, remembered as the other, and the look-alike re-identified at 22.00 s).
+            farther = max((a, b), key=self._depth_in_narrow_gates)
         else:
             expected = self.expected_position(time_s)
             farther = max((a, b), key=lambda c: math.dist(c.position_xy, expected))

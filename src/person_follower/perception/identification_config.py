@@ -238,7 +238,8 @@ def appearance_selector_from_params(p):
         max_person_width_m=p.max_person_width_m,
         unlocated_when_nobody_alike=p.unlocated_when_nobody_alike,
         view_change_hold_s=p.view_change_hold_s, view_change_max_z=p.view_change_max_z,
-        narrow_gate_rivals=p.narrow_gate_rivals, oncoming_refusal_s=p.oncoming_refusal_s, oncoming_speed_mps=p.oncoming_speed_mps,
+        narrow_gate_rivals=p.narrow_gate_rivals, oncoming_refusal_s=p.oncoming_refusal_s,
+        oncoming_speed_mps=p.oncoming_speed_mps,
         second_look_z=p.second_look_z, second_look_confirm_s=p.second_look_confirm_s)
     return AppearanceSelector(model, stats, combiner, settings)
 
