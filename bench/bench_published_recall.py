@@ -30,7 +30,7 @@ CPU time of DetectionSteps.detect, with the 1-minute load before and after (timi
 do not).
 
     bench/bench_published_recall.py [--scene test/ros/scenarios/ssd_walkers.yaml] [--latency 0.30]
-        [--duration 40] [--crop-passes K] [--out results/bench/published_recall.json]
+        [--duration 40] [--crop-passes K] [--max-weak-steps N] [--out results/bench/published_recall.json]
 """
 import argparse
 import collections
@@ -46,7 +46,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'src'))
 sys.path.insert(0, os.path.join(ROOT, 'src', 'follower_nav', 'src'))   # follower_nav, its own catkin package
 from person_follower.geometry import iou, match_detections  # noqa: E402
-from person_follower.perception.detector_config import detection_steps_from_params, params_from_config  # noqa: E402
+from person_follower.perception.detector_config import (  # noqa: E402
+    detection_steps_from_params, load_config, params_from_config)
 from person_follower.perception.detector_flow import NewestFrameDetection  # noqa: E402
 from person_follower.simulation.lockstep import LockstepRunner, Policy  # noqa: E402
 from person_follower.simulation.scenario import load_scenario  # noqa: E402
@@ -117,11 +118,13 @@ class StandingDetector(Policy):
     """The robot standing; every camera frame through the node's steps at a fixed detection latency. Keeps
     each published frame with the key frame of its boxes, and each detection's own boxes."""
 
-    def __init__(self, latency_s, crop_passes=None):
+    def __init__(self, latency_s, crop_passes=None, max_weak_steps=None):
         if latency_s <= 0:
             raise ValueError('latency_s must be > 0 (the published boxes are the flow\'s), got %r' % latency_s)
         self.latency_s = float(latency_s)
         self.overrides = {} if crop_passes is None else {'ssd_crop_passes_max': int(crop_passes)}
+        if max_weak_steps is not None:
+            self.overrides['flow'] = dict(load_config()['flow'], max_weak_steps=int(max_weak_steps))
 
     def reset(self, setup):
         self.steps = detection_steps_from_params(params_from_config(backend='ssd', **self.overrides))
@@ -191,19 +194,20 @@ def count(published, detected, truth_at):
             'by_person': {p: {'seen': s, 'found': f} for p, (s, f) in sorted(by_person.items())}}
 
 
-def run(scene, latency_s, duration_s, crop_passes=None):
+def run(scene, latency_s, duration_s, crop_passes=None, max_weak_steps=None):
     truth_at = {}
 
     def observe(world, observation, truth_boxes):
         if truth_boxes is not None:
             truth_at[round(observation.time_s, 4)] = truth_boxes
 
-    policy = StandingDetector(latency_s, crop_passes)
+    policy = StandingDetector(latency_s, crop_passes, max_weak_steps)
     load_before = os.getloadavg()[0]
     LockstepRunner(load_scenario(scene), policy, seed=0, camera_rate_hz=CAMERA_RATE_HZ,
                    observer=observe).run(duration_s=duration_s, stop_when_successful=False)
     result = {'scene': os.path.relpath(os.path.abspath(scene), ROOT), 'latency_s': latency_s,
-              'duration_s': duration_s, 'ssd_crop_passes_max': policy.steps.crop_passes_max}
+              'duration_s': duration_s, 'ssd_crop_passes_max': policy.steps.crop_passes_max,
+              'flow_max_weak_steps': policy.steps.box_flow.max_weak_steps}
     result.update(count(policy.published, policy.detected, truth_at))
     detections = max(1, len(policy.detect_wall_s))
     result['cost'] = {
@@ -223,9 +227,11 @@ def main():
     parser.add_argument('--latency', type=float, default=0.30, help='s from a frame to its detection')
     parser.add_argument('--duration', type=float, default=40.0, help='simulated s (the rostest: 40)')
     parser.add_argument('--crop-passes', type=int, help='ssd_crop_passes_max (default: the YAML\'s)')
+    parser.add_argument('--max-weak-steps', type=int, help='flow/max_weak_steps (default: the YAML\'s; 0: the flow '
+                        'before session 22)')
     parser.add_argument('--out', default=os.path.join(ROOT, 'results', 'bench', 'published_recall.json'))
     args = parser.parse_args()
-    result = run(args.scene, args.latency, args.duration, args.crop_passes)
+    result = run(args.scene, args.latency, args.duration, args.crop_passes, args.max_weak_steps)
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     with open(args.out, 'w') as stream:
         json.dump(result, stream, indent=1)

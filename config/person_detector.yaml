@@ -45,3 +45,5 @@ flow:
   pyramid_levels: 3               # -, [0, 8]: Lucas-Kanade pyramid levels above the image
   inner_fraction: 0.7             # -, (0, 1]: corners from this central part of the box (the person, not the background)
   max_carry_s: 0.5                # s, > 0: a frame taken longer than this after the last detected one is not published (the detector stalled: no empty frame, the people input ages)
+  weak_fraction: 0.25             # -, [0, 1]: a step in which fewer than this fraction of a box's corners (or fewer than min_points) track both ways moves the box by its own image velocity instead of their median (the sprite's gait frame changed; docs/simulation.md, "Session 22")
+  max_weak_steps: 0               # -, [0, 10]: at most this many such steps in a row, then the few corners' median (or dropped under min_points); 0: off, as shipped (2 measured: fewer flow drops, published precision -0.006 on fresh22_sim_crossing; docs/simulation.md, "Session 22")

@@ -96,6 +96,83 @@ def test_a_person_that_vanishes_is_dropped_not_extrapolated(frames):
     assert flow.carry(flat, t1) == []
 
 
+def spoiled(grey, box, seed=None):
+    """The frame with the person's region turned upside down (``seed`` None) or into noise: texture that
+    does not move as the frame before, as when the sprite's gait frame changes; few corners track."""
+    out = grey.copy()
+    u0, v0, u1, v1 = (int(x) for x in box)
+    region = out[v0:v1 + 1, u0:u1 + 1]
+    out[v0:v1 + 1, u0:u1 + 1] = (region[::-1, :] if seed is None
+                                 else np.random.default_rng(seed).integers(0, 256, region.shape, dtype=np.uint8))
+    return out
+
+
+def carried_through(flow, frames, spoilt):
+    """IoU with the truth of the box carried into frames 3-11 (None: no box), frames in ``spoilt`` spoiled."""
+    t0, grey0, box0 = frames[2]
+    flow.start(grey0, t0, [detection(box0)])
+    out = []
+    for k in range(3, 12):
+        t, grey, box = frames[k]
+        carried = flow.carry(spoiled(grey, box, spoilt[k]) if k in spoilt else grey, t)
+        out.append(iou(carried[0].as_array(), box) if carried else None)
+    return out
+
+
+def test_a_weak_step_moves_the_box_by_its_own_velocity(frames):
+    """Frame 7 spoiled: the box goes on at the velocity of its steps before (229 px/s here) and picks its person
+    up again; without weak steps (max_weak_steps 0, as shipped and as the flow before session 22) it is dropped
+    there."""
+    ious = carried_through(BoxFlow(max_weak_steps=2), frames, {7: None})
+    assert all(x is not None and x > 0.8 for x in ious), ious
+    assert carried_through(BoxFlow(), frames, {7: None})[4:] == [None] * 5      # off, as shipped
+
+
+def test_weak_steps_in_a_row_are_counted_and_limited(frames):
+    """Frame 7 upside down: the steps into it and out of it (its corners are upside down) are weak, each
+    moving the box by the velocity measured before them; with max_weak_steps 1 the second is not (the few
+    corners' median or dropped, as before session 22); the next good step measures a new velocity."""
+    for max_weak_steps in (2, 1):
+        flow = BoxFlow(max_weak_steps=max_weak_steps)
+        t0, grey0, box0 = frames[2]
+        flow.start(grey0, t0, [detection(box0)])
+        for t, grey, _ in frames[3:7]:
+            flow.carry(grey, t)
+        velocity = flow.boxes[0].velocity_px_s
+        moves = []
+        for k in (7, 8):
+            t, grey, box = frames[k]
+            before = flow.boxes[0].detection.u_min
+            flow.carry(spoiled(grey, box) if k == 7 else grey, t)
+            moves.append((flow.boxes[0].weak_steps, flow.boxes[0].detection.u_min - before) if flow.boxes else None)
+        step_px = round(velocity[0] * DT_S)
+        if max_weak_steps == 2:
+            assert moves == [(1, step_px), (2, step_px)], (moves, step_px)
+            t, grey, _ = frames[9]
+            flow.carry(grey, t)
+            assert flow.boxes[0].weak_steps == 0 and not np.array_equal(flow.boxes[0].velocity_px_s, velocity)
+        else:
+            assert moves[0] == (1, step_px) and moves[1] != (2, step_px), (moves, step_px)
+
+
+def test_a_new_detection_of_a_carried_track_takes_its_velocity_over(frames):
+    """A detection whose first step is weak goes on at the velocity of the same track's carried box; a
+    person not carried before has no velocity and is dropped there."""
+    for track_id, kept in ((3, True), (4, False)):
+        flow = BoxFlow(max_weak_steps=2)
+        t0, grey0, box0 = frames[2]
+        flow.start(grey0, t0, [detection(box0)])
+        for t, grey, _ in frames[3:7]:
+            flow.carry(grey, t)
+        t6, grey6, box6 = frames[6]
+        flow.start(grey6, t6, [detection(box6, track_id)])
+        t7, grey7, box7 = frames[7]
+        carried = flow.carry(spoiled(grey7, box7), t7)
+        assert bool(carried) == kept, track_id
+        if kept:
+            assert iou(carried[0].as_array(), box7) > 0.8
+
+
 def late_detection(frames, key, arrives):
     """The boxes of a detection of frame ``key`` that finishes as frame ``arrives`` comes in, while the flow
     had been carrying an earlier detection (here: of nobody) into every frame between; carried into
@@ -189,6 +266,10 @@ def test_a_box_without_texture_is_not_tracked():
 
 
 def test_bad_arguments():
+    with pytest.raises(ValueError):
+        BoxFlow(weak_fraction=1.5)
+    with pytest.raises(ValueError):
+        BoxFlow(max_weak_steps=-1)
     with pytest.raises(ValueError):
         BoxFlow(max_points=4, min_points=6)
     with pytest.raises(ValueError):

@@ -50,6 +50,8 @@ class FlowParams:
     pyramid_levels: int = parameter(3, '-', Bounds(0, 8))
     inner_fraction: float = parameter(0.7, '-', Bounds(0.0, 1.0, low_open=True))
     max_carry_s: float = parameter(0.5, 's', POSITIVE)
+    weak_fraction: float = parameter(0.25, '-', Bounds(0.0, 1.0))
+    max_weak_steps: int = parameter(0, '-', Bounds(0, 10))
 
 
 @dataclass

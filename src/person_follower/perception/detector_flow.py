@@ -9,11 +9,15 @@ is, not the background round them), pyramidal Lucas-Kanade flow to the new frame
 forward-backward check that keeps only the points that track back to where they started,
 and the box moved with the points' median, its size the detection's; fresh corners in the moved
 box carry it on to the next frame. A detection that arrives late is carried frame by frame
-through the frames since its own (catch-up), not in one step over its latency. A box whose
-points do not track (too few survive: the person went behind a wall, the image blurred) is
-dropped, never extrapolated; boxes older than ``max_carry_s`` (the detector
-stalled) are dropped too. So the flow never keeps a person alive that the detector did not
-see within ``max_carry_s``; the next detection replaces every carried box.
+through the frames since its own (catch-up), not in one step over its latency. A step in which
+few of a box's points track (``weak_fraction``: the sprite's gait frame changed, the image blurred)
+can move the box by its own image velocity, measured over its last good steps (and taken over from
+the carried box of the same track when a new detection starts), for at most ``max_weak_steps``
+frames in a row (0, as shipped: off; docs/simulation.md, "Session 22"); otherwise such a box moves
+by the median of its few points, and one with fewer than ``min_points`` (the person went behind a
+wall) is dropped. Boxes older than ``max_carry_s`` (the detector stalled) are dropped too. So the
+flow never keeps a person alive that the detector did not see within ``max_carry_s``; the next
+detection replaces every carried box.
 ``DetectionSteps`` publishes no frame in such a stall at all (an empty frame would say "nobody
 in view"), so the people input ages instead.
 
@@ -37,7 +41,7 @@ class BoxFlow:
     """Boxes detected in a key frame, carried frame to frame by pyramidal Lucas-Kanade flow."""
 
     def __init__(self, max_points=40, min_points=5, forward_backward_px=3.0, window_px=21, pyramid_levels=3,
-                 inner_fraction=0.7, max_carry_s=0.5):
+                 inner_fraction=0.7, max_carry_s=0.5, weak_fraction=0.25, max_weak_steps=0):
         if not (max_points >= min_points >= 3):
             raise ValueError('need max_points >= min_points >= 3, got %r, %r' % (max_points, min_points))
         if forward_backward_px <= 0 or window_px < 5 or pyramid_levels < 0:
@@ -50,7 +54,12 @@ class BoxFlow:
         self.pyramid_levels = int(pyramid_levels)
         self.inner_fraction = float(inner_fraction)
         self.max_carry_s = float(max_carry_s)
-        self.boxes = []            # [(Detection, points Nx1x2 float32)] in the previous frame
+        if not 0.0 <= weak_fraction <= 1.0 or max_weak_steps < 0:
+            raise ValueError('weak_fraction in [0, 1] and max_weak_steps >= 0 needed, got %r, %r'
+                             % (weak_fraction, max_weak_steps))
+        self.weak_fraction = float(weak_fraction)
+        self.max_weak_steps = int(max_weak_steps)
+        self.boxes = []            # [_Carried] in the previous frame
         self.previous = None       # the grey frame the points are in
         self.previous_s = None
         self.key_s = None          # time of the frame the boxes were detected in
@@ -66,12 +75,16 @@ class BoxFlow:
         4 m ahead crosses 30-60 px in 0.3 s while the gait changes the outline): the boxes came out lagging
         or were lost (docs/simulation.md, "Session 20"). Frame by frame, each step is one frame period's
         motion, as between detections."""
+        # A box's image velocity is the flow's, not the detection's: the new box of a person already carried
+        # (the same track) starts with that box's velocity, for a weak first step of the catch-up.
+        velocities = {box.detection.track_id: box.velocity_px_s for box in self.boxes
+                      if box.detection.track_id >= 0 and box.velocity_px_s is not None}
         self.previous, self.previous_s, self.key_s = grey, float(time_s), float(time_s)
         self.boxes = []
         for det in detections:
             points = self._corners(grey, det)
             if points is not None:
-                self.boxes.append((det, points))
+                self.boxes.append(_Carried(det, points, velocities.get(det.track_id), 0))
         for seen_s, seen in list(self.recent):
             if seen_s > self.previous_s:
                 self._step(seen, seen_s)
@@ -83,7 +96,7 @@ class BoxFlow:
         if time_s > self.previous_s:        # (time_s == previous_s: the key frame, or caught up to it)
             self._step(grey, time_s)
             self.remember(grey, time_s)
-        return [det for det, _ in self.boxes]
+        return [box.detection for box in self.boxes]
 
     def remember(self, grey, time_s):
         """A frame that came in (carried into or not: while the detector lags more than ``max_carry_s``
@@ -98,12 +111,21 @@ class BoxFlow:
 
     def _step(self, grey, time_s):
         """The boxes moved from the previous frame into ``grey`` (taken at ``time_s``, newer); all dropped when
-        their detection is more than ``max_carry_s`` older (the detector stalled)."""
+        their detection is more than ``max_carry_s`` older (the detector stalled).
+
+        A box moves by the median motion of its points that tracked both ways, and its velocity is that
+        motion over the frame period. When fewer than ``weak_fraction`` of its points (or fewer than
+        ``min_points``) tracked, the median is not the person's: on the sprites that is a step where the
+        gait frame changes, and the few points left are mostly the background's, so the box stood still
+        while its person walked on (fresh22_sim_walkers at 0.30 s: 5 of 40 points, 0.8 px against the 8.9
+        px of the steps before and after; or 3 of 40 and the box dropped: docs/simulation.md, "Session
+        22"). Such a weak step moves the box by its velocity instead, at most ``max_weak_steps`` in a row."""
         stale = time_s - self.key_s > self.max_carry_s or grey.shape != self.previous.shape
         boxes = [] if stale else self.boxes
+        period_s = time_s - self.previous_s
         carried = []
         if boxes:
-            starts = np.concatenate([points for _, points in boxes])
+            starts = np.concatenate([box.points for box in boxes])
             ends, ok, _ = cv2.calcOpticalFlowPyrLK(self.previous, grey, starts, None, winSize=self.window,
                                                    maxLevel=self.pyramid_levels, criteria=_LK_CRITERIA)
             back, ok_back, _ = cv2.calcOpticalFlowPyrLK(grey, self.previous, ends, None, winSize=self.window,
@@ -111,15 +133,26 @@ class BoxFlow:
             error = np.linalg.norm((back - starts).reshape(-1, 2), axis=1)
             good = (ok.ravel() == 1) & (ok_back.ravel() == 1) & (error < self.forward_backward_px)
             first = 0
-            for det, points in boxes:
-                n = len(points)
+            for box in boxes:
+                n = len(box.points)
                 keep = good[first:first + n]
-                moved = self._moved(det, points[keep].reshape(-1, 2),
-                                    ends[first:first + n][keep].reshape(-1, 2), grey.shape)
+                tracked = int(np.count_nonzero(keep))
+                median = (np.median((ends[first:first + n][keep] - box.points[keep]).reshape(-1, 2), axis=0)
+                          if tracked else None)
                 first += n
+                velocity, weak_steps = box.velocity_px_s, box.weak_steps
+                if tracked >= max(self.min_points, self.weak_fraction * n):
+                    shift, velocity, weak_steps = median, median / period_s, 0
+                elif velocity is not None and weak_steps < self.max_weak_steps:
+                    shift, weak_steps = velocity * period_s, weak_steps + 1
+                elif tracked >= self.min_points:
+                    shift = median           # no velocity to go on (or weak too long): the few points, as before
+                else:
+                    shift = None             # too few points to move by, and no velocity or weak too long
+                moved = None if shift is None else self._shifted(box.detection, shift, grey.shape)
                 points = None if moved is None else self._corners(grey, moved)   # fresh ones in the new box
                 if points is not None:
-                    carried.append((moved, points))
+                    carried.append(_Carried(moved, points, velocity, weak_steps))
         self.boxes = carried
         self.previous, self.previous_s = grey, float(time_s)
 
@@ -138,23 +171,27 @@ class BoxFlow:
             return None
         return (points.reshape(-1, 1, 2) + np.array([u0, v0], dtype=np.float32)).astype(np.float32)
 
-    def _moved(self, det, starts, ends, shape):
-        """The box moved by the points' median motion, its size the detection's; None when too few points
-        tracked or the box left the image.
+    @staticmethod
+    def _shifted(det, shift, shape):
+        """The box moved by ``shift`` (du, dv px), its size the detection's; None when it left the image.
 
         The size is not re-estimated from the points: their spread changed with the gait and with which
         points survived the forward-backward check, not with the distance. On ssd_walkers (session 19,
         lockstep, 0.3 s latency) the carried boxes of people whose true height changed by at most 4 % had
         grown 1.2-1.34 times or shrunk to 0.53; a person's image height changes by 1-4 % over 0.3 s for
         a walker 3-6 m away, and the next detection sets the size again."""
-        if len(starts) < self.min_points:
-            return None
-        shift_u, shift_v = np.median(ends - starts, axis=0)
+        shift_u, shift_v = float(shift[0]), float(shift[1])
         box = clip_box(det.u_min + shift_u, det.v_min + shift_v, det.u_max + shift_u, det.v_max + shift_v,
                        shape[1], shape[0])
         if box is None:
             return None
         return replace(det, u_min=box[0], v_min=box[1], u_max=box[2], v_max=box[3])
+
+
+_Carried = collections.namedtuple('_Carried', 'detection points velocity_px_s weak_steps')
+_Carried.__doc__ = """A box carried by BoxFlow: the Detection moved into the previous frame, its points there (Nx1x2
+float32), its image velocity (du/dt, dv/dt px/s; None until a step measured it) and how many weak steps
+in a row moved it (BoxFlow._step)."""
 
 
 class FlowSchedule:
