@@ -1,11 +1,10 @@
 #!/usr/bin/python3
 """Record what the appearance selector was given in one evaluation episode, for a unit test.
 
-    tools/record_identity_features.py SCENARIO EPISODE OUT.json.gz [--until S] [--seed 1]
-        [--config-dir DIR] [--patience waits] [--no-randomise] [--detector ground_truth] [--model lr]
-        [--detector-rate-hz 0]
+    tools/record_identity_features.py SCENARIO EPISODE OUT.json.gz --model MODEL --patience {natural,waits}
+        [--until S] [--seed 1] [--config-dir DIR] [--no-randomise] [--detector ground_truth] [--detector-rate-hz 0]
 
-Runs the episode as tools/evaluate.py does (paper/lr or paper/--model, ground_truth boxes or --detector ssd, the same
+Runs the episode as tools/evaluate.py does (paper/--model, ground_truth boxes or --detector ssd, the same
 perturbation from seed, scenario and episode) with ``identity_model: appearance`` and writes,
 up to ``--until`` seconds, INIT's descriptors and every frame's candidates (descriptor,
 box-fraction descriptor, map position, box, reliability), the controller's gates, which
@@ -62,13 +61,19 @@ def main(argv=None):
     ap.add_argument('out')
     ap.add_argument('--until', type=float, default=float('inf'))
     ap.add_argument('--seed', type=int, default=1)
-    ap.add_argument('--patience', default='waits')
+    # --model and --patience have no default: a recording of another method or walker than the evaluation's traces
+    # another episode (session 22: a lookalike_ahead recording made with the old default paper/lr, not the evaluated
+    # paper/cv_map, fixed a choice the closed loop never made).
+    ap.add_argument('--patience', choices=('natural', 'waits'), required=True,
+                    help='the walkers, as tools/evaluate.py --patience (natural is its default)')
     ap.add_argument('--no-randomise', action='store_true', help='the scenario as written (as the ROS demo runs it)')
     ap.add_argument('--config-dir', default=os.path.join(ROOT, 'config'))
     ap.add_argument('--detector', choices=('ground_truth', 'ssd'), default='ground_truth')
     ap.add_argument('--detector-rate-hz', type=float, default=0.0,
                     help='as tools/evaluate.py: detections per second of sim time (0: every frame, no latency)')
-    ap.add_argument('--model', default='lr', help='the paper strategy\'s predictor (cv_map: the default method)')
+    ap.add_argument('--model', required=True,
+                    help='the paper strategy\'s predictor, as in tools/evaluate.py --methods paper/MODEL (cv_map: the '
+                         'default method)')
     args = ap.parse_args(argv)
     work = tempfile.mkdtemp(prefix='identity_features_')
     try:
